@@ -1,0 +1,24 @@
+# The `caging` command-line program: one binary, one file per subcommand.
+set(CAGING_APP_SOURCES
+  caging/main.cpp
+  caging/cli_common.cpp
+  caging/cmd_cages.cpp
+  caging/cmd_query.cpp
+)
+if(CAGING_BUILD_PLANNERS)
+  list(APPEND CAGING_APP_SOURCES caging/cmd_check.cpp caging/cmd_crosscheck.cpp)
+endif()
+# The default object of the main job is compiled in, so `caging cages` works anywhere.
+set(CAGING_DEFAULT_OBJECT maze.json)
+file(READ ${PROJECT_SOURCE_DIR}/scenes/objects/${CAGING_DEFAULT_OBJECT} CAGING_DEFAULT_OBJECT_TEXT)
+configure_file(caging/embedded_object.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/embedded_object.h @ONLY)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/scenes/objects/${CAGING_DEFAULT_OBJECT})
+
+add_executable(caging ${CAGING_APP_SOURCES})
+target_include_directories(caging PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated ${CMAKE_CURRENT_SOURCE_DIR}/caging)
+target_link_libraries(caging PRIVATE caging::core CLI11::CLI11 caging_warnings)
+if(CAGING_BUILD_PLANNERS)
+  target_link_libraries(caging PRIVATE caging::planners)
+  target_compile_definitions(caging PRIVATE CAGING_HAVE_PLANNERS=1)
+endif()
+target_compile_definitions(caging PRIVATE CAGING_VERSION="${PROJECT_VERSION}")

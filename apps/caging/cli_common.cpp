@@ -1,0 +1,174 @@
+#include "cli_common.h"
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "caging/error.h"
+#include "caging/loaders.h"
+#include "embedded_object.h"
+
+namespace caging::cli {
+
+void add_cage_options(CLI::App& app, CageCommandOptions& o, bool object_required) {
+  auto* object = app.add_option("OBJECT", o.object,
+                                "polygon JSON, OFF/OBJ/STL mesh or scene JSON"
+                                " (default: the embedded " + std::string(kDefaultObjectName) + ")");
+  if (object_required) object->required();
+  app.add_option("--mode", o.mode, "squeeze, stretch or both (default: the scene's, else both)")
+      ->check(CLI::IsMember({"squeeze", "stretch", "both"}));
+  app.add_option("--fingers", o.fingers, "number of fingers (this version: 2)");
+  app.add_option("--dispersion", o.dispersion, "dispersion function (this version: distance)");
+  app.add_option("--box", o.box, "half-width of the workspace box in object radii (>= 3)")->capture_default_str();
+  app.add_flag("--triangulation", o.triangulation,
+               "squeeze on the triangulation itself instead of the merged convex cells");
+}
+
+Scene load_scene_for(const CageCommandOptions& o) {
+  Scene scene;
+  if (o.object.empty()) {
+    scene.object_path = std::string("embedded:") + kDefaultObjectName;
+    scene.object = parse_polygon_json(kDefaultObjectText, scene.object_path);
+  } else {
+    scene = load_scene(o.object);
+  }
+  if (o.fingers != 0) {
+    if (o.fingers != 2)
+      throw InputError("--fingers: only 2 fingers are supported by this version, got " + std::to_string(o.fingers));
+    scene.fingers = o.fingers;
+  }
+  if (!o.dispersion.empty()) {
+    if (o.dispersion != "distance")
+      throw InputError("--dispersion: only 'distance' is supported by this version, got '" + o.dispersion + "'");
+    scene.dispersion = o.dispersion;
+  }
+  return scene;
+}
+
+CageOptions cage_options_for(const CageCommandOptions& o, const Scene& scene) {
+  CageOptions options;
+  const std::string mode = !o.mode.empty() ? o.mode : scene.mode.value_or("both");
+  options.squeeze = mode != "stretch";
+  options.stretch = mode != "squeeze";
+  if (!(o.box >= 3.0) || !std::isfinite(o.box) || o.box > 1e6)
+    throw InputError("--box: must be a finite number >= 3, got " + std::to_string(o.box));
+  options.decomposition.box_half_width = o.box;
+  options.decomposition.merge_cells = !o.triangulation;
+  return options;
+}
+
+Placement parse_placement(const std::string& text, int dimension, int fingers) {
+  std::vector<double> values;
+  std::stringstream ss(text);
+  std::string item;
+  int index = 0;
+  while (std::getline(ss, item, ',')) {
+    ++index;
+    std::size_t used = 0;
+    double v = 0.0;
+    try {
+      v = std::stod(item, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    while (used < item.size() && std::isspace(static_cast<unsigned char>(item[used]))) ++used;
+    if (used == 0 || used != item.size())
+      throw InputError("--placement: value " + std::to_string(index) + " ('" + item + "') is not a number");
+    if (!std::isfinite(v)) throw InputError("--placement: value " + std::to_string(index) + " is not finite");
+    values.push_back(v);
+  }
+  const std::size_t expected = static_cast<std::size_t>(dimension) * fingers;
+  if (values.size() != expected)
+    throw InputError("--placement: " + std::to_string(values.size()) + " numbers given, expected " +
+                     std::to_string(expected) + " (" + std::to_string(fingers) + " fingers in " +
+                     std::to_string(dimension) + "D)");
+  Placement p(fingers, Eigen::VectorXd(dimension));
+  for (int f = 0; f < fingers; ++f)
+    for (int i = 0; i < dimension; ++i) p[f](i) = values[static_cast<std::size_t>(f) * dimension + i];
+  return p;
+}
+
+std::vector<Placement> read_placements(const std::string& path, int dimension, int fingers) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw_input_error(path, "cannot open file");
+  std::ostringstream text;
+  text << in.rdbuf();
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(text.str());
+  } catch (const nlohmann::json::parse_error& e) {
+    throw_input_error(path, std::string("malformed JSON: ") + e.what());
+  }
+  if (!j.is_array()) throw_input_error(path, "expected a JSON array of placements");
+  std::vector<Placement> out;
+  for (std::size_t k = 0; k < j.size(); ++k) {
+    const auto& pj = j[k];
+    const std::string where = "placement " + std::to_string(k);
+    if (!pj.is_array() || pj.size() != static_cast<std::size_t>(fingers))
+      throw_input_error(path, where + ": expected a list of " + std::to_string(fingers) + " finger points");
+    Placement p;
+    for (std::size_t f = 0; f < pj.size(); ++f) {
+      const auto& xj = pj[f];
+      if (!xj.is_array() || xj.size() != static_cast<std::size_t>(dimension))
+        throw_input_error(path, where + ", finger " + std::to_string(f + 1) + ": expected " +
+                                    std::to_string(dimension) + " coordinates");
+      Eigen::VectorXd x(dimension);
+      for (int i = 0; i < dimension; ++i) {
+        if (!xj[i].is_number())
+          throw_input_error(path, where + ", finger " + std::to_string(f + 1) + ": coordinate " +
+                                      std::to_string(i + 1) + " is not a number");
+        x(i) = xj[i].get<double>();
+      }
+      p.push_back(x);
+    }
+    out.push_back(std::move(p));
+  }
+  return out;
+}
+
+namespace {
+
+std::string fmt(double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.6g", v);
+  return buf;
+}
+
+std::string point_text(const Eigen::VectorXd& x) {
+  std::string s = "(";
+  for (int i = 0; i < x.size(); ++i) s += (i ? ", " : "") + fmt(x(i));
+  return s + ")";
+}
+
+}  // namespace
+
+std::string format_cage_table(const Scene& scene, const CageResult& r) {
+  std::ostringstream out;
+  out << "object: " << scene.object_path << " (" << r.dimension << "D, " << scene.object.vertex_count()
+      << " vertices), " << r.fingers << " fingers, dispersion " << scene.dispersion << "\n";
+  out << "workspace: " << r.stats.workspace_cells << " convex cells, " << r.stats.workspace_cells_fine
+      << " simplices; " << r.stats.configuration_cells << " configuration cells, " << r.stats.roadmap_vertices
+      << " stretching roadmap vertices; " << r.stats.subproblems << " subproblems; " << fmt(r.stats.seconds * 1e3)
+      << " ms\n";
+  int squeeze = 0, stretch = 0;
+  for (const auto& s : r.solution_sets) (s.mode == CageMode::kSqueeze ? squeeze : stretch)++;
+  out << "solution sets: " << squeeze << " squeezing, " << stretch << " stretching\n";
+  if (r.solution_sets.empty()) return out.str();
+  char line[256];
+  std::snprintf(line, sizeof line, "%4s  %-8s %12s %12s %12s  %s\n", "id", "mode", "critical", "rep.disp",
+                "quality", "representative");
+  out << line;
+  for (const auto& s : r.solution_sets) {
+    std::string rep;
+    for (std::size_t f = 0; f < s.representative.size(); ++f) rep += (f ? " " : "") + point_text(s.representative[f]);
+    std::snprintf(line, sizeof line, "%4d  %-8s %12s %12s %12s  ", s.id, to_string(s.mode),
+                  fmt(s.critical_value).c_str(), fmt(s.representative_dispersion).c_str(), fmt(s.quality).c_str());
+    out << line << rep << "\n";
+  }
+  return out.str();
+}
+
+}  // namespace caging::cli

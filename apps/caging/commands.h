@@ -1,0 +1,23 @@
+#pragma once
+#include <functional>
+
+#include <CLI/CLI.hpp>
+
+namespace caging::cli {
+
+/// A subcommand: its CLI11 parser and what runs it after parsing. run returns
+/// the exit code (0 success, 1 internal error); bad input throws InputError,
+/// which main turns into exit code 2.
+struct Command {
+  CLI::App* app = nullptr;
+  std::function<int()> run;
+};
+
+Command add_cages_command(CLI::App& root);
+Command add_query_command(CLI::App& root);
+#ifdef CAGING_HAVE_PLANNERS
+Command add_check_command(CLI::App& root);
+Command add_crosscheck_command(CLI::App& root);
+#endif
+
+}  // namespace caging::cli

@@ -1,0 +1,26 @@
+# The core library: objects, decomposition, roadmaps, queries. No physics, no OMPL, no rendering.
+add_library(caging_core
+  src/error.cpp
+  src/object.cpp
+  src/loaders_polygon.cpp
+  src/loaders_mesh.cpp
+  src/mesh_validation.cpp
+  src/normalization.cpp
+  src/cell_complex.cpp
+  src/convex_merge.cpp
+  src/decomposition_2d.cpp
+  src/decomposition_3d.cpp
+  src/polytope_distance.cpp
+  src/bottleneck_graph.cpp
+  src/two_finger.cpp
+  src/result_json.cpp
+  src/scene.cpp
+)
+add_library(caging::core ALIAS caging_core)
+target_include_directories(caging_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(caging_core SYSTEM PRIVATE ${TETGEN_INCLUDE_DIR})
+target_link_libraries(caging_core
+  PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
+  PRIVATE CGAL::CGAL ${TETGEN_LIBRARY} caging_warnings)
+target_compile_definitions(caging_core PRIVATE CGAL_DISABLE_ROUNDING_MATH_CHECK)
+set_target_properties(caging_core PROPERTIES POSITION_INDEPENDENT_CODE ON)

@@ -1,0 +1,49 @@
+#pragma once
+#include <limits>
+#include <vector>
+
+namespace caging {
+
+/// A caging roadmap in "squeeze form": every vertex has the least value of the
+/// controlled function over its convex piece, every edge the least value over
+/// the intersection of its two pieces (never below either endpoint's value),
+/// and exits are pieces containing non-caging placements. Stretching roadmaps
+/// use this form with negated values (equation 3.5).
+struct BottleneckGraph {
+  std::vector<double> value;   ///< per vertex
+  std::vector<char> exit;      ///< per vertex
+  struct Edge {
+    int u = 0;
+    int v = 0;
+    double weight = 0.0;
+  };
+  std::vector<Edge> edges;
+
+  [[nodiscard]] int vertex_count() const { return static_cast<int>(value.size()); }
+  int add_vertex(double v, bool is_exit) {
+    value.push_back(v);
+    exit.push_back(is_exit ? 1 : 0);
+    return static_cast<int>(value.size()) - 1;
+  }
+};
+
+/// Result of the bottleneck propagation with union-find (section 3.7 / 4.6).
+struct BottleneckSolution {
+  /// The critical value of each vertex: the least, over paths to an exit, of
+  /// the greatest value on the path (+infinity when no exit is reachable).
+  std::vector<double> critical;
+  /// The solution set of each vertex, or -1 when the vertex is not caging
+  /// (value >= critical). Sets are numbered 0.. in order of their lowest vertex.
+  std::vector<int> set_of_vertex;
+  int set_count = 0;
+};
+
+/// Bottleneck ("max instead of +") Dijkstra from the exits, then merges
+/// adjacent caging vertices joined through the interior of their sublevel set.
+/// A vertex is caging when its value is below its critical value by more than
+/// `tolerance`, and an edge joins two sets only when its weight is that far
+/// below: values equal in exact arithmetic but computed along different
+/// routes must not create or merge sets. Deterministic: ties go by index.
+[[nodiscard]] BottleneckSolution solve_bottleneck(const BottleneckGraph& graph, double tolerance = 0.0);
+
+}  // namespace caging

@@ -1,0 +1,94 @@
+#pragma once
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "caging/decomposition.h"
+#include "caging/object.h"
+
+namespace caging {
+
+enum class CageMode { kSqueeze, kStretch };
+
+[[nodiscard]] const char* to_string(CageMode mode);
+
+/// A finger placement: one point per finger, in the user's frame and units.
+using Placement = std::vector<Eigen::VectorXd>;
+
+/// One solution set (a maximal connected set of caging placements).
+struct SolutionSet {
+  int id = 0;
+  CageMode mode = CageMode::kSqueeze;
+  /// Squeeze: the maximal dispersion (the cage holds while the dispersion stays
+  /// below it). Stretch: the minimal dispersion (holds while it stays above).
+  double critical_value = 0.0;
+  /// Squeeze: the placement of least dispersion in the set (a grasp for two
+  /// fingers); stretch: of greatest dispersion.
+  Placement representative;
+  double representative_dispersion = 0.0;
+  /// |critical_value - representative_dispersion| (> 0).
+  double quality = 0.0;
+  /// For each finger, where it may be in the set: coarse cell ids for squeeze,
+  /// fine decomposition vertex ids for stretch.
+  std::vector<std::vector<int>> finger_cells;
+};
+
+struct CageStats {
+  int workspace_cells = 0;       ///< convex cells of the coarse decomposition (squeezing)
+  int workspace_cells_fine = 0;  ///< simplices of the fine decomposition (stretching)
+  long configuration_cells = 0;  ///< squeezing configuration cells, up to swapping the fingers
+  long roadmap_vertices = 0;     ///< stretching roadmap vertices (vertex pairs), up to swapping
+  long subproblems = 0;          ///< minimizations solved (cells, facet intersections, edges)
+  double seconds = 0.0;          ///< wall time from the loaded object to the solution sets
+};
+
+struct CageOptions {
+  bool squeeze = true;
+  bool stretch = true;
+  DecompositionOptions decomposition;
+};
+
+struct CageResult {
+  int dimension = 2;
+  int fingers = 2;
+  std::vector<SolutionSet> solution_sets;  ///< squeeze sets first, then stretch; each by decreasing quality
+  CageStats stats;
+};
+
+/// Pre-built caging roadmaps of one object for two point fingers, with the
+/// separation distance as dispersion. Immutable after construction; queries
+/// are const and thread-safe.
+class TwoFingerCaging {
+ public:
+  /// Decomposes the free space and builds the requested roadmaps.
+  TwoFingerCaging(const Object& object, const CageOptions& options = {});
+  ~TwoFingerCaging();
+  TwoFingerCaging(TwoFingerCaging&&) noexcept;
+  TwoFingerCaging& operator=(TwoFingerCaging&&) noexcept;
+
+  /// All solution sets, numbers in the user's units.
+  [[nodiscard]] const CageResult& result() const;
+
+  struct ModeAnswer {
+    bool caged = false;
+    std::optional<double> critical_value;  ///< set when caged
+    double dispersion = 0.0;               ///< the placement's separation distance
+    std::optional<int> solution_set;       ///< SolutionSet::id when caged
+  };
+  struct QueryAnswer {
+    ModeAnswer squeeze;
+    ModeAnswer stretch;
+  };
+  /// Answers for one placement (user frame). Throws InputError when the
+  /// placement has the wrong size or a finger lies inside the object.
+  [[nodiscard]] QueryAnswer query(const Placement& placement) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace caging

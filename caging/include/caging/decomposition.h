@@ -1,0 +1,45 @@
+#pragma once
+#include <vector>
+
+#include "caging/cell_complex.h"
+#include "caging/object.h"
+
+namespace caging {
+
+/// Options for the free-space decomposition.
+struct DecompositionOptions {
+  /// Half-width of the workspace box around the normalized object (the object
+  /// lies in the unit ball). Must be >= 3 (Proposition 5); larger is safer.
+  double box_half_width = 4.0;
+  /// Merge simplices into larger convex cells for squeezing. When false the
+  /// coarse complex equals the fine one.
+  bool merge_cells = true;
+};
+
+/// 2D: constrained triangulation of box minus polygons (normalized frame),
+/// domain marking by nesting level, then greedy convex merging.
+[[nodiscard]] Decomposition<2> decompose_2d(const std::vector<std::vector<Vec2>>& polygons,
+                                            const DecompositionOptions& options = {});
+
+/// 3D: tetrahedralization of box minus mesh (normalized frame), then greedy
+/// convex merging.
+[[nodiscard]] Decomposition<3> decompose_3d(const TriangleMesh& mesh,
+                                            const DecompositionOptions& options = {});
+
+/// Builds a simplicial CellComplex (H-rep, facets, edges) from simplices that
+/// meet face to face. Each simplex lists D+1 point indices.
+template <int D>
+[[nodiscard]] CellComplex<D> simplicial_complex(std::vector<Eigen::Matrix<double, D, 1>> points,
+                                                const std::vector<std::array<int, D + 1>>& simplices);
+
+/// Greedy convex merging of a face-to-face complex: adjacent cells are merged
+/// while their union stays convex (exact orientation predicates). Returns the
+/// coarse complex and writes the coarse cell of every input cell.
+template <int D>
+[[nodiscard]] CellComplex<D> merge_convex_cells(const CellComplex<D>& fine, std::vector<int>& fine_to_coarse);
+
+/// Fills fine_edges and on_box_boundary of a decomposition whose fine complex is set.
+template <int D>
+void finish_decomposition(Decomposition<D>& decomposition, bool merge_cells);
+
+}  // namespace caging

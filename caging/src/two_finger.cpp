@@ -1,0 +1,475 @@
+// Two-finger squeezing (section 3.4) and stretching (section 3.5) caging with
+// the separation distance, and the queries of section 3.7.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <numeric>
+
+#include <Eigen/Dense>
+
+#include "caging/bottleneck_graph.h"
+#include "caging/cages.h"
+#include "caging/disjoint_sets.h"
+#include "caging/error.h"
+#include "caging/normalization.h"
+#include "caging/polytope_distance.h"
+
+namespace caging {
+
+const char* to_string(CageMode mode) { return mode == CageMode::kSqueeze ? "squeeze" : "stretch"; }
+
+namespace {
+
+// Normalized units: the object lies in the unit ball. Values that agree to
+// this much are taken as equal (see solve_bottleneck).
+constexpr double kTolerance = 1e-9;
+
+template <int D>
+using Vec = Eigen::Matrix<double, D, 1>;
+
+// Index of the unordered pair {a, b} (a <= b) among n items.
+inline long pair_index(long a, long b, long n) {
+  if (a > b) std::swap(a, b);
+  return a * n - a * (a - 1) / 2 + (b - a);
+}
+
+template <int D>
+std::vector<Vec<D>> gather(const std::vector<Vec<D>>& points, const std::vector<int>& ids) {
+  std::vector<Vec<D>> out;
+  out.reserve(ids.size());
+  for (int i : ids) out.push_back(points[i]);
+  return out;
+}
+
+// cells_at_point[p] = cells having p as a vertex, sorted.
+template <int D>
+std::vector<std::vector<int>> cells_at_points(const CellComplex<D>& complex) {
+  std::vector<std::vector<int>> at(complex.points.size());
+  for (int c = 0; c < static_cast<int>(complex.cells.size()); ++c)
+    for (int p : complex.cells[c].vertices) at[p].push_back(c);
+  return at;
+}
+
+template <int D>
+struct SqueezeRoadmap {
+  int cells = 0;
+  BottleneckGraph graph;
+  BottleneckSolution solution;
+};
+
+template <int D>
+struct StretchRoadmap {
+  int points = 0;
+  BottleneckGraph graph;  // values negated (equation 3.5)
+  BottleneckSolution solution;
+};
+
+}  // namespace
+
+template <int D>
+struct Engine {
+  Normalization<D> normalization;
+  Decomposition<D> decomposition;
+  std::vector<std::vector<int>> cell_touch;  // coarse: cells sharing a vertex with each cell (sorted)
+  SqueezeRoadmap<D> squeeze;
+  StretchRoadmap<D> stretch;
+  bool has_squeeze = false;
+  bool has_stretch = false;
+  std::vector<int> squeeze_set_id;  // bottleneck set -> SolutionSet::id
+  std::vector<int> stretch_set_id;
+  CageResult result;
+
+  void build_squeeze();
+  void build_stretch();
+  void report(CageMode mode);
+  [[nodiscard]] TwoFingerCaging::ModeAnswer query_squeeze(const Vec<D>& x1, const Vec<D>& x2) const;
+  [[nodiscard]] TwoFingerCaging::ModeAnswer query_stretch(const Vec<D>& x1, const Vec<D>& x2) const;
+};
+
+template <int D>
+void Engine<D>::build_squeeze() {
+  const CellComplex<D>& cx = decomposition.coarse;
+  const int n = static_cast<int>(cx.cells.size());
+  squeeze.cells = n;
+  const auto at = cells_at_points(cx);
+  // touch[a * n + b]: cells a and b share a vertex, so the fingers can meet.
+  std::vector<char> touch(static_cast<std::size_t>(n) * n, 0);
+  for (const auto& list : at)
+    for (int a : list)
+      for (int b : list) touch[static_cast<std::size_t>(a) * n + b] = 1;
+
+  BottleneckGraph& g = squeeze.graph;
+  const long pairs = static_cast<long>(n) * (n + 1) / 2;
+  g.value.resize(pairs);
+  g.exit.resize(pairs);
+  for (int a = 0; a < n; ++a) {
+    for (int b = a; b < n; ++b) {
+      const long id = pair_index(a, b, n);
+      const double d = touch[static_cast<std::size_t>(a) * n + b]
+                           ? 0.0
+                           : polytope_distance_indexed<D>(cx.points, cx.cells[a].vertices, cx.cells[b].vertices);
+      g.value[id] = d;
+      g.exit[id] = d == 0.0;
+    }
+  }
+  long subproblems = pairs;
+  std::vector<char> facet_touch(n);
+  for (const auto& facet : cx.facets) {
+    std::fill(facet_touch.begin(), facet_touch.end(), 0);
+    for (int p : facet.vertices)
+      for (int c : at[p]) facet_touch[c] = 1;
+    const int c0 = facet.cells[0], c1 = facet.cells[1];
+    for (int b = 0; b < n; ++b) {
+      const double w =
+          facet_touch[b] ? 0.0 : polytope_distance_indexed<D>(cx.points, facet.vertices, cx.cells[b].vertices);
+      g.edges.push_back({static_cast<int>(pair_index(c0, b, n)), static_cast<int>(pair_index(c1, b, n)), w});
+      ++subproblems;
+    }
+  }
+  squeeze.solution = solve_bottleneck(g, kTolerance);
+  result.stats.workspace_cells += n;
+  result.stats.configuration_cells += pairs;
+  result.stats.subproblems += subproblems;
+  has_squeeze = true;
+}
+
+template <int D>
+void Engine<D>::build_stretch() {
+  const CellComplex<D>& fx = decomposition.fine;
+  const int n = static_cast<int>(fx.points.size());
+  stretch.points = n;
+  BottleneckGraph& g = stretch.graph;
+  const long pairs = static_cast<long>(n) * (n + 1) / 2;
+  g.value.resize(pairs);
+  g.exit.resize(pairs);
+  for (int p = 0; p < n; ++p) {
+    for (int q = p; q < n; ++q) {
+      const long id = pair_index(p, q, n);
+      g.value[id] = -(fx.points[p] - fx.points[q]).norm();
+      // A finger on the box boundary is outside B_3: non-caging (Proposition 5).
+      g.exit[id] = decomposition.on_box_boundary[p] || decomposition.on_box_boundary[q];
+    }
+  }
+  long subproblems = pairs;
+  for (const auto& [p1, p2] : decomposition.fine_edges) {
+    for (int q = 0; q < n; ++q) {
+      const double m = point_segment_distance<D>(fx.points[q], fx.points[p1], fx.points[p2]);
+      g.edges.push_back({static_cast<int>(pair_index(p1, q, n)), static_cast<int>(pair_index(p2, q, n)), -m});
+      ++subproblems;
+    }
+  }
+  stretch.solution = solve_bottleneck(g, kTolerance);
+  result.stats.workspace_cells_fine = static_cast<int>(fx.cells.size());
+  result.stats.roadmap_vertices += pairs;
+  result.stats.subproblems += subproblems;
+  has_stretch = true;
+}
+
+template <int D>
+void Engine<D>::report(CageMode mode) {
+  const bool sq = mode == CageMode::kSqueeze;
+  const BottleneckGraph& g = sq ? squeeze.graph : stretch.graph;
+  const BottleneckSolution& s = sq ? squeeze.solution : stretch.solution;
+  const int n = sq ? squeeze.cells : stretch.points;
+  const double scale = normalization.scale;
+
+  // Representative: least value in the set (greatest distance for stretch), lowest index on ties.
+  std::vector<long> rep(s.set_count, -1);
+  for (long v = 0; v < g.vertex_count(); ++v) {
+    const int k = s.set_of_vertex[v];
+    if (k < 0) continue;
+    if (rep[k] < 0 || g.value[v] < g.value[rep[k]]) rep[k] = v;
+  }
+  // Decode pair ids.
+  std::vector<std::pair<int, int>> decode(g.vertex_count());
+  for (int a = 0; a < n; ++a)
+    for (int b = a; b < n; ++b) decode[pair_index(a, b, n)] = {a, b};
+
+  // Finger regions: solution sets on ordered pairs (the graph above identifies
+  // (a, b) with (b, a)); the region of the representative's ordered set.
+  DisjointSets ordered(n * n);
+  for (const auto& e : g.edges) {
+    const double c = s.critical[e.u];
+    if (!(e.weight < c - kTolerance && e.weight < s.critical[e.v] - kTolerance)) continue;
+    const auto [a0, b0] = decode[e.u];
+    const auto [a1, b1] = decode[e.v];
+    // The edge moves one finger; find which pairing of the endpoints is the move.
+    auto link = [&](int x0, int y0, int x1, int y1) {
+      ordered.unite(x0 * n + y0, x1 * n + y1);
+      ordered.unite(y0 * n + x0, y1 * n + x1);
+    };
+    if (a0 == a1 || b0 == b1) link(a0, b0, a1, b1);
+    else if (a0 == b1) link(b0, a0, a1, b1);
+    else link(a0, b0, b1, a1);  // b0 == a1
+  }
+
+  struct Entry {
+    SolutionSet set;
+    long rep_vertex;
+  };
+  std::vector<Entry> entries;
+  for (int k = 0; k < s.set_count; ++k) {
+    const long v = rep[k];
+    const auto [a, b] = decode[v];
+    SolutionSet out;
+    out.mode = mode;
+    Vec<D> x1, x2;
+    if (sq) {
+      const CellComplex<D>& cx = decomposition.coarse;
+      const auto pd = polytope_distance<D>(gather<D>(cx.points, cx.cells[a].vertices),
+                                           gather<D>(cx.points, cx.cells[b].vertices));
+      x1 = pd.point_a;
+      x2 = pd.point_b;
+      out.critical_value = s.critical[v] * scale;
+      out.representative_dispersion = g.value[v] * scale;
+    } else {
+      x1 = decomposition.fine.points[a];
+      x2 = decomposition.fine.points[b];
+      out.critical_value = -s.critical[v] * scale;
+      out.representative_dispersion = -g.value[v] * scale;
+    }
+    out.quality = std::abs(out.critical_value - out.representative_dispersion);
+    out.representative = {normalization.to_user(x1), normalization.to_user(x2)};
+    out.finger_cells.resize(2);
+    const int root = ordered.find(a * n + b);
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j < n; ++j)
+        if (ordered.find(i * n + j) == root) {
+          out.finger_cells[0].push_back(i);
+          out.finger_cells[1].push_back(j);
+        }
+    for (auto& cells : out.finger_cells) {
+      std::sort(cells.begin(), cells.end());
+      cells.erase(std::unique(cells.begin(), cells.end()), cells.end());
+    }
+    entries.push_back({std::move(out), v});
+  }
+  std::vector<int> order(entries.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::sort(order.begin(), order.end(), [&](int i, int j) {
+    const auto& x = entries[i].set;
+    const auto& y = entries[j].set;
+    if (x.quality != y.quality) return x.quality > y.quality;
+    if (x.critical_value != y.critical_value) return x.critical_value > y.critical_value;
+    return entries[i].rep_vertex < entries[j].rep_vertex;
+  });
+  std::vector<int>& ids = sq ? squeeze_set_id : stretch_set_id;
+  ids.assign(s.set_count, -1);
+  for (int k : order) {
+    SolutionSet out = entries[k].set;
+    out.id = static_cast<int>(result.solution_sets.size());
+    ids[k] = out.id;
+    result.solution_sets.push_back(std::move(out));
+  }
+}
+
+template <int D>
+TwoFingerCaging::ModeAnswer Engine<D>::query_squeeze(const Vec<D>& x1, const Vec<D>& x2) const {
+  TwoFingerCaging::ModeAnswer answer;
+  const double delta = (x1 - x2).norm();
+  answer.dispersion = delta * normalization.scale;
+  const CellComplex<D>& cx = decomposition.coarse;
+  const int a = cx.locate(x1), b = cx.locate(x2);
+  if (a < 0 || b < 0) return answer;  // outside the box: non-caging
+  const long v = pair_index(a, b, squeeze.cells);
+  const double critical = squeeze.solution.critical[v];
+  const int set = squeeze.solution.set_of_vertex[v];
+  // Equation (3.2): the placement reaches the cell's vertex below delta.
+  if (set >= 0 && delta < critical - kTolerance) {
+    answer.caged = true;
+    answer.critical_value = critical * normalization.scale;
+    answer.solution_set = squeeze_set_id[set];
+  }
+  return answer;
+}
+
+namespace {
+
+// Barycentric coordinates of x in the simplex with the given vertices.
+template <int D>
+std::vector<double> barycentric(const std::vector<Vec<D>>& simplex, const Vec<D>& x) {
+  Eigen::Matrix<double, D, D> m;
+  for (int i = 0; i < D; ++i) m.col(i) = simplex[i + 1] - simplex[0];
+  const Vec<D> mu = m.partialPivLu().solve(x - simplex[0]);
+  std::vector<double> out(D + 1);
+  double sum = 0.0;
+  for (int i = 0; i < D; ++i) out[i + 1] = std::max(0.0, mu(i)), sum += out[i + 1];
+  out[0] = std::max(0.0, 1.0 - sum);
+  const double total = std::accumulate(out.begin(), out.end(), 0.0);
+  for (double& w : out) w /= total;
+  return out;
+}
+
+}  // namespace
+
+// Successive projection (Corollary 8, section 3.7): push the placement to a
+// vertex of its configuration cell without the distance dropping below its value.
+template <int D>
+TwoFingerCaging::ModeAnswer Engine<D>::query_stretch(const Vec<D>& x1, const Vec<D>& x2) const {
+  TwoFingerCaging::ModeAnswer answer;
+  const double delta = (x1 - x2).norm();
+  answer.dispersion = delta * normalization.scale;
+  const CellComplex<D>& fx = decomposition.fine;
+  const int c1 = fx.locate(x1), c2 = fx.locate(x2);
+  if (c1 < 0 || c2 < 0) return answer;
+  std::vector<int> f1 = fx.cells[c1].vertices, f2 = fx.cells[c2].vertices;
+  std::vector<double> l1 = barycentric<D>(gather<D>(fx.points, f1), x1);
+  std::vector<double> l2 = barycentric<D>(gather<D>(fx.points, f2), x2);
+  auto drop_zeros = [](std::vector<int>& ids, std::vector<double>& w) {
+    std::vector<int> keep_ids;
+    std::vector<double> keep_w;
+    for (std::size_t i = 0; i < ids.size(); ++i)
+      if (w[i] > 1e-15) keep_ids.push_back(ids[i]), keep_w.push_back(w[i]);
+    if (keep_ids.empty()) {  // cannot happen for weights summing to one; keep the largest
+      const auto k = std::max_element(w.begin(), w.end()) - w.begin();
+      keep_ids = {ids[k]};
+      keep_w = {1.0};
+    }
+    ids = std::move(keep_ids);
+    w = std::move(keep_w);
+  };
+  drop_zeros(f1, l1);
+  drop_zeros(f2, l2);
+  while (f1.size() > 1 || f2.size() > 1) {
+    const auto pd = polytope_distance<D>(gather<D>(fx.points, f1), gather<D>(fx.points, f2));
+    // Current point in the face: y = x (weights l1, l2); source s = the minimizer.
+    Vec<D> y1 = Vec<D>::Zero(), y2 = Vec<D>::Zero();
+    for (std::size_t i = 0; i < f1.size(); ++i) y1 += l1[i] * fx.points[f1[i]];
+    for (std::size_t i = 0; i < f2.size(); ++i) y2 += l2[i] * fx.points[f2[i]];
+    const double dy = (y1 - y2).norm();
+    if (dy - pd.distance <= kTolerance) {
+      // y minimizes the distance on this face: the whole face is above dy; go to a vertex.
+      f1 = {f1[std::max_element(l1.begin(), l1.end()) - l1.begin()]};
+      f2 = {f2[std::max_element(l2.begin(), l2.end()) - l2.begin()]};
+      l1 = {1.0};
+      l2 = {1.0};
+      break;
+    }
+    // Ray from s through y to the face boundary: beyond y the distance only grows (convexity).
+    double t = std::numeric_limits<double>::infinity();
+    auto limit = [&t](const std::vector<double>& ly, const std::vector<double>& ls) {
+      for (std::size_t i = 0; i < ly.size(); ++i) {
+        const double dir = ly[i] - ls[i];
+        if (dir < 0.0) t = std::min(t, ls[i] / (ls[i] - ly[i]));
+      }
+    };
+    limit(l1, pd.weights_a);
+    limit(l2, pd.weights_b);
+    if (!std::isfinite(t)) break;
+    for (std::size_t i = 0; i < l1.size(); ++i) l1[i] = std::max(0.0, pd.weights_a[i] + t * (l1[i] - pd.weights_a[i]));
+    for (std::size_t i = 0; i < l2.size(); ++i) l2[i] = std::max(0.0, pd.weights_b[i] + t * (l2[i] - pd.weights_b[i]));
+    // Snap the coordinate that hit zero exactly.
+    auto snap = [](std::vector<double>& w) {
+      const double sum = std::accumulate(w.begin(), w.end(), 0.0);
+      for (double& x : w) x = x / sum < 1e-12 ? 0.0 : x / sum;
+    };
+    snap(l1);
+    snap(l2);
+    const std::size_t before = f1.size() + f2.size();
+    drop_zeros(f1, l1);
+    drop_zeros(f2, l2);
+    if (f1.size() + f2.size() == before) {
+      // No coordinate vanished (numerical corner case): drop the smallest weight.
+      auto& w = (f1.size() > 1) ? l1 : l2;
+      auto& ids = (f1.size() > 1) ? f1 : f2;
+      const auto k = std::min_element(w.begin(), w.end()) - w.begin();
+      w.erase(w.begin() + k);
+      ids.erase(ids.begin() + k);
+      snap(w);
+    }
+  }
+  const long v = pair_index(f1[0], f2[0], stretch.points);
+  const double minimal = -stretch.solution.critical[v];
+  const int set = stretch.solution.set_of_vertex[v];
+  if (set >= 0 && delta > minimal + kTolerance) {
+    answer.caged = true;
+    answer.critical_value = minimal * normalization.scale;
+    answer.solution_set = stretch_set_id[set];
+  }
+  return answer;
+}
+
+struct TwoFingerCaging::Impl {
+  std::unique_ptr<Engine<2>> e2;
+  std::unique_ptr<Engine<3>> e3;
+  const Object* object = nullptr;
+  std::string source;
+};
+
+namespace {
+
+template <int D>
+std::unique_ptr<Engine<D>> build_engine(const Object& object, const CageOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  auto e = std::make_unique<Engine<D>>();
+  e->result.dimension = D;
+  e->result.fingers = 2;
+  if constexpr (D == 2) {
+    e->normalization = normalization_2d(object);
+    std::vector<std::vector<Vec2>> polygons = object.polygons;
+    for (auto& polygon : polygons)
+      for (auto& p : polygon) p = e->normalization.to_normalized(p);
+    e->decomposition = decompose_2d(polygons, options.decomposition);
+  } else {
+    e->normalization = normalization_3d(object);
+    TriangleMesh mesh = object.mesh;
+    for (auto& p : mesh.vertices) p = e->normalization.to_normalized(p);
+    e->decomposition = decompose_3d(mesh, options.decomposition);
+  }
+  if (options.squeeze) e->build_squeeze();
+  if (options.stretch) e->build_stretch();
+  if (options.squeeze) e->report(CageMode::kSqueeze);
+  if (options.stretch) e->report(CageMode::kStretch);
+  e->result.stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return e;
+}
+
+template <int D>
+Vec<D> finger_point(const Eigen::VectorXd& x, int finger) {
+  if (x.size() != D)
+    throw InputError("placement: finger " + std::to_string(finger + 1) + " has " + std::to_string(x.size()) +
+                     " coordinates, expected " + std::to_string(D));
+  for (int i = 0; i < D; ++i)
+    if (!std::isfinite(x(i)))
+      throw InputError("placement: finger " + std::to_string(finger + 1) + " coordinate " + std::to_string(i + 1) +
+                       " is not finite");
+  return x;
+}
+
+template <int D>
+TwoFingerCaging::QueryAnswer query_engine(const Engine<D>& e, const Placement& placement) {
+  if (placement.size() != 2)
+    throw InputError("placement: " + std::to_string(placement.size()) + " fingers given, expected 2");
+  Vec<D> x[2];
+  for (int i = 0; i < 2; ++i) {
+    x[i] = e.normalization.to_normalized(finger_point<D>(placement[i], i));
+    const double h = e.decomposition.box_half_width;
+    const bool in_box = x[i].cwiseAbs().maxCoeff() <= h;
+    if (in_box && e.decomposition.fine.locate(x[i], 1e-12) < 0)
+      throw InputError("placement: finger " + std::to_string(i + 1) + " is inside the object");
+  }
+  TwoFingerCaging::QueryAnswer answer;
+  answer.squeeze.dispersion = answer.stretch.dispersion = (x[0] - x[1]).norm() * e.normalization.scale;
+  if (e.has_squeeze) answer.squeeze = e.query_squeeze(x[0], x[1]);
+  if (e.has_stretch) answer.stretch = e.query_stretch(x[0], x[1]);
+  return answer;
+}
+
+}  // namespace
+
+TwoFingerCaging::TwoFingerCaging(const Object& object, const CageOptions& options) : impl_(std::make_unique<Impl>()) {
+  if (object.dimension == 2) impl_->e2 = build_engine<2>(object, options);
+  else impl_->e3 = build_engine<3>(object, options);
+}
+TwoFingerCaging::~TwoFingerCaging() = default;
+TwoFingerCaging::TwoFingerCaging(TwoFingerCaging&&) noexcept = default;
+TwoFingerCaging& TwoFingerCaging::operator=(TwoFingerCaging&&) noexcept = default;
+
+const CageResult& TwoFingerCaging::result() const { return impl_->e2 ? impl_->e2->result : impl_->e3->result; }
+
+TwoFingerCaging::QueryAnswer TwoFingerCaging::query(const Placement& placement) const {
+  return impl_->e2 ? query_engine(*impl_->e2, placement) : query_engine(*impl_->e3, placement);
+}
+
+}  // namespace caging

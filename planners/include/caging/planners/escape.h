@@ -1,0 +1,254 @@
+#pragma once
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "caging/object.h"
+#include "caging/planners/object_geometry.h"
+
+/// The independent escape-path checker. It uses the object geometry, the
+/// dispersion function and nothing else from the library: it never calls the
+/// decomposition or roadmap code it is meant to check.
+namespace caging::planners {
+
+/// One point per finger, user frame and units (the same type as caging::Placement).
+using Placement = std::vector<Eigen::VectorXd>;
+
+/// A dispersion function (thesis chapter IV): convex and invariant under rigid
+/// motions of the finger formation. Convexity is a precondition the motion
+/// validator relies on for squeezing (the maximum along a straight segment is
+/// at an end); the dense re-validation samples and does not rely on it.
+struct Dispersion {
+  std::string name;
+  std::function<double(const Placement&)> value;
+  /// Optional: the exact minimum of value() along the straight segment from a
+  /// to b (used for stretching). When empty, the segment is sampled at
+  /// EscapeOptions::motion_resolution.
+  std::function<double(const Placement&, const Placement&)> segment_min;
+};
+
+/// Separation distance for two fingers (with an exact segment minimum); for
+/// n > 2 fingers the greatest pairwise distance (sampled along segments).
+[[nodiscard]] Dispersion distance_dispersion();
+
+/// Squeeze: the fingers keep dispersion < level. Stretch: dispersion > level.
+enum class LevelMode { kSqueeze, kStretch };
+[[nodiscard]] const char* to_string(LevelMode mode);
+/// "squeeze" / "stretch"; throws InputError otherwise.
+[[nodiscard]] LevelMode level_mode_from_string(const std::string& name);
+
+struct WorkspaceOptions {
+  /// Half-width of the workspace box around the bounding-box center, in units
+  /// of the circumradius (>= 3: the box contains the ball of radius 3r, thesis
+  /// Proposition 5). The box is enlarged to contain a start placement.
+  double box_half_width = 3.0;
+  /// Radius of the escape ball in units of the circumradius (>= 1): all fingers
+  /// at least this far from the center are in the escape set (n = 2; for n > 2
+  /// also a translation direction must be free, see EscapeProblem).
+  double escape_ball = 1.0 + 1e-6;
+  /// Squeeze only: fingers all within this distance (x circumradius) of their
+  /// centroid, with every finger's straight segment to the centroid free, are
+  /// collapsed; the returned path then ends with all fingers at the centroid.
+  double collapse_radius = 0.02;
+};
+
+/// The escape problem: object geometry, n fingers, a dispersion and a mode.
+/// Immutable; the checks are const and thread-safe.
+class EscapeProblem {
+ public:
+  /// Throws InputError on fingers < 1 or a bad object.
+  EscapeProblem(const Object& object, int fingers, Dispersion dispersion, LevelMode mode,
+                WorkspaceOptions workspace = {});
+
+  [[nodiscard]] int dimension() const { return geometry_.dimension(); }
+  [[nodiscard]] int fingers() const { return fingers_; }
+  [[nodiscard]] LevelMode mode() const { return mode_; }
+  [[nodiscard]] const Dispersion& dispersion() const { return dispersion_; }
+  [[nodiscard]] const ObjectGeometry& geometry() const { return geometry_; }
+  [[nodiscard]] const WorkspaceOptions& workspace_options() const { return workspace_; }
+  /// Workspace box (per coordinate of one finger), user frame.
+  [[nodiscard]] const Eigen::VectorXd& box_lower() const { return lower_; }
+  [[nodiscard]] const Eigen::VectorXd& box_upper() const { return upper_; }
+  [[nodiscard]] double escape_radius() const { return geometry_.circumradius() * workspace_.escape_ball; }
+  [[nodiscard]] double collapse_radius() const { return geometry_.circumradius() * workspace_.collapse_radius; }
+
+  [[nodiscard]] double dispersion_of(const Placement& x) const { return dispersion_.value(x); }
+  /// The level constraint: squeeze dispersion < level, stretch dispersion > level.
+  [[nodiscard]] bool satisfies_level(double dispersion, double level) const;
+
+  /// Empty when x is a valid start at this level; otherwise the reason, naming
+  /// the finger (numbered from 1).
+  [[nodiscard]] std::optional<std::string> placement_problem(const Placement& x, double level) const;
+  /// Every finger outside the object's interior and the level constraint (no box test).
+  [[nodiscard]] bool state_valid(const Placement& x, double level) const;
+  /// The straight motion from a to b: each finger's segment misses the
+  /// interior (exact test) and the level holds along it (squeeze: at the ends,
+  /// by convexity; stretch: Dispersion::segment_min or sampling at `resolution`).
+  [[nodiscard]] bool motion_valid(const Placement& a, const Placement& b, double level,
+                                  double resolution) const;
+  /// In the escape set: all fingers outside the escape ball (and, for n > 2, a
+  /// translation direction in which no finger's ray meets the ball), or, for
+  /// squeezing, collapsed. `collapse_point` receives the centroid when the
+  /// state counts as collapsed (and not as outside the ball).
+  [[nodiscard]] bool in_escape_set(const Placement& x, double level,
+                                   Eigen::VectorXd* collapse_point = nullptr) const;
+  /// Admissible lower bound of the distance (finger coordinates stacked) to the escape set.
+  [[nodiscard]] double escape_distance_bound(const Placement& x) const;
+
+  /// Dense re-validation: every state along every segment, with no finger
+  /// moving more than `resolution` between checked states, is checked with the
+  /// point tests alone (not the segment tests); the last state must be in the
+  /// escape set. Returns empty when valid, otherwise what failed.
+  [[nodiscard]] std::optional<std::string> dense_problem(const std::vector<Placement>& path, double level,
+                                                         double resolution) const;
+
+  /// Makes sure the box contains x (used for the start).
+  void enlarge_box_to(const Placement& x);
+
+ private:
+  ObjectGeometry geometry_;
+  int fingers_;
+  Dispersion dispersion_;
+  LevelMode mode_;
+  WorkspaceOptions workspace_;
+  Eigen::VectorXd lower_, upper_;
+  std::vector<Eigen::VectorXd> directions_;  // candidate translation directions (n > 2)
+};
+
+enum class EscapeStatus { kEscaped, kNotFound, kInconclusive };
+[[nodiscard]] const char* to_string(EscapeStatus status);
+
+struct EscapeOptions {
+  /// "RRTConnect", "RRT", "RRTstar", "BITstar" or "PRM" (case-insensitive).
+  std::string planner = "RRTConnect";
+  double time_limit = 1.0;  ///< seconds of planning (wall clock), > 0
+  /// When > 0, also stop after this many evaluations of the termination
+  /// condition (about one per planner iteration): with a budget that binds
+  /// before time_limit, runs are reproducible whatever the machine load.
+  std::uint64_t max_iterations = 0;
+  std::uint32_t seed = 1;  ///< per-run seed (see find_escape for what it determines)
+  /// Motion validation (stretch with a sampled dispersion only): largest
+  /// finger displacement between sampled states, x circumradius.
+  double motion_resolution = 0.01;
+  /// Dense re-validation: largest finger displacement between checked states,
+  /// x circumradius.
+  double dense_resolution = 0.002;
+  /// Extension step of RRT, RRTConnect and RRTstar in the stacked finger
+  /// coordinates, x circumradius (0: OMPL's default, 20% of the box diagonal,
+  /// which wastes most extensions on the level constraint).
+  double range = 0.5;
+  bool simplify = true;  ///< shortcut and reduce the path (re-validated afterwards)
+};
+
+struct EscapeResult {
+  EscapeStatus status = EscapeStatus::kNotFound;
+  double level = 0.0;
+  std::string planner;
+  std::uint32_t seed = 0;
+  double seconds = 0.0;
+  std::vector<Placement> path;  ///< start ... escape-set state (escaped only; user frame)
+  std::string detail;           ///< why inconclusive, or which goal was reached
+};
+
+/// Searches for an escape path from `start` whose every state satisfies the
+/// level constraint. Throws InputError on a bad start (wrong size, a finger
+/// inside the object, the level violated at the start), a bad level or bad
+/// options (unknown planner, non-positive time).
+///
+/// Verdicts: kEscaped only for an exact planner solution that, after
+/// simplification, passes dense_problem() at options.dense_resolution;
+/// kInconclusive for an approximate solution or a path failing dense
+/// validation; kNotFound when the budget ran out.
+///
+/// Determinism: every random choice that shapes the search (state sampler,
+/// goal sampler, the planner's own RNG, the path simplifier's RNG, BIT*'s
+/// informed sampler) is seeded from options.seed through a per-run seed
+/// sequence, independently of OMPL's process-wide seed (which is set once, to
+/// a constant, before the first OMPL call). RRTConnect, RRT, RRTstar and
+/// BITstar are single-threaded: the same seed gives the same sequence of
+/// iterations, hence the same path whenever a path is found within the
+/// budget; with max_iterations binding first, the same verdict too. PRM grows
+/// its roadmap and checks for a solution in two threads: not reproducible.
+[[nodiscard]] EscapeResult find_escape(const EscapeProblem& problem, const Placement& start, double level,
+                                       const EscapeOptions& options);
+
+/// Bisection on the level.
+struct BracketOptions {
+  EscapeOptions escape;
+  double relative_tolerance = 0.02;  ///< stop when (bound - other) <= tol * bound
+  int max_steps = 30;
+  /// The first level tried beyond the start's dispersion (0: automatic: squeeze
+  /// the escape-ball diameter + ... i.e. 2 x escape radius, stretch 0).
+  std::optional<double> initial_escape_level;
+};
+
+struct Bracket {
+  /// Squeeze: the lowest level at which an escape was found (an upper bound
+  /// on the maximal dispersion, certified by `path`); stretch: the highest
+  /// level at which an escape was found (a lower bound on the minimal
+  /// dispersion). Empty when no escape was found at all.
+  std::optional<double> escape_level;
+  std::vector<Placement> path;
+  /// The closest level to escape_level at which no escape was found (not a
+  /// proof: sampling is incomplete); for squeeze the start's dispersion when
+  /// every level tried escaped.
+  double no_escape_level = 0.0;
+  int steps = 0;
+  double seconds = 0.0;
+};
+
+/// Throws InputError like find_escape.
+[[nodiscard]] Bracket bracket_critical_value(const EscapeProblem& problem, const Placement& start,
+                                             const BracketOptions& options);
+
+/// A cage reported by some other method, to be cross-checked.
+struct CageClaim {
+  int id = 0;
+  LevelMode mode = LevelMode::kSqueeze;
+  double critical_value = 0.0;
+  Placement representative;
+};
+
+enum class Verdict { kPass, kFail, kInconclusive };
+[[nodiscard]] const char* to_string(Verdict verdict);
+
+struct CrossCheckOptions {
+  EscapeOptions escape;  ///< the per-run budget; the seed is varied per run from escape.seed
+  double eps = 0.02;
+  /// Perturbed placements tried for consistency besides the representative:
+  /// random displacements of up to perturbation x circumradius per finger,
+  /// kept when valid at the consistency level and joined to the
+  /// representative by a valid straight motion (so they lie in the same set).
+  int perturbed = 2;
+  double perturbation = 0.05;
+};
+
+struct CageCheck {
+  int id = 0;
+  LevelMode mode = LevelMode::kSqueeze;
+  double critical_value = 0.0;
+  double consistency_level = 0.0;  ///< squeeze c(1-eps), stretch c(1+eps), moved toward c when the representative violates it
+  double tightness_level = 0.0;    ///< squeeze c(1+eps), stretch c(1-eps)
+  Verdict consistency = Verdict::kInconclusive;
+  Verdict tightness = Verdict::kInconclusive;
+  int consistency_runs = 0;
+  std::vector<Placement> counterexample;  ///< escape path breaking consistency (a regression case)
+  std::vector<Placement> tightness_path;  ///< the escape found at the tightness level
+  std::string detail;
+  double seconds = 0.0;
+};
+
+/// Consistency: no escape at the consistency level from the representative
+/// and from `perturbed` placements of the same set (fail if any escapes,
+/// inconclusive if a run is inconclusive or a start is invalid). Tightness:
+/// an escape from the representative at the tightness level (fail when not
+/// found: a warning, sampling is incomplete). `problem_for(mode)` must return
+/// the problem of that mode (same object and dispersion).
+[[nodiscard]] CageCheck crosscheck_cage(const EscapeProblem& problem, const CageClaim& claim,
+                                        const CrossCheckOptions& options);
+
+}  // namespace caging::planners

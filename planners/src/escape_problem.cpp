@@ -1,0 +1,260 @@
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <numbers>
+#include <sstream>
+
+#include "caging/error.h"
+#include "caging/planners/escape.h"
+
+namespace caging::planners {
+namespace {
+
+std::string format_point(const Eigen::VectorXd& p) {
+  std::ostringstream out;
+  out.precision(6);
+  out << "(";
+  for (Eigen::Index k = 0; k < p.size(); ++k) out << (k ? ", " : "") << p[k];
+  out << ")";
+  return out.str();
+}
+
+Placement lerp(const Placement& a, const Placement& b, double t) {
+  Placement x(a.size());
+  for (std::size_t i = 0; i < a.size(); ++i) x[i] = (1.0 - t) * a[i] + t * b[i];
+  return x;
+}
+
+double max_finger_displacement(const Placement& a, const Placement& b) {
+  double m = 0.0;
+  for (std::size_t i = 0; i < a.size(); ++i) m = std::max(m, (b[i] - a[i]).norm());
+  return m;
+}
+
+}  // namespace
+
+Dispersion distance_dispersion() {
+  Dispersion d;
+  d.name = "distance";
+  d.value = [](const Placement& x) {
+    double m = 0.0;
+    for (std::size_t i = 0; i < x.size(); ++i)
+      for (std::size_t j = i + 1; j < x.size(); ++j) m = std::max(m, (x[i] - x[j]).norm());
+    return m;
+  };
+  d.segment_min = [](const Placement& a, const Placement& b) {
+    if (a.size() != 2) return std::numeric_limits<double>::quiet_NaN();
+    const Eigen::VectorXd u = a[0] - a[1];
+    const Eigen::VectorXd v = (b[0] - b[1]) - u;
+    const double vv = v.squaredNorm();
+    const double t = vv > 0.0 ? std::clamp(-u.dot(v) / vv, 0.0, 1.0) : 0.0;
+    return (u + t * v).norm();
+  };
+  return d;
+}
+
+const char* to_string(LevelMode mode) { return mode == LevelMode::kSqueeze ? "squeeze" : "stretch"; }
+
+LevelMode level_mode_from_string(const std::string& name) {
+  if (name == "squeeze") return LevelMode::kSqueeze;
+  if (name == "stretch") return LevelMode::kStretch;
+  throw InputError("mode must be squeeze or stretch, not '" + name + "'");
+}
+
+const char* to_string(EscapeStatus status) {
+  switch (status) {
+    case EscapeStatus::kEscaped: return "escaped";
+    case EscapeStatus::kNotFound: return "not_found";
+    case EscapeStatus::kInconclusive: return "inconclusive";
+  }
+  return "inconclusive";
+}
+
+const char* to_string(Verdict verdict) {
+  switch (verdict) {
+    case Verdict::kPass: return "pass";
+    case Verdict::kFail: return "fail";
+    case Verdict::kInconclusive: return "inconclusive";
+  }
+  return "inconclusive";
+}
+
+EscapeProblem::EscapeProblem(const Object& object, int fingers, Dispersion dispersion, LevelMode mode,
+                             WorkspaceOptions workspace)
+    : geometry_(object), fingers_(fingers), dispersion_(std::move(dispersion)), mode_(mode), workspace_(workspace) {
+  if (fingers_ < 1 || fingers_ > 64) throw InputError("the number of fingers must be between 1 and 64");
+  if (!dispersion_.value) throw InputError("the dispersion function is empty");
+  if (!(workspace_.box_half_width >= 3.0) || !std::isfinite(workspace_.box_half_width))
+    throw InputError("workspace box half-width must be >= 3 circumradii");
+  if (!(workspace_.escape_ball >= 1.0) || workspace_.escape_ball >= workspace_.box_half_width)
+    throw InputError("escape ball must be >= 1 circumradius and inside the box");
+  if (!(workspace_.collapse_radius >= 0.0) || workspace_.collapse_radius > 1.0)
+    throw InputError("collapse radius must be in [0, 1] circumradii");
+  const double h = workspace_.box_half_width * geometry_.circumradius();
+  lower_ = geometry_.center().array() - h;
+  upper_ = geometry_.center().array() + h;
+
+  if (fingers_ > 2) {
+    // Fixed candidate directions for the translation test (a sufficient condition).
+    const int w = dimension();
+    if (w == 2) {
+      for (int k = 0; k < 72; ++k) {
+        const double a = 2.0 * std::numbers::pi * k / 72.0;
+        directions_.push_back((Eigen::VectorXd(2) << std::cos(a), std::sin(a)).finished());
+      }
+    } else {
+      const int m = 256;
+      const double golden = std::numbers::pi * (3.0 - std::sqrt(5.0));
+      for (int k = 0; k < m; ++k) {
+        const double z = 1.0 - 2.0 * (k + 0.5) / m;
+        const double rho = std::sqrt(1.0 - z * z);
+        directions_.push_back((Eigen::VectorXd(3) << rho * std::cos(golden * k), rho * std::sin(golden * k), z).finished());
+      }
+    }
+  }
+}
+
+bool EscapeProblem::satisfies_level(double dispersion, double level) const {
+  return mode_ == LevelMode::kSqueeze ? dispersion < level : dispersion > level;
+}
+
+std::optional<std::string> EscapeProblem::placement_problem(const Placement& x, double level) const {
+  if (static_cast<int>(x.size()) != fingers_)
+    return "placement has " + std::to_string(x.size()) + " fingers, expected " + std::to_string(fingers_);
+  for (int i = 0; i < fingers_; ++i) {
+    if (x[i].size() != dimension())
+      return "finger " + std::to_string(i + 1) + " has " + std::to_string(x[i].size()) + " coordinates, expected " +
+             std::to_string(dimension());
+    if (!x[i].allFinite()) return "finger " + std::to_string(i + 1) + " has a non-finite coordinate";
+    if (geometry_.interior(x[i]))
+      return "finger " + std::to_string(i + 1) + " at " + format_point(x[i]) + " is inside the object";
+  }
+  const double d = dispersion_of(x);
+  if (!satisfies_level(d, level)) {
+    std::ostringstream out;
+    out.precision(9);
+    out << "the placement's dispersion " << d << " is not " << (mode_ == LevelMode::kSqueeze ? "below" : "above")
+        << " the level " << level;
+    return out.str();
+  }
+  return std::nullopt;
+}
+
+bool EscapeProblem::state_valid(const Placement& x, double level) const {
+  for (const auto& p : x)
+    if (geometry_.interior(p)) return false;
+  return satisfies_level(dispersion_of(x), level);
+}
+
+bool EscapeProblem::motion_valid(const Placement& a, const Placement& b, double level, double resolution) const {
+  for (std::size_t i = 0; i < a.size(); ++i)
+    if (geometry_.segment_hits_interior(a[i], b[i])) return false;
+  if (!satisfies_level(dispersion_of(a), level) || !satisfies_level(dispersion_of(b), level)) return false;
+  if (mode_ == LevelMode::kSqueeze) return true;  // convexity: the maximum is at an end
+  if (dispersion_.segment_min) {
+    const double m = dispersion_.segment_min(a, b);
+    if (std::isfinite(m)) return satisfies_level(m, level);
+  }
+  const double step = resolution * geometry_.circumradius();
+  const int steps = std::max(1, static_cast<int>(std::ceil(max_finger_displacement(a, b) / step)));
+  for (int k = 1; k < steps; ++k)
+    if (!satisfies_level(dispersion_of(lerp(a, b, static_cast<double>(k) / steps)), level)) return false;
+  return true;
+}
+
+bool EscapeProblem::in_escape_set(const Placement& x, double level, Eigen::VectorXd* collapse_point) const {
+  const Eigen::VectorXd& c = geometry_.center();
+  const double R = escape_radius();
+  bool outside = true;
+  for (const auto& p : x)
+    if ((p - c).norm() < R) outside = false;
+  if (outside) {
+    if (fingers_ <= 2) return true;  // a direction perpendicular to the fingers' line is free (Proposition 5)
+    // n > 2: some candidate direction u in which no finger's ray meets the ball.
+    std::vector<Eigen::VectorXd> cands = directions_;
+    for (const auto& p : x) cands.push_back((p - c).normalized());
+    for (const auto& u : cands) {
+      bool free = true;
+      for (const auto& p : x) {
+        const Eigen::VectorXd q = p - c;
+        const double along = q.dot(u);
+        if (along < 0.0 && (q - along * u).norm() < R) {
+          free = false;
+          break;
+        }
+      }
+      if (free) return true;
+    }
+  }
+  if (mode_ != LevelMode::kSqueeze) return false;
+  Eigen::VectorXd m = Eigen::VectorXd::Zero(dimension());
+  for (const auto& p : x) m += p;
+  m /= static_cast<double>(x.size());
+  const double rc = collapse_radius();
+  for (const auto& p : x)
+    if ((p - m).norm() > rc) return false;
+  if (geometry_.interior(m)) return false;
+  for (const auto& p : x)
+    if (geometry_.segment_hits_interior(p, m)) return false;
+  const Placement collapsed(x.size(), m);
+  if (!satisfies_level(dispersion_of(collapsed), level)) return false;
+  if (collapse_point) *collapse_point = m;
+  return true;
+}
+
+double EscapeProblem::escape_distance_bound(const Placement& x) const {
+  const Eigen::VectorXd& c = geometry_.center();
+  const double R = escape_radius();
+  double s = 0.0;
+  for (const auto& p : x) {
+    const double d = std::max(0.0, R - (p - c).norm());
+    s += d * d;
+  }
+  double best = std::sqrt(s);
+  if (mode_ == LevelMode::kSqueeze) {
+    double pair = 0.0;
+    for (std::size_t i = 0; i < x.size(); ++i)
+      for (std::size_t j = i + 1; j < x.size(); ++j) pair = std::max(pair, (x[i] - x[j]).norm());
+    best = std::min(best, std::max(0.0, pair - 2.0 * collapse_radius()) / std::numbers::sqrt2);
+  }
+  return best;
+}
+
+std::optional<std::string> EscapeProblem::dense_problem(const std::vector<Placement>& path, double level,
+                                                        double resolution) const {
+  if (path.empty()) return "empty path";
+  for (std::size_t k = 0; k < path.size(); ++k) {
+    if (static_cast<int>(path[k].size()) != fingers_) return "state " + std::to_string(k) + " has the wrong size";
+    for (const auto& p : path[k])
+      if (p.size() != dimension() || !p.allFinite()) return "state " + std::to_string(k) + " is malformed";
+  }
+  const double step = resolution * geometry_.circumradius();
+  auto check_state = [&](const Placement& s) -> std::optional<std::string> {
+    for (std::size_t i = 0; i < s.size(); ++i)
+      if (geometry_.interior(s[i])) return "finger " + std::to_string(i + 1) + " inside the object at " + format_point(s[i]);
+    const double d = dispersion_of(s);
+    if (!satisfies_level(d, level)) return "dispersion " + std::to_string(d) + " violates the level";
+    return std::nullopt;
+  };
+  if (auto e = check_state(path[0])) return "state 0: " + *e;
+  for (std::size_t k = 0; k + 1 < path.size(); ++k) {
+    const int steps = std::max(1, static_cast<int>(std::ceil(max_finger_displacement(path[k], path[k + 1]) / step)));
+    for (int j = 1; j <= steps; ++j) {
+      if (auto e = check_state(lerp(path[k], path[k + 1], static_cast<double>(j) / steps)))
+        return "segment " + std::to_string(k) + " at " + std::to_string(static_cast<double>(j) / steps) + ": " + *e;
+    }
+  }
+  if (!in_escape_set(path.back(), level)) return "the last state is not in the escape set";
+  return std::nullopt;
+}
+
+void EscapeProblem::enlarge_box_to(const Placement& x) {
+  const double margin = 1e-6 * geometry_.circumradius();
+  for (const auto& p : x) {
+    if (p.size() != lower_.size() || !p.allFinite()) continue;
+    lower_ = lower_.cwiseMin(p - Eigen::VectorXd::Constant(p.size(), margin));
+    upper_ = upper_.cwiseMax(p + Eigen::VectorXd::Constant(p.size(), margin));
+  }
+}
+
+}  // namespace caging::planners

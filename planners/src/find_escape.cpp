@@ -1,0 +1,554 @@
+// The OMPL side of the checker: state space, validity, motion validation,
+// goal (escape set), planners, seeding, simplification and dense validation.
+#include <algorithm>
+#include <atomic>
+#include <cctype>
+#include <chrono>
+#include <cmath>
+#include <mutex>
+#include <cstdio>
+#include <cstdlib>
+#include <random>
+
+#include <ompl/base/PlannerData.h>
+
+#include <ompl/base/PlannerTerminationCondition.h>
+#include <ompl/base/ProblemDefinition.h>
+#include <ompl/base/SpaceInformation.h>
+#include <ompl/base/goals/GoalSampleableRegion.h>
+#include <ompl/base/objectives/PathLengthOptimizationObjective.h>
+#include <ompl/base/samplers/InformedStateSampler.h>
+#include <ompl/base/spaces/RealVectorStateSpace.h>
+#include <ompl/geometric/PathGeometric.h>
+#include <ompl/geometric/PathSimplifier.h>
+#include <ompl/geometric/planners/informedtrees/BITstar.h>
+#include <ompl/geometric/planners/prm/PRM.h>
+#include <ompl/geometric/planners/rrt/RRT.h>
+#include <ompl/geometric/planners/rrt/RRTConnect.h>
+#include <ompl/geometric/planners/rrt/RRTstar.h>
+#include <ompl/util/Console.h>
+#include <ompl/util/RandomNumbers.h>
+
+#include "caging/error.h"
+#include "caging/planners/escape.h"
+
+namespace caging::planners {
+namespace {
+
+namespace ob = ompl::base;
+namespace og = ompl::geometric;
+using Clock = std::chrono::steady_clock;
+
+// OMPL's process-wide seed can be set only before its first random number:
+// set it once, to a constant, and seed every RNG that matters per run.
+void init_ompl_once() {
+  static std::once_flag flag;
+  std::call_once(flag, [] {
+    ompl::msg::setLogLevel(ompl::msg::LOG_ERROR);
+    ompl::RNG::setSeed(1);
+  });
+}
+
+// splitmix64: the per-run seed sequence.
+class SeedSequence {
+ public:
+  explicit SeedSequence(std::uint64_t seed) : state_(seed * 0x9E3779B97F4A7C15ULL + 0x632BE59BD9B4E019ULL) {}
+  std::uint32_t next() {
+    std::uint64_t z = (state_ += 0x9E3779B97F4A7C15ULL);
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
+    z ^= z >> 31;
+    const auto s = static_cast<std::uint32_t>(z & 0xFFFFFFFFu);
+    return s == 0 ? 1u : s;
+  }
+
+ private:
+  std::uint64_t state_;
+};
+
+struct RunContext {
+  const EscapeProblem* problem = nullptr;
+  double level = 0.0;
+  double motion_resolution = 0.01;
+  int n = 0;
+  int w = 0;
+  double formation_radius = 0.0;  ///< squeeze: scale of formations below the level (0: none)
+  std::shared_ptr<SeedSequence> seeds;
+};
+
+Placement to_placement(const RunContext& ctx, const ob::State* s) {
+  const double* v = s->as<ob::RealVectorStateSpace::StateType>()->values;
+  Placement x(ctx.n, Eigen::VectorXd(ctx.w));
+  for (int i = 0; i < ctx.n; ++i)
+    for (int k = 0; k < ctx.w; ++k) x[i][k] = v[i * ctx.w + k];
+  return x;
+}
+
+void from_placement(const RunContext& ctx, const Placement& x, ob::State* s) {
+  double* v = s->as<ob::RealVectorStateSpace::StateType>()->values;
+  for (int i = 0; i < ctx.n; ++i)
+    for (int k = 0; k < ctx.w; ++k) v[i * ctx.w + k] = x[i][k];
+}
+
+// The state sampler: seeded per run, and shaped to the problem (any sampler
+// is sound: escapes are verified). Half of the samples put finger 1 near the
+// object (where the topology is); for squeezing, half place the other fingers
+// within the formation radius of finger 1 (where the level constraint can hold),
+// the rest are uniform in the box.
+class SeededStateSampler : public ob::RealVectorStateSampler {
+ public:
+  SeededStateSampler(const ob::StateSpace* space, std::uint32_t seed, std::shared_ptr<const RunContext> ctx = nullptr)
+      : ob::RealVectorStateSampler(space), ctx_(std::move(ctx)) {
+    rng_.setLocalSeed(seed);
+  }
+  void sampleUniform(ob::State* state) override {
+    if (!ctx_) {
+      ob::RealVectorStateSampler::sampleUniform(state);
+      return;
+    }
+    double* v = state->as<ob::RealVectorStateSpace::StateType>()->values;
+    const auto& problem = *ctx_->problem;
+    const int w = ctx_->w;
+    const auto& lo = problem.box_lower();
+    const auto& hi = problem.box_upper();
+    const auto& c = problem.geometry().center();
+    const double near = 1.5 * problem.geometry().circumradius();
+    auto finger = [&](int i, bool close) {
+      for (int k = 0; k < w; ++k)
+        v[i * w + k] = close ? rng_.uniformReal(c[k] - near, c[k] + near) : rng_.uniformReal(lo[k], hi[k]);
+    };
+    finger(0, rng_.uniform01() < 0.5);
+    const bool formation = ctx_->formation_radius > 0.0 && rng_.uniform01() < 0.5;
+    std::vector<double> u(w);
+    for (int i = 1; i < ctx_->n; ++i) {
+      if (formation) {
+        rng_.uniformInBall(ctx_->formation_radius, u);
+        for (int k = 0; k < w; ++k) v[i * w + k] = std::clamp(v[k] + u[k], lo[k], hi[k]);
+      } else {
+        finger(i, rng_.uniform01() < 0.5);
+      }
+    }
+  }
+
+ private:
+  std::shared_ptr<const RunContext> ctx_;
+};
+
+// The radius rho at which a line of fingers with spacing rho / (n - 1) has
+// dispersion `level` (the scale of formations that can satisfy a squeeze level).
+double formation_radius(const EscapeProblem& problem, double level) {
+  const int n = problem.fingers();
+  if (n < 2) return 0.0;
+  auto disp = [&](double rho) {
+    Placement x(n, Eigen::VectorXd::Zero(problem.dimension()));
+    for (int i = 0; i < n; ++i) x[i][0] = rho * i / (n - 1);
+    return problem.dispersion_of(x);
+  };
+  double a = 0.0, b = (problem.box_upper() - problem.box_lower()).norm();
+  if (!(disp(b) > level)) return b;
+  for (int it = 0; it < 60; ++it) {
+    const double m = 0.5 * (a + b);
+    (disp(m) < level ? a : b) = m;
+  }
+  return a;
+}
+
+class Validity : public ob::StateValidityChecker {
+ public:
+  Validity(const ob::SpaceInformationPtr& si, std::shared_ptr<const RunContext> ctx)
+      : ob::StateValidityChecker(si), ctx_(std::move(ctx)) {}
+  bool isValid(const ob::State* s) const override {
+    return si_->satisfiesBounds(s) && ctx_->problem->state_valid(to_placement(*ctx_, s), ctx_->level);
+  }
+
+ private:
+  std::shared_ptr<const RunContext> ctx_;
+};
+
+class Motion : public ob::MotionValidator {
+ public:
+  Motion(const ob::SpaceInformationPtr& si, std::shared_ptr<const RunContext> ctx)
+      : ob::MotionValidator(si), ctx_(std::move(ctx)) {}
+  bool checkMotion(const ob::State* s1, const ob::State* s2) const override {
+    const bool ok = si_->satisfiesBounds(s2) &&
+                    ctx_->problem->motion_valid(to_placement(*ctx_, s1), to_placement(*ctx_, s2), ctx_->level,
+                                                ctx_->motion_resolution);
+    ok ? ++valid_ : ++invalid_;
+    return ok;
+  }
+  bool checkMotion(const ob::State* s1, const ob::State* s2, std::pair<ob::State*, double>& last) const override {
+    if (checkMotion(s1, s2)) return true;
+    // Walk along the segment at the motion resolution to the last valid prefix.
+    const Placement a = to_placement(*ctx_, s1), b = to_placement(*ctx_, s2);
+    double disp = 0.0;
+    for (int i = 0; i < ctx_->n; ++i) disp = std::max(disp, (b[i] - a[i]).norm());
+    const double step = ctx_->motion_resolution * ctx_->problem->geometry().circumradius();
+    const int steps = std::max(1, static_cast<int>(std::ceil(disp / step)));
+    double good = 0.0;
+    Placement prev = a;
+    for (int k = 1; k <= steps; ++k) {
+      const double t = static_cast<double>(k) / steps;
+      Placement x(a.size());
+      for (std::size_t i = 0; i < a.size(); ++i) x[i] = (1.0 - t) * a[i] + t * b[i];
+      if (!ctx_->problem->motion_valid(prev, x, ctx_->level, ctx_->motion_resolution)) break;
+      good = t;
+      prev = std::move(x);
+    }
+    if (last.first) si_->getStateSpace()->interpolate(s1, s2, good, last.first);
+    last.second = good;
+    return false;
+  }
+
+ private:
+  std::shared_ptr<const RunContext> ctx_;
+};
+
+class EscapeGoal : public ob::GoalSampleableRegion {
+ public:
+  EscapeGoal(const ob::SpaceInformationPtr& si, std::shared_ptr<const RunContext> ctx, std::uint32_t seed)
+      : ob::GoalSampleableRegion(si), ctx_(std::move(ctx)), rng_(seed) {
+    setThreshold(0.0);
+  }
+  bool isSatisfied(const ob::State* s) const override {
+    return ctx_->problem->in_escape_set(to_placement(*ctx_, s), ctx_->level);
+  }
+  bool isSatisfied(const ob::State* s, double* distance) const override {
+    const Placement x = to_placement(*ctx_, s);
+    const bool sat = ctx_->problem->in_escape_set(x, ctx_->level);
+    if (distance) *distance = sat ? 0.0 : ctx_->problem->escape_distance_bound(x);
+    return sat;
+  }
+  double distanceGoal(const ob::State* s) const override {
+    const Placement x = to_placement(*ctx_, s);
+    return ctx_->problem->in_escape_set(x, ctx_->level) ? 0.0 : ctx_->problem->escape_distance_bound(x);
+  }
+  unsigned int maxSampleCount() const override { return 100000; }
+
+  void sampleGoal(ob::State* s) const override {
+    std::lock_guard<std::mutex> lock(mutex_);  // PRM samples from two threads
+    Placement x;
+    for (int attempt = 0; attempt < 200; ++attempt) {
+      x = propose();
+      if (si_->satisfiesBounds(from(x, s)) && ctx_->problem->state_valid(x, ctx_->level) &&
+          ctx_->problem->in_escape_set(x, ctx_->level))
+        return;
+    }
+  }
+
+ private:
+  const ob::State* from(const Placement& x, ob::State* s) const {
+    from_placement(*ctx_, x, s);
+    return s;
+  }
+  double uniform(double a, double b) const { return std::uniform_real_distribution<double>(a, b)(rng_); }
+  Eigen::VectorXd uniform_box() const {
+    const auto& lo = ctx_->problem->box_lower();
+    const auto& hi = ctx_->problem->box_upper();
+    Eigen::VectorXd p(ctx_->w);
+    for (int k = 0; k < ctx_->w; ++k) p[k] = uniform(lo[k], hi[k]);
+    return p;
+  }
+  Eigen::VectorXd outside_ball() const {
+    const auto& c = ctx_->problem->geometry().center();
+    Eigen::VectorXd p = uniform_box();
+    for (int t = 0; t < 100 && (p - c).norm() < ctx_->problem->escape_radius(); ++t) p = uniform_box();
+    return p;
+  }
+  Eigen::VectorXd unit() const {
+    Eigen::VectorXd u(ctx_->w);
+    std::normal_distribution<double> g(0.0, 1.0);
+    do {
+      for (int k = 0; k < ctx_->w; ++k) u[k] = g(rng_);
+    } while (u.norm() < 1e-9);
+    return u.normalized();
+  }
+  Placement propose() const {
+    const auto& problem = *ctx_->problem;
+    const int n = ctx_->n;
+    Placement x(n);
+    const bool squeeze = problem.mode() == LevelMode::kSqueeze;
+    if (squeeze && uniform(0.0, 1.0) < 0.5) {
+      // Collapsed formation around a free point.
+      Eigen::VectorXd m = uniform_box();
+      for (int t = 0; t < 100 && problem.geometry().interior(m); ++t) m = uniform_box();
+      const double rc = 0.5 * problem.collapse_radius();
+      for (int i = 0; i < n; ++i) x[i] = m + uniform(0.0, rc) * unit();
+      return x;
+    }
+    x[0] = outside_ball();
+    if (squeeze) {
+      const double reach = std::min(ctx_->level, 2.0 * (problem.box_upper() - problem.box_lower()).maxCoeff());
+      const double radius = (n == 2 ? 0.999 : 0.499) * reach;
+      for (int i = 1; i < n; ++i) x[i] = x[0] + uniform(0.0, radius) * unit();
+      return x;
+    }
+    const auto& c = problem.geometry().center();
+    for (int i = 1; i < n; ++i) {
+      if (uniform(0.0, 1.0) < 0.5) {
+        x[i] = 2.0 * c - x[0] + uniform(0.0, problem.geometry().circumradius()) * unit();
+      } else {
+        x[i] = outside_ball();
+      }
+    }
+    return x;
+  }
+
+  std::shared_ptr<const RunContext> ctx_;
+  mutable std::mt19937_64 rng_;
+  mutable std::mutex mutex_;
+};
+
+// BIT*'s informed sampler, replaced by seeded rejection sampling in the box
+// (no informed measure: only the first solution matters to the checker).
+class SeededInformedSampler : public ob::InformedSampler {
+ public:
+  SeededInformedSampler(const ob::ProblemDefinitionPtr& pdef, unsigned int max_calls, std::uint32_t seed)
+      : ob::InformedSampler(pdef, max_calls), base_(space_.get(), seed) {}
+  bool sampleUniform(ob::State* s, const ob::Cost& max_cost) override {
+    for (unsigned int k = 0; k < std::max(1u, numIters_); ++k) {
+      base_.sampleUniform(s);
+      if (!opt_->isFinite(max_cost) || opt_->isCostBetterThan(heuristicSolnCost(s), max_cost)) return true;
+    }
+    return false;
+  }
+  bool sampleUniform(ob::State* s, const ob::Cost& min_cost, const ob::Cost& max_cost) override {
+    for (unsigned int k = 0; k < std::max(1u, numIters_); ++k) {
+      base_.sampleUniform(s);
+      const ob::Cost h = heuristicSolnCost(s);
+      if ((!opt_->isFinite(max_cost) || opt_->isCostBetterThan(h, max_cost)) && !opt_->isCostBetterThan(h, min_cost))
+        return true;
+    }
+    return false;
+  }
+  bool hasInformedMeasure() const override { return false; }
+  double getInformedMeasure(const ob::Cost&) const override { return space_->getMeasure(); }
+
+ private:
+  SeededStateSampler base_;
+};
+
+class EscapeObjective : public ob::PathLengthOptimizationObjective {
+ public:
+  EscapeObjective(const ob::SpaceInformationPtr& si, std::shared_ptr<SeedSequence> seeds)
+      : ob::PathLengthOptimizationObjective(si), seeds_(std::move(seeds)) {}
+  ob::InformedSamplerPtr allocInformedStateSampler(const ob::ProblemDefinitionPtr& pdef,
+                                                   unsigned int max_calls) const override {
+    return std::make_shared<SeededInformedSampler>(pdef, max_calls, seeds_->next());
+  }
+
+ private:
+  std::shared_ptr<SeedSequence> seeds_;
+};
+
+// Planners with their protected RNG reseeded from the run's sequence.
+template <class P>
+class Seeded : public P {
+ public:
+  Seeded(const ob::SpaceInformationPtr& si, std::uint32_t seed) : P(si) { this->rng_.setLocalSeed(seed); }
+};
+
+class SeededSimplifier : public og::PathSimplifier {
+ public:
+  SeededSimplifier(const ob::SpaceInformationPtr& si, std::uint32_t seed) : og::PathSimplifier(si) {
+    rng_.setLocalSeed(seed);
+  }
+};
+
+std::string canonical_planner(const std::string& name) {
+  std::string lower;
+  for (char ch : name)
+    if (ch != '-' && ch != '_' && ch != '*') lower.push_back(static_cast<char>(std::tolower(static_cast<unsigned char>(ch))));
+  if (lower == "rrtconnect") return "RRTConnect";
+  if (lower == "rrt") return "RRT";
+  if (lower == "rrtstar") return "RRTstar";
+  if (lower == "bitstar" || lower == "bit") return "BITstar";
+  if (lower == "prm") return "PRM";
+  throw InputError("unknown planner '" + name + "' (RRTConnect, RRT, RRTstar, BITstar, PRM)");
+}
+
+ob::PlannerPtr make_planner(const std::string& name, const ob::SpaceInformationPtr& si, std::uint32_t seed,
+                            double range) {
+  if (name == "RRTConnect") {
+    auto p = std::make_shared<Seeded<og::RRTConnect>>(si, seed);
+    if (range > 0.0) p->setRange(range);
+    return p;
+  }
+  if (name == "RRT") {
+    auto p = std::make_shared<Seeded<og::RRT>>(si, seed);
+    if (range > 0.0) p->setRange(range);
+    return p;
+  }
+  if (name == "RRTstar") {
+    auto p = std::make_shared<Seeded<og::RRTstar>>(si, seed);
+    if (range > 0.0) p->setRange(range);
+    return p;
+  }
+  if (name == "PRM") return std::make_shared<Seeded<og::PRM>>(si, seed);
+  auto bit = std::make_shared<og::BITstar>(si);
+  bit->setStopOnSolnImprovement(true);
+  return bit;
+}
+
+std::vector<Placement> to_path(const RunContext& ctx, const og::PathGeometric& path) {
+  std::vector<Placement> out;
+  out.reserve(path.getStateCount());
+  for (std::size_t k = 0; k < path.getStateCount(); ++k) out.push_back(to_placement(ctx, path.getState(k)));
+  return out;
+}
+
+// Appends the collapse (all fingers at the centroid) when the path ends collapsed.
+void finish_path(const EscapeProblem& problem, double level, std::vector<Placement>& path, std::string& detail) {
+  if (path.empty()) return;
+  Eigen::VectorXd m;
+  Placement last = path.back();
+  const bool was_outside = [&] {
+    for (const auto& p : last)
+      if ((p - problem.geometry().center()).norm() < problem.escape_radius()) return false;
+    return true;
+  }();
+  if (!was_outside && problem.in_escape_set(last, level, &m)) {
+    path.push_back(Placement(last.size(), m));
+    detail = "collapsed";
+  } else {
+    detail = "outside the escape ball";
+  }
+}
+
+}  // namespace
+
+EscapeResult find_escape(const EscapeProblem& problem, const Placement& start, double level,
+                         const EscapeOptions& options) {
+  const auto t0 = Clock::now();
+  if (!std::isfinite(level)) throw InputError("the level must be finite");
+  if (!(options.time_limit > 0.0) || !std::isfinite(options.time_limit))
+    throw InputError("the time budget must be positive");
+  if (!(options.dense_resolution > 0.0) || !(options.motion_resolution > 0.0))
+    throw InputError("resolutions must be positive");
+  const std::string planner_name = canonical_planner(options.planner);
+  if (auto problem_text = problem.placement_problem(start, level)) throw InputError(*problem_text);
+
+  init_ompl_once();
+  EscapeResult result;
+  result.level = level;
+  result.planner = planner_name;
+  result.seed = options.seed;
+
+  auto seeds = std::make_shared<SeedSequence>(options.seed);
+  auto ctx = std::make_shared<RunContext>();
+  ctx->problem = &problem;
+  ctx->level = level;
+  ctx->motion_resolution = options.motion_resolution;
+  ctx->n = problem.fingers();
+  ctx->w = problem.dimension();
+  ctx->seeds = seeds;
+  if (problem.mode() == LevelMode::kSqueeze) ctx->formation_radius = formation_radius(problem, level);
+
+  const int dim = ctx->n * ctx->w;
+  auto space = std::make_shared<ob::RealVectorStateSpace>(dim);
+  ob::RealVectorBounds bounds(dim);
+  const double margin = 1e-6 * problem.geometry().circumradius();
+  for (int i = 0; i < ctx->n; ++i)
+    for (int k = 0; k < ctx->w; ++k) {
+      bounds.setLow(i * ctx->w + k, std::min(problem.box_lower()[k], start[i][k] - margin));
+      bounds.setHigh(i * ctx->w + k, std::max(problem.box_upper()[k], start[i][k] + margin));
+    }
+  space->setBounds(bounds);
+  space->setStateSamplerAllocator(
+      [seeds, ctx](const ob::StateSpace* s) { return std::make_shared<SeededStateSampler>(s, seeds->next(), ctx); });
+
+  auto si = std::make_shared<ob::SpaceInformation>(space);
+  si->setStateValidityChecker(std::make_shared<Validity>(si, ctx));
+  si->setMotionValidator(std::make_shared<Motion>(si, ctx));
+  si->setup();
+
+  auto pdef = std::make_shared<ob::ProblemDefinition>(si);
+  {
+    ob::ScopedState<> s(space);
+    from_placement(*ctx, start, s.get());
+    pdef->addStartState(s);
+  }
+  auto goal = std::make_shared<EscapeGoal>(si, ctx, seeds->next());
+  pdef->setGoal(goal);
+  pdef->setOptimizationObjective(std::make_shared<EscapeObjective>(si, seeds));
+
+  // Already in the escape set: a one-state path.
+  if (problem.in_escape_set(start, level)) {
+    result.path = {start};
+    finish_path(problem, level, result.path, result.detail);
+    if (auto e = problem.dense_problem(result.path, level, options.dense_resolution)) {
+      result.status = EscapeStatus::kInconclusive;
+      result.detail = "start in the escape set but dense validation failed: " + *e;
+    } else {
+      result.status = EscapeStatus::kEscaped;
+    }
+    result.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+    return result;
+  }
+
+  ob::PlannerPtr planner = make_planner(planner_name, si, seeds->next(), options.range * problem.geometry().circumradius());
+  planner->setProblemDefinition(pdef);
+  planner->setup();
+
+  const auto deadline = t0 + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(options.time_limit));
+  auto evaluations = std::make_shared<std::atomic<std::uint64_t>>(0);
+  const std::uint64_t max_it = planner_name == "PRM" ? 0 : options.max_iterations;
+  ob::PlannerTerminationCondition ptc([deadline, evaluations, max_it] {
+    if (max_it > 0 && ++*evaluations > max_it) return true;
+    return Clock::now() >= deadline;
+  });
+  if (planner_name == "RRTstar" || planner_name == "BITstar")
+    ptc = ob::plannerOrTerminationCondition(ptc, ob::exactSolnPlannerTerminationCondition(pdef));
+
+  const ob::PlannerStatus status = planner->solve(ptc);
+  if (std::getenv("CAGING_PLANNER_DEBUG")) {
+    ob::PlannerData data(si);
+    planner->getPlannerData(data);
+    std::fprintf(stderr, "[planner] %s: %u vertices, %u start, %u goal; motions valid %u invalid %u\n",
+                 planner_name.c_str(), data.numVertices(), data.numStartVertices(), data.numGoalVertices(),
+                 si->getMotionValidator()->getValidMotionCount(), si->getMotionValidator()->getInvalidMotionCount());
+  }
+  const std::uint32_t simplify_seed = seeds->next();
+
+  if (status == ob::PlannerStatus::EXACT_SOLUTION && pdef->hasExactSolution() && !pdef->hasApproximateSolution()) {
+    const auto* raw = pdef->getSolutionPath()->as<og::PathGeometric>();
+    std::vector<Placement> raw_path = to_path(*ctx, *raw);
+    std::vector<Placement> path = raw_path;
+    if (options.simplify) {
+      og::PathGeometric copy(*raw);
+      SeededSimplifier simplifier(si, simplify_seed);
+      simplifier.reduceVertices(copy);
+      simplifier.shortcutPath(copy);
+      simplifier.collapseCloseVertices(copy);
+      path = to_path(*ctx, copy);
+    }
+    std::string detail;
+    finish_path(problem, level, path, detail);
+    auto error = problem.dense_problem(path, level, options.dense_resolution);
+    if (error && options.simplify) {  // fall back to the planner's own path
+      path = raw_path;
+      finish_path(problem, level, path, detail);
+      error = problem.dense_problem(path, level, options.dense_resolution);
+    }
+    if (error) {
+      result.status = EscapeStatus::kInconclusive;
+      result.detail = "dense validation failed: " + *error;
+    } else {
+      result.status = EscapeStatus::kEscaped;
+      result.detail = detail;
+      result.path = std::move(path);
+    }
+  } else if (status == ob::PlannerStatus::APPROXIMATE_SOLUTION || pdef->hasApproximateSolution()) {
+    result.status = EscapeStatus::kInconclusive;
+    result.detail = std::string("approximate solution (does not reach the escape set; ") + status.asString() + ")";
+  } else if (status == ob::PlannerStatus::TIMEOUT || status == ob::PlannerStatus::EXACT_SOLUTION) {
+    result.status = EscapeStatus::kNotFound;
+    result.detail = std::string("budget exhausted (") + status.asString() + ")";
+  } else {
+    result.status = EscapeStatus::kInconclusive;
+    result.detail = std::string("planner status: ") + status.asString();
+  }
+  result.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+  return result;
+}
+
+}  // namespace caging::planners

@@ -1,0 +1,23 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# One executable per suite; the suites mirror the module they test.
+function(caging_add_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS;LABELS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE GTest::gtest_main caging_warnings ${ARG_LIBS})
+  target_compile_definitions(${name} PRIVATE
+    CAGING_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    CAGING_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+    CAGING_BINARY="$<TARGET_FILE:caging>")
+  add_dependencies(${name} caging)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${ARG_LABELS}")
+endfunction()
+
+# --- suites (each owner adds its line) ---
+caging_add_test(test_polytope_distance SOURCES test_polytope_distance.cpp LIBS caging::core)
+caging_add_test(test_bottleneck_graph SOURCES test_bottleneck_graph.cpp LIBS caging::core)
+caging_add_test(test_two_finger SOURCES test_two_finger.cpp LIBS caging::core)
+caging_add_test(test_cli SOURCES test_cli.cpp LIBS caging::core)
+caging_add_test(test_cell_complex SOURCES test_cell_complex.cpp LIBS caging::core)
+caging_add_test(test_decomposition_3d SOURCES test_decomposition_3d.cpp LIBS caging::core)

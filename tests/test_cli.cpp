@@ -1,0 +1,159 @@
+// The `caging` program end to end: exit codes, messages, JSON, determinism.
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct CliRun {
+  int code = -1;
+  std::string out;
+  std::string err;
+};
+
+fs::path scratch() {
+  static const fs::path dir = [] {
+    auto d = fs::temp_directory_path() / ("caging_cli_test_" + std::to_string(::getpid()));
+    fs::create_directories(d);
+    return d;
+  }();
+  return dir;
+}
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+CliRun run(const std::string& args) {
+  static int counter = 0;
+  const auto out = scratch() / ("out" + std::to_string(counter) + ".txt");
+  const auto err = scratch() / ("err" + std::to_string(counter++) + ".txt");
+  const std::string cmd = std::string(CAGING_BINARY) + " " + args + " >" + out.string() + " 2>" + err.string();
+  const int status = std::system(cmd.c_str());
+  CliRun r;
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.out = slurp(out);
+  r.err = slurp(err);
+  return r;
+}
+
+std::string write(const std::string& name, const std::string& text) {
+  const auto p = scratch() / name;
+  std::ofstream(p, std::ios::binary) << text;
+  return p.string();
+}
+
+const char* kCShape = R"({"dimension": 2, "polygons": [[[0,0],[4,0],[4,1],[1,1],[1,3],[4,3],[4,4],[0,4]]]})";
+
+TEST(Cli, Version) {
+  const CliRun r = run("--version");
+  EXPECT_EQ(r.code, 0);
+  EXPECT_NE(r.out.find("caging "), std::string::npos);
+}
+
+TEST(Cli, HelpOnEverySubcommand) {
+  for (const char* sub : {"cages", "query"}) {
+    const CliRun r = run(std::string(sub) + " --help");
+    EXPECT_EQ(r.code, 0) << sub;
+    EXPECT_NE(r.out.find("--json"), std::string::npos) << sub;
+  }
+}
+
+TEST(Cli, CagesTableAndJson) {
+  const auto object = write("c.json", kCShape);
+  const auto json = (scratch() / "c_result.json").string();
+  const CliRun r = run("cages " + object + " --json " + json);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("solution sets: 1 squeezing, 0 stretching"), std::string::npos) << r.out;
+  const auto j = nlohmann::json::parse(slurp(json));
+  EXPECT_EQ(j["dimension"], 2);
+  EXPECT_EQ(j["fingers"], 2);
+  ASSERT_EQ(j["solution_sets"].size(), 1u);
+  EXPECT_EQ(j["solution_sets"][0]["mode"], "squeeze");
+  EXPECT_NEAR(j["solution_sets"][0]["critical_value"].get<double>(), std::sqrt(2.0), 1e-9);
+  EXPECT_GT(j["stats"]["subproblems"].get<long>(), 0);
+  // Same input, byte-identical output.
+  const auto json2 = (scratch() / "c_result2.json").string();
+  ASSERT_EQ(run("cages " + object + " --json " + json2).code, 0);
+  EXPECT_EQ(slurp(json), slurp(json2));
+}
+
+TEST(Cli, ModeSelection) {
+  const auto object = write("c_mode.json", kCShape);
+  const CliRun r = run("cages " + object + " --mode stretch");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("solution sets: 0 squeezing, 0 stretching"), std::string::npos) << r.out;
+  const CliRun bad = run("cages " + object + " --mode sideways");
+  EXPECT_EQ(bad.code, 2);
+}
+
+TEST(Cli, DefaultObjectRuns) {
+  const CliRun r = run("cages");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("embedded:"), std::string::npos);
+  EXPECT_NE(r.out.find("squeezing"), std::string::npos);
+}
+
+TEST(Cli, QueryOne) {
+  const auto object = write("c_query.json", kCShape);
+  const auto json = (scratch() / "q.json").string();
+  const CliRun r = run("query " + object + " --placement 1.1,2,-0.1,2 --json " + json);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("squeeze: caged"), std::string::npos) << r.out;
+  const auto j = nlohmann::json::parse(slurp(json));
+  EXPECT_TRUE(j["squeeze"]["caged"].get<bool>());
+  EXPECT_NEAR(j["squeeze"]["critical_value"].get<double>(), std::sqrt(2.0), 1e-9);
+  EXPECT_EQ(j["squeeze"]["solution_set"], 0);
+  EXPECT_FALSE(j["stretch"]["caged"].get<bool>());
+  EXPECT_TRUE(j["stretch"]["critical_value"].is_null());
+}
+
+TEST(Cli, QueryMany) {
+  const auto object = write("c_many.json", kCShape);
+  const auto placements = write("p.json", "[[[1.1,2],[-0.1,2]], [[-1,2],[-2,2]], [[1.2,1.5],[-0.2,1.5]]]");
+  const auto json = (scratch() / "qm.json").string();
+  const CliRun r = run("query " + object + " --placements " + placements + " --json " + json);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(slurp(json));
+  ASSERT_EQ(j.size(), 3u);
+  EXPECT_TRUE(j[0]["squeeze"]["caged"].get<bool>());
+  EXPECT_FALSE(j[1]["squeeze"]["caged"].get<bool>());
+  EXPECT_TRUE(j[2]["squeeze"]["caged"].get<bool>());
+}
+
+TEST(Cli, BadInputExitsTwoWithOneLine) {
+  const auto object = write("c_bad.json", kCShape);
+  struct Case {
+    std::string args;
+    std::string message;
+  };
+  const std::vector<Case> cases{
+      {"query " + object + " --placement 0.5,2,-0.1,2", "finger 1 is inside the object"},
+      {"query " + object + " --placement 1,2,3", "3 numbers given, expected 4"},
+      {"query " + object + " --placement 1,2,x,3", "value 3 ('x') is not a number"},
+      {"query " + object, "give --placement or --placements"},
+      {"cages " + (scratch() / "missing.json").string(), "missing.json"},
+      {"cages " + object + " --fingers 3", "only 2 fingers"},
+      {"cages " + object + " --box 1", "--box"},
+      {"cages " + object + " --no-such-option", "no-such-option"},
+  };
+  for (const auto& c : cases) {
+    const CliRun r = run(c.args);
+    EXPECT_EQ(r.code, 2) << c.args << "\n" << r.err;
+    EXPECT_NE(r.err.find(c.message), std::string::npos) << c.args << "\n" << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << c.args << "\n" << r.err;
+  }
+}
+
+}  // namespace

@@ -1,0 +1,269 @@
+// Two-finger squeezing and stretching: hand-derived values, invariances, and a
+// brute-force grid minimax search that any reported critical value must not beat.
+#include <cmath>
+#include <functional>
+#include <queue>
+
+#include <Eigen/Geometry>
+#include <gtest/gtest.h>
+
+#include "caging/cages.h"
+#include "caging/error.h"
+#include "caging/result_json.h"
+
+namespace caging {
+namespace {
+
+Object polygon_object(std::vector<std::vector<Vec2>> polygons) {
+  Object o;
+  o.dimension = 2;
+  o.polygons = std::move(polygons);
+  o.source = "test";
+  return o;
+}
+
+// The C shape of DESIGN.md: a 4 x 4 square with a 3 x 2 notch from the right.
+Object c_shape() { return polygon_object({{{0, 0}, {4, 0}, {4, 1}, {1, 1}, {1, 3}, {4, 3}, {4, 4}, {0, 4}}}); }
+
+// An E shape: two notches.
+Object e_shape() {
+  return polygon_object(
+      {{{0, 0}, {4, 0}, {4, 1}, {1, 1}, {1, 2}, {4, 2}, {4, 3}, {1, 3}, {1, 4}, {4, 4}, {4, 5}, {0, 5}}});
+}
+
+Object transformed(const Object& o, double angle, const Vec2& shift, double scale) {
+  Object out = o;
+  const Eigen::Rotation2Dd r(angle);
+  for (auto& polygon : out.polygons)
+    for (auto& p : polygon) p = scale * (r * p) + shift;
+  return out;
+}
+
+int count(const CageResult& r, CageMode mode) {
+  int n = 0;
+  for (const auto& s : r.solution_sets) n += s.mode == mode;
+  return n;
+}
+
+Placement placement(Vec2 a, Vec2 b) { return {Eigen::VectorXd(a), Eigen::VectorXd(b)}; }
+
+TEST(TwoFinger, ConvexPolygonHasNoCages) {
+  const Object hexagon = polygon_object(
+      {{{1, 0}, {0.5, 0.8660254}, {-0.5, 0.8660254}, {-1, 0}, {-0.5, -0.8660254}, {0.5, -0.8660254}}});
+  const TwoFingerCaging caging(hexagon);
+  EXPECT_EQ(caging.result().solution_sets.size(), 0u);
+  CageOptions triangulated;
+  triangulated.decomposition.merge_cells = false;
+  EXPECT_EQ(TwoFingerCaging(hexagon, triangulated).result().solution_sets.size(), 0u);
+}
+
+TEST(TwoFinger, CShapeHandDerived) {
+  // Finger 1 in the notch against the inner wall, finger 2 outside the left
+  // wall: distance 1. To escape, finger 2 must round a corner (0,0) or (0,4)
+  // while finger 1 is still in the notch, nearest at (1,1) or (1,3): sqrt(2).
+  const TwoFingerCaging caging(c_shape());
+  const auto& r = caging.result();
+  ASSERT_EQ(count(r, CageMode::kSqueeze), 1);
+  EXPECT_EQ(count(r, CageMode::kStretch), 0);
+  const SolutionSet& s = r.solution_sets[0];
+  EXPECT_NEAR(s.critical_value, std::sqrt(2.0), 1e-9);
+  EXPECT_NEAR(s.representative_dispersion, 1.0, 1e-9);
+  EXPECT_NEAR(s.quality, std::sqrt(2.0) - 1.0, 1e-9);
+  // The representative is a grasp across the left wall: x = 0 and x = 1 at equal y.
+  const double xa = std::min(s.representative[0](0), s.representative[1](0));
+  const double xb = std::max(s.representative[0](0), s.representative[1](0));
+  EXPECT_NEAR(xa, 0.0, 1e-9);
+  EXPECT_NEAR(xb, 1.0, 1e-9);
+  EXPECT_NEAR(s.representative[0](1), s.representative[1](1), 1e-9);
+}
+
+TEST(TwoFinger, TriangulationAndMergedCellsAgree) {
+  for (const Object& o : {c_shape(), e_shape()}) {
+    CageOptions triangulated;
+    triangulated.decomposition.merge_cells = false;
+    const auto a = TwoFingerCaging(o).result();
+    const auto b = TwoFingerCaging(o, triangulated).result();
+    ASSERT_EQ(a.solution_sets.size(), b.solution_sets.size());
+    for (std::size_t i = 0; i < a.solution_sets.size(); ++i) {
+      EXPECT_NEAR(a.solution_sets[i].critical_value, b.solution_sets[i].critical_value, 1e-9);
+      EXPECT_NEAR(a.solution_sets[i].representative_dispersion, b.solution_sets[i].representative_dispersion, 1e-9);
+    }
+    EXPECT_LT(a.stats.workspace_cells, b.stats.workspace_cells);
+  }
+}
+
+TEST(TwoFinger, RigidMotionAndScalingInvariance) {
+  for (const Object& o : {c_shape(), e_shape()}) {
+    const auto base = TwoFingerCaging(o).result();
+    const double scale = 2.5;
+    const auto moved = TwoFingerCaging(transformed(o, 0.7, {3.0, -2.0}, scale)).result();
+    ASSERT_EQ(base.solution_sets.size(), moved.solution_sets.size());
+    for (std::size_t i = 0; i < base.solution_sets.size(); ++i) {
+      const auto& a = base.solution_sets[i];
+      const auto& b = moved.solution_sets[i];
+      EXPECT_EQ(a.mode, b.mode);
+      EXPECT_NEAR(b.critical_value, scale * a.critical_value, 1e-9 * scale);
+      EXPECT_NEAR(b.representative_dispersion, scale * a.representative_dispersion, 1e-9 * scale);
+    }
+  }
+}
+
+TEST(TwoFinger, QueriesAndRelabelling) {
+  const TwoFingerCaging caging(c_shape());
+  const auto inside = caging.query(placement({1.1, 2.0}, {-0.1, 2.0}));
+  EXPECT_TRUE(inside.squeeze.caged);
+  EXPECT_NEAR(*inside.squeeze.critical_value, std::sqrt(2.0), 1e-9);
+  EXPECT_EQ(*inside.squeeze.solution_set, 0);
+  EXPECT_NEAR(inside.squeeze.dispersion, 1.2, 1e-12);
+  EXPECT_FALSE(inside.stretch.caged);
+  const auto swapped = caging.query(placement({-0.1, 2.0}, {1.1, 2.0}));
+  EXPECT_EQ(swapped.squeeze.caged, inside.squeeze.caged);
+  EXPECT_EQ(*swapped.squeeze.critical_value, *inside.squeeze.critical_value);
+  // Wider than the critical value: not caged.
+  EXPECT_FALSE(caging.query(placement({1.1, 2.0}, {-0.4, 2.0})).squeeze.caged);
+  // Both outside, or both in the notch: not caged.
+  EXPECT_FALSE(caging.query(placement({-0.5, 2.0}, {-0.1, 2.0})).squeeze.caged);
+  EXPECT_FALSE(caging.query(placement({2.0, 2.0}, {3.0, 1.5})).squeeze.caged);
+  // Far outside the workspace box: not caged, no error.
+  EXPECT_FALSE(caging.query(placement({100.0, 2.0}, {1.1, 2.0})).squeeze.caged);
+}
+
+TEST(TwoFinger, BadQueriesAreInputErrors) {
+  const TwoFingerCaging caging(c_shape());
+  try {
+    (void)caging.query(placement({1.1, 2.0}, {0.5, 2.0}));
+    FAIL() << "finger inside the object was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("finger 2 is inside the object"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW((void)caging.query({Eigen::VectorXd(Vec2(1.1, 2.0))}), InputError);
+  EXPECT_THROW((void)caging.query({Eigen::VectorXd(Vec2(1.1, 2.0)), Eigen::VectorXd(Vec3(1, 2, 3))}), InputError);
+  EXPECT_THROW((void)caging.query(placement({NAN, 2.0}, {1.1, 2.0})), InputError);
+}
+
+TEST(TwoFinger, JsonIsByteIdenticalAcrossRuns) {
+  const auto a = dump_json(cages_to_json(TwoFingerCaging(e_shape()).result(), "e", false));
+  const auto b = dump_json(cages_to_json(TwoFingerCaging(e_shape()).result(), "e", false));
+  EXPECT_EQ(a, b);
+}
+
+// ---- brute force: bottleneck search over a grid of finger placements ----
+//
+// The objects' vertices lie on the grid, so every grid cell is entirely inside
+// or outside the object. A grid path moves one finger to one of its 8
+// neighbours along a segment that avoids the object's interior; its cost is
+// the greatest distance at its grid placements (the distance is convex along
+// each move). Every grid path is a real escape path, so the grid's critical
+// value is an upper bound: a reported squeezing critical value above it would
+// be unsafe.
+
+bool strictly_inside(const Object& o, const Vec2& p) {
+  bool inside = false;
+  for (const auto& poly : o.polygons) {
+    const std::size_t n = poly.size();
+    for (std::size_t i = 0; i < n; ++i) {
+      const Vec2& a = poly[i];
+      const Vec2& b = poly[(i + 1) % n];
+      const Vec2 ab = b - a, ap = p - a;
+      if (std::abs(ab.x() * ap.y() - ab.y() * ap.x()) < 1e-12 && ap.dot(ab) >= -1e-12 &&
+          (p - b).dot(-ab) >= -1e-12)
+        return false;  // on the boundary
+      if ((a.y() > p.y()) != (b.y() > p.y()) && p.x() < a.x() + (p.y() - a.y()) * ab.x() / ab.y()) inside = !inside;
+    }
+  }
+  return inside;
+}
+
+struct Grid {
+  std::vector<Vec2> points;
+  std::vector<std::vector<int>> neighbours;
+};
+
+Grid make_grid(const Object& o, double lo, double hi, double step) {
+  const int n = static_cast<int>(std::round((hi - lo) / step)) + 1;
+  Grid g;
+  std::vector<int> id(n * n, -1);
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) {
+      const Vec2 p(lo + i * step, lo + j * step);
+      if (!strictly_inside(o, p)) {
+        id[i * n + j] = static_cast<int>(g.points.size());
+        g.points.push_back(p);
+      }
+    }
+  g.neighbours.resize(g.points.size());
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) {
+      const int a = id[i * n + j];
+      if (a < 0) continue;
+      for (int di = -1; di <= 1; ++di)
+        for (int dj = -1; dj <= 1; ++dj) {
+          const int ii = i + di, jj = j + dj;
+          if ((di == 0 && dj == 0) || ii < 0 || jj < 0 || ii >= n || jj >= n) continue;
+          const int b = id[ii * n + jj];
+          if (b < 0) continue;
+          if (strictly_inside(o, 0.5 * (g.points[a] + g.points[b]))) continue;
+          g.neighbours[a].push_back(b);
+        }
+    }
+  return g;
+}
+
+// Squeezing critical value of every ordered grid placement (i, j).
+std::vector<double> grid_squeeze_critical(const Grid& g) {
+  const int n = static_cast<int>(g.points.size());
+  std::vector<double> crit(static_cast<std::size_t>(n) * n, std::numeric_limits<double>::infinity());
+  using Entry = std::pair<double, long>;
+  std::priority_queue<Entry, std::vector<Entry>, std::greater<>> heap;
+  for (int i = 0; i < n; ++i) {
+    crit[static_cast<std::size_t>(i) * n + i] = 0.0;
+    heap.push({0.0, static_cast<long>(i) * n + i});
+  }
+  while (!heap.empty()) {
+    const auto [c, v] = heap.top();
+    heap.pop();
+    if (c != crit[v]) continue;
+    const int i = static_cast<int>(v / n), j = static_cast<int>(v % n);
+    auto relax = [&](int a, int b) {
+      const long w = static_cast<long>(a) * n + b;
+      const double cand = std::max(c, (g.points[a] - g.points[b]).norm());
+      if (cand < crit[w]) crit[w] = cand, heap.push({cand, w});
+    };
+    for (int k : g.neighbours[i]) relax(k, j);
+    for (int k : g.neighbours[j]) relax(i, k);
+  }
+  return crit;
+}
+
+void check_against_grid(const Object& o, double lo, double hi, double step, int expected_cages) {
+  const TwoFingerCaging caging(o);
+  const Grid g = make_grid(o, lo, hi, step);
+  const auto crit = grid_squeeze_critical(g);
+  const int n = static_cast<int>(g.points.size());
+  std::vector<char> matched(caging.result().solution_sets.size(), 0);
+  int caged = 0;
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) {
+      const auto a = caging.query(placement(g.points[i], g.points[j]));
+      const double grid = crit[static_cast<std::size_t>(i) * n + j];
+      if (!a.squeeze.caged) continue;
+      ++caged;
+      // Safety: the grid found an escape path with greatest distance `grid`.
+      ASSERT_LE(*a.squeeze.critical_value, grid + 1e-9)
+          << "unsafe critical value at " << g.points[i].transpose() << " | " << g.points[j].transpose();
+      if (std::abs(*a.squeeze.critical_value - grid) < 1e-9) matched[*a.squeeze.solution_set] = 1;
+    }
+  EXPECT_GT(caged, 0);
+  EXPECT_EQ(count(caging.result(), CageMode::kSqueeze), expected_cages);
+  // Tightness on grid-aligned objects: every cage's value is attained by a grid path.
+  for (std::size_t k = 0; k < matched.size(); ++k)
+    if (caging.result().solution_sets[k].mode == CageMode::kSqueeze) {
+      EXPECT_TRUE(matched[k]) << "set " << k;
+    }
+}
+
+TEST(TwoFingerBruteForce, CShapeGrid) { check_against_grid(c_shape(), -1.0, 5.0, 0.25, 1); }
+TEST(TwoFingerBruteForce, EShapeGrid) { check_against_grid(e_shape(), -1.0, 6.0, 0.25, 2); }
+
+}  // namespace
+}  // namespace caging
