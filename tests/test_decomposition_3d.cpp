@@ -17,6 +17,10 @@
 
 #include "caging/decomposition.h"
 
+#if defined(__SANITIZE_ADDRESS__)
+#include <sanitizer/lsan_interface.h>
+#endif
+
 namespace caging {
 namespace {
 
@@ -396,7 +400,13 @@ TEST(Decompose3d, TetgenFailureIsAnException) {
   for (const auto& v : b.vertices) m.vertices.push_back(v + Vec3(0.3, 0.2, 0.1));
   for (const auto& t : b.triangles) m.triangles.push_back({t[0] + n, t[1] + n, t[2] + n});
   testing::internal::CaptureStdout();
-  EXPECT_THROW((void)decompose_3d(m), std::runtime_error);
+  {
+#if defined(__SANITIZE_ADDRESS__)
+    // TetGen 1.5.0 leaks a few of its own buffers when it gives up (144 bytes here).
+    __lsan::ScopedDisabler no_leak_check;
+#endif
+    EXPECT_THROW((void)decompose_3d(m), std::runtime_error);
+  }
   const std::string out = testing::internal::GetCapturedStdout();
   EXPECT_EQ(out, "");
 }

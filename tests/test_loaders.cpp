@@ -3,7 +3,6 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
-
 #include <array>
 #include <cmath>
 #include <cstdint>
@@ -73,7 +72,8 @@ double signed_volume(const caging::TriangleMesh& m) {
   double v = 0;
   for (const auto& t : m.triangles)
     v += m.vertices[static_cast<std::size_t>(t[0])].dot(
-             m.vertices[static_cast<std::size_t>(t[1])].cross(m.vertices[static_cast<std::size_t>(t[2])])) / 6.0;
+             m.vertices[static_cast<std::size_t>(t[1])].cross(m.vertices[static_cast<std::size_t>(t[2])])) /
+         6.0;
   return v;
 }
 
@@ -190,7 +190,8 @@ TEST(Loaders2DBad, MissingAndEmptyFile) {
   expect_bad("empty.json", {"file is empty"});
   expect_message(load_error(std::string(CAGING_TEST_DATA_DIR)), CAGING_TEST_DATA_DIR, {"is a directory"});
   expect_bad("unknown.xyz", {"unknown file extension '.xyz'"});
-  expect_message(error_of([] { (void)caging::parse_polygon_json("  \n ", "mem.json"); }), "mem.json", {"file is empty"});
+  expect_message(error_of([] { (void)caging::parse_polygon_json("  \n ", "mem.json"); }), "mem.json",
+                 {"file is empty"});
 }
 
 TEST(Loaders2DBad, MalformedJsonHasLineAndColumn) {
@@ -250,7 +251,8 @@ TEST(Loaders2DBad, EdgeNumbersRefertoTheFileAfterRepeatedVertices) {
 }
 
 TEST(Loaders2DBad, PolygonsIntersectOrTouch) {
-  expect_bad("polygons_intersect.json", {"polygons 0 and 1 intersect: edge 1 of polygon 0 and edge 0 of polygon 1 cross"});
+  expect_bad("polygons_intersect.json",
+             {"polygons 0 and 1 intersect: edge 1 of polygon 0 and edge 0 of polygon 1 cross"});
   expect_bad("polygons_touch.json", {"polygons 0 and 1 intersect: edge 1 of polygon 0 and edge 0 of polygon 1 touch"});
 }
 
@@ -337,8 +339,6 @@ TEST(Loaders3D, BinaryStl) {
   EXPECT_NEAR(signed_volume(o.mesh), 1.0 / 6.0, 1e-7);
   // The generator in this test gives the same object, even with a header that starts with "solid".
   auto tris = tetrahedron();
-  std::swap(tris[0][1], tris[0][2]);  // inconsistent on purpose? no: restore below
-  std::swap(tris[0][1], tris[0][2]);
   const Object p = caging::parse_stl(binary_stl(tris, 4, "solid but binary"), "gen.stl");
   EXPECT_EQ(p.mesh.triangles.size(), 4u);
   EXPECT_NEAR(signed_volume(p.mesh), 1.0 / 6.0, 1e-7);
@@ -451,9 +451,10 @@ TEST(Loaders3DBad, DegenerateFaceWhoseRemovalOpensTheMesh) {
 }
 
 TEST(Loaders3DBad, NonManifold) {
-  expect_bad("nonmanifold.off", {"non-manifold mesh", "edge between vertices 0 and 1 is shared by 4 faces (0, 1, 4, 5)"});
-  expect_bad("nonmanifold_vertex.off", {"non-manifold mesh", "2 separate fans of faces meet at vertex 0",
-                                        "faces 1 and 4"});
+  expect_bad("nonmanifold.off",
+             {"non-manifold mesh", "edge between vertices 0 and 1 is shared by 4 faces (0, 1, 4, 5)"});
+  expect_bad("nonmanifold_vertex.off",
+             {"non-manifold mesh", "2 separate fans of faces meet at vertex 0", "faces 1 and 4"});
 }
 
 TEST(Loaders3DBad, InconsistentOrientation) {
@@ -475,8 +476,43 @@ TEST(Loaders3DBad, SelfIntersecting) {
 TEST(Loaders3DBad, ZeroVolume) { expect_bad("flat.off", {"zero volume", "flat", "face 0"}); }
 
 TEST(Loaders3DBad, NestedComponents) {
-  expect_bad("nested.off", {"the component containing face 6 (line 25) is inside the component containing face 0 (line 19)",
-                            "inaccessible hole"});
+  expect_bad("nested.off",
+             {"the component containing face 6 (line 25) is inside the component containing face 0 (line 19)",
+              "inaccessible hole"});
+}
+
+TEST(LoadersLimits, FileSizeIsCheckedBeforeReading) {
+  // A sparse file just above 256 MiB: rejected from its size, nothing is read.
+  const auto dir = std::filesystem::temp_directory_path() / "caging_test_loaders";
+  std::filesystem::create_directories(dir);
+  const auto path = (dir / "huge.off").string();
+  { std::ofstream(path) << "OFF\n"; }
+  std::filesystem::resize_file(path, caging::kMaxInputFileBytes + 1);
+  expect_message(load_error(path), path, {"file is 268435457 bytes, above the limit of 268435456 bytes (256 MiB)"});
+  std::filesystem::remove(path);
+}
+
+TEST(LoadersLimits, BinaryStlTriangleCountIsCheckedBeforeAllocating) {
+  const std::uint32_t count = static_cast<std::uint32_t>(caging::kMaxInputFaces) + 1;
+  std::string bytes(84 + 50 * static_cast<std::size_t>(count), '\0');
+  for (int k = 0; k < 4; ++k) bytes[80 + static_cast<std::size_t>(k)] = static_cast<char>((count >> (8 * k)) & 0xff);
+  expect_message(error_of([&] { (void)caging::parse_stl(bytes, "big.stl"); }), "big.stl",
+                 {"declares 1000001 triangles, above the limit of 1000000", "(byte offset 80)"});
+}
+
+TEST(LoadersLimits, ValidationIsIdempotent) {
+  Object o = caging::load_object(good("cube_repairs.off"));
+  const auto notes = o.notes.size();
+  const auto mesh = o.mesh;
+  caging::validate_mesh(o);
+  EXPECT_EQ(o.notes.size(), notes);
+  EXPECT_EQ(o.mesh.vertices, mesh.vertices);
+  EXPECT_EQ(o.mesh.triangles, mesh.triangles);
+  Object p = caging::load_object(good("square_cw_repeated.json"));
+  const auto polygons = p.polygons;
+  caging::validate_polygons(p);
+  EXPECT_EQ(p.notes.size(), 2u);
+  EXPECT_EQ(p.polygons, polygons);
 }
 
 // ============================================================================
@@ -484,7 +520,7 @@ TEST(Loaders3DBad, NestedComponents) {
 // ============================================================================
 
 TEST(LoadersRobustness, TruncationsAndByteFlipsNeverCrash) {
-  const std::vector<std::string> files = {good("square.json"), good("maze.json"), good("cube.off"),
+  const std::vector<std::string> files = {good("square.json"),    good("maze.json"),       good("cube.off"),
                                           good("cube_quads.obj"), good("tetra_ascii.stl"), good("tetra_binary.stl")};
   std::uint32_t state = 12345;
   auto next = [&] { return state = state * 1664525u + 1013904223u; };

@@ -176,13 +176,16 @@ TEST(EscapeChecker, SameSeedSamePath) {
 }
 
 TEST(EscapeChecker, ApproximateSolutionIsNeverAnEscape) {
-  // RRT reports an approximate solution when the goal is not reached.
+  // RRT and RRTConnect (OMPL 1.5) report an approximate solution when the
+  // budget runs out short of the goal: discarded, the verdict is not_found.
   cp::EscapeProblem problem(c_shape(), 2, cp::distance_dispersion(), LevelMode::kSqueeze);
   const Placement start{P(1.1, 2.0), P(-0.1, 2.0)};
-  const auto r = cp::find_escape(problem, start, 1.3, budget(0.5, 3, "RRT"));
-  EXPECT_NE(r.status, EscapeStatus::kEscaped);
-  EXPECT_EQ(r.status, EscapeStatus::kInconclusive) << r.detail;
-  EXPECT_TRUE(r.path.empty());
+  for (const char* planner : {"RRT", "RRTConnect"}) {
+    const auto r = cp::find_escape(problem, start, 1.3, budget(0.5, 3, planner));
+    EXPECT_EQ(r.status, EscapeStatus::kNotFound) << planner << ": " << r.detail;
+    EXPECT_NE(r.detail.find("approximate"), std::string::npos) << planner << ": " << r.detail;
+    EXPECT_TRUE(r.path.empty());
+  }
 }
 
 TEST(EscapeChecker, OtherPlannersRun) {

@@ -2,6 +2,7 @@
 // brute-force grid minimax search that any reported critical value must not beat.
 #include <cmath>
 #include <functional>
+#include <iostream>
 #include <queue>
 
 #include <Eigen/Geometry>
@@ -9,6 +10,7 @@
 
 #include "caging/cages.h"
 #include "caging/error.h"
+#include "caging/loaders.h"
 #include "caging/result_json.h"
 
 namespace caging {
@@ -174,6 +176,25 @@ bool strictly_inside(const Object& o, const Vec2& p) {
   return inside;
 }
 
+// A move is valid when it crosses no edge properly and no sample along it is
+// strictly inside (exact enough for the test objects, all of whose vertices
+// are off the sample points or on the grid).
+bool segment_free(const Object& o, const Vec2& p, const Vec2& q) {
+  auto cross = [](const Vec2& a, const Vec2& b, const Vec2& c) {
+    return (b.x() - a.x()) * (c.y() - a.y()) - (b.y() - a.y()) * (c.x() - a.x());
+  };
+  for (const auto& poly : o.polygons)
+    for (std::size_t i = 0; i < poly.size(); ++i) {
+      const Vec2& a = poly[i];
+      const Vec2& b = poly[(i + 1) % poly.size()];
+      const double d1 = cross(p, q, a), d2 = cross(p, q, b), d3 = cross(a, b, p), d4 = cross(a, b, q);
+      if (((d1 > 0 && d2 < 0) || (d1 < 0 && d2 > 0)) && ((d3 > 0 && d4 < 0) || (d3 < 0 && d4 > 0))) return false;
+    }
+  for (int k = 1; k < 16; ++k)
+    if (strictly_inside(o, p + (q - p) * (k / 16.0))) return false;
+  return true;
+}
+
 struct Grid {
   std::vector<Vec2> points;
   std::vector<std::vector<int>> neighbours;
@@ -202,7 +223,7 @@ Grid make_grid(const Object& o, double lo, double hi, double step) {
           if ((di == 0 && dj == 0) || ii < 0 || jj < 0 || ii >= n || jj >= n) continue;
           const int b = id[ii * n + jj];
           if (b < 0) continue;
-          if (strictly_inside(o, 0.5 * (g.points[a] + g.points[b]))) continue;
+          if (!segment_free(o, g.points[a], g.points[b])) continue;
           g.neighbours[a].push_back(b);
         }
     }
@@ -262,8 +283,119 @@ void check_against_grid(const Object& o, double lo, double hi, double step, int 
     }
 }
 
+// Stretching critical value (greatest, over grid paths to an exit, of the least
+// distance on the path); exits have both fingers outside the circumscribed
+// ball, from where the formation translates away (Proposition 5).
+std::vector<double> grid_stretch_critical(const Grid& g, const Vec2& center, double radius) {
+  const int n = static_cast<int>(g.points.size());
+  std::vector<double> crit(static_cast<std::size_t>(n) * n, -1.0);
+  using Entry = std::pair<double, long>;
+  std::priority_queue<Entry> heap;
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j)
+      if ((g.points[i] - center).norm() > radius && (g.points[j] - center).norm() > radius) {
+        const long v = static_cast<long>(i) * n + j;
+        crit[v] = (g.points[i] - g.points[j]).norm();
+        heap.push({crit[v], v});
+      }
+  while (!heap.empty()) {
+    const auto [c, v] = heap.top();
+    heap.pop();
+    if (c != crit[v]) continue;
+    const int i = static_cast<int>(v / n), j = static_cast<int>(v % n);
+    auto relax = [&](int a, int b) {
+      const long w = static_cast<long>(a) * n + b;
+      const double cand = std::min(c, (g.points[a] - g.points[b]).norm());
+      if (cand > crit[w]) crit[w] = cand, heap.push({cand, w});
+    };
+    for (int k : g.neighbours[i]) relax(k, j);
+    for (int k : g.neighbours[j]) relax(i, k);
+  }
+  return crit;
+}
+
+void check_stretch_against_grid(const Object& o, double lo, double hi, double step) {
+  const TwoFingerCaging caging(o);
+  Vec2 bmin = o.polygons[0][0], bmax = bmin;
+  for (const auto& p : o.polygons)
+    for (const auto& x : p) bmin = bmin.cwiseMin(x), bmax = bmax.cwiseMax(x);
+  const Vec2 center = 0.5 * (bmin + bmax);
+  double radius = 0.0;
+  for (const auto& p : o.polygons)
+    for (const auto& x : p) radius = std::max(radius, (x - center).norm());
+  const Grid g = make_grid(o, lo, hi, step);
+  const auto crit = grid_stretch_critical(g, center, radius);
+  const int n = static_cast<int>(g.points.size());
+  int caged = 0;
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) {
+      const auto a = caging.query(placement(g.points[i], g.points[j]));
+      if (!a.stretch.caged) continue;
+      ++caged;
+      // Safety: the grid escapes while keeping the distance at least `grid`.
+      ASSERT_GE(*a.stretch.critical_value, crit[static_cast<std::size_t>(i) * n + j] - 1e-9)
+          << "unsafe stretching value at " << g.points[i].transpose() << " | " << g.points[j].transpose();
+    }
+  int sets = 0;
+  for (const auto& s : caging.result().solution_sets) sets += s.mode == CageMode::kStretch;
+  if (sets > 0) EXPECT_GT(caged, 0);
+}
+
+// Canonical objects (vertices off the grid): safety at every grid placement, and
+// each solution set that the grid resolves is matched within the grid error.
+class CanonicalBruteForce : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(CanonicalBruteForce, SqueezeAgreesWithGridWithinGridError) {
+  const Object o = load_object(std::string(CAGING_SOURCE_DIR) + "/scenes/objects/" + GetParam());
+  Vec2 bmin = o.polygons[0][0], bmax = bmin;
+  for (const auto& p : o.polygons)
+    for (const auto& x : p) bmin = bmin.cwiseMin(x), bmax = bmax.cwiseMax(x);
+  const double extent = (bmax - bmin).maxCoeff();
+  const double step = extent / 24.0;
+  const double lo = std::min(bmin.x(), bmin.y()) - 0.2 * extent, hi = std::max(bmax.x(), bmax.y()) + 0.2 * extent;
+  const TwoFingerCaging caging(o);
+  const Grid g = make_grid(o, lo, hi, step);
+  const auto crit = grid_squeeze_critical(g);
+  const int n = static_cast<int>(g.points.size());
+  const auto& sets = caging.result().solution_sets;
+  std::vector<double> best_gap(sets.size(), std::numeric_limits<double>::infinity());
+  for (int i = 0; i < n; ++i)
+    for (int j = i; j < n; ++j) {  // the labellings are one cage (tested elsewhere)
+      const auto a = caging.query(placement(g.points[i], g.points[j]));
+      if (!a.squeeze.caged) continue;
+      const double gap = crit[static_cast<std::size_t>(i) * n + j] - *a.squeeze.critical_value;
+      ASSERT_GE(gap, -1e-9) << GetParam() << ": unsafe at " << g.points[i].transpose() << " | "
+                            << g.points[j].transpose();
+      best_gap[*a.squeeze.solution_set] = std::min(best_gap[*a.squeeze.solution_set], gap);
+    }
+  int resolved = 0, squeeze = 0;
+  for (std::size_t k = 0; k < sets.size(); ++k) {
+    if (sets[k].mode != CageMode::kSqueeze) continue;
+    ++squeeze;
+    if (!std::isfinite(best_gap[k])) continue;  // the set is too small for the grid
+    ++resolved;
+    EXPECT_LE(best_gap[k], 4.0 * step) << GetParam() << " set " << k << " critical " << sets[k].critical_value;
+  }
+  std::cout << GetParam() << ": grid step " << step << ", resolved " << resolved << " of " << squeeze << " sets\n";
+  EXPECT_GE(2 * resolved, squeeze) << GetParam() << ": the grid resolved " << resolved << " of " << squeeze;
+}
+
+INSTANTIATE_TEST_SUITE_P(Objects, CanonicalBruteForce, ::testing::Values("star.json", "jigsaw.json", "saw_k3.json"));
+
+// A square with a sack-like pocket whose mouth (width 1) is narrower than the pocket.
+Object sack() {
+  return polygon_object({{{0, 0}, {4, 0}, {4, 4}, {2.5, 4}, {2.5, 3}, {3, 3}, {3, 1}, {1, 1}, {1, 3}, {1.5, 3},
+                          {1.5, 4}, {0, 4}}});
+}
+
 TEST(TwoFingerBruteForce, CShapeGrid) { check_against_grid(c_shape(), -1.0, 5.0, 0.25, 1); }
 TEST(TwoFingerBruteForce, EShapeGrid) { check_against_grid(e_shape(), -1.0, 6.0, 0.25, 2); }
+TEST(TwoFingerBruteForce, SackStretchGrid) {
+  const auto r = TwoFingerCaging(sack()).result();
+  EXPECT_GE(count(r, CageMode::kStretch), 1);
+  check_stretch_against_grid(sack(), -1.5, 5.5, 0.25);
+}
+TEST(TwoFingerBruteForce, CShapeStretchGrid) { check_stretch_against_grid(c_shape(), -1.5, 5.5, 0.25); }
 
 }  // namespace
 }  // namespace caging

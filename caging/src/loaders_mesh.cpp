@@ -114,8 +114,8 @@ void check_coordinate(const std::string& source, double v, const std::string& ve
                       const std::string& where) {
   if (!std::isfinite(v)) throw_input_error(source, vertex + " coordinate " + kAxis[axis] + " is not finite" + where);
   if (std::abs(v) > kMaxAbsCoordinate)
-    throw_input_error(source, vertex + " coordinate " + kAxis[axis] + " is " + number(v) +
-                                  ", beyond the limit |" + kAxis[axis] + "| <= 1e12" + where);
+    throw_input_error(source, vertex + " coordinate " + kAxis[axis] + " is " + number(v) + ", beyond the limit |" +
+                                  kAxis[axis] + "| <= 1e12" + where);
 }
 
 /// Appends the fan triangulation of a face; enforces the triangle limit.
@@ -123,8 +123,7 @@ void add_fan(const std::string& source, const std::vector<int>& face, long long 
              MeshSourceInfo& info, const std::string& where) {
   const std::size_t new_triangles = face.size() - 2;
   if (object.mesh.triangles.size() + new_triangles > kMaxInputFaces)
-    throw_input_error(source, "more than " + std::to_string(kMaxInputFaces) +
-                                  " triangles, above the limit" + where);
+    throw_input_error(source, "more than " + std::to_string(kMaxInputFaces) + " triangles, above the limit" + where);
   for (std::size_t k = 1; k + 1 < face.size(); ++k) {
     object.mesh.triangles.push_back({face[0], face[k], face[k + 1]});
     info.triangle_face.push_back(face_number);
@@ -166,8 +165,8 @@ Object parse_binary_stl(const std::string& bytes, const std::string& source) {
       throw_input_error(source, "binary STL is truncated: the header declares " + std::to_string(count) +
                                     " triangles, which need 84 + 50 * " + std::to_string(count) + " = " +
                                     std::to_string(expected) + " bytes, but the file has " + std::to_string(size) +
-                                    " bytes and ends inside triangle " + std::to_string(inside) +
-                                    " (byte offset " + std::to_string(size) + ")");
+                                    " bytes and ends inside triangle " + std::to_string(inside) + " (byte offset " +
+                                    std::to_string(size) + ")");
     }
     throw_input_error(source, "binary STL has trailing bytes: the header declares " + std::to_string(count) +
                                   " triangles, which need 84 + 50 * " + std::to_string(count) + " = " +
@@ -261,19 +260,19 @@ Object parse_ascii_stl(const std::string& text, const std::string& source) {
       for (int c = 0; c < 3; ++c) {
         const auto token = tokens[1 + static_cast<std::size_t>(c)];
         if (!parse_double(token, p[c]))
-          throw_input_error(source, vname + " coordinate " + kAxis[c] + ": " + show(token) + " is not a number" +
-                                        lines.where());
+          throw_input_error(
+              source, vname + " coordinate " + kAxis[c] + ": " + show(token) + " is not a number" + lines.where());
         check_coordinate(source, p[c], vname, c, lines.where());
       }
       if (object.mesh.vertices.size() >= 3 * kMaxInputVertices)
-        throw_input_error(source, "more than " + std::to_string(kMaxInputFaces) + " facets, above the limit" +
-                                      lines.where());
+        throw_input_error(source,
+                          "more than " + std::to_string(kMaxInputFaces) + " facets, above the limit" + lines.where());
       face.push_back(static_cast<int>(object.mesh.vertices.size()));
       object.mesh.vertices.push_back(p);
     }
     if (face.size() < 3)
-      throw_input_error(source, name + " has " + std::to_string(face.size()) +
-                                    " vertices; a facet needs at least 3" + lines.where());
+      throw_input_error(
+          source, name + " has " + std::to_string(face.size()) + " vertices; a facet needs at least 3" + lines.where());
     expect_line("endfacet", ("inside " + name).c_str());
     if (!iequals(tokens[0], "endfacet"))
       throw_input_error(source, name + ": expected 'endfacet', got " + show(tokens[0]) + lines.where());
@@ -299,11 +298,12 @@ Object parse_off(const std::string& text, const std::string& source) {
   const std::string_view keyword = tokens[0];
   const bool extras = iequals(keyword, "COFF") || iequals(keyword, "NOFF") || iequals(keyword, "CNOFF");
   if (!iequals(keyword, "OFF") && !extras)
-    throw_input_error(source, "not an OFF file: expected 'OFF' on the first line, got " + show(keyword) +
-                                  lines.where());
+    throw_input_error(source,
+                      "not an OFF file: expected 'OFF' on the first line, got " + show(keyword) + lines.where());
   std::vector<std::string_view> counts(tokens.begin() + 1, tokens.end());
   if (counts.empty()) {
-    if (!lines.next(tokens)) throw_input_error(source, "file ends after 'OFF': the vertex and face counts are missing" + lines.where());
+    if (!lines.next(tokens))
+      throw_input_error(source, "file ends after 'OFF': the vertex and face counts are missing" + lines.where());
     counts = tokens;
   }
   if (counts.size() < 2 || counts.size() > 3)
@@ -311,11 +311,14 @@ Object parse_off(const std::string& text, const std::string& source) {
                                   std::to_string(counts.size()) + " values" + lines.where());
   long long nv = 0;
   long long nf = 0;
-  if (!parse_integer(counts[0], nv)) throw_input_error(source, "vertex count " + show(counts[0]) + " is not an integer" + lines.where());
-  if (!parse_integer(counts[1], nf)) throw_input_error(source, "face count " + show(counts[1]) + " is not an integer" + lines.where());
+  if (!parse_integer(counts[0], nv))
+    throw_input_error(source, "vertex count " + show(counts[0]) + " is not an integer" + lines.where());
+  if (!parse_integer(counts[1], nf))
+    throw_input_error(source, "face count " + show(counts[1]) + " is not an integer" + lines.where());
   if (counts.size() == 3) {
     long long ne = 0;
-    if (!parse_integer(counts[2], ne)) throw_input_error(source, "edge count " + show(counts[2]) + " is not an integer" + lines.where());
+    if (!parse_integer(counts[2], ne))
+      throw_input_error(source, "edge count " + show(counts[2]) + " is not an integer" + lines.where());
   }
   if (nv < 0) throw_input_error(source, "negative vertex count " + std::to_string(nv) + lines.where());
   if (nf < 0) throw_input_error(source, "negative face count " + std::to_string(nf) + lines.where());
@@ -334,17 +337,17 @@ Object parse_off(const std::string& text, const std::string& source) {
   for (long long i = 0; i < nv; ++i) {
     const std::string name = "vertex " + std::to_string(i);
     if (!lines.next(tokens))
-      throw_input_error(source, "file ends after " + std::to_string(i) + " of " + std::to_string(nv) +
-                                    " vertices" + lines.where());
+      throw_input_error(
+          source, "file ends after " + std::to_string(i) + " of " + std::to_string(nv) + " vertices" + lines.where());
     if (tokens.size() < 3 || (!extras && tokens.size() != 3))
-      throw_input_error(source, name + ": expected 3 coordinates, got " + std::to_string(tokens.size()) +
-                                    " values" + lines.where());
+      throw_input_error(
+          source, name + ": expected 3 coordinates, got " + std::to_string(tokens.size()) + " values" + lines.where());
     Vec3 p;
     for (int c = 0; c < 3; ++c) {
       const auto token = tokens[static_cast<std::size_t>(c)];
       if (!parse_double(token, p[c]))
-        throw_input_error(source, name + " coordinate " + kAxis[c] + ": " + show(token) + " is not a number" +
-                                      lines.where());
+        throw_input_error(source,
+                          name + " coordinate " + kAxis[c] + ": " + show(token) + " is not a number" + lines.where());
       check_coordinate(source, p[c], name, c, lines.where());
     }
     object.mesh.vertices.push_back(p);
@@ -353,8 +356,8 @@ Object parse_off(const std::string& text, const std::string& source) {
   for (long long f = 0; f < nf; ++f) {
     const std::string name = "face " + std::to_string(f);
     if (!lines.next(tokens))
-      throw_input_error(source, "file ends after " + std::to_string(f) + " of " + std::to_string(nf) + " faces" +
-                                    lines.where());
+      throw_input_error(
+          source, "file ends after " + std::to_string(f) + " of " + std::to_string(nf) + " faces" + lines.where());
     long long k = 0;
     if (!parse_integer(tokens[0], k))
       throw_input_error(source, name + ": vertex count " + show(tokens[0]) + " is not an integer" + lines.where());
@@ -410,14 +413,16 @@ Object parse_obj(const std::string& text, const std::string& source) {
         throw_input_error(source, name + ": expected 'v x y z', got " + std::to_string(tokens.size() - 1) +
                                       " coordinates" + lines.where());
       if (object.mesh.vertices.size() >= kMaxInputVertices)
-        throw_input_error(source, "more than " + std::to_string(kMaxInputVertices) + " vertices, above the limit" +
-                                      lines.where());
+        throw_input_error(
+            source, "more than " + std::to_string(kMaxInputVertices) + " vertices, above the limit" + lines.where());
       Vec3 p;
       for (std::size_t c = 1; c < tokens.size(); ++c) {
         double value = 0;
         const int axis = static_cast<int>(c - 1);
         if (!parse_double(tokens[c], value))
-          throw_input_error(source, name + (axis < 3 ? std::string(" coordinate ") + kAxis[axis] : std::string(" value ") + std::to_string(c)) +
+          throw_input_error(source, name +
+                                        (axis < 3 ? std::string(" coordinate ") + kAxis[axis]
+                                                  : std::string(" value ") + std::to_string(c)) +
                                         ": " + show(tokens[c]) + " is not a number" + lines.where());
         if (axis < 3) {
           check_coordinate(source, value, name, axis, lines.where());
@@ -462,8 +467,8 @@ Object parse_obj(const std::string& text, const std::string& source) {
                                         " (expected v, v/vt, v//vn or v/vt/vn with integer indices)" + lines.where());
         long long zero_based = 0;
         if (index == 0)
-          throw_input_error(source, name + " has vertex index 0, which is invalid (OBJ indices start at 1)" +
-                                        lines.where());
+          throw_input_error(source,
+                            name + " has vertex index 0, which is invalid (OBJ indices start at 1)" + lines.where());
         if (index < 0) {
           zero_based = defined + index;
           if (zero_based < 0)

@@ -1,6 +1,11 @@
 // load_object (dispatch by extension), the 2D polygon JSON parser and the 2D
 // validation. Topology decisions use exact predicates (CGAL Epick); every value
 // is checked finite before it reaches CGAL.
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Polygon_2_algorithms.h>
+#include <CGAL/box_intersection_d.h>
+#include <CGAL/intersections.h>
+
 #include <algorithm>
 #include <cctype>
 #include <cmath>
@@ -8,16 +13,11 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <nlohmann/json.hpp>
 #include <set>
 #include <string>
 #include <utility>
 #include <vector>
-
-#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
-#include <CGAL/Polygon_2_algorithms.h>
-#include <CGAL/box_intersection_d.h>
-#include <CGAL/intersections.h>
-#include <nlohmann/json.hpp>
 
 #include "caging/error.h"
 #include "caging/loaders.h"
@@ -118,13 +118,13 @@ json parse_json_bounded(const std::string& text, const std::string& source) {
     return json::parse(text, callback, /*allow_exceptions=*/true, /*ignore_comments=*/false);
   } catch (const json::parse_error& e) {
     const auto [line, column] = line_and_column(text, e.byte);
-    throw_input_error(source, "malformed JSON: " + parse_error_reason(e.what()) + " (line " +
-                                  std::to_string(line) + ", column " + std::to_string(column) + ")");
+    throw_input_error(source, "malformed JSON: " + parse_error_reason(e.what()) + " (line " + std::to_string(line) +
+                                  ", column " + std::to_string(column) + ")");
   } catch (const TooDeep&) {
     throw_input_error(source, "JSON nested deeper than " + std::to_string(kMaxJsonDepth) + " levels");
   } catch (const TooMany&) {
-    throw_input_error(source, "too many JSON values: more than " + std::to_string(kMaxJsonValues) +
-                                  " (the limit is " + std::to_string(kMaxInputVertices) + " vertices)");
+    throw_input_error(source, "too many JSON values: more than " + std::to_string(kMaxJsonValues) + " (the limit is " +
+                                  std::to_string(kMaxInputVertices) + " vertices)");
   } catch (const DuplicateKey& d) {
     throw_input_error(source, "duplicate key \"" + d.key + "\"");
   } catch (const json::out_of_range& e) {
@@ -227,8 +227,8 @@ Object load_object(const std::string& path) {
   std::string bytes(static_cast<std::size_t>(size), '\0');
   in.read(bytes.data(), static_cast<std::streamsize>(size));
   if (static_cast<std::uintmax_t>(in.gcount()) != size)
-    throw_input_error(path, "could not read the whole file (read " + std::to_string(in.gcount()) +
-                                " of " + std::to_string(size) + " bytes)");
+    throw_input_error(path, "could not read the whole file (read " + std::to_string(in.gcount()) + " of " +
+                                std::to_string(size) + " bytes)");
 
   if (ext == ".json") return parse_polygon_json(bytes, path);
   if (ext == ".off") return parse_off(bytes, path);
@@ -273,8 +273,8 @@ Object parse_polygon_json(const std::string& text, const std::string& source) {
     total += polygon.size();
   }
   if (total > kMaxInputVertices)
-    throw_input_error(source, std::to_string(total) + " vertices, above the limit of " +
-                                  std::to_string(kMaxInputVertices));
+    throw_input_error(source,
+                      std::to_string(total) + " vertices, above the limit of " + std::to_string(kMaxInputVertices));
 
   Object object;
   object.dimension = 2;
@@ -297,8 +297,8 @@ Object parse_polygon_json(const std::string& text, const std::string& source) {
       for (int c = 0; c < 2; ++c) {
         const json& value = vertex[static_cast<std::size_t>(c)];
         if (!value.is_number())
-          throw_input_error(source, name + " coordinate " + (c ? "y" : "x") + " must be a number, got " +
-                                        type_name(value) + where);
+          throw_input_error(
+              source, name + " coordinate " + (c ? "y" : "x") + " must be a number, got " + type_name(value) + where);
         p[c] = value.get<double>();
       }
       out.push_back(p);
@@ -317,20 +317,19 @@ void validate_polygons(Object& object) {
   std::size_t total = 0;
   for (const auto& polygon : polygons) total += polygon.size();
   if (total > kMaxInputVertices)
-    throw_input_error(source, std::to_string(total) + " vertices, above the limit of " +
-                                  std::to_string(kMaxInputVertices));
+    throw_input_error(source,
+                      std::to_string(total) + " vertices, above the limit of " + std::to_string(kMaxInputVertices));
 
   // Finite and bounded values before anything else (nothing non-finite may reach CGAL).
   for (std::size_t i = 0; i < polygons.size(); ++i) {
     for (std::size_t j = 0; j < polygons[i].size(); ++j) {
       for (int c = 0; c < 2; ++c) {
         const double v = polygons[i][j][c];
-        const std::string name = "polygon " + std::to_string(i) + " vertex " + std::to_string(j) +
-                                 " coordinate " + (c ? "y" : "x");
+        const std::string name =
+            "polygon " + std::to_string(i) + " vertex " + std::to_string(j) + " coordinate " + (c ? "y" : "x");
         if (!std::isfinite(v)) throw_input_error(source, name + " is not finite");
         if (std::abs(v) > kMaxAbsCoordinate)
-          throw_input_error(source, name + " is " + number(v) + ", beyond the limit |" + (c ? "y" : "x") +
-                                        "| <= 1e12");
+          throw_input_error(source, name + " is " + number(v) + ", beyond the limit |" + (c ? "y" : "x") + "| <= 1e12");
       }
     }
   }
@@ -350,8 +349,8 @@ void validate_polygons(Object& object) {
     }
     const double diagonal = std::hypot(box.xmax - box.xmin, box.ymax - box.ymin);
     if (!(diagonal >= kMinBoundingBoxExtent))
-      throw_input_error(source, "object is too small: its bounding-box diagonal is " + number(diagonal) +
-                                    ", below the limit 1e-9");
+      throw_input_error(
+          source, "object is too small: its bounding-box diagonal is " + number(diagonal) + ", below the limit 1e-9");
   }
 
   // Repeated consecutive vertices (cyclically): keep vertex j iff it differs from
@@ -387,7 +386,8 @@ void validate_polygons(Object& object) {
     bool flat = true;
     for (std::size_t j = k + 1; j < p.size() && flat; ++j)
       flat = CGAL::orientation(p[0], p[k], p[j]) == CGAL::COLLINEAR;
-    if (flat) throw_input_error(source, "polygon " + std::to_string(i) + " has zero area (all its vertices are collinear)");
+    if (flat)
+      throw_input_error(source, "polygon " + std::to_string(i) + " has zero area (all its vertices are collinear)");
   }
 
   auto edge_name = [&](std::size_t polygon, std::size_t edge) { return original[polygon][edge]; };
@@ -401,10 +401,10 @@ void validate_polygons(Object& object) {
       const Point2& b = p[j];
       const Point2& c = p[(j + 1) % n];
       if (CGAL::orientation(a, b, c) == CGAL::COLLINEAR && CGAL::angle(a, b, c) == CGAL::ACUTE)
-        throw_input_error(source, "polygon " + std::to_string(i) + " is self-intersecting: edges " +
-                                      std::to_string(edge_name(i, (j + n - 1) % n)) + " and " +
-                                      std::to_string(edge_name(i, j)) + " overlap (the boundary doubles back at vertex " +
-                                      std::to_string(original[i][j]) + ")");
+        throw_input_error(
+            source, "polygon " + std::to_string(i) + " is self-intersecting: edges " +
+                        std::to_string(edge_name(i, (j + n - 1) % n)) + " and " + std::to_string(edge_name(i, j)) +
+                        " overlap (the boundary doubles back at vertex " + std::to_string(original[i][j]) + ")");
     }
   }
 
@@ -464,8 +464,8 @@ void validate_polygons(Object& object) {
                                     std::to_string(original[b.polygon][(b.edge + 1) % nb]) + ")");
     }
     throw_input_error(source, "polygons " + std::to_string(a.polygon) + " and " + std::to_string(b.polygon) +
-                                  " intersect: edge " + std::to_string(edge_name(a.polygon, a.edge)) +
-                                  " of polygon " + std::to_string(a.polygon) + " and edge " +
+                                  " intersect: edge " + std::to_string(edge_name(a.polygon, a.edge)) + " of polygon " +
+                                  std::to_string(a.polygon) + " and edge " +
                                   std::to_string(edge_name(b.polygon, b.edge)) + " of polygon " +
                                   std::to_string(b.polygon) + " " + kind);
   }

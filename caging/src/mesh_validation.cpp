@@ -3,6 +3,13 @@
 // another. Repairs: near-duplicate vertices merged, unreferenced vertices and
 // degenerate faces dropped, inside-out components flipped (each with a note).
 // Every value is checked finite and bounded before the first CGAL call.
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Polygon_mesh_processing/self_intersections.h>
+#include <CGAL/Side_of_triangle_mesh.h>
+#include <CGAL/Surface_mesh.h>
+#include <CGAL/box_intersection_d.h>
+
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -16,14 +23,6 @@
 #include <string>
 #include <utility>
 #include <vector>
-
-#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
-#include <CGAL/Polygon_mesh_processing/self_intersections.h>
-#include <CGAL/Side_of_triangle_mesh.h>
-#include <CGAL/Surface_mesh.h>
-#include <CGAL/box_intersection_d.h>
-
-#include <Eigen/Geometry>
 
 #include "caging/error.h"
 #include "caging/loaders.h"
@@ -61,8 +60,10 @@ struct UnionFind {
     a = find(a);
     b = find(b);
     if (a == b) return;
-    if (a < b) parent[static_cast<std::size_t>(b)] = a;
-    else parent[static_cast<std::size_t>(a)] = b;
+    if (a < b)
+      parent[static_cast<std::size_t>(b)] = a;
+    else
+      parent[static_cast<std::size_t>(a)] = b;
   }
 };
 
@@ -70,9 +71,7 @@ struct EdgeUse {
   int a, b;  // a < b
   int triangle;
   bool forward;  // the triangle runs a -> b
-  bool operator<(const EdgeUse& o) const {
-    return std::tie(a, b, triangle) < std::tie(o.a, o.b, o.triangle);
-  }
+  bool operator<(const EdgeUse& o) const { return std::tie(a, b, triangle) < std::tie(o.a, o.b, o.triangle); }
 };
 
 class Namer {
@@ -135,7 +134,8 @@ void validate_mesh(Object& object, const MeshSourceInfo& info) {
       const double x = vertices[v][c];
       const std::string what = "vertex " + name.vertex(static_cast<int>(v)) + " coordinate " + kAxis[c];
       if (!std::isfinite(x)) {
-        throw_input_error(source, (info.vertices_by_position ? "vertex " + std::to_string(v) : "vertex " + name.vertex(static_cast<int>(v))) +
+        throw_input_error(source, (info.vertices_by_position ? "vertex " + std::to_string(v)
+                                                             : "vertex " + name.vertex(static_cast<int>(v))) +
                                       " coordinate " + kAxis[c] + " is not finite");
       }
       if (std::abs(x) > kMaxAbsCoordinate)
@@ -166,8 +166,8 @@ void validate_mesh(Object& object, const MeshSourceInfo& info) {
   }
   const double diagonal = (hi - lo).norm();
   if (!(diagonal >= kMinBoundingBoxExtent))
-    throw_input_error(source, "object is too small: its bounding-box diagonal is " + number(diagonal) +
-                                  ", below the limit 1e-9");
+    throw_input_error(
+        source, "object is too small: its bounding-box diagonal is " + number(diagonal) + ", below the limit 1e-9");
 
   // --- merge duplicate and near-duplicate vertices (grid of cell size tol)
   const double tol = kMergeRelativeTolerance * diagonal;
@@ -196,7 +196,8 @@ void validate_mesh(Object& object, const MeshSourceInfo& info) {
           for (; it != order.end() && cell[static_cast<std::size_t>(*it)] == key; ++it) {
             const int w = *it;
             if (w <= v) continue;
-            if ((vertices[static_cast<std::size_t>(w)] - vertices[static_cast<std::size_t>(v)]).squaredNorm() <= tol * tol)
+            if ((vertices[static_cast<std::size_t>(w)] - vertices[static_cast<std::size_t>(v)]).squaredNorm() <=
+                tol * tol)
               merge.unite(v, w);
           }
         }
@@ -209,10 +210,13 @@ void validate_mesh(Object& object, const MeshSourceInfo& info) {
   std::vector<int> rep(vertices.size());
   for (std::size_t v = 0; v < vertices.size(); ++v) {
     rep[v] = merge.find(static_cast<int>(v));
-    if (!referenced[v]) ++unreferenced;
+    if (!referenced[v])
+      ++unreferenced;
     else if (rep[v] != static_cast<int>(v)) {
-      if (vertices[v] == vertices[static_cast<std::size_t>(rep[v])]) ++exact_merged;
-      else ++near_merged;
+      if (vertices[v] == vertices[static_cast<std::size_t>(rep[v])])
+        ++exact_merged;
+      else
+        ++near_merged;
     }
   }
 
@@ -234,7 +238,8 @@ void validate_mesh(Object& object, const MeshSourceInfo& info) {
     tri.push_back(r);
     origin.push_back(t);
   }
-  if (tri.empty()) throw_input_error(source, "all " + plural(input.size(), "face is", "faces are") + " degenerate (zero area)");
+  if (tri.empty())
+    throw_input_error(source, "all " + plural(input.size(), "face is", "faces are") + " degenerate (zero area)");
   const std::string after_removal =
       degenerate.empty() ? std::string()
                          : " (after removing " + plural(degenerate.size(), "degenerate face", "degenerate faces") +
@@ -273,7 +278,8 @@ void validate_mesh(Object& object, const MeshSourceInfo& info) {
     std::size_t j = nonmanifold_at;
     std::string list;
     while (j < uses.size() && uses[j].a == e.a && uses[j].b == e.b) {
-      list += (j > nonmanifold_at ? ", " : "") + std::to_string(name.face_number(origin[static_cast<std::size_t>(uses[j].triangle)]));
+      list += (j > nonmanifold_at ? ", " : "") +
+              std::to_string(name.face_number(origin[static_cast<std::size_t>(uses[j].triangle)]));
       ++j;
     }
     throw_input_error(source, "non-manifold mesh: the edge between vertices " + name.vertex(e.a) + " and " +
@@ -338,7 +344,8 @@ void validate_mesh(Object& object, const MeshSourceInfo& info) {
   // --- connected components (through shared edges)
   UnionFind components(tri.size());
   for (std::size_t i = 0; i + 1 < uses.size(); ++i)
-    if (uses[i].a == uses[i + 1].a && uses[i].b == uses[i + 1].b) components.unite(uses[i].triangle, uses[i + 1].triangle);
+    if (uses[i].a == uses[i + 1].a && uses[i].b == uses[i + 1].b)
+      components.unite(uses[i].triangle, uses[i + 1].triangle);
   std::vector<int> component(tri.size());
   std::vector<int> first_triangle;  // of each component (components are numbered by their first triangle)
   {
@@ -411,8 +418,8 @@ void validate_mesh(Object& object, const MeshSourceInfo& info) {
                                  handles[static_cast<std::size_t>(compact[static_cast<std::size_t>(tri[t][1])])],
                                  handles[static_cast<std::size_t>(compact[static_cast<std::size_t>(tri[t][2])])]);
       if (f == SurfaceMesh::null_face())
-        throw_input_error(source, "non-manifold mesh: " + tface(static_cast<int>(t)) +
-                                      " cannot be joined to its neighbours");
+        throw_input_error(source,
+                          "non-manifold mesh: " + tface(static_cast<int>(t)) + " cannot be joined to its neighbours");
     }
     std::vector<std::pair<SurfaceMesh::Face_index, SurfaceMesh::Face_index>> pairs;
     CGAL::Polygon_mesh_processing::self_intersections(sm, std::back_inserter(pairs),
@@ -444,7 +451,9 @@ void validate_mesh(Object& object, const MeshSourceInfo& info) {
       if (inside_box(y.info(), x.info())) candidates.emplace_back(y.info(), x.info());
     });
     std::sort(candidates.begin(), candidates.end());
-    std::map<std::size_t, std::pair<std::unique_ptr<SurfaceMesh>, std::unique_ptr<CGAL::Side_of_triangle_mesh<SurfaceMesh, K>>>> testers;
+    std::map<std::size_t,
+             std::pair<std::unique_ptr<SurfaceMesh>, std::unique_ptr<CGAL::Side_of_triangle_mesh<SurfaceMesh, K>>>>
+        testers;
     for (const auto& [inner, outer] : candidates) {
       auto it = testers.find(outer);
       if (it == testers.end()) {
@@ -486,7 +495,8 @@ void validate_mesh(Object& object, const MeshSourceInfo& info) {
   if (unreferenced > 0)
     object.notes.push_back("ignored " + plural(unreferenced, "unreferenced vertex", "unreferenced vertices"));
   if (!degenerate.empty())
-    object.notes.push_back("removed " + plural(degenerate.size(), "degenerate (zero-area) face", "degenerate (zero-area) faces") +
+    object.notes.push_back("removed " +
+                           plural(degenerate.size(), "degenerate (zero-area) face", "degenerate (zero-area) faces") +
                            " (the first " + name.face(degenerate.front()) + "); the mesh stays closed");
   if (flipped > 0) {
     if (ncomp == 1)

@@ -491,10 +491,14 @@ EscapeResult find_escape(const EscapeProblem& problem, const Placement& start, d
 
   const auto deadline = t0 + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(options.time_limit));
   auto evaluations = std::make_shared<std::atomic<std::uint64_t>>(0);
+  auto budget_hit = std::make_shared<std::atomic<bool>>(false);
   const std::uint64_t max_it = planner_name == "PRM" ? 0 : options.max_iterations;
-  ob::PlannerTerminationCondition ptc([deadline, evaluations, max_it] {
-    if (max_it > 0 && ++*evaluations > max_it) return true;
-    return Clock::now() >= deadline;
+  ob::PlannerTerminationCondition ptc([deadline, evaluations, budget_hit, max_it] {
+    if ((max_it > 0 && ++*evaluations > max_it) || Clock::now() >= deadline) {
+      *budget_hit = true;
+      return true;
+    }
+    return false;
   });
   if (planner_name == "RRTstar" || planner_name == "BITstar")
     ptc = ob::plannerOrTerminationCondition(ptc, ob::exactSolnPlannerTerminationCondition(pdef));
@@ -537,6 +541,10 @@ EscapeResult find_escape(const EscapeProblem& problem, const Placement& start, d
       result.detail = detail;
       result.path = std::move(path);
     }
+  } else if ((status == ob::PlannerStatus::APPROXIMATE_SOLUTION || pdef->hasApproximateSolution()) && *budget_hit) {
+    result.status = EscapeStatus::kNotFound;
+    result.detail = "budget exhausted; the planner's approximate path (distance " +
+                    std::to_string(pdef->getSolutionDifference()) + " to the escape set) was discarded";
   } else if (status == ob::PlannerStatus::APPROXIMATE_SOLUTION || pdef->hasApproximateSolution()) {
     result.status = EscapeStatus::kInconclusive;
     result.detail = std::string("approximate solution (does not reach the escape set; ") + status.asString() + ")";

@@ -139,8 +139,10 @@ struct EscapeOptions {
   double dense_resolution = 0.002;
   /// Extension step of RRT, RRTConnect and RRTstar in the stacked finger
   /// coordinates, x circumradius (0: OMPL's default, 20% of the box diagonal,
-  /// which wastes most extensions on the level constraint).
-  double range = 0.5;
+  /// which wastes nearly every extension on the level constraint: measured on
+  /// the C shape, 0.05 finds escapes 1.02 x above the critical value in < 1 s
+  /// where 0.5 finds none in 3 s).
+  double range = 0.05;
   bool simplify = true;  ///< shortcut and reduce the path (re-validated afterwards)
 };
 
@@ -160,9 +162,14 @@ struct EscapeResult {
 /// options (unknown planner, non-positive time).
 ///
 /// Verdicts: kEscaped only for an exact planner solution that, after
-/// simplification, passes dense_problem() at options.dense_resolution;
-/// kInconclusive for an approximate solution or a path failing dense
-/// validation; kNotFound when the budget ran out.
+/// simplification, passes dense_problem() at options.dense_resolution
+/// (the returned path is the one that passed). kNotFound when the budget ran
+/// out without an exact solution; OMPL 1.5's RRTConnect and RRT then also
+/// offer an "approximate solution" (the state closest to the escape set),
+/// which is discarded and named in `detail`, never counted. kInconclusive for
+/// an exact solution that fails the independent dense re-validation, an
+/// approximate solution returned before the budget ran out, or any other
+/// planner status.
 ///
 /// Determinism: every random choice that shapes the search (state sampler,
 /// goal sampler, the planner's own RNG, the path simplifier's RNG, BIT*'s
