@@ -5,6 +5,8 @@
 #include <iostream>
 #include <queue>
 
+#include <cctype>
+
 #include <Eigen/Geometry>
 #include <gtest/gtest.h>
 
@@ -396,6 +398,95 @@ TEST(TwoFingerBruteForce, SackStretchGrid) {
   check_stretch_against_grid(sack(), -1.5, 5.5, 0.25);
 }
 TEST(TwoFingerBruteForce, CShapeStretchGrid) { check_stretch_against_grid(c_shape(), -1.5, 5.5, 0.25); }
+
+}  // namespace
+}  // namespace caging
+
+namespace caging {
+namespace {
+
+struct Expected {
+  const char* name;
+  int squeeze;
+  int stretch;
+};
+
+class CanonicalCounts : public ::testing::TestWithParam<Expected> {};
+
+// Counts pinned from this implementation; the 3D ones equal the thesis's
+// Table 3.1 (hexagon 1/0, culled box 5/1, crate 6/0), the saw blades the
+// (k-1)^2 distinct cages of Figure 1.3, the convex objects none.
+TEST_P(CanonicalCounts, SolutionSetCounts) {
+  const Expected e = GetParam();
+  const Object o = load_object(std::string(CAGING_SOURCE_DIR) + "/scenes/objects/" + e.name);
+  const auto r = TwoFingerCaging(o).result();
+  EXPECT_EQ(count(r, CageMode::kSqueeze), e.squeeze) << e.name;
+  EXPECT_EQ(count(r, CageMode::kStretch), e.stretch) << e.name;
+  for (const auto& s : r.solution_sets) {
+    EXPECT_GT(s.quality, 0.0);
+    if (s.mode == CageMode::kSqueeze) EXPECT_LT(s.representative_dispersion, s.critical_value);
+    else EXPECT_GT(s.representative_dispersion, s.critical_value);
+    // The representative is a caging placement of its own set.
+    const auto a = TwoFingerCaging(o).query(s.representative);
+    const auto& m = s.mode == CageMode::kSqueeze ? a.squeeze : a.stretch;
+    EXPECT_NEAR(m.dispersion, s.representative_dispersion, 1e-9);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Objects, CanonicalCounts,
+                         ::testing::Values(Expected{"saw_k3.json", 4, 0}, Expected{"saw_k4.json", 9, 0},
+                                           Expected{"saw_k6.json", 25, 0}, Expected{"convex_polygon.json", 0, 0},
+                                           Expected{"convex_polyhedron.off", 0, 0}, Expected{"hexagon.off", 1, 0},
+                                           Expected{"culled.off", 5, 1}, Expected{"crate.off", 6, 0}),
+                         [](const auto& info) {
+                           std::string n = info.param.name;
+                           for (char& c : n)
+                             if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+                           return n;
+                         });
+
+Object transformed_mesh(const Object& o, const Eigen::Matrix3d& r, const Vec3& shift, double scale) {
+  Object out = o;
+  for (auto& p : out.mesh.vertices) p = scale * (r * p) + shift;
+  return out;
+}
+
+TEST(TwoFinger3D, RigidMotionAndScalingInvariance) {
+  for (const char* name : {"culled.off", "crate.off"}) {
+    const Object o = load_object(std::string(CAGING_SOURCE_DIR) + "/scenes/objects/" + name);
+    const auto base = TwoFingerCaging(o).result();
+    const Eigen::Matrix3d r =
+        (Eigen::AngleAxisd(0.4, Vec3::UnitZ()) * Eigen::AngleAxisd(-1.1, Vec3(1, 2, 3).normalized())).toRotationMatrix();
+    const double scale = 0.3;
+    const auto moved = TwoFingerCaging(transformed_mesh(o, r, {5, -7, 2}, scale)).result();
+    ASSERT_EQ(count(base, CageMode::kSqueeze), count(moved, CageMode::kSqueeze)) << name;
+    ASSERT_EQ(count(base, CageMode::kStretch), count(moved, CageMode::kStretch)) << name;
+    std::vector<double> a, b;
+    for (const auto& s : base.solution_sets) a.push_back(s.critical_value * scale);
+    for (const auto& s : moved.solution_sets) b.push_back(s.critical_value);
+    std::sort(a.begin(), a.end());
+    std::sort(b.begin(), b.end());
+    for (std::size_t i = 0; i < a.size(); ++i) EXPECT_NEAR(a[i], b[i], 1e-9) << name;
+  }
+}
+
+TEST(TwoFinger3D, CulledBoxQueries) {
+  const Object o = load_object(std::string(CAGING_SOURCE_DIR) + "/scenes/objects/culled.off");
+  const TwoFingerCaging caging(o);
+  const auto& sets = caging.result().solution_sets;
+  // Every representative answers as caged in its own set, under both labellings.
+  for (const auto& s : sets) {
+    const auto a = caging.query(s.representative);
+    const auto b = caging.query({s.representative[1], s.representative[0]});
+    const auto& ma = s.mode == CageMode::kSqueeze ? a.squeeze : a.stretch;
+    const auto& mb = s.mode == CageMode::kSqueeze ? b.squeeze : b.stretch;
+    ASSERT_TRUE(ma.caged) << "set " << s.id;
+    EXPECT_EQ(*ma.solution_set, s.id);
+    EXPECT_NEAR(*ma.critical_value, s.critical_value, 1e-12);
+    ASSERT_TRUE(mb.caged);
+    EXPECT_EQ(*mb.solution_set, s.id);
+  }
+}
 
 }  // namespace
 }  // namespace caging
