@@ -4,12 +4,14 @@
 //   --benchmark_report_aggregates_only=true
 #include <sys/resource.h>
 
+#include <random>
 #include <string>
 #include <vector>
 
 #include <benchmark/benchmark.h>
 
 #include "caging/cages.h"
+#include "caging/error.h"
 #include "caging/loaders.h"
 
 namespace {
@@ -44,7 +46,42 @@ void two_finger(benchmark::State& state, const std::string& name, bool merge) {
   state.counters["peak_rss_MB"] = usage.ru_maxrss / 1024.0;
 }
 
+// Queries after the roadmaps are built: random placements with both fingers
+// in the free space near the object (both modes answered per query).
+void query(benchmark::State& state, const std::string& name) {
+  const caging::Object object = caging::load_object(std::string(CAGING_SOURCE_DIR) + "/scenes/objects/" + name);
+  const caging::TwoFingerCaging caging(object);
+  const int dim = object.dimension;
+  Eigen::VectorXd lo = Eigen::VectorXd::Constant(dim, 1e300), hi = -lo;
+  auto extend = [&](const Eigen::VectorXd& p) { lo = lo.cwiseMin(p), hi = hi.cwiseMax(p); };
+  for (const auto& poly : object.polygons)
+    for (const auto& p : poly) extend(p);
+  for (const auto& p : object.mesh.vertices) extend(p);
+  std::mt19937 rng(5);
+  std::vector<caging::Placement> placements;
+  while (placements.size() < 1000) {
+    caging::Placement p(2, Eigen::VectorXd(dim));
+    for (auto& x : p)
+      for (int i = 0; i < dim; ++i) x(i) = std::uniform_real_distribution<double>(lo(i), hi(i))(rng);
+    try {
+      (void)caging.query(p);
+      placements.push_back(p);
+    } catch (const caging::InputError&) {
+    }
+  }
+  std::size_t k = 0, caged = 0;
+  for (auto _ : state) {
+    const auto a = caging.query(placements[k++ % placements.size()]);
+    caged += a.squeeze.caged + a.stretch.caged;
+    benchmark::DoNotOptimize(caged);
+  }
+  state.counters["caged_fraction"] = static_cast<double>(caged) / static_cast<double>(state.iterations());
+}
+
 const bool registered = [] {
+  for (const char* name : {"maze.json", "crate.off"})
+    benchmark::RegisterBenchmark((std::string("query/") + name).c_str(), query, std::string(name))
+        ->Unit(benchmark::kMicrosecond);
   for (const auto& name : kObjects) {
     benchmark::RegisterBenchmark(("two_finger/merged/" + name).c_str(), two_finger, name, true)
         ->Unit(benchmark::kMillisecond);

@@ -13,6 +13,7 @@ add_library(caging_core
   src/polytope_distance.cpp
   src/bottleneck_graph.cpp
   src/two_finger.cpp
+  src/squeeze_roadmap.cpp
   src/result_json.cpp
   src/scene.cpp
 )
@@ -21,6 +22,6 @@ target_include_directories(caging_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/includ
 target_include_directories(caging_core SYSTEM PRIVATE ${TETGEN_INCLUDE_DIR})
 target_link_libraries(caging_core
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
-  PRIVATE CGAL::CGAL ${TETGEN_LIBRARY} caging_warnings)
+  PRIVATE CGAL::CGAL ${TETGEN_LIBRARY} TBB::tbb caging_warnings)
 target_compile_definitions(caging_core PRIVATE CGAL_DISABLE_ROUNDING_MATH_CHECK)
 set_target_properties(caging_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
