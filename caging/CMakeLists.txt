@@ -1,4 +1,5 @@
 # The core library: objects, decomposition, roadmaps, queries. No physics, no OMPL, no rendering.
+pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
 add_library(caging_core
   src/error.cpp
   src/object.cpp
@@ -14,14 +15,19 @@ add_library(caging_core
   src/bottleneck_graph.cpp
   src/two_finger.cpp
   src/squeeze_roadmap.cpp
+  src/workspace.cpp
+  src/n_finger_caging.cpp
   src/result_json.cpp
   src/scene.cpp
+  src/dispersion.cpp
+  src/convex_solver.cpp
+  src/ipopt_solver.cpp
 )
 add_library(caging::core ALIAS caging_core)
 target_include_directories(caging_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_include_directories(caging_core SYSTEM PRIVATE ${TETGEN_INCLUDE_DIR})
 target_link_libraries(caging_core
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
-  PRIVATE CGAL::CGAL ${TETGEN_LIBRARY} TBB::tbb caging_warnings)
+  PRIVATE CGAL::CGAL ${TETGEN_LIBRARY} TBB::tbb PkgConfig::IPOPT caging_warnings)
 target_compile_definitions(caging_core PRIVATE CGAL_DISABLE_ROUNDING_MATH_CHECK)
 set_target_properties(caging_core PROPERTIES POSITION_INDEPENDENT_CODE ON)

@@ -20,8 +20,12 @@ void add_cage_options(CLI::App& app, CageCommandOptions& o, bool object_required
   if (object_required) object->required();
   app.add_option("--mode", o.mode, "squeeze, stretch or both (default: the scene's, else both)")
       ->check(CLI::IsMember({"squeeze", "stretch", "both"}));
-  app.add_option("--fingers", o.fingers, "number of fingers (this version: 2)");
-  app.add_option("--dispersion", o.dispersion, "dispersion function (this version: distance)");
+  app.add_option("--fingers", o.fingers, "number of fingers, 2 to 8 (default: the scene's, else 2)");
+  app.add_option("--dispersion", o.dispersion,
+                 "distance (2 fingers), maxpair, adjmax, adj2, ring1 (default: distance for 2 fingers, else adj2)");
+  app.add_option("--constraint", o.constraints, "\"maxdist I J D\": fingers I and J at most D apart (always active)");
+  app.add_option("--threads", o.threads, "threads for the n-finger subproblems (the result does not depend on it)")
+      ->check(CLI::Range(1, 64));
   app.add_option("--box", o.box, "half-width of the workspace box in object radii (>= 3)")->capture_default_str();
   app.add_flag("--triangulation", o.triangulation,
                "squeeze on the triangulation itself instead of the merged convex cells");
@@ -36,14 +40,22 @@ Scene load_scene_for(const CageCommandOptions& o) {
     scene = load_scene(o.object);
   }
   if (o.fingers != 0) {
-    if (o.fingers != 2)
-      throw InputError("--fingers: only 2 fingers are supported by this version, got " + std::to_string(o.fingers));
+    if (o.fingers < 2 || o.fingers > 8)
+      throw InputError("--fingers: expected 2 to 8 fingers, got " + std::to_string(o.fingers));
+    if (o.fingers != scene.fingers && !scene.max_distances.empty())
+      throw InputError("--fingers: the scene's constraints are for " + std::to_string(scene.fingers) + " fingers");
+    if (o.fingers != scene.fingers && o.dispersion.empty() && scene.dispersion == "distance" && o.fingers > 2)
+      scene.dispersion = "adj2";
     scene.fingers = o.fingers;
   }
-  if (!o.dispersion.empty()) {
-    if (o.dispersion != "distance")
-      throw InputError("--dispersion: only 'distance' is supported by this version, got '" + o.dispersion + "'");
-    scene.dispersion = o.dispersion;
+  if (!o.dispersion.empty()) scene.dispersion = o.dispersion;
+  else if (scene.fingers > 2 && scene.dispersion == "distance") scene.dispersion = "adj2";
+  for (const auto& spec : o.constraints) {
+    try {
+      scene.max_distances.push_back(parse_constraint(spec, scene.fingers));
+    } catch (const InputError& e) {
+      throw InputError(std::string("--constraint: ") + e.what());
+    }
   }
   return scene;
 }
@@ -58,6 +70,40 @@ CageOptions cage_options_for(const CageCommandOptions& o, const Scene& scene) {
   options.decomposition.box_half_width = o.box;
   options.decomposition.merge_cells = !o.triangulation;
   return options;
+}
+
+CagingRun::CagingRun(const Scene& scene, const CageCommandOptions& o) {
+  const CageOptions options = cage_options_for(o, scene);
+  if (scene.fingers == 2 && scene.dispersion == "distance" && scene.max_distances.empty()) {
+    two_ = std::make_unique<TwoFingerCaging>(scene.object, options);
+    return;
+  }
+  if (!options.squeeze) {
+    throw InputError("--mode stretch: stretching is computed for two fingers with the distance and no constraints "
+                     "only in this version");
+  }
+  if (options.stretch) notes_.push_back("note: stretching is not computed for this setting (n-finger squeezing only)");
+  NFingerOptions n;
+  n.fingers = scene.fingers;
+  n.dispersion = scene.dispersion;
+  n.dispersion_params = scene.dispersion_params;
+  n.max_distances = scene.max_distances;
+  n.decomposition = options.decomposition;
+  n.threads = o.threads;
+  many_ = std::make_unique<NFingerCaging>(scene.object, n);
+  if (many_->numerical_failures() > 0)
+    notes_.push_back("warning: " + std::to_string(many_->numerical_failures()) +
+                     " subproblems could not be solved; their cells were left out (results may miss cages)");
+}
+
+const CageResult& CagingRun::result() const { return two_ ? two_->result() : many_->result(); }
+
+TwoFingerCaging::QueryAnswer CagingRun::query(const Placement& placement) const {
+  if (two_) return two_->query(placement);
+  TwoFingerCaging::QueryAnswer a;
+  a.squeeze = many_->query(placement);
+  a.stretch.dispersion = a.squeeze.dispersion;
+  return a;
 }
 
 Placement parse_placement(const std::string& text, int dimension, int fingers) {
@@ -148,7 +194,9 @@ std::string point_text(const Eigen::VectorXd& x) {
 std::string format_cage_table(const Scene& scene, const CageResult& r) {
   std::ostringstream out;
   out << "object: " << scene.object_path << " (" << r.dimension << "D, " << scene.object.vertex_count()
-      << " vertices), " << r.fingers << " fingers, dispersion " << scene.dispersion << "\n";
+      << " vertices), " << r.fingers << " fingers, dispersion " << r.dispersion << "\n";
+  for (const auto& c : scene.max_distances)
+    out << "constraint: |x" << c.i + 1 << " - x" << c.j + 1 << "| <= " << fmt(c.distance) << " (always active)\n";
   out << "workspace: " << r.stats.workspace_cells << " convex cells, " << r.stats.workspace_cells_fine
       << " simplices; " << r.stats.configuration_cells << " configuration cells, " << r.stats.roadmap_vertices
       << " stretching roadmap vertices; " << r.stats.subproblems << " subproblems; " << fmt(r.stats.seconds * 1e3)

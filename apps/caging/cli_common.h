@@ -4,6 +4,7 @@
 #include <CLI/CLI.hpp>
 
 #include "caging/cages.h"
+#include "caging/n_finger_caging.h"
 #include "caging/scene.h"
 
 namespace caging::cli {
@@ -16,6 +17,26 @@ struct CageCommandOptions {
   std::string dispersion;   ///< empty: the scene's
   double box = 4.0;         ///< box half-width in object radii
   bool triangulation = false;
+  std::vector<std::string> constraints;  ///< --constraint specs, appended to the scene's
+  int threads = 1;
+};
+
+/// The caging computation a scene asks for: the two-finger roadmaps (distance,
+/// both modes) or the n-finger squeezing roadmap (any other dispersion or
+/// finger count, or with constraints).
+class CagingRun {
+ public:
+  CagingRun(const Scene& scene, const CageCommandOptions& options);
+  [[nodiscard]] const CageResult& result() const;
+  /// Squeeze and stretch answers; stretch is never caged for the n-finger roadmap.
+  [[nodiscard]] TwoFingerCaging::QueryAnswer query(const Placement& placement) const;
+  /// Lines to tell the user (for example that stretching was not computed).
+  [[nodiscard]] const std::vector<std::string>& notes() const { return notes_; }
+
+ private:
+  std::unique_ptr<TwoFingerCaging> two_;
+  std::unique_ptr<NFingerCaging> many_;
+  std::vector<std::string> notes_;
 };
 
 /// Adds OBJECT, --mode, --fingers, --dispersion, --box, --triangulation to a subcommand.

@@ -20,7 +20,8 @@ Command add_cages_command(CLI::App& root) {
   app->add_flag("--timing", state->timing, "include wall-clock seconds in the JSON (makes it differ between runs)");
   return {app, [state]() {
             const Scene scene = load_scene_for(state->options);
-            const TwoFingerCaging caging(scene.object, cage_options_for(state->options, scene));
+            const CagingRun caging(scene, state->options);
+            for (const auto& note : caging.notes()) std::cerr << note << "\n";
             std::cout << format_cage_table(scene, caging.result());
             if (!state->json.empty())
               write_file_atomically(state->json,

@@ -44,7 +44,8 @@ Command add_query_command(CLI::App& root) {
             std::vector<Placement> placements =
                 state->placement.empty() ? read_placements(state->placements, dim, scene.fingers)
                                          : std::vector<Placement>{parse_placement(state->placement, dim, scene.fingers)};
-            const TwoFingerCaging caging(scene.object, cage_options_for(state->options, scene));
+            const CagingRun caging(scene, state->options);
+            for (const auto& note : caging.notes()) std::cerr << note << "\n";
             Json answers = Json::array();
             for (std::size_t k = 0; k < placements.size(); ++k) {
               TwoFingerCaging::QueryAnswer a;

@@ -45,7 +45,7 @@ Json cages_to_json(const CageResult& result, const std::string& object, bool wit
   j["object"] = object;
   j["dimension"] = result.dimension;
   j["fingers"] = result.fingers;
-  j["dispersion"] = "distance";
+  j["dispersion"] = result.dispersion;
   Json sets = Json::array();
   for (const auto& s : result.solution_sets) {
     Json e;
@@ -65,6 +65,7 @@ Json cages_to_json(const CageResult& result, const std::string& object, bool wit
   stats["configuration_cells"] = result.stats.configuration_cells;
   stats["stretch_roadmap_vertices"] = result.stats.roadmap_vertices;
   stats["subproblems"] = result.stats.subproblems;
+  stats["numerical_failures"] = result.stats.numerical_failures;
   if (with_timing) stats["seconds"] = result.stats.seconds;
   j["stats"] = stats;
   return j;

@@ -1,5 +1,8 @@
 #include "caging/scene.h"
 
+#include <cmath>
+#include <cstdint>
+#include <limits>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -40,6 +43,11 @@ Scene load_scene(const std::string& path) {
     return scene;
   }
   const auto j = nlohmann::json::parse(read_text(path));
+  struct Pending {
+    std::string spec;
+    std::string where;
+  };
+  std::vector<Pending> pending_constraints;  // checked once the finger count is known
   for (auto it = j.begin(); it != j.end(); ++it) {
     const std::string& key = it.key();
     const auto& v = it.value();
@@ -49,32 +57,122 @@ Scene load_scene(const std::string& path) {
       const auto base = std::filesystem::path(path).parent_path();
       scene.object_path = (base / v.get<std::string>()).lexically_normal().string();
     } else if (key == "fingers") {
-      if (!v.is_number_integer()) throw_input_error(path, "key 'fingers': expected an integer");
-      scene.fingers = v.get<int>();
-      if (scene.fingers != 2)
-        throw_input_error(path, "key 'fingers': only 2 fingers are supported by this version, got " +
-                                    std::to_string(scene.fingers));
+      // Compare as 64-bit values: get<int>() would wrap 4294967298 to 2.
+      if (!v.is_number_integer() || v.get<std::int64_t>() < 2 || v.get<std::int64_t>() > 8 ||
+          (v.is_number_unsigned() && v.get<std::uint64_t>() > 8))
+        throw_input_error(path, "key 'fingers': expected an integer from 2 to 8, got " + v.dump());
+      scene.fingers = static_cast<int>(v.get<std::int64_t>());
     } else if (key == "mode") {
       if (!v.is_string() || (v != "squeeze" && v != "stretch" && v != "both"))
         throw_input_error(path, "key 'mode': expected \"squeeze\", \"stretch\" or \"both\"");
       scene.mode = v.get<std::string>();
     } else if (key == "dispersion") {
-      if (!v.is_object() || !v.contains("name") || v.size() != 1 || v["name"] != "distance")
-        throw_input_error(path, "key 'dispersion': only {\"name\": \"distance\"} is supported by this version");
+      if (!v.is_object() || !v.contains("name") || !v["name"].is_string())
+        throw_input_error(path, "key 'dispersion': expected {\"name\": ...}");
+      for (auto d = v.begin(); d != v.end(); ++d) {
+        if (d.key() == "name") {
+          scene.dispersion = d.value().get<std::string>();
+        } else if (d.key() == "p") {
+          if (d.value().is_string() && d.value() == "inf") scene.dispersion_params.p = std::numeric_limits<double>::infinity();
+          else if (d.value().is_number()) scene.dispersion_params.p = d.value().get<double>();
+          else throw_input_error(path, "key 'dispersion.p': expected 1, 2 or \"inf\"");
+        } else if (d.key() == "edges") {
+          if (!d.value().is_array()) throw_input_error(path, "key 'dispersion.edges': expected [[i, j, weight], ...]");
+          for (std::size_t k = 0; k < d.value().size(); ++k) {
+            const auto& e = d.value()[k];
+            if (!e.is_array() || e.size() != 3 || !e[0].is_number_integer() || !e[1].is_number_integer() ||
+                !e[2].is_number())
+              throw_input_error(path, "key 'dispersion.edges' entry " + std::to_string(k) +
+                                          ": expected [i, j, weight] with fingers numbered from 1");
+            scene.dispersion_params.edges.push_back(
+                {static_cast<int>(e[0].get<std::int64_t>()) - 1, static_cast<int>(e[1].get<std::int64_t>()) - 1,
+                 e[2].get<double>()});
+          }
+        } else {
+          throw_input_error(path, "key 'dispersion': unknown key '" + d.key() + "'");
+        }
+      }
+    } else if (key == "constraints") {
+      if (!v.is_array()) throw_input_error(path, "key 'constraints': expected a list");
+      for (std::size_t k = 0; k < v.size(); ++k) {
+        const auto& c = v[k];
+        const std::string where = "constraint " + std::to_string(k);
+        if (!c.is_object()) throw_input_error(path, where + ": expected an object");
+        for (auto f = c.begin(); f != c.end(); ++f)
+          if (f.key() != "type" && f.key() != "fingers" && f.key() != "value" && f.key() != "active" &&
+              f.key() != "pieces")
+            throw_input_error(path, where + ": unknown key '" + f.key() + "'");
+        if (!c.contains("type") || !c["type"].is_string()) throw_input_error(path, where + ": missing \"type\"");
+        if (!c.contains("fingers") || !c["fingers"].is_array() || c["fingers"].size() != 2 ||
+            !c["fingers"][0].is_number_integer() || !c["fingers"][1].is_number_integer())
+          throw_input_error(path, where + ": \"fingers\" must be two finger numbers");
+        if (!c.contains("value") || !c["value"].is_number()) throw_input_error(path, where + ": missing \"value\"");
+        std::string spec = c["type"].get<std::string>() + " " + std::to_string(c["fingers"][0].get<std::int64_t>()) +
+                           " " + std::to_string(c["fingers"][1].get<std::int64_t>()) + " " + c["value"].dump();
+        if (c.contains("active")) {
+          if (c["active"] == "toggleable") spec += " toggleable";
+          else if (c["active"] != "always") throw_input_error(path, where + ": \"active\" must be \"always\" or \"toggleable\"");
+        }
+        pending_constraints.push_back({spec, where});
+      }
     } else if (key == "finger_radius") {
       if (!v.is_number() || v.get<double>() != 0.0)
         throw_input_error(path, "key 'finger_radius': only point fingers (0) are supported by this version");
-    } else if (key == "constraints") {
-      if (!v.is_array() || !v.empty())
-        throw_input_error(path, "key 'constraints': constraints are not supported by this version");
     } else if (key == "validation") {
       if (!v.is_object()) throw_input_error(path, "key 'validation': expected an object");
     } else {
       throw_input_error(path, "unknown key '" + key + "'");
     }
   }
+  for (const auto& c : pending_constraints) {
+    try {
+      scene.max_distances.push_back(parse_constraint(c.spec, scene.fingers));
+    } catch (const InputError& e) {
+      throw_input_error(path, c.where + ": " + e.what());
+    }
+  }
+  if (scene.object_path.empty()) throw_input_error(path, "missing key 'object'");
   scene.object = load_object(scene.object_path);
   return scene;
+}
+
+DistanceConstraint parse_constraint(const std::string& spec, int fingers) {
+  std::istringstream in(spec);
+  std::vector<std::string> words;
+  for (std::string w; in >> w;) words.push_back(w);
+  if (words.empty()) throw InputError("constraint '" + spec + "': empty");
+  if (words[0] == "mindist" || words[0] == "hinge" || words[0] == "between")
+    throw InputError("constraint '" + spec + "': non-convex constraints are not supported by this version");
+  if (words[0] != "maxdist") throw InputError("constraint '" + spec + "': unknown type '" + words[0] + "'");
+  if (words.size() == 5 && words[4] == "toggleable")
+    throw InputError("constraint '" + spec + "': toggleable constraints are not supported by this version");
+  if (words.size() != 4) throw InputError("constraint '" + spec + "': expected 'maxdist I J DISTANCE'");
+  auto finger = [&](const std::string& w) {
+    std::size_t used = 0;
+    long v = 0;
+    try {
+      v = std::stol(w, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used != w.size() || v < 1 || v > fingers)
+      throw InputError("constraint '" + spec + "': finger '" + w + "' is not a number from 1 to " +
+                       std::to_string(fingers));
+    return static_cast<int>(v) - 1;
+  };
+  DistanceConstraint c;
+  c.i = finger(words[1]);
+  c.j = finger(words[2]);
+  if (c.i == c.j) throw InputError("constraint '" + spec + "': the two fingers must differ");
+  std::size_t used = 0;
+  try {
+    c.distance = std::stod(words[3], &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used != words[3].size() || !std::isfinite(c.distance) || !(c.distance > 0.0))
+    throw InputError("constraint '" + spec + "': the distance must be a positive number");
+  return c;
 }
 
 }  // namespace caging

@@ -14,6 +14,7 @@
 #include "caging/error.h"
 #include "caging/normalization.h"
 #include "caging/polytope_distance.h"
+#include "caging/workspace.h"
 
 namespace caging {
 
@@ -405,18 +406,9 @@ std::unique_ptr<Engine<D>> build_engine(const Object& object, const CageOptions&
   auto e = std::make_unique<Engine<D>>();
   e->result.dimension = D;
   e->result.fingers = 2;
-  if constexpr (D == 2) {
-    e->normalization = normalization_2d(object);
-    std::vector<std::vector<Vec2>> polygons = object.polygons;
-    for (auto& polygon : polygons)
-      for (auto& p : polygon) p = e->normalization.to_normalized(p);
-    e->decomposition = decompose_2d(polygons, options.decomposition);
-  } else {
-    e->normalization = normalization_3d(object);
-    TriangleMesh mesh = object.mesh;
-    for (auto& p : mesh.vertices) p = e->normalization.to_normalized(p);
-    e->decomposition = decompose_3d(mesh, options.decomposition);
-  }
+  Workspace<D> workspace = make_workspace<D>(object, options.decomposition);
+  e->normalization = workspace.normalization;
+  e->decomposition = std::move(workspace.decomposition);
   if (options.squeeze) e->build_squeeze();
   if (options.stretch) e->build_stretch();
   if (options.squeeze) e->report(CageMode::kSqueeze);

@@ -42,6 +42,7 @@ struct CageStats {
   long configuration_cells = 0;  ///< squeezing configuration cells, up to swapping the fingers
   long roadmap_vertices = 0;     ///< stretching roadmap vertices (vertex pairs), up to swapping
   long subproblems = 0;          ///< minimizations solved (cells, facet intersections, edges)
+  long numerical_failures = 0;   ///< subproblems the solver could not decide (dropped, reported)
   double seconds = 0.0;          ///< wall time from the loaded object to the solution sets
 };
 
@@ -54,6 +55,7 @@ struct CageOptions {
 struct CageResult {
   int dimension = 2;
   int fingers = 2;
+  std::string dispersion = "distance";
   std::vector<SolutionSet> solution_sets;  ///< squeeze sets first, then stretch; each by decreasing quality
   CageStats stats;
 };

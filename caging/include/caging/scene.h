@@ -2,6 +2,8 @@
 #include <optional>
 #include <string>
 
+#include "caging/dispersion.h"
+#include "caging/n_finger_caging.h"
 #include "caging/object.h"
 
 namespace caging {
@@ -14,7 +16,14 @@ struct Scene {
   int fingers = 2;
   std::optional<std::string> mode;  ///< "squeeze", "stretch" or "both" when the scene says
   std::string dispersion = "distance";
+  DispersionParams dispersion_params;
+  std::vector<DistanceConstraint> max_distances;  ///< always-active maxdist constraints
 };
+
+/// Parses a command-line constraint, "maxdist I J D" (fingers numbered from 1).
+/// Throws InputError naming the problem (unknown type, bad numbers, and the
+/// kinds this version cannot honour yet: toggleable and non-convex ones).
+[[nodiscard]] DistanceConstraint parse_constraint(const std::string& spec, int fingers);
 
 /// True when the file is a scene (a JSON object with an "object" key).
 [[nodiscard]] bool is_scene_file(const std::string& path);

@@ -1,0 +1,57 @@
+#pragma once
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "caging/cages.h"
+#include "caging/dispersion.h"
+
+namespace caging {
+
+/// A convex dispersion constraint on two fingers: |x_i - x_j| <= distance
+/// (0-based fingers, the user's units). Always active: it holds while the
+/// fingers are placed, too (section 4.5).
+struct DistanceConstraint {
+  int i = 0;
+  int j = 1;
+  double distance = 0.0;
+};
+
+struct NFingerOptions {
+  int fingers = 3;
+  std::string dispersion = "adj2";
+  DispersionParams dispersion_params;
+  std::vector<DistanceConstraint> max_distances;
+  DecompositionOptions decomposition;
+  /// Threads for the subproblems; the result does not depend on it.
+  int threads = 1;
+};
+
+/// n-finger squeezing caging by dispersion control (chapter IV): every
+/// solution set with its maximal dispersion, representative, quality and the
+/// workspace region of each finger; and queries. Immutable after construction.
+class NFingerCaging {
+ public:
+  /// Throws InputError on bad options (fingers, dispersion, constraints).
+  NFingerCaging(const Object& object, const NFingerOptions& options);
+  ~NFingerCaging();
+  NFingerCaging(NFingerCaging&&) noexcept;
+  NFingerCaging& operator=(NFingerCaging&&) noexcept;
+
+  /// Solution sets (all squeezing), numbers in the user's units (the
+  /// dispersion's: squared lengths for adj2).
+  [[nodiscard]] const CageResult& result() const;
+
+  /// Squeezing answer for a placement of n fingers (user frame). Throws
+  /// InputError for a wrong size or a finger inside the object.
+  [[nodiscard]] TwoFingerCaging::ModeAnswer query(const Placement& placement) const;
+
+  /// Subproblems the solver could not decide (their cells were dropped).
+  [[nodiscard]] long numerical_failures() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace caging

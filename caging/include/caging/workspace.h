@@ -1,0 +1,20 @@
+#pragma once
+#include "caging/decomposition.h"
+#include "caging/normalization.h"
+#include "caging/object.h"
+
+namespace caging {
+
+/// An object's free workspace in the normalized frame: the similarity that
+/// maps the user's frame there, and the decomposition of box minus object.
+template <int D>
+struct Workspace {
+  Normalization<D> normalization;
+  Decomposition<D> decomposition;
+};
+
+/// Normalizes the object (D must equal object.dimension) and decomposes its free workspace.
+template <int D>
+[[nodiscard]] Workspace<D> make_workspace(const Object& object, const DecompositionOptions& options);
+
+}  // namespace caging

@@ -1,0 +1,247 @@
+#include "caging/n_finger_caging.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <numeric>
+
+#include "caging/convex_solver.h"
+#include "caging/error.h"
+#include "caging/squeeze_roadmap.h"
+#include "caging/workspace.h"
+
+namespace caging {
+namespace {
+
+constexpr double kTolerance = 1e-9;  // normalized units, as in the two-finger roadmaps
+
+template <int D>
+HPolytope cell_polytope(const CellComplex<D>& cx, int cell) {
+  const auto& c = cx.cells[cell];
+  HPolytope p;
+  p.A.resize(static_cast<Eigen::Index>(c.normals.size()), D);
+  p.b.resize(static_cast<Eigen::Index>(c.normals.size()));
+  for (std::size_t k = 0; k < c.normals.size(); ++k) {
+    p.A.row(static_cast<Eigen::Index>(k)) = c.normals[k].transpose();
+    p.b(static_cast<Eigen::Index>(k)) = c.offsets[k];
+  }
+  return p;
+}
+
+// A shared facet is the intersection of its two cells: both H-representations
+// stacked (the solver turns the opposite rows into one equality).
+template <int D>
+HPolytope facet_polytope(const CellComplex<D>& cx, int facet) {
+  const auto& f = cx.facets[facet];
+  const HPolytope a = cell_polytope(cx, f.cells[0]), b = cell_polytope(cx, f.cells[1]);
+  HPolytope p;
+  p.A.resize(a.A.rows() + b.A.rows(), D);
+  p.b.resize(a.b.size() + b.b.size());
+  p.A << a.A, b.A;
+  p.b << a.b, b.b;
+  return p;
+}
+
+// Permutations of the dispersion that also map the constraint set onto itself.
+std::vector<std::vector<int>> problem_symmetries(const Dispersion& dispersion,
+                                                 const std::vector<DistanceConstraint>& constraints) {
+  auto normalized = [](std::vector<std::tuple<int, int, double>> v) {
+    for (auto& [i, j, d] : v)
+      if (i > j) std::swap(i, j);
+    std::sort(v.begin(), v.end());
+    return v;
+  };
+  std::vector<std::tuple<int, int, double>> base;
+  for (const auto& c : constraints) base.emplace_back(c.i, c.j, c.distance);
+  base = normalized(base);
+  std::vector<std::vector<int>> out;
+  for (const auto& p : dispersion.symmetries()) {
+    // Y.col(k) = X.col(p[k]): constraint (a, b) on Y is (p[a], p[b]) on X.
+    std::vector<std::tuple<int, int, double>> mapped;
+    for (const auto& c : constraints) mapped.emplace_back(p[c.i], p[c.j], c.distance);
+    if (normalized(mapped) == base) out.push_back(p);
+  }
+  return out;
+}
+
+}  // namespace
+
+template <int D>
+struct NFingerEngine {
+  Workspace<D> workspace;
+  std::unique_ptr<Dispersion> dispersion;
+  std::unique_ptr<ConvexSolver> solver;
+  std::vector<MaxDistanceConstraint> max_distances;  // normalized units
+  std::vector<HPolytope> cell_polytopes;
+  std::vector<HPolytope> facet_polytopes;
+  std::unique_ptr<SqueezeRoadmap<D>> roadmap;
+  std::vector<int> set_id;  // roadmap set -> SolutionSet::id
+  double value_scale = 1.0;  // normalized dispersion -> user units
+  CageResult result;
+
+  SubproblemResult minimize(const std::vector<FingerRegion>& regions, bool /*want_point*/) const {
+    ConfigurationCell cell;
+    for (const auto& r : regions) cell.fingers.push_back(r.facet < 0 ? cell_polytopes[r.cell] : facet_polytopes[r.facet]);
+    cell.max_distances = max_distances;
+    const SolveResult s = solver->solve(cell);
+    SubproblemResult out;
+    if (s.status == SolveStatus::kInfeasible) {
+      out.status = SubproblemResult::Status::kInfeasible;
+      return out;
+    }
+    if (s.status != SolveStatus::kOptimal) {
+      out.status = SubproblemResult::Status::kNumericalFailure;
+      return out;
+    }
+    out.value = s.value;
+    for (Eigen::Index k = 0; k < s.placement.cols(); ++k) out.minimizer.push_back(s.placement.col(k));
+    return out;
+  }
+};
+
+struct NFingerCaging::Impl {
+  std::unique_ptr<NFingerEngine<2>> e2;
+  std::unique_ptr<NFingerEngine<3>> e3;
+};
+
+namespace {
+
+template <int D>
+std::unique_ptr<NFingerEngine<D>> build(const Object& object, const NFingerOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  auto e = std::make_unique<NFingerEngine<D>>();
+  const int n = options.fingers;
+  e->dispersion = make_dispersion(options.dispersion, n, options.dispersion_params);
+  for (const auto& c : options.max_distances) {
+    if (c.i < 0 || c.j < 0 || c.i >= n || c.j >= n || c.i == c.j)
+      throw InputError("constraint maxdist " + std::to_string(c.i + 1) + " " + std::to_string(c.j + 1) +
+                       ": fingers must be two different numbers from 1 to " + std::to_string(n));
+    if (!(c.distance > 0.0) || !std::isfinite(c.distance))
+      throw InputError("constraint maxdist " + std::to_string(c.i + 1) + " " + std::to_string(c.j + 1) +
+                       ": the distance must be a positive finite number");
+  }
+  e->workspace = make_workspace<D>(object, options.decomposition);
+  const double scale = e->workspace.normalization.scale;
+  e->value_scale = std::pow(scale, e->dispersion->scaling_degree());
+  for (const auto& c : options.max_distances) e->max_distances.push_back({c.i, c.j, c.distance / scale});
+  e->solver = std::make_unique<ConvexSolver>(*e->dispersion, D);
+  const CellComplex<D>& cx = e->workspace.decomposition.coarse;
+  for (int c = 0; c < static_cast<int>(cx.cells.size()); ++c) e->cell_polytopes.push_back(cell_polytope(cx, c));
+  for (int f = 0; f < static_cast<int>(cx.facets.size()); ++f) e->facet_polytopes.push_back(facet_polytope(cx, f));
+
+  SqueezeProblem<D> problem;
+  problem.fingers = n;
+  problem.symmetries = problem_symmetries(*e->dispersion, options.max_distances);
+  const NFingerEngine<D>* engine = e.get();
+  problem.minimize = [engine](const std::vector<FingerRegion>& r, bool want) { return engine->minimize(r, want); };
+  e->roadmap = std::make_unique<SqueezeRoadmap<D>>(cx, std::move(problem), kTolerance, options.threads);
+
+  const auto& roadmap = *e->roadmap;
+  struct Entry {
+    SolutionSet set;
+    int node;
+  };
+  std::vector<Entry> entries;
+  for (const auto& s : roadmap.sets()) {
+    SolutionSet out;
+    out.mode = CageMode::kSqueeze;
+    out.critical_value = s.critical * e->value_scale;
+    out.representative_dispersion = roadmap.value(s.representative) * e->value_scale;
+    out.quality = out.critical_value - out.representative_dispersion;
+    for (const auto& x : roadmap.minimizer(s.representative))
+      out.representative.push_back(e->workspace.normalization.to_user(Eigen::Matrix<double, D, 1>(x)));
+    out.finger_cells = roadmap.finger_regions(s.representative);
+    entries.push_back({std::move(out), s.representative});
+  }
+  std::vector<int> order(entries.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::sort(order.begin(), order.end(), [&](int i, int j) {
+    const auto& x = entries[i].set;
+    const auto& y = entries[j].set;
+    if (x.quality != y.quality) return x.quality > y.quality;
+    if (x.critical_value != y.critical_value) return x.critical_value > y.critical_value;
+    return entries[i].node < entries[j].node;
+  });
+  e->set_id.assign(entries.size(), -1);
+  for (int k : order) {
+    SolutionSet s = entries[k].set;
+    s.id = static_cast<int>(e->result.solution_sets.size());
+    e->set_id[k] = s.id;
+    e->result.solution_sets.push_back(std::move(s));
+  }
+  e->result.dimension = D;
+  e->result.fingers = n;
+  e->result.dispersion = e->dispersion->name();
+  e->result.stats.workspace_cells = static_cast<int>(cx.cells.size());
+  e->result.stats.workspace_cells_fine = static_cast<int>(e->workspace.decomposition.fine.cells.size());
+  e->result.stats.configuration_cells = roadmap.stats().configuration_cells;
+  e->result.stats.subproblems = roadmap.stats().subproblems;
+  e->result.stats.numerical_failures = roadmap.stats().numerical_failures;
+  e->result.stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return e;
+}
+
+template <int D>
+TwoFingerCaging::ModeAnswer query_engine(const NFingerEngine<D>& e, const Placement& placement) {
+  const int n = e.dispersion->fingers();
+  if (static_cast<int>(placement.size()) != n)
+    throw InputError("placement: " + std::to_string(placement.size()) + " fingers given, expected " +
+                     std::to_string(n));
+  const auto& norm = e.workspace.normalization;
+  const auto& d = e.workspace.decomposition;
+  Eigen::MatrixXd x(D, n);
+  typename SqueezeRoadmap<D>::Key cells(n);
+  bool in_box = true;
+  for (int i = 0; i < n; ++i) {
+    if (placement[i].size() != D)
+      throw InputError("placement: finger " + std::to_string(i + 1) + " has " + std::to_string(placement[i].size()) +
+                       " coordinates, expected " + std::to_string(D));
+    if (!placement[i].allFinite())
+      throw InputError("placement: finger " + std::to_string(i + 1) + " has a coordinate that is not finite");
+    const Eigen::Matrix<double, D, 1> p = norm.to_normalized(Eigen::Matrix<double, D, 1>(placement[i]));
+    x.col(i) = p;
+    if (p.cwiseAbs().maxCoeff() > d.box_half_width) {
+      in_box = false;
+      continue;
+    }
+    if (d.fine.locate(p, 1e-12) < 0)
+      throw InputError("placement: finger " + std::to_string(i + 1) + " is inside the object");
+    cells[i] = d.coarse.locate(p, 1e-12);
+  }
+  TwoFingerCaging::ModeAnswer answer;
+  const double delta = e.dispersion->value(x);
+  answer.dispersion = delta * e.value_scale;
+  if (!in_box) return answer;
+  for (const auto& c : e.max_distances)
+    if ((x.col(c.i) - x.col(c.j)).norm() > c.distance) return answer;  // violates an always-active constraint
+  const int node = e.roadmap->node_of(cells);
+  if (node < 0) return answer;
+  const int set = e.roadmap->set_of(node);
+  const double critical = e.roadmap->critical(node);
+  if (set >= 0 && delta < critical - kTolerance) {
+    answer.caged = true;
+    answer.critical_value = critical * e.value_scale;
+    answer.solution_set = e.set_id[set];
+  }
+  return answer;
+}
+
+}  // namespace
+
+NFingerCaging::NFingerCaging(const Object& object, const NFingerOptions& options) : impl_(std::make_unique<Impl>()) {
+  if (object.dimension == 2) impl_->e2 = build<2>(object, options);
+  else impl_->e3 = build<3>(object, options);
+}
+NFingerCaging::~NFingerCaging() = default;
+NFingerCaging::NFingerCaging(NFingerCaging&&) noexcept = default;
+NFingerCaging& NFingerCaging::operator=(NFingerCaging&&) noexcept = default;
+
+const CageResult& NFingerCaging::result() const { return impl_->e2 ? impl_->e2->result : impl_->e3->result; }
+
+TwoFingerCaging::ModeAnswer NFingerCaging::query(const Placement& placement) const {
+  return impl_->e2 ? query_engine(*impl_->e2, placement) : query_engine(*impl_->e3, placement);
+}
+
+long NFingerCaging::numerical_failures() const { return result().stats.numerical_failures; }
+
+}  // namespace caging

@@ -1,0 +1,29 @@
+#include "caging/workspace.h"
+
+#include <stdexcept>
+
+namespace caging {
+
+template <int D>
+Workspace<D> make_workspace(const Object& object, const DecompositionOptions& options) {
+  if (object.dimension != D) throw std::invalid_argument("make_workspace: dimension mismatch");
+  Workspace<D> w;
+  if constexpr (D == 2) {
+    w.normalization = normalization_2d(object);
+    std::vector<std::vector<Vec2>> polygons = object.polygons;
+    for (auto& polygon : polygons)
+      for (auto& p : polygon) p = w.normalization.to_normalized(p);
+    w.decomposition = decompose_2d(polygons, options);
+  } else {
+    w.normalization = normalization_3d(object);
+    TriangleMesh mesh = object.mesh;
+    for (auto& p : mesh.vertices) p = w.normalization.to_normalized(p);
+    w.decomposition = decompose_3d(mesh, options);
+  }
+  return w;
+}
+
+template Workspace<2> make_workspace<2>(const Object&, const DecompositionOptions&);
+template Workspace<3> make_workspace<3>(const Object&, const DecompositionOptions&);
+
+}  // namespace caging
