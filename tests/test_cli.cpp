@@ -89,6 +89,28 @@ TEST(Cli, CagesTableAndJson) {
   EXPECT_EQ(slurp(json), slurp(json2));
 }
 
+TEST(Cli, ThreeFingersWithAConstraint) {
+  const auto object = write("c3.json", kCShape);
+  const auto json = (scratch() / "c3_result.json").string();
+  const CliRun r = run("cages " + object + " --fingers 3 --constraint \"maxdist 1 2 1.5\" --threads 2 --json " + json);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("constraint: |x1 - x2| <= 1.5"), std::string::npos) << r.out;
+  const auto j = nlohmann::json::parse(slurp(json));
+  EXPECT_EQ(j["fingers"], 3);
+  EXPECT_EQ(j["dispersion"], "adj2");
+  ASSERT_FALSE(j["solution_sets"].empty());
+  for (const auto& s : j["solution_sets"]) {
+    ASSERT_EQ(s["representative"].size(), 3u);
+    const double dx = s["representative"][0][0].get<double>() - s["representative"][1][0].get<double>();
+    const double dy = s["representative"][0][1].get<double>() - s["representative"][1][1].get<double>();
+    EXPECT_LE(std::hypot(dx, dy), 1.5 + 1e-7);
+  }
+  // One thread or two: the same bytes.
+  const auto json1 = (scratch() / "c3_result1.json").string();
+  ASSERT_EQ(run("cages " + object + " --fingers 3 --constraint \"maxdist 1 2 1.5\" --threads 1 --json " + json1).code, 0);
+  EXPECT_EQ(slurp(json), slurp(json1));
+}
+
 TEST(Cli, ModeSelection) {
   const auto object = write("c_mode.json", kCShape);
   const CliRun r = run("cages " + object + " --mode stretch");
@@ -144,7 +166,10 @@ TEST(Cli, BadInputExitsTwoWithOneLine) {
       {"query " + object + " --placement 1,2,x,3", "value 3 ('x') is not a number"},
       {"query " + object, "give --placement or --placements"},
       {"cages " + (scratch() / "missing.json").string(), "missing.json"},
-      {"cages " + object + " --fingers 3", "only 2 fingers"},
+      {"cages " + object + " --fingers 9", "expected 2 to 8 fingers"},
+      {"cages " + object + " --fingers 3 --dispersion nonsense", "nonsense"},
+      {"cages " + object + " --fingers 3 --constraint \"maxdist 1 4 1.0\"", "finger '4'"},
+      {"cages " + object + " --fingers 3 --mode stretch", "stretching"},
       {"cages " + object + " --box 1", "--box"},
       {"cages " + object + " --no-such-option", "no-such-option"},
   };

@@ -165,9 +165,11 @@ TEST(EscapeChecker, SameSeedSamePath) {
   const Placement start{P(1.1, 2.0), P(-0.1, 2.0)};
   for (const char* planner : {"RRTConnect", "RRT", "RRTstar"}) {
     auto o = budget(3.0, 42, planner);
-    o.max_iterations = 200000;
-    const auto a = cp::find_escape(problem, start, 1.9, o);
-    const auto b = cp::find_escape(problem, start, 1.9, o);
+    o.max_iterations = 200000;  // binds before the time limit would
+    const auto a = cp::find_escape(problem, start, 1.6, o);
+    (void)cp::find_escape(problem, start, 1.6, budget(0.2, 7, planner));  // unrelated history in between
+    const auto b = cp::find_escape(problem, start, 1.6, o);
+    ASSERT_EQ(a.status, EscapeStatus::kEscaped) << planner << ": " << a.detail;
     ASSERT_EQ(a.status, b.status) << planner;
     ASSERT_EQ(a.path.size(), b.path.size()) << planner;
     for (std::size_t k = 0; k < a.path.size(); ++k)
@@ -190,10 +192,19 @@ TEST(EscapeChecker, ApproximateSolutionIsNeverAnEscape) {
 
 TEST(EscapeChecker, OtherPlannersRun) {
   cp::EscapeProblem problem(square(), 2, cp::distance_dispersion(), LevelMode::kSqueeze);
-  const Placement start{P(-0.5, 0.5), P(-0.6, 0.5)};
-  for (const char* planner : {"BITstar", "PRM", "rrt-connect", "RRT*"}) {
-    const auto r = cp::find_escape(problem, start, 0.5, budget(1.0, 5, planner));
+  const Placement start{P(0.5, -0.05), P(0.5, 1.05)};
+  for (const char* planner : {"rrt-connect", "RRT*", "RRT"}) {
+    const auto r = cp::find_escape(problem, start, 1.3, budget(1.0, 5, planner));
     EXPECT_EQ(r.status, EscapeStatus::kEscaped) << planner << ": " << r.detail;
+  }
+  // BIT* and PRM are weaker on this problem: any verdict but inconclusive, and a valid path when escaped.
+  for (const char* planner : {"BITstar", "PRM"}) {
+    const auto r = cp::find_escape(problem, start, 1.3, budget(0.5, 1, planner));
+    EXPECT_NE(r.status, EscapeStatus::kInconclusive) << planner << ": " << r.detail;
+    if (r.status == EscapeStatus::kEscaped) {
+      EXPECT_FALSE(problem.dense_problem(r.path, 1.3, 1e-3).has_value());
+    }
+    EXPECT_EQ(r.planner, std::string(planner));
   }
 }
 

@@ -145,7 +145,7 @@ std::vector<Placement> read_placements(const std::string& path, int dimension, i
   nlohmann::json j;
   try {
     j = nlohmann::json::parse(text.str());
-  } catch (const nlohmann::json::parse_error& e) {
+  } catch (const nlohmann::json::exception& e) {  // syntax errors, and numbers that overflow a double
     throw_input_error(path, std::string("malformed JSON: ") + e.what());
   }
   if (!j.is_array()) throw_input_error(path, "expected a JSON array of placements");
@@ -185,8 +185,12 @@ std::string fmt(double v) {
 
 std::string point_text(const Eigen::VectorXd& x) {
   std::string s = "(";
-  for (int i = 0; i < x.size(); ++i) s += (i ? ", " : "") + fmt(x(i));
-  return s + ")";
+  for (int i = 0; i < x.size(); ++i) {
+    if (i) s += ", ";
+    s += fmt(x(i));
+  }
+  s += ')';
+  return s;
 }
 
 }  // namespace
@@ -211,7 +215,10 @@ std::string format_cage_table(const Scene& scene, const CageResult& r) {
   out << line;
   for (const auto& s : r.solution_sets) {
     std::string rep;
-    for (std::size_t f = 0; f < s.representative.size(); ++f) rep += (f ? " " : "") + point_text(s.representative[f]);
+    for (std::size_t f = 0; f < s.representative.size(); ++f) {
+      if (f) rep += ' ';
+      rep += point_text(s.representative[f]);
+    }
     std::snprintf(line, sizeof line, "%4d  %-8s %12s %12s %12s  ", s.id, to_string(s.mode),
                   fmt(s.critical_value).c_str(), fmt(s.representative_dispersion).c_str(), fmt(s.quality).c_str());
     out << line << rep << "\n";

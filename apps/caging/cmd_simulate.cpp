@@ -62,9 +62,13 @@ Json engine_json(const val::EngineResult& r, const val::ProtocolOptions& o) {
          {"exceed", o.exceed},
          {"seed", o.seed},
          {"max_penetration", r.max_penetration},
+         {"engine_max_depth", r.engine_max_depth},
          {"contacts_per_step", r.contacts_per_step},
          {"contact_fraction", r.contact_fraction},
          {"trials_per_second", r.trials_per_second}};
+  int paths = 0;
+  for (const auto& t : r.per_trial) paths += t.control_path;
+  if (o.exceed) j["control_paths_found"] = paths;
   Json failures = Json::array();
   for (const auto& t : r.per_trial)
     if (t.invalid) failures.push_back(Json{{"trial", t.trial}, {"seed", t.seed}, {"failure", t.failure}});

@@ -66,9 +66,10 @@ void add_group(Stacked& s, std::vector<VectorXd>& rows, std::vector<double>& off
       break;
     }
   }
-  int k = s.A.rows();
+  int k = static_cast<int>(s.A.rows());
   int keep = 0;
   for (int p = 0; p < m; ++p) keep += used[p] ? 0 : 1;
+  if (keep == 0) return;
   s.A.conservativeResize(k + keep, s.nv);
   s.b.conservativeResize(k + keep);
   for (int p = 0; p < m; ++p) {
@@ -541,6 +542,27 @@ PrimalResult primal_active_set(const MatrixXd& H, const Stacked& s, VectorXd& x,
   return pr;
 }
 
+// KKT check of x for the true Hessian with the given active rows: multipliers
+// by the normal equations, stationarity residual and signs checked.
+bool kkt_holds(const MatrixXd& H, const Stacked& s, const VectorXd& x, const std::vector<int>& active) {
+  const int p = static_cast<int>(s.E.rows());
+  const int k = p + static_cast<int>(active.size());
+  const VectorXd g = H * x;
+  const double gs = 1.0 + g.lpNorm<Eigen::Infinity>();
+  if (k == 0) return g.lpNorm<Eigen::Infinity>() <= 1e-9 * gs;
+  MatrixXd M(k, s.nv);
+  if (p > 0) M.topRows(p) = s.E;
+  for (std::size_t j = 0; j < active.size(); ++j) M.row(p + static_cast<int>(j)) = s.A.row(active[j]);
+  const MatrixXd MMt = M * M.transpose();
+  Eigen::LLT<MatrixXd> llt(MMt);
+  if (llt.info() != Eigen::Success) return false;
+  const VectorXd lambda = -llt.solve(M * g);
+  if ((g + M.transpose() * lambda).lpNorm<Eigen::Infinity>() > 1e-10 * gs) return false;
+  for (int j = p; j < k; ++j)
+    if (lambda(j) < -1e-10 * gs) return false;
+  return true;
+}
+
 // ---------------------------------------------------------------------------
 // Primal barrier method (Newton, damped per self-concordance) for
 //   min 1/2 v^T P v + q^T v  s.t. G v <= h, cones |scale (x_i - x_j)| <= t,
@@ -974,7 +996,12 @@ SolveResult ConvexSolver::Impl::solve(const ConfigurationCell& cell) const {
   }
   if (quadratic) {
     VectorXd z = g.x;
-    PrimalResult pr = primal_active_set(H, s, z, g.active, settings.max_iterations);
+    PrimalResult pr;
+    if (kkt_holds(H, s, z, g.active)) {
+      pr.optimal = true;  // the dual method's point already satisfies the true KKT conditions
+    } else {
+      pr = primal_active_set(H, s, z, g.active, settings.max_iterations);
+    }
     r.iterations += pr.iterations;
     if (pr.optimal) {
       bool cones_ok = true;

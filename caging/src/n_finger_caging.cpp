@@ -7,6 +7,7 @@
 
 #include "caging/convex_solver.h"
 #include "caging/error.h"
+#include "caging/polytope_distance.h"
 #include "caging/squeeze_roadmap.h"
 #include "caging/workspace.h"
 
@@ -79,7 +80,10 @@ struct NFingerEngine {
   double value_scale = 1.0;  // normalized dispersion -> user units
   CageResult result;
 
+  bool exact_distance = false;  // two fingers, the distance, no constraints: GJK is exact
+
   SubproblemResult minimize(const std::vector<FingerRegion>& regions, bool /*want_point*/) const {
+    if (exact_distance) return polytope_minimum(regions);
     ConfigurationCell cell;
     for (const auto& r : regions) cell.fingers.push_back(r.facet < 0 ? cell_polytopes[r.cell] : facet_polytopes[r.facet]);
     cell.max_distances = max_distances;
@@ -97,7 +101,35 @@ struct NFingerEngine {
     for (Eigen::Index k = 0; k < s.placement.cols(); ++k) out.minimizer.push_back(s.placement.col(k));
     return out;
   }
+
+  SubproblemResult polytope_minimum(const std::vector<FingerRegion>& regions) const;
 };
+
+template <int D>
+SubproblemResult polytope_minimum_of(const CellComplex<D>& cx, const std::vector<FingerRegion>& regions);
+
+template <int D>
+SubproblemResult NFingerEngine<D>::polytope_minimum(const std::vector<FingerRegion>& regions) const {
+  return polytope_minimum_of<D>(workspace.decomposition.coarse, regions);
+}
+
+template <int D>
+SubproblemResult polytope_minimum_of(const CellComplex<D>& cx, const std::vector<FingerRegion>& regions) {
+  std::vector<Eigen::Matrix<double, D, 1>> points[2];
+  for (int k = 0; k < 2; ++k) {
+    const auto& ids = regions[k].facet < 0 ? cx.cells[regions[k].cell].vertices : cx.facets[regions[k].facet].vertices;
+    for (int i : ids) points[k].push_back(cx.points[i]);
+  }
+  const auto d = polytope_distance<D>(points[0], points[1]);
+  SubproblemResult out;
+  if (!d.converged) {
+    out.status = SubproblemResult::Status::kNumericalFailure;
+    return out;
+  }
+  out.value = d.distance;
+  out.minimizer = {d.point_a, d.point_b};
+  return out;
+}
 
 struct NFingerCaging::Impl {
   std::unique_ptr<NFingerEngine<2>> e2;
@@ -125,6 +157,7 @@ std::unique_ptr<NFingerEngine<D>> build(const Object& object, const NFingerOptio
   e->value_scale = std::pow(scale, e->dispersion->scaling_degree());
   for (const auto& c : options.max_distances) e->max_distances.push_back({c.i, c.j, c.distance / scale});
   e->solver = std::make_unique<ConvexSolver>(*e->dispersion, D);
+  e->exact_distance = e->dispersion->name() == "distance" && options.max_distances.empty();
   const CellComplex<D>& cx = e->workspace.decomposition.coarse;
   for (int c = 0; c < static_cast<int>(cx.cells.size()); ++c) e->cell_polytopes.push_back(cell_polytope(cx, c));
   for (int f = 0; f < static_cast<int>(cx.facets.size()); ++f) e->facet_polytopes.push_back(facet_polytope(cx, f));
@@ -148,8 +181,11 @@ std::unique_ptr<NFingerEngine<D>> build(const Object& object, const NFingerOptio
     out.critical_value = s.critical * e->value_scale;
     out.representative_dispersion = roadmap.value(s.representative) * e->value_scale;
     out.quality = out.critical_value - out.representative_dispersion;
-    for (const auto& x : roadmap.minimizer(s.representative))
-      out.representative.push_back(e->workspace.normalization.to_user(Eigen::Matrix<double, D, 1>(x)));
+    for (const auto& x : roadmap.minimizer(s.representative)) {
+      Eigen::Matrix<double, D, 1> p;
+      for (int k = 0; k < D; ++k) p(k) = x(k);
+      out.representative.push_back(e->workspace.normalization.to_user(p));
+    }
     out.finger_cells = roadmap.finger_regions(s.representative);
     entries.push_back({std::move(out), s.representative});
   }
@@ -198,8 +234,10 @@ TwoFingerCaging::ModeAnswer query_engine(const NFingerEngine<D>& e, const Placem
                        " coordinates, expected " + std::to_string(D));
     if (!placement[i].allFinite())
       throw InputError("placement: finger " + std::to_string(i + 1) + " has a coordinate that is not finite");
-    const Eigen::Matrix<double, D, 1> p = norm.to_normalized(Eigen::Matrix<double, D, 1>(placement[i]));
-    x.col(i) = p;
+    Eigen::Matrix<double, D, 1> user;
+    for (int k = 0; k < D; ++k) user(k) = placement[i](k);
+    const Eigen::Matrix<double, D, 1> p = norm.to_normalized(user);
+    for (int k = 0; k < D; ++k) x(k, i) = p(k);
     if (p.cwiseAbs().maxCoeff() > d.box_half_width) {
       in_box = false;
       continue;

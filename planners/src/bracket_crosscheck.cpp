@@ -21,6 +21,8 @@ Bracket bracket_critical_value(const EscapeProblem& problem, const Placement& st
   EscapeOptions run = options.escape;
   auto attempt = [&](double level) {
     run.seed = options.escape.seed + static_cast<std::uint32_t>(out.steps);
+    // The first run (where an escape is expected) gets a larger budget.
+    run.time_limit = options.escape.time_limit * (out.steps == 0 ? 4.0 : 1.0);
     ++out.steps;
     return find_escape(problem, start, level, run);
   };

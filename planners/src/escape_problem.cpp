@@ -248,13 +248,4 @@ std::optional<std::string> EscapeProblem::dense_problem(const std::vector<Placem
   return std::nullopt;
 }
 
-void EscapeProblem::enlarge_box_to(const Placement& x) {
-  const double margin = 1e-6 * geometry_.circumradius();
-  for (const auto& p : x) {
-    if (p.size() != lower_.size() || !p.allFinite()) continue;
-    lower_ = lower_.cwiseMin(p - Eigen::VectorXd::Constant(p.size(), margin));
-    upper_ = upper_.cwiseMax(p + Eigen::VectorXd::Constant(p.size(), margin));
-  }
-}
-
 }  // namespace caging::planners

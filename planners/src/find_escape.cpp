@@ -7,6 +7,7 @@
 #include <cmath>
 #include <mutex>
 #include <cstdio>
+#include <limits>
 #include <cstdlib>
 #include <random>
 
@@ -205,8 +206,9 @@ class Motion : public ob::MotionValidator {
 
 class EscapeGoal : public ob::GoalSampleableRegion {
  public:
-  EscapeGoal(const ob::SpaceInformationPtr& si, std::shared_ptr<const RunContext> ctx, std::uint32_t seed)
-      : ob::GoalSampleableRegion(si), ctx_(std::move(ctx)), rng_(seed) {
+  EscapeGoal(const ob::SpaceInformationPtr& si, std::shared_ptr<const RunContext> ctx, std::uint32_t seed,
+             unsigned int max_samples)
+      : ob::GoalSampleableRegion(si), ctx_(std::move(ctx)), rng_(seed), max_samples_(max_samples) {
     setThreshold(0.0);
   }
   bool isSatisfied(const ob::State* s) const override {
@@ -222,7 +224,7 @@ class EscapeGoal : public ob::GoalSampleableRegion {
     const Placement x = to_placement(*ctx_, s);
     return ctx_->problem->in_escape_set(x, ctx_->level) ? 0.0 : ctx_->problem->escape_distance_bound(x);
   }
-  unsigned int maxSampleCount() const override { return 100000; }
+  unsigned int maxSampleCount() const override { return max_samples_; }
 
   void sampleGoal(ob::State* s) const override {
     std::lock_guard<std::mutex> lock(mutex_);  // PRM samples from two threads
@@ -296,23 +298,25 @@ class EscapeGoal : public ob::GoalSampleableRegion {
   std::shared_ptr<const RunContext> ctx_;
   mutable std::mt19937_64 rng_;
   mutable std::mutex mutex_;
+  unsigned int max_samples_;
 };
 
 // BIT*'s informed sampler, replaced by seeded rejection sampling in the box
 // (no informed measure: only the first solution matters to the checker).
 class SeededInformedSampler : public ob::InformedSampler {
  public:
-  SeededInformedSampler(const ob::ProblemDefinitionPtr& pdef, unsigned int max_calls, std::uint32_t seed)
-      : ob::InformedSampler(pdef, max_calls), base_(space_.get(), seed) {}
+  SeededInformedSampler(const ob::ProblemDefinitionPtr& pdef, unsigned int max_calls, std::uint32_t seed,
+                        std::shared_ptr<const RunContext> ctx)
+      : ob::InformedSampler(pdef, max_calls), base_(space_.get(), seed, std::move(ctx)) {}
   bool sampleUniform(ob::State* s, const ob::Cost& max_cost) override {
-    for (unsigned int k = 0; k < std::max(1u, numIters_); ++k) {
+    for (unsigned int k = 0; k < std::clamp(numIters_, 1u, 1000u); ++k) {
       base_.sampleUniform(s);
       if (!opt_->isFinite(max_cost) || opt_->isCostBetterThan(heuristicSolnCost(s), max_cost)) return true;
     }
     return false;
   }
   bool sampleUniform(ob::State* s, const ob::Cost& min_cost, const ob::Cost& max_cost) override {
-    for (unsigned int k = 0; k < std::max(1u, numIters_); ++k) {
+    for (unsigned int k = 0; k < std::clamp(numIters_, 1u, 1000u); ++k) {
       base_.sampleUniform(s);
       const ob::Cost h = heuristicSolnCost(s);
       if ((!opt_->isFinite(max_cost) || opt_->isCostBetterThan(h, max_cost)) && !opt_->isCostBetterThan(h, min_cost))
@@ -329,15 +333,20 @@ class SeededInformedSampler : public ob::InformedSampler {
 
 class EscapeObjective : public ob::PathLengthOptimizationObjective {
  public:
-  EscapeObjective(const ob::SpaceInformationPtr& si, std::shared_ptr<SeedSequence> seeds)
-      : ob::PathLengthOptimizationObjective(si), seeds_(std::move(seeds)) {}
+  EscapeObjective(const ob::SpaceInformationPtr& si, std::shared_ptr<SeedSequence> seeds,
+                  std::shared_ptr<const RunContext> ctx)
+      : ob::PathLengthOptimizationObjective(si), seeds_(std::move(seeds)), ctx_(std::move(ctx)) {
+    // Any solution satisfies the objective: RRT* and BIT* stop at the first one.
+    setCostThreshold(ob::Cost(std::numeric_limits<double>::infinity()));
+  }
   ob::InformedSamplerPtr allocInformedStateSampler(const ob::ProblemDefinitionPtr& pdef,
                                                    unsigned int max_calls) const override {
-    return std::make_shared<SeededInformedSampler>(pdef, max_calls, seeds_->next());
+    return std::make_shared<SeededInformedSampler>(pdef, max_calls, seeds_->next(), ctx_);
   }
 
  private:
   std::shared_ptr<SeedSequence> seeds_;
+  std::shared_ptr<const RunContext> ctx_;
 };
 
 // Planners with their protected RNG reseeded from the run's sequence.
@@ -467,9 +476,10 @@ EscapeResult find_escape(const EscapeProblem& problem, const Placement& start, d
     from_placement(*ctx, start, s.get());
     pdef->addStartState(s);
   }
-  auto goal = std::make_shared<EscapeGoal>(si, ctx, seeds->next());
+  // BIT* draws every goal sample up front (and connects them all): keep it small.
+  auto goal = std::make_shared<EscapeGoal>(si, ctx, seeds->next(), planner_name == "BITstar" ? 32u : 100000u);
   pdef->setGoal(goal);
-  pdef->setOptimizationObjective(std::make_shared<EscapeObjective>(si, seeds));
+  pdef->setOptimizationObjective(std::make_shared<EscapeObjective>(si, seeds, ctx));
 
   // Already in the escape set: a one-state path.
   if (problem.in_escape_set(start, level)) {

@@ -106,9 +106,6 @@ class EscapeProblem {
   [[nodiscard]] std::optional<std::string> dense_problem(const std::vector<Placement>& path, double level,
                                                          double resolution) const;
 
-  /// Makes sure the box contains x (used for the start).
-  void enlarge_box_to(const Placement& x);
-
  private:
   ObjectGeometry geometry_;
   int fingers_;
@@ -188,8 +185,9 @@ struct BracketOptions {
   EscapeOptions escape;
   double relative_tolerance = 0.02;  ///< stop when (bound - other) <= tol * bound
   int max_steps = 30;
-  /// The first level tried beyond the start's dispersion (0: automatic: squeeze
-  /// the escape-ball diameter + ... i.e. 2 x escape radius, stretch 0).
+  /// The first level tried, where an escape is expected (empty: squeeze
+  /// 2.02 x the escape radius, doubled while no escape is found; stretch 0).
+  /// This first run gets 4 x the per-run budget.
   std::optional<double> initial_escape_level;
 };
 
@@ -253,8 +251,9 @@ struct CageCheck {
 /// and from `perturbed` placements of the same set (fail if any escapes,
 /// inconclusive if a run is inconclusive or a start is invalid). Tightness:
 /// an escape from the representative at the tightness level (fail when not
-/// found: a warning, sampling is incomplete). `problem_for(mode)` must return
-/// the problem of that mode (same object and dispersion).
+/// found: a warning, sampling is incomplete). `problem` must have the
+/// claim's mode (InputError otherwise). Seeds: options.escape.seed + j for
+/// the j-th consistency start, + 1000 for the tightness run.
 [[nodiscard]] CageCheck crosscheck_cage(const EscapeProblem& problem, const CageClaim& claim,
                                         const CrossCheckOptions& options);
 

@@ -1,0 +1,73 @@
+// Trials per second of the physics validation, per engine, for a 2D cage (the
+// C shape's squeezing cage) and a 3D cage (the culled box's first squeezing
+// cage), single thread. Each iteration runs one full trial (T = 2 s of
+// simulated time at a 1 ms step); the trial number advances each iteration.
+#include <memory>
+#include <string>
+
+#include <benchmark/benchmark.h>
+
+#include "caging/cages.h"
+#include "caging/loaders.h"
+#include "caging/validation/validation.h"
+
+namespace {
+
+using namespace caging;
+using namespace caging::validation;
+
+std::unique_ptr<Validation> make(const Object& o, bool exceed) {
+  const TwoFingerCaging caging(o);
+  const auto& s = caging.result().solution_sets.front();
+  ProtocolOptions opt;
+  opt.exceed = exceed;
+  return std::make_unique<Validation>(
+      o, CageSpec{s.mode == CageMode::kSqueeze ? Mode::kSqueeze : Mode::kStretch, s.critical_value, s.representative},
+      opt);
+}
+
+const Validation& c_shape(bool exceed) {
+  static const Object o = parse_polygon_json(
+      R"({"dimension": 2, "polygons": [[[0,0],[4,0],[4,1],[1,1],[1,3],[4,3],[4,4],[0,4]]]})", "c_shape");
+  static auto within = make(o, false);
+  static auto exceeded = make(o, true);
+  return exceed ? *exceeded : *within;
+}
+
+const Validation& culled(bool exceed) {
+  static const Object o = load_object(std::string(CAGING_SOURCE_DIR) + "/scenes/objects/culled.off");
+  static auto within = make(o, false);
+  static auto exceeded = make(o, true);
+  return exceed ? *exceeded : *within;
+}
+
+void run(benchmark::State& state, const Validation& v, Engine e) {
+  int trial = 0, escapes = 0, invalid = 0;
+  for (auto _ : state) {
+    const TrialResult r = v.run_trial(e, trial++);
+    escapes += r.escaped;
+    invalid += r.invalid;
+    benchmark::DoNotOptimize(r.steps);
+  }
+  state.counters["trials_per_second"] = benchmark::Counter(static_cast<double>(trial), benchmark::Counter::kIsRate);
+  state.counters["escapes"] = escapes;
+  state.counters["invalid"] = invalid;
+}
+
+void BM_CShape_MuJoCo(benchmark::State& s) { run(s, c_shape(false), Engine::kMuJoCo); }
+void BM_CShape_Bullet(benchmark::State& s) { run(s, c_shape(false), Engine::kBullet); }
+void BM_CShapeExceeded_MuJoCo(benchmark::State& s) { run(s, c_shape(true), Engine::kMuJoCo); }
+void BM_CShapeExceeded_Bullet(benchmark::State& s) { run(s, c_shape(true), Engine::kBullet); }
+void BM_Culled_MuJoCo(benchmark::State& s) { run(s, culled(false), Engine::kMuJoCo); }
+void BM_Culled_Bullet(benchmark::State& s) { run(s, culled(false), Engine::kBullet); }
+
+}  // namespace
+
+BENCHMARK(BM_CShape_MuJoCo)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+BENCHMARK(BM_CShape_Bullet)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+BENCHMARK(BM_CShapeExceeded_MuJoCo)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+BENCHMARK(BM_CShapeExceeded_Bullet)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+BENCHMARK(BM_Culled_MuJoCo)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+BENCHMARK(BM_Culled_Bullet)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+
+BENCHMARK_MAIN();

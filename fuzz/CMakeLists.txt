@@ -1,0 +1,40 @@
+# libFuzzer targets, one per parser (configure with -DCAGING_BUILD_FUZZ=ON and clang;
+# scripts/fuzz.sh does it in build-fuzz). The core library is instrumented for
+# coverage and built with ASan + UBSan; the targets link libFuzzer's main.
+if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  message(FATAL_ERROR "CAGING_BUILD_FUZZ needs clang (libFuzzer), e.g. -DCMAKE_CXX_COMPILER=clang++-14; "
+                      "this is ${CMAKE_CXX_COMPILER_ID}")
+endif()
+
+set(CAGING_FUZZ_SANITIZERS "address,undefined" CACHE STRING "Sanitizers of the fuzz build")
+set(CAGING_FUZZ_COMPILE_FLAGS -fsanitize=fuzzer-no-link,${CAGING_FUZZ_SANITIZERS} -fno-sanitize-recover=all
+    -fno-omit-frame-pointer -g)
+
+# The code under test: coverage instrumentation and sanitizers (consumers link the runtimes).
+target_compile_options(caging_core PRIVATE ${CAGING_FUZZ_COMPILE_FLAGS})
+target_link_options(caging_core INTERFACE -fsanitize=${CAGING_FUZZ_SANITIZERS})
+
+function(caging_add_fuzzer name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS;INCLUDES;DEFINITIONS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_compile_options(${name} PRIVATE ${CAGING_FUZZ_COMPILE_FLAGS})
+  target_link_options(${name} PRIVATE -fsanitize=fuzzer,${CAGING_FUZZ_SANITIZERS})
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${ARG_INCLUDES})
+  target_compile_definitions(${name} PRIVATE ${ARG_DEFINITIONS})
+  target_link_libraries(${name} PRIVATE caging::core caging_warnings ${ARG_LIBS})
+  set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/fuzz)
+endfunction()
+
+caging_add_fuzzer(fuzz_polygon_json SOURCES fuzz_polygon_json.cpp)
+caging_add_fuzzer(fuzz_off SOURCES fuzz_off.cpp)
+caging_add_fuzzer(fuzz_obj SOURCES fuzz_obj.cpp)
+caging_add_fuzzer(fuzz_stl SOURCES fuzz_stl.cpp)
+caging_add_fuzzer(fuzz_scene_json SOURCES fuzz_scene_json.cpp
+  DEFINITIONS CAGING_FUZZ_OBJECTS_DIR="${PROJECT_SOURCE_DIR}/tests/data/good")
+# The placements parser lives in the app: compile its file in (instrumented like the core).
+caging_add_fuzzer(fuzz_placements_json
+  SOURCES fuzz_placements_json.cpp ${PROJECT_SOURCE_DIR}/apps/caging/cli_common.cpp
+  INCLUDES ${PROJECT_SOURCE_DIR}/apps/caging ${PROJECT_BINARY_DIR}/apps/generated
+  LIBS CLI11::CLI11)
+
+add_custom_target(fuzz_all DEPENDS fuzz_polygon_json fuzz_off fuzz_obj fuzz_stl fuzz_scene_json fuzz_placements_json)

@@ -1,0 +1,32 @@
+# Physics validation (MuJoCo and Bullet scenes, the perturbation protocol).
+# Independent of the caging roadmap: it takes only the object geometry, a
+# finger placement, the dispersion (two fingers: their distance) and the
+# critical value and mode. It must not include decomposition.h, cell_complex.h
+# or cages.h.
+find_package(mujoco CONFIG REQUIRED)
+# Bullet: its shipped BulletConfig.cmake is broken, so pkg-config. We take the
+# double-precision build (bullet-float64, defines BT_USE_DOUBLE_PRECISION):
+# MuJoCo integrates in double, the caging numbers are doubles, and with
+# float the contact depths we compare against a finger radius of ~1e-2 of
+# the object would carry ~1e-7 relative rounding of positions far from the
+# origin; double costs little on scenes this small.
+pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
+
+add_library(caging_validation
+  src/geometry.cpp
+  src/scene.cpp
+  src/trajectory.cpp
+  src/mujoco_engine.cpp
+  src/bullet_engine.cpp
+  src/protocol.cpp
+  src/escape_search.cpp
+)
+add_library(caging::validation ALIAS caging_validation)
+target_include_directories(caging_validation PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(caging_validation SYSTEM PRIVATE ${TETGEN_INCLUDE_DIR})
+target_link_libraries(caging_validation
+  PUBLIC caging::core
+  PRIVATE mujoco::mujoco PkgConfig::BULLET ${TETGEN_LIBRARY} caging_warnings)
+set_target_properties(caging_validation PROPERTIES POSITION_INDEPENDENT_CODE ON)
+# Imported targets (mujoco::mujoco, PkgConfig::BULLET, which also carries
+# -DBT_USE_DOUBLE_PRECISION) are SYSTEM includes for us; TetGen is found by path.

@@ -1,0 +1,197 @@
+#pragma once
+// Physics validation of a two-finger cage in MuJoCo and Bullet.
+//
+// Independence: this library takes only the object geometry (Object), a
+// finger placement, the dispersion (for two fingers the Euclidean distance
+// between them) and a critical value with its mode. It does not include or
+// call the caging roadmap or decomposition code (decomposition.h,
+// cell_complex.h, cages.h).
+//
+// The protocol, per trial (each trial has its own seed, derived from the base
+// seed and the trial number; a seed fully determines the trial):
+//  * the fingers are spheres of radius r (default: 0.02 x the object's
+//    circumradius L, or less so that the pushed-out start uses at most half
+//    of the slack between the placement's distance and the bound), moved kinematically (MuJoCo mocap bodies, Bullet
+//    kinematic bodies). They start at the placement pushed out of the object
+//    to a clearance of 1.1 r; the object starts at rest in its own frame.
+//  * 2D objects are prisms on a planar joint (slide x, slide y, hinge z);
+//    fingers move in the plane z = 0. 3D objects are free bodies. The
+//    collision geometry is a convex decomposition (2D: ear clipping plus
+//    Hertel-Mehlhorn merging, extruded; 3D: TetGen tetrahedra greedily merged
+//    while convex).
+//  * for T seconds the formation follows a random smooth trajectory: a rigid
+//    motion (translation of amplitude 0.3 L, rotation of amplitude 0.6 rad
+//    about the object's initial centroid) and a deformation of the finger
+//    distance between its start value and the bound: squeeze
+//    critical x (1 - m), stretch critical x (1 + m). Random smooth forces
+//    (up to force x M g per component) and torques (up to 0.5 force x M g L)
+//    and a gravity of `gravity` x L / s^2 in a random direction act on the
+//    object (applied at the centroid as an external force, so the model's own
+//    gravity is zero and both engines get the same load).
+//  * escape: the centroid leaves the ball of radius L + d_max / 2 + r about
+//    the fingers' midpoint (d_max: the largest finger distance the trajectory
+//    commands). This is a certificate, not a heuristic: beyond it the
+//    object's circumscribed ball (radius L) can translate straight away from
+//    the midpoint without touching either finger sphere (each within
+//    d_max / 2 + r of the midpoint), so the object is no longer enclosed.
+//    Conversely every caged state lies inside the ball, so the ball never
+//    misses an escape that ends the trial free and far; an escape that happens
+//    late in the trial and stays near the fingers is missed (T bounds it).
+//  * invalid (never a pass): NaN/Inf state, any MuJoCo warning (bad
+//    qpos/qvel/qacc resets, full contact buffers, singular inertia), an
+//    engine error, or a penetration deeper than r (the finger centre would be
+//    inside the object, which voids the argument that sphere fingers cage
+//    whenever point fingers at their centres do).
+//  * the deformation: after the first 0.4 s the fingers stay at least 40 %
+//    of the way from the start distance (the tightest grasp) to the bound,
+//    because rigid kinematic fingers would crush an object slightly turned
+//    against the formation (real fingers are compliant).
+//  * the exceeded control (exceed = true) allows finger distances up to
+//    D = critical x exceed_factor (squeeze; stretch: down to critical /
+//    exceed_factor). Random shaking alone rarely frees a hooked object (the
+//    C shape hangs on the finger in its notch under gravity: 0-45 % escapes
+//    at openings of 1.75-2.5 x critical in 2-4 s), so the control searches,
+//    per trial and with the trial's seed, an escape path of the two fingers
+//    in the object frame (a goal-biased RRT on the object's signed distance
+//    with distance <= D and clearance ~1.02 r; no roadmap), follows it in the
+//    object's current frame until both fingers are outside the ball of
+//    radius L + 1.5 r about the centroid, then holds the fingers still: the
+//    object must then leave the escape ball by physics (gravity, forces).
+//    When no path is found (60000 RRT iterations) the random trajectory
+//    opened to D is used (TrialResult::control_path tells which).
+//
+// Finger radius: a sphere finger excludes more of the object's configuration
+// space than a point finger at its centre, so a placement of centres in a
+// point-finger cage stays caged with sphere fingers as long as the centres
+// stay outside the object (penetration < r). The radius costs margin only at
+// the start (the grasp is pushed out by 1.1 r per finger, which raises the
+// start distance by up to 2.2 r and must stay within the bound) and in the
+// control experiment (the sphere-finger cage can hold up to roughly
+// critical + 2 r, so the control opens well beyond that).
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "caging/object.h"
+#include "caging/validation/geometry.h"
+
+namespace caging::validation {
+
+enum class Engine { kMuJoCo, kBullet };
+enum class Mode { kSqueeze, kStretch };
+
+[[nodiscard]] const char* to_string(Engine engine);
+[[nodiscard]] const char* to_string(Mode mode);
+
+/// What is validated: two finger points (user frame and units), the mode and
+/// the critical value of the distance between them.
+struct CageSpec {
+  Mode mode = Mode::kSqueeze;
+  double critical_value = 0.0;
+  std::vector<Eigen::VectorXd> placement;
+};
+
+struct ProtocolOptions {
+  int trials = 200;
+  std::uint64_t seed = 1;
+  double seconds = 2.0;           ///< T
+  double margin = 0.05;           ///< m
+  bool exceed = false;            ///< the control experiment
+  double exceed_factor = 1.75;    ///< squeeze: open to c x f; stretch: close to c / f
+  double finger_radius = 0.0;     ///< r in user units; 0: min(0.02 L, slack / 4.4), slack = |bound - placement distance|
+  double timestep = 0.001;        ///< seconds, both engines
+  double gravity = 3.0;           ///< in circumradii per s^2
+  double force = 1.0;             ///< random force amplitude in units of M g
+  double shake = 2.5;             ///< highest angular frequency (rad/s) of the formation's motion
+  bool control_search = true;     ///< exceeded control: follow a searched escape path (else: random trajectory)
+  double tumble = 1.0;            ///< gravity turns at tumble x U(0.5, 2.5) rad/s (0: fixed direction)
+};
+
+/// The numbers a run derives from the object, the cage and the options.
+struct ProtocolSetup {
+  int dimension = 2;
+  double circumradius = 0.0;      ///< L
+  double finger_radius = 0.0;     ///< r
+  double clearance = 0.0;         ///< start clearance of each finger from the object
+  double bullet_margin = 0.0;     ///< Bullet convex-hull collision margin (counted in the penetration)
+  double start_distance = 0.0;    ///< finger distance at the start (after pushing out)
+  double bound = 0.0;             ///< squeeze c (1 - m), stretch c (1 + m)
+  double far_distance = 0.0;      ///< the other end of the deformation (bound, or the exceeded opening)
+  double escape_radius = 0.0;     ///< L + d_max / 2 + r
+  double gravity = 0.0;           ///< magnitude, user units / s^2
+  int pieces = 0;                 ///< convex pieces of the collision geometry
+  std::vector<Vec3> start;        ///< the two finger centres at the start (2D: z = 0)
+};
+
+struct TrialResult {
+  int trial = 0;
+  std::uint64_t seed = 0;
+  bool escaped = false;
+  bool invalid = false;
+  std::string failure;            ///< why the trial is invalid
+  double escape_time = -1.0;      ///< seconds, when escaped
+  double max_penetration = 0.0;   ///< r - signed distance of a finger centre, on the object's own geometry (steps with contact)
+  double engine_max_depth = 0.0;  ///< the engine's own deepest contact (MuJoCo dist, Bullet distance + margin)
+  long contact_steps = 0;         ///< steps with at least one finger-object contact
+  long contacts = 0;              ///< finger-object contact points summed over steps
+  long steps = 0;
+  double max_distance_error = 0.0;  ///< |commanded - tolerance-side| check: how far the fingers exceeded the bound (0 if never)
+  Vec3 final_position = Vec3::Zero();  ///< the object's centroid at the end (world)
+  bool control_path = false;      ///< exceeded control: an escape path was found and followed
+};
+
+struct EngineResult {
+  Engine engine = Engine::kMuJoCo;
+  int trials = 0;
+  int escapes = 0;                ///< valid trials that escaped
+  int invalid = 0;
+  double max_penetration = 0.0;   ///< over valid trials (geometric, see TrialResult)
+  double engine_max_depth = 0.0;  ///< over valid trials
+  double contacts_per_step = 0.0; ///< mean finger-object contact points per step
+  double contact_fraction = 0.0;  ///< fraction of steps with contact
+  double seconds = 0.0;           ///< wall time of the trials
+  double trials_per_second = 0.0;
+  std::vector<TrialResult> per_trial;
+};
+
+/// Seed of trial `trial` of a run with base seed `seed` (SplitMix64 mix).
+[[nodiscard]] std::uint64_t trial_seed(std::uint64_t seed, int trial);
+
+/// A prepared validation of one cage: geometry, setup and both engines' scenes.
+/// Not thread-safe (an engine's model is shared between its trials).
+class Validation {
+ public:
+  /// Throws std::invalid_argument when the placement does not fit: wrong size,
+  /// a finger inside the object, or the pushed-out start outside the bound.
+  Validation(const Object& object, const CageSpec& cage, const ProtocolOptions& options);
+  ~Validation();
+  Validation(const Validation&) = delete;
+  Validation& operator=(const Validation&) = delete;
+
+  [[nodiscard]] const ProtocolSetup& setup() const;
+  [[nodiscard]] const RigidBodyModel& body() const;
+  [[nodiscard]] const ProtocolOptions& options() const;
+
+  /// The MuJoCo scene as MJCF text (self-contained; the gravity and random
+  /// forces of a trial are applied at run time, so the model's gravity is 0).
+  [[nodiscard]] std::string mjcf() const;
+
+  /// One trial (number `trial`, seed trial_seed(options.seed, trial)).
+  [[nodiscard]] TrialResult run_trial(Engine engine, int trial) const;
+  /// One trial with an explicit seed.
+  [[nodiscard]] TrialResult run_trial_with_seed(Engine engine, std::uint64_t seed, int trial = 0) const;
+  /// options.trials trials.
+  [[nodiscard]] EngineResult run(Engine engine) const;
+
+ private:
+  struct Impl;
+  Impl* impl_;
+};
+
+/// Loads MJCF text in MuJoCo (from memory). Returns an empty string on
+/// success, else MuJoCo's error message.
+[[nodiscard]] std::string mujoco_parse_error(const std::string& mjcf_text);
+
+}  // namespace caging::validation

@@ -1,0 +1,194 @@
+// Bullet runner: the object is a btCompoundShape of btConvexHullShape pieces
+// (collision margin set small: the default 0.04 would inflate the object),
+// the fingers are kinematic spheres. A fresh world per trial keeps trials
+// independent and deterministic.
+#include <cmath>
+#include <memory>
+#include <stdexcept>
+#include <vector>
+
+#include <Eigen/Eigenvalues>
+#include <btBulletDynamicsCommon.h>
+
+#include "internal.h"
+
+namespace caging::validation::detail {
+namespace {
+
+btVector3 bt(const Vec3& v) { return {v.x(), v.y(), v.z()}; }
+Vec3 eig(const btVector3& v) { return {v.x(), v.y(), v.z()}; }
+
+}  // namespace
+
+struct BulletRunner::Impl {
+  std::vector<std::unique_ptr<btConvexHullShape>> hulls;
+  std::unique_ptr<btCompoundShape> compound;
+  std::unique_ptr<btSphereShape> finger;
+  btVector3 local_inertia;
+  btMatrix3x3 principal;  // body axes in the object frame
+  Vec3 centroid;
+  double mass = 0.0;
+  double margin = 0.0;
+  int dimension = 2;
+};
+
+BulletRunner::BulletRunner(const RigidBodyModel& body, const ProtocolSetup& setup) : impl_(std::make_unique<Impl>()) {
+  auto& I = *impl_;
+  I.dimension = body.dimension;
+  I.mass = body.mass;
+  I.centroid = body.centroid;
+  I.margin = setup.bullet_margin;
+  Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
+  Vec3 diag = body.inertia.diagonal();
+  if (body.dimension == 3) {
+    // Bullet wants the body frame on the principal axes.
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(body.inertia);
+    R = es.eigenvectors();
+    if (R.determinant() < 0) R.col(0) = -R.col(0);
+    diag = es.eigenvalues();
+  }
+  // 2D: the tensor is isotropic (see make_rigid_body) and the angular factor
+  // keeps only the z rotation, so the object axes are principal enough.
+  I.principal.setValue(R(0, 0), R(0, 1), R(0, 2), R(1, 0), R(1, 1), R(1, 2), R(2, 0), R(2, 1), R(2, 2));
+  I.local_inertia = bt(diag);
+  I.compound = std::make_unique<btCompoundShape>(true, static_cast<int>(body.pieces.size()));
+  btTransform identity;
+  identity.setIdentity();
+  for (const auto& piece : body.pieces) {
+    auto hull = std::make_unique<btConvexHullShape>();
+    for (const auto& v : piece.vertices) hull->addPoint(bt(R.transpose() * v), false);
+    hull->recalcLocalAabb();
+    hull->setMargin(I.margin);
+    I.compound->addChildShape(identity, hull.get());
+    I.hulls.push_back(std::move(hull));
+  }
+  I.compound->setMargin(I.margin);
+  I.finger = std::make_unique<btSphereShape>(setup.finger_radius);
+}
+
+BulletRunner::~BulletRunner() = default;
+
+void BulletRunner::run(const TrialPlan& plan, const ProtocolSetup& setup, const Object& shape, TrialResult& result) {
+  auto& I = *impl_;
+  TrialMonitor monitor{&setup, &plan, &result, &shape};
+  btDefaultCollisionConfiguration config;
+  btCollisionDispatcher dispatcher(&config);
+  btDbvtBroadphase broadphase;
+  btSequentialImpulseConstraintSolver solver;
+  btDiscreteDynamicsWorld world(&dispatcher, &broadphase, &solver, &config);
+  world.setGravity(btVector3(0, 0, 0));  // gravity is applied as a force, as in MuJoCo
+  btContactSolverInfo& info = world.getSolverInfo();
+  info.m_numIterations = 30;
+  info.m_splitImpulse = 1;
+  // Default -0.04 (absolute units): use split impulses from a tiny depth on.
+  info.m_splitImpulsePenetrationThreshold = static_cast<btScalar>(-0.01 * setup.finger_radius);
+
+  btTransform start;
+  start.setIdentity();
+  start.setBasis(I.principal);
+  start.setOrigin(bt(I.centroid));
+  btDefaultMotionState object_state(start);
+  btRigidBody::btRigidBodyConstructionInfo ci(I.mass, &object_state, I.compound.get(), I.local_inertia);
+  ci.m_friction = 0.5;
+  ci.m_restitution = 0.0;
+  ci.m_linearDamping = 0.0;
+  ci.m_angularDamping = 0.0;
+  btRigidBody object(ci);
+  object.setActivationState(DISABLE_DEACTIVATION);
+  if (I.dimension == 2) {
+    object.setLinearFactor(btVector3(1, 1, 0));
+    object.setAngularFactor(btVector3(0, 0, 1));
+  }
+  world.addRigidBody(&object);
+
+  FingerDriver driver(plan);
+  const Eigen::Matrix3d principal_T = [&] {
+    Eigen::Matrix3d P;
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) P(i, j) = I.principal[i][j];
+    return Eigen::Matrix3d(P.transpose());
+  }();
+  auto pose = [&](Vec3& x, Eigen::Matrix3d& R) {
+    const btTransform& tr = object.getWorldTransform();
+    x = eig(tr.getOrigin());
+    Eigen::Matrix3d B;
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) B(i, j) = tr.getBasis()[i][j];
+    R = B * principal_T;  // body basis = R_object * principal
+  };
+  Vec3 p1, p2;
+  {
+    Vec3 x;
+    Eigen::Matrix3d R;
+    pose(x, R);
+    driver.at(0.0, x, R, p1, p2);
+  }
+  btTransform f1, f2;
+  f1.setIdentity();
+  f2.setIdentity();
+  f1.setOrigin(bt(p1));
+  f2.setOrigin(bt(p2));
+  btDefaultMotionState s1(f1), s2(f2);
+  btRigidBody::btRigidBodyConstructionInfo fci1(0.0, &s1, I.finger.get()), fci2(0.0, &s2, I.finger.get());
+  fci1.m_friction = fci2.m_friction = 0.5;
+  btRigidBody finger1(fci1), finger2(fci2);
+  for (btRigidBody* f : {&finger1, &finger2}) {
+    f->setCollisionFlags(f->getCollisionFlags() | btCollisionObject::CF_KINEMATIC_OBJECT);
+    f->setActivationState(DISABLE_DEACTIVATION);
+    world.addRigidBody(f);
+  }
+
+  try {
+    const long steps = std::lround(plan.seconds / plan.timestep);
+    for (long k = 0; k < steps; ++k) {
+      const double t = static_cast<double>(k) * plan.timestep;
+      const double t1 = static_cast<double>(k + 1) * plan.timestep;
+      {
+        Vec3 x;
+        Eigen::Matrix3d R;
+        pose(x, R);
+        driver.at(t1, x, R, p1, p2);
+      }
+      f1.setOrigin(bt(p1));
+      f2.setOrigin(bt(p2));
+      s1.setWorldTransform(f1);
+      s2.setWorldTransform(f2);
+      object.applyCentralForce(bt(plan.force_at(t)));
+      object.applyTorque(bt(plan.torque_at(t)));
+      world.stepSimulation(static_cast<btScalar>(plan.timestep), 0);
+      int touching = 0;
+      const int nm = dispatcher.getNumManifolds();
+      for (int i = 0; i < nm; ++i) {
+        const btPersistentManifold* man = dispatcher.getManifoldByIndexInternal(i);
+        const bool object_pair = man->getBody0() == &object || man->getBody1() == &object;
+        if (!object_pair) continue;
+        for (int c = 0; c < man->getNumContacts(); ++c) {
+          const double dist = man->getContactPoint(c).getDistance();
+          if (dist > I.margin) continue;  // a cached point not (yet) in contact
+          ++touching;
+          // Bullet measures to the hull inflated by its margin: its depth into the true hull is -(dist + margin).
+          monitor.engine_depth(-(dist + I.margin));
+        }
+      }
+      result.contacts += touching;
+      if (touching) ++result.contact_steps;
+      Vec3 x;
+      Eigen::Matrix3d R;
+      pose(x, R);
+      if (touching) monitor.measure_penetration(x, R, p1, p2);
+      const Vec3 v = eig(object.getLinearVelocity()), w = eig(object.getAngularVelocity());
+      if (!v.allFinite() || !w.allFinite()) {
+        monitor.fail("non-finite Bullet state");
+        break;
+      }
+      if (!monitor.after_step(t1, x, p1, p2)) break;
+    }
+  } catch (const std::exception& e) {
+    monitor.fail(e.what());
+  }
+  world.removeRigidBody(&finger2);
+  world.removeRigidBody(&finger1);
+  world.removeRigidBody(&object);
+}
+
+}  // namespace caging::validation::detail

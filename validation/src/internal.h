@@ -1,0 +1,150 @@
+#pragma once
+// Internal pieces shared by the engines: the per-trial random plan and the
+// engine runners.
+#include <algorithm>
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "caging/object.h"
+#include "caging/validation/validation.h"
+
+namespace caging::validation::detail {
+
+/// A deterministic random source (SplitMix64), independent of the standard
+/// library's distributions so a seed means the same everywhere.
+class Rng {
+ public:
+  explicit Rng(std::uint64_t seed) : state_(seed) {}
+  std::uint64_t next();
+  double uniform();                    ///< [0, 1)
+  double uniform(double a, double b);  ///< [a, b)
+  double normal();                     ///< Box-Muller
+ private:
+  std::uint64_t state_;
+};
+
+/// A smooth random scalar signal: sum of K sinusoids, value 0 at t = 0 when
+/// `zero_start`, |value| <= amplitude.
+struct Signal {
+  std::array<double, 3> amp{}, freq{}, phase{};
+  bool zero_start = true;
+  [[nodiscard]] double operator()(double t) const;
+  static Signal random(Rng& rng, double amplitude, double fmin, double fmax, bool zero_start);
+};
+
+/// Everything random about one trial.
+struct TrialPlan {
+  int dimension = 2;
+  double seconds = 2.0;
+  double timestep = 0.001;
+  Vec3 gravity = Vec3::Zero();           ///< acceleration vector at t = 0
+  Vec3 gravity_axis = Vec3::UnitZ();     ///< gravity turns about this axis (2D: z) ...
+  double gravity_rate = 0.0;             ///< ... at this rate (rad/s): the rig tumbles
+  Vec3 pivot = Vec3::Zero();             ///< rotation centre of the rigid motion (object's initial centroid)
+  Vec3 mid0 = Vec3::Zero();              ///< start midpoint of the fingers
+  Vec3 dir0 = Vec3::UnitX();             ///< start direction finger 1 -> finger 2
+  double d_start = 0.0, d_far = 0.0;     ///< deformation from d_start (s = 0) to d_far (s = 1)
+  bool exceed = false;
+  std::array<Signal, 3> translation;     ///< per axis (2D: z unused)
+  std::array<Signal, 3> rotation;        ///< 2D: [2] is the angle about z; 3D: a rotation vector
+  double psi_rate = 0.0;                 ///< deformation phase rate (rad/s)
+  Signal psi;                            ///< deformation phase perturbation
+  std::array<Signal, 3> force;           ///< per axis, in force units
+  std::array<Signal, 3> torque;          ///< per axis (2D: only z)
+  double mass = 0.0;
+  /// Exceeded control: an escape path of the two fingers in the object frame
+  /// (found by search_escape_path), followed in the object's current frame,
+  /// then the fingers hold still. Empty: the random trajectory is used.
+  std::vector<std::array<Vec3, 2>> escape_path;
+  std::vector<double> path_times;        ///< arrival time at each waypoint
+  bool control_search = false;           ///< a path was searched for (exceed)
+
+  static TrialPlan make(std::uint64_t seed, const ProtocolSetup& setup, const ProtocolOptions& options,
+                        const RigidBodyModel& body, const Object& object);
+  [[nodiscard]] double deformation(double t) const;  ///< s(t) in [0, 1]
+  [[nodiscard]] double distance(double t) const;     ///< commanded finger distance
+  void fingers(double t, Vec3& p1, Vec3& p2) const;
+  [[nodiscard]] Vec3 gravity_at(double t) const;
+  [[nodiscard]] Vec3 force_at(double t) const;       ///< random force + M g(t)
+  [[nodiscard]] Vec3 torque_at(double t) const;
+};
+
+/// Finger positions over a trial: the plan's open-loop trajectory, or the
+/// control's escape path followed in the object's frame and then held.
+class FingerDriver {
+ public:
+  explicit FingerDriver(const TrialPlan& plan) : plan_(plan) {}
+  /// Positions at time t given the object's current pose (centroid position
+  /// and rotation from its initial frame).
+  void at(double t, const Vec3& position, const Eigen::Matrix3d& rotation, Vec3& p1, Vec3& p2);
+
+ private:
+  const TrialPlan& plan_;
+  bool holding_ = false;
+  Vec3 hold1_ = Vec3::Zero(), hold2_ = Vec3::Zero();
+};
+
+bool segment_free(const Object& object, const Vec3& a0, const Vec3& b0, const Vec3& a1, const Vec3& b1,
+                  double clearance);
+std::vector<std::array<Vec3, 2>> search_escape_path(const Object& object, const ProtocolSetup& setup,
+                                                    const Vec3& centroid, double min_distance,
+                                                    double max_distance, Rng& rng, int max_iterations);
+
+/// Per-trial bookkeeping shared by the engines.
+struct TrialMonitor {
+  const ProtocolSetup* setup = nullptr;
+  const TrialPlan* plan = nullptr;
+  TrialResult* result = nullptr;
+  const Object* object = nullptr;
+  /// When the engine reports finger contact: the true penetration of each
+  /// sphere into the object (r - signed distance of its centre, measured on
+  /// the object's own geometry in its current pose), engine-independent.
+  void measure_penetration(const Vec3& x, const Eigen::Matrix3d& R, const Vec3& p1, const Vec3& p2);
+  /// The engine's own contact depth (reported separately).
+  void engine_depth(double depth) { result->engine_max_depth = std::max(result->engine_max_depth, depth); }
+  /// After a step: object centroid x, fingers p1, p2 at time t. Returns false when the trial ends.
+  bool after_step(double t, const Vec3& x, const Vec3& p1, const Vec3& p2);
+  void fail(const std::string& why);
+};
+
+class MujocoRunner {
+ public:
+  MujocoRunner(const std::string& mjcf, int dimension);
+  ~MujocoRunner();
+  MujocoRunner(const MujocoRunner&) = delete;
+  MujocoRunner& operator=(const MujocoRunner&) = delete;
+  void run(const TrialPlan& plan, const ProtocolSetup& setup, const Object& object, TrialResult& result);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+class BulletRunner {
+ public:
+  BulletRunner(const RigidBodyModel& body, const ProtocolSetup& setup);
+  ~BulletRunner();
+  BulletRunner(const BulletRunner&) = delete;
+  BulletRunner& operator=(const BulletRunner&) = delete;
+  void run(const TrialPlan& plan, const ProtocolSetup& setup, const Object& object, TrialResult& result);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+/// MJCF text of the scene.
+std::string make_mjcf(const RigidBodyModel& body, const ProtocolSetup& setup, double timestep);
+
+/// Loads MJCF from memory; throws std::runtime_error with MuJoCo's message.
+struct MjModelDeleter {
+  void operator()(void* m) const;
+};
+void* load_mujoco_model(const std::string& mjcf);  // returns mjModel*
+
+}  // namespace caging::validation::detail

@@ -1,0 +1,200 @@
+// MuJoCo runner. MuJoCo 2.2.2 has no mjDSBL_AUTORESET flag (it arrived in a
+// later release): on a bad qpos/qvel/qacc it raises the warning and resets the
+// data itself. We therefore check the warning counters after every step and
+// mark the trial invalid on any warning, so a reset can never pass as a
+// trial that stayed caged.
+#include <cmath>
+#include <cstring>
+#include <memory>
+#include <mutex>
+#include <stdexcept>
+#include <string>
+
+#include <Eigen/Geometry>
+#include <mujoco/mujoco.h>
+
+#include "internal.h"
+
+namespace caging::validation::detail {
+namespace {
+
+thread_local std::string g_last_warning;
+thread_local long g_warning_count = 0;
+
+void on_mujoco_error(const char* msg) {
+  // MuJoCo would otherwise exit the process. x86-64 objects carry unwind
+  // tables, so the exception propagates through MuJoCo's C frames.
+  throw std::runtime_error(std::string("MuJoCo error: ") + msg);
+}
+
+void on_mujoco_warning(const char* msg) {
+  g_last_warning = msg;
+  ++g_warning_count;
+}
+
+void install_handlers() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    mju_user_error = on_mujoco_error;
+    mju_user_warning = on_mujoco_warning;
+  });
+}
+
+const char* warning_name(int i) {
+  switch (i) {
+    case mjWARN_INERTIA: return "singular inertia";
+    case mjWARN_CONTACTFULL: return "contact buffer full";
+    case mjWARN_CNSTRFULL: return "constraint buffer full";
+    case mjWARN_VGEOMFULL: return "visual geom buffer full";
+    case mjWARN_BADQPOS: return "bad qpos (auto-reset)";
+    case mjWARN_BADQVEL: return "bad qvel (auto-reset)";
+    case mjWARN_BADQACC: return "bad qacc (auto-reset)";
+    case mjWARN_BADCTRL: return "bad ctrl";
+    default: return "warning";
+  }
+}
+
+}  // namespace
+
+void MjModelDeleter::operator()(void* m) const { mj_deleteModel(static_cast<mjModel*>(m)); }
+
+void* load_mujoco_model(const std::string& mjcf) {
+  install_handlers();
+  auto vfs = std::make_unique<mjVFS>();
+  mj_defaultVFS(vfs.get());
+  const char* name = "caging_scene.xml";
+  if (mj_makeEmptyFileVFS(vfs.get(), name, static_cast<int>(mjcf.size())) != 0)
+    throw std::runtime_error("MuJoCo: cannot create the in-memory file");
+  const int idx = mj_findFileVFS(vfs.get(), name);
+  std::memcpy(vfs->filedata[idx], mjcf.data(), mjcf.size());
+  char error[1024] = "";
+  mjModel* m = nullptr;
+  try {
+    m = mj_loadXML(name, vfs.get(), error, sizeof error);
+  } catch (...) {
+    mj_deleteVFS(vfs.get());
+    throw;
+  }
+  mj_deleteVFS(vfs.get());
+  if (!m) throw std::runtime_error(std::string("MuJoCo could not load the scene: ") + error);
+  return m;
+}
+
+struct MujocoRunner::Impl {
+  mjModel* m = nullptr;
+  mjData* d = nullptr;
+  int dimension = 2;
+  int object_body = -1;
+  int finger_body[2] = {-1, -1};
+  int mocap[2] = {-1, -1};
+  Vec3 body_pos0 = Vec3::Zero();
+};
+
+MujocoRunner::MujocoRunner(const std::string& mjcf, int dimension) : impl_(std::make_unique<Impl>()) {
+  impl_->m = static_cast<mjModel*>(load_mujoco_model(mjcf));
+  impl_->d = mj_makeData(impl_->m);
+  if (!impl_->d) {
+    mj_deleteModel(impl_->m);
+    throw std::runtime_error("MuJoCo: mj_makeData failed");
+  }
+  impl_->dimension = dimension;
+  impl_->object_body = mj_name2id(impl_->m, mjOBJ_BODY, "object");
+  for (int f = 0; f < 2; ++f) {
+    const std::string n = "finger" + std::to_string(f + 1);
+    impl_->finger_body[f] = mj_name2id(impl_->m, mjOBJ_BODY, n.c_str());
+    impl_->mocap[f] = impl_->m->body_mocapid[impl_->finger_body[f]];
+  }
+  if (impl_->object_body < 0 || impl_->mocap[0] < 0 || impl_->mocap[1] < 0)
+    throw std::runtime_error("MuJoCo scene lacks the object or the mocap fingers");
+  for (int k = 0; k < 3; ++k) impl_->body_pos0[k] = impl_->m->body_pos[3 * impl_->object_body + k];
+}
+
+MujocoRunner::~MujocoRunner() {
+  if (impl_->d) mj_deleteData(impl_->d);
+  if (impl_->m) mj_deleteModel(impl_->m);
+}
+
+void MujocoRunner::run(const TrialPlan& plan, const ProtocolSetup& setup, const Object& object, TrialResult& result) {
+  mjModel* m = impl_->m;
+  mjData* d = impl_->d;
+  mj_resetData(m, d);
+  g_warning_count = 0;
+  TrialMonitor monitor{&setup, &plan, &result, &object};
+  FingerDriver driver(plan);
+  Vec3 p1, p2;
+  auto pose = [&](Vec3& x, Eigen::Matrix3d& R) {
+    if (impl_->dimension == 2) {
+      x = impl_->body_pos0 + Vec3(d->qpos[0], d->qpos[1], 0.0);
+      R = Eigen::AngleAxisd(d->qpos[2], Vec3::UnitZ()).toRotationMatrix();
+    } else {
+      x = Vec3(d->qpos[0], d->qpos[1], d->qpos[2]);
+      R = Eigen::Quaterniond(d->qpos[3], d->qpos[4], d->qpos[5], d->qpos[6]).normalized().toRotationMatrix();
+    }
+  };
+  auto set_fingers = [&](double t) {
+    Vec3 x;
+    Eigen::Matrix3d R;
+    pose(x, R);
+    driver.at(t, x, R, p1, p2);
+    for (int k = 0; k < 3; ++k) {
+      d->mocap_pos[3 * impl_->mocap[0] + k] = p1[k];
+      d->mocap_pos[3 * impl_->mocap[1] + k] = p2[k];
+    }
+  };
+  try {
+    set_fingers(0.0);
+    mj_forward(m, d);
+    const long steps = std::lround(plan.seconds / plan.timestep);
+    const int ob = impl_->object_body;
+    for (long k = 0; k < steps; ++k) {
+      const double t = static_cast<double>(k) * plan.timestep;
+      const double t1 = static_cast<double>(k + 1) * plan.timestep;
+      Vec3 x_before;
+      Eigen::Matrix3d R_before;
+      pose(x_before, R_before);
+      const Vec3 p1_before = p1, p2_before = p2;  // mocap positions used in this step's collision
+      set_fingers(t1);
+      const Vec3 F = plan.force_at(t), T = plan.torque_at(t);
+      for (int i = 0; i < 3; ++i) {
+        d->xfrc_applied[6 * ob + i] = F[i];
+        d->xfrc_applied[6 * ob + 3 + i] = T[i];
+      }
+      mj_step(m, d);
+      for (int w = 0; w < mjNWARNING; ++w)
+        if (d->warning[w].number > 0) monitor.fail(std::string("MuJoCo warning: ") + warning_name(w));
+      if (g_warning_count > 0 && !result.invalid) monitor.fail("MuJoCo warning: " + g_last_warning);
+      if (result.invalid) break;
+      int touching = 0;
+      for (int c = 0; c < d->ncon; ++c) {
+        const mjContact& con = d->contact[c];
+        const int b1 = m->geom_bodyid[con.geom1], b2 = m->geom_bodyid[con.geom2];
+        const bool finger_object = (b1 == ob || b2 == ob) &&
+                                   (b1 == impl_->finger_body[0] || b1 == impl_->finger_body[1] ||
+                                    b2 == impl_->finger_body[0] || b2 == impl_->finger_body[1]);
+        if (!finger_object) continue;
+        ++touching;
+        monitor.engine_depth(-con.dist);
+      }
+      result.contacts += touching;
+      if (touching) ++result.contact_steps;
+      bool finite = true;
+      for (int i = 0; i < m->nq; ++i) finite = finite && std::isfinite(d->qpos[i]);
+      for (int i = 0; i < m->nv; ++i) finite = finite && std::isfinite(d->qvel[i]);
+      if (!finite) {
+        monitor.fail("non-finite MuJoCo state");
+        break;
+      }
+      Vec3 x;
+      Eigen::Matrix3d R;
+      pose(x, R);
+      // The contacts were found at the start of the step (pose before this
+      // integration): measure the penetration there.
+      if (touching) monitor.measure_penetration(x_before, R_before, p1_before, p2_before);
+      if (!monitor.after_step(t1, x, p1, p2)) break;
+    }
+  } catch (const std::exception& e) {
+    monitor.fail(e.what());
+  }
+}
+
+}  // namespace caging::validation::detail

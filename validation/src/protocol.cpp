@@ -1,0 +1,186 @@
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <map>
+#include <memory>
+#include <stdexcept>
+#include <string>
+
+#include "internal.h"
+
+namespace caging::validation {
+
+const char* to_string(Engine engine) { return engine == Engine::kMuJoCo ? "mujoco" : "bullet"; }
+const char* to_string(Mode mode) { return mode == Mode::kSqueeze ? "squeeze" : "stretch"; }
+
+std::uint64_t trial_seed(std::uint64_t seed, int trial) {
+  detail::Rng rng(seed * 0x2545F4914F6CDD1Dull + static_cast<std::uint64_t>(trial) * 0x9E3779B97F4A7C15ull);
+  rng.next();
+  return rng.next();
+}
+
+struct Validation::Impl {
+  Object object;
+  RigidBodyModel body;
+  ProtocolSetup setup;
+  ProtocolOptions options;
+  std::string mjcf;
+  std::unique_ptr<detail::MujocoRunner> mujoco;  // built on first use
+  std::unique_ptr<detail::BulletRunner> bullet;
+  std::map<std::uint64_t, detail::TrialPlan> plans;  // per seed, so both engines share a control's searched path
+};
+
+Validation::Validation(const Object& object, const CageSpec& cage, const ProtocolOptions& options)
+    : impl_(new Impl) {
+  std::unique_ptr<Impl> guard(impl_);
+  auto& S = impl_->setup;
+  impl_->options = options;
+  impl_->object = object;
+  const int dim = object.dimension;
+  if (dim != 2 && dim != 3) throw std::invalid_argument("validation: dimension must be 2 or 3");
+  if (cage.placement.size() != 2) throw std::invalid_argument("validation: exactly two fingers are supported");
+  if (!(cage.critical_value > 0) || !std::isfinite(cage.critical_value))
+    throw std::invalid_argument("validation: the critical value must be positive and finite");
+  if (!(options.margin >= 0 && options.margin < 1)) throw std::invalid_argument("validation: margin must be in [0, 1)");
+  if (options.trials < 0) throw std::invalid_argument("validation: trials must be >= 0");
+  if (!(options.seconds > 0) || !(options.timestep > 0) || options.timestep > options.seconds)
+    throw std::invalid_argument("validation: seconds and timestep must be positive");
+  if (!(options.exceed_factor > 1)) throw std::invalid_argument("validation: exceed factor must be > 1");
+  for (const auto& p : cage.placement)
+    if (p.size() != dim) throw std::invalid_argument("validation: a finger has the wrong number of coordinates");
+  impl_->body = make_rigid_body(object);
+  const auto& B = impl_->body;
+  S.dimension = dim;
+  S.circumradius = B.circumradius;
+  {
+    // Default radius: 0.02 L, but at most a quarter of the slack between the
+    // placement's distance and the bound split over the two fingers (each is
+    // pushed out by 1.1 r), so the start stays well inside the tolerance.
+    const double d_place = (cage.placement.size() == 2 && cage.placement[0].size() == cage.placement[1].size())
+                               ? (cage.placement[1] - cage.placement[0]).norm()
+                               : 0.0;
+    const double bound = cage.mode == Mode::kSqueeze ? cage.critical_value * (1 - options.margin)
+                                                     : cage.critical_value * (1 + options.margin);
+    const double slack = cage.mode == Mode::kSqueeze ? bound - d_place : d_place - bound;
+    S.finger_radius = options.finger_radius > 0 ? options.finger_radius
+                                                : std::min(0.02 * B.circumradius, std::max(slack, 0.0) / 4.4);
+    if (!(S.finger_radius > 0))
+      throw std::invalid_argument("validation: the placement's distance " + std::to_string(d_place) +
+                                  " is not inside the tolerance bound " + std::to_string(bound));
+  }
+  S.bullet_margin = 0.05 * S.finger_radius;
+  S.clearance = 1.1 * S.finger_radius;
+  S.pieces = static_cast<int>(B.pieces.size());
+  for (std::size_t f = 0; f < 2; ++f) {
+    const auto& p = cage.placement[f];
+    if (p.size() != dim) throw std::invalid_argument("validation: finger " + std::to_string(f + 1) + " has the wrong number of coordinates");
+    if (!p.allFinite()) throw std::invalid_argument("validation: finger " + std::to_string(f + 1) + " is not finite");
+    const Vec3 q(p[0], p[1], dim == 3 ? p[2] : 0.0);
+    try {
+      S.start.push_back(push_out(object, q, S.clearance, 1e-6 * B.circumradius));
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument("validation: finger " + std::to_string(f + 1) + ": " + e.what());
+    }
+  }
+  S.start_distance = (S.start[1] - S.start[0]).norm();
+  const double c = cage.critical_value, m = options.margin;
+  auto fmt = [](double v) { return std::to_string(v); };
+  if (cage.mode == Mode::kSqueeze) {
+    S.bound = c * (1 - m);
+    if (!(S.start_distance < S.bound))
+      throw std::invalid_argument("validation: with fingers of radius " + fmt(S.finger_radius) +
+                                  " the start distance " + fmt(S.start_distance) + " is not below the bound " +
+                                  fmt(S.bound) + " = critical x (1 - margin); use a smaller --finger-radius or margin");
+    S.far_distance = options.exceed ? std::max(c * (1 + m), c * options.exceed_factor) : S.bound;
+  } else {
+    S.bound = c * (1 + m);
+    if (!(S.start_distance > S.bound))
+      throw std::invalid_argument("validation: with fingers of radius " + fmt(S.finger_radius) +
+                                  " the start distance " + fmt(S.start_distance) + " is not above the bound " +
+                                  fmt(S.bound) + " = critical x (1 + margin); use a smaller --finger-radius or margin");
+    S.far_distance = options.exceed ? std::min(c * (1 - m), c / options.exceed_factor) : S.bound;
+    S.far_distance = std::max(S.far_distance, 2.2 * S.finger_radius);  // the spheres must not overlap
+  }
+  // Escape certificate: if the centroid is farther than L + d_max / 2 + r from
+  // the fingers' midpoint (d_max the largest finger distance of the
+  // trajectory), the object's circumscribed ball can translate straight away
+  // from the midpoint without touching either sphere, so it is not enclosed.
+  S.escape_radius = B.circumradius + 0.5 * std::max(S.start_distance, S.far_distance) + S.finger_radius;
+  S.gravity = options.gravity * B.circumradius;
+  impl_->mjcf = detail::make_mjcf(B, S, options.timestep);
+  guard.release();
+}
+
+Validation::~Validation() { delete impl_; }
+
+const ProtocolSetup& Validation::setup() const { return impl_->setup; }
+const RigidBodyModel& Validation::body() const { return impl_->body; }
+const ProtocolOptions& Validation::options() const { return impl_->options; }
+std::string Validation::mjcf() const { return impl_->mjcf; }
+
+TrialResult Validation::run_trial(Engine engine, int trial) const {
+  return run_trial_with_seed(engine, trial_seed(impl_->options.seed, trial), trial);
+}
+
+TrialResult Validation::run_trial_with_seed(Engine engine, std::uint64_t seed, int trial) const {
+  TrialResult r;
+  r.trial = trial;
+  r.seed = seed;
+  auto it = impl_->plans.find(seed);
+  if (it == impl_->plans.end())
+    it = impl_->plans.emplace(seed, detail::TrialPlan::make(seed, impl_->setup, impl_->options, impl_->body, impl_->object))
+             .first;
+  const detail::TrialPlan& plan = it->second;
+  r.control_path = !plan.escape_path.empty();
+  if (engine == Engine::kMuJoCo) {
+    if (!impl_->mujoco) impl_->mujoco = std::make_unique<detail::MujocoRunner>(impl_->mjcf, impl_->setup.dimension);
+    impl_->mujoco->run(plan, impl_->setup, impl_->object, r);
+  } else {
+    if (!impl_->bullet) impl_->bullet = std::make_unique<detail::BulletRunner>(impl_->body, impl_->setup);
+    impl_->bullet->run(plan, impl_->setup, impl_->object, r);
+  }
+  return r;
+}
+
+EngineResult Validation::run(Engine engine) const {
+  EngineResult out;
+  out.engine = engine;
+  // Build the engine's model outside the timed loop.
+  if (engine == Engine::kMuJoCo && !impl_->mujoco)
+    impl_->mujoco = std::make_unique<detail::MujocoRunner>(impl_->mjcf, impl_->setup.dimension);
+  if (engine == Engine::kBullet && !impl_->bullet)
+    impl_->bullet = std::make_unique<detail::BulletRunner>(impl_->body, impl_->setup);
+  const auto t0 = std::chrono::steady_clock::now();
+  long steps = 0, contacts = 0, contact_steps = 0;
+  for (int i = 0; i < impl_->options.trials; ++i) {
+    TrialResult r = run_trial(engine, i);
+    ++out.trials;
+    if (r.invalid) {
+      ++out.invalid;
+    } else {
+      if (r.escaped) ++out.escapes;
+      out.max_penetration = std::max(out.max_penetration, r.max_penetration);
+      out.engine_max_depth = std::max(out.engine_max_depth, r.engine_max_depth);
+    }
+    steps += r.steps;
+    contacts += r.contacts;
+    contact_steps += r.contact_steps;
+    out.per_trial.push_back(std::move(r));
+  }
+  out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  out.trials_per_second = out.seconds > 0 ? out.trials / out.seconds : 0.0;
+  out.contacts_per_step = steps ? static_cast<double>(contacts) / static_cast<double>(steps) : 0.0;
+  out.contact_fraction = steps ? static_cast<double>(contact_steps) / static_cast<double>(steps) : 0.0;
+  return out;
+}
+
+std::string mujoco_parse_error(const std::string& mjcf_text) {
+  try {
+    detail::MjModelDeleter{}(detail::load_mujoco_model(mjcf_text));
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+  return {};
+}
+
+}  // namespace caging::validation

@@ -1,0 +1,249 @@
+#include <algorithm>
+#include <cmath>
+
+#include <Eigen/Geometry>
+
+#include "internal.h"
+
+namespace caging::validation::detail {
+
+std::uint64_t Rng::next() {
+  std::uint64_t z = (state_ += 0x9E3779B97F4A7C15ull);
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+  return z ^ (z >> 31);
+}
+
+double Rng::uniform() { return static_cast<double>(next() >> 11) * 0x1.0p-53; }
+double Rng::uniform(double a, double b) { return a + (b - a) * uniform(); }
+double Rng::normal() {
+  const double u1 = 1.0 - uniform();  // (0, 1]
+  const double u2 = uniform();
+  return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * M_PI * u2);
+}
+
+double Signal::operator()(double t) const {
+  double v = 0.0;
+  for (std::size_t k = 0; k < amp.size(); ++k) {
+    v += amp[k] * std::sin(freq[k] * t + phase[k]);
+    if (zero_start) v -= amp[k] * std::sin(phase[k]);
+  }
+  return zero_start ? 0.5 * v : v;  // zero_start halves so |v| <= amplitude
+}
+
+Signal Signal::random(Rng& rng, double amplitude, double fmin, double fmax, bool zero_start) {
+  Signal s;
+  s.zero_start = zero_start;
+  double total = 0.0;
+  for (std::size_t k = 0; k < s.amp.size(); ++k) {
+    s.amp[k] = rng.uniform(0.2, 1.0);
+    s.freq[k] = rng.uniform(fmin, fmax);
+    s.phase[k] = rng.uniform(0.0, 2.0 * M_PI);
+    total += s.amp[k];
+  }
+  const double scale = amplitude * rng.uniform(0.3, 1.0) / total;
+  for (auto& a : s.amp) a *= scale;
+  return s;
+}
+
+namespace {
+double smoothstep(double x) {
+  x = std::clamp(x, 0.0, 1.0);
+  return x * x * (3.0 - 2.0 * x);
+}
+constexpr double kRamp = 0.2;  // seconds over which the motion fades in from rest
+}  // namespace
+
+TrialPlan TrialPlan::make(std::uint64_t seed, const ProtocolSetup& setup, const ProtocolOptions& options,
+                          const RigidBodyModel& body, const Object& object) {
+  Rng rng(seed);
+  TrialPlan p;
+  p.dimension = setup.dimension;
+  p.seconds = options.seconds;
+  p.timestep = options.timestep;
+  p.exceed = options.exceed;
+  p.mass = body.mass;
+  p.pivot = body.centroid;  // world = object frame at the start
+  p.mid0 = 0.5 * (setup.start[0] + setup.start[1]);
+  p.dir0 = (setup.start[1] - setup.start[0]).normalized();
+  p.d_start = setup.start_distance;
+  p.d_far = setup.far_distance;
+  const double L = setup.circumradius;
+  // Gravity direction: uniform on the circle (2D) or the sphere (3D).
+  Vec3 g(rng.normal(), rng.normal(), setup.dimension == 3 ? rng.normal() : 0.0);
+  if (g.norm() < 1e-12) g = Vec3::UnitX();
+  p.gravity = setup.gravity * g.normalized();
+  // The gravity direction turns at a random rate about a random axis
+  // perpendicular to it (2D: the z axis), as if the whole rig were tumbled.
+  Vec3 axis = Vec3::UnitZ();
+  if (setup.dimension == 3) {
+    Vec3 a(rng.normal(), rng.normal(), rng.normal());
+    a -= a.dot(g.normalized()) * g.normalized();
+    axis = a.norm() > 1e-12 ? a.normalized() : g.normalized().unitOrthogonal();
+  }
+  p.gravity_axis = axis;
+  p.gravity_rate = (rng.uniform() < 0.5 ? -1.0 : 1.0) * rng.uniform(0.5, 2.5) * options.tumble;
+  const double fmin = 0.5, fmax = options.shake;  // rad/s
+  for (int k = 0; k < 3; ++k) {
+    const bool used = setup.dimension == 3 || k < 2;
+    p.translation[k] = Signal::random(rng, used ? 0.3 * L : 0.0, fmin, fmax, true);
+  }
+  for (int k = 0; k < 3; ++k) {
+    const bool used = setup.dimension == 3 || k == 2;
+    p.rotation[k] = Signal::random(rng, used ? 0.6 : 0.0, fmin, fmax, true);
+  }
+  p.psi_rate = rng.uniform(2.0, 5.0);
+  p.psi = Signal::random(rng, 1.0, fmin, fmax, true);
+  const double F = options.force * body.mass * setup.gravity;
+  for (int k = 0; k < 3; ++k) {
+    const bool fused = setup.dimension == 3 || k < 2;
+    const bool tused = setup.dimension == 3 || k == 2;
+    p.force[k] = Signal::random(rng, fused ? F : 0.0, 1.0, 8.0, false);
+    p.torque[k] = Signal::random(rng, tused ? 0.5 * F * L : 0.0, 1.0, 8.0, false);
+  }
+  if (options.exceed && options.control_search) {
+    // The exceeded control searches (per trial, with its own random stream)
+    // for a finger path out of the object with distance <= far_distance.
+    Rng search_rng(rng.next());
+    p.control_search = true;
+    // Squeeze: distance in [2.2 r, D]; stretch: in [D, start] (D = far_distance).
+    const bool squeeze = setup.bound > setup.start_distance;
+    const double dmin = squeeze ? 2.2 * setup.finger_radius : setup.far_distance;
+    const double dmax = squeeze ? setup.far_distance : setup.start_distance;
+    p.escape_path = search_escape_path(object, setup, body.centroid, dmin, dmax, search_rng, 60000);
+    if (!p.escape_path.empty()) {
+      double length = 0.0;
+      std::vector<double> cumulative{0.0};
+      for (std::size_t i = 1; i < p.escape_path.size(); ++i) {
+        length += std::max((p.escape_path[i][0] - p.escape_path[i - 1][0]).norm(),
+                           (p.escape_path[i][1] - p.escape_path[i - 1][1]).norm());
+        cumulative.push_back(length);
+      }
+      // Relative finger speed: L per second, faster if needed to finish in T / 2.
+      const double speed = std::max(L, length / (0.5 * options.seconds));
+      for (double c : cumulative) p.path_times.push_back(kRamp + c / speed);
+    }
+  }
+  return p;
+}
+
+void FingerDriver::at(double t, const Vec3& position, const Eigen::Matrix3d& rotation, Vec3& p1, Vec3& p2) {
+  const auto& path = plan_.escape_path;
+  if (path.empty()) {
+    plan_.fingers(t, p1, p2);
+    return;
+  }
+  if (holding_) {
+    p1 = hold1_, p2 = hold2_;
+    return;
+  }
+  // Relative positions on the path at time t (still at the start during the ramp).
+  std::array<Vec3, 2> q = path.front();
+  if (t >= plan_.path_times.back()) {
+    q = path.back();
+  } else if (t > plan_.path_times.front()) {
+    std::size_t i = 1;
+    while (plan_.path_times[i] < t) ++i;
+    const double t0 = plan_.path_times[i - 1], t1 = plan_.path_times[i];
+    const double u = t1 > t0 ? (t - t0) / (t1 - t0) : 1.0;
+    q = {path[i - 1][0] + u * (path[i][0] - path[i - 1][0]), path[i - 1][1] + u * (path[i][1] - path[i - 1][1])};
+  }
+  // Object frame -> world: x_world = position + R (x_object - centroid0).
+  const Vec3 c0 = plan_.pivot;
+  p1 = position + rotation * (q[0] - c0);
+  p2 = position + rotation * (q[1] - c0);
+  if (plan_.dimension == 2) p1.z() = p2.z() = 0.0;
+  if (t >= plan_.path_times.back()) {
+    holding_ = true;
+    hold1_ = p1, hold2_ = p2;
+  }
+}
+
+double TrialPlan::deformation(double t) const {
+  const double psi_t = psi_rate * t + psi(t);
+  const double base = 0.5 * (1.0 - std::cos(psi_t));
+  // After the first 0.4 s the fingers stay at least 40 % of the way from the
+  // start (the tightest grasp) to the bound: rigid kinematic fingers would
+  // otherwise crush an object that is slightly turned against the formation.
+  if (!exceed) return base + smoothstep(t / 0.4) * 0.4 * (1.0 - base);
+  // Control: open within 0.4 s, then stay between 80 and 100 % open.
+  return smoothstep(t / 0.4) * (0.9 + 0.1 * std::cos(psi_t));
+}
+
+double TrialPlan::distance(double t) const { return d_start + (d_far - d_start) * deformation(t); }
+
+void TrialPlan::fingers(double t, Vec3& p1, Vec3& p2) const {
+  const double ramp = smoothstep(t / kRamp);
+  const double d = distance(t);
+  const Vec3 q1 = mid0 - 0.5 * d * dir0;
+  const Vec3 q2 = mid0 + 0.5 * d * dir0;
+  Vec3 tr(translation[0](t), translation[1](t), translation[2](t));
+  Vec3 rv(rotation[0](t), rotation[1](t), rotation[2](t));
+  tr *= ramp;
+  rv *= ramp;
+  Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
+  if (rv.norm() > 0) R = Eigen::AngleAxisd(rv.norm(), rv.normalized()).toRotationMatrix();
+  p1 = pivot + tr + R * (q1 - pivot);
+  p2 = pivot + tr + R * (q2 - pivot);
+  if (dimension == 2) p1.z() = p2.z() = 0.0;
+}
+
+Vec3 TrialPlan::gravity_at(double t) const {
+  if (gravity_rate == 0.0) return gravity;
+  return Eigen::AngleAxisd(gravity_rate * t, gravity_axis) * gravity;
+}
+
+Vec3 TrialPlan::force_at(double t) const {
+  const double ramp = smoothstep(t / kRamp);
+  return ramp * Vec3(force[0](t), force[1](t), force[2](t)) + mass * gravity_at(t);
+}
+
+Vec3 TrialPlan::torque_at(double t) const {
+  const double ramp = smoothstep(t / kRamp);
+  return ramp * Vec3(torque[0](t), torque[1](t), torque[2](t));
+}
+
+void TrialMonitor::measure_penetration(const Vec3& x, const Eigen::Matrix3d& R, const Vec3& p1, const Vec3& p2) {
+  for (const Vec3* p : {&p1, &p2}) {
+    Vec3 q = plan->pivot + R.transpose() * (*p - x);
+    if (plan->dimension == 2) q.z() = 0.0;
+    const double pen = setup->finger_radius - signed_distance(*object, q);
+    result->max_penetration = std::max(result->max_penetration, pen);
+  }
+}
+
+void TrialMonitor::fail(const std::string& why) {
+  if (!result->invalid) result->failure = why;
+  result->invalid = true;
+}
+
+bool TrialMonitor::after_step(double t, const Vec3& x, const Vec3& p1, const Vec3& p2) {
+  ++result->steps;
+  result->final_position = x;
+  if (!x.allFinite()) {
+    fail("non-finite object position at t=" + std::to_string(t));
+    return false;
+  }
+  if (!plan->exceed) {
+    // The protocol itself must keep the tolerance (a check of our own trajectory).
+    const double d = (p2 - p1).norm();
+    const double excess = setup->bound > setup->start_distance ? d - setup->bound : setup->bound - d;
+    result->max_distance_error = std::max(result->max_distance_error, excess);
+    if (excess > 1e-9 * setup->circumradius) {
+      fail("finger distance left the tolerance");
+      return false;
+    }
+  }
+  if (result->max_penetration > setup->finger_radius) {
+    fail("penetration " + std::to_string(result->max_penetration) + " deeper than the finger radius");
+    return false;
+  }
+  if ((x - 0.5 * (p1 + p2)).norm() > setup->escape_radius) {
+    result->escaped = true;
+    result->escape_time = t;
+    return false;
+  }
+  return true;
+}
+
+}  // namespace caging::validation::detail
