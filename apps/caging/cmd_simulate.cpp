@@ -208,8 +208,22 @@ Command add_simulate_command(CLI::App& root) {
                          {"mode", val::to_string(t.spec.mode)},
                          {"critical_value", t.spec.critical_value},
                          {"placement", placement_json(t.spec.placement)}};
-              if (!st->exceed) entry["within"] = run_protocol(scene.object, t, *st, false, table, label);
-              if (st->exceed || st->control) entry["exceeded"] = run_protocol(scene.object, t, *st, true, table, label);
+              try {
+                if (!st->exceed) entry["within"] = run_protocol(scene.object, t, *st, false, table, label);
+                if (st->exceed || st->control)
+                  entry["exceeded"] = run_protocol(scene.object, t, *st, true, table, label);
+              } catch (const InputError& e) {
+                // A single placement or --cage that cannot be validated is bad
+                // input; in the all-cages run the cage is skipped and reported
+                // (e.g. a quality below the margin: c (1 - m) under the grasp).
+                if (targets.size() == 1 && (st->cage >= 0 || !st->placement.empty())) throw;
+                entry["skipped"] = e.what();
+                char line[512];
+                std::snprintf(line, sizeof line, "%-8s %-8s %-8s %10.6g skipped: %s", label.c_str(),
+                              val::to_string(t.spec.mode), "-", t.spec.critical_value,
+                              "the pushed-out placement is not inside c(1-/+m); try a smaller --margin");
+                table.push_back(line);
+              }
               cages.push_back(entry);
             }
             std::printf("%-8s %-8s %-8s %10s %-9s %7s %8s %8s %12s %10s %9s\n", "cage", "mode", "engine", "critical",

@@ -19,5 +19,8 @@ Command add_query_command(CLI::App& root);
 Command add_check_command(CLI::App& root);
 Command add_crosscheck_command(CLI::App& root);
 #endif
+#ifdef CAGING_HAVE_VALIDATION
+Command add_simulate_command(CLI::App& root);
+#endif
 
 }  // namespace caging::cli

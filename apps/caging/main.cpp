@@ -16,6 +16,9 @@ int main(int argc, char** argv) {
   commands.push_back(caging::cli::add_check_command(root));
   commands.push_back(caging::cli::add_crosscheck_command(root));
 #endif
+#ifdef CAGING_HAVE_VALIDATION
+  commands.push_back(caging::cli::add_simulate_command(root));
+#endif
   try {
     root.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
