@@ -68,7 +68,9 @@ void check_complex(const CellComplex<2>& cx, const std::vector<std::vector<Vec2>
     const bool near_boundary = cx.locate(q, 1e-9) >= 0 && hits == 0;
     if (near_boundary) continue;
     EXPECT_EQ(hits, inside_polygons(polygons, q) ? 0 : 1) << what << " at " << q.transpose();
-    if (hits == 1) EXPECT_GE(cx.locate(q), 0);
+    if (hits == 1) {
+      EXPECT_GE(cx.locate(q), 0);
+    }
   }
 }
 

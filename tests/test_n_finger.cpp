@@ -8,24 +8,16 @@
 #include "caging/cages.h"
 #include "caging/error.h"
 #include "caging/loaders.h"
+#include "test_shapes.h"
 #include "caging/n_finger_caging.h"
 
 namespace caging {
 namespace {
 
-Object polygon_object(std::vector<std::vector<Vec2>> polygons) {
-  Object o;
-  o.dimension = 2;
-  o.polygons = std::move(polygons);
-  o.source = "test";
-  return o;
-}
+using test::c_shape;
+using test::polygon_object;
 
-Object c_shape() { return polygon_object({{{0, 0}, {4, 0}, {4, 1}, {1, 1}, {1, 3}, {4, 3}, {4, 4}, {0, 4}}}); }
-
-Object load(const std::string& name) {
-  return load_object(std::string(CAGING_SOURCE_DIR) + "/scenes/objects/" + name);
-}
+Object load(const std::string& name) { return test::canonical(name); }
 
 std::vector<double> criticals(const CageResult& r) {
   std::vector<double> v;
@@ -83,7 +75,9 @@ TEST(NFinger, RepresentativesAreCagedAndSetsAreOrderedByQuality) {
   ASSERT_FALSE(sets.empty());
   for (std::size_t k = 0; k < sets.size(); ++k) {
     EXPECT_GT(sets[k].quality, 0.0);
-    if (k > 0) EXPECT_LE(sets[k].quality, sets[k - 1].quality);
+    if (k > 0) {
+      EXPECT_LE(sets[k].quality, sets[k - 1].quality);
+    }
     const auto q = caging.query(sets[k].representative);
     ASSERT_TRUE(q.caged) << k;
     EXPECT_EQ(*q.solution_set, sets[k].id);

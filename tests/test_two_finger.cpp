@@ -13,21 +13,14 @@
 #include "caging/cages.h"
 #include "caging/error.h"
 #include "caging/loaders.h"
+#include "test_shapes.h"
 #include "caging/result_json.h"
 
 namespace caging {
 namespace {
 
-Object polygon_object(std::vector<std::vector<Vec2>> polygons) {
-  Object o;
-  o.dimension = 2;
-  o.polygons = std::move(polygons);
-  o.source = "test";
-  return o;
-}
-
-// The C shape of DESIGN.md: a 4 x 4 square with a 3 x 2 notch from the right.
-Object c_shape() { return polygon_object({{{0, 0}, {4, 0}, {4, 1}, {1, 1}, {1, 3}, {4, 3}, {4, 4}, {0, 4}}}); }
+using test::c_shape;
+using test::polygon_object;
 
 // An E shape: two notches.
 Object e_shape() {
@@ -340,7 +333,9 @@ void check_stretch_against_grid(const Object& o, double lo, double hi, double st
     }
   int sets = 0;
   for (const auto& s : caging.result().solution_sets) sets += s.mode == CageMode::kStretch;
-  if (sets > 0) EXPECT_GT(caged, 0);
+  if (sets > 0) {
+    EXPECT_GT(caged, 0);
+  }
 }
 
 // Canonical objects (vertices off the grid): safety at every grid placement, and
@@ -424,8 +419,11 @@ TEST_P(CanonicalCounts, SolutionSetCounts) {
   EXPECT_EQ(count(r, CageMode::kStretch), e.stretch) << e.name;
   for (const auto& s : r.solution_sets) {
     EXPECT_GT(s.quality, 0.0);
-    if (s.mode == CageMode::kSqueeze) EXPECT_LT(s.representative_dispersion, s.critical_value);
-    else EXPECT_GT(s.representative_dispersion, s.critical_value);
+    if (s.mode == CageMode::kSqueeze) {
+      EXPECT_LT(s.representative_dispersion, s.critical_value);
+    } else {
+      EXPECT_GT(s.representative_dispersion, s.critical_value);
+    }
     // The representative is a caging placement of its own set.
     const auto a = TwoFingerCaging(o).query(s.representative);
     const auto& m = s.mode == CageMode::kSqueeze ? a.squeeze : a.stretch;

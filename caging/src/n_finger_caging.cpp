@@ -10,6 +10,7 @@
 #include "caging/polytope_distance.h"
 #include "caging/squeeze_roadmap.h"
 #include "caging/workspace.h"
+#include "solution_order.h"
 
 namespace caging {
 namespace {
@@ -170,11 +171,8 @@ std::unique_ptr<NFingerEngine<D>> build(const Object& object, const NFingerOptio
   e->roadmap = std::make_unique<SqueezeRoadmap<D>>(cx, std::move(problem), kTolerance, options.threads);
 
   const auto& roadmap = *e->roadmap;
-  struct Entry {
-    SolutionSet set;
-    int node;
-  };
-  std::vector<Entry> entries;
+  std::vector<SolutionSet> found;
+  std::vector<long> tie;
   for (const auto& s : roadmap.sets()) {
     SolutionSet out;
     out.mode = CageMode::kSqueeze;
@@ -187,20 +185,12 @@ std::unique_ptr<NFingerEngine<D>> build(const Object& object, const NFingerOptio
       out.representative.push_back(e->workspace.normalization.to_user(p));
     }
     out.finger_cells = roadmap.finger_regions(s.representative);
-    entries.push_back({std::move(out), s.representative});
+    found.push_back(std::move(out));
+    tie.push_back(s.representative);
   }
-  std::vector<int> order(entries.size());
-  std::iota(order.begin(), order.end(), 0);
-  std::sort(order.begin(), order.end(), [&](int i, int j) {
-    const auto& x = entries[i].set;
-    const auto& y = entries[j].set;
-    if (x.quality != y.quality) return x.quality > y.quality;
-    if (x.critical_value != y.critical_value) return x.critical_value > y.critical_value;
-    return entries[i].node < entries[j].node;
-  });
-  e->set_id.assign(entries.size(), -1);
-  for (int k : order) {
-    SolutionSet s = entries[k].set;
+  e->set_id.assign(found.size(), -1);
+  for (int k : internal::report_order(found, tie)) {
+    SolutionSet s = found[k];
     s.id = static_cast<int>(e->result.solution_sets.size());
     e->set_id[k] = s.id;
     e->result.solution_sets.push_back(std::move(s));

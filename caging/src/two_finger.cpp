@@ -15,6 +15,7 @@
 #include "caging/normalization.h"
 #include "caging/polytope_distance.h"
 #include "caging/workspace.h"
+#include "solution_order.h"
 
 namespace caging {
 
@@ -205,11 +206,8 @@ void Engine<D>::report(CageMode mode) {
     else link(a0, b0, b1, a1);  // b0 == a1
   }
 
-  struct Entry {
-    SolutionSet set;
-    long rep_vertex;
-  };
-  std::vector<Entry> entries;
+  std::vector<SolutionSet> found;
+  std::vector<long> tie;
   for (int k = 0; k < s.set_count; ++k) {
     const long v = rep[k];
     const auto [a, b] = decode[v];
@@ -244,21 +242,13 @@ void Engine<D>::report(CageMode mode) {
       std::sort(cells.begin(), cells.end());
       cells.erase(std::unique(cells.begin(), cells.end()), cells.end());
     }
-    entries.push_back({std::move(out), v});
+    found.push_back(std::move(out));
+    tie.push_back(v);
   }
-  std::vector<int> order(entries.size());
-  std::iota(order.begin(), order.end(), 0);
-  std::sort(order.begin(), order.end(), [&](int i, int j) {
-    const auto& x = entries[i].set;
-    const auto& y = entries[j].set;
-    if (x.quality != y.quality) return x.quality > y.quality;
-    if (x.critical_value != y.critical_value) return x.critical_value > y.critical_value;
-    return entries[i].rep_vertex < entries[j].rep_vertex;
-  });
   std::vector<int>& ids = sq ? squeeze_set_id : stretch_set_id;
   ids.assign(s.set_count, -1);
-  for (int k : order) {
-    SolutionSet out = entries[k].set;
+  for (int k : internal::report_order(found, tie)) {
+    SolutionSet out = found[k];
     out.id = static_cast<int>(result.solution_sets.size());
     ids[k] = out.id;
     result.solution_sets.push_back(std::move(out));
