@@ -4,7 +4,6 @@
 #include <deque>
 #include <unordered_set>
 
-#include <oneapi/tbb/global_control.h>
 #include <oneapi/tbb/parallel_for.h>
 #include <oneapi/tbb/task_arena.h>
 
