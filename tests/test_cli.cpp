@@ -6,6 +6,9 @@
 #include <fstream>
 #include <sstream>
 
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -53,6 +56,16 @@ std::string write(const std::string& name, const std::string& text) {
   std::ofstream(p, std::ios::binary) << text;
   return p.string();
 }
+
+// Removes the scratch directory when the suite ends.
+class ScratchCleanup : public ::testing::Environment {
+ public:
+  void TearDown() override {
+    std::error_code ec;
+    fs::remove_all(scratch(), ec);
+  }
+};
+const auto* const kCleanup = ::testing::AddGlobalTestEnvironment(new ScratchCleanup);
 
 const char* kCShape = R"({"dimension": 2, "polygons": [[[0,0],[4,0],[4,1],[1,1],[1,3],[4,3],[4,4],[0,4]]]})";
 
@@ -160,7 +173,7 @@ TEST(Cli, BadInputExitsTwoWithOneLine) {
     std::string args;
     std::string message;
   };
-  const std::vector<Case> cases{
+  std::vector<Case> cases{
       {"query " + object + " --placement 0.5,2,-0.1,2", "finger 1 is inside the object"},
       {"query " + object + " --placement 1,2,3", "3 numbers given, expected 4"},
       {"query " + object + " --placement 1,2,x,3", "value 3 ('x') is not a number"},
@@ -173,6 +186,10 @@ TEST(Cli, BadInputExitsTwoWithOneLine) {
       {"cages " + object + " --box 1", "--box"},
       {"cages " + object + " --no-such-option", "no-such-option"},
   };
+  // A FIFO would block a naive reader: it must be refused, not read.
+  const auto fifo = (scratch() / "placements.fifo").string();
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  cases.push_back({"query " + object + " --placements " + fifo, "is not a regular file"});
   for (const auto& c : cases) {
     const CliRun r = run(c.args);
     EXPECT_EQ(r.code, 2) << c.args << "\n" << r.err;

@@ -138,13 +138,9 @@ Placement parse_placement(const std::string& text, int dimension, int fingers) {
 }
 
 std::vector<Placement> read_placements(const std::string& path, int dimension, int fingers) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw_input_error(path, "cannot open file");
-  std::ostringstream text;
-  text << in.rdbuf();
   nlohmann::json j;
   try {
-    j = nlohmann::json::parse(text.str());
+    j = nlohmann::json::parse(read_input_file(path));
   } catch (const nlohmann::json::exception& e) {  // syntax errors, and numbers that overflow a double
     throw_input_error(path, std::string("malformed JSON: ") + e.what());
   }

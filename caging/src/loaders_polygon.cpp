@@ -202,6 +202,30 @@ struct EdgeRef {
 
 // ---------------------------------------------------------------------------
 
+std::string read_input_file(const std::string& path) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const auto status = fs::status(path, ec);
+  if (ec || !fs::exists(status)) throw_input_error(path, "file does not exist");
+  if (fs::is_directory(status)) throw_input_error(path, "is a directory, not a file");
+  // A FIFO or a device would block or never end: only regular files are read.
+  if (!fs::is_regular_file(status)) throw_input_error(path, "is not a regular file");
+  const auto size = fs::file_size(path, ec);
+  if (ec) throw_input_error(path, "cannot read the file size: " + ec.message());
+  if (size == 0) throw_input_error(path, "file is empty");
+  if (size > kMaxInputFileBytes)
+    throw_input_error(path, "file is " + std::to_string(size) + " bytes, above the limit of " +
+                                std::to_string(kMaxInputFileBytes) + " bytes (256 MiB)");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw_input_error(path, "cannot open the file for reading");
+  std::string bytes(static_cast<std::size_t>(size), '\0');
+  in.read(bytes.data(), static_cast<std::streamsize>(size));
+  if (static_cast<std::uintmax_t>(in.gcount()) != size)
+    throw_input_error(path, "could not read the whole file (read " + std::to_string(in.gcount()) + " of " +
+                                std::to_string(size) + " bytes)");
+  return bytes;
+}
+
 Object load_object(const std::string& path) {
   namespace fs = std::filesystem;
   std::error_code ec;
@@ -215,21 +239,7 @@ Object load_object(const std::string& path) {
     throw_input_error(path, "unknown file extension '" + ext +
                                 "' (expected .json for 2D polygons, or .off, .obj, .stl for 3D meshes)");
 
-  const auto size = fs::file_size(path, ec);
-  if (ec) throw_input_error(path, "cannot read the file size: " + ec.message());
-  if (size == 0) throw_input_error(path, "file is empty");
-  if (size > kMaxInputFileBytes)
-    throw_input_error(path, "file is " + std::to_string(size) + " bytes, above the limit of " +
-                                std::to_string(kMaxInputFileBytes) + " bytes (256 MiB)");
-
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw_input_error(path, "cannot open the file for reading");
-  std::string bytes(static_cast<std::size_t>(size), '\0');
-  in.read(bytes.data(), static_cast<std::streamsize>(size));
-  if (static_cast<std::uintmax_t>(in.gcount()) != size)
-    throw_input_error(path, "could not read the whole file (read " + std::to_string(in.gcount()) + " of " +
-                                std::to_string(size) + " bytes)");
-
+  const std::string bytes = read_input_file(path);
   if (ext == ".json") return parse_polygon_json(bytes, path);
   if (ext == ".off") return parse_off(bytes, path);
   if (ext == ".obj") return parse_obj(bytes, path);

@@ -13,25 +13,12 @@
 #include "caging/loaders.h"
 
 namespace caging {
-namespace {
-
-std::string read_text(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw_input_error(path, "cannot open file");
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-}  // namespace
 
 bool is_scene_file(const std::string& path) {
   if (std::filesystem::path(path).extension() != ".json") return false;
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return false;
-  std::ostringstream s;
-  s << in.rdbuf();
-  const auto j = nlohmann::json::parse(s.str(), nullptr, /*allow_exceptions=*/false);
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) return false;  // load_object then says what is wrong
+  const auto j = nlohmann::json::parse(read_input_file(path), nullptr, /*allow_exceptions=*/false);
   return j.is_object() && j.contains("object");
 }
 
@@ -42,7 +29,7 @@ Scene load_scene(const std::string& path) {
     scene.object = load_object(path);
     return scene;
   }
-  const auto j = nlohmann::json::parse(read_text(path));
+  const auto j = nlohmann::json::parse(read_input_file(path));
   struct Pending {
     std::string spec;
     std::string where;

@@ -16,6 +16,11 @@ inline constexpr double kMaxAbsCoordinate = 1e12;
 inline constexpr double kMinBoundingBoxExtent = 1e-9;              ///< bounding-box diagonal
 inline constexpr double kMergeRelativeTolerance = 1e-12;          ///< times the bounding-box diagonal
 
+/// Reads a whole input file after checking that it exists, is a regular file
+/// (not a directory, FIFO or device), is not empty and is within
+/// kMaxInputFileBytes. Throws InputError naming the file and the problem.
+[[nodiscard]] std::string read_input_file(const std::string& path);
+
 /// Loads and validates an object file. The format is chosen by extension:
 /// .json (2D polygon file of DESIGN.md), .off, .obj, .stl (ASCII or binary).
 /// Throws InputError with file, problem and position on any bad input.
