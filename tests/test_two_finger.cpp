@@ -225,15 +225,21 @@ Grid make_grid(const Object& o, double lo, double hi, double step) {
   return g;
 }
 
-// Squeezing critical value of every ordered grid placement (i, j).
-std::vector<double> grid_squeeze_critical(const Grid& g) {
+// Bottleneck search over ordered grid placements (i, j). `better(a, b)` is
+// true when value a beats b; `combine` joins the path value with the next
+// placement's distance (max for squeezing, min for stretching); exits start
+// with their own distance.
+template <class Better, class Combine>
+std::vector<double> grid_bottleneck(const Grid& g, const std::vector<long>& exits, double worst, Better better,
+                                    Combine combine) {
   const int n = static_cast<int>(g.points.size());
-  std::vector<double> crit(static_cast<std::size_t>(n) * n, std::numeric_limits<double>::infinity());
+  std::vector<double> crit(static_cast<std::size_t>(n) * n, worst);
   using Entry = std::pair<double, long>;
-  std::priority_queue<Entry, std::vector<Entry>, std::greater<>> heap;
-  for (int i = 0; i < n; ++i) {
-    crit[static_cast<std::size_t>(i) * n + i] = 0.0;
-    heap.push({0.0, static_cast<long>(i) * n + i});
+  auto heap_order = [&](const Entry& a, const Entry& b) { return better(b.first, a.first); };
+  std::priority_queue<Entry, std::vector<Entry>, decltype(heap_order)> heap(heap_order);
+  for (long v : exits) {
+    crit[v] = (g.points[v / n] - g.points[v % n]).norm();
+    heap.push({crit[v], v});
   }
   while (!heap.empty()) {
     const auto [c, v] = heap.top();
@@ -242,13 +248,23 @@ std::vector<double> grid_squeeze_critical(const Grid& g) {
     const int i = static_cast<int>(v / n), j = static_cast<int>(v % n);
     auto relax = [&](int a, int b) {
       const long w = static_cast<long>(a) * n + b;
-      const double cand = std::max(c, (g.points[a] - g.points[b]).norm());
-      if (cand < crit[w]) crit[w] = cand, heap.push({cand, w});
+      const double cand = combine(c, (g.points[a] - g.points[b]).norm());
+      if (better(cand, crit[w])) crit[w] = cand, heap.push({cand, w});
     };
     for (int k : g.neighbours[i]) relax(k, j);
     for (int k : g.neighbours[j]) relax(i, k);
   }
   return crit;
+}
+
+// Squeezing: exits are collapsed placements (i, i).
+std::vector<double> grid_squeeze_critical(const Grid& g) {
+  const long n = static_cast<long>(g.points.size());
+  std::vector<long> exits;
+  for (long i = 0; i < n; ++i) exits.push_back(i * n + i);
+  return grid_bottleneck(
+      g, exits, std::numeric_limits<double>::infinity(), [](double a, double b) { return a < b; },
+      [](double a, double b) { return std::max(a, b); });
 }
 
 void check_against_grid(const Object& o, double lo, double hi, double step, int expected_cages) {
@@ -282,31 +298,13 @@ void check_against_grid(const Object& o, double lo, double hi, double step, int 
 // distance on the path); exits have both fingers outside the circumscribed
 // ball, from where the formation translates away (Proposition 5).
 std::vector<double> grid_stretch_critical(const Grid& g, const Vec2& center, double radius) {
-  const int n = static_cast<int>(g.points.size());
-  std::vector<double> crit(static_cast<std::size_t>(n) * n, -1.0);
-  using Entry = std::pair<double, long>;
-  std::priority_queue<Entry> heap;
-  for (int i = 0; i < n; ++i)
-    for (int j = 0; j < n; ++j)
-      if ((g.points[i] - center).norm() > radius && (g.points[j] - center).norm() > radius) {
-        const long v = static_cast<long>(i) * n + j;
-        crit[v] = (g.points[i] - g.points[j]).norm();
-        heap.push({crit[v], v});
-      }
-  while (!heap.empty()) {
-    const auto [c, v] = heap.top();
-    heap.pop();
-    if (c != crit[v]) continue;
-    const int i = static_cast<int>(v / n), j = static_cast<int>(v % n);
-    auto relax = [&](int a, int b) {
-      const long w = static_cast<long>(a) * n + b;
-      const double cand = std::min(c, (g.points[a] - g.points[b]).norm());
-      if (cand > crit[w]) crit[w] = cand, heap.push({cand, w});
-    };
-    for (int k : g.neighbours[i]) relax(k, j);
-    for (int k : g.neighbours[j]) relax(i, k);
-  }
-  return crit;
+  const long n = static_cast<long>(g.points.size());
+  std::vector<long> exits;
+  for (long i = 0; i < n; ++i)
+    for (long j = 0; j < n; ++j)
+      if ((g.points[i] - center).norm() > radius && (g.points[j] - center).norm() > radius) exits.push_back(i * n + j);
+  return grid_bottleneck(
+      g, exits, -1.0, [](double a, double b) { return a > b; }, [](double a, double b) { return std::min(a, b); });
 }
 
 void check_stretch_against_grid(const Object& o, double lo, double hi, double step) {

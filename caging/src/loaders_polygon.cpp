@@ -202,14 +202,24 @@ struct EdgeRef {
 
 // ---------------------------------------------------------------------------
 
-std::string read_input_file(const std::string& path) {
+namespace {
+
+// A FIFO or a device would block or never end: only regular files are read.
+void require_regular_file(const std::string& path) {
   namespace fs = std::filesystem;
   std::error_code ec;
   const auto status = fs::status(path, ec);
   if (ec || !fs::exists(status)) throw_input_error(path, "file does not exist");
   if (fs::is_directory(status)) throw_input_error(path, "is a directory, not a file");
-  // A FIFO or a device would block or never end: only regular files are read.
   if (!fs::is_regular_file(status)) throw_input_error(path, "is not a regular file");
+}
+
+}  // namespace
+
+std::string read_input_file(const std::string& path) {
+  namespace fs = std::filesystem;
+  require_regular_file(path);
+  std::error_code ec;
   const auto size = fs::file_size(path, ec);
   if (ec) throw_input_error(path, "cannot read the file size: " + ec.message());
   if (size == 0) throw_input_error(path, "file is empty");
@@ -227,12 +237,7 @@ std::string read_input_file(const std::string& path) {
 }
 
 Object load_object(const std::string& path) {
-  namespace fs = std::filesystem;
-  std::error_code ec;
-  const auto status = fs::status(path, ec);
-  if (ec || !fs::exists(status)) throw_input_error(path, "file does not exist");
-  if (fs::is_directory(status)) throw_input_error(path, "is a directory, not a file");
-  if (!fs::is_regular_file(status)) throw_input_error(path, "is not a regular file");
+  require_regular_file(path);  // before the extension, so a missing file says so
 
   const std::string ext = lowercase_extension(path);
   if (ext != ".json" && ext != ".off" && ext != ".obj" && ext != ".stl")
