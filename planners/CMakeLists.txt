@@ -1,5 +1,6 @@
 # The independent escape-path checker (OMPL). It links the core library only for
-# Object / InputError / the loaders; it must not use the decomposition, cell
+# Object / InputError / the loaders / the dispersion functions (the function a
+# cage is stated in, not code that finds cages); it must not use the decomposition, cell
 # complex or cage roadmap code it checks.
 find_package(ompl REQUIRED)
 find_package(Boost REQUIRED COMPONENTS filesystem serialization system)

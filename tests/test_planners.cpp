@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include "caging/error.h"
+#include "caging/dispersion.h"
 #include "caging/planners/escape.h"
 
 namespace cp = caging::planners;
@@ -273,4 +274,53 @@ TEST(EscapeChecker, CrossCheckTrueAndWrongCriticalValue) {
   const auto bad = cp::crosscheck_cage(problem, claim, o);
   EXPECT_EQ(bad.consistency, cp::Verdict::kFail) << bad.detail;
   EXPECT_FALSE(bad.counterexample.empty());
+}
+
+// ---------------------------------------------------------------- boundary sampling, constraints, library dispersions
+
+TEST(PlannerGeometry, BoundaryPointsLieOnTheBoundary) {
+  const cp::ObjectGeometry square_geometry(square());
+  const cp::ObjectGeometry cube_geometry(cube());
+  EXPECT_NEAR(square_geometry.boundary_measure(), 4.0, 1e-12);
+  EXPECT_NEAR(cube_geometry.boundary_measure(), 6.0, 1e-12);
+  int bottom = 0;
+  for (int a = 0; a < 40; ++a) {
+    const double u = (a + 0.5) / 40.0;
+    const Eigen::VectorXd p = square_geometry.boundary_point(u, 0.3, 0.0);
+    EXPECT_LT(square_geometry.boundary_distance(p), 1e-12);
+    const Eigen::VectorXd q = cube_geometry.boundary_point(u, 0.7, 0.6);  // folded onto the triangle
+    EXPECT_LT(cube_geometry.boundary_distance(q), 1e-12);
+    bottom += std::abs(p[1]) < 1e-12;
+  }
+  EXPECT_EQ(bottom, 10);  // uniform in arc length: a quarter of the perimeter
+}
+
+TEST(EscapeChecker, MaxDistanceConstraintActsLikeTheLevel) {
+  // With no dispersion limit, maxdist |x1 - x2| <= d cages the C's bar exactly
+  // when d < sqrt 2 (the squeezing critical distance).
+  const Placement start{P(1.1, 2.0), P(-0.1, 2.0)};
+  const cp::EscapeProblem tight(c_shape(), 2, cp::distance_dispersion(), LevelMode::kSqueeze, {},
+                                {{0, 1, 0.95 * kSqrt2}});
+  EXPECT_EQ(cp::find_escape(tight, start, 100.0, budget(1.0, 3)).status, EscapeStatus::kNotFound);
+  const cp::EscapeProblem loose(c_shape(), 2, cp::distance_dispersion(), LevelMode::kSqueeze, {},
+                                {{0, 1, 1.1 * kSqrt2}});
+  const auto r = cp::find_escape(loose, start, 100.0, budget(2.0, 3));
+  ASSERT_EQ(r.status, EscapeStatus::kEscaped) << r.detail;
+  for (const auto& x : r.path) EXPECT_FALSE(loose.constraint_problem(x).has_value());
+  EXPECT_TRUE(tight.placement_problem({P(-0.1, 2.0), P(2.0, 2.0)}, 100.0)->find("maxdist") != std::string::npos);
+  EXPECT_THROW(cp::EscapeProblem(c_shape(), 2, cp::distance_dispersion(), LevelMode::kSqueeze, {}, {{0, 2, 1.0}}),
+               caging::InputError);
+  EXPECT_THROW(cp::EscapeProblem(c_shape(), 2, cp::distance_dispersion(), LevelMode::kSqueeze, {}, {{0, 1, -1.0}}),
+               caging::InputError);
+}
+
+TEST(EscapeChecker, LibraryDispersionIsTheCoreValue) {
+  const cp::Dispersion adj2 = cp::library_dispersion(caging::make_dispersion("adj2", 3));
+  // Ring 1-2-3-1 with sides 3, 4, 5: 9 + 16 + 25.
+  EXPECT_NEAR(adj2.value({P(0, 0), P(3, 0), P(3, 4)}), 50.0, 1e-12);
+  EXPECT_EQ(adj2.name, "adj2");
+  // Three fingers around the C's bar, adj2 level far above the start: escapes.
+  const cp::EscapeProblem problem(c_shape(), 3, adj2, LevelMode::kSqueeze);
+  const auto r = cp::find_escape(problem, {P(1.1, 2.0), P(-0.1, 2.0), P(-0.1, 2.5)}, 40.0, budget(2.0, 5));
+  EXPECT_EQ(r.status, EscapeStatus::kEscaped) << r.detail;
 }

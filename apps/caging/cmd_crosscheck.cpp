@@ -5,6 +5,7 @@
 #include <memory>
 
 #include "caging/cages.h"
+#include "caging/dispersion.h"
 #include "caging/error.h"
 #include "caging/planners/escape.h"
 #include "caging/result_json.h"
@@ -21,6 +22,7 @@ Command add_crosscheck_command(CLI::App& root) {
     double time = 1.0;
     std::uint32_t seed = 1;
     int perturbed = 2;
+    int tightness_runs = 3;
     std::string planner = "RRTConnect";
     std::string json;
   };
@@ -32,29 +34,43 @@ Command add_crosscheck_command(CLI::App& root) {
   app->add_option("--seed", s->seed, "random seed")->capture_default_str();
   app->add_option("--perturbed", s->perturbed, "perturbed placements of each set tried besides the representative")
       ->capture_default_str();
+  app->add_option("--tightness-runs", s->tightness_runs, "tightness attempts (fresh seeds) before a cage counts as not tight")
+      ->capture_default_str();
   app->add_option("--planner", s->planner, "RRTConnect, RRT, RRTstar, BITstar or PRM")->capture_default_str();
   app->add_option("--json", s->json, "write the verdicts JSON here");
   return {app, [s]() {
             if (!(s->eps > 0.0 && s->eps < 1.0)) throw InputError("--eps: must be in (0, 1)");
             if (!(s->time > 0.0) || s->time > 1e6) throw InputError("--time: must be a positive number of seconds");
             if (s->perturbed < 0 || s->perturbed > 100) throw InputError("--perturbed: must be in [0, 100]");
+            if (s->tightness_runs < 1 || s->tightness_runs > 100)
+              throw InputError("--tightness-runs: must be in [1, 100]");
             const Scene scene = load_scene_for(s->cage);
-            const CageOptions cage_options = cage_options_for(s->cage, scene);
-            const TwoFingerCaging caging(scene.object, cage_options);
-            const CageResult& result = caging.result();
+            const CagingRun run(scene, s->cage);
+            for (const auto& line : run.notes()) std::fprintf(stderr, "%s\n", line.c_str());
+            const CageResult& result = run.result();
 
+            // The checker gets the object, the dispersion function and the
+            // constraints; nothing of the roadmap but the claims it checks.
             planners::WorkspaceOptions ws;
             ws.box_half_width = s->cage.box;
-            const planners::EscapeProblem squeeze(scene.object, scene.fingers, planners::distance_dispersion(),
-                                                  planners::LevelMode::kSqueeze, ws);
-            const planners::EscapeProblem stretch(scene.object, scene.fingers, planners::distance_dispersion(),
-                                                  planners::LevelMode::kStretch, ws);
+            const bool two_finger_distance = scene.fingers == 2 && scene.dispersion == "distance";
+            const planners::Dispersion dispersion =
+                two_finger_distance ? planners::distance_dispersion()
+                                    : planners::library_dispersion(std::shared_ptr<const Dispersion>(
+                                          make_dispersion(scene.dispersion, scene.fingers, scene.dispersion_params)));
+            std::vector<planners::MaxDistance> constraints;
+            for (const DistanceConstraint& c : scene.max_distances) constraints.push_back({c.i, c.j, c.distance});
+            const planners::EscapeProblem squeeze(scene.object, scene.fingers, dispersion,
+                                                  planners::LevelMode::kSqueeze, ws, constraints);
+            const planners::EscapeProblem stretch(scene.object, scene.fingers, dispersion,
+                                                  planners::LevelMode::kStretch, ws, constraints);
             planners::CrossCheckOptions options;
             options.escape.planner = s->planner;
             options.escape.time_limit = s->time;
             options.escape.seed = s->seed;
             options.eps = s->eps;
             options.perturbed = s->perturbed;
+            options.tightness_runs = s->tightness_runs;
 
             std::printf("%-5s %-8s %14s %13s %13s %9s\n", "cage", "mode", "critical", "consistency", "tightness",
                         "seconds");
@@ -81,6 +97,7 @@ Command add_crosscheck_command(CLI::App& root) {
               j["consistency_level"] = c.consistency_level;
               j["tightness_level"] = c.tightness_level;
               j["consistency_runs"] = c.consistency_runs;
+              j["tightness_runs"] = c.tightness_runs;
               j["seconds"] = c.seconds;
               if (!c.counterexample.empty()) {
                 Json path = Json::array();
@@ -98,6 +115,8 @@ Command add_crosscheck_command(CLI::App& root) {
               j["object"] = scene.object_path;
               j["eps"] = s->eps;
               j["planner"] = s->planner;
+              j["fingers"] = scene.fingers;
+              j["dispersion"] = scene.dispersion;
               j["seed"] = s->seed;
               j["time_per_run"] = s->time;
               j["cages"] = cages;

@@ -1,4 +1,5 @@
 #include <chrono>
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -162,9 +163,15 @@ CageCheck crosscheck_cage(const EscapeProblem& problem, const CageClaim& claim, 
     out.tightness = Verdict::kInconclusive;
     out.detail += "representative invalid at the tightness level: " + *e;
   } else {
-    EscapeOptions run = options.escape;
-    run.seed = options.escape.seed + 1000u;
-    const EscapeResult res = find_escape(problem, claim.representative, out.tightness_level, run);
+    // Sampling misses narrow passages at random: retry with fresh seeds.
+    EscapeResult res;
+    for (int k = 0; k < std::max(1, options.tightness_runs); ++k) {
+      EscapeOptions run = options.escape;
+      run.seed = options.escape.seed + 1000u + static_cast<std::uint32_t>(k);
+      res = find_escape(problem, claim.representative, out.tightness_level, run);
+      ++out.tightness_runs;
+      if (res.status == EscapeStatus::kEscaped) break;
+    }
     if (res.status == EscapeStatus::kEscaped) {
       out.tightness = Verdict::kPass;
       out.tightness_path = res.path;

@@ -53,6 +53,19 @@ Dispersion distance_dispersion() {
   return d;
 }
 
+Dispersion library_dispersion(std::shared_ptr<const caging::Dispersion> dispersion) {
+  if (!dispersion) throw InputError("library_dispersion: no dispersion");
+  Dispersion d;
+  d.name = dispersion->name();
+  d.value = [dispersion](const Placement& x) {
+    if (x.empty()) return 0.0;
+    Eigen::MatrixXd m(x[0].size(), static_cast<Eigen::Index>(x.size()));
+    for (std::size_t i = 0; i < x.size(); ++i) m.col(static_cast<Eigen::Index>(i)) = x[i];
+    return dispersion->value(m);
+  };
+  return d;
+}
+
 const char* to_string(LevelMode mode) { return mode == LevelMode::kSqueeze ? "squeeze" : "stretch"; }
 
 LevelMode level_mode_from_string(const std::string& name) {
@@ -80,9 +93,21 @@ const char* to_string(Verdict verdict) {
 }
 
 EscapeProblem::EscapeProblem(const Object& object, int fingers, Dispersion dispersion, LevelMode mode,
-                             WorkspaceOptions workspace)
-    : geometry_(object), fingers_(fingers), dispersion_(std::move(dispersion)), mode_(mode), workspace_(workspace) {
+                             WorkspaceOptions workspace, std::vector<MaxDistance> constraints)
+    : geometry_(object),
+      fingers_(fingers),
+      dispersion_(std::move(dispersion)),
+      mode_(mode),
+      workspace_(workspace),
+      constraints_(std::move(constraints)) {
   if (fingers_ < 1 || fingers_ > 64) throw InputError("the number of fingers must be between 1 and 64");
+  for (const MaxDistance& c : constraints_) {
+    if (c.i < 0 || c.j < 0 || c.i >= fingers_ || c.j >= fingers_ || c.i == c.j)
+      throw InputError("a maxdist constraint names fingers " + std::to_string(c.i + 1) + " and " +
+                       std::to_string(c.j + 1) + " of " + std::to_string(fingers_));
+    if (!(c.distance > 0.0) || !std::isfinite(c.distance))
+      throw InputError("a maxdist constraint's distance must be positive and finite");
+  }
   if (!dispersion_.value) throw InputError("the dispersion function is empty");
   if (!(workspace_.box_half_width >= 3.0) || !std::isfinite(workspace_.box_half_width))
     throw InputError("workspace box half-width must be >= 3 circumradii");
@@ -114,6 +139,19 @@ EscapeProblem::EscapeProblem(const Object& object, int fingers, Dispersion dispe
   }
 }
 
+std::optional<std::string> EscapeProblem::constraint_problem(const Placement& x) const {
+  for (const MaxDistance& c : constraints_) {
+    const double d = (x[c.i] - x[c.j]).norm();
+    if (d > c.distance) {
+      std::ostringstream out;
+      out.precision(9);
+      out << "fingers " << c.i + 1 << " and " << c.j + 1 << " are " << d << " apart, more than maxdist " << c.distance;
+      return out.str();
+    }
+  }
+  return std::nullopt;
+}
+
 bool EscapeProblem::satisfies_level(double dispersion, double level) const {
   return mode_ == LevelMode::kSqueeze ? dispersion < level : dispersion > level;
 }
@@ -129,6 +167,7 @@ std::optional<std::string> EscapeProblem::placement_problem(const Placement& x, 
     if (geometry_.interior(x[i]))
       return "finger " + std::to_string(i + 1) + " at " + format_point(x[i]) + " is inside the object";
   }
+  if (auto e = constraint_problem(x)) return e;
   const double d = dispersion_of(x);
   if (!satisfies_level(d, level)) {
     std::ostringstream out;
@@ -143,13 +182,14 @@ std::optional<std::string> EscapeProblem::placement_problem(const Placement& x, 
 bool EscapeProblem::state_valid(const Placement& x, double level) const {
   for (const auto& p : x)
     if (geometry_.interior(p)) return false;
-  return satisfies_level(dispersion_of(x), level);
+  return !constraint_problem(x) && satisfies_level(dispersion_of(x), level);
 }
 
 bool EscapeProblem::motion_valid(const Placement& a, const Placement& b, double level, double resolution) const {
   for (std::size_t i = 0; i < a.size(); ++i)
     if (geometry_.segment_hits_interior(a[i], b[i])) return false;
   if (!satisfies_level(dispersion_of(a), level) || !satisfies_level(dispersion_of(b), level)) return false;
+  if (constraint_problem(a) || constraint_problem(b)) return false;  // convex: the ends suffice
   if (mode_ == LevelMode::kSqueeze) return true;  // convexity: the maximum is at an end
   if (dispersion_.segment_min) {
     const double m = dispersion_.segment_min(a, b);
@@ -232,6 +272,7 @@ std::optional<std::string> EscapeProblem::dense_problem(const std::vector<Placem
   auto check_state = [&](const Placement& s) -> std::optional<std::string> {
     for (std::size_t i = 0; i < s.size(); ++i)
       if (geometry_.interior(s[i])) return "finger " + std::to_string(i + 1) + " inside the object at " + format_point(s[i]);
+    if (auto e = constraint_problem(s)) return e;
     const double d = dispersion_of(s);
     if (!satisfies_level(d, level)) return "dispersion " + std::to_string(d) + " violates the level";
     return std::nullopt;

@@ -114,6 +114,10 @@ class SeededStateSampler : public ob::RealVectorStateSampler {
     const auto& hi = problem.box_upper();
     const auto& c = problem.geometry().center();
     const double near = 1.5 * problem.geometry().circumradius();
+    if (rng_.uniform01() < kContactFraction) {
+      sample_contact(v);
+      return;
+    }
     auto finger = [&](int i, bool close) {
       for (int k = 0; k < w; ++k)
         v[i * w + k] = close ? rng_.uniformReal(c[k] - near, c[k] + near) : rng_.uniformReal(lo[k], hi[k]);
@@ -132,6 +136,40 @@ class SeededStateSampler : public ob::RealVectorStateSampler {
   }
 
  private:
+  // A third of the samples touch the object: narrow passages (the bottleneck
+  // placements at a level just above a critical value) have fingers on the
+  // boundary, and uniform samples land there with probability ~0.
+  static constexpr double kContactFraction = 1.0 / 3.0;
+
+  Eigen::VectorXd near_boundary() {
+    const auto& geometry = ctx_->problem->geometry();
+    const Eigen::VectorXd p = geometry.boundary_point(rng_.uniform01(), rng_.uniform01(), rng_.uniform01());
+    std::vector<double> u(ctx_->w);
+    rng_.uniformInBall(0.01 * geometry.circumradius(), u);
+    const Eigen::VectorXd d = Eigen::Map<const Eigen::VectorXd>(u.data(), ctx_->w);
+    return geometry.interior(p + d) ? Eigen::VectorXd(p - d) : Eigen::VectorXd(p + d);
+  }
+
+  // Every finger near the boundary; for squeezing, within the formation
+  // radius of finger 1 when a few tries find such a point.
+  void sample_contact(double* v) {
+    const auto& problem = *ctx_->problem;
+    const int w = ctx_->w;
+    const auto& lo = problem.box_lower();
+    const auto& hi = problem.box_upper();
+    auto put = [&](int i, const Eigen::VectorXd& p) {
+      for (int k = 0; k < w; ++k) v[i * w + k] = std::clamp(p[k], lo[k], hi[k]);
+    };
+    const Eigen::VectorXd first = near_boundary();
+    put(0, first);
+    for (int i = 1; i < ctx_->n; ++i) {
+      Eigen::VectorXd p = near_boundary();
+      for (int t = 0; t < 8 && ctx_->formation_radius > 0.0 && (p - first).norm() > ctx_->formation_radius; ++t)
+        p = near_boundary();
+      put(i, p);
+    }
+  }
+
   std::shared_ptr<const RunContext> ctx_;
 };
 

@@ -98,6 +98,43 @@ ObjectGeometry::ObjectGeometry(const Object& object) : dimension_(object.dimensi
   }
   if (!(radius_ > 0.0) || !std::isfinite(radius_)) throw_input_error(object.source, "object has zero or non-finite extent");
   tol_ = 1e-9 * radius_;
+  double total = 0.0;
+  if (dimension_ == 2) {
+    for (std::size_t k = 0; k < polygons_.size(); ++k) {
+      const auto& poly = polygons_[k];
+      for (std::size_t i = 0; i < poly.size(); ++i) {
+        total += (poly[(i + 1) % poly.size()] - poly[i]).norm();
+        edges_.push_back({static_cast<int>(k), static_cast<int>(i)});
+        boundary_cdf_.push_back(total);
+      }
+    }
+  } else {
+    for (const auto& t : triangles_) {
+      total += 0.5 * (vertices_[t[1]] - vertices_[t[0]]).cross(vertices_[t[2]] - vertices_[t[0]]).norm();
+      boundary_cdf_.push_back(total);
+    }
+  }
+}
+
+Eigen::VectorXd ObjectGeometry::boundary_point(double u, double v, double w) const {
+  const double target = std::clamp(u, 0.0, 1.0) * boundary_measure();
+  const auto it = std::upper_bound(boundary_cdf_.begin(), boundary_cdf_.end(), target);
+  const std::size_t k = std::min<std::size_t>(static_cast<std::size_t>(it - boundary_cdf_.begin()), boundary_cdf_.size() - 1);
+  if (dimension_ == 2) {
+    const auto& poly = polygons_[edges_[k][0]];
+    const std::size_t i = static_cast<std::size_t>(edges_[k][1]);
+    const Vector2d p = poly[i] + std::clamp(v, 0.0, 1.0) * (poly[(i + 1) % poly.size()] - poly[i]);
+    return Eigen::VectorXd(p);
+  }
+  // Uniform on the triangle: fold the unit square onto it.
+  double s = std::clamp(v, 0.0, 1.0), t = std::clamp(w, 0.0, 1.0);
+  if (s + t > 1.0) {
+    s = 1.0 - s;
+    t = 1.0 - t;
+  }
+  const auto& tri = triangles_[k];
+  const Vector3d p = vertices_[tri[0]] + s * (vertices_[tri[1]] - vertices_[tri[0]]) + t * (vertices_[tri[2]] - vertices_[tri[0]]);
+  return Eigen::VectorXd(p);
 }
 
 bool ObjectGeometry::interior(const Eigen::VectorXd& p) const {

@@ -1,12 +1,14 @@
 #pragma once
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include <Eigen/Core>
 
+#include "caging/dispersion.h"
 #include "caging/object.h"
 #include "caging/planners/object_geometry.h"
 
@@ -35,6 +37,11 @@ struct Dispersion {
 /// n > 2 fingers the greatest pairwise distance (sampled along segments).
 [[nodiscard]] Dispersion distance_dispersion();
 
+/// A dispersion function of the core library (its value only: the function
+/// under test is shared, the code that finds cages is not), with the stretch
+/// segment minimum left to sampling.
+[[nodiscard]] Dispersion library_dispersion(std::shared_ptr<const caging::Dispersion> dispersion);
+
 /// Squeeze: the fingers keep dispersion < level. Stretch: dispersion > level.
 enum class LevelMode { kSqueeze, kStretch };
 [[nodiscard]] const char* to_string(LevelMode mode);
@@ -56,13 +63,22 @@ struct WorkspaceOptions {
   double collapse_radius = 0.02;
 };
 
-/// The escape problem: object geometry, n fingers, a dispersion and a mode.
+/// An always-active finger constraint |x_i - x_j| <= distance (fingers from 0).
+/// Convex, so a straight motion between two placements that satisfy it does too.
+struct MaxDistance {
+  int i = 0;
+  int j = 1;
+  double distance = 0.0;
+};
+
+/// The escape problem: object geometry, n fingers, a dispersion, a mode and
+/// the always-active constraints.
 /// Immutable; the checks are const and thread-safe.
 class EscapeProblem {
  public:
   /// Throws InputError on fingers < 1 or a bad object.
   EscapeProblem(const Object& object, int fingers, Dispersion dispersion, LevelMode mode,
-                WorkspaceOptions workspace = {});
+                WorkspaceOptions workspace = {}, std::vector<MaxDistance> constraints = {});
 
   [[nodiscard]] int dimension() const { return geometry_.dimension(); }
   [[nodiscard]] int fingers() const { return fingers_; }
@@ -70,6 +86,9 @@ class EscapeProblem {
   [[nodiscard]] const Dispersion& dispersion() const { return dispersion_; }
   [[nodiscard]] const ObjectGeometry& geometry() const { return geometry_; }
   [[nodiscard]] const WorkspaceOptions& workspace_options() const { return workspace_; }
+  [[nodiscard]] const std::vector<MaxDistance>& constraints() const { return constraints_; }
+  /// Empty when x satisfies every constraint; otherwise which one it violates.
+  [[nodiscard]] std::optional<std::string> constraint_problem(const Placement& x) const;
   /// Workspace box (per coordinate of one finger), user frame.
   [[nodiscard]] const Eigen::VectorXd& box_lower() const { return lower_; }
   [[nodiscard]] const Eigen::VectorXd& box_upper() const { return upper_; }
@@ -83,7 +102,7 @@ class EscapeProblem {
   /// Empty when x is a valid start at this level; otherwise the reason, naming
   /// the finger (numbered from 1).
   [[nodiscard]] std::optional<std::string> placement_problem(const Placement& x, double level) const;
-  /// Every finger outside the object's interior and the level constraint (no box test).
+  /// Every finger outside the object's interior, the constraints and the level (no box test).
   [[nodiscard]] bool state_valid(const Placement& x, double level) const;
   /// The straight motion from a to b: each finger's segment misses the
   /// interior (exact test) and the level holds along it (squeeze: at the ends,
@@ -112,6 +131,7 @@ class EscapeProblem {
   Dispersion dispersion_;
   LevelMode mode_;
   WorkspaceOptions workspace_;
+  std::vector<MaxDistance> constraints_;
   Eigen::VectorXd lower_, upper_;
   std::vector<Eigen::VectorXd> directions_;  // candidate translation directions (n > 2)
 };
@@ -230,6 +250,8 @@ struct CrossCheckOptions {
   /// representative by a valid straight motion (so they lie in the same set).
   int perturbed = 2;
   double perturbation = 0.05;
+  /// Tightness runs from the representative (fresh seeds) until one escapes.
+  int tightness_runs = 3;
 };
 
 struct CageCheck {
@@ -241,6 +263,7 @@ struct CageCheck {
   Verdict consistency = Verdict::kInconclusive;
   Verdict tightness = Verdict::kInconclusive;
   int consistency_runs = 0;
+  int tightness_runs = 0;
   std::vector<Placement> counterexample;  ///< escape path breaking consistency (a regression case)
   std::vector<Placement> tightness_path;  ///< the escape found at the tightness level
   std::string detail;
@@ -253,7 +276,7 @@ struct CageCheck {
 /// an escape from the representative at the tightness level (fail when not
 /// found: a warning, sampling is incomplete). `problem` must have the
 /// claim's mode (InputError otherwise). Seeds: options.escape.seed + j for
-/// the j-th consistency start, + 1000 for the tightness run.
+/// the j-th consistency start, + 1000 + k for the k-th tightness run.
 [[nodiscard]] CageCheck crosscheck_cage(const EscapeProblem& problem, const CageClaim& claim,
                                         const CrossCheckOptions& options);
 

@@ -43,6 +43,15 @@ class ObjectGeometry {
   /// True when the closed segment [a, b] meets the open interior.
   [[nodiscard]] bool segment_hits_interior(const Eigen::VectorXd& a, const Eigen::VectorXd& b) const;
 
+  /// Total boundary measure (2D: perimeter; 3D: surface area).
+  [[nodiscard]] double boundary_measure() const { return boundary_cdf_.empty() ? 0.0 : boundary_cdf_.back(); }
+  /// The point of the boundary at arc length / area fraction u in [0, 1) of
+  /// boundary piece selection, with (v, w) in [0, 1) placing it on the piece:
+  /// uniform in (u, v, w) gives a uniform boundary point. Narrow passages of
+  /// the escape problem lie along the boundary (bottleneck placements touch
+  /// the object), which is why the state sampler draws from it.
+  [[nodiscard]] Eigen::VectorXd boundary_point(double u, double v, double w) const;
+
  private:
   bool interior2(const Eigen::Vector2d& p) const;
   bool interior3(const Eigen::Vector3d& p) const;
@@ -55,6 +64,9 @@ class ObjectGeometry {
   std::vector<std::vector<Eigen::Vector2d>> polygons_;
   std::vector<Eigen::Vector3d> vertices_;
   std::vector<std::array<int, 3>> triangles_;
+  /// Cumulative boundary measure over the edges (2D, polygon-major) or triangles (3D).
+  std::vector<double> boundary_cdf_;
+  std::vector<std::array<int, 2>> edges_;  // 2D: (polygon, first vertex) of each edge
   Eigen::VectorXd center_;
   double radius_ = 1.0;
   double tol_ = 1e-9;
