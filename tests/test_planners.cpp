@@ -1,6 +1,7 @@
 // The independent OMPL escape-path checker (planners/): geometry predicates,
 // escape verdicts on objects with hand-derived critical values, determinism,
 // bracketing and cross-checking. No core roadmap code is used here.
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -293,6 +294,28 @@ TEST(PlannerGeometry, BoundaryPointsLieOnTheBoundary) {
     bottom += std::abs(p[1]) < 1e-12;
   }
   EXPECT_EQ(bottom, 10);  // uniform in arc length: a quarter of the perimeter
+}
+
+TEST(PlannerGeometry, CriticalPairsOfASquareAndACube) {
+  // Square: 4 sides and 2 diagonals; no perpendicular foot falls strictly inside an edge.
+  const cp::ObjectGeometry square_geometry(square());
+  const auto& square_pairs = square_geometry.critical_pairs();
+  ASSERT_EQ(square_pairs.size(), 6u);
+  for (int k = 0; k < 4; ++k) EXPECT_NEAR(square_pairs[k].distance, 1.0, 1e-12);
+  EXPECT_NEAR(square_pairs[5].distance, kSqrt2, 1e-12);
+  // Cube: 28 vertex pairs (12 edges, 12 face diagonals, 4 space diagonals);
+  // the vertex feet on the 6 face-diagonal edges of the other triangles, and
+  // the edge pairs that cross (face diagonals of opposite faces, skew edges).
+  const cp::ObjectGeometry cube_geometry(cube());
+  const auto& cube_pairs = cube_geometry.critical_pairs();
+  int vertex_pairs = 0;
+  for (const auto& p : cube_pairs) {
+    EXPECT_NEAR((p.a - p.b).norm(), p.distance, 1e-12);
+    vertex_pairs += std::abs(p.distance - std::sqrt(3.0)) < 1e-12;
+  }
+  EXPECT_EQ(vertex_pairs, 4);  // only vertex-vertex pairs are sqrt 3 apart
+  EXPECT_TRUE(std::is_sorted(cube_pairs.begin(), cube_pairs.end(),
+                             [](const auto& x, const auto& y) { return x.distance < y.distance; }));
 }
 
 TEST(EscapeChecker, MaxDistanceConstraintActsLikeTheLevel) {

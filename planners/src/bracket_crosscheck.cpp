@@ -163,11 +163,13 @@ CageCheck crosscheck_cage(const EscapeProblem& problem, const CageClaim& claim, 
     out.tightness = Verdict::kInconclusive;
     out.detail += "representative invalid at the tightness level: " + *e;
   } else {
-    // Sampling misses narrow passages at random: retry with fresh seeds.
+    // Sampling finds a narrow passage late or by luck: retry with fresh
+    // seeds and doubled budgets (only cages not yet shown tight pay for it).
     EscapeResult res;
     for (int k = 0; k < std::max(1, options.tightness_runs); ++k) {
       EscapeOptions run = options.escape;
       run.seed = options.escape.seed + 1000u + static_cast<std::uint32_t>(k);
+      run.time_limit = options.escape.time_limit * std::ldexp(1.0, k);
       res = find_escape(problem, claim.representative, out.tightness_level, run);
       ++out.tightness_runs;
       if (res.status == EscapeStatus::kEscaped) break;

@@ -74,6 +74,11 @@ struct RunContext {
   int n = 0;
   int w = 0;
   double formation_radius = 0.0;  ///< squeeze: scale of formations below the level (0: none)
+  /// The two-finger distance at which the dispersion equals the level, and the
+  /// critical boundary pairs [pairs_begin, pairs_end) within 15% of it on the
+  /// allowed side (squeeze below, stretch above).
+  double pair_scale = 0.0;
+  std::size_t pairs_begin = 0, pairs_end = 0;
   std::shared_ptr<SeedSequence> seeds;
 };
 
@@ -141,32 +146,81 @@ class SeededStateSampler : public ob::RealVectorStateSampler {
   // boundary, and uniform samples land there with probability ~0.
   static constexpr double kContactFraction = 1.0 / 3.0;
 
+  // Half at a vertex, half anywhere on the boundary, pushed off it a little.
   Eigen::VectorXd near_boundary() {
     const auto& geometry = ctx_->problem->geometry();
-    const Eigen::VectorXd p = geometry.boundary_point(rng_.uniform01(), rng_.uniform01(), rng_.uniform01());
+    const auto& vertices = geometry.vertices();
+    const Eigen::VectorXd p =
+        rng_.uniform01() < 0.5
+            ? vertices[static_cast<std::size_t>(rng_.uniformInt(0, static_cast<int>(vertices.size()) - 1))]
+            : geometry.boundary_point(rng_.uniform01(), rng_.uniform01(), rng_.uniform01());
     std::vector<double> u(ctx_->w);
     rng_.uniformInBall(0.01 * geometry.circumradius(), u);
     const Eigen::VectorXd d = Eigen::Map<const Eigen::VectorXd>(u.data(), ctx_->w);
     return geometry.interior(p + d) ? Eigen::VectorXd(p - d) : Eigen::VectorXd(p + d);
   }
 
-  // Every finger near the boundary; for squeezing, within the formation
-  // radius of finger 1 when a few tries find such a point.
+  // Every finger near the boundary (for squeezing, within the formation
+  // radius of finger 1 when a few tries find such a point), preferring
+  // placements whose dispersion is within 15% of the level on its allowed
+  // side: a bottleneck placement has its dispersion at the level.
   void sample_contact(double* v) {
     const auto& problem = *ctx_->problem;
     const int w = ctx_->w;
     const auto& lo = problem.box_lower();
     const auto& hi = problem.box_upper();
-    auto put = [&](int i, const Eigen::VectorXd& p) {
-      for (int k = 0; k < w; ++k) v[i * w + k] = std::clamp(p[k], lo[k], hi[k]);
+    const bool squeeze = problem.mode() == LevelMode::kSqueeze;
+    const double level = ctx_->level;
+    Placement x(ctx_->n);
+    if (ctx_->pairs_end > ctx_->pairs_begin && rng_.uniform01() < 0.5) {
+      sample_critical_pair(x);
+      for (int i = 0; i < ctx_->n; ++i)
+        for (int k = 0; k < w; ++k) v[i * w + k] = std::clamp(x[i][k], lo[k], hi[k]);
+      return;
+    }
+    for (int attempt = 0; attempt < 16; ++attempt) {
+      x[0] = near_boundary();
+      for (int i = 1; i < ctx_->n; ++i) {
+        x[i] = near_boundary();
+        for (int t = 0; t < 8 && ctx_->formation_radius > 0.0 && (x[i] - x[0]).norm() > ctx_->formation_radius; ++t)
+          x[i] = near_boundary();
+      }
+      const double d = problem.dispersion_of(x);
+      if (squeeze ? (d < level && d > 0.85 * level) : (d > level && d < 1.15 * level)) break;
+    }
+    for (int i = 0; i < ctx_->n; ++i)
+      for (int k = 0; k < w; ++k) v[i * w + k] = std::clamp(x[i][k], lo[k], hi[k]);
+  }
+
+  // Two fingers at a boundary pair whose distance is just on the allowed side
+  // of the pair scale (each pushed off by less than half the slack, so the
+  // pair stays on that side), the others near the boundary.
+  void sample_critical_pair(Placement& x) {
+    const auto& geometry = ctx_->problem->geometry();
+    const auto& pair = geometry.critical_pairs()[static_cast<std::size_t>(
+        rng_.uniformInt(static_cast<int>(ctx_->pairs_begin), static_cast<int>(ctx_->pairs_end) - 1))];
+    const double slack = std::abs(ctx_->pair_scale - pair.distance);
+    const double push = std::min(0.01 * geometry.circumradius(), 0.45 * slack);
+    auto off = [&](const Eigen::VectorXd& p) {
+      std::vector<double> u(ctx_->w);
+      rng_.uniformInBall(push, u);
+      const Eigen::VectorXd d = Eigen::Map<const Eigen::VectorXd>(u.data(), ctx_->w);
+      return geometry.interior(p + d) ? Eigen::VectorXd(p - d) : Eigen::VectorXd(p + d);
     };
-    const Eigen::VectorXd first = near_boundary();
-    put(0, first);
-    for (int i = 1; i < ctx_->n; ++i) {
-      Eigen::VectorXd p = near_boundary();
-      for (int t = 0; t < 8 && ctx_->formation_radius > 0.0 && (p - first).norm() > ctx_->formation_radius; ++t)
-        p = near_boundary();
-      put(i, p);
+    int i = 0, j = 1;
+    if (ctx_->n > 2) {
+      i = rng_.uniformInt(0, ctx_->n - 1);
+      j = rng_.uniformInt(0, ctx_->n - 2);
+      if (j >= i) ++j;
+    }
+    const bool swap = rng_.uniform01() < 0.5;
+    x[i] = off(swap ? pair.b : pair.a);
+    x[j] = off(swap ? pair.a : pair.b);
+    for (int k = 0; k < ctx_->n; ++k) {
+      if (k == i || k == j) continue;
+      x[k] = near_boundary();
+      for (int t = 0; t < 8 && ctx_->formation_radius > 0.0 && (x[k] - x[i]).norm() > ctx_->formation_radius; ++t)
+        x[k] = near_boundary();
     }
   }
 
@@ -489,6 +543,19 @@ EscapeResult find_escape(const EscapeProblem& problem, const Placement& start, d
   ctx->w = problem.dimension();
   ctx->seeds = seeds;
   if (problem.mode() == LevelMode::kSqueeze) ctx->formation_radius = formation_radius(problem, level);
+  {
+    ctx->pair_scale = formation_radius(problem, level);
+    const auto& pairs = problem.geometry().critical_pairs();
+    auto at = [&](double d) {
+      return static_cast<std::size_t>(
+          std::lower_bound(pairs.begin(), pairs.end(), d, [](const BoundaryPair& p, double v) { return p.distance < v; }) -
+          pairs.begin());
+    };
+    const bool squeeze = problem.mode() == LevelMode::kSqueeze;
+    const double s = ctx->pair_scale;
+    ctx->pairs_begin = squeeze ? at(0.85 * s) : at(s);
+    ctx->pairs_end = squeeze ? at(s) : at(1.15 * s);
+  }
 
   const int dim = ctx->n * ctx->w;
   auto space = std::make_shared<ob::RealVectorStateSpace>(dim);

@@ -98,6 +98,13 @@ ObjectGeometry::ObjectGeometry(const Object& object) : dimension_(object.dimensi
   }
   if (!(radius_ > 0.0) || !std::isfinite(radius_)) throw_input_error(object.source, "object has zero or non-finite extent");
   tol_ = 1e-9 * radius_;
+  if (dimension_ == 2) {
+    for (const auto& poly : polygons_)
+      for (const auto& v : poly) all_vertices_.emplace_back(v);
+  } else {
+    for (const auto& v : vertices_) all_vertices_.emplace_back(v);
+  }
+  build_critical_pairs();
   double total = 0.0;
   if (dimension_ == 2) {
     for (std::size_t k = 0; k < polygons_.size(); ++k) {
@@ -114,6 +121,78 @@ ObjectGeometry::ObjectGeometry(const Object& object) : dimension_(object.dimensi
       boundary_cdf_.push_back(total);
     }
   }
+}
+
+void ObjectGeometry::build_critical_pairs() {
+  std::vector<std::pair<Eigen::VectorXd, Eigen::VectorXd>> edges;
+  if (dimension_ == 2) {
+    for (const auto& poly : polygons_)
+      for (std::size_t i = 0; i < poly.size(); ++i) edges.emplace_back(poly[i], poly[(i + 1) % poly.size()]);
+  } else {
+    std::vector<std::pair<int, int>> ids;
+    for (const auto& t : triangles_)
+      for (int k = 0; k < 3; ++k) ids.emplace_back(std::min(t[k], t[(k + 1) % 3]), std::max(t[k], t[(k + 1) % 3]));
+    std::sort(ids.begin(), ids.end());
+    ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
+    for (const auto& [i, j] : ids) edges.emplace_back(vertices_[i], vertices_[j]);
+  }
+  // Quadratic in the sizes: dense inputs use evenly spaced subsets (the pairs
+  // only bias sampling; any subset is sound).
+  auto thin = [](auto items, std::size_t cap) {
+    if (items.size() <= cap) return items;
+    decltype(items) kept;
+    for (std::size_t k = 0; k < cap; ++k) kept.push_back(items[k * items.size() / cap]);
+    return kept;
+  };
+  edges = thin(std::move(edges), 450);
+  const std::vector<Eigen::VectorXd> vs = thin(all_vertices_, 300);
+  const std::vector<std::array<int, 3>> triangles = thin(triangles_, 600);
+  std::vector<BoundaryPair> pairs;
+  auto add = [&](const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
+    const double d = (a - b).norm();
+    if (d > 1e3 * tol_) pairs.push_back({a, b, d});
+  };
+  for (std::size_t i = 0; i < vs.size(); ++i)
+    for (std::size_t j = i + 1; j < vs.size(); ++j) add(vs[i], vs[j]);
+  for (const auto& v : vs)
+    for (const auto& [a, b] : edges) {
+      const Eigen::VectorXd ab = b - a;
+      const double t = (v - a).dot(ab) / ab.squaredNorm();
+      if (t > 0.0 && t < 1.0) add(v, a + t * ab);
+    }
+  if (dimension_ == 3) {
+    for (const auto& v : vs)
+      for (const auto& tri : triangles) {
+        const Vector3d v3(v[0], v[1], v[2]);
+        const Vector3d a = vertices_[tri[0]], b = vertices_[tri[1]], c = vertices_[tri[2]];
+        const Vector3d n = (b - a).cross(c - a);
+        if (n.squaredNorm() == 0.0) continue;
+        const Vector3d q = v3 - ((v3 - a).dot(n) / n.squaredNorm()) * n;
+        const double area = n.norm();
+        const double wa = (b - q).cross(c - q).dot(n) / (area * area);
+        const double wb = (c - q).cross(a - q).dot(n) / (area * area);
+        if (wa > 0.0 && wb > 0.0 && wa + wb < 1.0) add(Eigen::VectorXd(v3), Eigen::VectorXd(q));
+      }
+    for (std::size_t e = 0; e < edges.size(); ++e)
+      for (std::size_t f = e + 1; f < edges.size(); ++f) {
+        // Closest points of two segments with both parameters inside (0, 1).
+        const Eigen::VectorXd d1 = edges[e].second - edges[e].first, d2 = edges[f].second - edges[f].first;
+        const Eigen::VectorXd r = edges[e].first - edges[f].first;
+        const double a = d1.dot(d1), b = d1.dot(d2), c = d2.dot(d2), d = d1.dot(r), g = d2.dot(r);
+        const double den = a * c - b * b;
+        if (den <= 1e-12 * a * c) continue;  // parallel
+        const double s = (b * g - c * d) / den, t = (a * g - b * d) / den;
+        if (s > 0.0 && s < 1.0 && t > 0.0 && t < 1.0) add(edges[e].first + s * d1, edges[f].first + t * d2);
+      }
+  }
+  std::sort(pairs.begin(), pairs.end(), [](const BoundaryPair& x, const BoundaryPair& y) { return x.distance < y.distance; });
+  if (pairs.size() > kMaxCriticalPairs) {
+    std::vector<BoundaryPair> kept;
+    kept.reserve(kMaxCriticalPairs);
+    for (std::size_t k = 0; k < kMaxCriticalPairs; ++k) kept.push_back(pairs[k * pairs.size() / kMaxCriticalPairs]);
+    pairs.swap(kept);
+  }
+  critical_pairs_ = std::move(pairs);
 }
 
 Eigen::VectorXd ObjectGeometry::boundary_point(double u, double v, double w) const {

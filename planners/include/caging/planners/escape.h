@@ -250,7 +250,8 @@ struct CrossCheckOptions {
   /// representative by a valid straight motion (so they lie in the same set).
   int perturbed = 2;
   double perturbation = 0.05;
-  /// Tightness runs from the representative (fresh seeds) until one escapes.
+  /// Tightness runs from the representative until one escapes; run k has a
+  /// fresh seed and 2^k x the per-run budget.
   int tightness_runs = 3;
 };
 

@@ -20,6 +20,12 @@ namespace caging::planners {
 /// a transversal crossing of an edge (2D) or of a triangle's relative interior
 /// (3D) is a hit; otherwise the segment is split at every parameter where it
 /// touches the boundary and the midpoint of every piece is tested for interior.
+/// Two boundary points and their distance.
+struct BoundaryPair {
+  Eigen::VectorXd a, b;
+  double distance = 0.0;
+};
+
 class ObjectGeometry {
  public:
   /// Precondition: `object` is validated (loaders). Throws InputError when it
@@ -51,6 +57,16 @@ class ObjectGeometry {
   /// the escape problem lie along the boundary (bottleneck placements touch
   /// the object), which is why the state sampler draws from it.
   [[nodiscard]] Eigen::VectorXd boundary_point(double u, double v, double w) const;
+  /// The object's vertices (every polygon's, or the mesh's): critical
+  /// placements of a distance-based dispersion have fingers at vertices.
+  [[nodiscard]] const std::vector<Eigen::VectorXd>& vertices() const { return all_vertices_; }
+  /// The boundary point pairs where the distance between two boundary points
+  /// can be critical (vertex-vertex, vertex and the foot of its perpendicular
+  /// on an edge, and in 3D on a triangle, and the closest points of two
+  /// edges), sorted by distance; at most kMaxCriticalPairs (an evenly spaced
+  /// subset beyond). Bottleneck placements of two fingers sit at such pairs.
+  [[nodiscard]] const std::vector<BoundaryPair>& critical_pairs() const { return critical_pairs_; }
+  static constexpr std::size_t kMaxCriticalPairs = 200000;
 
  private:
   bool interior2(const Eigen::Vector2d& p) const;
@@ -66,7 +82,10 @@ class ObjectGeometry {
   std::vector<std::array<int, 3>> triangles_;
   /// Cumulative boundary measure over the edges (2D, polygon-major) or triangles (3D).
   std::vector<double> boundary_cdf_;
-  std::vector<std::array<int, 2>> edges_;  // 2D: (polygon, first vertex) of each edge
+  std::vector<std::array<int, 2>> edges_;
+  std::vector<Eigen::VectorXd> all_vertices_;
+  std::vector<BoundaryPair> critical_pairs_;
+  void build_critical_pairs();  // 2D: (polygon, first vertex) of each edge
   Eigen::VectorXd center_;
   double radius_ = 1.0;
   double tol_ = 1e-9;
