@@ -199,3 +199,23 @@ TEST(Cli, BadInputExitsTwoWithOneLine) {
 }
 
 }  // namespace
+
+TEST(Cli, CrossCheckOfNFingerCages) {
+  const std::string object = std::string(CAGING_SOURCE_DIR) + "/scenes/objects/convex_polygon.json";
+  const auto json = (scratch() / "xc_nfinger.json").string();
+  const CliRun r = run("crosscheck " + object + " --fingers 3 --dispersion adj2 --time 0.2 --perturbed 0 --json " + json);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("2 cages: 0 consistency failures"), std::string::npos) << r.out;
+  const auto j = nlohmann::json::parse(slurp(json));
+  EXPECT_EQ(j["fingers"], 3);
+  EXPECT_EQ(j["dispersion"], "adj2");
+  ASSERT_EQ(j["cages"].size(), 2u);
+  for (const auto& c : j["cages"]) {
+    EXPECT_EQ(c["consistency"], "pass");
+    EXPECT_NEAR(c["consistency_level"].get<double>(), 0.98 * c["critical_value"].get<double>(), 1e-9);
+    EXPECT_GE(c["tightness_runs"].get<int>(), 1);
+  }
+  const CliRun bad = run("crosscheck " + object + " --tightness-runs 0");
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.err.find("--tightness-runs"), std::string::npos) << bad.err;
+}
