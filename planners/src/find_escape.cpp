@@ -9,8 +9,10 @@
 #include <cstdio>
 #include <limits>
 #include <cstdlib>
+#include <numbers>
 #include <random>
 
+#include <Eigen/Geometry>
 #include <ompl/base/PlannerData.h>
 
 #include <ompl/base/PlannerTerminationCondition.h>
@@ -78,6 +80,7 @@ struct RunContext {
   /// critical boundary pairs [pairs_begin, pairs_end) within 15% of it on the
   /// allowed side (squeeze below, stretch above).
   double pair_scale = 0.0;
+  Placement start;  ///< the start formation (moved rigidly by the sampler)
   std::size_t pairs_begin = 0, pairs_end = 0;
   std::shared_ptr<SeedSequence> seeds;
 };
@@ -128,6 +131,10 @@ class SeededStateSampler : public ob::RealVectorStateSampler {
         v[i * w + k] = close ? rng_.uniformReal(c[k] - near, c[k] + near) : rng_.uniformReal(lo[k], hi[k]);
     };
     finger(0, rng_.uniform01() < 0.5);
+    if (!ctx_->start.empty() && rng_.uniform01() < kRigidFraction) {
+      sample_moved_start(v);
+      return;
+    }
     const bool formation = ctx_->formation_radius > 0.0 && rng_.uniform01() < 0.5;
     std::vector<double> u(w);
     for (int i = 1; i < ctx_->n; ++i) {
@@ -145,6 +152,36 @@ class SeededStateSampler : public ob::RealVectorStateSampler {
   // placements at a level just above a critical value) have fingers on the
   // boundary, and uniform samples land there with probability ~0.
   static constexpr double kContactFraction = 1.0 / 3.0;
+  // A quarter of the rest move the start formation rigidly (finger 1 to the
+  // point already drawn at v), slightly deformed: the dispersion is invariant
+  // under rigid motions, so such samples keep the level and lead the trees
+  // along corridors the formation must travel in lockstep.
+  static constexpr double kRigidFraction = 0.25;
+
+  void sample_moved_start(double* v) {
+    const auto& problem = *ctx_->problem;
+    const int w = ctx_->w;
+    const auto& lo = problem.box_lower();
+    const auto& hi = problem.box_upper();
+    Eigen::MatrixXd rotation = Eigen::MatrixXd::Identity(w, w);
+    if (w == 2) {
+      const double a = rng_.uniformReal(-std::numbers::pi, std::numbers::pi);
+      rotation << std::cos(a), -std::sin(a), std::sin(a), std::cos(a);
+    } else {
+      double q[4];
+      rng_.quaternion(q);  // x, y, z, w
+      rotation = Eigen::Quaterniond(q[3], q[0], q[1], q[2]).toRotationMatrix();
+    }
+    const Eigen::VectorXd anchor = Eigen::Map<const Eigen::VectorXd>(v, w);
+    const double jitter = 0.02 * problem.geometry().circumradius();
+    std::vector<double> u(w);
+    for (int i = 1; i < ctx_->n; ++i) {
+      rng_.uniformInBall(jitter, u);
+      const Eigen::VectorXd p = anchor + rotation * (ctx_->start[i] - ctx_->start[0]) +
+                                Eigen::Map<const Eigen::VectorXd>(u.data(), w);
+      for (int k = 0; k < w; ++k) v[i * w + k] = std::clamp(p[k], lo[k], hi[k]);
+    }
+  }
 
   // Half at a vertex, half anywhere on the boundary, pushed off it a little.
   Eigen::VectorXd near_boundary() {
@@ -543,6 +580,7 @@ EscapeResult find_escape(const EscapeProblem& problem, const Placement& start, d
   ctx->w = problem.dimension();
   ctx->seeds = seeds;
   if (problem.mode() == LevelMode::kSqueeze) ctx->formation_radius = formation_radius(problem, level);
+  ctx->start = start;
   {
     ctx->pair_scale = formation_radius(problem, level);
     const auto& pairs = problem.geometry().critical_pairs();
