@@ -2,6 +2,7 @@
 pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
 add_library(caging_core
   src/error.cpp
+  src/cancellation.cpp
   src/object.cpp
   src/loaders_polygon.cpp
   src/loaders_mesh.cpp
@@ -15,6 +16,7 @@ add_library(caging_core
   src/bottleneck_graph.cpp
   src/two_finger.cpp
   src/squeeze_roadmap.cpp
+  src/roadmap_size.cpp
   src/workspace.cpp
   src/n_finger_caging.cpp
   src/result_json.cpp

@@ -1,4 +1,5 @@
 // The `caging` program end to end: exit codes, messages, JSON, determinism.
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdio>
@@ -6,7 +7,14 @@
 #include <fstream>
 #include <sstream>
 
+#include <chrono>
+#include <csignal>
+#include <thread>
+
+#include <fcntl.h>
+#include <spawn.h>
 #include <sys/stat.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <gtest/gtest.h>
@@ -195,6 +203,150 @@ TEST(Cli, BadInputExitsTwoWithOneLine) {
     EXPECT_EQ(r.code, 2) << c.args << "\n" << r.err;
     EXPECT_NE(r.err.find(c.message), std::string::npos) << c.args << "\n" << r.err;
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << c.args << "\n" << r.err;
+  }
+}
+
+TEST(Cli, DuplicateSceneKeysAreRejected) {
+  write("dup_object.json", kCShape);
+  struct Case {
+    std::string text;
+    std::string message;
+  };
+  const std::vector<Case> cases{
+      {"{\"object\": \"dup_object.json\", \"fingers\": 3, \"fingers\": 2}",
+       "duplicate key \"fingers\" (line 1, column 45)"},
+      {"{\n  \"object\": \"dup_object.json\",\n  \"fingers\": 3,\n  \"dispersion\": {\"name\": \"adj2\", \"name\": \"maxpair\"}\n}",
+       "duplicate key \"name\" (line 4, column 34)"},
+      {"{\"object\": \"dup_object.json\", \"object\": \"dup_object.json\"}", "duplicate key \"object\" (line 1, column 31)"},
+  };
+  for (std::size_t k = 0; k < cases.size(); ++k) {
+    const auto scene = write("dup_scene" + std::to_string(k) + ".json", cases[k].text);
+    const CliRun r = run("cages " + scene);
+    EXPECT_EQ(r.code, 2) << cases[k].text << "\n" << r.err;
+    EXPECT_NE(r.err.find(scene + ": " + cases[k].message), std::string::npos) << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  }
+}
+
+TEST(Cli, SubproblemLimit) {
+  const auto object = write("c_limit.json", kCShape);
+  // Below the estimate: refused before the roadmap is built, with the estimate.
+  const CliRun refused = run("cages " + object + " --fingers 3 --max-subproblems 100");
+  EXPECT_EQ(refused.code, 2) << refused.err;
+  EXPECT_NE(refused.err.find("n-finger roadmap too large: estimated "), std::string::npos) << refused.err;
+  EXPECT_NE(refused.err.find("over the limit of 100 (raise it with --max-subproblems)"), std::string::npos)
+      << refused.err;
+  EXPECT_EQ(std::count(refused.err.begin(), refused.err.end(), '\n'), 1) << refused.err;
+  // The default limit refuses a hopeless run at once (8 fingers on the maze).
+  const std::string maze = std::string(CAGING_SOURCE_DIR) + "/scenes/objects/maze.json";
+  const CliRun hopeless = run("cages " + maze + " --fingers 8 --mode squeeze");
+  EXPECT_EQ(hopeless.code, 2) << hopeless.err;
+  EXPECT_NE(hopeless.err.find("over the limit of 5e+07"), std::string::npos) << hopeless.err;
+  // Raised above the estimate: it runs.
+  const CliRun allowed = run("cages " + object + " --fingers 3 --mode squeeze --max-subproblems 1e9");
+  EXPECT_EQ(allowed.code, 0) << allowed.err;
+  EXPECT_EQ(allowed.err.find("estimate:"), std::string::npos) << allowed.err;  // small: nothing announced
+  EXPECT_EQ(run("cages " + object + " --fingers 3 --max-subproblems -5").code, 2);
+}
+
+// Starts the CLI, sends SIGINT after `delay`, and waits up to `limit` for it.
+struct Interrupted {
+  int code = -1;            ///< exit code, -1 if it did not exit normally
+  double stop_seconds = -1;  ///< from the signal to the exit; -1 if it did not stop within the limit
+  std::string err;
+};
+
+Interrupted interrupt_after(const std::vector<std::string>& args, std::chrono::milliseconds delay,
+                            std::chrono::milliseconds limit) {
+  const auto err_path = scratch() / "interrupt_err.txt";
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, 1, "/dev/null", O_WRONLY, 0);
+  posix_spawn_file_actions_addopen(&actions, 2, err_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  std::vector<std::string> argv_text{CAGING_BINARY};
+  argv_text.insert(argv_text.end(), args.begin(), args.end());
+  std::vector<char*> argv;
+  for (auto& a : argv_text) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  pid_t pid = 0;
+  Interrupted out;
+  const int spawned = posix_spawn(&pid, CAGING_BINARY, &actions, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  if (spawned != 0) return out;
+  std::this_thread::sleep_for(delay);
+  ::kill(pid, SIGINT);
+  const auto sent = std::chrono::steady_clock::now();
+  int status = 0;
+  bool exited = false;
+  while (std::chrono::steady_clock::now() - sent < limit) {
+    if (::waitpid(pid, &status, WNOHANG) == pid) {
+      exited = true;
+      break;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  if (!exited) {  // do not leave it running
+    ::kill(pid, SIGKILL);
+    ::waitpid(pid, &status, 0);
+    return out;
+  }
+  out.stop_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - sent).count();
+  out.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  out.err = slurp(err_path);
+  return out;
+}
+
+TEST(Cli, InterruptStopsALongRunWithoutAResult) {
+  // Five fingers on the convex octahedron: many seconds of subproblems.
+  const std::string object = std::string(CAGING_SOURCE_DIR) + "/scenes/objects/convex_polyhedron.off";
+  const auto json = (scratch() / "interrupted.json").string();
+  const Interrupted r = interrupt_after({"cages", object, "--fingers", "5", "--json", json},
+                                        std::chrono::milliseconds(500), std::chrono::milliseconds(2000));
+  ASSERT_GE(r.stop_seconds, 0.0) << "did not stop within 2 s of SIGINT";
+  EXPECT_EQ(r.code, 130) << r.err;
+  EXPECT_NE(r.err.find("caging: interrupted\n"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(json));
+  EXPECT_FALSE(fs::exists(json + ".tmp"));
+}
+
+TEST(Cli, InterruptStopsAQueryOfManyPlacements) {
+  // 200000 placements (squeeze only): seconds of queries.
+  std::string text = "[";
+  for (int k = 0; k < 200000; ++k) text += std::string(k ? "," : "") + "[[1.1,2],[-0.1,2]]";
+  text += "]";
+  const auto object = write("c_interrupt.json", kCShape);
+  const auto placements = write("many_placements.json", text);
+  const auto json = (scratch() / "interrupted_query.json").string();
+  const Interrupted r = interrupt_after({"query", object, "--placements", placements, "--json", json},
+                                        std::chrono::milliseconds(500), std::chrono::milliseconds(2000));
+  ASSERT_GE(r.stop_seconds, 0.0) << "did not stop within 2 s of SIGINT";
+  EXPECT_EQ(r.code, 130) << r.err;
+  EXPECT_FALSE(fs::exists(json));
+  EXPECT_FALSE(fs::exists(json + ".tmp"));
+}
+
+// The same input gives the same bytes, run after run and with any thread
+// count: two-finger squeezing and stretching and n-finger squeezing.
+TEST(Cli, DeterministicAcrossRunsAndThreadCounts) {
+  const std::string objects = std::string(CAGING_SOURCE_DIR) + "/scenes/objects/";
+  const std::vector<std::string> settings{
+      objects + "phone.json --mode both",
+      objects + "culled.off --mode both",
+      objects + "convex_polygon.json --fingers 4",
+      objects + "star.json --fingers 3 --constraint \"maxdist 1 3 3\"",
+  };
+  int k = 0;
+  for (const auto& setting : settings) {
+    std::vector<std::string> outputs;
+    for (const char* threads : {"1", "1", "2"}) {
+      const auto json = (scratch() / ("det" + std::to_string(k++) + ".json")).string();
+      const CliRun r = run("cages " + setting + " --threads " + threads + " --json " + json);
+      ASSERT_EQ(r.code, 0) << setting << "\n" << r.err;
+      outputs.push_back(slurp(json));
+    }
+    EXPECT_EQ(outputs[0], outputs[1]) << setting << ": two runs differ";
+    EXPECT_EQ(outputs[0], outputs[2]) << setting << ": 1 and 2 threads differ";
+    EXPECT_NE(outputs[0].find("\"solution_sets\""), std::string::npos);
   }
 }
 

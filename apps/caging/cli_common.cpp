@@ -3,15 +3,23 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <iostream>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
 
+#include "caging/cancellation.h"
 #include "caging/error.h"
 #include "caging/loaders.h"
 #include "embedded_object.h"
 
 namespace caging::cli {
+namespace {
+
+// Roadmaps estimated above this many subproblems are announced on stderr.
+constexpr double kLargeRoadmapSubproblems = 1e6;
+
+}  // namespace
 
 void add_cage_options(CLI::App& app, CageCommandOptions& o, bool object_required) {
   auto* object = app.add_option("OBJECT", o.object,
@@ -26,6 +34,10 @@ void add_cage_options(CLI::App& app, CageCommandOptions& o, bool object_required
   app.add_option("--constraint", o.constraints, "\"maxdist I J D\": fingers I and J at most D apart (always active)");
   app.add_option("--threads", o.threads, "threads for the n-finger subproblems (the result does not depend on it)")
       ->check(CLI::Range(1, 64));
+  app.add_option("--max-subproblems", o.max_subproblems,
+                 "refuse n-finger runs estimated to need more convex subproblems than this")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
   app.add_option("--box", o.box, "half-width of the workspace box in object radii (>= 3)")->capture_default_str();
   app.add_flag("--triangulation", o.triangulation,
                "squeeze on the triangulation itself instead of the merged convex cells");
@@ -90,6 +102,19 @@ CagingRun::CagingRun(const Scene& scene, const CageCommandOptions& o) {
   n.max_distances = scene.max_distances;
   n.decomposition = options.decomposition;
   n.threads = o.threads;
+  n.before_roadmap = [limit = o.max_subproblems](const RoadmapSize& size) {
+    char line[256];
+    std::snprintf(line, sizeof line, "%.3g subproblems (%.3g configuration cells), about %.3g MB", size.subproblems,
+                  size.configuration_cells, size.bytes / 1e6);
+    if (size.subproblems > limit) {
+      char limit_text[32];
+      std::snprintf(limit_text, sizeof limit_text, "%.3g", limit);
+      throw InputError(std::string("n-finger roadmap too large: estimated ") + line + ", over the limit of " +
+                       limit_text + " (raise it with --max-subproblems)");
+    }
+    // Minutes of work or more: say so before starting.
+    if (size.subproblems > kLargeRoadmapSubproblems) std::cerr << "estimate: " << line << "\n";
+  };
   many_ = std::make_unique<NFingerCaging>(scene.object, n);
   if (many_->numerical_failures() > 0)
     notes_.push_back("warning: " + std::to_string(many_->numerical_failures()) +
@@ -140,7 +165,12 @@ Placement parse_placement(const std::string& text, int dimension, int fingers) {
 std::vector<Placement> read_placements(const std::string& path, int dimension, int fingers) {
   nlohmann::json j;
   try {
-    j = nlohmann::json::parse(read_input_file(path));
+    // Parsing a large placements file takes seconds: poll for Ctrl-C as it goes.
+    const nlohmann::json::parser_callback_t poll = [](int, nlohmann::json::parse_event_t, nlohmann::json&) {
+      throw_if_cancelled();
+      return true;
+    };
+    j = nlohmann::json::parse(read_input_file(path), poll);
   } catch (const nlohmann::json::exception& e) {  // syntax errors, and numbers that overflow a double
     throw_input_error(path, std::string("malformed JSON: ") + e.what());
   }

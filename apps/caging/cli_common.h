@@ -19,6 +19,8 @@ struct CageCommandOptions {
   bool triangulation = false;
   std::vector<std::string> constraints;  ///< --constraint specs, appended to the scene's
   int threads = 1;
+  /// n-finger runs whose roadmap would need more convex subproblems are refused.
+  double max_subproblems = 5e7;
 };
 
 /// The caging computation a scene asks for: the two-finger roadmaps (distance,

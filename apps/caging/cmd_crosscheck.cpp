@@ -5,6 +5,7 @@
 #include <memory>
 
 #include "caging/cages.h"
+#include "caging/cancellation.h"
 #include "caging/error.h"
 #include "caging/planners/escape.h"
 #include "caging/result_json.h"
@@ -61,6 +62,7 @@ Command add_crosscheck_command(CLI::App& root) {
             Json cages = Json::array();
             int fails = 0, tight = 0;
             for (const SolutionSet& set : result.solution_sets) {
+              throw_if_cancelled();
               planners::CageClaim claim;
               claim.id = set.id;
               claim.mode = set.mode == CageMode::kSqueeze ? planners::LevelMode::kSqueeze : planners::LevelMode::kStretch;

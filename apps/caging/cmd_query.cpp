@@ -3,6 +3,7 @@
 #include <memory>
 
 #include "caging/error.h"
+#include "caging/cancellation.h"
 #include "caging/result_json.h"
 #include "cli_common.h"
 #include "commands.h"
@@ -48,6 +49,7 @@ Command add_query_command(CLI::App& root) {
             for (const auto& note : caging.notes()) std::cerr << note << "\n";
             Json answers = Json::array();
             for (std::size_t k = 0; k < placements.size(); ++k) {
+              throw_if_cancelled();
               TwoFingerCaging::QueryAnswer a;
               try {
                 a = caging.query(placements[k]);

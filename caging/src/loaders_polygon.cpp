@@ -81,16 +81,37 @@ struct TooDeep {};
 struct TooMany {};
 struct DuplicateKey {
   std::string key;
+  std::size_t ordinal;  // among all the keys of the text, 0-based
 };
+
+// Byte offset of the ordinal-th object key of a JSON text (a string followed
+// by ':'), or npos. The parser callback knows no positions, but it sees keys
+// in textual order, so counting them finds the duplicate.
+std::size_t key_offset(const std::string& text, std::size_t ordinal) {
+  std::size_t count = 0;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    if (text[i] != '"') continue;
+    const std::size_t start = i;
+    for (++i; i < text.size() && text[i] != '"'; ++i)
+      if (text[i] == '\\') ++i;
+    std::size_t j = i + 1;
+    while (j < text.size() && std::isspace(static_cast<unsigned char>(text[j]))) ++j;
+    if (j < text.size() && text[j] == ':' && count++ == ordinal) return start;
+  }
+  return std::string::npos;
+}
 
 constexpr int kMaxJsonDepth = 16;
 // A vertex is an array of two numbers (3 JSON values), a polygon one more per at least 3
 // vertices: below 3.34 values per vertex. This only bounds memory; counts are checked later.
 constexpr std::size_t kMaxJsonValues = 4 * kMaxInputVertices + 1000;
 
-json parse_json_bounded(const std::string& text, const std::string& source) {
+}  // namespace
+
+json parse_input_json(const std::string& text, const std::string& source) {
   std::vector<std::set<std::string>> keys;
   std::size_t values = 0;
+  std::size_t key_count = 0;
   json::parser_callback_t callback = [&](int depth, json::parse_event_t event, json& parsed) {
     if (depth > kMaxJsonDepth) throw TooDeep{};
     switch (event) {
@@ -107,7 +128,8 @@ json parse_json_bounded(const std::string& text, const std::string& source) {
         break;
       case json::parse_event_t::key:
         if (!keys.empty() && parsed.is_string() && !keys.back().insert(parsed.get<std::string>()).second)
-          throw DuplicateKey{parsed.get<std::string>()};
+          throw DuplicateKey{parsed.get<std::string>(), key_count};
+        ++key_count;
         break;
       default:
         break;
@@ -126,7 +148,12 @@ json parse_json_bounded(const std::string& text, const std::string& source) {
     throw_input_error(source, "too many JSON values: more than " + std::to_string(kMaxJsonValues) + " (the limit is " +
                                   std::to_string(kMaxInputVertices) + " vertices)");
   } catch (const DuplicateKey& d) {
-    throw_input_error(source, "duplicate key \"" + d.key + "\"");
+    std::string where;
+    if (const std::size_t at = key_offset(text, d.ordinal); at != std::string::npos) {
+      const auto [line, column] = line_and_column(text, at + 1);
+      where = " (line " + std::to_string(line) + ", column " + std::to_string(column) + ")";
+    }
+    throw_input_error(source, "duplicate key \"" + d.key + "\"" + where);
   } catch (const json::out_of_range& e) {
     // Number overflow ("1e400"): the value would be infinite. Locate the token.
     const std::string what = e.what();
@@ -147,6 +174,8 @@ json parse_json_bounded(const std::string& text, const std::string& source) {
     throw_input_error(source, std::string("malformed JSON: ") + e.what());
   }
 }
+
+namespace {
 
 // --- 2D validation helpers -------------------------------------------------
 
@@ -254,7 +283,7 @@ Object load_object(const std::string& path) {
 Object parse_polygon_json(const std::string& text, const std::string& source) {
   if (std::all_of(text.begin(), text.end(), [](unsigned char c) { return std::isspace(c); }))
     throw_input_error(source, "file is empty");
-  const json doc = parse_json_bounded(text, source);
+  const json doc = parse_input_json(text, source);
 
   if (!doc.is_object())
     throw_input_error(source, "expected a JSON object {\"dimension\": 2, \"polygons\": [...]} at the top level, got " +

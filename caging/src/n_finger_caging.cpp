@@ -166,6 +166,9 @@ std::unique_ptr<NFingerEngine<D>> build(const Object& object, const NFingerOptio
   SqueezeProblem<D> problem;
   problem.fingers = n;
   problem.symmetries = problem_symmetries(*e->dispersion, options.max_distances);
+  if (options.before_roadmap)
+    options.before_roadmap(estimate_squeeze_roadmap(static_cast<int>(cx.cells.size()), static_cast<int>(cx.facets.size()),
+                                                    D, n, problem.symmetries));
   const NFingerEngine<D>* engine = e.get();
   problem.minimize = [engine](const std::vector<FingerRegion>& r, bool want) { return engine->minimize(r, want); };
   e->roadmap = std::make_unique<SqueezeRoadmap<D>>(cx, std::move(problem), kTolerance, options.threads);

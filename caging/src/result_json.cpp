@@ -5,12 +5,14 @@
 #include <fstream>
 #include <stdexcept>
 
+#include "caging/cancellation.h"
 #include "caging/error.h"
 
 namespace caging {
 namespace {
 
 void check_finite(const Json& j, const std::string& where) {
+  throw_if_cancelled();  // visits every value of a result that may be large
   if (j.is_number_float() && !std::isfinite(j.get<double>()))
     throw std::runtime_error("refusing to write a non-finite number at " + where);
   if (j.is_array())
@@ -85,6 +87,7 @@ std::string dump_json(const Json& json) {
 }
 
 void write_file_atomically(const std::string& path, const std::string& content) {
+  throw_if_cancelled();  // an interrupted run writes nothing
   const std::string tmp = path + ".tmp";
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
@@ -92,6 +95,10 @@ void write_file_atomically(const std::string& path, const std::string& content) 
     out << content;
     out.flush();
     if (!out) throw InputError(path + ": write failed");
+  }
+  if (cancellation_requested()) {  // interrupted while writing: no file, no temporary
+    std::remove(tmp.c_str());
+    throw Cancelled();
   }
   if (std::rename(tmp.c_str(), path.c_str()) != 0) {
     std::remove(tmp.c_str());

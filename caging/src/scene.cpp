@@ -29,7 +29,7 @@ Scene load_scene(const std::string& path) {
     scene.object = load_object(path);
     return scene;
   }
-  const auto j = nlohmann::json::parse(read_input_file(path));
+  const auto j = parse_input_json(read_input_file(path), path);
   struct Pending {
     std::string spec;
     std::string where;

@@ -7,6 +7,8 @@
 #include <oneapi/tbb/parallel_for.h>
 #include <oneapi/tbb/task_arena.h>
 
+#include "caging/cancellation.h"
+
 namespace caging {
 namespace {
 
@@ -94,7 +96,10 @@ SqueezeRoadmap<D>::SqueezeRoadmap(const CellComplex<D>& complex, SqueezeProblem<
   }
   while (!level.empty()) {
     std::vector<SubproblemResult> values(level.size());
-    for_each_index(level.size(), threads, [&](std::size_t i) { values[i] = problem_.minimize(regions(level[i]), false); });
+    for_each_index(level.size(), threads, [&](std::size_t i) {
+      throw_if_cancelled();
+      values[i] = problem_.minimize(regions(level[i]), false);
+    });
     stats_.subproblems += static_cast<long>(level.size());
     std::vector<int> feasible;
     for (std::size_t i = 0; i < level.size(); ++i) {
@@ -130,6 +135,7 @@ SqueezeRoadmap<D>::SqueezeRoadmap(const CellComplex<D>& complex, SqueezeProblem<
       }
     }
     for_each_index(intersections.size() - first_new, threads, [&](std::size_t i) {
+      throw_if_cancelled();
       auto& x = intersections[first_new + i];
       x.result = problem_.minimize(regions(x.key), false);
     });
@@ -177,6 +183,7 @@ std::vector<std::vector<int>> SqueezeRoadmap<D>::finger_regions(int node) const 
   std::unordered_set<Key, KeyHash> visited{keys_[node]};
   std::deque<Key> queue{keys_[node]};
   while (!queue.empty()) {
+    throw_if_cancelled();
     const Key t = queue.front();
     queue.pop_front();
     for (int i = 0; i < n; ++i) out[i].push_back(t[i]);

@@ -10,6 +10,7 @@
 
 #include "caging/bottleneck_graph.h"
 #include "caging/cages.h"
+#include "caging/cancellation.h"
 #include "caging/disjoint_sets.h"
 #include "caging/error.h"
 #include "caging/normalization.h"
@@ -106,6 +107,7 @@ void Engine<D>::build_squeeze() {
   g.value.resize(pairs);
   g.exit.resize(pairs);
   for (int a = 0; a < n; ++a) {
+    throw_if_cancelled();  // once per row of pairs: well under a millisecond
     for (int b = a; b < n; ++b) {
       const long id = pair_index(a, b, n);
       const double d = touch[static_cast<std::size_t>(a) * n + b]
@@ -118,6 +120,7 @@ void Engine<D>::build_squeeze() {
   long subproblems = pairs;
   std::vector<char> facet_touch(n);
   for (const auto& facet : cx.facets) {
+    throw_if_cancelled();
     std::fill(facet_touch.begin(), facet_touch.end(), 0);
     for (int p : facet.vertices)
       for (int c : at[p]) facet_touch[c] = 1;
@@ -146,6 +149,7 @@ void Engine<D>::build_stretch() {
   g.value.resize(pairs);
   g.exit.resize(pairs);
   for (int p = 0; p < n; ++p) {
+    throw_if_cancelled();
     for (int q = p; q < n; ++q) {
       const long id = pair_index(p, q, n);
       g.value[id] = -(fx.points[p] - fx.points[q]).norm();
@@ -155,6 +159,7 @@ void Engine<D>::build_stretch() {
   }
   long subproblems = pairs;
   for (const auto& [p1, p2] : decomposition.fine_edges) {
+    throw_if_cancelled();
     for (int q = 0; q < n; ++q) {
       const double m = point_segment_distance<D>(fx.points[q], fx.points[p1], fx.points[p2]);
       g.edges.push_back({static_cast<int>(pair_index(p1, q, n)), static_cast<int>(pair_index(p2, q, n)), -m});

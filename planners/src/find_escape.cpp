@@ -30,6 +30,7 @@
 #include <ompl/util/Console.h>
 #include <ompl/util/RandomNumbers.h>
 
+#include "caging/cancellation.h"
 #include "caging/error.h"
 #include "caging/planners/escape.h"
 
@@ -504,6 +505,7 @@ EscapeResult find_escape(const EscapeProblem& problem, const Placement& start, d
   auto budget_hit = std::make_shared<std::atomic<bool>>(false);
   const std::uint64_t max_it = planner_name == "PRM" ? 0 : options.max_iterations;
   ob::PlannerTerminationCondition ptc([deadline, evaluations, budget_hit, max_it] {
+    if (cancellation_requested()) return true;  // Ctrl-C: find_escape throws Cancelled after solve
     if ((max_it > 0 && ++*evaluations > max_it) || Clock::now() >= deadline) {
       *budget_hit = true;
       return true;
@@ -514,6 +516,7 @@ EscapeResult find_escape(const EscapeProblem& problem, const Placement& start, d
     ptc = ob::plannerOrTerminationCondition(ptc, ob::exactSolnPlannerTerminationCondition(pdef));
 
   const ob::PlannerStatus status = planner->solve(ptc);
+  throw_if_cancelled();
   if (std::getenv("CAGING_PLANNER_DEBUG")) {
     ob::PlannerData data(si);
     planner->getPlannerData(data);

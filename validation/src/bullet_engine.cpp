@@ -10,6 +10,7 @@
 #include <Eigen/Eigenvalues>
 #include <btBulletDynamicsCommon.h>
 
+#include "caging/cancellation.h"
 #include "internal.h"
 
 namespace caging::validation::detail {
@@ -141,6 +142,7 @@ void BulletRunner::run(const TrialPlan& plan, const ProtocolSetup& setup, const 
   try {
     const long steps = std::lround(plan.seconds / plan.timestep);
     for (long k = 0; k < steps; ++k) {
+      if (cancellation_requested()) break;  // Validation::run throws Cancelled after the trial
       const double t = static_cast<double>(k) * plan.timestep;
       const double t1 = static_cast<double>(k + 1) * plan.timestep;
       {

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <vector>
 
+#include "caging/cancellation.h"
 #include "internal.h"
 
 namespace caging::validation::detail {
@@ -82,6 +83,7 @@ std::vector<std::array<Vec3, 2>> search_escape_path(const Object& object, const 
   std::vector<Node> tree{{setup.start[0], setup.start[1], -1}};
   int goal_node = -1;
   for (int it = 0; it < max_iterations && goal_node < 0; ++it) {
+    if (cancellation_requested()) break;  // the trial loop throws Cancelled
     // Sample a formation: a midpoint and a direction, distance <= D; 10 %
     // of the time a goal formation outside the escape ball.
     // 20 % goal formations, 40 % uniform in the box, 40 % local

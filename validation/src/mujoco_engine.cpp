@@ -13,6 +13,7 @@
 #include <Eigen/Geometry>
 #include <mujoco/mujoco.h>
 
+#include "caging/cancellation.h"
 #include "internal.h"
 
 namespace caging::validation::detail {
@@ -147,6 +148,7 @@ void MujocoRunner::run(const TrialPlan& plan, const ProtocolSetup& setup, const 
     const long steps = std::lround(plan.seconds / plan.timestep);
     const int ob = impl_->object_body;
     for (long k = 0; k < steps; ++k) {
+      if (cancellation_requested()) break;  // Validation::run throws Cancelled after the trial
       const double t = static_cast<double>(k) * plan.timestep;
       const double t1 = static_cast<double>(k + 1) * plan.timestep;
       Vec3 x_before;

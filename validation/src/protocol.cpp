@@ -6,6 +6,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "caging/cancellation.h"
 #include "internal.h"
 
 namespace caging::validation {
@@ -154,6 +155,7 @@ EngineResult Validation::run(Engine engine) const {
   long steps = 0, contacts = 0, contact_steps = 0;
   for (int i = 0; i < impl_->options.trials; ++i) {
     TrialResult r = run_trial(engine, i);
+    throw_if_cancelled();  // the trial may have stopped early: it counts for nothing
     ++out.trials;
     if (r.invalid) {
       ++out.invalid;

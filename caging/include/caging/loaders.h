@@ -4,6 +4,8 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "caging/object.h"
 
 namespace caging {
@@ -20,6 +22,12 @@ inline constexpr double kMergeRelativeTolerance = 1e-12;          ///< times the
 /// (not a directory, FIFO or device), is not empty and is within
 /// kMaxInputFileBytes. Throws InputError naming the file and the problem.
 [[nodiscard]] std::string read_input_file(const std::string& path);
+
+/// Parses the JSON text of an input file (object, scene). Throws InputError
+/// naming the source and the line and column for malformed JSON, a key that
+/// appears twice in one object, nesting deeper than 16 levels, more values
+/// than an object file can need, and numbers that overflow a double.
+[[nodiscard]] nlohmann::json parse_input_json(const std::string& text, const std::string& source);
 
 /// Loads and validates an object file. The format is chosen by extension:
 /// .json (2D polygon file of DESIGN.md), .off, .obj, .stl (ASCII or binary).

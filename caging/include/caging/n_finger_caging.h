@@ -1,10 +1,12 @@
 #pragma once
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "caging/cages.h"
 #include "caging/dispersion.h"
+#include "caging/roadmap_size.h"
 
 namespace caging {
 
@@ -25,6 +27,10 @@ struct NFingerOptions {
   DecompositionOptions decomposition;
   /// Threads for the subproblems; the result does not depend on it.
   int threads = 1;
+  /// Called with the roadmap's size once the workspace is decomposed, before
+  /// the roadmap is built; it may throw to refuse the run (the CLI's
+  /// --max-subproblems limit).
+  std::function<void(const RoadmapSize&)> before_roadmap;
 };
 
 /// n-finger squeezing caging by dispersion control (chapter IV): every

@@ -25,7 +25,8 @@ using Json = nlohmann::ordered_json;
 [[nodiscard]] std::string dump_json(const Json& json);
 
 /// Writes to PATH.tmp then renames, so a crash never leaves a truncated file.
-/// Throws InputError when the file cannot be written.
+/// Throws InputError when the file cannot be written, Cancelled (and writes
+/// nothing) when a cancellation was requested.
 void write_file_atomically(const std::string& path, const std::string& content);
 
 }  // namespace caging
