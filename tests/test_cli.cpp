@@ -303,7 +303,10 @@ TEST(Cli, InterruptStopsALongRunWithoutAResult) {
   const Interrupted r = interrupt_after({"cages", object, "--fingers", "5", "--json", json},
                                         std::chrono::milliseconds(500), std::chrono::milliseconds(2000));
   ASSERT_GE(r.stop_seconds, 0.0) << "did not stop within 2 s of SIGINT";
+  RecordProperty("stop_seconds", std::to_string(r.stop_seconds));
   EXPECT_EQ(r.code, 130) << r.err;
+  // The estimate is announced (about 2.3e6 subproblems), then the one line.
+  EXPECT_NE(r.err.find("estimate: "), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("caging: interrupted\n"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(json));
   EXPECT_FALSE(fs::exists(json + ".tmp"));
@@ -320,6 +323,7 @@ TEST(Cli, InterruptStopsAQueryOfManyPlacements) {
   const Interrupted r = interrupt_after({"query", object, "--placements", placements, "--json", json},
                                         std::chrono::milliseconds(500), std::chrono::milliseconds(2000));
   ASSERT_GE(r.stop_seconds, 0.0) << "did not stop within 2 s of SIGINT";
+  RecordProperty("stop_seconds", std::to_string(r.stop_seconds));
   EXPECT_EQ(r.code, 130) << r.err;
   EXPECT_FALSE(fs::exists(json));
   EXPECT_FALSE(fs::exists(json + ".tmp"));
