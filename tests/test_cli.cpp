@@ -242,6 +242,10 @@ TEST(Cli, SubproblemLimit) {
   const CliRun hopeless = run("cages " + maze + " --fingers 8 --mode squeeze");
   EXPECT_EQ(hopeless.code, 2) << hopeless.err;
   EXPECT_NE(hopeless.err.find("over the limit of 5e+07"), std::string::npos) << hopeless.err;
+  // Past the machine's memory no limit helps.
+  const CliRun memory = run("cages " + maze + " --fingers 8 --mode squeeze --max-subproblems 1e30");
+  EXPECT_EQ(memory.code, 2) << memory.err;
+  EXPECT_NE(memory.err.find("MB of memory of this machine"), std::string::npos) << memory.err;
   // Raised above the estimate: it runs.
   const CliRun allowed = run("cages " + object + " --fingers 3 --mode squeeze --max-subproblems 1e9");
   EXPECT_EQ(allowed.code, 0) << allowed.err;

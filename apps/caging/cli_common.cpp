@@ -6,6 +6,8 @@
 #include <iostream>
 #include <sstream>
 
+#include <unistd.h>
+
 #include <nlohmann/json.hpp>
 
 #include "caging/cancellation.h"
@@ -16,8 +18,15 @@
 namespace caging::cli {
 namespace {
 
-// Roadmaps estimated above this many subproblems are announced on stderr.
+// Roadmaps estimated above this many subproblems are announced on stderr
+// (about a minute of work in 2D, several in 3D, on one core).
 constexpr double kLargeRoadmapSubproblems = 1e6;
+
+// Physical memory of the machine in bytes (0 if unknown).
+double physical_memory() {
+  const long pages = ::sysconf(_SC_PHYS_PAGES), page = ::sysconf(_SC_PAGE_SIZE);
+  return pages > 0 && page > 0 ? static_cast<double>(pages) * static_cast<double>(page) : 0.0;
+}
 
 }  // namespace
 
@@ -35,7 +44,8 @@ void add_cage_options(CLI::App& app, CageCommandOptions& o, bool object_required
   app.add_option("--threads", o.threads, "threads for the n-finger subproblems (the result does not depend on it)")
       ->check(CLI::Range(1, 64));
   app.add_option("--max-subproblems", o.max_subproblems,
-                 "refuse n-finger runs estimated to need more convex subproblems than this")
+                 "refuse n-finger runs estimated to need more convex subproblems than this (runs that would "
+                 "need more memory than the machine has are refused anyway)")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
   app.add_option("--box", o.box, "half-width of the workspace box in object radii (>= 3)")->capture_default_str();
@@ -111,6 +121,14 @@ CagingRun::CagingRun(const Scene& scene, const CageCommandOptions& o) {
       std::snprintf(limit_text, sizeof limit_text, "%.3g", limit);
       throw InputError(std::string("n-finger roadmap too large: estimated ") + line + ", over the limit of " +
                        limit_text + " (raise it with --max-subproblems)");
+    }
+    // The estimate is within about 25 % (measured): past the physical memory
+    // the run would swap or be killed, whatever the subproblem limit.
+    if (const double memory = physical_memory(); memory > 0.0 && size.bytes > memory) {
+      char memory_text[32];
+      std::snprintf(memory_text, sizeof memory_text, "%.3g", memory / 1e6);
+      throw InputError(std::string("n-finger roadmap too large: estimated ") + line + ", more than the " +
+                       memory_text + " MB of memory of this machine");
     }
     // Minutes of work or more: say so before starting.
     if (size.subproblems > kLargeRoadmapSubproblems) std::cerr << "estimate: " << line << "\n";
