@@ -1,8 +1,11 @@
 // The `caging` program: one binary, subcommands. Exit codes: 0 success,
 // 2 bad input (one line on stderr), 1 internal error, 130 interrupted (SIGINT).
 #include <csignal>
+#include <ctime>
 #include <exception>
 #include <iostream>
+
+#include <unistd.h>
 
 #include "caging/cancellation.h"
 #include "caging/error.h"
@@ -10,12 +13,42 @@
 
 namespace {
 
+constexpr char kInterrupted[] = "caging: interrupted\n";
+
+// Armed by the first Ctrl-C: if unwinding (freeing a roadmap of millions of
+// entries, or a huge result) takes longer than this, leave without it.
+constexpr long kWatchdogNanoseconds = 500'000'000;
+timer_t watchdog;
+bool have_watchdog = false;
+
+extern "C" void on_watchdog(int /*signal*/) {
+  // Async-signal-safe only. No result was written: write_file_atomically
+  // refuses to start once cancellation is requested.
+  (void)!::write(STDERR_FILENO, kInterrupted, sizeof kInterrupted - 1);
+  ::_exit(130);
+}
+
 // The first Ctrl-C asks the computation to stop at its next poll (it then
 // unwinds, writes no result and exits 130); SA_RESETHAND makes a second one
 // kill the process at once.
-extern "C" void on_interrupt(int /*signal*/) { caging::request_cancellation(); }
+extern "C" void on_interrupt(int /*signal*/) {
+  caging::request_cancellation();
+  if (have_watchdog) {
+    itimerspec when{};
+    when.it_value.tv_nsec = kWatchdogNanoseconds;
+    timer_settime(watchdog, 0, &when, nullptr);
+  }
+}
 
 void install_interrupt_handler() {
+  struct sigaction alarm {};
+  alarm.sa_handler = on_watchdog;
+  sigemptyset(&alarm.sa_mask);
+  sigaction(SIGALRM, &alarm, nullptr);
+  sigevent event{};
+  event.sigev_notify = SIGEV_SIGNAL;
+  event.sigev_signo = SIGALRM;
+  have_watchdog = timer_create(CLOCK_MONOTONIC, &event, &watchdog) == 0;
   struct sigaction action {};
   action.sa_handler = on_interrupt;
   sigemptyset(&action.sa_mask);
@@ -55,7 +88,11 @@ int main(int argc, char** argv) {
     for (const auto& c : commands)
       if (c.app->parsed()) return c.run();
   } catch (const caging::Cancelled&) {
-    std::cerr << "caging: interrupted\n";
+    sigset_t alarm;  // unwound in time: the watchdog must not print a second line
+    sigemptyset(&alarm);
+    sigaddset(&alarm, SIGALRM);
+    sigprocmask(SIG_BLOCK, &alarm, nullptr);
+    std::cerr << kInterrupted;
     return 130;
   } catch (const caging::InputError& e) {
     std::cerr << "caging: " << e.what() << "\n";
