@@ -353,6 +353,27 @@ std::vector<std::string> check_representatives(const Setting& s, const Computed&
   return out;
 }
 
+// Two-space indented JSON with every innermost array of numbers (a point)
+// on one line: one line per number would make the files five times longer.
+std::string compact_points(const std::string& text) {
+  std::string out;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    if (text[i] == '[') {
+      const std::size_t close = text.find(']', i);
+      if (close != std::string::npos && text.substr(i + 1, close - i - 1).find_first_of("[{\"") == std::string::npos) {
+        std::istringstream words(text.substr(i + 1, close - i - 1));
+        std::string flat = "[", word;
+        while (words >> word) flat += (flat.size() > 1 ? " " : "") + word;
+        out += flat + "]";
+        i = close;
+        continue;
+      }
+    }
+    out += text[i];
+  }
+  return out;
+}
+
 bool regenerating() {
   const char* v = std::getenv("CAGING_REGENERATE_GOLDEN");
   return v && std::string(v) == "1";
@@ -367,7 +388,7 @@ TEST_P(Golden, MatchesTheGoldenFile) {
   const fs::path path = golden_path(s);
   if (regenerating()) {
     const Computed alternative = compute(s, /*merge_cells=*/false);
-    std::ofstream(path, std::ios::binary) << to_golden(s, c, &alternative).dump(2) << "\n";
+    std::ofstream(path, std::ios::binary) << compact_points(to_golden(s, c, &alternative).dump(2)) << "\n";
     std::printf("wrote %s\n", path.string().c_str());
     return;
   }
