@@ -37,3 +37,4 @@ caging_add_test(test_fuzz_regressions SOURCES test_fuzz_regressions.cpp LIBS cag
 caging_add_test(test_n_finger SOURCES test_n_finger.cpp LIBS caging::core)
 caging_add_test(test_golden SOURCES test_golden.cpp LIBS caging::core)
 caging_add_test(test_roadmap_size SOURCES test_roadmap_size.cpp LIBS caging::core)
+caging_add_test(test_cancellation SOURCES test_cancellation.cpp LIBS caging::core)

@@ -1,0 +1,66 @@
+// Cancellation (Ctrl-C in the CLI): long computations stop with Cancelled
+// and write nothing.
+#include <chrono>
+#include <filesystem>
+#include <thread>
+
+#include <unistd.h>
+
+#include <gtest/gtest.h>
+
+#include "caging/cages.h"
+#include "caging/cancellation.h"
+#include "caging/n_finger_caging.h"
+#include "caging/result_json.h"
+#include "test_shapes.h"
+
+namespace caging {
+namespace {
+
+// Each test starts and ends without a pending request.
+class Cancellation : public ::testing::Test {
+ protected:
+  void SetUp() override { clear_cancellation(); }
+  void TearDown() override { clear_cancellation(); }
+};
+
+TEST_F(Cancellation, ARequestStopsTheRoadmaps) {
+  const Object star = test::canonical("star.json");
+  request_cancellation();
+  EXPECT_THROW(TwoFingerCaging{star}, Cancelled);
+  NFingerOptions options;
+  options.fingers = 3;
+  EXPECT_THROW(NFingerCaging(star, options), Cancelled);
+  clear_cancellation();
+  EXPECT_EQ(TwoFingerCaging(star).result().solution_sets.size(), 14u);  // the golden count
+}
+
+TEST_F(Cancellation, ARequestFromAnotherThreadStopsAParallelRun) {
+  // Five fingers on the star: about 1e5 subproblems, seconds of work; the
+  // request arrives while the TBB workers solve them, and Cancelled comes
+  // out of the parallel loop.
+  NFingerOptions options;
+  options.fingers = 5;
+  options.threads = 2;
+  std::thread canceller([] {
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    request_cancellation();
+  });
+  EXPECT_THROW(NFingerCaging(test::canonical("star.json"), options), Cancelled);
+  canceller.join();
+}
+
+TEST_F(Cancellation, NothingIsWrittenOnceRequested) {
+  const auto path = std::filesystem::temp_directory_path() / ("caging_cancel_" + std::to_string(::getpid()) + ".json");
+  request_cancellation();
+  EXPECT_THROW(write_file_atomically(path.string(), "{}\n"), Cancelled);
+  EXPECT_FALSE(std::filesystem::exists(path));
+  EXPECT_FALSE(std::filesystem::exists(path.string() + ".tmp"));
+  clear_cancellation();
+  write_file_atomically(path.string(), "{}\n");
+  EXPECT_TRUE(std::filesystem::exists(path));
+  std::filesystem::remove(path);
+}
+
+}  // namespace
+}  // namespace caging
