@@ -333,6 +333,34 @@ TEST(Cli, InterruptStopsAQueryOfManyPlacements) {
   EXPECT_FALSE(fs::exists(json + ".tmp"));
 }
 
+TEST(Cli, InterruptStopsCrosscheckAndSimulate) {
+  const std::string maze = std::string(CAGING_SOURCE_DIR) + "/scenes/objects/maze.json";
+  const std::string star = std::string(CAGING_SOURCE_DIR) + "/scenes/objects/star.json";
+  struct Case {
+    std::string command;
+    std::vector<std::string> args;
+  };
+  // Minutes of OMPL planning (54 cages, 5 s per planner run) and of physics trials.
+  const std::vector<Case> cases{{"crosscheck", {"crosscheck", maze, "--time", "5"}},
+                                {"simulate", {"simulate", star, "--trials", "1000"}}};
+  for (const auto& c : cases) {
+    if (run(c.command + " --help").code != 0) {
+      std::printf("%s is not built: skipped\n", c.command.c_str());
+      continue;
+    }
+    const auto json = (scratch() / ("interrupted_" + c.command + ".json")).string();
+    auto args = c.args;
+    args.insert(args.end(), {"--json", json});
+    const Interrupted r = interrupt_after(args, std::chrono::milliseconds(500), std::chrono::milliseconds(2000));
+    ASSERT_GE(r.stop_seconds, 0.0) << c.command << " did not stop within 2 s of SIGINT";
+    RecordProperty(c.command + "_stop_seconds", std::to_string(r.stop_seconds));
+    EXPECT_EQ(r.code, 130) << c.command << "\n" << r.err;
+    EXPECT_NE(r.err.find("caging: interrupted\n"), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(json)) << c.command;
+    EXPECT_FALSE(fs::exists(json + ".tmp")) << c.command;
+  }
+}
+
 // The same input gives the same bytes, run after run and with any thread
 // count: two-finger squeezing and stretching and n-finger squeezing.
 TEST(Cli, DeterministicAcrossRunsAndThreadCounts) {
