@@ -3,15 +3,32 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <iostream>
 #include <sstream>
+
+#include <unistd.h>
 
 #include <nlohmann/json.hpp>
 
+#include "caging/cancellation.h"
 #include "caging/error.h"
 #include "caging/loaders.h"
 #include "embedded_object.h"
 
 namespace caging::cli {
+namespace {
+
+// Roadmaps estimated above this many subproblems are announced on stderr
+// (about a minute of work in 2D, several in 3D, on one core).
+constexpr double kLargeRoadmapSubproblems = 1e6;
+
+// Physical memory of the machine in bytes (0 if unknown).
+double physical_memory() {
+  const long pages = ::sysconf(_SC_PHYS_PAGES), page = ::sysconf(_SC_PAGE_SIZE);
+  return pages > 0 && page > 0 ? static_cast<double>(pages) * static_cast<double>(page) : 0.0;
+}
+
+}  // namespace
 
 void add_cage_options(CLI::App& app, CageCommandOptions& o, bool object_required) {
   auto* object = app.add_option("OBJECT", o.object,
@@ -26,6 +43,11 @@ void add_cage_options(CLI::App& app, CageCommandOptions& o, bool object_required
   app.add_option("--constraint", o.constraints, "\"maxdist I J D\": fingers I and J at most D apart (always active)");
   app.add_option("--threads", o.threads, "threads for the n-finger subproblems (the result does not depend on it)")
       ->check(CLI::Range(1, 64));
+  app.add_option("--max-subproblems", o.max_subproblems,
+                 "refuse n-finger runs estimated to need more convex subproblems than this (runs that would "
+                 "need more memory than the machine has are refused anyway)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
   app.add_option("--box", o.box, "half-width of the workspace box in object radii (>= 3)")->capture_default_str();
   app.add_flag("--triangulation", o.triangulation,
                "squeeze on the triangulation itself instead of the merged convex cells");
@@ -90,6 +112,27 @@ CagingRun::CagingRun(const Scene& scene, const CageCommandOptions& o) {
   n.max_distances = scene.max_distances;
   n.decomposition = options.decomposition;
   n.threads = o.threads;
+  n.before_roadmap = [limit = o.max_subproblems](const RoadmapSize& size) {
+    char line[256];
+    std::snprintf(line, sizeof line, "%.3g subproblems (%.3g configuration cells), about %.3g MB", size.subproblems,
+                  size.configuration_cells, size.bytes / 1e6);
+    if (size.subproblems > limit) {
+      char limit_text[32];
+      std::snprintf(limit_text, sizeof limit_text, "%.3g", limit);
+      throw InputError(std::string("n-finger roadmap too large: estimated ") + line + ", over the limit of " +
+                       limit_text + " (raise it with --max-subproblems)");
+    }
+    // The estimate is within about 25 % (measured): past the physical memory
+    // the run would swap or be killed, whatever the subproblem limit.
+    if (const double memory = physical_memory(); memory > 0.0 && size.bytes > memory) {
+      char memory_text[32];
+      std::snprintf(memory_text, sizeof memory_text, "%.3g", memory / 1e6);
+      throw InputError(std::string("n-finger roadmap too large: estimated ") + line + ", more than the " +
+                       memory_text + " MB of memory of this machine");
+    }
+    // Minutes of work or more: say so before starting.
+    if (size.subproblems > kLargeRoadmapSubproblems) std::cerr << "estimate: " << line << "\n";
+  };
   many_ = std::make_unique<NFingerCaging>(scene.object, n);
   if (many_->numerical_failures() > 0)
     notes_.push_back("warning: " + std::to_string(many_->numerical_failures()) +
@@ -140,7 +183,12 @@ Placement parse_placement(const std::string& text, int dimension, int fingers) {
 std::vector<Placement> read_placements(const std::string& path, int dimension, int fingers) {
   nlohmann::json j;
   try {
-    j = nlohmann::json::parse(read_input_file(path));
+    // Parsing a large placements file takes seconds: poll for Ctrl-C as it goes.
+    const nlohmann::json::parser_callback_t poll = [](int, nlohmann::json::parse_event_t, nlohmann::json&) {
+      throw_if_cancelled();
+      return true;
+    };
+    j = nlohmann::json::parse(read_input_file(path), poll);
   } catch (const nlohmann::json::exception& e) {  // syntax errors, and numbers that overflow a double
     throw_input_error(path, std::string("malformed JSON: ") + e.what());
   }
