@@ -35,3 +35,6 @@ caging_add_test(test_convex_solver SOURCES test_convex_solver.cpp LIBS caging::c
 caging_add_test(test_convex_solver_heavy SOURCES test_convex_solver_heavy.cpp LIBS caging::core LABELS heavy)
 caging_add_test(test_fuzz_regressions SOURCES test_fuzz_regressions.cpp LIBS caging::core)
 caging_add_test(test_n_finger SOURCES test_n_finger.cpp LIBS caging::core)
+if(TARGET caging_reports)
+  caging_add_test(test_reports SOURCES test_reports.cpp LIBS caging::reports)
+endif()

@@ -19,6 +19,9 @@ int main(int argc, char** argv) {
 #ifdef CAGING_HAVE_VALIDATION
   commands.push_back(caging::cli::add_simulate_command(root));
 #endif
+#ifdef CAGING_HAVE_REPORTS
+  commands.push_back(caging::cli::add_report_command(root));
+#endif
   try {
     root.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <array>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -112,13 +113,17 @@ struct TrialMonitor {
   void fail(const std::string& why);
 };
 
+/// Sees the state after mj_forward at t = 0 and after every step (for pictures).
+using StepObserver = std::function<void(const TrialFrame&)>;
+
 class MujocoRunner {
  public:
   MujocoRunner(const std::string& mjcf, int dimension);
   ~MujocoRunner();
   MujocoRunner(const MujocoRunner&) = delete;
   MujocoRunner& operator=(const MujocoRunner&) = delete;
-  void run(const TrialPlan& plan, const ProtocolSetup& setup, const Object& object, TrialResult& result);
+  void run(const TrialPlan& plan, const ProtocolSetup& setup, const Object& object, TrialResult& result,
+           const StepObserver& observer = {});
 
  private:
   struct Impl;

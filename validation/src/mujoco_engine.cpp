@@ -114,7 +114,8 @@ MujocoRunner::~MujocoRunner() {
   if (impl_->m) mj_deleteModel(impl_->m);
 }
 
-void MujocoRunner::run(const TrialPlan& plan, const ProtocolSetup& setup, const Object& object, TrialResult& result) {
+void MujocoRunner::run(const TrialPlan& plan, const ProtocolSetup& setup, const Object& object, TrialResult& result,
+                       const StepObserver& observer) {
   mjModel* m = impl_->m;
   mjData* d = impl_->d;
   mj_resetData(m, d);
@@ -141,9 +142,19 @@ void MujocoRunner::run(const TrialPlan& plan, const ProtocolSetup& setup, const 
       d->mocap_pos[3 * impl_->mocap[1] + k] = p2[k];
     }
   };
+  auto observe = [&](double t) {
+    if (!observer) return;
+    TrialFrame f;
+    f.time = t;
+    pose(f.position, f.rotation);
+    f.finger1 = p1;
+    f.finger2 = p2;
+    observer(f);
+  };
   try {
     set_fingers(0.0);
     mj_forward(m, d);
+    observe(0.0);
     const long steps = std::lround(plan.seconds / plan.timestep);
     const int ob = impl_->object_body;
     for (long k = 0; k < steps; ++k) {
@@ -190,7 +201,9 @@ void MujocoRunner::run(const TrialPlan& plan, const ProtocolSetup& setup, const 
       // The contacts were found at the start of the step (pose before this
       // integration): measure the penetration there.
       if (touching) monitor.measure_penetration(x_before, R_before, p1_before, p2_before);
-      if (!monitor.after_step(t1, x, p1, p2)) break;
+      const bool going = monitor.after_step(t1, x, p1, p2);
+      observe(t1);
+      if (!going) break;
     }
   } catch (const std::exception& e) {
     monitor.fail(e.what());

@@ -142,6 +142,32 @@ TrialResult Validation::run_trial_with_seed(Engine engine, std::uint64_t seed, i
   return r;
 }
 
+TrialResult Validation::record_trial(int trial, double interval, std::vector<TrialFrame>& frames) const {
+  if (!(interval > 0)) throw std::invalid_argument("validation: the frame interval must be positive");
+  TrialResult r;
+  r.trial = trial;
+  r.seed = trial_seed(impl_->options.seed, trial);
+  auto it = impl_->plans.find(r.seed);
+  if (it == impl_->plans.end())
+    it = impl_->plans
+             .emplace(r.seed, detail::TrialPlan::make(r.seed, impl_->setup, impl_->options, impl_->body, impl_->object))
+             .first;
+  r.control_path = !it->second.escape_path.empty();
+  if (!impl_->mujoco) impl_->mujoco = std::make_unique<detail::MujocoRunner>(impl_->mjcf, impl_->setup.dimension);
+  frames.clear();
+  TrialFrame last;
+  double next = 0.0;
+  impl_->mujoco->run(it->second, impl_->setup, impl_->object, r, [&](const TrialFrame& f) {
+    last = f;
+    if (f.time + 1e-9 >= next) {
+      frames.push_back(f);
+      next += interval;
+    }
+  });
+  if (frames.empty() || frames.back().time != last.time) frames.push_back(last);
+  return r;
+}
+
 EngineResult Validation::run(Engine engine) const {
   EngineResult out;
   out.engine = engine;

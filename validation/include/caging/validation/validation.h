@@ -156,6 +156,16 @@ struct EngineResult {
   std::vector<TrialResult> per_trial;
 };
 
+/// The state of a trial at one moment (for pictures): the object's centroid
+/// (world) and its rotation from the initial frame, and the finger centres.
+struct TrialFrame {
+  double time = 0.0;
+  Vec3 position = Vec3::Zero();
+  Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();
+  Vec3 finger1 = Vec3::Zero();
+  Vec3 finger2 = Vec3::Zero();
+};
+
 /// Seed of trial `trial` of a run with base seed `seed` (SplitMix64 mix).
 [[nodiscard]] std::uint64_t trial_seed(std::uint64_t seed, int trial);
 
@@ -184,6 +194,10 @@ class Validation {
   [[nodiscard]] TrialResult run_trial_with_seed(Engine engine, std::uint64_t seed, int trial = 0) const;
   /// options.trials trials.
   [[nodiscard]] EngineResult run(Engine engine) const;
+  /// Trial `trial` on MuJoCo (the same trial as run_trial), recording the
+  /// state at t = 0, then every `interval` seconds of simulated time, and at
+  /// the last step (the escape, when it escapes).
+  [[nodiscard]] TrialResult record_trial(int trial, double interval, std::vector<TrialFrame>& frames) const;
 
  private:
   struct Impl;

@@ -1,0 +1,234 @@
+// report.json and index.html from the objects' reports.
+#include <cstdio>
+#include <filesystem>
+#include <regex>
+#include <set>
+#include <sstream>
+
+#include "caging/reports/report.h"
+
+namespace caging::reports {
+namespace {
+
+std::string esc(const std::string& s) {
+  std::string o;
+  for (char c : s) {
+    switch (c) {
+      case '&': o += "&amp;"; break;
+      case '<': o += "&lt;"; break;
+      case '>': o += "&gt;"; break;
+      case '"': o += "&quot;"; break;
+      default: o += c;
+    }
+  }
+  return o;
+}
+
+std::string fmt(double v, const char* f = "%.6g") {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, f, v);
+  return buf;
+}
+
+Json settings_json(const ReportOptions& o) {
+  Json engines = Json::array();
+  if (o.mujoco) engines.push_back("mujoco");
+  if (o.bullet) engines.push_back("bullet");
+  return Json{{"checked_sets_per_mode", o.checked_sets},
+              {"figure_sets", o.figure_sets},
+              {"crosscheck",
+               Json{{"enabled", o.crosscheck},
+                    {"eps", o.crosscheck_eps},
+                    {"planner", "RRTConnect"},
+                    {"iterations_per_run", o.crosscheck_iterations},
+                    {"seconds_per_run_cap", o.crosscheck_time},
+                    {"perturbed", o.crosscheck_perturbed}}},
+              {"physics",
+               Json{{"enabled", o.physics},
+                    {"engines", engines},
+                    {"trials", o.trials},
+                    {"seconds", o.seconds},
+                    {"margin", o.margin},
+                    {"exceed_factor", o.exceed_factor}}},
+              {"seed", o.seed},
+              {"figure_size", Json::array({o.width, o.height})},
+              {"snapshot_size", Json::array({o.snapshot_width, o.snapshot_height})},
+              {"frames", o.frames}};
+}
+
+// "e/t" escapes over trials for one engine, with invalid trials named.
+std::string escapes(const Json& phys, const char* side, const char* engine) {
+  if (!phys.contains(side) || !phys[side].contains(engine)) return "-";
+  const Json& e = phys[side][engine];
+  std::string s = std::to_string(e["escapes"].get<int>()) + "/" + std::to_string(e["trials"].get<int>());
+  if (e["invalid"].get<int>() > 0) s += " (" + std::to_string(e["invalid"].get<int>()) + " invalid)";
+  return s;
+}
+
+std::string verdict_cell(const std::string& v) {
+  const char* cls = v == "pass" ? "pass" : v == "fail" ? "fail" : "inconclusive";
+  return "<td class=\"" + std::string(cls) + "\">" + esc(v) + "</td>";
+}
+
+void gallery(std::ostringstream& h, const Json& images) {
+  h << "<div class=\"gallery\">\n";
+  for (const auto& im : images) {
+    const std::string file = im["file"].get<std::string>();
+    h << "<figure><a href=\"" << esc(file) << "\"><img src=\"" << esc(file) << "\" width=\""
+      << im["width"].get<int>() / 2 << "\" height=\"" << im["height"].get<int>() / 2 << "\" alt=\""
+      << esc(im["caption"].get<std::string>()) << "\"></a><figcaption>" << esc(im["caption"].get<std::string>())
+      << "</figcaption></figure>\n";
+  }
+  h << "</div>\n";
+}
+
+}  // namespace
+
+std::string object_name(const std::string& path, std::vector<std::string>& taken) {
+  std::string stem = std::filesystem::path(path).stem().string();
+  std::string base;
+  for (char c : stem) base += (std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_') ? c : '_';
+  if (base.empty()) base = "object";
+  std::string name = base;
+  for (int k = 2; std::find(taken.begin(), taken.end(), name) != taken.end(); ++k) name = base + "_" + std::to_string(k);
+  taken.push_back(name);
+  return name;
+}
+
+Json report_json(const std::vector<ObjectReport>& objects, const ReportOptions& options, double total_seconds) {
+  Json j;
+  j["report"] = "caging report";
+  j["settings"] = settings_json(options);
+  Json list = Json::array();
+  for (const auto& o : objects) list.push_back(o.data);
+  j["objects"] = list;
+  if (options.timing) {
+    // Wall-clock seconds vary from run to run; they are only here when asked for.
+    Json t;
+    t["total_seconds"] = total_seconds;
+    Json per = Json::object();
+    for (const auto& o : objects) per[o.data["name"].get<std::string>()] = o.timings;
+    t["objects"] = per;
+    j["timings"] = t;
+  }
+  return j;
+}
+
+std::string report_html(const std::vector<ObjectReport>& objects, const ReportOptions& o, double total_seconds) {
+  std::ostringstream h;
+  h << "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>caging report</title>\n<style>\n"
+       "body{font-family:sans-serif;margin:1.5em;max-width:1300px;color:#222}\n"
+       "table{border-collapse:collapse;margin:0.5em 0}td,th{border:1px solid #bbb;padding:2px 6px;text-align:right}\n"
+       "th{background:#eee}td.l,th.l{text-align:left}.pass{background:#d8f0d8}.fail{background:#f4c8c8}"
+       ".inconclusive{background:#f4ecc8}\n.gallery{display:flex;flex-wrap:wrap;gap:10px}figure{margin:0;"
+       "max-width:330px}figcaption{font-size:0.8em}\nsection{border-top:2px solid #888;margin-top:1.5em}\n"
+       "</style>\n</head>\n<body>\n<h1>caging report</h1>\n";
+  h << "<p>" << objects.size() << " objects, " << fmt(total_seconds, "%.1f")
+    << " s wall clock. Numbers are in each object's own units; <code>report.json</code> beside this page has all of "
+       "them (timings only with <code>--timing</code>).</p>\n";
+  h << "<h2>Limits of this run</h2>\n<ul>\n";
+  h << "<li>Cages: every solution set is listed. Cross-check and physics run on the first " << o.checked_sets
+    << " sets of each mode (the sets are ordered by decreasing quality); figures for the first " << o.figure_sets
+    << " sets of each object.</li>\n";
+  h << "<li>OMPL cross-check (RRTConnect): " << o.crosscheck_iterations << " iterations per run (capped at "
+    << fmt(o.crosscheck_time) << " s), eps " << fmt(o.crosscheck_eps) << ", " << o.crosscheck_perturbed
+    << " perturbed start(s) besides the representative; consistency: no escape at c(1-eps) (squeeze) / c(1+eps) "
+       "(stretch); tightness: an escape at c(1+eps) / c(1-eps). With so short a budget an inconclusive or failed "
+       "tightness is a limit of the sampler, not of the cage."
+    << (o.crosscheck ? "" : " (disabled)") << "</li>\n";
+  h << "<li>Physics: " << o.trials << " trials per engine of " << fmt(o.seconds) << " s, margin " << fmt(o.margin)
+    << " (within tolerance: squeeze below c(1-m), stretch above c(1+m); the exceeded control opens to c x "
+    << fmt(o.exceed_factor) << " and follows a searched escape path). Escapes within tolerance would contradict the "
+       "cage; escapes in the exceeded control show that the experiment can detect an escape."
+    << (o.physics ? "" : " (disabled)") << "</li>\n";
+  h << "<li>Seed " << o.seed << ".</li>\n</ul>\n";
+
+  h << "<h2>Summary</h2>\n<table>\n<tr><th class=\"l\">object</th><th>dim</th><th>vertices</th><th>squeeze sets</th>"
+       "<th>stretch sets</th><th>cross-check failures</th><th>escapes within tolerance</th><th>seconds</th></tr>\n";
+  for (const auto& ob : objects) {
+    const Json& d = ob.data;
+    int sq = 0, st = 0, fails = 0, within = 0;
+    for (const auto& s : d["solution_sets"]) {
+      (s["mode"] == "squeeze" ? sq : st)++;
+      if (s.contains("crosscheck") && s["crosscheck"].value("consistency", "") == "fail") ++fails;
+      if (s.contains("physics") && s["physics"].contains("within"))
+        for (const auto& [engine, r] : s["physics"]["within"].items()) within += r["escapes"].get<int>();
+    }
+    const std::string name = d["name"].get<std::string>();
+    h << "<tr><td class=\"l\"><a href=\"#" << esc(name) << "\">" << esc(name) << "</a></td><td>" << d["dimension"]
+      << "</td><td>" << d["vertices"] << "</td><td>" << sq << "</td><td>" << st << "</td><td>" << fails << "</td><td>"
+      << within << "</td><td>" << fmt(ob.timings.value("total", 0.0), "%.1f") << "</td></tr>\n";
+  }
+  h << "</table>\n";
+
+  for (const auto& ob : objects) {
+    const Json& d = ob.data;
+    const std::string name = d["name"].get<std::string>();
+    h << "<section id=\"" << esc(name) << "\">\n<h2>" << esc(name) << "</h2>\n";
+    h << "<p><code>" << esc(d["object"].get<std::string>()) << "</code>: " << d["dimension"] << "D, " << d["vertices"]
+      << " vertices, " << d["fingers"] << " fingers, dispersion " << esc(d["dispersion"].get<std::string>()) << "; "
+      << d["stats"]["workspace_cells"] << " convex cells, " << d["stats"]["workspace_cells_fine"] << " simplices, "
+      << d["solution_sets"].size() << " solution sets.</p>\n";
+    if (!d["notes"].empty()) {
+      h << "<ul>\n";
+      for (const auto& n : d["notes"]) h << "<li>" << esc(n.get<std::string>()) << "</li>\n";
+      h << "</ul>\n";
+    }
+    if (!d["solution_sets"].empty()) {
+      h << "<table>\n<tr><th>set</th><th class=\"l\">mode</th><th>critical value</th><th>quality</th>"
+           "<th>consistency</th><th>tightness</th><th>MuJoCo escapes within</th><th>Bullet escapes within</th>"
+           "<th>MuJoCo escapes exceeded</th><th>Bullet escapes exceeded</th><th class=\"l\">figure</th></tr>\n";
+      for (const auto& s : d["solution_sets"]) {
+        h << "<tr><td>" << s["id"] << "</td><td class=\"l\">" << esc(s["mode"].get<std::string>()) << "</td><td>"
+          << fmt(s["critical_value"].get<double>()) << "</td><td>" << fmt(s["quality"].get<double>()) << "</td>";
+        if (s.contains("crosscheck") && s["crosscheck"].contains("consistency")) {
+          h << verdict_cell(s["crosscheck"]["consistency"].get<std::string>())
+            << verdict_cell(s["crosscheck"]["tightness"].get<std::string>());
+        } else if (s.contains("crosscheck")) {
+          h << "<td class=\"l\" colspan=\"2\">" << esc(s["crosscheck"]["error"].get<std::string>()) << "</td>";
+        } else {
+          h << "<td>-</td><td>-</td>";
+        }
+        if (s.contains("physics") && s["physics"].contains("skipped")) {
+          h << "<td class=\"l\" colspan=\"4\">skipped: " << esc(s["physics"]["skipped"].get<std::string>()) << "</td>";
+        } else if (s.contains("physics")) {
+          const Json& p = s["physics"];
+          h << "<td>" << escapes(p, "within", "mujoco") << "</td><td>" << escapes(p, "within", "bullet") << "</td><td>"
+            << escapes(p, "exceeded", "mujoco") << "</td><td>" << escapes(p, "exceeded", "bullet") << "</td>";
+        } else {
+          h << "<td>-</td><td>-</td><td>-</td><td>-</td>";
+        }
+        if (s.contains("figure"))
+          h << "<td class=\"l\"><a href=\"" << esc(s["figure"].get<std::string>()) << "\">figure</a></td>";
+        else
+          h << "<td></td>";
+        h << "</tr>\n";
+      }
+      h << "</table>\n";
+    }
+    h << "<h3>Figures</h3>\n";
+    gallery(h, d["figures"]);
+    h << "<h3>Snapshots</h3>\n";
+    gallery(h, d["snapshots"]);
+    h << "<h3>Timings (wall clock, seconds)</h3>\n<table><tr>";
+    for (const auto& [k, v] : ob.timings.items()) h << "<th>" << esc(k) << "</th>";
+    h << "</tr><tr>";
+    for (const auto& [k, v] : ob.timings.items()) h << "<td>" << fmt(v.get<double>(), "%.2f") << "</td>";
+    h << "</tr></table>\n</section>\n";
+  }
+  h << "</body>\n</html>\n";
+  return h.str();
+}
+
+std::vector<std::string> referenced_files(const std::string& html) {
+  std::vector<std::string> out;
+  std::set<std::string> seen;
+  static const std::regex attr(R"re((?:src|href)="([^"#][^"]*)")re");
+  for (auto it = std::sregex_iterator(html.begin(), html.end(), attr); it != std::sregex_iterator(); ++it) {
+    const std::string f = (*it)[1].str();
+    if (seen.insert(f).second) out.push_back(f);
+  }
+  return out;
+}
+
+}  // namespace caging::reports
