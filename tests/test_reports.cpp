@@ -299,6 +299,7 @@ TEST(Report, HtmlReferencesOnlyFilesThatExistAndJsonIsDeterministic) {
   o.crosscheck_perturbed = 0;
   o.trials = 1;
   o.seconds = 1.0;
+  o.bullet = false;
   o.width = 200;
   o.height = 150;
   o.snapshot_width = 120;

@@ -1,4 +1,5 @@
 // One object's part of the report: cross-check, physics, pictures.
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -248,7 +249,12 @@ ObjectReport build_object_report(const Scene& scene, const CageResult& cages, co
     auto it = checks.find(id);
     return it == checks.end() ? std::vector<Placement>{} : it->second.tightness_path;
   };
-  const int figure_count = std::min<int>(options.figure_sets, static_cast<int>(cages.solution_sets.size()));
+  // Figures: the first N sets, and every set that was cross-checked or simulated.
+  std::vector<const SolutionSet*> drawn;
+  for (const auto& s : cages.solution_sets)
+    if (static_cast<int>(drawn.size()) < options.figure_sets ||
+        std::find(checked.begin(), checked.end(), &s) != checked.end())
+      drawn.push_back(&s);
   if (object.dimension == 2) {
     PlotFigure overview;
     std::vector<Vec2> extra;
@@ -261,9 +267,9 @@ ObjectReport build_object_report(const Scene& scene, const CageResult& cages, co
     fig.add(name + "_overview.png", "every solution set's representative placement, labelled by set id",
             plot_figure(object, overview, view));
     std::optional<RegionMap> regions;
-    if (figure_count > 0) regions.emplace(object, cage_options.decomposition);
-    for (int k = 0; k < figure_count; ++k) {
-      const SolutionSet& s = cages.solution_sets[static_cast<std::size_t>(k)];
+    if (!drawn.empty()) regions.emplace(object, cage_options.decomposition);
+    for (const SolutionSet* set : drawn) {
+      const SolutionSet& s = *set;
       PlotFigure f;
       f.caption = set_caption(s);
       f.regions = regions->regions(s);
@@ -282,8 +288,8 @@ ObjectReport build_object_report(const Scene& scene, const CageResult& cages, co
       OffscreenRenderer r(cage_view_mjcf(object, {}, {}, finger_radius), options.width, options.height);
       fig.add(name + "_view.png", "the object (MuJoCo on OSMesa)", r.render(camera, name));
     }
-    for (int k = 0; k < figure_count; ++k) {
-      const SolutionSet& s = cages.solution_sets[static_cast<std::size_t>(k)];
+    for (const SolutionSet* set : drawn) {
+      const SolutionSet& s = *set;
       const auto path = path_of(s.id);
       OffscreenRenderer r(cage_view_mjcf(object, s.representative, path, finger_radius), options.width,
                           options.height);

@@ -1,4 +1,6 @@
 // report.json and index.html from the objects' reports.
+#include <algorithm>
+#include <cctype>
 #include <cstdio>
 #include <filesystem>
 #include <regex>
@@ -129,7 +131,7 @@ std::string report_html(const std::vector<ObjectReport>& objects, const ReportOp
   h << "<h2>Limits of this run</h2>\n<ul>\n";
   h << "<li>Cages: every solution set is listed. Cross-check and physics run on the first " << o.checked_sets
     << " sets of each mode (the sets are ordered by decreasing quality); figures for the first " << o.figure_sets
-    << " sets of each object.</li>\n";
+    << " sets of each object and for every checked set.</li>\n";
   h << "<li>OMPL cross-check (RRTConnect): " << o.crosscheck_iterations << " iterations per run (capped at "
     << fmt(o.crosscheck_time) << " s), eps " << fmt(o.crosscheck_eps) << ", " << o.crosscheck_perturbed
     << " perturbed start(s) besides the representative; consistency: no escape at c(1-eps) (squeeze) / c(1+eps) "

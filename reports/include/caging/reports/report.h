@@ -17,7 +17,7 @@ namespace caging::reports {
 /// few minutes on a 2-core machine; the report states every limit.
 struct ReportOptions {
   int checked_sets = 2;               ///< cross-check and physics for the first N sets of each mode (by quality)
-  int figure_sets = 12;               ///< per-set figures for the first N sets of the object (all modes)
+  int figure_sets = 12;               ///< per-set figures for the first N sets of the object (and every checked set)
   // OMPL cross-check (planners::crosscheck_cage)
   bool crosscheck = true;
   double crosscheck_eps = 0.02;
