@@ -73,6 +73,10 @@ Command add_report_command(CLI::App& root) {
   app->add_option("--out", s->out, "output directory (created)")->required();
   app->add_option("--mode", s->cage.mode, "squeeze, stretch or both (default: the scene's, else both)")
       ->check(CLI::IsMember({"squeeze", "stretch", "both"}));
+  app->add_option("--fingers", s->cage.fingers, "number of fingers, 2 to 8 (default: the scene's, else 2)");
+  app->add_option("--dispersion", s->cage.dispersion,
+                  "distance (2 fingers), maxpair, adjmax, adj2, ring1 (default: the scene's)");
+  app->add_option("--constraint", s->cage.constraints, "\"maxdist I J D\": fingers I and J at most D apart");
   app->add_option("--box", s->cage.box, "half-width of the workspace box in object radii (>= 3)")->capture_default_str();
   app->add_option("--threads", s->cage.threads, "threads for the n-finger subproblems")->check(CLI::Range(1, 64));
   app->add_option("--sets", s->report.checked_sets, "cross-check and simulate the first N sets of each mode")

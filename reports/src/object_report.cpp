@@ -197,34 +197,42 @@ ObjectReport build_object_report(const Scene& scene, const CageResult& cages, co
         }
         const std::string base = name + "_set" + std::to_string(s.id);
         const auto t_snap = Clock::now();
-        val::TrialResult r;
-        if (!shot_within) {
-          say("snapshots of set " + std::to_string(s.id));
-          for (const auto& shotk : trial_snapshots(within, 0, options.snapshot_width, options.snapshot_height, r))
-            snap.add(base + "_within_" + shotk.what + ".png",
-                     "set " + std::to_string(s.id) + ", within tolerance (trial 0, MuJoCo): " + shotk.what +
-                         " at t = " + fmt(shotk.time) + " s",
-                     shotk.image);
-          shot_within = true;
-        }
-        if (!shot_escape && escaped_trial >= 0) {
-          say("escape snapshots of set " + std::to_string(s.id));
-          for (const auto& shotk :
-               trial_snapshots(exceeded, escaped_trial, options.snapshot_width, options.snapshot_height, r))
-            snap.add(base + "_exceeded_" + shotk.what + ".png",
-                     "set " + std::to_string(s.id) + ", tolerance exceeded (trial " + std::to_string(escaped_trial) +
-                         ", MuJoCo): " + shotk.what + " at t = " + fmt(shotk.time) + " s",
-                     shotk.image);
-          if (options.frames >= 2) {
-            int i = 0;
-            for (const auto& f : trial_frames(exceeded, escaped_trial, options.frames, options.snapshot_width / 2,
-                                              options.snapshot_height / 2)) {
-              char file[64];
-              std::snprintf(file, sizeof file, "_escape_frame%02d.png", i++);
-              snap.add(base + file, "escape sequence, t = " + fmt(f.time) + " s", f.image);
-            }
+        try {
+          val::TrialResult r;
+          if (!shot_within) {
+            say("snapshots of set " + std::to_string(s.id));
+            for (const auto& shotk : trial_snapshots(within, 0, options.snapshot_width, options.snapshot_height, r))
+              snap.add(base + "_within_" + shotk.what + ".png",
+                       "set " + std::to_string(s.id) + ", within tolerance (trial 0, MuJoCo): " + shotk.what +
+                           " at t = " + fmt(shotk.time) + " s",
+                       shotk.image);
+            shot_within = true;
           }
-          shot_escape = true;
+          if (!shot_escape && escaped_trial >= 0) {
+            say("escape snapshots of set " + std::to_string(s.id));
+            for (const auto& shotk :
+                 trial_snapshots(exceeded, escaped_trial, options.snapshot_width, options.snapshot_height, r))
+              snap.add(base + "_exceeded_" + shotk.what + ".png",
+                       "set " + std::to_string(s.id) + ", tolerance exceeded (trial " + std::to_string(escaped_trial) +
+                           ", MuJoCo): " + shotk.what + " at t = " + fmt(shotk.time) + " s",
+                       shotk.image);
+            if (options.frames >= 2) {
+              int i = 0;
+              for (const auto& f : trial_frames(exceeded, escaped_trial, options.frames, options.snapshot_width / 2,
+                                                options.snapshot_height / 2)) {
+                char file[64];
+                std::snprintf(file, sizeof file, "_escape_frame%02d.png", i++);
+                snap.add(base + file, "escape sequence, t = " + fmt(f.time) + " s", f.image);
+              }
+            }
+            shot_escape = true;
+          }
+        } catch (const InputError&) {
+          throw;  // an output file that cannot be written
+        } catch (const std::runtime_error& e) {
+          // A picture that cannot be made is reported, not fatal: the numbers stand.
+          notes.push_back("set " + std::to_string(s.id) + ": snapshot rendering failed: " + e.what());
+          shot_within = shot_escape = true;
         }
         snapshot_seconds += since(t_snap);
       } catch (const std::invalid_argument& e) {
@@ -282,7 +290,7 @@ ObjectReport build_object_report(const Scene& scene, const CageResult& cages, co
               plot_figure(object, f, view));
       set_figure[s.id] = file;
     }
-  } else {
+  } else try {
     const Camera camera = framing_camera(3, centre, 1.1 * radius, options.width, options.height);
     {
       OffscreenRenderer r(cage_view_mjcf(object, {}, {}, finger_radius), options.width, options.height);
@@ -300,9 +308,13 @@ ObjectReport build_object_report(const Scene& scene, const CageResult& cages, co
               r.render(camera, set_caption(s)));
       set_figure[s.id] = file;
     }
+  } catch (const InputError&) {
+    throw;  // an output file that cannot be written
+  } catch (const std::runtime_error& e) {
+    notes.push_back(std::string("3D figure rendering failed: ") + e.what());
   }
   // Every object gets at least one rendered snapshot: without physics, a view of its scene.
-  if (snapshots.empty()) {
+  if (snapshots.empty()) try {
     const Placement fingers = cages.solution_sets.empty() ? Placement{} : cages.solution_sets.front().representative;
     const Camera camera = framing_camera(object.dimension, centre, 1.1 * radius, options.snapshot_width,
                                          options.snapshot_height);
@@ -311,6 +323,10 @@ ObjectReport build_object_report(const Scene& scene, const CageResult& cages, co
     snap.add(name + "_scene.png",
              fingers.empty() ? "the object (no cage to validate)" : "the object and set 0's representative placement",
              r.render(camera, name));
+  } catch (const InputError&) {
+    throw;  // an output file that cannot be written
+  } catch (const std::runtime_error& e) {
+    notes.push_back(std::string("scene rendering failed: ") + e.what());
   }
   rep.timings["figures"] = since(t_figures);
   rep.timings["snapshots"] = snapshot_seconds;

@@ -21,7 +21,7 @@ struct ReportOptions {
   // OMPL cross-check (planners::crosscheck_cage)
   bool crosscheck = true;
   double crosscheck_eps = 0.02;
-  double crosscheck_time = 3.0;       ///< seconds per planner run (a cap; the iteration budget binds first)
+  double crosscheck_time = 10.0;      ///< seconds per planner run: a cap far above what the iterations take, so they bind
   std::uint64_t crosscheck_iterations = 20000;  ///< per run: reproducible verdicts
   int crosscheck_perturbed = 1;
   std::uint32_t seed = 1;
