@@ -140,6 +140,26 @@ TEST(SceneViews, SquareObjectFramedInTheMiddle) {
   EXPECT_LT(orange_columns, 100);
 }
 
+TEST(SceneViews, ThreeDObjectMeshRendersAtTheCentre) {
+  const Object poly = test::canonical("convex_polyhedron.off");
+  Vec3 lo = poly.mesh.vertices.front(), hi = lo;
+  for (const auto& v : poly.mesh.vertices) lo = lo.cwiseMin(v), hi = hi.cwiseMax(v);
+  const Vec3 centre = 0.5 * (lo + hi);
+  const double radius = 0.5 * (hi - lo).norm();
+  const Placement fingers{Eigen::Vector3d(centre + Vec3(0, 0, 1.2 * radius)),
+                          Eigen::Vector3d(centre - Vec3(0, 0, 1.2 * radius))};
+  const std::vector<Placement> path{fingers, {fingers[0] + Eigen::Vector3d(radius, 0, 0), fingers[1]}};
+  OffscreenRenderer r(cage_view_mjcf(poly, fingers, path, 0.05 * radius), 160, 120);
+  const Image im = r.render(framing_camera(3, centre, 1.5 * radius, 160, 120));
+  EXPECT_EQ(im.width, 160);
+  EXPECT_EQ(im.height, 120);
+  // The translucent object over the sky is still clearly orange at the centre.
+  const auto c = im.pixel(80, 60);
+  EXPECT_GT(c[0], c[2] + 30);
+  EXPECT_TRUE(is_background(im.pixel(2, 118)));
+  EXPECT_TRUE(is_background(im.pixel(157, 2)));
+}
+
 TEST(Image, PngRoundTripAndSize) {
   Image im(7, 5);
   for (std::size_t i = 0; i < im.rgb.size(); ++i) im.rgb[i] = static_cast<std::uint8_t>(i * 37);

@@ -72,6 +72,13 @@ std::string verdict_cell(const std::string& v) {
   return "<td class=\"" + std::string(cls) + "\">" + esc(v) + "</td>";
 }
 
+// A tightness failure means the sampler found no escape just above the
+// critical value in its budget: a warning, not a wrong cage.
+std::string tightness_cell(const std::string& v) {
+  if (v == "fail") return "<td class=\"inconclusive\">no escape found (warning)</td>";
+  return verdict_cell(v);
+}
+
 void gallery(std::ostringstream& h, const Json& images) {
   h << "<div class=\"gallery\">\n";
   for (const auto& im : images) {
@@ -185,7 +192,7 @@ std::string report_html(const std::vector<ObjectReport>& objects, const ReportOp
           << fmt(s["critical_value"].get<double>()) << "</td><td>" << fmt(s["quality"].get<double>()) << "</td>";
         if (s.contains("crosscheck") && s["crosscheck"].contains("consistency")) {
           h << verdict_cell(s["crosscheck"]["consistency"].get<std::string>())
-            << verdict_cell(s["crosscheck"]["tightness"].get<std::string>());
+            << tightness_cell(s["crosscheck"]["tightness"].get<std::string>());
         } else if (s.contains("crosscheck")) {
           h << "<td class=\"l\" colspan=\"2\">" << esc(s["crosscheck"]["error"].get<std::string>()) << "</td>";
         } else {
