@@ -326,7 +326,11 @@ TEST(Report, HtmlReferencesOnlyFilesThatExistAndJsonIsDeterministic) {
   o.snapshot_height = 90;
   Progress quiet(stderr, false, /*quiet=*/true);
   std::string first_json;
-  for (int run = 0; run < 2; ++run) {
+  // Run 0 has the physics (and its snapshots); runs 1 and 2 skip it to stay
+  // fast and must give byte-identical JSON (the trials' own determinism is
+  // test_validation's Validation.SeedDeterminesTrial).
+  for (int run = 0; run < 3; ++run) {
+    o.physics = run == 0;
     const fs::path dir = scratch() / ("report" + std::to_string(run));
     fs::create_directories(dir);
     std::vector<ObjectReport> objects{
@@ -334,7 +338,11 @@ TEST(Report, HtmlReferencesOnlyFilesThatExistAndJsonIsDeterministic) {
     const Json& d = objects[0].data;
     ASSERT_EQ(d["solution_sets"].size(), 1u);
     EXPECT_EQ(d["solution_sets"][0]["crosscheck"]["consistency"], "pass");
-    EXPECT_EQ(d["solution_sets"][0]["physics"]["within"]["mujoco"]["escapes"], 0);
+    if (run == 0) {
+      EXPECT_EQ(d["solution_sets"][0]["physics"]["within"]["mujoco"]["escapes"], 0);
+      EXPECT_EQ(d["solution_sets"][0]["physics"]["within"]["mujoco"]["invalid"], 0);
+      EXPECT_GE(d["snapshots"].size(), 3u);  // start, shaking, end of the within trial
+    }
     EXPECT_GE(d["snapshots"].size(), 1u);
     EXPECT_GE(d["figures"].size(), 2u);  // the overview and set 0
     for (const auto& im : d["figures"]) {
@@ -360,8 +368,11 @@ TEST(Report, HtmlReferencesOnlyFilesThatExistAndJsonIsDeterministic) {
     const std::string json = dump_json(report_json(objects, o, 1.0));
     EXPECT_FALSE(report_json(objects, o, 1.0).contains("timings"));  // wall clock only with --timing
     EXPECT_EQ(json.find("total_seconds"), std::string::npos);
-    if (run == 0) first_json = json;
-    else EXPECT_EQ(json, first_json);
+    if (run == 1) {
+      first_json = json;
+    } else if (run == 2) {
+      EXPECT_EQ(json, first_json);
+    }
   }
   o.timing = true;
   EXPECT_TRUE(report_json({}, o, 2.5).contains("timings"));
