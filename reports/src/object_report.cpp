@@ -252,7 +252,7 @@ ObjectReport build_object_report(const Scene& scene, const CageResult& cages, co
   Writer fig{dir, figures};
   std::map<int, std::string> set_figure;
   const auto [centre, radius] = bounding_ball(object);
-  const double finger_radius = 0.02 * radius;
+  const double finger_radius = 0.03 * radius;  // a little larger than the physics fingers, to be seen
   auto path_of = [&](int id) -> std::vector<Placement> {
     auto it = checks.find(id);
     return it == checks.end() ? std::vector<Placement>{} : it->second.tightness_path;
