@@ -9,6 +9,7 @@ add_library(caging_core
   src/normalization.cpp
   src/cell_complex.cpp
   src/convex_merge.cpp
+  src/convex_cover.cpp
   src/decomposition_2d.cpp
   src/decomposition_3d.cpp
   src/polytope_distance.cpp

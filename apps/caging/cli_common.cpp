@@ -27,8 +27,12 @@ void add_cage_options(CLI::App& app, CageCommandOptions& o, bool object_required
   app.add_option("--threads", o.threads, "threads for the n-finger subproblems (the result does not depend on it)")
       ->check(CLI::Range(1, 64));
   app.add_option("--box", o.box, "half-width of the workspace box in object radii (>= 3)")->capture_default_str();
-  app.add_flag("--triangulation", o.triangulation,
-               "squeeze on the triangulation itself instead of the merged convex cells");
+  app.add_option("--decomposition", o.decomposition,
+                 "convex cells for squeezing: cover (overlapping, one per face; convex objects, n-finger only), "
+                 "merged (merged triangulation), triangulation; auto = cover where valid, else merged")
+      ->check(CLI::IsMember({"auto", "cover", "merged", "triangulation"}))
+      ->capture_default_str();
+  app.add_flag("--triangulation", o.triangulation, "the same as --decomposition triangulation");
 }
 
 Scene load_scene_for(const CageCommandOptions& o) {
@@ -68,13 +72,18 @@ CageOptions cage_options_for(const CageCommandOptions& o, const Scene& scene) {
   if (!(o.box >= 3.0) || !std::isfinite(o.box) || o.box > 1e6)
     throw InputError("--box: must be a finite number >= 3, got " + std::to_string(o.box));
   options.decomposition.box_half_width = o.box;
-  options.decomposition.merge_cells = !o.triangulation;
+  if (o.triangulation && o.decomposition != "auto" && o.decomposition != "triangulation")
+    throw InputError("--triangulation conflicts with --decomposition " + o.decomposition);
+  options.decomposition.merge_cells = !o.triangulation && o.decomposition != "triangulation";
   return options;
 }
 
 CagingRun::CagingRun(const Scene& scene, const CageCommandOptions& o) {
   const CageOptions options = cage_options_for(o, scene);
   if (scene.fingers == 2 && scene.dispersion == "distance" && scene.max_distances.empty()) {
+    if (o.decomposition == "cover")
+      throw InputError("--decomposition cover: only for n-finger squeezing (the two-finger roadmaps for the "
+                       "distance use merged or triangulation)");
     two_ = std::make_unique<TwoFingerCaging>(scene.object, options);
     return;
   }
@@ -89,6 +98,7 @@ CagingRun::CagingRun(const Scene& scene, const CageCommandOptions& o) {
   n.dispersion_params = scene.dispersion_params;
   n.max_distances = scene.max_distances;
   n.decomposition = options.decomposition;
+  n.cells = o.triangulation ? SqueezeCells::kTriangulation : parse_squeeze_cells(o.decomposition);
   n.threads = o.threads;
   many_ = std::make_unique<NFingerCaging>(scene.object, n);
   if (many_->numerical_failures() > 0)

@@ -16,7 +16,8 @@ struct CageCommandOptions {
   int fingers = 0;          ///< 0: the scene's
   std::string dispersion;   ///< empty: the scene's
   double box = 4.0;         ///< box half-width in object radii
-  bool triangulation = false;
+  bool triangulation = false;  ///< --triangulation: the same as --decomposition triangulation
+  std::string decomposition = "auto";  ///< auto | cover | merged | triangulation
   std::vector<std::string> constraints;  ///< --constraint specs, appended to the scene's
   int threads = 1;
 };
@@ -39,7 +40,8 @@ class CagingRun {
   std::vector<std::string> notes_;
 };
 
-/// Adds OBJECT, --mode, --fingers, --dispersion, --box, --triangulation to a subcommand.
+/// Adds OBJECT, --mode, --fingers, --dispersion, --constraint, --threads, --box,
+/// --decomposition, --triangulation to a subcommand.
 void add_cage_options(CLI::App& app, CageCommandOptions& options, bool object_required);
 
 /// Loads the scene (or the embedded default object) and applies the command-line overrides.

@@ -85,9 +85,12 @@ double cell_measure(const CellComplex<3>& cx, const CellComplex<3>::Cell& cell) 
     const Eigen::Vector3d u = n.cross(t).normalized();
     const Eigen::Vector3d w = n.cross(u);
     std::vector<Eigen::Vector2d> q;
+    // Input cells: exact plane membership; computed (cover) cells: within rounding.
+    const bool exact = cell.facet_planes.size() == cell.normals.size();
     for (int i : v) {
-      if (orient_plane(cx.points, cell.facet_planes[k], i) == 0)
-        q.emplace_back(cx.points[i].dot(u), cx.points[i].dot(w));
+      const bool on = exact ? orient_plane(cx.points, cell.facet_planes[k], i) == 0
+                            : std::abs(n.dot(cx.points[i]) - cell.offsets[k]) <= 1e-9;
+      if (on) q.emplace_back(cx.points[i].dot(u), cx.points[i].dot(w));
     }
     volume += convex_polygon_area(std::move(q)) * (cell.offsets[k] - n.dot(center)) / 3.0;
   }

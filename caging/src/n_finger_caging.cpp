@@ -31,10 +31,21 @@ HPolytope cell_polytope(const CellComplex<D>& cx, int cell) {
 }
 
 // A shared facet is the intersection of its two cells: both H-representations
-// stacked (the solver turns the opposite rows into one equality).
+// stacked (the solver turns the opposite rows into one equality). An overlap
+// of a cover has its own rows (stacking would repeat the box's rows).
 template <int D>
 HPolytope facet_polytope(const CellComplex<D>& cx, int facet) {
   const auto& f = cx.facets[facet];
+  if (!f.normals.empty()) {
+    HPolytope p;
+    p.A.resize(static_cast<Eigen::Index>(f.normals.size()), D);
+    p.b.resize(static_cast<Eigen::Index>(f.normals.size()));
+    for (std::size_t k = 0; k < f.normals.size(); ++k) {
+      p.A.row(static_cast<Eigen::Index>(k)) = f.normals[k].transpose();
+      p.b(static_cast<Eigen::Index>(k)) = f.offsets[k];
+    }
+    return p;
+  }
   const HPolytope a = cell_polytope(cx, f.cells[0]), b = cell_polytope(cx, f.cells[1]);
   HPolytope p;
   p.A.resize(a.A.rows() + b.A.rows(), D);
@@ -71,6 +82,8 @@ std::vector<std::vector<int>> problem_symmetries(const Dispersion& dispersion,
 template <int D>
 struct NFingerEngine {
   Workspace<D> workspace;
+  CellComplex<D> cover;  // the overlapping cover, when it is used
+  const CellComplex<D>* cells = nullptr;  // the roadmap's cells: &cover or &workspace.decomposition.coarse
   std::unique_ptr<Dispersion> dispersion;
   std::unique_ptr<ConvexSolver> solver;
   std::vector<MaxDistanceConstraint> max_distances;  // normalized units
@@ -111,7 +124,7 @@ SubproblemResult polytope_minimum_of(const CellComplex<D>& cx, const std::vector
 
 template <int D>
 SubproblemResult NFingerEngine<D>::polytope_minimum(const std::vector<FingerRegion>& regions) const {
-  return polytope_minimum_of<D>(workspace.decomposition.coarse, regions);
+  return polytope_minimum_of<D>(*cells, regions);
 }
 
 template <int D>
@@ -153,13 +166,26 @@ std::unique_ptr<NFingerEngine<D>> build(const Object& object, const NFingerOptio
       throw InputError("constraint maxdist " + std::to_string(c.i + 1) + " " + std::to_string(c.j + 1) +
                        ": the distance must be a positive finite number");
   }
-  e->workspace = make_workspace<D>(object, options.decomposition);
+  bool use_cover = options.cells == SqueezeCells::kCover;
+  if (options.cells == SqueezeCells::kAuto) use_cover = is_convex_object(object);
+  DecompositionOptions decomposition = options.decomposition;
+  if (options.cells == SqueezeCells::kMerged) decomposition.merge_cells = true;
+  if (options.cells == SqueezeCells::kTriangulation) decomposition.merge_cells = false;
+  if (use_cover) decomposition.merge_cells = false;  // only the triangulation's point location is used
+  e->workspace = make_workspace<D>(object, decomposition);
+  if (use_cover) {
+    e->cover = convex_object_cover<D>(convex_object_planes<D>(object, e->workspace.normalization),
+                                      decomposition.box_half_width);
+    e->cells = &e->cover;
+  } else {
+    e->cells = &e->workspace.decomposition.coarse;
+  }
   const double scale = e->workspace.normalization.scale;
   e->value_scale = std::pow(scale, e->dispersion->scaling_degree());
   for (const auto& c : options.max_distances) e->max_distances.push_back({c.i, c.j, c.distance / scale});
   e->solver = std::make_unique<ConvexSolver>(*e->dispersion, D);
   e->exact_distance = e->dispersion->name() == "distance" && options.max_distances.empty();
-  const CellComplex<D>& cx = e->workspace.decomposition.coarse;
+  const CellComplex<D>& cx = *e->cells;
   for (int c = 0; c < static_cast<int>(cx.cells.size()); ++c) e->cell_polytopes.push_back(cell_polytope(cx, c));
   for (int f = 0; f < static_cast<int>(cx.facets.size()); ++f) e->facet_polytopes.push_back(facet_polytope(cx, f));
 
@@ -201,6 +227,9 @@ std::unique_ptr<NFingerEngine<D>> build(const Object& object, const NFingerOptio
   e->result.stats.workspace_cells = static_cast<int>(cx.cells.size());
   e->result.stats.workspace_cells_fine = static_cast<int>(e->workspace.decomposition.fine.cells.size());
   e->result.stats.configuration_cells = roadmap.stats().configuration_cells;
+  e->result.stats.squeeze_cells = use_cover ? SqueezeCells::kCover
+                                            : (decomposition.merge_cells ? SqueezeCells::kMerged
+                                                                         : SqueezeCells::kTriangulation);
   e->result.stats.subproblems = roadmap.stats().subproblems;
   e->result.stats.numerical_failures = roadmap.stats().numerical_failures;
   e->result.stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -234,7 +263,7 @@ TwoFingerCaging::ModeAnswer query_engine(const NFingerEngine<D>& e, const Placem
     }
     if (d.fine.locate(p, 1e-12) < 0)
       throw InputError("placement: finger " + std::to_string(i + 1) + " is inside the object");
-    cells[i] = d.coarse.locate(p, 1e-12);
+    cells[i] = e.cells->locate(p, 1e-12);  // in a cover any containing cell gives the same answer
   }
   TwoFingerCaging::ModeAnswer answer;
   const double delta = e.dispersion->value(x);

@@ -2,10 +2,14 @@
 
 #include <algorithm>
 #include <deque>
+#include <map>
+#include <numeric>
 #include <unordered_set>
 
 #include <oneapi/tbb/parallel_for.h>
 #include <oneapi/tbb/task_arena.h>
+
+#include "caging/convex_cover.h"
 
 namespace caging {
 namespace {
@@ -32,12 +36,16 @@ std::size_t SqueezeRoadmap<D>::KeyHash::operator()(const Key& k) const noexcept 
 }
 
 template <int D>
-typename SqueezeRoadmap<D>::Key SqueezeRoadmap<D>::canonical(const Key& key) const {
+typename SqueezeRoadmap<D>::Key SqueezeRoadmap<D>::canonical(const Key& key, const std::vector<int>** used) const {
   Key best = key;
   Key permuted(key.size());
+  if (used != nullptr) *used = &problem_.symmetries.front();
   for (const auto& p : problem_.symmetries) {
     for (std::size_t i = 0; i < key.size(); ++i) permuted[i] = key[p[i]];
-    if (permuted < best) best = permuted;
+    if (permuted < best) {
+      best = permuted;
+      if (used != nullptr) *used = &p;
+    }
   }
   return best;
 }
@@ -48,11 +56,11 @@ SqueezeRoadmap<D>::SqueezeRoadmap(const CellComplex<D>& complex, SqueezeProblem<
     : complex_(&complex), problem_(std::move(problem)), tolerance_(tolerance) {
   const int cells = static_cast<int>(complex.cells.size());
   const int n = problem_.fingers;
-  if (problem_.symmetries.empty()) {
-    std::vector<int> identity(n);
-    for (int i = 0; i < n; ++i) identity[i] = i;
-    problem_.symmetries.push_back(identity);
-  }
+  // The identity first: canonical() reports it when the key is already least.
+  std::vector<int> identity(n);
+  std::iota(identity.begin(), identity.end(), 0);
+  std::erase(problem_.symmetries, identity);
+  problem_.symmetries.insert(problem_.symmetries.begin(), identity);
   std::vector<std::vector<int>> sorted_vertices(cells);
   for (int c = 0; c < cells; ++c) {
     sorted_vertices[c] = complex.cells[c].vertices;
@@ -66,9 +74,21 @@ SqueezeRoadmap<D>::SqueezeRoadmap(const CellComplex<D>& complex, SqueezeProblem<
     }
     return r;
   };
-  // The fingers can collapse to one point iff the cells share a vertex (the
-  // complex is face to face, so a common point means a common face).
+  // Exit cells: the fingers can collapse to one point. In a face-to-face
+  // partition a common point means a common vertex; in a cover the cells'
+  // intersection is tested directly (memoized by the set of distinct cells).
+  std::map<std::vector<int>, bool> collapse_cache;
   auto collapsible = [&](const Key& key) {
+    if (complex.overlapping) {
+      std::vector<int> distinct = key;
+      std::sort(distinct.begin(), distinct.end());
+      distinct.erase(std::unique(distinct.begin(), distinct.end()), distinct.end());
+      const auto it = collapse_cache.find(distinct);
+      if (it != collapse_cache.end()) return it->second;
+      const bool meet = cells_intersect<D>(complex, distinct);
+      collapse_cache.emplace(std::move(distinct), meet);
+      return meet;
+    }
     std::vector<int> common = sorted_vertices[key[0]];
     for (std::size_t i = 1; i < key.size() && !common.empty(); ++i) {
       std::vector<int> next;
@@ -78,14 +98,29 @@ SqueezeRoadmap<D>::SqueezeRoadmap(const CellComplex<D>& complex, SqueezeProblem<
     }
     return !common.empty();
   };
+  auto inside_cell = [&](int cell, const Eigen::VectorXd& x) {
+    const auto& c = complex.cells[cell];
+    for (std::size_t k = 0; k < c.normals.size(); ++k)
+      if (c.normals[k].dot(x.template head<D>()) > c.offsets[k] + 1e-12) return false;
+    return true;
+  };
 
+  // An intersection between cell a (a node's key) and cell b, which differs
+  // from a in finger `finger` (b's own label for it: b_finger): that finger
+  // is confined to `facet`, its cell in a is `a_cell`, in b `b_cell`.
   struct Intersection {
     Key key;
     Key a;
     Key b;
-    SubproblemResult result;
+    int finger = 0;
+    int b_finger = 0;
+    int a_cell = 0;
+    int b_cell = 0;
+    SubproblemResult::Status status = SubproblemResult::Status::kInfeasible;
+    double value = 0.0;
   };
   std::vector<Intersection> intersections;
+  std::vector<std::vector<Eigen::VectorXd>> cell_minimizer;  // per node
   std::unordered_set<Key, KeyHash> seen, scheduled;
   std::vector<Key> level;
   for (int c = 0; c < cells; ++c) {
@@ -106,14 +141,13 @@ SqueezeRoadmap<D>::SqueezeRoadmap(const CellComplex<D>& complex, SqueezeProblem<
       const int id = graph_.add_vertex(values[i].value, collapsible(level[i]));
       index_.emplace(level[i], id);
       keys_.push_back(level[i]);
+      cell_minimizer.push_back(std::move(values[i].minimizer));
       feasible.push_back(id);
     }
     std::vector<Key> next;
-    const std::size_t first_new = intersections.size();
     for (int id : feasible) {
       const Key t = keys_[id];
       for (int i = 0; i < n; ++i) {
-        if (t[i] >= cells) continue;
         for (int f : complex.cell_facets[t[i]]) {
           const auto& facet = complex.facets[f];
           const int other = facet.cells[0] == t[i] ? facet.cells[1] : facet.cells[0];
@@ -123,26 +157,57 @@ SqueezeRoadmap<D>::SqueezeRoadmap(const CellComplex<D>& complex, SqueezeProblem<
           if (!scheduled.insert(ik).second) continue;
           Key nk = t;
           nk[i] = other;
-          nk = canonical(nk);
-          intersections.push_back({ik, t, nk, {}});
-          if (seen.insert(nk).second) next.push_back(nk);
+          const std::vector<int>* p = nullptr;
+          Key b = canonical(nk, &p);
+          // b[j] = nk[p[j]]: finger i of nk is b's finger j with p[j] == i.
+          const int j = static_cast<int>(std::find(p->begin(), p->end(), i) - p->begin());
+          if (seen.insert(b).second) next.push_back(b);
+          intersections.push_back({std::move(ik), t, std::move(b), i, j, t[i], other});
         }
       }
     }
-    for_each_index(intersections.size() - first_new, threads, [&](std::size_t i) {
-      auto& x = intersections[first_new + i];
-      x.result = problem_.minimize(regions(x.key), false);
-    });
-    stats_.subproblems += static_cast<long>(intersections.size() - first_new);
     level = std::move(next);
   }
+  // Intersections, once every cell is known. Where a cell's minimizer lies in
+  // the intersection (the moving finger's point is in both cells), the
+  // intersection's minimum is that cell's: it lies in the cell, so its minimum
+  // is not lower. Overlapping covers hit this often. Intersections with an
+  // infeasible cell are never edges and are not solved.
+  std::vector<std::size_t> to_solve;
+  for (std::size_t k = 0; k < intersections.size(); ++k) {
+    auto& x = intersections[k];
+    const auto a = index_.find(x.a), b = index_.find(x.b);
+    if (a == index_.end() || b == index_.end()) continue;
+    const auto& za = cell_minimizer[a->second];
+    const auto& zb = cell_minimizer[b->second];
+    if (!za.empty() && inside_cell(x.b_cell, za[x.finger])) {
+      x.status = SubproblemResult::Status::kOptimal;
+      x.value = graph_.value[a->second];
+      ++stats_.intersections_at_cell_minimizer;
+    } else if (!zb.empty() && inside_cell(x.a_cell, zb[x.b_finger])) {
+      x.status = SubproblemResult::Status::kOptimal;
+      x.value = graph_.value[b->second];
+      ++stats_.intersections_at_cell_minimizer;
+    } else {
+      to_solve.push_back(k);
+    }
+  }
+  cell_minimizer.clear();
+  cell_minimizer.shrink_to_fit();
+  for_each_index(to_solve.size(), threads, [&](std::size_t i) {
+    auto& x = intersections[to_solve[i]];
+    const SubproblemResult r = problem_.minimize(regions(x.key), false);
+    x.status = r.status;
+    x.value = r.value;
+  });
+  stats_.subproblems += static_cast<long>(to_solve.size());
   for (const auto& x : intersections) {
-    if (x.result.status == SubproblemResult::Status::kNumericalFailure) ++stats_.numerical_failures;
-    if (x.result.status != SubproblemResult::Status::kOptimal) continue;
+    if (x.status == SubproblemResult::Status::kNumericalFailure) ++stats_.numerical_failures;
+    if (x.status != SubproblemResult::Status::kOptimal) continue;
     const auto a = index_.find(x.a), b = index_.find(x.b);
     if (a == index_.end() || b == index_.end()) continue;
     // The intersection lies in both cells: its minimum is never below theirs.
-    const double w = std::max({x.result.value, graph_.value[a->second], graph_.value[b->second]});
+    const double w = std::max({x.value, graph_.value[a->second], graph_.value[b->second]});
     graph_.edges.push_back({a->second, b->second, w});
     intersection_weight_.emplace(x.key, w);
     ++stats_.intersections;

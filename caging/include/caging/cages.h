@@ -6,6 +6,7 @@
 
 #include <Eigen/Core>
 
+#include "caging/convex_cover.h"
 #include "caging/decomposition.h"
 #include "caging/object.h"
 
@@ -43,6 +44,8 @@ struct CageStats {
   long roadmap_vertices = 0;     ///< stretching roadmap vertices (vertex pairs), up to swapping
   long subproblems = 0;          ///< minimizations solved (cells, facet intersections, edges)
   long numerical_failures = 0;   ///< subproblems the solver could not decide (dropped, reported)
+  /// n-finger squeezing: which convex cells the roadmap used (workspace_cells counts them).
+  SqueezeCells squeeze_cells = SqueezeCells::kMerged;
   double seconds = 0.0;          ///< wall time from the loaded object to the solution sets
 };
 

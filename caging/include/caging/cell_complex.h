@@ -6,10 +6,11 @@
 
 namespace caging {
 
-/// A decomposition of a region of R^D into convex cells that meet face to face.
-/// Points are shared; cells carry their V-representation (vertex indices,
-/// including vertices where the boundary is flat) and H-representation (one
-/// half-space per facet, unit outward normal: normal . x <= offset).
+/// A decomposition of a region of R^D into convex cells: a partition whose
+/// cells meet face to face, or (overlapping = true) a cover by convex cells
+/// that overlap. Points are shared; cells carry their V-representation (vertex
+/// indices, including vertices where the boundary is flat) and H-representation
+/// (one half-space per facet, unit outward normal: normal . x <= offset).
 template <int D>
 struct CellComplex {
   using Point = Eigen::Matrix<double, D, 1>;
@@ -22,16 +23,25 @@ struct CellComplex {
     std::vector<std::array<int, D>> facet_planes;
   };
 
-  /// An interior facet: the full-dimensional-minus-one intersection of two cells.
+  /// Partition: an interior facet, the (D-1)-dimensional intersection of two
+  /// cells. Cover: an overlap, the full-dimensional intersection of two cells.
   struct Facet {
     std::array<int, 2> cells{-1, -1};
-    std::vector<int> vertices;  ///< vertex indices of the shared convex facet
+    std::vector<int> vertices;  ///< vertex indices of the shared convex facet or overlap
+    /// Overlap only: its own H-representation (redundant rows dropped). Empty
+    /// for a partition's facet, whose polytope is its two cells' rows stacked.
+    std::vector<Point> normals;
+    std::vector<double> offsets;
   };
 
   std::vector<Point> points;
   std::vector<Cell> cells;
   std::vector<Facet> facets;
   std::vector<std::vector<int>> cell_facets;  ///< facet ids of each cell
+  /// True for a cover: cells overlap, facets are overlaps, and several cells
+  /// may contain a point (locate returns one of them). Cover cells carry no
+  /// facet_planes (their vertices are computed, not input points).
+  bool overlapping = false;
 
   /// Area (D = 2) or volume (D = 3) of a cell.
   [[nodiscard]] double measure(int cell) const;

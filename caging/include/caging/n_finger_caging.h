@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "caging/cages.h"
+#include "caging/convex_cover.h"
 #include "caging/dispersion.h"
 
 namespace caging {
@@ -23,6 +24,11 @@ struct NFingerOptions {
   DispersionParams dispersion_params;
   std::vector<DistanceConstraint> max_distances;
   DecompositionOptions decomposition;
+  /// The convex cells of the roadmap. kAuto: the overlapping cover for one
+  /// convex component (far fewer cells), else the partition that
+  /// decomposition.merge_cells selects (merged, or the triangulation).
+  /// kCover on a non-convex object is an InputError.
+  SqueezeCells cells = SqueezeCells::kAuto;
   /// Threads for the subproblems; the result does not depend on it.
   int threads = 1;
 };

@@ -45,14 +45,18 @@ struct SqueezeRoadmapStats {
   long configuration_cells = 0;  ///< feasible cells enumerated (up to symmetry)
   long infeasible_cells = 0;
   long intersections = 0;
+  /// Intersections not solved: a cell's minimizer lies in them, so their minimum is that cell's.
+  long intersections_at_cell_minimizer = 0;
   long subproblems = 0;
   long numerical_failures = 0;   ///< subproblems whose solver failed (their cells/edges are dropped)
 };
 
 /// The squeezing roadmap of section 4.6 over a convex cell complex: cells
-/// enumerated breadth first from the collapsed cells (W x ... x W), facet
-/// intersections between cells that differ in one finger's cell, bottleneck
-/// propagation and union-find. Built once; queries are const.
+/// enumerated breadth first from the collapsed cells (W x ... x W),
+/// intersections between cells that differ in one finger's cell (through a
+/// shared facet of a partition, or a full-dimensional overlap of a cover),
+/// bottleneck propagation and union-find. Exits are the cells where the
+/// fingers can collapse to one point. Built once; queries are const.
 template <int D>
 class SqueezeRoadmap {
  public:
@@ -84,7 +88,9 @@ class SqueezeRoadmap {
   [[nodiscard]] std::vector<Eigen::VectorXd> minimizer(int node) const;
 
  private:
-  [[nodiscard]] Key canonical(const Key& key) const;
+  /// The least relabelling of key under the symmetries; `used` (optional)
+  /// receives the permutation p that gives it (result[i] = key[p[i]]).
+  [[nodiscard]] Key canonical(const Key& key, const std::vector<int>** used = nullptr) const;
 
   const CellComplex<D>* complex_;
   SqueezeProblem<D> problem_;
