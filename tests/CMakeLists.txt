@@ -36,3 +36,4 @@ caging_add_test(test_convex_solver_heavy SOURCES test_convex_solver_heavy.cpp LI
 caging_add_test(test_fuzz_regressions SOURCES test_fuzz_regressions.cpp LIBS caging::core)
 caging_add_test(test_n_finger SOURCES test_n_finger.cpp LIBS caging::core)
 caging_add_test(test_convex_cover SOURCES test_convex_cover.cpp LIBS caging::core)
+caging_add_test(test_convex_cover_heavy SOURCES test_convex_cover_heavy.cpp LIBS caging::core LABELS heavy)

@@ -124,6 +124,26 @@ TEST(Cli, ThreeFingersWithAConstraint) {
   EXPECT_EQ(slurp(json), slurp(json1));
 }
 
+// The decomposition choice changes the cells, not the cages.
+TEST(Cli, DecompositionChoiceKeepsTheCages) {
+  const auto object = std::string(CAGING_SOURCE_DIR) + "/scenes/objects/convex_polygon.json";
+  std::vector<nlohmann::json> results;
+  for (const char* d : {"auto", "cover", "merged", "triangulation"}) {
+    const auto json = (scratch() / (std::string("convex_") + d + ".json")).string();
+    const CliRun r = run("cages " + object + " --fingers 3 --decomposition " + std::string(d) + " --json " + json);
+    ASSERT_EQ(r.code, 0) << r.err;
+    results.push_back(nlohmann::json::parse(slurp(json)));
+  }
+  EXPECT_EQ(results[0], results[1]);  // auto is the cover for a convex object
+  EXPECT_EQ(results[0]["stats"]["workspace_cells"], 6);
+  for (const auto& j : results) {
+    ASSERT_EQ(j["solution_sets"].size(), results[0]["solution_sets"].size());
+    for (std::size_t k = 0; k < j["solution_sets"].size(); ++k)
+      EXPECT_NEAR(j["solution_sets"][k]["critical_value"].get<double>(),
+                  results[0]["solution_sets"][k]["critical_value"].get<double>(), 1e-7);
+  }
+}
+
 TEST(Cli, ModeSelection) {
   const auto object = write("c_mode.json", kCShape);
   const CliRun r = run("cages " + object + " --mode stretch");
@@ -185,6 +205,10 @@ TEST(Cli, BadInputExitsTwoWithOneLine) {
       {"cages " + object + " --fingers 3 --mode stretch", "stretching"},
       {"cages " + object + " --box 1", "--box"},
       {"cages " + object + " --no-such-option", "no-such-option"},
+      {"cages " + object + " --fingers 3 --decomposition cover", "not one convex component"},
+      {"cages " + object + " --decomposition cover", "only for n-finger squeezing"},
+      {"cages " + object + " --fingers 3 --triangulation --decomposition merged", "conflicts"},
+      {"cages " + object + " --fingers 3 --decomposition voronoi", "voronoi"},
   };
   // A FIFO would block a naive reader: it must be refused, not read.
   const auto fifo = (scratch() / "placements.fifo").string();

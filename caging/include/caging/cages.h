@@ -32,8 +32,10 @@ struct SolutionSet {
   double representative_dispersion = 0.0;
   /// |critical_value - representative_dispersion| (> 0).
   double quality = 0.0;
-  /// For each finger, where it may be in the set: coarse cell ids for squeeze,
-  /// fine decomposition vertex ids for stretch.
+  /// For each finger, where it may be in the set: for squeeze, ids of the
+  /// squeezing cells (stats.squeeze_cells: partition cells, or for the cover
+  /// the object's face planes in face order); for stretch, fine decomposition
+  /// vertex ids.
   std::vector<std::vector<int>> finger_cells;
 };
 
