@@ -1,5 +1,6 @@
 // Whole n-finger squeezing computation (object loaded -> solution sets) for the
-// issue's cases, each on the overlapping cover (convex objects only), the
+// issue's cases, each on the overlapping cover (convex objects; polygons by
+// their convex pieces), the
 // merged partition and the triangulation side by side; the per-subproblem time
 // of the fast solver and Ipopt on the same configuration cells; 1 vs 2 threads.
 // Run: build/bin/bench_n_finger --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
@@ -142,7 +143,7 @@ const bool registered = [] {
     const bool convex = caging::is_convex_object(c.object);
     const bool huge = c.name == "adj2_5f_polyhedron6";
     for (SqueezeCells cells : {SqueezeCells::kCover, SqueezeCells::kMerged, SqueezeCells::kTriangulation}) {
-      if (cells == SqueezeCells::kCover && !convex) continue;
+      if (cells == SqueezeCells::kCover && !convex && c.object.dimension == 3) continue;
       if (cells != SqueezeCells::kCover && huge && !slow) continue;
       if (cells == SqueezeCells::kTriangulation && c.object.dimension == 3 && c.options.fingers >= 4 && !slow) continue;
       auto* b = benchmark::RegisterBenchmark(

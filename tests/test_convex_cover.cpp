@@ -9,6 +9,7 @@
 
 #include "caging/cages.h"
 #include "caging/convex_cover.h"
+#include "caging/decomposition.h"
 #include "caging/error.h"
 #include "caging/n_finger_caging.h"
 #include "caging/normalization.h"
@@ -217,14 +218,104 @@ TEST(ConvexCover, QueriesAgreeWithThePartition) {
   EXPECT_GT(caged, 20);
 }
 
+// Non-convex polygons: the cover by the object's convex pieces.
+TEST(PiecesCover, CoversExactlyTheFreeSpace) {
+  for (const char* name : {"star.json", "saw_k3.json"}) {
+    const Object o = canonical(name);
+    const auto norm = normalization_2d(o);
+    auto polygons = o.polygons;
+    for (auto& p : polygons)
+      for (auto& x : p) x = norm.to_normalized(x);
+    const Decomposition<2> d = decompose_2d(polygons);
+    ASSERT_FALSE(d.object_pieces.cells.empty());
+    const CellComplex<2> cx = pieces_cover<2>(d.object_pieces, d.box_half_width);
+    ASSERT_TRUE(cx.overlapping);
+    std::mt19937 rng(5);
+    std::uniform_real_distribution<double> u(-1.2, 1.2);  // mostly near the object
+    int free = 0;
+    for (int s = 0; s < 20000; ++s) {
+      const Eigen::Vector2d p(u(rng), u(rng));
+      // Strictly inside the object: in some piece by more than 1e-9.
+      bool in_object = false;
+      for (int c = 0; c < static_cast<int>(d.object_pieces.cells.size()) && !in_object; ++c)
+        in_object = inside(d.object_pieces, c, p, -1e-9);
+      const bool covered = cx.locate(p, 1e-9) >= 0;
+      if (in_object) {
+        // No cover cell reaches into the object.
+        for (int c = 0; c < static_cast<int>(cx.cells.size()); ++c) EXPECT_FALSE(inside(cx, c, p, -1e-9)) << name;
+      } else {
+        EXPECT_TRUE(covered) << name << " " << p.transpose();
+        ++free;
+      }
+    }
+    EXPECT_GT(free, 1000);
+  }
+}
+
+TEST(PiecesCover, TwoFingersEqualTheTwoFingerRoadmap) {
+  for (const char* name : {"star.json", "saw_k4.json", "jigsaw.json"}) {
+    const Object o = canonical(name);
+    NFingerOptions options;
+    options.fingers = 2;
+    options.dispersion = "distance";
+    const Outcome cover = solve(o, options, SqueezeCells::kCover);
+    CageOptions squeeze_only;
+    squeeze_only.stretch = false;
+    std::vector<double> reference;
+    const TwoFingerCaging two(o, squeeze_only);
+    for (const auto& s : two.result().solution_sets) reference.push_back(s.critical_value);
+    std::sort(reference.begin(), reference.end());
+    ASSERT_EQ(cover.critical.size(), reference.size()) << name;
+    for (std::size_t i = 0; i < reference.size(); ++i) EXPECT_NEAR(cover.critical[i], reference[i], 1e-9 * reference[i]) << name;
+  }
+}
+
+TEST(PiecesCover, SameCagesAsThePartition) {
+  for (const char* name : {"star.json", "saw_k3.json"}) {
+    NFingerOptions options;
+    options.fingers = 3;
+    const Object o = canonical(name);
+    expect_same(solve(o, options, SqueezeCells::kCover), solve(o, options, SqueezeCells::kMerged), name);
+  }
+  NFingerOptions options;
+  options.fingers = 3;
+  options.max_distances = {{0, 1, 1.5}};
+  expect_same(solve(c_shape(), options, SqueezeCells::kCover), solve(c_shape(), options, SqueezeCells::kMerged),
+              "C shape maxdist");
+  options.fingers = 4;
+  options.max_distances = {};
+  expect_same(solve(c_shape(), options, SqueezeCells::kCover), solve(c_shape(), options, SqueezeCells::kMerged),
+              "C shape 4 fingers");
+}
+
+TEST(ConvexCover, ThreadCountDoesNotChangeTheResult) {
+  NFingerOptions options;
+  options.fingers = 4;
+  options.cells = SqueezeCells::kCover;
+  const Object o = canonical("convex_polygon.json");
+  const NFingerCaging one(o, options);
+  options.threads = 2;
+  const NFingerCaging two(o, options);
+  const auto& a = one.result().solution_sets;
+  const auto& b = two.result().solution_sets;
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    EXPECT_EQ(a[k].critical_value, b[k].critical_value);
+    EXPECT_EQ(a[k].representative_dispersion, b[k].representative_dispersion);
+    EXPECT_EQ(a[k].finger_cells, b[k].finger_cells);
+  }
+  EXPECT_EQ(one.result().stats.subproblems, two.result().stats.subproblems);
+}
+
 TEST(ConvexCover, AutoSelectsTheCoverOnlyForConvexObjects) {
   NFingerOptions options;
   options.fingers = 3;
   EXPECT_EQ(NFingerCaging(canonical("convex_polygon.json"), options).result().stats.squeeze_cells,
             SqueezeCells::kCover);
   EXPECT_EQ(NFingerCaging(c_shape(), options).result().stats.squeeze_cells, SqueezeCells::kMerged);
-  options.cells = SqueezeCells::kCover;
-  EXPECT_THROW(NFingerCaging(c_shape(), options), InputError);
+  options.cells = SqueezeCells::kCover;  // valid for a polygon (convex pieces), not for a non-convex mesh
+  EXPECT_EQ(NFingerCaging(c_shape(), options).result().stats.squeeze_cells, SqueezeCells::kCover);
+  EXPECT_THROW(NFingerCaging(canonical("crate.off"), options), InputError);
   options.cells = SqueezeCells::kTriangulation;
   EXPECT_EQ(NFingerCaging(canonical("convex_polygon.json"), options).result().stats.squeeze_cells,
             SqueezeCells::kTriangulation);

@@ -28,8 +28,9 @@ void add_cage_options(CLI::App& app, CageCommandOptions& o, bool object_required
       ->check(CLI::Range(1, 64));
   app.add_option("--box", o.box, "half-width of the workspace box in object radii (>= 3)")->capture_default_str();
   app.add_option("--decomposition", o.decomposition,
-                 "convex cells for squeezing: cover (overlapping, one per face; convex objects, n-finger only), "
-                 "merged (merged triangulation), triangulation; auto = cover where valid, else merged")
+                 "convex cells for n-finger squeezing: cover (overlapping cells outside the faces; convex objects and "
+                 "polygons), merged (merged triangulation), triangulation; auto = cover for one convex component, "
+                 "else merged")
       ->check(CLI::IsMember({"auto", "cover", "merged", "triangulation"}))
       ->capture_default_str();
   app.add_flag("--triangulation", o.triangulation, "the same as --decomposition triangulation");

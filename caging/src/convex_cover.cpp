@@ -380,6 +380,50 @@ CellComplex<D> convex_object_cover(const HalfSpaces<D>& object_planes, double h)
   return overlapping_complex<D>(cells);
 }
 
+template <int D>
+CellComplex<D> pieces_cover(const CellComplex<D>& pieces, double h) {
+  HalfSpaces<D> box;
+  for (int k = 0; k < D; ++k) {
+    box.normals.push_back(Point<D>::Unit(k));
+    box.offsets.push_back(h);
+    box.normals.push_back(-Point<D>::Unit(k));
+    box.offsets.push_back(h);
+  }
+  struct Partial {
+    HalfSpaces<D> rows;
+    std::vector<Point<D>> vertices;
+  };
+  std::vector<Partial> cells{{box, polytope_vertices<D>(box)}};
+  for (const auto& piece : pieces.cells) {
+    std::vector<Partial> next;
+    for (const auto& c : cells)
+      for (std::size_t k = 0; k < piece.normals.size(); ++k) {
+        HalfSpaces<D> outside;
+        outside.normals.push_back(-piece.normals[k]);
+        outside.offsets.push_back(-piece.offsets[k]);
+        HalfSpaces<D> p = stacked(c.rows, outside);
+        auto v = polytope_vertices<D>(p);
+        HalfSpaces<D> f = facet_rows<D>(p, v);
+        if (full_dimensional<D>(f, v)) next.push_back({std::move(f), std::move(v)});
+      }
+    // Drop cells contained in another (the union stays the same).
+    std::vector<char> keep(next.size(), 1);
+    for (std::size_t a = 0; a < next.size(); ++a)
+      for (std::size_t b = 0; b < next.size() && keep[a]; ++b) {
+        if (a == b || !keep[b] || !contains_all(next[b].rows, next[a].vertices)) continue;
+        if (!contains_all(next[a].rows, next[b].vertices) || b < a) keep[a] = 0;
+      }
+    cells.clear();
+    for (std::size_t a = 0; a < next.size(); ++a)
+      if (keep[a]) cells.push_back(std::move(next[a]));
+  }
+  std::vector<HalfSpaces<D>> rows;
+  for (auto& c : cells) rows.push_back(std::move(c.rows));
+  return overlapping_complex<D>(rows);
+}
+
+template CellComplex<2> pieces_cover<2>(const CellComplex<2>&, double);
+template CellComplex<3> pieces_cover<3>(const CellComplex<3>&, double);
 template std::vector<Point<2>> polytope_vertices<2>(const HalfSpaces<2>&, double);
 template std::vector<Point<3>> polytope_vertices<3>(const HalfSpaces<3>&, double);
 template CellComplex<2> overlapping_complex<2>(const std::vector<HalfSpaces<2>>&);

@@ -84,21 +84,25 @@ Decomposition<2> decompose_2d(const std::vector<std::vector<Vec2>>& polygons, co
     throw std::runtime_error("decompose_2d: the triangulation merged or added vertices (invalid polygons)");
   mark_nesting(cdt);
 
-  // Free triangles in a deterministic order (sorted vertex triples).
-  std::vector<std::array<int, 3>> triangles;
+  // Free triangles (nesting 1) and object triangles (nesting 2), each in a
+  // deterministic order (sorted vertex triples).
+  std::vector<std::array<int, 3>> triangles, inside;
   for (auto f = cdt.finite_faces_begin(); f != cdt.finite_faces_end(); ++f) {
-    if (f->info().nesting != 1) continue;
+    if (f->info().nesting != 1 && f->info().nesting != 2) continue;
     std::array<int, 3> t{f->vertex(0)->info(), f->vertex(1)->info(), f->vertex(2)->info()};
     // Rotate so the smallest index comes first, keeping orientation.
     while (t[0] > t[1] || t[0] > t[2]) t = {t[1], t[2], t[0]};
-    triangles.push_back(t);
+    (f->info().nesting == 1 ? triangles : inside).push_back(t);
   }
   std::sort(triangles.begin(), triangles.end());
+  std::sort(inside.begin(), inside.end());
 
   Decomposition<2> d;
   d.box_half_width = h;
   d.fine = simplicial_complex<2>(points, triangles);
   finish_decomposition<2>(d, options.merge_cells);
+  std::vector<int> piece_of;
+  d.object_pieces = merge_convex_cells<2>(simplicial_complex<2>(points, inside), piece_of);
   return d;
 }
 

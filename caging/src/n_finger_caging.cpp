@@ -174,8 +174,15 @@ std::unique_ptr<NFingerEngine<D>> build(const Object& object, const NFingerOptio
   if (use_cover) decomposition.merge_cells = false;  // only the triangulation's point location is used
   e->workspace = make_workspace<D>(object, decomposition);
   if (use_cover) {
-    e->cover = convex_object_cover<D>(convex_object_planes<D>(object, e->workspace.normalization),
-                                      decomposition.box_half_width);
+    if (is_convex_object(object)) {
+      e->cover = convex_object_cover<D>(convex_object_planes<D>(object, e->workspace.normalization),
+                                        decomposition.box_half_width);
+    } else if (D == 2) {
+      e->cover = pieces_cover<D>(e->workspace.decomposition.object_pieces, decomposition.box_half_width);
+    } else {
+      throw InputError(object.source + ": decomposition cover: for a 3D object only when it is one convex "
+                       "component (use --decomposition merged or triangulation)");
+    }
     e->cells = &e->cover;
   } else {
     e->cells = &e->workspace.decomposition.coarse;

@@ -1,8 +1,6 @@
 #include "caging/squeeze_roadmap.h"
 
 #include <algorithm>
-#include <cstdio>
-#include <cstdlib>
 #include <deque>
 #include <map>
 #include <numeric>
@@ -215,10 +213,6 @@ SqueezeRoadmap<D>::SqueezeRoadmap(const CellComplex<D>& complex, SqueezeProblem<
     ++stats_.intersections;
   }
   stats_.configuration_cells = static_cast<long>(keys_.size());
-  if (std::getenv("CAGING_DEBUG_ROADMAP"))
-    std::fprintf(stderr, "roadmap: %ld cells, %ld infeasible, %zu intersections, %ld at minimizer, %zu solved\n",
-                 stats_.configuration_cells, stats_.infeasible_cells, intersections.size(),
-                 stats_.intersections_at_cell_minimizer, to_solve.size());
   solution_ = solve_bottleneck(graph_, tolerance_);
   sets_.assign(solution_.set_count, {});
   for (int v = 0; v < graph_.vertex_count(); ++v) {

@@ -63,6 +63,9 @@ struct Decomposition {
   std::vector<std::array<int, 2>> fine_edges;   ///< 1-skeleton of the simplicial complex, (i < j)
   std::vector<char> on_box_boundary;            ///< per point: lies on the box boundary
   double box_half_width = 0.0;
+  /// 2D only: the object itself as convex pieces (its constrained
+  /// triangulation merged), for the cover of a non-convex object.
+  CellComplex<D> object_pieces;
 };
 
 }  // namespace caging

@@ -14,12 +14,14 @@ namespace caging {
 /// allows any finite cover of the free space by convex sets).
 enum class SqueezeCells {
   kAuto,           ///< the cover where it is valid (one convex component), else the merged partition
-  kCover,          ///< overlapping cover: one cell per face plane, outside it (convex objects only)
+  kCover,          ///< overlapping cover by outside half-spaces (convex objects; non-convex polygons by convex pieces)
   kMerged,         ///< the triangulation merged into larger convex cells (a partition)
   kTriangulation,  ///< the triangulation itself (a partition)
 };
 [[nodiscard]] const char* to_string(SqueezeCells cells);
 /// "auto", "cover", "merged" or "triangulation"; throws InputError otherwise.
+/// (kAuto picks the cover only for one convex component: for a non-convex
+/// object the piece cover is valid but has no fewer cells than the merged partition.)
 [[nodiscard]] SqueezeCells parse_squeeze_cells(const std::string& name);
 
 /// A convex polytope {x : normals[k] . x <= offsets[k]} (unit normals).
@@ -49,6 +51,15 @@ template <int D>
 /// free point is outside some face plane, so the cells cover box minus object.
 template <int D>
 [[nodiscard]] CellComplex<D> convex_object_cover(const HalfSpaces<D>& object_planes, double box_half_width);
+
+/// The overlapping cover of the box [-h, h]^D minus an object given as convex
+/// pieces (cells of `pieces`, interiors disjoint): one cell per choice of a
+/// face of every piece, {x in box : outside that face of each piece}, built
+/// piece by piece with empty and contained cells dropped. Each cell avoids
+/// every piece's interior; a free point is outside some face of each piece,
+/// so the cells cover box minus object.
+template <int D>
+[[nodiscard]] CellComplex<D> pieces_cover(const CellComplex<D>& pieces, double box_half_width);
 
 /// An overlapping complex from bounded convex cells in H-representation:
 /// vertices by enumeration, redundant rows dropped, empty and duplicate cells
