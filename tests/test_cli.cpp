@@ -134,8 +134,8 @@ TEST(Cli, DecompositionChoiceKeepsTheCages) {
     ASSERT_EQ(r.code, 0) << r.err;
     results.push_back(nlohmann::json::parse(slurp(json)));
   }
-  EXPECT_EQ(results[0], results[1]);  // auto is the cover for a convex object
-  EXPECT_EQ(results[0]["stats"]["workspace_cells"], 6);
+  EXPECT_EQ(results[0], results[2]);  // auto: a convex polygon's cover has no fewer cells than the merged partition
+  EXPECT_EQ(results[1]["stats"]["workspace_cells"], 6);
   for (const auto& j : results) {
     ASSERT_EQ(j["solution_sets"].size(), results[0]["solution_sets"].size());
     for (std::size_t k = 0; k < j["solution_sets"].size(); ++k)

@@ -307,18 +307,24 @@ TEST(ConvexCover, ThreadCountDoesNotChangeTheResult) {
   EXPECT_EQ(one.result().stats.subproblems, two.result().stats.subproblems);
 }
 
-TEST(ConvexCover, AutoSelectsTheCoverOnlyForConvexObjects) {
+TEST(ConvexCover, AutoSelectsTheCoverWhenItHasFewerCells) {
   NFingerOptions options;
   options.fingers = 3;
-  EXPECT_EQ(NFingerCaging(canonical("convex_polygon.json"), options).result().stats.squeeze_cells,
-            SqueezeCells::kCover);
-  EXPECT_EQ(NFingerCaging(c_shape(), options).result().stats.squeeze_cells, SqueezeCells::kMerged);
+  auto chosen = [&](const Object& o) { return NFingerCaging(o, options).result().stats; };
+  // 3D convex: 8 face cells instead of 18 merged cells.
+  EXPECT_EQ(chosen(canonical("convex_polyhedron.off")).squeeze_cells, SqueezeCells::kCover);
+  EXPECT_EQ(chosen(canonical("convex_polyhedron.off")).workspace_cells, 8);
+  // 2D convex: 6 cells either way, the partition wins the tie.
+  EXPECT_EQ(chosen(canonical("convex_polygon.json")).squeeze_cells, SqueezeCells::kMerged);
+  // The star's convex pieces give 7 cover cells against 11 merged cells; the C shape 7 against 5.
+  EXPECT_EQ(chosen(canonical("star.json")).squeeze_cells, SqueezeCells::kCover);
+  EXPECT_EQ(chosen(canonical("star.json")).workspace_cells, 7);
+  EXPECT_EQ(chosen(c_shape()).squeeze_cells, SqueezeCells::kMerged);
   options.cells = SqueezeCells::kCover;  // valid for a polygon (convex pieces), not for a non-convex mesh
-  EXPECT_EQ(NFingerCaging(c_shape(), options).result().stats.squeeze_cells, SqueezeCells::kCover);
+  EXPECT_EQ(chosen(c_shape()).squeeze_cells, SqueezeCells::kCover);
   EXPECT_THROW(NFingerCaging(canonical("crate.off"), options), InputError);
   options.cells = SqueezeCells::kTriangulation;
-  EXPECT_EQ(NFingerCaging(canonical("convex_polygon.json"), options).result().stats.squeeze_cells,
-            SqueezeCells::kTriangulation);
+  EXPECT_EQ(chosen(canonical("convex_polygon.json")).squeeze_cells, SqueezeCells::kTriangulation);
   EXPECT_EQ(parse_squeeze_cells("cover"), SqueezeCells::kCover);
   EXPECT_THROW((void)parse_squeeze_cells("voronoi"), InputError);
 }
@@ -327,6 +333,7 @@ TEST(ConvexCover, InvariantUnderSimilarityAndRelabelling) {
   const Object o = canonical("convex_polygon.json");
   NFingerOptions options;
   options.fingers = 4;
+  options.cells = SqueezeCells::kCover;
   const NFingerCaging base(o, options);
   const Outcome a = solve(o, options, SqueezeCells::kCover);
   Object moved = o;

@@ -29,7 +29,7 @@ void add_cage_options(CLI::App& app, CageCommandOptions& o, bool object_required
   app.add_option("--box", o.box, "half-width of the workspace box in object radii (>= 3)")->capture_default_str();
   app.add_option("--decomposition", o.decomposition,
                  "convex cells for n-finger squeezing: cover (overlapping cells outside the faces; convex objects and "
-                 "polygons), merged (merged triangulation), triangulation; auto = cover for one convex component, "
+                 "polygons), merged (merged triangulation), triangulation; auto = the cover when it has fewer cells, "
                  "else merged")
       ->check(CLI::IsMember({"auto", "cover", "merged", "triangulation"}))
       ->capture_default_str();

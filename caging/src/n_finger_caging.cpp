@@ -166,15 +166,21 @@ std::unique_ptr<NFingerEngine<D>> build(const Object& object, const NFingerOptio
       throw InputError("constraint maxdist " + std::to_string(c.i + 1) + " " + std::to_string(c.j + 1) +
                        ": the distance must be a positive finite number");
   }
-  bool use_cover = options.cells == SqueezeCells::kCover;
-  if (options.cells == SqueezeCells::kAuto) use_cover = is_convex_object(object);
+  // kAuto: the cover when it has fewer cells than the partition (ties go to
+  // the partition, whose cells meet at facets only, so it has fewer
+  // intersections). It is tried for one convex component, and for polygons
+  // small enough that the piece cover is cheap to build.
   DecompositionOptions decomposition = options.decomposition;
   if (options.cells == SqueezeCells::kMerged) decomposition.merge_cells = true;
   if (options.cells == SqueezeCells::kTriangulation) decomposition.merge_cells = false;
-  if (use_cover) decomposition.merge_cells = false;  // only the triangulation's point location is used
+  if (options.cells == SqueezeCells::kCover) decomposition.merge_cells = false;  // only point location is used
   e->workspace = make_workspace<D>(object, decomposition);
-  if (use_cover) {
-    if (is_convex_object(object)) {
+  const bool convex = is_convex_object(object);
+  const bool try_cover = options.cells == SqueezeCells::kCover ||
+                         (options.cells == SqueezeCells::kAuto && (convex || (D == 2 && object.vertex_count() <= 64)));
+  bool use_cover = false;
+  if (try_cover) {
+    if (convex) {
       e->cover = convex_object_cover<D>(convex_object_planes<D>(object, e->workspace.normalization),
                                         decomposition.box_half_width);
     } else if (D == 2) {
@@ -183,8 +189,13 @@ std::unique_ptr<NFingerEngine<D>> build(const Object& object, const NFingerOptio
       throw InputError(object.source + ": decomposition cover: for a 3D object only when it is one convex "
                        "component (use --decomposition merged or triangulation)");
     }
+    use_cover = options.cells == SqueezeCells::kCover ||
+                e->cover.cells.size() < e->workspace.decomposition.coarse.cells.size();
+  }
+  if (use_cover) {
     e->cells = &e->cover;
   } else {
+    e->cover = {};
     e->cells = &e->workspace.decomposition.coarse;
   }
   const double scale = e->workspace.normalization.scale;

@@ -13,15 +13,13 @@ namespace caging {
 /// The convex cells the n-finger squeezing roadmap works on (thesis 4.3
 /// allows any finite cover of the free space by convex sets).
 enum class SqueezeCells {
-  kAuto,           ///< the cover where it is valid (one convex component), else the merged partition
+  kAuto,           ///< the cover where it is valid and has fewer cells, else the merged partition
   kCover,          ///< overlapping cover by outside half-spaces (convex objects; non-convex polygons by convex pieces)
   kMerged,         ///< the triangulation merged into larger convex cells (a partition)
   kTriangulation,  ///< the triangulation itself (a partition)
 };
 [[nodiscard]] const char* to_string(SqueezeCells cells);
 /// "auto", "cover", "merged" or "triangulation"; throws InputError otherwise.
-/// (kAuto picks the cover only for one convex component: for a non-convex
-/// object the piece cover is valid but has no fewer cells than the merged partition.)
 [[nodiscard]] SqueezeCells parse_squeeze_cells(const std::string& name);
 
 /// A convex polytope {x : normals[k] . x <= offsets[k]} (unit normals).

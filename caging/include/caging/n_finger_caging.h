@@ -24,10 +24,12 @@ struct NFingerOptions {
   DispersionParams dispersion_params;
   std::vector<DistanceConstraint> max_distances;
   DecompositionOptions decomposition;
-  /// The convex cells of the roadmap. kAuto: the overlapping cover for one
-  /// convex component (far fewer cells), else the partition that
-  /// decomposition.merge_cells selects (merged, or the triangulation).
-  /// kCover on a non-convex object is an InputError.
+  /// The convex cells of the roadmap. kAuto: the overlapping cover when it has
+  /// fewer cells than the partition that decomposition.merge_cells selects
+  /// (merged, or the triangulation); tried for one convex component (3D: 8
+  /// cells instead of 18 around the 6-vertex polyhedron; 2D convex: a tie, so
+  /// the partition) and for polygons of at most 64 vertices (the star: 7
+  /// instead of 11). kCover on a non-convex mesh is an InputError.
   SqueezeCells cells = SqueezeCells::kAuto;
   /// Threads for the subproblems; the result does not depend on it.
   int threads = 1;
