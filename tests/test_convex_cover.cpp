@@ -354,5 +354,21 @@ TEST(ConvexCover, InvariantUnderSimilarityAndRelabelling) {
   }
 }
 
+TEST(ConvexCover, PolyhedronInvariantUnderSimilarity) {
+  const Object o = canonical("convex_polyhedron.off");
+  NFingerOptions options;
+  options.fingers = 4;
+  const Outcome a = solve(o, options, SqueezeCells::kCover);
+  ASSERT_EQ(a.critical.size(), 6u);
+  Object moved = o;
+  const double scale = 2.5;
+  const Eigen::Matrix3d r = Eigen::AngleAxisd(0.9, Eigen::Vector3d(1, -2, 0.5).normalized()).toRotationMatrix();
+  for (auto& p : moved.mesh.vertices) p = scale * (r * p) + Vec3(1, 7, -3);
+  const Outcome b = solve(moved, options, SqueezeCells::kCover);
+  ASSERT_EQ(b.critical.size(), a.critical.size());
+  for (std::size_t i = 0; i < a.critical.size(); ++i)
+    EXPECT_NEAR(b.critical[i], scale * scale * a.critical[i], 1e-7 * b.critical[i]);
+}
+
 }  // namespace
 }  // namespace caging
