@@ -41,3 +41,5 @@ caging_add_test(test_cancellation SOURCES test_cancellation.cpp LIBS caging::cor
 if(TARGET caging_reports)
   caging_add_test(test_reports SOURCES test_reports.cpp LIBS caging::reports)
 endif()
+caging_add_test(test_convex_cover SOURCES test_convex_cover.cpp LIBS caging::core)
+caging_add_test(test_convex_cover_heavy SOURCES test_convex_cover_heavy.cpp LIBS caging::core LABELS heavy)

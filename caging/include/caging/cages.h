@@ -6,6 +6,7 @@
 
 #include <Eigen/Core>
 
+#include "caging/convex_cover.h"
 #include "caging/decomposition.h"
 #include "caging/object.h"
 
@@ -31,8 +32,10 @@ struct SolutionSet {
   double representative_dispersion = 0.0;
   /// |critical_value - representative_dispersion| (> 0).
   double quality = 0.0;
-  /// For each finger, where it may be in the set: coarse cell ids for squeeze,
-  /// fine decomposition vertex ids for stretch.
+  /// For each finger, where it may be in the set: for squeeze, ids of the
+  /// squeezing cells (stats.squeeze_cells: partition cells, or for the cover
+  /// the object's face planes in face order); for stretch, fine decomposition
+  /// vertex ids.
   std::vector<std::vector<int>> finger_cells;
 };
 
@@ -43,6 +46,8 @@ struct CageStats {
   long roadmap_vertices = 0;     ///< stretching roadmap vertices (vertex pairs), up to swapping
   long subproblems = 0;          ///< minimizations solved (cells, facet intersections, edges)
   long numerical_failures = 0;   ///< subproblems the solver could not decide (dropped, reported)
+  /// n-finger squeezing: which convex cells the roadmap used (workspace_cells counts them).
+  SqueezeCells squeeze_cells = SqueezeCells::kMerged;
   double seconds = 0.0;          ///< wall time from the loaded object to the solution sets
 };
 
