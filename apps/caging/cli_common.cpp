@@ -147,7 +147,7 @@ CagingRun::CagingRun(const Scene& scene, const CageCommandOptions& o) {
   many_ = std::make_unique<NFingerCaging>(scene.object, n);
   if (many_->numerical_failures() > 0)
     notes_.push_back("warning: " + std::to_string(many_->numerical_failures()) +
-                     " subproblems could not be solved; their cells were left out (results may miss cages)");
+                     " subproblems could not be solved; they were counted as escape routes at the lowest possible dispersion (cages may be missed or their critical values understated, never overstated)");
 }
 
 const CageResult& CagingRun::result() const { return two_ ? two_->result() : many_->result(); }

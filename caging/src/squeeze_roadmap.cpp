@@ -137,12 +137,17 @@ SqueezeRoadmap<D>::SqueezeRoadmap(const CellComplex<D>& complex, SqueezeProblem<
     stats_.subproblems += static_cast<long>(level.size());
     std::vector<int> feasible;
     for (std::size_t i = 0; i < level.size(); ++i) {
-      if (values[i].status != SubproblemResult::Status::kOptimal) {
-        if (values[i].status == SubproblemResult::Status::kInfeasible) ++stats_.infeasible_cells;
-        else ++stats_.numerical_failures;
+      if (values[i].status == SubproblemResult::Status::kInfeasible) {
+        ++stats_.infeasible_cells;
         continue;
       }
-      const int id = graph_.add_vertex(values[i].value, collapsible(level[i]));
+      // A cell the solver could not decide may be feasible: dropping it could
+      // cut an escape route and report a false cage. It is kept as an exit
+      // at dispersion 0 (the lowest possible), so it can only merge sets or
+      // lower critical values, never make a cage.
+      const bool failed = values[i].status != SubproblemResult::Status::kOptimal;
+      if (failed) ++stats_.numerical_failures;
+      const int id = graph_.add_vertex(failed ? 0.0 : values[i].value, failed || collapsible(level[i]));
       index_.emplace(level[i], id);
       keys_.push_back(level[i]);
       cell_minimizer.push_back(std::move(values[i].minimizer));
@@ -207,12 +212,15 @@ SqueezeRoadmap<D>::SqueezeRoadmap(const CellComplex<D>& complex, SqueezeProblem<
   });
   stats_.subproblems += static_cast<long>(to_solve.size());
   for (const auto& x : intersections) {
-    if (x.status == SubproblemResult::Status::kNumericalFailure) ++stats_.numerical_failures;
-    if (x.status != SubproblemResult::Status::kOptimal) continue;
+    const bool failed = x.status == SubproblemResult::Status::kNumericalFailure;
+    if (failed) ++stats_.numerical_failures;
+    if (x.status != SubproblemResult::Status::kOptimal && !failed) continue;
     const auto a = index_.find(x.a), b = index_.find(x.b);
     if (a == index_.end() || b == index_.end()) continue;
     // The intersection lies in both cells: its minimum is never below theirs.
-    const double w = std::max({x.value, graph_.value[a->second], graph_.value[b->second]});
+    // An undecided intersection is kept at that lower bound (the safe side:
+    // dropping it could split a set and report a false cage).
+    const double w = std::max({failed ? 0.0 : x.value, graph_.value[a->second], graph_.value[b->second]});
     graph_.edges.push_back({a->second, b->second, w});
     intersection_weight_.emplace(x.key, w);
     ++stats_.intersections;

@@ -45,7 +45,7 @@ struct CageStats {
   long configuration_cells = 0;  ///< squeezing configuration cells, up to swapping the fingers
   long roadmap_vertices = 0;     ///< stretching roadmap vertices (vertex pairs), up to swapping
   long subproblems = 0;          ///< minimizations solved (cells, facet intersections, edges)
-  long numerical_failures = 0;   ///< subproblems the solver could not decide (dropped, reported)
+  long numerical_failures = 0;   ///< subproblems the solver could not decide (kept on the safe side: as exits / edges at their lower bound; reported)
   /// n-finger squeezing: which convex cells the roadmap used (workspace_cells counts them).
   SqueezeCells squeeze_cells = SqueezeCells::kMerged;
   double seconds = 0.0;          ///< wall time from the loaded object to the solution sets
