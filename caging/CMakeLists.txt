@@ -19,6 +19,9 @@ add_library(caging_core
   src/n_finger_caging.cpp
   src/result_json.cpp
   src/scene.cpp
+  src/shape_bounds.cpp
+  src/offset.cpp
+  src/simplify.cpp
   src/dispersion.cpp
   src/convex_solver.cpp
   src/ipopt_solver.cpp

@@ -9,15 +9,31 @@
 
 #include "caging/error.h"
 #include "caging/loaders.h"
+#include "caging/offset.h"
+#include "caging/shape_bounds.h"
 #include "embedded_object.h"
 
 namespace caging::cli {
 
-void add_cage_options(CLI::App& app, CageCommandOptions& o, bool object_required) {
+void add_cage_options(CLI::App& app, CageCommandOptions& o, bool object_required, bool disc_fingers) {
   auto* object = app.add_option("OBJECT", o.object,
                                 "polygon JSON, OFF/OBJ/STL mesh or scene JSON"
                                 " (default: the embedded " + std::string(kDefaultObjectName) + ")");
-  if (object_required) object->required();
+  auto* inner = app.add_option("--inner", o.inner, "shape bounds: the inner bound P- (certainly occupied), with --outer");
+  auto* outer = app.add_option("--outer", o.outer, "shape bounds: the outer bound P+ (nothing outside it), with --inner");
+  inner->needs(outer);
+  outer->needs(inner);
+  inner->excludes(object);
+  outer->excludes(object);
+  o.object_required = object_required;  // OBJECT or --inner/--outer: checked in load_scene_for
+  if (disc_fingers) {
+    app.add_option("--finger-radius", o.finger_radius,
+                   "disc fingers of this radius: the object is grown into polygonal inner/outer bounds"
+                   " (default: the scene's, else 0 = point fingers)");
+    app.add_option("--arc-segments", o.arc_segments,
+                   "sides of the inscribed/circumscribed polygons standing for a disc finger")
+        ->capture_default_str();
+  }
   app.add_option("--mode", o.mode, "squeeze, stretch or both (default: the scene's, else both)")
       ->check(CLI::IsMember({"squeeze", "stretch", "both"}));
   app.add_option("--fingers", o.fingers, "number of fingers, 2 to 8 (default: the scene's, else 2)");
@@ -33,7 +49,12 @@ void add_cage_options(CLI::App& app, CageCommandOptions& o, bool object_required
 
 Scene load_scene_for(const CageCommandOptions& o) {
   Scene scene;
-  if (o.object.empty()) {
+  if (!o.inner.empty()) {
+    scene.bounds = load_shape_bounds(o.inner, o.outer);
+    scene.object = scene.bounds->inner;
+    scene.object_path = o.inner + " .. " + o.outer;
+  } else if (o.object.empty()) {
+    if (o.object_required) throw InputError("OBJECT is required (or --inner FILE --outer FILE)");
     scene.object_path = std::string("embedded:") + kDefaultObjectName;
     scene.object = parse_polygon_json(kDefaultObjectText, scene.object_path);
   } else {
@@ -57,6 +78,17 @@ Scene load_scene_for(const CageCommandOptions& o) {
       throw InputError(std::string("--constraint: ") + e.what());
     }
   }
+  if (o.finger_radius >= 0.0 || !std::isfinite(o.finger_radius)) {
+    if (!std::isfinite(o.finger_radius)) throw InputError("--finger-radius: must be a finite number >= 0");
+    scene.finger_radius = o.finger_radius;
+  }
+  if (scene.finger_radius > 0.0) {
+    OffsetOptions offset;
+    offset.arc_segments = o.arc_segments;
+    scene.bounds = scene.bounds ? grow_by_disc(*scene.bounds, scene.finger_radius, offset)
+                                : grow_by_disc(scene.object, scene.finger_radius, offset);
+    scene.object = scene.bounds->inner;
+  }
   return scene;
 }
 
@@ -75,7 +107,8 @@ CageOptions cage_options_for(const CageCommandOptions& o, const Scene& scene) {
 CagingRun::CagingRun(const Scene& scene, const CageCommandOptions& o) {
   const CageOptions options = cage_options_for(o, scene);
   if (scene.fingers == 2 && scene.dispersion == "distance" && scene.max_distances.empty()) {
-    two_ = std::make_unique<TwoFingerCaging>(scene.object, options);
+    two_ = scene.bounds ? std::make_unique<TwoFingerCaging>(*scene.bounds, options)
+                        : std::make_unique<TwoFingerCaging>(scene.object, options);
     return;
   }
   if (!options.squeeze) {
@@ -195,6 +228,11 @@ std::string format_cage_table(const Scene& scene, const CageResult& r) {
   std::ostringstream out;
   out << "object: " << scene.object_path << " (" << r.dimension << "D, " << scene.object.vertex_count()
       << " vertices), " << r.fingers << " fingers, dispersion " << r.dispersion << "\n";
+  if (scene.bounds)
+    out << "shape bounds: inner " << scene.bounds->inner.vertex_count() << " vertices, outer "
+        << scene.bounds->outer.vertex_count() << " vertices"
+        << (scene.finger_radius > 0.0 ? ", disc fingers of radius " + fmt(scene.finger_radius) : std::string())
+        << "; solution sets cage every shape between them\n";
   for (const auto& c : scene.max_distances)
     out << "constraint: |x" << c.i + 1 << " - x" << c.j + 1 << "| <= " << fmt(c.distance) << " (always active)\n";
   out << "workspace: " << r.stats.workspace_cells << " convex cells, " << r.stats.workspace_cells_fine

@@ -19,6 +19,11 @@ struct CageCommandOptions {
   bool triangulation = false;
   std::vector<std::string> constraints;  ///< --constraint specs, appended to the scene's
   int threads = 1;
+  std::string inner;                 ///< --inner FILE (shape bounds, with --outer; instead of OBJECT)
+  std::string outer;                 ///< --outer FILE
+  double finger_radius = -1.0;       ///< --finger-radius R (< 0: the scene's, else 0)
+  int arc_segments = 16;             ///< --arc-segments: sides of the polygons standing for the disc
+  bool object_required = false;      ///< OBJECT (or --inner/--outer) must be given
 };
 
 /// The caging computation a scene asks for: the two-finger roadmaps (distance,
@@ -39,10 +44,15 @@ class CagingRun {
   std::vector<std::string> notes_;
 };
 
-/// Adds OBJECT, --mode, --fingers, --dispersion, --box, --triangulation to a subcommand.
-void add_cage_options(CLI::App& app, CageCommandOptions& options, bool object_required);
+/// Adds OBJECT, --inner/--outer, --finger-radius, --mode, --fingers, --dispersion, --box,
+/// --triangulation to a subcommand.
+/// disc_fingers = false leaves out --finger-radius/--arc-segments (for a
+/// subcommand that has its own --finger-radius, such as simulate).
+void add_cage_options(CLI::App& app, CageCommandOptions& options, bool object_required, bool disc_fingers = true);
 
-/// Loads the scene (or the embedded default object) and applies the command-line overrides.
+/// Loads the scene (or the embedded default object, or the --inner/--outer
+/// bounds) and applies the command-line overrides; a finger radius > 0 grows
+/// the object into polygonal bounds (grow_by_disc).
 [[nodiscard]] Scene load_scene_for(const CageCommandOptions& options);
 
 /// CageOptions for the scene and overrides.

@@ -12,9 +12,12 @@ namespace {
 
 std::string describe(const char* mode, const TwoFingerCaging::ModeAnswer& a) {
   char buf[256];
-  if (a.caged)
+  if (a.caged && a.solution_set)
     std::snprintf(buf, sizeof buf, "%s: caged, critical value %.6g (solution set %d), dispersion %.6g", mode,
                   *a.critical_value, *a.solution_set, a.dispersion);
+  else if (a.caged)
+    std::snprintf(buf, sizeof buf, "%s: caged, critical value %.6g (in no reported solution set), dispersion %.6g",
+                  mode, *a.critical_value, a.dispersion);
   else
     std::snprintf(buf, sizeof buf, "%s: not caged, dispersion %.6g", mode, a.dispersion);
   return buf;
@@ -58,7 +61,15 @@ Command add_query_command(CLI::App& root) {
                 throw InputError(where + e.what());
               }
               if (placements.size() == 1) {
-                std::cout << describe("squeeze", a.squeeze) << "\n" << describe("stretch", a.stretch) << "\n";
+                const char* sq = a.inner ? "squeeze (every shape between the bounds)" : "squeeze";
+                const char* st = a.inner ? "stretch (every shape between the bounds)" : "stretch";
+                std::cout << describe(sq, a.squeeze) << "\n" << describe(st, a.stretch) << "\n";
+                if (a.inner) {
+                  std::cout << describe("squeeze (inner bound only)", a.inner->squeeze) << "\n"
+                            << describe("stretch (inner bound only)", a.inner->stretch) << "\n";
+                  for (int f : a.inner->fingers_in_outer)
+                    std::cout << "finger " << f << " is inside the outer bound\n";
+                }
               }
               answers.push_back(query_to_json(placements[k], a));
             }

@@ -145,7 +145,7 @@ Command add_simulate_command(CLI::App& root) {
   auto* app = root.add_subcommand(
       "simulate", "physics perturbation trials (MuJoCo, Bullet) of a placement or of the reported cages");
   auto st = std::make_shared<SimulateState>();
-  add_cage_options(*app, st->options, /*object_required=*/true);
+  add_cage_options(*app, st->options, /*object_required=*/true, /*disc_fingers=*/false);
   auto* placement = app->add_option("--placement", st->placement,
                                     "x1,y1[,z1],x2,y2[,z2]; without it, the cages of `caging cages`");
   auto* cage = app->add_option("--cage", st->cage, "validate only this solution set id of `caging cages`");

@@ -59,11 +59,16 @@ BottleneckSolution solve_bottleneck(const BottleneckGraph& graph, double toleran
   // Two caging vertices are in one solution set when the edge between them
   // stays strictly below their (then equal) critical value (Propositions 1, 11).
   DisjointSets sets(n);
-  for (const auto& e : graph.edges) {
+  const bool any_excluded = !graph.excluded.empty(), any_blocked = !graph.edge_joins.empty();
+  for (std::size_t k = 0; k < graph.edges.size(); ++k) {
+    const auto& e = graph.edges[k];
+    if (any_excluded && (graph.excluded[e.u] || graph.excluded[e.v])) continue;
+    if (any_blocked && !graph.edge_joins[k]) continue;
     if (e.weight < out.critical[e.u] - tolerance && e.weight < out.critical[e.v] - tolerance) sets.unite(e.u, e.v);
   }
   std::vector<int> label(n, -1);
   for (int i = 0; i < n; ++i) {
+    if (any_excluded && graph.excluded[i]) continue;
     if (!(graph.value[i] < out.critical[i] - tolerance) || out.critical[i] == std::numeric_limits<double>::infinity()) continue;
     const int root = sets.find(i);
     if (label[root] < 0) label[root] = out.set_count++;

@@ -250,12 +250,21 @@ void finish_decomposition(Decomposition<D>& decomposition, bool merge_cells) {
     decomposition.on_box_boundary[i] = on ? 1 : 0;
   }
 
+  const std::vector<char>* labels = decomposition.fine_in_outer.empty() ? nullptr : &decomposition.fine_in_outer;
+  if (labels && labels->size() != fine.cells.size())
+    throw std::invalid_argument("finish_decomposition: one fine_in_outer label per fine cell expected");
   if (merge_cells) {
-    decomposition.coarse = merge_convex_cells<D>(fine, decomposition.fine_to_coarse);
+    decomposition.coarse = merge_convex_cells<D>(fine, decomposition.fine_to_coarse, labels);
   } else {
     decomposition.coarse = fine;
     decomposition.fine_to_coarse.resize(fine.cells.size());
     std::iota(decomposition.fine_to_coarse.begin(), decomposition.fine_to_coarse.end(), 0);
+  }
+  decomposition.coarse_in_outer.clear();
+  if (labels) {
+    decomposition.coarse_in_outer.assign(decomposition.coarse.cells.size(), 0);
+    for (std::size_t c = 0; c < fine.cells.size(); ++c)
+      decomposition.coarse_in_outer[decomposition.fine_to_coarse[c]] = (*labels)[c];
   }
 }
 

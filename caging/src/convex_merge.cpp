@@ -79,7 +79,8 @@ double facet_measure(const std::vector<Eigen::Vector3d>& pts, const std::vector<
 template <int D>
 class Merger {
  public:
-  explicit Merger(const CellComplex<D>& fine) : fine_(fine), exact_(fine.points) {}
+  Merger(const CellComplex<D>& fine, const std::vector<char>* labels)
+      : fine_(fine), exact_(fine.points), labels_(labels) {}
 
   // Greedy merging under a few deterministic facet orders; the order giving
   // the fewest cells wins (ties: the first).
@@ -137,6 +138,7 @@ class Merger {
         int a = find(fine_.facets[f].cells[0]);
         int b = find(fine_.facets[f].cells[1]);
         if (a == b) continue;
+        if (labels_ && (*labels_)[a] != (*labels_)[b]) continue;  // roots carry their fine cell's label
         if (a > b) std::swap(a, b);
         const std::uint64_t key = (static_cast<std::uint64_t>(a) << 32) | static_cast<std::uint32_t>(b);
         const auto it = failed.find(key);
@@ -302,16 +304,20 @@ class Merger {
   internal::ExactPoints<D> exact_;
   std::vector<Cluster<D>> clusters_;
   std::vector<int> owner_;
+  const std::vector<char>* labels_ = nullptr;
 };
 
 }  // namespace
 
 template <int D>
-CellComplex<D> merge_convex_cells(const CellComplex<D>& fine, std::vector<int>& fine_to_coarse) {
-  return Merger<D>(fine).run(fine_to_coarse);
+CellComplex<D> merge_convex_cells(const CellComplex<D>& fine, std::vector<int>& fine_to_coarse,
+                                  const std::vector<char>* labels) {
+  if (labels && labels->size() != fine.cells.size())
+    throw std::invalid_argument("merge_convex_cells: one label per cell expected");
+  return Merger<D>(fine, labels).run(fine_to_coarse);
 }
 
-template CellComplex<2> merge_convex_cells<2>(const CellComplex<2>&, std::vector<int>&);
-template CellComplex<3> merge_convex_cells<3>(const CellComplex<3>&, std::vector<int>&);
+template CellComplex<2> merge_convex_cells<2>(const CellComplex<2>&, std::vector<int>&, const std::vector<char>*);
+template CellComplex<3> merge_convex_cells<3>(const CellComplex<3>&, std::vector<int>&, const std::vector<char>*);
 
 }  // namespace caging

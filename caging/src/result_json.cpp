@@ -76,6 +76,13 @@ Json query_to_json(const Placement& placement, const TwoFingerCaging::QueryAnswe
   j["placement"] = placement_to_json(placement);
   j["squeeze"] = mode_answer(answer.squeeze);
   j["stretch"] = mode_answer(answer.stretch);
+  if (answer.inner) {  // shape bounds: squeeze/stretch above hold for every shape between them
+    Json inner;
+    inner["squeeze"] = mode_answer(answer.inner->squeeze);
+    inner["stretch"] = mode_answer(answer.inner->stretch);
+    inner["fingers_in_outer"] = answer.inner->fingers_in_outer;
+    j["inner_only"] = std::move(inner);
+  }
   return j;
 }
 

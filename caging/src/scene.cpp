@@ -35,14 +35,26 @@ Scene load_scene(const std::string& path) {
     std::string where;
   };
   std::vector<Pending> pending_constraints;  // checked once the finger count is known
+  std::string inner_path, outer_path;       // shape bounds
   for (auto it = j.begin(); it != j.end(); ++it) {
     const std::string& key = it.key();
     const auto& v = it.value();
     if (key == "object") {
-      if (!v.is_string())
-        throw_input_error(path, "key 'object': expected a file name (shape bounds are not supported yet)");
       const auto base = std::filesystem::path(path).parent_path();
-      scene.object_path = (base / v.get<std::string>()).lexically_normal().string();
+      if (v.is_object()) {
+        for (auto b = v.begin(); b != v.end(); ++b)
+          if (b.key() != "inner" && b.key() != "outer")
+            throw_input_error(path, "key 'object': unknown key '" + b.key() + "' (expected \"inner\" and \"outer\")");
+        if (!v.contains("inner") || !v["inner"].is_string() || !v.contains("outer") || !v["outer"].is_string())
+          throw_input_error(path, "key 'object': shape bounds need file names \"inner\" and \"outer\"");
+        inner_path = (base / v["inner"].get<std::string>()).lexically_normal().string();
+        outer_path = (base / v["outer"].get<std::string>()).lexically_normal().string();
+        scene.object_path = inner_path;
+      } else if (v.is_string()) {
+        scene.object_path = (base / v.get<std::string>()).lexically_normal().string();
+      } else {
+        throw_input_error(path, "key 'object': expected a file name or {\"inner\": FILE, \"outer\": FILE}");
+      }
     } else if (key == "fingers") {
       // Compare as 64-bit values: get<int>() would wrap 4294967298 to 2.
       if (!v.is_number_integer() || v.get<std::int64_t>() < 2 || v.get<std::int64_t>() > 8 ||
@@ -103,8 +115,9 @@ Scene load_scene(const std::string& path) {
         pending_constraints.push_back({spec, where});
       }
     } else if (key == "finger_radius") {
-      if (!v.is_number() || v.get<double>() != 0.0)
-        throw_input_error(path, "key 'finger_radius': only point fingers (0) are supported by this version");
+      if (!v.is_number() || !std::isfinite(v.get<double>()) || v.get<double>() < 0.0)
+        throw_input_error(path, "key 'finger_radius': expected a number >= 0, got " + v.dump());
+      scene.finger_radius = v.get<double>();
     } else if (key == "validation") {
       if (!v.is_object()) throw_input_error(path, "key 'validation': expected an object");
     } else {
@@ -119,7 +132,17 @@ Scene load_scene(const std::string& path) {
     }
   }
   if (scene.object_path.empty()) throw_input_error(path, "missing key 'object'");
-  scene.object = load_object(scene.object_path);
+  if (!inner_path.empty()) {
+    try {
+      scene.bounds = load_shape_bounds(inner_path, outer_path);
+    } catch (const InputError& e) {
+      throw_input_error(path, e.what());
+    }
+    scene.object = scene.bounds->inner;
+    scene.object_path = inner_path + " .. " + outer_path;
+  } else {
+    scene.object = load_object(scene.object_path);
+  }
   return scene;
 }
 

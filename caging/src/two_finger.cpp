@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <numeric>
 
 #include <Eigen/Dense>
@@ -81,13 +82,72 @@ struct Engine {
   std::vector<int> squeeze_set_id;  // bottleneck set -> SolutionSet::id
   std::vector<int> stretch_set_id;
   CageResult result;
+  // Shape bounds (chapter V): set when the decomposition carries the outer
+  // bound's labels. point_in_outer: a fine point in the interior of P+ (every
+  // free triangle around it is inside P+); edge_in_outer likewise per fine edge.
+  bool bounded = false;
+  std::vector<char> point_in_outer;
+  std::vector<char> edge_in_outer;
+
+  void label_outer();
 
   void build_squeeze();
   void build_stretch();
   void report(CageMode mode);
-  [[nodiscard]] TwoFingerCaging::ModeAnswer query_squeeze(const Vec<D>& x1, const Vec<D>& x2) const;
-  [[nodiscard]] TwoFingerCaging::ModeAnswer query_stretch(const Vec<D>& x1, const Vec<D>& x2) const;
+  // all_shapes: locate the fingers in cells off the outer bound's interior and
+  // answer for every shape between the bounds; otherwise answer for the
+  // object (with bounds: the inner bound alone).
+  [[nodiscard]] TwoFingerCaging::ModeAnswer query_squeeze(const Vec<D>& x1, const Vec<D>& x2, bool all_shapes) const;
+  [[nodiscard]] TwoFingerCaging::ModeAnswer query_stretch(const Vec<D>& x1, const Vec<D>& x2, bool all_shapes) const;
 };
+
+// Shape bounds, why the solution sets are conservative (Propositions 14, 15).
+// The decomposition covers the free space F- of the inner bound P-, each cell
+// either inside the outer bound P+ or off its interior. The roadmaps are built
+// and propagated over all of F- exactly as for the object P-: every escape
+// path for a shape P between the bounds is a path in P's free space, which is
+// contained in F-, so it is an escape path for P- too; hence the computed
+// critical value (P-'s maximal distance for squeezing, minimal distance for
+// stretching) is a lower (resp. upper) bound of P's for every placement valid
+// for P. A roadmap vertex with a finger in a cell inside P+ (stretching: a
+// finger at a point of P+'s interior) may be invalid for some P, so it is
+// excluded from solution sets, and edges through such places never join two
+// vertices: a reported set consists of placements valid for P+, hence for
+// every P, connected by motions that stay valid for P+ and keep the
+// dispersion strictly inside the critical level, so every placement of a set
+// cages every P whenever the constraint is kept (Proposition 15). Sets of P-
+// that are caging only through P+'s interior are dropped or split, never
+// merged across it.
+template <int D>
+void Engine<D>::label_outer() {
+  const CellComplex<D>& fx = decomposition.fine;
+  bounded = !decomposition.fine_in_outer.empty();
+  if (!bounded) return;
+  point_in_outer.assign(fx.points.size(), 1);
+  std::vector<char> used(fx.points.size(), 0);
+  std::map<std::pair<int, int>, char> edge_inside;  // 1 while every incident free cell is inside P+
+  for (std::size_t c = 0; c < fx.cells.size(); ++c) {
+    const auto& v = fx.cells[c].vertices;
+    const char inside = decomposition.fine_in_outer[c];
+    for (int p : v) {
+      used[p] = 1;
+      if (!inside) point_in_outer[p] = 0;
+    }
+    for (std::size_t a = 0; a < v.size(); ++a)
+      for (std::size_t b = a + 1; b < v.size(); ++b) {
+        const auto key = std::minmax(v[a], v[b]);
+        auto [it, fresh] = edge_inside.try_emplace({key.first, key.second}, inside);
+        if (!fresh && !inside) it->second = 0;
+      }
+  }
+  for (std::size_t p = 0; p < used.size(); ++p)
+    if (!used[p]) point_in_outer[p] = 1;  // not in the free space at all
+  edge_in_outer.assign(decomposition.fine_edges.size(), 0);
+  for (std::size_t k = 0; k < decomposition.fine_edges.size(); ++k) {
+    const auto& e = decomposition.fine_edges[k];
+    edge_in_outer[k] = edge_inside.at({e[0], e[1]});
+  }
+}
 
 template <int D>
 void Engine<D>::build_squeeze() {
@@ -114,6 +174,12 @@ void Engine<D>::build_squeeze() {
       g.value[id] = d;
       g.exit[id] = d == 0.0;
     }
+  }
+  if (bounded) {
+    g.excluded.assign(pairs, 0);
+    for (int a = 0; a < n; ++a)
+      for (int b = a; b < n; ++b)
+        g.excluded[pair_index(a, b, n)] = decomposition.coarse_in_outer[a] || decomposition.coarse_in_outer[b];
   }
   long subproblems = pairs;
   std::vector<char> facet_touch(n);
@@ -153,11 +219,18 @@ void Engine<D>::build_stretch() {
       g.exit[id] = decomposition.on_box_boundary[p] || decomposition.on_box_boundary[q];
     }
   }
+  if (bounded) {
+    g.excluded.assign(pairs, 0);
+    for (int p = 0; p < n; ++p)
+      for (int q = p; q < n; ++q) g.excluded[pair_index(p, q, n)] = point_in_outer[p] || point_in_outer[q];
+  }
   long subproblems = pairs;
-  for (const auto& [p1, p2] : decomposition.fine_edges) {
+  for (std::size_t k = 0; k < decomposition.fine_edges.size(); ++k) {
+    const auto [p1, p2] = decomposition.fine_edges[k];
     for (int q = 0; q < n; ++q) {
       const double m = point_segment_distance<D>(fx.points[q], fx.points[p1], fx.points[p2]);
       g.edges.push_back({static_cast<int>(pair_index(p1, q, n)), static_cast<int>(pair_index(p2, q, n)), -m});
+      if (bounded) g.edge_joins.push_back(edge_in_outer[k] ? 0 : 1);
       ++subproblems;
     }
   }
@@ -191,7 +264,10 @@ void Engine<D>::report(CageMode mode) {
   // Finger regions: solution sets on ordered pairs (the graph above identifies
   // (a, b) with (b, a)); the region of the representative's ordered set.
   DisjointSets ordered(n * n);
-  for (const auto& e : g.edges) {
+  for (std::size_t k = 0; k < g.edges.size(); ++k) {
+    const auto& e = g.edges[k];
+    if (!g.excluded.empty() && (g.excluded[e.u] || g.excluded[e.v])) continue;
+    if (!g.edge_joins.empty() && !g.edge_joins[k]) continue;
     const double c = s.critical[e.u];
     if (!(e.weight < c - kTolerance && e.weight < s.critical[e.v] - kTolerance)) continue;
     const auto [a0, b0] = decode[e.u];
@@ -255,22 +331,50 @@ void Engine<D>::report(CageMode mode) {
   }
 }
 
+namespace {
+
+// CellComplex::locate among the cells whose label is 0 (labels empty: all cells).
 template <int D>
-TwoFingerCaging::ModeAnswer Engine<D>::query_squeeze(const Vec<D>& x1, const Vec<D>& x2) const {
+int locate_off_outer(const CellComplex<D>& cx, const std::vector<char>& in_outer, const Vec<D>& p,
+                     double tol = 1e-12) {
+  if (in_outer.empty()) return cx.locate(p, tol);
+  int best = -1;
+  double best_violation = std::numeric_limits<double>::infinity();
+  for (int c = 0; c < static_cast<int>(cx.cells.size()); ++c) {
+    if (in_outer[c]) continue;
+    const auto& cell = cx.cells[c];
+    double worst = -std::numeric_limits<double>::infinity();
+    for (std::size_t k = 0; k < cell.normals.size() && worst <= tol; ++k)
+      worst = std::max(worst, cell.normals[k].dot(p) - cell.offsets[k]);
+    if (worst > tol) continue;
+    if (worst < 0.0) return c;
+    if (worst < best_violation) best_violation = worst, best = c;
+  }
+  return best;
+}
+
+}  // namespace
+
+template <int D>
+TwoFingerCaging::ModeAnswer Engine<D>::query_squeeze(const Vec<D>& x1, const Vec<D>& x2, bool all_shapes) const {
   TwoFingerCaging::ModeAnswer answer;
   const double delta = (x1 - x2).norm();
   answer.dispersion = delta * normalization.scale;
   const CellComplex<D>& cx = decomposition.coarse;
-  const int a = cx.locate(x1), b = cx.locate(x2);
-  if (a < 0 || b < 0) return answer;  // outside the box: non-caging
+  static const std::vector<char> none;
+  const auto& skip = all_shapes ? decomposition.coarse_in_outer : none;
+  const int a = locate_off_outer<D>(cx, skip, x1), b = locate_off_outer<D>(cx, skip, x2);
+  if (a < 0 || b < 0) return answer;  // outside the box (or inside P+): non-caging
   const long v = pair_index(a, b, squeeze.cells);
   const double critical = squeeze.solution.critical[v];
   const int set = squeeze.solution.set_of_vertex[v];
-  // Equation (3.2): the placement reaches the cell's vertex below delta.
-  if (set >= 0 && delta < critical - kTolerance) {
+  // Equation (3.2): the placement reaches the cell's vertex below delta. For
+  // P- alone every vertex counts (its critical value is P-'s maximal distance).
+  const bool vertex_ok = all_shapes ? set >= 0 : std::isfinite(critical);
+  if (vertex_ok && delta < critical - kTolerance) {
     answer.caged = true;
     answer.critical_value = critical * normalization.scale;
-    answer.solution_set = squeeze_set_id[set];
+    if (set >= 0) answer.solution_set = squeeze_set_id[set];
   }
   return answer;
 }
@@ -297,12 +401,14 @@ std::vector<double> barycentric(const std::vector<Vec<D>>& simplex, const Vec<D>
 // Successive projection (Corollary 8, section 3.7): push the placement to a
 // vertex of its configuration cell without the distance dropping below its value.
 template <int D>
-TwoFingerCaging::ModeAnswer Engine<D>::query_stretch(const Vec<D>& x1, const Vec<D>& x2) const {
+TwoFingerCaging::ModeAnswer Engine<D>::query_stretch(const Vec<D>& x1, const Vec<D>& x2, bool all_shapes) const {
   TwoFingerCaging::ModeAnswer answer;
   const double delta = (x1 - x2).norm();
   answer.dispersion = delta * normalization.scale;
   const CellComplex<D>& fx = decomposition.fine;
-  const int c1 = fx.locate(x1), c2 = fx.locate(x2);
+  static const std::vector<char> none;
+  const auto& skip = all_shapes ? decomposition.fine_in_outer : none;
+  const int c1 = locate_off_outer<D>(fx, skip, x1), c2 = locate_off_outer<D>(fx, skip, x2);
   if (c1 < 0 || c2 < 0) return answer;
   std::vector<int> f1 = fx.cells[c1].vertices, f2 = fx.cells[c2].vertices;
   std::vector<double> l1 = barycentric<D>(gather<D>(fx.points, f1), x1);
@@ -373,10 +479,11 @@ TwoFingerCaging::ModeAnswer Engine<D>::query_stretch(const Vec<D>& x1, const Vec
   const long v = pair_index(f1[0], f2[0], stretch.points);
   const double minimal = -stretch.solution.critical[v];
   const int set = stretch.solution.set_of_vertex[v];
-  if (set >= 0 && delta > minimal + kTolerance) {
+  const bool vertex_ok = all_shapes ? set >= 0 : std::isfinite(minimal);
+  if (vertex_ok && delta > minimal + kTolerance) {
     answer.caged = true;
     answer.critical_value = minimal * normalization.scale;
-    answer.solution_set = stretch_set_id[set];
+    if (set >= 0) answer.solution_set = stretch_set_id[set];
   }
   return answer;
 }
@@ -390,15 +497,16 @@ struct TwoFingerCaging::Impl {
 
 namespace {
 
-template <int D>
-std::unique_ptr<Engine<D>> build_engine(const Object& object, const CageOptions& options) {
+template <int D, typename Shape>
+std::unique_ptr<Engine<D>> build_engine(const Shape& shape, const CageOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   auto e = std::make_unique<Engine<D>>();
   e->result.dimension = D;
   e->result.fingers = 2;
-  Workspace<D> workspace = make_workspace<D>(object, options.decomposition);
+  Workspace<D> workspace = make_workspace<D>(shape, options.decomposition);
   e->normalization = workspace.normalization;
   e->decomposition = std::move(workspace.decomposition);
+  e->label_outer();
   if (options.squeeze) e->build_squeeze();
   if (options.stretch) e->build_stretch();
   if (options.squeeze) e->report(CageMode::kSqueeze);
@@ -429,20 +537,46 @@ TwoFingerCaging::QueryAnswer query_engine(const Engine<D>& e, const Placement& p
     const double h = e.decomposition.box_half_width;
     const bool in_box = x[i].cwiseAbs().maxCoeff() <= h;
     if (in_box && e.decomposition.fine.locate(x[i], 1e-12) < 0)
-      throw InputError("placement: finger " + std::to_string(i + 1) + " is inside the object");
+      throw InputError("placement: finger " + std::to_string(i + 1) +
+                       (e.bounded ? " is inside the object's inner bound" : " is inside the object"));
   }
   TwoFingerCaging::QueryAnswer answer;
   answer.squeeze.dispersion = answer.stretch.dispersion = (x[0] - x[1]).norm() * e.normalization.scale;
-  if (e.has_squeeze) answer.squeeze = e.query_squeeze(x[0], x[1]);
-  if (e.has_stretch) answer.stretch = e.query_stretch(x[0], x[1]);
+  if (!e.bounded) {
+    if (e.has_squeeze) answer.squeeze = e.query_squeeze(x[0], x[1], false);
+    if (e.has_stretch) answer.stretch = e.query_stretch(x[0], x[1], false);
+    return answer;
+  }
+  // Section 5.2: every shape between the bounds needs every finger off the
+  // outer bound's interior; P- alone is the fundamental query.
+  TwoFingerCaging::InnerAnswer inner;
+  inner.squeeze = answer.squeeze;
+  inner.stretch = answer.stretch;
+  for (int i = 0; i < 2; ++i) {
+    const bool in_box = x[i].cwiseAbs().maxCoeff() <= e.decomposition.box_half_width;
+    if (in_box && locate_off_outer<D>(e.decomposition.fine, e.decomposition.fine_in_outer, x[i]) < 0)
+      inner.fingers_in_outer.push_back(i + 1);
+  }
+  if (e.has_squeeze) inner.squeeze = e.query_squeeze(x[0], x[1], false);
+  if (e.has_stretch) inner.stretch = e.query_stretch(x[0], x[1], false);
+  if (inner.fingers_in_outer.empty()) {
+    if (e.has_squeeze) answer.squeeze = e.query_squeeze(x[0], x[1], true);
+    if (e.has_stretch) answer.stretch = e.query_stretch(x[0], x[1], true);
+  }
+  answer.inner = std::move(inner);
   return answer;
 }
 
 }  // namespace
 
 TwoFingerCaging::TwoFingerCaging(const Object& object, const CageOptions& options) : impl_(std::make_unique<Impl>()) {
-  if (object.dimension == 2) impl_->e2 = build_engine<2>(object, options);
-  else impl_->e3 = build_engine<3>(object, options);
+  if (object.dimension == 2) impl_->e2 = build_engine<2, Object>(object, options);
+  else impl_->e3 = build_engine<3, Object>(object, options);
+}
+TwoFingerCaging::TwoFingerCaging(const ShapeBounds& bounds, const CageOptions& options)
+    : impl_(std::make_unique<Impl>()) {
+  validate_shape_bounds(bounds);
+  impl_->e2 = build_engine<2>(bounds, options);
 }
 TwoFingerCaging::~TwoFingerCaging() = default;
 TwoFingerCaging::TwoFingerCaging(TwoFingerCaging&&) noexcept = default;

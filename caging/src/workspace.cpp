@@ -23,7 +23,28 @@ Workspace<D> make_workspace(const Object& object, const DecompositionOptions& op
   return w;
 }
 
+template <int D>
+Workspace<D> make_workspace(const ShapeBounds& bounds, const DecompositionOptions& options) {
+  if constexpr (D != 2) {
+    throw std::invalid_argument("make_workspace: shape bounds are 2D only");
+  } else {
+    if (bounds.inner.dimension != 2 || bounds.outer.dimension != 2)
+      throw std::invalid_argument("make_workspace: dimension mismatch");
+    Workspace<2> w;
+    w.normalization = normalization_2d(bounds.outer);
+    auto normalized = [&](std::vector<std::vector<Vec2>> polygons) {
+      for (auto& polygon : polygons)
+        for (auto& p : polygon) p = w.normalization.to_normalized(p);
+      return polygons;
+    };
+    w.decomposition = decompose_2d_bounded(normalized(bounds.inner.polygons), normalized(bounds.outer.polygons), options);
+    return w;
+  }
+}
+
 template Workspace<2> make_workspace<2>(const Object&, const DecompositionOptions&);
+template Workspace<2> make_workspace<2>(const ShapeBounds&, const DecompositionOptions&);
+template Workspace<3> make_workspace<3>(const ShapeBounds&, const DecompositionOptions&);
 template Workspace<3> make_workspace<3>(const Object&, const DecompositionOptions&);
 
 }  // namespace caging

@@ -18,6 +18,13 @@ struct BottleneckGraph {
     double weight = 0.0;
   };
   std::vector<Edge> edges;
+  /// Optional (empty: none). Per vertex, 1 when the vertex takes part in the
+  /// propagation but never in a solution set (shape bounds: a finger there may
+  /// be inside the object, chapter V).
+  std::vector<char> excluded;
+  /// Optional (empty: all may). Per edge, 0 when the edge carries the
+  /// propagation but never joins two vertices into one solution set.
+  std::vector<char> edge_joins;
 
   [[nodiscard]] int vertex_count() const { return static_cast<int>(value.size()); }
   int add_vertex(double v, bool is_exit) {
@@ -33,7 +40,7 @@ struct BottleneckSolution {
   /// the greatest value on the path (+infinity when no exit is reachable).
   std::vector<double> critical;
   /// The solution set of each vertex, or -1 when the vertex is not caging
-  /// (value >= critical). Sets are numbered 0.. in order of their lowest vertex.
+  /// (value >= critical) or is excluded. Sets are numbered 0.. in order of their lowest vertex.
   std::vector<int> set_of_vertex;
   int set_count = 0;
 };

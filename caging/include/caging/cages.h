@@ -8,6 +8,7 @@
 
 #include "caging/decomposition.h"
 #include "caging/object.h"
+#include "caging/shape_bounds.h"
 
 namespace caging {
 
@@ -67,6 +68,10 @@ class TwoFingerCaging {
  public:
   /// Decomposes the free space and builds the requested roadmaps.
   TwoFingerCaging(const Object& object, const CageOptions& options = {});
+  /// Shape bounds (chapter V, 2D): solution sets that cage every shape between
+  /// bounds.inner and bounds.outer (Proposition 15). Validates the bounds
+  /// (InputError when the inner bound is not inside the outer one).
+  TwoFingerCaging(const ShapeBounds& bounds, const CageOptions& options = {});
   ~TwoFingerCaging();
   TwoFingerCaging(TwoFingerCaging&&) noexcept;
   TwoFingerCaging& operator=(TwoFingerCaging&&) noexcept;
@@ -80,12 +85,22 @@ class TwoFingerCaging {
     double dispersion = 0.0;               ///< the placement's separation distance
     std::optional<int> solution_set;       ///< SolutionSet::id when caged
   };
-  struct QueryAnswer {
-    ModeAnswer squeeze;
+  /// Shape bounds only: the second question of section 5.2, the fundamental
+  /// query with the inner bound as the object (a reactive planner whose
+  /// fingers entered the outer bound still learns whether P- is caged).
+  struct InnerAnswer {
+    ModeAnswer squeeze;               ///< solution_set: the bounded set, when the placement is in one
     ModeAnswer stretch;
+    std::vector<int> fingers_in_outer;  ///< fingers (from 1) inside the outer bound's interior
+  };
+  struct QueryAnswer {
+    ModeAnswer squeeze;  ///< with shape bounds: caged for every shape between them
+    ModeAnswer stretch;
+    std::optional<InnerAnswer> inner;  ///< set with shape bounds
   };
   /// Answers for one placement (user frame). Throws InputError when the
-  /// placement has the wrong size or a finger lies inside the object.
+  /// placement has the wrong size or a finger lies inside the object (with
+  /// shape bounds: inside the inner bound).
   [[nodiscard]] QueryAnswer query(const Placement& placement) const;
 
  private:

@@ -53,6 +53,11 @@ struct Decomposition {
   std::vector<std::array<int, 2>> fine_edges;   ///< 1-skeleton of the simplicial complex, (i < j)
   std::vector<char> on_box_boundary;            ///< per point: lies on the box boundary
   double box_half_width = 0.0;
+  /// Shape bounds only (empty otherwise): per fine / coarse cell, 1 when the
+  /// cell lies inside the outer bound P+ (a finger there may be inside the
+  /// object), 0 when it does not meet the interior of P+ (chapter V).
+  std::vector<char> fine_in_outer;
+  std::vector<char> coarse_in_outer;
 };
 
 }  // namespace caging

@@ -21,6 +21,15 @@ struct DecompositionOptions {
 [[nodiscard]] Decomposition<2> decompose_2d(const std::vector<std::vector<Vec2>>& polygons,
                                             const DecompositionOptions& options = {});
 
+/// 2D with shape bounds (chapter V, Figure 5.1b): the free space of the inner
+/// bound, triangulated with the outer bound's edges as constraints too, so
+/// that every cell either lies inside the outer bound or does not meet its
+/// interior (Decomposition::fine_in_outer / coarse_in_outer; merging never
+/// joins the two kinds). Both in the normalized frame; inner inside outer.
+[[nodiscard]] Decomposition<2> decompose_2d_bounded(const std::vector<std::vector<Vec2>>& inner,
+                                                    const std::vector<std::vector<Vec2>>& outer,
+                                                    const DecompositionOptions& options = {});
+
 /// 3D: tetrahedralization of box minus mesh (normalized frame), then greedy
 /// convex merging.
 [[nodiscard]] Decomposition<3> decompose_3d(const TriangleMesh& mesh,
@@ -34,11 +43,14 @@ template <int D>
 
 /// Greedy convex merging of a face-to-face complex: adjacent cells are merged
 /// while their union stays convex (exact orientation predicates). Returns the
-/// coarse complex and writes the coarse cell of every input cell.
+/// coarse complex and writes the coarse cell of every input cell. With
+/// labels (one per input cell), only cells of equal label are merged.
 template <int D>
-[[nodiscard]] CellComplex<D> merge_convex_cells(const CellComplex<D>& fine, std::vector<int>& fine_to_coarse);
+[[nodiscard]] CellComplex<D> merge_convex_cells(const CellComplex<D>& fine, std::vector<int>& fine_to_coarse,
+                                                const std::vector<char>* labels = nullptr);
 
-/// Fills fine_edges and on_box_boundary of a decomposition whose fine complex is set.
+/// Fills fine_edges and on_box_boundary of a decomposition whose fine complex
+/// is set (and coarse_in_outer when fine_in_outer is set).
 template <int D>
 void finish_decomposition(Decomposition<D>& decomposition, bool merge_cells);
 

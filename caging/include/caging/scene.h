@@ -5,6 +5,7 @@
 #include "caging/dispersion.h"
 #include "caging/n_finger_caging.h"
 #include "caging/object.h"
+#include "caging/shape_bounds.h"
 
 namespace caging {
 
@@ -12,7 +13,11 @@ namespace caging {
 /// scene JSON (DESIGN.md) or made from a bare object file with defaults.
 struct Scene {
   std::string object_path;          ///< the object file, as the user would name it
-  Object object;
+  Object object;                    ///< with shape bounds: the inner bound
+  /// Shape bounds (chapter V): "object": {"inner": FILE, "outer": FILE}, or
+  /// made by growing the object for disc fingers. object == bounds->inner.
+  std::optional<ShapeBounds> bounds;
+  double finger_radius = 0.0;       ///< disc finger radius (0: point fingers), the scene's units
   int fingers = 2;
   std::optional<std::string> mode;  ///< "squeeze", "stretch" or "both" when the scene says
   std::string dispersion = "distance";

@@ -2,6 +2,7 @@
 #include "caging/decomposition.h"
 #include "caging/normalization.h"
 #include "caging/object.h"
+#include "caging/shape_bounds.h"
 
 namespace caging {
 
@@ -16,5 +17,11 @@ struct Workspace {
 /// Normalizes the object (D must equal object.dimension) and decomposes its free workspace.
 template <int D>
 [[nodiscard]] Workspace<D> make_workspace(const Object& object, const DecompositionOptions& options);
+
+/// Shape bounds (2D only, D must be 2): normalized by the outer bound (so both
+/// lie in the unit ball), the inner bound's free space decomposed into cells
+/// each inside the outer bound or off its interior (decompose_2d_bounded).
+template <int D>
+[[nodiscard]] Workspace<D> make_workspace(const ShapeBounds& bounds, const DecompositionOptions& options);
 
 }  // namespace caging

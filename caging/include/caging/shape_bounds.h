@@ -1,0 +1,36 @@
+#pragma once
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "caging/object.h"
+
+namespace caging {
+
+/// An object known only up to bounds (thesis chapter V): the actual shape P
+/// satisfies inner ⊆ P ⊆ outer. The inner bound P- is certainly occupied;
+/// nothing lies outside the outer bound P+. Both are validated objects of the
+/// same dimension; with inner == outer the object is known exactly.
+struct ShapeBounds {
+  Object inner;
+  Object outer;
+};
+
+/// Exact test that the closed region of `inner` lies in the closed region of
+/// `outer` (2D polygons; CGAL exact constructions). Returns empty when it does,
+/// otherwise where it does not: "polygon 0 edge 3 of the inner bound leaves
+/// the outer bound at (x, y)" (a point of the inner bound outside the outer).
+[[nodiscard]] std::optional<std::string> polygon_containment_problem(const std::vector<std::vector<Vec2>>& inner,
+                                                                     const std::vector<std::vector<Vec2>>& outer,
+                                                                     const std::string& inner_name = "inner bound",
+                                                                     const std::string& outer_name = "outer bound");
+
+/// Checks a pair of 2D bounds: inner inside outer, exactly. Throws InputError
+/// naming the files and where the inner bound leaves the outer one, and for
+/// 3D bounds (not supported by this version).
+void validate_shape_bounds(const ShapeBounds& bounds);
+
+/// Loads and validates both files (any object format of load_object).
+[[nodiscard]] ShapeBounds load_shape_bounds(const std::string& inner_path, const std::string& outer_path);
+
+}  // namespace caging
