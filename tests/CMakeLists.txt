@@ -35,3 +35,4 @@ caging_add_test(test_convex_solver SOURCES test_convex_solver.cpp LIBS caging::c
 caging_add_test(test_convex_solver_heavy SOURCES test_convex_solver_heavy.cpp LIBS caging::core LABELS heavy)
 caging_add_test(test_fuzz_regressions SOURCES test_fuzz_regressions.cpp LIBS caging::core)
 caging_add_test(test_n_finger SOURCES test_n_finger.cpp LIBS caging::core)
+caging_add_test(test_shape_bounds SOURCES test_shape_bounds.cpp LIBS caging::core)

@@ -14,6 +14,9 @@
 #include "embedded_object.h"
 
 namespace caging::cli {
+namespace {
+std::string fmt(double v);
+}  // namespace
 
 void add_cage_options(CLI::App& app, CageCommandOptions& o, bool object_required, bool disc_fingers) {
   auto* object = app.add_option("OBJECT", o.object,
@@ -27,9 +30,14 @@ void add_cage_options(CLI::App& app, CageCommandOptions& o, bool object_required
   outer->excludes(object);
   o.object_required = object_required;  // OBJECT or --inner/--outer: checked in load_scene_for
   if (disc_fingers) {
-    app.add_option("--finger-radius", o.finger_radius,
-                   "disc fingers of this radius: the object is grown into polygonal inner/outer bounds"
-                   " (default: the scene's, else 0 = point fingers)");
+    app.add_option_function<double>(
+        "--finger-radius",
+        [&o](double r) {
+          o.finger_radius = r;
+          o.finger_radius_given = true;
+        },
+        "disc fingers of this radius: the object is grown into polygonal inner/outer bounds"
+        " (default: the scene's, else 0 = point fingers)");
     app.add_option("--arc-segments", o.arc_segments,
                    "sides of the inscribed/circumscribed polygons standing for a disc finger")
         ->capture_default_str();
@@ -78,8 +86,9 @@ Scene load_scene_for(const CageCommandOptions& o) {
       throw InputError(std::string("--constraint: ") + e.what());
     }
   }
-  if (o.finger_radius >= 0.0 || !std::isfinite(o.finger_radius)) {
-    if (!std::isfinite(o.finger_radius)) throw InputError("--finger-radius: must be a finite number >= 0");
+  if (o.finger_radius_given) {
+    if (!std::isfinite(o.finger_radius) || o.finger_radius < 0.0)
+      throw InputError("--finger-radius: must be a finite number >= 0, got " + fmt(o.finger_radius));
     scene.finger_radius = o.finger_radius;
   }
   if (scene.finger_radius > 0.0) {

@@ -21,7 +21,8 @@ struct CageCommandOptions {
   int threads = 1;
   std::string inner;                 ///< --inner FILE (shape bounds, with --outer; instead of OBJECT)
   std::string outer;                 ///< --outer FILE
-  double finger_radius = -1.0;       ///< --finger-radius R (< 0: the scene's, else 0)
+  double finger_radius = 0.0;        ///< --finger-radius R (when given; else the scene's)
+  bool finger_radius_given = false;
   int arc_segments = 16;             ///< --arc-segments: sides of the polygons standing for the disc
   bool object_required = false;      ///< OBJECT (or --inner/--outer) must be given
 };

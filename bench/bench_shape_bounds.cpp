@@ -1,0 +1,74 @@
+// Shape bounds (chapter V): conservative simplification of a dense polygon and
+// caging between the simplified bounds, against caging a polygon with as many
+// vertices as each bound has (the target: at most 10x).
+#include <cmath>
+#include <numbers>
+#include <random>
+
+#include <benchmark/benchmark.h>
+
+#include "caging/cages.h"
+#include "caging/offset.h"
+#include "caging/simplify.h"
+
+namespace {
+
+using caging::Object;
+using caging::Vec2;
+
+// Star-shaped: n vertices, radius 1 + 0.3 sin(5 t) + uniform noise of +-0.01.
+Object dense_star(int n, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> noise(-0.01, 0.01);
+  std::vector<Vec2> ring;
+  for (int k = 0; k < n; ++k) {
+    const double t = 2 * std::numbers::pi * k / n;
+    const double r = 1.0 + 0.3 * std::sin(5 * t) + noise(rng);
+    ring.emplace_back(r * std::cos(t), r * std::sin(t));
+  }
+  Object o;
+  o.dimension = 2;
+  o.polygons = {ring};
+  o.source = "dense_star";
+  return o;
+}
+
+void BM_Simplify2000To40(benchmark::State& state) {
+  const Object dense = dense_star(2000, 3);
+  for (auto _ : state) benchmark::DoNotOptimize(caging::simplify_conservative(dense, 40));
+}
+BENCHMARK(BM_Simplify2000To40)->Unit(benchmark::kMillisecond);
+
+void BM_CageBetweenBounds2000To40(benchmark::State& state) {
+  const caging::ShapeBounds b = caging::simplify_conservative(dense_star(2000, 3), 40);
+  state.counters["inner_vertices"] = b.inner.vertex_count();
+  state.counters["outer_vertices"] = b.outer.vertex_count();
+  for (auto _ : state) {
+    caging::TwoFingerCaging c(b);
+    benchmark::DoNotOptimize(c.result().solution_sets.size());
+  }
+}
+BENCHMARK(BM_CageBetweenBounds2000To40)->Unit(benchmark::kMillisecond);
+
+void BM_CagePolygon40(benchmark::State& state) {
+  const Object o = dense_star(40, 3);
+  for (auto _ : state) {
+    caging::TwoFingerCaging c(o);
+    benchmark::DoNotOptimize(c.result().solution_sets.size());
+  }
+}
+BENCHMARK(BM_CagePolygon40)->Unit(benchmark::kMillisecond);
+
+void BM_CageDiscFingersCShape(benchmark::State& state) {
+  Object c = dense_star(3, 0);  // for its source and dimension; the C shape's polygon below
+  c.polygons = {{{0, 0}, {4, 0}, {4, 1}, {1, 1}, {1, 3}, {4, 3}, {4, 4}, {0, 4}}};
+  for (auto _ : state) {
+    caging::TwoFingerCaging e(caging::grow_by_disc(c, 0.05));
+    benchmark::DoNotOptimize(e.result().solution_sets.size());
+  }
+}
+BENCHMARK(BM_CageDiscFingersCShape)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();
