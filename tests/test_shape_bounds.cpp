@@ -17,6 +17,7 @@
 
 #include "caging/cages.h"
 #include "caging/error.h"
+#include "caging/n_finger_caging.h"
 #include "caging/offset.h"
 #include "caging/result_json.h"
 #include "caging/shape_bounds.h"
@@ -174,7 +175,66 @@ TEST(ShapeBounds, InnerNotInsideOuterSaysWhere) {
   EXPECT_FALSE(polygon_containment_problem(square.polygons, square.polygons).has_value());
 }
 
-// Squared distance from p to the polygon boundary.
+double boundary_distance(const Object& o, const Vec2& p);
+
+// p in the interior of the polygon object (even-odd rule, and not within 1e-9 of the boundary).
+bool in_interior(const Object& o, const Vec2& p) {
+  if (boundary_distance(o, p) <= 1e-9) return false;
+  bool inside = false;
+  for (const auto& ring : o.polygons)
+    for (std::size_t i = 0, j = ring.size() - 1; i < ring.size(); j = i++)
+      if ((ring[i].y() > p.y()) != (ring[j].y() > p.y()) &&
+          p.x() < (ring[j].x() - ring[i].x()) * (p.y() - ring[i].y()) / (ring[j].y() - ring[i].y()) + ring[i].x())
+        inside = !inside;
+  return inside;
+}
+
+TEST(ShapeBoundsNFinger, TwoFingersEqualTheTwoFingerRoadmap) {
+  // n-finger squeezing with n = 2 and the greatest pairwise distance is the
+  // two-finger separation distance: the same bounded sets.
+  NFingerOptions o;
+  o.fingers = 2;
+  o.dispersion = "maxpair";
+  for (const auto& [inner, outer] : {std::pair{c_shape(), c_outer()}, std::pair{jar(), jar_outer()}}) {
+    const NFingerCaging many(ShapeBounds{inner, outer}, o);
+    CageOptions squeeze_only;
+    squeeze_only.stretch = false;
+    const TwoFingerCaging two(ShapeBounds{inner, outer}, squeeze_only);
+    ASSERT_EQ(many.result().solution_sets.size(), two.result().solution_sets.size());
+    for (std::size_t k = 0; k < two.result().solution_sets.size(); ++k) {
+      EXPECT_NEAR(many.result().solution_sets[k].critical_value, two.result().solution_sets[k].critical_value, 1e-9);
+      EXPECT_NEAR(many.result().solution_sets[k].representative_dispersion,
+                  two.result().solution_sets[k].representative_dispersion, 1e-9);
+    }
+    // A finger inside the outer bound: not caged for every shape.
+    const auto q = many.query(placement(-0.02, 2, 1.2, 2));
+    EXPECT_FALSE(q.caged);
+  }
+}
+
+TEST(ShapeBoundsNFinger, ThreeFingerSetsAreSetsOfTheInnerBoundOutsideTheOuter) {
+  NFingerOptions o;
+  o.fingers = 3;
+  o.dispersion = "adj2";
+  const Object outer = c_outer();
+  const NFingerCaging bounded(ShapeBounds{c_shape(), outer}, o);
+  const NFingerCaging exact(c_shape(), o);
+  const NFingerCaging equal(ShapeBounds{c_shape(), c_shape()}, o);
+  EXPECT_EQ(json_of(exact.result()), json_of(equal.result()));
+  ASSERT_GT(bounded.result().solution_sets.size(), 0u);
+  EXPECT_LE(bounded.result().solution_sets.size(), exact.result().solution_sets.size() * 3);
+  for (const auto& s : bounded.result().solution_sets) {
+    for (const auto& x : s.representative) EXPECT_FALSE(in_interior(outer, Vec2(x(0), x(1)))) << "finger in P+";
+    // The critical value is the inner bound's maximal dispersion there.
+    const auto q = exact.query(s.representative);
+    EXPECT_TRUE(q.caged);
+    if (q.caged) {
+      EXPECT_NEAR(*q.critical_value, s.critical_value, 1e-9);
+    }
+  }
+}
+
+// Distance from p to the polygon boundary.
 double boundary_distance(const Object& o, const Vec2& p) {
   double best = std::numeric_limits<double>::infinity();
   for (const auto& ring : o.polygons)
@@ -239,10 +299,7 @@ TEST(DiscFingers, GrowingTheRadiusOnlyRaisesTheMaximalDistance) {
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> left(-0.5, -0.2), in_notch(1.2, 1.6), height(1.4, 2.6);
   int checked = 0, caged = 0;
-  auto outside = [&](const Vec2& p) {
-    const Object dot = polygon_object({{p, p + Vec2(1e-9, 0), p + Vec2(0, 1e-9)}});
-    return polygon_containment_problem(dot.polygons, bounds.back().outer.polygons).has_value();
-  };
+  auto outside = [&](const Vec2& p) { return !in_interior(bounds.back().outer, p); };
   while (checked < 100) {
     const Vec2 a(coord_of(left, rng), coord_of(height, rng)), b(coord_of(in_notch, rng), coord_of(height, rng));
     if (!outside(a) || !outside(b)) continue;
@@ -390,6 +447,14 @@ TEST(ShapeBoundsCli, CagesQueryAndScene) {
   ASSERT_EQ(q.code, 0) << q.err;
   EXPECT_NE(q.out.find("finger 1 is inside the outer bound"), std::string::npos) << q.out;
   EXPECT_NE(slurp(scratch() / "q.json").find("\"inner_only\""), std::string::npos);
+}
+
+TEST(ShapeBoundsCli, PartialObservationScene) {
+  const auto r = run(std::string("cages ") + CAGING_SOURCE_DIR + "/scenes/partial_observation.json --json " +
+                     (scratch() / "partial.json").string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("solution sets: 1 squeezing, 0 stretching"), std::string::npos) << r.out;
+  EXPECT_NE(slurp(scratch() / "partial.json").find("\"critical_value\": 1.41421356237309"), std::string::npos);
 }
 
 TEST(ShapeBoundsCli, BadNestingIsExitTwoWithWhere) {

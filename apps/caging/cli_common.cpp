@@ -132,7 +132,10 @@ CagingRun::CagingRun(const Scene& scene, const CageCommandOptions& o) {
   n.max_distances = scene.max_distances;
   n.decomposition = options.decomposition;
   n.threads = o.threads;
-  many_ = std::make_unique<NFingerCaging>(scene.object, n);
+  many_ = scene.bounds ? std::make_unique<NFingerCaging>(*scene.bounds, n)
+                      : std::make_unique<NFingerCaging>(scene.object, n);
+  if (scene.bounds)
+    notes_.push_back("note: with shape bounds, n-finger queries answer for every shape between the bounds only");
   if (many_->numerical_failures() > 0)
     notes_.push_back("warning: " + std::to_string(many_->numerical_failures()) +
                      " subproblems could not be solved; their cells were left out (results may miss cages)");

@@ -139,8 +139,8 @@ struct NFingerCaging::Impl {
 
 namespace {
 
-template <int D>
-std::unique_ptr<NFingerEngine<D>> build(const Object& object, const NFingerOptions& options) {
+template <int D, typename Shape>
+std::unique_ptr<NFingerEngine<D>> build(const Shape& object, const NFingerOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   auto e = std::make_unique<NFingerEngine<D>>();
   const int n = options.fingers;
@@ -168,6 +168,7 @@ std::unique_ptr<NFingerEngine<D>> build(const Object& object, const NFingerOptio
   problem.symmetries = problem_symmetries(*e->dispersion, options.max_distances);
   const NFingerEngine<D>* engine = e.get();
   problem.minimize = [engine](const std::vector<FingerRegion>& r, bool want) { return engine->minimize(r, want); };
+  problem.excluded_cells = e->workspace.decomposition.coarse_in_outer;  // shape bounds (else empty)
   e->roadmap = std::make_unique<SqueezeRoadmap<D>>(cx, std::move(problem), kTolerance, options.threads);
 
   const auto& roadmap = *e->roadmap;
@@ -235,6 +236,19 @@ TwoFingerCaging::ModeAnswer query_engine(const NFingerEngine<D>& e, const Placem
     if (d.fine.locate(p, 1e-12) < 0)
       throw InputError("placement: finger " + std::to_string(i + 1) + " is inside the object");
     cells[i] = d.coarse.locate(p, 1e-12);
+    if (!d.coarse_in_outer.empty()) {
+      // Shape bounds: every shape between them needs each finger off the outer
+      // bound's interior, in a cell that is (the one such cell containing p).
+      cells[i] = -1;
+      for (int c = 0; c < static_cast<int>(d.coarse.cells.size()) && cells[i] < 0; ++c) {
+        if (d.coarse_in_outer[c]) continue;
+        const auto& cell = d.coarse.cells[c];
+        bool inside = true;
+        for (std::size_t k = 0; k < cell.normals.size() && inside; ++k)
+          inside = cell.normals[k].dot(p) - cell.offsets[k] <= 1e-12;
+        if (inside) cells[i] = c;
+      }
+    }
   }
   TwoFingerCaging::ModeAnswer answer;
   const double delta = e.dispersion->value(x);
@@ -242,6 +256,8 @@ TwoFingerCaging::ModeAnswer query_engine(const NFingerEngine<D>& e, const Placem
   if (!in_box) return answer;
   for (const auto& c : e.max_distances)
     if ((x.col(c.i) - x.col(c.j)).norm() > c.distance) return answer;  // violates an always-active constraint
+  for (int c : cells)
+    if (c < 0) return answer;  // a finger inside the outer bound
   const int node = e.roadmap->node_of(cells);
   if (node < 0) return answer;
   const int set = e.roadmap->set_of(node);
@@ -257,8 +273,13 @@ TwoFingerCaging::ModeAnswer query_engine(const NFingerEngine<D>& e, const Placem
 }  // namespace
 
 NFingerCaging::NFingerCaging(const Object& object, const NFingerOptions& options) : impl_(std::make_unique<Impl>()) {
-  if (object.dimension == 2) impl_->e2 = build<2>(object, options);
-  else impl_->e3 = build<3>(object, options);
+  if (object.dimension == 2) impl_->e2 = build<2, Object>(object, options);
+  else impl_->e3 = build<3, Object>(object, options);
+}
+NFingerCaging::NFingerCaging(const ShapeBounds& bounds, const NFingerOptions& options)
+    : impl_(std::make_unique<Impl>()) {
+  validate_shape_bounds(bounds);
+  impl_->e2 = build<2, ShapeBounds>(bounds, options);
 }
 NFingerCaging::~NFingerCaging() = default;
 NFingerCaging::NFingerCaging(NFingerCaging&&) noexcept = default;

@@ -148,6 +148,11 @@ SqueezeRoadmap<D>::SqueezeRoadmap(const CellComplex<D>& complex, SqueezeProblem<
     ++stats_.intersections;
   }
   stats_.configuration_cells = static_cast<long>(keys_.size());
+  if (!problem_.excluded_cells.empty()) {
+    graph_.excluded.assign(graph_.vertex_count(), 0);
+    for (int v = 0; v < graph_.vertex_count(); ++v)
+      for (int c : keys_[v]) graph_.excluded[v] = graph_.excluded[v] || problem_.excluded_cells[c];
+  }
   solution_ = solve_bottleneck(graph_, tolerance_);
   sets_.assign(solution_.set_count, {});
   for (int v = 0; v < graph_.vertex_count(); ++v) {

@@ -38,6 +38,10 @@ struct SqueezeProblem {
   /// Solves a subproblem; `want_point` asks for the minimizer. Must be
   /// thread-safe (it is called concurrently).
   std::function<SubproblemResult(const std::vector<FingerRegion>& regions, bool want_point)> minimize;
+  /// Optional (empty: none), per complex cell: 1 when no solution set may
+  /// have a finger there (shape bounds: the cell is inside the outer bound).
+  /// Such cells still carry the propagation (chapter V).
+  std::vector<char> excluded_cells;
 };
 
 /// Counters of one roadmap construction.
