@@ -39,8 +39,10 @@ void BM_Simplify2000To40(benchmark::State& state) {
 }
 BENCHMARK(BM_Simplify2000To40)->Unit(benchmark::kMillisecond);
 
-void BM_CageBetweenBounds2000To40(benchmark::State& state) {
-  const caging::ShapeBounds b = caging::simplify_conservative(dense_star(2000, 3), 40);
+// state.range(0): vertices of each bound (40: the K; 20: the two
+// bounds together have as many vertices as the 40-vertex polygon).
+void BM_CageBetweenBounds2000(benchmark::State& state) {
+  const caging::ShapeBounds b = caging::simplify_conservative(dense_star(2000, 3), static_cast<int>(state.range(0)));
   state.counters["inner_vertices"] = b.inner.vertex_count();
   state.counters["outer_vertices"] = b.outer.vertex_count();
   for (auto _ : state) {
@@ -48,7 +50,29 @@ void BM_CageBetweenBounds2000To40(benchmark::State& state) {
     benchmark::DoNotOptimize(c.result().solution_sets.size());
   }
 }
-BENCHMARK(BM_CageBetweenBounds2000To40)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_CageBetweenBounds2000)->Arg(40)->Arg(20)->Unit(benchmark::kMillisecond);
+
+void BM_SqueezeBetweenBounds2000(benchmark::State& state) {
+  const caging::ShapeBounds b = caging::simplify_conservative(dense_star(2000, 3), static_cast<int>(state.range(0)));
+  caging::CageOptions o;
+  o.stretch = false;
+  for (auto _ : state) {
+    caging::TwoFingerCaging c(b, o);
+    benchmark::DoNotOptimize(c.result().solution_sets.size());
+  }
+}
+BENCHMARK(BM_SqueezeBetweenBounds2000)->Arg(40)->Unit(benchmark::kMillisecond);
+
+void BM_SqueezePolygon40(benchmark::State& state) {
+  const Object p = dense_star(40, 3);
+  caging::CageOptions o;
+  o.stretch = false;
+  for (auto _ : state) {
+    caging::TwoFingerCaging c(p, o);
+    benchmark::DoNotOptimize(c.result().solution_sets.size());
+  }
+}
+BENCHMARK(BM_SqueezePolygon40)->Unit(benchmark::kMillisecond);
 
 void BM_CagePolygon40(benchmark::State& state) {
   const Object o = dense_star(40, 3);
