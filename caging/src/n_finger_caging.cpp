@@ -234,7 +234,8 @@ TwoFingerCaging::ModeAnswer query_engine(const NFingerEngine<D>& e, const Placem
       continue;
     }
     if (d.fine.locate(p, 1e-12) < 0)
-      throw InputError("placement: finger " + std::to_string(i + 1) + " is inside the object");
+      throw InputError("placement: finger " + std::to_string(i + 1) +
+                       (d.coarse_in_outer.empty() ? " is inside the object" : " is inside the object's inner bound"));
     cells[i] = d.coarse.locate(p, 1e-12);
     if (!d.coarse_in_outer.empty()) {
       // Shape bounds: every shape between them needs each finger off the outer
