@@ -326,10 +326,11 @@ Interrupted interrupt_after(const std::vector<std::string>& args, std::chrono::m
 }
 
 TEST(Cli, InterruptStopsALongRunWithoutAResult) {
-  // Five fingers on the convex octahedron: many seconds of subproblems.
+  // Five fingers on the convex octahedron with the merged partition (not the
+  // default cover, which takes about a second): minutes of subproblems.
   const std::string object = std::string(CAGING_SOURCE_DIR) + "/scenes/objects/convex_polyhedron.off";
   const auto json = (scratch() / "interrupted.json").string();
-  const Interrupted r = interrupt_after({"cages", object, "--fingers", "5", "--json", json},
+  const Interrupted r = interrupt_after({"cages", object, "--fingers", "5", "--decomposition", "merged", "--json", json},
                                         std::chrono::milliseconds(500), std::chrono::milliseconds(2000));
   ASSERT_GE(r.stop_seconds, 0.0) << "did not stop within 2 s of SIGINT";
   RecordProperty("stop_seconds", std::to_string(r.stop_seconds));

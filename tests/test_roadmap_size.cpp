@@ -29,9 +29,10 @@ TEST(RoadmapSize, BurnsideCountsByHand) {
   EXPECT_GT(s.bytes, 0.0);
 }
 
-// Without constraints every tuple is feasible and reached: the estimate is
-// the roadmap's exact size.
-TEST(RoadmapSize, ExactWithoutConstraints) {
+// Without constraints every tuple is feasible and reached: the cell count is
+// exact. The subproblem count is an upper bound: the roadmap decides an
+// intersection without solving it when a cell's minimizer lies in it.
+TEST(RoadmapSize, ExactCellsWithoutConstraints) {
   for (const char* dispersion : {"adj2", "maxpair"}) {
     NFingerOptions options;
     options.fingers = 3;
@@ -41,7 +42,8 @@ TEST(RoadmapSize, ExactWithoutConstraints) {
     const NFingerCaging caging(test::canonical("convex_polygon.json"), options);
     EXPECT_EQ(estimate.configuration_cells, static_cast<double>(caging.result().stats.configuration_cells))
         << dispersion;
-    EXPECT_EQ(estimate.subproblems, static_cast<double>(caging.result().stats.subproblems)) << dispersion;
+    EXPECT_GE(estimate.subproblems, static_cast<double>(caging.result().stats.subproblems)) << dispersion;
+    EXPECT_GT(static_cast<double>(caging.result().stats.subproblems), estimate.configuration_cells) << dispersion;
   }
 }
 

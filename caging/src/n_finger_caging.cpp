@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <numeric>
+#include <type_traits>
 
 #include "caging/convex_solver.h"
 #include "caging/error.h"
@@ -152,8 +153,8 @@ struct NFingerCaging::Impl {
 
 namespace {
 
-template <int D>
-std::unique_ptr<NFingerEngine<D>> build(const Object& object, const NFingerOptions& options) {
+template <int D, typename Shape>
+std::unique_ptr<NFingerEngine<D>> build(const Shape& object, const NFingerOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   auto e = std::make_unique<NFingerEngine<D>>();
   const int n = options.fingers;
@@ -175,10 +176,15 @@ std::unique_ptr<NFingerEngine<D>> build(const Object& object, const NFingerOptio
   if (options.cells == SqueezeCells::kTriangulation) decomposition.merge_cells = false;
   if (options.cells == SqueezeCells::kCover) decomposition.merge_cells = false;  // only point location is used
   e->workspace = make_workspace<D>(object, decomposition);
+  bool use_cover = false;
+  if constexpr (std::is_same_v<Shape, ShapeBounds>) {
+    // The inside/off-P+ labels are per cell of the partition.
+    if (options.cells == SqueezeCells::kCover)
+      throw InputError("--decomposition cover: not with shape bounds (use merged or triangulation)");
+  } else {
   const bool convex = is_convex_object(object);
   const bool try_cover = options.cells == SqueezeCells::kCover ||
                          (options.cells == SqueezeCells::kAuto && (convex || (D == 2 && object.vertex_count() <= 64)));
-  bool use_cover = false;
   if (try_cover) {
     if (convex) {
       e->cover = convex_object_cover<D>(convex_object_planes<D>(object, e->workspace.normalization),
@@ -191,6 +197,7 @@ std::unique_ptr<NFingerEngine<D>> build(const Object& object, const NFingerOptio
     }
     use_cover = options.cells == SqueezeCells::kCover ||
                 e->cover.cells.size() < e->workspace.decomposition.coarse.cells.size();
+  }
   }
   if (use_cover) {
     e->cells = &e->cover;
@@ -215,6 +222,7 @@ std::unique_ptr<NFingerEngine<D>> build(const Object& object, const NFingerOptio
                                                     D, n, problem.symmetries));
   const NFingerEngine<D>* engine = e.get();
   problem.minimize = [engine](const std::vector<FingerRegion>& r, bool want) { return engine->minimize(r, want); };
+  problem.excluded_cells = e->workspace.decomposition.coarse_in_outer;  // shape bounds (else empty)
   e->roadmap = std::make_unique<SqueezeRoadmap<D>>(cx, std::move(problem), kTolerance, options.threads);
 
   const auto& roadmap = *e->roadmap;
@@ -283,8 +291,22 @@ TwoFingerCaging::ModeAnswer query_engine(const NFingerEngine<D>& e, const Placem
       continue;
     }
     if (d.fine.locate(p, 1e-12) < 0)
-      throw InputError("placement: finger " + std::to_string(i + 1) + " is inside the object");
+      throw InputError("placement: finger " + std::to_string(i + 1) +
+                       (d.coarse_in_outer.empty() ? " is inside the object" : " is inside the object's inner bound"));
     cells[i] = e.cells->locate(p, 1e-12);  // in a cover any containing cell gives the same answer
+    if (!d.coarse_in_outer.empty()) {
+      // Shape bounds: every shape between them needs each finger off the outer
+      // bound's interior, in a cell that is (the one such cell containing p).
+      cells[i] = -1;
+      for (int c = 0; c < static_cast<int>(d.coarse.cells.size()) && cells[i] < 0; ++c) {
+        if (d.coarse_in_outer[c]) continue;
+        const auto& cell = d.coarse.cells[c];
+        bool inside = true;
+        for (std::size_t k = 0; k < cell.normals.size() && inside; ++k)
+          inside = cell.normals[k].dot(p) - cell.offsets[k] <= 1e-12;
+        if (inside) cells[i] = c;
+      }
+    }
   }
   TwoFingerCaging::ModeAnswer answer;
   const double delta = e.dispersion->value(x);
@@ -292,6 +314,8 @@ TwoFingerCaging::ModeAnswer query_engine(const NFingerEngine<D>& e, const Placem
   if (!in_box) return answer;
   for (const auto& c : e.max_distances)
     if ((x.col(c.i) - x.col(c.j)).norm() > c.distance) return answer;  // violates an always-active constraint
+  for (int c : cells)
+    if (c < 0) return answer;  // a finger inside the outer bound
   const int node = e.roadmap->node_of(cells);
   if (node < 0) return answer;
   const int set = e.roadmap->set_of(node);
@@ -307,8 +331,13 @@ TwoFingerCaging::ModeAnswer query_engine(const NFingerEngine<D>& e, const Placem
 }  // namespace
 
 NFingerCaging::NFingerCaging(const Object& object, const NFingerOptions& options) : impl_(std::make_unique<Impl>()) {
-  if (object.dimension == 2) impl_->e2 = build<2>(object, options);
-  else impl_->e3 = build<3>(object, options);
+  if (object.dimension == 2) impl_->e2 = build<2, Object>(object, options);
+  else impl_->e3 = build<3, Object>(object, options);
+}
+NFingerCaging::NFingerCaging(const ShapeBounds& bounds, const NFingerOptions& options)
+    : impl_(std::make_unique<Impl>()) {
+  validate_shape_bounds(bounds);
+  impl_->e2 = build<2, ShapeBounds>(bounds, options);
 }
 NFingerCaging::~NFingerCaging() = default;
 NFingerCaging::NFingerCaging(NFingerCaging&&) noexcept = default;

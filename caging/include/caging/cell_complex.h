@@ -66,6 +66,11 @@ struct Decomposition {
   /// 2D only: the object itself as convex pieces (its constrained
   /// triangulation merged), for the cover of a non-convex object.
   CellComplex<D> object_pieces;
+  /// Shape bounds only (empty otherwise): per fine / coarse cell, 1 when the
+  /// cell lies inside the outer bound P+ (a finger there may be inside the
+  /// object), 0 when it does not meet the interior of P+ (chapter V).
+  std::vector<char> fine_in_outer;
+  std::vector<char> coarse_in_outer;
 };
 
 }  // namespace caging

@@ -14,9 +14,12 @@ struct RoadmapSize {
 
 /// Counts the orbits of the finger tuples under `symmetries` (a permutation
 /// group of the fingers; empty = the identity only) by Burnside's lemma.
-/// Exact for the roadmap without constraints (every tuple of non-empty cells
-/// is feasible and reached); an upper bound with always-active constraints,
-/// which cut off tuples. `facets` counts the facets shared by two cells.
+/// The cell count is exact for the roadmap without constraints (every tuple
+/// of non-empty cells is feasible and reached), an upper bound with
+/// always-active constraints, which cut off tuples; the subproblem count is
+/// an upper bound (intersections containing a cell's minimizer are decided
+/// without a solve). `facets` counts the facets shared by two cells; for an
+/// overlapping cover, the overlapping pairs.
 [[nodiscard]] RoadmapSize estimate_squeeze_roadmap(int cells, int facets, int dimension, int fingers,
                                                    const std::vector<std::vector<int>>& symmetries);
 
