@@ -40,6 +40,25 @@ TEST(NFinger, TwoFingersWithDistanceEqualTheTwoFingerRoadmap) {
   }
 }
 
+// Regression: on gun.json the second-order-cone path (maxpair, which for two
+// fingers is the distance) gave up on 4 of 539 subproblems; the roadmap
+// dropped them and reported a 21st, false cage. Undecided subproblems now go
+// to Ipopt, and any still undecided stay on the safe side.
+TEST(NFinger, SolverFailuresNeverMakeACage) {
+  const Object o = load("gun.json");
+  NFingerOptions options;
+  options.fingers = 2;
+  options.dispersion = "maxpair";
+  options.cells = SqueezeCells::kMerged;
+  const NFingerCaging caging(o, options);
+  EXPECT_EQ(caging.numerical_failures(), 0);
+  const auto a = criticals(caging.result());
+  const auto b = criticals(TwoFingerCaging(o).result());
+  ASSERT_EQ(a.size(), 20u);
+  ASSERT_EQ(b.size(), 20u);
+  for (std::size_t i = 0; i < a.size(); ++i) EXPECT_NEAR(a[i], b[i], 1e-7 * b[i]) << i;
+}
+
 TEST(NFinger, ThreeFingersAdj2InvariantUnderSimilarity) {
   NFingerOptions options;
   options.fingers = 3;

@@ -1,5 +1,8 @@
 // The n-finger squeezing roadmap with n = 2 and the separation distance must
 // reproduce the two-finger roadmap exactly.
+#include <atomic>
+#include <memory>
+
 #include <gtest/gtest.h>
 
 #include "caging/cages.h"
@@ -93,6 +96,54 @@ TEST(SqueezeRoadmap, ThreadCountDoesNotChangeTheGraph) {
     EXPECT_EQ(one.sets()[i].representative, two.sets()[i].representative);
   }
   EXPECT_EQ(one.stats().subproblems, two.stats().subproblems);
+}
+
+}  // namespace
+}  // namespace caging
+
+namespace caging {
+namespace {
+
+// Undecided subproblems (solver failures) never make or raise a cage: with
+// about one subproblem in k failing, every reported set lies in a set of the
+// exact roadmap, with a critical value no higher.
+TEST(SqueezeRoadmap, FailedSubproblemsStayOnTheSafeSide) {
+  const Object o = load_object(std::string(CAGING_SOURCE_DIR) + "/scenes/objects/maze.json");
+  const auto n = normalization_2d(o);
+  auto polygons = o.polygons;
+  for (auto& p : polygons)
+    for (auto& x : p) x = n.to_normalized(x);
+  const Decomposition<2> d = decompose_2d(polygons);
+  const SqueezeRoadmap<2> exact(d.coarse, two_finger_distance<2>(d.coarse), 1e-9, 1);
+  for (int k : {2, 3, 7}) {
+    SqueezeProblem<2> failing = two_finger_distance<2>(d.coarse);
+    auto inner = failing.minimize;
+    auto count = std::make_shared<std::atomic<int>>(0);
+    failing.minimize = [inner, count, k](const std::vector<FingerRegion>& r, bool want) {
+      SubproblemResult out = inner(r, want);
+      // Fail by the subproblem itself (not call order), so threads do not matter.
+      std::size_t h = 0;
+      for (const auto& g : r) h = h * 131 + static_cast<std::size_t>(g.cell * 7 + g.facet + 3);
+      if (h % static_cast<std::size_t>(k) == 0) {
+        ++*count;
+        return SubproblemResult{SubproblemResult::Status::kNumericalFailure};
+      }
+      return out;
+    };
+    const SqueezeRoadmap<2> safe(d.coarse, std::move(failing), 1e-9, 1);
+    ASSERT_GT(count->load(), 0);
+    EXPECT_GT(safe.stats().numerical_failures, 0);
+    // A failed cell inside an exact set becomes an exit and may split the set
+    // into pieces, each with a lower critical value: the count may grow, but
+    // every piece is a true cage.
+    for (const auto& s : safe.sets()) {
+      // The set's representative cell is caged in the exact roadmap too, at a critical value no lower.
+      const int node = exact.node_of(safe.cells_of(s.representative));
+      ASSERT_GE(node, 0);
+      ASSERT_GE(exact.set_of(node), 0) << "a cage the exact roadmap does not have (k = " << k << ")";
+      EXPECT_LE(s.critical, exact.critical(node) + 1e-12);
+    }
+  }
 }
 
 }  // namespace

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <mutex>
 #include <numeric>
 #include <type_traits>
 
@@ -102,7 +103,14 @@ struct NFingerEngine {
     ConfigurationCell cell;
     for (const auto& r : regions) cell.fingers.push_back(r.facet < 0 ? cell_polytopes[r.cell] : facet_polytopes[r.facet]);
     cell.max_distances = max_distances;
-    const SolveResult s = solver->solve(cell);
+    SolveResult s = solver->solve(cell);
+    if (s.status != SolveStatus::kOptimal && s.status != SolveStatus::kInfeasible) {
+      // The fast path gave up: ask the reference solver before counting a
+      // failure. One at a time (Ipopt's linear solver keeps global state).
+      static std::mutex ipopt_mutex;
+      const std::lock_guard<std::mutex> lock(ipopt_mutex);
+      s = solve_with_ipopt(*dispersion, D, cell);
+    }
     SubproblemResult out;
     if (s.status == SolveStatus::kInfeasible) {
       out.status = SubproblemResult::Status::kInfeasible;
