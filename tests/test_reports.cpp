@@ -23,6 +23,7 @@
 #include "caging/reports/report.h"
 #include "caging/reports/scene_views.h"
 #include "caging/validation/validation.h"
+#include "scratch_cli.h"
 #include "test_shapes.h"
 
 namespace caging::reports {
@@ -31,30 +32,8 @@ namespace {
 namespace fs = std::filesystem;
 namespace val = caging::validation;
 
-fs::path scratch() {
-  static const fs::path dir = [] {
-    auto d = fs::temp_directory_path() / ("caging_reports_test_" + std::to_string(::getpid()));
-    fs::create_directories(d);
-    return d;
-  }();
-  return dir;
-}
-
-class ScratchCleanup : public ::testing::Environment {
- public:
-  void TearDown() override {
-    std::error_code ec;
-    fs::remove_all(scratch(), ec);
-  }
-};
-const auto* const kCleanup = ::testing::AddGlobalTestEnvironment(new ScratchCleanup);
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using caging::test::scratch;
+using caging::test::slurp;
 
 bool is_background(const std::array<std::uint8_t, 3>& p) {  // the renderer's uniform grey sky
   return std::abs(p[0] - 245) <= 3 && std::abs(p[1] - 245) <= 3 && std::abs(p[2] - 245) <= 3;
@@ -385,18 +364,7 @@ TEST(Report, ObjectNamesAreUniqueAndSafe) {
   EXPECT_EQ(object_name("a b&c.json", taken), "a_b_c");
 }
 
-struct CliRun {
-  int code = -1;
-  std::string err;
-};
-
-CliRun run_cli(const std::string& args) {
-  static int counter = 0;
-  const fs::path err = scratch() / ("err" + std::to_string(counter++) + ".txt");
-  const std::string cmd = std::string(CAGING_BINARY) + " " + args + " >/dev/null 2>" + err.string();
-  const int status = std::system(cmd.c_str());
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(err)};
-}
+using caging::test::CliRun;
 
 int lines(const std::string& s) { return static_cast<int>(std::count(s.begin(), s.end(), '\n')); }
 
@@ -410,7 +378,7 @@ TEST(ReportCli, BadArgumentsExitTwoWithOneLine) {
         "report --out " + out + " --size big", "report --out " + out + " --snapshot-size 20x9000",
         "report --out " + out + " --trials 0", "report --out " + file + " " + c_shape,
         "report --out " + out + " --engine ode", "report --out " + out + " --frames 1 " + c_shape}) {
-    const CliRun r = run_cli(args);
+    const CliRun r = caging::test::run(args);
     EXPECT_EQ(r.code, 2) << args << "\n" << r.err;
     EXPECT_EQ(lines(r.err), 1) << args << "\n" << r.err;
   }

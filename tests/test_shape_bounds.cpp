@@ -22,6 +22,7 @@
 #include "caging/result_json.h"
 #include "caging/shape_bounds.h"
 #include "caging/simplify.h"
+#include "scratch_cli.h"
 #include "test_shapes.h"
 
 namespace caging {
@@ -379,53 +380,11 @@ TEST(Simplify, IsDeterministic) {
 
 namespace fs = std::filesystem;
 
-struct CliRun {
-  int code = -1;
-  std::string out, err;
-};
-
-fs::path scratch() {
-  static const fs::path dir = [] {
-    auto d = fs::temp_directory_path() / ("caging_bounds_test_" + std::to_string(::getpid()));
-    fs::create_directories(d);
-    return d;
-  }();
-  return dir;
-}
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-CliRun run(const std::string& args) {
-  static int counter = 0;
-  const auto out = scratch() / ("out" + std::to_string(counter) + ".txt");
-  const auto err = scratch() / ("err" + std::to_string(counter++) + ".txt");
-  const std::string cmd = std::string(CAGING_BINARY) + " " + args + " >" + out.string() + " 2>" + err.string();
-  const int status = std::system(cmd.c_str());
-  CliRun r;
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.out = slurp(out);
-  r.err = slurp(err);
-  return r;
-}
-
-std::string write(const std::string& name, const std::string& text) {
-  const auto p = scratch() / name;
-  std::ofstream(p, std::ios::binary) << text;
-  return p.string();
-}
-
-struct CleanUp : ::testing::Environment {
-  void TearDown() override {
-    std::error_code ec;
-    fs::remove_all(scratch(), ec);
-  }
-};
-const auto* const kCleanUp = ::testing::AddGlobalTestEnvironment(new CleanUp);
+using test::CliRun;
+using test::run;
+using test::scratch;
+using test::slurp;
+using test::write;
 
 const char* kC = R"({"dimension": 2, "polygons": [[[0,0],[4,0],[4,1],[1,1],[1,3],[4,3],[4,4],[0,4]]]})";
 const char* kCOuter =

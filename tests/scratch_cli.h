@@ -1,0 +1,72 @@
+#pragma once
+// Shared by the suites that write scratch files or run the `caging` program:
+// one scratch directory per test process (removed when the suite ends) and a
+// runner that captures the exit code, stdout and stderr.
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include <gtest/gtest.h>
+
+namespace caging::test {
+
+namespace fs = std::filesystem;
+
+inline fs::path scratch() {
+  static const fs::path dir = [] {
+    auto d = fs::temp_directory_path() / ("caging_test_" + std::to_string(::getpid()));
+    fs::create_directories(d);
+    return d;
+  }();
+  return dir;
+}
+
+class ScratchCleanup : public ::testing::Environment {
+ public:
+  void TearDown() override {
+    std::error_code ec;
+    fs::remove_all(scratch(), ec);
+  }
+};
+inline const auto* const kScratchCleanup = ::testing::AddGlobalTestEnvironment(new ScratchCleanup);
+
+inline std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+/// Writes `text` to the scratch file `name`; returns its path.
+inline std::string write(const std::string& name, const std::string& text) {
+  const auto p = scratch() / name;
+  std::ofstream(p, std::ios::binary) << text;
+  return p.string();
+}
+
+struct CliRun {
+  int code = -1;
+  std::string out;
+  std::string err;
+};
+
+/// Runs `caging ARGS` through the shell (ARGS may quote), capturing both streams.
+inline CliRun run(const std::string& args) {
+  static int counter = 0;
+  const auto out = scratch() / ("out" + std::to_string(counter) + ".txt");
+  const auto err = scratch() / ("err" + std::to_string(counter++) + ".txt");
+  const std::string cmd = std::string(CAGING_BINARY) + " " + args + " >" + out.string() + " 2>" + err.string();
+  const int status = std::system(cmd.c_str());
+  CliRun r;
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.out = slurp(out);
+  r.err = slurp(err);
+  return r;
+}
+
+}  // namespace caging::test
