@@ -103,6 +103,9 @@ std::vector<Setting> settings() {
   out.push_back(lattice("convex_polygon.json", 2.0));
   out.push_back(lattice("star.json", 2.0));
   out.push_back(n_finger("star.json", 3, "adj2", {{0, 2, 3.0}}));
+  // 3D n-finger on the overlapping cover (fast since the cover: 8 cells).
+  out.push_back(n_finger("convex_polyhedron.off", 4, "adj2"));
+  out.push_back(n_finger("convex_polyhedron.off", 5, "adj2"));
   return out;
 }
 
