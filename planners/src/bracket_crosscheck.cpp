@@ -164,10 +164,15 @@ CageCheck crosscheck_cage(const EscapeProblem& problem, const CageClaim& claim, 
     out.detail += "representative invalid at the tightness level: " + *e;
   } else {
     // Sampling finds a narrow passage late or by luck: retry with fresh
-    // seeds and doubled budgets (only cages not yet shown tight pay for it).
+    // seeds and doubled budgets (only cages not yet shown tight pay for it),
+    // every other run with RRT: growing one tree from the start with a goal
+    // bias found escapes through the saws' and the snake's sequences of
+    // bottlenecks that RRTConnect's goal tree (rooted all over the huge
+    // escape set) did not, in a fraction of the time.
     EscapeResult res;
     for (int k = 0; k < std::max(1, options.tightness_runs); ++k) {
       EscapeOptions run = options.escape;
+      if (k % 2 == 1) run.planner = "RRT";
       run.seed = options.escape.seed + 1000u + static_cast<std::uint32_t>(k);
       run.time_limit = options.escape.time_limit * std::ldexp(1.0, k);
       res = find_escape(problem, claim.representative, out.tightness_level, run);

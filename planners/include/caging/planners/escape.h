@@ -251,7 +251,7 @@ struct CrossCheckOptions {
   int perturbed = 2;
   double perturbation = 0.05;
   /// Tightness runs from the representative until one escapes; run k has a
-  /// fresh seed and 2^k x the per-run budget.
+  /// fresh seed and 2^k x the per-run budget, and the odd runs use RRT.
   int tightness_runs = 3;
 };
 
