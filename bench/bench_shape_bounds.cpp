@@ -10,28 +10,14 @@
 #include "caging/cages.h"
 #include "caging/offset.h"
 #include "caging/simplify.h"
+#include "test_shapes.h"
 
 namespace {
 
 using caging::Object;
 using caging::Vec2;
 
-// Star-shaped: n vertices, radius 1 + 0.3 sin(5 t) + uniform noise of +-0.01.
-Object dense_star(int n, unsigned seed) {
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> noise(-0.01, 0.01);
-  std::vector<Vec2> ring;
-  for (int k = 0; k < n; ++k) {
-    const double t = 2 * std::numbers::pi * k / n;
-    const double r = 1.0 + 0.3 * std::sin(5 * t) + noise(rng);
-    ring.emplace_back(r * std::cos(t), r * std::sin(t));
-  }
-  Object o;
-  o.dimension = 2;
-  o.polygons = {ring};
-  o.source = "dense_star";
-  return o;
-}
+using caging::test::dense_star;
 
 void BM_Simplify2000To40(benchmark::State& state) {
   const Object dense = dense_star(2000, 3);

@@ -318,18 +318,7 @@ TEST(DiscFingers, GrowingTheRadiusOnlyRaisesTheMaximalDistance) {
   EXPECT_GT(caged, 0);  // some random placements are cages (the test sees real values)
 }
 
-// A dense star-shaped polygon: n vertices, radius 1 + 0.3 sin(5 t) + noise.
-Object dense_star(int n, unsigned seed) {
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> noise(-0.01, 0.01);
-  std::vector<Vec2> ring;
-  for (int k = 0; k < n; ++k) {
-    const double t = 2 * std::numbers::pi * k / n;
-    const double r = 1.0 + 0.3 * std::sin(5 * t) + noise(rng);
-    ring.emplace_back(r * std::cos(t), r * std::sin(t));
-  }
-  return polygon_object({ring});
-}
+using test::dense_star;
 
 TEST(Simplify, DensePolygonToFortyVerticesNestsExactly) {
   const Object dense = dense_star(2000, 3);

@@ -1,5 +1,8 @@
 #pragma once
 // Small objects with hand-derived cages, shared by the suites.
+#include <cmath>
+#include <numbers>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -20,6 +23,20 @@ inline Object polygon_object(std::vector<std::vector<Vec2>> polygons) {
 /// One squeezing cage, critical value sqrt(2); no stretching cage.
 inline Object c_shape() {
   return polygon_object({{{0, 0}, {4, 0}, {4, 1}, {1, 1}, {1, 3}, {4, 3}, {4, 4}, {0, 4}}});
+}
+
+/// A dense star-shaped polygon: n vertices at radius 1 + 0.3 sin(5 t) plus
+/// uniform noise of +-0.01 (a stand-in for a scanned outline).
+inline Object dense_star(int n, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> noise(-0.01, 0.01);
+  std::vector<Vec2> ring;
+  for (int k = 0; k < n; ++k) {
+    const double t = 2 * std::numbers::pi * k / n;
+    const double r = 1.0 + 0.3 * std::sin(5 * t) + noise(rng);
+    ring.emplace_back(r * std::cos(t), r * std::sin(t));
+  }
+  return polygon_object({ring});
 }
 
 /// A canonical object from scenes/objects.
