@@ -10,15 +10,20 @@ export BUILD_DIR
 mapfile -t TARGETS < <("$ROOT/scripts/fuzz.sh" --list)
 
 # Build once, then run each target without rebuilding.
+build_start=$(date +%s)
 "$ROOT/scripts/fuzz.sh" --build || { echo "fuzz build failed" >&2; exit 1; }
+echo "fuzz_all: fuzz build took $(( $(date +%s) - build_start )) s"
 
 failed=()
 for t in "${TARGETS[@]}"; do
   echo "=== fuzz_$t (${SECONDS_EACH}s)"
   FUZZ_NO_BUILD=1 "$ROOT/scripts/fuzz.sh" "$t" "$SECONDS_EACH" || failed+=("$t")
 done
+# The last line is the plain "N passed, N failed" count (one per target).
 if [[ ${#failed[@]} -gt 0 ]]; then
-  echo "fuzz_all: FAILED: ${failed[*]}" >&2
+  echo "fuzz_all: FAILED: ${failed[*]} (artifacts in $BUILD_DIR/artifacts/)" >&2
+  echo "fuzz: $(( ${#TARGETS[@]} - ${#failed[@]} )) passed, ${#failed[@]} failed"
   exit 1
 fi
 echo "fuzz_all: all ${#TARGETS[@]} targets ran ${SECONDS_EACH}s each without a crash, leak or timeout"
+echo "fuzz: ${#TARGETS[@]} passed, 0 failed"

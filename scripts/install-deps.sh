@@ -11,6 +11,7 @@ packages=(
   libbullet-dev libmujoco-dev libqhull-dev libosmesa6-dev libpng-dev libcairo2-dev
   libgtest-dev libbenchmark-dev nlohmann-json3-dev libcli11-dev libtbb-dev
   libtet1.5-dev
+  clang-14 libclang-rt-14-dev
 )
 
 missing=()

@@ -297,13 +297,15 @@ TEST(Loaders3D, Repairs) {
   EXPECT_EQ(o.notes.size(), 4u);
 }
 
-TEST(Loaders3D, DegenerateFacesRemovedWhenTheMeshStaysClosed) {
+TEST(Loaders3D, PolygonsWithCollinearVerticesAreTriangulatedWithoutZeroAreaTriangles) {
+  // Two pentagons share vertex 8, the midpoint of edge 1-2: a fan from the first
+  // vertex would make a zero-area triangle and, once it is removed, an open mesh.
   const Object o = caging::load_object(good("degenerate_closed.off"));
-  EXPECT_EQ(o.mesh.vertices.size(), 8u);  // the midpoint is only used by the degenerate faces
-  EXPECT_EQ(o.mesh.triangles.size(), 12u);
+  EXPECT_EQ(o.mesh.vertices.size(), 9u);
+  EXPECT_EQ(o.mesh.triangles.size(), 14u);  // 3 + 3 for the pentagons, 2 for each quad
   EXPECT_NEAR(signed_volume(o.mesh), 1.0, 1e-12);
   EXPECT_TRUE(closed_and_oriented(o.mesh));
-  EXPECT_TRUE(has_note(o, "removed 2 degenerate (zero-area) faces"));
+  EXPECT_TRUE(o.notes.empty());
 }
 
 TEST(Loaders3D, TwoComponents) {
@@ -445,8 +447,8 @@ TEST(Loaders3DBad, OpenMesh) {
 }
 
 TEST(Loaders3DBad, DegenerateFaceWhoseRemovalOpensTheMesh) {
-  expect_bad("degenerate_open.off", {"open mesh (after removing 1 degenerate face, the first face 0 (line 12))",
-                                     "edge between vertices 1 and 2"});
+  expect_bad("degenerate_open.off", {"open mesh (after removing 1 degenerate face, the first face 6 (line 20))",
+                                     "edge between vertices 1 and 2", "face 5 (line 19)"});
   expect_bad("all_degenerate.off", {"all 2 faces are degenerate"});
 }
 

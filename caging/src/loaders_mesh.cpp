@@ -1,6 +1,8 @@
 // Mesh parsers: OFF, OBJ, STL (ASCII and binary). They only read and check
 // syntax, counts, indices and values (with line numbers or byte offsets);
 // the geometry and topology checks are in validate_mesh (mesh_validation.cpp).
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+
 #include <algorithm>
 #include <array>
 #include <cctype>
@@ -49,13 +51,13 @@ std::string show(std::string_view token) {
 /// Splits text into lines (1-based numbers) and lines into whitespace tokens.
 class Lines {
  public:
-  Lines(const std::string& text, bool hash_comments) : text_(text), comments_(hash_comments) {}
+  Lines(std::string_view text, bool hash_comments) : text_(text), comments_(hash_comments) {}
 
   /// The next line with at least one token; false at the end of the text.
   bool next(std::vector<std::string_view>& tokens) {
     while (pos_ < text_.size()) {
       const std::size_t end = std::min(text_.find('\n', pos_), text_.size());
-      std::string_view line(text_.data() + pos_, end - pos_);
+      std::string_view line = text_.substr(pos_, end - pos_);
       pos_ = end + 1;
       ++line_;
       if (comments_) {
@@ -78,7 +80,7 @@ class Lines {
   [[nodiscard]] std::string where() const { return " (line " + std::to_string(line_) + ")"; }
 
  private:
-  const std::string& text_;
+  std::string_view text_;
   bool comments_;
   std::size_t pos_ = 0;
   long long line_ = 0;
@@ -118,16 +120,105 @@ void check_coordinate(const std::string& source, double v, const std::string& ve
                                   kAxis[axis] + "| <= 1e12" + where);
 }
 
-/// Appends the fan triangulation of a face; enforces the triangle limit.
-void add_fan(const std::string& source, const std::vector<int>& face, long long face_number, Object& object,
-             MeshSourceInfo& info, const std::string& where) {
-  const std::size_t new_triangles = face.size() - 2;
-  if (object.mesh.triangles.size() + new_triangles > kMaxInputFaces)
+/// Checks the triangle limit before a face of k vertices is added.
+void check_triangle_limit(const std::string& source, std::size_t triangles, std::size_t k, const std::string& where) {
+  if (triangles + (k - 2) > kMaxInputFaces)
     throw_input_error(source, "more than " + std::to_string(kMaxInputFaces) + " triangles, above the limit" + where);
-  for (std::size_t k = 1; k + 1 < face.size(); ++k) {
-    object.mesh.triangles.push_back({face[0], face[k], face[k + 1]});
-    info.triangle_face.push_back(face_number);
+}
+
+/// Polygons with more vertices than this are fan-triangulated without the ear
+/// search (its cost grows with the cube of the size in the worst case).
+constexpr std::size_t kMaxEarClippedPolygon = 64;
+
+/// Triangulates one polygon face (vertex indices into `vertices`). A convex face
+/// is fanned; a non-convex one, or one with collinear vertices (where a fan makes
+/// zero-area triangles and leaves the mesh open), is ear-clipped in the
+/// coordinate plane most parallel to it, with exact orientation tests. A face that
+/// is degenerate or not simple in that plane is fanned as written, and
+/// validate_mesh reports what is wrong with it.
+void triangulate_polygon(const std::vector<int>& face, const std::vector<Vec3>& vertices,
+                         std::vector<std::array<int, 3>>& out) {
+  const std::size_t k = face.size();
+  auto fan = [&] {
+    for (std::size_t j = 1; j + 1 < k; ++j) out.push_back({face[0], face[j], face[j + 1]});
+  };
+  if (k == 3 || k > kMaxEarClippedPolygon) return fan();
+  for (const int v : face)
+    if (v < 0 || static_cast<std::size_t>(v) >= vertices.size()) return fan();  // validate_mesh names the index
+
+  // Newell's normal: its largest component picks the projection plane and the sign the orientation.
+  Vec3 normal = Vec3::Zero();
+  for (std::size_t j = 0; j < k; ++j) {
+    const Vec3& p = vertices[static_cast<std::size_t>(face[j])];
+    const Vec3& q = vertices[static_cast<std::size_t>(face[(j + 1) % k])];
+    normal += Vec3((p.y() - q.y()) * (p.z() + q.z()), (p.z() - q.z()) * (p.x() + q.x()),
+                   (p.x() - q.x()) * (p.y() + q.y()));
   }
+  int axis = 0;
+  normal.cwiseAbs().maxCoeff(&axis);
+  if (!(std::abs(normal[axis]) > 0)) return fan();
+  const int u = (axis + 1) % 3;
+  const int w = (axis + 2) % 3;
+  const bool counterclockwise = normal[axis] > 0;
+  using Point2 = CGAL::Exact_predicates_inexact_constructions_kernel::Point_2;
+  std::vector<Point2> p;
+  p.reserve(k);
+  for (const int v : face) {
+    const Vec3& x = vertices[static_cast<std::size_t>(v)];
+    p.emplace_back(x[u], x[w]);
+  }
+  // +1: a left turn in the polygon's own orientation, 0: collinear, -1: a right turn.
+  auto turn = [&](std::size_t a, std::size_t b, std::size_t c) {
+    const int o = static_cast<int>(CGAL::orientation(p[a], p[b], p[c]));
+    return counterclockwise ? o : -o;
+  };
+  std::vector<std::size_t> ring(k);
+  for (std::size_t j = 0; j < k; ++j) ring[j] = j;
+  bool convex = true;
+  for (std::size_t j = 0; j < k && convex; ++j) convex = turn((j + k - 1) % k, j, (j + 1) % k) > 0;
+  if (convex) return fan();
+
+  std::vector<std::array<int, 3>> ears;
+  while (ring.size() > 3) {
+    const std::size_t n = ring.size();
+    bool clipped = false;
+    for (std::size_t j = 0; j < n && !clipped; ++j) {
+      const std::size_t a = ring[(j + n - 1) % n], b = ring[j], c = ring[(j + 1) % n];
+      if (turn(a, b, c) <= 0) continue;
+      // An ear: no other vertex inside or on the triangle (that also keeps a
+      // collinear vertex from ending up in a zero-area triangle).
+      bool empty = true;
+      for (std::size_t m = 0; m < n && empty; ++m) {
+        const std::size_t x = ring[m];
+        if (x == a || x == b || x == c) continue;
+        if (turn(a, b, x) >= 0 && turn(b, c, x) >= 0 && turn(c, a, x) >= 0) empty = false;
+      }
+      if (!empty) continue;
+      ears.push_back({face[a], face[b], face[c]});
+      ring.erase(ring.begin() + static_cast<std::ptrdiff_t>(j));
+      clipped = true;
+    }
+    if (!clipped) return fan();  // not simple in this projection
+  }
+  if (turn(ring[0], ring[1], ring[2]) <= 0) return fan();
+  ears.push_back({face[ring[0]], face[ring[1]], face[ring[2]]});
+  out.insert(out.end(), ears.begin(), ears.end());
+}
+
+/// Appends the triangulation of a face; enforces the triangle limit.
+void add_face(const std::string& source, const std::vector<int>& face, long long face_number, Object& object,
+              MeshSourceInfo& info, const std::string& where) {
+  check_triangle_limit(source, object.mesh.triangles.size(), face.size(), where);
+  const std::size_t before = object.mesh.triangles.size();
+  triangulate_polygon(face, object.mesh.vertices, object.mesh.triangles);
+  info.triangle_face.resize(info.triangle_face.size() + (object.mesh.triangles.size() - before), face_number);
+}
+
+/// Skips a UTF-8 byte-order mark (Windows editors write one) at the start of a text file.
+std::string_view without_bom(const std::string& text) {
+  std::string_view view(text);
+  if (view.size() >= 3 && view.substr(0, 3) == "\xEF\xBB\xBF") view.remove_prefix(3);
+  return view;
 }
 
 Object new_mesh_object(const std::string& source) {
@@ -157,7 +248,22 @@ Object parse_binary_stl(const std::string& bytes, const std::string& source) {
     throw_input_error(source, "binary STL is truncated: " + std::to_string(size) +
                                   " bytes, but the header alone needs 84 (byte offset " + std::to_string(size) + ")");
   const std::uint64_t count = read_u32(bytes, 80);
-  if (count == 0) throw_input_error(source, "no faces: the binary STL header declares 0 triangles (byte offset 80)");
+  // What the size says, when it is a whole number of 50-byte triangle records.
+  // What the size says, when it holds a whole, non-zero number of 50-byte records.
+  const std::uint64_t records = (size - 84) / 50;
+  const bool whole_records = (size - 84) % 50 == 0 && records > 0 && records != count;
+  const std::string size_says =
+      whole_records ? "; the size fits " + std::to_string(records) + " triangles, so the header's count is wrong" : "";
+  const std::string cut_says = whole_records ? "; the data holds exactly " + std::to_string(records) +
+                                                   " whole triangles (a wrong count in the header, or a file cut "
+                                                   "between two triangles)"
+                                             : "";
+  if (count == 0)
+    throw_input_error(source, "no faces: the binary STL header declares 0 triangles" +
+                                  (size > 84 ? ", but the file has " + std::to_string(size - 84) +
+                                                   " bytes after the header" + size_says
+                                             : std::string()) +
+                                  " (byte offset 80)");
   const std::uint64_t expected = 84 + 50 * count;
   if (expected != size) {
     if (size < expected) {
@@ -165,13 +271,14 @@ Object parse_binary_stl(const std::string& bytes, const std::string& source) {
       throw_input_error(source, "binary STL is truncated: the header declares " + std::to_string(count) +
                                     " triangles, which need 84 + 50 * " + std::to_string(count) + " = " +
                                     std::to_string(expected) + " bytes, but the file has " + std::to_string(size) +
-                                    " bytes and ends inside triangle " + std::to_string(inside) + " (byte offset " +
-                                    std::to_string(size) + ")");
+                                    " bytes and ends " + ((size - 84) % 50 == 0 ? "before" : "inside") +
+                                    " triangle " + std::to_string(inside) + cut_says +
+                                    " (byte offset " + std::to_string(size) + ")");
     }
     throw_input_error(source, "binary STL has trailing bytes: the header declares " + std::to_string(count) +
                                   " triangles, which need 84 + 50 * " + std::to_string(count) + " = " +
                                   std::to_string(expected) + " bytes, but the file has " + std::to_string(size) +
-                                  " (byte offset " + std::to_string(expected) + ")");
+                                  size_says + " (byte offset " + std::to_string(expected) + ")");
   }
   if (count > kMaxInputFaces)
     throw_input_error(source, "binary STL declares " + std::to_string(count) + " triangles, above the limit of " +
@@ -210,7 +317,7 @@ Object parse_ascii_stl(const std::string& text, const std::string& source) {
   MeshSourceInfo info;
   info.face_word = "facet";
   info.vertices_by_position = true;
-  Lines lines(text, false);
+  Lines lines(without_bom(text), false);
   std::vector<std::string_view> tokens;
   long long facet = 0;
   bool in_solid = false;
@@ -277,10 +384,12 @@ Object parse_ascii_stl(const std::string& text, const std::string& source) {
     if (!iequals(tokens[0], "endfacet"))
       throw_input_error(source, name + ": expected 'endfacet', got " + show(tokens[0]) + lines.where());
     info.face_position.push_back(facet_line);
-    add_fan(source, face, facet, object, info, lines.where());
+    add_face(source, face, facet, object, info, lines.where());
     ++facet;
   }
-  if (in_solid) throw_input_error(source, "file ends before 'endsolid'" + lines.where());
+  if (in_solid)
+    throw_input_error(source, "file ends before 'endsolid', after " + std::to_string(facet) +
+                                  (facet == 1 ? " facet" : " facets") + lines.where());
   if (facet == 0) throw_input_error(source, "no faces (no 'facet' in the ASCII STL)");
   validate_mesh(object, info);
   return object;
@@ -289,7 +398,7 @@ Object parse_ascii_stl(const std::string& text, const std::string& source) {
 }  // namespace
 
 Object parse_off(const std::string& text, const std::string& source) {
-  Lines lines(text, true);
+  Lines lines(without_bom(text), true);
   std::vector<std::string_view> tokens;
   if (!lines.next(tokens)) throw_input_error(source, "file is empty");
 
@@ -300,6 +409,8 @@ Object parse_off(const std::string& text, const std::string& source) {
   if (!iequals(keyword, "OFF") && !extras)
     throw_input_error(source,
                       "not an OFF file: expected 'OFF' on the first line, got " + show(keyword) + lines.where());
+  if (tokens.size() >= 2 && iequals(tokens[1], "BINARY"))
+    throw_input_error(source, "binary OFF is not supported (only ASCII OFF)" + lines.where());
   std::vector<std::string_view> counts(tokens.begin() + 1, tokens.end());
   if (counts.empty()) {
     if (!lines.next(tokens))
@@ -382,7 +493,7 @@ Object parse_off(const std::string& text, const std::string& source) {
       face.push_back(static_cast<int>(index));
     }
     info.face_position.push_back(lines.line());
-    add_fan(source, face, f, object, info, lines.where());
+    add_face(source, face, f, object, info, lines.where());
   }
   if (lines.next(tokens))
     throw_input_error(source, "unexpected content after the last face: " + show(tokens[0]) + lines.where());
@@ -391,7 +502,7 @@ Object parse_off(const std::string& text, const std::string& source) {
 }
 
 Object parse_obj(const std::string& text, const std::string& source) {
-  Lines lines(text, true);
+  Lines lines(without_bom(text), true);
   std::vector<std::string_view> tokens;
   Object object = new_mesh_object(source);
   MeshSourceInfo info;
@@ -404,6 +515,9 @@ Object parse_obj(const std::string& text, const std::string& source) {
   PendingCheck forward{-1, 0, 0};  // the first forward reference, checked at the end
   long long face_number = 0;
   std::vector<int> face;
+  std::vector<int> polygon_indices;        // every face's vertex indices, 0-based
+  std::vector<std::size_t> polygon_start;  // where each face starts in polygon_indices
+  std::size_t triangle_count = 0;
 
   while (lines.next(tokens)) {
     const std::string_view keyword = tokens[0];
@@ -484,8 +598,12 @@ Object parse_obj(const std::string& text, const std::string& source) {
         }
         face.push_back(static_cast<int>(zero_based));
       }
+      // Triangulated at the end: a face may refer to vertices defined after it.
       info.face_position.push_back(lines.line());
-      add_fan(source, face, face_number, object, info, lines.where());
+      check_triangle_limit(source, triangle_count, face.size(), lines.where());
+      triangle_count += face.size() - 2;
+      polygon_start.push_back(polygon_indices.size());
+      polygon_indices.insert(polygon_indices.end(), face.begin(), face.end());
       ++face_number;
     }
     // vt, vn, vp, o, g, s, l, p, usemtl, mtllib and other statements do not describe the solid: ignored.
@@ -493,37 +611,54 @@ Object parse_obj(const std::string& text, const std::string& source) {
   // Forward references are legal in OBJ as long as the vertex exists somewhere.
   const long long total = static_cast<long long>(object.mesh.vertices.size());
   if (forward.face >= 0) {
-    for (std::size_t t = 0; t < object.mesh.triangles.size(); ++t) {
-      for (const int v : object.mesh.triangles[t]) {
-        if (v >= total) {
-          const long long f = info.triangle_face[t];
-          // Report the first offending face of the file, with its own index.
+    for (std::size_t f = 0; f < polygon_start.size(); ++f) {
+      const std::size_t end = f + 1 < polygon_start.size() ? polygon_start[f + 1] : polygon_indices.size();
+      for (std::size_t q = polygon_start[f]; q < end; ++q) {
+        const int v = polygon_indices[q];
+        if (v >= total)  // the first offending face of the file, with its own index
           throw_input_error(source, "face " + std::to_string(f) + " has vertex index " + std::to_string(v + 1) +
                                         " out of range (the file has " + std::to_string(total) +
                                         " vertices, valid indices 1.." + std::to_string(total) + " or -1..-" +
-                                        std::to_string(total) + ") (line " +
-                                        std::to_string(info.face_position[static_cast<std::size_t>(f)]) + ")");
-        }
+                                        std::to_string(total) + ") (line " + std::to_string(info.face_position[f]) +
+                                        ")");
       }
     }
   }
   if (total == 0) throw_input_error(source, "no vertices (no 'v' lines)");
   if (face_number == 0) throw_input_error(source, "no faces (no 'f' lines)");
+  object.mesh.triangles.reserve(triangle_count);
+  info.triangle_face.reserve(triangle_count);
+  for (std::size_t f = 0; f < polygon_start.size(); ++f) {
+    const std::size_t end = f + 1 < polygon_start.size() ? polygon_start[f + 1] : polygon_indices.size();
+    face.assign(polygon_indices.begin() + static_cast<std::ptrdiff_t>(polygon_start[f]),
+                polygon_indices.begin() + static_cast<std::ptrdiff_t>(end));
+    const std::size_t before = object.mesh.triangles.size();
+    triangulate_polygon(face, object.mesh.vertices, object.mesh.triangles);
+    info.triangle_face.resize(info.triangle_face.size() + (object.mesh.triangles.size() - before),
+                              static_cast<long long>(f));
+  }
   validate_mesh(object, info);
   return object;
 }
 
 Object parse_stl(const std::string& bytes, const std::string& source) {
   if (bytes.empty()) throw_input_error(source, "file is empty");
-  // Binary when the size matches the header's triangle count; ASCII when it starts
-  // with "solid" and has no NUL byte (binary headers may also start with "solid").
+  // Binary when the size matches the header's triangle count. ASCII when it starts
+  // with "solid" and looks like text: binary headers may also start with "solid",
+  // but their float data has control bytes (NUL and others) that text never has.
   if (bytes.size() >= 84 && 84 + 50 * static_cast<std::uint64_t>(read_u32(bytes, 80)) == bytes.size())
     return parse_binary_stl(bytes, source);
+  const std::string_view text = without_bom(bytes);
   std::size_t i = 0;
-  while (i < bytes.size() && std::isspace(static_cast<unsigned char>(bytes[i]))) ++i;
-  const bool solid = bytes.size() - i >= 5 && iequals(std::string_view(bytes).substr(i, 5), "solid") &&
-                     (bytes.size() - i == 5 || std::isspace(static_cast<unsigned char>(bytes[i + 5])));
-  if (solid && bytes.find('\0') == std::string::npos) return parse_ascii_stl(bytes, source);
+  while (i < text.size() && std::isspace(static_cast<unsigned char>(text[i]))) ++i;
+  if (i == text.size()) throw_input_error(source, "file is empty (only whitespace)");
+  const bool solid = text.size() - i >= 5 && iequals(text.substr(i, 5), "solid") &&
+                     (text.size() - i == 5 || std::isspace(static_cast<unsigned char>(text[i + 5])));
+  const bool looks_like_text = std::none_of(text.begin(), text.end(), [](char c) {
+    const auto u = static_cast<unsigned char>(c);
+    return (u < 0x20 && !std::isspace(u)) || u == 0x7f;
+  });
+  if (solid && looks_like_text) return parse_ascii_stl(bytes, source);
   return parse_binary_stl(bytes, source);
 }
 

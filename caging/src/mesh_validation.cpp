@@ -245,7 +245,33 @@ void validate_mesh(Object& object, const MeshSourceInfo& info) {
                          : " (after removing " + plural(degenerate.size(), "degenerate face", "degenerate faces") +
                                ", the first " + name.face(degenerate.front()) + ")";
 
-  // --- edges: closed, edge-manifold, consistently oriented
+  // --- duplicate faces (the same three vertices, either orientation): a face listed
+  // twice, or two coincident walls; named before they show up as non-manifold edges
+  {
+    std::vector<std::pair<std::array<int, 3>, std::size_t>> keys;
+    keys.reserve(tri.size());
+    for (std::size_t t = 0; t < tri.size(); ++t) {
+      std::array<int, 3> key = tri[t];
+      std::sort(key.begin(), key.end());
+      keys.emplace_back(key, t);
+    }
+    std::sort(keys.begin(), keys.end());
+    for (std::size_t i = 0; i + 1 < keys.size(); ++i) {
+      if (keys[i].first != keys[i + 1].first) continue;
+      const std::size_t t = keys[i].second, u = keys[i + 1].second;
+      const auto& a = tri[t];
+      const auto& b = tri[u];
+      // Same orientation: b is a rotation of a.
+      const bool same = (a == b) || (a[0] == b[1] && a[1] == b[2] && a[2] == b[0]) ||
+                        (a[0] == b[2] && a[1] == b[0] && a[2] == b[1]);
+      throw_input_error(source, "duplicate faces: " + name.face(origin[t]) + " and " + name.face(origin[u]) +
+                                    " have the same 3 vertices " + name.vertex(a[0]) + ", " + name.vertex(a[1]) +
+                                    " and " + name.vertex(a[2]) +
+                                    (same ? "" : " (in opposite orientations: two coincident walls)") + after_removal);
+    }
+  }
+
+  // --- edges: edge-manifold, closed, consistently oriented
   std::vector<EdgeUse> uses;
   uses.reserve(3 * tri.size());
   for (std::size_t t = 0; t < tri.size(); ++t) {
@@ -267,24 +293,32 @@ void validate_mesh(Object& object, const MeshSourceInfo& info) {
     i = j;
   }
   auto tface = [&](int t) { return name.face(origin[static_cast<std::size_t>(t)]); };
+  if (nonmanifold_at != uses.size()) {
+    const EdgeUse& e = uses[nonmanifold_at];
+    std::size_t j = nonmanifold_at;
+    std::string list;
+    std::vector<long long> numbers;
+    while (j < uses.size() && uses[j].a == e.a && uses[j].b == e.b) {
+      numbers.push_back(name.face_number(origin[static_cast<std::size_t>(uses[j].triangle)]));
+      list += (j > nonmanifold_at ? ", " : "") + std::to_string(numbers.back());
+      ++j;
+    }
+    // Two triangles of one polygon face on the same edge: the polygon crosses itself.
+    std::string crossing;
+    std::sort(numbers.begin(), numbers.end());
+    const auto twice = std::adjacent_find(numbers.begin(), numbers.end());
+    if (twice != numbers.end())
+      crossing = " (" + info.face_word + " " + std::to_string(*twice) +
+                 " is listed twice: it is a polygon whose edges cross, so its triangles overlap)";
+    throw_input_error(source, "non-manifold mesh: the edge between vertices " + name.vertex(e.a) + " and " +
+                                  name.vertex(e.b) + " is shared by " + std::to_string(j - nonmanifold_at) + " " +
+                                  info.face_word + "s (" + list + "); an edge may have at most 2" + crossing);
+  }
   if (open_at != uses.size()) {
     const EdgeUse& e = uses[open_at];
     throw_input_error(source, "open mesh" + after_removal + ": the edge between vertices " + name.vertex(e.a) +
                                   " and " + name.vertex(e.b) + " belongs to only one face, " + tface(e.triangle) +
                                   " (a boundary edge; the surface must be closed)");
-  }
-  if (nonmanifold_at != uses.size()) {
-    const EdgeUse& e = uses[nonmanifold_at];
-    std::size_t j = nonmanifold_at;
-    std::string list;
-    while (j < uses.size() && uses[j].a == e.a && uses[j].b == e.b) {
-      list += (j > nonmanifold_at ? ", " : "") +
-              std::to_string(name.face_number(origin[static_cast<std::size_t>(uses[j].triangle)]));
-      ++j;
-    }
-    throw_input_error(source, "non-manifold mesh: the edge between vertices " + name.vertex(e.a) + " and " +
-                                  name.vertex(e.b) + " is shared by " + std::to_string(j - nonmanifold_at) + " " +
-                                  info.face_word + "s (" + list + "); an edge may have at most 2");
   }
   if (flipped_at != uses.size()) {
     const EdgeUse& e = uses[flipped_at];
@@ -428,6 +462,10 @@ void validate_mesh(Object& object, const MeshSourceInfo& info) {
       auto ta = static_cast<std::size_t>(static_cast<SurfaceMesh::size_type>(pairs.front().first));
       auto tb = static_cast<std::size_t>(static_cast<SurfaceMesh::size_type>(pairs.front().second));
       if (name.face_number(origin[ta]) > name.face_number(origin[tb])) std::swap(ta, tb);
+      if (name.face_number(origin[ta]) == name.face_number(origin[tb]))
+        throw_input_error(source, "self-intersecting mesh: " + tface(static_cast<int>(ta)) +
+                                      " overlaps itself (a polygon face that is not simple, or too far from planar "
+                                      "for its triangles not to cross)");
       throw_input_error(source, "self-intersecting mesh: " + name.faces(origin[ta], origin[tb]) + " intersect (" +
                                     tface(static_cast<int>(ta)) + ", " + tface(static_cast<int>(tb)) + ")");
     }
