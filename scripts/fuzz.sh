@@ -7,7 +7,7 @@
 #
 # TARGET: polygon_json, scene_json, off, obj, stl, placements_json (or fuzz_<name>).
 # The corpus grows in build-fuzz/corpus/TARGET; it is seeded from scenes/objects,
-# tests/data/{good,bad}, tests/data/fuzz_regressions and fuzz/seeds/TARGET.
+# tests/data/{good,bad,meshes}, tests/data/fuzz_regressions and fuzz/seeds/TARGET.
 # Crashes, leaks and timeouts are written to build-fuzz/artifacts/TARGET/; the
 # script then exits non-zero. Add the file under tests/data/fuzz_regressions/
 # (test_fuzz_regressions loads every file there) once the bug is fixed.
@@ -67,7 +67,7 @@ case "$TARGET" in
   placements_json) pattern='' ;;
 esac
 if [[ -n "$pattern" ]]; then
-  for dir in "$ROOT/scenes/objects" "$ROOT/tests/data/good" "$ROOT/tests/data/bad" \
+  for dir in "$ROOT/scenes/objects" "$ROOT/tests/data/good" "$ROOT/tests/data/bad" "$ROOT/tests/data/meshes" \
              "$ROOT/tests/data/fuzz_regressions"; do
     [[ -d "$dir" ]] || continue
     find "$dir" -maxdepth 1 -type f -name "$pattern" -size -64k -exec cp -t "$SEEDS" {} +

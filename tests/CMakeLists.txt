@@ -24,6 +24,7 @@ caging_add_test(test_decomposition_3d SOURCES test_decomposition_3d.cpp LIBS cag
 caging_add_test(test_decomposition_2d SOURCES test_decomposition_2d.cpp LIBS caging::core)
 caging_add_test(test_loaders SOURCES test_loaders.cpp LIBS caging::core)
 caging_add_test(test_loaders_meshes SOURCES test_loaders_meshes.cpp LIBS caging::core)
+caging_add_test(test_bad_input_table SOURCES test_bad_input_table.cpp LIBS caging::core)
 caging_add_test(test_squeeze_roadmap SOURCES test_squeeze_roadmap.cpp LIBS caging::core)
 if(TARGET caging_planners)
   caging_add_test(test_planners SOURCES test_planners.cpp LIBS caging::planners)

@@ -92,6 +92,8 @@ Scene load_scene_for(const CageCommandOptions& o) {
     scene.object = parse_polygon_json(kDefaultObjectText, scene.object_path);
   } else {
     scene = load_scene(o.object);
+    // Repairs (merged vertices, removed zero-area faces, flipped orientation) are said, never silent.
+    for (const auto& note : scene.object.notes) std::cerr << "note: " << scene.object_path << ": " << note << "\n";
   }
   if (o.fingers != 0) {
     if (o.fingers < 2 || o.fingers > 8)

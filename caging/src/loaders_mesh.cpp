@@ -151,8 +151,8 @@ void triangulate_polygon(const std::vector<int>& face, const std::vector<Vec3>& 
   for (std::size_t j = 0; j < k; ++j) {
     const Vec3& p = vertices[static_cast<std::size_t>(face[j])];
     const Vec3& q = vertices[static_cast<std::size_t>(face[(j + 1) % k])];
-    normal += Vec3((p.y() - q.y()) * (p.z() + q.z()), (p.z() - q.z()) * (p.x() + q.x()),
-                   (p.x() - q.x()) * (p.y() + q.y()));
+    normal +=
+        Vec3((p.y() - q.y()) * (p.z() + q.z()), (p.z() - q.z()) * (p.x() + q.x()), (p.x() - q.x()) * (p.y() + q.y()));
   }
   int axis = 0;
   normal.cwiseAbs().maxCoeff(&axis);
@@ -271,9 +271,8 @@ Object parse_binary_stl(const std::string& bytes, const std::string& source) {
       throw_input_error(source, "binary STL is truncated: the header declares " + std::to_string(count) +
                                     " triangles, which need 84 + 50 * " + std::to_string(count) + " = " +
                                     std::to_string(expected) + " bytes, but the file has " + std::to_string(size) +
-                                    " bytes and ends " + ((size - 84) % 50 == 0 ? "before" : "inside") +
-                                    " triangle " + std::to_string(inside) + cut_says +
-                                    " (byte offset " + std::to_string(size) + ")");
+                                    " bytes and ends " + ((size - 84) % 50 == 0 ? "before" : "inside") + " triangle " +
+                                    std::to_string(inside) + cut_says + " (byte offset " + std::to_string(size) + ")");
     }
     throw_input_error(source, "binary STL has trailing bytes: the header declares " + std::to_string(count) +
                                   " triangles, which need 84 + 50 * " + std::to_string(count) + " = " +

@@ -262,8 +262,8 @@ void validate_mesh(Object& object, const MeshSourceInfo& info) {
       const auto& a = tri[t];
       const auto& b = tri[u];
       // Same orientation: b is a rotation of a.
-      const bool same = (a == b) || (a[0] == b[1] && a[1] == b[2] && a[2] == b[0]) ||
-                        (a[0] == b[2] && a[1] == b[0] && a[2] == b[1]);
+      const bool same =
+          (a == b) || (a[0] == b[1] && a[1] == b[2] && a[2] == b[0]) || (a[0] == b[2] && a[1] == b[0] && a[2] == b[1]);
       throw_input_error(source, "duplicate faces: " + name.face(origin[t]) + " and " + name.face(origin[u]) +
                                     " have the same 3 vertices " + name.vertex(a[0]) + ", " + name.vertex(a[1]) +
                                     " and " + name.vertex(a[2]) +

@@ -1,5 +1,6 @@
 #include "caging/scene.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -22,6 +23,26 @@ bool is_scene_file(const std::string& path) {
   return j.is_object() && j.contains("object");
 }
 
+namespace {
+
+/// " (line L, column C)" of the first `"key":` in a JSON text, or "" when the key
+/// is written with escapes (nlohmann::json keeps no positions after parsing).
+std::string key_position(const std::string& text, const std::string& key) {
+  const std::string quoted = "\"" + key + "\"";
+  for (std::size_t at = text.find(quoted); at != std::string::npos; at = text.find(quoted, at + 1)) {
+    std::size_t k = at + quoted.size();
+    while (k < text.size() && (text[k] == ' ' || text[k] == '\t' || text[k] == '\r' || text[k] == '\n')) ++k;
+    if (k == text.size() || text[k] != ':') continue;
+    const std::size_t line_start = text.rfind('\n', at);
+    const auto line = 1 + std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(at), '\n');
+    const std::size_t column = line_start == std::string::npos ? at + 1 : at - line_start;
+    return " (line " + std::to_string(line) + ", column " + std::to_string(column) + ")";
+  }
+  return "";
+}
+
+}  // namespace
+
 Scene load_scene(const std::string& path) {
   Scene scene;
   if (!is_scene_file(path)) {
@@ -29,7 +50,8 @@ Scene load_scene(const std::string& path) {
     scene.object = load_object(path);
     return scene;
   }
-  const auto j = parse_input_json(read_input_file(path), path);
+  const std::string text = read_input_file(path);
+  const auto j = parse_input_json(text, path);
   struct Pending {
     std::string spec;
     std::string where;
@@ -39,89 +61,93 @@ Scene load_scene(const std::string& path) {
   for (auto it = j.begin(); it != j.end(); ++it) {
     const std::string& key = it.key();
     const auto& v = it.value();
-    if (key == "object") {
-      const auto base = std::filesystem::path(path).parent_path();
-      if (v.is_object()) {
-        for (auto b = v.begin(); b != v.end(); ++b)
-          if (b.key() != "inner" && b.key() != "outer")
-            throw_input_error(path, "key 'object': unknown key '" + b.key() + "' (expected \"inner\" and \"outer\")");
-        if (!v.contains("inner") || !v["inner"].is_string() || !v.contains("outer") || !v["outer"].is_string())
-          throw_input_error(path, "key 'object': shape bounds need file names \"inner\" and \"outer\"");
-        inner_path = (base / v["inner"].get<std::string>()).lexically_normal().string();
-        outer_path = (base / v["outer"].get<std::string>()).lexically_normal().string();
-        scene.object_path = inner_path;
-      } else if (v.is_string()) {
-        scene.object_path = (base / v.get<std::string>()).lexically_normal().string();
-      } else {
-        throw_input_error(path, "key 'object': expected a file name or {\"inner\": FILE, \"outer\": FILE}");
-      }
-    } else if (key == "fingers") {
-      // Compare as 64-bit values: get<int>() would wrap 4294967298 to 2.
-      if (!v.is_number_integer() || v.get<std::int64_t>() < 2 || v.get<std::int64_t>() > 8 ||
-          (v.is_number_unsigned() && v.get<std::uint64_t>() > 8))
-        throw_input_error(path, "key 'fingers': expected an integer from 2 to 8, got " + v.dump());
-      scene.fingers = static_cast<int>(v.get<std::int64_t>());
-    } else if (key == "mode") {
-      if (!v.is_string() || (v != "squeeze" && v != "stretch" && v != "both"))
-        throw_input_error(path, "key 'mode': expected \"squeeze\", \"stretch\" or \"both\"");
-      scene.mode = v.get<std::string>();
-    } else if (key == "dispersion") {
-      if (!v.is_object() || !v.contains("name") || !v["name"].is_string())
-        throw_input_error(path, "key 'dispersion': expected {\"name\": ...}");
-      for (auto d = v.begin(); d != v.end(); ++d) {
-        if (d.key() == "name") {
-          scene.dispersion = d.value().get<std::string>();
-        } else if (d.key() == "p") {
-          if (d.value().is_string() && d.value() == "inf") scene.dispersion_params.p = std::numeric_limits<double>::infinity();
-          else if (d.value().is_number()) scene.dispersion_params.p = d.value().get<double>();
-          else throw_input_error(path, "key 'dispersion.p': expected 1, 2 or \"inf\"");
-        } else if (d.key() == "edges") {
-          if (!d.value().is_array()) throw_input_error(path, "key 'dispersion.edges': expected [[i, j, weight], ...]");
-          for (std::size_t k = 0; k < d.value().size(); ++k) {
-            const auto& e = d.value()[k];
-            if (!e.is_array() || e.size() != 3 || !e[0].is_number_integer() || !e[1].is_number_integer() ||
-                !e[2].is_number())
-              throw_input_error(path, "key 'dispersion.edges' entry " + std::to_string(k) +
-                                          ": expected [i, j, weight] with fingers numbered from 1");
-            scene.dispersion_params.edges.push_back(
-                {static_cast<int>(e[0].get<std::int64_t>()) - 1, static_cast<int>(e[1].get<std::int64_t>()) - 1,
-                 e[2].get<double>()});
-          }
+    try {
+      if (key == "object") {
+        const auto base = std::filesystem::path(path).parent_path();
+        if (v.is_object()) {
+          for (auto b = v.begin(); b != v.end(); ++b)
+            if (b.key() != "inner" && b.key() != "outer")
+              throw_input_error(path, "key 'object': unknown key '" + b.key() + "' (expected \"inner\" and \"outer\")");
+          if (!v.contains("inner") || !v["inner"].is_string() || !v.contains("outer") || !v["outer"].is_string())
+            throw_input_error(path, "key 'object': shape bounds need file names \"inner\" and \"outer\"");
+          inner_path = (base / v["inner"].get<std::string>()).lexically_normal().string();
+          outer_path = (base / v["outer"].get<std::string>()).lexically_normal().string();
+          scene.object_path = inner_path;
+        } else if (v.is_string()) {
+          scene.object_path = (base / v.get<std::string>()).lexically_normal().string();
         } else {
-          throw_input_error(path, "key 'dispersion': unknown key '" + d.key() + "'");
+          throw_input_error(path, "key 'object': expected a file name or {\"inner\": FILE, \"outer\": FILE}");
         }
-      }
-    } else if (key == "constraints") {
-      if (!v.is_array()) throw_input_error(path, "key 'constraints': expected a list");
-      for (std::size_t k = 0; k < v.size(); ++k) {
-        const auto& c = v[k];
-        const std::string where = "constraint " + std::to_string(k);
-        if (!c.is_object()) throw_input_error(path, where + ": expected an object");
-        for (auto f = c.begin(); f != c.end(); ++f)
-          if (f.key() != "type" && f.key() != "fingers" && f.key() != "value" && f.key() != "active" &&
-              f.key() != "pieces")
-            throw_input_error(path, where + ": unknown key '" + f.key() + "'");
-        if (!c.contains("type") || !c["type"].is_string()) throw_input_error(path, where + ": missing \"type\"");
-        if (!c.contains("fingers") || !c["fingers"].is_array() || c["fingers"].size() != 2 ||
-            !c["fingers"][0].is_number_integer() || !c["fingers"][1].is_number_integer())
-          throw_input_error(path, where + ": \"fingers\" must be two finger numbers");
-        if (!c.contains("value") || !c["value"].is_number()) throw_input_error(path, where + ": missing \"value\"");
-        std::string spec = c["type"].get<std::string>() + " " + std::to_string(c["fingers"][0].get<std::int64_t>()) +
-                           " " + std::to_string(c["fingers"][1].get<std::int64_t>()) + " " + c["value"].dump();
-        if (c.contains("active")) {
-          if (c["active"] == "toggleable") spec += " toggleable";
-          else if (c["active"] != "always") throw_input_error(path, where + ": \"active\" must be \"always\" or \"toggleable\"");
+      } else if (key == "fingers") {
+        // Compare as 64-bit values: get<int>() would wrap 4294967298 to 2.
+        if (!v.is_number_integer() || v.get<std::int64_t>() < 2 || v.get<std::int64_t>() > 8 ||
+            (v.is_number_unsigned() && v.get<std::uint64_t>() > 8))
+          throw_input_error(path, "key 'fingers': expected an integer from 2 to 8, got " + v.dump());
+        scene.fingers = static_cast<int>(v.get<std::int64_t>());
+      } else if (key == "mode") {
+        if (!v.is_string() || (v != "squeeze" && v != "stretch" && v != "both"))
+          throw_input_error(path, "key 'mode': expected \"squeeze\", \"stretch\" or \"both\"");
+        scene.mode = v.get<std::string>();
+      } else if (key == "dispersion") {
+        if (!v.is_object() || !v.contains("name") || !v["name"].is_string())
+          throw_input_error(path, "key 'dispersion': expected {\"name\": ...}");
+        for (auto d = v.begin(); d != v.end(); ++d) {
+          if (d.key() == "name") {
+            scene.dispersion = d.value().get<std::string>();
+          } else if (d.key() == "p") {
+            if (d.value().is_string() && d.value() == "inf") scene.dispersion_params.p = std::numeric_limits<double>::infinity();
+            else if (d.value().is_number()) scene.dispersion_params.p = d.value().get<double>();
+            else throw_input_error(path, "key 'dispersion.p': expected 1, 2 or \"inf\"");
+          } else if (d.key() == "edges") {
+            if (!d.value().is_array()) throw_input_error(path, "key 'dispersion.edges': expected [[i, j, weight], ...]");
+            for (std::size_t k = 0; k < d.value().size(); ++k) {
+              const auto& e = d.value()[k];
+              if (!e.is_array() || e.size() != 3 || !e[0].is_number_integer() || !e[1].is_number_integer() ||
+                  !e[2].is_number())
+                throw_input_error(path, "key 'dispersion.edges' entry " + std::to_string(k) +
+                                            ": expected [i, j, weight] with fingers numbered from 1");
+              scene.dispersion_params.edges.push_back(
+                  {static_cast<int>(e[0].get<std::int64_t>()) - 1, static_cast<int>(e[1].get<std::int64_t>()) - 1,
+                   e[2].get<double>()});
+            }
+          } else {
+            throw_input_error(path, "key 'dispersion': unknown key '" + d.key() + "'");
+          }
         }
-        pending_constraints.push_back({spec, where});
+      } else if (key == "constraints") {
+        if (!v.is_array()) throw_input_error(path, "key 'constraints': expected a list");
+        for (std::size_t k = 0; k < v.size(); ++k) {
+          const auto& c = v[k];
+          const std::string where = "constraint " + std::to_string(k);
+          if (!c.is_object()) throw_input_error(path, where + ": expected an object");
+          for (auto f = c.begin(); f != c.end(); ++f)
+            if (f.key() != "type" && f.key() != "fingers" && f.key() != "value" && f.key() != "active" &&
+                f.key() != "pieces")
+              throw_input_error(path, where + ": unknown key '" + f.key() + "'");
+          if (!c.contains("type") || !c["type"].is_string()) throw_input_error(path, where + ": missing \"type\"");
+          if (!c.contains("fingers") || !c["fingers"].is_array() || c["fingers"].size() != 2 ||
+              !c["fingers"][0].is_number_integer() || !c["fingers"][1].is_number_integer())
+            throw_input_error(path, where + ": \"fingers\" must be two finger numbers");
+          if (!c.contains("value") || !c["value"].is_number()) throw_input_error(path, where + ": missing \"value\"");
+          std::string spec = c["type"].get<std::string>() + " " + std::to_string(c["fingers"][0].get<std::int64_t>()) +
+                             " " + std::to_string(c["fingers"][1].get<std::int64_t>()) + " " + c["value"].dump();
+          if (c.contains("active")) {
+            if (c["active"] == "toggleable") spec += " toggleable";
+            else if (c["active"] != "always") throw_input_error(path, where + ": \"active\" must be \"always\" or \"toggleable\"");
+          }
+          pending_constraints.push_back({spec, where});
+        }
+      } else if (key == "finger_radius") {
+        if (!v.is_number() || !std::isfinite(v.get<double>()) || v.get<double>() < 0.0)
+          throw_input_error(path, "key 'finger_radius': expected a number >= 0, got " + v.dump());
+        scene.finger_radius = v.get<double>();
+      } else if (key == "validation") {
+        if (!v.is_object()) throw_input_error(path, "key 'validation': expected an object");
+      } else {
+        throw_input_error(path, "unknown key '" + key + "'");
       }
-    } else if (key == "finger_radius") {
-      if (!v.is_number() || !std::isfinite(v.get<double>()) || v.get<double>() < 0.0)
-        throw_input_error(path, "key 'finger_radius': expected a number >= 0, got " + v.dump());
-      scene.finger_radius = v.get<double>();
-    } else if (key == "validation") {
-      if (!v.is_object()) throw_input_error(path, "key 'validation': expected an object");
-    } else {
-      throw_input_error(path, "unknown key '" + key + "'");
+    } catch (const InputError& e) {
+      throw InputError(e.what() + key_position(text, key));  // where the key is, for the user's editor
     }
   }
   for (const auto& c : pending_constraints) {
@@ -161,28 +187,28 @@ DistanceConstraint parse_constraint(const std::string& spec, int fingers) {
     std::size_t used = 0;
     long v = 0;
     try {
-      v = std::stol(w, &used);
+        v = std::stol(w, &used);
+      } catch (const std::exception&) {
+        used = 0;
+      }
+      if (used != w.size() || v < 1 || v > fingers)
+        throw InputError("constraint '" + spec + "': finger '" + w + "' is not a number from 1 to " +
+                         std::to_string(fingers));
+      return static_cast<int>(v) - 1;
+    };
+    DistanceConstraint c;
+    c.i = finger(words[1]);
+    c.j = finger(words[2]);
+    if (c.i == c.j) throw InputError("constraint '" + spec + "': the two fingers must differ");
+    std::size_t used = 0;
+    try {
+      c.distance = std::stod(words[3], &used);
     } catch (const std::exception&) {
       used = 0;
     }
-    if (used != w.size() || v < 1 || v > fingers)
-      throw InputError("constraint '" + spec + "': finger '" + w + "' is not a number from 1 to " +
-                       std::to_string(fingers));
-    return static_cast<int>(v) - 1;
-  };
-  DistanceConstraint c;
-  c.i = finger(words[1]);
-  c.j = finger(words[2]);
-  if (c.i == c.j) throw InputError("constraint '" + spec + "': the two fingers must differ");
-  std::size_t used = 0;
-  try {
-    c.distance = std::stod(words[3], &used);
-  } catch (const std::exception&) {
-    used = 0;
+    if (used != words[3].size() || !std::isfinite(c.distance) || !(c.distance > 0.0))
+      throw InputError("constraint '" + spec + "': the distance must be a positive number");
+    return c;
   }
-  if (used != words[3].size() || !std::isfinite(c.distance) || !(c.distance > 0.0))
-    throw InputError("constraint '" + spec + "': the distance must be a positive number");
-  return c;
-}
 
-}  // namespace caging
+  }  // namespace caging
