@@ -242,6 +242,17 @@ struct Interrupted {
   std::string err;
 };
 
+/// Whether process `pid` has a handler for SIGINT (the SigCgt mask of /proc/PID/status).
+bool catches_sigint(pid_t pid) {
+  std::ifstream status("/proc/" + std::to_string(pid) + "/status");
+  for (std::string line; std::getline(status, line);) {
+    if (line.rfind("SigCgt:", 0) != 0) continue;
+    const unsigned long long mask = std::stoull(line.substr(7), nullptr, 16);
+    return (mask >> (SIGINT - 1)) & 1ULL;
+  }
+  return false;
+}
+
 Interrupted interrupt_after(const std::vector<std::string>& args, std::chrono::milliseconds delay,
                             std::chrono::milliseconds limit) {
   const auto err_path = scratch() / "interrupt_err.txt";
@@ -259,6 +270,12 @@ Interrupted interrupt_after(const std::vector<std::string>& args, std::chrono::m
   const int spawned = posix_spawn(&pid, CAGING_BINARY, &actions, nullptr, argv.data(), environ);
   posix_spawn_file_actions_destroy(&actions);
   if (spawned != 0) return out;
+  // Under load the child can take longer than `delay` just to start; a SIGINT
+  // before its handler is installed would kill it (no exit code 130). So wait
+  // until /proc shows SIGINT caught, then give it `delay` of work.
+  const auto spawned_at = std::chrono::steady_clock::now();
+  while (!catches_sigint(pid) && std::chrono::steady_clock::now() - spawned_at < std::chrono::seconds(30))
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
   std::this_thread::sleep_for(delay);
   ::kill(pid, SIGINT);
   const auto sent = std::chrono::steady_clock::now();
