@@ -14,6 +14,7 @@ add_library(caging_core
   src/decomposition_2d.cpp
   src/decomposition_3d.cpp
   src/polytope_distance.cpp
+  src/convex_polygon_distance.cpp
   src/bottleneck_graph.cpp
   src/two_finger.cpp
   src/squeeze_roadmap.cpp

@@ -1,10 +1,12 @@
 // GJK against a certified independent method: Frank-Wolfe on the same
 // quadratic program gives an upper bound (its iterate) and a lower bound (its
 // duality gap) on the squared distance.
+#include <algorithm>
 #include <random>
 
 #include <gtest/gtest.h>
 
+#include "caging/convex_polygon_distance.h"
 #include "caging/polytope_distance.h"
 
 namespace caging {
@@ -117,6 +119,39 @@ TEST(PointSegmentDistance, Cases) {
   EXPECT_DOUBLE_EQ(point_segment_distance<2>({0, 1}, {-1, 0}, {1, 0}), 1.0);
   EXPECT_DOUBLE_EQ(point_segment_distance<2>({3, 0}, {-1, 0}, {1, 0}), 2.0);
   EXPECT_DOUBLE_EQ(point_segment_distance<3>({0, 0, 2}, {1, 1, 0}, {1, 1, 0}), std::sqrt(6.0));
+}
+
+// The vertex-edge routine used for the ring cells of shape bounds agrees
+// with GJK on disjoint random convex polygons (points given in any order,
+// interior and collinear points included), and with a segment and a point.
+TEST(ConvexPolygonDistance, AgreesWithGjkOnDisjointPolygons) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  int checked = 0;
+  for (int trial = 0; trial < 400; ++trial) {
+    const int na = 1 + trial % 6, nb = 1 + (trial / 6) % 6;
+    std::vector<Vec<2>> points;
+    for (int i = 0; i < na; ++i) points.emplace_back(u(rng), u(rng));
+    const Vec<2> shift(2.0 + 3.0 * std::abs(u(rng)), u(rng));  // disjoint when the offset exceeds both diameters
+    for (int i = 0; i < nb; ++i) points.push_back(Vec<2>(u(rng), u(rng)) + shift);
+    points.push_back(0.5 * (points[0] + points[na - 1]));  // a flat or interior point of A
+    std::vector<int> a, b;
+    for (int i = 0; i < na; ++i) a.push_back(i);
+    a.push_back(na + nb);
+    std::shuffle(a.begin(), a.end(), rng);
+    for (int i = 0; i < nb; ++i) b.push_back(na + i);
+    const double gjk = polytope_distance_indexed<2>(points, a, b);
+    if (!(gjk > 0.0)) continue;
+    const double fast = disjoint_convex_distance(convex_ring(points, a), convex_ring(points, b));
+    EXPECT_NEAR(fast, gjk, 1e-9 * (1.0 + gjk)) << "trial " << trial;
+    ++checked;
+  }
+  EXPECT_GT(checked, 300);
+  // Hand-derived: unit square [0,1]^2 against the segment (2,0.5)-(3,4): 1.
+  std::vector<Vec<2>> p{{0, 0}, {1, 0}, {1, 1}, {0, 1}, {2, 0.5}, {3, 4}};
+  EXPECT_DOUBLE_EQ(disjoint_convex_distance(convex_ring(p, {2, 0, 3, 1}), convex_ring(p, {4, 5})), 1.0);
+  EXPECT_EQ(convex_ring(p, {2, 0, 3, 1}).vertices.size(), 4u);
+  EXPECT_EQ(convex_ring(p, {4, 5, 4}).vertices.size(), 2u);
 }
 
 }  // namespace

@@ -5,7 +5,6 @@
 #include <algorithm>
 #include <functional>
 #include <numeric>
-#include <queue>
 #include <utility>
 
 namespace caging {
@@ -16,42 +15,88 @@ BottleneckSolution solve_bottleneck(const BottleneckGraph& graph, double toleran
   out.critical.assign(n, std::numeric_limits<double>::infinity());
   out.set_of_vertex.assign(n, -1);
 
-  // Compressed adjacency.
-  std::vector<int> offset(n + 1, 0);
+  // Compressed adjacency by edge index (4 bytes an entry: the roadmaps have
+  // tens of thousands of edges, and fresh memory costs page faults).
+  // The adjacency is scratch memory reused by the thread's next solve: above
+  // glibc's mmap threshold (a few 10^4 edges) a fresh buffer is returned to
+  // the kernel when freed, and touching it again costs a page fault per 4 KiB.
+  thread_local std::vector<int> offset, incident;
+  offset.assign(n + 1, 0);
   for (const auto& e : graph.edges) {
     ++offset[e.u + 1];
     ++offset[e.v + 1];
   }
   for (int i = 0; i < n; ++i) offset[i + 1] += offset[i];
-  std::vector<std::pair<int, double>> adjacent(offset[n]);
+  incident.resize(offset[n]);
   {
     std::vector<int> fill(offset.begin(), offset.end() - 1);
-    for (const auto& e : graph.edges) {
-      adjacent[fill[e.u]++] = {e.v, e.weight};
-      adjacent[fill[e.v]++] = {e.u, e.weight};
+    for (int k = 0; k < static_cast<int>(graph.edges.size()); ++k) {
+      incident[fill[graph.edges[k].u]++] = k;
+      incident[fill[graph.edges[k].v]++] = k;
     }
   }
 
-  using Entry = std::pair<double, int>;
-  std::priority_queue<Entry, std::vector<Entry>, std::greater<>> heap;
+  // Indexed binary heap on the critical values (decrease-key, at most n
+  // entries). The minimax values are maxima of inputs, so they do not depend
+  // on the order in which equal keys leave the heap.
+  std::vector<int> heap;
+  std::vector<int> position(n, -1);  // -1: never queued, -2: done
+  auto less = [&](int a, int b) {
+    return out.critical[a] < out.critical[b] || (out.critical[a] == out.critical[b] && a < b);
+  };
+  auto sift_up = [&](std::size_t i) {
+    const int v = heap[i];
+    while (i > 0) {
+      const std::size_t parent = (i - 1) / 2;
+      if (!less(v, heap[parent])) break;
+      heap[i] = heap[parent];
+      position[heap[i]] = static_cast<int>(i);
+      i = parent;
+    }
+    heap[i] = v;
+    position[v] = static_cast<int>(i);
+  };
+  auto sift_down = [&](std::size_t i) {
+    const int v = heap[i];
+    for (;;) {
+      std::size_t child = 2 * i + 1;
+      if (child >= heap.size()) break;
+      if (child + 1 < heap.size() && less(heap[child + 1], heap[child])) ++child;
+      if (!less(heap[child], v)) break;
+      heap[i] = heap[child];
+      position[heap[i]] = static_cast<int>(i);
+      i = child;
+    }
+    heap[i] = v;
+    position[v] = static_cast<int>(i);
+  };
   for (int i = 0; i < n; ++i) {
     if (graph.exit[i]) {
       out.critical[i] = graph.value[i];
-      heap.push({graph.value[i], i});
+      heap.push_back(i);
+      sift_up(heap.size() - 1);
     }
   }
-  std::vector<char> done(n, 0);
   while (!heap.empty()) {
-    const auto [c, u] = heap.top();
-    heap.pop();
-    if (done[u] || c != out.critical[u]) continue;
-    done[u] = 1;
+    const int u = heap.front();
+    position[u] = -2;
+    heap.front() = heap.back();
+    heap.pop_back();
+    if (!heap.empty()) sift_down(0);
+    const double c = out.critical[u];
     for (int k = offset[u]; k < offset[u + 1]; ++k) {
-      const auto [v, w] = adjacent[k];
-      const double candidate = std::max({c, w, graph.value[v]});
+      const auto& e = graph.edges[incident[k]];
+      const int v = e.u == u ? e.v : e.u;
+      if (position[v] == -2) continue;
+      const double candidate = std::max({c, e.weight, graph.value[v]});
       if (candidate < out.critical[v]) {
         out.critical[v] = candidate;
-        heap.push({candidate, v});
+        if (position[v] < 0) {
+          heap.push_back(v);
+          sift_up(heap.size() - 1);
+        } else {
+          sift_up(static_cast<std::size_t>(position[v]));
+        }
       }
     }
   }
@@ -74,6 +119,10 @@ BottleneckSolution solve_bottleneck(const BottleneckGraph& graph, double toleran
     if (label[root] < 0) label[root] = out.set_count++;
     out.set_of_vertex[i] = label[root];
   }
+  // Keep at most a few MiB of scratch per thread.
+  constexpr std::size_t kKeptScratch = std::size_t{1} << 20;
+  if (incident.capacity() > kKeptScratch) std::vector<int>().swap(incident);
+  if (offset.capacity() > kKeptScratch) std::vector<int>().swap(offset);
   return out;
 }
 

@@ -12,6 +12,7 @@
 #include "caging/bottleneck_graph.h"
 #include "caging/cages.h"
 #include "caging/cancellation.h"
+#include "caging/convex_polygon_distance.h"
 #include "caging/disjoint_sets.h"
 #include "caging/error.h"
 #include "caging/normalization.h"
@@ -166,13 +167,27 @@ void Engine<D>::build_squeeze() {
   const long pairs = static_cast<long>(n) * (n + 1) / 2;
   g.value.resize(pairs);
   g.exit.resize(pairs);
+  // Shape bounds: the thin ring between the bounds cuts F- into many small
+  // cells inside P+ (a convex cell cannot pass a reflex vertex of the ring),
+  // which only carry the propagation. Their distances, to cells sharing no
+  // vertex (hence disjoint), come from the cheaper vertex-edge routine; the
+  // cells off P+ keep GJK, so that P- = P+ reproduces the exact result bit for bit.
+  const std::vector<char>& in_outer = decomposition.coarse_in_outer;
+  std::vector<ConvexRing2> ring;
+  if constexpr (D == 2) {
+    if (bounded)
+      for (const auto& cell : cx.cells) ring.push_back(convex_ring(cx.points, cell.vertices));
+  }
+  auto ring_cell = [&](int c) { return !ring.empty() && in_outer[c]; };
   for (int a = 0; a < n; ++a) {
     throw_if_cancelled();  // once per row of pairs: well under a millisecond
     for (int b = a; b < n; ++b) {
       const long id = pair_index(a, b, n);
-      const double d = touch[static_cast<std::size_t>(a) * n + b]
-                           ? 0.0
-                           : polytope_distance_indexed<D>(cx.points, cx.cells[a].vertices, cx.cells[b].vertices);
+      double d = 0.0;
+      if (!touch[static_cast<std::size_t>(a) * n + b])
+        d = ring_cell(a) || ring_cell(b)
+                ? disjoint_convex_distance(ring[a], ring[b])
+                : polytope_distance_indexed<D>(cx.points, cx.cells[a].vertices, cx.cells[b].vertices);
       g.value[id] = d;
       g.exit[id] = d == 0.0;
     }
@@ -184,6 +199,7 @@ void Engine<D>::build_squeeze() {
         g.excluded[pair_index(a, b, n)] = decomposition.coarse_in_outer[a] || decomposition.coarse_in_outer[b];
   }
   long subproblems = pairs;
+  g.edges.reserve(cx.facets.size() * static_cast<std::size_t>(n));
   std::vector<char> facet_touch(n);
   for (const auto& facet : cx.facets) {
     throw_if_cancelled();
@@ -191,9 +207,16 @@ void Engine<D>::build_squeeze() {
     for (int p : facet.vertices)
       for (int c : at[p]) facet_touch[c] = 1;
     const int c0 = facet.cells[0], c1 = facet.cells[1];
+    ConvexRing2 facet_ring;
+    if constexpr (D == 2) {
+      if (!ring.empty()) facet_ring = convex_ring(cx.points, facet.vertices);
+    }
     for (int b = 0; b < n; ++b) {
-      const double w =
-          facet_touch[b] ? 0.0 : polytope_distance_indexed<D>(cx.points, facet.vertices, cx.cells[b].vertices);
+      double w = 0.0;
+      if (!facet_touch[b])
+        w = ring_cell(c0) || ring_cell(c1) || ring_cell(b)
+                ? disjoint_convex_distance(facet_ring, ring[b])
+                : polytope_distance_indexed<D>(cx.points, facet.vertices, cx.cells[b].vertices);
       g.edges.push_back({static_cast<int>(pair_index(c0, b, n)), static_cast<int>(pair_index(c1, b, n)), w});
       ++subproblems;
     }
@@ -229,6 +252,8 @@ void Engine<D>::build_stretch() {
       for (int q = p; q < n; ++q) g.excluded[pair_index(p, q, n)] = point_in_outer[p] || point_in_outer[q];
   }
   long subproblems = pairs;
+  g.edges.reserve(decomposition.fine_edges.size() * static_cast<std::size_t>(n));
+  if (bounded) g.edge_joins.reserve(g.edges.capacity());
   for (std::size_t k = 0; k < decomposition.fine_edges.size(); ++k) {
     throw_if_cancelled();
     const auto [p1, p2] = decomposition.fine_edges[k];
