@@ -235,6 +235,93 @@ TEST(ShapeBoundsNFinger, ThreeFingerSetsAreSetsOfTheInnerBoundOutsideTheOuter) {
   }
 }
 
+TEST(ShapeBoundsNFinger, QueryAnswersBothQuestions) {
+  // Two fingers, greatest pairwise distance: the two-finger C-shape answers
+  // (QueryAnswersBothQuestions above), from the n-finger roadmap.
+  NFingerOptions o;
+  o.fingers = 2;
+  o.dispersion = "maxpair";
+  const NFingerCaging c(ShapeBounds{c_shape(), c_outer()}, o);
+  const auto a = c.query_both(placement(-0.02, 2, 1.2, 2));
+  EXPECT_FALSE(a.squeeze.caged);
+  EXPECT_FALSE(c.query(placement(-0.02, 2, 1.2, 2)).caged);
+  ASSERT_TRUE(a.inner.has_value());
+  EXPECT_EQ(a.inner->fingers_in_outer, std::vector<int>{1});
+  EXPECT_TRUE(a.inner->squeeze.caged);
+  ASSERT_TRUE(a.inner->squeeze.critical_value.has_value());
+  EXPECT_NEAR(*a.inner->squeeze.critical_value, std::numbers::sqrt2, 1e-9);
+  EXPECT_FALSE(a.inner->squeeze.solution_set.has_value());
+  EXPECT_FALSE(a.inner->stretch.caged);
+  const auto b = c.query_both(placement(-0.1, 2, 1.2, 2));
+  EXPECT_TRUE(b.squeeze.caged);
+  EXPECT_EQ(b.squeeze.solution_set, std::optional<int>(0));
+  EXPECT_TRUE(b.inner->squeeze.caged);
+  EXPECT_EQ(b.inner->squeeze.solution_set, std::optional<int>(0));
+  EXPECT_TRUE(b.inner->fingers_in_outer.empty());
+  const auto d = c.query_both(placement(-0.3, 2, 1.2, 2));
+  EXPECT_FALSE(d.squeeze.caged);
+  EXPECT_FALSE(d.inner->squeeze.caged);
+  // Both fingers inside P+ (in the ring on either side of the left wall).
+  const auto e = c.query_both(placement(-0.02, 2, 1.03, 2));
+  EXPECT_FALSE(e.squeeze.caged);
+  EXPECT_EQ(e.inner->fingers_in_outer, (std::vector<int>{1, 2}));
+  EXPECT_TRUE(e.inner->squeeze.caged);
+  // Without bounds there is no second answer.
+  EXPECT_FALSE(NFingerCaging(c_shape(), o).query_both(placement(-0.1, 2, 1.2, 2)).inner.has_value());
+}
+
+TEST(ShapeBoundsNFinger, InnerOnlyAnswersAreTheInnerBoundsAnswers) {
+  // The second question is the fundamental query on P-: on random placements
+  // around the C shape (many inside P+), 3 fingers adj2 and 2 fingers
+  // maxpair, it matches the exact roadmap of P- and, where every finger is
+  // off P+'s interior, every bounded "caged" is caged for P- too.
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-0.6, 4.6);
+  for (const auto& [fingers, dispersion] : {std::pair{3, "adj2"}, std::pair{2, "maxpair"}}) {
+    NFingerOptions o;
+    o.fingers = fingers;
+    o.dispersion = dispersion;
+    const NFingerCaging bounded(ShapeBounds{c_shape(), c_outer()}, o);
+    const NFingerCaging exact(c_shape(), o);
+    const auto& sets = exact.result().solution_sets;
+    ASSERT_FALSE(sets.empty());
+    std::normal_distribution<double> jitter(0.0, 0.06);
+    int compared = 0, caged_inner = 0, in_outer = 0, caged_all = 0;
+    for (int trial = 0; trial < 4000 && compared < 400; ++trial) {
+      // Odd trials: uniform; even: a representative of P-'s sets, jittered
+      // (its fingers touch P-, so many land in the ring inside P+).
+      Placement x;
+      const auto& rep = sets[(trial / 2) % sets.size()].representative;
+      for (int i = 0; i < fingers; ++i)
+        x.push_back(trial % 2 ? Eigen::Vector2d(u(rng), u(rng))
+                              : Eigen::Vector2d(rep[i](0) + jitter(rng), rep[i](1) + jitter(rng)));
+      TwoFingerCaging::QueryAnswer b;
+      try {
+        b = bounded.query_both(x);
+      } catch (const InputError&) {
+        continue;  // a finger inside P-
+      }
+      const auto q = exact.query(x);
+      ASSERT_TRUE(b.inner.has_value());
+      if (q.critical_value && std::abs(b.squeeze.dispersion - *q.critical_value) < 1e-6) continue;  // a tie
+      ++compared;
+      in_outer += !b.inner->fingers_in_outer.empty();
+      EXPECT_EQ(b.inner->squeeze.caged, q.caged) << dispersion << " trial " << trial;
+      if (q.caged && b.inner->squeeze.caged) EXPECT_NEAR(*b.inner->squeeze.critical_value, *q.critical_value, 1e-7);
+      caged_inner += q.caged;
+      if (b.squeeze.caged) {
+        ++caged_all;
+        EXPECT_TRUE(b.inner->fingers_in_outer.empty());
+        EXPECT_TRUE(q.caged);
+      }
+    }
+    EXPECT_GE(compared, 400) << dispersion;
+    EXPECT_GT(caged_inner, 20) << dispersion;
+    EXPECT_GT(in_outer, 50) << dispersion;
+    EXPECT_GT(caged_all, 5) << dispersion;
+  }
+}
+
 // Distance from p to the polygon boundary.
 double boundary_distance(const Object& o, const Vec2& p) {
   double best = std::numeric_limits<double>::infinity();
@@ -395,6 +482,15 @@ TEST(ShapeBoundsCli, CagesQueryAndScene) {
   ASSERT_EQ(q.code, 0) << q.err;
   EXPECT_NE(q.out.find("finger 1 is inside the outer bound"), std::string::npos) << q.out;
   EXPECT_NE(slurp(scratch() / "q.json").find("\"inner_only\""), std::string::npos);
+  // n-finger squeezing answers both questions too (3 fingers, adj2).
+  const auto n = run("query --inner " + inner + " --outer " + outer +
+                     " --fingers 3 --placement -0.02,2,1.2,2,0.5,4.3 --json " + (scratch() / "qn.json").string());
+  ASSERT_EQ(n.code, 0) << n.err;
+  EXPECT_NE(n.out.find("squeeze (inner bound only)"), std::string::npos) << n.out;
+  EXPECT_NE(n.out.find("finger 1 is inside the outer bound"), std::string::npos) << n.out;
+  const std::string qn = slurp(scratch() / "qn.json");
+  EXPECT_NE(qn.find("\"inner_only\""), std::string::npos) << qn;
+  EXPECT_NE(qn.find("\"fingers_in_outer\": [\n      1\n    ]"), std::string::npos) << qn;
 }
 
 TEST(ShapeBoundsCli, PartialObservationScene) {

@@ -197,10 +197,7 @@ const CageResult& CagingRun::result() const { return two_ ? two_->result() : man
 
 TwoFingerCaging::QueryAnswer CagingRun::query(const Placement& placement) const {
   if (two_) return two_->query(placement);
-  TwoFingerCaging::QueryAnswer a;
-  a.squeeze = many_->query(placement);
-  a.stretch.dispersion = a.squeeze.dispersion;
-  return a;
+  return many_->query_both(placement);
 }
 
 Placement parse_placement(const std::string& text, int dimension, int fingers) {

@@ -273,16 +273,22 @@ std::unique_ptr<NFingerEngine<D>> build(const Shape& object, const NFingerOption
   return e;
 }
 
+// Both answers of section 5.2. Without shape bounds `inner` stays empty and
+// `squeeze` is the fundamental answer.
 template <int D>
-TwoFingerCaging::ModeAnswer query_engine(const NFingerEngine<D>& e, const Placement& placement) {
+TwoFingerCaging::QueryAnswer query_engine(const NFingerEngine<D>& e, const Placement& placement) {
   const int n = e.dispersion->fingers();
   if (static_cast<int>(placement.size()) != n)
     throw InputError("placement: " + std::to_string(placement.size()) + " fingers given, expected " +
                      std::to_string(n));
   const auto& norm = e.workspace.normalization;
   const auto& d = e.workspace.decomposition;
+  const bool bounded = !d.coarse_in_outer.empty();
   Eigen::MatrixXd x(D, n);
-  typename SqueezeRoadmap<D>::Key cells(n);
+  // cells: any cell (the object, or P- alone); off_outer: shape bounds, a cell
+  // off the outer bound's interior (-1 when the finger is inside P+).
+  typename SqueezeRoadmap<D>::Key cells(n), off_outer(n);
+  TwoFingerCaging::InnerAnswer inner;
   bool in_box = true;
   for (int i = 0; i < n; ++i) {
     if (placement[i].size() != D)
@@ -300,39 +306,60 @@ TwoFingerCaging::ModeAnswer query_engine(const NFingerEngine<D>& e, const Placem
     }
     if (d.fine.locate(p, 1e-12) < 0)
       throw InputError("placement: finger " + std::to_string(i + 1) +
-                       (d.coarse_in_outer.empty() ? " is inside the object" : " is inside the object's inner bound"));
+                       (bounded ? " is inside the object's inner bound" : " is inside the object"));
     cells[i] = e.cells->locate(p, 1e-12);  // in a cover any containing cell gives the same answer
-    if (!d.coarse_in_outer.empty()) {
-      // Shape bounds: every shape between them needs each finger off the outer
+    if (bounded) {
+      // Every shape between the bounds needs each finger off the outer
       // bound's interior, in a cell that is (the one such cell containing p).
-      cells[i] = -1;
-      for (int c = 0; c < static_cast<int>(d.coarse.cells.size()) && cells[i] < 0; ++c) {
+      off_outer[i] = -1;
+      for (int c = 0; c < static_cast<int>(d.coarse.cells.size()) && off_outer[i] < 0; ++c) {
         if (d.coarse_in_outer[c]) continue;
         const auto& cell = d.coarse.cells[c];
         bool inside = true;
         for (std::size_t k = 0; k < cell.normals.size() && inside; ++k)
           inside = cell.normals[k].dot(p) - cell.offsets[k] <= 1e-12;
-        if (inside) cells[i] = c;
+        if (inside) off_outer[i] = c;
       }
+      if (off_outer[i] < 0) inner.fingers_in_outer.push_back(i + 1);
     }
   }
-  TwoFingerCaging::ModeAnswer answer;
+  TwoFingerCaging::QueryAnswer answer;
   const double delta = e.dispersion->value(x);
-  answer.dispersion = delta * e.value_scale;
-  if (!in_box) return answer;
+  answer.squeeze.dispersion = answer.stretch.dispersion = delta * e.value_scale;
+  inner.squeeze = inner.stretch = answer.squeeze;
+  bool allowed = in_box;
   for (const auto& c : e.max_distances)
-    if ((x.col(c.i) - x.col(c.j)).norm() > c.distance) return answer;  // violates an always-active constraint
-  for (int c : cells)
-    if (c < 0) return answer;  // a finger inside the outer bound
-  const int node = e.roadmap->node_of(cells);
-  if (node < 0) return answer;
-  const int set = e.roadmap->set_of(node);
-  const double critical = e.roadmap->critical(node);
-  if (set >= 0 && delta < critical - kTolerance) {
-    answer.caged = true;
-    answer.critical_value = critical * e.value_scale;
-    answer.solution_set = e.set_id[set];
+    if ((x.col(c.i) - x.col(c.j)).norm() > c.distance) allowed = false;  // violates an always-active constraint
+  // all_shapes (and without bounds): the node must be in a solution set (its
+  // cells off P+); for P- alone a finite critical value suffices, P-'s own
+  // (the propagation runs over all of F-; excluded nodes only join no set).
+  auto answer_for = [&](const typename SqueezeRoadmap<D>::Key& key, bool all_shapes) {
+    TwoFingerCaging::ModeAnswer a = answer.squeeze;
+    for (int c : key)
+      if (c < 0) return a;
+    const int node = e.roadmap->node_of(key);
+    if (node < 0) return a;
+    const int set = e.roadmap->set_of(node);
+    const double critical = e.roadmap->critical(node);
+    const bool node_ok = all_shapes ? set >= 0 : std::isfinite(critical);
+    if (node_ok && delta < critical - kTolerance) {
+      a.caged = true;
+      a.critical_value = critical * e.value_scale;
+      if (set >= 0) a.solution_set = e.set_id[set];
+    }
+    return a;
+  };
+  if (!allowed) {
+    if (bounded) answer.inner = std::move(inner);
+    return answer;
   }
+  if (!bounded) {
+    answer.squeeze = answer_for(cells, true);
+    return answer;
+  }
+  inner.squeeze = answer_for(cells, false);
+  answer.squeeze = answer_for(off_outer, true);
+  answer.inner = std::move(inner);
   return answer;
 }
 
@@ -353,7 +380,9 @@ NFingerCaging& NFingerCaging::operator=(NFingerCaging&&) noexcept = default;
 
 const CageResult& NFingerCaging::result() const { return impl_->e2 ? impl_->e2->result : impl_->e3->result; }
 
-TwoFingerCaging::ModeAnswer NFingerCaging::query(const Placement& placement) const {
+TwoFingerCaging::ModeAnswer NFingerCaging::query(const Placement& placement) const { return query_both(placement).squeeze; }
+
+TwoFingerCaging::QueryAnswer NFingerCaging::query_both(const Placement& placement) const {
   return impl_->e2 ? query_engine(*impl_->e2, placement) : query_engine(*impl_->e3, placement);
 }
 

@@ -64,6 +64,13 @@ class NFingerCaging {
   /// InputError for a wrong size or a finger inside the object.
   [[nodiscard]] TwoFingerCaging::ModeAnswer query(const Placement& placement) const;
 
+  /// Both questions of section 5.2 (as TwoFingerCaging::query): `squeeze` is
+  /// query()'s answer (with shape bounds: caged for every shape between
+  /// them); with shape bounds `inner` holds the fundamental query with the
+  /// inner bound as the object and the fingers inside the outer bound's
+  /// interior. `stretch` is never caged (n-finger caging is squeezing).
+  [[nodiscard]] TwoFingerCaging::QueryAnswer query_both(const Placement& placement) const;
+
   /// Subproblems the solver could not decide (their cells were dropped).
   [[nodiscard]] long numerical_failures() const;
 
