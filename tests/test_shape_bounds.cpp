@@ -407,6 +407,53 @@ TEST(DiscFingers, GrowingTheRadiusOnlyRaisesTheMaximalDistance) {
 
 using test::dense_star;
 
+TEST(DiscFingers, StretchingCriticalValueIsTheInscribedChordsAndBoundsTheArc) {
+  // Section 3.6.2: stretching with disc fingers (radius r) on the jar. The
+  // grown object's cavity is [1 + r, 3 - r]^2 with sharp corners; the channel's
+  // mouth corner C = (3, 1.4) becomes a quarter arc of radius r. One finger
+  // at the far corner B = (1 + r, 3 - r), the other escaping around the arc:
+  // the exact minimal distance is |B - C| - r. The inner bound replaces the
+  // arc by chords whose vertices lie on it (C + r (cos t, sin t), t every
+  // 360/k degrees from 90 to 180), so P-'s minimal distance, the reported
+  // critical value, is the distance from B to that chord chain: at least
+  // the exact value (conservative: P- ⊆ grown object, more escape paths), and
+  // falling to it as k grows. No arc-distance correction is needed for
+  // stretching: the thesis defines one for squeezing only (3.6.1).
+  const double r = 0.1;
+  const Eigen::Vector2d b(1 + r, 3 - r), c(3, 1.4);
+  const double exact = (b - c).norm() - r;
+  double previous = std::numeric_limits<double>::infinity();
+  for (const int k : {8, 16, 64}) {
+    OffsetOptions o;
+    o.arc_segments = k;
+    const TwoFingerCaging cages(grow_by_disc(jar(), r, o));
+    double chords = std::numeric_limits<double>::infinity();
+    for (int i = 0; i < k / 4; ++i) {
+      const double t0 = std::numbers::pi / 2 + 2 * std::numbers::pi * i / k, t1 = t0 + 2 * std::numbers::pi / k;
+      const Eigen::Vector2d p = c + r * Eigen::Vector2d(std::cos(t0), std::sin(t0));
+      const Eigen::Vector2d q = c + r * Eigen::Vector2d(std::cos(t1), std::sin(t1));
+      const double t = std::clamp((b - p).dot(q - p) / (q - p).squaredNorm(), 0.0, 1.0);
+      chords = std::min(chords, (p + t * (q - p) - b).norm());
+    }
+    int stretch = 0;
+    for (const auto& s : cages.result().solution_sets) {
+      if (s.mode != CageMode::kStretch) continue;
+      ++stretch;
+      EXPECT_NEAR(s.critical_value, chords, 1e-7) << "k = " << k;
+      EXPECT_GE(s.critical_value, exact - 1e-9) << "k = " << k;
+      EXPECT_LE(s.critical_value, previous + 1e-9) << "k = " << k;
+      // The largest placement off P+: the diagonal of P+'s cavity, whose
+      // walls the circumscribed polygon (a vertex at angle 0) offsets by
+      // r / cos(pi / k), not r: the price of the polygonal outer bound.
+      const double wall = r / std::cos(std::numbers::pi / k);
+      EXPECT_NEAR(s.representative_dispersion, (2 - 2 * wall) * std::numbers::sqrt2, 1e-7) << "k = " << k;
+    }
+    EXPECT_EQ(stretch, 2) << "k = " << k;
+    previous = chords;
+  }
+  EXPECT_LT(previous - exact, r * (1 - std::cos(std::numbers::pi / 64)) + 1e-9);
+}
+
 TEST(Simplify, DensePolygonToFortyVerticesNestsExactly) {
   const Object dense = dense_star(2000, 3);
   const ShapeBounds b = simplify_conservative(dense, 40);

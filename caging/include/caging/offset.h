@@ -27,6 +27,22 @@ struct OffsetOptions {
 /// Throws InputError for a negative or non-finite radius, 3D objects, and a
 /// grown object with a hole (a cavity the disc closes; not supported).
 /// radius == 0 returns the bounds unchanged.
+///
+/// Why no arc-distance correction (section 3.6): the thesis defines one for
+/// squeezing only (3.6.1: with the object simplified to P' ⊆ P, a set whose
+/// minimizer lies between the chords and the arcs may be invalid for P, and
+/// the least arc-to-arc distance decides whether to drop it). Here every
+/// solution set lies off the outer bound's interior, and the outer bound
+/// contains the grown object, so no reported placement can be inside it and
+/// there is nothing to drop; the critical values are the inner bound's, a
+/// lower bound (squeezing) or an upper bound (stretching, 3.6.2) of the
+/// grown object's. For stretching the thesis needs no correction either
+/// (3.6.2: the inner bound's new vertices lie on the arcs). What a
+/// correction would add is tightness, not safety: placements between the
+/// arcs and the circumscribed polygon are valid but excluded, so a bounded
+/// set's closest squeezing grasp and farthest stretching placement sit up to
+/// r (1 / cos(pi / arc_segments) - 1) farther out than the disc's
+/// (test DiscFingers.StretchingCriticalValueIsTheInscribedChordsAndBoundsTheArc).
 [[nodiscard]] ShapeBounds grow_by_disc(const ShapeBounds& bounds, double radius, const OffsetOptions& options = {});
 
 /// The same for an exactly known object (inner = outer = object before growing).
