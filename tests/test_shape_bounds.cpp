@@ -307,7 +307,9 @@ TEST(ShapeBoundsNFinger, InnerOnlyAnswersAreTheInnerBoundsAnswers) {
       ++compared;
       in_outer += !b.inner->fingers_in_outer.empty();
       EXPECT_EQ(b.inner->squeeze.caged, q.caged) << dispersion << " trial " << trial;
-      if (q.caged && b.inner->squeeze.caged) EXPECT_NEAR(*b.inner->squeeze.critical_value, *q.critical_value, 1e-7);
+      if (q.caged && b.inner->squeeze.caged) {
+        EXPECT_NEAR(*b.inner->squeeze.critical_value, *q.critical_value, 1e-7);
+      }
       caged_inner += q.caged;
       if (b.squeeze.caged) {
         ++caged_all;

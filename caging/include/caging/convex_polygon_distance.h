@@ -10,6 +10,10 @@ namespace caging {
 /// Built once per cell so that many distance queries share the sorting.
 struct ConvexRing2 {
   std::vector<Eigen::Vector2d> vertices;
+  Eigen::Vector2d lower = Eigen::Vector2d::Zero();  ///< bounding box (prunes vertex-edge pairs)
+  Eigen::Vector2d upper = Eigen::Vector2d::Zero();
+  std::vector<Eigen::Vector2d> direction;  ///< per edge (vertex i to i + 1; a segment has one)
+  std::vector<double> length2;             ///< per edge, its squared length
 };
 
 /// The hull of the given points (indices into `points`), counter-clockwise.
