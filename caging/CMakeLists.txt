@@ -11,6 +11,7 @@ add_library(caging_core
   src/cell_complex.cpp
   src/convex_merge.cpp
   src/convex_cover.cpp
+  src/finger_constraints.cpp
   src/decomposition_2d.cpp
   src/decomposition_3d.cpp
   src/polytope_distance.cpp

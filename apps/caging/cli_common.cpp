@@ -62,7 +62,7 @@ void add_cage_options(CLI::App& app, CageCommandOptions& o, bool object_required
   app.add_option("--fingers", o.fingers, "number of fingers, 2 to 8 (default: the scene's, else 2)");
   app.add_option("--dispersion", o.dispersion,
                  "distance (2 fingers), maxpair, adjmax, adj2, ring1 (default: distance for 2 fingers, else adj2)");
-  app.add_option("--constraint", o.constraints, "\"maxdist I J D\": fingers I and J at most D apart (always active)");
+  app.add_option("--constraint", o.constraints, "\"maxdist I J D [toggleable]\", \"mindist I J D [pieces=N]\", \"between I J K [C]\" or \"hinge I J K RA RB\" (fingers from 1; repeatable)");
   app.add_option("--threads", o.threads, "threads for the n-finger subproblems (the result does not depend on it)")
       ->check(CLI::Range(1, 64));
   app.add_option("--max-subproblems", o.max_subproblems,
@@ -96,7 +96,7 @@ Scene load_scene_for(const CageCommandOptions& o) {
   if (o.fingers != 0) {
     if (o.fingers < 2 || o.fingers > 8)
       throw InputError("--fingers: expected 2 to 8 fingers, got " + std::to_string(o.fingers));
-    if (o.fingers != scene.fingers && !scene.max_distances.empty())
+    if (o.fingers != scene.fingers && (!scene.max_distances.empty() || !scene.constraints.empty()))
       throw InputError("--fingers: the scene's constraints are for " + std::to_string(scene.fingers) + " fingers");
     if (o.fingers != scene.fingers && o.dispersion.empty() && scene.dispersion == "distance" && o.fingers > 2)
       scene.dispersion = "adj2";
@@ -106,7 +106,7 @@ Scene load_scene_for(const CageCommandOptions& o) {
   else if (scene.fingers > 2 && scene.dispersion == "distance") scene.dispersion = "adj2";
   for (const auto& spec : o.constraints) {
     try {
-      scene.max_distances.push_back(parse_constraint(spec, scene.fingers));
+      add_constraints(scene, parse_constraint(spec, scene.fingers));
     } catch (const InputError& e) {
       throw InputError(std::string("--constraint: ") + e.what());
     }
@@ -142,7 +142,7 @@ CageOptions cage_options_for(const CageCommandOptions& o, const Scene& scene) {
 
 CagingRun::CagingRun(const Scene& scene, const CageCommandOptions& o) {
   const CageOptions options = cage_options_for(o, scene);
-  if (scene.fingers == 2 && scene.dispersion == "distance" && scene.max_distances.empty()) {
+  if (scene.fingers == 2 && scene.dispersion == "distance" && scene.max_distances.empty() && scene.constraints.empty()) {
     if (o.decomposition == "cover")
       throw InputError("--decomposition cover: only for n-finger squeezing (the two-finger roadmaps for the "
                        "distance use merged or triangulation)");
@@ -160,6 +160,7 @@ CagingRun::CagingRun(const Scene& scene, const CageCommandOptions& o) {
   n.dispersion = scene.dispersion;
   n.dispersion_params = scene.dispersion_params;
   n.max_distances = scene.max_distances;
+  n.constraints = scene.constraints;
   n.decomposition = options.decomposition;
   n.cells = o.triangulation ? SqueezeCells::kTriangulation : parse_squeeze_cells(o.decomposition);
   n.threads = o.threads;
@@ -304,6 +305,16 @@ std::string format_cage_table(const Scene& scene, const CageResult& r) {
         << "; solution sets cage every shape between them\n";
   for (const auto& c : scene.max_distances)
     out << "constraint: |x" << c.i + 1 << " - x" << c.j + 1 << "| <= " << fmt(c.distance) << " (always active)\n";
+  for (const auto& c : scene.constraints) {
+    if (c.kind == FingerConstraint::Kind::kMaxDist)
+      out << "constraint: |x" << c.i + 1 << " - x" << c.j + 1 << "| <= " << fmt(c.distance) << " (toggleable)\n";
+    if (c.kind == FingerConstraint::Kind::kMinDist)
+      out << "constraint: |x" << c.i + 1 << " - x" << c.j + 1 << "| >= " << fmt(c.distance) << " (" << c.pieces
+          << " convex pieces; cages are safe for the exact constraint)\n";
+    if (c.kind == FingerConstraint::Kind::kBetween)
+      out << "constraint: x" << c.k + 1 << " = " << fmt(1.0 - c.ratio) << " x" << c.i + 1 << " + " << fmt(c.ratio)
+          << " x" << c.j + 1 << "\n";
+  }
   out << "workspace: " << r.stats.workspace_cells << " convex cells, " << r.stats.workspace_cells_fine
       << " simplices; " << r.stats.configuration_cells << " configuration cells, " << r.stats.roadmap_vertices
       << " stretching roadmap vertices; " << r.stats.subproblems << " subproblems; " << fmt(r.stats.seconds * 1e3)

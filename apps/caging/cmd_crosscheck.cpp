@@ -1,3 +1,4 @@
+#include <cmath>
 // `caging crosscheck`: every cage the roadmap reports, tested by the
 // independent OMPL checker (consistency below / tightness beyond the critical value).
 #include <cstdio>
@@ -61,10 +62,21 @@ Command add_crosscheck_command(CLI::App& root) {
                                           make_dispersion(scene.dispersion, scene.fingers, scene.dispersion_params)));
             std::vector<planners::MaxDistance> constraints;
             for (const DistanceConstraint& c : scene.max_distances) constraints.push_back({c.i, c.j, c.distance});
+            // The user's exact constraints (a cage holds with all of them on,
+            // toggleable ones included); mindist exactly, not by pieces.
+            std::vector<planners::MinDistance> min_distances;
+            for (const FingerConstraint& c : scene.constraints) {
+              if (c.kind == FingerConstraint::Kind::kMaxDist) constraints.push_back({c.i, c.j, c.distance});
+              if (c.kind == FingerConstraint::Kind::kMinDist) min_distances.push_back({c.i, c.j, c.distance});
+              if (c.kind == FingerConstraint::Kind::kBetween)
+                throw InputError("--constraint " + to_string(c) +
+                                 ": the escape checker does not support between constraints (its sampler cannot "
+                                 "satisfy an equality)");
+            }
             const planners::EscapeProblem squeeze(scene.object, scene.fingers, dispersion,
-                                                  planners::LevelMode::kSqueeze, ws, constraints);
+                                                  planners::LevelMode::kSqueeze, ws, constraints, min_distances);
             const planners::EscapeProblem stretch(scene.object, scene.fingers, dispersion,
-                                                  planners::LevelMode::kStretch, ws, constraints);
+                                                  planners::LevelMode::kStretch, ws, constraints, min_distances);
             planners::CrossCheckOptions options;
             options.escape.planner = s->planner;
             options.escape.time_limit = s->time;
@@ -79,6 +91,10 @@ Command add_crosscheck_command(CLI::App& root) {
             int fails = 0, tight = 0;
             for (const SolutionSet& set : result.solution_sets) {
               throw_if_cancelled();
+              if (!std::isfinite(set.critical_value)) {
+                std::printf("%-5d %-8s %14s %13s %13s %9s\n", set.id, "squeeze", "unbounded", "skipped", "skipped", "-");
+                continue;  // no level to check: no escape at any dispersion is claimed
+              }
               planners::CageClaim claim;
               claim.id = set.id;
               claim.mode = set.mode == CageMode::kSqueeze ? planners::LevelMode::kSqueeze : planners::LevelMode::kStretch;

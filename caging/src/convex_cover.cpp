@@ -171,21 +171,24 @@ std::vector<Point<D>> polytope_vertices(const HalfSpaces<D>& p, double tol) {
 }
 
 template <int D>
-CellComplex<D> overlapping_complex(const std::vector<HalfSpaces<D>>& input) {
+CellComplex<D> overlapping_complex(const std::vector<HalfSpaces<D>>& input, const std::vector<char>& keep_contained) {
   // Cells: vertices, facet rows; empty, flat and contained cells dropped.
   std::vector<HalfSpaces<D>> rows;
   std::vector<std::vector<Point<D>>> vertices;
-  for (const auto& c : input) {
+  std::vector<char> pinned;
+  for (std::size_t k = 0; k < input.size(); ++k) {
+    const auto& c = input[k];
     const HalfSpaces<D> p = without_duplicate_rows(c);
     auto v = polytope_vertices<D>(p);
     const HalfSpaces<D> f = facet_rows<D>(p, v);
     if (!full_dimensional<D>(f, v)) continue;
     rows.push_back(f);
     vertices.push_back(std::move(v));
+    pinned.push_back(k < keep_contained.size() && keep_contained[k] != 0);
   }
   std::vector<char> keep(rows.size(), 1);
   for (std::size_t a = 0; a < rows.size(); ++a)
-    for (std::size_t b = 0; b < rows.size() && keep[a]; ++b) {
+    for (std::size_t b = 0; b < rows.size() && keep[a] && !pinned[a]; ++b) {
       if (a == b || !keep[b] || !contains_all(rows[b], vertices[a])) continue;
       // a lies in b: drop a, unless they are equal and a comes first.
       if (!contains_all(rows[a], vertices[b]) || b < a) keep[a] = 0;
@@ -426,8 +429,8 @@ template CellComplex<2> pieces_cover<2>(const CellComplex<2>&, double);
 template CellComplex<3> pieces_cover<3>(const CellComplex<3>&, double);
 template std::vector<Point<2>> polytope_vertices<2>(const HalfSpaces<2>&, double);
 template std::vector<Point<3>> polytope_vertices<3>(const HalfSpaces<3>&, double);
-template CellComplex<2> overlapping_complex<2>(const std::vector<HalfSpaces<2>>&);
-template CellComplex<3> overlapping_complex<3>(const std::vector<HalfSpaces<3>>&);
+template CellComplex<2> overlapping_complex<2>(const std::vector<HalfSpaces<2>>&, const std::vector<char>&);
+template CellComplex<3> overlapping_complex<3>(const std::vector<HalfSpaces<3>>&, const std::vector<char>&);
 template bool cells_intersect<2>(const CellComplex<2>&, const std::vector<int>&);
 template bool cells_intersect<3>(const CellComplex<3>&, const std::vector<int>&);
 template HalfSpaces<2> convex_object_planes<2>(const Object&, const Normalization<2>&);

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <mutex>
 #include <numeric>
 #include <type_traits>
@@ -57,24 +58,76 @@ HPolytope facet_polytope(const CellComplex<D>& cx, int facet) {
   return p;
 }
 
-// Permutations of the dispersion that also map the constraint set onto itself.
-std::vector<std::vector<int>> problem_symmetries(const Dispersion& dispersion,
-                                                 const std::vector<DistanceConstraint>& constraints) {
-  auto normalized = [](std::vector<std::tuple<int, int, double>> v) {
-    for (auto& [i, j, d] : v)
-      if (i > j) std::swap(i, j);
+// One mindist constraint as a piece slot: fingers and pieces (normalized offset).
+struct MinDistSlot {
+  int i = 0;
+  int j = 1;
+  double distance = 0.0;  // user units, for matching under symmetries
+  MinDistPieces pieces;
+  double exact_offset = 0.0;  // the distance, normalized: n_q . Delta >= it implies |Delta| >= distance
+};
+
+// A finger permutation p of the dispersion is a symmetry of the problem when
+// it maps every constraint kind onto itself (Y.col(k) = X.col(p[k]): the
+// constraint (a, b) on Y is (p[a], p[b]) on X). For the mindist slots it also
+// says where each slot of the relabelled key comes from: the same pair gives
+// the same pieces, the swapped pair the negated pieces (which an odd piece
+// count does not have: then p is no symmetry).
+struct ProblemSymmetry {
+  std::vector<int> perm;
+  std::vector<std::pair<int, bool>> slot_source;  // per slot: source slot, negated
+};
+
+std::vector<ProblemSymmetry> problem_symmetries(const Dispersion& dispersion,
+                                                const std::vector<DistanceConstraint>& constraints,
+                                                const std::vector<FingerConstraint>& others,
+                                                const std::vector<MinDistSlot>& slots) {
+  auto normalized = [](std::vector<std::tuple<int, int, int, double, int>> v) {
+    for (auto& [kind, i, j, d, extra] : v)
+      if (i > j && kind != 2) std::swap(i, j);
     std::sort(v.begin(), v.end());
     return v;
   };
-  std::vector<std::tuple<int, int, double>> base;
-  for (const auto& c : constraints) base.emplace_back(c.i, c.j, c.distance);
-  base = normalized(base);
-  std::vector<std::vector<int>> out;
+  // (kind, i, j, value, extra): 0 maxdist always, 1 maxdist toggleable, 2 between (i, j ordered so the ratio is <= 1/2), 3 mindist.
+  auto describe = [&](const std::vector<int>* p) {
+    auto f = [&](int x) { return p == nullptr ? x : (*p)[x]; };
+    std::vector<std::tuple<int, int, int, double, int>> v;
+    for (const auto& c : constraints) v.emplace_back(0, f(c.i), f(c.j), c.distance, 0);
+    for (const auto& c : others) {
+      if (c.kind == FingerConstraint::Kind::kMaxDist) v.emplace_back(c.toggleable ? 1 : 0, f(c.i), f(c.j), c.distance, 0);
+      if (c.kind == FingerConstraint::Kind::kMinDist) v.emplace_back(3, f(c.i), f(c.j), c.distance, c.pieces);
+      if (c.kind == FingerConstraint::Kind::kBetween) {
+        int a = f(c.i), b = f(c.j);
+        double r = c.ratio;
+        if (r > 0.5 || (r == 0.5 && a > b)) std::swap(a, b), r = 1.0 - r;
+        v.emplace_back(2, a, b, r, f(c.k));
+      }
+    }
+    return normalized(v);
+  };
+  const auto base = describe(nullptr);
+  std::vector<ProblemSymmetry> out;
   for (const auto& p : dispersion.symmetries()) {
-    // Y.col(k) = X.col(p[k]): constraint (a, b) on Y is (p[a], p[b]) on X.
-    std::vector<std::tuple<int, int, double>> mapped;
-    for (const auto& c : constraints) mapped.emplace_back(p[c.i], p[c.j], c.distance);
-    if (normalized(mapped) == base) out.push_back(p);
+    if (describe(&p) != base) continue;
+    ProblemSymmetry s{p, {}};
+    std::vector<char> used(slots.size(), 0);
+    bool ok = true;
+    for (std::size_t c = 0; c < slots.size() && ok; ++c) {
+      const int a = p[slots[c].i], b = p[slots[c].j];
+      int found = -1;
+      bool negated = false;
+      for (std::size_t q = 0; q < slots.size() && found < 0; ++q) {
+        if (used[q] || slots[q].distance != slots[c].distance ||
+            slots[q].pieces.normals.size() != slots[c].pieces.normals.size())
+          continue;
+        if (slots[q].i == a && slots[q].j == b) found = static_cast<int>(q);
+        else if (slots[q].i == b && slots[q].j == a && slots[q].pieces.negated[0] >= 0)
+          found = static_cast<int>(q), negated = true;
+      }
+      if (found < 0) ok = false;
+      else used[found] = 1, s.slot_source.emplace_back(found, negated);
+    }
+    if (ok) out.push_back(std::move(s));
   }
   return out;
 }
@@ -89,6 +142,18 @@ struct NFingerEngine {
   std::unique_ptr<Dispersion> dispersion;
   std::unique_ptr<ConvexSolver> solver;
   std::vector<MaxDistanceConstraint> max_distances;  // normalized units
+  std::vector<MaxDistanceConstraint> toggleable_max;  // normalized units; active in the second pass only
+  std::vector<MinDistSlot> mindist;                  // normalized offsets
+  Eigen::MatrixXd equality_A;                        // between constraints (stacked z, w rows each)
+  Eigen::VectorXd equality_b;
+  std::vector<FingerConstraint> exact;               // every constraint as written (user units), for queries
+  std::vector<std::vector<double>> cell_distance;    // quick rejection: least distance between two cells
+  /// Toggleable constraints: the first pass (always-active constraints only)
+  /// marks the accessible cells (section 4.6).
+  std::unique_ptr<SqueezeRoadmap<D>> first_pass;
+  std::vector<int> component;      // toggleable: unreachable component of each node (-1: none)
+  std::vector<int> component_set;  // candidate index of each component (-1: not reported)
+  int roadmap_sets = 0;            // candidates 0.. are the roadmap's sets, then the components
   std::vector<HPolytope> cell_polytopes;
   std::vector<HPolytope> facet_polytopes;
   std::unique_ptr<SqueezeRoadmap<D>> roadmap;
@@ -100,9 +165,43 @@ struct NFingerEngine {
 
   SubproblemResult minimize(const std::vector<FingerRegion>& regions, bool /*want_point*/) const {
     if (exact_distance) return polytope_minimum(regions);
+    return minimize(regions, {}, true);
+  }
+
+  // The convex pieces as linear rows on z = (x_0, ..., x_{n-1}):
+  // n_q . (x_j - x_i) >= offset, i.e. n_q . x_i - n_q . x_j <= -offset.
+  void add_piece_row(ConfigurationCell& cell, int slot, int piece, int& row, bool inner = false) const {
+    const auto& m = mindist[slot];
+    const auto& nq = m.pieces.normals[piece];
+    cell.linear_A.row(row).setZero();
+    for (int k = 0; k < D; ++k) {
+      cell.linear_A(row, m.i * D + k) = nq(k);
+      cell.linear_A(row, m.j * D + k) = -nq(k);
+    }
+    cell.linear_b(row) = -(inner ? m.exact_offset : m.pieces.offset);
+    ++row;
+  }
+
+  /// `inner`: the pieces moved out to the exact distance (each then lies in
+  /// the allowed set), for representatives that satisfy the user's constraint.
+  SubproblemResult minimize(const std::vector<FingerRegion>& regions, const std::vector<PieceRegion>& pieces,
+                            bool with_toggleable, bool inner = false) const {
     ConfigurationCell cell;
     for (const auto& r : regions) cell.fingers.push_back(r.facet < 0 ? cell_polytopes[r.cell] : facet_polytopes[r.facet]);
     cell.max_distances = max_distances;
+    if (with_toggleable) cell.max_distances.insert(cell.max_distances.end(), toggleable_max.begin(), toggleable_max.end());
+    int rows = 0;
+    for (const auto& p : pieces) rows += p.other < 0 ? 1 : 2;
+    const int n = static_cast<int>(regions.size());
+    cell.linear_A.resize(rows, n * D);
+    cell.linear_b.resize(rows);
+    int row = 0;
+    for (std::size_t c = 0; c < pieces.size(); ++c) {
+      add_piece_row(cell, static_cast<int>(c), pieces[c].piece, row, inner);
+      if (pieces[c].other >= 0) add_piece_row(cell, static_cast<int>(c), pieces[c].other, row, inner);
+    }
+    cell.equality_A = equality_A;
+    cell.equality_b = equality_b;
     SolveResult s = solver->solve(cell);
     if (s.status != SolveStatus::kOptimal && s.status != SolveStatus::kInfeasible) {
       // The fast path gave up: ask the reference solver before counting a
@@ -123,6 +222,40 @@ struct NFingerEngine {
     out.value = s.value;
     for (Eigen::Index k = 0; k < s.placement.cols(); ++k) out.minimizer.push_back(s.placement.col(k));
     return out;
+  }
+
+  // Vertices of a finger's region (a cell, or an overlap / shared facet).
+  const std::vector<int>& region_vertices(const FingerRegion& r) const {
+    return r.facet < 0 ? cells->cells[r.cell].vertices : cells->facets[r.facet].vertices;
+  }
+  double support(const FingerRegion& r, const Eigen::VectorXd& u) const {
+    double best = -std::numeric_limits<double>::infinity();
+    for (int v : region_vertices(r)) best = std::max(best, u.dot(cells->points[v]));
+    return best;
+  }
+
+  // Section 6.7: pairwise tests that need no solve. Exact on the safe side:
+  // they only reject what is certainly infeasible (margins 1e-9).
+  bool infeasible_quick(const std::vector<FingerRegion>& regions, const std::vector<PieceRegion>& pieces,
+                        bool with_toggleable) const {
+    auto too_far = [&](const MaxDistanceConstraint& c) {
+      return cell_distance[regions[c.i].cell][regions[c.j].cell] > c.distance + 1e-9;
+    };
+    for (const auto& c : max_distances)
+      if (too_far(c)) return true;
+    if (with_toggleable)
+      for (const auto& c : toggleable_max)
+        if (too_far(c)) return true;
+    for (std::size_t c = 0; c < pieces.size(); ++c) {
+      const auto& m = mindist[c];
+      for (int q : {pieces[c].piece, pieces[c].other}) {
+        if (q < 0) continue;
+        const Eigen::VectorXd& nq = m.pieces.normals[q];
+        // max over the regions of n_q . (x_j - x_i) = h_j(n_q) + h_i(-n_q).
+        if (support(regions[m.j], nq) + support(regions[m.i], -nq) < m.pieces.offset - 1e-9) return true;
+      }
+    }
+    return false;
   }
 
   SubproblemResult polytope_minimum(const std::vector<FingerRegion>& regions) const;
@@ -175,6 +308,26 @@ std::unique_ptr<NFingerEngine<D>> build(const Shape& object, const NFingerOption
       throw InputError("constraint maxdist " + std::to_string(c.i + 1) + " " + std::to_string(c.j + 1) +
                        ": the distance must be a positive finite number");
   }
+  std::vector<DistanceConstraint> always_max = options.max_distances;
+  std::vector<FingerConstraint> others;  // toggleable maxdist, mindist, between
+  bool has_mindist = false, has_toggleable = false;
+  for (const auto& c : options.constraints) {
+    validate_constraint(c, n);
+    if (c.kind == FingerConstraint::Kind::kMaxDist && !c.toggleable) {
+      always_max.push_back({c.i, c.j, c.distance});
+      continue;
+    }
+    has_mindist = has_mindist || c.kind == FingerConstraint::Kind::kMinDist;
+    has_toggleable = has_toggleable || c.toggleable;
+    others.push_back(c);
+  }
+  if (has_mindist && D == 3)
+    for (const auto& c : others)
+      if (c.kind == FingerConstraint::Kind::kMinDist && c.pieces != 12)
+        throw InputError("constraint '" + to_string(c) + "': in 3D the pieces are the dodecahedron's 12 faces (pieces=12)");
+  if (has_mindist && (options.cells == SqueezeCells::kMerged || options.cells == SqueezeCells::kTriangulation))
+    throw InputError("--decomposition " + std::string(to_string(options.cells)) +
+                     ": mindist constraints need the overlapping cover (use --decomposition auto or cover)");
   // kAuto: the cover when it has fewer cells than the partition (ties go to
   // the partition, whose cells meet at facets only, so it has fewer
   // intersections). It is tried for one convex component, and for polygons
@@ -191,7 +344,7 @@ std::unique_ptr<NFingerEngine<D>> build(const Shape& object, const NFingerOption
       throw InputError("--decomposition cover: not with shape bounds (use merged or triangulation)");
   } else {
   const bool convex = is_convex_object(object);
-  const bool try_cover = options.cells == SqueezeCells::kCover ||
+  const bool try_cover = options.cells == SqueezeCells::kCover || has_mindist ||
                          (options.cells == SqueezeCells::kAuto && (convex || (D == 2 && object.vertex_count() <= 64)));
   if (try_cover) {
     if (convex) {
@@ -203,8 +356,48 @@ std::unique_ptr<NFingerEngine<D>> build(const Shape& object, const NFingerOption
       throw InputError(object.source + ": decomposition cover: for a 3D object only when it is one convex "
                        "component (use --decomposition merged or triangulation)");
     }
-    use_cover = options.cells == SqueezeCells::kCover ||
+    use_cover = options.cells == SqueezeCells::kCover || has_mindist ||
                 e->cover.cells.size() < e->workspace.decomposition.coarse.cells.size();
+  }
+  if (has_mindist) {
+    // Proposition 16 exits: the fingers cannot collapse, so the exits are
+    // (H, ..., H) for cells H inside a half-space that misses the object. The
+    // normalized object lies in the unit ball, so the 2D slabs
+    // {x in box : +-x_k >= 1} are such cells; they are added to the cover
+    // (kept even where a cover cell contains them). Safety of these exits
+    // within the box: a path that leaves the box through the face x_k = h
+    // first has a finger at x_k = h; if the formation's diameter is below
+    // h - 1 = 3 there, all fingers are in that slab, an exit. Critical values
+    // whose formations are wider than 3 object radii are beyond this model
+    // (as for every roadmap here, which lives in the box).
+    std::vector<HalfSpaces<D>> rows;
+    std::vector<char> keep;
+    for (const auto& c : e->cover.cells) {
+      HalfSpaces<D> h;
+      h.normals = c.normals;
+      h.offsets = c.offsets;
+      rows.push_back(std::move(h));
+      keep.push_back(0);
+    }
+    const double hw = decomposition.box_half_width;
+    for (int k = 0; k < D; ++k)
+      for (double sign : {1.0, -1.0}) {
+        HalfSpaces<D> h;
+        for (int a = 0; a < D; ++a)
+          for (double s2 : {1.0, -1.0}) {
+            Eigen::Matrix<double, D, 1> u = Eigen::Matrix<double, D, 1>::Zero();
+            u(a) = s2;
+            h.normals.push_back(u);
+            h.offsets.push_back(hw);
+          }
+        Eigen::Matrix<double, D, 1> u = Eigen::Matrix<double, D, 1>::Zero();
+        u(k) = -sign;
+        h.normals.push_back(u);
+        h.offsets.push_back(-1.0);
+        rows.push_back(std::move(h));
+        keep.push_back(1);
+      }
+    e->cover = overlapping_complex<D>(rows, keep);
   }
   }
   if (use_cover) {
@@ -215,34 +408,237 @@ std::unique_ptr<NFingerEngine<D>> build(const Shape& object, const NFingerOption
   }
   const double scale = e->workspace.normalization.scale;
   e->value_scale = std::pow(scale, e->dispersion->scaling_degree());
-  for (const auto& c : options.max_distances) e->max_distances.push_back({c.i, c.j, c.distance / scale});
+  for (const auto& c : always_max) {
+    e->max_distances.push_back({c.i, c.j, c.distance / scale});
+    FingerConstraint f;
+    f.kind = FingerConstraint::Kind::kMaxDist;
+    f.i = c.i, f.j = c.j, f.distance = c.distance;
+    e->exact.push_back(f);
+  }
+  std::vector<std::array<double, 3>> between_rows;  // (i, j, k, ratio) as rows below
+  int equalities = 0;
+  for (const auto& c : others) {
+    e->exact.push_back(c);
+    if (c.kind == FingerConstraint::Kind::kMaxDist) e->toggleable_max.push_back({c.i, c.j, c.distance / scale});
+    if (c.kind == FingerConstraint::Kind::kMinDist)
+      e->mindist.push_back({c.i, c.j, c.distance, mindist_pieces(D, c.distance / scale, c.pieces), c.distance / scale});
+    if (c.kind == FingerConstraint::Kind::kBetween) equalities += D;
+  }
+  // Between: x_k - (1 - c) x_i - c x_j = 0, one row per coordinate. Affine
+  // invariant, so the same in the normalized frame.
+  e->equality_A = Eigen::MatrixXd::Zero(equalities, n * D);
+  e->equality_b = Eigen::VectorXd::Zero(equalities);
+  {
+    int row = 0;
+    for (const auto& c : others) {
+      if (c.kind != FingerConstraint::Kind::kBetween) continue;
+      for (int k = 0; k < D; ++k, ++row) {
+        e->equality_A(row, c.k * D + k) = 1.0;
+        e->equality_A(row, c.i * D + k) = -(1.0 - c.ratio);
+        e->equality_A(row, c.j * D + k) = -c.ratio;
+      }
+    }
+  }
   e->solver = std::make_unique<ConvexSolver>(*e->dispersion, D);
-  e->exact_distance = e->dispersion->name() == "distance" && options.max_distances.empty();
+  e->exact_distance = e->dispersion->name() == "distance" && always_max.empty() && others.empty();
   const CellComplex<D>& cx = *e->cells;
   for (int c = 0; c < static_cast<int>(cx.cells.size()); ++c) e->cell_polytopes.push_back(cell_polytope(cx, c));
   for (int f = 0; f < static_cast<int>(cx.facets.size()); ++f) e->facet_polytopes.push_back(facet_polytope(cx, f));
+  if (!e->max_distances.empty() || !e->toggleable_max.empty()) {
+    // Quick rejection (section 6.7): the least distance between two cells.
+    const int m = static_cast<int>(cx.cells.size());
+    e->cell_distance.assign(m, std::vector<double>(m, 0.0));
+    for (int a = 0; a < m; ++a)
+      for (int b = a + 1; b < m; ++b) {
+        std::vector<Eigen::Matrix<double, D, 1>> pa, pb;
+        for (int v : cx.cells[a].vertices) pa.push_back(cx.points[v]);
+        for (int v : cx.cells[b].vertices) pb.push_back(cx.points[v]);
+        const auto d = polytope_distance<D>(pa, pb);
+        // Not converged: no rejection (0 is always a valid lower bound).
+        e->cell_distance[a][b] = e->cell_distance[b][a] = d.converged ? std::max(0.0, d.distance - 1e-9) : 0.0;
+      }
+  }
 
-  SqueezeProblem<D> problem;
-  problem.fingers = n;
-  problem.symmetries = problem_symmetries(*e->dispersion, options.max_distances);
-  if (options.before_roadmap)
-    options.before_roadmap(estimate_squeeze_roadmap(static_cast<int>(cx.cells.size()), static_cast<int>(cx.facets.size()),
-                                                    D, n, problem.symmetries));
   const NFingerEngine<D>* engine = e.get();
-  problem.minimize = [engine](const std::vector<FingerRegion>& r, bool want) { return engine->minimize(r, want); };
-  problem.excluded_cells = e->workspace.decomposition.coarse_in_outer;  // shape bounds (else empty)
-  e->roadmap = std::make_unique<SqueezeRoadmap<D>>(cx, std::move(problem), kTolerance, options.threads);
+  const auto symmetries = problem_symmetries(*e->dispersion, always_max, others, e->mindist);
+  e->roadmap_sets = 0;
+  // One roadmap pass; `second`: with the toggleable constraints (section 4.6).
+  auto make_problem = [&](bool second) {
+    SqueezeProblem<D> problem;
+    problem.fingers = n;
+    for (const auto& sym : symmetries) {
+      problem.symmetries.push_back(sym.perm);
+      if (e->mindist.empty()) continue;
+      std::vector<typename SqueezeProblem<D>::SlotMap> maps;
+      for (const auto& [source, negated] : sym.slot_source) {
+        typename SqueezeProblem<D>::SlotMap m;
+        m.source = source;
+        const auto& pieces = e->mindist[source].pieces;
+        for (int q = 0; q < static_cast<int>(pieces.normals.size()); ++q) m.piece_map.push_back(negated ? pieces.negated[q] : q);
+        maps.push_back(std::move(m));
+      }
+      problem.slot_symmetries.push_back(std::move(maps));
+    }
+    problem.minimize = [engine, second](const std::vector<FingerRegion>& r, bool want) {
+      if (engine->exact_distance) return engine->minimize(r, want);
+      return engine->minimize(r, {}, second);
+    };
+    for (const auto& m : e->mindist) problem.slots.push_back({static_cast<int>(m.pieces.normals.size()), m.pieces.adjacent});
+    problem.minimize_pieces = [engine, second](const std::vector<FingerRegion>& r, const std::vector<PieceRegion>& p,
+                                               bool) { return engine->minimize(r, p, second); };
+    if (!e->mindist.empty() || !e->max_distances.empty() || (second && !e->toggleable_max.empty()))
+      problem.infeasible_quick = [engine, second](const std::vector<FingerRegion>& r, const std::vector<PieceRegion>& p) {
+        return engine->infeasible_quick(r, p, second);
+      };
+    problem.piece_contains = [engine](int slot, int piece, const std::vector<Eigen::VectorXd>& x) {
+      const auto& m = engine->mindist[slot];
+      return m.pieces.normals[piece].dot(x[m.j] - x[m.i]) >= m.pieces.offset;
+    };
+    if (has_mindist) {
+      // Cells inside a half-space missing the object (every object vertex on
+      // the far side of one of the cell's rows).
+      std::vector<Eigen::Matrix<double, D, 1>> object_points;
+      if constexpr (!std::is_same_v<Shape, ShapeBounds>) {
+        if constexpr (D == 2) {
+          for (const auto& poly : object.polygons)
+            for (const auto& v : poly) object_points.push_back(e->workspace.normalization.to_normalized(v));
+        } else {
+          for (const auto& v : object.mesh.vertices) object_points.push_back(e->workspace.normalization.to_normalized(v));
+        }
+      }
+      problem.halfspace_exit_cells.assign(cx.cells.size(), 0);
+      for (std::size_t c = 0; c < cx.cells.size(); ++c)
+        for (std::size_t r = 0; r < cx.cells[c].normals.size() && !problem.halfspace_exit_cells[c]; ++r) {
+          bool separates = !object_points.empty();
+          for (const auto& v : object_points)
+            separates = separates && cx.cells[c].normals[r].dot(v) >= cx.cells[c].offsets[r] - 1e-12;
+          problem.halfspace_exit_cells[c] = separates;
+        }
+    }
+    problem.excluded_cells = e->workspace.decomposition.coarse_in_outer;  // shape bounds (else empty)
+    return problem;
+  };
+  if (options.before_roadmap) {
+    std::vector<std::vector<int>> perms;
+    for (const auto& sym : symmetries) perms.push_back(sym.perm);
+    RoadmapSize size = estimate_squeeze_roadmap(static_cast<int>(cx.cells.size()), static_cast<int>(cx.facets.size()),
+                                                D, n, perms);
+    // Every choice of pieces multiplies the cells (an upper bound, up to the
+    // symmetries, which the estimate above already divides out).
+    double factor = 1.0;
+    for (const auto& m : e->mindist) factor *= static_cast<double>(m.pieces.normals.size());
+    size.configuration_cells *= factor;
+    size.intersections *= factor;
+    size.subproblems *= factor * (has_toggleable ? 2.0 : 1.0);
+    size.bytes *= factor;
+    options.before_roadmap(size);
+  }
+  long first_subproblems = 0, first_failures = 0;
+  SqueezeProblem<D> final_problem = make_problem(true);
+  if (has_toggleable) {
+    // First pass: the always-active constraints only. The accessible cells
+    // (connected to an exit, at any dispersion) seed the second pass, so that
+    // it also enumerates the components the toggleable constraints cut off.
+    e->first_pass = std::make_unique<SqueezeRoadmap<D>>(cx, make_problem(false), kTolerance, options.threads);
+    const auto& fp = *e->first_pass;
+    for (int v = 0; v < fp.node_count(); ++v)
+      if (std::isfinite(fp.critical(v))) final_problem.seeds.push_back(fp.cells_of(v));
+    first_subproblems = fp.stats().subproblems;
+    first_failures = fp.stats().numerical_failures;
+  }
+  e->roadmap = std::make_unique<SqueezeRoadmap<D>>(cx, std::move(final_problem), kTolerance, options.threads);
 
   const auto& roadmap = *e->roadmap;
   std::vector<SolutionSet> found;
   std::vector<long> tie;
-  for (const auto& s : roadmap.sets()) {
+  // Candidate sets: the roadmap's solution sets, and with toggleable
+  // constraints the components cut off from every exit that contain a cell
+  // accessible in the first pass. Those are cages at every dispersion: placed
+  // there without the toggleable constraints, the fingers can never escape
+  // once they are on (reported as unbounded). With always-active constraints
+  // such components are unreachable, hence no solution sets (section 4.5).
+  struct Candidate {
+    double critical = 0.0;
+    int representative = -1;
+    std::vector<int> nodes;  // filled when needed (mindist representatives)
+  };
+  std::vector<Candidate> candidates;
+  for (const auto& s : roadmap.sets()) candidates.push_back({s.critical, s.representative, {}});
+  const int roadmap_sets = static_cast<int>(candidates.size());
+  std::vector<int> component_candidate;
+  if (e->first_pass) {
+    e->component = roadmap.unreachable_components();
+    int components = 0;
+    for (int c : e->component) components = std::max(components, c + 1);
+    std::vector<char> accessible(components, 0);
+    std::vector<int> lowest(components, -1);
+    for (int v = 0; v < roadmap.node_count(); ++v) {
+      const int c = e->component[v];
+      if (c < 0) continue;
+      if (lowest[c] < 0 || roadmap.value(v) < roadmap.value(lowest[c])) lowest[c] = v;
+      if (!accessible[c]) {
+        const int w = e->first_pass->node_of(roadmap.cells_of(v));
+        accessible[c] = w >= 0 && std::isfinite(e->first_pass->critical(w));
+      }
+    }
+    component_candidate.assign(components, -1);
+    for (int c = 0; c < components; ++c) {
+      if (!accessible[c]) continue;
+      component_candidate[c] = static_cast<int>(candidates.size());
+      candidates.push_back({std::numeric_limits<double>::infinity(), lowest[c], {}});
+    }
+  }
+  std::vector<int> kept_sets;  // candidate of each found entry
+  e->roadmap_sets = roadmap_sets;
+  e->component_set = component_candidate;
+  // With mindist constraints the roadmap's minimizers satisfy the pieces,
+  // which may be closer than the user's distance. The representative is then
+  // the least placement of the set over the inner pieces (moved out to the
+  // exact distance, so they satisfy the user's constraint), found by branch
+  // and bound over the set's nodes in order of their value (a lower bound).
+  // A set without such a placement below its critical value holds no
+  // certified cage for the user's constraint and is not reported.
+  if (!e->mindist.empty())
+    for (int v = 0; v < roadmap.node_count(); ++v) {
+      int c = roadmap.set_of(v);
+      if (c < 0 && !e->component.empty() && e->component[v] >= 0) c = component_candidate[e->component[v]];
+      if (c >= 0) candidates[c].nodes.push_back(v);
+    }
+  for (std::size_t si = 0; si < candidates.size(); ++si) {
+    const auto& s = candidates[si];
+    std::vector<Eigen::VectorXd> rep_point;
+    double rep_value = roadmap.value(s.representative);
+    if (!e->mindist.empty()) {
+      auto nodes = s.nodes;
+      std::sort(nodes.begin(), nodes.end(), [&](int a, int b) {
+        return roadmap.value(a) != roadmap.value(b) ? roadmap.value(a) < roadmap.value(b) : a < b;
+      });
+      double best = std::numeric_limits<double>::infinity();
+      for (int v : nodes) {
+        if (!(roadmap.value(v) < std::min(best, s.critical - kTolerance))) break;
+        const auto& key = roadmap.cells_of(v);
+        std::vector<FingerRegion> regions;
+        for (int i = 0; i < n; ++i) regions.push_back({key[i], -1});
+        std::vector<PieceRegion> pieces;
+        for (std::size_t c = 0; c < e->mindist.size(); ++c) pieces.push_back({key[n + c], -1});
+        const SubproblemResult r = e->minimize(regions, pieces, true, /*inner=*/true);
+        if (r.status == SubproblemResult::Status::kOptimal && r.value < best) {
+          best = r.value;
+          rep_point = r.minimizer;
+        }
+      }
+      if (!(best < s.critical - kTolerance)) continue;
+      rep_value = best;
+    } else {
+      rep_point = roadmap.minimizer(s.representative);
+    }
+    kept_sets.push_back(static_cast<int>(si));
     SolutionSet out;
     out.mode = CageMode::kSqueeze;
     out.critical_value = s.critical * e->value_scale;
-    out.representative_dispersion = roadmap.value(s.representative) * e->value_scale;
+    out.representative_dispersion = rep_value * e->value_scale;
     out.quality = out.critical_value - out.representative_dispersion;
-    for (const auto& x : roadmap.minimizer(s.representative)) {
+    for (const auto& x : rep_point) {
       Eigen::Matrix<double, D, 1> p;
       for (int k = 0; k < D; ++k) p(k) = x(k);
       out.representative.push_back(e->workspace.normalization.to_user(p));
@@ -251,11 +647,11 @@ std::unique_ptr<NFingerEngine<D>> build(const Shape& object, const NFingerOption
     found.push_back(std::move(out));
     tie.push_back(s.representative);
   }
-  e->set_id.assign(found.size(), -1);
+  e->set_id.assign(candidates.size(), -1);
   for (int k : internal::report_order(found, tie)) {
     SolutionSet s = found[k];
     s.id = static_cast<int>(e->result.solution_sets.size());
-    e->set_id[k] = s.id;
+    e->set_id[kept_sets[k]] = s.id;
     e->result.solution_sets.push_back(std::move(s));
   }
   e->result.dimension = D;
@@ -267,8 +663,8 @@ std::unique_ptr<NFingerEngine<D>> build(const Shape& object, const NFingerOption
   e->result.stats.squeeze_cells = use_cover ? SqueezeCells::kCover
                                             : (decomposition.merge_cells ? SqueezeCells::kMerged
                                                                          : SqueezeCells::kTriangulation);
-  e->result.stats.subproblems = roadmap.stats().subproblems;
-  e->result.stats.numerical_failures = roadmap.stats().numerical_failures;
+  e->result.stats.subproblems = roadmap.stats().subproblems + first_subproblems;
+  e->result.stats.numerical_failures = roadmap.stats().numerical_failures + first_failures;
   e->result.stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return e;
 }
@@ -320,15 +716,33 @@ TwoFingerCaging::ModeAnswer query_engine(const NFingerEngine<D>& e, const Placem
   const double delta = e.dispersion->value(x);
   answer.dispersion = delta * e.value_scale;
   if (!in_box) return answer;
-  for (const auto& c : e.max_distances)
-    if ((x.col(c.i) - x.col(c.j)).norm() > c.distance) return answer;  // violates an always-active constraint
+  // The constraints as the user wrote them (with the toggleable ones on):
+  // a placement that violates one is not caged by them.
+  {
+    Eigen::MatrixXd user(D, n);
+    for (int i = 0; i < n; ++i) user.col(i) = placement[i];
+    for (const auto& c : e.exact) {
+      const double tol = c.kind == FingerConstraint::Kind::kBetween ? 1e-9 * std::max(1.0, user.cwiseAbs().maxCoeff()) : 0.0;
+      if (constraint_violation(c, user) > tol) return answer;
+    }
+  }
   for (int c : cells)
     if (c < 0) return answer;  // a finger inside the outer bound
+  // Each mindist constraint: a piece containing x (one exists: the pieces
+  // cover the allowed set; any containing one gives the same set).
+  for (const auto& m : e.mindist) {
+    int piece = -1;
+    for (std::size_t q = 0; q < m.pieces.normals.size() && piece < 0; ++q)
+      if (m.pieces.normals[q].dot(x.col(m.j) - x.col(m.i)) >= m.pieces.offset) piece = static_cast<int>(q);
+    if (piece < 0) return answer;
+    cells.push_back(piece);
+  }
   const int node = e.roadmap->node_of(cells);
   if (node < 0) return answer;
-  const int set = e.roadmap->set_of(node);
+  int set = e.roadmap->set_of(node);
   const double critical = e.roadmap->critical(node);
-  if (set >= 0 && delta < critical - kTolerance) {
+  if (set < 0 && !e.component.empty() && e.component[node] >= 0) set = e.component_set[e.component[node]];
+  if (set >= 0 && e.set_id[set] >= 0 && delta < critical - kTolerance) {
     answer.caged = true;
     answer.critical_value = critical * e.value_scale;
     answer.solution_set = e.set_id[set];

@@ -24,7 +24,10 @@ void check_finite(const Json& j, const std::string& where) {
 Json mode_answer(const TwoFingerCaging::ModeAnswer& a) {
   Json j;
   j["caged"] = a.caged;
-  j["critical_value"] = a.critical_value ? Json(*a.critical_value) : Json(nullptr);
+  // An unbounded cage (toggleable constraints: no escape at any dispersion)
+  // has no finite critical value: null, and "unbounded": true.
+  j["critical_value"] = a.critical_value && std::isfinite(*a.critical_value) ? Json(*a.critical_value) : Json(nullptr);
+  if (a.critical_value && !std::isfinite(*a.critical_value)) j["unbounded"] = true;
   j["dispersion"] = a.dispersion;
   j["solution_set"] = a.solution_set ? Json(*a.solution_set) : Json(nullptr);
   return j;
@@ -53,10 +56,12 @@ Json cages_to_json(const CageResult& result, const std::string& object, bool wit
     Json e;
     e["id"] = s.id;
     e["mode"] = to_string(s.mode);
-    e["critical_value"] = s.critical_value;
+    const bool unbounded = !std::isfinite(s.critical_value);
+    e["critical_value"] = unbounded ? Json(nullptr) : Json(s.critical_value);
+    if (unbounded) e["unbounded"] = true;
     e["representative"] = placement_to_json(s.representative);
     e["representative_dispersion"] = s.representative_dispersion;
-    e["quality"] = s.quality;
+    e["quality"] = unbounded ? Json(nullptr) : Json(s.quality);
     e["finger_regions"] = s.finger_cells;
     sets.push_back(e);
   }

@@ -102,13 +102,36 @@ Scene load_scene(const std::string& path) {
               f.key() != "pieces")
             throw_input_error(path, where + ": unknown key '" + f.key() + "'");
         if (!c.contains("type") || !c["type"].is_string()) throw_input_error(path, where + ": missing \"type\"");
-        if (!c.contains("fingers") || !c["fingers"].is_array() || c["fingers"].size() != 2 ||
-            !c["fingers"][0].is_number_integer() || !c["fingers"][1].is_number_integer())
-          throw_input_error(path, where + ": \"fingers\" must be two finger numbers");
-        if (!c.contains("value") || !c["value"].is_number()) throw_input_error(path, where + ": missing \"value\"");
-        std::string spec = c["type"].get<std::string>() + " " + std::to_string(c["fingers"][0].get<std::int64_t>()) +
-                           " " + std::to_string(c["fingers"][1].get<std::int64_t>()) + " " + c["value"].dump();
+        const std::string type = c["type"].get<std::string>();
+        const std::size_t want = type == "between" || type == "hinge" ? 3 : 2;
+        bool fingers_ok = c.contains("fingers") && c["fingers"].is_array() && c["fingers"].size() == want;
+        for (std::size_t f = 0; fingers_ok && f < want; ++f) fingers_ok = c["fingers"][f].is_number_integer();
+        if (!fingers_ok)
+          throw_input_error(path, where + ": \"fingers\" must be " + std::to_string(want) + " finger numbers for " + type);
+        std::string spec = type;
+        for (std::size_t f = 0; f < want; ++f) spec += " " + std::to_string(c["fingers"][f].get<std::int64_t>());
+        if (type == "hinge") {
+          if (!c.contains("value") || !c["value"].is_array() || c["value"].size() != 2 || !c["value"][0].is_number() ||
+              !c["value"][1].is_number())
+            throw_input_error(path, where + ": hinge \"value\" must be [RA, RB]");
+          spec += " " + c["value"][0].dump() + " " + c["value"][1].dump();
+        } else if (type == "between") {
+          if (c.contains("value")) {
+            if (!c["value"].is_number()) throw_input_error(path, where + ": \"value\" must be a number (the ratio)");
+            spec += " " + c["value"].dump();
+          }
+        } else {
+          if (!c.contains("value") || !c["value"].is_number()) throw_input_error(path, where + ": missing \"value\"");
+          spec += " " + c["value"].dump();
+        }
+        if (c.contains("pieces")) {
+          if (type != "mindist" && type != "hinge")
+            throw_input_error(path, where + ": \"pieces\" is for mindist and hinge constraints only");
+          if (!c["pieces"].is_number_integer()) throw_input_error(path, where + ": \"pieces\" must be an integer");
+          spec += " pieces=" + std::to_string(c["pieces"].get<std::int64_t>());
+        }
         if (c.contains("active")) {
+          if (type != "maxdist") throw_input_error(path, where + ": \"active\" is for maxdist constraints only");
           if (c["active"] == "toggleable") spec += " toggleable";
           else if (c["active"] != "always") throw_input_error(path, where + ": \"active\" must be \"always\" or \"toggleable\"");
         }
@@ -126,7 +149,7 @@ Scene load_scene(const std::string& path) {
   }
   for (const auto& c : pending_constraints) {
     try {
-      scene.max_distances.push_back(parse_constraint(c.spec, scene.fingers));
+      add_constraints(scene, parse_constraint(c.spec, scene.fingers));
     } catch (const InputError& e) {
       throw_input_error(path, c.where + ": " + e.what());
     }
@@ -146,17 +169,13 @@ Scene load_scene(const std::string& path) {
   return scene;
 }
 
-DistanceConstraint parse_constraint(const std::string& spec, int fingers) {
+std::vector<FingerConstraint> parse_constraint(const std::string& spec, int fingers) {
   std::istringstream in(spec);
   std::vector<std::string> words;
   for (std::string w; in >> w;) words.push_back(w);
   if (words.empty()) throw InputError("constraint '" + spec + "': empty");
-  if (words[0] == "mindist" || words[0] == "hinge" || words[0] == "between")
-    throw InputError("constraint '" + spec + "': non-convex constraints are not supported by this version");
-  if (words[0] != "maxdist") throw InputError("constraint '" + spec + "': unknown type '" + words[0] + "'");
-  if (words.size() == 5 && words[4] == "toggleable")
-    throw InputError("constraint '" + spec + "': toggleable constraints are not supported by this version");
-  if (words.size() != 4) throw InputError("constraint '" + spec + "': expected 'maxdist I J DISTANCE'");
+  const std::string& type = words[0];
+  auto fail = [&](const std::string& what) { throw InputError("constraint '" + spec + "': " + what); };
   auto finger = [&](const std::string& w) {
     std::size_t used = 0;
     long v = 0;
@@ -166,23 +185,97 @@ DistanceConstraint parse_constraint(const std::string& spec, int fingers) {
       used = 0;
     }
     if (used != w.size() || v < 1 || v > fingers)
-      throw InputError("constraint '" + spec + "': finger '" + w + "' is not a number from 1 to " +
-                       std::to_string(fingers));
+      fail("finger '" + w + "' is not a number from 1 to " + std::to_string(fingers));
     return static_cast<int>(v) - 1;
   };
-  DistanceConstraint c;
-  c.i = finger(words[1]);
-  c.j = finger(words[2]);
-  if (c.i == c.j) throw InputError("constraint '" + spec + "': the two fingers must differ");
-  std::size_t used = 0;
-  try {
-    c.distance = std::stod(words[3], &used);
-  } catch (const std::exception&) {
-    used = 0;
+  auto number = [&](const std::string& w, const std::string& what) {
+    std::size_t used = 0;
+    double v = 0.0;
+    try {
+      v = std::stod(w, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used != w.size() || !std::isfinite(v)) fail(what + " '" + w + "' is not a number");
+    return v;
+  };
+  auto pieces = [&](const std::string& w) {
+    const std::string v = w.rfind("pieces=", 0) == 0 ? w.substr(7) : w;
+    std::size_t used = 0;
+    long p = 0;
+    try {
+      p = std::stol(v, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used != v.size() || v.empty() || p < 3 || p > 64) fail("pieces '" + w + "' is not a number from 3 to 64");
+    return static_cast<int>(p);
+  };
+  auto positive = [&](double d) {
+    if (!(d > 0.0)) fail("the distance must be a positive number");
+    return d;
+  };
+  std::vector<FingerConstraint> out;
+  if (type == "maxdist" || type == "mindist") {
+    const bool max = type == "maxdist";
+    if (words.size() < 4 || words.size() > 5)
+      fail(max ? "expected 'maxdist I J DISTANCE [toggleable|always]'" : "expected 'mindist I J DISTANCE [pieces=N]'");
+    FingerConstraint c;
+    c.kind = max ? FingerConstraint::Kind::kMaxDist : FingerConstraint::Kind::kMinDist;
+    c.i = finger(words[1]);
+    c.j = finger(words[2]);
+    if (c.i == c.j) fail("the two fingers must differ");
+    c.distance = positive(number(words[3], "distance"));
+    if (words.size() == 5) {
+      if (max) {
+        if (words[4] == "toggleable") c.toggleable = true;
+        else if (words[4] != "always") fail("expected 'toggleable' or 'always', got '" + words[4] + "'");
+      } else {
+        c.pieces = pieces(words[4]);
+      }
+    }
+    out.push_back(c);
+  } else if (type == "between") {
+    if (words.size() < 4 || words.size() > 5) fail("expected 'between I J K [RATIO]' (finger K on the segment I-J)");
+    FingerConstraint c;
+    c.kind = FingerConstraint::Kind::kBetween;
+    c.i = finger(words[1]);
+    c.j = finger(words[2]);
+    c.k = finger(words[3]);
+    if (c.i == c.j || c.k == c.i || c.k == c.j) fail("the three fingers must differ");
+    if (words.size() == 5) c.ratio = number(words[4], "ratio");
+    if (!(c.ratio > 0.0 && c.ratio < 1.0)) fail("the ratio must be strictly between 0 and 1");
+    out.push_back(c);
+  } else if (type == "hinge") {
+    // Section 6.4 as fixed distances: |x_I - x_J| = RA and |x_J - x_K| = RB,
+    // each a maxdist and a mindist on the same pair (two rigid links jointed at J).
+    if (words.size() < 6 || words.size() > 7) fail("expected 'hinge I J K RA RB [pieces=N]'");
+    const int i = finger(words[1]), j = finger(words[2]), k = finger(words[3]);
+    if (i == j || j == k || i == k) fail("the three fingers must differ");
+    const double ra = positive(number(words[4], "length")), rb = positive(number(words[5], "length"));
+    const int p = words.size() == 7 ? pieces(words[6]) : 12;
+    for (const auto& [a, b, d] : {std::tuple{i, j, ra}, std::tuple{j, k, rb}}) {
+      FingerConstraint mx, mn;
+      mx.kind = FingerConstraint::Kind::kMaxDist;
+      mn.kind = FingerConstraint::Kind::kMinDist;
+      mx.i = mn.i = a;
+      mx.j = mn.j = b;
+      mx.distance = mn.distance = d;
+      mn.pieces = p;
+      out.push_back(mx);
+      out.push_back(mn);
+    }
+  } else {
+    fail("unknown type '" + type + "' (expected maxdist, mindist, between or hinge)");
   }
-  if (used != words[3].size() || !std::isfinite(c.distance) || !(c.distance > 0.0))
-    throw InputError("constraint '" + spec + "': the distance must be a positive number");
-  return c;
+  return out;
+}
+
+void add_constraints(Scene& scene, const std::vector<FingerConstraint>& constraints) {
+  for (const auto& c : constraints) {
+    if (c.kind == FingerConstraint::Kind::kMaxDist && !c.toggleable) scene.max_distances.push_back({c.i, c.j, c.distance});
+    else scene.constraints.push_back(c);
+  }
 }
 
 }  // namespace caging

@@ -93,13 +93,15 @@ const char* to_string(Verdict verdict) {
 }
 
 EscapeProblem::EscapeProblem(const Object& object, int fingers, Dispersion dispersion, LevelMode mode,
-                             WorkspaceOptions workspace, std::vector<MaxDistance> constraints)
+                             WorkspaceOptions workspace, std::vector<MaxDistance> constraints,
+                             std::vector<MinDistance> min_distances)
     : geometry_(object),
       fingers_(fingers),
       dispersion_(std::move(dispersion)),
       mode_(mode),
       workspace_(workspace),
-      constraints_(std::move(constraints)) {
+      constraints_(std::move(constraints)),
+      min_distances_(std::move(min_distances)) {
   if (fingers_ < 1 || fingers_ > 64) throw InputError("the number of fingers must be between 1 and 64");
   for (const MaxDistance& c : constraints_) {
     if (c.i < 0 || c.j < 0 || c.i >= fingers_ || c.j >= fingers_ || c.i == c.j)
@@ -107,6 +109,13 @@ EscapeProblem::EscapeProblem(const Object& object, int fingers, Dispersion dispe
                        std::to_string(c.j + 1) + " of " + std::to_string(fingers_));
     if (!(c.distance > 0.0) || !std::isfinite(c.distance))
       throw InputError("a maxdist constraint's distance must be positive and finite");
+  }
+  for (const MinDistance& c : min_distances_) {
+    if (c.i < 0 || c.j < 0 || c.i >= fingers_ || c.j >= fingers_ || c.i == c.j)
+      throw InputError("a mindist constraint names fingers " + std::to_string(c.i + 1) + " and " +
+                       std::to_string(c.j + 1) + " of " + std::to_string(fingers_));
+    if (!(c.distance > 0.0) || !std::isfinite(c.distance))
+      throw InputError("a mindist constraint's distance must be positive and finite");
   }
   if (!dispersion_.value) throw InputError("the dispersion function is empty");
   if (!(workspace_.box_half_width >= 3.0) || !std::isfinite(workspace_.box_half_width))
@@ -146,6 +155,15 @@ std::optional<std::string> EscapeProblem::constraint_problem(const Placement& x)
       std::ostringstream out;
       out.precision(9);
       out << "fingers " << c.i + 1 << " and " << c.j + 1 << " are " << d << " apart, more than maxdist " << c.distance;
+      return out.str();
+    }
+  }
+  for (const MinDistance& c : min_distances_) {
+    const double d = (x[c.i] - x[c.j]).norm();
+    if (d < c.distance) {
+      std::ostringstream out;
+      out.precision(9);
+      out << "fingers " << c.i + 1 << " and " << c.j + 1 << " are " << d << " apart, less than mindist " << c.distance;
       return out.str();
     }
   }
@@ -189,7 +207,14 @@ bool EscapeProblem::motion_valid(const Placement& a, const Placement& b, double 
   for (std::size_t i = 0; i < a.size(); ++i)
     if (geometry_.segment_hits_interior(a[i], b[i])) return false;
   if (!satisfies_level(dispersion_of(a), level) || !satisfies_level(dispersion_of(b), level)) return false;
-  if (constraint_problem(a) || constraint_problem(b)) return false;  // convex: the ends suffice
+  if (constraint_problem(a) || constraint_problem(b)) return false;  // maxdist is convex: the ends suffice
+  for (const MinDistance& c : min_distances_) {
+    // The least |x_j - x_i| along the straight motion: Delta(t) = da + t (db - da).
+    const Eigen::VectorXd da = a[c.j] - a[c.i], v = (b[c.j] - b[c.i]) - da;
+    const double vv = v.squaredNorm();
+    const double t = vv > 0.0 ? std::clamp(-da.dot(v) / vv, 0.0, 1.0) : 0.0;
+    if ((da + t * v).norm() < c.distance) return false;
+  }
   if (mode_ == LevelMode::kSqueeze) return true;  // convexity: the maximum is at an end
   if (dispersion_.segment_min) {
     const double m = dispersion_.segment_min(a, b);
@@ -227,6 +252,7 @@ bool EscapeProblem::in_escape_set(const Placement& x, double level, Eigen::Vecto
     }
   }
   if (mode_ != LevelMode::kSqueeze) return false;
+  if (!min_distances_.empty()) return false;  // the fingers cannot collapse
   Eigen::VectorXd m = Eigen::VectorXd::Zero(dimension());
   for (const auto& p : x) m += p;
   m /= static_cast<double>(x.size());

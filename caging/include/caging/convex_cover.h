@@ -67,8 +67,11 @@ template <int D>
 /// interior of some cell (true for cells cut out by outside half-spaces); then
 /// any path can be pushed to cross from cell to cell through full-dimensional
 /// overlaps, so lower-dimensional contacts are not needed (see convex_cover.cpp).
+/// keep_contained[k] != 0 keeps input cell k even when another contains it
+/// (the half-space exit cells of the minimum-distance roadmap).
 template <int D>
-[[nodiscard]] CellComplex<D> overlapping_complex(const std::vector<HalfSpaces<D>>& cells);
+[[nodiscard]] CellComplex<D> overlapping_complex(const std::vector<HalfSpaces<D>>& cells,
+                                                 const std::vector<char>& keep_contained = {});
 
 /// The vertices of the bounded polytope {x : normals . x <= offsets + tol}
 /// (brute-force enumeration over D-subsets of rows; small polytopes only).

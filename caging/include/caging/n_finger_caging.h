@@ -7,6 +7,7 @@
 #include "caging/cages.h"
 #include "caging/convex_cover.h"
 #include "caging/dispersion.h"
+#include "caging/finger_constraints.h"
 #include "caging/roadmap_size.h"
 
 namespace caging {
@@ -25,6 +26,12 @@ struct NFingerOptions {
   std::string dispersion = "adj2";
   DispersionParams dispersion_params;
   std::vector<DistanceConstraint> max_distances;
+  /// Further constraints (finger_constraints.h): toggleable maxdist (the
+  /// two-pass algorithm of section 4.6), mindist (by convex pieces, chapter
+  /// VI) and between (linear). An always-active maxdist may be given here too.
+  /// With a mindist the roadmap needs the overlapping cover (convex objects,
+  /// 2D non-convex polygons) plus half-space exit cells (Proposition 16).
+  std::vector<FingerConstraint> constraints;
   DecompositionOptions decomposition;
   /// The convex cells of the roadmap. kAuto: the overlapping cover when it has
   /// fewer cells than the partition that decomposition.merge_cells selects

@@ -23,12 +23,19 @@ struct Scene {
   std::string dispersion = "distance";
   DispersionParams dispersion_params;
   std::vector<DistanceConstraint> max_distances;  ///< always-active maxdist constraints
+  std::vector<FingerConstraint> constraints;      ///< the others: toggleable maxdist, mindist, between
 };
 
-/// Parses a command-line constraint, "maxdist I J D" (fingers numbered from 1).
-/// Throws InputError naming the problem (unknown type, bad numbers, and the
-/// kinds this version cannot honour yet: toggleable and non-convex ones).
-[[nodiscard]] DistanceConstraint parse_constraint(const std::string& spec, int fingers);
+/// Parses a command-line constraint (fingers numbered from 1):
+///   maxdist I J D [toggleable|always]   |x_I - x_J| <= D
+///   mindist I J D [pieces=N]            |x_I - x_J| >= D (N convex pieces, default 12)
+///   between I J K [C]                   x_K = (1 - C) x_I + C x_J (C default 0.5)
+///   hinge I J K RA RB [pieces=N]        |x_I - x_J| = RA, |x_J - x_K| = RB (maxdist + mindist each)
+/// Throws InputError naming the problem (unknown type, bad numbers).
+[[nodiscard]] std::vector<FingerConstraint> parse_constraint(const std::string& spec, int fingers);
+
+/// Adds parsed constraints: always-active maxdist to max_distances, the rest to constraints.
+void add_constraints(Scene& scene, const std::vector<FingerConstraint>& constraints);
 
 /// True when the file is a scene (a JSON object with an "object" key).
 [[nodiscard]] bool is_scene_file(const std::string& path);

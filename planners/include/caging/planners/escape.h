@@ -71,6 +71,16 @@ struct MaxDistance {
   double distance = 0.0;
 };
 
+/// A finger constraint |x_i - x_j| >= distance (fingers from 0). Not convex:
+/// straight motions are checked exactly (the least distance along the
+/// segment of x_j - x_i), and the fingers never count as escaped by
+/// collapsing (they cannot); the exact constraint, never an approximation.
+struct MinDistance {
+  int i = 0;
+  int j = 1;
+  double distance = 0.0;
+};
+
 /// The escape problem: object geometry, n fingers, a dispersion, a mode and
 /// the always-active constraints.
 /// Immutable; the checks are const and thread-safe.
@@ -78,7 +88,8 @@ class EscapeProblem {
  public:
   /// Throws InputError on fingers < 1 or a bad object.
   EscapeProblem(const Object& object, int fingers, Dispersion dispersion, LevelMode mode,
-                WorkspaceOptions workspace = {}, std::vector<MaxDistance> constraints = {});
+                WorkspaceOptions workspace = {}, std::vector<MaxDistance> constraints = {},
+                std::vector<MinDistance> min_distances = {});
 
   [[nodiscard]] int dimension() const { return geometry_.dimension(); }
   [[nodiscard]] int fingers() const { return fingers_; }
@@ -87,6 +98,7 @@ class EscapeProblem {
   [[nodiscard]] const ObjectGeometry& geometry() const { return geometry_; }
   [[nodiscard]] const WorkspaceOptions& workspace_options() const { return workspace_; }
   [[nodiscard]] const std::vector<MaxDistance>& constraints() const { return constraints_; }
+  [[nodiscard]] const std::vector<MinDistance>& min_distances() const { return min_distances_; }
   /// Empty when x satisfies every constraint; otherwise which one it violates.
   [[nodiscard]] std::optional<std::string> constraint_problem(const Placement& x) const;
   /// Workspace box (per coordinate of one finger), user frame.
@@ -132,6 +144,7 @@ class EscapeProblem {
   LevelMode mode_;
   WorkspaceOptions workspace_;
   std::vector<MaxDistance> constraints_;
+  std::vector<MinDistance> min_distances_;
   Eigen::VectorXd lower_, upper_;
   std::vector<Eigen::VectorXd> directions_;  // candidate translation directions (n > 2)
 };
