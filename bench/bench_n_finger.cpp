@@ -72,6 +72,22 @@ std::vector<Case> cases() {
   return out;
 }
 
+// Figure 6.4a: three fingers, adj2, on an 8-vertex polygon (the C shape), with
+// minimum distances on the three ring pairs (12 convex pieces each; the
+// thesis does not give the distance: 0.5, an eighth of the C's width).
+Case figure_6_4a() {
+  NFingerOptions options;
+  options.fingers = 3;
+  options.dispersion = "adj2";
+  for (const auto& [i, j] : {std::pair{0, 1}, std::pair{1, 2}, std::pair{2, 0}}) {
+    caging::FingerConstraint c;
+    c.kind = caging::FingerConstraint::Kind::kMinDist;
+    c.i = i, c.j = j, c.distance = 0.5, c.pieces = 12;
+    options.constraints.push_back(c);
+  }
+  return {"adj2_3f_c8_3mindist", c8(), options};
+}
+
 void n_finger(benchmark::State& state, const Case& c, SqueezeCells cells, int threads) {
   NFingerOptions options = c.options;
   options.cells = cells;
@@ -153,6 +169,14 @@ const bool registered = [] {
         b->Iterations(1);
     }
   }
+  // Figure 6.4a (thesis: 9078 s), one iteration per repetition, 1 and 2 threads.
+  static const Case fig = figure_6_4a();
+  for (int threads : {1, 2})
+    benchmark::RegisterBenchmark(("fig6_4a/cover/adj2_3f_c8_3mindist/threads:" + std::to_string(threads)).c_str(),
+                                 n_finger, fig, SqueezeCells::kAuto, threads)
+        ->Unit(benchmark::kMillisecond)
+        ->Iterations(1)
+        ->UseRealTime();
   // 1 vs 2 threads on the largest cover case.
   for (int threads : {1, 2})
     benchmark::RegisterBenchmark(("threads/cover/adj2_5f_polyhedron6/" + std::to_string(threads)).c_str(), n_finger,
