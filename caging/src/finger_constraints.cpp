@@ -65,6 +65,11 @@ MinDistPieces mindist_pieces(int dimension, double distance, int pieces) {
     if (pieces < 3 || pieces > 64) throw InputError("mindist: pieces must be from 3 to 64 in 2D");
     // The regular N-gon with vertices on the circle of radius r: its edges are
     // at distance r cos(pi/N) from the centre; the outside of edge p is piece p.
+    // Joining ring neighbours suffices: if Delta lies in pieces p and q (not
+    // opposite), every normal m between n_p and n_q on the shorter arc is
+    // a n_p + b n_q with a, b >= 0 and a + b >= |m| = 1, so
+    // m . Delta >= (a + b) offset >= offset: Delta lies in every piece between,
+    // a chain of neighbour intersections that all contain it.
     for (int p = 0; p < pieces; ++p) {
       const double a = 2.0 * std::numbers::pi * (p + 0.5) / pieces;
       Eigen::VectorXd n(2);

@@ -58,6 +58,28 @@ HPolytope facet_polytope(const CellComplex<D>& cx, int facet) {
   return p;
 }
 
+// Minimum distances by convex pieces (chapter VI), and why the reported cages
+// are safe for the constraint the user wrote, |x_i - x_j| >= r.
+//
+// The pieces OVER-approximate the allowed set: their union A contains
+// F = {|Delta| >= r} (finger_constraints.h). The roadmap computes, over the
+// free space with A in place of F, the least level c at which a placement
+// can escape. Every escape path that respects F respects A, so for a
+// placement x that satisfies F:  no escape below c in A  =>  no escape below
+// c under the true constraint. A reported critical value is therefore never
+// above the true one (it may be below it: the approximation can only lose
+// cages or lower critical values, never invent them). Exits stay true exits:
+// the pieces depend on Delta only, so A is translation invariant and every
+// formation in a half-space exit cell translates away (Proposition 16). An
+// under-approximation would be unsafe: an escape through F \ A would be missed.
+//
+// What is claimed, precisely: every placement in a reported set that
+// satisfies the user's constraints and has dispersion below the critical
+// value is caged. The representative is chosen to satisfy them (inner
+// pieces, below); query() tests the exact constraints. Not claimed: that the
+// fingers can reach every such placement with the always-active mindist on
+// (reachability is judged in A, which allows slightly closer fingers).
+//
 // One mindist constraint as a piece slot: fingers and pieces (normalized offset).
 struct MinDistSlot {
   int i = 0;
