@@ -9,7 +9,9 @@
 
 #include "caging/cages.h"
 #include "caging/offset.h"
+#include "caging/shape_bounds.h"
 #include "caging/simplify.h"
+#include "shapes_3d.h"
 #include "test_shapes.h"
 
 namespace {
@@ -78,6 +80,85 @@ void BM_CageDiscFingersCShape(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_CageDiscFingersCShape)->Unit(benchmark::kMillisecond);
+
+// 3D: a spiky ball on 42 rays (the icosahedron's 12 at radius 1, 30 at 0.7)
+// and an outer bound 2-8% larger per ray, as in test_shape_bounds_escape.
+caging::ShapeBounds spiky_bounds() {
+  const auto g = caging::test::geodesic(1);
+  std::mt19937 rng(12);
+  std::uniform_real_distribution<double> grow(0.02, 0.08);
+  std::vector<double> lower, upper;
+  for (std::size_t k = 0; k < g.directions.size(); ++k) {
+    lower.push_back(k < 12 ? 1.0 : 0.7);
+    upper.push_back(lower.back() * (1.0 + grow(rng)));
+  }
+  return {caging::test::star_polyhedron(g, lower, "lower"), caging::test::star_polyhedron(g, upper, "upper")};
+}
+
+void BM_Cage3DBetweenBounds(benchmark::State& state) {
+  const caging::ShapeBounds b = spiky_bounds();
+  caging::CageOptions o;
+  o.stretch = state.range(0) != 0;
+  for (auto _ : state) {
+    caging::TwoFingerCaging c(b, o);
+    state.counters["cells"] = c.result().stats.workspace_cells;
+    state.counters["sets"] = static_cast<double>(c.result().solution_sets.size());
+  }
+}
+BENCHMARK(BM_Cage3DBetweenBounds)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+
+void BM_Cage3DExact(benchmark::State& state) {
+  const Object p = spiky_bounds().inner;
+  caging::CageOptions o;
+  o.stretch = state.range(0) != 0;
+  for (auto _ : state) {
+    caging::TwoFingerCaging c(p, o);
+    state.counters["cells"] = c.result().stats.workspace_cells;
+    state.counters["sets"] = static_cast<double>(c.result().solution_sets.size());
+  }
+}
+BENCHMARK(BM_Cage3DExact)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+
+void BM_Nesting3D(benchmark::State& state) {
+  const caging::ShapeBounds b = spiky_bounds();
+  for (auto _ : state) benchmark::DoNotOptimize(caging::mesh_containment_problem(b.inner.mesh, b.outer.mesh));
+}
+BENCHMARK(BM_Nesting3D)->Unit(benchmark::kMillisecond);
+
+// Sphere fingers on the cube (one convex piece) and on the canonical crate
+// (non-convex: convex pieces, hulls, exact unions), growing only.
+void BM_GrowBySphere(benchmark::State& state) {
+  const Object o = state.range(0) == 0 ? caging::test::box({-1, -1, -1}, {1, 1, 1})
+                                       : caging::test::canonical("crate.off");
+  for (auto _ : state) {
+    const caging::ShapeBounds b = caging::grow_by_sphere(o, 0.1);
+    state.counters["inner_vertices"] = b.inner.vertex_count();
+    state.counters["outer_vertices"] = b.outer.vertex_count();
+  }
+}
+BENCHMARK(BM_GrowBySphere)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+
+void BM_SqueezeSphereFingersCube(benchmark::State& state) {
+  const caging::ShapeBounds b = caging::grow_by_sphere(caging::test::box({-1, -1, -1}, {1, 1, 1}), 0.1);
+  caging::CageOptions o;
+  o.stretch = false;
+  for (auto _ : state) {
+    caging::TwoFingerCaging c(b, o);
+    benchmark::DoNotOptimize(c.result().solution_sets.size());
+  }
+}
+BENCHMARK(BM_SqueezeSphereFingersCube)->Unit(benchmark::kMillisecond);
+
+void BM_EnclosingMesh642(benchmark::State& state) {
+  const auto g = caging::test::geodesic(3);
+  std::mt19937 rng(4);
+  std::uniform_real_distribution<double> jitter(0.9, 1.0);
+  std::vector<double> radii;
+  for (std::size_t k = 0; k < g.directions.size(); ++k) radii.push_back(jitter(rng));
+  const Object dense = caging::test::star_polyhedron(g, radii, "dense");
+  for (auto _ : state) benchmark::DoNotOptimize(caging::enclosing_mesh(dense, 40));
+}
+BENCHMARK(BM_EnclosingMesh642)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

@@ -23,6 +23,9 @@ add_library(caging_core
   src/result_json.cpp
   src/scene.cpp
   src/shape_bounds.cpp
+  src/mesh_bounds.cpp
+  src/offset_3d.cpp
+  src/simplify_3d.cpp
   src/offset.cpp
   src/simplify.cpp
   src/dispersion.cpp

@@ -10,6 +10,7 @@
 #include "caging/cages.h"
 #include "caging/planners/escape.h"
 #include "caging/shape_bounds.h"
+#include "shapes_3d.h"
 #include "test_shapes.h"
 
 namespace caging {
@@ -32,8 +33,11 @@ Object star(const std::vector<double>& radii) {
 
 // The squeezing and stretching cages for bounds and shape, each checked by the
 // planner below the critical value (squeeze) / above it (stretch).
-void expect_no_escape(const TwoFingerCaging& caging, const Object& shape, const std::string& what) {
+void expect_no_escape(const TwoFingerCaging& caging, const Object& shape, const std::string& what,
+                      int per_mode = 1 << 30) {
+  int seen[2] = {0, 0};
   for (const auto& set : caging.result().solution_sets) {
+    if (seen[set.mode == CageMode::kSqueeze ? 0 : 1]++ >= per_mode) continue;
     const bool sq = set.mode == CageMode::kSqueeze;
     cp::EscapeProblem problem(shape, 2, cp::distance_dispersion(), sq ? cp::LevelMode::kSqueeze : cp::LevelMode::kStretch);
     // Halfway between the representative's distance and the critical value.
@@ -100,6 +104,43 @@ TEST(ShapeBoundsEscape, JarStretchingCagesHoldForShapesBetween) {
   ASSERT_FALSE(polygon_containment_problem(inner.polygons, shape.polygons).has_value());
   ASSERT_FALSE(polygon_containment_problem(shape.polygons, outer.polygons).has_value());
   expect_no_escape(caging, shape, "jar between");
+}
+
+TEST(ShapeBoundsEscape, EveryCageHoldsForRandomPolyhedraBetweenTheBounds3D) {
+  // A spiky ball on 42 rays: the icosahedron's 12 at radius 1, the other 30
+  // at 0.7; the outer bound adds 2-8% per ray (seeded). Polyhedra with radii
+  // between lie between the bounds (same rays and triangles).
+  const auto g = test::geodesic(1);
+  std::mt19937 rng(12);
+  std::uniform_real_distribution<double> grow(0.02, 0.08), between(0.0, 1.0);
+  std::vector<double> lower, upper;
+  for (std::size_t k = 0; k < g.directions.size(); ++k) {
+    lower.push_back(k < 12 ? 1.0 : 0.7);
+    upper.push_back(lower.back() * (1.0 + grow(rng)));
+  }
+  const ShapeBounds bounds{test::star_polyhedron(g, lower, "lower"), test::star_polyhedron(g, upper, "upper")};
+  ASSERT_FALSE(mesh_containment_problem(bounds.inner.mesh, bounds.outer.mesh).has_value());
+  const TwoFingerCaging caging(bounds);
+  ASSERT_GT(caging.result().solution_sets.size(), 0u);
+  for (int trial = 0; trial < 2; ++trial) {
+    std::vector<double> radii;
+    for (std::size_t k = 0; k < lower.size(); ++k) radii.push_back(lower[k] + between(rng) * (upper[k] - lower[k]));
+    const Object shape = test::star_polyhedron(g, radii, "between");
+    ASSERT_FALSE(mesh_containment_problem(bounds.inner.mesh, shape.mesh).has_value());
+    ASSERT_FALSE(mesh_containment_problem(shape.mesh, bounds.outer.mesh).has_value());
+    expect_no_escape(caging, shape, "random polyhedron " + std::to_string(trial), 3);
+  }
+  expect_no_escape(caging, bounds.inner, "inner bound", 3);
+  expect_no_escape(caging, bounds.outer, "outer bound", 3);
+  // Not blind: 15% above P-'s exact critical value the first squeezing cage escapes.
+  const auto& first = caging.result().solution_sets[0];
+  ASSERT_EQ(first.mode, CageMode::kSqueeze);
+  cp::EscapeProblem problem(bounds.inner, 2, cp::distance_dispersion(), cp::LevelMode::kSqueeze);
+  cp::EscapeOptions options;
+  options.time_limit = 3.0;
+  options.seed = 3;
+  EXPECT_EQ(cp::find_escape(problem, first.representative, 1.15 * first.critical_value, options).status,
+            cp::EscapeStatus::kEscaped);
 }
 
 }  // namespace

@@ -51,10 +51,13 @@ void add_cage_options(CLI::App& app, CageCommandOptions& o, bool object_required
           o.finger_radius = r;
           o.finger_radius_given = true;
         },
-        "disc fingers of this radius: the object is grown into polygonal inner/outer bounds"
+        "disc (2D) or sphere (3D) fingers of this radius: the object is grown into polygonal/polyhedral inner and outer bounds"
         " (default: the scene's, else 0 = point fingers)");
     app.add_option("--arc-segments", o.arc_segments,
                    "sides of the inscribed/circumscribed polygons standing for a disc finger")
+        ->capture_default_str();
+    app.add_option("--sphere-subdivisions", o.sphere_subdivisions,
+                   "3D: subdivisions (0 to 3) of the icosahedra standing for a sphere finger")
         ->capture_default_str();
   }
   app.add_option("--mode", o.mode, "squeeze, stretch or both (default: the scene's, else both)")
@@ -116,7 +119,13 @@ Scene load_scene_for(const CageCommandOptions& o) {
       throw InputError("--finger-radius: must be a finite number >= 0, got " + fmt(o.finger_radius));
     scene.finger_radius = o.finger_radius;
   }
-  if (scene.finger_radius > 0.0) {
+  if (scene.finger_radius > 0.0 && scene.object.dimension == 3) {
+    SphereOptions sphere;
+    sphere.subdivisions = o.sphere_subdivisions;
+    scene.bounds = scene.bounds ? grow_by_sphere(*scene.bounds, scene.finger_radius, sphere)
+                                : grow_by_sphere(scene.object, scene.finger_radius, sphere);
+    scene.object = scene.bounds->inner;
+  } else if (scene.finger_radius > 0.0) {
     OffsetOptions offset;
     offset.arc_segments = o.arc_segments;
     scene.bounds = scene.bounds ? grow_by_disc(*scene.bounds, scene.finger_radius, offset)
@@ -300,7 +309,7 @@ std::string format_cage_table(const Scene& scene, const CageResult& r) {
   if (scene.bounds)
     out << "shape bounds: inner " << scene.bounds->inner.vertex_count() << " vertices, outer "
         << scene.bounds->outer.vertex_count() << " vertices"
-        << (scene.finger_radius > 0.0 ? ", disc fingers of radius " + fmt(scene.finger_radius) : std::string())
+        << (scene.finger_radius > 0.0 ? (r.dimension == 3 ? ", sphere fingers of radius " : ", disc fingers of radius ") + fmt(scene.finger_radius) : std::string())
         << "; solution sets cage every shape between them\n";
   for (const auto& c : scene.max_distances)
     out << "constraint: |x" << c.i + 1 << " - x" << c.j + 1 << "| <= " << fmt(c.distance) << " (always active)\n";

@@ -27,6 +27,7 @@ struct CageCommandOptions {
   double finger_radius = 0.0;        ///< --finger-radius R (when given; else the scene's)
   bool finger_radius_given = false;
   int arc_segments = 16;             ///< --arc-segments: sides of the polygons standing for the disc
+  int sphere_subdivisions = 0;       ///< --sphere-subdivisions: geodesic polyhedra standing for a 3D ball
   bool object_required = false;      ///< OBJECT (or --inner/--outer) must be given
 };
 
@@ -56,7 +57,8 @@ void add_cage_options(CLI::App& app, CageCommandOptions& options, bool object_re
 
 /// Loads the scene (or the embedded default object, or the --inner/--outer
 /// bounds) and applies the command-line overrides; a finger radius > 0 grows
-/// the object into polygonal bounds (grow_by_disc).
+/// the object into polygonal bounds (grow_by_disc) or, for a 3D mesh,
+/// polyhedral ones (grow_by_sphere).
 [[nodiscard]] Scene load_scene_for(const CageCommandOptions& options);
 
 /// CageOptions for the scene and overrides.

@@ -5,9 +5,12 @@
 #include <iostream>
 #include <memory>
 
+#include <Eigen/Geometry>
+
 #include "caging/error.h"
 #include "caging/loaders.h"
 #include "caging/result_json.h"
+#include "caging/shape_bounds.h"
 #include "caging/simplify.h"
 #include "commands.h"
 
@@ -31,6 +34,30 @@ std::string polygon_file_text(const Object& object) {
   return out;
 }
 
+std::string off_file_text(const Object& object) {
+  std::string out = "OFF\n" + std::to_string(object.mesh.vertices.size()) + " " +
+                    std::to_string(object.mesh.triangles.size()) + " 0\n";
+  char buf[160];
+  for (const auto& p : object.mesh.vertices) {
+    std::snprintf(buf, sizeof buf, "%.17g %.17g %.17g\n", p.x(), p.y(), p.z());
+    out += buf;
+  }
+  for (const auto& t : object.mesh.triangles) {
+    std::snprintf(buf, sizeof buf, "3 %d %d %d\n", t[0], t[1], t[2]);
+    out += buf;
+  }
+  return out;
+}
+
+double volume(const Object& object) {
+  double v = 0.0;
+  for (const auto& t : object.mesh.triangles) {
+    const auto& a = object.mesh.vertices[t[0]];
+    v += a.dot(object.mesh.vertices[t[1]].cross(object.mesh.vertices[t[2]])) / 6.0;
+  }
+  return v;
+}
+
 double area(const Object& object) {
   double a = 0.0;
   for (const auto& ring : object.polygons)
@@ -46,27 +73,54 @@ double area(const Object& object) {
 
 Command add_simplify_command(CLI::App& root) {
   auto* app = root.add_subcommand(
-      "simplify", "conservative simplification: an inner bound inside and an outer bound around a dense polygon");
+      "simplify", "conservative simplification: an inner bound inside and an outer bound around a dense polygon (3D: the outer bound of a mesh)");
   struct State {
     std::string object;
     int max_vertices = 40;
     std::string out;
+    std::string inner;
   };
   auto state = std::make_shared<State>();
-  app->add_option("OBJECT", state->object, "2D polygon JSON")->required();
+  app->add_option("OBJECT", state->object, "2D polygon JSON, or a 3D mesh (OFF/OBJ/STL)")->required();
+  app->add_option("--inner", state->inner,
+                  "3D: the inner bound P- (a mesh inside OBJECT; default OBJECT itself); the outer bound is "
+                  "computed");
   app->add_option("--max-vertices", state->max_vertices, "vertices of each bound, at most")->capture_default_str();
   app->add_option("--out", state->out,
                   "scene file to write (FILE); the bounds go beside it as FILE-stem.inner.json and .outer.json")
       ->required();
   return {app, [state]() {
             const Object object = load_object(state->object);
-            if (object.dimension != 2)
-              throw_input_error(state->object, "simplify: 3D meshes are not supported by this version");
-            const ShapeBounds b = simplify_conservative(object, state->max_vertices);
             const std::filesystem::path out(state->out);
             if (out.extension() != ".json") throw InputError("--out: expected a .json scene file name");
             const std::string stem = out.stem().string();
             const std::filesystem::path dir = out.parent_path();
+            if (object.dimension == 3) {
+              // The outer side only (a convex enclosing polyhedron); the inner
+              // bound is the user's, checked to lie inside the object.
+              const Object inner = state->inner.empty() ? object : load_object(state->inner);
+              if (inner.dimension != 3) throw_input_error(state->inner, "--inner: a 3D mesh is needed");
+              if (auto problem = mesh_containment_problem(inner.mesh, object.mesh, "inner bound", "object"))
+                throw InputError(state->inner + ": the inner bound is not inside " + state->object + ": " + *problem);
+              const ShapeBounds b{inner, enclosing_mesh(object, state->max_vertices)};
+              validate_shape_bounds(b);
+              const std::string inner_name = stem + ".inner.off", outer_name = stem + ".outer.off";
+              write_file_atomically((dir / inner_name).string(), off_file_text(b.inner));
+              write_file_atomically((dir / outer_name).string(), off_file_text(b.outer));
+              Json scene;
+              scene["object"] = {{"inner", inner_name}, {"outer", outer_name}};
+              write_file_atomically(state->out, dump_json(scene));
+              std::printf("object: %s, %d vertices, volume %.6g\n", state->object.c_str(), object.vertex_count(),
+                          volume(object));
+              std::printf("inner bound: %d vertices, volume %.6g (%s)\n", b.inner.vertex_count(), volume(b.inner),
+                          (dir / inner_name).string().c_str());
+              std::printf("outer bound: %d vertices, volume %.6g (%s)\n", b.outer.vertex_count(), volume(b.outer),
+                          (dir / outer_name).string().c_str());
+              std::printf("containment verified exactly; scene: %s\n", state->out.c_str());
+              return 0;
+            }
+            if (!state->inner.empty()) throw InputError("--inner: only for a 3D mesh (2D computes both bounds)");
+            const ShapeBounds b = simplify_conservative(object, state->max_vertices);
             const std::string inner_name = stem + ".inner.json", outer_name = stem + ".outer.json";
             write_file_atomically((dir / inner_name).string(), polygon_file_text(b.inner));
             write_file_atomically((dir / outer_name).string(), polygon_file_text(b.outer));

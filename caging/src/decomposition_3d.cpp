@@ -8,6 +8,8 @@
 #include <cmath>
 #include <ctime>
 #include <limits>
+#include <map>
+#include <set>
 #include <memory>
 #include <new>
 #include <numbers>
@@ -180,62 +182,175 @@ TetgenResult run_tetgen(const TriangleMesh& mesh, double h, const char* switches
 
 }  // namespace
 
-Decomposition<3> decompose_3d(const TriangleMesh& mesh, const DecompositionOptions& options) {
-  const double h = options.box_half_width;
-  if (!std::isfinite(h) || !(h > 0.0))
-    throw std::invalid_argument("decompose_3d: box_half_width must be positive and finite");
+namespace {
+
+void check_mesh_in_box(const TriangleMesh& mesh, double h, const char* what) {
   if (mesh.vertices.size() < 4 || mesh.triangles.size() < 4)
-    throw std::invalid_argument("decompose_3d: the mesh has too few vertices or triangles to be closed");
-  Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity());
-  Vec3 hi = -lo;
+    throw std::invalid_argument(std::string(what) + ": the mesh has too few vertices or triangles to be closed");
   for (std::size_t i = 0; i < mesh.vertices.size(); ++i) {
     const Vec3& v = mesh.vertices[i];
     if (!v.allFinite() || v.cwiseAbs().maxCoeff() >= h)
-      throw std::invalid_argument("decompose_3d: mesh vertex " + std::to_string(i) +
+      throw std::invalid_argument(std::string(what) + ": mesh vertex " + std::to_string(i) +
                                   " is not finite or not strictly inside the box");
-    lo = lo.cwiseMin(v);
-    hi = hi.cwiseMax(v);
   }
   for (std::size_t t = 0; t < mesh.triangles.size(); ++t)
     for (int k : mesh.triangles[t])
       if (k < 0 || k >= static_cast<int>(mesh.vertices.size()))
-        throw std::invalid_argument("decompose_3d: triangle " + std::to_string(t) + " has a vertex index out of range");
+        throw std::invalid_argument(std::string(what) + ": triangle " + std::to_string(t) +
+                                    " has a vertex index out of range");
+}
+
+// Inside a closed mesh, by its bounding box and winding number. Centroids lie
+// strictly inside a tetrahedron, never on a constrained surface, so the
+// winding number is far from 1/2 (|w|: an inward mesh gives the same answer).
+struct InsideTest {
+  const TriangleMesh& mesh;
+  Vec3 lo, hi;
+  explicit InsideTest(const TriangleMesh& m) : mesh(m) {
+    lo = Vec3::Constant(std::numeric_limits<double>::infinity());
+    hi = -lo;
+    for (const auto& v : m.vertices) lo = lo.cwiseMin(v), hi = hi.cwiseMax(v);
+  }
+  [[nodiscard]] bool operator()(const Vec3& c) const {
+    if ((c.array() < lo.array()).any() || (c.array() > hi.array()).any()) return false;
+    return std::abs(winding_number(mesh, c)) >= 0.5;
+  }
+};
+
+// Drops points no kept tetrahedron uses; the rest keep their order.
+std::vector<Vec3> compact_points(const std::vector<Vec3>& all, std::vector<std::array<int, 4>>& tets) {
+  std::vector<int> remap(all.size(), -1);
+  for (const auto& t : tets)
+    for (int k : t) remap[k] = 0;
+  std::vector<Vec3> points;
+  for (std::size_t i = 0; i < all.size(); ++i) {
+    if (remap[i] < 0) continue;
+    remap[i] = static_cast<int>(points.size());
+    points.push_back(all[i]);
+  }
+  for (auto& t : tets)
+    for (int& k : t) k = remap[k];
+  return points;
+}
+
+}  // namespace
+
+Decomposition<3> decompose_3d(const TriangleMesh& mesh, const DecompositionOptions& options) {
+  const double h = options.box_half_width;
+  if (!std::isfinite(h) || !(h > 0.0))
+    throw std::invalid_argument("decompose_3d: box_half_width must be positive and finite");
+  check_mesh_in_box(mesh, h, "decompose_3d");
 
   // Y: keep the input surfaces (box faces and mesh triangles) unsplit, so no
   // Steiner point lands on the box; Steiner points only in the interior.
   TetgenResult tg = run_tetgen(mesh, h, "pYzQ");
 
-  // Keep the tetrahedra outside the object. Centroids lie strictly inside a
-  // tetrahedron, never on the surface, so the winding number is far from 1/2.
+  // Keep the tetrahedra outside the object.
+  const InsideTest inside(mesh);
   std::vector<std::array<int, 4>> kept;
   kept.reserve(tg.tets.size());
   for (const auto& t : tg.tets) {
     const Vec3 c = 0.25 * (tg.points[t[0]] + tg.points[t[1]] + tg.points[t[2]] + tg.points[t[3]]);
-    const bool outside_bbox = (c.array() < lo.array()).any() || (c.array() > hi.array()).any();
-    // |w| so that an inward-oriented mesh still gives the right partition.
-    if (outside_bbox || std::abs(winding_number(mesh, c)) < 0.5) kept.push_back(t);
+    if (!inside(c)) kept.push_back(t);
   }
   if (kept.empty()) throw std::runtime_error("decompose_3d: no free tetrahedra (is the mesh outward-oriented?)");
 
-  // Drop points used only by object tetrahedra (they lie inside the object);
-  // the rest keep their order: 8 box corners, the mesh vertices, Steiner points.
-  std::vector<int> remap(tg.points.size(), -1);
-  for (const auto& t : kept)
-    for (int k : t) remap[k] = 0;
-  std::vector<Vec3> points;
-  for (std::size_t i = 0; i < tg.points.size(); ++i) {
-    if (remap[i] < 0) continue;
-    remap[i] = static_cast<int>(points.size());
-    points.push_back(tg.points[i]);
-  }
-  for (auto& t : kept)
-    for (int& k : t) k = remap[k];
-
+  // Points used only by object tetrahedra lie inside the object and go; the
+  // rest keep their order: 8 box corners, the mesh vertices, Steiner points.
+  std::vector<Vec3> points = compact_points(tg.points, kept);
   Decomposition<3> d;
   d.box_half_width = h;
   d.fine = simplicial_complex<3>(std::move(points), kept);
   finish_decomposition<3>(d, options.merge_cells);
   return d;
+}
+
+Decomposition<3> decompose_3d_bounded(const TriangleMesh& inner, const TriangleMesh& outer,
+                                      const DecompositionOptions& options) {
+  const double h = options.box_half_width;
+  if (!std::isfinite(h) || !(h > 0.0))
+    throw std::invalid_argument("decompose_3d_bounded: box_half_width must be positive and finite");
+  check_mesh_in_box(inner, h, "decompose_3d_bounded (inner)");
+  check_mesh_in_box(outer, h, "decompose_3d_bounded (outer)");
+  // One piecewise linear complex with both surfaces: vertices with equal
+  // coordinates shared, triangles both bounds have (same three vertices) once.
+  // With inner == outer this is decompose_3d's input, in the same order.
+  TriangleMesh plc;
+  std::map<std::array<double, 3>, int> index_of;
+  std::set<std::array<int, 3>> seen;
+  auto add_mesh = [&](const TriangleMesh& m) {
+    std::vector<int> id(m.vertices.size());
+    for (std::size_t i = 0; i < m.vertices.size(); ++i) {
+      const Vec3& p = m.vertices[i];
+      const auto [it, fresh] = index_of.try_emplace({p.x(), p.y(), p.z()}, static_cast<int>(plc.vertices.size()));
+      if (fresh) plc.vertices.push_back(p);
+      id[i] = it->second;
+    }
+    for (const auto& t : m.triangles) {
+      std::array<int, 3> r{id[t[0]], id[t[1]], id[t[2]]};
+      std::array<int, 3> key = r;
+      std::sort(key.begin(), key.end());
+      if (seen.insert(key).second) plc.triangles.push_back(r);
+    }
+  };
+  add_mesh(inner);
+  add_mesh(outer);
+  // TetGen 1.5.0 aborts (assertions, not error codes) on some nested inputs:
+  // its point location on two concentric cubes with the default BRIO
+  // insertion order (one Hilbert-sorted round, b/1, avoids it), and segment
+  // recovery without Steiner points on the surfaces (Y) on grown meshes with
+  // many nearly coplanar triangles. So Steiner points may split the two
+  // surfaces here (the labels are by tetrahedron, unaffected). Equal bounds
+  // keep decompose_3d's switches, so the results agree with it.
+  const bool equal = plc.vertices.size() == inner.vertices.size() && plc.triangles.size() == inner.triangles.size();
+  TetgenResult tg;
+  try {
+    tg = run_tetgen(plc, h, equal ? "pYzQ" : "pzQb/1");
+  } catch (const std::runtime_error& e) {
+    throw std::runtime_error(std::string(e.what()) +
+                             "; with shape bounds the two surfaces may touch only in shared vertices and in "
+                             "identical triangles");
+  }
+  const InsideTest in_inner(inner), in_outer(outer);
+  std::vector<std::array<int, 4>> kept;
+  Decomposition<3> d;
+  for (const auto& t : tg.tets) {
+    const Vec3 c = 0.25 * (tg.points[t[0]] + tg.points[t[1]] + tg.points[t[2]] + tg.points[t[3]]);
+    if (in_inner(c)) continue;
+    kept.push_back(t);
+    d.fine_in_outer.push_back(in_outer(c) ? 1 : 0);
+  }
+  if (kept.empty()) throw std::runtime_error("decompose_3d_bounded: no free tetrahedra");
+  std::vector<Vec3> points = compact_points(tg.points, kept);
+  d.box_half_width = h;
+  d.fine = simplicial_complex<3>(std::move(points), kept);
+  finish_decomposition<3>(d, options.merge_cells);
+  return d;
+}
+
+std::vector<std::vector<Vec3>> convex_pieces_3d(const TriangleMesh& mesh) {
+  double extent = 0.0;
+  for (const auto& v : mesh.vertices) extent = std::max(extent, v.cwiseAbs().maxCoeff());
+  const double h = 2.0 * extent + 1.0;
+  check_mesh_in_box(mesh, h, "convex_pieces_3d");
+  TetgenResult tg = run_tetgen(mesh, h, "pYzQ");
+  const InsideTest inside(mesh);
+  std::vector<std::array<int, 4>> kept;
+  for (const auto& t : tg.tets) {
+    const Vec3 c = 0.25 * (tg.points[t[0]] + tg.points[t[1]] + tg.points[t[2]] + tg.points[t[3]]);
+    if (inside(c)) kept.push_back(t);
+  }
+  if (kept.empty()) throw std::runtime_error("convex_pieces_3d: no tetrahedra inside the mesh");
+  std::vector<Vec3> points = compact_points(tg.points, kept);
+  const CellComplex<3> fine = simplicial_complex<3>(std::move(points), kept);
+  std::vector<int> fine_to_coarse;
+  const CellComplex<3> pieces = merge_convex_cells<3>(fine, fine_to_coarse);
+  std::vector<std::vector<Vec3>> out;
+  for (const auto& cell : pieces.cells) {
+    out.emplace_back();
+    for (int v : cell.vertices) out.back().push_back(pieces.points[v]);
+  }
+  return out;
 }
 
 }  // namespace caging

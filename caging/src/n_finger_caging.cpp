@@ -345,7 +345,8 @@ NFingerCaging::NFingerCaging(const Object& object, const NFingerOptions& options
 NFingerCaging::NFingerCaging(const ShapeBounds& bounds, const NFingerOptions& options)
     : impl_(std::make_unique<Impl>()) {
   validate_shape_bounds(bounds);
-  impl_->e2 = build<2, ShapeBounds>(bounds, options);
+  if (bounds.outer.dimension == 2) impl_->e2 = build<2, ShapeBounds>(bounds, options);
+  else impl_->e3 = build<3, ShapeBounds>(bounds, options);
 }
 NFingerCaging::~NFingerCaging() = default;
 NFingerCaging::NFingerCaging(NFingerCaging&&) noexcept = default;

@@ -111,8 +111,11 @@ void validate_shape_bounds(const ShapeBounds& bounds) {
   if (bounds.inner.dimension != bounds.outer.dimension)
     throw InputError(names + ": the bounds have different dimensions (" + std::to_string(bounds.inner.dimension) +
                      "D inner, " + std::to_string(bounds.outer.dimension) + "D outer)");
-  if (bounds.inner.dimension != 2)
-    throw InputError(names + ": 3D shape bounds are not supported by this version (2D polygons only)");
+  if (bounds.inner.dimension == 3) {
+    if (auto problem = mesh_containment_problem(bounds.inner.mesh, bounds.outer.mesh))
+      throw InputError(names + ": the inner bound is not inside the outer bound: " + *problem);
+    return;
+  }
   if (auto problem = polygon_containment_problem(bounds.inner.polygons, bounds.outer.polygons))
     throw InputError(names + ": the inner bound is not inside the outer bound: " + *problem);
 }

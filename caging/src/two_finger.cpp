@@ -581,7 +581,8 @@ TwoFingerCaging::TwoFingerCaging(const Object& object, const CageOptions& option
 TwoFingerCaging::TwoFingerCaging(const ShapeBounds& bounds, const CageOptions& options)
     : impl_(std::make_unique<Impl>()) {
   validate_shape_bounds(bounds);
-  impl_->e2 = build_engine<2>(bounds, options);
+  if (bounds.outer.dimension == 2) impl_->e2 = build_engine<2>(bounds, options);
+  else impl_->e3 = build_engine<3>(bounds, options);
 }
 TwoFingerCaging::~TwoFingerCaging() = default;
 TwoFingerCaging::TwoFingerCaging(TwoFingerCaging&&) noexcept = default;

@@ -25,8 +25,17 @@ Workspace<D> make_workspace(const Object& object, const DecompositionOptions& op
 
 template <int D>
 Workspace<D> make_workspace(const ShapeBounds& bounds, const DecompositionOptions& options) {
-  if constexpr (D != 2) {
-    throw std::invalid_argument("make_workspace: shape bounds are 2D only");
+  if constexpr (D == 3) {
+    if (bounds.inner.dimension != 3 || bounds.outer.dimension != 3)
+      throw std::invalid_argument("make_workspace: dimension mismatch");
+    Workspace<3> w;
+    w.normalization = normalization_3d(bounds.outer);
+    auto normalized = [&](TriangleMesh mesh) {
+      for (auto& p : mesh.vertices) p = w.normalization.to_normalized(p);
+      return mesh;
+    };
+    w.decomposition = decompose_3d_bounded(normalized(bounds.inner.mesh), normalized(bounds.outer.mesh), options);
+    return w;
   } else {
     if (bounds.inner.dimension != 2 || bounds.outer.dimension != 2)
       throw std::invalid_argument("make_workspace: dimension mismatch");

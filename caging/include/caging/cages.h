@@ -73,7 +73,7 @@ class TwoFingerCaging {
  public:
   /// Decomposes the free space and builds the requested roadmaps.
   TwoFingerCaging(const Object& object, const CageOptions& options = {});
-  /// Shape bounds (chapter V, 2D): solution sets that cage every shape between
+  /// Shape bounds (chapter V, 2D or 3D): solution sets that cage every shape between
   /// bounds.inner and bounds.outer (Proposition 15). Validates the bounds
   /// (InputError when the inner bound is not inside the outer one).
   TwoFingerCaging(const ShapeBounds& bounds, const CageOptions& options = {});

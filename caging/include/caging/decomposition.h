@@ -35,6 +35,20 @@ struct DecompositionOptions {
 [[nodiscard]] Decomposition<3> decompose_3d(const TriangleMesh& mesh,
                                             const DecompositionOptions& options = {});
 
+/// 3D with shape bounds (chapter V): the free space of the inner mesh,
+/// tetrahedralized with the outer mesh's triangles as constraints too, so
+/// that every cell lies inside the outer bound or off its interior
+/// (fine_in_outer / coarse_in_outer, as decompose_2d_bounded). The surfaces
+/// may share vertices and identical triangles, nothing else (TetGen refuses
+/// other contacts: std::runtime_error). Normalized frame; inner inside outer.
+[[nodiscard]] Decomposition<3> decompose_3d_bounded(const TriangleMesh& inner, const TriangleMesh& outer,
+                                                    const DecompositionOptions& options = {});
+
+/// A convex decomposition of a closed mesh (user frame): its interior
+/// tetrahedra (TetGen, surface kept unsplit) greedily merged into convex
+/// pieces; each piece by its vertices. The pieces' union is the mesh's region.
+[[nodiscard]] std::vector<std::vector<Vec3>> convex_pieces_3d(const TriangleMesh& mesh);
+
 /// Builds a simplicial CellComplex (H-rep, facets, edges) from simplices that
 /// meet face to face. Each simplex lists D+1 point indices.
 template <int D>

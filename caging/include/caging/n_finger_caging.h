@@ -48,7 +48,7 @@ class NFingerCaging {
  public:
   /// Throws InputError on bad options (fingers, dispersion, constraints).
   NFingerCaging(const Object& object, const NFingerOptions& options);
-  /// Shape bounds (chapter V, 2D): solution sets that cage every shape between
+  /// Shape bounds (chapter V, 2D or 3D): solution sets that cage every shape between
   /// the bounds (cells inside the outer bound carry the propagation but no
   /// set); query() then answers for every shape between them.
   NFingerCaging(const ShapeBounds& bounds, const NFingerOptions& options);

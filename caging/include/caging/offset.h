@@ -32,4 +32,37 @@ struct OffsetOptions {
 /// The same for an exactly known object (inner = outer = object before growing).
 [[nodiscard]] ShapeBounds grow_by_disc(const Object& object, double radius, const OffsetOptions& options = {});
 
+struct SphereOptions {
+  /// The polyhedra standing for the finger's ball are an icosahedron
+  /// subdivided this many times (12, 42, 162, 642 vertices for 0..3), its
+  /// vertices on the sphere: scaled to the radius it lies inside the ball
+  /// (grows the inner bound); scaled by 1 / its inradius it contains the ball
+  /// (grows the outer bound). 0 to 3. Inradius 0.795 at 0 (the outer bound
+  /// grows by 1.26 R), 0.934 at 1 (1.07 R) but about ten times the cells.
+  int subdivisions = 0;
+  /// Relative safety margin on the radius, as OffsetOptions::margin.
+  double margin = 1e-9;
+};
+
+/// Sphere fingers of radius `radius` on a 3D mesh (section 3.6): the object
+/// grown by the ball, represented by polyhedral bounds. The mesh is split
+/// into convex pieces C_i (convex_pieces_3d; one piece when it is convex);
+/// with Q- inside the ball and Q+ containing it (SphereOptions),
+///   inner = union of conv(C_i + Q-) = union of C_i + Q-  (inside object + ball),
+///   outer = union of conv(C_i + Q+)                     (contains object + ball),
+/// because object + ball = union of C_i + ball and the Minkowski sum of convex
+/// sets is the hull of the vertex sums. The unions are exact (CGAL
+/// corefinement), rounded and validated, and the nesting is checked exactly.
+/// For bounds, inner grows bounds.inner and outer grows bounds.outer.
+/// Throws InputError for a negative or non-finite radius, 2D objects, and a
+/// radius at which a grown bound encloses a cavity (not supported). A passage
+/// the radius closes in the outer bound but not in the inner one stays in
+/// the free space of the inner bound, inside the outer bound: fingers may
+/// pass through it in escape paths but no cage is reported there.
+/// radius == 0 returns the bounds unchanged.
+[[nodiscard]] ShapeBounds grow_by_sphere(const ShapeBounds& bounds, double radius, const SphereOptions& options = {});
+
+/// The same for an exactly known object.
+[[nodiscard]] ShapeBounds grow_by_sphere(const Object& object, double radius, const SphereOptions& options = {});
+
 }  // namespace caging

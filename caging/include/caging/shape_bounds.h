@@ -25,9 +25,20 @@ struct ShapeBounds {
                                                                      const std::string& inner_name = "inner bound",
                                                                      const std::string& outer_name = "outer bound");
 
-/// Checks a pair of 2D bounds: inner inside outer, exactly. Throws InputError
-/// naming the files and where the inner bound leaves the outer one, and for
-/// 3D bounds (not supported by this version).
+/// Exact test that the closed region of the mesh `inner` lies in the closed
+/// region of `outer` (validated closed meshes; CGAL exact constructions: the
+/// inner surface is split where it meets the outer one and each piece is
+/// classified by its centroid). Empty when it does, otherwise "vertex 4
+/// (x, y, z) of the inner bound lies outside the outer bound" or "triangle 7
+/// of the inner bound leaves the outer bound at (x, y, z)".
+[[nodiscard]] std::optional<std::string> mesh_containment_problem(const TriangleMesh& inner,
+                                                                  const TriangleMesh& outer,
+                                                                  const std::string& inner_name = "inner bound",
+                                                                  const std::string& outer_name = "outer bound");
+
+/// Checks a pair of bounds (2D polygons or 3D meshes): inner inside outer,
+/// exactly. Throws InputError naming the files and where the inner bound
+/// leaves the outer one.
 void validate_shape_bounds(const ShapeBounds& bounds);
 
 /// Loads and validates both files (any object format of load_object).

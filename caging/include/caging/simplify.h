@@ -17,4 +17,15 @@ namespace caging {
 /// below 3 per polygon, or the target cannot be reached.
 [[nodiscard]] ShapeBounds simplify_conservative(const Object& object, int max_vertices);
 
+/// The outer side of a conservative simplification of a dense 3D mesh
+/// (section 5.3; the inner bound comes from the user): a convex polyhedron
+/// containing the mesh with at most max_vertices vertices. The mesh's convex
+/// hull moved out by 1e-6 of its size when it has few enough vertices, else
+/// the largest of the discrete-orientation polytopes (supporting planes of
+/// the mesh in 162, 42, 12 or 3 x 2 fixed directions, moved out by 1e-7 of
+/// its size) that has few enough. The closed mesh is validated, and that it
+/// contains the object is checked exactly. Throws InputError for a 2D object
+/// or max_vertices below 4, or when no candidate is small enough.
+[[nodiscard]] Object enclosing_mesh(const Object& object, int max_vertices);
+
 }  // namespace caging

@@ -18,9 +18,10 @@ struct Workspace {
 template <int D>
 [[nodiscard]] Workspace<D> make_workspace(const Object& object, const DecompositionOptions& options);
 
-/// Shape bounds (2D only, D must be 2): normalized by the outer bound (so both
-/// lie in the unit ball), the inner bound's free space decomposed into cells
-/// each inside the outer bound or off its interior (decompose_2d_bounded).
+/// Shape bounds (D = the bounds' dimension): normalized by the outer bound (so
+/// both lie in the unit ball), the inner bound's free space decomposed into
+/// cells each inside the outer bound or off its interior
+/// (decompose_2d_bounded, decompose_3d_bounded).
 template <int D>
 [[nodiscard]] Workspace<D> make_workspace(const ShapeBounds& bounds, const DecompositionOptions& options);
 

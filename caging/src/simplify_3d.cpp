@@ -1,0 +1,125 @@
+// Conservative simplification of a dense mesh, the outer side (section 5.3):
+// the convex hull, or a discrete-orientation polytope built by duality.
+#include <algorithm>
+#include <cmath>
+#include <map>
+
+#include <Eigen/Dense>
+
+#include "caging/error.h"
+#include "caging/loaders.h"
+#include "caging/shape_bounds.h"
+#include "caging/simplify.h"
+#include "mesh_booleans.h"
+
+namespace caging {
+namespace {
+
+// Unit directions: the 6 axis directions, or the vertices of an icosahedron
+// subdivided `levels` times (12, 42, 162).
+std::vector<Vec3> directions(int levels) {
+  if (levels < 0) return {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
+  const double t = (1.0 + std::sqrt(5.0)) / 2.0;
+  std::vector<Vec3> v{{-1, t, 0}, {1, t, 0}, {-1, -t, 0}, {1, -t, 0}, {0, -1, t}, {0, 1, t},
+                      {0, -1, -t}, {0, 1, -t}, {t, 0, -1}, {t, 0, 1}, {-t, 0, -1}, {-t, 0, 1}};
+  for (auto& p : v) p.normalize();
+  std::vector<std::array<int, 3>> f{{0, 11, 5}, {0, 5, 1}, {0, 1, 7}, {0, 7, 10}, {0, 10, 11}, {1, 5, 9}, {5, 11, 4},
+                                    {11, 10, 2}, {10, 7, 6}, {7, 1, 8}, {3, 9, 4}, {3, 4, 2}, {3, 2, 6}, {3, 6, 8},
+                                    {3, 8, 9}, {4, 9, 5}, {2, 4, 11}, {6, 2, 10}, {8, 6, 7}, {9, 8, 1}};
+  for (int level = 0; level < levels; ++level) {
+    std::map<std::pair<int, int>, int> mid;
+    auto midpoint = [&](int a, int b) {
+      const auto key = std::minmax(a, b);
+      const auto [it, fresh] = mid.try_emplace({key.first, key.second}, static_cast<int>(v.size()));
+      if (fresh) v.push_back((v[a] + v[b]).normalized());
+      return it->second;
+    };
+    std::vector<std::array<int, 3>> g;
+    for (const auto& tri : f) {
+      const int ab = midpoint(tri[0], tri[1]), bc = midpoint(tri[1], tri[2]), ca = midpoint(tri[2], tri[0]);
+      g.insert(g.end(), {{tri[0], ab, ca}, {tri[1], bc, ab}, {tri[2], ca, bc}, {ab, bc, ca}});
+    }
+    f = std::move(g);
+  }
+  return v;
+}
+
+// The vertices of {x : n_j . x <= b_j} (bounded, containing c in its
+// interior): the facets of the hull of the dual points n_j / (b_j - n_j . c)
+// are its vertices. Near-equal vertices (several planes through one point)
+// are merged.
+std::vector<Vec3> polytope_vertices(const std::vector<Vec3>& normals, const std::vector<double>& offsets,
+                                    const Vec3& c, double merge) {
+  std::vector<Vec3> dual;
+  for (std::size_t j = 0; j < normals.size(); ++j) dual.push_back(normals[j] / (offsets[j] - normals[j].dot(c)));
+  const TriangleMesh hull = internal::convex_hull_mesh(dual, "enclosing mesh: the support planes");
+  std::vector<Vec3> out;
+  for (const auto& t : hull.triangles) {
+    Eigen::Matrix3d m;
+    for (int k = 0; k < 3; ++k) m.row(k) = hull.vertices[t[k]].transpose();
+    const Vec3 x = c + m.partialPivLu().solve(Vec3::Ones());
+    bool known = false;
+    for (const auto& y : out) known = known || (x - y).norm() <= merge;
+    if (!known) out.push_back(x);
+  }
+  return out;
+}
+
+}  // namespace
+
+Object enclosing_mesh(const Object& object, int max_vertices) {
+  if (object.dimension != 3) throw_input_error(object.source, "enclosing mesh: a 3D mesh is needed");
+  if (max_vertices < 4)
+    throw_input_error(object.source, "enclosing mesh: --max-vertices must be at least 4, got " +
+                                         std::to_string(max_vertices));
+  const auto& vs = object.mesh.vertices;
+  Vec3 lo = vs.front(), hi = vs.front();
+  for (const auto& v : vs) lo = lo.cwiseMin(v), hi = hi.cwiseMax(v);
+  const double size = (hi - lo).norm();
+  std::vector<Vec3> candidate;
+  const TriangleMesh hull = internal::convex_hull_mesh(vs, object.source + ": enclosing mesh");
+  if (static_cast<int>(hull.vertices.size()) <= max_vertices) {
+    // Scaled about the vertex centroid (inside the hull), so it contains it
+    // strictly: the two surfaces then never touch in the decomposition.
+    Vec3 c = Vec3::Zero();
+    for (const auto& v : hull.vertices) c += v;
+    c /= static_cast<double>(hull.vertices.size());
+    double reach = 0.0;
+    for (const auto& v : hull.vertices) reach = std::max(reach, (v - c).norm());
+    const double s = 1.0 + 1e-6 * size / std::max(reach, 1e-300) ;
+    for (const auto& v : hull.vertices) candidate.push_back(c + s * (v - c));
+  } else {
+    const Vec3 c = 0.5 * (lo + hi);
+    for (int levels : {2, 1, 0, -1}) {
+      const std::vector<Vec3> n = directions(levels);
+      std::vector<double> b;
+      for (const auto& d : n) {
+        double h = -std::numeric_limits<double>::infinity();
+        for (const auto& v : vs) h = std::max(h, d.dot(v));
+        b.push_back(h + 1e-7 * size);
+      }
+      auto verts = polytope_vertices(n, b, c, 1e-10 * size);
+      if (static_cast<int>(verts.size()) <= max_vertices) {
+        candidate = std::move(verts);
+        break;
+      }
+    }
+    if (candidate.empty())
+      throw_input_error(object.source, "enclosing mesh: no enclosing polytope with at most " +
+                                           std::to_string(max_vertices) + " vertices (the box needs 8)");
+  }
+  Object out;
+  out.dimension = 3;
+  out.source = object.source + " (enclosing mesh)";
+  out.mesh = internal::convex_hull_mesh(candidate, out.source);
+  validate_mesh(out);
+  out.notes.clear();
+  if (static_cast<int>(out.mesh.vertices.size()) > max_vertices)
+    throw_input_error(object.source, "enclosing mesh: " + std::to_string(out.mesh.vertices.size()) +
+                                         " vertices, more than " + std::to_string(max_vertices));
+  if (auto problem = mesh_containment_problem(object.mesh, out.mesh, "object", "enclosing mesh"))
+    throw std::runtime_error("enclosing_mesh: containment failed after rounding: " + *problem);
+  return out;
+}
+
+}  // namespace caging
