@@ -81,8 +81,14 @@ void BM_CageDiscFingersCShape(benchmark::State& state) {
 }
 BENCHMARK(BM_CageDiscFingersCShape)->Unit(benchmark::kMillisecond);
 
-// 3D: a spiky ball on 42 rays (the icosahedron's 12 at radius 1, 30 at 0.7)
-// and an outer bound 2-8% larger per ray, as in test_shape_bounds_escape.
+// 3D: the cup of test_shape_bounds_3d ([-2,2]^2 x [0,2], blind hole [-1,1]^2
+// down to 0.5) between itself and a 0.05 thicker cup, against the cup alone;
+// and a spiky ball on 42 rays with a 2-8% larger outer bound (no cages, more
+// cells).
+caging::ShapeBounds cup_bounds() {
+  return {caging::test::cup(2, 1, 0, 0.5, 2, "inner"), caging::test::cup(2.05, 0.95, -0.05, 0.55, 2.05, "outer")};
+}
+
 caging::ShapeBounds spiky_bounds() {
   const auto g = caging::test::geodesic(1);
   std::mt19937 rng(12);
@@ -95,41 +101,44 @@ caging::ShapeBounds spiky_bounds() {
   return {caging::test::star_polyhedron(g, lower, "lower"), caging::test::star_polyhedron(g, upper, "upper")};
 }
 
+caging::ShapeBounds bounds_3d(int which) { return which == 0 ? cup_bounds() : spiky_bounds(); }
+
+// range(0): 0 cup, 1 spiky ball; range(1): 0 squeeze only, 1 both modes.
 void BM_Cage3DBetweenBounds(benchmark::State& state) {
-  const caging::ShapeBounds b = spiky_bounds();
+  const caging::ShapeBounds b = bounds_3d(static_cast<int>(state.range(0)));
   caging::CageOptions o;
-  o.stretch = state.range(0) != 0;
+  o.stretch = state.range(1) != 0;
   for (auto _ : state) {
     caging::TwoFingerCaging c(b, o);
     state.counters["cells"] = c.result().stats.workspace_cells;
     state.counters["sets"] = static_cast<double>(c.result().solution_sets.size());
   }
 }
-BENCHMARK(BM_Cage3DBetweenBounds)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Cage3DBetweenBounds)->Args({0, 0})->Args({0, 1})->Args({1, 0})->Args({1, 1})->Unit(benchmark::kMillisecond);
 
 void BM_Cage3DExact(benchmark::State& state) {
-  const Object p = spiky_bounds().inner;
+  const Object p = bounds_3d(static_cast<int>(state.range(0))).inner;
   caging::CageOptions o;
-  o.stretch = state.range(0) != 0;
+  o.stretch = state.range(1) != 0;
   for (auto _ : state) {
     caging::TwoFingerCaging c(p, o);
     state.counters["cells"] = c.result().stats.workspace_cells;
     state.counters["sets"] = static_cast<double>(c.result().solution_sets.size());
   }
 }
-BENCHMARK(BM_Cage3DExact)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Cage3DExact)->Args({0, 0})->Args({0, 1})->Args({1, 0})->Args({1, 1})->Unit(benchmark::kMillisecond);
 
 void BM_Nesting3D(benchmark::State& state) {
-  const caging::ShapeBounds b = spiky_bounds();
+  const caging::ShapeBounds b = bounds_3d(static_cast<int>(state.range(0)));
   for (auto _ : state) benchmark::DoNotOptimize(caging::mesh_containment_problem(b.inner.mesh, b.outer.mesh));
 }
-BENCHMARK(BM_Nesting3D)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Nesting3D)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
-// Sphere fingers on the cube (one convex piece) and on the canonical crate
-// (non-convex: convex pieces, hulls, exact unions), growing only.
+// Sphere fingers on the cube (one convex piece) and on the cup (non-convex:
+// convex pieces, hulls, exact unions), growing only.
 void BM_GrowBySphere(benchmark::State& state) {
   const Object o = state.range(0) == 0 ? caging::test::box({-1, -1, -1}, {1, 1, 1})
-                                       : caging::test::canonical("crate.off");
+                                       : caging::test::cup(2, 1, 0, 0.5, 2);
   for (auto _ : state) {
     const caging::ShapeBounds b = caging::grow_by_sphere(o, 0.1);
     state.counters["inner_vertices"] = b.inner.vertex_count();
@@ -138,16 +147,20 @@ void BM_GrowBySphere(benchmark::State& state) {
 }
 BENCHMARK(BM_GrowBySphere)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
-void BM_SqueezeSphereFingersCube(benchmark::State& state) {
-  const caging::ShapeBounds b = caging::grow_by_sphere(caging::test::box({-1, -1, -1}, {1, 1, 1}), 0.1);
+// Squeezing with sphere fingers of radius 0.1 (subdivisions 0): range(0) 0 the cube, 1 the cup.
+void BM_SqueezeSphereFingers(benchmark::State& state) {
+  const Object o = state.range(0) == 0 ? caging::test::box({-1, -1, -1}, {1, 1, 1})
+                                       : caging::test::cup(2, 1, 0, 0.5, 2);
+  const caging::ShapeBounds b = caging::grow_by_sphere(o, 0.1);
   caging::CageOptions o;
   o.stretch = false;
   for (auto _ : state) {
     caging::TwoFingerCaging c(b, o);
-    benchmark::DoNotOptimize(c.result().solution_sets.size());
+    state.counters["cells"] = c.result().stats.workspace_cells;
+    state.counters["sets"] = static_cast<double>(c.result().solution_sets.size());
   }
 }
-BENCHMARK(BM_SqueezeSphereFingersCube)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_SqueezeSphereFingers)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 void BM_EnclosingMesh642(benchmark::State& state) {
   const auto g = caging::test::geodesic(3);

@@ -106,36 +106,30 @@ TEST(ShapeBoundsEscape, JarStretchingCagesHoldForShapesBetween) {
   expect_no_escape(caging, shape, "jar between");
 }
 
-TEST(ShapeBoundsEscape, EveryCageHoldsForRandomPolyhedraBetweenTheBounds3D) {
-  // A spiky ball on 42 rays: the icosahedron's 12 at radius 1, the other 30
-  // at 0.7; the outer bound adds 2-8% per ray (seeded). Polyhedra with radii
-  // between lie between the bounds (same rays and triangles).
-  const auto g = test::geodesic(1);
-  std::mt19937 rng(12);
-  std::uniform_real_distribution<double> grow(0.02, 0.08), between(0.0, 1.0);
-  std::vector<double> lower, upper;
-  for (std::size_t k = 0; k < g.directions.size(); ++k) {
-    lower.push_back(k < 12 ? 1.0 : 0.7);
-    upper.push_back(lower.back() * (1.0 + grow(rng)));
-  }
-  const ShapeBounds bounds{test::star_polyhedron(g, lower, "lower"), test::star_polyhedron(g, upper, "upper")};
-  ASSERT_FALSE(mesh_containment_problem(bounds.inner.mesh, bounds.outer.mesh).has_value());
+TEST(ShapeBoundsEscape, EveryCageHoldsForRandomCupsBetweenTheBounds3D) {
+  // P-: the cup [-2,2]^2 x [0,2] with the hole [-1,1]^2 down to 0.5; P+: 0.05
+  // thicker everywhere. A cup whose five dimensions (half-width, hole
+  // half-width, bottom, floor, top) lie between theirs lies between them.
+  const Object inner = test::cup(2, 1, 0, 0.5, 2, "inner");
+  const Object outer = test::cup(2.05, 0.95, -0.05, 0.55, 2.05, "outer");
+  const ShapeBounds bounds{inner, outer};
   const TwoFingerCaging caging(bounds);
   ASSERT_GT(caging.result().solution_sets.size(), 0u);
-  for (int trial = 0; trial < 2; ++trial) {
-    std::vector<double> radii;
-    for (std::size_t k = 0; k < lower.size(); ++k) radii.push_back(lower[k] + between(rng) * (upper[k] - lower[k]));
-    const Object shape = test::star_polyhedron(g, radii, "between");
-    ASSERT_FALSE(mesh_containment_problem(bounds.inner.mesh, shape.mesh).has_value());
-    ASSERT_FALSE(mesh_containment_problem(shape.mesh, bounds.outer.mesh).has_value());
-    expect_no_escape(caging, shape, "random polyhedron " + std::to_string(trial), 3);
+  std::mt19937 rng(12);
+  std::uniform_real_distribution<double> t(0.0, 1.0);
+  for (int trial = 0; trial < 3; ++trial) {
+    const Object shape = test::cup(2 + 0.05 * t(rng), 1 - 0.05 * t(rng), -0.05 * t(rng), 0.5 + 0.05 * t(rng),
+                                   2 + 0.05 * t(rng), "between");
+    ASSERT_FALSE(mesh_containment_problem(inner.mesh, shape.mesh).has_value());
+    ASSERT_FALSE(mesh_containment_problem(shape.mesh, outer.mesh).has_value());
+    expect_no_escape(caging, shape, "random cup " + std::to_string(trial), 3);
   }
-  expect_no_escape(caging, bounds.inner, "inner bound", 3);
-  expect_no_escape(caging, bounds.outer, "outer bound", 3);
-  // Not blind: 15% above P-'s exact critical value the first squeezing cage escapes.
+  expect_no_escape(caging, inner, "inner bound", 3);
+  expect_no_escape(caging, outer, "outer bound", 3);
+  // Not blind: 15% above P-'s exact critical value the first cage escapes.
   const auto& first = caging.result().solution_sets[0];
   ASSERT_EQ(first.mode, CageMode::kSqueeze);
-  cp::EscapeProblem problem(bounds.inner, 2, cp::distance_dispersion(), cp::LevelMode::kSqueeze);
+  cp::EscapeProblem problem(inner, 2, cp::distance_dispersion(), cp::LevelMode::kSqueeze);
   cp::EscapeOptions options;
   options.time_limit = 3.0;
   options.seed = 3;
