@@ -149,9 +149,9 @@ BENCHMARK(BM_GrowBySphere)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 // Squeezing with sphere fingers of radius 0.1 (subdivisions 0): range(0) 0 the cube, 1 the cup.
 void BM_SqueezeSphereFingers(benchmark::State& state) {
-  const Object o = state.range(0) == 0 ? caging::test::box({-1, -1, -1}, {1, 1, 1})
-                                       : caging::test::cup(2, 1, 0, 0.5, 2);
-  const caging::ShapeBounds b = caging::grow_by_sphere(o, 0.1);
+  const Object object = state.range(0) == 0 ? caging::test::box({-1, -1, -1}, {1, 1, 1})
+                                            : caging::test::cup(2, 1, 0, 0.5, 2);
+  const caging::ShapeBounds b = caging::grow_by_sphere(object, 0.1);
   caging::CageOptions o;
   o.stretch = false;
   for (auto _ : state) {

@@ -10,6 +10,8 @@
 #include <CGAL/Surface_mesh.h>
 #include <CGAL/convex_hull_3.h>
 
+#include <algorithm>
+#include <array>
 #include <cstdio>
 #include <map>
 #include <stdexcept>
@@ -63,6 +65,29 @@ TriangleMesh to_doubles(const Mesh& m) {
     if (k != 3) throw std::runtime_error("mesh bounds: a face is not a triangle");
     out.triangles.push_back(t);
   }
+  return out;
+}
+
+// Vertices sorted by coordinates, each triangle rotated to start at its least
+// vertex, triangles sorted: convex_hull_3 copies its result into the mesh in
+// an order that depends on memory addresses, and outputs must not.
+TriangleMesh canonical(const TriangleMesh& m) {
+  std::vector<int> order(m.vertices.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);
+  auto key = [&](int i) { return std::array<double, 3>{m.vertices[i].x(), m.vertices[i].y(), m.vertices[i].z()}; };
+  std::sort(order.begin(), order.end(), [&](int a, int b) { return key(a) < key(b); });
+  std::vector<int> rank(order.size());
+  TriangleMesh out;
+  for (std::size_t k = 0; k < order.size(); ++k) {
+    rank[order[k]] = static_cast<int>(k);
+    out.vertices.push_back(m.vertices[order[k]]);
+  }
+  for (const auto& t : m.triangles) {
+    std::array<int, 3> r{rank[t[0]], rank[t[1]], rank[t[2]]};
+    while (r[0] > r[1] || r[0] > r[2]) r = {r[1], r[2], r[0]};
+    out.triangles.push_back(r);
+  }
+  std::sort(out.triangles.begin(), out.triangles.end());
   return out;
 }
 
@@ -124,7 +149,7 @@ TriangleMesh convex_hull_mesh(const std::vector<Vec3>& points, const std::string
   IMesh m;
   CGAL::convex_hull_3(p.begin(), p.end(), m);
   if (m.number_of_faces() < 4 || !CGAL::is_closed(m)) throw InputError(what + ": the points are coplanar (no volume)");
-  return to_doubles(m);
+  return canonical(to_doubles(m));
 }
 
 TriangleMesh union_of_meshes(const std::vector<TriangleMesh>& meshes) {
@@ -143,7 +168,7 @@ TriangleMesh union_of_meshes(const std::vector<TriangleMesh>& meshes) {
     if (level.size() % 2 == 1) next.push_back(std::move(level.back()));
     level = std::move(next);
   }
-  return to_doubles(level.front());
+  return canonical(to_doubles(level.front()));
 }
 
 }  // namespace internal
