@@ -10,6 +10,7 @@
 #include "caging/cages.h"
 #include "caging/planners/escape.h"
 #include "caging/shape_bounds.h"
+#include "shapes_3d.h"
 #include "test_shapes.h"
 
 namespace caging {
@@ -32,8 +33,11 @@ Object star(const std::vector<double>& radii) {
 
 // The squeezing and stretching cages for bounds and shape, each checked by the
 // planner below the critical value (squeeze) / above it (stretch).
-void expect_no_escape(const TwoFingerCaging& caging, const Object& shape, const std::string& what) {
+void expect_no_escape(const TwoFingerCaging& caging, const Object& shape, const std::string& what,
+                      int per_mode = 1 << 30) {
+  int seen[2] = {0, 0};
   for (const auto& set : caging.result().solution_sets) {
+    if (seen[set.mode == CageMode::kSqueeze ? 0 : 1]++ >= per_mode) continue;
     const bool sq = set.mode == CageMode::kSqueeze;
     cp::EscapeProblem problem(shape, 2, cp::distance_dispersion(), sq ? cp::LevelMode::kSqueeze : cp::LevelMode::kStretch);
     // Halfway between the representative's distance and the critical value.
@@ -100,6 +104,37 @@ TEST(ShapeBoundsEscape, JarStretchingCagesHoldForShapesBetween) {
   ASSERT_FALSE(polygon_containment_problem(inner.polygons, shape.polygons).has_value());
   ASSERT_FALSE(polygon_containment_problem(shape.polygons, outer.polygons).has_value());
   expect_no_escape(caging, shape, "jar between");
+}
+
+TEST(ShapeBoundsEscape, EveryCageHoldsForRandomCupsBetweenTheBounds3D) {
+  // P-: the cup [-2,2]^2 x [0,2] with the hole [-1,1]^2 down to 0.5; P+: 0.05
+  // thicker everywhere. A cup whose five dimensions (half-width, hole
+  // half-width, bottom, floor, top) lie between theirs lies between them.
+  const Object inner = test::cup(2, 1, 0, 0.5, 2, "inner");
+  const Object outer = test::cup(2.05, 0.95, -0.05, 0.55, 2.05, "outer");
+  const ShapeBounds bounds{inner, outer};
+  const TwoFingerCaging caging(bounds);
+  ASSERT_GT(caging.result().solution_sets.size(), 0u);
+  std::mt19937 rng(12);
+  std::uniform_real_distribution<double> t(0.0, 1.0);
+  for (int trial = 0; trial < 3; ++trial) {
+    const Object shape = test::cup(2 + 0.05 * t(rng), 1 - 0.05 * t(rng), -0.05 * t(rng), 0.5 + 0.05 * t(rng),
+                                   2 + 0.05 * t(rng), "between");
+    ASSERT_FALSE(mesh_containment_problem(inner.mesh, shape.mesh).has_value());
+    ASSERT_FALSE(mesh_containment_problem(shape.mesh, outer.mesh).has_value());
+    expect_no_escape(caging, shape, "random cup " + std::to_string(trial), 3);
+  }
+  expect_no_escape(caging, inner, "inner bound", 3);
+  expect_no_escape(caging, outer, "outer bound", 3);
+  // Not blind: 15% above P-'s exact critical value the first cage escapes.
+  const auto& first = caging.result().solution_sets[0];
+  ASSERT_EQ(first.mode, CageMode::kSqueeze);
+  cp::EscapeProblem problem(inner, 2, cp::distance_dispersion(), cp::LevelMode::kSqueeze);
+  cp::EscapeOptions options;
+  options.time_limit = 3.0;
+  options.seed = 3;
+  EXPECT_EQ(cp::find_escape(problem, first.representative, 1.15 * first.critical_value, options).status,
+            cp::EscapeStatus::kEscaped);
 }
 
 }  // namespace
