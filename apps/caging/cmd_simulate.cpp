@@ -51,7 +51,7 @@ Json setup_json(const val::ProtocolSetup& s, const val::ProtocolOptions& o) {
               {"circumradius", s.circumradius},     {"gravity", s.gravity},
               {"pieces", s.pieces},                 {"bullet_margin", s.bullet_margin},
               {"seconds", o.seconds},               {"timestep", o.timestep},
-              {"margin", o.margin}};
+              {"margin", s.margin},                 {"margin_reduced", s.margin_reduced}};
 }
 
 Json engine_json(const val::EngineResult& r, const val::ProtocolOptions& o) {
@@ -65,6 +65,7 @@ Json engine_json(const val::EngineResult& r, const val::ProtocolOptions& o) {
          {"engine_max_depth", r.engine_max_depth},
          {"contacts_per_step", r.contacts_per_step},
          {"contact_fraction", r.contact_fraction},
+         {"yield_fraction", r.yield_fraction},
          {"trials_per_second", r.trials_per_second}};
   int paths = 0;
   for (const auto& t : r.per_trial) paths += t.control_path;
@@ -111,6 +112,8 @@ Json run_protocol(const Object& object, const Target& target, const SimulateStat
   std::unique_ptr<val::Validation> v;
   try {
     v = std::make_unique<val::Validation>(object, target.spec, o);
+  } catch (const val::UntestableCage&) {
+    throw;
   } catch (const std::invalid_argument& e) {
     throw InputError(object.source + ": " + label + ": " + e.what());
   }
@@ -143,7 +146,8 @@ Json run_protocol(const Object& object, const Target& target, const SimulateStat
 
 Command add_simulate_command(CLI::App& root) {
   auto* app = root.add_subcommand(
-      "simulate", "physics perturbation trials (MuJoCo, Bullet) of a placement or of the reported cages");
+      "simulate", "physics perturbation trials (MuJoCo, Bullet) of a placement (--placement) or of one cage (--cage); "
+      "`caging validate` runs every cage");
   auto st = std::make_shared<SimulateState>();
   add_cage_options(*app, st->options, /*object_required=*/true, /*disc_fingers=*/false);
   auto* placement = app->add_option("--placement", st->placement,
@@ -212,6 +216,14 @@ Command add_simulate_command(CLI::App& root) {
                 if (!st->exceed) entry["within"] = run_protocol(scene.object, t, *st, false, table, label);
                 if (st->exceed || st->control)
                   entry["exceeded"] = run_protocol(scene.object, t, *st, true, table, label);
+              } catch (const val::UntestableCage& e) {
+                // No real finger fits the cage's quality band: say so, never a silent skip.
+                if (targets.size() == 1 && (st->cage >= 0 || !st->placement.empty())) throw InputError(e.what());
+                entry["untestable"] = e.what();
+                char line[640];
+                std::snprintf(line, sizeof line, "%-8s %-8s %-8s %10.6g untestable: %s", label.c_str(),
+                              val::to_string(t.spec.mode), "-", t.spec.critical_value, e.what());
+                table.push_back(line);
               } catch (const InputError& e) {
                 // A single placement or --cage that cannot be validated is bad
                 // input; in the all-cages run the cage is skipped and reported
@@ -221,7 +233,7 @@ Command add_simulate_command(CLI::App& root) {
                 char line[512];
                 std::snprintf(line, sizeof line, "%-8s %-8s %-8s %10.6g skipped: %s", label.c_str(),
                               val::to_string(t.spec.mode), "-", t.spec.critical_value,
-                              "the pushed-out placement is not inside c(1-/+m); try a smaller --margin");
+                              e.what());
                 table.push_back(line);
               }
               cages.push_back(entry);

@@ -22,6 +22,7 @@ Command add_crosscheck_command(CLI::App& root);
 #endif
 #ifdef CAGING_HAVE_VALIDATION
 Command add_simulate_command(CLI::App& root);
+Command add_validate_command(CLI::App& root);
 #endif
 #ifdef CAGING_HAVE_REPORTS
 Command add_report_command(CLI::App& root);

@@ -72,6 +72,7 @@ int main(int argc, char** argv) {
 #endif
 #ifdef CAGING_HAVE_VALIDATION
   commands.push_back(caging::cli::add_simulate_command(root));
+  commands.push_back(caging::cli::add_validate_command(root));
 #endif
 #ifdef CAGING_HAVE_REPORTS
   commands.push_back(caging::cli::add_report_command(root));

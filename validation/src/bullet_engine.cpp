@@ -102,7 +102,7 @@ void BulletRunner::run(const TrialPlan& plan, const ProtocolSetup& setup, const 
   }
   world.addRigidBody(&object);
 
-  FingerDriver driver(plan);
+  FingerDriver driver(plan, shape, setup);
   const Eigen::Matrix3d principal_T = [&] {
     Eigen::Matrix3d P;
     for (int i = 0; i < 3; ++i)
@@ -188,6 +188,7 @@ void BulletRunner::run(const TrialPlan& plan, const ProtocolSetup& setup, const 
   } catch (const std::exception& e) {
     monitor.fail(e.what());
   }
+  result.yield_steps = driver.yield_steps();
   world.removeRigidBody(&finger2);
   world.removeRigidBody(&finger1);
   world.removeRigidBody(&object);

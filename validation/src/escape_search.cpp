@@ -6,6 +6,8 @@
 #include <cmath>
 #include <vector>
 
+#include <Eigen/Geometry>
+
 #include "caging/cancellation.h"
 #include "internal.h"
 
@@ -86,20 +88,45 @@ std::vector<std::array<Vec3, 2>> search_escape_path(const Object& object, const 
     if (cancellation_requested()) break;  // the trial loop throws Cancelled
     // Sample a formation: a midpoint and a direction, distance <= D; 10 %
     // of the time a goal formation outside the escape ball.
-    // 20 % goal formations, 40 % uniform in the box, 40 % local
-    // perturbations of a random tree node (grows the tree along the narrow
-    // corridors where the fingers straddle a wall).
+    // 20 % goal formations, 30 % uniform in the box, 15 % local
+    // perturbations of a random tree node, 20 % translations and 15 %
+    // rotations of one (grow the tree along the narrow corridors where the
+    // fingers straddle a wall).
     Vec3 sa, sb;
     const double kind = rng.uniform();
-    if (kind < 0.4) {
-      const Node& n = tree[static_cast<std::size_t>(rng.uniform() * static_cast<double>(tree.size()))];
+    auto random_node = [&]() -> const Node& {
+      return tree[static_cast<std::size_t>(rng.uniform() * static_cast<double>(tree.size()))];
+    };
+    if (kind < 0.15) {
+      const Node& n = random_node();
       const double sigma = 0.1 * L;
       sa = flat(n.a + sigma * Vec3(rng.normal(), rng.normal(), rng.normal()));
       sb = flat(n.b + sigma * Vec3(rng.normal(), rng.normal(), rng.normal()));
+    } else if (kind < 0.35) {
+      // A translation of the whole formation with a small change of its
+      // shape: the moves that slide two fingers straddling a wall along it
+      // (the culled box's 0.5-thick walls, a corridor that independent
+      // perturbations of each finger almost never stay in).
+      const Node& n = random_node();
+      const Vec3 shift = 0.15 * L * Vec3(rng.normal(), rng.normal(), rng.normal());
+      const double sigma = 0.01 * L;
+      sa = flat(n.a + shift + sigma * Vec3(rng.normal(), rng.normal(), rng.normal()));
+      sb = flat(n.b + shift + sigma * Vec3(rng.normal(), rng.normal(), rng.normal()));
+    } else if (kind < 0.5) {
+      // A rigid rotation of the formation about one finger or the midpoint:
+      // the moves that swing a straddling pair around a wall's edge (the
+      // culled box's hole rim).
+      const Node& n = random_node();
+      const double which = rng.uniform();
+      const Vec3 pivot = which < 1.0 / 3 ? n.a : which < 2.0 / 3 ? n.b : Vec3(0.5 * (n.a + n.b));
+      const Vec3 axis = dim == 2 ? Vec3(Vec3::UnitZ()) : random_dir();
+      const Eigen::Matrix3d rot = Eigen::AngleAxisd(0.4 * rng.normal(), axis).toRotationMatrix();
+      sa = flat(pivot + rot * (n.a - pivot));
+      sb = flat(pivot + rot * (n.b - pivot));
     } else {
       const Vec3 dir = random_dir();
       const double d = rng.uniform(min_distance, max_distance);
-      const Vec3 mid = kind < 0.6 ? flat(centroid + (goal_radius + 0.5 * d + 0.1 * L) * random_dir()) : random_point();
+      const Vec3 mid = kind < 0.7 ? flat(centroid + (goal_radius + 0.5 * d + 0.1 * L) * random_dir()) : random_point();
       sa = mid - 0.5 * d * dir;
       sb = mid + 0.5 * d * dir;
     }

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <map>
 #include <numeric>
 #include <stdexcept>
@@ -391,6 +392,27 @@ double signed_distance(const Object& object, const Vec3& p) {
   return inside ? -dist : dist;
 }
 
+namespace {
+
+// Distance along the ray p + t u to the first point with signed distance >= c,
+// marching so that the segment stays outside the object (a step never exceeds
+// the current signed distance, which is 1-Lipschitz, except for a floor of
+// 1e-3 c when starting on the boundary). Infinity if the ray enters the object
+// or does not reach the clearance within max_length.
+double ray_to_clearance(const Object& object, const Vec3& p, const Vec3& u, double c, double inside_tolerance,
+                        double max_length) {
+  double t = 0.0;
+  for (int guard = 0; guard < 4000 && t <= max_length; ++guard) {
+    const double d = signed_distance(object, p + t * u);
+    if (d >= c) return t;
+    if (d < -inside_tolerance) return std::numeric_limits<double>::infinity();
+    t += std::max(std::min(c - d, std::max(d, 0.0)), 1e-3 * c);
+  }
+  return std::numeric_limits<double>::infinity();
+}
+
+}  // namespace
+
 Vec3 push_out(const Object& object, const Vec3& p0, double clearance, double inside_tolerance) {
   Vec3 p = p0;
   if (object.dimension == 2) p.z() = 0.0;
@@ -398,6 +420,7 @@ Vec3 push_out(const Object& object, const Vec3& p0, double clearance, double ins
   if (d0 < -inside_tolerance)
     throw std::invalid_argument("finger point is inside the object (depth " + std::to_string(-d0) + ")");
   const int dims = object.dimension;
+  // Fast path: gradient steps (enough on a face, an edge or a convex corner).
   for (int iter = 0; iter < 200; ++iter) {
     const double d = signed_distance(object, p);
     if (d >= clearance) return p;
@@ -408,10 +431,38 @@ Vec3 push_out(const Object& object, const Vec3& p0, double clearance, double ins
       e[k] = h;
       g[k] = (signed_distance(object, p + e) - signed_distance(object, p - e)) / (2 * h);
     }
-    if (!(g.norm() > 1e-12)) throw std::invalid_argument("push_out: no outward direction");
+    if (!(g.norm() > 1e-12)) break;
     p += (clearance - d + 1e-3 * clearance) * g.normalized();
   }
-  throw std::invalid_argument("push_out: did not reach the clearance");
+  // In a narrow notch (the saw's 11-degree teeth gaps) the gradient flips
+  // between the two walls and the steps zig-zag: search straight rays instead
+  // and take the shortest free one (720 directions in 2D, 2000 in 3D). The
+  // point reached along a free straight ray is in the same free-space
+  // component as the start.
+  p = p0;
+  if (dims == 2) p.z() = 0.0;
+  const double max_length = 100.0 * clearance;
+  double best = std::numeric_limits<double>::infinity();
+  Vec3 best_u = Vec3::UnitX();
+  const int n = dims == 2 ? 720 : 2000;
+  for (int i = 0; i < n; ++i) {
+    Vec3 u;
+    if (dims == 2) {
+      const double a = 2.0 * M_PI * i / n;
+      u = Vec3(std::cos(a), std::sin(a), 0.0);
+    } else {  // Fibonacci sphere
+      const double z = 1.0 - (2.0 * i + 1.0) / n;
+      const double rho = std::sqrt(std::max(0.0, 1.0 - z * z));
+      const double a = M_PI * (3.0 - std::sqrt(5.0)) * i;
+      u = Vec3(rho * std::cos(a), rho * std::sin(a), z);
+    }
+    const double t = ray_to_clearance(object, p, u, clearance, inside_tolerance, std::min(best, max_length));
+    if (t < best) best = t, best_u = u;
+  }
+  if (!std::isfinite(best))
+    throw std::invalid_argument("push_out: no free straight ray reaches the clearance " + std::to_string(clearance) +
+                                " within " + std::to_string(max_length));
+  return p + best * best_u;
 }
 
 }  // namespace caging::validation

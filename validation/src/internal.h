@@ -65,11 +65,14 @@ struct TrialPlan {
   std::vector<double> path_times;        ///< arrival time at each waypoint
   bool control_search = false;           ///< a path was searched for (exceed)
 
+  /// escape_path: the exceeded control's path (object frame), or null.
   static TrialPlan make(std::uint64_t seed, const ProtocolSetup& setup, const ProtocolOptions& options,
-                        const RigidBodyModel& body, const Object& object);
+                        const RigidBodyModel& body, const std::vector<std::array<Vec3, 2>>* escape_path);
   [[nodiscard]] double deformation(double t) const;  ///< s(t) in [0, 1]
   [[nodiscard]] double distance(double t) const;     ///< commanded finger distance
-  void fingers(double t, Vec3& p1, Vec3& p2) const;
+  /// Finger centres at plan time t; `opening` in [0, 1] moves the deformation
+  /// that fraction of the rest of the way toward d_far (the compliance's yield).
+  void fingers(double t, Vec3& p1, Vec3& p2, double opening = 0.0) const;
   [[nodiscard]] Vec3 gravity_at(double t) const;
   [[nodiscard]] Vec3 force_at(double t) const;       ///< random force + M g(t)
   [[nodiscard]] Vec3 torque_at(double t) const;
@@ -77,17 +80,42 @@ struct TrialPlan {
 
 /// Finger positions over a trial: the plan's open-loop trajectory, or the
 /// control's escape path followed in the object's frame and then held.
+///
+/// Compliance (open-loop trajectory only): kinematic fingers are infinitely
+/// stiff, so a formation that closes on an object it straddles (the maze's
+/// 5.4-wide block between a finger in a slot and one outside) would drive the
+/// finger centres into the object; that is a crushing artefact of position
+/// control, not an escape. Real fingers have a bounded grip, so when a finger
+/// sphere is pressed deeper than kYield x r into the object (true geometry,
+/// current pose) the formation yields: the plan's clock stops (the rigid
+/// motion and the deformation hold) and the formation opens toward the bound
+/// (squeeze: wider, stretch: narrower, both within the tolerance); once the
+/// penetration is below kYield x r the clock runs again and the extra opening
+/// relaxes. Every commanded distance stays in [start, bound].
 class FingerDriver {
  public:
-  explicit FingerDriver(const TrialPlan& plan) : plan_(plan) {}
+  static constexpr double kYield = 0.3;       ///< yield depth, in finger radii
+  static constexpr double kOpenRate = 5.0;    ///< deformation fraction per second while yielding
+  static constexpr double kRelaxRate = 1.0;   ///< ... given back per second afterwards
+
+  FingerDriver(const TrialPlan& plan, const Object& object, const ProtocolSetup& setup)
+      : plan_(plan), object_(object), setup_(setup) {}
   /// Positions at time t given the object's current pose (centroid position
-  /// and rotation from its initial frame).
+  /// and rotation from its initial frame). Called once per step, t increasing.
   void at(double t, const Vec3& position, const Eigen::Matrix3d& rotation, Vec3& p1, Vec3& p2);
+  /// Steps at which the formation yielded (clock held).
+  [[nodiscard]] long yield_steps() const { return yield_steps_; }
 
  private:
   const TrialPlan& plan_;
+  const Object& object_;
+  const ProtocolSetup& setup_;
   bool holding_ = false;
   Vec3 hold1_ = Vec3::Zero(), hold2_ = Vec3::Zero();
+  bool started_ = false;
+  double last_t_ = 0.0, clock_ = 0.0, opening_ = 0.0;
+  long yield_steps_ = 0;
+  Vec3 last1_ = Vec3::Zero(), last2_ = Vec3::Zero();
 };
 
 bool segment_free(const Object& object, const Vec3& a0, const Vec3& b0, const Vec3& a1, const Vec3& b1,

@@ -122,7 +122,7 @@ void MujocoRunner::run(const TrialPlan& plan, const ProtocolSetup& setup, const 
   mj_resetData(m, d);
   g_warning_count = 0;
   TrialMonitor monitor{&setup, &plan, &result, &object};
-  FingerDriver driver(plan);
+  FingerDriver driver(plan, object, setup);
   Vec3 p1, p2;
   auto pose = [&](Vec3& x, Eigen::Matrix3d& R) {
     if (impl_->dimension == 2) {
@@ -210,6 +210,7 @@ void MujocoRunner::run(const TrialPlan& plan, const ProtocolSetup& setup, const 
   } catch (const std::exception& e) {
     monitor.fail(e.what());
   }
+  result.yield_steps = driver.yield_steps();
 }
 
 }  // namespace caging::validation::detail

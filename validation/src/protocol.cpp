@@ -1,6 +1,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <map>
 #include <memory>
 #include <stdexcept>
@@ -28,7 +29,41 @@ struct Validation::Impl {
   std::string mjcf;
   std::unique_ptr<detail::MujocoRunner> mujoco;  // built on first use
   std::unique_ptr<detail::BulletRunner> bullet;
-  std::map<std::uint64_t, detail::TrialPlan> plans;  // per seed, so both engines share a control's searched path
+  std::map<std::uint64_t, detail::TrialPlan> plans;  // per seed (both engines run the same plan)
+  // Exceeded control: escape paths searched once per validation (from the
+  // base seed); a trial follows path (seed mod count).
+  bool control_searched = false;
+  std::vector<std::vector<std::array<Vec3, 2>>> control_paths;
+
+  const detail::TrialPlan& plan(std::uint64_t seed) {
+    auto it = plans.find(seed);
+    if (it != plans.end()) return it->second;
+    const std::vector<std::array<Vec3, 2>>* path = nullptr;
+    if (options.exceed && options.control_search) {
+      search_control_paths();
+      if (!control_paths.empty()) path = &control_paths[seed % control_paths.size()];
+    }
+    return plans.emplace(seed, detail::TrialPlan::make(seed, setup, options, body, path)).first->second;
+  }
+
+  void search_control_paths() {
+    if (control_searched) return;
+    control_searched = true;
+    // Squeeze: distance in [2.2 r, D]; stretch: in [D, start] (D = far_distance).
+    const bool squeeze = setup.bound > setup.start_distance;
+    const double dmin = squeeze ? 2.2 * setup.finger_radius : setup.far_distance;
+    const double dmax = squeeze ? setup.far_distance : setup.start_distance;
+    for (int attempt = 0; attempt < kControlAttempts && static_cast<int>(control_paths.size()) < kControlPaths;
+         ++attempt) {
+      detail::Rng rng(trial_seed(options.seed ^ 0x5EA4C4A5E5ull, attempt));
+      auto path = detail::search_escape_path(object, setup, body.centroid, dmin, dmax, rng, kControlIterations);
+      throw_if_cancelled();
+      if (!path.empty()) control_paths.push_back(std::move(path));
+    }
+  }
+  static constexpr int kControlPaths = 3;          // distinct paths the trials cycle through
+  static constexpr int kControlAttempts = 6;       // searches at most
+  static constexpr int kControlIterations = 60000; // RRT iterations per search
 };
 
 Validation::Validation(const Object& object, const CageSpec& cage, const ProtocolOptions& options)
@@ -53,6 +88,7 @@ Validation::Validation(const Object& object, const CageSpec& cage, const Protoco
   const auto& B = impl_->body;
   S.dimension = dim;
   S.circumradius = B.circumradius;
+  double margin = options.margin;
   {
     // Default radius: 0.02 L, but at most a quarter of the slack between the
     // placement's distance and the bound split over the two fingers (each is
@@ -60,15 +96,39 @@ Validation::Validation(const Object& object, const CageSpec& cage, const Protoco
     const double d_place = (cage.placement.size() == 2 && cage.placement[0].size() == cage.placement[1].size())
                                ? (cage.placement[1] - cage.placement[0]).norm()
                                : 0.0;
-    const double bound = cage.mode == Mode::kSqueeze ? cage.critical_value * (1 - options.margin)
-                                                     : cage.critical_value * (1 + options.margin);
-    const double slack = cage.mode == Mode::kSqueeze ? bound - d_place : d_place - bound;
+    const bool squeeze = cage.mode == Mode::kSqueeze;
+    const double c = cage.critical_value;
+    // The cage's quality: how far the placement is inside the critical value.
+    const double quality = squeeze ? c - d_place : d_place - c;
+    S.quality = quality;
+    if (options.adapt_margin && quality > 0 && options.finger_radius <= 0 && margin * c > 0.5 * quality) {
+      // A thin cage (phone sets 1, 2: quality 0.12 % of c): the margin would
+      // put the bound beyond the placement. Validate the tighter tolerance
+      // c (1 -/+ m') with m' = quality / (2 c), half the band (a stricter
+      // test: closer to the critical value).
+      margin = 0.5 * quality / c;
+      S.margin_reduced = true;
+    }
+    const double bound = squeeze ? c * (1 - margin) : c * (1 + margin);
+    const double slack = squeeze ? bound - d_place : d_place - bound;
     S.finger_radius = options.finger_radius > 0 ? options.finger_radius
                                                 : std::min(0.02 * B.circumradius, std::max(slack, 0.0) / 4.4);
     if (!(S.finger_radius > 0))
       throw std::invalid_argument("validation: the placement's distance " + std::to_string(d_place) +
                                   " is not inside the tolerance bound " + std::to_string(bound));
+    const double r_min = kMinFingerRadius * B.circumradius;
+    if (options.finger_radius <= 0 && S.finger_radius < r_min) {
+      char why[400];
+      std::snprintf(why, sizeof why,
+                    "untestable with a real finger: quality %.6g (%.3g %% of the critical value %.6g) leaves room "
+                    "for sphere fingers of radius at most %.3g (%.2g L) inside the tolerance c(1%s%.3g); the "
+                    "engines resolve contacts only down to %.3g (%.3g L)",
+                    quality, 100.0 * quality / c, c, S.finger_radius, S.finger_radius / B.circumradius,
+                    squeeze ? "-" : "+", margin, r_min, kMinFingerRadius);
+      throw UntestableCage(why);
+    }
   }
+  S.margin = margin;
   S.bullet_margin = 0.05 * S.finger_radius;
   S.clearance = 1.1 * S.finger_radius;
   S.pieces = static_cast<int>(B.pieces.size());
@@ -84,7 +144,7 @@ Validation::Validation(const Object& object, const CageSpec& cage, const Protoco
     }
   }
   S.start_distance = (S.start[1] - S.start[0]).norm();
-  const double c = cage.critical_value, m = options.margin;
+  const double c = cage.critical_value, m = margin;
   auto fmt = [](double v) { return std::to_string(v); };
   if (cage.mode == Mode::kSqueeze) {
     S.bound = c * (1 - m);
@@ -127,11 +187,7 @@ TrialResult Validation::run_trial_with_seed(Engine engine, std::uint64_t seed, i
   TrialResult r;
   r.trial = trial;
   r.seed = seed;
-  auto it = impl_->plans.find(seed);
-  if (it == impl_->plans.end())
-    it = impl_->plans.emplace(seed, detail::TrialPlan::make(seed, impl_->setup, impl_->options, impl_->body, impl_->object))
-             .first;
-  const detail::TrialPlan& plan = it->second;
+  const detail::TrialPlan& plan = impl_->plan(seed);
   r.control_path = !plan.escape_path.empty();
   if (engine == Engine::kMuJoCo) {
     if (!impl_->mujoco) impl_->mujoco = std::make_unique<detail::MujocoRunner>(impl_->mjcf, impl_->setup.dimension);
@@ -148,17 +204,13 @@ TrialResult Validation::record_trial(int trial, double interval, std::vector<Tri
   TrialResult r;
   r.trial = trial;
   r.seed = trial_seed(impl_->options.seed, trial);
-  auto it = impl_->plans.find(r.seed);
-  if (it == impl_->plans.end())
-    it = impl_->plans
-             .emplace(r.seed, detail::TrialPlan::make(r.seed, impl_->setup, impl_->options, impl_->body, impl_->object))
-             .first;
-  r.control_path = !it->second.escape_path.empty();
+  const detail::TrialPlan& plan = impl_->plan(r.seed);
+  r.control_path = !plan.escape_path.empty();
   if (!impl_->mujoco) impl_->mujoco = std::make_unique<detail::MujocoRunner>(impl_->mjcf, impl_->setup.dimension);
   frames.clear();
   TrialFrame last;
   double next = 0.0;
-  impl_->mujoco->run(it->second, impl_->setup, impl_->object, r, [&](const TrialFrame& f) {
+  impl_->mujoco->run(plan, impl_->setup, impl_->object, r, [&](const TrialFrame& f) {
     last = f;
     if (f.time + 1e-9 >= next) {
       frames.push_back(f);
@@ -177,8 +229,10 @@ EngineResult Validation::run(Engine engine) const {
     impl_->mujoco = std::make_unique<detail::MujocoRunner>(impl_->mjcf, impl_->setup.dimension);
   if (engine == Engine::kBullet && !impl_->bullet)
     impl_->bullet = std::make_unique<detail::BulletRunner>(impl_->body, impl_->setup);
+  // The control's path search is setup, outside the timed trials.
+  if (impl_->options.exceed && impl_->options.control_search) impl_->search_control_paths();
   const auto t0 = std::chrono::steady_clock::now();
-  long steps = 0, contacts = 0, contact_steps = 0;
+  long steps = 0, contacts = 0, contact_steps = 0, yield_steps = 0;
   for (int i = 0; i < impl_->options.trials; ++i) {
     TrialResult r = run_trial(engine, i);
     throw_if_cancelled();  // the trial may have stopped early: it counts for nothing
@@ -193,12 +247,14 @@ EngineResult Validation::run(Engine engine) const {
     steps += r.steps;
     contacts += r.contacts;
     contact_steps += r.contact_steps;
+    yield_steps += r.yield_steps;
     out.per_trial.push_back(std::move(r));
   }
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   out.trials_per_second = out.seconds > 0 ? out.trials / out.seconds : 0.0;
   out.contacts_per_step = steps ? static_cast<double>(contacts) / static_cast<double>(steps) : 0.0;
   out.contact_fraction = steps ? static_cast<double>(contact_steps) / static_cast<double>(steps) : 0.0;
+  out.yield_fraction = steps ? static_cast<double>(yield_steps) / static_cast<double>(steps) : 0.0;
   return out;
 }
 

@@ -55,7 +55,7 @@ constexpr double kRamp = 0.2;  // seconds over which the motion fades in from re
 }  // namespace
 
 TrialPlan TrialPlan::make(std::uint64_t seed, const ProtocolSetup& setup, const ProtocolOptions& options,
-                          const RigidBodyModel& body, const Object& object) {
+                          const RigidBodyModel& body, const std::vector<std::array<Vec3, 2>>* escape_path) {
   Rng rng(seed);
   TrialPlan p;
   p.dimension = setup.dimension;
@@ -102,15 +102,10 @@ TrialPlan TrialPlan::make(std::uint64_t seed, const ProtocolSetup& setup, const 
     p.torque[k] = Signal::random(rng, tused ? 0.5 * F * L : 0.0, 1.0, 8.0, false);
   }
   if (options.exceed && options.control_search) {
-    // The exceeded control searches (per trial, with its own random stream)
-    // for a finger path out of the object with distance <= far_distance.
-    Rng search_rng(rng.next());
+    // The exceeded control follows one of the escape paths searched for this
+    // validation (Validation::Impl::control_paths, from the base seed).
     p.control_search = true;
-    // Squeeze: distance in [2.2 r, D]; stretch: in [D, start] (D = far_distance).
-    const bool squeeze = setup.bound > setup.start_distance;
-    const double dmin = squeeze ? 2.2 * setup.finger_radius : setup.far_distance;
-    const double dmax = squeeze ? setup.far_distance : setup.start_distance;
-    p.escape_path = search_escape_path(object, setup, body.centroid, dmin, dmax, search_rng, 60000);
+    if (escape_path) p.escape_path = *escape_path;
     if (!p.escape_path.empty()) {
       double length = 0.0;
       std::vector<double> cumulative{0.0};
@@ -130,7 +125,29 @@ TrialPlan TrialPlan::make(std::uint64_t seed, const ProtocolSetup& setup, const 
 void FingerDriver::at(double t, const Vec3& position, const Eigen::Matrix3d& rotation, Vec3& p1, Vec3& p2) {
   const auto& path = plan_.escape_path;
   if (path.empty()) {
-    plan_.fingers(t, p1, p2);
+    const double dt = started_ ? t - last_t_ : 0.0;
+    last_t_ = t;
+    bool yielding = false;
+    if (started_) {
+      // Penetration of the last commanded spheres in the object's current pose.
+      double pen = 0.0;
+      for (const Vec3* p : {&last1_, &last2_}) {
+        Vec3 q = plan_.pivot + rotation.transpose() * (*p - position);
+        if (plan_.dimension == 2) q.z() = 0.0;
+        pen = std::max(pen, setup_.finger_radius - signed_distance(object_, q));
+      }
+      yielding = pen > kYield * setup_.finger_radius;
+    }
+    if (yielding) {
+      opening_ = std::min(1.0, opening_ + kOpenRate * dt);
+      ++yield_steps_;
+    } else {
+      clock_ += dt;
+      opening_ = std::max(0.0, opening_ - kRelaxRate * dt);
+    }
+    plan_.fingers(clock_, p1, p2, opening_);
+    last1_ = p1, last2_ = p2;
+    started_ = true;
     return;
   }
   if (holding_) {
@@ -172,9 +189,10 @@ double TrialPlan::deformation(double t) const {
 
 double TrialPlan::distance(double t) const { return d_start + (d_far - d_start) * deformation(t); }
 
-void TrialPlan::fingers(double t, Vec3& p1, Vec3& p2) const {
+void TrialPlan::fingers(double t, Vec3& p1, Vec3& p2, double opening) const {
   const double ramp = smoothstep(t / kRamp);
-  const double d = distance(t);
+  const double s = deformation(t);
+  const double d = d_start + (d_far - d_start) * (s + std::clamp(opening, 0.0, 1.0) * (1.0 - s));
   const Vec3 q1 = mid0 - 0.5 * d * dir0;
   const Vec3 q2 = mid0 + 0.5 * d * dir0;
   Vec3 tr(translation[0](t), translation[1](t), translation[2](t));

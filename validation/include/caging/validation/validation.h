@@ -69,6 +69,7 @@
 // control experiment (the sphere-finger cage can hold up to roughly
 // critical + 2 r, so the control opens well beyond that).
 #include <cstdint>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -107,6 +108,21 @@ struct ProtocolOptions {
   double shake = 2.5;             ///< highest angular frequency (rad/s) of the formation's motion
   bool control_search = true;     ///< exceeded control: follow a searched escape path (else: random trajectory)
   double tumble = 1.0;            ///< gravity turns at tumble x U(0.5, 2.5) rad/s (0: fixed direction)
+  /// When the margin would put the bound beyond the placement (quality <
+  /// 2 m c) and the radius is automatic: validate with m' = quality / (2 c).
+  bool adapt_margin = true;
+};
+
+/// Smallest automatic finger radius, in circumradii: below it the engines'
+/// soft contacts penetrate deeper than the radius (phone set 1 at 6e-5 L:
+/// every trial invalid), so a cage that leaves room only for smaller fingers
+/// is reported as untestable instead of being run.
+inline constexpr double kMinFingerRadius = 0.001;
+
+/// Thrown by Validation when no real finger fits the cage's quality band.
+class UntestableCage : public std::invalid_argument {
+ public:
+  using std::invalid_argument::invalid_argument;
 };
 
 /// The numbers a run derives from the object, the cage and the options.
@@ -114,6 +130,9 @@ struct ProtocolSetup {
   int dimension = 2;
   double circumradius = 0.0;      ///< L
   double finger_radius = 0.0;     ///< r
+  double margin = 0.0;            ///< the margin used (options.margin, or reduced for a thin cage)
+  bool margin_reduced = false;    ///< the thin-cage rule applied (see ProtocolOptions::adapt_margin)
+  double quality = 0.0;           ///< |critical - placement distance|
   double clearance = 0.0;         ///< start clearance of each finger from the object
   double bullet_margin = 0.0;     ///< Bullet convex-hull collision margin (counted in the penetration)
   double start_distance = 0.0;    ///< finger distance at the start (after pushing out)
@@ -137,6 +156,7 @@ struct TrialResult {
   long contact_steps = 0;         ///< steps with at least one finger-object contact
   long contacts = 0;              ///< finger-object contact points summed over steps
   long steps = 0;
+  long yield_steps = 0;           ///< steps at which the compliant formation yielded (a finger pressed deeper than 0.3 r)
   double max_distance_error = 0.0;  ///< |commanded - tolerance-side| check: how far the fingers exceeded the bound (0 if never)
   Vec3 final_position = Vec3::Zero();  ///< the object's centroid at the end (world)
   bool control_path = false;      ///< exceeded control: an escape path was found and followed
@@ -151,6 +171,7 @@ struct EngineResult {
   double engine_max_depth = 0.0;  ///< over valid trials
   double contacts_per_step = 0.0; ///< mean finger-object contact points per step
   double contact_fraction = 0.0;  ///< fraction of steps with contact
+  double yield_fraction = 0.0;    ///< fraction of steps at which the formation yielded
   double seconds = 0.0;           ///< wall time of the trials
   double trials_per_second = 0.0;
   std::vector<TrialResult> per_trial;
