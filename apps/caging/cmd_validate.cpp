@@ -167,7 +167,7 @@ Command add_validate_command(CLI::App& root) {
                         scene.object_path.c_str(), sets.size(), static_cast<unsigned long long>(st->seed), st->trials,
                         st->seconds, st->margin);
             std::printf("%-5s %-7s %10s %-7s %6s %7s %8s %7s %10s %9s %7s %6s\n", "cage", "mode", "critical",
-                        "engine", "trials", "esc_tol", "esc_exc", "invalid", "max_pen", "radius", "margin", "differ");
+                        "engine", "trials", "esc_tol", "esc_exc", "invalid", "pen/r", "radius", "margin", "differ");
             Json cages = Json::array();
             int tested = 0, untestable = 0, within_escapes = 0, control_cages = 0, control_escaping = 0;
             int invalid_total = 0, differ_within = 0, differ_exceeded = 0;
@@ -199,9 +199,11 @@ Command add_validate_command(CLI::App& root) {
                   std::snprintf(inv, sizeof inv, "%d+%d", w.invalid, x ? x->invalid : 0);
                   if (x) std::snprintf(exc, sizeof exc, "%d", x->escapes);
                   else std::snprintf(exc, sizeof exc, "-");
-                  std::printf("%-5d %-7s %10.6g %-7s %6d %7d %8s %7s %10.3g %9.3g %7.3g %6s\n", s.id,
+                  std::printf("%-5d %-7s %10.6g %-7s %6d %7d %8s %7s %10.2f %9.3g %7.3g %6s\n", s.id,
                               val::to_string(spec.mode), s.critical_value, val::to_string(w.engine), w.trials,
-                              w.escapes, exc, inv, std::max(w.max_penetration, x ? x->max_penetration : 0.0),
+                              w.escapes, exc, inv,
+                              std::max(w.max_penetration / within.setup.finger_radius,
+                                       x ? x->max_penetration / exceeded.setup.finger_radius : 0.0),
                               within.setup.finger_radius, within.setup.margin,
                               within.engines.size() == 2 ? (std::to_string(within.differ) + "+" +
                                                             std::to_string(exceeded.differ)).c_str()

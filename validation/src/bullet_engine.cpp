@@ -173,6 +173,7 @@ void BulletRunner::run(const TrialPlan& plan, const ProtocolSetup& setup, const 
         }
       }
       result.contacts += touching;
+      driver.contact(touching > 0);
       if (touching) ++result.contact_steps;
       Vec3 x;
       Eigen::Matrix3d R;

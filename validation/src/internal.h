@@ -51,6 +51,7 @@ struct TrialPlan {
   Vec3 dir0 = Vec3::UnitX();             ///< start direction finger 1 -> finger 2
   double d_start = 0.0, d_far = 0.0;     ///< deformation from d_start (s = 0) to d_far (s = 1)
   bool exceed = false;
+  bool compliant = true;                 ///< the fingers yield (FingerDriver)
   std::array<Signal, 3> translation;     ///< per axis (2D: z unused)
   std::array<Signal, 3> rotation;        ///< 2D: [2] is the angle about z; 3D: a rotation vector
   double psi_rate = 0.0;                 ///< deformation phase rate (rad/s)
@@ -70,8 +71,9 @@ struct TrialPlan {
                         const RigidBodyModel& body, const std::vector<std::array<Vec3, 2>>* escape_path);
   [[nodiscard]] double deformation(double t) const;  ///< s(t) in [0, 1]
   [[nodiscard]] double distance(double t) const;     ///< commanded finger distance
-  /// Finger centres at plan time t; `opening` in [0, 1] moves the deformation
-  /// that fraction of the rest of the way toward d_far (the compliance's yield).
+  /// Finger centres at plan time t; `opening` in [-1, 1] moves the deformation
+  /// that fraction of the rest of the way toward d_far (> 0) or d_start (< 0)
+  /// (the compliance's yield).
   void fingers(double t, Vec3& p1, Vec3& p2, double opening = 0.0) const;
   [[nodiscard]] Vec3 gravity_at(double t) const;
   [[nodiscard]] Vec3 force_at(double t) const;       ///< random force + M g(t)
@@ -88,10 +90,12 @@ struct TrialPlan {
 /// control, not an escape. Real fingers have a bounded grip, so when a finger
 /// sphere is pressed deeper than kYield x r into the object (true geometry,
 /// current pose) the formation yields: the plan's clock stops (the rigid
-/// motion and the deformation hold) and the formation opens toward the bound
-/// (squeeze: wider, stretch: narrower, both within the tolerance); once the
-/// penetration is below kYield x r the clock runs again and the extra opening
-/// relaxes. Every commanded distance stays in [start, bound].
+/// motion and the deformation hold) and the finger distance moves whichever
+/// way lifts the pressed fingers out (from the object's outward normals at
+/// them: opening for a pinch from outside, closing for fingers in pockets
+/// facing away from each other); once the penetration is below kYield x r the
+/// clock runs again and the offset relaxes. Every commanded distance stays
+/// between the start distance and d_far (within the tolerance).
 class FingerDriver {
  public:
   static constexpr double kYield = 0.3;       ///< yield depth, in finger radii
@@ -103,6 +107,10 @@ class FingerDriver {
   /// Positions at time t given the object's current pose (centroid position
   /// and rotation from its initial frame). Called once per step, t increasing.
   void at(double t, const Vec3& position, const Eigen::Matrix3d& rotation, Vec3& p1, Vec3& p2);
+  /// Whether the engine reported finger-object contact at the last step: the
+  /// penetration is only measured then (no contact: the spheres miss the
+  /// convex pieces, so they do not penetrate), which keeps 3D steps cheap.
+  void contact(bool touching) { touching_ = touching; }
   /// Steps at which the formation yielded (clock held).
   [[nodiscard]] long yield_steps() const { return yield_steps_; }
 
@@ -115,6 +123,7 @@ class FingerDriver {
   bool started_ = false;
   double last_t_ = 0.0, clock_ = 0.0, opening_ = 0.0;
   long yield_steps_ = 0;
+  bool touching_ = false;
   Vec3 last1_ = Vec3::Zero(), last2_ = Vec3::Zero();
 };
 

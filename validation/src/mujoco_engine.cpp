@@ -189,6 +189,7 @@ void MujocoRunner::run(const TrialPlan& plan, const ProtocolSetup& setup, const 
         monitor.engine_depth(-con.dist);
       }
       result.contacts += touching;
+      driver.contact(touching > 0);
       if (touching) ++result.contact_steps;
       bool finite = true;
       for (int i = 0; i < m->nq; ++i) finite = finite && std::isfinite(d->qpos[i]);

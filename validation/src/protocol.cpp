@@ -53,17 +53,41 @@ struct Validation::Impl {
     const bool squeeze = setup.bound > setup.start_distance;
     const double dmin = squeeze ? 2.2 * setup.finger_radius : setup.far_distance;
     const double dmax = squeeze ? setup.far_distance : setup.start_distance;
+    // The path keeps the finger centres at least 0.022 L from the object
+    // (1.1 x the default radius) even when the fingers are smaller (thin
+    // cages): the fingers follow it in the pose of the previous step, and an
+    // object moving at ~L/s lags by 0.001 L per step, which a 0.0075 finger
+    // (maze set 29) would not survive. The fingers first move straight out to
+    // that clearance (free rays, see push_out).
+    ProtocolSetup search = setup;
+    const double wide = kControlClearance * setup.circumradius;
+    if (wide > setup.clearance) {
+      try {
+        std::vector<Vec3> start;
+        for (const auto& p : setup.start) start.push_back(push_out(object, p, wide, 1e-6 * setup.circumradius));
+        const double d = (start[1] - start[0]).norm();
+        if (d >= dmin && d <= dmax) {
+          search.start = start;
+          search.clearance = wide;
+        }
+      } catch (const std::invalid_argument&) {
+        // keep the fingers' own clearance
+      }
+    }
     for (int attempt = 0; attempt < kControlAttempts && static_cast<int>(control_paths.size()) < kControlPaths;
          ++attempt) {
       detail::Rng rng(trial_seed(options.seed ^ 0x5EA4C4A5E5ull, attempt));
-      auto path = detail::search_escape_path(object, setup, body.centroid, dmin, dmax, rng, kControlIterations);
+      auto path = detail::search_escape_path(object, search, body.centroid, dmin, dmax, rng, kControlIterations);
       throw_if_cancelled();
-      if (!path.empty()) control_paths.push_back(std::move(path));
+      if (path.empty()) continue;
+      if (search.start != setup.start) path.insert(path.begin(), {setup.start[0], setup.start[1]});
+      control_paths.push_back(std::move(path));
     }
   }
   static constexpr int kControlPaths = 3;          // distinct paths the trials cycle through
   static constexpr int kControlAttempts = 6;       // searches at most
   static constexpr int kControlIterations = 60000; // RRT iterations per search
+  static constexpr double kControlClearance = 0.022; // in circumradii
 };
 
 Validation::Validation(const Object& object, const CageSpec& cage, const ProtocolOptions& options)
@@ -129,39 +153,67 @@ Validation::Validation(const Object& object, const CageSpec& cage, const Protoco
     }
   }
   S.margin = margin;
-  S.bullet_margin = 0.05 * S.finger_radius;
-  S.clearance = 1.1 * S.finger_radius;
   S.pieces = static_cast<int>(B.pieces.size());
-  for (std::size_t f = 0; f < 2; ++f) {
-    const auto& p = cage.placement[f];
-    if (p.size() != dim) throw std::invalid_argument("validation: finger " + std::to_string(f + 1) + " has the wrong number of coordinates");
-    if (!p.allFinite()) throw std::invalid_argument("validation: finger " + std::to_string(f + 1) + " is not finite");
-    const Vec3 q(p[0], p[1], dim == 3 ? p[2] : 0.0);
+  // The two finger centres pushed out of the object to a clearance 1.1 r.
+  auto place = [&](double r) {
+    std::vector<Vec3> start;
+    for (std::size_t f = 0; f < 2; ++f) {
+      const auto& p = cage.placement[f];
+      if (!p.allFinite()) throw std::invalid_argument("validation: finger " + std::to_string(f + 1) + " is not finite");
+      const Vec3 q(p[0], p[1], dim == 3 ? p[2] : 0.0);
+      try {
+        start.push_back(push_out(object, q, 1.1 * r, 1e-6 * B.circumradius));
+      } catch (const std::invalid_argument& e) {
+        throw std::invalid_argument("validation: finger " + std::to_string(f + 1) + ": " + e.what());
+      }
+    }
+    return start;
+  };
+  const double c = cage.critical_value, m = margin;
+  const bool squeeze = cage.mode == Mode::kSqueeze;
+  S.bound = squeeze ? c * (1 - m) : c * (1 + m);
+  auto far_for = [&](double r) {
+    if (!options.exceed) return S.bound;
+    if (squeeze) return std::max(c * (1 + m), c * options.exceed_factor);
+    return std::max(std::min(c * (1 - m), c / options.exceed_factor), 2.2 * r);  // the spheres must not overlap
+  };
+  S.start = place(S.finger_radius);
+  S.far_distance = far_for(S.finger_radius);
+  if (options.exceed && options.finger_radius <= 0 && S.finger_radius < 0.02 * B.circumradius) {
+    // The control need not start inside the tolerance, so a thin cage gets
+    // fingers of the default radius 0.02 L there when the pushed-out start is
+    // still on the near side of the exceeded distance: a finger of 0.0075
+    // (maze set 29) held still is tunnelled through by the object falling
+    // onto it (penetration > r at ~20 units/s), which voids the trial.
     try {
-      S.start.push_back(push_out(object, q, S.clearance, 1e-6 * B.circumradius));
-    } catch (const std::invalid_argument& e) {
-      throw std::invalid_argument("validation: finger " + std::to_string(f + 1) + ": " + e.what());
+      const double r = 0.02 * B.circumradius;
+      auto start = place(r);
+      const double d = (start[1] - start[0]).norm(), far = far_for(r);
+      if (squeeze ? d < far : d > far) {
+        S.finger_radius = r;
+        S.start = std::move(start);
+        S.far_distance = far;
+      }
+    } catch (const std::invalid_argument&) {
+      // keep the radius of the tolerance run
     }
   }
+  S.bullet_margin = 0.05 * S.finger_radius;
+  S.clearance = 1.1 * S.finger_radius;
   S.start_distance = (S.start[1] - S.start[0]).norm();
-  const double c = cage.critical_value, m = margin;
   auto fmt = [](double v) { return std::to_string(v); };
-  if (cage.mode == Mode::kSqueeze) {
-    S.bound = c * (1 - m);
-    if (!(S.start_distance < S.bound))
-      throw std::invalid_argument("validation: with fingers of radius " + fmt(S.finger_radius) +
-                                  " the start distance " + fmt(S.start_distance) + " is not below the bound " +
-                                  fmt(S.bound) + " = critical x (1 - margin); use a smaller --finger-radius or margin");
-    S.far_distance = options.exceed ? std::max(c * (1 + m), c * options.exceed_factor) : S.bound;
-  } else {
-    S.bound = c * (1 + m);
-    if (!(S.start_distance > S.bound))
-      throw std::invalid_argument("validation: with fingers of radius " + fmt(S.finger_radius) +
-                                  " the start distance " + fmt(S.start_distance) + " is not above the bound " +
-                                  fmt(S.bound) + " = critical x (1 + margin); use a smaller --finger-radius or margin");
-    S.far_distance = options.exceed ? std::min(c * (1 - m), c / options.exceed_factor) : S.bound;
-    S.far_distance = std::max(S.far_distance, 2.2 * S.finger_radius);  // the spheres must not overlap
-  }
+  if (!options.exceed && squeeze && !(S.start_distance < S.bound))
+    throw std::invalid_argument("validation: with fingers of radius " + fmt(S.finger_radius) +
+                                " the start distance " + fmt(S.start_distance) + " is not below the bound " +
+                                fmt(S.bound) + " = critical x (1 - margin); use a smaller --finger-radius or margin");
+  if (!options.exceed && !squeeze && !(S.start_distance > S.bound))
+    throw std::invalid_argument("validation: with fingers of radius " + fmt(S.finger_radius) +
+                                " the start distance " + fmt(S.start_distance) + " is not above the bound " +
+                                fmt(S.bound) + " = critical x (1 + margin); use a smaller --finger-radius or margin");
+  if (options.exceed && (squeeze ? !(S.start_distance < S.far_distance) : !(S.start_distance > S.far_distance)))
+    throw std::invalid_argument("validation: with fingers of radius " + fmt(S.finger_radius) +
+                                " the start distance " + fmt(S.start_distance) +
+                                " is beyond the exceeded distance " + fmt(S.far_distance));
   // Escape certificate: if the centroid is farther than L + d_max / 2 + r from
   // the fingers' midpoint (d_max the largest finger distance of the
   // trajectory), the object's circumscribed ball can translate straight away

@@ -62,6 +62,7 @@ TrialPlan TrialPlan::make(std::uint64_t seed, const ProtocolSetup& setup, const 
   p.seconds = options.seconds;
   p.timestep = options.timestep;
   p.exceed = options.exceed;
+  p.compliant = options.compliant;
   p.mass = body.mass;
   p.pivot = body.centroid;  // world = object frame at the start
   p.mid0 = 0.5 * (setup.start[0] + setup.start[1]);
@@ -128,22 +129,43 @@ void FingerDriver::at(double t, const Vec3& position, const Eigen::Matrix3d& rot
     const double dt = started_ ? t - last_t_ : 0.0;
     last_t_ = t;
     bool yielding = false;
-    if (started_) {
+    double relief = 0.0;  // > 0: opening the formation lifts the pressed fingers out
+    if (started_ && touching_) {
       // Penetration of the last commanded spheres in the object's current pose.
+      const Vec3 dir = (last2_ - last1_).normalized();  // finger 2 moves along +dir when the formation opens
+      const double r = setup_.finger_radius;
       double pen = 0.0;
+      int f = 0;
       for (const Vec3* p : {&last1_, &last2_}) {
         Vec3 q = plan_.pivot + rotation.transpose() * (*p - position);
         if (plan_.dimension == 2) q.z() = 0.0;
-        pen = std::max(pen, setup_.finger_radius - signed_distance(object_, q));
+        const double d = signed_distance(object_, q);
+        pen = std::max(pen, r - d);
+        if (r - d > kYield * r) {
+          // Outward normal (object frame -> world) by central differences.
+          Vec3 n = Vec3::Zero();
+          const double h = 1e-3 * r;
+          for (int k = 0; k < plan_.dimension; ++k) {
+            Vec3 e = Vec3::Zero();
+            e[k] = h;
+            n[k] = signed_distance(object_, q + e) - signed_distance(object_, q - e);
+          }
+          relief += (r - d) * (rotation * n).dot(f == 0 ? Vec3(-dir) : dir);
+        }
+        ++f;
       }
-      yielding = pen > kYield * setup_.finger_radius;
+      yielding = plan_.compliant && pen > kYield * r;
     }
     if (yielding) {
-      opening_ = std::min(1.0, opening_ + kOpenRate * dt);
+      // Move the deformation whichever way lifts the pressed fingers out:
+      // usually opening (a pinch from outside), closing when the fingers sit
+      // in pockets facing away from each other (maze set 29 in the control).
+      const double sign = relief >= 0.0 ? 1.0 : -1.0;
+      opening_ = std::clamp(opening_ + sign * kOpenRate * dt, -1.0, 1.0);
       ++yield_steps_;
     } else {
       clock_ += dt;
-      opening_ = std::max(0.0, opening_ - kRelaxRate * dt);
+      opening_ = opening_ > 0 ? std::max(0.0, opening_ - kRelaxRate * dt) : std::min(0.0, opening_ + kRelaxRate * dt);
     }
     plan_.fingers(clock_, p1, p2, opening_);
     last1_ = p1, last2_ = p2;
@@ -192,7 +214,9 @@ double TrialPlan::distance(double t) const { return d_start + (d_far - d_start) 
 void TrialPlan::fingers(double t, Vec3& p1, Vec3& p2, double opening) const {
   const double ramp = smoothstep(t / kRamp);
   const double s = deformation(t);
-  const double d = d_start + (d_far - d_start) * (s + std::clamp(opening, 0.0, 1.0) * (1.0 - s));
+  // opening > 0 moves s toward 1 (d_far), opening < 0 toward 0 (d_start).
+  const double o = std::clamp(opening, -1.0, 1.0);
+  const double d = d_start + (d_far - d_start) * (o >= 0 ? s + o * (1.0 - s) : s * (1.0 + o));
   const Vec3 q1 = mid0 - 0.5 * d * dir0;
   const Vec3 q2 = mid0 + 0.5 * d * dir0;
   Vec3 tr(translation[0](t), translation[1](t), translation[2](t));
@@ -253,7 +277,8 @@ bool TrialMonitor::after_step(double t, const Vec3& x, const Vec3& p1, const Vec
     }
   }
   if (result->max_penetration > setup->finger_radius) {
-    fail("penetration " + std::to_string(result->max_penetration) + " deeper than the finger radius");
+    fail("penetration " + std::to_string(result->max_penetration) + " deeper than the finger radius at t=" +
+         std::to_string(t));
     return false;
   }
   if ((x - 0.5 * (p1 + p2)).norm() > setup->escape_radius) {

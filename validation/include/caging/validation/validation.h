@@ -111,6 +111,10 @@ struct ProtocolOptions {
   /// When the margin would put the bound beyond the placement (quality <
   /// 2 m c) and the radius is automatic: validate with m' = quality / (2 c).
   bool adapt_margin = true;
+  /// Compliant fingers: a finger pressed deeper than 0.3 r makes the formation
+  /// yield (clock held, opening toward the bound). Off: rigid kinematic
+  /// fingers crush an object they straddle (the maze's set 0: invalid trials).
+  bool compliant = true;
 };
 
 /// Smallest automatic finger radius, in circumradii: below it the engines'
