@@ -7,6 +7,8 @@
 #include <cstdlib>
 #include <iostream>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -52,6 +54,183 @@ void print(const char* what, const Validation& v, const EngineResult& r) {
             << "\n";
   for (const auto& t : r.per_trial)
     if (t.invalid) std::cout << "  trial " << t.trial << " invalid: " << t.failure << "\n";
+}
+
+Object canonical(const std::string& name) {
+  return load_object(std::string(CAGING_SOURCE_DIR) + "/scenes/objects/" + name);
+}
+
+// Solution set `id` of an object (the roadmap is allowed in tests).
+CageSpec cage_of(const Object& o, int id) {
+  const TwoFingerCaging caging(o);
+  for (const auto& s : caging.result().solution_sets)
+    if (s.id == id)
+      return {s.mode == CageMode::kSqueeze ? Mode::kSqueeze : Mode::kStretch, s.critical_value, s.representative};
+  ADD_FAILURE() << "no solution set " << id;
+  return {};
+}
+
+TEST(Validation, MazeSet0RigidFingersCrushCompliantFingersHold) {
+  // Maze set 0 (c = 6.49): the cage lets the fingers drift to opposite sides
+  // of the 5.4-wide block between the slot end x = 4.6 and the outer edge
+  // x = 10; the formation then closing to 3.5-5 drives rigid kinematic
+  // fingers into it (penetration grows ~2e-3 per step to r = 0.143: invalid).
+  // Compliant fingers yield and every trial is valid and caged.
+  const Object o = canonical("maze.json");
+  const CageSpec spec = cage_of(o, 0);
+  ProtocolOptions rigid;
+  rigid.trials = 3;
+  rigid.compliant = false;
+  const Validation vr(o, spec, rigid);
+  for (Engine e : {Engine::kMuJoCo, Engine::kBullet}) {
+    const EngineResult r = vr.run(e);
+    print("maze 0 rigid", vr, r);
+    EXPECT_GE(r.invalid, 2) << to_string(e);
+    for (const auto& t : r.per_trial)
+      if (t.invalid) {
+        EXPECT_NE(t.failure.find("deeper than the finger radius"), std::string::npos) << t.failure;
+      }
+    EXPECT_EQ(r.escapes, 0) << to_string(e);
+  }
+  ProtocolOptions opt;
+  opt.trials = ci_trials(3);
+  const Validation v(o, spec, opt);
+  for (Engine e : {Engine::kMuJoCo, Engine::kBullet}) {
+    const EngineResult r = v.run(e);
+    print("maze 0 compliant", v, r);
+    EXPECT_EQ(r.invalid, 0) << to_string(e);
+    EXPECT_EQ(r.escapes, 0) << to_string(e);
+    EXPECT_GT(r.yield_fraction, 0.0) << to_string(e);  // the yield is what saves these trials
+    EXPECT_LT(r.max_penetration, 0.7 * v.setup().finger_radius) << to_string(e);
+    for (const auto& t : r.per_trial) EXPECT_LE(t.max_distance_error, 0.0) << "the yield left the tolerance";
+  }
+}
+
+TEST(ValidationGeometry, PushOutLeavesANarrowNotch) {
+  // The saw's teeth gaps are V notches of half-angle atan(0.5 / 5): the
+  // nearest point with clearance c lies on the bisector, c / sin(atan(0.1))
+  // = 10.05 c from the apex (gradient steps zig-zag there and gave up).
+  const Object o = canonical("saw_k6.json");
+  const double c = 0.1;
+  const Vec3 apex(0.15, 1.0, 0.0);
+  const Vec3 p = push_out(o, apex, c, 1e-9);
+  EXPECT_GE(signed_distance(o, p), c - 1e-12);
+  EXPECT_NEAR((p - apex).norm(), c / std::sin(std::atan(0.1)), 0.01);
+  EXPECT_NEAR(p.y(), 1.0, 0.01);
+  // Sets 0 and 1 (fingers in the notches on both sides of the spine) now validate.
+  for (int id : {0, 1}) {
+    ProtocolOptions opt;
+    opt.trials = ci_trials(2);
+    const Validation v(o, cage_of(o, id), opt);
+    EXPECT_LT(v.setup().start_distance, v.setup().bound);
+    for (Engine e : {Engine::kMuJoCo, Engine::kBullet}) {
+      const EngineResult r = v.run(e);
+      print("saw_k6", v, r);
+      EXPECT_EQ(r.escapes, 0);
+      EXPECT_EQ(r.invalid, 0);
+    }
+  }
+}
+
+TEST(Validation, ThinCagesReducedMarginOrUntestable) {
+  // Phone set 1: quality 0.00218 (0.12 % of c = 1.836): a finger must be
+  // smaller than 0.00025 (5e-5 L) to start inside the tolerance; such fingers
+  // sink deeper than their radius in both engines, so it is untestable.
+  const Object phone = canonical("phone.json");
+  const CageSpec thin = cage_of(phone, 1);
+  try {
+    const Validation v(phone, thin, ProtocolOptions{});
+    ADD_FAILURE() << "phone set 1 should be untestable";
+  } catch (const UntestableCage& e) {
+    EXPECT_NE(std::string(e.what()).find("quality 0.00218"), std::string::npos) << e.what();
+  }
+  ProtocolOptions fixed;
+  fixed.adapt_margin = false;  // margin 5 %: the bound is below the placement: plain bad input
+  try {
+    const Validation v(phone, thin, fixed);
+    ADD_FAILURE() << "expected invalid_argument";
+  } catch (const UntestableCage&) {
+    ADD_FAILURE() << "not the untestable verdict without the thin-cage rule";
+  } catch (const std::invalid_argument&) {
+  }
+  // Maze set 29: quality 0.0662 (1.4 % of c = 4.866): margin m' = q / 2c,
+  // fingers of 0.0075 (0.00105 L), and the trials run.
+  const Object maze = canonical("maze.json");
+  const CageSpec spec = cage_of(maze, 29);
+  const double quality = spec.critical_value - (spec.placement[1] - spec.placement[0]).norm();
+  ProtocolOptions opt;
+  opt.trials = ci_trials(2);
+  const Validation v(maze, spec, opt);
+  EXPECT_TRUE(v.setup().margin_reduced);
+  EXPECT_NEAR(v.setup().margin, 0.5 * quality / spec.critical_value, 1e-12);
+  EXPECT_NEAR(v.setup().bound, spec.critical_value - 0.5 * quality, 1e-9);
+  EXPECT_GE(v.setup().finger_radius, kMinFingerRadius * v.setup().circumradius);
+  for (Engine e : {Engine::kMuJoCo, Engine::kBullet}) {
+    const EngineResult r = v.run(e);
+    print("maze 29", v, r);
+    EXPECT_EQ(r.escapes, 0);
+    EXPECT_EQ(r.invalid, 0);
+  }
+  // Its control uses fingers of the default radius 0.02 L.
+  opt.exceed = true;
+  const Validation x(maze, spec, opt);
+  EXPECT_NEAR(x.setup().finger_radius, 0.02 * x.setup().circumradius, 1e-12);
+}
+
+TEST(Validation, CulledControlFollowsASearchedPathOut) {
+  // The culled box's squeezing cage: fingers straddle a 0.5-thick wall; the
+  // escape goes along the wall and around the rim of the top hole (distance
+  // sqrt(0.5) = c). The control (fingers up to 1.75 c) searches that path once
+  // per validation (translation and rotation moves of the formation) and the
+  // object leaves.
+  const Object o = canonical("culled.off");
+  ProtocolOptions opt;
+  opt.trials = ci_trials(3);
+  opt.exceed = true;
+  const Validation v(o, cage_of(o, 0), opt);
+  for (Engine e : {Engine::kMuJoCo, Engine::kBullet}) {
+    const EngineResult r = v.run(e);
+    print("culled exceeded", v, r);
+    int followed = 0;
+    for (const auto& t : r.per_trial) followed += t.control_path;
+    EXPECT_EQ(followed, r.trials) << to_string(e);
+    EXPECT_GT(2 * r.escapes, r.trials) << to_string(e);
+    EXPECT_EQ(r.invalid, 0) << to_string(e);
+  }
+}
+
+TEST(Validation, SeedDeterminesTrialAcrossInstancesAndOrder) {
+  // A fresh validation running the trials in another order gives the same
+  // results: a trial depends on its seed only, also with the compliant yield
+  // (maze set 0) and in 3D (the control: SeedDeterminesTrial).
+  struct Case {
+    Object object;
+    int set;
+    bool exceed;
+  };
+  const std::vector<Case> cases{{canonical("maze.json"), 0, false}, {canonical("hexagon.off"), 0, false}};
+  for (const auto& c : cases) {
+    ProtocolOptions opt;
+    opt.seconds = c.object.dimension == 3 ? 0.5 : 1.0;
+    opt.exceed = c.exceed;
+    const CageSpec spec = cage_of(c.object, c.set);
+    const Validation a(c.object, spec, opt), b(c.object, spec, opt);
+    for (Engine e : {Engine::kMuJoCo, Engine::kBullet}) {
+      const TrialResult a1 = a.run_trial(e, 1), a0 = a.run_trial(e, 0);
+      const TrialResult b0 = b.run_trial(e, 0), b1 = b.run_trial(e, 1);
+      for (const auto& [x, y] : {std::pair{a0, b0}, std::pair{a1, b1}}) {
+        EXPECT_EQ(x.seed, y.seed);
+        EXPECT_EQ(x.escaped, y.escaped);
+        EXPECT_EQ(x.invalid, y.invalid);
+        EXPECT_EQ(x.steps, y.steps);
+        EXPECT_EQ(x.contacts, y.contacts);
+        EXPECT_EQ(x.yield_steps, y.yield_steps);
+        EXPECT_EQ(x.max_penetration, y.max_penetration);
+        EXPECT_EQ(x.final_position, y.final_position);
+      }
+      EXPECT_NE(a0.final_position, a1.final_position);
+    }
+  }
 }
 
 TEST(ValidationGeometry, CShapePartitionAndMass) {

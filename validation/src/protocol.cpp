@@ -53,41 +53,18 @@ struct Validation::Impl {
     const bool squeeze = setup.bound > setup.start_distance;
     const double dmin = squeeze ? 2.2 * setup.finger_radius : setup.far_distance;
     const double dmax = squeeze ? setup.far_distance : setup.start_distance;
-    // The path keeps the finger centres at least 0.022 L from the object
-    // (1.1 x the default radius) even when the fingers are smaller (thin
-    // cages): the fingers follow it in the pose of the previous step, and an
-    // object moving at ~L/s lags by 0.001 L per step, which a 0.0075 finger
-    // (maze set 29) would not survive. The fingers first move straight out to
-    // that clearance (free rays, see push_out).
-    ProtocolSetup search = setup;
-    const double wide = kControlClearance * setup.circumradius;
-    if (wide > setup.clearance) {
-      try {
-        std::vector<Vec3> start;
-        for (const auto& p : setup.start) start.push_back(push_out(object, p, wide, 1e-6 * setup.circumradius));
-        const double d = (start[1] - start[0]).norm();
-        if (d >= dmin && d <= dmax) {
-          search.start = start;
-          search.clearance = wide;
-        }
-      } catch (const std::invalid_argument&) {
-        // keep the fingers' own clearance
-      }
-    }
     for (int attempt = 0; attempt < kControlAttempts && static_cast<int>(control_paths.size()) < kControlPaths;
          ++attempt) {
       detail::Rng rng(trial_seed(options.seed ^ 0x5EA4C4A5E5ull, attempt));
-      auto path = detail::search_escape_path(object, search, body.centroid, dmin, dmax, rng, kControlIterations);
+      auto path = detail::search_escape_path(object, setup, body.centroid, dmin, dmax, rng, kControlIterations);
       throw_if_cancelled();
       if (path.empty()) continue;
-      if (search.start != setup.start) path.insert(path.begin(), {setup.start[0], setup.start[1]});
       control_paths.push_back(std::move(path));
     }
   }
   static constexpr int kControlPaths = 3;          // distinct paths the trials cycle through
   static constexpr int kControlAttempts = 6;       // searches at most
   static constexpr int kControlIterations = 60000; // RRT iterations per search
-  static constexpr double kControlClearance = 0.022; // in circumradii
 };
 
 Validation::Validation(const Object& object, const CageSpec& cage, const ProtocolOptions& options)
@@ -179,8 +156,9 @@ Validation::Validation(const Object& object, const CageSpec& cage, const Protoco
   };
   S.start = place(S.finger_radius);
   S.far_distance = far_for(S.finger_radius);
-  if (options.exceed && options.finger_radius <= 0 && S.finger_radius < 0.02 * B.circumradius) {
-    // The control need not start inside the tolerance, so a thin cage gets
+  if (options.exceed && options.finger_radius <= 0 && S.margin_reduced && S.finger_radius < 0.02 * B.circumradius) {
+    // The control need not start inside the tolerance, so a thin cage (the
+    // reduced-margin rule applied) gets
     // fingers of the default radius 0.02 L there when the pushed-out start is
     // still on the near side of the exceeded distance: a finger of 0.0075
     // (maze set 29) held still is tunnelled through by the object falling
