@@ -1,7 +1,10 @@
 // Trials per second of the physics validation, per engine, for a 2D cage (the
-// C shape's squeezing cage) and a 3D cage (the culled box's first squeezing
-// cage), single thread. Each iteration runs one full trial (T = 2 s of
-// simulated time at a 1 ms step); the trial number advances each iteration.
+// C shape's squeezing cage; the maze's set 0, where the compliant fingers
+// yield) and a 3D cage (the culled box's first squeezing cage), single thread.
+// Each iteration runs one full trial (T = 2 s of simulated time at a 1 ms
+// step); the trial number advances each iteration. BM_Default200 times one
+// default validation of one cage: 200 trials per engine within tolerance
+// (the exceeded control is timed per trial above).
 #include <memory>
 #include <string>
 
@@ -41,6 +44,12 @@ const Validation& culled(bool exceed) {
   return exceed ? *exceeded : *within;
 }
 
+const Validation& maze0() {
+  static const Object o = load_object(std::string(CAGING_SOURCE_DIR) + "/scenes/objects/maze.json");
+  static auto within = make(o, false);
+  return *within;
+}
+
 void run(benchmark::State& state, const Validation& v, Engine e) {
   int trial = 0, escapes = 0, invalid = 0;
   for (auto _ : state) {
@@ -60,6 +69,27 @@ void BM_CShapeExceeded_MuJoCo(benchmark::State& s) { run(s, c_shape(true), Engin
 void BM_CShapeExceeded_Bullet(benchmark::State& s) { run(s, c_shape(true), Engine::kBullet); }
 void BM_Culled_MuJoCo(benchmark::State& s) { run(s, culled(false), Engine::kMuJoCo); }
 void BM_Culled_Bullet(benchmark::State& s) { run(s, culled(false), Engine::kBullet); }
+void BM_CulledExceeded_MuJoCo(benchmark::State& s) { run(s, culled(true), Engine::kMuJoCo); }
+void BM_CulledExceeded_Bullet(benchmark::State& s) { run(s, culled(true), Engine::kBullet); }
+void BM_Maze0_MuJoCo(benchmark::State& s) { run(s, maze0(), Engine::kMuJoCo); }
+void BM_Maze0_Bullet(benchmark::State& s) { run(s, maze0(), Engine::kBullet); }
+
+// One default validation of the C shape's cage: 200 trials on each engine.
+void BM_Default200(benchmark::State& state) {
+  static const Object o = parse_polygon_json(
+      R"({"dimension": 2, "polygons": [[[0,0],[4,0],[4,1],[1,1],[1,3],[4,3],[4,4],[0,4]]]})", "c_shape");
+  int escapes = 0, invalid = 0;
+  for (auto _ : state) {
+    const auto v = make(o, false);
+    for (Engine e : {Engine::kMuJoCo, Engine::kBullet}) {
+      const EngineResult r = v->run(e);
+      escapes += r.escapes;
+      invalid += r.invalid;
+    }
+  }
+  state.counters["escapes"] = escapes;
+  state.counters["invalid"] = invalid;
+}
 
 }  // namespace
 
@@ -69,5 +99,10 @@ BENCHMARK(BM_CShapeExceeded_MuJoCo)->Unit(benchmark::kMillisecond)->MinTime(2.0)
 BENCHMARK(BM_CShapeExceeded_Bullet)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 BENCHMARK(BM_Culled_MuJoCo)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 BENCHMARK(BM_Culled_Bullet)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+BENCHMARK(BM_CulledExceeded_MuJoCo)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+BENCHMARK(BM_CulledExceeded_Bullet)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+BENCHMARK(BM_Maze0_MuJoCo)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+BENCHMARK(BM_Maze0_Bullet)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+BENCHMARK(BM_Default200)->Unit(benchmark::kSecond)->Iterations(1);
 
 BENCHMARK_MAIN();

@@ -67,6 +67,33 @@ TEST(Cli, CagesTableAndJson) {
   EXPECT_EQ(slurp(json), slurp(json2));
 }
 
+TEST(Cli, ValidateEveryCageTable) {
+  // `caging validate`: the phone's 4 cages, 1 trial each on Bullet, within
+  // tolerance and exceeded; sets 1 and 2 (quality 0.12 % of c) are reported
+  // untestable, never skipped silently.
+  if (run("validate --help").code != 0) GTEST_SKIP() << "validate is not built";
+  const std::string phone = std::string(CAGING_SOURCE_DIR) + "/scenes/objects/phone.json";
+  const auto json = (scratch() / "validate_phone.json").string();
+  const CliRun r = run("validate " + phone + " --trials 1 --engine bullet --json " + json);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("esc_tol"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("1     squeeze    1.83576 untestable: untestable with a real finger: quality 0.00218023"),
+            std::string::npos)
+      << r.out;
+  const auto j = nlohmann::json::parse(slurp(json));
+  ASSERT_EQ(j["cages"].size(), 4u);
+  EXPECT_EQ(j["summary"]["cages_run"], 2);
+  EXPECT_EQ(j["summary"]["untestable"], 2);
+  EXPECT_EQ(j["summary"]["escapes_within_tolerance"], 0);
+  EXPECT_EQ(j["cages"][0]["within"]["engines"]["bullet"]["trials"], 1);
+  EXPECT_EQ(j["cages"][0]["exceeded"]["engines"]["bullet"]["trials"], 1);
+  EXPECT_TRUE(j["cages"][1].contains("untestable"));
+  // A missing set is bad input.
+  const CliRun bad = run("validate " + phone + " --cage 9 --trials 1");
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.err.find("--cage: no solution set 9 (4 sets)"), std::string::npos) << bad.err;
+}
+
 TEST(Cli, ThreeFingersWithAConstraint) {
   const auto object = write("c3.json", kCShape);
   const auto json = (scratch() / "c3_result.json").string();
@@ -316,7 +343,7 @@ TEST(Cli, InterruptStopsAQueryOfManyPlacements) {
   EXPECT_FALSE(fs::exists(json + ".tmp"));
 }
 
-TEST(Cli, InterruptStopsCrosscheckAndSimulate) {
+TEST(Cli, InterruptStopsCrosscheckSimulateAndValidate) {
   const std::string maze = std::string(CAGING_SOURCE_DIR) + "/scenes/objects/maze.json";
   const std::string star = std::string(CAGING_SOURCE_DIR) + "/scenes/objects/star.json";
   struct Case {
@@ -325,7 +352,8 @@ TEST(Cli, InterruptStopsCrosscheckAndSimulate) {
   };
   // Minutes of OMPL planning (54 cages, 5 s per planner run) and of physics trials.
   const std::vector<Case> cases{{"crosscheck", {"crosscheck", maze, "--time", "5"}},
-                                {"simulate", {"simulate", star, "--trials", "1000"}}};
+                                {"simulate", {"simulate", star, "--trials", "1000"}},
+                                {"validate", {"validate", star, "--trials", "1000"}}};
   for (const auto& c : cases) {
     if (run(c.command + " --help").code != 0) {
       std::printf("%s is not built: skipped\n", c.command.c_str());

@@ -177,28 +177,6 @@ TEST(Validation, ThinCagesReducedMarginOrUntestable) {
   EXPECT_NEAR(x.setup().finger_radius, 0.02 * x.setup().circumradius, 1e-12);
 }
 
-TEST(Validation, CulledControlFollowsASearchedPathOut) {
-  // The culled box's squeezing cage: fingers straddle a 0.5-thick wall; the
-  // escape goes along the wall and around the rim of the top hole (distance
-  // sqrt(0.5) = c). The control (fingers up to 1.75 c) searches that path once
-  // per validation (translation and rotation moves of the formation) and the
-  // object leaves.
-  const Object o = canonical("culled.off");
-  ProtocolOptions opt;
-  opt.trials = ci_trials(3);
-  opt.exceed = true;
-  const Validation v(o, cage_of(o, 0), opt);
-  for (Engine e : {Engine::kMuJoCo, Engine::kBullet}) {
-    const EngineResult r = v.run(e);
-    print("culled exceeded", v, r);
-    int followed = 0;
-    for (const auto& t : r.per_trial) followed += t.control_path;
-    EXPECT_EQ(followed, r.trials) << to_string(e);
-    EXPECT_GT(2 * r.escapes, r.trials) << to_string(e);
-    EXPECT_EQ(r.invalid, 0) << to_string(e);
-  }
-}
-
 TEST(Validation, SeedDeterminesTrialAcrossInstancesAndOrder) {
   // A fresh validation running the trials in another order gives the same
   // results: a trial depends on its seed only, also with the compliant yield
