@@ -45,19 +45,21 @@
 //  * the deformation: after the first 0.4 s the fingers stay at least 40 %
 //    of the way from the start distance (the tightest grasp) to the bound,
 //    because rigid kinematic fingers would crush an object slightly turned
-//    against the formation (real fingers are compliant).
+//    against the formation (real fingers are compliant); the fingers also
+//    yield when pressed deeper than 0.3 r (ProtocolOptions::compliant).
 //  * the exceeded control (exceed = true) allows finger distances up to
 //    D = critical x exceed_factor (squeeze; stretch: down to critical /
 //    exceed_factor). Random shaking alone rarely frees a hooked object (the
 //    C shape hangs on the finger in its notch under gravity: 0-45 % escapes
 //    at openings of 1.75-2.5 x critical in 2-4 s), so the control searches,
-//    per trial and with the trial's seed, an escape path of the two fingers
-//    in the object frame (a goal-biased RRT on the object's signed distance
-//    with distance <= D and clearance ~1.02 r; no roadmap), follows it in the
-//    object's current frame until both fingers are outside the ball of
-//    radius L + 1.5 r about the centroid, then holds the fingers still: the
-//    object must then leave the escape ball by physics (gravity, forces).
-//    When no path is found (60000 RRT iterations) the random trajectory
+//    once per validation from the base seed, up to 3 escape paths of the two
+//    fingers in the object frame (a goal-biased RRT on the object's signed
+//    distance with distance <= D and clearance ~1.02 r, sampling translations
+//    and rotations of the formation too; no roadmap); trial i follows path
+//    (seed mod count) in the object's current frame until both fingers are
+//    outside the ball of radius L + 1.5 r about the centroid, then holds the
+//    fingers still: the object must then leave the escape ball by physics.
+//    When no path is found (6 x 60000 RRT iterations) the random trajectory
 //    opened to D is used (TrialResult::control_path tells which).
 //
 // Finger radius: a sphere finger excludes more of the object's configuration
