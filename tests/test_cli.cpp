@@ -362,7 +362,9 @@ TEST(Cli, InterruptStopsCrosscheckSimulateAndValidate) {
     const auto json = (scratch() / ("interrupted_" + c.command + ".json")).string();
     auto args = c.args;
     args.insert(args.end(), {"--json", json});
-    const Interrupted r = interrupt_after(args, std::chrono::milliseconds(500), std::chrono::milliseconds(2000));
+    // 1 s before SIGINT: under a load of ~17 on two cores the program (MuJoCo,
+    // Bullet, CGAL loaded) had not always reached main, and so its handler, at 0.5 s.
+    const Interrupted r = interrupt_after(args, std::chrono::milliseconds(1000), std::chrono::milliseconds(2000));
     ASSERT_GE(r.stop_seconds, 0.0) << c.command << " did not stop within 2 s of SIGINT";
     RecordProperty(c.command + "_stop_seconds", std::to_string(r.stop_seconds));
     EXPECT_EQ(r.code, 130) << c.command << "\n" << r.err;
