@@ -102,7 +102,7 @@ void BulletRunner::run(const TrialPlan& plan, const ProtocolSetup& setup, const 
   }
   world.addRigidBody(&object);
 
-  FingerDriver driver(plan);
+  FingerDriver driver(plan, shape, setup);
   const Eigen::Matrix3d principal_T = [&] {
     Eigen::Matrix3d P;
     for (int i = 0; i < 3; ++i)
@@ -173,6 +173,7 @@ void BulletRunner::run(const TrialPlan& plan, const ProtocolSetup& setup, const 
         }
       }
       result.contacts += touching;
+      driver.contact(touching > 0);
       if (touching) ++result.contact_steps;
       Vec3 x;
       Eigen::Matrix3d R;
@@ -188,6 +189,7 @@ void BulletRunner::run(const TrialPlan& plan, const ProtocolSetup& setup, const 
   } catch (const std::exception& e) {
     monitor.fail(e.what());
   }
+  result.yield_steps = driver.yield_steps();
   world.removeRigidBody(&finger2);
   world.removeRigidBody(&finger1);
   world.removeRigidBody(&object);

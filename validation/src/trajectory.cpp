@@ -55,13 +55,14 @@ constexpr double kRamp = 0.2;  // seconds over which the motion fades in from re
 }  // namespace
 
 TrialPlan TrialPlan::make(std::uint64_t seed, const ProtocolSetup& setup, const ProtocolOptions& options,
-                          const RigidBodyModel& body, const Object& object) {
+                          const RigidBodyModel& body, const std::vector<std::array<Vec3, 2>>* escape_path) {
   Rng rng(seed);
   TrialPlan p;
   p.dimension = setup.dimension;
   p.seconds = options.seconds;
   p.timestep = options.timestep;
   p.exceed = options.exceed;
+  p.compliant = options.compliant;
   p.mass = body.mass;
   p.pivot = body.centroid;  // world = object frame at the start
   p.mid0 = 0.5 * (setup.start[0] + setup.start[1]);
@@ -102,15 +103,10 @@ TrialPlan TrialPlan::make(std::uint64_t seed, const ProtocolSetup& setup, const 
     p.torque[k] = Signal::random(rng, tused ? 0.5 * F * L : 0.0, 1.0, 8.0, false);
   }
   if (options.exceed && options.control_search) {
-    // The exceeded control searches (per trial, with its own random stream)
-    // for a finger path out of the object with distance <= far_distance.
-    Rng search_rng(rng.next());
+    // The exceeded control follows one of the escape paths searched for this
+    // validation (Validation::Impl::control_paths, from the base seed).
     p.control_search = true;
-    // Squeeze: distance in [2.2 r, D]; stretch: in [D, start] (D = far_distance).
-    const bool squeeze = setup.bound > setup.start_distance;
-    const double dmin = squeeze ? 2.2 * setup.finger_radius : setup.far_distance;
-    const double dmax = squeeze ? setup.far_distance : setup.start_distance;
-    p.escape_path = search_escape_path(object, setup, body.centroid, dmin, dmax, search_rng, 60000);
+    if (escape_path) p.escape_path = *escape_path;
     if (!p.escape_path.empty()) {
       double length = 0.0;
       std::vector<double> cumulative{0.0};
@@ -130,7 +126,50 @@ TrialPlan TrialPlan::make(std::uint64_t seed, const ProtocolSetup& setup, const 
 void FingerDriver::at(double t, const Vec3& position, const Eigen::Matrix3d& rotation, Vec3& p1, Vec3& p2) {
   const auto& path = plan_.escape_path;
   if (path.empty()) {
-    plan_.fingers(t, p1, p2);
+    const double dt = started_ ? t - last_t_ : 0.0;
+    last_t_ = t;
+    bool yielding = false;
+    double relief = 0.0;  // > 0: opening the formation lifts the pressed fingers out
+    if (started_ && touching_) {
+      // Penetration of the last commanded spheres in the object's current pose.
+      const Vec3 dir = (last2_ - last1_).normalized();  // finger 2 moves along +dir when the formation opens
+      const double r = setup_.finger_radius;
+      double pen = 0.0;
+      int f = 0;
+      for (const Vec3* p : {&last1_, &last2_}) {
+        Vec3 q = plan_.pivot + rotation.transpose() * (*p - position);
+        if (plan_.dimension == 2) q.z() = 0.0;
+        const double d = signed_distance(object_, q);
+        pen = std::max(pen, r - d);
+        if (r - d > kYield * r) {
+          // Outward normal (object frame -> world) by central differences.
+          Vec3 n = Vec3::Zero();
+          const double h = 1e-3 * r;
+          for (int k = 0; k < plan_.dimension; ++k) {
+            Vec3 e = Vec3::Zero();
+            e[k] = h;
+            n[k] = signed_distance(object_, q + e) - signed_distance(object_, q - e);
+          }
+          relief += (r - d) * (rotation * n).dot(f == 0 ? Vec3(-dir) : dir);
+        }
+        ++f;
+      }
+      yielding = plan_.compliant && pen > kYield * r;
+    }
+    if (yielding) {
+      // Move the deformation whichever way lifts the pressed fingers out:
+      // usually opening (a pinch from outside), closing when the fingers sit
+      // in pockets facing away from each other (maze set 29 in the control).
+      const double sign = relief >= 0.0 ? 1.0 : -1.0;
+      opening_ = std::clamp(opening_ + sign * kOpenRate * dt, -1.0, 1.0);
+      ++yield_steps_;
+    } else {
+      clock_ += dt;
+      opening_ = opening_ > 0 ? std::max(0.0, opening_ - kRelaxRate * dt) : std::min(0.0, opening_ + kRelaxRate * dt);
+    }
+    plan_.fingers(clock_, p1, p2, opening_);
+    last1_ = p1, last2_ = p2;
+    started_ = true;
     return;
   }
   if (holding_) {
@@ -172,9 +211,12 @@ double TrialPlan::deformation(double t) const {
 
 double TrialPlan::distance(double t) const { return d_start + (d_far - d_start) * deformation(t); }
 
-void TrialPlan::fingers(double t, Vec3& p1, Vec3& p2) const {
+void TrialPlan::fingers(double t, Vec3& p1, Vec3& p2, double opening) const {
   const double ramp = smoothstep(t / kRamp);
-  const double d = distance(t);
+  const double s = deformation(t);
+  // opening > 0 moves s toward 1 (d_far), opening < 0 toward 0 (d_start).
+  const double o = std::clamp(opening, -1.0, 1.0);
+  const double d = d_start + (d_far - d_start) * (o >= 0 ? s + o * (1.0 - s) : s * (1.0 + o));
   const Vec3 q1 = mid0 - 0.5 * d * dir0;
   const Vec3 q2 = mid0 + 0.5 * d * dir0;
   Vec3 tr(translation[0](t), translation[1](t), translation[2](t));
@@ -235,7 +277,8 @@ bool TrialMonitor::after_step(double t, const Vec3& x, const Vec3& p1, const Vec
     }
   }
   if (result->max_penetration > setup->finger_radius) {
-    fail("penetration " + std::to_string(result->max_penetration) + " deeper than the finger radius");
+    fail("penetration " + std::to_string(result->max_penetration) + " deeper than the finger radius at t=" +
+         std::to_string(t));
     return false;
   }
   if ((x - 0.5 * (p1 + p2)).norm() > setup->escape_radius) {

@@ -45,19 +45,21 @@
 //  * the deformation: after the first 0.4 s the fingers stay at least 40 %
 //    of the way from the start distance (the tightest grasp) to the bound,
 //    because rigid kinematic fingers would crush an object slightly turned
-//    against the formation (real fingers are compliant).
+//    against the formation (real fingers are compliant); the fingers also
+//    yield when pressed deeper than 0.3 r (ProtocolOptions::compliant).
 //  * the exceeded control (exceed = true) allows finger distances up to
 //    D = critical x exceed_factor (squeeze; stretch: down to critical /
 //    exceed_factor). Random shaking alone rarely frees a hooked object (the
 //    C shape hangs on the finger in its notch under gravity: 0-45 % escapes
 //    at openings of 1.75-2.5 x critical in 2-4 s), so the control searches,
-//    per trial and with the trial's seed, an escape path of the two fingers
-//    in the object frame (a goal-biased RRT on the object's signed distance
-//    with distance <= D and clearance ~1.02 r; no roadmap), follows it in the
-//    object's current frame until both fingers are outside the ball of
-//    radius L + 1.5 r about the centroid, then holds the fingers still: the
-//    object must then leave the escape ball by physics (gravity, forces).
-//    When no path is found (60000 RRT iterations) the random trajectory
+//    once per validation from the base seed, up to 3 escape paths of the two
+//    fingers in the object frame (a goal-biased RRT on the object's signed
+//    distance with distance <= D and clearance ~1.02 r, sampling translations
+//    and rotations of the formation too; no roadmap); trial i follows path
+//    (seed mod count) in the object's current frame until both fingers are
+//    outside the ball of radius L + 1.5 r about the centroid, then holds the
+//    fingers still: the object must then leave the escape ball by physics.
+//    When no path is found (6 x 60000 RRT iterations) the random trajectory
 //    opened to D is used (TrialResult::control_path tells which).
 //
 // Finger radius: a sphere finger excludes more of the object's configuration
@@ -69,6 +71,7 @@
 // control experiment (the sphere-finger cage can hold up to roughly
 // critical + 2 r, so the control opens well beyond that).
 #include <cstdint>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -107,6 +110,25 @@ struct ProtocolOptions {
   double shake = 2.5;             ///< highest angular frequency (rad/s) of the formation's motion
   bool control_search = true;     ///< exceeded control: follow a searched escape path (else: random trajectory)
   double tumble = 1.0;            ///< gravity turns at tumble x U(0.5, 2.5) rad/s (0: fixed direction)
+  /// When the margin would put the bound beyond the placement (quality <
+  /// 2 m c) and the radius is automatic: validate with m' = quality / (2 c).
+  bool adapt_margin = true;
+  /// Compliant fingers: a finger pressed deeper than 0.3 r makes the formation
+  /// yield (clock held, opening toward the bound). Off: rigid kinematic
+  /// fingers crush an object they straddle (the maze's set 0: invalid trials).
+  bool compliant = true;
+};
+
+/// Smallest automatic finger radius, in circumradii: below it the engines'
+/// soft contacts penetrate deeper than the radius (phone set 1 at 6e-5 L:
+/// every trial invalid), so a cage that leaves room only for smaller fingers
+/// is reported as untestable instead of being run.
+inline constexpr double kMinFingerRadius = 0.001;
+
+/// Thrown by Validation when no real finger fits the cage's quality band.
+class UntestableCage : public std::invalid_argument {
+ public:
+  using std::invalid_argument::invalid_argument;
 };
 
 /// The numbers a run derives from the object, the cage and the options.
@@ -114,6 +136,9 @@ struct ProtocolSetup {
   int dimension = 2;
   double circumradius = 0.0;      ///< L
   double finger_radius = 0.0;     ///< r
+  double margin = 0.0;            ///< the margin used (options.margin, or reduced for a thin cage)
+  bool margin_reduced = false;    ///< the thin-cage rule applied (see ProtocolOptions::adapt_margin)
+  double quality = 0.0;           ///< |critical - placement distance|
   double clearance = 0.0;         ///< start clearance of each finger from the object
   double bullet_margin = 0.0;     ///< Bullet convex-hull collision margin (counted in the penetration)
   double start_distance = 0.0;    ///< finger distance at the start (after pushing out)
@@ -137,6 +162,7 @@ struct TrialResult {
   long contact_steps = 0;         ///< steps with at least one finger-object contact
   long contacts = 0;              ///< finger-object contact points summed over steps
   long steps = 0;
+  long yield_steps = 0;           ///< steps at which the compliant formation yielded (a finger pressed deeper than 0.3 r)
   double max_distance_error = 0.0;  ///< |commanded - tolerance-side| check: how far the fingers exceeded the bound (0 if never)
   Vec3 final_position = Vec3::Zero();  ///< the object's centroid at the end (world)
   bool control_path = false;      ///< exceeded control: an escape path was found and followed
@@ -151,6 +177,7 @@ struct EngineResult {
   double engine_max_depth = 0.0;  ///< over valid trials
   double contacts_per_step = 0.0; ///< mean finger-object contact points per step
   double contact_fraction = 0.0;  ///< fraction of steps with contact
+  double yield_fraction = 0.0;    ///< fraction of steps at which the formation yielded
   double seconds = 0.0;           ///< wall time of the trials
   double trials_per_second = 0.0;
   std::vector<TrialResult> per_trial;
