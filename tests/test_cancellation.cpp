@@ -36,12 +36,13 @@ TEST_F(Cancellation, ARequestStopsTheRoadmaps) {
 }
 
 TEST_F(Cancellation, ARequestFromAnotherThreadStopsAParallelRun) {
-  // Five fingers on the star: about 1e5 subproblems, seconds of work; the
-  // request arrives while the TBB workers solve them, and Cancelled comes
-  // out of the parallel loop.
+  // Five fingers on the star's merged partition (its cover takes 0.3 s):
+  // about 6e4 subproblems, more than a second of work; the request arrives
+  // while the TBB workers solve them, and Cancelled comes out of the parallel loop.
   NFingerOptions options;
   options.fingers = 5;
   options.threads = 2;
+  options.cells = SqueezeCells::kMerged;
   std::thread canceller([] {
     std::this_thread::sleep_for(std::chrono::milliseconds(200));
     request_cancellation();
