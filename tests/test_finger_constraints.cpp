@@ -116,6 +116,18 @@ TEST(NFingerMinDist, ForbiddingTheOnlyCageRemovesIt) {
   }
 }
 
+TEST(NFingerMinDist, WiderThanTheExitSlabsIsRefused) {
+  // The half-plane exits hold formations up to 3 object radii wide; a wider
+  // minimum distance would leave no exit inside the box, and every placement
+  // would look caged. Refused, with the limit in the message.
+  try {
+    (void)NFingerCaging(c_shape(), two_fingers({mindist(0, 1, 100.0)}));
+    FAIL() << "a 100-unit mindist on the C shape was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("3 object radii"), std::string::npos) << e.what();
+  }
+}
+
 TEST(NFingerMinDist, InvariantUnderRigidMotionScalingAndRelabelling) {
   // Rotation by 90 degrees (a multiple of 2 pi / 12, so the pieces map onto
   // themselves), scaling by 2 and a translation.

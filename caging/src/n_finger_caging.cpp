@@ -3,9 +3,11 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <iomanip>
 #include <limits>
 #include <mutex>
 #include <numeric>
+#include <sstream>
 #include <type_traits>
 
 #include "caging/convex_solver.h"
@@ -442,6 +444,18 @@ std::unique_ptr<NFingerEngine<D>> build(const Shape& object, const NFingerOption
   for (const auto& c : others) {
     e->exact.push_back(c);
     if (c.kind == FingerConstraint::Kind::kMaxDist) e->toggleable_max.push_back({c.i, c.j, c.distance / scale});
+    if (c.kind == FingerConstraint::Kind::kMinDist) {
+      // The half-plane exits below are safe while the formation fits in the
+      // slab between the object's ball and the box; refuse wider minimum
+      // distances rather than report cages that may be false.
+      const double slab = decomposition.box_half_width - 1.0;  // in object radii
+      if (c.distance / scale > slab) {
+        std::ostringstream limit;
+        limit << std::setprecision(6) << slab * scale;
+        throw InputError("constraint '" + to_string(c) + "': the minimum distance is above " + limit.str() + " (" +
+                         std::to_string(static_cast<int>(slab)) + " object radii), wider than the half-plane exits of this model can hold");
+      }
+    }
     if (c.kind == FingerConstraint::Kind::kMinDist)
       e->mindist.push_back({c.i, c.j, c.distance, mindist_pieces(D, c.distance / scale, c.pieces), c.distance / scale});
     if (c.kind == FingerConstraint::Kind::kBetween) equalities += D;
