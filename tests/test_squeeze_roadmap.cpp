@@ -126,7 +126,9 @@ TEST(SqueezeRoadmap, FailedSubproblemsStayOnTheSafeSide) {
       for (const auto& g : r) h = h * 131 + static_cast<std::size_t>(g.cell * 7 + g.facet + 3);
       if (h % static_cast<std::size_t>(k) == 0) {
         ++*count;
-        return SubproblemResult{SubproblemResult::Status::kNumericalFailure};
+        SubproblemResult failed;
+        failed.status = SubproblemResult::Status::kNumericalFailure;
+        return failed;
       }
       return out;
     };

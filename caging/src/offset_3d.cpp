@@ -12,6 +12,7 @@
 #include "caging/convex_cover.h"
 #include "caging/decomposition.h"
 #include "caging/error.h"
+#include "caging/geodesic_sphere.h"
 #include "caging/loaders.h"
 #include "caging/offset.h"
 #include "mesh_booleans.h"
@@ -26,32 +27,10 @@ struct UnitBall {
   double inradius = 1.0;
 };
 
-UnitBall geodesic_sphere(int levels) {
-  const double t = (1.0 + std::sqrt(5.0)) / 2.0;
-  std::vector<Vec3> v{{-1, t, 0}, {1, t, 0}, {-1, -t, 0}, {1, -t, 0}, {0, -1, t}, {0, 1, t},
-                      {0, -1, -t}, {0, 1, -t}, {t, 0, -1}, {t, 0, 1}, {-t, 0, -1}, {-t, 0, 1}};
-  for (auto& p : v) p.normalize();
-  std::vector<std::array<int, 3>> f{{0, 11, 5}, {0, 5, 1}, {0, 1, 7}, {0, 7, 10}, {0, 10, 11}, {1, 5, 9}, {5, 11, 4},
-                                    {11, 10, 2}, {10, 7, 6}, {7, 1, 8}, {3, 9, 4}, {3, 4, 2}, {3, 2, 6}, {3, 6, 8},
-                                    {3, 8, 9}, {4, 9, 5}, {2, 4, 11}, {6, 2, 10}, {8, 6, 7}, {9, 8, 1}};
-  for (int level = 0; level < levels; ++level) {
-    std::map<std::pair<int, int>, int> mid;
-    auto midpoint = [&](int a, int b) {
-      const auto key = std::minmax(a, b);
-      const auto [it, fresh] = mid.try_emplace({key.first, key.second}, static_cast<int>(v.size()));
-      if (fresh) v.push_back((v[a] + v[b]).normalized());
-      return it->second;
-    };
-    std::vector<std::array<int, 3>> g;
-    for (const auto& tri : f) {
-      const int ab = midpoint(tri[0], tri[1]), bc = midpoint(tri[1], tri[2]), ca = midpoint(tri[2], tri[0]);
-      g.push_back({tri[0], ab, ca});
-      g.push_back({tri[1], bc, ab});
-      g.push_back({tri[2], ca, bc});
-      g.push_back({ab, bc, ca});
-    }
-    f = std::move(g);
-  }
+UnitBall unit_ball(int levels) {
+  const GeodesicSphere g = geodesic_sphere(levels);
+  const auto& v = g.directions;
+  const auto& f = g.triangles;
   UnitBall ball;
   ball.directions = v;
   ball.inradius = 1.0;
@@ -129,7 +108,7 @@ ShapeBounds grow_by_sphere(const ShapeBounds& bounds, double radius, const Spher
   if (!(options.margin >= 0.0 && options.margin < 0.01))
     throw std::invalid_argument("grow_by_sphere: margin must be in [0, 0.01)");
   if (radius == 0.0) return bounds;
-  const UnitBall ball = geodesic_sphere(options.subdivisions);
+  const UnitBall ball = unit_ball(options.subdivisions);
   // The margin covers the rounding of the sums and of the unions' vertices
   // (and validate_mesh's merging of near-duplicates, 1e-12 of the diagonal).
   const double size = std::max(extent(bounds.inner), extent(bounds.outer)) + radius;

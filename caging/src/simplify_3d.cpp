@@ -7,6 +7,7 @@
 #include <Eigen/Dense>
 
 #include "caging/error.h"
+#include "caging/geodesic_sphere.h"
 #include "caging/loaders.h"
 #include "caging/shape_bounds.h"
 #include "caging/simplify.h"
@@ -19,29 +20,7 @@ namespace {
 // subdivided `levels` times (12, 42, 162).
 std::vector<Vec3> directions(int levels) {
   if (levels < 0) return {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
-  const double t = (1.0 + std::sqrt(5.0)) / 2.0;
-  std::vector<Vec3> v{{-1, t, 0}, {1, t, 0}, {-1, -t, 0}, {1, -t, 0}, {0, -1, t}, {0, 1, t},
-                      {0, -1, -t}, {0, 1, -t}, {t, 0, -1}, {t, 0, 1}, {-t, 0, -1}, {-t, 0, 1}};
-  for (auto& p : v) p.normalize();
-  std::vector<std::array<int, 3>> f{{0, 11, 5}, {0, 5, 1}, {0, 1, 7}, {0, 7, 10}, {0, 10, 11}, {1, 5, 9}, {5, 11, 4},
-                                    {11, 10, 2}, {10, 7, 6}, {7, 1, 8}, {3, 9, 4}, {3, 4, 2}, {3, 2, 6}, {3, 6, 8},
-                                    {3, 8, 9}, {4, 9, 5}, {2, 4, 11}, {6, 2, 10}, {8, 6, 7}, {9, 8, 1}};
-  for (int level = 0; level < levels; ++level) {
-    std::map<std::pair<int, int>, int> mid;
-    auto midpoint = [&](int a, int b) {
-      const auto key = std::minmax(a, b);
-      const auto [it, fresh] = mid.try_emplace({key.first, key.second}, static_cast<int>(v.size()));
-      if (fresh) v.push_back((v[a] + v[b]).normalized());
-      return it->second;
-    };
-    std::vector<std::array<int, 3>> g;
-    for (const auto& tri : f) {
-      const int ab = midpoint(tri[0], tri[1]), bc = midpoint(tri[1], tri[2]), ca = midpoint(tri[2], tri[0]);
-      g.insert(g.end(), {{tri[0], ab, ca}, {tri[1], bc, ab}, {tri[2], ca, bc}, {ab, bc, ca}});
-    }
-    f = std::move(g);
-  }
-  return v;
+  return geodesic_sphere(levels).directions;
 }
 
 // The vertices of {x : n_j . x <= b_j} (bounded, containing c in its
