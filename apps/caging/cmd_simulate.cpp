@@ -15,6 +15,7 @@
 #include "caging/validation/validation.h"
 #include "cli_common.h"
 #include "commands.h"
+#include "physics_cli.h"
 
 namespace caging::cli {
 namespace {
@@ -91,24 +92,10 @@ Json placement_json(const std::vector<Eigen::VectorXd>& p) {
   return a;
 }
 
-std::vector<val::Engine> engines_for(const std::string& name) {
-  if (name == "mujoco") return {val::Engine::kMuJoCo};
-  if (name == "bullet") return {val::Engine::kBullet};
-  return {val::Engine::kMuJoCo, val::Engine::kBullet};
-}
-
 // One protocol run (within tolerance or exceeded) of one target on the engines.
 Json run_protocol(const Object& object, const Target& target, const SimulateState& st, bool exceed,
                   std::vector<std::string>& table, const std::string& label) {
-  val::ProtocolOptions o;
-  o.trials = st.trials;
-  o.seconds = st.seconds;
-  o.margin = st.margin;
-  o.seed = st.seed;
-  o.exceed = exceed;
-  o.exceed_factor = st.exceed_factor;
-  o.finger_radius = st.finger_radius;
-  o.timestep = st.timestep;
+  const val::ProtocolOptions o = protocol_options(st, exceed);
   std::unique_ptr<val::Validation> v;
   try {
     v = std::make_unique<val::Validation>(object, target.spec, o);

@@ -16,6 +16,7 @@
 #include "caging/validation/validation.h"
 #include "cli_common.h"
 #include "commands.h"
+#include "physics_cli.h"
 
 namespace caging::cli {
 namespace {
@@ -36,25 +37,6 @@ struct ValidateState {
   double timestep = 0.001;
   std::string json;
 };
-
-std::vector<val::Engine> engines_for(const std::string& name) {
-  if (name == "mujoco") return {val::Engine::kMuJoCo};
-  if (name == "bullet") return {val::Engine::kBullet};
-  return {val::Engine::kMuJoCo, val::Engine::kBullet};
-}
-
-val::ProtocolOptions protocol_options(const ValidateState& st, bool exceed) {
-  val::ProtocolOptions o;
-  o.trials = st.trials;
-  o.seconds = st.seconds;
-  o.margin = st.margin;
-  o.seed = st.seed;
-  o.exceed = exceed;
-  o.exceed_factor = st.exceed_factor;
-  o.finger_radius = st.finger_radius;
-  o.timestep = st.timestep;
-  return o;
-}
 
 Json engine_json(const val::EngineResult& r) {
   Json j{{"trials", r.trials},
