@@ -141,24 +141,13 @@ Command add_simulate_command(CLI::App& root) {
                                     "x1,y1[,z1],x2,y2[,z2]; without it, the cages of `caging cages`");
   auto* cage = app->add_option("--cage", st->cage, "validate only this solution set id of `caging cages`");
   placement->excludes(cage);
-  app->add_option("--engine", st->engine, "mujoco, bullet or both")
-      ->check(CLI::IsMember({"mujoco", "bullet", "both"}))
-      ->capture_default_str();
+  add_shared_physics_options(*app, *st);
   app->add_option("--trials", st->trials, "trials per engine (and per cage)")->check(CLI::Range(1, 1000000))->capture_default_str();
-  app->add_option("--seconds", st->seconds, "simulated seconds per trial")->check(CLI::Range(0.01, 600.0))->capture_default_str();
   app->add_option("--margin", st->margin, "tolerance margin m: squeeze below c(1-m), stretch above c(1+m)")
       ->check(CLI::Range(0.0, 0.9))
       ->capture_default_str();
-  app->add_option("--seed", st->seed, "base seed; trial i uses a seed derived from it and i")->capture_default_str();
   app->add_flag("--exceed", st->exceed, "run only the control: the tolerance exceeded (must show escapes)");
   app->add_flag("--control", st->control, "run both: within tolerance and the exceeded control");
-  app->add_option("--exceed-factor", st->exceed_factor,
-                  "control: squeeze opens to critical x F, stretch closes to critical / F")
-      ->check(CLI::Range(1.01, 100.0))
-      ->capture_default_str();
-  app->add_option("--finger-radius", st->finger_radius, "sphere finger radius (default: automatic, reported)")
-      ->check(CLI::Range(0.0, 1e12));
-  app->add_option("--timestep", st->timestep, "physics timestep in seconds")->check(CLI::Range(1e-5, 0.01))->capture_default_str();
   app->add_option("--json", st->json, "write the result JSON here");
   app->add_option("--save-mjcf", st->save_mjcf, "write the MuJoCo scene (MJCF) here (per cage: FILE_cageID.xml)");
   return {app, [st]() {

@@ -115,26 +115,15 @@ Command add_validate_command(CLI::App& root) {
   auto st = std::make_shared<ValidateState>();
   add_cage_options(*app, st->options, /*object_required=*/true, /*disc_fingers=*/false);
   app->add_option("--cage", st->cage, "validate only this solution set id");
-  app->add_option("--engine", st->engine, "mujoco, bullet or both")
-      ->check(CLI::IsMember({"mujoco", "bullet", "both"}))
-      ->capture_default_str();
+  add_shared_physics_options(*app, *st);
   app->add_option("--trials", st->trials, "trials per cage, per engine and per experiment")
       ->check(CLI::Range(1, 1000000))
       ->capture_default_str();
-  app->add_option("--seconds", st->seconds, "simulated seconds per trial")->check(CLI::Range(0.01, 600.0))->capture_default_str();
   app->add_option("--margin", st->margin,
                   "tolerance margin m: squeeze below c(1-m), stretch above c(1+m) (thin cages: quality / 2c)")
       ->check(CLI::Range(0.0, 0.9))
       ->capture_default_str();
-  app->add_option("--seed", st->seed, "base seed; trial i uses a seed derived from it and i")->capture_default_str();
   app->add_flag("--no-control", st->no_control, "skip the exceeded control");
-  app->add_option("--exceed-factor", st->exceed_factor,
-                  "control: squeeze opens to critical x F, stretch closes to critical / F")
-      ->check(CLI::Range(1.01, 100.0))
-      ->capture_default_str();
-  app->add_option("--finger-radius", st->finger_radius, "sphere finger radius (default: automatic, reported)")
-      ->check(CLI::Range(0.0, 1e12));
-  app->add_option("--timestep", st->timestep, "physics timestep in seconds")->check(CLI::Range(1e-5, 0.01))->capture_default_str();
   app->add_option("--json", st->json, "write the result JSON here");
   return {app, [st]() {
             const Scene scene = load_scene_for(st->options);

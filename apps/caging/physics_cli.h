@@ -4,6 +4,8 @@
 #include <string>
 #include <vector>
 
+#include <CLI/CLI.hpp>
+
 #include "caging/validation/validation.h"
 
 namespace caging::cli {
@@ -28,6 +30,24 @@ validation::ProtocolOptions protocol_options(const State& st, bool exceed) {
   o.finger_radius = st.finger_radius;
   o.timestep = st.timestep;
   return o;
+}
+
+/// The physics flags both commands take with the same meaning (--engine,
+/// --seconds, --seed, --exceed-factor, --finger-radius, --timestep); --trials
+/// and --margin are worded per command.
+template <class State>
+void add_shared_physics_options(CLI::App& app, State& st) {
+  app.add_option("--engine", st.engine, "mujoco, bullet or both")
+      ->check(CLI::IsMember({"mujoco", "bullet", "both"}))
+      ->capture_default_str();
+  app.add_option("--seconds", st.seconds, "simulated seconds per trial")->check(CLI::Range(0.01, 600.0))->capture_default_str();
+  app.add_option("--seed", st.seed, "base seed; trial i uses a seed derived from it and i")->capture_default_str();
+  app.add_option("--exceed-factor", st.exceed_factor, "control: squeeze opens to critical x F, stretch closes to critical / F")
+      ->check(CLI::Range(1.01, 100.0))
+      ->capture_default_str();
+  app.add_option("--finger-radius", st.finger_radius, "sphere finger radius (default: automatic, reported)")
+      ->check(CLI::Range(0.0, 1e12));
+  app.add_option("--timestep", st.timestep, "physics timestep in seconds")->check(CLI::Range(1e-5, 0.01))->capture_default_str();
 }
 
 }  // namespace caging::cli
