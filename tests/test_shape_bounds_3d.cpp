@@ -163,6 +163,48 @@ TEST(ShapeBounds3D, NestingMessagesSayWhere) {
   EXPECT_THROW(validate_shape_bounds(ShapeBounds{square, big}), InputError);
 }
 
+// Regression: bounds touching in overlapping coplanar triangles reached
+// TetGen, which refused them as self-intersecting input (exit 1, "internal
+// error"); they are bad input (exit 2) named with the place. Touching in a
+// shared vertex, a shared edge or identical triangles is allowed and cages.
+TEST(ShapeBounds3D, TouchingBoundsNamedOrAllowed) {
+  const Object cube = box({-1, -1, -1}, {1, 1, 1}, "cube.off");
+  // Same floor plane, wider floor: the faces overlap but are not identical.
+  const Object open_box = box({-2, -2, -1}, {2, 2, 2}, "wide.off");
+  EXPECT_FALSE(mesh_containment_problem(cube.mesh, open_box.mesh).has_value());
+  const auto p = mesh_contact_problem(cube.mesh, open_box.mesh);
+  ASSERT_TRUE(p.has_value());
+  EXPECT_NE(p->find("of the inner bound meets triangle "), std::string::npos) << *p;
+  EXPECT_NE(p->find(", -1) (the bounds may touch only in shared vertices"), std::string::npos) << *p;
+  try {
+    validate_shape_bounds(ShapeBounds{cube, open_box});
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("cube.off (inner), wide.off (outer): triangle "), std::string::npos)
+        << e.what();
+  }
+  // A frustum on the cube's floor: the same floor triangles, the side faces
+  // meet the cube's only along the floor's edges.
+  Object frustum = cube;
+  frustum.source = "frustum";
+  for (auto& v : frustum.mesh.vertices)
+    if (v.z() > 0) v = Vec3(2 * v.x(), 2 * v.y(), 2);
+  EXPECT_FALSE(mesh_containment_problem(cube.mesh, frustum.mesh).has_value());
+  EXPECT_FALSE(mesh_contact_problem(cube.mesh, frustum.mesh).has_value());
+  // A tetrahedron with one vertex at the big cube's corner, the rest inside.
+  const Object big = box({-2, -2, -2}, {2, 2, 2}, "big");
+  Object tip;
+  tip.dimension = 3;
+  tip.mesh.vertices = {{-2, -2, -2}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+  tip.mesh.triangles = {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}};
+  EXPECT_FALSE(mesh_contact_problem(tip.mesh, big.mesh).has_value());
+  // Both allowed contacts go through the bounded decomposition.
+  CageOptions options;
+  options.stretch = false;
+  EXPECT_NO_THROW(TwoFingerCaging(ShapeBounds{cube, frustum}, options));
+  EXPECT_NO_THROW(TwoFingerCaging(ShapeBounds{tip, big}, options));
+}
+
 TEST(SphereFingers, RadiusZeroIsPointFingers) {
   const Object o = test::canonical("convex_polyhedron.off");
   const ShapeBounds b = grow_by_sphere(o, 0.0);

@@ -8,6 +8,7 @@
 #include <CGAL/Polygon_mesh_processing/intersection.h>
 #include <CGAL/Side_of_triangle_mesh.h>
 #include <CGAL/Surface_mesh.h>
+#include <CGAL/intersections.h>
 #include <CGAL/convex_hull_3.h>
 
 #include <algorithm>
@@ -15,6 +16,8 @@
 #include <cstdio>
 #include <map>
 #include <stdexcept>
+
+#include <Eigen/Geometry>
 
 #include "caging/error.h"
 #include "caging/shape_bounds.h"
@@ -134,6 +137,62 @@ std::optional<std::string> mesh_containment_problem(const TriangleMesh& inner, c
     if (which == inner.triangles.size()) return "the " + inner_name + " leaves the " + outer_name + " at " + where;
     return "triangle " + std::to_string(which) + " of the " + inner_name + " leaves the " + outer_name + " at " +
            where;
+  }
+  return std::nullopt;
+}
+
+std::optional<std::string> mesh_contact_problem(const TriangleMesh& inner, const TriangleMesh& outer,
+                                                const std::string& inner_name, const std::string& outer_name) {
+  using P3 = Epeck::Point_3;
+  if (inner.vertices == outer.vertices && inner.triangles == outer.triangles) return std::nullopt;
+  {
+    const EMesh in = to_exact(inner), out = to_exact(outer);
+    if (!PMP::do_intersect(in, out)) return std::nullopt;
+  }
+  auto corners = [](const TriangleMesh& m, const std::array<int, 3>& t) {
+    std::array<P3, 3> c;
+    for (int k = 0; k < 3; ++k) c[k] = P3(m.vertices[t[k]].x(), m.vertices[t[k]].y(), m.vertices[t[k]].z());
+    return c;
+  };
+  auto bbox = [](const TriangleMesh& m, const std::array<int, 3>& t) {
+    Eigen::AlignedBox3d b;
+    for (int k : t) b.extend(m.vertices[k]);
+    return b;
+  };
+  std::vector<Eigen::AlignedBox3d> outer_boxes;
+  outer_boxes.reserve(outer.triangles.size());
+  for (const auto& t : outer.triangles) outer_boxes.push_back(bbox(outer, t));
+  for (std::size_t i = 0; i < inner.triangles.size(); ++i) {
+    const Eigen::AlignedBox3d bi = bbox(inner, inner.triangles[i]);
+    const auto a = corners(inner, inner.triangles[i]);
+    for (std::size_t j = 0; j < outer.triangles.size(); ++j) {
+      if (!bi.intersects(outer_boxes[j])) continue;
+      const auto b = corners(outer, outer.triangles[j]);
+      std::vector<P3> shared;
+      for (const auto& p : a)
+        if (std::find(b.begin(), b.end(), p) != b.end()) shared.push_back(p);
+      if (shared.size() == 3) continue;  // identical triangles
+      const Epeck::Triangle_3 ta(a[0], a[1], a[2]), tb(b[0], b[1], b[2]);
+      const auto meet = CGAL::intersection(ta, tb);
+      if (!meet) continue;
+      // Allowed: the triangles meet exactly in a shared vertex or a shared edge.
+      auto is_shared = [&](const P3& p) { return std::find(shared.begin(), shared.end(), p) != shared.end(); };
+      std::optional<P3> where;
+      if (const P3* p = boost::get<P3>(&*meet)) {
+        if (!is_shared(*p)) where = *p;
+      } else if (const auto* s = boost::get<Epeck::Segment_3>(&*meet)) {
+        if (!is_shared(s->source()) || !is_shared(s->target())) where = CGAL::midpoint(s->source(), s->target());
+      } else if (const auto* t = boost::get<Epeck::Triangle_3>(&*meet)) {
+        where = CGAL::centroid(t->vertex(0), t->vertex(1), t->vertex(2));
+      } else if (const auto* poly = boost::get<std::vector<P3>>(&*meet)) {
+        where = CGAL::centroid(poly->at(0), poly->at(1), poly->at(2));
+      }
+      if (!where) continue;
+      return "triangle " + std::to_string(i) + " of the " + inner_name + " meets triangle " + std::to_string(j) +
+             " of the " + outer_name + " at " +
+             point_text(CGAL::to_double(where->x()), CGAL::to_double(where->y()), CGAL::to_double(where->z())) +
+             " (the bounds may touch only in shared vertices, shared edges and identical triangles)";
+    }
   }
   return std::nullopt;
 }

@@ -114,6 +114,8 @@ void validate_shape_bounds(const ShapeBounds& bounds) {
   if (bounds.inner.dimension == 3) {
     if (auto problem = mesh_containment_problem(bounds.inner.mesh, bounds.outer.mesh))
       throw InputError(names + ": the inner bound is not inside the outer bound: " + *problem);
+    if (auto problem = mesh_contact_problem(bounds.inner.mesh, bounds.outer.mesh))
+      throw InputError(names + ": " + *problem);
     return;
   }
   if (auto problem = polygon_containment_problem(bounds.inner.polygons, bounds.outer.polygons))

@@ -36,6 +36,15 @@ struct ShapeBounds {
                                                                   const std::string& inner_name = "inner bound",
                                                                   const std::string& outer_name = "outer bound");
 
+/// Exact test that two nested closed meshes touch only where a tetrahedral
+/// mesh of the space between them can follow both: in shared vertices, shared
+/// edges and identical triangles (TetGen refuses the rest as self-intersecting
+/// input). Empty when they do, otherwise "triangle 3 of the inner bound meets
+/// triangle 5 of the outer bound at (x, y, z) (...)".
+[[nodiscard]] std::optional<std::string> mesh_contact_problem(const TriangleMesh& inner, const TriangleMesh& outer,
+                                                              const std::string& inner_name = "inner bound",
+                                                              const std::string& outer_name = "outer bound");
+
 /// Checks a pair of bounds (2D polygons or 3D meshes): inner inside outer,
 /// exactly. Throws InputError naming the files and where the inner bound
 /// leaves the outer one.
