@@ -3,6 +3,7 @@ pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
 add_library(caging_core
   src/error.cpp
   src/cancellation.cpp
+  src/run_in_child.cpp
   src/object.cpp
   src/loaders_polygon.cpp
   src/loaders_mesh.cpp

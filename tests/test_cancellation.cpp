@@ -1,6 +1,8 @@
 // Cancellation (Ctrl-C in the CLI): long computations stop with Cancelled
 // and write nothing.
 #include <chrono>
+#include <csignal>
+#include <cstdlib>
 #include <filesystem>
 #include <thread>
 
@@ -12,6 +14,7 @@
 #include "caging/cancellation.h"
 #include "caging/n_finger_caging.h"
 #include "caging/result_json.h"
+#include "caging/run_in_child.h"
 #include "test_shapes.h"
 
 namespace caging {
@@ -61,6 +64,37 @@ TEST_F(Cancellation, NothingIsWrittenOnceRequested) {
   write_file_atomically(path.string(), "{}\n");
   EXPECT_TRUE(std::filesystem::exists(path));
   std::filesystem::remove(path);
+}
+
+// Code run in a child (TetGen) cannot take the program down or hold off Ctrl-C.
+TEST_F(Cancellation, ChildProcessCrashesAreErrorsAndRequestsKillIt) {
+  EXPECT_EQ(run_in_child([] { return std::string("tets\0and more", 13); }, "work"), std::string("tets\0and more", 13));
+  EXPECT_EQ(run_in_child([] { return std::string(1 << 20, 'x'); }, "work").size(), 1u << 20);  // beyond a pipe's buffer
+  try {
+    (void)run_in_child([]() -> std::string { std::abort(); }, "TetGen");
+    FAIL() << "expected runtime_error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("TetGen crashed (signal 6", 0), 0u) << e.what();
+  }
+  try {
+    (void)run_in_child([]() -> std::string { throw std::invalid_argument("bad switches"); }, "TetGen");
+    FAIL() << "expected runtime_error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_STREQ(e.what(), "bad switches");
+  }
+  std::thread requester([] {
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    request_cancellation();
+  });
+  const auto start = std::chrono::steady_clock::now();
+  EXPECT_THROW((void)run_in_child(
+                   []() -> std::string {
+                     for (;;) pause();  // never answers
+                   },
+                   "loop"),
+               Cancelled);
+  requester.join();
+  EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(30));  // not a timing test: it returns at all
 }
 
 }  // namespace

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstring>
 #include <ctime>
 #include <limits>
 #include <map>
@@ -19,7 +20,9 @@
 
 #include <Eigen/Geometry>
 
+#include "caging/cancellation.h"
 #include "caging/decomposition.h"
+#include "caging/run_in_child.h"
 
 namespace caging {
 namespace {
@@ -110,7 +113,7 @@ struct TetgenResult {
   std::vector<std::array<int, 4>> tets;
 };
 
-TetgenResult run_tetgen(const TriangleMesh& mesh, double h, const char* switches_in) {
+TetgenResult run_tetgen_here(const TriangleMesh& mesh, double h, const char* switches_in) {
   tetgenio in;
   tetgenio out;
   in.firstnumber = 0;
@@ -177,6 +180,43 @@ TetgenResult run_tetgen(const TriangleMesh& mesh, double h, const char* switches
   r.tets.resize(out.numberoftetrahedra);
   for (int t = 0; t < out.numberoftetrahedra; ++t)
     for (int k = 0; k < 4; ++k) r.tets[t][k] = out.tetrahedronlist[t * out.numberofcorners + k];
+  return r;
+}
+
+// Raw copies of the counts and arrays: the child and the parent are the same binary.
+template <class T>
+void put(std::string& out, const T* data, std::size_t count) {
+  out.append(reinterpret_cast<const char*>(data), count * sizeof(T));
+}
+template <class T>
+void take(const std::string& in, std::size_t& at, T* data, std::size_t count) {
+  if (at + count * sizeof(T) > in.size()) throw std::runtime_error("decompose_3d: truncated TetGen reply");
+  std::memcpy(data, in.data() + at, count * sizeof(T));
+  at += count * sizeof(T);
+}
+
+// TetGen in a child process: its assertions abort and some failures corrupt
+// its heap (see above), which must end the computation, not the program.
+TetgenResult run_tetgen(const TriangleMesh& mesh, double h, const char* switches) {
+  const std::string bytes = run_in_child(
+      [&] {
+        const TetgenResult r = run_tetgen_here(mesh, h, switches);
+        std::string out;
+        const std::size_t counts[2] = {r.points.size(), r.tets.size()};
+        put(out, counts, 2);
+        for (const Vec3& p : r.points) put(out, p.data(), 3);
+        put(out, r.tets.data(), r.tets.size());
+        return out;
+      },
+      "decompose_3d: TetGen");
+  TetgenResult r;
+  std::size_t at = 0;
+  std::size_t counts[2];
+  take(bytes, at, counts, 2);
+  r.points.resize(counts[0]);
+  for (Vec3& p : r.points) take(bytes, at, p.data(), 3);
+  r.tets.resize(counts[1]);
+  take(bytes, at, r.tets.data(), r.tets.size());
   return r;
 }
 
@@ -306,6 +346,8 @@ Decomposition<3> decompose_3d_bounded(const TriangleMesh& inner, const TriangleM
   TetgenResult tg;
   try {
     tg = run_tetgen(plc, h, equal ? "pYzQ" : "pzQb/1");
+  } catch (const Cancelled&) {
+    throw;
   } catch (const std::runtime_error& e) {
     throw std::runtime_error(std::string(e.what()) +
                              "; with shape bounds the two surfaces may touch only in shared vertices and in "

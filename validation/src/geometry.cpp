@@ -14,6 +14,8 @@
 #define TETLIBRARY
 #include <tetgen.h>
 
+#include "caging/run_in_child.h"
+
 namespace caging::validation {
 namespace {
 
@@ -176,33 +178,52 @@ std::vector<std::vector<int>> convex_partition(const std::vector<Vec2>& polygon)
 }
 
 std::vector<std::vector<Vec3>> convex_decomposition_3d(const TriangleMesh& mesh) {
-  tetgenio in, out;
-  in.firstnumber = 0;
-  in.numberofpoints = static_cast<int>(mesh.vertices.size());
-  in.pointlist = new REAL[3 * mesh.vertices.size()];
-  for (std::size_t i = 0; i < mesh.vertices.size(); ++i)
-    for (int k = 0; k < 3; ++k) in.pointlist[3 * i + k] = mesh.vertices[i][k];
-  in.numberoffacets = static_cast<int>(mesh.triangles.size());
-  in.facetlist = new tetgenio::facet[mesh.triangles.size()];
-  for (std::size_t f = 0; f < mesh.triangles.size(); ++f) {
-    tetgenio::facet& facet = in.facetlist[f];
-    facet.numberofpolygons = 1;
-    facet.polygonlist = new tetgenio::polygon[1];
-    facet.numberofholes = 0;
-    facet.holelist = nullptr;
-    facet.polygonlist[0].numberofvertices = 3;
-    facet.polygonlist[0].vertexlist = new int[3];
-    for (int k = 0; k < 3; ++k) facet.polygonlist[0].vertexlist[k] = mesh.triangles[f][k];
-  }
   // The mesh is validated (closed, manifold, not self-intersecting), so -p
-  // succeeds; TetGen 1.5's failure path is not safe to recover from.
-  char switches[] = "pQ";
-  tetrahedralize(switches, &in, &out);
-  if (out.numberoftetrahedra <= 0) throw std::runtime_error("TetGen produced no tetrahedra");
-
-  std::vector<Vec3> pts(static_cast<std::size_t>(out.numberofpoints));
-  for (int i = 0; i < out.numberofpoints; ++i)
-    pts[static_cast<std::size_t>(i)] = Vec3(out.pointlist[3 * i], out.pointlist[3 * i + 1], out.pointlist[3 * i + 2]);
+  // succeeds; TetGen 1.5's failure path is not safe to recover from (and its
+  // assertions abort), so it runs in a child process.
+  const std::string reply = run_in_child(
+      [&] {
+        tetgenio in, out;
+        in.firstnumber = 0;
+        in.numberofpoints = static_cast<int>(mesh.vertices.size());
+        in.pointlist = new REAL[3 * mesh.vertices.size()];
+        for (std::size_t i = 0; i < mesh.vertices.size(); ++i)
+          for (int k = 0; k < 3; ++k) in.pointlist[3 * i + k] = mesh.vertices[i][k];
+        in.numberoffacets = static_cast<int>(mesh.triangles.size());
+        in.facetlist = new tetgenio::facet[mesh.triangles.size()];
+        for (std::size_t f = 0; f < mesh.triangles.size(); ++f) {
+          tetgenio::facet& facet = in.facetlist[f];
+          facet.numberofpolygons = 1;
+          facet.polygonlist = new tetgenio::polygon[1];
+          facet.numberofholes = 0;
+          facet.holelist = nullptr;
+          facet.polygonlist[0].numberofvertices = 3;
+          facet.polygonlist[0].vertexlist = new int[3];
+          for (int k = 0; k < 3; ++k) facet.polygonlist[0].vertexlist[k] = mesh.triangles[f][k];
+        }
+        static_assert(sizeof(REAL) == sizeof(double));
+        char switches[] = "pQ";
+        tetrahedralize(switches, &in, &out);
+        if (out.numberoftetrahedra <= 0) throw std::runtime_error("TetGen produced no tetrahedra");
+        const int counts[2] = {out.numberofpoints, out.numberoftetrahedra};
+        std::string bytes(reinterpret_cast<const char*>(counts), sizeof counts);
+        bytes.append(reinterpret_cast<const char*>(out.pointlist), sizeof(REAL) * 3 * out.numberofpoints);
+        bytes.append(reinterpret_cast<const char*>(out.tetrahedronlist), sizeof(int) * 4 * out.numberoftetrahedra);
+        return bytes;
+      },
+      "convex decomposition: TetGen");
+  int counts[2];
+  if (reply.size() < sizeof counts) throw std::runtime_error("convex decomposition: truncated TetGen reply");
+  std::memcpy(counts, reply.data(), sizeof counts);
+  const std::size_t point_bytes = sizeof(double) * 3 * static_cast<std::size_t>(counts[0]);
+  const std::size_t tet_bytes = sizeof(int) * 4 * static_cast<std::size_t>(counts[1]);
+  if (reply.size() != sizeof counts + point_bytes + tet_bytes)
+    throw std::runtime_error("convex decomposition: truncated TetGen reply");
+  std::vector<Vec3> pts(static_cast<std::size_t>(counts[0]));
+  for (std::size_t i = 0; i < pts.size(); ++i)
+    std::memcpy(pts[i].data(), reply.data() + sizeof counts + sizeof(double) * 3 * i, sizeof(double) * 3);
+  std::vector<int> tetrahedra(4 * static_cast<std::size_t>(counts[1]));
+  std::memcpy(tetrahedra.data(), reply.data() + sizeof counts + point_bytes, tet_bytes);
   double scale = 0.0;
   for (const auto& p : pts) scale = std::max(scale, p.cwiseAbs().maxCoeff());
   const double eps = 1e-9 * std::max(scale, 1e-300);
@@ -210,9 +231,9 @@ std::vector<std::vector<Vec3>> convex_decomposition_3d(const TriangleMesh& mesh)
   std::vector<Piece3> pieces;
   std::map<std::array<int, 3>, std::vector<int>> face_owner;  // sorted face -> tets
   std::vector<int> owner;                                     // tet -> piece (union-find root)
-  for (int t = 0; t < out.numberoftetrahedra; ++t) {
+  for (int t = 0; t < counts[1]; ++t) {
     std::array<int, 4> v{};
-    for (int k = 0; k < 4; ++k) v[static_cast<std::size_t>(k)] = out.tetrahedronlist[4 * t + k];
+    for (int k = 0; k < 4; ++k) v[static_cast<std::size_t>(k)] = tetrahedra[4 * static_cast<std::size_t>(t) + k];
     Piece3 piece;
     piece.verts.assign(v.begin(), v.end());
     const double vol = (pts[v[1]] - pts[v[0]]).cross(pts[v[2]] - pts[v[0]]).dot(pts[v[3]] - pts[v[0]]);
