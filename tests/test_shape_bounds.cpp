@@ -23,6 +23,7 @@
 #include "caging/shape_bounds.h"
 #include "caging/simplify.h"
 #include "scratch_cli.h"
+#include "equal_bounds_check.h"
 #include "test_shapes.h"
 
 namespace caging {
@@ -55,24 +56,8 @@ Placement placement(double x1, double y1, double x2, double y2) {
 std::string json_of(const CageResult& r) { return dump_json(cages_to_json(r, "x", false)); }
 
 TEST(ShapeBounds, EqualBoundsGiveTheExactResult) {
-  for (const char* name : {"star.json", "jigsaw.json", "maze.json"}) {
-    const Object o = test::canonical(name);
-    const TwoFingerCaging exact(o);
-    const TwoFingerCaging bounded(ShapeBounds{o, o});
-    EXPECT_EQ(json_of(exact.result()), json_of(bounded.result())) << name;
-    EXPECT_EQ(exact.result().stats.workspace_cells, bounded.result().stats.workspace_cells) << name;
-    for (const auto& set : exact.result().solution_sets) {
-      const auto a = exact.query(set.representative);
-      const auto b = bounded.query(set.representative);
-      ASSERT_TRUE(b.inner.has_value());
-      EXPECT_TRUE(b.inner->fingers_in_outer.empty());
-      EXPECT_EQ(a.squeeze.caged, b.squeeze.caged);
-      EXPECT_EQ(a.stretch.caged, b.stretch.caged);
-      EXPECT_EQ(a.squeeze.solution_set, b.squeeze.solution_set);
-      EXPECT_EQ(a.stretch.solution_set, b.stretch.solution_set);
-      EXPECT_EQ(a.squeeze.caged, b.inner->squeeze.caged);
-    }
-  }
+  for (const char* name : {"star.json", "jigsaw.json", "maze.json"})
+    EXPECT_GT(test::expect_equal_bounds_match_exact(test::canonical(name)), 0u) << name;
 }
 
 TEST(ShapeBounds, CShapeHandDerived) {

@@ -16,6 +16,7 @@
 #include "caging/simplify.h"
 #include "scratch_cli.h"
 #include "shapes_3d.h"
+#include "equal_bounds_check.h"
 #include "test_shapes.h"
 
 namespace caging {
@@ -35,25 +36,8 @@ Object u_prism() {
 
 TEST(ShapeBounds3D, EqualBoundsGiveTheExactResult) {
   std::size_t sets = 0;
-  for (const char* name : {"convex_polyhedron.off", "hexagon.off"}) {
-    const Object o = test::canonical(name);
-    const TwoFingerCaging exact(o);
-    const TwoFingerCaging bounded(ShapeBounds{o, o});
-    EXPECT_EQ(json_of(exact.result()), json_of(bounded.result())) << name;
-    EXPECT_EQ(exact.result().stats.workspace_cells, bounded.result().stats.workspace_cells) << name;
-    EXPECT_EQ(exact.result().stats.workspace_cells_fine, bounded.result().stats.workspace_cells_fine) << name;
-    sets += exact.result().solution_sets.size();
-    for (const auto& set : exact.result().solution_sets) {
-      const auto a = exact.query(set.representative);
-      const auto b = bounded.query(set.representative);
-      ASSERT_TRUE(b.inner.has_value());
-      EXPECT_TRUE(b.inner->fingers_in_outer.empty());
-      EXPECT_EQ(a.squeeze.caged, b.squeeze.caged);
-      EXPECT_EQ(a.stretch.caged, b.stretch.caged);
-      EXPECT_EQ(a.squeeze.solution_set, b.squeeze.solution_set);
-      EXPECT_EQ(a.stretch.solution_set, b.stretch.solution_set);
-    }
-  }
+  for (const char* name : {"convex_polyhedron.off", "hexagon.off"})
+    sets += test::expect_equal_bounds_match_exact(test::canonical(name));
   EXPECT_GT(sets, 0u);  // the hexagon's floor pinch
 }
 
