@@ -65,7 +65,17 @@ void add_cage_options(CLI::App& app, CageCommandOptions& o, bool object_required
   app.add_option("--fingers", o.fingers, "number of fingers, 2 to 8 (default: the scene's, else 2)");
   app.add_option("--dispersion", o.dispersion,
                  "distance (2 fingers), maxpair, adjmax, adj2, ring1 (default: distance for 2 fingers, else adj2)");
-  app.add_option("--constraint", o.constraints, "\"maxdist I J D [toggleable]\", \"mindist I J D [pieces=N]\", \"between I J K [C]\" or \"hinge I J K RA RB\" (fingers from 1; repeatable)");
+  app.add_option("--constraint", o.constraints,
+                 "\"maxdist I J D [toggleable]\", \"mindist I J D [pieces=N]\", \"between I J K [C]\", "
+                 "\"hinge I J K RA RB [pieces=N]\" (two fixed-length links jointed at J) or, in 3D, "
+                 "\"hinge I J K RA RB H [pieces=N]\" (a hinge with an axis: adds a ghost finger G at distance H "
+                 "from J, both links perpendicular to J-G; thesis 6.4) (fingers from 1, ghost fingers after the "
+                 "real ones; repeatable)");
+  app.add_option("--ghost-fingers", o.ghost_fingers,
+                 "declare G ghost fingers, numbered after the real ones, for use in --constraint: they obey the "
+                 "constraints but never touch the object and do not count in the dispersion; each must be tied to a "
+                 "real finger by maxdist constraints (default: the scene's 'ghost_fingers', else 0)")
+      ->check(CLI::Range(0, 4));
   app.add_option("--threads", o.threads, "threads for the n-finger subproblems (the result does not depend on it)")
       ->check(CLI::Range(1, 64));
   app.add_option("--max-subproblems", o.max_subproblems,
@@ -101,7 +111,7 @@ Scene load_scene_for(const CageCommandOptions& o) {
   if (o.fingers != 0) {
     if (o.fingers < 2 || o.fingers > 8)
       throw InputError("--fingers: expected 2 to 8 fingers, got " + std::to_string(o.fingers));
-    if (o.fingers != scene.fingers && (!scene.max_distances.empty() || !scene.constraints.empty()))
+    if (o.fingers != scene.fingers && (!scene.max_distances.empty() || !scene.constraints.empty() || scene.ghost_fingers > 0))
       throw InputError("--fingers: the scene's constraints are for " + std::to_string(scene.fingers) + " fingers");
     if (o.fingers != scene.fingers && o.dispersion.empty() && scene.dispersion == "distance" && o.fingers > 2)
       scene.dispersion = "adj2";
@@ -109,9 +119,14 @@ Scene load_scene_for(const CageCommandOptions& o) {
   }
   if (!o.dispersion.empty()) scene.dispersion = o.dispersion;
   else if (scene.fingers > 2 && scene.dispersion == "distance") scene.dispersion = "adj2";
+  if (o.ghost_fingers >= 0) {
+    if (o.ghost_fingers < scene.ghost_fingers)
+      throw InputError("--ghost-fingers: the scene already has " + std::to_string(scene.ghost_fingers) + " ghost fingers");
+    scene.ghost_fingers = o.ghost_fingers;
+  }
   for (const auto& spec : o.constraints) {
     try {
-      add_constraints(scene, parse_constraint(spec, scene.fingers));
+      add_constraints(scene, parse_constraint(spec, scene.fingers, &scene.ghost_fingers));
     } catch (const InputError& e) {
       throw InputError(std::string("--constraint: ") + e.what());
     }
@@ -168,6 +183,7 @@ CagingRun::CagingRun(const Scene& scene, const CageCommandOptions& o) {
   if (options.stretch) notes_.push_back("note: stretching is not computed for this setting (n-finger squeezing only)");
   NFingerOptions n;
   n.fingers = scene.fingers;
+  n.ghost_fingers = scene.ghost_fingers;
   n.dispersion = scene.dispersion;
   n.dispersion_params = scene.dispersion_params;
   n.max_distances = scene.max_distances;
@@ -306,6 +322,9 @@ std::string format_cage_table(const Scene& scene, const CageResult& r) {
   std::ostringstream out;
   out << "object: " << scene.object_path << " (" << r.dimension << "D, " << scene.object.vertex_count()
       << " vertices), " << r.fingers << " fingers, dispersion " << r.dispersion << "\n";
+  if (r.ghost_fingers > 0)
+    out << "ghost fingers: " << r.ghost_fingers << " (numbered " << r.fingers + 1 << " to " << r.fingers + r.ghost_fingers
+        << "; they never touch the object and do not count in the dispersion; marked ghost: in the representatives)\n";
   if (scene.bounds)
     out << "shape bounds: inner " << scene.bounds->inner.vertex_count() << " vertices, outer "
         << scene.bounds->outer.vertex_count() << " vertices"
@@ -315,7 +334,8 @@ std::string format_cage_table(const Scene& scene, const CageResult& r) {
     out << "constraint: |x" << c.i + 1 << " - x" << c.j + 1 << "| <= " << fmt(c.distance) << " (always active)\n";
   for (const auto& c : scene.constraints) {
     if (c.kind == FingerConstraint::Kind::kMaxDist)
-      out << "constraint: |x" << c.i + 1 << " - x" << c.j + 1 << "| <= " << fmt(c.distance) << " (toggleable)\n";
+      out << "constraint: |x" << c.i + 1 << " - x" << c.j + 1 << "| <= " << fmt(c.distance)
+          << (c.toggleable ? " (toggleable)" : " (always active)") << "\n";
     if (c.kind == FingerConstraint::Kind::kMinDist)
       out << "constraint: |x" << c.i + 1 << " - x" << c.j + 1 << "| >= " << fmt(c.distance) << " (" << c.pieces
           << " convex pieces; cages are safe for the exact constraint)\n";
@@ -339,6 +359,7 @@ std::string format_cage_table(const Scene& scene, const CageResult& r) {
     std::string rep;
     for (std::size_t f = 0; f < s.representative.size(); ++f) {
       if (f) rep += ' ';
+      if (static_cast<int>(f) >= r.fingers && r.ghost_fingers > 0) rep += "ghost:";
       rep += point_text(s.representative[f]);
     }
     std::snprintf(line, sizeof line, "%4d  %-8s %12s %12s %12s  ", s.id, to_string(s.mode),

@@ -14,6 +14,7 @@ struct CageCommandOptions {
   std::string object;       ///< OBJECT argument; empty = the embedded default object
   std::string mode;         ///< squeeze | stretch | both (empty: the scene's, else both)
   int fingers = 0;          ///< 0: the scene's
+  int ghost_fingers = -1;   ///< --ghost-fingers; -1: the scene's
   std::string dispersion;   ///< empty: the scene's
   double box = 4.0;         ///< box half-width in object radii
   bool triangulation = false;  ///< --triangulation: the same as --decomposition triangulation

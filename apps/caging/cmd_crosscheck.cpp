@@ -73,10 +73,12 @@ Command add_crosscheck_command(CLI::App& root) {
                                  ": the escape checker does not support between constraints (its sampler cannot "
                                  "satisfy an equality)");
             }
-            const planners::EscapeProblem squeeze(scene.object, scene.fingers, dispersion,
-                                                  planners::LevelMode::kSqueeze, ws, constraints, min_distances);
-            const planners::EscapeProblem stretch(scene.object, scene.fingers, dispersion,
-                                                  planners::LevelMode::kStretch, ws, constraints, min_distances);
+            // Ghost fingers (after the real ones) skip collisions and the escape test.
+            const int all = scene.fingers + scene.ghost_fingers;
+            const planners::EscapeProblem squeeze(scene.object, all, dispersion, planners::LevelMode::kSqueeze, ws,
+                                                  constraints, min_distances, scene.ghost_fingers);
+            const planners::EscapeProblem stretch(scene.object, all, dispersion, planners::LevelMode::kStretch, ws,
+                                                  constraints, min_distances, scene.ghost_fingers);
             planners::CrossCheckOptions options;
             options.escape.planner = s->planner;
             options.escape.time_limit = s->time;

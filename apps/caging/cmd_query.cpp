@@ -46,8 +46,9 @@ Command add_query_command(CLI::App& root) {
             const Scene scene = load_scene_for(state->options);
             const int dim = scene.object.dimension;
             std::vector<Placement> placements =
-                state->placement.empty() ? read_placements(state->placements, dim, scene.fingers)
-                                         : std::vector<Placement>{parse_placement(state->placement, dim, scene.fingers)};
+                state->placement.empty()
+                    ? read_placements(state->placements, dim, scene.fingers + scene.ghost_fingers)
+                    : std::vector<Placement>{parse_placement(state->placement, dim, scene.fingers + scene.ghost_fingers)};
             const CagingRun caging(scene, state->options);
             for (const auto& note : caging.notes()) std::cerr << note << "\n";
             Json answers = Json::array();

@@ -154,6 +154,8 @@ Command add_simulate_command(CLI::App& root) {
             const Scene scene = load_scene_for(st->options);
             if (scene.fingers != 2 || scene.dispersion != "distance")
               throw InputError("simulate: physics validation supports two fingers with the distance dispersion");
+            if (scene.ghost_fingers > 0)
+              throw InputError("simulate: physics validation does not model ghost fingers (they would collide)");
             const int dim = scene.object.dimension;
             const TwoFingerCaging caging(scene.object, cage_options_for(st->options, scene));
             std::vector<Target> targets;

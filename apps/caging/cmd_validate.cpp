@@ -129,6 +129,8 @@ Command add_validate_command(CLI::App& root) {
             const Scene scene = load_scene_for(st->options);
             if (scene.fingers != 2 || scene.dispersion != "distance")
               throw InputError("validate: physics validation supports two fingers with the distance dispersion");
+            if (scene.ghost_fingers > 0)
+              throw InputError("validate: physics validation does not model ghost fingers (they would collide)");
             const TwoFingerCaging caging(scene.object, cage_options_for(st->options, scene));
             const auto& sets = caging.result().solution_sets;
             if (st->cage >= 0 && std::none_of(sets.begin(), sets.end(), [&](const auto& s) { return s.id == st->cage; }))

@@ -5,10 +5,13 @@
 #include <cmath>
 #include <iomanip>
 #include <limits>
+#include <map>
 #include <mutex>
 #include <numeric>
 #include <sstream>
 #include <type_traits>
+
+#include <Eigen/Geometry>
 
 #include "caging/convex_solver.h"
 #include "caging/error.h"
@@ -102,7 +105,11 @@ struct ProblemSymmetry {
   std::vector<std::pair<int, bool>> slot_source;  // per slot: source slot, negated
 };
 
-std::vector<ProblemSymmetry> problem_symmetries(const Dispersion& dispersion,
+// Ghost fingers (numbered after the n real ones) are relabelled among
+// themselves only: each dispersion symmetry is tried with every permutation
+// of the ghosts; `perm` keeps the real fingers' part (the roadmap's keys hold
+// real fingers only: every ghost is in the one ghost cell).
+std::vector<ProblemSymmetry> problem_symmetries(const Dispersion& dispersion, int ghosts,
                                                 const std::vector<DistanceConstraint>& constraints,
                                                 const std::vector<FingerConstraint>& others,
                                                 const std::vector<MinDistSlot>& slots) {
@@ -130,10 +137,22 @@ std::vector<ProblemSymmetry> problem_symmetries(const Dispersion& dispersion,
     return normalized(v);
   };
   const auto base = describe(nullptr);
+  const int n = dispersion.fingers();
+  std::vector<int> ghost_perm(ghosts);
+  std::iota(ghost_perm.begin(), ghost_perm.end(), n);
+  std::vector<std::vector<int>> full;
+  for (const auto& real : dispersion.symmetries()) {
+    std::vector<int> g = ghost_perm;
+    do {
+      std::vector<int> p = real;
+      p.insert(p.end(), g.begin(), g.end());
+      full.push_back(std::move(p));
+    } while (std::next_permutation(g.begin(), g.end()));
+  }
   std::vector<ProblemSymmetry> out;
-  for (const auto& p : dispersion.symmetries()) {
+  for (const auto& p : full) {
     if (describe(&p) != base) continue;
-    ProblemSymmetry s{p, {}};
+    ProblemSymmetry s{std::vector<int>(p.begin(), p.begin() + n), {}};
     std::vector<char> used(slots.size(), 0);
     bool ok = true;
     for (std::size_t c = 0; c < slots.size() && ok; ++c) {
@@ -156,6 +175,113 @@ std::vector<ProblemSymmetry> problem_symmetries(const Dispersion& dispersion,
   return out;
 }
 
+// A 3D hinge's axis ghost g that no other constraint names (thesis 6.4:
+// |x_j - x_g| = h, |x_i - x_g| = sqrt(ra^2 + h^2), |x_k - x_g| = sqrt(rb^2 + h^2)
+// with the links |x_i - x_j| = ra, |x_j - x_k| = rb). The three ghost
+// distances say that both links are perpendicular to the axis x_g - x_j of
+// length h, and for point fingers that takes nothing from the real fingers:
+// at any placement with the two link lengths there is such an axis (h times
+// a unit vector perpendicular to both links: their normalized cross product,
+// or any perpendicular when they are parallel), and along any path of the
+// real fingers the axis follows continuously (the cross product's direction
+// up to sign, which may turn only where the links are parallel: there the
+// axis may rotate about them while the fingers wait, which changes no
+// dispersion). So the real fingers' placements, and their connections at
+// each dispersion, are exactly those of the two links alone: the ghost and
+// its three distances are dropped from the roadmap (saving three mindist
+// slots, 12^3 piece choices in 3D) and the axis is put back in the
+// representatives. Ghosts named by anything else are kept as variables.
+struct HingeAxis {
+  int ghost = 0;  // user index
+  int i = 0, j = 0, k = 0;
+  double h = 0.0;  // user units
+};
+
+std::vector<HingeAxis> private_hinge_axes(int n, int ghosts, std::vector<DistanceConstraint>& max_in,
+                                          std::vector<FingerConstraint>& cons_in, std::vector<int>& kept) {
+  std::vector<HingeAxis> out;
+  std::vector<char> drop(cons_in.size(), 0);
+  std::vector<int> new_index(n + ghosts, -1);
+  for (int f = 0; f < n; ++f) new_index[f] = f;
+  kept.clear();
+  auto names = [](const FingerConstraint& c, int f) { return c.i == f || c.j == f || c.k == f; };
+  for (int g = n; g < n + ghosts; ++g) {
+    bool ok = true;
+    for (const auto& c : max_in) ok = ok && c.i != g && c.j != g;
+    std::vector<std::size_t> mine;
+    std::string spec;
+    for (std::size_t q = 0; q < cons_in.size() && ok; ++q) {
+      if (!names(cons_in[q], g)) continue;
+      const auto& c = cons_in[q];
+      if (c.hinge_axis_spec.empty() || (!spec.empty() && c.hinge_axis_spec != spec) || c.toggleable ||
+          c.kind == FingerConstraint::Kind::kBetween)
+        ok = false;
+      spec = c.hinge_axis_spec;
+      mine.push_back(q);
+    }
+    ok = ok && mine.size() == 6;
+    // Partner -> distance, each with one maxdist and one mindist of that distance.
+    std::map<int, std::pair<double, int>> partner;  // distance, kinds seen (bit 0 max, bit 1 min)
+    for (std::size_t q : mine) {
+      if (!ok) break;
+      const auto& c = cons_in[q];
+      const int other = c.i == g ? c.j : c.i;
+      auto [it, fresh] = partner.try_emplace(other, c.distance, 0);
+      if (!fresh && it->second.first != c.distance) ok = false;
+      it->second.second |= c.kind == FingerConstraint::Kind::kMaxDist ? 1 : 2;
+    }
+    ok = ok && partner.size() == 3;
+    for (const auto& [f, dk] : partner) ok = ok && dk.second == 3 && f < n;
+    if (!ok) {
+      new_index[g] = n + static_cast<int>(kept.size());
+      kept.push_back(g);
+      continue;
+    }
+    // The pivot j is the nearest partner (h < sqrt(r^2 + h^2)); the links
+    // (i, j) and (j, k) must be fixed distances of the same hinge with the
+    // lengths the ghost distances imply.
+    HingeAxis axis;
+    axis.ghost = g;
+    axis.h = std::numeric_limits<double>::infinity();
+    for (const auto& [f, dk] : partner)
+      if (dk.first < axis.h) axis.h = dk.first, axis.j = f;
+    std::vector<int> ends;
+    for (const auto& [f, dk] : partner)
+      if (f != axis.j) ends.push_back(f);
+    axis.i = ends[0], axis.k = ends[1];
+    for (int end : ends) {
+      const double arm = partner[end].first;
+      const double link = std::sqrt(std::max(0.0, arm * arm - axis.h * axis.h));
+      int kinds = 0;
+      for (const auto& c : cons_in)
+        if (c.hinge_axis_spec == spec && !names(c, g) &&
+            ((c.i == end && c.j == axis.j) || (c.j == end && c.i == axis.j)) &&
+            std::abs(c.distance - link) <= 1e-12 * arm)
+          kinds |= c.kind == FingerConstraint::Kind::kMaxDist ? 1 : 2;
+      ok = ok && kinds == 3;
+    }
+    if (!ok) {
+      new_index[g] = n + static_cast<int>(kept.size());
+      kept.push_back(g);
+      continue;
+    }
+    for (std::size_t q : mine) drop[q] = 1;
+    out.push_back(axis);
+  }
+  std::vector<FingerConstraint> rest;
+  for (std::size_t q = 0; q < cons_in.size(); ++q) {
+    if (drop[q]) continue;
+    FingerConstraint c = cons_in[q];
+    c.i = new_index[c.i];
+    c.j = new_index[c.j];
+    if (c.k >= 0) c.k = new_index[c.k];
+    rest.push_back(std::move(c));
+  }
+  cons_in = std::move(rest);
+  for (auto& c : max_in) c.i = new_index[c.i], c.j = new_index[c.j];
+  return out;
+}
+
 }  // namespace
 
 template <int D>
@@ -164,7 +290,20 @@ struct NFingerEngine {
   CellComplex<D> cover;  // the overlapping cover, when it is used
   const CellComplex<D>* cells = nullptr;  // the roadmap's cells: &cover or &workspace.decomposition.coarse
   std::unique_ptr<Dispersion> dispersion;
+  /// With ghost fingers: the same terms over real + ghost fingers (a ghost is
+  /// a free variable with no term, so the value is the real fingers' dispersion
+  /// exactly); the solvers work with it. Else null (the solvers use `dispersion`).
+  std::unique_ptr<Dispersion> solver_dispersion;
   std::unique_ptr<ConvexSolver> solver;
+  /// Ghost fingers: the region of each (a box around the workspace box, wide
+  /// enough that it never binds: the ghost is within its maxdist chain of a
+  /// real finger, which is in the workspace box), and that box's half-width.
+  int ghosts = 0;
+  int user_ghosts = 0;             ///< as declared (ghosts + hinge_axes.size())
+  std::vector<int> ghost_source;   ///< user index of each ghost the roadmap carries
+  std::vector<HingeAxis> hinge_axes;  ///< private hinge axes, reduced exactly (see private_hinge_axes)
+  std::vector<HPolytope> ghost_polytopes;
+  std::vector<double> ghost_half_width;
   std::vector<MaxDistanceConstraint> max_distances;  // normalized units
   std::vector<MaxDistanceConstraint> toggleable_max;  // normalized units; active in the second pass only
   std::vector<MinDistSlot> mindist;                  // normalized offsets
@@ -212,11 +351,12 @@ struct NFingerEngine {
                             bool with_toggleable, bool inner = false) const {
     ConfigurationCell cell;
     for (const auto& r : regions) cell.fingers.push_back(r.facet < 0 ? cell_polytopes[r.cell] : facet_polytopes[r.facet]);
+    cell.fingers.insert(cell.fingers.end(), ghost_polytopes.begin(), ghost_polytopes.end());
     cell.max_distances = max_distances;
     if (with_toggleable) cell.max_distances.insert(cell.max_distances.end(), toggleable_max.begin(), toggleable_max.end());
     int rows = 0;
     for (const auto& p : pieces) rows += p.other < 0 ? 1 : 2;
-    const int n = static_cast<int>(regions.size());
+    const int n = static_cast<int>(cell.fingers.size());
     cell.linear_A.resize(rows, n * D);
     cell.linear_b.resize(rows);
     int row = 0;
@@ -232,7 +372,7 @@ struct NFingerEngine {
       // failure. One at a time (Ipopt's linear solver keeps global state).
       static std::mutex ipopt_mutex;
       const std::lock_guard<std::mutex> lock(ipopt_mutex);
-      s = solve_with_ipopt(*dispersion, D, cell);
+      s = solve_with_ipopt(solver_dispersion ? *solver_dispersion : *dispersion, D, cell);
     }
     SubproblemResult out;
     if (s.status == SolveStatus::kInfeasible) {
@@ -252,6 +392,11 @@ struct NFingerEngine {
   const std::vector<int>& region_vertices(const FingerRegion& r) const {
     return r.facet < 0 ? cells->cells[r.cell].vertices : cells->facets[r.facet].vertices;
   }
+  /// Support function h(u) = max u.x of finger f's region (a ghost's: its box).
+  double support(const std::vector<FingerRegion>& regions, int f, const Eigen::VectorXd& u) const {
+    if (f >= static_cast<int>(regions.size())) return u.cwiseAbs().sum() * ghost_half_width[f - regions.size()];
+    return support(regions[f], u);
+  }
   double support(const FingerRegion& r, const Eigen::VectorXd& u) const {
     double best = -std::numeric_limits<double>::infinity();
     for (int v : region_vertices(r)) best = std::max(best, u.dot(cells->points[v]));
@@ -262,7 +407,9 @@ struct NFingerEngine {
   // they only reject what is certainly infeasible (margins 1e-9).
   bool infeasible_quick(const std::vector<FingerRegion>& regions, const std::vector<PieceRegion>& pieces,
                         bool with_toggleable) const {
+    const int n = static_cast<int>(regions.size());
     auto too_far = [&](const MaxDistanceConstraint& c) {
+      if (c.i >= n || c.j >= n) return false;  // a ghost: its region meets every cell's neighbourhood
       return cell_distance[regions[c.i].cell][regions[c.j].cell] > c.distance + 1e-9;
     };
     for (const auto& c : max_distances)
@@ -276,13 +423,41 @@ struct NFingerEngine {
         if (q < 0) continue;
         const Eigen::VectorXd& nq = m.pieces.normals[q];
         // max over the regions of n_q . (x_j - x_i) = h_j(n_q) + h_i(-n_q).
-        if (support(regions[m.j], nq) + support(regions[m.i], -nq) < m.pieces.offset - 1e-9) return true;
+        if (support(regions, m.j, nq) + support(regions, m.i, -nq) < m.pieces.offset - 1e-9) return true;
       }
     }
     return false;
   }
 
   SubproblemResult polytope_minimum(const std::vector<FingerRegion>& regions) const;
+
+  /// A roadmap placement (real fingers, then the ghosts it carries;
+  /// normalized) in the user's frame and numbering, with every private hinge
+  /// axis put back: x_g = x_j + h u, u a unit vector perpendicular to both links.
+  Placement user_placement(const std::vector<Eigen::VectorXd>& x) const {
+    const int n = dispersion->fingers();
+    Placement out(n + user_ghosts);
+    for (std::size_t f = 0; f < x.size(); ++f) {
+      Eigen::Matrix<double, D, 1> p;
+      for (int k = 0; k < D; ++k) p(k) = x[f](k);
+      const int user = static_cast<int>(f) < n ? static_cast<int>(f) : ghost_source[f - n];
+      out[user] = workspace.normalization.to_user(p);
+    }
+    if constexpr (D == 3) {
+      for (const auto& a : hinge_axes) {
+        const Eigen::Vector3d u = out[a.i] - out[a.j], v = out[a.k] - out[a.j];
+        Eigen::Vector3d axis = u.cross(v);
+        if (axis.norm() <= 1e-12 * std::max(1.0, u.norm() * v.norm())) {
+          // Parallel links: any perpendicular of the first (a coordinate axis crossed with it).
+          Eigen::Index least = 0;
+          u.cwiseAbs().minCoeff(&least);
+          axis = u.cross(Eigen::Vector3d::Unit(least));
+        }
+        out[a.ghost] = out[a.j] + a.h * axis.normalized();
+      }
+    }
+    return out;
+  }
 };
 
 template <int D>
@@ -324,19 +499,42 @@ std::unique_ptr<NFingerEngine<D>> build(const Shape& object, const NFingerOption
   auto e = std::make_unique<NFingerEngine<D>>();
   const int n = options.fingers;
   e->dispersion = make_dispersion(options.dispersion, n, options.dispersion_params);
+  const int user_ghosts = options.ghost_fingers;
+  if (user_ghosts < 0 || user_ghosts > 4)
+    throw InputError("ghost fingers: expected 0 to 4, got " + std::to_string(user_ghosts));
+  const int user_all = n + user_ghosts;  // real fingers, then ghosts (the user's numbering)
   for (const auto& c : options.max_distances) {
-    if (c.i < 0 || c.j < 0 || c.i >= n || c.j >= n || c.i == c.j)
+    if (c.i < 0 || c.j < 0 || c.i >= user_all || c.j >= user_all || c.i == c.j)
       throw InputError("constraint maxdist " + std::to_string(c.i + 1) + " " + std::to_string(c.j + 1) +
-                       ": fingers must be two different numbers from 1 to " + std::to_string(n));
+                       ": fingers must be two different numbers from 1 to " + std::to_string(user_all));
     if (!(c.distance > 0.0) || !std::isfinite(c.distance))
       throw InputError("constraint maxdist " + std::to_string(c.i + 1) + " " + std::to_string(c.j + 1) +
                        ": the distance must be a positive finite number");
   }
-  std::vector<DistanceConstraint> always_max = options.max_distances;
+  for (const auto& c : options.constraints) {
+    validate_constraint(c, user_all);
+    if (D == 2 && !c.hinge_axis_spec.empty())
+      throw InputError("constraint '" + c.hinge_axis_spec +
+                       "': the hinge axis H (a ghost finger) is for 3D objects; in 2D a hinge is 'hinge I J K RA RB'");
+  }
+  // Every constraint as written (user numbering and units), for queries.
+  for (const auto& c : options.max_distances) {
+    FingerConstraint f;
+    f.kind = FingerConstraint::Kind::kMaxDist;
+    f.i = c.i, f.j = c.j, f.distance = c.distance;
+    e->exact.push_back(f);
+  }
+  e->exact.insert(e->exact.end(), options.constraints.begin(), options.constraints.end());
+  e->user_ghosts = user_ghosts;
+  std::vector<DistanceConstraint> max_in = options.max_distances;
+  std::vector<FingerConstraint> cons_in = options.constraints;
+  e->hinge_axes = private_hinge_axes(n, user_ghosts, max_in, cons_in, e->ghost_source);
+  const int ghosts = static_cast<int>(e->ghost_source.size());  // the ghosts the roadmap carries
+  const int all = n + ghosts;
+  std::vector<DistanceConstraint> always_max = max_in;
   std::vector<FingerConstraint> others;  // toggleable maxdist, mindist, between
   bool has_mindist = false, has_toggleable = false;
-  for (const auto& c : options.constraints) {
-    validate_constraint(c, n);
+  for (const auto& c : cons_in) {
     if (c.kind == FingerConstraint::Kind::kMaxDist && !c.toggleable) {
       always_max.push_back({c.i, c.j, c.distance});
       continue;
@@ -432,17 +630,44 @@ std::unique_ptr<NFingerEngine<D>> build(const Shape& object, const NFingerOption
   }
   const double scale = e->workspace.normalization.scale;
   e->value_scale = std::pow(scale, e->dispersion->scaling_degree());
-  for (const auto& c : always_max) {
-    e->max_distances.push_back({c.i, c.j, c.distance / scale});
-    FingerConstraint f;
-    f.kind = FingerConstraint::Kind::kMaxDist;
-    f.i = c.i, f.j = c.j, f.distance = c.distance;
-    e->exact.push_back(f);
+  if (ghosts > 0) {
+    // Each ghost's shortest chain of always-active maxdist constraints to a
+    // real finger (Floyd-Warshall on the constraint graph, normalized units).
+    // A real finger lies in the workspace box, so the ghost lies within that
+    // chain's length of it: a box wider by the length (plus a margin) never
+    // binds, and the ghost's workspace is in effect the whole space.
+    const double inf = std::numeric_limits<double>::infinity();
+    std::vector<std::vector<double>> d(all, std::vector<double>(all, inf));
+    for (int a = 0; a < all; ++a) d[a][a] = 0.0;
+    for (const auto& c : always_max)
+      d[c.i][c.j] = d[c.j][c.i] = std::min(d[c.i][c.j], c.distance / scale);
+    for (int k = 0; k < all; ++k)
+      for (int a = 0; a < all; ++a)
+        for (int b = 0; b < all; ++b) d[a][b] = std::min(d[a][b], d[a][k] + d[k][b]);
+    const double hw = decomposition.box_half_width;
+    for (int g = n; g < all; ++g) {
+      double reach = inf;
+      for (int r = 0; r < n; ++r) reach = std::min(reach, d[g][r]);
+      if (!std::isfinite(reach))
+        throw InputError("ghost finger " + std::to_string(g + 1) +
+                         ": not tied to a real finger by always-active maxdist constraints (a 3D 'hinge I J K RA RB H' "
+                         "ties its ghost), so its position would be unconstrained");
+      const double half = hw + reach + 1.0;
+      HPolytope box;
+      box.A = Eigen::MatrixXd::Zero(2 * D, D);
+      box.b = Eigen::VectorXd::Constant(2 * D, half);
+      for (int k = 0; k < D; ++k) box.A(2 * k, k) = 1.0, box.A(2 * k + 1, k) = -1.0;
+      e->ghost_polytopes.push_back(std::move(box));
+      e->ghost_half_width.push_back(half);
+    }
+    e->ghosts = ghosts;
+    e->solver_dispersion = std::make_unique<PairDispersion>(e->dispersion->name(), all, e->dispersion->form(),
+                                                             e->dispersion->terms());
   }
+  for (const auto& c : always_max) e->max_distances.push_back({c.i, c.j, c.distance / scale});
   std::vector<std::array<double, 3>> between_rows;  // (i, j, k, ratio) as rows below
   int equalities = 0;
   for (const auto& c : others) {
-    e->exact.push_back(c);
     if (c.kind == FingerConstraint::Kind::kMaxDist) e->toggleable_max.push_back({c.i, c.j, c.distance / scale});
     if (c.kind == FingerConstraint::Kind::kMinDist) {
       // The half-plane exits below are safe while the formation fits in the
@@ -462,7 +687,7 @@ std::unique_ptr<NFingerEngine<D>> build(const Shape& object, const NFingerOption
   }
   // Between: x_k - (1 - c) x_i - c x_j = 0, one row per coordinate. Affine
   // invariant, so the same in the normalized frame.
-  e->equality_A = Eigen::MatrixXd::Zero(equalities, n * D);
+  e->equality_A = Eigen::MatrixXd::Zero(equalities, all * D);
   e->equality_b = Eigen::VectorXd::Zero(equalities);
   {
     int row = 0;
@@ -475,7 +700,7 @@ std::unique_ptr<NFingerEngine<D>> build(const Shape& object, const NFingerOption
       }
     }
   }
-  e->solver = std::make_unique<ConvexSolver>(*e->dispersion, D);
+  e->solver = std::make_unique<ConvexSolver>(e->solver_dispersion ? *e->solver_dispersion : *e->dispersion, D);
   e->exact_distance = e->dispersion->name() == "distance" && always_max.empty() && others.empty();
   const CellComplex<D>& cx = *e->cells;
   for (int c = 0; c < static_cast<int>(cx.cells.size()); ++c) e->cell_polytopes.push_back(cell_polytope(cx, c));
@@ -496,7 +721,7 @@ std::unique_ptr<NFingerEngine<D>> build(const Shape& object, const NFingerOption
   }
 
   const NFingerEngine<D>* engine = e.get();
-  const auto symmetries = problem_symmetries(*e->dispersion, always_max, others, e->mindist);
+  const auto symmetries = problem_symmetries(*e->dispersion, ghosts, always_max, others, e->mindist);
   e->roadmap_sets = 0;
   // One roadmap pass; `second`: with the toggleable constraints (section 4.6).
   auto make_problem = [&](bool second) {
@@ -674,11 +899,7 @@ std::unique_ptr<NFingerEngine<D>> build(const Shape& object, const NFingerOption
     out.critical_value = s.critical * e->value_scale;
     out.representative_dispersion = rep_value * e->value_scale;
     out.quality = out.critical_value - out.representative_dispersion;
-    for (const auto& x : rep_point) {
-      Eigen::Matrix<double, D, 1> p;
-      for (int k = 0; k < D; ++k) p(k) = x(k);
-      out.representative.push_back(e->workspace.normalization.to_user(p));
-    }
+    out.representative = e->user_placement(rep_point);
     out.finger_cells = roadmap.finger_regions(s.representative);
     found.push_back(std::move(out));
     tie.push_back(s.representative);
@@ -692,6 +913,7 @@ std::unique_ptr<NFingerEngine<D>> build(const Shape& object, const NFingerOption
   }
   e->result.dimension = D;
   e->result.fingers = n;
+  e->result.ghost_fingers = user_ghosts;
   e->result.dispersion = e->dispersion->name();
   e->result.stats.workspace_cells = static_cast<int>(cx.cells.size());
   e->result.stats.workspace_cells_fine = static_cast<int>(e->workspace.decomposition.fine.cells.size());
@@ -710,19 +932,25 @@ std::unique_ptr<NFingerEngine<D>> build(const Shape& object, const NFingerOption
 template <int D>
 TwoFingerCaging::QueryAnswer query_engine(const NFingerEngine<D>& e, const Placement& placement) {
   const int n = e.dispersion->fingers();
-  if (static_cast<int>(placement.size()) != n)
+  const int all = n + e.user_ghosts;  // the ghosts last: they are checked against the constraints only
+  if (static_cast<int>(placement.size()) != all)
     throw InputError("placement: " + std::to_string(placement.size()) + " fingers given, expected " +
-                     std::to_string(n));
+                     std::to_string(all) +
+                     (e.user_ghosts > 0 ? " (" + std::to_string(n) + " real, then " + std::to_string(e.user_ghosts) + " ghost)" : ""));
+  // The roadmap's column of each user finger (-1: a private hinge axis, checked exactly below only).
+  std::vector<int> column(all, -1);
+  for (int i = 0; i < n; ++i) column[i] = i;
+  for (std::size_t k = 0; k < e.ghost_source.size(); ++k) column[e.ghost_source[k]] = n + static_cast<int>(k);
   const auto& norm = e.workspace.normalization;
   const auto& d = e.workspace.decomposition;
   const bool bounded = !d.coarse_in_outer.empty();
-  Eigen::MatrixXd x(D, n);
+  Eigen::MatrixXd x(D, n + e.ghosts);
   // cells: any cell (the object, or P- alone); off_outer: shape bounds, a cell
   // off the outer bound's interior (-1 when the finger is inside P+).
   typename SqueezeRoadmap<D>::Key cells(n), off_outer(n);
   TwoFingerCaging::InnerAnswer inner;
   bool in_box = true;
-  for (int i = 0; i < n; ++i) {
+  for (int i = 0; i < all; ++i) {
     if (placement[i].size() != D)
       throw InputError("placement: finger " + std::to_string(i + 1) + " has " + std::to_string(placement[i].size()) +
                        " coordinates, expected " + std::to_string(D));
@@ -731,7 +959,9 @@ TwoFingerCaging::QueryAnswer query_engine(const NFingerEngine<D>& e, const Place
     Eigen::Matrix<double, D, 1> user;
     for (int k = 0; k < D; ++k) user(k) = placement[i](k);
     const Eigen::Matrix<double, D, 1> p = norm.to_normalized(user);
-    for (int k = 0; k < D; ++k) x(k, i) = p(k);
+    if (column[i] >= 0)
+      for (int k = 0; k < D; ++k) x(k, column[i]) = p(k);
+    if (i >= n) continue;  // a ghost: anywhere, the object's interior included
     if (p.cwiseAbs().maxCoeff() > d.box_half_width) {
       in_box = false;
       continue;
@@ -756,15 +986,15 @@ TwoFingerCaging::QueryAnswer query_engine(const NFingerEngine<D>& e, const Place
     }
   }
   TwoFingerCaging::QueryAnswer answer;
-  const double delta = e.dispersion->value(x);
+  const double delta = e.dispersion->value(x.leftCols(n));
   answer.squeeze.dispersion = answer.stretch.dispersion = delta * e.value_scale;
   inner.squeeze = inner.stretch = answer.squeeze;
   bool allowed = in_box;
   if (allowed) {
     // The constraints as the user wrote them (with the toggleable ones on):
     // a placement that violates one is not caged by them.
-    Eigen::MatrixXd user(D, n);
-    for (int i = 0; i < n; ++i) user.col(i) = placement[i];
+    Eigen::MatrixXd user(D, all);
+    for (int i = 0; i < all; ++i) user.col(i) = placement[i];
     for (const auto& c : e.exact) {
       const double tol = c.kind == FingerConstraint::Kind::kBetween ? 1e-9 * std::max(1.0, user.cwiseAbs().maxCoeff()) : 0.0;
       if (constraint_violation(c, user) > tol) allowed = false;

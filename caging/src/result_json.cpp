@@ -50,6 +50,7 @@ Json cages_to_json(const CageResult& result, const std::string& object, bool wit
   j["object"] = object;
   j["dimension"] = result.dimension;
   j["fingers"] = result.fingers;
+  if (result.ghost_fingers > 0) j["ghost_fingers"] = result.ghost_fingers;  // the representatives' last points
   j["dispersion"] = result.dispersion;
   Json sets = Json::array();
   for (const auto& s : result.solution_sets) {

@@ -84,6 +84,11 @@ Scene load_scene(const std::string& path) {
             (v.is_number_unsigned() && v.get<std::uint64_t>() > 8))
           throw_input_error(path, "key 'fingers': expected an integer from 2 to 8, got " + v.dump());
         scene.fingers = static_cast<int>(v.get<std::int64_t>());
+      } else if (key == "ghost_fingers") {
+        if (!v.is_number_integer() || v.get<std::int64_t>() < 0 || v.get<std::int64_t>() > 4 ||
+            (v.is_number_unsigned() && v.get<std::uint64_t>() > 4))
+          throw_input_error(path, "key 'ghost_fingers': expected an integer from 0 to 4, got " + v.dump());
+        scene.ghost_fingers = static_cast<int>(v.get<std::int64_t>());
       } else if (key == "mode") {
         if (!v.is_string() || (v != "squeeze" && v != "stretch" && v != "both"))
           throw_input_error(path, "key 'mode': expected \"squeeze\", \"stretch\" or \"both\"");
@@ -134,10 +139,10 @@ Scene load_scene(const std::string& path) {
           std::string spec = type;
           for (std::size_t f = 0; f < want; ++f) spec += " " + std::to_string(c["fingers"][f].get<std::int64_t>());
           if (type == "hinge") {
-            if (!c.contains("value") || !c["value"].is_array() || c["value"].size() != 2 || !c["value"][0].is_number() ||
-                !c["value"][1].is_number())
-              throw_input_error(path, where + ": hinge \"value\" must be [RA, RB]");
-            spec += " " + c["value"][0].dump() + " " + c["value"][1].dump();
+            bool ok = c.contains("value") && c["value"].is_array() && (c["value"].size() == 2 || c["value"].size() == 3);
+            for (std::size_t f = 0; ok && f < c["value"].size(); ++f) ok = c["value"][f].is_number();
+            if (!ok) throw_input_error(path, where + ": hinge \"value\" must be [RA, RB] or, in 3D, [RA, RB, H]");
+            for (const auto& x : c["value"]) spec += " " + x.dump();
           } else if (type == "between") {
             if (c.contains("value")) {
               if (!c["value"].is_number()) throw_input_error(path, where + ": \"value\" must be a number (the ratio)");
@@ -175,7 +180,7 @@ Scene load_scene(const std::string& path) {
   }
   for (const auto& c : pending_constraints) {
     try {
-      add_constraints(scene, parse_constraint(c.spec, scene.fingers));
+      add_constraints(scene, parse_constraint(c.spec, scene.fingers, &scene.ghost_fingers));
     } catch (const InputError& e) {
       throw_input_error(path, c.where + ": " + e.what());
     }
@@ -195,7 +200,8 @@ Scene load_scene(const std::string& path) {
   return scene;
 }
 
-std::vector<FingerConstraint> parse_constraint(const std::string& spec, int fingers) {
+std::vector<FingerConstraint> parse_constraint(const std::string& spec, int fingers, int* ghost_fingers) {
+  const int declared = fingers + (ghost_fingers != nullptr ? *ghost_fingers : 0);
   std::istringstream in(spec);
   std::vector<std::string> words;
   for (std::string w; in >> w;) words.push_back(w);
@@ -210,8 +216,9 @@ std::vector<FingerConstraint> parse_constraint(const std::string& spec, int fing
     } catch (const std::exception&) {
       used = 0;
     }
-    if (used != w.size() || v < 1 || v > fingers)
-      fail("finger '" + w + "' is not a number from 1 to " + std::to_string(fingers));
+    if (used != w.size() || v < 1 || v > declared)
+      fail("finger '" + w + "' is not a number from 1 to " + std::to_string(declared) +
+           (declared > fingers ? " (" + std::to_string(declared - fingers) + " of them ghost fingers)" : ""));
     return static_cast<int>(v) - 1;
   };
   auto number = [&](const std::string& w, const std::string& what) {
@@ -274,13 +281,37 @@ std::vector<FingerConstraint> parse_constraint(const std::string& spec, int fing
     out.push_back(c);
   } else if (type == "hinge") {
     // Section 6.4 as fixed distances: |x_I - x_J| = RA and |x_J - x_K| = RB,
-    // each a maxdist and a mindist on the same pair (two rigid links jointed at J).
-    if (words.size() < 6 || words.size() > 7) fail("expected 'hinge I J K RA RB [pieces=N]'");
+    // each a maxdist and a mindist on the same pair (two rigid links jointed
+    // at J). With H (3D): a new ghost finger G on the hinge axis, |x_J - x_G| = H,
+    // |x_I - x_G| = sqrt(RA^2 + H^2), |x_K - x_G| = sqrt(RB^2 + H^2): both links
+    // perpendicular to the axis J-G (two rigid triangles sharing J-G).
+    if (words.size() < 6 || words.size() > 8) fail("expected 'hinge I J K RA RB [H] [pieces=N]'");
     const int i = finger(words[1]), j = finger(words[2]), k = finger(words[3]);
     if (i == j || j == k || i == k) fail("the three fingers must differ");
     const double ra = positive(number(words[4], "length")), rb = positive(number(words[5], "length"));
-    const int p = words.size() == 7 ? pieces(words[6]) : 12;
-    for (const auto& [a, b, d] : {std::tuple{i, j, ra}, std::tuple{j, k, rb}}) {
+    std::optional<double> axis;
+    int p = 12;
+    for (std::size_t w = 6; w < words.size(); ++w) {
+      if (words[w].rfind("pieces=", 0) == 0 && w + 1 == words.size()) {
+        p = pieces(words[w]);
+      } else if (w == 6) {
+        const double h = number(words[w], "axis length H");
+        if (!(h > 0.0)) fail("the axis length H must be a positive number");
+        axis = h;
+      } else {
+        fail("expected 'hinge I J K RA RB [H] [pieces=N]'");
+      }
+    }
+    std::vector<std::tuple<int, int, double>> fixed{{i, j, ra}, {j, k, rb}};
+    if (axis) {
+      if (ghost_fingers == nullptr) fail("the axis length H adds a ghost finger, which is not possible here");
+      const int g = fingers + (*ghost_fingers)++;
+      const double h = *axis;
+      fixed.emplace_back(j, g, h);
+      fixed.emplace_back(i, g, std::sqrt(ra * ra + h * h));
+      fixed.emplace_back(k, g, std::sqrt(rb * rb + h * h));
+    }
+    for (const auto& [a, b, d] : fixed) {
       FingerConstraint mx, mn;
       mx.kind = FingerConstraint::Kind::kMaxDist;
       mn.kind = FingerConstraint::Kind::kMinDist;
@@ -288,6 +319,7 @@ std::vector<FingerConstraint> parse_constraint(const std::string& spec, int fing
       mx.j = mn.j = b;
       mx.distance = mn.distance = d;
       mn.pieces = p;
+      if (axis) mx.hinge_axis_spec = mn.hinge_axis_spec = spec;
       out.push_back(mx);
       out.push_back(mn);
     }
@@ -299,7 +331,9 @@ std::vector<FingerConstraint> parse_constraint(const std::string& spec, int fing
 
 void add_constraints(Scene& scene, const std::vector<FingerConstraint>& constraints) {
   for (const auto& c : constraints) {
-    if (c.kind == FingerConstraint::Kind::kMaxDist && !c.toggleable) scene.max_distances.push_back({c.i, c.j, c.distance});
+    // A hinge axis's maxdists keep their tag (the roadmap reduces a private axis exactly).
+    if (c.kind == FingerConstraint::Kind::kMaxDist && !c.toggleable && c.hinge_axis_spec.empty())
+      scene.max_distances.push_back({c.i, c.j, c.distance});
     else scene.constraints.push_back(c);
   }
 }

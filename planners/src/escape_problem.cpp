@@ -94,15 +94,19 @@ const char* to_string(Verdict verdict) {
 
 EscapeProblem::EscapeProblem(const Object& object, int fingers, Dispersion dispersion, LevelMode mode,
                              WorkspaceOptions workspace, std::vector<MaxDistance> constraints,
-                             std::vector<MinDistance> min_distances)
+                             std::vector<MinDistance> min_distances, int ghost_fingers)
     : geometry_(object),
       fingers_(fingers),
+      ghosts_(ghost_fingers),
       dispersion_(std::move(dispersion)),
       mode_(mode),
       workspace_(workspace),
       constraints_(std::move(constraints)),
       min_distances_(std::move(min_distances)) {
   if (fingers_ < 1 || fingers_ > 64) throw InputError("the number of fingers must be between 1 and 64");
+  if (ghosts_ < 0 || ghosts_ >= fingers_)
+    throw InputError("ghost fingers: " + std::to_string(ghosts_) + " of " + std::to_string(fingers_) +
+                     " fingers (at least one must be real)");
   for (const MaxDistance& c : constraints_) {
     if (c.i < 0 || c.j < 0 || c.i >= fingers_ || c.j >= fingers_ || c.i == c.j)
       throw InputError("a maxdist constraint names fingers " + std::to_string(c.i + 1) + " and " +
@@ -124,11 +128,12 @@ EscapeProblem::EscapeProblem(const Object& object, int fingers, Dispersion dispe
     throw InputError("escape ball must be >= 1 circumradius and inside the box");
   if (!(workspace_.collapse_radius >= 0.0) || workspace_.collapse_radius > 1.0)
     throw InputError("collapse radius must be in [0, 1] circumradii");
+  for (const MaxDistance& c : constraints_) ghost_margin_ += c.distance;
   const double h = workspace_.box_half_width * geometry_.circumradius();
   lower_ = geometry_.center().array() - h;
   upper_ = geometry_.center().array() + h;
 
-  if (fingers_ > 2) {
+  if (real_fingers() > 2) {
     // Fixed candidate directions for the translation test (a sufficient condition).
     const int w = dimension();
     if (w == 2) {
@@ -182,7 +187,7 @@ std::optional<std::string> EscapeProblem::placement_problem(const Placement& x, 
       return "finger " + std::to_string(i + 1) + " has " + std::to_string(x[i].size()) + " coordinates, expected " +
              std::to_string(dimension());
     if (!x[i].allFinite()) return "finger " + std::to_string(i + 1) + " has a non-finite coordinate";
-    if (geometry_.interior(x[i]))
+    if (i < real_fingers() && geometry_.interior(x[i]))
       return "finger " + std::to_string(i + 1) + " at " + format_point(x[i]) + " is inside the object";
   }
   if (auto e = constraint_problem(x)) return e;
@@ -198,13 +203,13 @@ std::optional<std::string> EscapeProblem::placement_problem(const Placement& x, 
 }
 
 bool EscapeProblem::state_valid(const Placement& x, double level) const {
-  for (const auto& p : x)
-    if (geometry_.interior(p)) return false;
+  for (int i = 0; i < real_fingers(); ++i)
+    if (geometry_.interior(x[i])) return false;
   return !constraint_problem(x) && satisfies_level(dispersion_of(x), level);
 }
 
 bool EscapeProblem::motion_valid(const Placement& a, const Placement& b, double level, double resolution) const {
-  for (std::size_t i = 0; i < a.size(); ++i)
+  for (int i = 0; i < real_fingers(); ++i)
     if (geometry_.segment_hits_interior(a[i], b[i])) return false;
   if (!satisfies_level(dispersion_of(a), level) || !satisfies_level(dispersion_of(b), level)) return false;
   if (constraint_problem(a) || constraint_problem(b)) return false;  // maxdist is convex: the ends suffice
@@ -230,17 +235,19 @@ bool EscapeProblem::motion_valid(const Placement& a, const Placement& b, double 
 bool EscapeProblem::in_escape_set(const Placement& x, double level, Eigen::VectorXd* collapse_point) const {
   const Eigen::VectorXd& c = geometry_.center();
   const double R = escape_radius();
+  // The real fingers only: a ghost never collides, so it follows any translation.
+  const Placement real(x.begin(), x.begin() + real_fingers());
   bool outside = true;
-  for (const auto& p : x)
+  for (const auto& p : real)
     if ((p - c).norm() < R) outside = false;
   if (outside) {
-    if (fingers_ <= 2) return true;  // a direction perpendicular to the fingers' line is free (Proposition 5)
+    if (real_fingers() <= 2) return true;  // a direction perpendicular to the fingers' line is free (Proposition 5)
     // n > 2: some candidate direction u in which no finger's ray meets the ball.
     std::vector<Eigen::VectorXd> cands = directions_;
-    for (const auto& p : x) cands.push_back((p - c).normalized());
+    for (const auto& p : real) cands.push_back((p - c).normalized());
     for (const auto& u : cands) {
       bool free = true;
-      for (const auto& p : x) {
+      for (const auto& p : real) {
         const Eigen::VectorXd q = p - c;
         const double along = q.dot(u);
         if (along < 0.0 && (q - along * u).norm() < R) {
@@ -253,14 +260,17 @@ bool EscapeProblem::in_escape_set(const Placement& x, double level, Eigen::Vecto
   }
   if (mode_ != LevelMode::kSqueeze) return false;
   if (!min_distances_.empty()) return false;  // the fingers cannot collapse
+  // Collapsed: every finger (ghosts too, so the final collapse keeps the
+  // constraints) near the real fingers' centroid, the real ones with free
+  // segments to it.
   Eigen::VectorXd m = Eigen::VectorXd::Zero(dimension());
-  for (const auto& p : x) m += p;
-  m /= static_cast<double>(x.size());
+  for (const auto& p : real) m += p;
+  m /= static_cast<double>(real.size());
   const double rc = collapse_radius();
   for (const auto& p : x)
     if ((p - m).norm() > rc) return false;
   if (geometry_.interior(m)) return false;
-  for (const auto& p : x)
+  for (const auto& p : real)
     if (geometry_.segment_hits_interior(p, m)) return false;
   const Placement collapsed(x.size(), m);
   if (!satisfies_level(dispersion_of(collapsed), level)) return false;
@@ -272,8 +282,8 @@ double EscapeProblem::escape_distance_bound(const Placement& x) const {
   const Eigen::VectorXd& c = geometry_.center();
   const double R = escape_radius();
   double s = 0.0;
-  for (const auto& p : x) {
-    const double d = std::max(0.0, R - (p - c).norm());
+  for (int i = 0; i < real_fingers(); ++i) {
+    const double d = std::max(0.0, R - (x[i] - c).norm());
     s += d * d;
   }
   double best = std::sqrt(s);
@@ -296,7 +306,7 @@ std::optional<std::string> EscapeProblem::dense_problem(const std::vector<Placem
   }
   const double step = resolution * geometry_.circumradius();
   auto check_state = [&](const Placement& s) -> std::optional<std::string> {
-    for (std::size_t i = 0; i < s.size(); ++i)
+    for (std::size_t i = 0; i < static_cast<std::size_t>(real_fingers()); ++i)
       if (geometry_.interior(s[i])) return "finger " + std::to_string(i + 1) + " inside the object at " + format_point(s[i]);
     if (auto e = constraint_problem(s)) return e;
     const double d = dispersion_of(s);

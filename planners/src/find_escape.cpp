@@ -117,6 +117,40 @@ class SeededStateSampler : public ob::RealVectorStateSampler {
       return;
     }
     double* v = state->as<ob::RealVectorStateSpace::StateType>()->values;
+    sample_fingers(v);
+    if (ctx_->problem->ghost_fingers() > 0 && rng_.uniform01() < kGhostFraction) place_ghosts(v);
+  }
+
+ private:
+  // Most samples put each ghost near the centre of the fingers its maxdist
+  // constraints tie it to (where those constraints can hold: uniform ghosts
+  // would almost never satisfy them).
+  static constexpr double kGhostFraction = 0.75;
+  void place_ghosts(double* v) {
+    const auto& problem = *ctx_->problem;
+    const int w = ctx_->w;
+    std::vector<double> u(w);
+    for (int g = problem.real_fingers(); g < ctx_->n; ++g) {
+      Eigen::VectorXd centre = Eigen::VectorXd::Zero(w);
+      double reach = std::numeric_limits<double>::infinity();
+      int partners = 0;
+      for (const MaxDistance& c : problem.constraints()) {
+        if (c.i != g && c.j != g) continue;
+        const int other = c.i == g ? c.j : c.i;
+        centre += Eigen::Map<const Eigen::VectorXd>(v + other * w, w);
+        reach = std::min(reach, c.distance);
+        ++partners;
+      }
+      if (partners == 0) continue;
+      centre /= partners;
+      rng_.uniformInBall(reach, u);
+      for (int k = 0; k < w; ++k)
+        v[g * w + k] = std::clamp(centre[k] + u[k], problem.box_lower()[k] - problem.ghost_margin(),
+                                  problem.box_upper()[k] + problem.ghost_margin());
+    }
+  }
+
+  void sample_fingers(double* v) {
     const auto& problem = *ctx_->problem;
     const int w = ctx_->w;
     const auto& lo = problem.box_lower();
@@ -148,7 +182,6 @@ class SeededStateSampler : public ob::RealVectorStateSampler {
     }
   }
 
- private:
   // A third of the samples touch the object: narrow passages (the bottleneck
   // placements at a level just above a critical value) have fingers on the
   // boundary, and uniform samples land there with probability ~0.
@@ -541,8 +574,8 @@ void finish_path(const EscapeProblem& problem, double level, std::vector<Placeme
   Eigen::VectorXd m;
   Placement last = path.back();
   const bool was_outside = [&] {
-    for (const auto& p : last)
-      if ((p - problem.geometry().center()).norm() < problem.escape_radius()) return false;
+    for (int i = 0; i < problem.real_fingers(); ++i)
+      if ((last[i] - problem.geometry().center()).norm() < problem.escape_radius()) return false;
     return true;
   }();
   if (!was_outside && problem.in_escape_set(last, level, &m)) {
@@ -602,8 +635,10 @@ EscapeResult find_escape(const EscapeProblem& problem, const Placement& start, d
   const double margin = 1e-6 * problem.geometry().circumradius();
   for (int i = 0; i < ctx->n; ++i)
     for (int k = 0; k < ctx->w; ++k) {
-      bounds.setLow(i * ctx->w + k, std::min(problem.box_lower()[k], start[i][k] - margin));
-      bounds.setHigh(i * ctx->w + k, std::max(problem.box_upper()[k], start[i][k] + margin));
+      // A ghost (no collision) may be outside the box: its bounds are wider by its reach.
+      const double wide = i < problem.real_fingers() ? 0.0 : problem.ghost_margin();
+      bounds.setLow(i * ctx->w + k, std::min(problem.box_lower()[k] - wide, start[i][k] - margin));
+      bounds.setHigh(i * ctx->w + k, std::max(problem.box_upper()[k] + wide, start[i][k] + margin));
     }
   space->setBounds(bounds);
   space->setStateSamplerAllocator(

@@ -61,6 +61,9 @@ struct CageOptions {
 struct CageResult {
   int dimension = 2;
   int fingers = 2;
+  /// n-finger squeezing with ghost fingers: representatives then hold
+  /// fingers + ghost_fingers points (the ghosts last); finger_cells only the real ones.
+  int ghost_fingers = 0;
   std::string dispersion = "distance";
   std::vector<SolutionSet> solution_sets;  ///< squeeze sets first, then stretch; each by decreasing quality
   CageStats stats;

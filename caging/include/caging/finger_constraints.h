@@ -16,6 +16,9 @@ namespace caging {
 ///    between i and j (section 6.5; linear, exact).
 /// Hinge constraints (section 6.4) are meshes of these: a fixed distance is a
 /// maxdist and a mindist on the same pair (see parse_constraint's "hinge").
+/// Finger indices may name ghost fingers (numbered after the real ones, see
+/// NFingerOptions::ghost_fingers): points that obey the constraints but never
+/// touch the object and do not count in the dispersion.
 struct FingerConstraint {
   enum class Kind { kMaxDist, kMinDist, kBetween };
   Kind kind = Kind::kMaxDist;
@@ -26,12 +29,15 @@ struct FingerConstraint {
   double ratio = 0.5;   ///< kBetween, in (0, 1)
   bool toggleable = false;  ///< kMaxDist only: off while the fingers are placed (section 4.5)
   int pieces = 12;      ///< kMinDist: number of convex pieces (2D: 3..64; 3D: 12)
+  /// Set on the constraints a 3D hinge with an axis ('hinge I J K RA RB H')
+  /// expands to: the spec as written, for messages; such a hinge needs w = 3.
+  std::string hinge_axis_spec;
 };
 
 /// The spec in the CLI's words ("mindist 1 2 0.5 pieces=12").
 [[nodiscard]] std::string to_string(const FingerConstraint& c);
 
-/// Checks a constraint against the finger count; throws InputError naming it.
+/// Checks a constraint against the finger count (real and ghost fingers); throws InputError naming it.
 void validate_constraint(const FingerConstraint& c, int fingers);
 
 /// Largest violation of the exact constraint at a w x n placement (<= 0: satisfied).

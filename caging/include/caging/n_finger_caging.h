@@ -23,6 +23,16 @@ struct DistanceConstraint {
 
 struct NFingerOptions {
   int fingers = 3;
+  /// Ghost fingers (thesis section 6.4), numbered after the real ones
+  /// (fingers .. fingers + ghost_fingers - 1 from 0): points that obey the
+  /// constraints but never collide with the object (their workspace is the
+  /// whole space, the object's interior included), never change cell, do not
+  /// count in the dispersion or the exit test, and are never relabelled onto
+  /// a real finger. A 3D hinge's axis is one. Each must be tied to a real
+  /// finger by always-active maxdist constraints (else it is unconstrained:
+  /// an InputError). Representatives and queries carry fingers + ghost_fingers
+  /// points, the ghosts last.
+  int ghost_fingers = 0;
   std::string dispersion = "adj2";
   DispersionParams dispersion_params;
   std::vector<DistanceConstraint> max_distances;

@@ -19,6 +19,9 @@ struct Scene {
   std::optional<ShapeBounds> bounds;
   double finger_radius = 0.0;       ///< disc finger radius (0: point fingers), the scene's units
   int fingers = 2;
+  /// Ghost fingers (section 6.4), numbered fingers + 1 ..: in constraints
+  /// only; the 'ghost_fingers' key declares them, each 3D 'hinge ... H' adds one.
+  int ghost_fingers = 0;
   std::optional<std::string> mode;  ///< "squeeze", "stretch" or "both" when the scene says
   std::string dispersion = "distance";
   DispersionParams dispersion_params;
@@ -31,10 +34,17 @@ struct Scene {
 ///   mindist I J D [pieces=N]            |x_I - x_J| >= D (N convex pieces, default 12)
 ///   between I J K [C]                   x_K = (1 - C) x_I + C x_J (C default 0.5)
 ///   hinge I J K RA RB [pieces=N]        |x_I - x_J| = RA, |x_J - x_K| = RB (maxdist + mindist each)
+///   hinge I J K RA RB H [pieces=N]      3D: also a new ghost finger G (number fingers + *ghost_fingers + 1)
+///                                       on the axis: |x_J - x_G| = H, |x_I - x_G| = sqrt(RA^2 + H^2),
+///                                       |x_K - x_G| = sqrt(RB^2 + H^2) (section 6.4); ++*ghost_fingers
+/// Fingers 1 .. fingers are real, fingers + 1 .. fingers + *ghost_fingers the
+/// ghosts declared so far (ghost_fingers may be null: none, and no H).
 /// Throws InputError naming the problem (unknown type, bad numbers).
-[[nodiscard]] std::vector<FingerConstraint> parse_constraint(const std::string& spec, int fingers);
+[[nodiscard]] std::vector<FingerConstraint> parse_constraint(const std::string& spec, int fingers,
+                                                             int* ghost_fingers = nullptr);
 
-/// Adds parsed constraints: always-active maxdist to max_distances, the rest to constraints.
+/// Adds parsed constraints: always-active maxdist to max_distances (except a
+/// 3D hinge axis's, which keep their tag in constraints), the rest to constraints.
 void add_constraints(Scene& scene, const std::vector<FingerConstraint>& constraints);
 
 /// True when the file is a scene (a JSON object with an "object" key).

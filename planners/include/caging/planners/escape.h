@@ -1,4 +1,6 @@
 #pragma once
+#include <algorithm>
+#include <cstddef>
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -82,17 +84,28 @@ struct MinDistance {
 };
 
 /// The escape problem: object geometry, n fingers, a dispersion, a mode and
-/// the always-active constraints.
+/// the always-active constraints. The last `ghost_fingers` of the n fingers
+/// are ghosts (thesis section 6.4): they obey the constraints but are never
+/// tested against the object (their workspace is the whole space), are not
+/// passed to the dispersion (it sees the real fingers only) and play no part
+/// in the escape test.
 /// Immutable; the checks are const and thread-safe.
 class EscapeProblem {
  public:
   /// Throws InputError on fingers < 1 or a bad object.
   EscapeProblem(const Object& object, int fingers, Dispersion dispersion, LevelMode mode,
                 WorkspaceOptions workspace = {}, std::vector<MaxDistance> constraints = {},
-                std::vector<MinDistance> min_distances = {});
+                std::vector<MinDistance> min_distances = {}, int ghost_fingers = 0);
 
   [[nodiscard]] int dimension() const { return geometry_.dimension(); }
   [[nodiscard]] int fingers() const { return fingers_; }
+  /// The fingers that collide and count in the dispersion: 0 .. real_fingers() - 1.
+  [[nodiscard]] int real_fingers() const { return fingers_ - ghosts_; }
+  [[nodiscard]] int ghost_fingers() const { return ghosts_; }
+  /// Sampling bounds of a ghost finger (per coordinate): the box widened by
+  /// the sum of the maxdist distances, which bounds how far a ghost tied to a
+  /// real finger can be from it.
+  [[nodiscard]] double ghost_margin() const { return ghost_margin_; }
   [[nodiscard]] LevelMode mode() const { return mode_; }
   [[nodiscard]] const Dispersion& dispersion() const { return dispersion_; }
   [[nodiscard]] const ObjectGeometry& geometry() const { return geometry_; }
@@ -107,7 +120,11 @@ class EscapeProblem {
   [[nodiscard]] double escape_radius() const { return geometry_.circumradius() * workspace_.escape_ball; }
   [[nodiscard]] double collapse_radius() const { return geometry_.circumradius() * workspace_.collapse_radius; }
 
-  [[nodiscard]] double dispersion_of(const Placement& x) const { return dispersion_.value(x); }
+  /// The dispersion of the real fingers.
+  [[nodiscard]] double dispersion_of(const Placement& x) const {
+    if (ghosts_ == 0) return dispersion_.value(x);
+    return dispersion_.value(Placement(x.begin(), x.begin() + std::min<std::ptrdiff_t>(x.size(), real_fingers())));
+  }
   /// The level constraint: squeeze dispersion < level, stretch dispersion > level.
   [[nodiscard]] bool satisfies_level(double dispersion, double level) const;
 
@@ -140,6 +157,8 @@ class EscapeProblem {
  private:
   ObjectGeometry geometry_;
   int fingers_;
+  int ghosts_ = 0;
+  double ghost_margin_ = 0.0;
   Dispersion dispersion_;
   LevelMode mode_;
   WorkspaceOptions workspace_;
