@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <random>
 #include <stdexcept>
 
 #include <Eigen/Geometry>
@@ -242,6 +243,25 @@ TEST(HingeAxis, APrivateAxisCostsNothingAndASharedOneIsKept) {
   EXPECT_EQ(a.configuration_cells, b.configuration_cells);
   EXPECT_EQ(a.subproblems, b.subproblems);
   EXPECT_NEAR(c.configuration_cells / a.configuration_cells, 12.0 * 12.0 * 12.0, 1e-6);
+}
+
+TEST(HingeAxis, EveryBallJointPlacementHasAnAxisMeetingAllFiveDistances) {
+  // Why a private axis is reduced exactly: for every placement with the two
+  // link lengths (parallel and opposite links included) the axis point
+  // satisfies the other three distances.
+  std::mt19937 rng(7);
+  std::normal_distribution<double> g;
+  auto unit = [&] { return Eigen::Vector3d(g(rng), g(rng), g(rng)).normalized(); };
+  const double ra = 0.8, rb = 1.3, h = 0.45;
+  for (int t = 0; t < 1000; ++t) {
+    const Eigen::Vector3d xj(g(rng), g(rng), g(rng)), a = unit();
+    const Eigen::Vector3d b = t % 10 == 0 ? a : t % 10 == 1 ? Eigen::Vector3d(-a) : unit();
+    const Eigen::Vector3d xi = xj + ra * a, xk = xj + rb * b;
+    const Eigen::Vector3d xg = hinge_axis_point(xi, xj, xk, h);
+    EXPECT_NEAR((xg - xj).norm(), h, 1e-12);
+    EXPECT_NEAR((xg - xi).norm(), std::sqrt(ra * ra + h * h), 1e-12);
+    EXPECT_NEAR((xg - xk).norm(), std::sqrt(rb * rb + h * h), 1e-12);
+  }
 }
 
 TEST(HingeAxis, BadSpecsAreOneLineErrors) {

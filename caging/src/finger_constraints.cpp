@@ -5,6 +5,8 @@
 #include <numbers>
 #include <sstream>
 
+#include <Eigen/Geometry>
+
 #include "caging/error.h"
 
 namespace caging {
@@ -103,6 +105,19 @@ MinDistPieces mindist_pieces(int dimension, double distance, int pieces) {
   // inradius / circumradius of the regular dodecahedron: sqrt((5 + 2 sqrt 5) / 15) / ... = 0.79465447...
   out.offset = distance * std::sqrt((5.0 + 2.0 * std::sqrt(5.0)) / 15.0);
   return out;
+}
+
+Eigen::Vector3d hinge_axis_point(const Eigen::Vector3d& xi, const Eigen::Vector3d& xj, const Eigen::Vector3d& xk,
+                                 double h) {
+  const Eigen::Vector3d u = xi - xj, v = xk - xj;
+  Eigen::Vector3d axis = u.cross(v);
+  if (axis.norm() <= 1e-12 * std::max(1.0, u.norm() * v.norm())) {
+    // Parallel links: the first crossed with its least coordinate axis.
+    Eigen::Index least = 0;
+    u.cwiseAbs().minCoeff(&least);
+    axis = u.cross(Eigen::Vector3d::Unit(least));
+  }
+  return xj + h * axis.normalized();
 }
 
 }  // namespace caging

@@ -444,17 +444,7 @@ struct NFingerEngine {
       out[user] = workspace.normalization.to_user(p);
     }
     if constexpr (D == 3) {
-      for (const auto& a : hinge_axes) {
-        const Eigen::Vector3d u = out[a.i] - out[a.j], v = out[a.k] - out[a.j];
-        Eigen::Vector3d axis = u.cross(v);
-        if (axis.norm() <= 1e-12 * std::max(1.0, u.norm() * v.norm())) {
-          // Parallel links: any perpendicular of the first (a coordinate axis crossed with it).
-          Eigen::Index least = 0;
-          u.cwiseAbs().minCoeff(&least);
-          axis = u.cross(Eigen::Vector3d::Unit(least));
-        }
-        out[a.ghost] = out[a.j] + a.h * axis.normalized();
-      }
+      for (const auto& a : hinge_axes) out[a.ghost] = hinge_axis_point(out[a.i], out[a.j], out[a.k], a.h);
     }
     return out;
   }

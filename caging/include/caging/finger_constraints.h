@@ -64,4 +64,13 @@ struct MinDistPieces {
 };
 [[nodiscard]] MinDistPieces mindist_pieces(int dimension, double distance, int pieces);
 
+/// The axis finger of a 3D hinge (section 6.4) for links x_i - x_j and
+/// x_k - x_j: x_j + h u with u a unit vector perpendicular to both (their
+/// normalized cross product; when they are parallel, a fixed perpendicular of
+/// the first). With |x_i - x_j| = ra and |x_k - x_j| = rb it satisfies the
+/// hinge's five distances exactly, so the axis takes nothing from the real
+/// fingers (see n_finger_caging.cpp, private_hinge_axes).
+[[nodiscard]] Eigen::Vector3d hinge_axis_point(const Eigen::Vector3d& xi, const Eigen::Vector3d& xj,
+                                               const Eigen::Vector3d& xk, double h);
+
 }  // namespace caging
