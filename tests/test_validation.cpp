@@ -106,6 +106,70 @@ TEST(Validation, MazeSet0RigidFingersCrushCompliantFingersHold) {
   }
 }
 
+TEST(Validation, EnginesApplyTheSameFriction) {
+  // MuJoCo takes the larger geom friction, Bullet the product of the bodies'
+  // coefficients: with 0.5 on both sides Bullet used 0.25 against MuJoCo's
+  // 0.5. Read back from a real contact in each engine, 2D and 3D.
+  const Validation v2(c_shape(), c_cage(), ProtocolOptions{});
+  const Object box = canonical("culled.off");
+  const Validation v3(box, cage_of(box, 0), ProtocolOptions{});
+  for (const Validation* v : {&v2, &v3})
+    for (Engine e : {Engine::kMuJoCo, Engine::kBullet})
+      EXPECT_NEAR(v->contact_friction(e), 0.5, 1e-6) << to_string(e) << " dimension " << v->setup().dimension;
+}
+
+TEST(Validation, StretchYieldBacksOffInsteadOfCrushing) {
+  // In stretch mode the deformation closes the fingers (d_far < d_start).
+  // The compliant yield took "s toward d_far" for "opening", so a finger
+  // pressed into the object drove the formation deeper: snake set 23's
+  // exceeded control (closing from 8.0 to 4.6) crushed all 10 trials in both
+  // engines at t ~ 0.3 s (penetration > r), and set 18 within tolerance lost
+  // 2 of 10 Bullet trials (trials 4 and 6) the same way.
+  const Object o = canonical("snake.json");
+  ProtocolOptions opt;
+  opt.exceed = true;
+  const Validation control(o, cage_of(o, 23), opt);
+  ASSERT_LT(control.setup().far_distance, control.setup().start_distance);
+  for (Engine e : {Engine::kMuJoCo, Engine::kBullet})
+    for (int trial : {0, 1}) {
+      const TrialResult t = control.run_trial(e, trial);
+      EXPECT_FALSE(t.invalid) << to_string(e) << " trial " << trial << ": " << t.failure;
+      EXPECT_GT(t.yield_steps, 0) << to_string(e);  // the yield is what keeps the trial valid
+      EXPECT_LT(t.max_penetration, control.setup().finger_radius) << to_string(e);
+    }
+  const Validation within(o, cage_of(o, 18), ProtocolOptions{});
+  for (int trial : {4, 6}) {
+    const TrialResult t = within.run_trial(Engine::kBullet, trial);
+    EXPECT_FALSE(t.invalid) << "set 18 trial " << trial << ": " << t.failure;
+    EXPECT_FALSE(t.escaped) << "set 18 trial " << trial;
+  }
+}
+
+TEST(Validation, SmallFingersGetAShorterTimestep) {
+  // Snake sets 10 and 11 are thin squeezing cages (quality 1.2 % of c): the
+  // automatic finger radius is 0.00105 L. At dt = 1 ms MuJoCo sank the fingers
+  // deeper than r in set 10 trial 6 and set 11 trials 5 and 8 (the contact
+  // sinks by about speed x 5 dt, independent of r); the timestep now shrinks
+  // with r below kSmallFingerRadius L.
+  const Object o = canonical("snake.json");
+  for (const auto& [set, trials] : std::vector<std::pair<int, std::vector<int>>>{{10, {6}}, {11, {5, 8}}}) {
+    const Validation v(o, cage_of(o, set), ProtocolOptions{});
+    const auto& s = v.setup();
+    ASSERT_LT(s.finger_radius, kSmallFingerRadius * s.circumradius);
+    EXPECT_GE(s.finger_radius, kMinFingerRadius * s.circumradius);
+    EXPECT_NEAR(s.timestep, 0.001 * s.finger_radius / (kSmallFingerRadius * s.circumradius), 1e-12);
+    for (int trial : trials) {
+      const TrialResult t = v.run_trial(Engine::kMuJoCo, trial);
+      EXPECT_FALSE(t.invalid) << "set " << set << " trial " << trial << ": " << t.failure;
+      EXPECT_FALSE(t.escaped) << "set " << set << " trial " << trial;
+      EXPECT_LT(t.max_penetration, 0.8 * s.finger_radius) << "set " << set << " trial " << trial;
+    }
+  }
+  // Fingers of the default radius keep the requested timestep.
+  const Validation c(c_shape(), c_cage(), ProtocolOptions{});
+  EXPECT_EQ(c.setup().timestep, 0.001);
+}
+
 TEST(ValidationGeometry, PushOutLeavesANarrowNotch) {
   // The saw's teeth gaps are V notches of half-angle atan(0.5 / 5): the
   // nearest point with clearance c lies on the bisector, c / sin(atan(0.1))

@@ -51,7 +51,7 @@ Json setup_json(const val::ProtocolSetup& s, const val::ProtocolOptions& o) {
               {"far_distance", s.far_distance},     {"escape_radius", s.escape_radius},
               {"circumradius", s.circumradius},     {"gravity", s.gravity},
               {"pieces", s.pieces},                 {"bullet_margin", s.bullet_margin},
-              {"seconds", o.seconds},               {"timestep", o.timestep},
+              {"seconds", o.seconds},               {"timestep", s.timestep},
               {"margin", s.margin},                 {"margin_reduced", s.margin_reduced}};
 }
 

@@ -100,6 +100,7 @@ Json mode_json(const ModeRun& m) {
                {"bound", s.bound},
                {"far_distance", s.far_distance},
                {"escape_radius", s.escape_radius},
+               {"timestep", s.timestep},
                {"pieces", s.pieces}}}};
   if (m.engines.size() == 2) j["verdicts_differ"] = m.differ;
   return j;

@@ -90,7 +90,7 @@ void BulletRunner::run(const TrialPlan& plan, const ProtocolSetup& setup, const 
   start.setOrigin(bt(I.centroid));
   btDefaultMotionState object_state(start);
   btRigidBody::btRigidBodyConstructionInfo ci(I.mass, &object_state, I.compound.get(), I.local_inertia);
-  ci.m_friction = 0.5;
+  ci.m_friction = static_cast<btScalar>(kFriction);
   ci.m_restitution = 0.0;
   ci.m_linearDamping = 0.0;
   ci.m_angularDamping = 0.0;
@@ -131,7 +131,7 @@ void BulletRunner::run(const TrialPlan& plan, const ProtocolSetup& setup, const 
   f2.setOrigin(bt(p2));
   btDefaultMotionState s1(f1), s2(f2);
   btRigidBody::btRigidBodyConstructionInfo fci1(0.0, &s1, I.finger.get()), fci2(0.0, &s2, I.finger.get());
-  fci1.m_friction = fci2.m_friction = 0.5;
+  fci1.m_friction = fci2.m_friction = static_cast<btScalar>(kBulletFingerFriction);  // product: kFriction
   btRigidBody finger1(fci1), finger2(fci2);
   for (btRigidBody* f : {&finger1, &finger2}) {
     f->setCollisionFlags(f->getCollisionFlags() | btCollisionObject::CF_KINEMATIC_OBJECT);
@@ -193,6 +193,43 @@ void BulletRunner::run(const TrialPlan& plan, const ProtocolSetup& setup, const 
   world.removeRigidBody(&finger2);
   world.removeRigidBody(&finger1);
   world.removeRigidBody(&object);
+}
+
+double BulletRunner::contact_friction(const Vec3& p) {
+  // The object and a finger as run() builds them, one collision pass.
+  auto& I = *impl_;
+  btDefaultCollisionConfiguration config;
+  btCollisionDispatcher dispatcher(&config);
+  btDbvtBroadphase broadphase;
+  btSequentialImpulseConstraintSolver solver;
+  btDiscreteDynamicsWorld world(&dispatcher, &broadphase, &solver, &config);
+  btTransform start;
+  start.setIdentity();
+  start.setBasis(I.principal);
+  start.setOrigin(bt(I.centroid));
+  btDefaultMotionState object_state(start);
+  btRigidBody::btRigidBodyConstructionInfo ci(I.mass, &object_state, I.compound.get(), I.local_inertia);
+  ci.m_friction = static_cast<btScalar>(kFriction);
+  btRigidBody object(ci);
+  btTransform f;
+  f.setIdentity();
+  f.setOrigin(bt(p));
+  btDefaultMotionState fs(f);
+  btRigidBody::btRigidBodyConstructionInfo fci(0.0, &fs, I.finger.get());
+  fci.m_friction = static_cast<btScalar>(kBulletFingerFriction);
+  btRigidBody finger(fci);
+  finger.setCollisionFlags(finger.getCollisionFlags() | btCollisionObject::CF_KINEMATIC_OBJECT);
+  world.addRigidBody(&object);
+  world.addRigidBody(&finger);
+  world.performDiscreteCollisionDetection();
+  double friction = std::nan("");
+  for (int i = 0; i < dispatcher.getNumManifolds(); ++i) {
+    const btPersistentManifold* man = dispatcher.getManifoldByIndexInternal(i);
+    if (man->getNumContacts() > 0) friction = man->getContactPoint(0).m_combinedFriction;
+  }
+  world.removeRigidBody(&finger);
+  world.removeRigidBody(&object);
+  return friction;
 }
 
 }  // namespace caging::validation::detail

@@ -133,6 +133,14 @@ std::vector<std::array<Vec3, 2>> search_escape_path(const Object& object, const 
                                                     const Vec3& centroid, double min_distance,
                                                     double max_distance, Rng& rng, int max_iterations);
 
+/// Coulomb friction of a finger-object contact, the same in both engines.
+/// MuJoCo takes the larger of the two geoms' coefficients (equal priority),
+/// Bullet multiplies the two bodies' coefficients: the object gets kFriction
+/// in both and the Bullet fingers 1, so Bullet's product is kFriction too
+/// (before, 0.5 x 0.5 = 0.25 in Bullet against 0.5 in MuJoCo).
+inline constexpr double kFriction = 0.5;
+inline constexpr double kBulletFingerFriction = 1.0;
+
 /// Per-trial bookkeeping shared by the engines.
 struct TrialMonitor {
   const ProtocolSetup* setup = nullptr;
@@ -161,6 +169,9 @@ class MujocoRunner {
   MujocoRunner& operator=(const MujocoRunner&) = delete;
   void run(const TrialPlan& plan, const ProtocolSetup& setup, const Object& object, TrialResult& result,
            const StepObserver& observer = {});
+  /// The friction of the contact the engine makes when finger 1 is at p
+  /// (world, object in its start pose); NaN when there is no contact.
+  double contact_friction(const Vec3& p);
 
  private:
   struct Impl;
@@ -174,6 +185,8 @@ class BulletRunner {
   BulletRunner(const BulletRunner&) = delete;
   BulletRunner& operator=(const BulletRunner&) = delete;
   void run(const TrialPlan& plan, const ProtocolSetup& setup, const Object& object, TrialResult& result);
+  /// As MujocoRunner::contact_friction.
+  double contact_friction(const Vec3& p);
 
  private:
   struct Impl;

@@ -214,4 +214,20 @@ void MujocoRunner::run(const TrialPlan& plan, const ProtocolSetup& setup, const 
   result.yield_steps = driver.yield_steps();
 }
 
+double MujocoRunner::contact_friction(const Vec3& p) {
+  mjModel* m = impl_->m;
+  mjData* d = impl_->d;
+  mj_resetData(m, d);
+  for (int k = 0; k < 3; ++k) d->mocap_pos[3 * impl_->mocap[0] + k] = p[k];
+  mj_forward(m, d);
+  for (int c = 0; c < d->ncon; ++c) {
+    const mjContact& con = d->contact[c];
+    const int b1 = m->geom_bodyid[con.geom1], b2 = m->geom_bodyid[con.geom2];
+    if ((b1 == impl_->object_body && b2 == impl_->finger_body[0]) ||
+        (b2 == impl_->object_body && b1 == impl_->finger_body[0]))
+      return con.friction[0];
+  }
+  return std::nan("");
+}
+
 }  // namespace caging::validation::detail

@@ -177,6 +177,7 @@ Validation::Validation(const Object& object, const CageSpec& cage, const Protoco
     }
   }
   S.bullet_margin = 0.05 * S.finger_radius;
+  S.timestep = options.timestep * std::min(1.0, S.finger_radius / (kSmallFingerRadius * B.circumradius));
   S.clearance = 1.1 * S.finger_radius;
   S.start_distance = (S.start[1] - S.start[0]).norm();
   auto fmt = [](double v) { return std::to_string(v); };
@@ -198,7 +199,7 @@ Validation::Validation(const Object& object, const CageSpec& cage, const Protoco
   // from the midpoint without touching either sphere, so it is not enclosed.
   S.escape_radius = B.circumradius + 0.5 * std::max(S.start_distance, S.far_distance) + S.finger_radius;
   S.gravity = options.gravity * B.circumradius;
-  impl_->mjcf = detail::make_mjcf(B, S, options.timestep);
+  impl_->mjcf = detail::make_mjcf(B, S, S.timestep);
   guard.release();
 }
 
@@ -286,6 +287,16 @@ EngineResult Validation::run(Engine engine) const {
   out.contact_fraction = steps ? static_cast<double>(contact_steps) / static_cast<double>(steps) : 0.0;
   out.yield_fraction = steps ? static_cast<double>(yield_steps) / static_cast<double>(steps) : 0.0;
   return out;
+}
+
+double Validation::contact_friction(Engine engine) const {
+  const Vec3 p = impl_->body.centroid + impl_->body.pieces.at(0).vertices.at(0);
+  if (engine == Engine::kMuJoCo) {
+    if (!impl_->mujoco) impl_->mujoco = std::make_unique<detail::MujocoRunner>(impl_->mjcf, impl_->setup.dimension);
+    return impl_->mujoco->contact_friction(p);
+  }
+  if (!impl_->bullet) impl_->bullet = std::make_unique<detail::BulletRunner>(impl_->body, impl_->setup);
+  return impl_->bullet->contact_friction(p);
 }
 
 std::string mujoco_parse_error(const std::string& mjcf_text) {

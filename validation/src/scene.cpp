@@ -30,7 +30,7 @@ std::string make_mjcf(const RigidBodyModel& body, const ProtocolSetup& setup, do
     << "\" gravity=\"0 0 0\" integrator=\"Euler\" solver=\"Newton\" iterations=\"50\" tolerance=\"1e-10\" cone=\"pyramidal\"/>\n";
   x << "  <size nconmax=\"500\" njmax=\"3000\"/>\n";
   // Stiff, well-damped contacts (time constant 5 timesteps), moderate friction.
-  x << "  <default>\n    <geom condim=\"3\" friction=\"0.5 0.005 0.0001\" solref=\"" << num(5 * timestep)
+  x << "  <default>\n    <geom condim=\"3\" friction=\"" << num(kFriction) << " 0.005 0.0001\" solref=\"" << num(5 * timestep)
     << " 1\" solimp=\"0.95 0.99 0.001\"/>\n  </default>\n";
   x << "  <asset>\n";
   for (std::size_t i = 0; i < body.pieces.size(); ++i) {

@@ -60,7 +60,7 @@ TrialPlan TrialPlan::make(std::uint64_t seed, const ProtocolSetup& setup, const 
   TrialPlan p;
   p.dimension = setup.dimension;
   p.seconds = options.seconds;
-  p.timestep = options.timestep;
+  p.timestep = setup.timestep;
   p.exceed = options.exceed;
   p.compliant = options.compliant;
   p.mass = body.mass;
@@ -129,10 +129,14 @@ void FingerDriver::at(double t, const Vec3& position, const Eigen::Matrix3d& rot
     const double dt = started_ ? t - last_t_ : 0.0;
     last_t_ = t;
     bool yielding = false;
-    double relief = 0.0;  // > 0: opening the formation lifts the pressed fingers out
+    double relief = 0.0;  // > 0: moving s toward 1 (d_far) lifts the pressed fingers out
     if (started_ && touching_) {
       // Penetration of the last commanded spheres in the object's current pose.
-      const Vec3 dir = (last2_ - last1_).normalized();  // finger 2 moves along +dir when the formation opens
+      // Unit vector along which finger 2 moves when s grows toward d_far:
+      // +(finger 1 -> finger 2) when d_far > d_start (squeeze), the opposite
+      // when the deformation closes the fingers (stretch: snake set 23's
+      // control yielded deeper into the object and crushed every trial).
+      const Vec3 dir = (plan_.d_far >= plan_.d_start ? 1.0 : -1.0) * (last2_ - last1_).normalized();
       const double r = setup_.finger_radius;
       double pen = 0.0;
       int f = 0;

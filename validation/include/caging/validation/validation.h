@@ -104,7 +104,7 @@ struct ProtocolOptions {
   bool exceed = false;            ///< the control experiment
   double exceed_factor = 1.75;    ///< squeeze: open to c x f; stretch: close to c / f
   double finger_radius = 0.0;     ///< r in user units; 0: min(0.02 L, slack / 4.4), slack = |bound - placement distance|
-  double timestep = 0.001;        ///< seconds, both engines
+  double timestep = 0.001;        ///< seconds, both engines (shortened for small fingers: kSmallFingerRadius)
   double gravity = 3.0;           ///< in circumradii per s^2
   double force = 1.0;             ///< random force amplitude in units of M g
   double shake = 2.5;             ///< highest angular frequency (rad/s) of the formation's motion
@@ -124,6 +124,17 @@ struct ProtocolOptions {
 /// every trial invalid), so a cage that leaves room only for smaller fingers
 /// is reported as untestable instead of being run.
 inline constexpr double kMinFingerRadius = 0.001;
+
+/// Below this finger radius (in circumradii) the timestep shrinks in
+/// proportion to r: dt = timestep x r / (kSmallFingerRadius L). A contact
+/// sinks in by about the relative speed times the contact time constant
+/// (MuJoCo: 5 dt; Bullet: one step before the split impulse), which does not
+/// shrink with r: snake sets 10-11 (r = 0.00105 L, squeeze) at dt = 1 ms had
+/// 2 of 20 MuJoCo trials deeper than r (max 0.78 r over the valid ones), at
+/// 0.5 ms none (0.66 r), at 0.25 ms none (0.37 r, as for 0.02 L fingers at
+/// 1 ms). Together with kMinFingerRadius this bounds the cost: at most 4x
+/// the steps.
+inline constexpr double kSmallFingerRadius = 0.004;
 
 /// Thrown by Validation when no real finger fits the cage's quality band.
 class UntestableCage : public std::invalid_argument {
@@ -146,6 +157,7 @@ struct ProtocolSetup {
   double far_distance = 0.0;      ///< the other end of the deformation (bound, or the exceeded opening)
   double escape_radius = 0.0;     ///< L + d_max / 2 + r
   double gravity = 0.0;           ///< magnitude, user units / s^2
+  double timestep = 0.0;          ///< seconds: options.timestep, shortened for small fingers (kSmallFingerRadius)
   int pieces = 0;                 ///< convex pieces of the collision geometry
   std::vector<Vec3> start;        ///< the two finger centres at the start (2D: z = 0)
 };
@@ -221,6 +233,10 @@ class Validation {
   [[nodiscard]] TrialResult run_trial_with_seed(Engine engine, std::uint64_t seed, int trial = 0) const;
   /// options.trials trials.
   [[nodiscard]] EngineResult run(Engine engine) const;
+  /// The Coulomb friction coefficient the engine applies at a finger-object
+  /// contact, read back from a contact it generates (finger 1 on a vertex of
+  /// the object in its start pose): 0.5 in both engines.
+  [[nodiscard]] double contact_friction(Engine engine) const;
   /// Trial `trial` on MuJoCo (the same trial as run_trial), recording the
   /// state at t = 0, then every `interval` seconds of simulated time, and at
   /// the last step (the escape, when it escapes).
