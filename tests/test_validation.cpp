@@ -170,6 +170,28 @@ TEST(Validation, SmallFingersGetAShorterTimestep) {
   EXPECT_EQ(c.setup().timestep, 0.001);
 }
 
+TEST(Validation, ControlUsesDefaultFingersWhenTheSlackLimitsTheRadius) {
+  // Gun set 22 (stretch, c = 0.9, the trigger guard): the tolerance run's
+  // slack allows only r = 0.0032 L. The control used that radius too, and
+  // after its escape path ended the object fell onto a held finger fast
+  // enough to sink through it (MuJoCo trials 3 and 9 invalid). The control
+  // does not start inside the tolerance, so it gets 0.02 L fingers.
+  const Object o = canonical("gun.json");
+  const CageSpec spec = cage_of(o, 22);
+  const Validation within(o, spec, ProtocolOptions{});
+  EXPECT_LT(within.setup().finger_radius, 0.004 * within.setup().circumradius);
+  ProtocolOptions opt;
+  opt.exceed = true;
+  const Validation control(o, spec, opt);
+  EXPECT_NEAR(control.setup().finger_radius, 0.02 * control.setup().circumradius, 1e-12);
+  for (int trial : {3, 9}) {
+    const TrialResult t = control.run_trial(Engine::kMuJoCo, trial);
+    EXPECT_FALSE(t.invalid) << "trial " << trial << ": " << t.failure;
+    EXPECT_TRUE(t.escaped) << "trial " << trial;
+    EXPECT_TRUE(t.control_path) << "trial " << trial;
+  }
+}
+
 TEST(ValidationGeometry, PushOutLeavesANarrowNotch) {
   // The saw's teeth gaps are V notches of half-angle atan(0.5 / 5): the
   // nearest point with clearance c lies on the bisector, c / sin(atan(0.1))

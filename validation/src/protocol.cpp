@@ -156,13 +156,14 @@ Validation::Validation(const Object& object, const CageSpec& cage, const Protoco
   };
   S.start = place(S.finger_radius);
   S.far_distance = far_for(S.finger_radius);
-  if (options.exceed && options.finger_radius <= 0 && S.margin_reduced && S.finger_radius < 0.02 * B.circumradius) {
-    // The control need not start inside the tolerance, so a thin cage (the
-    // reduced-margin rule applied) gets
-    // fingers of the default radius 0.02 L there when the pushed-out start is
-    // still on the near side of the exceeded distance: a finger of 0.0075
-    // (maze set 29) held still is tunnelled through by the object falling
-    // onto it (penetration > r at ~20 units/s), which voids the trial.
+  if (options.exceed && options.finger_radius <= 0 && S.finger_radius < 0.02 * B.circumradius) {
+    // The control need not start inside the tolerance, so a cage whose slack
+    // limits the radius (thin cages, and cages whose placement lies close to
+    // the bound) gets fingers of the default radius 0.02 L there when the
+    // pushed-out start is still on the near side of the exceeded distance: a
+    // small finger held still is tunnelled through by the object falling onto
+    // it (penetration > r at ~20 units/s), which voids the trial (maze set 29
+    // at r = 0.0075; gun set 22 at 0.0032 L: 2 of 10 MuJoCo trials).
     try {
       const double r = 0.02 * B.circumradius;
       auto start = place(r);
