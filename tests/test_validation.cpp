@@ -192,6 +192,26 @@ TEST(Validation, ControlUsesDefaultFingersWhenTheSlackLimitsTheRadius) {
   }
 }
 
+TEST(Validation, ThinCageControlSearchesTheRightDistances) {
+  // Snake set 10 (squeeze, quality 1.2 % of c): the control's 0.02 L fingers
+  // push the start out to 4.03, beyond the bound c (1 - m') = 3.82. The path
+  // search took "start beyond the bound" for a stretch and searched finger
+  // distances in [6.73, 4.03]: nothing, so the control fell back to the
+  // random trajectory and escaped in 0 of 10 trials per engine.
+  const Object o = canonical("snake.json");
+  ProtocolOptions opt;
+  opt.exceed = true;
+  const Validation v(o, cage_of(o, 10), opt);
+  ASSERT_GT(v.setup().start_distance, v.setup().bound);
+  ASSERT_GT(v.setup().far_distance, v.setup().start_distance);
+  for (Engine e : {Engine::kMuJoCo, Engine::kBullet}) {
+    const TrialResult t = v.run_trial(e, 0);
+    EXPECT_TRUE(t.control_path) << to_string(e);
+    EXPECT_TRUE(t.escaped) << to_string(e);
+    EXPECT_FALSE(t.invalid) << to_string(e) << ": " << t.failure;
+  }
+}
+
 TEST(ValidationGeometry, PushOutLeavesANarrowNotch) {
   // The saw's teeth gaps are V notches of half-angle atan(0.5 / 5): the
   // nearest point with clearance c lies on the bisector, c / sin(atan(0.1))

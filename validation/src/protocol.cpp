@@ -50,7 +50,11 @@ struct Validation::Impl {
     if (control_searched) return;
     control_searched = true;
     // Squeeze: distance in [2.2 r, D]; stretch: in [D, start] (D = far_distance).
-    const bool squeeze = setup.bound > setup.start_distance;
+    // The direction of the deformation, not the side of the bound: the
+    // control's start may lie beyond the bound (0.02 L fingers on a thin
+    // cage), and taking it for a stretch searched distances in [D, start]
+    // with D > start, an empty range (snake sets 10-11 never escaped).
+    const bool squeeze = setup.far_distance > setup.start_distance;
     const double dmin = squeeze ? 2.2 * setup.finger_radius : setup.far_distance;
     const double dmax = squeeze ? setup.far_distance : setup.start_distance;
     for (int attempt = 0; attempt < kControlAttempts && static_cast<int>(control_paths.size()) < kControlPaths;
