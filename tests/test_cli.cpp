@@ -94,6 +94,25 @@ TEST(Cli, ValidateEveryCageTable) {
   EXPECT_NE(bad.err.find("--cage: no solution set 9 (4 sets)"), std::string::npos) << bad.err;
 }
 
+TEST(Cli, ControlFallsBackOnOmplEscapePaths) {
+  // Snake set 0 pinches the 0.6-wide band; the escape slides the pinch along
+  // the whole band to the tail. The validation's own RRT never gets there
+  // (6 searches of 60000 iterations; 300000 did not either), so the control
+  // shook at random and never escaped. It now follows the OMPL checker's
+  // point-finger paths, pushed out to the sphere fingers' clearance.
+  if (run("simulate --help").code != 0) GTEST_SKIP() << "simulate is not built";
+  if (run("check --help").code != 0) GTEST_SKIP() << "the OMPL checker is not built";
+  const std::string snake = std::string(CAGING_SOURCE_DIR) + "/scenes/objects/snake.json";
+  const auto json = (scratch() / "snake0_control.json").string();
+  const CliRun r = run("simulate " + snake + " --cage 0 --exceed --trials 2 --engine bullet --json " + json);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(slurp(json));
+  EXPECT_EQ(j["ompl_control_paths"], 3) << j.dump();
+  EXPECT_EQ(j["control_paths_found"], 2) << j.dump();
+  EXPECT_EQ(j["invalid"], 0) << j.dump();
+  EXPECT_GE(j["escapes"].get<int>(), 1) << j.dump();
+}
+
 TEST(Cli, ThreeFingersWithAConstraint) {
   const auto object = write("c3.json", kCShape);
   const auto json = (scratch() / "c3_result.json").string();

@@ -212,6 +212,48 @@ TEST(Validation, ThinCageControlSearchesTheRightDistances) {
   }
 }
 
+TEST(Validation, ExternalControlPathsArePushedOutAndChecked) {
+  // The C shape's cage pinches its left wall (fingers (0, 2), (1, 2)); the
+  // control opens to D = 1.75 sqrt(2) = 2.47. A hand-made escape for point
+  // fingers: finger 1 round the top-left corner and over the top, finger 2
+  // out of the notch, then both away to the right (distances <= 1.98).
+  ProtocolOptions opt;
+  opt.exceed = true;
+  Validation v(c_shape(), c_cage(), opt);
+  const double D = v.setup().far_distance;
+  ASSERT_NEAR(D, 1.75 * std::sqrt(2.0), 1e-12);
+  using P = std::vector<Eigen::VectorXd>;
+  auto pl = [](double x1, double y1, double x2, double y2) {
+    return P{Eigen::Vector2d(x1, y1), Eigen::Vector2d(x2, y2)};
+  };
+  const std::vector<P> good{pl(0, 2, 1, 2),         pl(-0.2, 3.0, 1.2, 2.5), pl(-0.2, 4.2, 1.2, 2.8),
+                            pl(1.0, 4.2, 1.5, 2.8), pl(3.0, 4.2, 3.0, 2.5),  pl(7.0, 4.2, 7.0, 2.5)};
+  // A waypoint on the boundary (y = 4, finger 1 on the top face) is pushed out to the clearance.
+  std::vector<P> grazing = good;
+  grazing[3] = pl(1.0, 4.0, 1.5, 2.8);
+  // Finger distance 3.0 > D at a waypoint: the control would leave its own tolerance.
+  std::vector<P> too_wide = good;
+  too_wide[4] = pl(3.0, 5.5, 3.0, 2.5);
+  // A waypoint inside the wall.
+  std::vector<P> inside = good;
+  inside[1] = pl(0.5, 2.0, 1.2, 2.5);
+  EXPECT_EQ(v.add_control_paths({good}), 1);
+  EXPECT_EQ(v.add_control_paths({grazing}), 1);
+  EXPECT_EQ(v.add_control_paths({too_wide, inside}), 0);
+  EXPECT_THROW((void)v.add_control_paths({{pl(0, 2, 1, 2), P{Eigen::Vector2d(1, 1)}}}), std::invalid_argument);
+  // The trials follow paths (the own ones and these) and stay valid.
+  for (Engine e : {Engine::kMuJoCo, Engine::kBullet})
+    for (int trial = 0; trial < 5; ++trial) {
+      const TrialResult t = v.run_trial(e, trial);
+      EXPECT_TRUE(t.control_path) << to_string(e) << " trial " << trial;
+      EXPECT_FALSE(t.invalid) << to_string(e) << " trial " << trial << ": " << t.failure;
+    }
+  // Within tolerance there is no control to add paths to.
+  Validation w(c_shape(), c_cage(), ProtocolOptions{});
+  EXPECT_FALSE(w.control_path_found());
+  EXPECT_EQ(w.add_control_paths({good}), 0);
+}
+
 TEST(ValidationGeometry, PushOutLeavesANarrowNotch) {
   // The saw's teeth gaps are V notches of half-angle atan(0.5 / 5): the
   // nearest point with clearance c lies on the bisector, c / sin(atan(0.1))

@@ -104,6 +104,7 @@ Json run_protocol(const Object& object, const Target& target, const SimulateStat
   } catch (const std::invalid_argument& e) {
     throw InputError(object.source + ": " + label + ": " + e.what());
   }
+  const int ompl_paths = exceed ? add_ompl_control_paths(*v, object, target.spec) : 0;
   if (!st.save_mjcf.empty() && !exceed) {
     std::string path = st.save_mjcf;
     if (target.id >= 0 && st.cage < 0) {
@@ -126,6 +127,7 @@ Json run_protocol(const Object& object, const Target& target, const SimulateStat
   }
   Json out = engines.size() == 1 ? Json(engines.begin().value()) : Json{{"engines", engines}};
   out["setup"] = setup_json(v->setup(), o);
+  if (ompl_paths > 0) out["ompl_control_paths"] = ompl_paths;
   return out;
 }
 

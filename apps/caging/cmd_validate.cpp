@@ -76,11 +76,13 @@ struct ModeRun {
   std::vector<val::EngineResult> engines;
   val::ProtocolSetup setup;
   int differ = 0;
+  int ompl_paths = 0;  ///< control paths from the OMPL checker (the own search found none)
 };
 
 ModeRun run_mode(const Object& object, const val::CageSpec& spec, const ValidateState& st, bool exceed) {
-  const val::Validation v(object, spec, protocol_options(st, exceed));
+  val::Validation v(object, spec, protocol_options(st, exceed));
   ModeRun out;
+  out.ompl_paths = exceed ? add_ompl_control_paths(v, object, spec) : 0;
   out.setup = v.setup();
   for (val::Engine e : engines_for(st.engine)) out.engines.push_back(v.run(e));
   if (out.engines.size() == 2) out.differ = verdict_differences(out.engines[0], out.engines[1]);
@@ -103,6 +105,7 @@ Json mode_json(const ModeRun& m) {
                {"timestep", s.timestep},
                {"pieces", s.pieces}}}};
   if (m.engines.size() == 2) j["verdicts_differ"] = m.differ;
+  if (m.ompl_paths > 0) j["ompl_control_paths"] = m.ompl_paths;
   return j;
 }
 

@@ -7,6 +7,9 @@
 #include <CLI/CLI.hpp>
 
 #include "caging/validation/validation.h"
+#ifdef CAGING_HAVE_PLANNERS
+#include "caging/planners/escape.h"
+#endif
 
 namespace caging::cli {
 
@@ -48,6 +51,41 @@ void add_shared_physics_options(CLI::App& app, State& st) {
   app.add_option("--finger-radius", st.finger_radius, "sphere finger radius (default: automatic, reported)")
       ->check(CLI::Range(0.0, 1e12));
   app.add_option("--timestep", st.timestep, "physics timestep in seconds")->check(CLI::Range(1e-5, 0.01))->capture_default_str();
+}
+
+/// Exceeded control: when the validation's own path search finds no escape
+/// (a pinch that must slide along a long band, round several edges, out of a
+/// corridor maze), the OMPL checker's escape paths for point fingers
+/// (RRTConnect, seeds 1-3, a 200000-iteration budget so the result does not
+/// depend on the machine's load) at a level 2.4 r inside the exceeded
+/// distance, so that pushing each waypoint out by 1.1 r keeps the distance
+/// within it. Returns how many paths the validation accepted (0 without planners).
+inline int add_ompl_control_paths(validation::Validation& v, const Object& object, const validation::CageSpec& spec) {
+#ifdef CAGING_HAVE_PLANNERS
+  if (!v.options().exceed || !v.options().control_search || v.control_path_found()) return 0;
+  const auto& s = v.setup();
+  const bool squeeze = s.far_distance > s.start_distance;
+  const double level = squeeze ? s.far_distance - 2.4 * s.finger_radius : s.far_distance + 2.4 * s.finger_radius;
+  const planners::EscapeProblem problem(object, 2, planners::distance_dispersion(),
+                                        squeeze ? planners::LevelMode::kSqueeze : planners::LevelMode::kStretch);
+  std::vector<std::vector<std::vector<Eigen::VectorXd>>> paths;
+  for (std::uint32_t seed = 1; seed <= 3; ++seed) {
+    planners::EscapeOptions o;
+    o.time_limit = 600.0;
+    o.max_iterations = 200000;
+    o.seed = seed;
+    try {
+      const planners::EscapeResult r = planners::find_escape(problem, spec.placement, level, o);
+      if (r.status == planners::EscapeStatus::kEscaped) paths.push_back(r.path);
+    } catch (const std::exception&) {
+      return 0;  // the placement does not start inside the level (the control then shakes at random)
+    }
+  }
+  return v.add_control_paths(paths);
+#else
+  (void)v, (void)object, (void)spec;
+  return 0;
+#endif
 }
 
 }  // namespace caging::cli

@@ -44,7 +44,6 @@ bool segment_free(const Object& object, const Vec3& a0, const Vec3& b0, const Ve
   return false;
 }
 
-namespace {
 // Smallest finger distance along the linear interpolation (a0,b0) -> (a1,b1).
 double min_distance_along(const Vec3& a0, const Vec3& b0, const Vec3& a1, const Vec3& b1) {
   const Vec3 u = b0 - a0, v = (b1 - a1) - u;
@@ -52,7 +51,6 @@ double min_distance_along(const Vec3& a0, const Vec3& b0, const Vec3& a1, const 
   const double s = vv > 0 ? std::clamp(-u.dot(v) / vv, 0.0, 1.0) : 0.0;
   return (u + s * v).norm();
 }
-}  // namespace
 
 std::vector<std::array<Vec3, 2>> search_escape_path(const Object& object, const ProtocolSetup& setup,
                                                     const Vec3& centroid, double min_distance,

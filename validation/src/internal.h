@@ -129,6 +129,8 @@ class FingerDriver {
 
 bool segment_free(const Object& object, const Vec3& a0, const Vec3& b0, const Vec3& a1, const Vec3& b1,
                   double clearance);
+/// Smallest finger distance along the linear interpolation (a0,b0) -> (a1,b1).
+double min_distance_along(const Vec3& a0, const Vec3& b0, const Vec3& a1, const Vec3& b1);
 std::vector<std::array<Vec3, 2>> search_escape_path(const Object& object, const ProtocolSetup& setup,
                                                     const Vec3& centroid, double min_distance,
                                                     double max_distance, Rng& rng, int max_iterations);

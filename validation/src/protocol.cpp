@@ -2,6 +2,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <map>
 #include <memory>
 #include <stdexcept>
@@ -302,6 +303,63 @@ double Validation::contact_friction(Engine engine) const {
   }
   if (!impl_->bullet) impl_->bullet = std::make_unique<detail::BulletRunner>(impl_->body, impl_->setup);
   return impl_->bullet->contact_friction(p);
+}
+
+bool Validation::control_path_found() const {
+  if (impl_->options.exceed && impl_->options.control_search) impl_->search_control_paths();
+  return !impl_->control_paths.empty();
+}
+
+int Validation::add_control_paths(const std::vector<std::vector<std::vector<Eigen::VectorXd>>>& paths) {
+  auto& I = *impl_;
+  const auto& S = I.setup;
+  if (!I.options.exceed || !I.options.control_search) return 0;
+  I.search_control_paths();  // the own paths come first
+  const double clearance = S.clearance;
+  const bool squeeze = S.far_distance > S.start_distance;
+  auto distance_ok = [&](const Vec3& a0, const Vec3& b0, const Vec3& a1, const Vec3& b1) {
+    // Squeeze: the distance is convex along a straight move (ends suffice).
+    return squeeze ? (a1 - b1).norm() <= S.far_distance && (a0 - b0).norm() <= S.far_distance
+                   : detail::min_distance_along(a0, b0, a1, b1) >= S.far_distance;
+  };
+  auto out = [&](const Vec3& q) { return push_out(I.object, q, clearance, 1e-6 * S.circumradius); };
+  // Appends the move (a0,b0) -> (a1,b1) to path, split where it grazes the object.
+  std::function<bool(std::vector<std::array<Vec3, 2>>&, const Vec3&, const Vec3&, const Vec3&, const Vec3&, int)>
+      append = [&](std::vector<std::array<Vec3, 2>>& path, const Vec3& a0, const Vec3& b0, const Vec3& a1,
+                   const Vec3& b1, int depth) {
+        if (!distance_ok(a0, b0, a1, b1)) return false;
+        if (detail::segment_free(I.object, a0, b0, a1, b1, clearance)) {
+          path.push_back({a1, b1});
+          return true;
+        }
+        if (depth >= 8) return false;
+        const Vec3 am = out(0.5 * (a0 + a1)), bm = out(0.5 * (b0 + b1));
+        return append(path, a0, b0, am, bm, depth + 1) && append(path, am, bm, a1, b1, depth + 1);
+      };
+  int accepted = 0;
+  for (const auto& p : paths) {
+    if (p.size() < 2) continue;
+    for (const auto& w : p)
+      if (w.size() != 2 || w[0].size() != S.dimension || w[1].size() != S.dimension)
+        throw std::invalid_argument("validation: a control path waypoint has the wrong size");
+    std::vector<std::array<Vec3, 2>> path{{S.start[0], S.start[1]}};
+    bool ok = true;
+    try {
+      for (std::size_t k = 1; k < p.size() && ok; ++k) {
+        auto lift = [&](const Eigen::VectorXd& v) { return Vec3(v[0], v[1], S.dimension == 3 ? v[2] : 0.0); };
+        const Vec3 a = out(lift(p[k][0])), b = out(lift(p[k][1]));
+        const auto& last = path.back();
+        ok = append(path, last[0], last[1], a, b, 0);
+      }
+    } catch (const std::invalid_argument&) {
+      ok = false;  // a waypoint inside the object or push_out did not converge
+    }
+    if (!ok) continue;
+    I.control_paths.push_back(std::move(path));
+    ++accepted;
+  }
+  I.plans.clear();  // plans made before hold no path
+  return accepted;
 }
 
 std::string mujoco_parse_error(const std::string& mjcf_text) {

@@ -233,6 +233,21 @@ class Validation {
   [[nodiscard]] TrialResult run_trial_with_seed(Engine engine, std::uint64_t seed, int trial = 0) const;
   /// options.trials trials.
   [[nodiscard]] EngineResult run(Engine engine) const;
+  /// Exceeded control: runs the path search (once per validation) and tells
+  /// whether it found an escape path for the trials to follow.
+  [[nodiscard]] bool control_path_found() const;
+  /// Exceeded control: escape paths of the two finger points found elsewhere
+  /// (the OMPL checker's, for point fingers: user frame, from the cage's
+  /// placement), for when the own search finds none (snake sets 0-9: the
+  /// pinch must slide along the whole band; culled set 2: round two edges).
+  /// Each path starts at the pushed-out start, every waypoint is pushed out
+  /// to the start clearance, a segment that passes closer than the search's
+  /// clearance (1.02 r) is split at its pushed-out midpoint (up to 8 times),
+  /// and a path that still fails, or breaks the exceeded distance (squeeze:
+  /// above D; stretch: below D), is dropped. Returns how many paths were
+  /// accepted; the trials cycle through the own paths and these (the CLI
+  /// adds them only when the own search found none). Call before the trials.
+  int add_control_paths(const std::vector<std::vector<std::vector<Eigen::VectorXd>>>& paths);
   /// The Coulomb friction coefficient the engine applies at a finger-object
   /// contact, read back from a contact it generates (finger 1 on a vertex of
   /// the object in its start pose): 0.5 in both engines.
