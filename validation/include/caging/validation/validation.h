@@ -59,8 +59,14 @@
 //    (seed mod count) in the object's current frame until both fingers are
 //    outside the ball of radius L + 1.5 r about the centroid, then holds the
 //    fingers still: the object must then leave the escape ball by physics.
-//    When no path is found (6 x 60000 RRT iterations) the random trajectory
+//    When no path is found (6 x 60000 RRT iterations) the caller may supply
+//    escape paths found elsewhere (add_control_paths; `caging validate` and
+//    `caging simulate` pass the OMPL checker's), else the random trajectory
 //    opened to D is used (TrialResult::control_path tells which).
+//  * the timestep: options.timestep, shortened in proportion to r for
+//    fingers below kSmallFingerRadius L (ProtocolSetup::timestep).
+//  * friction 0.5 at every finger-object contact in both engines
+//    (contact_friction reads it back).
 //
 // Finger radius: a sphere finger excludes more of the object's configuration
 // space than a point finger at its centre, so a placement of centres in a
@@ -122,7 +128,12 @@ struct ProtocolOptions {
 /// Smallest automatic finger radius, in circumradii: below it the engines'
 /// soft contacts penetrate deeper than the radius (phone set 1 at 6e-5 L:
 /// every trial invalid), so a cage that leaves room only for smaller fingers
-/// is reported as untestable instead of being run.
+/// is reported as untestable instead of being run. At 0.001 L itself (snake
+/// sets 10-11, r = 0.00105 L) the trials are valid only with the shortened
+/// timestep (kSmallFingerRadius): at dt = 1 ms 2 of 20 MuJoCo trials sank
+/// deeper than r; at 0.26 ms none of 50 per engine did (max 0.49 r MuJoCo,
+/// 0.36 r Bullet). Going lower would cost steps in proportion to 1 / r, so
+/// the threshold stays here.
 inline constexpr double kMinFingerRadius = 0.001;
 
 /// Below this finger radius (in circumradii) the timestep shrinks in
