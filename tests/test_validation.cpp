@@ -125,9 +125,12 @@ TEST(Validation, StretchYieldBacksOffInsteadOfCrushing) {
   // exceeded control (closing from 8.0 to 4.6) crushed all 10 trials in both
   // engines at t ~ 0.3 s (penetration > r), and set 18 within tolerance lost
   // 2 of 10 Bullet trials (trials 4 and 6) the same way.
+  // (The control now follows a searched escape path, which never yields: the
+  // random closing trajectory is what exercised the yield.)
   const Object o = canonical("snake.json");
   ProtocolOptions opt;
   opt.exceed = true;
+  opt.control_search = false;
   const Validation control(o, cage_of(o, 23), opt);
   ASSERT_LT(control.setup().far_distance, control.setup().start_distance);
   for (Engine e : {Engine::kMuJoCo, Engine::kBullet})
