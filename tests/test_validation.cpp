@@ -106,6 +106,157 @@ TEST(Validation, MazeSet0RigidFingersCrushCompliantFingersHold) {
   }
 }
 
+TEST(Validation, EnginesApplyTheSameFriction) {
+  // MuJoCo takes the larger geom friction, Bullet the product of the bodies'
+  // coefficients: with 0.5 on both sides Bullet used 0.25 against MuJoCo's
+  // 0.5. Read back from a real contact in each engine, 2D and 3D.
+  const Validation v2(c_shape(), c_cage(), ProtocolOptions{});
+  const Object box = canonical("culled.off");
+  const Validation v3(box, cage_of(box, 0), ProtocolOptions{});
+  for (const Validation* v : {&v2, &v3})
+    for (Engine e : {Engine::kMuJoCo, Engine::kBullet})
+      EXPECT_NEAR(v->contact_friction(e), 0.5, 1e-6) << to_string(e) << " dimension " << v->setup().dimension;
+}
+
+TEST(Validation, StretchYieldBacksOffInsteadOfCrushing) {
+  // In stretch mode the deformation closes the fingers (d_far < d_start).
+  // The compliant yield took "s toward d_far" for "opening", so a finger
+  // pressed into the object drove the formation deeper: snake set 23's
+  // exceeded control (closing from 8.0 to 4.6) crushed all 10 trials in both
+  // engines at t ~ 0.3 s (penetration > r), and set 18 within tolerance lost
+  // 2 of 10 Bullet trials (trials 4 and 6) the same way.
+  // (The control now follows a searched escape path, which never yields: the
+  // random closing trajectory is what exercised the yield.)
+  const Object o = canonical("snake.json");
+  ProtocolOptions opt;
+  opt.exceed = true;
+  opt.control_search = false;
+  const Validation control(o, cage_of(o, 23), opt);
+  ASSERT_LT(control.setup().far_distance, control.setup().start_distance);
+  for (Engine e : {Engine::kMuJoCo, Engine::kBullet})
+    for (int trial : {0, 1}) {
+      const TrialResult t = control.run_trial(e, trial);
+      EXPECT_FALSE(t.invalid) << to_string(e) << " trial " << trial << ": " << t.failure;
+      EXPECT_GT(t.yield_steps, 0) << to_string(e);  // the yield is what keeps the trial valid
+      EXPECT_LT(t.max_penetration, control.setup().finger_radius) << to_string(e);
+    }
+  const Validation within(o, cage_of(o, 18), ProtocolOptions{});
+  for (int trial : {4, 6}) {
+    const TrialResult t = within.run_trial(Engine::kBullet, trial);
+    EXPECT_FALSE(t.invalid) << "set 18 trial " << trial << ": " << t.failure;
+    EXPECT_FALSE(t.escaped) << "set 18 trial " << trial;
+  }
+}
+
+TEST(Validation, SmallFingersGetAShorterTimestep) {
+  // Snake sets 10 and 11 are thin squeezing cages (quality 1.2 % of c): the
+  // automatic finger radius is 0.00105 L. At dt = 1 ms MuJoCo sank the fingers
+  // deeper than r in set 10 trial 6 and set 11 trials 5 and 8 (the contact
+  // sinks by about speed x 5 dt, independent of r); the timestep now shrinks
+  // with r below kSmallFingerRadius L.
+  const Object o = canonical("snake.json");
+  for (const auto& [set, trials] : std::vector<std::pair<int, std::vector<int>>>{{10, {6}}, {11, {5, 8}}}) {
+    const Validation v(o, cage_of(o, set), ProtocolOptions{});
+    const auto& s = v.setup();
+    ASSERT_LT(s.finger_radius, kSmallFingerRadius * s.circumradius);
+    EXPECT_GE(s.finger_radius, kMinFingerRadius * s.circumradius);
+    EXPECT_NEAR(s.timestep, 0.001 * s.finger_radius / (kSmallFingerRadius * s.circumradius), 1e-12);
+    for (int trial : trials) {
+      const TrialResult t = v.run_trial(Engine::kMuJoCo, trial);
+      EXPECT_FALSE(t.invalid) << "set " << set << " trial " << trial << ": " << t.failure;
+      EXPECT_FALSE(t.escaped) << "set " << set << " trial " << trial;
+      EXPECT_LT(t.max_penetration, 0.8 * s.finger_radius) << "set " << set << " trial " << trial;
+    }
+  }
+  // Fingers of the default radius keep the requested timestep.
+  const Validation c(c_shape(), c_cage(), ProtocolOptions{});
+  EXPECT_EQ(c.setup().timestep, 0.001);
+}
+
+TEST(Validation, ControlUsesDefaultFingersWhenTheSlackLimitsTheRadius) {
+  // Gun set 22 (stretch, c = 0.9, the trigger guard): the tolerance run's
+  // slack allows only r = 0.0032 L. The control used that radius too, and
+  // after its escape path ended the object fell onto a held finger fast
+  // enough to sink through it (MuJoCo trials 3 and 9 invalid). The control
+  // does not start inside the tolerance, so it gets 0.02 L fingers.
+  const Object o = canonical("gun.json");
+  const CageSpec spec = cage_of(o, 22);
+  const Validation within(o, spec, ProtocolOptions{});
+  EXPECT_LT(within.setup().finger_radius, 0.004 * within.setup().circumradius);
+  ProtocolOptions opt;
+  opt.exceed = true;
+  const Validation control(o, spec, opt);
+  EXPECT_NEAR(control.setup().finger_radius, 0.02 * control.setup().circumradius, 1e-12);
+  for (int trial : {3, 9}) {
+    const TrialResult t = control.run_trial(Engine::kMuJoCo, trial);
+    EXPECT_FALSE(t.invalid) << "trial " << trial << ": " << t.failure;
+    EXPECT_TRUE(t.escaped) << "trial " << trial;
+    EXPECT_TRUE(t.control_path) << "trial " << trial;
+  }
+}
+
+TEST(Validation, ThinCageControlSearchesTheRightDistances) {
+  // Snake set 10 (squeeze, quality 1.2 % of c): the control's 0.02 L fingers
+  // push the start out to 4.03, beyond the bound c (1 - m') = 3.82. The path
+  // search took "start beyond the bound" for a stretch and searched finger
+  // distances in [6.73, 4.03]: nothing, so the control fell back to the
+  // random trajectory and escaped in 0 of 10 trials per engine.
+  const Object o = canonical("snake.json");
+  ProtocolOptions opt;
+  opt.exceed = true;
+  const Validation v(o, cage_of(o, 10), opt);
+  ASSERT_GT(v.setup().start_distance, v.setup().bound);
+  ASSERT_GT(v.setup().far_distance, v.setup().start_distance);
+  for (Engine e : {Engine::kMuJoCo, Engine::kBullet}) {
+    const TrialResult t = v.run_trial(e, 0);
+    EXPECT_TRUE(t.control_path) << to_string(e);
+    EXPECT_TRUE(t.escaped) << to_string(e);
+    EXPECT_FALSE(t.invalid) << to_string(e) << ": " << t.failure;
+  }
+}
+
+TEST(Validation, ExternalControlPathsArePushedOutAndChecked) {
+  // The C shape's cage pinches its left wall (fingers (0, 2), (1, 2)); the
+  // control opens to D = 1.75 sqrt(2) = 2.47. A hand-made escape for point
+  // fingers: finger 1 round the top-left corner and over the top, finger 2
+  // out of the notch, then both away to the right (distances <= 1.98).
+  ProtocolOptions opt;
+  opt.exceed = true;
+  Validation v(c_shape(), c_cage(), opt);
+  const double D = v.setup().far_distance;
+  ASSERT_NEAR(D, 1.75 * std::sqrt(2.0), 1e-12);
+  using P = std::vector<Eigen::VectorXd>;
+  auto pl = [](double x1, double y1, double x2, double y2) {
+    return P{Eigen::Vector2d(x1, y1), Eigen::Vector2d(x2, y2)};
+  };
+  const std::vector<P> good{pl(0, 2, 1, 2),         pl(-0.2, 3.0, 1.2, 2.5), pl(-0.2, 4.2, 1.2, 2.8),
+                            pl(1.0, 4.2, 1.5, 2.8), pl(3.0, 4.2, 3.0, 2.5),  pl(7.0, 4.2, 7.0, 2.5)};
+  // A waypoint on the boundary (y = 4, finger 1 on the top face) is pushed out to the clearance.
+  std::vector<P> grazing = good;
+  grazing[3] = pl(1.0, 4.0, 1.5, 2.8);
+  // Finger distance 3.0 > D at a waypoint: the control would leave its own tolerance.
+  std::vector<P> too_wide = good;
+  too_wide[4] = pl(3.0, 5.5, 3.0, 2.5);
+  // A waypoint inside the wall.
+  std::vector<P> inside = good;
+  inside[1] = pl(0.5, 2.0, 1.2, 2.5);
+  EXPECT_EQ(v.add_control_paths({good}), 1);
+  EXPECT_EQ(v.add_control_paths({grazing}), 1);
+  EXPECT_EQ(v.add_control_paths({too_wide, inside}), 0);
+  EXPECT_THROW((void)v.add_control_paths({{pl(0, 2, 1, 2), P{Eigen::Vector2d(1, 1)}}}), std::invalid_argument);
+  // The trials follow paths (the own ones and these) and stay valid.
+  for (Engine e : {Engine::kMuJoCo, Engine::kBullet})
+    for (int trial = 0; trial < 5; ++trial) {
+      const TrialResult t = v.run_trial(e, trial);
+      EXPECT_TRUE(t.control_path) << to_string(e) << " trial " << trial;
+      EXPECT_FALSE(t.invalid) << to_string(e) << " trial " << trial << ": " << t.failure;
+    }
+  // Within tolerance there is no control to add paths to.
+  Validation w(c_shape(), c_cage(), ProtocolOptions{});
+  EXPECT_FALSE(w.control_path_found());
+  EXPECT_EQ(w.add_control_paths({good}), 0);
+}
+
 TEST(ValidationGeometry, PushOutLeavesANarrowNotch) {
   // The saw's teeth gaps are V notches of half-angle atan(0.5 / 5): the
   // nearest point with clearance c lies on the bisector, c / sin(atan(0.1))

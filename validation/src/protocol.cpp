@@ -2,6 +2,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <map>
 #include <memory>
 #include <stdexcept>
@@ -50,7 +51,11 @@ struct Validation::Impl {
     if (control_searched) return;
     control_searched = true;
     // Squeeze: distance in [2.2 r, D]; stretch: in [D, start] (D = far_distance).
-    const bool squeeze = setup.bound > setup.start_distance;
+    // The direction of the deformation, not the side of the bound: the
+    // control's start may lie beyond the bound (0.02 L fingers on a thin
+    // cage), and taking it for a stretch searched distances in [D, start]
+    // with D > start, an empty range (snake sets 10-11 never escaped).
+    const bool squeeze = setup.far_distance > setup.start_distance;
     const double dmin = squeeze ? 2.2 * setup.finger_radius : setup.far_distance;
     const double dmax = squeeze ? setup.far_distance : setup.start_distance;
     for (int attempt = 0; attempt < kControlAttempts && static_cast<int>(control_paths.size()) < kControlPaths;
@@ -156,13 +161,14 @@ Validation::Validation(const Object& object, const CageSpec& cage, const Protoco
   };
   S.start = place(S.finger_radius);
   S.far_distance = far_for(S.finger_radius);
-  if (options.exceed && options.finger_radius <= 0 && S.margin_reduced && S.finger_radius < 0.02 * B.circumradius) {
-    // The control need not start inside the tolerance, so a thin cage (the
-    // reduced-margin rule applied) gets
-    // fingers of the default radius 0.02 L there when the pushed-out start is
-    // still on the near side of the exceeded distance: a finger of 0.0075
-    // (maze set 29) held still is tunnelled through by the object falling
-    // onto it (penetration > r at ~20 units/s), which voids the trial.
+  if (options.exceed && options.finger_radius <= 0 && S.finger_radius < 0.02 * B.circumradius) {
+    // The control need not start inside the tolerance, so a cage whose slack
+    // limits the radius (thin cages, and cages whose placement lies close to
+    // the bound) gets fingers of the default radius 0.02 L there when the
+    // pushed-out start is still on the near side of the exceeded distance: a
+    // small finger held still is tunnelled through by the object falling onto
+    // it (penetration > r at ~20 units/s), which voids the trial (maze set 29
+    // at r = 0.0075; gun set 22 at 0.0032 L: 2 of 10 MuJoCo trials).
     try {
       const double r = 0.02 * B.circumradius;
       auto start = place(r);
@@ -177,6 +183,7 @@ Validation::Validation(const Object& object, const CageSpec& cage, const Protoco
     }
   }
   S.bullet_margin = 0.05 * S.finger_radius;
+  S.timestep = options.timestep * std::min(1.0, S.finger_radius / (kSmallFingerRadius * B.circumradius));
   S.clearance = 1.1 * S.finger_radius;
   S.start_distance = (S.start[1] - S.start[0]).norm();
   auto fmt = [](double v) { return std::to_string(v); };
@@ -198,7 +205,7 @@ Validation::Validation(const Object& object, const CageSpec& cage, const Protoco
   // from the midpoint without touching either sphere, so it is not enclosed.
   S.escape_radius = B.circumradius + 0.5 * std::max(S.start_distance, S.far_distance) + S.finger_radius;
   S.gravity = options.gravity * B.circumradius;
-  impl_->mjcf = detail::make_mjcf(B, S, options.timestep);
+  impl_->mjcf = detail::make_mjcf(B, S, S.timestep);
   guard.release();
 }
 
@@ -286,6 +293,73 @@ EngineResult Validation::run(Engine engine) const {
   out.contact_fraction = steps ? static_cast<double>(contact_steps) / static_cast<double>(steps) : 0.0;
   out.yield_fraction = steps ? static_cast<double>(yield_steps) / static_cast<double>(steps) : 0.0;
   return out;
+}
+
+double Validation::contact_friction(Engine engine) const {
+  const Vec3 p = impl_->body.centroid + impl_->body.pieces.at(0).vertices.at(0);
+  if (engine == Engine::kMuJoCo) {
+    if (!impl_->mujoco) impl_->mujoco = std::make_unique<detail::MujocoRunner>(impl_->mjcf, impl_->setup.dimension);
+    return impl_->mujoco->contact_friction(p);
+  }
+  if (!impl_->bullet) impl_->bullet = std::make_unique<detail::BulletRunner>(impl_->body, impl_->setup);
+  return impl_->bullet->contact_friction(p);
+}
+
+bool Validation::control_path_found() const {
+  if (impl_->options.exceed && impl_->options.control_search) impl_->search_control_paths();
+  return !impl_->control_paths.empty();
+}
+
+int Validation::add_control_paths(const std::vector<std::vector<std::vector<Eigen::VectorXd>>>& paths) {
+  auto& I = *impl_;
+  const auto& S = I.setup;
+  if (!I.options.exceed || !I.options.control_search) return 0;
+  I.search_control_paths();  // the own paths come first
+  const double clearance = S.clearance;
+  const bool squeeze = S.far_distance > S.start_distance;
+  auto distance_ok = [&](const Vec3& a0, const Vec3& b0, const Vec3& a1, const Vec3& b1) {
+    // Squeeze: the distance is convex along a straight move (ends suffice).
+    return squeeze ? (a1 - b1).norm() <= S.far_distance && (a0 - b0).norm() <= S.far_distance
+                   : detail::min_distance_along(a0, b0, a1, b1) >= S.far_distance;
+  };
+  auto out = [&](const Vec3& q) { return push_out(I.object, q, clearance, 1e-6 * S.circumradius); };
+  // Appends the move (a0,b0) -> (a1,b1) to path, split where it grazes the object.
+  std::function<bool(std::vector<std::array<Vec3, 2>>&, const Vec3&, const Vec3&, const Vec3&, const Vec3&, int)>
+      append = [&](std::vector<std::array<Vec3, 2>>& path, const Vec3& a0, const Vec3& b0, const Vec3& a1,
+                   const Vec3& b1, int depth) {
+        if (!distance_ok(a0, b0, a1, b1)) return false;
+        if (detail::segment_free(I.object, a0, b0, a1, b1, clearance)) {
+          path.push_back({a1, b1});
+          return true;
+        }
+        if (depth >= 8) return false;
+        const Vec3 am = out(0.5 * (a0 + a1)), bm = out(0.5 * (b0 + b1));
+        return append(path, a0, b0, am, bm, depth + 1) && append(path, am, bm, a1, b1, depth + 1);
+      };
+  int accepted = 0;
+  for (const auto& p : paths) {
+    if (p.size() < 2) continue;
+    for (const auto& w : p)
+      if (w.size() != 2 || w[0].size() != S.dimension || w[1].size() != S.dimension)
+        throw std::invalid_argument("validation: a control path waypoint has the wrong size");
+    std::vector<std::array<Vec3, 2>> path{{S.start[0], S.start[1]}};
+    bool ok = true;
+    try {
+      for (std::size_t k = 1; k < p.size() && ok; ++k) {
+        auto lift = [&](const Eigen::VectorXd& v) { return Vec3(v[0], v[1], S.dimension == 3 ? v[2] : 0.0); };
+        const Vec3 a = out(lift(p[k][0])), b = out(lift(p[k][1]));
+        const auto& last = path.back();
+        ok = append(path, last[0], last[1], a, b, 0);
+      }
+    } catch (const std::invalid_argument&) {
+      ok = false;  // a waypoint inside the object or push_out did not converge
+    }
+    if (!ok) continue;
+    I.control_paths.push_back(std::move(path));
+    ++accepted;
+  }
+  I.plans.clear();  // plans made before hold no path
+  return accepted;
 }
 
 std::string mujoco_parse_error(const std::string& mjcf_text) {

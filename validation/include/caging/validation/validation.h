@@ -59,8 +59,14 @@
 //    (seed mod count) in the object's current frame until both fingers are
 //    outside the ball of radius L + 1.5 r about the centroid, then holds the
 //    fingers still: the object must then leave the escape ball by physics.
-//    When no path is found (6 x 60000 RRT iterations) the random trajectory
+//    When no path is found (6 x 60000 RRT iterations) the caller may supply
+//    escape paths found elsewhere (add_control_paths; `caging validate` and
+//    `caging simulate` pass the OMPL checker's), else the random trajectory
 //    opened to D is used (TrialResult::control_path tells which).
+//  * the timestep: options.timestep, shortened in proportion to r for
+//    fingers below kSmallFingerRadius L (ProtocolSetup::timestep).
+//  * friction 0.5 at every finger-object contact in both engines
+//    (contact_friction reads it back).
 //
 // Finger radius: a sphere finger excludes more of the object's configuration
 // space than a point finger at its centre, so a placement of centres in a
@@ -104,7 +110,7 @@ struct ProtocolOptions {
   bool exceed = false;            ///< the control experiment
   double exceed_factor = 1.75;    ///< squeeze: open to c x f; stretch: close to c / f
   double finger_radius = 0.0;     ///< r in user units; 0: min(0.02 L, slack / 4.4), slack = |bound - placement distance|
-  double timestep = 0.001;        ///< seconds, both engines
+  double timestep = 0.001;        ///< seconds, both engines (shortened for small fingers: kSmallFingerRadius)
   double gravity = 3.0;           ///< in circumradii per s^2
   double force = 1.0;             ///< random force amplitude in units of M g
   double shake = 2.5;             ///< highest angular frequency (rad/s) of the formation's motion
@@ -122,8 +128,24 @@ struct ProtocolOptions {
 /// Smallest automatic finger radius, in circumradii: below it the engines'
 /// soft contacts penetrate deeper than the radius (phone set 1 at 6e-5 L:
 /// every trial invalid), so a cage that leaves room only for smaller fingers
-/// is reported as untestable instead of being run.
+/// is reported as untestable instead of being run. At 0.001 L itself (snake
+/// sets 10-11, r = 0.00105 L) the trials are valid only with the shortened
+/// timestep (kSmallFingerRadius): at dt = 1 ms 2 of 20 MuJoCo trials sank
+/// deeper than r; at 0.26 ms none of 50 per engine did (max 0.49 r MuJoCo,
+/// 0.36 r Bullet). Going lower would cost steps in proportion to 1 / r, so
+/// the threshold stays here.
 inline constexpr double kMinFingerRadius = 0.001;
+
+/// Below this finger radius (in circumradii) the timestep shrinks in
+/// proportion to r: dt = timestep x r / (kSmallFingerRadius L). A contact
+/// sinks in by about the relative speed times the contact time constant
+/// (MuJoCo: 5 dt; Bullet: one step before the split impulse), which does not
+/// shrink with r: snake sets 10-11 (r = 0.00105 L, squeeze) at dt = 1 ms had
+/// 2 of 20 MuJoCo trials deeper than r (max 0.78 r over the valid ones), at
+/// 0.5 ms none (0.66 r), at 0.25 ms none (0.37 r, as for 0.02 L fingers at
+/// 1 ms). Together with kMinFingerRadius this bounds the cost: at most 4x
+/// the steps.
+inline constexpr double kSmallFingerRadius = 0.004;
 
 /// Thrown by Validation when no real finger fits the cage's quality band.
 class UntestableCage : public std::invalid_argument {
@@ -146,6 +168,7 @@ struct ProtocolSetup {
   double far_distance = 0.0;      ///< the other end of the deformation (bound, or the exceeded opening)
   double escape_radius = 0.0;     ///< L + d_max / 2 + r
   double gravity = 0.0;           ///< magnitude, user units / s^2
+  double timestep = 0.0;          ///< seconds: options.timestep, shortened for small fingers (kSmallFingerRadius)
   int pieces = 0;                 ///< convex pieces of the collision geometry
   std::vector<Vec3> start;        ///< the two finger centres at the start (2D: z = 0)
 };
@@ -221,6 +244,25 @@ class Validation {
   [[nodiscard]] TrialResult run_trial_with_seed(Engine engine, std::uint64_t seed, int trial = 0) const;
   /// options.trials trials.
   [[nodiscard]] EngineResult run(Engine engine) const;
+  /// Exceeded control: runs the path search (once per validation) and tells
+  /// whether it found an escape path for the trials to follow.
+  [[nodiscard]] bool control_path_found() const;
+  /// Exceeded control: escape paths of the two finger points found elsewhere
+  /// (the OMPL checker's, for point fingers: user frame, from the cage's
+  /// placement), for when the own search finds none (snake sets 0-9: the
+  /// pinch must slide along the whole band; culled set 2: round two edges).
+  /// Each path starts at the pushed-out start, every waypoint is pushed out
+  /// to the start clearance, a segment that passes closer than the search's
+  /// clearance (1.02 r) is split at its pushed-out midpoint (up to 8 times),
+  /// and a path that still fails, or breaks the exceeded distance (squeeze:
+  /// above D; stretch: below D), is dropped. Returns how many paths were
+  /// accepted; the trials cycle through the own paths and these (the CLI
+  /// adds them only when the own search found none). Call before the trials.
+  int add_control_paths(const std::vector<std::vector<std::vector<Eigen::VectorXd>>>& paths);
+  /// The Coulomb friction coefficient the engine applies at a finger-object
+  /// contact, read back from a contact it generates (finger 1 on a vertex of
+  /// the object in its start pose): 0.5 in both engines.
+  [[nodiscard]] double contact_friction(Engine engine) const;
   /// Trial `trial` on MuJoCo (the same trial as run_trial), recording the
   /// state at t = 0, then every `interval` seconds of simulated time, and at
   /// the last step (the escape, when it escapes).
