@@ -2,7 +2,11 @@
 # Independent of the caging roadmap: it takes only the object geometry, a
 # finger placement, the dispersion (two fingers: their distance) and the
 # critical value and mode. It must not include decomposition.h, cell_complex.h
-# or cages.h.
+# or cages.h. The n-finger control's escape paths come from the OMPL checker
+# (planners/, which itself never uses the roadmap).
+if(NOT TARGET caging::planners)
+  message(FATAL_ERROR "validation/ needs planners/ (CAGING_BUILD_PLANNERS=ON) for the n-finger control")
+endif()
 find_package(mujoco CONFIG REQUIRED)
 # Bullet: its shipped BulletConfig.cmake is broken, so pkg-config. We take the
 # double-precision build (bullet-float64, defines BT_USE_DOUBLE_PRECISION):
@@ -20,13 +24,14 @@ add_library(caging_validation
   src/bullet_engine.cpp
   src/protocol.cpp
   src/escape_search.cpp
+  src/formation.cpp
 )
 add_library(caging::validation ALIAS caging_validation)
 target_include_directories(caging_validation PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_include_directories(caging_validation SYSTEM PRIVATE ${TETGEN_INCLUDE_DIR})
 target_link_libraries(caging_validation
   PUBLIC caging::core
-  PRIVATE mujoco::mujoco PkgConfig::BULLET ${TETGEN_LIBRARY} caging_warnings)
+  PRIVATE caging::planners mujoco::mujoco PkgConfig::BULLET ${TETGEN_LIBRARY} caging_warnings)
 set_target_properties(caging_validation PROPERTIES POSITION_INDEPENDENT_CODE ON)
 # Imported targets (mujoco::mujoco, PkgConfig::BULLET, which also carries
 # -DBT_USE_DOUBLE_PRECISION) are SYSTEM includes for us; TetGen is found by path.

@@ -2,6 +2,7 @@
 // placement, or of the cages `caging cages` reports. The cages come from the
 // roadmap here in the CLI; the validation library sees only the object, the
 // placement, the mode and the critical value.
+#include <algorithm>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
@@ -55,6 +56,15 @@ Json setup_json(const val::ProtocolSetup& s, const val::ProtocolOptions& o) {
               {"margin", s.margin},                 {"margin_reduced", s.margin_reduced}};
 }
 
+// n fingers: the setup's formation numbers and what the commanded formations reached.
+void add_formation_json(Json& j, const val::ProtocolSetup& s) {
+  if (s.fingers == 2 && s.dispersion == "distance") return;
+  j["fingers"] = s.fingers;
+  j["dispersion"] = s.dispersion;
+  j["formation_radius"] = s.formation_radius;
+  j["control_paths"] = s.control_paths;
+}
+
 Json engine_json(const val::EngineResult& r, const val::ProtocolOptions& o) {
   Json j{{"engine", val::to_string(r.engine)},
          {"trials", r.trials},
@@ -79,6 +89,7 @@ Json engine_json(const val::EngineResult& r, const val::ProtocolOptions& o) {
   for (const auto& t : r.per_trial)
     if (t.escaped && !t.invalid) escaped.push_back(Json{{"trial", t.trial}, {"seed", t.seed}, {"time", t.escape_time}});
   j["escaped_trials"] = escaped;
+  add_formation_trials_json(j, r);
   return j;
 }
 
@@ -126,6 +137,7 @@ Json run_protocol(const Object& object, const Target& target, const SimulateStat
   }
   Json out = engines.size() == 1 ? Json(engines.begin().value()) : Json{{"engines", engines}};
   out["setup"] = setup_json(v->setup(), o);
+  add_formation_json(out["setup"], v->setup());
   return out;
 }
 
@@ -152,30 +164,45 @@ Command add_simulate_command(CLI::App& root) {
   app->add_option("--save-mjcf", st->save_mjcf, "write the MuJoCo scene (MJCF) here (per cage: FILE_cageID.xml)");
   return {app, [st]() {
             const Scene scene = load_scene_for(st->options);
-            if (scene.fingers != 2 || scene.dispersion != "distance")
-              throw InputError("simulate: physics validation supports two fingers with the distance dispersion");
             const int dim = scene.object.dimension;
-            const TwoFingerCaging caging(scene.object, cage_options_for(st->options, scene));
+            // Two fingers with the distance: the two-finger roadmaps and
+            // protocol; otherwise the n-finger roadmap (squeezing) and the
+            // n-finger protocol on the scene's dispersion and constraints.
+            const bool two = two_finger_scene(scene);
+            std::unique_ptr<TwoFingerCaging> two_caging;
+            std::unique_ptr<CagingRun> many_caging;
+            if (two) two_caging = std::make_unique<TwoFingerCaging>(scene.object, cage_options_for(st->options, scene));
+            else many_caging = std::make_unique<CagingRun>(scene, st->options);
+            const CageResult& result = two ? two_caging->result() : many_caging->result();
+            const val::CageSpec formation = formation_spec(scene);
+            auto spec_of = [&](val::Mode mode, double critical, const Placement& p) {
+              val::CageSpec spec = formation;
+              spec.mode = mode;
+              spec.critical_value = critical;
+              spec.placement = p;
+              return spec;
+            };
+            if (!two) std::printf("%s\n", formation_label(scene).c_str());
             std::vector<Target> targets;
             if (!st->placement.empty()) {
-              const Placement p = parse_placement(st->placement, dim, 2);
-              const auto a = caging.query(p);  // throws InputError for a finger inside the object
+              const Placement p = parse_placement(st->placement, dim, scene.fingers);
+              // Throws InputError for a finger inside the object.
+              const auto a = two ? two_caging->query(p) : many_caging->query(p);
               const auto& opts = cage_options_for(st->options, scene);
               if (a.squeeze.caged && opts.squeeze)
-                targets.push_back({-1, {val::Mode::kSqueeze, *a.squeeze.critical_value, p}});
+                targets.push_back({-1, spec_of(val::Mode::kSqueeze, *a.squeeze.critical_value, p)});
               if (a.stretch.caged && opts.stretch)
-                targets.push_back({-1, {val::Mode::kStretch, *a.stretch.critical_value, p}});
+                targets.push_back({-1, spec_of(val::Mode::kStretch, *a.stretch.critical_value, p)});
               if (targets.empty()) throw InputError("simulate: the placement is not caged (in the requested mode)");
             } else {
-              for (const auto& s : caging.result().solution_sets) {
+              for (const auto& s : result.solution_sets) {
                 if (st->cage >= 0 && s.id != st->cage) continue;
-                targets.push_back({s.id,
-                                   {s.mode == CageMode::kSqueeze ? val::Mode::kSqueeze : val::Mode::kStretch,
-                                    s.critical_value, s.representative}});
+                targets.push_back({s.id, spec_of(s.mode == CageMode::kSqueeze ? val::Mode::kSqueeze : val::Mode::kStretch,
+                                                 s.critical_value, s.representative)});
               }
               if (st->cage >= 0 && targets.empty())
                 throw InputError("--cage: no solution set " + std::to_string(st->cage) + " (" +
-                                 std::to_string(caging.result().solution_sets.size()) + " sets)");
+                                 std::to_string(result.solution_sets.size()) + " sets)");
               if (targets.empty()) std::cout << "no cages to validate\n";
             }
             std::vector<std::string> table;

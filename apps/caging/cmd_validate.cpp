@@ -57,6 +57,7 @@ Json engine_json(const val::EngineResult& r) {
   j["escaped_trials"] = escaped;
   if (!invalid.empty()) j["invalid_trials"] = invalid;
   j["control_paths_followed"] = paths;
+  add_formation_trials_json(j, r);
   return j;
 }
 
@@ -101,6 +102,12 @@ Json mode_json(const ModeRun& m) {
                {"far_distance", s.far_distance},
                {"escape_radius", s.escape_radius},
                {"pieces", s.pieces}}}};
+  if (s.fingers != 2 || s.dispersion != "distance") {
+    j["setup"]["fingers"] = s.fingers;
+    j["setup"]["dispersion"] = s.dispersion;
+    j["setup"]["formation_radius"] = s.formation_radius;
+    j["setup"]["control_paths"] = s.control_paths;
+  }
   if (m.engines.size() == 2) j["verdicts_differ"] = m.differ;
   return j;
 }
@@ -127,16 +134,26 @@ Command add_validate_command(CLI::App& root) {
   app->add_option("--json", st->json, "write the result JSON here");
   return {app, [st]() {
             const Scene scene = load_scene_for(st->options);
-            if (scene.fingers != 2 || scene.dispersion != "distance")
-              throw InputError("validate: physics validation supports two fingers with the distance dispersion");
-            const TwoFingerCaging caging(scene.object, cage_options_for(st->options, scene));
-            const auto& sets = caging.result().solution_sets;
+            // Two fingers with the distance: the two-finger roadmaps and
+            // protocol; otherwise the n-finger roadmap (squeezing) and the
+            // n-finger protocol on the scene's dispersion and constraints.
+            const bool two = two_finger_scene(scene);
+            std::unique_ptr<TwoFingerCaging> two_caging;
+            std::unique_ptr<CagingRun> many_caging;
+            if (two) two_caging = std::make_unique<TwoFingerCaging>(scene.object, cage_options_for(st->options, scene));
+            else many_caging = std::make_unique<CagingRun>(scene, st->options);
+            const val::CageSpec formation = formation_spec(scene);
+            const auto& sets = two ? two_caging->result().solution_sets : many_caging->result().solution_sets;
             if (st->cage >= 0 && std::none_of(sets.begin(), sets.end(), [&](const auto& s) { return s.id == st->cage; }))
               throw InputError("--cage: no solution set " + std::to_string(st->cage) + " (" +
                                std::to_string(sets.size()) + " sets)");
             std::printf("%s: %zu cages; seed %llu, %d trials of %g s per cage, engine and experiment, margin %g\n",
                         scene.object_path.c_str(), sets.size(), static_cast<unsigned long long>(st->seed), st->trials,
                         st->seconds, st->margin);
+            if (!two) {
+              std::printf("%s\n", formation_label(scene).c_str());
+              for (const auto& note : many_caging->notes()) std::printf("%s\n", note.c_str());
+            }
             std::printf("%-5s %-7s %10s %-7s %6s %7s %8s %7s %10s %9s %7s %6s\n", "cage", "mode", "critical",
                         "engine", "trials", "esc_tol", "esc_exc", "invalid", "pen/r", "radius", "margin", "differ");
             Json cages = Json::array();
@@ -144,8 +161,10 @@ Command add_validate_command(CLI::App& root) {
             int invalid_total = 0, differ_within = 0, differ_exceeded = 0;
             for (const auto& s : sets) {
               if (st->cage >= 0 && s.id != st->cage) continue;
-              const val::CageSpec spec{s.mode == CageMode::kSqueeze ? val::Mode::kSqueeze : val::Mode::kStretch,
-                                       s.critical_value, s.representative};
+              val::CageSpec spec = formation;
+              spec.mode = s.mode == CageMode::kSqueeze ? val::Mode::kSqueeze : val::Mode::kStretch;
+              spec.critical_value = s.critical_value;
+              spec.placement = s.representative;
               Json entry{{"id", s.id},
                          {"mode", val::to_string(spec.mode)},
                          {"critical_value", s.critical_value},
@@ -218,6 +237,13 @@ Command add_validate_command(CLI::App& root) {
                              {"invalid_trials", invalid_total},
                              {"verdicts_differ_within", differ_within},
                              {"verdicts_differ_exceeded", differ_exceeded}}}};
+              if (!two) {
+                out["fingers"] = scene.fingers;
+                out["dispersion"] = scene.dispersion;
+                Json constraints = Json::array();
+                for (const auto& c : formation.constraints) constraints.push_back(to_string(c));
+                out["constraints"] = constraints;
+              }
               write_file_atomically(st->json, dump_json(out));
             }
             return 0;

@@ -1,11 +1,17 @@
 #pragma once
 // What `caging simulate` and `caging validate` share: the engines a name
 // selects and the protocol options their flags set.
+#include <algorithm>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include <CLI/CLI.hpp>
 
+#include "caging/dispersion.h"
+#include "caging/finger_constraints.h"
+#include "caging/result_json.h"
+#include "caging/scene.h"
 #include "caging/validation/validation.h"
 
 namespace caging::cli {
@@ -14,6 +20,62 @@ inline std::vector<validation::Engine> engines_for(const std::string& name) {
   if (name == "mujoco") return {validation::Engine::kMuJoCo};
   if (name == "bullet") return {validation::Engine::kBullet};
   return {validation::Engine::kMuJoCo, validation::Engine::kBullet};
+}
+
+/// True when the scene is validated by the two-finger protocol (two fingers,
+/// the distance, no constraints: the two-finger roadmaps of TwoFingerCaging).
+inline bool two_finger_scene(const Scene& scene) {
+  return scene.fingers == 2 && scene.dispersion == "distance" && scene.max_distances.empty() &&
+         scene.constraints.empty();
+}
+
+/// A CageSpec with the scene's dispersion and constraints (every maxdist,
+/// always-active or toggleable, is kept during the trial); empty (the
+/// two-finger protocol) for a two-finger scene.
+inline validation::CageSpec formation_spec(const Scene& scene) {
+  validation::CageSpec spec;
+  if (two_finger_scene(scene)) return spec;
+  spec.dispersion = make_dispersion(scene.dispersion, scene.fingers, scene.dispersion_params);
+  for (const auto& m : scene.max_distances) {
+    FingerConstraint c;
+    c.kind = FingerConstraint::Kind::kMaxDist;
+    c.i = m.i;
+    c.j = m.j;
+    c.distance = m.distance;
+    spec.constraints.push_back(c);
+  }
+  for (const auto& c : scene.constraints) spec.constraints.push_back(c);
+  return spec;
+}
+
+/// "3 fingers, adj2 dispersion, constraints: maxdist 1 2 3" for the run's header.
+inline std::string formation_label(const Scene& scene) {
+  std::string s = std::to_string(scene.fingers) + " fingers, " + scene.dispersion + " dispersion";
+  const validation::CageSpec spec = formation_spec(scene);
+  if (!spec.constraints.empty()) {
+    s += ", constraints:";
+    for (std::size_t i = 0; i < spec.constraints.size(); ++i) s += (i ? "; " : " ") + to_string(spec.constraints[i]);
+  }
+  return s;
+}
+
+/// n fingers: what the commanded formations reached over the trials, the
+/// largest dispersion and per constraint the worst violation (<= 0 within
+/// tolerance: kept at every step). Nothing for two fingers.
+inline void add_formation_trials_json(Json& j, const validation::EngineResult& r) {
+  if (r.per_trial.empty() ||
+      (r.per_trial.front().max_dispersion <= 0 && r.per_trial.front().max_constraint_violation.empty()))
+    return;
+  double dmax = 0.0;
+  std::vector<double> worst;
+  for (const auto& t : r.per_trial) {
+    dmax = std::max(dmax, t.max_dispersion);
+    if (worst.empty()) worst = t.max_constraint_violation;
+    for (std::size_t i = 0; i < worst.size() && i < t.max_constraint_violation.size(); ++i)
+      worst[i] = std::max(worst[i], t.max_constraint_violation[i]);
+  }
+  j["max_dispersion"] = dmax;
+  if (!worst.empty()) j["max_constraint_violation"] = worst;
 }
 
 /// The protocol options of a command's state (any struct with the physics

@@ -69,9 +69,10 @@ BulletRunner::BulletRunner(const RigidBodyModel& body, const ProtocolSetup& setu
 
 BulletRunner::~BulletRunner() = default;
 
-void BulletRunner::run(const TrialPlan& plan, const ProtocolSetup& setup, const Object& shape, TrialResult& result) {
+void BulletRunner::run(const TrialPlan& plan, const ProtocolSetup& setup, const Object& shape, TrialResult& result,
+                       FingerSource* source, const FormationRules* formation) {
   auto& I = *impl_;
-  TrialMonitor monitor{&setup, &plan, &result, &shape};
+  TrialMonitor monitor{&setup, &plan, &result, &shape, formation};
   btDefaultCollisionConfiguration config;
   btCollisionDispatcher dispatcher(&config);
   btDbvtBroadphase broadphase;
@@ -102,7 +103,12 @@ void BulletRunner::run(const TrialPlan& plan, const ProtocolSetup& setup, const 
   }
   world.addRigidBody(&object);
 
-  FingerDriver driver(plan, shape, setup);
+  std::unique_ptr<FingerSource> own;
+  if (!source) {
+    own = std::make_unique<TwoFingerSource>(plan, shape, setup);
+    source = own.get();
+  }
+  FingerSource& driver = *source;
   const Eigen::Matrix3d principal_T = [&] {
     Eigen::Matrix3d P;
     for (int i = 0; i < 3; ++i)
@@ -117,26 +123,28 @@ void BulletRunner::run(const TrialPlan& plan, const ProtocolSetup& setup, const 
       for (int j = 0; j < 3; ++j) B(i, j) = tr.getBasis()[i][j];
     R = B * principal_T;  // body basis = R_object * principal
   };
-  Vec3 p1, p2;
+  std::vector<Vec3> p;
   {
     Vec3 x;
     Eigen::Matrix3d R;
     pose(x, R);
-    driver.at(0.0, x, R, p1, p2);
+    driver.at(0.0, x, R, p);
   }
-  btTransform f1, f2;
-  f1.setIdentity();
-  f2.setIdentity();
-  f1.setOrigin(bt(p1));
-  f2.setOrigin(bt(p2));
-  btDefaultMotionState s1(f1), s2(f2);
-  btRigidBody::btRigidBodyConstructionInfo fci1(0.0, &s1, I.finger.get()), fci2(0.0, &s2, I.finger.get());
-  fci1.m_friction = fci2.m_friction = 0.5;
-  btRigidBody finger1(fci1), finger2(fci2);
-  for (btRigidBody* f : {&finger1, &finger2}) {
-    f->setCollisionFlags(f->getCollisionFlags() | btCollisionObject::CF_KINEMATIC_OBJECT);
-    f->setActivationState(DISABLE_DEACTIVATION);
-    world.addRigidBody(f);
+  const std::size_t nf = p.size();
+  std::vector<btTransform> ft(nf);
+  std::vector<std::unique_ptr<btDefaultMotionState>> fs;
+  std::vector<std::unique_ptr<btRigidBody>> fingers;
+  for (std::size_t f = 0; f < nf; ++f) {
+    ft[f].setIdentity();
+    ft[f].setOrigin(bt(p[f]));
+    fs.push_back(std::make_unique<btDefaultMotionState>(ft[f]));
+    btRigidBody::btRigidBodyConstructionInfo fci(0.0, fs.back().get(), I.finger.get());
+    fci.m_friction = 0.5;
+    fingers.push_back(std::make_unique<btRigidBody>(fci));
+    btRigidBody* b = fingers.back().get();
+    b->setCollisionFlags(b->getCollisionFlags() | btCollisionObject::CF_KINEMATIC_OBJECT);
+    b->setActivationState(DISABLE_DEACTIVATION);
+    world.addRigidBody(b);
   }
 
   try {
@@ -149,12 +157,13 @@ void BulletRunner::run(const TrialPlan& plan, const ProtocolSetup& setup, const 
         Vec3 x;
         Eigen::Matrix3d R;
         pose(x, R);
-        driver.at(t1, x, R, p1, p2);
+        driver.at(t1, x, R, p);
       }
-      f1.setOrigin(bt(p1));
-      f2.setOrigin(bt(p2));
-      s1.setWorldTransform(f1);
-      s2.setWorldTransform(f2);
+      if (p.size() != nf) throw std::runtime_error("Bullet: the finger count changed during the trial");
+      for (std::size_t f = 0; f < nf; ++f) {
+        ft[f].setOrigin(bt(p[f]));
+        fs[f]->setWorldTransform(ft[f]);
+      }
       object.applyCentralForce(bt(plan.force_at(t)));
       object.applyTorque(bt(plan.torque_at(t)));
       world.stepSimulation(static_cast<btScalar>(plan.timestep), 0);
@@ -178,20 +187,19 @@ void BulletRunner::run(const TrialPlan& plan, const ProtocolSetup& setup, const 
       Vec3 x;
       Eigen::Matrix3d R;
       pose(x, R);
-      if (touching) monitor.measure_penetration(x, R, p1, p2);
+      if (touching) monitor.measure_penetration(x, R, p);
       const Vec3 v = eig(object.getLinearVelocity()), w = eig(object.getAngularVelocity());
       if (!v.allFinite() || !w.allFinite()) {
         monitor.fail("non-finite Bullet state");
         break;
       }
-      if (!monitor.after_step(t1, x, p1, p2)) break;
+      if (!monitor.after_step(t1, x, p)) break;
     }
   } catch (const std::exception& e) {
     monitor.fail(e.what());
   }
   result.yield_steps = driver.yield_steps();
-  world.removeRigidBody(&finger2);
-  world.removeRigidBody(&finger1);
+  for (std::size_t f = nf; f-- > 0;) world.removeRigidBody(fingers[f].get());
   world.removeRigidBody(&object);
 }
 

@@ -11,6 +11,8 @@
 
 #include <Eigen/Core>
 
+#include "caging/dispersion.h"
+#include "caging/finger_constraints.h"
 #include "caging/object.h"
 #include "caging/validation/validation.h"
 
@@ -80,6 +82,18 @@ struct TrialPlan {
   [[nodiscard]] Vec3 torque_at(double t) const;
 };
 
+/// Where the fingers are at each step of a trial, given the object's pose:
+/// the two-finger FingerDriver or the n-finger FormationDriver.
+class FingerSource {
+ public:
+  virtual ~FingerSource() = default;
+  /// Finger centres at time t (world), given the object's centroid and its
+  /// rotation from the initial frame. Called once per step, t increasing.
+  virtual void at(double t, const Vec3& position, const Eigen::Matrix3d& rotation, std::vector<Vec3>& fingers) = 0;
+  virtual void contact(bool touching) = 0;
+  [[nodiscard]] virtual long yield_steps() const = 0;
+};
+
 /// Finger positions over a trial: the plan's open-loop trajectory, or the
 /// control's escape path followed in the object's frame and then held.
 ///
@@ -127,6 +141,116 @@ class FingerDriver {
   Vec3 last1_ = Vec3::Zero(), last2_ = Vec3::Zero();
 };
 
+/// The two-finger FingerDriver as a FingerSource.
+class TwoFingerSource final : public FingerSource {
+ public:
+  TwoFingerSource(const TrialPlan& plan, const Object& object, const ProtocolSetup& setup)
+      : driver_(plan, object, setup) {}
+  void at(double t, const Vec3& position, const Eigen::Matrix3d& rotation, std::vector<Vec3>& fingers) override {
+    fingers.resize(2);
+    driver_.at(t, position, rotation, fingers[0], fingers[1]);
+  }
+  void contact(bool touching) override { driver_.contact(touching); }
+  [[nodiscard]] long yield_steps() const override { return driver_.yield_steps(); }
+
+ private:
+  FingerDriver driver_;
+};
+
+/// The n-finger formation's rules: the dispersion, the constraints, the
+/// bound, and how the monitor checks each commanded formation.
+struct FormationRules {
+  std::shared_ptr<const Dispersion> dispersion;
+  std::vector<FingerConstraint> constraints;
+  int dimension = 2;
+  int fingers = 2;
+  double bound = 0.0;            ///< within tolerance: dispersion <= bound
+  double far = 0.0;              ///< the other end (bound, or the exceeded level)
+  double formation_radius = 0.0; ///< every formation within this of its centroid
+  double tolerance = 0.0;        ///< absolute slack of the checks (rounding)
+  double constraint_tolerance = 0.0;
+  [[nodiscard]] Eigen::MatrixXd matrix(const std::vector<Vec3>& p) const;  ///< w x n
+  [[nodiscard]] double value(const std::vector<Vec3>& p) const;
+  /// Largest constraint violation (<= 0: all kept); per constraint into `each` when given.
+  double violation(const std::vector<Vec3>& p, std::vector<double>* each = nullptr) const;
+  /// Largest distance of a finger from the formation's centroid.
+  [[nodiscard]] static double radius(const std::vector<Vec3>& p);
+  [[nodiscard]] static Vec3 centroid(const std::vector<Vec3>& p);
+};
+
+/// Everything random about one n-finger trial beyond the TrialPlan (whose
+/// forces, gravity and rigid motion it shares): the keyframe formations the
+/// shape passes through, or the control's escape path.
+///
+/// Keyframes are formations in the start frame, all with the start
+/// formation's centroid; keys[0] is the start formation. Between keys j and
+/// j + 1 the shape is (1 - s) keys[j] + s keys[j + 1], s a smoothstep of
+/// time: a convex combination, so the dispersion (convex, rigid-motion
+/// invariant) stays <= the larger end, maxdist (convex) and between (linear)
+/// hold, and mindist (not convex) is checked exactly along each segment when
+/// the key is drawn (a key that breaks it is redrawn).
+struct FormationPlan {
+  const TrialPlan* base = nullptr;
+  std::vector<std::vector<Vec3>> keys;
+  std::vector<double> key_times;  ///< arrival at each key (key_times[0] = 0)
+  /// Exceeded control: an escape path of the formation in the object frame
+  /// (planners::find_escape, pushed out to the start clearance), followed in
+  /// the object's current frame, then held. Empty: the keyframes are used.
+  std::vector<std::vector<Vec3>> escape_path;
+  std::vector<double> path_times;
+
+  /// Keys also keep every finger at the start clearance from the object at
+  /// rest, at the key and along the way to it (sampled).
+  static FormationPlan make(std::uint64_t seed, const TrialPlan& base, const ProtocolSetup& setup,
+                            const FormationRules& rules, const Object* object,
+                            const std::vector<std::vector<Vec3>>* escape_path);
+  /// The shape at plan time t (start frame, before the rigid motion).
+  void shape(double t, std::vector<Vec3>& out) const;
+  /// The rigid motion of the TrialPlan applied to a shape.
+  void place(double t, const std::vector<Vec3>& shape, std::vector<Vec3>& out) const;
+};
+
+/// Finger positions of an n-finger trial, with the compliance of
+/// FingerDriver generalized: when a finger sphere is pressed deeper than
+/// kYield x r the clock holds and the formation yields, scaling about its
+/// centroid (opening, up to the bound, the maxdist limits and the formation
+/// radius) or blending toward the start formation (closing), whichever the
+/// object's outward normals at the pressed fingers favour; a yielded shape
+/// that would break a mindist is not commanded (the plan's shape is, which
+/// keeps every constraint).
+class FormationDriver final : public FingerSource {
+ public:
+  static constexpr double kYield = FingerDriver::kYield;
+  static constexpr double kOpenRate = FingerDriver::kOpenRate;
+  static constexpr double kRelaxRate = FingerDriver::kRelaxRate;
+  FormationDriver(const FormationPlan& plan, const FormationRules& rules, const Object& object,
+                  const ProtocolSetup& setup)
+      : plan_(plan), rules_(rules), object_(object), setup_(setup) {}
+  void at(double t, const Vec3& position, const Eigen::Matrix3d& rotation, std::vector<Vec3>& fingers) override;
+  void contact(bool touching) override { touching_ = touching; }
+  [[nodiscard]] long yield_steps() const override { return yield_steps_; }
+
+ private:
+  void yielded(double opening, const std::vector<Vec3>& shape, std::vector<Vec3>& out) const;
+  const FormationPlan& plan_;
+  const FormationRules& rules_;
+  const Object& object_;
+  const ProtocolSetup& setup_;
+  bool started_ = false, touching_ = false, holding_ = false;
+  double last_t_ = 0.0, clock_ = 0.0, opening_ = 0.0;
+  long yield_steps_ = 0;
+  std::vector<Vec3> last_, hold_, shape_, work_;
+};
+
+/// Exceeded control for n fingers: escape paths of the formation from the
+/// start at the exceeded level (planners::find_escape with the dispersion and
+/// the maxdist / mindist constraints; none when a between constraint is
+/// present: the OMPL problem cannot state it), densified and pushed out to
+/// the start clearance. At most `count`.
+std::vector<std::vector<std::vector<Vec3>>> search_formation_escapes(const Object& object, const ProtocolSetup& setup,
+                                                                     const FormationRules& rules,
+                                                                     std::uint64_t seed, int count);
+
 bool segment_free(const Object& object, const Vec3& a0, const Vec3& b0, const Vec3& a1, const Vec3& b1,
                   double clearance);
 std::vector<std::array<Vec3, 2>> search_escape_path(const Object& object, const ProtocolSetup& setup,
@@ -139,14 +263,19 @@ struct TrialMonitor {
   const TrialPlan* plan = nullptr;
   TrialResult* result = nullptr;
   const Object* object = nullptr;
+  /// n fingers: the dispersion and constraint checks (null: two fingers, distance).
+  const FormationRules* formation = nullptr;
   /// When the engine reports finger contact: the true penetration of each
   /// sphere into the object (r - signed distance of its centre, measured on
   /// the object's own geometry in its current pose), engine-independent.
-  void measure_penetration(const Vec3& x, const Eigen::Matrix3d& R, const Vec3& p1, const Vec3& p2);
+  void measure_penetration(const Vec3& x, const Eigen::Matrix3d& R, const std::vector<Vec3>& fingers);
   /// The engine's own contact depth (reported separately).
   void engine_depth(double depth) { result->engine_max_depth = std::max(result->engine_max_depth, depth); }
-  /// After a step: object centroid x, fingers p1, p2 at time t. Returns false when the trial ends.
-  bool after_step(double t, const Vec3& x, const Vec3& p1, const Vec3& p2);
+  /// After a step: object centroid x, fingers at time t. Returns false when the trial ends.
+  bool after_step(double t, const Vec3& x, const std::vector<Vec3>& fingers);
+  /// The n-finger part of after_step (formation.cpp): every commanded
+  /// formation within the bound (within tolerance) and the constraints.
+  bool after_formation_step(double t, const Vec3& x, const std::vector<Vec3>& fingers);
   void fail(const std::string& why);
 };
 
@@ -159,8 +288,11 @@ class MujocoRunner {
   ~MujocoRunner();
   MujocoRunner(const MujocoRunner&) = delete;
   MujocoRunner& operator=(const MujocoRunner&) = delete;
+  /// source: the fingers (null: the two-finger FingerDriver of the plan);
+  /// formation: the n-finger checks (null: two fingers).
   void run(const TrialPlan& plan, const ProtocolSetup& setup, const Object& object, TrialResult& result,
-           const StepObserver& observer = {});
+           const StepObserver& observer = {}, FingerSource* source = nullptr,
+           const FormationRules* formation = nullptr);
 
  private:
   struct Impl;
@@ -173,7 +305,8 @@ class BulletRunner {
   ~BulletRunner();
   BulletRunner(const BulletRunner&) = delete;
   BulletRunner& operator=(const BulletRunner&) = delete;
-  void run(const TrialPlan& plan, const ProtocolSetup& setup, const Object& object, TrialResult& result);
+  void run(const TrialPlan& plan, const ProtocolSetup& setup, const Object& object, TrialResult& result,
+           FingerSource* source = nullptr, const FormationRules* formation = nullptr);
 
  private:
   struct Impl;

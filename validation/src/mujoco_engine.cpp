@@ -3,12 +3,14 @@
 // data itself. We therefore check the warning counters after every step and
 // mark the trial invalid on any warning, so a reset can never pass as a
 // trial that stayed caged.
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <memory>
 #include <mutex>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include <Eigen/Geometry>
 #include <mujoco/mujoco.h>
@@ -86,8 +88,8 @@ struct MujocoRunner::Impl {
   mjData* d = nullptr;
   int dimension = 2;
   int object_body = -1;
-  int finger_body[2] = {-1, -1};
-  int mocap[2] = {-1, -1};
+  std::vector<int> finger_body;
+  std::vector<int> mocap;
   Vec3 body_pos0 = Vec3::Zero();
 };
 
@@ -100,12 +102,15 @@ MujocoRunner::MujocoRunner(const std::string& mjcf, int dimension) : impl_(std::
   }
   impl_->dimension = dimension;
   impl_->object_body = mj_name2id(impl_->m, mjOBJ_BODY, "object");
-  for (int f = 0; f < 2; ++f) {
+  for (int f = 0;; ++f) {
     const std::string n = "finger" + std::to_string(f + 1);
-    impl_->finger_body[f] = mj_name2id(impl_->m, mjOBJ_BODY, n.c_str());
-    impl_->mocap[f] = impl_->m->body_mocapid[impl_->finger_body[f]];
+    const int b = mj_name2id(impl_->m, mjOBJ_BODY, n.c_str());
+    if (b < 0) break;
+    impl_->finger_body.push_back(b);
+    impl_->mocap.push_back(impl_->m->body_mocapid[b]);
+    if (impl_->mocap.back() < 0) throw std::runtime_error("MuJoCo scene: " + n + " is not a mocap body");
   }
-  if (impl_->object_body < 0 || impl_->mocap[0] < 0 || impl_->mocap[1] < 0)
+  if (impl_->object_body < 0 || impl_->mocap.size() < 2)
     throw std::runtime_error("MuJoCo scene lacks the object or the mocap fingers");
   for (int k = 0; k < 3; ++k) impl_->body_pos0[k] = impl_->m->body_pos[3 * impl_->object_body + k];
 }
@@ -116,14 +121,20 @@ MujocoRunner::~MujocoRunner() {
 }
 
 void MujocoRunner::run(const TrialPlan& plan, const ProtocolSetup& setup, const Object& object, TrialResult& result,
-                       const StepObserver& observer) {
+                       const StepObserver& observer, FingerSource* source, const FormationRules* formation) {
   mjModel* m = impl_->m;
   mjData* d = impl_->d;
   mj_resetData(m, d);
   g_warning_count = 0;
-  TrialMonitor monitor{&setup, &plan, &result, &object};
-  FingerDriver driver(plan, object, setup);
-  Vec3 p1, p2;
+  TrialMonitor monitor{&setup, &plan, &result, &object, formation};
+  std::unique_ptr<FingerSource> own;
+  if (!source) {
+    own = std::make_unique<TwoFingerSource>(plan, object, setup);
+    source = own.get();
+  }
+  FingerSource& driver = *source;
+  const std::size_t nf = impl_->mocap.size();
+  std::vector<Vec3> p(nf, Vec3::Zero());
   auto pose = [&](Vec3& x, Eigen::Matrix3d& R) {
     if (impl_->dimension == 2) {
       x = impl_->body_pos0 + Vec3(d->qpos[0], d->qpos[1], 0.0);
@@ -137,19 +148,19 @@ void MujocoRunner::run(const TrialPlan& plan, const ProtocolSetup& setup, const 
     Vec3 x;
     Eigen::Matrix3d R;
     pose(x, R);
-    driver.at(t, x, R, p1, p2);
-    for (int k = 0; k < 3; ++k) {
-      d->mocap_pos[3 * impl_->mocap[0] + k] = p1[k];
-      d->mocap_pos[3 * impl_->mocap[1] + k] = p2[k];
-    }
+    driver.at(t, x, R, p);
+    if (p.size() != nf) throw std::runtime_error("MuJoCo scene: finger count differs from the trajectory's");
+    for (std::size_t f = 0; f < nf; ++f)
+      for (int k = 0; k < 3; ++k) d->mocap_pos[3 * impl_->mocap[f] + k] = p[f][k];
   };
   auto observe = [&](double t) {
     if (!observer) return;
     TrialFrame f;
     f.time = t;
     pose(f.position, f.rotation);
-    f.finger1 = p1;
-    f.finger2 = p2;
+    f.finger1 = p[0];
+    f.finger2 = p[1];
+    f.fingers = p;
     observer(f);
   };
   try {
@@ -165,7 +176,7 @@ void MujocoRunner::run(const TrialPlan& plan, const ProtocolSetup& setup, const 
       Vec3 x_before;
       Eigen::Matrix3d R_before;
       pose(x_before, R_before);
-      const Vec3 p1_before = p1, p2_before = p2;  // mocap positions used in this step's collision
+      const std::vector<Vec3> p_before = p;  // mocap positions used in this step's collision
       set_fingers(t1);
       const Vec3 F = plan.force_at(t), T = plan.torque_at(t);
       for (int i = 0; i < 3; ++i) {
@@ -181,9 +192,9 @@ void MujocoRunner::run(const TrialPlan& plan, const ProtocolSetup& setup, const 
       for (int c = 0; c < d->ncon; ++c) {
         const mjContact& con = d->contact[c];
         const int b1 = m->geom_bodyid[con.geom1], b2 = m->geom_bodyid[con.geom2];
-        const bool finger_object = (b1 == ob || b2 == ob) &&
-                                   (b1 == impl_->finger_body[0] || b1 == impl_->finger_body[1] ||
-                                    b2 == impl_->finger_body[0] || b2 == impl_->finger_body[1]);
+        const auto& fb = impl_->finger_body;
+        const bool finger_object = (b1 == ob || b2 == ob) && (std::find(fb.begin(), fb.end(), b1) != fb.end() ||
+                                                              std::find(fb.begin(), fb.end(), b2) != fb.end());
         if (!finger_object) continue;
         ++touching;
         monitor.engine_depth(-con.dist);
@@ -203,8 +214,8 @@ void MujocoRunner::run(const TrialPlan& plan, const ProtocolSetup& setup, const 
       pose(x, R);
       // The contacts were found at the start of the step (pose before this
       // integration): measure the penetration there.
-      if (touching) monitor.measure_penetration(x_before, R_before, p1_before, p2_before);
-      const bool going = monitor.after_step(t1, x, p1, p2);
+      if (touching) monitor.measure_penetration(x_before, R_before, p_before);
+      const bool going = monitor.after_step(t1, x, p);
       observe(t1);
       if (!going) break;
     }

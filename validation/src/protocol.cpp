@@ -8,6 +8,7 @@
 #include <string>
 
 #include "caging/cancellation.h"
+#include "caging/error.h"
 #include "internal.h"
 
 namespace caging::validation {
@@ -62,6 +63,23 @@ struct Validation::Impl {
       control_paths.push_back(std::move(path));
     }
   }
+  // n fingers (uses_formation_protocol): the rules, the per-seed formation
+  // plans (on top of the TrialPlan of the same seed) and the control's paths.
+  bool formation = false;
+  detail::FormationRules rules;
+  std::map<std::uint64_t, detail::FormationPlan> formation_plans;
+  std::vector<std::vector<std::vector<Vec3>>> formation_paths;
+
+  const detail::FormationPlan& formation_plan(std::uint64_t seed) {
+    auto it = formation_plans.find(seed);
+    if (it != formation_plans.end()) return it->second;
+    const detail::TrialPlan& base = plan(seed);
+    const std::vector<std::vector<Vec3>>* path =
+        formation_paths.empty() ? nullptr : &formation_paths[seed % formation_paths.size()];
+    return formation_plans.emplace(seed, detail::FormationPlan::make(seed, base, setup, rules, &object, path)).first->second;
+  }
+  void setup_formation(const CageSpec& cage);
+
   static constexpr int kControlPaths = 3;          // distinct paths the trials cycle through
   static constexpr int kControlAttempts = 6;       // searches at most
   static constexpr int kControlIterations = 60000; // RRT iterations per search
@@ -75,6 +93,11 @@ Validation::Validation(const Object& object, const CageSpec& cage, const Protoco
   impl_->object = object;
   const int dim = object.dimension;
   if (dim != 2 && dim != 3) throw std::invalid_argument("validation: dimension must be 2 or 3");
+  if (uses_formation_protocol(cage)) {
+    impl_->setup_formation(cage);
+    guard.release();
+    return;
+  }
   if (cage.placement.size() != 2) throw std::invalid_argument("validation: exactly two fingers are supported");
   if (!(cage.critical_value > 0) || !std::isfinite(cage.critical_value))
     throw std::invalid_argument("validation: the critical value must be positive and finite");
@@ -219,6 +242,19 @@ TrialResult Validation::run_trial_with_seed(Engine engine, std::uint64_t seed, i
   r.seed = seed;
   const detail::TrialPlan& plan = impl_->plan(seed);
   r.control_path = !plan.escape_path.empty();
+  if (impl_->formation) {
+    const detail::FormationPlan& fp = impl_->formation_plan(seed);
+    r.control_path = !fp.escape_path.empty();
+    detail::FormationDriver driver(fp, impl_->rules, impl_->object, impl_->setup);
+    if (engine == Engine::kMuJoCo) {
+      if (!impl_->mujoco) impl_->mujoco = std::make_unique<detail::MujocoRunner>(impl_->mjcf, impl_->setup.dimension);
+      impl_->mujoco->run(plan, impl_->setup, impl_->object, r, {}, &driver, &impl_->rules);
+    } else {
+      if (!impl_->bullet) impl_->bullet = std::make_unique<detail::BulletRunner>(impl_->body, impl_->setup);
+      impl_->bullet->run(plan, impl_->setup, impl_->object, r, &driver, &impl_->rules);
+    }
+    return r;
+  }
   if (engine == Engine::kMuJoCo) {
     if (!impl_->mujoco) impl_->mujoco = std::make_unique<detail::MujocoRunner>(impl_->mjcf, impl_->setup.dimension);
     impl_->mujoco->run(plan, impl_->setup, impl_->object, r);
@@ -240,13 +276,21 @@ TrialResult Validation::record_trial(int trial, double interval, std::vector<Tri
   frames.clear();
   TrialFrame last;
   double next = 0.0;
-  impl_->mujoco->run(plan, impl_->setup, impl_->object, r, [&](const TrialFrame& f) {
+  const auto observer = [&](const TrialFrame& f) {
     last = f;
     if (f.time + 1e-9 >= next) {
       frames.push_back(f);
       next += interval;
     }
-  });
+  };
+  if (impl_->formation) {
+    const detail::FormationPlan& fp = impl_->formation_plan(r.seed);
+    r.control_path = !fp.escape_path.empty();
+    detail::FormationDriver driver(fp, impl_->rules, impl_->object, impl_->setup);
+    impl_->mujoco->run(plan, impl_->setup, impl_->object, r, observer, &driver, &impl_->rules);
+  } else {
+    impl_->mujoco->run(plan, impl_->setup, impl_->object, r, observer);
+  }
   if (frames.empty() || frames.back().time != last.time) frames.push_back(last);
   return r;
 }
@@ -286,6 +330,211 @@ EngineResult Validation::run(Engine engine) const {
   out.contact_fraction = steps ? static_cast<double>(contact_steps) / static_cast<double>(steps) : 0.0;
   out.yield_fraction = steps ? static_cast<double>(yield_steps) / static_cast<double>(steps) : 0.0;
   return out;
+}
+
+bool uses_formation_protocol(const CageSpec& cage) {
+  if (!cage.constraints.empty()) return true;
+  return cage.dispersion && !(cage.dispersion->name() == "distance" && cage.placement.size() == 2);
+}
+
+// The n-finger setup (see "n fingers" in validation.h): the same option
+// checks as the two-finger one, the radius rule on the dispersion's slack,
+// the push-out keeping the between constraints, and the control's paths.
+void Validation::Impl::setup_formation(const CageSpec& cage) {
+  auto& S = setup;
+  const ProtocolOptions& o = options;
+  const int dim = object.dimension;
+  auto fmt = [](double v) {
+    char b[40];
+    std::snprintf(b, sizeof b, "%.6g", v);
+    return std::string(b);
+  };
+  const int n = static_cast<int>(cage.placement.size());
+  if (n < 2) throw std::invalid_argument("validation: the placement has " + std::to_string(n) + " fingers (at least 2)");
+  if (cage.mode != Mode::kSqueeze)
+    throw std::invalid_argument("validation: the n-finger protocol (a dispersion or constraints) is for squeezing only");
+  if (!(cage.critical_value > 0) || !std::isfinite(cage.critical_value))
+    throw std::invalid_argument("validation: the critical value must be positive and finite");
+  if (!(o.margin >= 0 && o.margin < 1)) throw std::invalid_argument("validation: margin must be in [0, 1)");
+  if (o.trials < 0) throw std::invalid_argument("validation: trials must be >= 0");
+  if (!(o.seconds > 0) || !(o.timestep > 0) || o.timestep > o.seconds)
+    throw std::invalid_argument("validation: seconds and timestep must be positive");
+  if (!(o.exceed_factor > 1)) throw std::invalid_argument("validation: exceed factor must be > 1");
+  for (int f = 0; f < n; ++f) {
+    const auto& p = cage.placement[static_cast<std::size_t>(f)];
+    if (p.size() != dim)
+      throw std::invalid_argument("validation: finger " + std::to_string(f + 1) + " has " + std::to_string(p.size()) +
+                                  " coordinates, the object is " + std::to_string(dim) + "D");
+    if (!p.allFinite()) throw std::invalid_argument("validation: finger " + std::to_string(f + 1) + " is not finite");
+  }
+  try {
+    rules.dispersion = cage.dispersion ? cage.dispersion : std::shared_ptr<const Dispersion>(make_dispersion("distance", n));
+    if (rules.dispersion->fingers() != n)
+      throw std::invalid_argument("validation: the placement has " + std::to_string(n) + " fingers, the dispersion " +
+                                  rules.dispersion->name() + " is for " + std::to_string(rules.dispersion->fingers()));
+    for (const auto& c : cage.constraints) validate_constraint(c, n);
+  } catch (const InputError& e) {
+    throw std::invalid_argument(std::string("validation: ") + e.what());
+  }
+  formation = true;
+  control_searched = true;  // the two-finger RRT is not used
+  rules.constraints = cage.constraints;
+  rules.dimension = dim;
+  rules.fingers = n;
+  body = make_rigid_body(object);
+  const auto& B = body;
+  const double L = B.circumradius;
+  S.dimension = dim;
+  S.circumradius = L;
+  S.fingers = n;
+  S.dispersion = rules.dispersion->name();
+  S.pieces = static_cast<int>(B.pieces.size());
+  rules.constraint_tolerance = 1e-9 * L;
+  std::vector<Vec3> placed;
+  for (const auto& p : cage.placement) placed.emplace_back(p[0], p[1], dim == 3 ? p[2] : 0.0);
+  std::vector<double> each;
+  rules.violation(placed, &each);
+  for (std::size_t i = 0; i < each.size(); ++i)
+    if (each[i] > rules.constraint_tolerance)
+      throw std::invalid_argument("validation: the placement violates the constraint " +
+                                  to_string(rules.constraints[i]) + " by " + fmt(each[i]));
+  const double c = cage.critical_value;
+  const double d_place = rules.value(placed);
+  const double quality = c - d_place;
+  S.quality = quality;
+  double margin = o.margin;
+  if (o.adapt_margin && quality > 0 && o.finger_radius <= 0 && margin * c > 0.5 * quality) {
+    margin = 0.5 * quality / c;  // a thin cage: half the band (as for two fingers)
+    S.margin_reduced = true;
+  }
+  S.margin = margin;
+  S.bound = c * (1 - margin);
+  const double slack = S.bound - d_place;
+  if (!(slack > 0))
+    throw std::invalid_argument("validation: the placement's " + S.dispersion + " dispersion " + fmt(d_place) +
+                                " is not inside the tolerance bound " + fmt(S.bound));
+  // Every finger pushed out of the object to a clearance 1.1 r; a finger on a
+  // between constraint's segment is put back on it (and must clear r).
+  auto place = [&](double r) {
+    std::vector<Vec3> start(placed.size());
+    std::vector<bool> on_segment(placed.size(), false);
+    for (const auto& k : rules.constraints)
+      if (k.kind == FingerConstraint::Kind::kBetween) on_segment[static_cast<std::size_t>(k.k)] = true;
+    for (std::size_t f = 0; f < placed.size(); ++f) {
+      if (on_segment[f]) continue;
+      try {
+        start[f] = push_out(object, placed[f], 1.1 * r, 1e-6 * L);
+      } catch (const std::invalid_argument& e) {
+        throw std::invalid_argument("validation: finger " + std::to_string(f + 1) + ": " + e.what());
+      }
+    }
+    for (const auto& k : rules.constraints)
+      if (k.kind == FingerConstraint::Kind::kBetween)
+        start[static_cast<std::size_t>(k.k)] =
+            (1 - k.ratio) * start[static_cast<std::size_t>(k.i)] + k.ratio * start[static_cast<std::size_t>(k.j)];
+    return start;
+  };
+  // Does the start at radius r fit: constraints kept, segment fingers clear
+  // of the object, and the push-out uses at most half the slack (the
+  // two-finger rule r <= slack / 4.4 says the same for the distance).
+  auto fits = [&](const std::vector<Vec3>& start, double r, std::string* why) {
+    std::vector<double> v;
+    rules.violation(start, &v);
+    for (std::size_t i = 0; i < v.size(); ++i)
+      if (v[i] > rules.constraint_tolerance) {
+        if (why) *why = "the pushed-out start violates " + to_string(rules.constraints[i]) + " by " + fmt(v[i]);
+        return false;
+      }
+    for (std::size_t f = 0; f < start.size(); ++f)
+      if (signed_distance(object, start[f]) < r) {
+        if (why) *why = "finger " + std::to_string(f + 1) + " (on a between segment) is within r of the object";
+        return false;
+      }
+    if (rules.value(start) - d_place > 0.5 * slack) {
+      if (why) *why = "the push-out raises the dispersion to " + fmt(rules.value(start)) + ", beyond half the slack";
+      return false;
+    }
+    return true;
+  };
+  double r = o.finger_radius;
+  if (r > 0) {
+    S.start = place(r);
+    std::vector<double> v;
+    rules.violation(S.start, &v);
+    for (std::size_t i = 0; i < v.size(); ++i)
+      if (v[i] > rules.constraint_tolerance)
+        throw std::invalid_argument("validation: with fingers of radius " + fmt(r) + " the pushed-out start violates " +
+                                    to_string(rules.constraints[i]) + " by " + fmt(v[i]) +
+                                    "; use a smaller --finger-radius");
+  } else {
+    r = 0.02 * L;
+    const double r_min = kMinFingerRadius * L;
+    std::string why;
+    while (true) {
+      S.start = place(r);
+      if (fits(S.start, r, &why)) break;
+      r *= 0.5;
+      if (r < r_min) {
+        char text[600];
+        std::snprintf(text, sizeof text,
+                      "untestable with a real finger: quality %.6g (%.3g %% of the critical value %.6g) leaves room "
+                      "for no sphere finger of radius >= %.3g (%.3g L) inside the tolerance c(1-%.3g): %s",
+                      quality, 100.0 * quality / c, c, r_min, kMinFingerRadius, margin, why.c_str());
+        throw UntestableCage(text);
+      }
+    }
+  }
+  S.far_distance = o.exceed ? std::max(c * (1 + margin), c * o.exceed_factor) : S.bound;
+  if (o.exceed && o.finger_radius <= 0 && r < 0.02 * L) {
+    // As for two fingers: the control need not start inside the tolerance,
+    // so it gets fingers of the default radius when their start keeps the
+    // constraints and stays below the exceeded level (a thin finger held
+    // still is tunnelled through by the object falling onto it).
+    try {
+      const double r2 = 0.02 * L;
+      auto start = place(r2);
+      const bool clear = std::all_of(start.begin(), start.end(),
+                                     [&](const Vec3& q) { return signed_distance(object, q) >= r2; });
+      if (clear && rules.violation(start) <= rules.constraint_tolerance && rules.value(start) < S.far_distance) {
+        r = r2;
+        S.start = std::move(start);
+      }
+    } catch (const std::invalid_argument&) {
+      // keep the radius of the tolerance run
+    }
+  }
+  S.finger_radius = r;
+  S.clearance = 1.1 * r;
+  S.bullet_margin = 0.05 * r;
+  S.start_distance = rules.value(S.start);
+  if (!o.exceed && !(S.start_distance < S.bound))
+    throw std::invalid_argument("validation: with fingers of radius " + fmt(r) + " the start dispersion " +
+                                fmt(S.start_distance) + " is not below the bound " + fmt(S.bound) +
+                                " = critical x (1 - margin); use a smaller --finger-radius or margin");
+  if (o.exceed && !(S.start_distance < S.far_distance))
+    throw std::invalid_argument("validation: with fingers of radius " + fmt(r) + " the start dispersion " +
+                                fmt(S.start_distance) + " is beyond the exceeded level " + fmt(S.far_distance));
+  rules.bound = S.bound;
+  rules.far = S.far_distance;
+  rules.tolerance = 1e-9 * S.far_distance;
+  // Formation radius: the keys may open the start shape to the level (the
+  // dispersion is homogeneous of degree k: scale (level / start)^(1/k)) with
+  // a deformation on top; keys and yields beyond it are not commanded.
+  const double rho0 = std::max(detail::FormationRules::radius(S.start), 0.1 * L);
+  const double k = rules.dispersion->scaling_degree();
+  rules.formation_radius = 1.25 * rho0 * std::max(1.0, std::pow(S.far_distance / std::max(S.start_distance, 1e-300), 1.0 / k));
+  if (o.exceed && o.control_search) {
+    formation_paths = detail::search_formation_escapes(object, S, rules, o.seed, kControlPaths);
+    for (const auto& path : formation_paths)
+      for (const auto& q : path) rules.formation_radius = std::max(rules.formation_radius, detail::FormationRules::radius(q) * (1 + 1e-9));
+  }
+  S.control_paths = static_cast<int>(formation_paths.size());
+  S.formation_radius = rules.formation_radius;
+  // Escape certificate (validation.h): every finger sphere lies in the ball
+  // of radius formation_radius + r about the fingers' centroid.
+  S.escape_radius = L + S.formation_radius + r;
+  S.gravity = o.gravity * L;
+  mjcf = detail::make_mjcf(B, S, o.timestep);
 }
 
 std::string mujoco_parse_error(const std::string& mjcf_text) {

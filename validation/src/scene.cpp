@@ -56,8 +56,8 @@ std::string make_mjcf(const RigidBodyModel& body, const ProtocolSetup& setup, do
     x << "      <geom name=\"piece" << i << "\" type=\"mesh\" mesh=\"piece" << i
       << "\" contype=\"1\" conaffinity=\"2\" rgba=\"0.8 0.6 0.3 1\"/>\n";
   x << "    </body>\n";
-  for (int f = 0; f < 2; ++f) {
-    x << "    <body name=\"finger" << f + 1 << "\" mocap=\"true\" pos=\"" << vec(setup.start[static_cast<std::size_t>(f)])
+  for (std::size_t f = 0; f < setup.start.size(); ++f) {
+    x << "    <body name=\"finger" << f + 1 << "\" mocap=\"true\" pos=\"" << vec(setup.start[f])
       << "\">\n      <geom name=\"finger" << f + 1 << "\" type=\"sphere\" size=\"" << num(r)
       << "\" contype=\"2\" conaffinity=\"1\" rgba=\"0.2 0.4 0.9 1\"/>\n    </body>\n";
   }

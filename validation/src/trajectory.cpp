@@ -245,9 +245,9 @@ Vec3 TrialPlan::torque_at(double t) const {
   return ramp * Vec3(torque[0](t), torque[1](t), torque[2](t));
 }
 
-void TrialMonitor::measure_penetration(const Vec3& x, const Eigen::Matrix3d& R, const Vec3& p1, const Vec3& p2) {
-  for (const Vec3* p : {&p1, &p2}) {
-    Vec3 q = plan->pivot + R.transpose() * (*p - x);
+void TrialMonitor::measure_penetration(const Vec3& x, const Eigen::Matrix3d& R, const std::vector<Vec3>& fingers) {
+  for (const Vec3& p : fingers) {
+    Vec3 q = plan->pivot + R.transpose() * (p - x);
     if (plan->dimension == 2) q.z() = 0.0;
     const double pen = setup->finger_radius - signed_distance(*object, q);
     result->max_penetration = std::max(result->max_penetration, pen);
@@ -259,13 +259,16 @@ void TrialMonitor::fail(const std::string& why) {
   result->invalid = true;
 }
 
-bool TrialMonitor::after_step(double t, const Vec3& x, const Vec3& p1, const Vec3& p2) {
+bool TrialMonitor::after_step(double t, const Vec3& x, const std::vector<Vec3>& fingers) {
   ++result->steps;
   result->final_position = x;
   if (!x.allFinite()) {
     fail("non-finite object position at t=" + std::to_string(t));
     return false;
   }
+  if (formation) return after_formation_step(t, x, fingers);
+  const Vec3& p1 = fingers[0];
+  const Vec3& p2 = fingers[1];
   if (!plan->exceed) {
     // The protocol itself must keep the tolerance (a check of our own trajectory).
     const double d = (p2 - p1).norm();

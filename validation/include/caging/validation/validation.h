@@ -71,12 +71,15 @@
 // control experiment (the sphere-finger cage can hold up to roughly
 // critical + 2 r, so the control opens well beyond that).
 #include <cstdint>
+#include <memory>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
 #include <Eigen/Core>
 
+#include "caging/dispersion.h"
+#include "caging/finger_constraints.h"
 #include "caging/object.h"
 #include "caging/validation/geometry.h"
 
@@ -88,13 +91,24 @@ enum class Mode { kSqueeze, kStretch };
 [[nodiscard]] const char* to_string(Engine engine);
 [[nodiscard]] const char* to_string(Mode mode);
 
-/// What is validated: two finger points (user frame and units), the mode and
-/// the critical value of the distance between them.
+/// What is validated: the finger points (user frame and units), the mode and
+/// the critical value of the dispersion. Without a dispersion (or with
+/// "distance" and no constraints) it is the two-finger protocol on the
+/// distance between two fingers; otherwise the n-finger protocol (see
+/// "n fingers" below) on `dispersion` with `constraints` (squeezing only).
 struct CageSpec {
   Mode mode = Mode::kSqueeze;
   double critical_value = 0.0;
   std::vector<Eigen::VectorXd> placement;
+  std::shared_ptr<const Dispersion> dispersion = nullptr;  ///< null: the distance of two fingers
+  /// Finger constraints kept by every formation (a hinge is a maxdist and a
+  /// mindist on one pair; toggleable maxdists are on during the trial).
+  std::vector<FingerConstraint> constraints = {};
 };
+
+/// True when `cage` is validated by the n-finger protocol (a dispersion other
+/// than the two-finger distance, or constraints).
+[[nodiscard]] bool uses_formation_protocol(const CageSpec& cage);
 
 struct ProtocolOptions {
   int trials = 200;
@@ -147,7 +161,16 @@ struct ProtocolSetup {
   double escape_radius = 0.0;     ///< L + d_max / 2 + r
   double gravity = 0.0;           ///< magnitude, user units / s^2
   int pieces = 0;                 ///< convex pieces of the collision geometry
-  std::vector<Vec3> start;        ///< the two finger centres at the start (2D: z = 0)
+  std::vector<Vec3> start;        ///< the finger centres at the start (2D: z = 0)
+  // n fingers (uses_formation_protocol): start_distance, bound, far_distance
+  // and quality are dispersion values, not distances.
+  int fingers = 2;
+  std::string dispersion = "distance";
+  /// n fingers: every commanded formation has all fingers within this
+  /// distance of their centroid (the escape radius is L + it + r).
+  double formation_radius = 0.0;
+  /// n fingers, exceeded control: escape paths found by planners::find_escape.
+  int control_paths = 0;
 };
 
 struct TrialResult {
@@ -163,7 +186,12 @@ struct TrialResult {
   long contacts = 0;              ///< finger-object contact points summed over steps
   long steps = 0;
   long yield_steps = 0;           ///< steps at which the compliant formation yielded (a finger pressed deeper than 0.3 r)
-  double max_distance_error = 0.0;  ///< |commanded - tolerance-side| check: how far the fingers exceeded the bound (0 if never)
+  double max_distance_error = 0.0;  ///< |commanded - tolerance-side| check: how far the fingers exceeded the bound (0 if never; n fingers: the dispersion)
+  /// n fingers: the largest commanded dispersion, and per constraint of the
+  /// CageSpec the largest constraint_violation of the commanded formation
+  /// over the trial (<= 0: kept at every step). Empty / 0 for two fingers.
+  double max_dispersion = 0.0;
+  std::vector<double> max_constraint_violation;
   Vec3 final_position = Vec3::Zero();  ///< the object's centroid at the end (world)
   bool control_path = false;      ///< exceeded control: an escape path was found and followed
 };
@@ -191,6 +219,7 @@ struct TrialFrame {
   Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();
   Vec3 finger1 = Vec3::Zero();
   Vec3 finger2 = Vec3::Zero();
+  std::vector<Vec3> fingers;  ///< every finger centre (finger1, finger2 are the first two)
 };
 
 /// Seed of trial `trial` of a run with base seed `seed` (SplitMix64 mix).

@@ -1,0 +1,435 @@
+// The n-finger protocol's formation: the dispersion and constraint checks,
+// the keyframe trajectory, the compliant driver and the exceeded control's
+// escape paths (planners::find_escape). It uses the object, the dispersion
+// and the constraints of the core library and the OMPL checker, never the
+// caging roadmap.
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+#include "caging/cancellation.h"
+#include "caging/planners/escape.h"
+#include "internal.h"
+
+namespace caging::validation::detail {
+namespace {
+
+double smoothstep(double x) {
+  x = std::clamp(x, 0.0, 1.0);
+  return x * x * (3.0 - 2.0 * x);
+}
+constexpr double kRamp = 0.2;  // seconds over which the rigid motion fades in (as TrialPlan::fingers)
+constexpr int kClearanceSamples = 8;  // points checked on the way to a key
+
+// Smallest |x_j - x_i| along the straight motion of the formation from a to b.
+double min_pair_distance_along(const Vec3& ai, const Vec3& aj, const Vec3& bi, const Vec3& bj) {
+  const Vec3 u = aj - ai, v = (bj - bi) - u;
+  const double vv = v.squaredNorm();
+  const double s = vv > 0 ? std::clamp(-u.dot(v) / vv, 0.0, 1.0) : 0.0;
+  return (u + s * v).norm();
+}
+
+// Every mindist constraint holds along the straight motion a -> b.
+bool mindist_along(const FormationRules& rules, const std::vector<Vec3>& a, const std::vector<Vec3>& b) {
+  for (const auto& c : rules.constraints) {
+    if (c.kind != FingerConstraint::Kind::kMinDist) continue;
+    const auto i = static_cast<std::size_t>(c.i), j = static_cast<std::size_t>(c.j);
+    if (min_pair_distance_along(a[i], a[j], b[i], b[j]) < c.distance - rules.constraint_tolerance) return false;
+  }
+  return true;
+}
+
+// Largest scale about the centroid that keeps the dispersion <= level, the
+// maxdist limits and the formation radius (>= 1 when the shape keeps them).
+double max_scale(const FormationRules& rules, const std::vector<Vec3>& shape, double level) {
+  double alpha = std::numeric_limits<double>::infinity();
+  const double d = rules.value(shape);
+  if (d > 0) alpha = std::pow(level * (1 - 1e-9) / d, 1.0 / rules.dispersion->scaling_degree());
+  for (const auto& c : rules.constraints) {
+    if (c.kind != FingerConstraint::Kind::kMaxDist) continue;
+    const double dij = (shape[static_cast<std::size_t>(c.i)] - shape[static_cast<std::size_t>(c.j)]).norm();
+    if (dij > 0) alpha = std::min(alpha, c.distance * (1 - 1e-9) / dij);
+  }
+  const double rho = FormationRules::radius(shape);
+  if (rho > 0) alpha = std::min(alpha, rules.formation_radius * (1 - 1e-9) / rho);
+  return std::isfinite(alpha) ? alpha : 1.0;
+}
+
+}  // namespace
+
+Eigen::MatrixXd FormationRules::matrix(const std::vector<Vec3>& p) const {
+  Eigen::MatrixXd m(dimension, static_cast<Eigen::Index>(p.size()));
+  for (std::size_t f = 0; f < p.size(); ++f) m.col(static_cast<Eigen::Index>(f)) = p[f].head(dimension);
+  return m;
+}
+
+double FormationRules::value(const std::vector<Vec3>& p) const { return dispersion->value(matrix(p)); }
+
+double FormationRules::violation(const std::vector<Vec3>& p, std::vector<double>* each) const {
+  double worst = -std::numeric_limits<double>::infinity();
+  if (each) each->clear();
+  if (constraints.empty()) return worst;
+  const Eigen::MatrixXd m = matrix(p);
+  for (const auto& c : constraints) {
+    const double v = constraint_violation(c, m);
+    worst = std::max(worst, v);
+    if (each) each->push_back(v);
+  }
+  return worst;
+}
+
+Vec3 FormationRules::centroid(const std::vector<Vec3>& p) {
+  if (p.size() == 2) return 0.5 * (p[0] + p[1]);  // bit for bit the two-finger midpoint
+  Vec3 c = Vec3::Zero();
+  for (const auto& q : p) c += q;
+  return c / static_cast<double>(p.size());
+}
+
+double FormationRules::radius(const std::vector<Vec3>& p) {
+  const Vec3 c = centroid(p);
+  double r = 0.0;
+  for (const auto& q : p) r = std::max(r, (q - c).norm());
+  return r;
+}
+
+FormationPlan FormationPlan::make(std::uint64_t seed, const TrialPlan& base, const ProtocolSetup& setup,
+                                  const FormationRules& rules, const Object* object,
+                                  const std::vector<std::vector<Vec3>>* escape_path) {
+  // An own random stream: the TrialPlan's draws (forces, gravity, rigid
+  // motion) are those of a two-finger trial with the same seed.
+  Rng rng(seed ^ 0xF0A3A710D5EEDull);
+  FormationPlan p;
+  p.base = &base;
+  p.keys.push_back(setup.start);
+  p.key_times.push_back(0.0);
+  const double L = setup.circumradius;
+  if (escape_path && !escape_path->empty()) {
+    p.escape_path = *escape_path;
+    double length = 0.0;
+    std::vector<double> cumulative{0.0};
+    for (std::size_t i = 1; i < p.escape_path.size(); ++i) {
+      double step = 0.0;
+      for (std::size_t f = 0; f < p.escape_path[i].size(); ++f)
+        step = std::max(step, (p.escape_path[i][f] - p.escape_path[i - 1][f]).norm());
+      length += step;
+      cumulative.push_back(length);
+    }
+    // As the two-finger control: L per second, faster if needed to finish in T / 2.
+    const double speed = std::max(L, length / (0.5 * base.seconds));
+    for (double c : cumulative) p.path_times.push_back(kRamp + c / speed);
+    return p;
+  }
+  const std::vector<Vec3>& start = setup.start;
+  const Vec3 c0 = FormationRules::centroid(start);
+  const double d0 = rules.value(start);
+  const double level = base.exceed ? rules.far : rules.bound;
+  double rho0 = FormationRules::radius(start);
+  if (!(rho0 > 1e-9 * L)) rho0 = 0.1 * L;
+  const int degree = rules.dispersion->scaling_degree();
+  const std::size_t n = start.size();
+  // Keys: the first within 0.3-0.5 s (the two-finger deformation opens within
+  // 0.4 s), then every 0.3-1.0 s to past the end of the trial.
+  double t = rng.uniform(0.3, 0.5);
+  std::vector<Vec3> y(n), key(n);
+  while (true) {
+    const std::vector<Vec3>& previous = p.keys.back();
+    // Within: 40-100 % of the way from the start dispersion to the bound (as
+    // the two-finger deformation after 0.4 s); control: 80-100 %.
+    const double u = base.exceed ? rng.uniform(0.8, 1.0) : rng.uniform(0.4, 1.0);
+    const double target = std::min(d0 + u * (level - d0), level * (1 - 1e-9));
+    bool accepted = false;
+    for (int attempt = 0; attempt < 30 && !accepted; ++attempt) {
+      // A random deformation of the start shape (up to 15 % of its radius
+      // per finger), the between fingers put back on their segments, then
+      // scaled about the centroid to the target dispersion.
+      const double sigma = rng.uniform(0.0, 0.15) * rho0;
+      for (std::size_t f = 0; f < n; ++f) {
+        Vec3 g(rng.normal(), rng.normal(), setup.dimension == 3 ? rng.normal() : 0.0);
+        y[f] = start[f] - c0 + sigma * g;
+      }
+      for (const auto& c : rules.constraints)
+        if (c.kind == FingerConstraint::Kind::kBetween)
+          y[static_cast<std::size_t>(c.k)] =
+              (1 - c.ratio) * y[static_cast<std::size_t>(c.i)] + c.ratio * y[static_cast<std::size_t>(c.j)];
+      const Vec3 cy = FormationRules::centroid(y);
+      for (auto& q : y) q -= cy;
+      const double dy = rules.value(y);
+      if (!(dy > 0)) continue;
+      double alpha = std::pow(target / dy, 1.0 / degree);
+      for (const auto& c : rules.constraints) {
+        if (c.kind != FingerConstraint::Kind::kMaxDist) continue;
+        const double dij = (y[static_cast<std::size_t>(c.i)] - y[static_cast<std::size_t>(c.j)]).norm();
+        if (dij * alpha > c.distance) alpha = c.distance * (1 - 1e-9) / dij;
+      }
+      for (std::size_t f = 0; f < n; ++f) {
+        key[f] = c0 + alpha * y[f];
+        if (setup.dimension == 2) key[f].z() = 0.0;
+      }
+      if (FormationRules::radius(key) > rules.formation_radius * (1 - 1e-9)) continue;
+      if (rules.value(key) > level) continue;
+      if (rules.violation(key) > rules.constraint_tolerance) continue;
+      if (!mindist_along(rules, previous, key)) continue;
+      // Keep clear of the object at rest (start frame) at the key and along
+      // the way to it: a key that drives a finger into the object would only
+      // crush it (the compliance would hold the clock most of the trial).
+      bool clear = true;
+      for (int k = 1; k <= kClearanceSamples && clear; ++k) {
+        const double s = static_cast<double>(k) / kClearanceSamples;
+        for (std::size_t f = 0; f < n && clear; ++f)
+          clear = signed_distance(*object, (1 - s) * previous[f] + s * key[f]) >= setup.clearance;
+      }
+      if (!clear) continue;
+      accepted = true;
+    }
+    p.keys.push_back(accepted ? key : previous);  // no key found: hold the shape
+    p.key_times.push_back(t);
+    if (t > base.seconds) break;
+    t += rng.uniform(0.3, 1.0);
+  }
+  return p;
+}
+
+void FormationPlan::shape(double t, std::vector<Vec3>& out) const {
+  if (t >= key_times.back()) {
+    out = keys.back();
+    return;
+  }
+  std::size_t j = 1;
+  while (key_times[j] <= t) ++j;
+  const double t0 = key_times[j - 1], t1 = key_times[j];
+  const double s = smoothstep((t - t0) / (t1 - t0));
+  const auto& a = keys[j - 1];
+  const auto& b = keys[j];
+  out.resize(a.size());
+  for (std::size_t f = 0; f < a.size(); ++f) out[f] = (1 - s) * a[f] + s * b[f];
+}
+
+void FormationPlan::place(double t, const std::vector<Vec3>& shape, std::vector<Vec3>& out) const {
+  const TrialPlan& b = *base;
+  const double ramp = smoothstep(t / kRamp);
+  Vec3 tr(b.translation[0](t), b.translation[1](t), b.translation[2](t));
+  Vec3 rv(b.rotation[0](t), b.rotation[1](t), b.rotation[2](t));
+  tr *= ramp;
+  rv *= ramp;
+  Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
+  if (rv.norm() > 0) R = Eigen::AngleAxisd(rv.norm(), rv.normalized()).toRotationMatrix();
+  out.resize(shape.size());
+  for (std::size_t f = 0; f < shape.size(); ++f) {
+    out[f] = b.pivot + tr + R * (shape[f] - b.pivot);
+    if (b.dimension == 2) out[f].z() = 0.0;
+  }
+}
+
+void FormationDriver::yielded(double opening, const std::vector<Vec3>& shape, std::vector<Vec3>& out) const {
+  out = shape;
+  if (opening == 0.0) return;
+  if (opening > 0) {
+    // Open: scale about the centroid, at most to the level, the maxdist
+    // limits and the formation radius.
+    const double level = plan_.base->exceed ? rules_.far : rules_.bound;
+    const double alpha = 1.0 + opening * (std::max(1.0, max_scale(rules_, shape, level)) - 1.0);
+    const Vec3 c = FormationRules::centroid(shape);
+    for (std::size_t f = 0; f < shape.size(); ++f) out[f] = c + alpha * (shape[f] - c);
+  } else {
+    // Close: blend toward the start formation (the tightest grasp); a convex
+    // combination of two allowed shapes with the same centroid.
+    const double w = -opening;
+    for (std::size_t f = 0; f < shape.size(); ++f) out[f] = (1 - w) * shape[f] + w * setup_.start[f];
+  }
+  if (plan_.base->dimension == 2)
+    for (auto& q : out) q.z() = 0.0;
+  // A yield that would break a constraint (mindist) is not commanded.
+  if (rules_.violation(out) > rules_.constraint_tolerance) out = shape;
+}
+
+void FormationDriver::at(double t, const Vec3& position, const Eigen::Matrix3d& rotation, std::vector<Vec3>& fingers) {
+  const TrialPlan& base = *plan_.base;
+  const auto& path = plan_.escape_path;
+  if (!path.empty()) {
+    if (holding_) {
+      fingers = hold_;
+      return;
+    }
+    std::vector<Vec3> q = path.front();
+    if (t >= plan_.path_times.back()) {
+      q = path.back();
+    } else if (t > plan_.path_times.front()) {
+      std::size_t i = 1;
+      while (plan_.path_times[i] < t) ++i;
+      const double t0 = plan_.path_times[i - 1], t1 = plan_.path_times[i];
+      const double u = t1 > t0 ? (t - t0) / (t1 - t0) : 1.0;
+      for (std::size_t f = 0; f < q.size(); ++f) q[f] = path[i - 1][f] + u * (path[i][f] - path[i - 1][f]);
+    }
+    // Object frame -> world: x_world = position + R (x_object - centroid0).
+    fingers.resize(q.size());
+    for (std::size_t f = 0; f < q.size(); ++f) {
+      fingers[f] = position + rotation * (q[f] - base.pivot);
+      if (base.dimension == 2) fingers[f].z() = 0.0;
+    }
+    if (t >= plan_.path_times.back()) {
+      holding_ = true;
+      hold_ = fingers;
+    }
+    return;
+  }
+  const double dt = started_ ? t - last_t_ : 0.0;
+  last_t_ = t;
+  bool yielding = false;
+  if (started_ && touching_) {
+    // Penetration of the last commanded spheres in the object's current pose;
+    // relief > 0: opening (moving the pressed fingers away from the
+    // formation's centroid) lifts them out.
+    const double r = setup_.finger_radius;
+    const Vec3 c = FormationRules::centroid(last_);
+    double pen = 0.0, relief = 0.0;
+    for (const Vec3& p : last_) {
+      Vec3 q = base.pivot + rotation.transpose() * (p - position);
+      if (base.dimension == 2) q.z() = 0.0;
+      const double d = signed_distance(object_, q);
+      pen = std::max(pen, r - d);
+      if (r - d > kYield * r) {
+        Vec3 n = Vec3::Zero();
+        const double h = 1e-3 * r;
+        for (int k = 0; k < base.dimension; ++k) {
+          Vec3 e = Vec3::Zero();
+          e[k] = h;
+          n[k] = signed_distance(object_, q + e) - signed_distance(object_, q - e);
+        }
+        const Vec3 out = p - c;
+        if (out.norm() > 0) relief += (r - d) * (rotation * n).dot(out.normalized());
+      }
+    }
+    yielding = base.compliant && pen > kYield * r;
+    if (yielding) {
+      opening_ = std::clamp(opening_ + (relief >= 0.0 ? 1.0 : -1.0) * kOpenRate * dt, -1.0, 1.0);
+      ++yield_steps_;
+    }
+  }
+  if (!yielding) {
+    clock_ += dt;
+    opening_ = opening_ > 0 ? std::max(0.0, opening_ - kRelaxRate * dt) : std::min(0.0, opening_ + kRelaxRate * dt);
+  }
+  plan_.shape(clock_, shape_);
+  yielded(opening_, shape_, work_);
+  plan_.place(clock_, work_, fingers);
+  last_ = fingers;
+  started_ = true;
+}
+
+bool TrialMonitor::after_formation_step(double t, const Vec3& x, const std::vector<Vec3>& fingers) {
+  const FormationRules& F = *formation;
+  const double value = F.value(fingers);
+  result->max_dispersion = std::max(result->max_dispersion, value);
+  std::vector<double> each;
+  F.violation(fingers, &each);
+  auto& worst = result->max_constraint_violation;
+  if (worst.empty()) worst = each;
+  for (std::size_t i = 0; i < each.size(); ++i) worst[i] = std::max(worst[i], each[i]);
+  if (FormationRules::radius(fingers) > F.formation_radius * (1 + 1e-9)) {
+    fail("the formation left its radius " + std::to_string(F.formation_radius) + " at t=" + std::to_string(t));
+    return false;
+  }
+  if (!plan->exceed) {
+    // The protocol itself must keep the tolerance and the constraints (a
+    // check of our own trajectory and yields).
+    const double excess = value - F.bound;
+    result->max_distance_error = std::max(result->max_distance_error, excess);
+    if (excess > F.tolerance) {
+      fail("dispersion " + std::to_string(value) + " left the tolerance " + std::to_string(F.bound) +
+           " at t=" + std::to_string(t));
+      return false;
+    }
+    for (std::size_t i = 0; i < each.size(); ++i)
+      if (each[i] > F.constraint_tolerance) {
+        fail("constraint " + to_string(F.constraints[i]) + " violated by " + std::to_string(each[i]) +
+             " at t=" + std::to_string(t));
+        return false;
+      }
+  }
+  if (result->max_penetration > setup->finger_radius) {
+    fail("penetration " + std::to_string(result->max_penetration) + " deeper than the finger radius at t=" +
+         std::to_string(t));
+    return false;
+  }
+  if ((x - FormationRules::centroid(fingers)).norm() > setup->escape_radius) {
+    result->escaped = true;
+    result->escape_time = t;
+    return false;
+  }
+  return true;
+}
+
+std::vector<std::vector<std::vector<Vec3>>> search_formation_escapes(const Object& object, const ProtocolSetup& setup,
+                                                                     const FormationRules& rules,
+                                                                     std::uint64_t seed, int count) {
+  std::vector<std::vector<std::vector<Vec3>>> paths;
+  std::vector<planners::MaxDistance> maxd;
+  std::vector<planners::MinDistance> mind;
+  for (const auto& c : rules.constraints) {
+    if (c.kind == FingerConstraint::Kind::kBetween) return paths;  // not expressible in the OMPL problem
+    if (c.kind == FingerConstraint::Kind::kMaxDist) maxd.push_back({c.i, c.j, c.distance});
+    if (c.kind == FingerConstraint::Kind::kMinDist) mind.push_back({c.i, c.j, c.distance});
+  }
+  const int w = setup.dimension;
+  const planners::EscapeProblem problem(object, rules.fingers, planners::library_dispersion(rules.dispersion),
+                                        planners::LevelMode::kSqueeze, {}, maxd, mind);
+  planners::Placement start;
+  for (const auto& p : setup.start) start.push_back(p.head(w));
+  const double L = setup.circumradius;
+  for (int attempt = 0; attempt < 2 * count && static_cast<int>(paths.size()) < count; ++attempt) {
+    planners::EscapeOptions eo;
+    eo.planner = "RRTConnect";
+    // The iteration budget binds long before the time limit, so a seed
+    // determines the path whatever the machine load.
+    eo.time_limit = 60.0;
+    eo.max_iterations = 20000;
+    eo.seed = static_cast<std::uint32_t>(trial_seed(seed ^ 0x0E5CA9E5ull, attempt) >> 32);
+    planners::EscapeResult found;
+    try {
+      found = planners::find_escape(problem, start, rules.far, eo);
+    } catch (const std::exception&) {
+      return paths;  // the start is not a valid OMPL start: the random control is used
+    }
+    throw_if_cancelled();
+    if (found.status != planners::EscapeStatus::kEscaped || found.path.size() < 2) continue;
+    // Densify (no finger moves more than 0.05 L between waypoints), then push
+    // every finger out to the start clearance: the OMPL path is for point
+    // fingers and may graze the object.
+    std::vector<std::vector<Vec3>> path;
+    auto lift = [&](const planners::Placement& x) {
+      std::vector<Vec3> q(x.size(), Vec3::Zero());
+      for (std::size_t f = 0; f < x.size(); ++f) q[f].head(w) = x[f];
+      return q;
+    };
+    for (std::size_t i = 0; i + 1 < found.path.size(); ++i) {
+      const auto a = lift(found.path[i]), b = lift(found.path[i + 1]);
+      double move = 0.0;
+      for (std::size_t f = 0; f < a.size(); ++f) move = std::max(move, (b[f] - a[f]).norm());
+      const int pieces = std::max(1, static_cast<int>(std::ceil(move / (0.05 * L))));
+      for (int k = 0; k < pieces; ++k) {
+        const double s = static_cast<double>(k) / pieces;
+        std::vector<Vec3> q(a.size());
+        for (std::size_t f = 0; f < a.size(); ++f) q[f] = a[f] + s * (b[f] - a[f]);
+        path.push_back(std::move(q));
+      }
+    }
+    path.push_back(lift(found.path.back()));
+    path.front() = setup.start;
+    for (std::size_t i = 1; i < path.size(); ++i)
+      for (auto& q : path[i]) {
+        try {
+          q = push_out(object, q, setup.clearance, 1e-6 * L);
+        } catch (const std::invalid_argument&) {
+          // keep the point (the path's point fingers are outside the object)
+        }
+      }
+    paths.push_back(std::move(path));
+  }
+  return paths;
+}
+
+}  // namespace caging::validation::detail
