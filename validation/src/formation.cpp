@@ -419,15 +419,37 @@ std::vector<std::vector<std::vector<Vec3>>> search_formation_escapes(const Objec
     }
     path.push_back(lift(found.path.back()));
     path.front() = setup.start;
-    for (std::size_t i = 1; i < path.size(); ++i)
-      for (auto& q : path[i]) {
+    auto lifted = [&](std::vector<Vec3> q) {
+      for (auto& x : q) {
         try {
-          q = push_out(object, q, setup.clearance, 1e-6 * L);
+          x = push_out(object, x, setup.clearance, 1e-6 * L);
         } catch (const std::invalid_argument&) {
           // keep the point (the path's point fingers are outside the object)
         }
       }
-    paths.push_back(std::move(path));
+      return q;
+    };
+    for (std::size_t i = 1; i < path.size(); ++i) path[i] = lifted(path[i]);
+    // A chord between pushed-out waypoints may still cut a corner: split it
+    // at its pushed-out midpoint until every midpoint clears r.
+    std::vector<std::vector<Vec3>> refined{path.front()};
+    auto clear = [&](const std::vector<Vec3>& q) {
+      return std::all_of(q.begin(), q.end(),
+                         [&](const Vec3& x) { return signed_distance(object, x) >= setup.finger_radius; });
+    };
+    auto refine = [&](auto&& self, const std::vector<Vec3>& a, const std::vector<Vec3>& b, int depth) -> void {
+      std::vector<Vec3> mid(a.size());
+      for (std::size_t f = 0; f < a.size(); ++f) mid[f] = 0.5 * (a[f] + b[f]);
+      if (depth < 8 && !clear(mid)) {
+        const auto m = lifted(mid);
+        self(self, a, m, depth + 1);
+        self(self, m, b, depth + 1);
+        return;
+      }
+      refined.push_back(b);
+    };
+    for (std::size_t i = 1; i < path.size(); ++i) refine(refine, path[i - 1], path[i], 0);
+    paths.push_back(std::move(refined));
   }
   return paths;
 }
