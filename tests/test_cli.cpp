@@ -437,3 +437,45 @@ TEST(Cli, CrossCheckOfNFingerCages) {
   EXPECT_EQ(bad.code, 2);
   EXPECT_NE(bad.err.find("--tightness-runs"), std::string::npos) << bad.err;
 }
+
+TEST(Cli, ValidateAndSimulateNFingerCages) {
+  // `caging validate` with 3 fingers and adj2 on the convex polygon: both
+  // cages run, the JSON names the setting; simulate refuses a placement with
+  // the wrong finger count and a finger inside the object with one line each.
+  if (run("validate --help").code != 0) GTEST_SKIP() << "validate is not built";
+  const std::string object = std::string(CAGING_SOURCE_DIR) + "/scenes/objects/convex_polygon.json";
+  const auto json = (scratch() / "validate_nfinger.json").string();
+  const CliRun r = run("validate " + object +
+                       " --fingers 3 --dispersion adj2 --constraint \"maxdist 1 2 4.2\" --trials 1 --engine bullet "
+                       "--no-control --json " + json);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("3 fingers, adj2 dispersion, constraints: maxdist 1 2 4.2"), std::string::npos) << r.out;
+  const auto j = nlohmann::json::parse(slurp(json));
+  EXPECT_EQ(j["fingers"], 3);
+  EXPECT_EQ(j["dispersion"], "adj2");
+  ASSERT_EQ(j["constraints"].size(), 1u);
+  ASSERT_FALSE(j["cages"].empty());
+  EXPECT_EQ(j["summary"]["escapes_within_tolerance"], 0);
+  EXPECT_EQ(j["summary"]["invalid_trials"], 0);
+  // 10 cages; in 4 the pair held at 4.2 leaves no room for sphere fingers
+  // of radius >= 0.001 L clear of the object: untestable, and said so.
+  ASSERT_EQ(j["cages"].size(), 10u);
+  EXPECT_EQ(j["summary"]["cages_run"], 6);
+  EXPECT_EQ(j["summary"]["untestable"], 4);
+  for (const auto& c : j["cages"]) {
+    if (c.contains("untestable")) continue;
+    const auto& b = c["within"]["engines"]["bullet"];
+    EXPECT_EQ(b["trials"], 1);
+    EXPECT_LE(b["max_dispersion"].get<double>(), c["within"]["setup"]["bound"].get<double>() * (1 + 1e-9));
+    ASSERT_EQ(b["max_constraint_violation"].size(), 1u);
+    EXPECT_LE(b["max_constraint_violation"][0].get<double>(), 1e-9);
+    EXPECT_EQ(c["within"]["setup"]["fingers"], 3);
+  }
+  const CliRun wrong = run("simulate " + object + " --fingers 3 --placement 1,1,5,5 --trials 1");
+  EXPECT_EQ(wrong.code, 2);
+  EXPECT_EQ(wrong.err, "caging: --placement: 4 numbers given, expected 6 (3 fingers in 2D)\n");
+  const CliRun inside = run("simulate " + object + " --fingers 3 --placement 2,2,5,5,-3,-3 --trials 1");
+  EXPECT_EQ(inside.code, 2);
+  EXPECT_NE(inside.err.find("finger 1 is inside the object"), std::string::npos) << inside.err;
+  EXPECT_EQ(std::count(inside.err.begin(), inside.err.end(), '\n'), 1) << inside.err;
+}

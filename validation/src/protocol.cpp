@@ -428,6 +428,23 @@ void Validation::Impl::setup_formation(const CageSpec& cage) {
         throw std::invalid_argument("validation: finger " + std::to_string(f + 1) + ": " + e.what());
       }
     }
+    // A representative often sits on a maxdist (or mindist) limit, which
+    // the push-out crosses: move the pair symmetrically back onto it (fits()
+    // then asks every finger to clear r).
+    for (int round = 0; round < 4; ++round)
+      for (const auto& k : rules.constraints) {
+        if (k.kind == FingerConstraint::Kind::kBetween) continue;
+        Vec3& a = start[static_cast<std::size_t>(k.i)];
+        Vec3& b = start[static_cast<std::size_t>(k.j)];
+        const double d = (b - a).norm();
+        const bool over = k.kind == FingerConstraint::Kind::kMaxDist && d > k.distance;
+        const bool under = k.kind == FingerConstraint::Kind::kMinDist && d < k.distance && d > 0;
+        if (!over && !under) continue;
+        const double target = over ? k.distance * (1 - 1e-12) : k.distance * (1 + 1e-12);
+        const Vec3 mid = 0.5 * (a + b), u = (b - a) / d;
+        a = mid - 0.5 * target * u;
+        b = mid + 0.5 * target * u;
+      }
     for (const auto& k : rules.constraints)
       if (k.kind == FingerConstraint::Kind::kBetween)
         start[static_cast<std::size_t>(k.k)] =
@@ -447,7 +464,7 @@ void Validation::Impl::setup_formation(const CageSpec& cage) {
       }
     for (std::size_t f = 0; f < start.size(); ++f)
       if (signed_distance(object, start[f]) < r) {
-        if (why) *why = "finger " + std::to_string(f + 1) + " (on a between segment) is within r of the object";
+        if (why) *why = "finger " + std::to_string(f + 1) + " of the start is within r of the object";
         return false;
       }
     if (rules.value(start) - d_place > 0.5 * slack) {
