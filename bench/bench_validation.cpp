@@ -4,13 +4,20 @@
 // Each iteration runs one full trial (T = 2 s of simulated time at a 1 ms
 // step); the trial number advances each iteration. BM_Default200 times one
 // default validation of one cage: 200 trials per engine within tolerance
-// (the exceeded control is timed per trial above).
+// (the exceeded control is timed per trial above). The n-finger protocol:
+// 3 fingers with adj2 around the convex polygon (2D) and 4 fingers with
+// maxpair around the convex polyhedron (3D), the first cage of the
+// n-finger roadmap, within tolerance and exceeded (the OMPL escape-path
+// search is setup, outside the timed loop). trials_per_second is per CPU
+// second of this thread.
 #include <memory>
 #include <string>
 
 #include <benchmark/benchmark.h>
 
 #include "caging/cages.h"
+#include "caging/dispersion.h"
+#include "caging/n_finger_caging.h"
 #include "caging/loaders.h"
 #include "caging/validation/validation.h"
 
@@ -50,6 +57,35 @@ const Validation& maze0() {
   return *within;
 }
 
+std::unique_ptr<Validation> make_n(const Object& o, int fingers, const std::string& dispersion, bool exceed) {
+  NFingerOptions n;
+  n.fingers = fingers;
+  n.dispersion = dispersion;
+  const NFingerCaging caging(o, n);
+  const auto& s = caging.result().solution_sets.front();
+  CageSpec spec;
+  spec.critical_value = s.critical_value;
+  spec.placement = s.representative;
+  spec.dispersion = make_dispersion(dispersion, fingers);
+  ProtocolOptions opt;
+  opt.exceed = exceed;
+  return std::make_unique<Validation>(o, spec, opt);
+}
+
+const Validation& polygon3(bool exceed) {
+  static const Object o = load_object(std::string(CAGING_SOURCE_DIR) + "/scenes/objects/convex_polygon.json");
+  static auto within = make_n(o, 3, "adj2", false);
+  static auto exceeded = make_n(o, 3, "adj2", true);
+  return exceed ? *exceeded : *within;
+}
+
+const Validation& polyhedron4(bool exceed) {
+  static const Object o = load_object(std::string(CAGING_SOURCE_DIR) + "/scenes/objects/convex_polyhedron.off");
+  static auto within = make_n(o, 4, "maxpair", false);
+  static auto exceeded = make_n(o, 4, "maxpair", true);
+  return exceed ? *exceeded : *within;
+}
+
 void run(benchmark::State& state, const Validation& v, Engine e) {
   int trial = 0, escapes = 0, invalid = 0;
   for (auto _ : state) {
@@ -73,6 +109,14 @@ void BM_CulledExceeded_MuJoCo(benchmark::State& s) { run(s, culled(true), Engine
 void BM_CulledExceeded_Bullet(benchmark::State& s) { run(s, culled(true), Engine::kBullet); }
 void BM_Maze0_MuJoCo(benchmark::State& s) { run(s, maze0(), Engine::kMuJoCo); }
 void BM_Maze0_Bullet(benchmark::State& s) { run(s, maze0(), Engine::kBullet); }
+void BM_Polygon3Adj2_MuJoCo(benchmark::State& s) { run(s, polygon3(false), Engine::kMuJoCo); }
+void BM_Polygon3Adj2_Bullet(benchmark::State& s) { run(s, polygon3(false), Engine::kBullet); }
+void BM_Polygon3Adj2Exceeded_MuJoCo(benchmark::State& s) { run(s, polygon3(true), Engine::kMuJoCo); }
+void BM_Polygon3Adj2Exceeded_Bullet(benchmark::State& s) { run(s, polygon3(true), Engine::kBullet); }
+void BM_Polyhedron4Maxpair_MuJoCo(benchmark::State& s) { run(s, polyhedron4(false), Engine::kMuJoCo); }
+void BM_Polyhedron4Maxpair_Bullet(benchmark::State& s) { run(s, polyhedron4(false), Engine::kBullet); }
+void BM_Polyhedron4MaxpairExceeded_MuJoCo(benchmark::State& s) { run(s, polyhedron4(true), Engine::kMuJoCo); }
+void BM_Polyhedron4MaxpairExceeded_Bullet(benchmark::State& s) { run(s, polyhedron4(true), Engine::kBullet); }
 
 // One default validation of the C shape's cage: 200 trials on each engine.
 void BM_Default200(benchmark::State& state) {
@@ -103,6 +147,14 @@ BENCHMARK(BM_CulledExceeded_MuJoCo)->Unit(benchmark::kMillisecond)->MinTime(2.0)
 BENCHMARK(BM_CulledExceeded_Bullet)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 BENCHMARK(BM_Maze0_MuJoCo)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 BENCHMARK(BM_Maze0_Bullet)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+BENCHMARK(BM_Polygon3Adj2_MuJoCo)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+BENCHMARK(BM_Polygon3Adj2_Bullet)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+BENCHMARK(BM_Polygon3Adj2Exceeded_MuJoCo)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+BENCHMARK(BM_Polygon3Adj2Exceeded_Bullet)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+BENCHMARK(BM_Polyhedron4Maxpair_MuJoCo)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+BENCHMARK(BM_Polyhedron4Maxpair_Bullet)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+BENCHMARK(BM_Polyhedron4MaxpairExceeded_MuJoCo)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+BENCHMARK(BM_Polyhedron4MaxpairExceeded_Bullet)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 BENCHMARK(BM_Default200)->Unit(benchmark::kSecond)->Iterations(1);
 
 BENCHMARK_MAIN();

@@ -39,6 +39,8 @@ if(TARGET caging_validation)
   caging_add_test(test_validation SOURCES test_validation.cpp LIBS caging::validation)
   caging_add_test(test_validation_heavy SOURCES test_validation_heavy.cpp LIBS caging::validation LABELS heavy)
   caging_add_test(test_validation_n_finger SOURCES test_validation_n_finger.cpp LIBS caging::validation)
+  caging_add_test(test_validation_n_finger_heavy SOURCES test_validation_n_finger_heavy.cpp LIBS caging::validation
+                  LABELS heavy)
 endif()
 caging_add_test(test_dispersion SOURCES test_dispersion.cpp LIBS caging::core)
 caging_add_test(test_convex_solver SOURCES test_convex_solver.cpp LIBS caging::core)

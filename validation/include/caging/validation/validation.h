@@ -1,11 +1,13 @@
 #pragma once
-// Physics validation of a two-finger cage in MuJoCo and Bullet.
+// Physics validation of a two-finger or n-finger cage in MuJoCo and Bullet.
 //
 // Independence: this library takes only the object geometry (Object), a
 // finger placement, the dispersion (for two fingers the Euclidean distance
-// between them) and a critical value with its mode. It does not include or
-// call the caging roadmap or decomposition code (decomposition.h,
-// cell_complex.h, cages.h).
+// between them; for n fingers a caging::Dispersion), the finger constraints
+// and a critical value with its mode. It does not include or call the
+// caging roadmap or decomposition code (decomposition.h, cell_complex.h,
+// cages.h, n_finger_caging.h, squeeze_roadmap.h); the n-finger control's
+// escape paths come from the independent OMPL checker (planners/).
 //
 // The protocol, per trial (each trial has its own seed, derived from the base
 // seed and the trial number; a seed fully determines the trial):
@@ -61,6 +63,63 @@
 //    fingers still: the object must then leave the escape ball by physics.
 //    When no path is found (6 x 60000 RRT iterations) the random trajectory
 //    opened to D is used (TrialResult::control_path tells which).
+//
+// n fingers (CageSpec::dispersion other than the two-finger distance, or
+// constraints; squeezing only, as the n-finger roadmap): the same engines,
+// loads, invalidity rules and trial seeds, with these generalizations.
+//  * radius: 0.02 L, halved while the pushed-out start raises the dispersion
+//    by more than half the slack (bound - dispersion of the placement),
+//    breaks a constraint or leaves a finger within r of the object; below
+//    kMinFingerRadius L the cage is untestable. The push-out moves each
+//    finger to clearance 1.1 r, puts a pair that crossed a maxdist (mindist)
+//    limit symmetrically back onto it and a between finger back on its
+//    segment. The thin-cage margin rule is the two-finger one.
+//  * trajectory: keyframe formations, all with the start's centroid: the
+//    start, then every 0.3-1.0 s a random deformation of the start shape (up
+//    to 15 % of its radius per finger, between fingers put back on their
+//    segments) scaled about the centroid to 40-100 % of the way from the
+//    start dispersion to the bound (dispersions are homogeneous), cut back
+//    at maxdist limits, and kept only if it keeps every constraint, keeps
+//    each mindist along the straight way from the previous key (exact), stays
+//    within the formation radius and keeps the fingers at the start
+//    clearance from the object at rest along the way (sampled). The shape
+//    moves between consecutive keys by convex combination: dispersions are
+//    convex and rigid-motion invariant, maxdist is convex and between is
+//    linear, so every intermediate shape is within the bound and the
+//    constraints (mindist: checked exactly per segment). The TrialPlan's
+//    rigid motion (same seed: the same as a two-finger trial's) is applied on
+//    top. The monitor re-checks every commanded formation at every step
+//    (dispersion <= bound, every constraint; a violation makes the trial
+//    invalid) and records the largest dispersion and, per constraint, the
+//    largest violation (TrialResult::max_dispersion, max_constraint_violation).
+//  * compliance: a finger pressed deeper than 0.3 r holds the clock and the
+//    formation yields: scaling about its centroid (opening, capped at the
+//    bound, the maxdist limits and the formation radius) when the outward
+//    normals at the pressed fingers point away from the centroid, else
+//    blending toward the start formation; a yielded shape that would break a
+//    mindist is not commanded (the plan's shape is).
+//  * escape: the centroid leaves the ball of radius L + rho + r about the
+//    fingers' centroid, rho (ProtocolSetup::formation_radius) bounding every
+//    commanded finger's distance from the formation's centroid (1.25 x the
+//    start's, scaled by (level / start dispersion)^(1/k); keys and yields
+//    beyond it are not commanded, the monitor checks it). Certificate: every
+//    finger sphere lies in the ball of radius rho + r about the fingers'
+//    centroid; beyond L + rho + r the object's circumscribed ball is disjoint
+//    from it and stays so when the object translates straight away from the
+//    centroid, so the object is not enclosed. For two fingers rho = d / 2
+//    and this is the two-finger certificate.
+//  * exceeded control: the level is critical x exceed_factor; up to 3 escape
+//    paths of the formation from the start at that level are searched once
+//    per validation with planners::find_escape (RRTConnect, 20000 iterations,
+//    the dispersion and the maxdist / mindist constraints; not with a between
+//    constraint, which the OMPL problem cannot state), densified to 0.05 L
+//    steps, pushed out to the start clearance and split at corners until
+//    every chord midpoint clears r; trial i follows path (seed mod count) in
+//    the object's current frame, then holds (as for two fingers). Without a
+//    path, the keyframe trajectory opened to 80-100 % of the level. The
+//    control's fingers get the default radius 0.02 L when their start fits
+//    below the level (as for two fingers); the constraints are recorded, not
+//    enforced, along the control (the push-out may cross a maxdist by ~r).
 //
 // Finger radius: a sphere finger excludes more of the object's configuration
 // space than a point finger at its centre, so a placement of centres in a
