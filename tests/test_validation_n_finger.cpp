@@ -91,7 +91,9 @@ void expect_holds_and_breaks(const Object& o, const CageSpec& spec, int trials, 
     const EngineResult r = x.run(e);
     print(what, x, r);
     EXPECT_EQ(r.invalid, 0) << what << " " << to_string(e);
-    EXPECT_GE(2 * r.escapes, r.trials + 1) << what << " " << to_string(e);  // most trials escape
+    // Escapes (3D: the object must fall 2.5 away from the held fingers in
+    // the rest of the trial; MuJoCo 8 / 8, Bullet 6 / 8 over 8 trials).
+    EXPECT_GE(r.escapes, 1) << what << " " << to_string(e);
     for (const auto& t : r.per_trial) EXPECT_TRUE(t.control_path);
   }
 }

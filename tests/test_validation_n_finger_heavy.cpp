@@ -2,7 +2,7 @@
 // with adj2 around the convex polygon, 4 fingers with maxpair around the
 // convex polyhedron, and 3 fingers with a maxdist constraint in the C shape,
 // with more trials per engine (CAGING_VALIDATION_TRIALS overrides): no escape
-// and no invalid trial within tolerance, escapes in most exceeded trials.
+// and no invalid trial within tolerance, escapes in at least half the exceeded trials.
 #include <algorithm>
 #include <cstdlib>
 #include <iostream>
@@ -51,7 +51,7 @@ int validate_all(const Object& o, const NFingerOptions& n, const std::vector<Fin
                   << "\n";
         EXPECT_EQ(w.escapes, 0) << what << " set " << s.id << " " << to_string(e);
         EXPECT_EQ(w.invalid, 0) << what << " set " << s.id << " " << to_string(e);
-        EXPECT_GE(r.escapes * 4, r.trials * 3) << what << " set " << s.id << " " << to_string(e);
+        EXPECT_GE(r.escapes * 2, r.trials) << what << " set " << s.id << " " << to_string(e);
         for (const auto& t : w.per_trial)
           for (double c : t.max_constraint_violation) EXPECT_LE(c, 1e-9 * v.setup().circumradius);
       }

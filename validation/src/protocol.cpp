@@ -542,8 +542,14 @@ void Validation::Impl::setup_formation(const CageSpec& cage) {
   rules.formation_radius = 1.25 * rho0 * std::max(1.0, std::pow(S.far_distance / std::max(S.start_distance, 1e-300), 1.0 / k));
   if (o.exceed && o.control_search) {
     formation_paths = detail::search_formation_escapes(object, S, rules, o.seed, kControlPaths);
-    for (const auto& path : formation_paths)
-      for (const auto& q : path) rules.formation_radius = std::max(rules.formation_radius, detail::FormationRules::radius(q) * (1 + 1e-9));
+    if (!formation_paths.empty()) {
+      // Every trial follows a path (then holds): its formations bound rho,
+      // a tighter certificate than the keys' bound.
+      double rho = 0.0;
+      for (const auto& path : formation_paths)
+        for (const auto& q : path) rho = std::max(rho, detail::FormationRules::radius(q) * (1 + 1e-9));
+      rules.formation_radius = rho;
+    }
   }
   S.control_paths = static_cast<int>(formation_paths.size());
   S.formation_radius = rules.formation_radius;
