@@ -2,6 +2,7 @@
 // over-approximation that keeps cages safe), between, hinge, toggleable
 // maxdist (two passes), parsing, and an independent OMPL check of a mindist cage.
 #include <cmath>
+#include <iostream>
 #include <numbers>
 #include <random>
 
@@ -168,6 +169,36 @@ TEST(NFingerMinDist, ThreeFingersOneAndTwoThreadsGiveIdenticalJson) {
     EXPECT_GE((s.representative[0] - s.representative[1]).norm(), 0.5 - 1e-9);
     EXPECT_GT(s.quality, 0.0);
   }
+}
+
+TEST(NFingerMinDist, OddPieceCountsKeepTheRingReflectionWhateverTheOrientation) {
+  // Three fingers adj2, mindist on the ring pairs (1, 2) and (2, 3) with 3
+  // pieces (no opposite faces). The reflection 1 <-> 3 maps pair (1, 2) onto
+  // (3, 2): written as "2 3" it is reversed, and without orienting the slots
+  // the mirrored cages were not merged. Both spellings now give the same
+  // sets, and every set holds the mirror image of its representative.
+  auto options = [](int a, int b) {
+    NFingerOptions o;
+    o.fingers = 3;
+    o.dispersion = "adj2";
+    o.constraints = {mindist(0, 1, 0.5, 3), mindist(a, b, 0.5, 3)};
+    return o;
+  };
+  const NFingerCaging forward(c_shape(), options(1, 2)), reversed(c_shape(), options(2, 1));
+  const auto& f = forward.result().solution_sets;
+  const auto& r = reversed.result().solution_sets;
+  ASSERT_GT(f.size(), 0u);
+  ASSERT_EQ(f.size(), r.size());
+  for (std::size_t k = 0; k < f.size(); ++k) {
+    EXPECT_EQ(f[k].critical_value, r[k].critical_value) << k;
+    EXPECT_EQ(f[k].representative_dispersion, r[k].representative_dispersion) << k;
+    const Placement mirror{f[k].representative[2], f[k].representative[1], f[k].representative[0]};
+    const auto a = forward.query(f[k].representative), b = forward.query(mirror);
+    ASSERT_TRUE(a.caged) << k;
+    ASSERT_TRUE(b.caged) << k;
+    EXPECT_EQ(*a.solution_set, *b.solution_set) << k;
+  }
+  std::cout << "C shape, 3 fingers adj2, two mindist 0.5 with 3 pieces: " << f.size() << " sets\n";
 }
 
 TEST(NFingerBetween, RepresentativesLieOnTheSegment) {

@@ -109,10 +109,11 @@ struct ProblemSymmetry {
 // themselves only: each dispersion symmetry is tried with every permutation
 // of the ghosts; `perm` keeps the real fingers' part (the roadmap's keys hold
 // real fingers only: every ghost is in the one ghost cell).
-std::vector<ProblemSymmetry> problem_symmetries(const Dispersion& dispersion, int ghosts,
-                                                const std::vector<DistanceConstraint>& constraints,
-                                                const std::vector<FingerConstraint>& others,
-                                                const std::vector<MinDistSlot>& slots) {
+// The permutations (real fingers, then ghosts) that keep the dispersion
+// and map the constraint set onto itself (a mindist's orientation aside).
+std::vector<std::vector<int>> constraint_symmetries(const Dispersion& dispersion, int ghosts,
+                                                    const std::vector<DistanceConstraint>& constraints,
+                                                    const std::vector<FingerConstraint>& others) {
   auto normalized = [](std::vector<std::tuple<int, int, int, double, int>> v) {
     for (auto& [kind, i, j, d, extra] : v)
       if (i > j && kind != 2) std::swap(i, j);
@@ -149,9 +150,100 @@ std::vector<ProblemSymmetry> problem_symmetries(const Dispersion& dispersion, in
       full.push_back(std::move(p));
     } while (std::next_permutation(g.begin(), g.end()));
   }
+  std::erase_if(full, [&](const std::vector<int>& p) { return describe(&p) != base; });
+  return full;
+}
+
+// Which slot and orientation slot c's pair (i, j) goes to under p: the first
+// unused slot of the same distance and piece count on {p[i], p[j]};
+// `reversed` when it is (p[j], p[i]). -1 when none.
+int matching_slot(const std::vector<int>& p, int i, int j, double distance, int pieces,
+                  const std::vector<std::tuple<int, int, double, int>>& slots, const std::vector<char>& used,
+                  bool& reversed) {
+  const int a = p[i], b = p[j];
+  for (std::size_t q = 0; q < slots.size(); ++q) {
+    const auto& [qi, qj, qd, qn] = slots[q];
+    if (used[q] || qd != distance || qn != pieces) continue;
+    if ((qi == a && qj == b) || (qi == b && qj == a)) {
+      reversed = qi == b;
+      return static_cast<int>(q);
+    }
+  }
+  return -1;
+}
+
+// Odd piece counts (2D): the N-gon has no opposite faces, so a symmetry that
+// maps a mindist pair onto another one reversed relabels a cage onto one
+// computed with the other slot's pieces negated, a different approximation.
+// Orienting the slots (x_j - x_i or x_i - x_j) so that every such map keeps
+// the orientation makes those symmetries exact. It is a two-colouring: each
+// symmetry says "same" or "opposite" for the pairs of slots it maps; the
+// symmetries are taken in order and one whose relations contradict those
+// taken is left out (it then maps some odd slot onto itself reversed, up to
+// the symmetries taken, which no orientation of an odd N-gon can follow:
+// that needs a centrally symmetric polygon). Even counts and 3D (the
+// dodecahedron) have the negated pieces and need no orientation.
+void orient_odd_mindist(const std::vector<std::vector<int>>& perms, int dimension,
+                        std::vector<FingerConstraint>& others) {
+  if (dimension != 2) return;
+  std::vector<std::size_t> index;  // odd-count mindist constraints of `others`
+  std::vector<std::tuple<int, int, double, int>> slots;
+  for (std::size_t k = 0; k < others.size(); ++k)
+    if (others[k].kind == FingerConstraint::Kind::kMinDist && others[k].pieces % 2 == 1) {
+      index.push_back(k);
+      slots.emplace_back(others[k].i, others[k].j, others[k].distance, others[k].pieces);
+    }
+  if (slots.empty()) return;
+  const int m = static_cast<int>(slots.size());
+  // Union-find with the parity of each slot relative to its root.
+  std::vector<int> parent(m), parity(m, 0);
+  std::iota(parent.begin(), parent.end(), 0);
+  auto find = [&](auto&& self, int v) -> std::pair<int, int> {
+    if (parent[v] == v) return {v, 0};
+    const auto [r, pr] = self(self, parent[v]);
+    parent[v] = r;
+    parity[v] ^= pr;
+    return {r, parity[v]};
+  };
+  for (const auto& p : perms) {
+    std::vector<std::tuple<int, int, int>> relations;  // slot, slot, opposite
+    std::vector<char> used(slots.size(), 0);
+    bool ok = true;
+    for (int c = 0; c < m && ok; ++c) {
+      bool reversed = false;
+      const auto& [ci, cj, cd, cn] = slots[c];
+      const int q = matching_slot(p, ci, cj, cd, cn, slots, used, reversed);
+      if (q < 0) ok = false;
+      else used[q] = 1, relations.emplace_back(c, q, reversed ? 1 : 0);
+    }
+    if (!ok) continue;
+    // Tentatively join; keep only if consistent.
+    const auto saved_parent = parent;
+    const auto saved_parity = parity;
+    for (const auto& [a, b, opposite] : relations) {
+      const auto [ra, pa] = find(find, a);
+      const auto [rb, pb] = find(find, b);
+      if (ra == rb) {
+        if ((pa ^ pb) != opposite) ok = false;
+      } else {
+        parent[std::max(ra, rb)] = std::min(ra, rb);
+        parity[std::max(ra, rb)] = pa ^ pb ^ opposite;
+      }
+      if (!ok) break;
+    }
+    if (!ok) parent = saved_parent, parity = saved_parity;
+  }
+  for (int c = 0; c < m; ++c)
+    if (find(find, c).second == 1) std::swap(others[index[c]].i, others[index[c]].j);
+}
+
+// The symmetries of the roadmap: each permutation of `perms` whose mindist
+// slots all map onto slots (the same orientation, or reversed with the
+// negated pieces, which odd counts lack).
+std::vector<ProblemSymmetry> problem_symmetries(const std::vector<std::vector<int>>& perms, int n,
+                                                const std::vector<MinDistSlot>& slots) {
   std::vector<ProblemSymmetry> out;
-  for (const auto& p : full) {
-    if (describe(&p) != base) continue;
+  for (const auto& p : perms) {
     ProblemSymmetry s{std::vector<int>(p.begin(), p.begin() + n), {}};
     std::vector<char> used(slots.size(), 0);
     bool ok = true;
@@ -655,6 +747,9 @@ std::unique_ptr<NFingerEngine<D>> build(const Shape& object, const NFingerOption
                                                              e->dispersion->terms());
   }
   for (const auto& c : always_max) e->max_distances.push_back({c.i, c.j, c.distance / scale});
+  // Relabelling symmetries of the constraints; odd-count mindist slots oriented to follow them.
+  const auto perms = constraint_symmetries(*e->dispersion, ghosts, always_max, others);
+  orient_odd_mindist(perms, D, others);
   std::vector<std::array<double, 3>> between_rows;  // (i, j, k, ratio) as rows below
   int equalities = 0;
   for (const auto& c : others) {
@@ -711,7 +806,7 @@ std::unique_ptr<NFingerEngine<D>> build(const Shape& object, const NFingerOption
   }
 
   const NFingerEngine<D>* engine = e.get();
-  const auto symmetries = problem_symmetries(*e->dispersion, ghosts, always_max, others, e->mindist);
+  const auto symmetries = problem_symmetries(perms, n, e->mindist);
   e->roadmap_sets = 0;
   // One roadmap pass; `second`: with the toggleable constraints (section 4.6).
   auto make_problem = [&](bool second) {
