@@ -223,6 +223,17 @@ TEST(HingeAxis, ExpandsToFiveFixedDistancesWithANewGhost) {
   // The ball-joint form adds no ghost.
   EXPECT_EQ(parse_constraint("hinge 1 2 3 0.8 0.6", 3, &ghosts).size(), 4u);
   EXPECT_EQ(ghosts, 2);
+  // A scene: "value": [RA, RB, H] after one declared ghost makes ghost 5; the
+  // axis's constraints keep their tag (none goes to the untagged maxdists).
+  (void)test::write("c_scene_obj.json",
+                    R"({"dimension": 2, "polygons": [[[0,0],[4,0],[4,1],[1,1],[1,3],[4,3],[4,4],[0,4]]]})");
+  const Scene scene = load_scene(test::write("hinge_scene.json", R"({"object": "c_scene_obj.json", "fingers": 3,
+      "ghost_fingers": 1, "constraints": [{"type": "maxdist", "fingers": [1, 4], "value": 1},
+                                          {"type": "hinge", "fingers": [1, 2, 3], "value": [0.8, 0.6, 0.5]}]})"));
+  EXPECT_EQ(scene.ghost_fingers, 2);
+  EXPECT_EQ(scene.max_distances.size(), 1u);
+  ASSERT_EQ(scene.constraints.size(), 10u);
+  EXPECT_EQ(scene.constraints[4].j, 4);
 }
 
 TEST(HingeAxis, APrivateAxisCostsNothingAndASharedOneIsKept) {
