@@ -105,12 +105,12 @@ struct ProblemSymmetry {
   std::vector<std::pair<int, bool>> slot_source;  // per slot: source slot, negated
 };
 
-// Ghost fingers (numbered after the n real ones) are relabelled among
-// themselves only: each dispersion symmetry is tried with every permutation
-// of the ghosts; `perm` keeps the real fingers' part (the roadmap's keys hold
-// real fingers only: every ghost is in the one ghost cell).
-// The permutations (real fingers, then ghosts) that keep the dispersion
-// and map the constraint set onto itself (a mindist's orientation aside).
+// The permutations (real fingers, then ghosts) that keep the dispersion and
+// map the constraint set onto itself (a mindist's orientation aside). Ghost
+// fingers (numbered after the n real ones) are relabelled among themselves
+// only: each dispersion symmetry is tried with every permutation of the
+// ghosts (the roadmap's keys hold the real fingers only: every ghost is in
+// the one ghost cell, so the roadmap sees the real part of each).
 std::vector<std::vector<int>> constraint_symmetries(const Dispersion& dispersion, int ghosts,
                                                     const std::vector<DistanceConstraint>& constraints,
                                                     const std::vector<FingerConstraint>& others) {
