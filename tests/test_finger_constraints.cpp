@@ -66,14 +66,20 @@ TEST(MinDistPieces, SandwichTheExactConstraint) {
         for (int a = 0; a < dim; ++a) d(a) = u(rng);
         bool in_some = false;
         for (const auto& nq : p.normals) in_some = in_some || nq.dot(d) >= p.offset;
-        if (d.norm() >= r) EXPECT_TRUE(in_some) << d.transpose();
-        if (in_some) EXPECT_GE(d.norm(), p.offset - 1e-12);
+        if (d.norm() >= r) {
+          EXPECT_TRUE(in_some) << d.transpose();
+        }
+        if (in_some) {
+          EXPECT_GE(d.norm(), p.offset - 1e-12);
+        }
       }
       // Tight: the foot of piece 0 has norm offset.
       EXPECT_NEAR((p.offset * p.normals[0]).norm(), p.offset, 1e-12);
       // Negation maps pieces onto pieces (even N and 3D).
       for (int q = 0; q < n; ++q)
-        if (p.negated[q] >= 0) EXPECT_NEAR((p.normals[q] + p.normals[p.negated[q]]).norm(), 0.0, 1e-12);
+        if (p.negated[q] >= 0) {
+          EXPECT_NEAR((p.normals[q] + p.normals[p.negated[q]]).norm(), 0.0, 1e-12);
+        }
     }
   }
   EXPECT_LT(1.0 - std::cos(std::numbers::pi / 12), 0.035);  // 12 pieces: under 3.5 % closer than asked
