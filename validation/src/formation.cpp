@@ -292,13 +292,7 @@ void FormationDriver::at(double t, const Vec3& position, const Eigen::Matrix3d& 
       const double d = signed_distance(object_, q);
       pen = std::max(pen, r - d);
       if (r - d > kYield * r) {
-        Vec3 n = Vec3::Zero();
-        const double h = 1e-3 * r;
-        for (int k = 0; k < base.dimension; ++k) {
-          Vec3 e = Vec3::Zero();
-          e[k] = h;
-          n[k] = signed_distance(object_, q + e) - signed_distance(object_, q - e);
-        }
+        const Vec3 n = signed_distance_gradient(object_, q, 1e-3 * r);
         const Vec3 out = p - c;
         if (out.norm() > 0) relief += (r - d) * (rotation * n).dot(out.normalized());
       }

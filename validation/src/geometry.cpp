@@ -383,6 +383,16 @@ RigidBodyModel make_rigid_body(const Object& object, double thickness_fraction) 
   return body;
 }
 
+Vec3 signed_distance_gradient(const Object& object, const Vec3& p, double h) {
+  Vec3 n = Vec3::Zero();
+  for (int k = 0; k < object.dimension; ++k) {
+    Vec3 e = Vec3::Zero();
+    e[k] = h;
+    n[k] = signed_distance(object, p + e) - signed_distance(object, p - e);
+  }
+  return n;
+}
+
 double signed_distance(const Object& object, const Vec3& p) {
   if (object.dimension == 2) {
     const Vec2 q(p.x(), p.y());

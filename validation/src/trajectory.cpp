@@ -147,13 +147,7 @@ void FingerDriver::at(double t, const Vec3& position, const Eigen::Matrix3d& rot
         pen = std::max(pen, r - d);
         if (r - d > kYield * r) {
           // Outward normal (object frame -> world) by central differences.
-          Vec3 n = Vec3::Zero();
-          const double h = 1e-3 * r;
-          for (int k = 0; k < plan_.dimension; ++k) {
-            Vec3 e = Vec3::Zero();
-            e[k] = h;
-            n[k] = signed_distance(object_, q + e) - signed_distance(object_, q - e);
-          }
+          const Vec3 n = signed_distance_gradient(object_, q, 1e-3 * r);
           relief += (r - d) * (rotation * n).dot(f == 0 ? Vec3(-dir) : dir);
         }
         ++f;

@@ -50,6 +50,10 @@ struct RigidBodyModel {
 /// Signed distance from p to the object boundary, negative inside (2D: p.z ignored).
 [[nodiscard]] double signed_distance(const Object& object, const Vec3& p);
 
+/// Central-difference gradient of signed_distance at p with step h (the
+/// outward normal there, not normalized; 2D: z component 0).
+[[nodiscard]] Vec3 signed_distance_gradient(const Object& object, const Vec3& p, double h);
+
 /// Moves p outward until its signed distance is at least `clearance`
 /// (numerical gradient steps). Throws std::invalid_argument when p is inside
 /// the object by more than `inside_tolerance` or when it does not converge.
