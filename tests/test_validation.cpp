@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <iostream>
+#include <limits>
 #include <string>
 #include <utility>
 #include <vector>
@@ -450,6 +451,11 @@ TEST(Validation, RejectsBadPlacements) {
   ProtocolOptions big;
   big.finger_radius = 0.3;  // the pushed-out start no longer fits below the bound
   EXPECT_THROW(Validation(c_shape(), spec, big), std::invalid_argument);
+  // Regression (review): an infinite trial length passed the check and the
+  // n-finger keyframe loop never ended.
+  ProtocolOptions forever;
+  forever.seconds = std::numeric_limits<double>::infinity();
+  EXPECT_THROW(Validation(c_shape(), spec, forever), std::invalid_argument);
 }
 
 TEST(Validation, SeedDeterminesTrial) {

@@ -8,6 +8,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "caging/cancellation.h"
 #include "caging/dispersion.h"
 #include "caging/finger_constraints.h"
 #include "caging/result_json.h"
@@ -126,6 +127,9 @@ inline int add_ompl_control_paths(validation::Validation& v, const Object& objec
 #ifdef CAGING_HAVE_PLANNERS
   if (!v.options().exceed || !v.options().control_search || v.control_path_found()) return 0;
   const auto& s = v.setup();
+  // The fallback is the two-finger distance protocol's; n-finger validations
+  // search their own OMPL paths with their dispersion and constraints.
+  if (s.fingers != 2 || s.dispersion != "distance" || !spec.constraints.empty()) return 0;
   const bool squeeze = s.far_distance > s.start_distance;
   const double level = squeeze ? s.far_distance - 2.4 * s.finger_radius : s.far_distance + 2.4 * s.finger_radius;
   const planners::EscapeProblem problem(object, 2, planners::distance_dispersion(),
@@ -139,6 +143,8 @@ inline int add_ompl_control_paths(validation::Validation& v, const Object& objec
     try {
       const planners::EscapeResult r = planners::find_escape(problem, spec.placement, level, o);
       if (r.status == planners::EscapeStatus::kEscaped) paths.push_back(r.path);
+    } catch (const Cancelled&) {
+      throw;
     } catch (const std::exception&) {
       return 0;  // the placement does not start inside the level (the control then shakes at random)
     }

@@ -213,6 +213,8 @@ TetgenResult run_tetgen(const TriangleMesh& mesh, double h, const char* switches
   std::size_t at = 0;
   std::size_t counts[2];
   take(bytes, at, counts, 2);
+  if (bytes.size() != sizeof counts + counts[0] * 3 * sizeof(double) + counts[1] * sizeof(std::array<int, 4>))
+    throw std::runtime_error("decompose_3d: truncated TetGen reply");
   r.points.resize(counts[0]);
   for (Vec3& p : r.points) take(bytes, at, p.data(), 3);
   r.tets.resize(counts[1]);
@@ -350,7 +352,7 @@ Decomposition<3> decompose_3d_bounded(const TriangleMesh& inner, const TriangleM
     throw;
   } catch (const std::runtime_error& e) {
     throw std::runtime_error(std::string(e.what()) +
-                             "; with shape bounds the two surfaces may touch only in shared vertices and in "
+                             "; with shape bounds the two surfaces may touch only in shared vertices, shared edges and "
                              "identical triangles");
   }
   const InsideTest in_inner(inner), in_outer(outer);

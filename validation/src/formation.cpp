@@ -379,12 +379,14 @@ std::vector<std::vector<std::vector<Vec3>>> search_formation_escapes(const Objec
     eo.planner = "RRTConnect";
     // The iteration budget binds long before the time limit, so a seed
     // determines the path whatever the machine load.
-    eo.time_limit = 60.0;
+    eo.time_limit = 1e6;
     eo.max_iterations = 20000;
     eo.seed = static_cast<std::uint32_t>(trial_seed(seed ^ 0x0E5CA9E5ull, attempt) >> 32);
     planners::EscapeResult found;
     try {
       found = planners::find_escape(problem, start, rules.far, eo);
+    } catch (const Cancelled&) {
+      throw;
     } catch (const std::exception&) {
       return paths;  // the start is not a valid OMPL start: the random control is used
     }

@@ -108,8 +108,8 @@ Validation::Validation(const Object& object, const CageSpec& cage, const Protoco
     throw std::invalid_argument("validation: the critical value must be positive and finite");
   if (!(options.margin >= 0 && options.margin < 1)) throw std::invalid_argument("validation: margin must be in [0, 1)");
   if (options.trials < 0) throw std::invalid_argument("validation: trials must be >= 0");
-  if (!(options.seconds > 0) || !(options.timestep > 0) || options.timestep > options.seconds)
-    throw std::invalid_argument("validation: seconds and timestep must be positive");
+  if (!(options.seconds > 0) || !std::isfinite(options.seconds) || !(options.timestep > 0) || options.timestep > options.seconds)
+    throw std::invalid_argument("validation: seconds and timestep must be positive and finite");
   if (!(options.exceed_factor > 1)) throw std::invalid_argument("validation: exceed factor must be > 1");
   for (const auto& p : cage.placement)
     if (p.size() != dim) throw std::invalid_argument("validation: a finger has the wrong number of coordinates");
@@ -431,8 +431,8 @@ void Validation::Impl::setup_formation(const CageSpec& cage) {
     throw std::invalid_argument("validation: the critical value must be positive and finite");
   if (!(o.margin >= 0 && o.margin < 1)) throw std::invalid_argument("validation: margin must be in [0, 1)");
   if (o.trials < 0) throw std::invalid_argument("validation: trials must be >= 0");
-  if (!(o.seconds > 0) || !(o.timestep > 0) || o.timestep > o.seconds)
-    throw std::invalid_argument("validation: seconds and timestep must be positive");
+  if (!(o.seconds > 0) || !std::isfinite(o.seconds) || !(o.timestep > 0) || o.timestep > o.seconds)
+    throw std::invalid_argument("validation: seconds and timestep must be positive and finite");
   if (!(o.exceed_factor > 1)) throw std::invalid_argument("validation: exceed factor must be > 1");
   for (int f = 0; f < n; ++f) {
     const auto& p = cage.placement[static_cast<std::size_t>(f)];
@@ -490,7 +490,7 @@ void Validation::Impl::setup_formation(const CageSpec& cage) {
   // Every finger pushed out of the object to a clearance 1.1 r; a finger on a
   // between constraint's segment is put back on it (and must clear r).
   auto place = [&](double r) {
-    std::vector<Vec3> start(placed.size());
+    std::vector<Vec3> start(placed.begin(), placed.end());  // segment fingers: placed until put back on it
     std::vector<bool> on_segment(placed.size(), false);
     for (const auto& k : rules.constraints)
       if (k.kind == FingerConstraint::Kind::kBetween) on_segment[static_cast<std::size_t>(k.k)] = true;

@@ -16,7 +16,10 @@ namespace caging {
 ///
 /// The child runs only the calling thread (fork), so `work` must not wait for
 /// other threads or locks they may hold; allocation is safe (glibc's malloc
-/// is reset in the child). Linux/POSIX only.
+/// is reset in the child). The child dies with the parent. If no child can be
+/// made (pipe or fork fails), that is the error: the work never runs in the
+/// caller. Call it from one thread at a time (a concurrent call's child holds
+/// the other's pipe open until it ends). Linux only (prctl).
 [[nodiscard]] std::string run_in_child(const std::function<std::string()>& work, const std::string& what);
 
 }  // namespace caging
