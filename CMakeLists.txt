@@ -18,8 +18,19 @@ if(CAGING_SANITIZE)
   add_compile_options(-fsanitize=${CAGING_SANITIZE} -fno-omit-frame-pointer)
   add_link_options(-fsanitize=${CAGING_SANITIZE})
   if(CAGING_SANITIZE MATCHES "undefined")
-    add_compile_options(-fno-sanitize-recover=all)
-    add_link_options(-fno-sanitize-recover=all)
+    # Every report is fatal, except that vptr stays recoverable so that
+    # scripts/ubsan.supp can silence CGAL's arrangement iterators (they
+    # static_cast the DCEL's base face to the arrangement's Face, a subclass
+    # without members); UBSAN_OPTIONS=halt_on_error=1 still stops on any other.
+    add_compile_options(-fno-sanitize-recover=all -fsanitize-recover=vptr)
+    add_link_options(-fno-sanitize-recover=all -fsanitize-recover=vptr)
+  endif()
+  if(CAGING_SANITIZE MATCHES "address")
+    # Under ASan, Eigen stops trusting malloc's alignment and allocates with an
+    # offset header, while the uninstrumented libompl frees Eigen storage with
+    # plain free(): one weak JacobiSVD instantiation serves both, so they must
+    # agree. glibc's and ASan's malloc both align to 16, all Eigen needs here.
+    add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
   endif()
 endif()
 

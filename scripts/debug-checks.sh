@@ -43,11 +43,9 @@ fi
 CMAKE_ARGS=(-DCMAKE_BUILD_TYPE=Debug "-DCMAKE_CXX_FLAGS_DEBUG=${DEBUG_FLAGS:--O1} $DEFINES" -DCAGING_SANITIZE=
             -DCAGING_BUILD_BENCH=OFF)
 command -v ccache >/dev/null && CMAKE_ARGS+=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
-CTEST_EXCLUDE=()
+# The CLI tests of the subcommands absent from the core-only build skip themselves.
 if [[ $ALL == 0 ]]; then
   CMAKE_ARGS+=(-DCAGING_BUILD_PLANNERS=OFF -DCAGING_BUILD_VALIDATION=OFF -DCAGING_BUILD_REPORTS=OFF)
-  # These drive the `crosscheck` and `simulate` subcommands, absent from this build.
-  CTEST_EXCLUDE=(-E 'Cli\.(InterruptStopsCrosscheckAndSimulate|CrossCheckOfNFingerCages)$')
 fi
 read -r -a EXTRA <<<"${CMAKE_EXTRA_ARGS:-}"
 CMAKE_ARGS+=("${EXTRA[@]}")
@@ -59,7 +57,6 @@ echo "== build (-j$JOBS)"
 cmake --build "$BUILD_DIR" -j"$JOBS"
 built=$(date +%s)
 echo "== ctest (excluding the heavy label)"
-ctest --test-dir "$BUILD_DIR" -LE heavy --output-on-failure -j"$JOBS" --timeout "${TEST_TIMEOUT:-1500}" \
-  "${CTEST_EXCLUDE[@]}" "$@"
+ctest --test-dir "$BUILD_DIR" -LE heavy --output-on-failure -j"$JOBS" --timeout "${TEST_TIMEOUT:-1500}" "$@"
 end=$(date +%s)
 echo "== debug checks: all tests passed (build $((built - start)) s, tests $((end - built)) s)"

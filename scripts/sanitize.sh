@@ -27,8 +27,10 @@ CMAKE_ARGS+=("${EXTRA[@]}")
 BUILD_DIR="${BUILD_DIR:-$ROOT/build-asan}"
 CMAKE_ARGS+=(-DCMAKE_BUILD_TYPE=RelWithDebInfo -DCAGING_SANITIZE="${SANITIZERS:-address,undefined}")
 export ASAN_OPTIONS="${ASAN_OPTIONS:-halt_on_error=1:abort_on_error=1:print_stacktrace=1:detect_leaks=1:check_initialization_order=1:strict_init_order=1:detect_stack_use_after_return=1}"
-export UBSAN_OPTIONS="${UBSAN_OPTIONS:-halt_on_error=1:print_stacktrace=1}"
-export LSAN_OPTIONS="${LSAN_OPTIONS:-print_suppressions=0}"
+# Third-party reports we cannot fix are suppressed, each with its reason, in
+# scripts/ubsan.supp and scripts/lsan.supp.
+export UBSAN_OPTIONS="${UBSAN_OPTIONS:-halt_on_error=1:print_stacktrace=1:suppressions=$ROOT/scripts/ubsan.supp}"
+export LSAN_OPTIONS="${LSAN_OPTIONS:-print_suppressions=0:suppressions=$ROOT/scripts/lsan.supp}"
 
 echo "== configure $BUILD_DIR (asan)"
 cmake -S "$ROOT" -B "$BUILD_DIR" "${CMAKE_ARGS[@]}" >/dev/null

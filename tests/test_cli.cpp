@@ -380,6 +380,8 @@ TEST(Cli, InterruptStopsAQueryOfManyPlacements) {
 }
 
 TEST(Cli, InterruptStopsCrosscheckSimulateAndValidate) {
+  if (run("crosscheck --help").code != 0 || run("validate --help").code != 0)
+    GTEST_SKIP() << "crosscheck or validate is not built";
   const std::string maze = std::string(CAGING_SOURCE_DIR) + "/scenes/objects/maze.json";
   const std::string star = std::string(CAGING_SOURCE_DIR) + "/scenes/objects/star.json";
   struct Case {
@@ -438,6 +440,7 @@ TEST(Cli, DeterministicAcrossRunsAndThreadCounts) {
 }  // namespace
 
 TEST(Cli, CrossCheckOfNFingerCages) {
+  if (run("crosscheck --help").code != 0) GTEST_SKIP() << "crosscheck is not built";
   const std::string object = std::string(CAGING_SOURCE_DIR) + "/scenes/objects/convex_polygon.json";
   const auto json = (scratch() / "xc_nfinger.json").string();
   const CliRun r = run("crosscheck " + object + " --fingers 3 --dispersion adj2 --time 0.2 --perturbed 0 --json " + json);
