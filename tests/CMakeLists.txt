@@ -50,6 +50,7 @@ caging_add_test(test_convex_solver SOURCES test_convex_solver.cpp LIBS caging::c
 caging_add_test(test_convex_solver_heavy SOURCES test_convex_solver_heavy.cpp LIBS caging::core LABELS heavy)
 caging_add_test(test_fuzz_regressions SOURCES test_fuzz_regressions.cpp LIBS caging::core)
 caging_add_test(test_n_finger SOURCES test_n_finger.cpp LIBS caging::core)
+caging_add_test(test_mindist_partitions SOURCES test_mindist_partitions.cpp LIBS caging::core)
 caging_add_test(test_golden SOURCES test_golden.cpp LIBS caging::core)
 caging_add_test(test_roadmap_size SOURCES test_roadmap_size.cpp LIBS caging::core)
 caging_add_test(test_cancellation SOURCES test_cancellation.cpp LIBS caging::core)

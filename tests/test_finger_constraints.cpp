@@ -331,15 +331,14 @@ TEST(CliConstraints, BadSpecsExitTwoWithOneLine) {
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << spec << ": " << r.err;
     EXPECT_NE(r.err.find("--constraint"), std::string::npos) << r.err;
   }
-  // mindist needs the cover.
-  const auto r = test::run("cages " + object +
-                           " --fingers 2 --mode squeeze --decomposition merged --constraint 'mindist 1 2 1.3'");
-  EXPECT_EQ(r.code, 2) << r.err;
-  EXPECT_NE(r.err.find("overlapping cover"), std::string::npos) << r.err;
-  // A good one runs and reports the cage.
-  const auto ok = test::run("cages " + object + " --fingers 2 --dispersion distance --mode squeeze --constraint 'mindist 1 2 1.3'");
-  EXPECT_EQ(ok.code, 0) << ok.err;
-  EXPECT_NE(ok.out.find("1.41421"), std::string::npos) << ok.out;
+  // A good one runs and reports the cage, on the cover and on the merged
+  // partition (which once refused a mindist).
+  for (const std::string dec : {"auto", "merged"}) {
+    const auto ok = test::run("cages " + object + " --fingers 2 --dispersion distance --mode squeeze --decomposition " +
+                              dec + " --constraint 'mindist 1 2 1.3'");
+    EXPECT_EQ(ok.code, 0) << dec << ": " << ok.err;
+    EXPECT_NE(ok.out.find("1.41421"), std::string::npos) << dec << ": " << ok.out;
+  }
 }
 
 TEST(CrossCheckMinDist, OmplFindsNoEscapeBelowTheCriticalValueAndOneAbove) {

@@ -21,6 +21,7 @@
 #include <limits>
 #include <map>
 #include <numeric>
+#include <stdexcept>
 #include <utility>
 
 #include <Eigen/Dense>
@@ -122,6 +123,49 @@ HalfSpaces<D> cell_rows(const CellComplex<D>& cx, int cell) {
   return {cx.cells[cell].normals, cx.cells[cell].offsets};
 }
 
+template <int D>
+std::vector<int> append_points(CellComplex<D>& cx, const std::vector<Point<D>>& v) {
+  std::vector<int> ids;
+  for (const auto& x : v) {
+    ids.push_back(static_cast<int>(cx.points.size()));
+    cx.points.push_back(x);
+  }
+  return ids;
+}
+
+// The bounding box of each cell's vertices (a quick test before the overlap).
+template <int D>
+void cell_bounds(const CellComplex<D>& cx, std::vector<Point<D>>& lo, std::vector<Point<D>>& hi) {
+  lo.clear();
+  hi.clear();
+  for (const auto& cell : cx.cells) {
+    Point<D> l = cx.points[cell.vertices[0]], h = l;
+    for (int v : cell.vertices) {
+      l = l.cwiseMin(cx.points[v]);
+      h = h.cwiseMax(cx.points[v]);
+    }
+    lo.push_back(l);
+    hi.push_back(h);
+  }
+}
+
+// Cells a and b's intersection as an overlap facet, when it is full-dimensional.
+template <int D>
+void add_overlap(CellComplex<D>& cx, int a, int b, const std::vector<Point<D>>& lo, const std::vector<Point<D>>& hi) {
+  if (((lo[a].array() > hi[b].array() + kVertexTolerance) || (lo[b].array() > hi[a].array() + kVertexTolerance)).any())
+    return;
+  const HalfSpaces<D> p = stacked(cell_rows(cx, a), cell_rows(cx, b));
+  const auto v = polytope_vertices<D>(p);
+  const HalfSpaces<D> f = facet_rows<D>(p, v);
+  if (!full_dimensional<D>(f, v)) return;
+  typename CellComplex<D>::Facet facet;
+  facet.cells = {a, b};
+  facet.vertices = append_points(cx, v);
+  facet.normals = f.normals;
+  facet.offsets = f.offsets;
+  cx.facets.push_back(std::move(facet));
+}
+
 }  // namespace
 
 const char* to_string(SqueezeCells cells) {
@@ -196,46 +240,46 @@ CellComplex<D> overlapping_complex(const std::vector<HalfSpaces<D>>& input, cons
 
   CellComplex<D> cx;
   cx.overlapping = true;
-  auto add_points = [&cx](const std::vector<Point<D>>& v) {
-    std::vector<int> ids;
-    for (const auto& x : v) {
-      ids.push_back(static_cast<int>(cx.points.size()));
-      cx.points.push_back(x);
-    }
-    return ids;
-  };
-  std::vector<Point<D>> lo, hi;
   for (std::size_t a = 0; a < rows.size(); ++a) {
     if (!keep[a]) continue;
     typename CellComplex<D>::Cell cell;
-    cell.vertices = add_points(vertices[a]);
+    cell.vertices = append_points(cx, vertices[a]);
     cell.normals = rows[a].normals;
     cell.offsets = rows[a].offsets;
     cx.cells.push_back(std::move(cell));
-    Point<D> l = vertices[a][0], h = vertices[a][0];
-    for (const auto& v : vertices[a]) {
-      l = l.cwiseMin(v);
-      h = h.cwiseMax(v);
-    }
-    lo.push_back(l);
-    hi.push_back(h);
   }
+  std::vector<Point<D>> lo, hi;
+  cell_bounds(cx, lo, hi);
   const int n = static_cast<int>(cx.cells.size());
   for (int a = 0; a < n; ++a)
-    for (int b = a + 1; b < n; ++b) {
-      if (((lo[a].array() > hi[b].array() + kVertexTolerance) || (lo[b].array() > hi[a].array() + kVertexTolerance)).any())
-        continue;
-      const HalfSpaces<D> p = stacked(cell_rows(cx, a), cell_rows(cx, b));
-      const auto v = polytope_vertices<D>(p);
-      const HalfSpaces<D> f = facet_rows<D>(p, v);
-      if (!full_dimensional<D>(f, v)) continue;
-      typename CellComplex<D>::Facet facet;
-      facet.cells = {a, b};
-      facet.vertices = add_points(v);
-      facet.normals = f.normals;
-      facet.offsets = f.offsets;
-      cx.facets.push_back(std::move(facet));
-    }
+    for (int b = a + 1; b < n; ++b) add_overlap(cx, a, b, lo, hi);
+  cx.index_facets();
+  return cx;
+}
+
+template <int D>
+CellComplex<D> with_overlaid_cells(const CellComplex<D>& partition, const std::vector<HalfSpaces<D>>& overlay) {
+  if (partition.overlapping) throw std::invalid_argument("with_overlaid_cells: the complex must be a partition");
+  CellComplex<D> cx = partition;
+  cx.overlapping = true;
+  const int base = static_cast<int>(partition.cells.size());
+  for (const auto& c : overlay) {
+    const HalfSpaces<D> p = without_duplicate_rows(c);
+    const auto v = polytope_vertices<D>(p);
+    const HalfSpaces<D> f = facet_rows<D>(p, v);
+    if (!full_dimensional<D>(f, v)) throw std::invalid_argument("with_overlaid_cells: an overlaid cell is not full-dimensional");
+    typename CellComplex<D>::Cell cell;
+    cell.vertices = append_points(cx, v);
+    cell.normals = f.normals;
+    cell.offsets = f.offsets;
+    cx.cells.push_back(std::move(cell));
+  }
+  std::vector<Point<D>> lo, hi;
+  cell_bounds(cx, lo, hi);
+  const int n = static_cast<int>(cx.cells.size());
+  for (int a = base; a < n; ++a)
+    for (int b = 0; b < n; ++b)
+      if (b < base || b > a) add_overlap(cx, a, b, lo, hi);
   cx.index_facets();
   return cx;
 }
@@ -431,6 +475,8 @@ template std::vector<Point<2>> polytope_vertices<2>(const HalfSpaces<2>&, double
 template std::vector<Point<3>> polytope_vertices<3>(const HalfSpaces<3>&, double);
 template CellComplex<2> overlapping_complex<2>(const std::vector<HalfSpaces<2>>&, const std::vector<char>&);
 template CellComplex<3> overlapping_complex<3>(const std::vector<HalfSpaces<3>>&, const std::vector<char>&);
+template CellComplex<2> with_overlaid_cells<2>(const CellComplex<2>&, const std::vector<HalfSpaces<2>>&);
+template CellComplex<3> with_overlaid_cells<3>(const CellComplex<3>&, const std::vector<HalfSpaces<3>>&);
 template bool cells_intersect<2>(const CellComplex<2>&, const std::vector<int>&);
 template bool cells_intersect<3>(const CellComplex<3>&, const std::vector<int>&);
 template HalfSpaces<2> convex_object_planes<2>(const Object&, const Normalization<2>&);

@@ -8,10 +8,12 @@
 #include <map>
 #include <mutex>
 #include <numeric>
+#include <optional>
 #include <sstream>
 #include <type_traits>
 
 #include <Eigen/Geometry>
+#include <Eigen/SVD>
 
 #include "caging/convex_solver.h"
 #include "caging/error.h"
@@ -38,13 +40,125 @@ HPolytope cell_polytope(const CellComplex<D>& cx, int cell) {
   return p;
 }
 
+// Thin cells. A mesh whose coordinates were rounded has faces that are
+// nearly but not exactly coplanar, and its tetrahedralization then holds
+// slivers: cells of width ~1e-8 whose face planes meet at angles near zero.
+// No active-set method resolves such rows (the fast path gives up and the
+// barrier path returns values off by 1e-5, enough to invent cages). A cell
+// thinner than kThinWidth is therefore replaced, for the solvers only, by a
+// well-conditioned polytope containing it: the slab across its thin
+// direction widened by kThinMargin on each side (so that a neighbour's face,
+// at an angle near zero to the slab, never meets the slab's far face inside
+// the cell), cut by the prism over its outline in that plane. A larger free
+// space only adds motions, so no false cage can come of it; values drop by
+// about kThinMargin at most (normalized units: the object's radius is 1).
+constexpr double kThinWidth = 1e-6;
+constexpr double kThinMargin = 1e-5;
+
+template <int D>
+void append_row(HPolytope& p, const Eigen::Matrix<double, D, 1>& normal, double offset) {
+  const Eigen::Index k = p.A.rows();
+  p.A.conservativeResize(k + 1, D);
+  p.b.conservativeResize(k + 1);
+  p.A.row(k) = normal.transpose();
+  p.b(k) = offset;
+}
+
+// The superset described above, or nothing when the cell is not thin.
+template <int D>
+std::optional<HPolytope> thin_cell_superset(const CellComplex<D>& cx, int cell) {
+  using Vec = Eigen::Matrix<double, D, 1>;
+  const auto& ids = cx.cells[cell].vertices;
+  Vec centre = Vec::Zero();
+  for (int v : ids) centre += cx.points[v];
+  centre /= static_cast<double>(ids.size());
+  Eigen::MatrixXd m(static_cast<Eigen::Index>(ids.size()), D);
+  for (std::size_t i = 0; i < ids.size(); ++i) m.row(static_cast<Eigen::Index>(i)) = (cx.points[ids[i]] - centre).transpose();
+  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(m, Eigen::ComputeFullV);
+  const Eigen::MatrixXd V = svd.matrixV();
+  auto extent = [&](const Vec& u) {
+    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+    for (int v : ids) {
+      lo = std::min(lo, u.dot(cx.points[v]));
+      hi = std::max(hi, u.dot(cx.points[v]));
+    }
+    return std::pair{lo, hi};
+  };
+  const Vec n = V.col(D - 1);
+  const auto [lo, hi] = extent(n);
+  if (hi - lo >= kThinWidth) return std::nullopt;
+  HPolytope p;
+  p.A.resize(0, D);
+  p.b.resize(0);
+  append_row<D>(p, n, hi + kThinMargin);
+  append_row<D>(p, -n, -(lo - kThinMargin));
+  // The outline in the plane: an interval in 2D, the convex hull of the
+  // projected vertices in 3D (its bounding box when that hull is flat too).
+  std::vector<Vec> outline;
+  if constexpr (D == 2) {
+    outline = {V.col(0), -V.col(0)};
+  } else {
+    const Vec e1 = V.col(0), e2 = V.col(1);
+    std::vector<Eigen::Vector2d> q;
+    for (int v : ids) q.emplace_back(e1.dot(cx.points[v]), e2.dot(cx.points[v]));
+    std::sort(q.begin(), q.end(), [](const auto& a, const auto& b) { return a.x() != b.x() ? a.x() < b.x() : a.y() < b.y(); });
+    auto cross = [](const Eigen::Vector2d& o, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+      return (a - o).x() * (b - o).y() - (a - o).y() * (b - o).x();
+    };
+    std::vector<Eigen::Vector2d> hull(2 * q.size());
+    std::size_t k = 0;
+    for (std::size_t i = 0; i < q.size(); ++i) {  // Andrew's monotone chain, counter-clockwise
+      while (k >= 2 && cross(hull[k - 2], hull[k - 1], q[i]) <= 0) --k;
+      hull[k++] = q[i];
+    }
+    for (std::size_t i = q.size() - 1, t = k + 1; i > 0; --i) {
+      while (k >= t && cross(hull[k - 2], hull[k - 1], q[i - 1]) <= 0) --k;
+      hull[k++] = q[i - 1];
+    }
+    hull.resize(k > 1 ? k - 1 : k);
+    bool flat = hull.size() < 3;
+    for (std::size_t i = 0; i < hull.size() && !flat; ++i) {
+      const Eigen::Vector2d d = hull[(i + 1) % hull.size()] - hull[i];
+      if (d.norm() < kThinWidth) continue;
+      const Eigen::Vector2d u(d.y() / d.norm(), -d.x() / d.norm());
+      outline.push_back(u.x() * e1 + u.y() * e2);
+    }
+    if (flat || outline.size() < 3) outline = {e1, -e1, e2, -e2};
+  }
+  for (const Vec& u : outline) append_row<D>(p, u, extent(u).second);
+  return p;
+}
+
+// Two polytopes' rows stacked, rows repeated exactly (a shared box face) once.
+inline HPolytope stacked_rows(const HPolytope& a, const HPolytope& b) {
+  HPolytope p;
+  p.A.resize(a.A.rows() + b.A.rows(), a.A.cols());
+  p.b.resize(a.b.size() + b.b.size());
+  Eigen::Index k = 0;
+  for (const HPolytope* src : {&a, &b})
+    for (Eigen::Index r = 0; r < src->A.rows(); ++r) {
+      bool repeated = false;
+      for (Eigen::Index j = 0; j < k && !repeated; ++j)
+        repeated = p.A.row(j) == src->A.row(r) && p.b(j) == src->b(r);
+      if (repeated) continue;
+      p.A.row(k) = src->A.row(r);
+      p.b(k) = src->b(r);
+      ++k;
+    }
+  p.A.conservativeResize(k, a.A.cols());
+  p.b.conservativeResize(k);
+  return p;
+}
+
 // A shared facet is the intersection of its two cells: both H-representations
 // stacked (the solver turns the opposite rows into one equality). An overlap
-// of a cover has its own rows (stacking would repeat the box's rows).
+// of a cover has its own rows (stacking would repeat the box's rows), except
+// next to a thin cell, whose superset replaces its rows.
 template <int D>
-HPolytope facet_polytope(const CellComplex<D>& cx, int facet) {
+HPolytope facet_polytope(const CellComplex<D>& cx, int facet, const std::vector<HPolytope>& cells,
+                         const std::vector<char>& thin) {
   const auto& f = cx.facets[facet];
-  if (!f.normals.empty()) {
+  if (!f.normals.empty() && !thin[f.cells[0]] && !thin[f.cells[1]]) {
     HPolytope p;
     p.A.resize(static_cast<Eigen::Index>(f.normals.size()), D);
     p.b.resize(static_cast<Eigen::Index>(f.normals.size()));
@@ -54,13 +168,7 @@ HPolytope facet_polytope(const CellComplex<D>& cx, int facet) {
     }
     return p;
   }
-  const HPolytope a = cell_polytope(cx, f.cells[0]), b = cell_polytope(cx, f.cells[1]);
-  HPolytope p;
-  p.A.resize(a.A.rows() + b.A.rows(), D);
-  p.b.resize(a.b.size() + b.b.size());
-  p.A << a.A, b.A;
-  p.b << a.b, b.b;
-  return p;
+  return stacked_rows(cells[f.cells[0]], cells[f.cells[1]]);
 }
 
 // Minimum distances by convex pieces (chapter VI), and why the reported cages
@@ -379,8 +487,11 @@ std::vector<HingeAxis> private_hinge_axes(int n, int ghosts, std::vector<Distanc
 template <int D>
 struct NFingerEngine {
   Workspace<D> workspace;
-  CellComplex<D> cover;  // the overlapping cover, when it is used
+  CellComplex<D> cover;  // the overlapping cover, or the partition with exit slabs laid over it, when used
   const CellComplex<D>* cells = nullptr;  // the roadmap's cells: &cover or &workspace.decomposition.coarse
+  /// The partition with slabs laid over it: its cell count (the slabs follow);
+  /// -1 otherwise.
+  int overlay_base = -1;
   std::unique_ptr<Dispersion> dispersion;
   /// With ghost fingers: the same terms over real + ghost fingers (a ghost is
   /// a free variable with no term, so the value is the real fingers' dispersion
@@ -409,14 +520,61 @@ struct NFingerEngine {
   std::vector<int> component;      // toggleable: unreachable component of each node (-1: none)
   std::vector<int> component_set;  // candidate index of each component (-1: not reported)
   int roadmap_sets = 0;            // candidates 0.. are the roadmap's sets, then the components
-  std::vector<HPolytope> cell_polytopes;
+  std::vector<HPolytope> cell_polytopes;  // thin cells: their well-conditioned superset
   std::vector<HPolytope> facet_polytopes;
+  int thin_cells = 0;
+  int fingers_real = 0;  // the real fingers (the first in a key and a placement)
   std::unique_ptr<SqueezeRoadmap<D>> roadmap;
   std::vector<int> set_id;  // roadmap set -> SolutionSet::id
   double value_scale = 1.0;  // normalized dispersion -> user units
   CageResult result;
 
   bool exact_distance = false;  // two fingers, the distance, no constraints: GJK is exact
+
+  /// A thin cell's finger may lie in its superset, up to kThinMargin off the
+  /// free space: moves each such finger to the nearest point of its cell.
+  /// True when a finger moved.
+  bool onto_thin_cells(std::vector<Eigen::VectorXd>& x, const typename SqueezeRoadmap<D>::Key& key) const {
+    if (thin_cells == 0) return false;
+    bool moved = false;
+    const CellComplex<D>& cx = *cells;
+    for (int i = 0; i < fingers_real; ++i) {  // a key holds the real fingers' cells, then the pieces
+      const auto& cell = cx.cells[key[i]];
+      bool inside = true;
+      for (std::size_t k = 0; k < cell.normals.size() && inside; ++k)
+        inside = cell.normals[k].dot(x[i].template head<D>()) <= cell.offsets[k] + 1e-12;
+      if (inside) continue;
+      std::vector<Eigen::Matrix<double, D, 1>> point{x[i].template head<D>()}, corners;
+      for (int v : cell.vertices) corners.push_back(cx.points[v]);
+      x[i] = polytope_distance<D>(point, corners).point_b;
+      moved = true;
+    }
+    return moved;
+  }
+
+  /// Finger regions in the partition's cell ids, as a partition's results
+  /// report them: an overlaid slab becomes the partition cells it overlaps.
+  std::vector<std::vector<int>> partition_regions(std::vector<std::vector<int>> regions) const {
+    if (overlay_base < 0) return regions;
+    for (auto& ids : regions) {
+      std::vector<int> out;
+      for (int c : ids) {
+        if (c < overlay_base) {
+          out.push_back(c);
+          continue;
+        }
+        for (int f : cover.cell_facets[c]) {
+          const auto& facet = cover.facets[f];
+          const int other = facet.cells[0] == c ? facet.cells[1] : facet.cells[0];
+          if (other < overlay_base) out.push_back(other);
+        }
+      }
+      std::sort(out.begin(), out.end());
+      out.erase(std::unique(out.begin(), out.end()), out.end());
+      ids = std::move(out);
+    }
+    return regions;
+  }
 
   SubproblemResult minimize(const std::vector<FingerRegion>& regions, bool /*want_point*/) const {
     if (exact_distance) return polytope_minimum(regions);
@@ -629,9 +787,6 @@ std::unique_ptr<NFingerEngine<D>> build(const Shape& object, const NFingerOption
     for (const auto& c : others)
       if (c.kind == FingerConstraint::Kind::kMinDist && c.pieces != 12)
         throw InputError("constraint '" + to_string(c) + "': in 3D the pieces are the dodecahedron's 12 faces (pieces=12)");
-  if (has_mindist && (options.cells == SqueezeCells::kMerged || options.cells == SqueezeCells::kTriangulation))
-    throw InputError("--decomposition " + std::string(to_string(options.cells)) +
-                     ": mindist constraints need the overlapping cover (use --decomposition auto or cover)");
   // kAuto: the cover when it has fewer cells than the partition (ties go to
   // the partition, whose cells meet at facets only, so it has fewer
   // intersections). It is tried for one convex component, and for polygons
@@ -648,8 +803,11 @@ std::unique_ptr<NFingerEngine<D>> build(const Shape& object, const NFingerOption
       throw InputError("--decomposition cover: not with shape bounds (use merged or triangulation)");
   } else {
   const bool convex = is_convex_object(object);
-  const bool try_cover = options.cells == SqueezeCells::kCover || has_mindist ||
-                         (options.cells == SqueezeCells::kAuto && (convex || (D == 2 && object.vertex_count() <= 64)));
+  // With a mindist, kAuto takes the cover wherever it exists (convex objects,
+  // every polygon); otherwise the partition with the exit cells laid over it.
+  const bool auto_cover = options.cells == SqueezeCells::kAuto &&
+                          (convex || (D == 2 && (has_mindist || object.vertex_count() <= 64)));
+  const bool try_cover = options.cells == SqueezeCells::kCover || auto_cover;
   if (try_cover) {
     if (convex) {
       e->cover = convex_object_cover<D>(convex_object_planes<D>(object, e->workspace.normalization),
@@ -663,6 +821,7 @@ std::unique_ptr<NFingerEngine<D>> build(const Shape& object, const NFingerOption
     use_cover = options.cells == SqueezeCells::kCover || has_mindist ||
                 e->cover.cells.size() < e->workspace.decomposition.coarse.cells.size();
   }
+  }
   if (has_mindist) {
     // Proposition 16 exits: the fingers cannot collapse, so the exits are
     // (H, ..., H) for cells H inside a half-space that misses the object. The
@@ -673,16 +832,12 @@ std::unique_ptr<NFingerEngine<D>> build(const Shape& object, const NFingerOption
     // first has a finger at x_k = h; if the formation's diameter is below
     // h - 1 = 3 there, all fingers are in that slab, an exit. Critical values
     // whose formations are wider than 3 object radii are beyond this model
-    // (as for every roadmap here, which lives in the box).
-    std::vector<HalfSpaces<D>> rows;
-    std::vector<char> keep;
-    for (const auto& c : e->cover.cells) {
-      HalfSpaces<D> h;
-      h.normals = c.normals;
-      h.offsets = c.offsets;
-      rows.push_back(std::move(h));
-      keep.push_back(0);
-    }
+    // (as for every roadmap here, which lives in the box). With shape bounds
+    // the normalized outer bound lies in the unit ball.
+    // On a partition (merged cells, the triangulation: non-convex meshes,
+    // shape bounds) the slabs are laid over its cells, which keep their
+    // numbering; a common vertex is then no exit.
+    std::vector<HalfSpaces<D>> slabs;
     const double hw = decomposition.box_half_width;
     for (int k = 0; k < D; ++k)
       for (double sign : {1.0, -1.0}) {
@@ -698,13 +853,21 @@ std::unique_ptr<NFingerEngine<D>> build(const Shape& object, const NFingerOption
         u(k) = -sign;
         h.normals.push_back(u);
         h.offsets.push_back(-1.0);
-        rows.push_back(std::move(h));
-        keep.push_back(1);
+        slabs.push_back(std::move(h));
       }
-    e->cover = overlapping_complex<D>(rows, keep);
+    if (use_cover) {
+      std::vector<HalfSpaces<D>> rows;
+      for (const auto& c : e->cover.cells) rows.push_back({c.normals, c.offsets});
+      std::vector<char> keep(rows.size(), 0);
+      rows.insert(rows.end(), slabs.begin(), slabs.end());
+      keep.resize(rows.size(), 1);
+      e->cover = overlapping_complex<D>(rows, keep);
+    } else {
+      e->cover = with_overlaid_cells<D>(e->workspace.decomposition.coarse, slabs);
+      e->overlay_base = static_cast<int>(e->workspace.decomposition.coarse.cells.size());
+    }
   }
-  }
-  if (use_cover) {
+  if (use_cover || has_mindist) {
     e->cells = &e->cover;
   } else {
     e->cover = {};
@@ -788,8 +951,16 @@ std::unique_ptr<NFingerEngine<D>> build(const Shape& object, const NFingerOption
   e->solver = std::make_unique<ConvexSolver>(e->solver_dispersion ? *e->solver_dispersion : *e->dispersion, D);
   e->exact_distance = e->dispersion->name() == "distance" && always_max.empty() && others.empty();
   const CellComplex<D>& cx = *e->cells;
-  for (int c = 0; c < static_cast<int>(cx.cells.size()); ++c) e->cell_polytopes.push_back(cell_polytope(cx, c));
-  for (int f = 0; f < static_cast<int>(cx.facets.size()); ++f) e->facet_polytopes.push_back(facet_polytope(cx, f));
+  std::vector<char> thin(cx.cells.size(), 0);
+  for (int c = 0; c < static_cast<int>(cx.cells.size()); ++c) {
+    auto superset = thin_cell_superset(cx, c);
+    thin[c] = superset.has_value();
+    e->cell_polytopes.push_back(superset ? std::move(*superset) : cell_polytope(cx, c));
+  }
+  e->thin_cells = static_cast<int>(std::count(thin.begin(), thin.end(), 1));
+  e->fingers_real = n;
+  for (int f = 0; f < static_cast<int>(cx.facets.size()); ++f)
+    e->facet_polytopes.push_back(facet_polytope(cx, f, e->cell_polytopes, thin));
   if (!e->max_distances.empty() || !e->toggleable_max.empty()) {
     // Quick rejection (section 6.7): the least distance between two cells.
     const int m = static_cast<int>(cx.cells.size());
@@ -843,14 +1014,16 @@ std::unique_ptr<NFingerEngine<D>> build(const Shape& object, const NFingerOption
     if (has_mindist) {
       // Cells inside a half-space missing the object (every object vertex on
       // the far side of one of the cell's rows).
+      // With shape bounds, the outer bound's (it holds every shape between).
+      const Object* outermost = nullptr;
+      if constexpr (std::is_same_v<Shape, ShapeBounds>) outermost = &object.outer;
+      else outermost = &object;
       std::vector<Eigen::Matrix<double, D, 1>> object_points;
-      if constexpr (!std::is_same_v<Shape, ShapeBounds>) {
-        if constexpr (D == 2) {
-          for (const auto& poly : object.polygons)
-            for (const auto& v : poly) object_points.push_back(e->workspace.normalization.to_normalized(v));
-        } else {
-          for (const auto& v : object.mesh.vertices) object_points.push_back(e->workspace.normalization.to_normalized(v));
-        }
+      if constexpr (D == 2) {
+        for (const auto& poly : outermost->polygons)
+          for (const auto& v : poly) object_points.push_back(e->workspace.normalization.to_normalized(v));
+      } else {
+        for (const auto& v : outermost->mesh.vertices) object_points.push_back(e->workspace.normalization.to_normalized(v));
       }
       problem.halfspace_exit_cells.assign(cx.cells.size(), 0);
       for (std::size_t c = 0; c < cx.cells.size(); ++c)
@@ -862,6 +1035,8 @@ std::unique_ptr<NFingerEngine<D>> build(const Shape& object, const NFingerOption
         }
     }
     problem.excluded_cells = e->workspace.decomposition.coarse_in_outer;  // shape bounds (else empty)
+    // Overlaid exit slabs lie outside the unit ball, hence off the outer bound.
+    if (!problem.excluded_cells.empty()) problem.excluded_cells.resize(cx.cells.size(), 0);
     return problem;
   };
   if (options.before_roadmap) {
@@ -954,6 +1129,7 @@ std::unique_ptr<NFingerEngine<D>> build(const Shape& object, const NFingerOption
     const auto& s = candidates[si];
     std::vector<Eigen::VectorXd> rep_point;
     double rep_value = roadmap.value(s.representative);
+    int rep_node = s.representative;
     if (!e->mindist.empty()) {
       auto nodes = s.nodes;
       std::sort(nodes.begin(), nodes.end(), [&](int a, int b) {
@@ -971,12 +1147,30 @@ std::unique_ptr<NFingerEngine<D>> build(const Shape& object, const NFingerOption
         if (r.status == SubproblemResult::Status::kOptimal && r.value < best) {
           best = r.value;
           rep_point = r.minimizer;
+          rep_node = v;
         }
       }
       if (!(best < s.critical - kTolerance)) continue;
       rep_value = best;
     } else {
       rep_point = roadmap.minimizer(s.representative);
+    }
+    if (e->onto_thin_cells(rep_point, roadmap.cells_of(rep_node))) {
+      // Moved into the free space: still caged at the set's level if it is
+      // below it (the move is a segment inside the thin cell's superset, along
+      // which the convex dispersion stays below its ends' larger value) and
+      // the constraints as written hold. Otherwise the set was only a pocket
+      // of the superset's margin, and it is not reported.
+      Eigen::MatrixXd x(D, n);
+      for (int i = 0; i < n; ++i) x.col(i) = rep_point[i];
+      rep_value = e->dispersion->value(x);
+      if (!(rep_value < s.critical - kTolerance)) continue;
+      const Placement user = e->user_placement(rep_point);
+      Eigen::MatrixXd u(D, static_cast<Eigen::Index>(user.size()));
+      for (std::size_t i = 0; i < user.size(); ++i) u.col(static_cast<Eigen::Index>(i)) = user[i];
+      bool holds = true;
+      for (const auto& c : e->exact) holds = holds && constraint_violation(c, u) <= 1e-9 * std::max(1.0, u.cwiseAbs().maxCoeff());
+      if (!holds) continue;
     }
     kept_sets.push_back(static_cast<int>(si));
     SolutionSet out;
@@ -985,7 +1179,7 @@ std::unique_ptr<NFingerEngine<D>> build(const Shape& object, const NFingerOption
     out.representative_dispersion = rep_value * e->value_scale;
     out.quality = out.critical_value - out.representative_dispersion;
     out.representative = e->user_placement(rep_point);
-    out.finger_cells = roadmap.finger_regions(s.representative);
+    out.finger_cells = e->partition_regions(roadmap.finger_regions(s.representative));
     found.push_back(std::move(out));
     tie.push_back(s.representative);
   }

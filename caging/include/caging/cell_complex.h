@@ -38,9 +38,11 @@ struct CellComplex {
   std::vector<Cell> cells;
   std::vector<Facet> facets;
   std::vector<std::vector<int>> cell_facets;  ///< facet ids of each cell
-  /// True for a cover: cells overlap, facets are overlaps, and several cells
-  /// may contain a point (locate returns one of them). Cover cells carry no
-  /// facet_planes (their vertices are computed, not input points).
+  /// True when cells overlap: a cover (every facet is an overlap), or a
+  /// partition with cells laid over it (with_overlaid_cells: facets with their
+  /// own rows are overlaps, the others shared facets). Several cells may then
+  /// contain a point (locate returns one of them). Cover and overlaid cells
+  /// carry no facet_planes (their vertices are computed, not input points).
   bool overlapping = false;
 
   /// Area (D = 2) or volume (D = 3) of a cell.

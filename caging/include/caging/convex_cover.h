@@ -73,6 +73,22 @@ template <int D>
 [[nodiscard]] CellComplex<D> overlapping_complex(const std::vector<HalfSpaces<D>>& cells,
                                                  const std::vector<char>& keep_contained = {});
 
+/// A face-to-face partition with convex cells laid over it (the half-space
+/// exit cells of the minimum-distance roadmap, section 6.6 step 1: "the
+/// decomposition guarantees that Pi- is one of them"). The partition's cells,
+/// facets and numbering are kept; each overlaid cell follows, with an overlap
+/// facet (own H-representation) wherever it meets a cell, partition or
+/// overlaid, in a full-dimensional set. overlapping is set, so facets with
+/// rows are overlaps and those without are the partition's shared facets.
+/// Overlaid cells must be bounded, full-dimensional and inside the free space.
+/// A path leaving the partition for an overlaid cell O at a point p of O
+/// ∩ C (C the partition cell holding p) crosses through the overlap O ∩ C,
+/// full-dimensional when p is interior to O (a convex full-dimensional C
+/// meets every neighbourhood of p in an open set).
+template <int D>
+[[nodiscard]] CellComplex<D> with_overlaid_cells(const CellComplex<D>& partition,
+                                                 const std::vector<HalfSpaces<D>>& overlay);
+
 /// The vertices of the bounded polytope {x : normals . x <= offsets + tol}
 /// (brute-force enumeration over D-subsets of rows; small polytopes only).
 /// Empty when the polytope is empty.

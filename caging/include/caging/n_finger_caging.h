@@ -39,8 +39,10 @@ struct NFingerOptions {
   /// Further constraints (finger_constraints.h): toggleable maxdist (the
   /// two-pass algorithm of section 4.6), mindist (by convex pieces, chapter
   /// VI) and between (linear). An always-active maxdist may be given here too.
-  /// With a mindist the roadmap needs the overlapping cover (convex objects,
-  /// 2D non-convex polygons) plus half-space exit cells (Proposition 16).
+  /// With a mindist the fingers cannot collapse: the exits are half-space
+  /// cells (Proposition 16), slabs added to the overlapping cover (kAuto's
+  /// choice for convex objects and every polygon) or laid over the partition
+  /// (merged, triangulation; non-convex meshes and shape bounds).
   std::vector<FingerConstraint> constraints;
   DecompositionOptions decomposition;
   /// The convex cells of the roadmap. kAuto: the overlapping cover when it has
