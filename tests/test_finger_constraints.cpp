@@ -15,6 +15,7 @@
 #include "caging/result_json.h"
 #include "caging/scene.h"
 #include "scratch_cli.h"
+#include "shapes_3d.h"
 #include "test_shapes.h"
 
 namespace caging {
@@ -365,6 +366,33 @@ TEST(CrossCheckMinDist, OmplFindsNoEscapeBelowTheCriticalValueAndOneAbove) {
   // A straight motion through a too-close placement is refused exactly.
   EXPECT_FALSE(problem.motion_valid(placement({{-2, 0}, {-0.5, 0}}), placement({{-2, 2}, {-3.5, 2}}), 100.0, 0.01));
   EXPECT_TRUE(problem.placement_problem(placement({{-2, 0}, {-1, 0}}), 100.0)->find("mindist") != std::string::npos);
+}
+
+TEST(CrossCheckMinDist, CupFloorPinchOnThePartition3D) {
+  // A non-convex mesh: the roadmap runs on the merged partition with the
+  // exit slabs laid over it. OMPL, which never sees that roadmap, finds no
+  // escape from the floor pinch below its critical value sqrt(1.25) and one
+  // above, keeping the fingers 0.3 apart all the way.
+  const Object cup = test::cup(2, 1, 0, 0.5, 2);
+  const auto r = NFingerCaging(cup, two_fingers({mindist(0, 1, 0.3)})).result();
+  const SolutionSet* s = nullptr;
+  for (const auto& set : r.solution_sets)
+    if (std::abs(set.critical_value - std::sqrt(1.25)) < 1e-7) s = &set;
+  ASSERT_NE(s, nullptr);
+  namespace cp = caging::planners;
+  const cp::EscapeProblem problem(cup, 2, cp::distance_dispersion(), cp::LevelMode::kSqueeze, {}, {}, {{0, 1, 0.3}});
+  EXPECT_FALSE(problem.placement_problem(s->representative, s->critical_value).has_value());
+  cp::EscapeOptions opt;
+  opt.time_limit = 2.0;
+  opt.max_iterations = 200000;
+  opt.seed = 5;
+  const auto below = cp::find_escape(problem, s->representative, 0.97 * s->critical_value, opt);
+  EXPECT_EQ(below.status, cp::EscapeStatus::kNotFound) << below.detail;
+  opt.time_limit = 30.0;
+  opt.max_iterations = 3000000;
+  const auto above = cp::find_escape(problem, s->representative, 1.1 * s->critical_value, opt);
+  ASSERT_EQ(above.status, cp::EscapeStatus::kEscaped) << above.detail;
+  for (const auto& x : above.path) EXPECT_GE((x[0] - x[1]).norm(), 0.3 - 1e-12);
 }
 
 }  // namespace
