@@ -88,6 +88,21 @@ Case figure_6_4a() {
   return {"adj2_3f_c8_3mindist", c8(), options};
 }
 
+// A minimum distance on a non-convex mesh (the partition with the exit slabs
+// laid over it) and on a polygon (cover against partitions): two fingers,
+// mindist 0.3 in 3D (crate: 6 sets, those of the exact two-finger roadmap),
+// 0.3 in 2D (star: 14 sets). Filter with ^mindist/ (fig6_4a's name holds "mindist" too).
+Case mindist_case(const std::string& object, double distance) {
+  NFingerOptions options;
+  options.fingers = 2;
+  options.dispersion = "distance";
+  caging::FingerConstraint c;
+  c.kind = caging::FingerConstraint::Kind::kMinDist;
+  c.i = 0, c.j = 1, c.distance = distance, c.pieces = 12;
+  options.constraints.push_back(c);
+  return {"distance_2f_mindist_" + object, canonical(object), options};
+}
+
 void n_finger(benchmark::State& state, const Case& c, SqueezeCells cells, int threads) {
   NFingerOptions options = c.options;
   options.cells = cells;
@@ -177,6 +192,20 @@ const bool registered = [] {
         ->Unit(benchmark::kMillisecond)
         ->Iterations(1)
         ->UseRealTime();
+  static const Case crate = mindist_case("crate.off", 0.3), star = mindist_case("star.json", 0.3);
+  // The crate on the triangulation (142 cells, 103k configuration cells)
+  // takes about 150 s: registered with CAGING_BENCH_SLOW=1 only.
+  for (SqueezeCells cells : {SqueezeCells::kMerged, SqueezeCells::kTriangulation}) {
+    if (cells == SqueezeCells::kTriangulation && !slow) continue;
+    benchmark::RegisterBenchmark(("mindist/" + std::string(caging::to_string(cells)) + "/" + crate.name).c_str(),
+                                 n_finger, crate, cells, 1)
+        ->Unit(benchmark::kMillisecond)
+        ->Iterations(1);
+  }
+  for (SqueezeCells cells : {SqueezeCells::kCover, SqueezeCells::kMerged, SqueezeCells::kTriangulation})
+    benchmark::RegisterBenchmark(("mindist/" + std::string(caging::to_string(cells)) + "/" + star.name).c_str(),
+                                 n_finger, star, cells, 1)
+        ->Unit(benchmark::kMillisecond);
   // 1 vs 2 threads on the largest cover case.
   for (int threads : {1, 2})
     benchmark::RegisterBenchmark(("threads/cover/adj2_5f_polyhedron6/" + std::to_string(threads)).c_str(), n_finger,
