@@ -21,7 +21,8 @@ if(CAGING_SANITIZE)
     # Every report is fatal, except that vptr stays recoverable so that
     # scripts/ubsan.supp can silence CGAL's arrangement iterators (they
     # static_cast the DCEL's base face to the arrangement's Face, a subclass
-    # without members); UBSAN_OPTIONS=halt_on_error=1 still stops on any other.
+    # without members); scripts/sanitize.sh's UBSAN_OPTIONS=halt_on_error=1
+    # still stops on any other (a bare ctest would only print those).
     add_compile_options(-fno-sanitize-recover=all -fsanitize-recover=vptr)
     add_link_options(-fno-sanitize-recover=all -fsanitize-recover=vptr)
   endif()
@@ -29,7 +30,8 @@ if(CAGING_SANITIZE)
     # Under ASan, Eigen stops trusting malloc's alignment and allocates with an
     # offset header, while the uninstrumented libompl frees Eigen storage with
     # plain free(): one weak JacobiSVD instantiation serves both, so they must
-    # agree. glibc's and ASan's malloc both align to 16, all Eigen needs here.
+    # agree. glibc's and ASan's malloc both align to 16, all Eigen needs with
+    # the default flags (not with -mavx, where Eigen wants 32).
     add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
   endif()
 endif()

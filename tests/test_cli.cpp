@@ -32,6 +32,14 @@ using caging::test::scratch;
 using caging::test::slurp;
 using caging::test::write;
 
+// Whether the program was built with a subcommand (planners/, validation/
+// and reports/ are optional). `caging NAME --help` cannot tell: without NAME
+// the top level takes --help and exits 0.
+bool has_subcommand(const std::string& name) {
+  const std::string help = run("--help").out;
+  return help.find("\n  " + name + " ") != std::string::npos;
+}
+
 const char* kCShape = R"({"dimension": 2, "polygons": [[[0,0],[4,0],[4,1],[1,1],[1,3],[4,3],[4,4],[0,4]]]})";
 
 TEST(Cli, Version) {
@@ -71,7 +79,7 @@ TEST(Cli, ValidateEveryCageTable) {
   // `caging validate`: the phone's 4 cages, 1 trial each on Bullet, within
   // tolerance and exceeded; sets 1 and 2 (quality 0.12 % of c) are reported
   // untestable, never skipped silently.
-  if (run("validate --help").code != 0) GTEST_SKIP() << "validate is not built";
+  if (!has_subcommand("validate")) GTEST_SKIP() << "validate is not built";
   const std::string phone = std::string(CAGING_SOURCE_DIR) + "/scenes/objects/phone.json";
   const auto json = (scratch() / "validate_phone.json").string();
   const CliRun r = run("validate " + phone + " --trials 1 --engine bullet --json " + json);
@@ -100,8 +108,8 @@ TEST(Cli, ControlFallsBackOnOmplEscapePaths) {
   // (6 searches of 60000 iterations; 300000 did not either), so the control
   // shook at random and never escaped. It now follows the OMPL checker's
   // point-finger paths, pushed out to the sphere fingers' clearance.
-  if (run("simulate --help").code != 0) GTEST_SKIP() << "simulate is not built";
-  if (run("check --help").code != 0) GTEST_SKIP() << "the OMPL checker is not built";
+  if (!has_subcommand("simulate")) GTEST_SKIP() << "simulate is not built";
+  if (!has_subcommand("check")) GTEST_SKIP() << "the OMPL checker is not built";
   const std::string snake = std::string(CAGING_SOURCE_DIR) + "/scenes/objects/snake.json";
   const auto json = (scratch() / "snake0_control.json").string();
   const CliRun r = run("simulate " + snake + " --cage 0 --exceed --trials 2 --engine bullet --json " + json);
@@ -380,8 +388,6 @@ TEST(Cli, InterruptStopsAQueryOfManyPlacements) {
 }
 
 TEST(Cli, InterruptStopsCrosscheckSimulateAndValidate) {
-  if (run("crosscheck --help").code != 0 || run("validate --help").code != 0)
-    GTEST_SKIP() << "crosscheck or validate is not built";
   const std::string maze = std::string(CAGING_SOURCE_DIR) + "/scenes/objects/maze.json";
   const std::string star = std::string(CAGING_SOURCE_DIR) + "/scenes/objects/star.json";
   struct Case {
@@ -393,7 +399,7 @@ TEST(Cli, InterruptStopsCrosscheckSimulateAndValidate) {
                                 {"simulate", {"simulate", star, "--trials", "1000"}},
                                 {"validate", {"validate", star, "--trials", "1000"}}};
   for (const auto& c : cases) {
-    if (run(c.command + " --help").code != 0) {
+    if (!has_subcommand(c.command)) {
       std::printf("%s is not built: skipped\n", c.command.c_str());
       continue;
     }
@@ -440,7 +446,7 @@ TEST(Cli, DeterministicAcrossRunsAndThreadCounts) {
 }  // namespace
 
 TEST(Cli, CrossCheckOfNFingerCages) {
-  if (run("crosscheck --help").code != 0) GTEST_SKIP() << "crosscheck is not built";
+  if (!has_subcommand("crosscheck")) GTEST_SKIP() << "crosscheck is not built";
   const std::string object = std::string(CAGING_SOURCE_DIR) + "/scenes/objects/convex_polygon.json";
   const auto json = (scratch() / "xc_nfinger.json").string();
   const CliRun r = run("crosscheck " + object + " --fingers 3 --dispersion adj2 --time 0.2 --perturbed 0 --json " + json);
@@ -464,7 +470,7 @@ TEST(Cli, ValidateAndSimulateNFingerCages) {
   // `caging validate` with 3 fingers and adj2 on the convex polygon: both
   // cages run, the JSON names the setting; simulate refuses a placement with
   // the wrong finger count and a finger inside the object with one line each.
-  if (run("validate --help").code != 0) GTEST_SKIP() << "validate is not built";
+  if (!has_subcommand("validate")) GTEST_SKIP() << "validate is not built";
   const std::string object = std::string(CAGING_SOURCE_DIR) + "/scenes/objects/convex_polygon.json";
   const auto json = (scratch() / "validate_nfinger.json").string();
   const CliRun r = run("validate " + object +

@@ -15,6 +15,7 @@
 #include "caging/finger_constraints.h"
 #include "caging/loaders.h"
 #include "caging/n_finger_caging.h"
+#include "caging/result_json.h"
 #include "caging/shape_bounds.h"
 #include "scratch_cli.h"
 #include "shapes_3d.h"
@@ -49,7 +50,13 @@ std::vector<double> critical_values(const CageResult& r) {
 
 void expect_same_values(const std::vector<double>& a, const std::vector<double>& b, const std::string& what) {
   ASSERT_EQ(a.size(), b.size()) << what;
-  for (std::size_t k = 0; k < a.size(); ++k) EXPECT_NEAR(a[k], b[k], 1e-7 * std::max(1.0, a[k])) << what << " set " << k;
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    if (std::isinf(a[k])) {
+      EXPECT_EQ(a[k], b[k]) << what << " set " << k;  // unbounded (toggleable constraints)
+    } else {
+      EXPECT_NEAR(a[k], b[k], 1e-7 * std::max(1.0, a[k])) << what << " set " << k;
+    }
+  }
 }
 
 const SolutionSet* set_at(const CageResult& r, double critical) {
@@ -81,16 +88,17 @@ TEST(MinDistOnPartitions, PolygonPartitionsGiveTheCoverResult) {
       EXPECT_EQ(cover.solution_sets.size(), k.sets) << what;
     }
     expect_same_values(critical_values(cover), critical_values(merged), what + " merged");
-    // The triangulation for two fingers only (three take a minute there).
-    const auto tri = k.fingers == 2 ? NFingerCaging(c, options(k.fingers, k.dispersion, k.constraints,
-                                                               SqueezeCells::kTriangulation)).result()
-                                    : merged;
-    expect_same_values(critical_values(cover), critical_values(tri), what + " triangulation");
     EXPECT_EQ(merged.stats.squeeze_cells, SqueezeCells::kMerged);
+    std::vector<const CageResult*> partitions{&merged};
+    // The triangulation for two fingers only (three take a minute there).
+    CageResult tri;
     if (k.fingers == 2) {
+      tri = NFingerCaging(c, options(k.fingers, k.dispersion, k.constraints, SqueezeCells::kTriangulation)).result();
+      expect_same_values(critical_values(cover), critical_values(tri), what + " triangulation");
       EXPECT_EQ(tri.stats.squeeze_cells, SqueezeCells::kTriangulation);
+      partitions.push_back(&tri);
     }
-    for (const auto* r : {&merged, &tri})
+    for (const auto* r : partitions)
       for (const auto& s : r->solution_sets) {
         // Representatives keep the user's distance; finger regions are partition cells.
         for (const auto& con : k.constraints)
@@ -105,6 +113,24 @@ TEST(MinDistOnPartitions, PolygonPartitionsGiveTheCoverResult) {
   ASSERT_EQ(r.solution_sets.size(), 1u);
   EXPECT_NEAR(r.solution_sets[0].critical_value, std::sqrt(2.0), 1e-9);
   EXPECT_NEAR(r.solution_sets[0].representative_dispersion, 1.3, 1e-7);
+}
+
+TEST(MinDistOnPartitions, OneAndTwoThreadsAndAToggleableMaxdist) {
+  // The merged C shape: mindist and a toggleable maxdist (two passes, the
+  // second seeded by the first) give the cover's values, and the JSON is
+  // byte-identical for 1 and 2 threads.
+  FingerConstraint toggle;
+  toggle.kind = FingerConstraint::Kind::kMaxDist;
+  toggle.i = 0, toggle.j = 1, toggle.distance = 1.2, toggle.toggleable = true;
+  const std::vector<FingerConstraint> cons{mindist(0, 1, 1.0), toggle};
+  const auto cover = NFingerCaging(test::c_shape(), options(2, "distance", cons, SqueezeCells::kCover)).result();
+  auto o = options(2, "distance", cons, SqueezeCells::kMerged);
+  const auto one = NFingerCaging(test::c_shape(), o).result();
+  o.threads = 2;
+  const auto two = NFingerCaging(test::c_shape(), o).result();
+  EXPECT_GT(one.solution_sets.size(), 0u);
+  expect_same_values(critical_values(cover), critical_values(one), "toggleable");
+  EXPECT_EQ(dump_json(cages_to_json(one, "c", false)), dump_json(cages_to_json(two, "c", false)));
 }
 
 TEST(MinDistOnPartitions, CupFloorPinchOnANonConvexMesh) {
@@ -171,6 +197,7 @@ TEST(ThinCells, SliversOfNearlyCoplanarFacesInventNoCages) {
   for (SqueezeCells cells : {SqueezeCells::kMerged, SqueezeCells::kTriangulation}) {
     const auto r = NFingerCaging(hexagon, options(2, "distance", {far}, cells)).result();
     EXPECT_EQ(r.stats.numerical_failures, 0) << to_string(cells);
+    EXPECT_GE(r.stats.thin_cells, 3) << to_string(cells);  // the slivers were there
     ASSERT_EQ(r.solution_sets.size(), 1u) << to_string(cells);
     EXPECT_NEAR(r.solution_sets[0].critical_value, exact.solution_sets[0].critical_value, 1e-7);
     EXPECT_NEAR(r.solution_sets[0].representative_dispersion, exact.solution_sets[0].representative_dispersion, 1e-7);

@@ -347,6 +347,9 @@ std::string format_cage_table(const Scene& scene, const CageResult& r) {
       << " simplices; " << r.stats.configuration_cells << " configuration cells, " << r.stats.roadmap_vertices
       << " stretching roadmap vertices; " << r.stats.subproblems << " subproblems; " << fmt(r.stats.seconds * 1e3)
       << " ms\n";
+  if (r.stats.thin_cells > 0)
+    out << "note: " << r.stats.thin_cells
+        << " thin workspace cells (nearly coplanar faces) solved through a superset 1e-5 object radii wider\n";
   int squeeze = 0, stretch = 0;
   for (const auto& s : r.solution_sets) (s.mode == CageMode::kSqueeze ? squeeze : stretch)++;
   out << "solution sets: " << squeeze << " squeezing, " << stretch << " stretching\n";

@@ -10,6 +10,7 @@
 #include <numeric>
 #include <optional>
 #include <sstream>
+#include <stdexcept>
 #include <type_traits>
 
 #include <Eigen/Geometry>
@@ -92,12 +93,9 @@ std::optional<HPolytope> thin_cell_superset(const CellComplex<D>& cx, int cell) 
   p.b.resize(0);
   append_row<D>(p, n, hi + kThinMargin);
   append_row<D>(p, -n, -(lo - kThinMargin));
-  // The outline in the plane: an interval in 2D, the convex hull of the
-  // projected vertices in 3D (its bounding box when that hull is flat too).
+  // The outline in the plane: in 3D the convex hull of the projected vertices.
   std::vector<Vec> outline;
-  if constexpr (D == 2) {
-    outline = {V.col(0), -V.col(0)};
-  } else {
+  if constexpr (D == 3) {
     const Vec e1 = V.col(0), e2 = V.col(1);
     std::vector<Eigen::Vector2d> q;
     for (int v : ids) q.emplace_back(e1.dot(cx.points[v]), e2.dot(cx.points[v]));
@@ -116,16 +114,24 @@ std::optional<HPolytope> thin_cell_superset(const CellComplex<D>& cx, int cell) 
       hull[k++] = q[i - 1];
     }
     hull.resize(k > 1 ? k - 1 : k);
-    bool flat = hull.size() < 3;
-    for (std::size_t i = 0; i < hull.size() && !flat; ++i) {
+    // Every edge, short ones too: any direction with its vertices' largest
+    // offset bounds the cell, and dropping one would let its neighbours run on.
+    for (std::size_t i = 0; hull.size() >= 3 && i < hull.size(); ++i) {
       const Eigen::Vector2d d = hull[(i + 1) % hull.size()] - hull[i];
-      if (d.norm() < kThinWidth) continue;
       const Eigen::Vector2d u(d.y() / d.norm(), -d.x() / d.norm());
       outline.push_back(u.x() * e1 + u.y() * e2);
     }
-    if (flat || outline.size() < 3) outline = {e1, -e1, e2, -e2};
   }
   for (const Vec& u : outline) append_row<D>(p, u, extent(u).second);
+  // The bounding box in the plane as well; widened like the slab across a
+  // second thin direction (a needle), whose rows would be as ill-conditioned.
+  for (int k = 0; k + 1 < D; ++k) {
+    const Vec u = V.col(k);
+    const auto [a, b] = extent(u);
+    const double margin = b - a < kThinWidth ? kThinMargin : 0.0;
+    append_row<D>(p, u, b + margin);
+    append_row<D>(p, -u, -(a - margin));
+  }
   return p;
 }
 
@@ -522,6 +528,7 @@ struct NFingerEngine {
   int roadmap_sets = 0;            // candidates 0.. are the roadmap's sets, then the components
   std::vector<HPolytope> cell_polytopes;  // thin cells: their well-conditioned superset
   std::vector<HPolytope> facet_polytopes;
+  std::vector<char> thin;  // per cell of *cells: seen through its superset
   int thin_cells = 0;
   int fingers_real = 0;  // the real fingers (the first in a key and a placement)
   std::unique_ptr<SqueezeRoadmap<D>> roadmap;
@@ -534,11 +541,13 @@ struct NFingerEngine {
   /// A thin cell's finger may lie in its superset, up to kThinMargin off the
   /// free space: moves each such finger to the nearest point of its cell.
   /// True when a finger moved.
+  /// Throws std::runtime_error when the nearest point cannot be found.
   bool onto_thin_cells(std::vector<Eigen::VectorXd>& x, const typename SqueezeRoadmap<D>::Key& key) const {
-    if (thin_cells == 0) return false;
+    if (thin_cells == 0 || exact_distance) return false;
     bool moved = false;
     const CellComplex<D>& cx = *cells;
     for (int i = 0; i < fingers_real; ++i) {  // a key holds the real fingers' cells, then the pieces
+      if (!thin[key[i]]) continue;
       const auto& cell = cx.cells[key[i]];
       bool inside = true;
       for (std::size_t k = 0; k < cell.normals.size() && inside; ++k)
@@ -546,10 +555,21 @@ struct NFingerEngine {
       if (inside) continue;
       std::vector<Eigen::Matrix<double, D, 1>> point{x[i].template head<D>()}, corners;
       for (int v : cell.vertices) corners.push_back(cx.points[v]);
-      x[i] = polytope_distance<D>(point, corners).point_b;
+      const auto nearest = polytope_distance<D>(point, corners);
+      if (!nearest.converged) throw std::runtime_error("a representative could not be moved onto its thin cell");
+      x[i] = nearest.point_b;
       moved = true;
     }
     return moved;
+  }
+
+  /// True when x lies in the pieces of the key (within rounding).
+  bool in_pieces(const std::vector<Eigen::VectorXd>& x, const typename SqueezeRoadmap<D>::Key& key) const {
+    for (std::size_t c = 0; c < mindist.size(); ++c) {
+      const auto& m = mindist[c];
+      if (m.pieces.normals[key[fingers_real + c]].dot(x[m.j] - x[m.i]) < m.pieces.offset - 1e-12) return false;
+    }
+    return true;
   }
 
   /// Finger regions in the partition's cell ids, as a partition's results
@@ -803,11 +823,8 @@ std::unique_ptr<NFingerEngine<D>> build(const Shape& object, const NFingerOption
       throw InputError("--decomposition cover: not with shape bounds (use merged or triangulation)");
   } else {
   const bool convex = is_convex_object(object);
-  // With a mindist, kAuto takes the cover wherever it exists (convex objects,
-  // every polygon); otherwise the partition with the exit cells laid over it.
-  const bool auto_cover = options.cells == SqueezeCells::kAuto &&
-                          (convex || (D == 2 && (has_mindist || object.vertex_count() <= 64)));
-  const bool try_cover = options.cells == SqueezeCells::kCover || auto_cover;
+  const bool try_cover = options.cells == SqueezeCells::kCover ||
+                         (options.cells == SqueezeCells::kAuto && (convex || (D == 2 && object.vertex_count() <= 64)));
   if (try_cover) {
     if (convex) {
       e->cover = convex_object_cover<D>(convex_object_planes<D>(object, e->workspace.normalization),
@@ -818,7 +835,7 @@ std::unique_ptr<NFingerEngine<D>> build(const Shape& object, const NFingerOption
       throw InputError(object.source + ": decomposition cover: for a 3D object only when it is one convex "
                        "component (use --decomposition merged or triangulation)");
     }
-    use_cover = options.cells == SqueezeCells::kCover || has_mindist ||
+    use_cover = options.cells == SqueezeCells::kCover ||
                 e->cover.cells.size() < e->workspace.decomposition.coarse.cells.size();
   }
   }
@@ -951,16 +968,16 @@ std::unique_ptr<NFingerEngine<D>> build(const Shape& object, const NFingerOption
   e->solver = std::make_unique<ConvexSolver>(e->solver_dispersion ? *e->solver_dispersion : *e->dispersion, D);
   e->exact_distance = e->dispersion->name() == "distance" && always_max.empty() && others.empty();
   const CellComplex<D>& cx = *e->cells;
-  std::vector<char> thin(cx.cells.size(), 0);
+  e->thin.assign(cx.cells.size(), 0);
   for (int c = 0; c < static_cast<int>(cx.cells.size()); ++c) {
     auto superset = thin_cell_superset(cx, c);
-    thin[c] = superset.has_value();
+    e->thin[c] = superset.has_value();
     e->cell_polytopes.push_back(superset ? std::move(*superset) : cell_polytope(cx, c));
   }
-  e->thin_cells = static_cast<int>(std::count(thin.begin(), thin.end(), 1));
+  e->thin_cells = static_cast<int>(std::count(e->thin.begin(), e->thin.end(), 1));
   e->fingers_real = n;
   for (int f = 0; f < static_cast<int>(cx.facets.size()); ++f)
-    e->facet_polytopes.push_back(facet_polytope(cx, f, e->cell_polytopes, thin));
+    e->facet_polytopes.push_back(facet_polytope(cx, f, e->cell_polytopes, e->thin));
   if (!e->max_distances.empty() || !e->toggleable_max.empty()) {
     // Quick rejection (section 6.7): the least distance between two cells.
     const int m = static_cast<int>(cx.cells.size());
@@ -1157,14 +1174,14 @@ std::unique_ptr<NFingerEngine<D>> build(const Shape& object, const NFingerOption
     }
     if (e->onto_thin_cells(rep_point, roadmap.cells_of(rep_node))) {
       // Moved into the free space: still caged at the set's level if it is
-      // below it (the move is a segment inside the thin cell's superset, along
-      // which the convex dispersion stays below its ends' larger value) and
-      // the constraints as written hold. Otherwise the set was only a pocket
-      // of the superset's margin, and it is not reported.
+      // below it, in the node's pieces, and the constraints as written hold
+      // (the move is a segment inside the node's convex region, along which
+      // the convex dispersion stays below its ends' larger value). Otherwise
+      // the set was only a pocket of the superset's margin: not reported.
       Eigen::MatrixXd x(D, n);
       for (int i = 0; i < n; ++i) x.col(i) = rep_point[i];
       rep_value = e->dispersion->value(x);
-      if (!(rep_value < s.critical - kTolerance)) continue;
+      if (!(rep_value < s.critical - kTolerance) || !e->in_pieces(rep_point, roadmap.cells_of(rep_node))) continue;
       const Placement user = e->user_placement(rep_point);
       Eigen::MatrixXd u(D, static_cast<Eigen::Index>(user.size()));
       for (std::size_t i = 0; i < user.size(); ++i) u.col(static_cast<Eigen::Index>(i)) = user[i];
@@ -1200,6 +1217,7 @@ std::unique_ptr<NFingerEngine<D>> build(const Shape& object, const NFingerOption
   e->result.stats.squeeze_cells = use_cover ? SqueezeCells::kCover
                                             : (decomposition.merge_cells ? SqueezeCells::kMerged
                                                                          : SqueezeCells::kTriangulation);
+  e->result.stats.thin_cells = e->thin_cells;
   e->result.stats.subproblems = roadmap.stats().subproblems + first_subproblems;
   e->result.stats.numerical_failures = roadmap.stats().numerical_failures + first_failures;
   e->result.stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

@@ -74,6 +74,7 @@ Json cages_to_json(const CageResult& result, const std::string& object, bool wit
   stats["stretch_roadmap_vertices"] = result.stats.roadmap_vertices;
   stats["subproblems"] = result.stats.subproblems;
   stats["numerical_failures"] = result.stats.numerical_failures;
+  if (result.stats.thin_cells > 0) stats["thin_cells"] = result.stats.thin_cells;  // absent before: goldens unchanged
   if (with_timing) stats["seconds"] = result.stats.seconds;
   j["stats"] = stats;
   return j;

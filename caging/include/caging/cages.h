@@ -34,14 +34,17 @@ struct SolutionSet {
   /// |critical_value - representative_dispersion| (> 0).
   double quality = 0.0;
   /// For each finger, where it may be in the set: for squeeze, ids of the
-  /// squeezing cells (stats.squeeze_cells: partition cells, or for the cover
-  /// the object's face planes in face order); for stretch, fine decomposition
-  /// vertex ids.
+  /// squeezing cells (stats.squeeze_cells: partition cells, also where exit
+  /// slabs are laid over the partition, which count as the partition cells
+  /// they overlap; or for the cover its cells); for stretch, fine
+  /// decomposition vertex ids.
   std::vector<std::vector<int>> finger_cells;
 };
 
 struct CageStats {
-  int workspace_cells = 0;       ///< convex cells of the coarse decomposition (squeezing)
+  /// Convex cells of the squeezing roadmap: the coarse decomposition, or the
+  /// n-finger cover, plus the exit slabs laid over it with a mindist.
+  int workspace_cells = 0;
   int workspace_cells_fine = 0;  ///< simplices of the fine decomposition (stretching)
   long configuration_cells = 0;  ///< squeezing configuration cells, up to swapping the fingers
   long roadmap_vertices = 0;     ///< stretching roadmap vertices (vertex pairs), up to swapping
@@ -49,6 +52,9 @@ struct CageStats {
   long numerical_failures = 0;   ///< subproblems the solver could not decide (kept on the safe side: as exits / edges at their lower bound; reported)
   /// n-finger squeezing: which convex cells the roadmap used (workspace_cells counts them).
   SqueezeCells squeeze_cells = SqueezeCells::kMerged;
+  /// n-finger squeezing: cells thinner than 1e-6 (normalized; slivers of nearly
+  /// coplanar faces) that the solvers saw as a well-conditioned superset.
+  int thin_cells = 0;
   double seconds = 0.0;          ///< wall time from the loaded object to the solution sets
 };
 

@@ -8,7 +8,7 @@ namespace caging {
 
 /// A decomposition of a region of R^D into convex cells: a partition whose
 /// cells meet face to face, or (overlapping = true) a cover by convex cells
-/// that overlap. Points are shared; cells carry their V-representation (vertex
+/// that overlap, or a partition with overlapping cells laid over it. Points are shared; cells carry their V-representation (vertex
 /// indices, including vertices where the boundary is flat) and H-representation
 /// (one half-space per facet, unit outward normal: normal . x <= offset).
 template <int D>

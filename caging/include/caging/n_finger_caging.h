@@ -40,9 +40,9 @@ struct NFingerOptions {
   /// two-pass algorithm of section 4.6), mindist (by convex pieces, chapter
   /// VI) and between (linear). An always-active maxdist may be given here too.
   /// With a mindist the fingers cannot collapse: the exits are half-space
-  /// cells (Proposition 16), slabs added to the overlapping cover (kAuto's
-  /// choice for convex objects and every polygon) or laid over the partition
-  /// (merged, triangulation; non-convex meshes and shape bounds).
+  /// cells (Proposition 16), slabs added to the overlapping cover or laid
+  /// over the partition (merged, triangulation; so also non-convex meshes
+  /// and shape bounds), whichever `cells` selects.
   std::vector<FingerConstraint> constraints;
   DecompositionOptions decomposition;
   /// The convex cells of the roadmap. kAuto: the overlapping cover when it has

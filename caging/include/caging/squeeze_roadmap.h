@@ -107,7 +107,9 @@ struct SqueezeRoadmapStats {
 /// intersections between cells that differ in one finger's cell (through a
 /// shared facet of a partition, or a full-dimensional overlap of a cover),
 /// bottleneck propagation and union-find. Exits are the cells where the
-/// fingers can collapse to one point. Built once; queries are const.
+/// fingers can collapse to one point, or with halfspace_exit_cells the
+/// cells (H, ..., H) of those half-spaces (Proposition 16). Built once;
+/// queries are const.
 template <int D>
 class SqueezeRoadmap {
  public:
