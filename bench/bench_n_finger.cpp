@@ -188,10 +188,16 @@ const bool registered = [] {
   static const Case fig = figure_6_4a();
   for (int threads : {1, 2})
     benchmark::RegisterBenchmark(("fig6_4a/cover/adj2_3f_c8_3mindist/threads:" + std::to_string(threads)).c_str(),
-                                 n_finger, fig, SqueezeCells::kAuto, threads)
+                                 n_finger, fig, SqueezeCells::kCover, threads)
         ->Unit(benchmark::kMillisecond)
         ->Iterations(1)
         ->UseRealTime();
+  // The same on the merged partition with the exit slabs laid over it (5 + 4
+  // cells against the cover's 7 + 4; what --decomposition auto now picks).
+  benchmark::RegisterBenchmark("fig6_4a/merged/adj2_3f_c8_3mindist/threads:1", n_finger, fig, SqueezeCells::kMerged, 1)
+      ->Unit(benchmark::kMillisecond)
+      ->Iterations(1)
+      ->UseRealTime();
   static const Case crate = mindist_case("crate.off", 0.3), star = mindist_case("star.json", 0.3);
   // The crate on the triangulation (142 cells, 103k configuration cells)
   // takes about 150 s: registered with CAGING_BENCH_SLOW=1 only.
