@@ -563,6 +563,18 @@ struct NFingerEngine {
     return moved;
   }
 
+  /// The constraints as the user wrote them hold at a user-frame placement
+  /// (real fingers, then ghosts); a between equality within rounding.
+  bool satisfies_exact(const Placement& placement) const {
+    Eigen::MatrixXd user(D, static_cast<Eigen::Index>(placement.size()));
+    for (std::size_t i = 0; i < placement.size(); ++i) user.col(static_cast<Eigen::Index>(i)) = placement[i];
+    for (const auto& c : exact) {
+      const double tol = c.kind == FingerConstraint::Kind::kBetween ? 1e-9 * std::max(1.0, user.cwiseAbs().maxCoeff()) : 0.0;
+      if (constraint_violation(c, user) > tol) return false;
+    }
+    return true;
+  }
+
   /// True when x lies in the pieces of the key (within rounding).
   bool in_pieces(const std::vector<Eigen::VectorXd>& x, const typename SqueezeRoadmap<D>::Key& key) const {
     for (std::size_t c = 0; c < mindist.size(); ++c) {
@@ -1182,12 +1194,7 @@ std::unique_ptr<NFingerEngine<D>> build(const Shape& object, const NFingerOption
       for (int i = 0; i < n; ++i) x.col(i) = rep_point[i];
       rep_value = e->dispersion->value(x);
       if (!(rep_value < s.critical - kTolerance) || !e->in_pieces(rep_point, roadmap.cells_of(rep_node))) continue;
-      const Placement user = e->user_placement(rep_point);
-      Eigen::MatrixXd u(D, static_cast<Eigen::Index>(user.size()));
-      for (std::size_t i = 0; i < user.size(); ++i) u.col(static_cast<Eigen::Index>(i)) = user[i];
-      bool holds = true;
-      for (const auto& c : e->exact) holds = holds && constraint_violation(c, u) <= 1e-9 * std::max(1.0, u.cwiseAbs().maxCoeff());
-      if (!holds) continue;
+      if (!e->satisfies_exact(e->user_placement(rep_point))) continue;
     }
     kept_sets.push_back(static_cast<int>(si));
     SolutionSet out;
@@ -1290,12 +1297,7 @@ TwoFingerCaging::QueryAnswer query_engine(const NFingerEngine<D>& e, const Place
   if (allowed) {
     // The constraints as the user wrote them (with the toggleable ones on):
     // a placement that violates one is not caged by them.
-    Eigen::MatrixXd user(D, all);
-    for (int i = 0; i < all; ++i) user.col(i) = placement[i];
-    for (const auto& c : e.exact) {
-      const double tol = c.kind == FingerConstraint::Kind::kBetween ? 1e-9 * std::max(1.0, user.cwiseAbs().maxCoeff()) : 0.0;
-      if (constraint_violation(c, user) > tol) allowed = false;
-    }
+    allowed = e.satisfies_exact(placement);
   }
   // Each mindist constraint: a piece containing x (one exists: the pieces
   // cover the allowed set; any containing one gives the same set).
