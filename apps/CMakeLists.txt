@@ -9,14 +9,9 @@ set(CAGING_APP_SOURCES
 if(CAGING_BUILD_PLANNERS)
   list(APPEND CAGING_APP_SOURCES caging/cmd_check.cpp caging/cmd_crosscheck.cpp)
 endif()
-# The default object of the main job is compiled in, so `caging cages` works anywhere.
-set(CAGING_DEFAULT_OBJECT maze.json)
-file(READ ${PROJECT_SOURCE_DIR}/scenes/objects/${CAGING_DEFAULT_OBJECT} CAGING_DEFAULT_OBJECT_TEXT)
-configure_file(caging/embedded_object.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/embedded_object.h @ONLY)
-set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/scenes/objects/${CAGING_DEFAULT_OBJECT})
 
 add_executable(caging ${CAGING_APP_SOURCES})
-target_include_directories(caging PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated ${CMAKE_CURRENT_SOURCE_DIR}/caging)
+target_include_directories(caging PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/caging)
 target_link_libraries(caging PRIVATE caging::core CLI11::CLI11 caging_warnings)
 if(TARGET caging_validation)
   target_sources(caging PRIVATE caging/cmd_simulate.cpp caging/cmd_validate.cpp)

@@ -34,8 +34,16 @@ add_library(caging_core
   src/dispersion.cpp
   src/convex_solver.cpp
   src/ipopt_solver.cpp
+  src/caging_run.cpp
 )
 add_library(caging::core ALIAS caging_core)
+# The default object of the main job is compiled in, so `caging cages` (and
+# caging.cages() in Python) work anywhere.
+set(CAGING_DEFAULT_OBJECT maze.json)
+file(READ ${PROJECT_SOURCE_DIR}/scenes/objects/${CAGING_DEFAULT_OBJECT} CAGING_DEFAULT_OBJECT_TEXT)
+configure_file(src/embedded_object.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/embedded_object.h @ONLY)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/scenes/objects/${CAGING_DEFAULT_OBJECT})
+target_include_directories(caging_core PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_include_directories(caging_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_include_directories(caging_core SYSTEM PRIVATE ${TETGEN_INCLUDE_DIR})
 target_link_libraries(caging_core

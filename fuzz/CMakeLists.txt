@@ -31,10 +31,6 @@ caging_add_fuzzer(fuzz_obj SOURCES fuzz_obj.cpp)
 caging_add_fuzzer(fuzz_stl SOURCES fuzz_stl.cpp)
 caging_add_fuzzer(fuzz_scene_json SOURCES fuzz_scene_json.cpp
   DEFINITIONS CAGING_FUZZ_OBJECTS_DIR="${PROJECT_SOURCE_DIR}/tests/data/good")
-# The placements parser lives in the app: compile its file in (instrumented like the core).
-caging_add_fuzzer(fuzz_placements_json
-  SOURCES fuzz_placements_json.cpp ${PROJECT_SOURCE_DIR}/apps/caging/cli_common.cpp
-  INCLUDES ${PROJECT_SOURCE_DIR}/apps/caging ${PROJECT_BINARY_DIR}/apps/generated
-  LIBS CLI11::CLI11)
+caging_add_fuzzer(fuzz_placements_json SOURCES fuzz_placements_json.cpp)
 
 add_custom_target(fuzz_all DEPENDS fuzz_polygon_json fuzz_off fuzz_obj fuzz_stl fuzz_scene_json fuzz_placements_json)

@@ -1,7 +1,7 @@
-// libFuzzer target: placements, as the CLI reads them (apps/caging/cli_common.cpp is
-// compiled in): a JSON array of placements through read_placements (via a file),
+// libFuzzer target: placements, as the CLI and the Python module read them
+// (caging/caging_run.h): a JSON array of placements through read_placements (via a file),
 // and the same text as a --placement "x1,y1,x2,y2" string through parse_placement.
-#include "cli_common.h"
+#include "caging/caging_run.h"
 #include "fuzz_common.h"
 
 namespace {
@@ -27,9 +27,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     const int dimension = shape[0];
     const int fingers = shape[1];
     caging::fuzz::expect_object_or_input_error(
-        [&] { check(caging::cli::read_placements(path, dimension, fingers), dimension, fingers); });
+        [&] { check(caging::read_placements(path, dimension, fingers), dimension, fingers); });
     caging::fuzz::expect_object_or_input_error(
-        [&] { check({caging::cli::parse_placement(text, dimension, fingers)}, dimension, fingers); });
+        [&] { check({caging::parse_placement(text, dimension, fingers)}, dimension, fingers); });
   }
   return 0;
 }

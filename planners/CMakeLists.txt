@@ -10,6 +10,7 @@ add_library(caging_planners
   src/escape_problem.cpp
   src/find_escape.cpp
   src/bracket_crosscheck.cpp
+  src/check_runs.cpp
 )
 add_library(caging::planners ALIAS caging_planners)
 target_include_directories(caging_planners PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

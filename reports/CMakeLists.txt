@@ -17,6 +17,7 @@ add_library(caging_reports
   src/progress.cpp
   src/object_report.cpp
   src/report_writer.cpp
+  src/report_run.cpp
 )
 add_library(caging::reports ALIAS caging_reports)
 target_include_directories(caging_reports PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -12,6 +12,7 @@ packages=(
   libgtest-dev libbenchmark-dev nlohmann-json3-dev libcli11-dev libtbb-dev
   libtet1.5-dev
   clang-14 libclang-rt-14-dev
+  python3-dev python3-pybind11 pybind11-dev python3-numpy python3-pytest python3-distributed
 )
 
 missing=()

@@ -25,6 +25,7 @@ add_library(caging_validation
   src/protocol.cpp
   src/escape_search.cpp
   src/formation.cpp
+  src/campaign.cpp
 )
 add_library(caging::validation ALIAS caging_validation)
 target_include_directories(caging_validation PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -10,7 +10,7 @@ namespace caging::cli {
 Command add_cages_command(CLI::App& root) {
   auto* app = root.add_subcommand("cages", "all solution sets (cages) of an object, as a table and JSON");
   struct State {
-    CageCommandOptions options;
+    CageRequest options;
     std::string json;
     bool timing = false;
   };
@@ -19,9 +19,8 @@ Command add_cages_command(CLI::App& root) {
   app->add_option("--json", state->json, "write the result JSON here");
   app->add_flag("--timing", state->timing, "include wall-clock seconds in the JSON (makes it differ between runs)");
   return {app, [state]() {
-            const Scene scene = load_scene_for(state->options);
-            const CagingRun caging(scene, state->options);
-            for (const auto& note : caging.notes()) std::cerr << note << "\n";
+            const Scene scene = load_scene_noting_repairs(state->options);
+            const CagingRun caging = run_announced(scene, state->options);
             std::cout << format_cage_table(scene, caging.result());
             if (!state->json.empty())
               write_file_atomically(state->json,

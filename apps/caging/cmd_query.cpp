@@ -9,27 +9,11 @@
 #include "commands.h"
 
 namespace caging::cli {
-namespace {
-
-std::string describe(const char* mode, const TwoFingerCaging::ModeAnswer& a) {
-  char buf[256];
-  if (a.caged && a.solution_set)
-    std::snprintf(buf, sizeof buf, "%s: caged, critical value %.6g (solution set %d), dispersion %.6g", mode,
-                  *a.critical_value, *a.solution_set, a.dispersion);
-  else if (a.caged)
-    std::snprintf(buf, sizeof buf, "%s: caged, critical value %.6g (in no reported solution set), dispersion %.6g",
-                  mode, *a.critical_value, a.dispersion);
-  else
-    std::snprintf(buf, sizeof buf, "%s: not caged, dispersion %.6g", mode, a.dispersion);
-  return buf;
-}
-
-}  // namespace
 
 Command add_query_command(CLI::App& root) {
   auto* app = root.add_subcommand("query", "does a placement cage the object, and with what tolerance");
   struct State {
-    CageCommandOptions options;
+    CageRequest options;
     std::string placement;
     std::string placements;
     std::string json;
@@ -43,14 +27,13 @@ Command add_query_command(CLI::App& root) {
   return {app, [state]() {
             if (state->placement.empty() && state->placements.empty())
               throw InputError("query: give --placement or --placements");
-            const Scene scene = load_scene_for(state->options);
+            const Scene scene = load_scene_noting_repairs(state->options);
             const int dim = scene.object.dimension;
             std::vector<Placement> placements =
                 state->placement.empty()
                     ? read_placements(state->placements, dim, scene.fingers + scene.ghost_fingers)
                     : std::vector<Placement>{parse_placement(state->placement, dim, scene.fingers + scene.ghost_fingers)};
-            const CagingRun caging(scene, state->options);
-            for (const auto& note : caging.notes()) std::cerr << note << "\n";
+            const CagingRun caging = run_announced(scene, state->options);
             Json answers = Json::array();
             for (std::size_t k = 0; k < placements.size(); ++k) {
               throw_if_cancelled();
@@ -63,17 +46,7 @@ Command add_query_command(CLI::App& root) {
                                                                    : std::string();
                 throw InputError(where + e.what());
               }
-              if (placements.size() == 1) {
-                const char* sq = a.inner ? "squeeze (every shape between the bounds)" : "squeeze";
-                const char* st = a.inner ? "stretch (every shape between the bounds)" : "stretch";
-                std::cout << describe(sq, a.squeeze) << "\n" << describe(st, a.stretch) << "\n";
-                if (a.inner) {
-                  std::cout << describe("squeeze (inner bound only)", a.inner->squeeze) << "\n"
-                            << describe("stretch (inner bound only)", a.inner->stretch) << "\n";
-                  for (int f : a.inner->fingers_in_outer)
-                    std::cout << "finger " << f << " is inside the outer bound\n";
-                }
-              }
+              if (placements.size() == 1) std::cout << format_query_answer(a);
               answers.push_back(query_to_json(placements[k], a));
             }
             if (placements.size() > 1) {

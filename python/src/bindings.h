@@ -1,0 +1,173 @@
+#pragma once
+// What the binding files share: keyword options, the conversions between
+// numpy arrays and placements, and running a computation so that Ctrl-C
+// interrupts it.
+#include <chrono>
+#include <condition_variable>
+#include <exception>
+#include <mutex>
+#include <optional>
+#include <set>
+#include <string>
+#include <thread>
+#include <type_traits>
+#include <memory>
+#include <vector>
+
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include "caging/caging_run.h"
+#include "caging/cancellation.h"
+#include "caging/error.h"
+#include "caging/result_json.h"
+#include "caging/shape_bounds.h"
+
+namespace caging::python {
+
+namespace py = pybind11;
+
+/// Keyword options of one call: each is taken into its field by name (the
+/// CLI's long option with '-' as '_'); what is left over is a TypeError, as
+/// for any Python function.
+class Options {
+ public:
+  Options(const char* function, const py::kwargs& kwargs) : function_(function), kwargs_(kwargs) {}
+
+  template <class T>
+  bool take(const char* name, T& field) {
+    if (!kwargs_.contains(name)) return false;
+    used_.insert(name);
+    const py::handle value = kwargs_[name];
+    if (value.is_none()) return false;
+    try {
+      field = value.cast<T>();
+    } catch (const py::cast_error&) {
+      throw py::type_error(std::string(function_) + "(): " + name + " has the wrong type (" +
+                           std::string(py::str(py::type::handle_of(value).attr("__name__"))) + ")");
+    }
+    return true;
+  }
+
+  /// Strings or one string (constraint="maxdist 1 2 3" or a list of them).
+  bool take_strings(const char* name, std::vector<std::string>& field) {
+    if (!kwargs_.contains(name)) return false;
+    used_.insert(name);
+    const py::handle value = kwargs_[name];
+    if (value.is_none()) return false;
+    if (py::isinstance<py::str>(value)) field.push_back(value.cast<std::string>());
+    else
+      for (const auto& item : value) field.push_back(py::str(item).cast<std::string>());
+    return true;
+  }
+
+  [[nodiscard]] bool has(const char* name) const { return kwargs_.contains(name); }
+
+  /// TypeError naming the first keyword no field took.
+  void finish() const {
+    for (const auto& item : kwargs_) {
+      const std::string key = py::str(item.first);
+      if (!used_.count(key))
+        throw py::type_error(std::string(function_) + "() got an unexpected keyword argument '" + key + "'");
+    }
+  }
+
+ private:
+  const char* function_;
+  const py::kwargs& kwargs_;
+  std::set<std::string> used_;
+};
+
+/// The cage options of the CLI (add_cage_options), by their Python names.
+void take_cage_options(Options& options, CageRequest& request);
+
+/// The CLI's range checks of the cage options (CLI11 validators there).
+void check_cage_request(const CageRequest& request);
+
+/// The scene of a call's object argument (None: the embedded default object;
+/// a path; a caging.Object; caging.Bounds; or inner=/outer= options) with the
+/// cage options taken from `options` into `request`. disc_fingers: also
+/// finger_radius (grow the object for disc/sphere fingers).
+[[nodiscard]] Scene scene_of(const py::handle& object, Options& options, CageRequest& request, bool disc_fingers);
+
+/// A scene of in-memory shape bounds with the request's overrides.
+[[nodiscard]] Scene bounds_scene(const ShapeBounds& bounds, const CageRequest& request);
+
+/// A computed CagingRun with its scene and request: caging.CageResult.
+struct Cages {
+  Scene scene;
+  CageRequest request;
+  std::shared_ptr<const CagingRun> run;
+};
+
+void bind_objects(py::module_& m);
+void bind_cages(py::module_& m);
+void bind_checks(py::module_& m);
+
+/// A path (str or os.PathLike) as a string; empty for None.
+[[nodiscard]] std::string path_of(const py::handle& value);
+
+/// An (fingers, dim) array from a placement.
+[[nodiscard]] py::array_t<double> placement_array(const Placement& placement);
+
+/// A placement from an (fingers, dim) array-like; InputError naming `what`
+/// for a wrong shape or a coordinate that is not finite.
+[[nodiscard]] Placement placement_of(const py::handle& value, int fingers, int dimension, const std::string& what);
+
+/// Runs f() on a worker thread with the GIL released while this (the main)
+/// thread checks for Ctrl-C: a KeyboardInterrupt asks the computation to stop
+/// (it polls within a second) and is raised once it has.
+template <class F>
+auto interruptible(F&& f) -> std::invoke_result_t<F> {
+  using R = std::invoke_result_t<F>;
+  std::optional<R> result;
+  std::exception_ptr failure;
+  std::mutex mutex;
+  std::condition_variable cv;
+  bool done = false;
+  std::optional<py::error_already_set> interrupt;
+  {
+    py::gil_scoped_release release;
+    std::thread worker([&] {
+      try {
+        result.emplace(f());
+      } catch (...) {
+        failure = std::current_exception();
+      }
+      std::lock_guard<std::mutex> lock(mutex);
+      done = true;
+      cv.notify_one();
+    });
+    std::unique_lock<std::mutex> lock(mutex);
+    while (!done) {
+      cv.wait_for(lock, std::chrono::milliseconds(50));
+      if (done || interrupt) continue;
+      lock.unlock();
+      {
+        py::gil_scoped_acquire acquire;
+        if (PyErr_CheckSignals() != 0) {
+          interrupt.emplace();  // fetches the KeyboardInterrupt
+          request_cancellation();
+        }
+      }
+      lock.lock();
+    }
+    lock.unlock();
+    worker.join();
+  }
+  if (interrupt) {
+    clear_cancellation();
+    throw std::move(*interrupt);
+  }
+  if (failure) std::rethrow_exception(failure);
+  return std::move(*result);
+}
+
+/// JSON text as the CLI writes it (--json FILE).
+[[nodiscard]] inline std::string json_text(const Json& json) { return dump_json(json); }
+
+/// A JSON value as Python objects (json.loads of its text).
+[[nodiscard]] py::object json_object(const Json& json);
+
+}  // namespace caging::python

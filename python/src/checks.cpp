@@ -1,0 +1,302 @@
+// The three checks from Python: the OMPL escape search (check, crosscheck),
+// the physics protocol (validate, simulate, the MJCF of a trial) and the
+// report. Each returns a Report: the CLI's JSON and the lines it prints.
+#include "bindings.h"
+
+#ifdef CAGING_HAVE_PLANNERS
+#include "caging/planners/check_runs.h"
+#endif
+#ifdef CAGING_HAVE_VALIDATION
+#include "caging/validation/campaign.h"
+#endif
+#ifdef CAGING_HAVE_REPORTS
+#include "caging/reports/report_run.h"
+#endif
+
+namespace caging::python {
+namespace {
+
+/// What a check returns: the JSON the CLI writes with --json, and the lines it prints.
+struct Report {
+  std::string kind;
+  Json json;
+  std::vector<std::string> lines;
+};
+
+// Each of its lines into report.lines.
+auto collect(Report& r) {
+  return [&r](const std::string& line) { r.lines.push_back(line); };
+}
+
+// The cages a check works on: a CageResult's (its options fixed), or computed
+// from the object with the call's cage options.
+Cages cages_for(const py::object& object, Options& o, bool disc_fingers) {
+  if (py::isinstance<Cages>(object)) {
+    for (const char* name : {"mode", "fingers", "ghost_fingers", "dispersion", "box", "triangulation", "decomposition",
+                             "constraint", "constraints", "threads", "max_subproblems", "inner", "outer",
+                             "arc_segments", "sphere_subdivisions"})
+      if (o.has(name))
+        throw py::type_error(std::string("option '") + name +
+                             "' cannot change a CageResult: pass the object to recompute, or omit the option");
+    if (disc_fingers && o.has("finger_radius"))
+      throw py::type_error("option 'finger_radius' cannot change a CageResult");
+    return object.cast<Cages>();
+  }
+  Cages c;
+  c.scene = scene_of(object, o, c.request, disc_fingers);
+  return c;
+}
+
+void compute(Cages& c) {
+  if (c.run) return;
+  (void)cage_options_for(c.request, c.scene);
+  c.run = interruptible([&] { return std::make_shared<const CagingRun>(c.scene, c.request); });
+}
+
+#ifdef CAGING_HAVE_PLANNERS
+Report check(const py::object& object, const py::object& placement, double level, const py::kwargs& kwargs) {
+  Options o("check", kwargs);
+  planners::CheckRequest r;
+  o.take("mode", r.mode);
+  o.take("planner", r.planner);
+  o.take("time", r.time);
+  o.take("seed", r.seed);
+  o.take("iterations", r.iterations);
+  o.take("box", r.box);
+  o.finish();
+  Scene scene;
+  if (py::isinstance<Object>(object)) {
+    scene.object = object.cast<Object>();
+    scene.object_path = scene.object.source;
+  } else {
+    scene = load_scene(path_of(object));
+  }
+  const py::array probe = py::array::ensure(placement);
+  if (probe && probe.ndim() == 2) scene.fingers = static_cast<int>(probe.shape(0));
+  const Placement p = placement_of(placement, scene.fingers, scene.object.dimension, "placement");
+  Report out{"check", {}, {}};
+  out.json = interruptible([&] { return planners::run_check(scene, p, level, r, collect(out)).json; });
+  return out;
+}
+
+Report crosscheck(const py::object& object, const py::kwargs& kwargs) {
+  Options o("crosscheck", kwargs);
+  planners::CrossCheckRequest r;
+  o.take("eps", r.eps);
+  o.take("time", r.time);
+  o.take("seed", r.seed);
+  o.take("perturbed", r.perturbed);
+  o.take("tightness_runs", r.tightness_runs);
+  o.take("planner", r.planner);
+  Cages c = cages_for(object, o, /*disc_fingers=*/true);
+  o.finish();
+  planners::validate_request(r);
+  compute(c);
+  r.box = c.request.box;
+  Report out{"crosscheck", {}, {}};
+  out.json = interruptible([&] { return planners::crosscheck_cages(c.scene, c.run->result(), r, collect(out)).json; });
+  return out;
+}
+#endif
+
+#ifdef CAGING_HAVE_VALIDATION
+void take_physics(Options& o, validation::PhysicsRequest& r) {
+  o.take("engine", r.engine);
+  o.take("trials", r.trials);
+  o.take("seconds", r.seconds);
+  o.take("margin", r.margin);
+  o.take("seed", r.seed);
+  o.take("exceed_factor", r.exceed_factor);
+  o.take("finger_radius", r.finger_radius);
+  o.take("timestep", r.timestep);
+  // The CLI's ranges (CLI11 checks there).
+  if (r.trials < 1 || r.trials > 1000000) throw InputError("--trials: expected 1 to 1000000");
+  if (!(r.seconds >= 0.01 && r.seconds <= 600.0)) throw InputError("--seconds: expected 0.01 to 600");
+  if (!(r.margin >= 0.0 && r.margin <= 0.9)) throw InputError("--margin: expected 0 to 0.9");
+  if (!(r.exceed_factor >= 1.01 && r.exceed_factor <= 100.0)) throw InputError("--exceed-factor: expected 1.01 to 100");
+  if (!(r.finger_radius >= 0.0 && r.finger_radius <= 1e12)) throw InputError("--finger-radius: expected 0 to 1e12");
+  if (!(r.timestep >= 1e-5 && r.timestep <= 0.01)) throw InputError("--timestep: expected 1e-5 to 0.01");
+}
+
+Report validate(const py::object& object, const py::object& cage, const py::kwargs& kwargs) {
+  Options o("validate", kwargs);
+  validation::ValidateRequest r;
+  take_physics(o, r.physics);
+  o.take("control", r.control);
+  Cages c = cages_for(object, o, /*disc_fingers=*/false);
+  o.finish();
+  validation::check_physics_scene(c.scene, "validate");
+  compute(c);
+  const auto targets = validation::targets_of(c.run->result(), cage.is_none() ? -1 : cage.cast<int>());
+  Report out{"validate", {}, {}};
+  out.json = interruptible([&] { return validation::validate_targets(c.scene, targets, r, collect(out)).json; });
+  return out;
+}
+
+// The targets of simulate/mjcf: a placement's modes, or the sets (one cage).
+std::vector<validation::CageTarget> simulate_targets_of(const Cages& c, const py::object& placement,
+                                                        const py::object& cage) {
+  if (!placement.is_none() && !cage.is_none()) throw InputError("simulate: give placement or cage, not both");
+  if (placement.is_none()) return validation::targets_of(c.run->result(), cage.is_none() ? -1 : cage.cast<int>());
+  const Placement p = placement_of(placement, c.scene.fingers, c.scene.object.dimension, "placement");
+  const CageOptions modes = cage_options_for(c.request, c.scene);
+  return validation::targets_of(p, c.run->query(p), modes.squeeze, modes.stretch);
+}
+
+Report simulate(const py::object& object, const py::object& placement, const py::object& cage,
+                const py::kwargs& kwargs) {
+  Options o("simulate", kwargs);
+  validation::SimulateRequest r;
+  take_physics(o, r.physics);
+  bool exceed = false, control = false;
+  o.take("exceed", exceed);
+  o.take("control", control);
+  o.take("save_mjcf", r.save_mjcf);
+  Cages c = cages_for(object, o, /*disc_fingers=*/false);
+  o.finish();
+  validation::check_physics_scene(c.scene, "simulate");
+  compute(c);
+  const auto targets = simulate_targets_of(c, placement, cage);
+  r.within = !exceed;
+  r.exceeded = exceed || control;
+  r.single = !cage.is_none() || !placement.is_none();
+  Report out{"simulate", {}, {}};
+  out.json = interruptible([&] { return validation::simulate_targets(c.scene, targets, r, collect(out)).json; });
+  return out;
+}
+
+std::string mjcf(const py::object& object, const py::object& placement, const py::object& cage,
+                 const py::kwargs& kwargs) {
+  Options o("mjcf", kwargs);
+  validation::PhysicsRequest r;
+  take_physics(o, r);
+  Cages c = cages_for(object, o, /*disc_fingers=*/false);
+  o.finish();
+  validation::check_physics_scene(c.scene, "mjcf");
+  if (placement.is_none() && cage.is_none()) throw InputError("mjcf: give a placement or a cage id");
+  compute(c);
+  const auto targets = simulate_targets_of(c, placement, cage);
+  return validation::target_mjcf(c.scene, targets.front(), r);
+}
+#endif
+
+#ifdef CAGING_HAVE_REPORTS
+Report report(const py::object& objects, const std::string& out_dir, const py::kwargs& kwargs) {
+  if (out_dir.empty()) throw py::type_error("report() needs out=DIR");
+  Options o("report", kwargs);
+  CageRequest cage;
+  o.take("mode", cage.mode);
+  o.take("fingers", cage.fingers);
+  o.take("dispersion", cage.dispersion);
+  o.take_strings("constraint", cage.constraints);
+  o.take_strings("constraints", cage.constraints);
+  o.take("box", cage.box);
+  o.take("threads", cage.threads);
+  check_cage_request(cage);
+  reports::ReportOptions options;
+  o.take("sets", options.checked_sets);
+  o.take("figures", options.figure_sets);
+  o.take("iterations", options.crosscheck_iterations);
+  o.take("time", options.crosscheck_time);
+  o.take("trials", options.trials);
+  o.take("seconds", options.seconds);
+  o.take("seed", options.seed);
+  o.take("frames", options.frames);
+  o.take("timing", options.timing);
+  std::string engine = "both", size = "640x480", snapshot_size = "480x360";
+  bool no_crosscheck = false, no_physics = false, quiet = true;
+  o.take("engine", engine);
+  o.take("size", size);
+  o.take("snapshot_size", snapshot_size);
+  o.take("no_crosscheck", no_crosscheck);
+  o.take("no_physics", no_physics);
+  o.take("quiet", quiet);
+  o.finish();
+  if (engine != "mujoco" && engine != "bullet" && engine != "both")
+    throw InputError("--engine: expected mujoco, bullet or both, got '" + engine + "'");
+  reports::parse_size(size, "--size", options.width, options.height);
+  reports::parse_size(snapshot_size, "--snapshot-size", options.snapshot_width, options.snapshot_height);
+  options.crosscheck = !no_crosscheck;
+  options.physics = !no_physics;
+  options.mujoco = engine != "bullet";
+  options.bullet = engine != "mujoco";
+  std::vector<std::pair<std::string, std::string>> inputs;
+  if (objects.is_none()) inputs = reports::canonical_objects(CAGING_SOURCE_DIR);
+  else if (!path_of(objects).empty()) inputs.emplace_back(path_of(objects), path_of(objects));
+  else
+    for (const auto& item : objects) inputs.emplace_back(path_of(item), path_of(item));
+  for (const auto& [path, shown] : inputs)
+    if (path.empty()) throw py::type_error("report: objects must be paths");
+  Report out{"report", {}, {}};
+  out.json = interruptible([&] {
+    reports::Progress progress = reports::Progress::on_stderr(quiet);
+    const reports::ReportSummary s = reports::write_report(inputs, cage, options, out_dir, progress);
+    char line[256];
+    std::snprintf(line, sizeof line, "report: %d objects, %d solution sets, %d images, %d cross-check consistency failures",
+                  s.objects, s.solution_sets, s.images, s.consistency_failures);
+    out.lines.push_back(line);
+    out.lines.push_back("report: wrote " + s.index_html);
+    return s.json;
+  });
+  return out;
+}
+#endif
+
+}  // namespace
+
+void bind_checks(py::module_& m) {
+  py::class_<Report>(m, "Report",
+                     "The result of a check: to_json() is what the CLI writes with --json; str() the lines it prints; "
+                     "top-level JSON keys read as attributes (r.summary, r.cages).")
+      .def_readonly("kind", &Report::kind, "check, crosscheck, validate, simulate or report")
+      .def_readonly("lines", &Report::lines, "the lines the CLI prints")
+      .def("to_json", [](const Report& r) { return json_text(r.json); })
+      .def("to_dict", [](const Report& r) { return json_object(r.json); })
+      .def("__getitem__", [](const Report& r, const std::string& key) {
+        if (!r.json.is_object() || !r.json.contains(key)) throw py::key_error(key);
+        return json_object(r.json[key]);
+      })
+      .def("__getattr__", [](const Report& r, const std::string& key) {
+        if (!r.json.is_object() || !r.json.contains(key))
+          throw py::attribute_error("'Report' (" + r.kind + ") has no key '" + key + "'");
+        return json_object(r.json[key]);
+      })
+      .def("__str__", [](const Report& r) {
+        std::string s;
+        for (const auto& line : r.lines) s += line + "\n";
+        return s;
+      })
+      .def("__repr__", [](const Report& r) { return "<caging.Report " + r.kind + ">"; });
+
+#ifdef CAGING_HAVE_PLANNERS
+  m.def("check", &check, py::arg("object"), py::arg("placement"), py::arg("level"),
+        "The independent OMPL escape search from a placement ((fingers, dim) array) below (mode='squeeze') or above "
+        "(mode='stretch') a level: options planner, time, seed, iterations, box. Returns a Report (result: escaped, "
+        "not_found or inconclusive; path).");
+  m.def("crosscheck", &crosscheck, py::arg("object"),
+        "OMPL consistency and tightness of every cage: object is a CageResult (its cages) or what cages() takes "
+        "(with its options). Options eps, time, seed, perturbed, tightness_runs, planner. Returns a Report whose "
+        "to_json() equals `caging crosscheck --json`.");
+#endif
+#ifdef CAGING_HAVE_VALIDATION
+  m.def("validate", &validate, py::arg("object"), py::arg("cage") = py::none(),
+        "The physics protocol (MuJoCo and Bullet) on every cage (or one cage id): object is a CageResult or what "
+        "cages() takes. Options engine, trials, seconds, margin, seed, exceed_factor, finger_radius (the physics "
+        "finger), timestep, control. Returns a Report equal to `caging validate --json`.");
+  m.def("simulate", &simulate, py::arg("object"), py::arg("placement") = py::none(), py::arg("cage") = py::none(),
+        "Physics trials of a placement or of one cage (or every cage): options as validate() plus exceed, control, "
+        "save_mjcf. Returns a Report equal to `caging simulate --json`.");
+  m.def("mjcf", &mjcf, py::arg("object"), py::arg("placement") = py::none(), py::arg("cage") = py::none(),
+        "The MuJoCo scene (MJCF text) of a cage's or a placement's trial within tolerance; loadable with "
+        "mujoco.MjModel.from_xml_string when MuJoCo's Python package is installed.");
+#endif
+#ifdef CAGING_HAVE_REPORTS
+  m.def("report", &report, py::arg("objects") = py::none(), py::arg("out") = "",
+        "The whole pipeline (cages, OMPL cross-check, physics, figures) for objects (paths; None: the canonical "
+        "set) written to out/index.html, report.json and PNGs. Options as `caging report` (sets, figures, "
+        "iterations, time, trials, seconds, engine, seed, size, snapshot_size, frames, no_crosscheck, no_physics, "
+        "timing, quiet). Returns a Report whose to_json() is report.json.");
+#endif
+}
+
+}  // namespace caging::python

@@ -1,0 +1,354 @@
+"""The Python module against the CLI: the same results and JSON, vectorized
+queries, numpy input, errors and Ctrl-C."""
+import json
+import os
+import resource
+import signal
+import subprocess
+import sys
+import textwrap
+import threading
+
+import numpy as np
+import pytest
+
+import caging
+from conftest import OBJECTS, SOURCE, cli_json, loads_without, run_cli
+
+MAZE = OBJECTS / "maze.json"
+STAR = OBJECTS / "star.json"
+CRATE = OBJECTS / "crate.off"
+
+
+# ---------------------------------------------------------------- cages
+
+
+@pytest.mark.parametrize(
+    "obj, args, options",
+    [
+        (MAZE, [], {}),
+        (STAR, ["--mode", "squeeze"], {"mode": "squeeze"}),
+        (CRATE, [], {}),
+        (STAR, ["--fingers", "3", "--dispersion", "adj2", "--constraint", "maxdist 1 2 3"],
+         {"fingers": 3, "dispersion": "adj2", "constraint": ["maxdist 1 2 3"]}),
+        (OBJECTS / "convex_polygon.json", ["--fingers", "3", "--constraint", "mindist 1 2 0.5", "--threads", "2"],
+         {"fingers": 3, "constraint": "mindist 1 2 0.5", "threads": 2}),
+        (STAR, ["--finger-radius", "0.05"], {"finger_radius": 0.05}),
+    ],
+    ids=["maze", "star-squeeze", "crate-3d", "star-3-fingers", "mindist-2-threads", "disc-fingers"],
+)
+def test_cages_json_equals_cli(tmp_path, obj, args, options):
+    result = caging.cages(str(obj), **options)
+    assert result.to_json() == cli_json(tmp_path, "cages", obj, *args)
+    assert len(result.solution_sets) == len(json.loads(result.to_json())["solution_sets"])
+
+
+def test_cages_of_the_maze_are_its_known_sets():
+    result = caging.cages(MAZE)  # a pathlib.Path works as well as a str
+    modes = [s.mode for s in result.solution_sets]
+    assert modes.count("squeeze") > 0 and modes.count("stretch") > 0
+    for s in result.solution_sets:
+        assert s.representative.shape == (2, 2)
+        assert s.quality > 0
+        assert len(s.finger_cells) == 2 and all(c.dtype == np.int32 and c.size > 0 for c in s.finger_cells)
+        distance = np.linalg.norm(s.representative[0] - s.representative[1])
+        assert distance == pytest.approx(s.representative_dispersion, abs=1e-9)
+    assert result.stats["workspace_cells"] > 0
+    assert result.dimension == 2 and result.fingers == 2 and result.dispersion == "distance"
+    # The default object is the embedded maze.
+    assert caging.default_object_name() == "maze.json"
+    assert [s.critical_value for s in caging.cages().solution_sets] == [s.critical_value for s in result.solution_sets]
+
+
+def test_numpy_polygon_equals_file():
+    polygons = json.loads(MAZE.read_text())["polygons"]
+    from_arrays = caging.cages(caging.polygon([np.array(p, dtype=float) for p in polygons]))
+    from_file = caging.cages(str(MAZE))
+    a, b = json.loads(from_arrays.to_json()), json.loads(from_file.to_json())
+    assert a["object"] == "<array>"
+    assert a["solution_sets"] == b["solution_sets"]
+    assert len(a["solution_sets"]) > 0
+
+
+def test_numpy_mesh_equals_file():
+    crate = caging.load(CRATE)
+    rebuilt = caging.mesh(crate.vertices, crate.faces, name="crate")
+    assert rebuilt.vertex_count == crate.vertex_count
+    a = json.loads(caging.cages(rebuilt, mode="squeeze").to_json())
+    b = json.loads(caging.cages(CRATE, mode="squeeze").to_json())
+    assert a["solution_sets"] == b["solution_sets"] and len(a["solution_sets"]) > 0
+
+
+def test_shape_bounds_from_objects_equal_files(tmp_path):
+    scene = json.loads((OBJECTS.parent / "partial_observation.json").read_text())
+    paths = {k: (OBJECTS.parent / v) for k, v in scene["object"].items()}
+    by_paths = caging.cages(inner=str(paths["inner"]), outer=str(paths["outer"]))
+    by_objects = caging.cages(caging.bounds(caging.load(paths["inner"]), caging.load(paths["outer"])))
+    expected = cli_json(tmp_path, "cages", "--inner", paths["inner"], "--outer", paths["outer"])
+    assert by_paths.to_json() == expected
+    assert json.loads(by_objects.to_json())["solution_sets"] == json.loads(expected)["solution_sets"]
+    assert len(json.loads(expected)["solution_sets"]) > 0
+
+
+def test_table_equals_cli_stdout():
+    result = caging.cages(str(STAR))
+    printed = run_cli("cages", STAR).stdout
+    # The table's timing (ms) differs run to run; every other line is the CLI's.
+    strip = lambda text: [l for l in text.splitlines() if " ms" not in l]
+    assert strip(result.table()) == strip(printed)
+
+
+# ---------------------------------------------------------------- queries
+
+
+def random_placements(result, n, seed=3):
+    rng = np.random.default_rng(seed)
+    reps = np.array([s.representative for s in result.solution_sets])
+    picks = reps[rng.integers(0, len(reps), n)]
+    return picks + rng.normal(0.0, 0.02, picks.shape)
+
+
+def free_placements(result, n):
+    """Placements with no finger inside the object (queries refuse those)."""
+    out = []
+    candidates = random_placements(result, 50 * n)
+    for p in candidates:
+        try:
+            result.query(p)
+        except caging.InputError:
+            continue
+        out.append(p)
+        if len(out) == n:
+            break
+    return np.array(out)
+
+
+def test_vectorized_query_equals_one_at_a_time_and_cli(tmp_path):
+    result = caging.cages(str(MAZE))
+    placements = free_placements(result, 60)
+    assert len(placements) == 60
+    answers = result.query(placements)
+    assert len(answers) == 60
+    assert answers.squeeze_caged.dtype == np.bool_ and answers.squeeze_caged.shape == (60,)
+    assert answers.squeeze_caged.sum() > 0  # near representatives: many are caged
+    for k, p in enumerate(placements):
+        one = result.query(p)
+        assert one.squeeze_caged[0] == answers.squeeze_caged[k]
+        assert one.stretch_caged[0] == answers.stretch_caged[k]
+        assert one.squeeze_solution_set[0] == answers.squeeze_solution_set[k]
+        np.testing.assert_array_equal(one.squeeze_critical_value, answers.squeeze_critical_value[k : k + 1])
+    assert np.all(np.isnan(answers.squeeze_critical_value[~answers.squeeze_caged]))
+    assert np.all(answers.squeeze_solution_set[~answers.squeeze_caged] == -1)
+    # Two threads of our own and two Python threads on the one roadmap give the same.
+    np.testing.assert_array_equal(result.query(placements, threads=2).squeeze_solution_set, answers.squeeze_solution_set)
+    outputs = [None, None]
+
+    def worker(i):
+        outputs[i] = result.query(placements).to_json()
+
+    threads = [threading.Thread(target=worker, args=(i,)) for i in range(2)]
+    [t.start() for t in threads]
+    [t.join() for t in threads]
+    assert outputs[0] == outputs[1] == answers.to_json()
+    # The CLI's --placements JSON, byte for byte.
+    path = tmp_path / "placements.json"
+    path.write_text(json.dumps(placements.tolist()))
+    assert answers.to_json() == cli_json(tmp_path, "query", MAZE, "--placements", path)
+
+
+def test_placements_inside_the_object():
+    result = caging.cages(str(MAZE))
+    inside = np.array([[[6.0, 4.6], [4.6, 4.4]], [[0.05, 0.05], [4.6, 4.4]]])  # maze.json: (0, 0) is on the wall
+    if result.query(inside[1], invalid="skip").valid[0]:
+        pytest.skip("the probe point is not inside the maze's wall")
+    with pytest.raises(caging.InputError, match="placement 1: finger 1 is inside the object"):
+        result.query(inside)
+    answers = result.query(inside, invalid="skip")
+    assert answers.valid.tolist() == [True, False]
+    assert answers.squeeze_caged.tolist() == [True, False]
+    assert np.isnan(answers.dispersion[1]) and answers.squeeze_solution_set[1] == -1
+    assert "inside the object" in answers.errors[1] and answers.errors[0] == ""
+
+
+def test_query_of_a_known_cage():
+    # README: the maze placement 6,4.6,4.6,4.4 is squeeze-caged with critical value 6.49.
+    answers = caging.query(str(MAZE), np.array([[[6.0, 4.6], [4.6, 4.4]]]))
+    assert answers.squeeze_caged[0]
+    assert answers.squeeze_critical_value[0] == pytest.approx(6.49, abs=0.005)
+
+
+def test_query_memory_does_not_grow():
+    result = caging.cages(str(MAZE))
+    placements = free_placements(result, 10)
+    for _ in range(500):  # warm up the allocator
+        result.query(placements[0])
+    before = rss_kb()
+    for k in range(10_000):
+        result.query(placements[k % len(placements)])
+    assert rss_kb() - before < 8_000  # kB; a leak of even 1 kB per query would show
+
+
+def rss_kb():
+    with open("/proc/self/statm") as f:
+        return int(f.read().split()[1]) * os.sysconf("SC_PAGE_SIZE") // 1024
+
+
+# ---------------------------------------------------------------- bad input
+
+
+def test_bad_arrays_raise_input_error():
+    result = caging.cages(str(MAZE))
+    with pytest.raises(caging.InputError, match=r"expected an array of shape \(N, 2, 2\)"):
+        result.query(np.zeros((4, 3, 2)))
+    bad = np.zeros((2, 2, 2))
+    bad[1, 0, 1] = np.nan
+    with pytest.raises(caging.InputError, match="placement 1, finger 1: coordinate 2 is not finite"):
+        result.query(bad)
+    with pytest.raises(caging.InputError, match="expected an array of shape"):
+        caging.polygon(np.zeros((4, 3)))
+    with pytest.raises(caging.InputError, match="not finite"):
+        caging.polygon(np.array([[0, 0], [1, np.inf], [0, 1]]))
+    with pytest.raises(caging.InputError, match="vertex index 7 out of range"):
+        caging.mesh(np.eye(3), np.array([[0, 1, 7]]))
+    assert issubclass(caging.InputError, ValueError)
+
+
+def test_self_intersecting_polygon_has_the_file_message(tmp_path):
+    bowtie = [[0, 0], [2, 2], [2, 0], [0, 2]]
+    path = tmp_path / "bowtie.json"
+    path.write_text(json.dumps({"dimension": 2, "polygons": [bowtie]}))
+    cli = run_cli("cages", path, check=False)
+    assert cli.returncode == 2
+    cli_message = cli.stderr.strip().removeprefix("caging: ")
+    with pytest.raises(caging.InputError) as info:
+        caging.polygon(np.array(bowtie, dtype=float), name=str(path))
+    assert str(info.value) == cli_message
+    with pytest.raises(caging.InputError) as info:
+        caging.cages(str(path))
+    assert str(info.value) == cli_message
+
+
+def test_bad_options():
+    with pytest.raises(TypeError, match="unexpected keyword argument 'fingerz'"):
+        caging.cages(str(MAZE), fingerz=3)
+    with pytest.raises(caging.InputError, match="--fingers: expected 2 to 8 fingers, got 9"):
+        caging.cages(str(MAZE), fingers=9)
+    with pytest.raises(caging.InputError, match="--mode"):
+        caging.cages(str(MAZE), mode="pinch")
+    with pytest.raises(caging.InputError, match="no-such-file"):
+        caging.cages("no-such-file.json")
+    with pytest.raises(TypeError):
+        caging.cages(42)
+
+
+def test_ctrl_c_interrupts_within_seconds():
+    # Five fingers around the octahedron on the merged partition: minutes of work.
+    script = textwrap.dedent(
+        f"""
+        import os, signal, threading, time, caging
+        def later():
+            time.sleep(1.0)
+            global sent
+            sent = time.monotonic()
+            os.kill(os.getpid(), signal.SIGINT)
+        threading.Thread(target=later, daemon=True).start()
+        try:
+            caging.cages({str(OBJECTS / 'convex_polyhedron.off')!r}, fingers=5, decomposition="merged")
+            print("finished")
+        except KeyboardInterrupt:
+            print("interrupted %.3f" % (time.monotonic() - sent))
+        """
+    )
+    out = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=120,
+                         env=os.environ).stdout.split()
+    assert out[0] == "interrupted", out
+    assert float(out[1]) < 3.0  # the computation polls every subproblem; 3 s leaves room for a loaded machine
+
+
+# ---------------------------------------------------------------- checks
+
+
+CLOCK_KEYS = {"seconds", "trials_per_second"}
+
+
+@pytest.mark.skipif(not hasattr(caging, "check"), reason="planners not built")
+def test_check_equals_cli(tmp_path):
+    placement = np.array([[6.0, 4.6], [4.6, 4.4]])
+    report = caging.check(str(MAZE), placement, 7.0, seed=1, iterations=20000, time=60)
+    expected = cli_json(tmp_path, "check", MAZE, "--placement", "6,4.6,4.6,4.4", "--level", "7", "--seed", "1",
+                        "--iterations", "20000", "--time", "60")
+    assert loads_without(report.to_json(), CLOCK_KEYS) == loads_without(expected, CLOCK_KEYS)
+    assert report.result == "escaped"  # above the critical value 6.49 the fingers get out
+    assert len(report.path) > 1
+
+
+@pytest.mark.skipif(not hasattr(caging, "crosscheck"), reason="planners not built")
+def test_crosscheck_equals_cli(tmp_path):
+    result = caging.cages(str(STAR), mode="squeeze")
+    report = caging.crosscheck(result, time=0.2, seed=1)
+    expected = cli_json(tmp_path, "crosscheck", STAR, "--mode", "squeeze", "--time", "0.2", "--seed", "1")
+    ours, theirs = loads_without(report.to_json(), CLOCK_KEYS), loads_without(expected, CLOCK_KEYS)
+    # Verdicts within a time budget can differ with the machine's load; the claims and the consistency cannot.
+    strip = {"tightness", "tightness_runs", "detail", "consistency_runs"}
+    assert without_cages(ours, strip) == without_cages(theirs, strip)
+    assert len(report.cages) == len(result.solution_sets) > 0
+    assert all(c["consistency"] != "fail" for c in report.cages)
+
+
+def without_cages(j, keys):
+    return {**j, "cages": [{k: v for k, v in c.items() if k not in keys} for c in j["cages"]]}
+
+
+@pytest.mark.skipif(not hasattr(caging, "validate"), reason="validation not built")
+def test_validate_equals_cli(tmp_path):
+    report = caging.validate(str(STAR), cage=0, trials=2, seconds=0.5, engine="mujoco")
+    expected = cli_json(tmp_path, "validate", STAR, "--cage", "0", "--trials", "2", "--seconds", "0.5",
+                        "--engine", "mujoco")
+    assert loads_without(report.to_json(), CLOCK_KEYS) == loads_without(expected, CLOCK_KEYS)
+    assert report.summary["cages_run"] == 1
+    assert report.summary["escapes_within_tolerance"] == 0
+
+
+@pytest.mark.skipif(not hasattr(caging, "simulate"), reason="validation not built")
+def test_simulate_and_mjcf(tmp_path):
+    result = caging.cages(str(STAR))
+    report = caging.simulate(result, cage=0, trials=2, seconds=0.5, engine="bullet")
+    expected = cli_json(tmp_path, "simulate", STAR, "--cage", "0", "--trials", "2", "--seconds", "0.5",
+                        "--engine", "bullet")
+    assert loads_without(report.to_json(), CLOCK_KEYS) == loads_without(expected, CLOCK_KEYS)
+    assert report.escapes == 0 and report.trials == 2
+    text = caging.mjcf(result, cage=0)
+    saved = tmp_path / "scene.xml"
+    run_cli("simulate", STAR, "--cage", "0", "--trials", "1", "--seconds", "0.05", "--engine", "mujoco",
+            "--save-mjcf", saved)
+    assert text == saved.read_text()
+    assert text.lstrip().startswith("<mujoco")
+    try:
+        import mujoco  # MuJoCo's own Python package, when installed
+    except ImportError:
+        return
+    mujoco.MjModel.from_xml_string(text)
+
+
+def test_options_of_a_result_are_fixed():
+    if not hasattr(caging, "crosscheck"):
+        pytest.skip("planners not built")
+    result = caging.cages(str(STAR))
+    with pytest.raises(TypeError, match="cannot change a CageResult"):
+        caging.crosscheck(result, fingers=3)
+
+
+def test_help_explains():
+    assert "Every solution set" in caging.cages.__doc__
+    assert "InputError" in caging.cages.__doc__
+    assert "numpy" in caging.__doc__ or "array" in caging.__doc__
+    stub = (SOURCE / "python" / "caging" / "_caging.pyi").read_text()
+    for name in ["cages", "query", "polygon", "mesh", "bounds", "check", "crosscheck", "validate", "simulate", "report"]:
+        assert f"def {name}(" in stub
+
+
+def test_example_script_runs():
+    out = subprocess.run([sys.executable, str(SOURCE / "python" / "examples" / "quickstart.py")], capture_output=True,
+                         text=True, timeout=600, env=os.environ)
+    assert out.returncode == 0, out.stderr
+    assert "solution sets" in out.stdout and "caged" in out.stdout

@@ -1,0 +1,98 @@
+#pragma once
+// The physics runs as the user asks for them: `validate` (every claimed cage,
+// within tolerance and the exceeded control, on both engines) and `simulate`
+// (one placement or one cage), with their JSON and table lines. The CLI and
+// the Python module call these. Independence: they take the scene (object,
+// dispersion, constraints) and the claims (placement, mode, critical value),
+// never the roadmap that made them.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "caging/cages.h"
+#include "caging/line_sink.h"
+#include "caging/result_json.h"
+#include "caging/scene.h"
+#include "caging/validation/validation.h"
+
+namespace caging::validation {
+
+/// The protocol settings both runs take (validation/README.md).
+struct PhysicsRequest {
+  std::string engine = "both";   ///< mujoco, bullet or both
+  int trials = 200;              ///< per cage, engine and experiment
+  double seconds = 2.0;          ///< simulated seconds per trial
+  double margin = 0.05;          ///< squeeze below c(1-m), stretch above c(1+m)
+  std::uint64_t seed = 1;        ///< trial i uses a seed derived from it and i
+  double exceed_factor = 1.75;   ///< control: squeeze opens to c x F, stretch closes to c / F
+  double finger_radius = 0.0;    ///< sphere finger radius (0: automatic, reported)
+  double timestep = 0.001;       ///< seconds
+};
+
+/// One claim to test: a solution set's (id >= 0) or a queried placement's (id = -1).
+struct CageTarget {
+  int id = -1;
+  Mode mode = Mode::kSqueeze;
+  double critical_value = 0.0;
+  Placement placement;
+};
+
+/// The sets of `claims` (only set `cage` when >= 0; InputError when there is none).
+[[nodiscard]] std::vector<CageTarget> targets_of(const CageResult& claims, int cage = -1);
+
+/// The modes in which a queried placement is caged (and asked for); InputError when none.
+[[nodiscard]] std::vector<CageTarget> targets_of(const Placement& placement,
+                                                 const TwoFingerCaging::QueryAnswer& answer, bool squeeze,
+                                                 bool stretch);
+
+/// Throws InputError for a scene physics cannot model (ghost fingers).
+void check_physics_scene(const Scene& scene, const char* command);
+
+/// The MuJoCo scene (MJCF) of a target's trial within tolerance.
+[[nodiscard]] std::string target_mjcf(const Scene& scene, const CageTarget& target, const PhysicsRequest& request);
+
+struct ValidateRequest {
+  PhysicsRequest physics;
+  bool control = true;  ///< also the exceeded control
+};
+
+struct ValidateSummary {
+  int cages_run = 0;
+  int untestable = 0;
+  int escapes_within_tolerance = 0;  ///< must be 0
+  int control_cages = 0;
+  int control_cages_escaping = 0;
+  int invalid_trials = 0;
+  int verdicts_differ_within = 0;
+  int verdicts_differ_exceeded = 0;
+};
+
+struct ValidateReport {
+  ValidateSummary summary;
+  Json json;  ///< what `caging validate --json` writes
+};
+
+/// The protocol on every target (a table row per cage and engine, a summary
+/// line). A target no real finger fits is reported untestable, not an error.
+[[nodiscard]] ValidateReport validate_targets(const Scene& scene, const std::vector<CageTarget>& targets,
+                                              const ValidateRequest& request, const LineSink& print = {});
+
+struct SimulateRequest {
+  PhysicsRequest physics;
+  bool within = true;     ///< the trials within tolerance
+  bool exceeded = false;  ///< the exceeded control
+  /// One target asked for by the user (--placement or --cage): what cannot be
+  /// validated is then bad input, and the JSON has DESIGN.md's one-run shape.
+  bool single = false;
+  std::string save_mjcf;  ///< write each target's MJCF here (per cage: FILE_cageID.xml)
+};
+
+struct SimulateReport {
+  Json json;  ///< what `caging simulate --json` writes
+};
+
+/// Physics trials of each target; the table rows go to `print` after the runs.
+[[nodiscard]] SimulateReport simulate_targets(const Scene& scene, const std::vector<CageTarget>& targets,
+                                              const SimulateRequest& request, const LineSink& print = {});
+
+}  // namespace caging::validation
