@@ -54,6 +54,7 @@ caging_add_test(test_mindist_partitions SOURCES test_mindist_partitions.cpp LIBS
 caging_add_test(test_golden SOURCES test_golden.cpp LIBS caging::core)
 caging_add_test(test_roadmap_size SOURCES test_roadmap_size.cpp LIBS caging::core)
 caging_add_test(test_cancellation SOURCES test_cancellation.cpp LIBS caging::core)
+caging_add_test(test_caging_run SOURCES test_caging_run.cpp LIBS caging::core)
 if(TARGET caging_reports)
   caging_add_test(test_reports SOURCES test_reports.cpp LIBS caging::reports)
 endif()

@@ -64,16 +64,18 @@ void add_cage_options(CLI::App& app, CageRequest& o, bool object_required, bool 
   app.add_flag("--triangulation", o.triangulation, "the same as --decomposition triangulation");
 }
 
-Scene load_scene_noting_repairs(const CageRequest& request) {
-  Scene scene = load_scene_for(request);
-  if (request.inner.empty() && !request.object.empty())
-    for (const auto& note : scene.object.notes) std::cerr << "note: " << scene.object_path << ": " << note << "\n";
-  return scene;
-}
+namespace {
 
-CagingRun run_announced(const Scene& scene, const CageRequest& request) {
-  CagingRun run(scene, request, [](const std::string& line) { std::cerr << line << "\n"; });
-  for (const auto& note : run.notes()) std::cerr << note << "\n";
+void to_stderr(const std::string& line) { std::cerr << line << "\n"; }
+
+}  // namespace
+
+Scene load_scene_noting_repairs(const CageRequest& request) { return load_scene_for(request, to_stderr); }
+
+CagingRun run_announced(const Scene& scene, const CageRequest& request, bool with_notes) {
+  CagingRun run(scene, request, to_stderr);
+  if (with_notes)
+    for (const auto& note : run.notes()) to_stderr(note);
   return run;
 }
 

@@ -19,7 +19,7 @@ void add_cage_options(CLI::App& app, CageRequest& request, bool object_required,
 /// zero-area faces, flipped orientation) printed as note: lines on stderr.
 [[nodiscard]] Scene load_scene_noting_repairs(const CageRequest& request);
 
-/// A CagingRun whose notes and estimates go to stderr.
-[[nodiscard]] CagingRun run_announced(const Scene& scene, const CageRequest& request);
+/// A CagingRun whose estimates (and, with_notes, notes) go to stderr.
+[[nodiscard]] CagingRun run_announced(const Scene& scene, const CageRequest& request, bool with_notes = true);
 
 }  // namespace caging::cli

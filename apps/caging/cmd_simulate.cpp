@@ -3,6 +3,7 @@
 // roadmap here in the CLI; the validation library sees only the object, the
 // placement, the mode and the critical value.
 #include <memory>
+#include <optional>
 
 #include "cli_common.h"
 #include "commands.h"
@@ -38,13 +39,16 @@ Command add_simulate_command(CLI::App& root) {
   return {app, [st]() {
             const Scene scene = load_scene_noting_repairs(st->options);
             validation::check_physics_scene(scene, "simulate");
-            const CagingRun run = run_announced(scene, st->options);
+            // The placement is read before the roadmap is built, so its mistakes are said at once.
+            const std::optional<Placement> p =
+                st->placement.empty() ? std::nullopt
+                                      : std::optional(parse_placement(st->placement, scene.object.dimension, scene.fingers));
+            const CagingRun run = run_announced(scene, st->options, /*with_notes=*/false);
             std::vector<validation::CageTarget> targets;
-            if (!st->placement.empty()) {
-              const Placement p = parse_placement(st->placement, scene.object.dimension, scene.fingers);
+            if (p) {
               const CageOptions modes = cage_options_for(st->options, scene);
               // query throws InputError for a finger inside the object.
-              targets = validation::targets_of(p, run.query(p), modes.squeeze, modes.stretch);
+              targets = validation::targets_of(*p, run.query(*p), modes.squeeze, modes.stretch);
             } else {
               targets = validation::targets_of(run.result(), st->cage);
             }

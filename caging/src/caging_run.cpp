@@ -38,7 +38,7 @@ bool two_finger_scene(const Scene& scene) {
          scene.constraints.empty();
 }
 
-Scene load_scene_for(const CageRequest& o) {
+Scene load_scene_for(const CageRequest& o, const LineSink& notes) {
   Scene scene;
   if (!o.inner.empty()) {
     scene.bounds = load_shape_bounds(o.inner, o.outer);
@@ -49,7 +49,8 @@ Scene load_scene_for(const CageRequest& o) {
     scene.object_path = std::string("embedded:") + kDefaultObjectName;
     scene.object = parse_polygon_json(kDefaultObjectText, scene.object_path);
   } else {
-    scene = load_scene(o.object);  // repairs are in scene.object.notes, for the caller to say
+    scene = load_scene(o.object);
+    for (const auto& note : scene.object.notes) say(notes, "note: " + scene.object_path + ": " + note);
   }
   return apply_request(std::move(scene), o);
 }

@@ -237,8 +237,15 @@ void bind_cages(py::module_& m) {
       .def_property_readonly("dispersion", [](const Cages& c) { return c.run->result().dispersion; })
       .def_property_readonly("object", [](const Cages& c) { return c.scene.object_path; }, "the object as results name it")
       .def_property_readonly("shape", [](const Cages& c) { return c.scene.object; }, "the (inner) object, a caging.Object")
-      .def_property_readonly("notes", [](const Cages& c) { return c.run->notes(); },
-                             "lines for the user: what was not computed, numerical failures")
+      .def_property_readonly(
+          "notes",
+          [](const Cages& c) {
+            std::vector<std::string> out;
+            for (const auto& note : c.scene.object.notes) out.push_back("note: " + c.scene.object_path + ": " + note);
+            for (const auto& note : c.run->notes()) out.push_back(note);
+            return out;
+          },
+          "lines for the user: repairs made while loading, what was not computed, numerical failures")
       .def_property_readonly("stats", &stats_of, "cells, subproblems and wall-clock seconds")
       .def("__len__", [](const Cages& c) { return c.run->result().solution_sets.size(); })
       .def("__getitem__",

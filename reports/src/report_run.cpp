@@ -53,8 +53,7 @@ ReportSummary write_report(const std::vector<std::pair<std::string, std::string>
   for (const auto& [path, shown] : inputs) {
     CageRequest o = cage;
     o.object = path;
-    Scene scene = load_scene_for(o);
-    for (const auto& note : scene.object.notes) progress.message("note: " + scene.object_path + ": " + note);
+    Scene scene = load_scene_for(o, [&](const std::string& note) { progress.message(note); });
     scene.object_path = shown;
     (void)cage_options_for(o, scene);  // validates the box
     scenes.push_back(std::move(scene));

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "caging/cages.h"
+#include "caging/line_sink.h"
 #include "caging/n_finger_caging.h"
 #include "caging/scene.h"
 
@@ -44,9 +45,11 @@ struct CageRequest {
 /// Loads the request's scene (or the embedded default object, or the
 /// inner/outer bounds) and applies the overrides; a finger radius > 0 grows
 /// the object into polygonal bounds (grow_by_disc) or, for a 3D mesh,
-/// polyhedral ones (grow_by_sphere). The loader's repair notes are in
-/// scene.object.notes. Throws InputError for bad input.
-[[nodiscard]] Scene load_scene_for(const CageRequest& request);
+/// polyhedral ones (grow_by_sphere). The loader's repairs (merged vertices,
+/// removed zero-area faces, flipped orientation) are said to `notes` as
+/// "note: FILE: ..." lines as soon as the file is loaded, before the
+/// overrides are checked. Throws InputError for bad input.
+[[nodiscard]] Scene load_scene_for(const CageRequest& request, const LineSink& notes = {});
 
 /// The request's overrides (fingers, dispersion, ghost fingers, constraints,
 /// finger radius) applied to a scene loaded or made by the caller (for
