@@ -2,14 +2,11 @@
 // What the binding files share: keyword options, the conversions between
 // numpy arrays and placements, and running a computation so that Ctrl-C
 // interrupts it.
-#include <chrono>
-#include <condition_variable>
+#include <csignal>
 #include <exception>
-#include <mutex>
 #include <optional>
 #include <set>
 #include <string>
-#include <thread>
 #include <type_traits>
 #include <memory>
 #include <vector>
@@ -115,50 +112,38 @@ void bind_checks(py::module_& m);
 /// for a wrong shape or a coordinate that is not finite.
 [[nodiscard]] Placement placement_of(const py::handle& value, int fingers, int dimension, const std::string& what);
 
-/// Runs f() on a worker thread with the GIL released while this (the main)
-/// thread checks for Ctrl-C: a KeyboardInterrupt asks the computation to stop
-/// (it polls within a second) and is raised once it has.
+/// Ctrl-C during a computation with the GIL released: on Python's main
+/// thread (where Python handles SIGINT) a handler of our own asks the
+/// computation to stop; afterwards Python's handler is back and is run.
+/// Returns whether the handler was installed (main thread only).
+bool install_interrupt_handler();
+/// Puts Python's SIGINT handler back; true when a Ctrl-C came meanwhile.
+bool restore_interrupt_handler(bool installed);
+/// Records the main thread (at import).
+void remember_main_thread();
+
+/// Runs f() with the GIL released, in this thread (a new thread would cost a
+/// millisecond of fresh malloc arena per call). A Ctrl-C on the main thread
+/// asks the computation to stop (it polls within a second) and is then
+/// raised as Python's handler raises it: KeyboardInterrupt.
 template <class F>
 auto interruptible(F&& f) -> std::invoke_result_t<F> {
   using R = std::invoke_result_t<F>;
   std::optional<R> result;
   std::exception_ptr failure;
-  std::mutex mutex;
-  std::condition_variable cv;
-  bool done = false;
-  std::optional<py::error_already_set> interrupt;
+  const bool installed = install_interrupt_handler();
   {
     py::gil_scoped_release release;
-    std::thread worker([&] {
-      try {
-        result.emplace(f());
-      } catch (...) {
-        failure = std::current_exception();
-      }
-      std::lock_guard<std::mutex> lock(mutex);
-      done = true;
-      cv.notify_one();
-    });
-    std::unique_lock<std::mutex> lock(mutex);
-    while (!done) {
-      cv.wait_for(lock, std::chrono::milliseconds(50));
-      if (done || interrupt) continue;
-      lock.unlock();
-      {
-        py::gil_scoped_acquire acquire;
-        if (PyErr_CheckSignals() != 0) {
-          interrupt.emplace();  // fetches the KeyboardInterrupt
-          request_cancellation();
-        }
-      }
-      lock.lock();
+    try {
+      result.emplace(f());
+    } catch (...) {
+      failure = std::current_exception();
     }
-    lock.unlock();
-    worker.join();
   }
-  if (interrupt) {
+  if (restore_interrupt_handler(installed)) {
     clear_cancellation();
-    throw std::move(*interrupt);
+    PyErr_SetInterruptEx(SIGINT);
+    if (PyErr_CheckSignals() != 0) throw py::error_already_set();
   }
   if (failure) std::rethrow_exception(failure);
   return std::move(*result);

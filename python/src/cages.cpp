@@ -3,6 +3,7 @@
 // on the pre-built roadmap.
 #include <cmath>
 #include <limits>
+#include <thread>
 
 #include "bindings.h"
 
@@ -24,11 +25,25 @@ Cages compute_cages(const py::object& object, const py::kwargs& kwargs) {
   return c;
 }
 
-/// The answers of one query call, as arrays, and the answers themselves for to_json.
+/// The answers of one query call: the placements (an (N, fingers, dim)
+/// copy of the input) and per placement the answer or why there is none.
 struct QueryAnswers {
-  std::vector<Placement> placements;
+  py::array_t<double> placements;
   std::vector<TwoFingerCaging::QueryAnswer> answers;
   std::vector<std::string> errors;  ///< per placement: why it could not be answered (invalid="skip"), else empty
+
+  [[nodiscard]] Placement placement(std::size_t k) const {
+    const int fingers = static_cast<int>(placements.shape(1)), dim = static_cast<int>(placements.shape(2));
+    Placement p(static_cast<std::size_t>(fingers), Eigen::VectorXd(dim));
+    fill(k, p);
+    return p;
+  }
+  void fill(std::size_t k, Placement& p) const {
+    const auto fingers = static_cast<std::size_t>(placements.shape(1));
+    const auto dim = static_cast<Eigen::Index>(placements.shape(2));
+    const double* x = placements.data() + k * fingers * static_cast<std::size_t>(dim);
+    for (std::size_t f = 0; f < fingers; ++f, x += dim) p[f] = Eigen::Map<const Eigen::VectorXd>(x, dim);
+  }
 };
 
 struct ModeArrays {
@@ -49,17 +64,18 @@ ModeArrays mode_arrays(const QueryAnswers& q, bool stretch, bool inner) {
     const auto& full = q.answers[static_cast<std::size_t>(k)];
     const TwoFingerCaging::ModeAnswer* a = &(stretch ? full.stretch : full.squeeze);
     if (inner) a = full.inner ? &(stretch ? full.inner->stretch : full.inner->squeeze) : nullptr;
+    const bool valid = q.errors[static_cast<std::size_t>(k)].empty();
     caged(k) = a && a->caged;
     critical(k) = a && a->critical_value ? *a->critical_value : kNaN;
     set(k) = a && a->solution_set ? *a->solution_set : -1;
-    const bool valid = q.errors[static_cast<std::size_t>(k)].empty();
     dispersion(k) = a && valid ? a->dispersion : kNaN;
   }
   return out;
 }
 
-// (N, fingers, dim) placements (or one (fingers, dim)) as placements.
-std::vector<Placement> placements_of(const py::handle& value, const CagingRun& run) {
+// (N, fingers, dim) placements (or one (fingers, dim)) as a contiguous
+// (N, fingers, dim) copy; InputError for a wrong shape or a coordinate that is not finite.
+py::array_t<double> placements_of(const py::handle& value, const CagingRun& run) {
   using Array = py::array_t<double, py::array::c_style | py::array::forcecast>;
   Array a;
   try {
@@ -74,17 +90,13 @@ std::vector<Placement> placements_of(const py::handle& value, const CagingRun& r
   if (f != fingers || d != dim)
     throw InputError("placements: expected an array of shape " + shape + ", got fingers " + std::to_string(f) +
                      " and dimension " + std::to_string(d));
-  const double* p = a.data();
-  std::vector<Placement> out(static_cast<std::size_t>(n), Placement(static_cast<std::size_t>(fingers), Eigen::VectorXd(dim)));
-  for (py::ssize_t k = 0; k < n; ++k)
-    for (int g = 0; g < fingers; ++g)
-      for (int i = 0; i < dim; ++i) {
-        const double x = *p++;
-        if (!std::isfinite(x))
-          throw InputError("placements: placement " + std::to_string(k) + ", finger " + std::to_string(g + 1) +
-                           ": coordinate " + std::to_string(i + 1) + " is not finite");
-        out[static_cast<std::size_t>(k)][static_cast<std::size_t>(g)](i) = x;
-      }
+  py::array_t<double> out({n, f, d});
+  std::copy(a.data(), a.data() + a.size(), out.mutable_data());
+  const double* p = out.data();
+  for (py::ssize_t k = 0; k < out.size(); ++k)
+    if (!std::isfinite(p[k]))
+      throw InputError("placements: placement " + std::to_string(k / (f * d)) + ", finger " +
+                       std::to_string(k / d % f + 1) + ": coordinate " + std::to_string(k % d + 1) + " is not finite");
   return out;
 }
 
@@ -98,25 +110,28 @@ QueryAnswers query_all(const Cages& c, const py::handle& value, int threads, con
   const bool skip = invalid == "skip";
   QueryAnswers q;
   q.placements = placements_of(value, *c.run);
-  const auto n = static_cast<py::ssize_t>(q.placements.size());
-  q.answers.resize(q.placements.size());
-  q.errors.resize(q.placements.size());
+  const auto n = static_cast<py::ssize_t>(q.placements.shape(0));
+  q.answers.resize(static_cast<std::size_t>(n));
+  q.errors.resize(static_cast<std::size_t>(n));
+  const Placement shape = n > 0 ? q.placement(0) : Placement{};
   for (py::ssize_t begin = 0; begin < n; begin += kQueryChunk) {
     const py::ssize_t end = std::min(n, begin + kQueryChunk);
     std::vector<std::exception_ptr> failures(static_cast<std::size_t>(threads));
-    std::vector<std::string> where(static_cast<std::size_t>(threads));
     {
       py::gil_scoped_release release;
       auto work = [&](int t) {
+        Placement p = shape;  // one buffer per thread: no allocation per placement
         for (py::ssize_t k = begin + t; k < end; k += threads) {
+          const auto i = static_cast<std::size_t>(k);
+          q.fill(i, p);
           try {
-            q.answers[static_cast<std::size_t>(k)] = c.run->query(q.placements[static_cast<std::size_t>(k)]);
+            q.answers[i] = c.run->query(p);
           } catch (const InputError& e) {
             // "placement: finger 2 is inside the object" -> "placement 7: finger 2 ..."
             std::string what = e.what();
             if (what.rfind("placement: ", 0) == 0) what.erase(0, 11);
             if (skip) {
-              q.errors[static_cast<std::size_t>(k)] = what;
+              q.errors[i] = what;
               continue;
             }
             failures[static_cast<std::size_t>(t)] =
@@ -129,8 +144,7 @@ QueryAnswers query_all(const Cages& c, const py::handle& value, int threads, con
         }
       };
       if (threads == 1 || end - begin < 2 * threads) {
-        work(0);
-        for (int t = 1; t < threads; ++t) work(t);
+        for (int t = 0; t < threads; ++t) work(t);
       } else {
         std::vector<std::thread> pool;
         for (int t = 1; t < threads; ++t) pool.emplace_back(work, t);
@@ -139,13 +153,8 @@ QueryAnswers query_all(const Cages& c, const py::handle& value, int threads, con
       }
     }
     // The first failing placement in order, whatever the thread that met it.
-    std::exception_ptr first;
     for (const auto& f : failures)
-      if (f) {
-        first = f;
-        break;
-      }
-    if (first) std::rethrow_exception(first);
+      if (f) std::rethrow_exception(f);
     if (PyErr_CheckSignals() != 0) throw py::error_already_set();
   }
   return q;
@@ -197,6 +206,7 @@ void bind_cages(py::module_& m) {
             return a;
           },
           "False where a placement could not be answered (a finger inside the object; invalid='skip')")
+      .def_readonly("placements", &QueryAnswers::placements, "the (N, fingers, dim) placements answered")
       .def_readonly("errors", &QueryAnswers::errors, "per placement, why it could not be answered (empty if it was)")
       .def_property_readonly("squeeze_caged", [](const QueryAnswers& q) { return mode_arrays(q, false, false).caged; })
       .def_property_readonly("squeeze_critical_value",
@@ -219,10 +229,11 @@ void bind_cages(py::module_& m) {
           "to_json",
           [](const QueryAnswers& q) {
             Json answers = Json::array();
-            for (std::size_t k = 0; k < q.answers.size(); ++k)
-              answers.push_back(q.errors[k].empty()
-                                    ? query_to_json(q.placements[k], q.answers[k])
-                                    : Json{{"placement", placement_to_json(q.placements[k])}, {"error", q.errors[k]}});
+            for (std::size_t k = 0; k < q.answers.size(); ++k) {
+              const Placement p = q.placement(k);
+              answers.push_back(q.errors[k].empty() ? query_to_json(p, q.answers[k])
+                                                    : Json{{"placement", placement_to_json(p)}, {"error", q.errors[k]}});
+            }
             return json_text(answers);
           },
           "The JSON array `caging query --placements FILE --json OUT` writes (a skipped placement: its error).");
@@ -303,7 +314,11 @@ InputError (bad input, with the CLI's message) and KeyboardInterrupt on Ctrl-C.)
   m.def(
       "_time_query_loop",
       [](const Cages& c, const py::object& placements, int repeats) {
-        const std::vector<Placement> ps = placements_of(placements, *c.run);
+        const py::array_t<double> array = placements_of(placements, *c.run);
+        QueryAnswers q;
+        q.placements = array;
+        std::vector<Placement> ps;
+        for (py::ssize_t k = 0; k < array.shape(0); ++k) ps.push_back(q.placement(static_cast<std::size_t>(k)));
         py::gil_scoped_release release;
         const auto t0 = std::chrono::steady_clock::now();
         std::size_t caged = 0;
@@ -315,18 +330,22 @@ InputError (bad input, with the CLI's message) and KeyboardInterrupt on Ctrl-C.)
       py::arg("result"), py::arg("placements"), py::arg("repeats"));
   m.def(
       "_time_cages",
-      [](const std::string& path, int repeats) {
+      [](const std::string& path, int repeats, bool in_thread) {
         CageRequest request;
         request.object = path;
         py::gil_scoped_release release;
         const auto t0 = std::chrono::steady_clock::now();
         for (int r = 0; r < repeats; ++r) {
-          const Scene scene = load_scene_for(request);
-          const CagingRun run(scene, request);
+          auto work = [&] {
+            const Scene scene = load_scene_for(request);
+            const CagingRun run(scene, request);
+          };
+          if (in_thread) std::thread(work).join();
+          else work();
         }
         return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       },
-      py::arg("path"), py::arg("repeats"));
+      py::arg("path"), py::arg("repeats"), py::arg("in_thread") = false);
 
   m.def(
       "query",

@@ -1,5 +1,8 @@
 // The Python module caging._caging: exceptions, then the objects, the cages
 // and the checks (each in its own file).
+#include <atomic>
+#include <csignal>
+
 #include "bindings.h"
 
 PYBIND11_MODULE(_caging, m) {
@@ -18,8 +21,45 @@ PYBIND11_MODULE(_caging, m) {
       cancelled(e.what());
     }
   });
+  // Python runs signal handlers on its main thread only.
+  caging::python::remember_main_thread();
   m.def("default_object_name", &caging::default_object_name, "The object used when cages() is given none.");
   caging::python::bind_objects(m);
   caging::python::bind_cages(m);
   caging::python::bind_checks(m);
 }
+
+namespace caging::python {
+namespace {
+
+std::atomic<bool> interrupted{false};
+struct sigaction python_handler {};
+unsigned long main_thread = 0;
+
+extern "C" void on_interrupt(int /*signal*/) {
+  interrupted.store(true);
+  request_cancellation();  // async-signal-safe: one atomic store
+}
+
+}  // namespace
+
+void remember_main_thread() {
+  main_thread = py::module_::import("threading").attr("main_thread")().attr("ident").cast<unsigned long>();
+}
+
+bool install_interrupt_handler() {
+  if (PyThread_get_thread_ident() != main_thread) return false;
+  interrupted.store(false);
+  struct sigaction ours {};
+  ours.sa_handler = on_interrupt;
+  sigemptyset(&ours.sa_mask);
+  return sigaction(SIGINT, &ours, &python_handler) == 0;
+}
+
+bool restore_interrupt_handler(bool installed) {
+  if (!installed) return false;
+  sigaction(SIGINT, &python_handler, nullptr);
+  return interrupted.exchange(false);
+}
+
+}  // namespace caging::python
