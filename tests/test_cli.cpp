@@ -96,6 +96,9 @@ TEST(Cli, ValidateEveryCageTable) {
   EXPECT_EQ(j["cages"][0]["within"]["engines"]["bullet"]["trials"], 1);
   EXPECT_EQ(j["cages"][0]["exceeded"]["engines"]["bullet"]["trials"], 1);
   EXPECT_TRUE(j["cages"][1].contains("untestable"));
+  // Each cage says its quality (regression: lost when validate moved into the library).
+  EXPECT_NEAR(j["cages"][1]["quality"].get<double>(), 0.00218023, 1e-8);
+  EXPECT_NE(r.out.find(phone + ": 4 cages; seed 1"), std::string::npos) << r.out;
   // A missing set is bad input.
   const CliRun bad = run("validate " + phone + " --cage 9 --trials 1");
   EXPECT_EQ(bad.code, 2);

@@ -34,8 +34,10 @@ Command add_check_command(CLI::App& root) {
   return {app, [s]() {
             const Scene scene = load_scene(s->object);
             const Placement placement = parse_placement(s->placement, scene.object.dimension, scene.fingers);
-            const planners::CheckReport report = planners::run_check(
-                scene, placement, s->level, s->request, [](const std::string& line) { std::printf("%s\n", line.c_str()); });
+            s->request.label = s->object;
+            const planners::CheckReport report =
+                planners::run_check(checked_setting(scene), placement, s->level, s->request,
+                                    [](const std::string& line) { std::printf("%s\n", line.c_str()); });
             if (!s->json.empty()) write_file_atomically(s->json, dump_json(report.json));
             return 0;
           }};

@@ -22,6 +22,10 @@ Command add_crosscheck_command(CLI::App& root) {
   app->add_option("--eps", r->eps, "relative margin: consistency at c(1-eps), tightness at c(1+eps) (squeeze)")
       ->capture_default_str();
   app->add_option("--time", r->time, "budget per planner run in seconds")->capture_default_str();
+  app->add_option("--iterations", r->iterations,
+                  "also stop each planner run after this many iterations (0: time only); with a generous --time, "
+                  "verdicts that do not depend on the machine's load")
+      ->capture_default_str();
   app->add_option("--seed", r->seed, "random seed")->capture_default_str();
   app->add_option("--perturbed", r->perturbed, "perturbed placements of each set tried besides the representative")
       ->capture_default_str();
@@ -35,8 +39,9 @@ Command add_crosscheck_command(CLI::App& root) {
             const CagingRun run = run_announced(scene, s->cage);
             s->request.box = s->cage.box;  // the roadmap's box, validated by it
             // The checker gets the scene and the claims, nothing of the roadmap.
-            const planners::CrossCheckReport report = planners::crosscheck_cages(
-                scene, run.result(), s->request, [](const std::string& line) { std::printf("%s\n", line.c_str()); });
+            const planners::CrossCheckReport report =
+                planners::crosscheck_cages(checked_setting(scene), claims_of(run.result()), s->request,
+                                           [](const std::string& line) { std::printf("%s\n", line.c_str()); });
             if (!s->json.empty()) write_file_atomically(s->json, dump_json(report.json));
             // A consistency failure is a bug in the library (an unsafe cage).
             return report.consistency_failures > 0 ? 1 : 0;

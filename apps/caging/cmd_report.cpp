@@ -80,7 +80,8 @@ Command add_report_command(CLI::App& root) {
             else
               for (const auto& p : s->scenes) inputs.emplace_back(p, p);
             reports::Progress progress = reports::Progress::on_stderr(s->quiet);
-            const reports::ReportSummary r = reports::write_report(inputs, s->cage, options, s->out, progress);
+            const reports::ReportSummary r = reports::write_report(
+                inputs, s->cage, options, s->out, progress, [](const std::string& line) { std::fprintf(stderr, "%s\n", line.c_str()); });
             std::printf("report: %d objects, %d solution sets, %d images, %d cross-check consistency failures, %.1f s\n",
                         r.objects, r.solution_sets, r.images, r.consistency_failures, r.seconds);
             std::printf("report: wrote %s\n", r.index_html.c_str());

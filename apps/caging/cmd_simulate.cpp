@@ -38,25 +38,27 @@ Command add_simulate_command(CLI::App& root) {
   app->add_option("--save-mjcf", st->request.save_mjcf, "write the MuJoCo scene (MJCF) here (per cage: FILE_cageID.xml)");
   return {app, [st]() {
             const Scene scene = load_scene_noting_repairs(st->options);
-            validation::check_physics_scene(scene, "simulate");
+            const CheckedSetting setting = checked_setting(scene);
+            validation::check_physics_scene(setting, "simulate");
             // The placement is read before the roadmap is built, so its mistakes are said at once.
             const std::optional<Placement> p =
                 st->placement.empty() ? std::nullopt
                                       : std::optional(parse_placement(st->placement, scene.object.dimension, scene.fingers));
             const CagingRun run = run_announced(scene, st->options, /*with_notes=*/false);
-            std::vector<validation::CageTarget> targets;
+            std::vector<Claim> claims;
             if (p) {
               const CageOptions modes = cage_options_for(st->options, scene);
               // query throws InputError for a finger inside the object.
-              targets = validation::targets_of(*p, run.query(*p), modes.squeeze, modes.stretch);
+              claims = claims_of(*p, run.query(*p), modes.squeeze, modes.stretch);
             } else {
-              targets = validation::targets_of(run.result(), st->cage);
+              claims = claims_of(run.result(), st->cage);
             }
             auto& r = st->request;
             r.within = !st->exceed;
             r.exceeded = st->exceed || st->control;
             r.single = st->cage >= 0 || !st->placement.empty();
-            const auto report = validation::simulate_targets(scene, targets, r, print_line);
+            r.one_run_json = r.single && !st->control;
+            const auto report = validation::simulate_claims(setting, claims, r, print_line);
             if (!st->json.empty()) write_file_atomically(st->json, dump_json(report.json));
             return 0;
           }};

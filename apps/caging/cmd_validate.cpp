@@ -32,11 +32,15 @@ Command add_validate_command(CLI::App& root) {
   app->add_option("--json", st->json, "write the result JSON here");
   return {app, [st]() {
             const Scene scene = load_scene_noting_repairs(st->options);
-            validation::check_physics_scene(scene, "validate");
-            st->request.control = !st->no_control;
-            const CagingRun run = run_announced(scene, st->options);
-            const auto report = validation::validate_targets(scene, validation::targets_of(run.result(), st->cage),
-                                                             st->request, print_line);
+            const CheckedSetting setting = checked_setting(scene);
+            validation::check_physics_scene(setting, "validate");
+            // The run's notes are printed with the table, after the formation.
+            const CagingRun run = run_announced(scene, st->options, /*with_notes=*/false);
+            auto& r = st->request;
+            r.control = !st->no_control;
+            r.sets = run.result().solution_sets.size();
+            r.notes = run.notes();
+            const auto report = validation::validate_claims(setting, claims_of(run.result(), st->cage), r, print_line);
             if (!st->json.empty()) write_file_atomically(st->json, dump_json(report.json));
             return 0;
           }};

@@ -188,6 +188,47 @@ TwoFingerCaging::QueryAnswer CagingRun::query(const Placement& placement) const 
   return many_->query_both(placement);
 }
 
+CheckedSetting checked_setting(const Scene& scene) {
+  CheckedSetting s;
+  s.object_path = scene.object_path;
+  s.object = scene.object;
+  s.fingers = scene.fingers;
+  s.ghost_fingers = scene.ghost_fingers;
+  s.dispersion = scene.dispersion;
+  s.dispersion_params = scene.dispersion_params;
+  for (const auto& m : scene.max_distances) {
+    FingerConstraint c;
+    c.kind = FingerConstraint::Kind::kMaxDist;
+    c.i = m.i;
+    c.j = m.j;
+    c.distance = m.distance;
+    s.constraints.push_back(c);
+  }
+  for (const auto& c : scene.constraints) s.constraints.push_back(c);
+  return s;
+}
+
+std::vector<Claim> claims_of(const CageResult& result, int cage) {
+  std::vector<Claim> out;
+  for (const auto& s : result.solution_sets) {
+    if (cage >= 0 && s.id != cage) continue;
+    out.push_back({s.id, s.mode == CageMode::kSqueeze, s.critical_value, s.quality, s.representative});
+  }
+  if (cage >= 0 && out.empty())
+    throw InputError("--cage: no solution set " + std::to_string(cage) + " (" +
+                     std::to_string(result.solution_sets.size()) + " sets)");
+  return out;
+}
+
+std::vector<Claim> claims_of(const Placement& placement, const TwoFingerCaging::QueryAnswer& answer, bool squeeze,
+                             bool stretch) {
+  std::vector<Claim> out;
+  if (answer.squeeze.caged && squeeze) out.push_back({-1, true, *answer.squeeze.critical_value, 0.0, placement});
+  if (answer.stretch.caged && stretch) out.push_back({-1, false, *answer.stretch.critical_value, 0.0, placement});
+  if (out.empty()) throw InputError("simulate: the placement is not caged (in the requested mode)");
+  return out;
+}
+
 Placement parse_placement(const std::string& text, int dimension, int fingers) {
   std::vector<double> values;
   std::stringstream ss(text);

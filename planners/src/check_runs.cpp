@@ -7,6 +7,7 @@
 #include "caging/cancellation.h"
 #include "caging/dispersion.h"
 #include "caging/error.h"
+#include "caging/json.h"
 
 namespace caging::planners {
 namespace {
@@ -19,11 +20,11 @@ Json path_json(const std::vector<Placement>& path) {
 
 }  // namespace
 
-CheckReport run_check(const Scene& scene, const Placement& placement, double level, const CheckRequest& request,
+CheckReport run_check(const CheckedSetting& scene, const Placement& placement, double level, const CheckRequest& request,
                       const LineSink& print) {
+  const std::string& label = request.label.empty() ? scene.object_path : request.label;
   if (scene.dispersion != "distance")
-    throw InputError(scene.object_path + ": check supports the distance dispersion only, not '" + scene.dispersion +
-                     "'");
+    throw InputError(label + ": check supports the distance dispersion only, not '" + scene.dispersion + "'");
   if (!(request.box >= 3.0) || request.box > 1e6) throw InputError("--box: must be a number >= 3");
   if (!(request.time > 0.0) || request.time > 1e6) throw InputError("--time: must be a positive number of seconds");
   if (!std::isfinite(level)) throw InputError("--level: must be a finite number");
@@ -44,7 +45,7 @@ CheckReport run_check(const Scene& scene, const Placement& placement, double lev
   const char* verdict = r.status == EscapeStatus::kEscaped    ? "escaped"
                         : r.status == EscapeStatus::kNotFound ? "not found"
                                                               : "inconclusive";
-  std::string line = printf_line("%s (%s, level %.6g): %s", request.mode.c_str(), scene.object_path.c_str(), level, verdict);
+  std::string line = printf_line("%s (%s, level %.6g): %s", request.mode.c_str(), label.c_str(), level, verdict);
   say(print, line);
   line = printf_line("planner %s, seed %u, %.3f s", r.planner.c_str(), r.seed, r.seconds);
   if (r.status == EscapeStatus::kEscaped) line += printf_line(", path of %zu placements", r.path.size());
@@ -73,13 +74,12 @@ struct CheckedScene {
   std::vector<MinDistance> min_distances;
 };
 
-CheckedScene checked_scene(const Scene& scene) {
+CheckedScene checked_scene(const CheckedSetting& scene) {
   CheckedScene out;
   const bool two_finger_distance = scene.fingers == 2 && scene.dispersion == "distance";
   out.dispersion = two_finger_distance ? distance_dispersion()
                                        : library_dispersion(std::shared_ptr<const caging::Dispersion>(make_dispersion(
                                              scene.dispersion, scene.fingers, scene.dispersion_params)));
-  for (const DistanceConstraint& c : scene.max_distances) out.max_distances.push_back({c.i, c.j, c.distance});
   for (const FingerConstraint& c : scene.constraints) {
     if (c.kind == FingerConstraint::Kind::kMaxDist) out.max_distances.push_back({c.i, c.j, c.distance});
     if (c.kind == FingerConstraint::Kind::kMinDist) out.min_distances.push_back({c.i, c.j, c.distance});
@@ -123,8 +123,8 @@ Json check_json(const CageCheck& c) {
 
 }  // namespace
 
-CrossCheckReport crosscheck_cages(const Scene& scene, const CageResult& claims, const CrossCheckRequest& request,
-                                  const LineSink& print) {
+CrossCheckReport crosscheck_cages(const CheckedSetting& scene, const std::vector<Claim>& claims,
+                                  const CrossCheckRequest& request, const LineSink& print) {
   validate_request(request);
   const CheckedScene checked = checked_scene(scene);
   WorkspaceOptions ws;
@@ -139,6 +139,7 @@ CrossCheckReport crosscheck_cages(const Scene& scene, const CageResult& claims, 
   options.escape.planner = request.planner;
   options.escape.time_limit = request.time;
   options.escape.seed = request.seed;
+  options.escape.max_iterations = request.iterations;
   options.eps = request.eps;
   options.perturbed = request.perturbed;
   options.tightness_runs = request.tightness_runs;
@@ -146,7 +147,7 @@ CrossCheckReport crosscheck_cages(const Scene& scene, const CageResult& claims, 
   say(print, printf_line("%-5s %-8s %14s %13s %13s %9s", "cage", "mode", "critical", "consistency", "tightness", "seconds"));
   CrossCheckReport report;
   Json cages = Json::array();
-  for (const SolutionSet& set : claims.solution_sets) {
+  for (const Claim& set : claims) {
     throw_if_cancelled();
     if (!std::isfinite(set.critical_value)) {
       say(print, printf_line("%-5d %-8s %14s %13s %13s %9s", set.id, "squeeze", "unbounded", "skipped", "skipped", "-"));
@@ -154,9 +155,9 @@ CrossCheckReport crosscheck_cages(const Scene& scene, const CageResult& claims, 
     }
     CageClaim claim;
     claim.id = set.id;
-    claim.mode = set.mode == CageMode::kSqueeze ? LevelMode::kSqueeze : LevelMode::kStretch;
+    claim.mode = set.squeeze ? LevelMode::kSqueeze : LevelMode::kStretch;
     claim.critical_value = set.critical_value;
-    claim.representative = set.representative;
+    claim.representative = set.placement;
     CageCheck c = crosscheck_cage(claim.mode == LevelMode::kSqueeze ? squeeze : stretch, claim, options);
     say(print, printf_line("%-5d %-8s %14.6g %13s %13s %9.2f", c.id, to_string(c.mode), c.critical_value,
                       to_string(c.consistency), to_string(c.tightness), c.seconds));
@@ -165,7 +166,7 @@ CrossCheckReport crosscheck_cages(const Scene& scene, const CageResult& claims, 
     cages.push_back(check_json(c));
     report.checks.push_back(std::move(c));
   }
-  const std::size_t n = claims.solution_sets.size();
+  const std::size_t n = claims.size();
   say(print, printf_line("%zu cages: %d consistency failures, %d of %zu tight at eps %.3g (planner %s, seed %u)", n,
                     report.consistency_failures, report.tight, n, request.eps, request.planner.c_str(), request.seed));
   Json& j = report.json;
@@ -176,6 +177,7 @@ CrossCheckReport crosscheck_cages(const Scene& scene, const CageResult& claims, 
   j["dispersion"] = scene.dispersion;
   j["seed"] = request.seed;
   j["time_per_run"] = request.time;
+  if (request.iterations > 0) j["iterations_per_run"] = request.iterations;
   j["cages"] = cages;
   return report;
 }

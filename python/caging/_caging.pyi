@@ -149,7 +149,8 @@ def query(object: ObjectLike, placements: ArrayLike, *, query_threads: int = 1, 
           **options: Any) -> QueryAnswers: ...
 def check(object: Union[PathType, Object], placement: ArrayLike, level: float, *, mode: str = ..., planner: str = ...,
           time: float = ..., seed: int = ..., iterations: int = ..., box: float = ...) -> Report: ...
-def crosscheck(object: Union[ObjectLike, CageResult], *, eps: float = ..., time: float = ..., seed: int = ...,
+def crosscheck(object: Union[ObjectLike, CageResult], *, eps: float = ..., time: float = ..., iterations: int = ...,
+               seed: int = ...,
                perturbed: int = ..., tightness_runs: int = ..., planner: str = ..., **cage_options: Any) -> Report: ...
 def validate(object: Union[ObjectLike, CageResult], cage: int | None = None, *, engine: str = ..., trials: int = ...,
              seconds: float = ..., margin: float = ..., seed: int = ..., exceed_factor: float = ...,

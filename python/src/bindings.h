@@ -41,8 +41,8 @@ class Options {
     try {
       field = value.cast<T>();
     } catch (const py::cast_error&) {
-      throw py::type_error(std::string(function_) + "(): " + name + " has the wrong type (" +
-                           std::string(py::str(py::type::handle_of(value).attr("__name__"))) + ")");
+      throw py::type_error(std::string(function_) + "(): " + name + " has the wrong type or is out of range (" +
+                           std::string(py::str(py::repr(value))) + ")");
     }
     return true;
   }
@@ -97,6 +97,9 @@ struct Cages {
   CageRequest request;
   std::shared_ptr<const CagingRun> run;
 };
+
+/// The roadmap of a scene (interruptible; a large one's estimate on stderr).
+[[nodiscard]] std::shared_ptr<const CagingRun> build_run(const Scene& scene, const CageRequest& request);
 
 void bind_objects(py::module_& m);
 void bind_cages(py::module_& m);

@@ -15,13 +15,24 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 // Placements per stretch of work between two looks for Ctrl-C.
 constexpr py::ssize_t kQueryChunk = 4096;
 
+}  // namespace
+
+std::shared_ptr<const CagingRun> build_run(const Scene& scene, const CageRequest& request) {
+  (void)cage_options_for(request, scene);  // the box, the decomposition: before any work
+  return interruptible([&] {
+    return std::make_shared<const CagingRun>(scene, request, [](const std::string& line) {
+      std::fprintf(stderr, "%s\n", line.c_str());  // minutes of work: said before it starts
+    });
+  });
+}
+
+namespace {
+
 Cages compute_cages(const py::object& object, const py::kwargs& kwargs) {
   Options o("cages", kwargs);
   Cages c;
   c.scene = scene_of(object, o, c.request, /*disc_fingers=*/true);
-  o.finish();
-  (void)cage_options_for(c.request, c.scene);  // the box, the decomposition: before any work
-  c.run = interruptible([&] { return std::make_shared<const CagingRun>(c.scene, c.request); });
+  c.run = build_run(c.scene, c.request);
   return c;
 }
 
@@ -92,6 +103,7 @@ py::array_t<double> placements_of(const py::handle& value, const CagingRun& run)
                      " and dimension " + std::to_string(d));
   py::array_t<double> out({n, f, d});
   std::copy(a.data(), a.data() + a.size(), out.mutable_data());
+  out.attr("setflags")(py::arg("write") = false);  // the answers are of these placements
   const double* p = out.data();
   for (py::ssize_t k = 0; k < out.size(); ++k)
     if (!std::isfinite(p[k]))
@@ -116,7 +128,8 @@ QueryAnswers query_all(const Cages& c, const py::handle& value, int threads, con
   const Placement shape = n > 0 ? q.placement(0) : Placement{};
   for (py::ssize_t begin = 0; begin < n; begin += kQueryChunk) {
     const py::ssize_t end = std::min(n, begin + kQueryChunk);
-    std::vector<std::exception_ptr> failures(static_cast<std::size_t>(threads));
+    // Per thread: the first placement it could not answer, and why.
+    std::vector<std::pair<py::ssize_t, std::exception_ptr>> failures(static_cast<std::size_t>(threads), {n, nullptr});
     {
       py::gil_scoped_release release;
       auto work = [&](int t) {
@@ -134,11 +147,11 @@ QueryAnswers query_all(const Cages& c, const py::handle& value, int threads, con
               q.errors[i] = what;
               continue;
             }
-            failures[static_cast<std::size_t>(t)] =
-                std::make_exception_ptr(InputError("placement " + std::to_string(k) + ": " + what));
+            failures[static_cast<std::size_t>(t)] = {
+                k, std::make_exception_ptr(InputError("placement " + std::to_string(k) + ": " + what))};
             return;
           } catch (...) {
-            failures[static_cast<std::size_t>(t)] = std::current_exception();
+            failures[static_cast<std::size_t>(t)] = {k, std::current_exception()};
             return;
           }
         }
@@ -153,8 +166,9 @@ QueryAnswers query_all(const Cages& c, const py::handle& value, int threads, con
       }
     }
     // The first failing placement in order, whatever the thread that met it.
-    for (const auto& f : failures)
-      if (f) std::rethrow_exception(f);
+    const auto first = std::min_element(failures.begin(), failures.end(),
+                                        [](const auto& a, const auto& b) { return a.first < b.first; });
+    if (first->second) std::rethrow_exception(first->second);
     if (PyErr_CheckSignals() != 0) throw py::error_already_set();
   }
   return q;

@@ -1,6 +1,8 @@
 // The three checks from Python: the OMPL escape search (check, crosscheck),
 // the physics protocol (validate, simulate, the MJCF of a trial) and the
 // report. Each returns a Report: the CLI's JSON and the lines it prints.
+#include <optional>
+
 #include "bindings.h"
 
 #ifdef CAGING_HAVE_PLANNERS
@@ -22,6 +24,13 @@ struct Report {
   Json json;
   std::vector<std::string> lines;
 };
+
+// A cage id argument: None = every set (-1); an int; else TypeError.
+int cage_id(const py::object& cage) {
+  if (cage.is_none()) return -1;
+  if (!py::isinstance<py::int_>(cage) || py::isinstance<py::bool_>(cage)) throw py::type_error("cage: expected an int");
+  return cage.cast<int>();
+}
 
 // Each of its lines into report.lines.
 auto collect(Report& r) {
@@ -49,8 +58,7 @@ Cages cages_for(const py::object& object, Options& o, bool disc_fingers) {
 
 void compute(Cages& c) {
   if (c.run) return;
-  (void)cage_options_for(c.request, c.scene);
-  c.run = interruptible([&] { return std::make_shared<const CagingRun>(c.scene, c.request); });
+  c.run = build_run(c.scene, c.request);
 }
 
 #ifdef CAGING_HAVE_PLANNERS
@@ -68,14 +76,15 @@ Report check(const py::object& object, const py::object& placement, double level
   if (py::isinstance<Object>(object)) {
     scene.object = object.cast<Object>();
     scene.object_path = scene.object.source;
-  } else {
+  } else if (!path_of(object).empty()) {
     scene = load_scene(path_of(object));
+    r.label = path_of(object);
+  } else {
+    throw py::type_error("check(): object must be a path or a caging.Object (two fingers, or a scene's count)");
   }
-  const py::array probe = py::array::ensure(placement);
-  if (probe && probe.ndim() == 2) scene.fingers = static_cast<int>(probe.shape(0));
   const Placement p = placement_of(placement, scene.fingers, scene.object.dimension, "placement");
   Report out{"check", {}, {}};
-  out.json = interruptible([&] { return planners::run_check(scene, p, level, r, collect(out)).json; });
+  out.json = interruptible([&] { return planners::run_check(checked_setting(scene), p, level, r, collect(out)).json; });
   return out;
 }
 
@@ -84,6 +93,7 @@ Report crosscheck(const py::object& object, const py::kwargs& kwargs) {
   planners::CrossCheckRequest r;
   o.take("eps", r.eps);
   o.take("time", r.time);
+  o.take("iterations", r.iterations);
   o.take("seed", r.seed);
   o.take("perturbed", r.perturbed);
   o.take("tightness_runs", r.tightness_runs);
@@ -94,7 +104,9 @@ Report crosscheck(const py::object& object, const py::kwargs& kwargs) {
   compute(c);
   r.box = c.request.box;
   Report out{"crosscheck", {}, {}};
-  out.json = interruptible([&] { return planners::crosscheck_cages(c.scene, c.run->result(), r, collect(out)).json; });
+  out.json = interruptible([&] {
+    return planners::crosscheck_cages(checked_setting(c.scene), claims_of(c.run->result()), r, collect(out)).json;
+  });
   return out;
 }
 #endif
@@ -125,22 +137,29 @@ Report validate(const py::object& object, const py::object& cage, const py::kwar
   o.take("control", r.control);
   Cages c = cages_for(object, o, /*disc_fingers=*/false);
   o.finish();
-  validation::check_physics_scene(c.scene, "validate");
+  const CheckedSetting setting = checked_setting(c.scene);
+  validation::check_physics_scene(setting, "validate");
   compute(c);
-  const auto targets = validation::targets_of(c.run->result(), cage.is_none() ? -1 : cage.cast<int>());
+  const auto claims = claims_of(c.run->result(), cage_id(cage));
+  r.sets = c.run->result().solution_sets.size();
+  r.notes = c.run->notes();
   Report out{"validate", {}, {}};
-  out.json = interruptible([&] { return validation::validate_targets(c.scene, targets, r, collect(out)).json; });
+  out.json = interruptible([&] { return validation::validate_claims(setting, claims, r, collect(out)).json; });
   return out;
 }
 
-// The targets of simulate/mjcf: a placement's modes, or the sets (one cage).
-std::vector<validation::CageTarget> simulate_targets_of(const Cages& c, const py::object& placement,
-                                                        const py::object& cage) {
+// A placement argument read before any work (its mistakes are said at once).
+std::optional<Placement> placement_arg(const Cages& c, const py::object& placement, const py::object& cage) {
   if (!placement.is_none() && !cage.is_none()) throw InputError("simulate: give placement or cage, not both");
-  if (placement.is_none()) return validation::targets_of(c.run->result(), cage.is_none() ? -1 : cage.cast<int>());
-  const Placement p = placement_of(placement, c.scene.fingers, c.scene.object.dimension, "placement");
+  if (placement.is_none()) return std::nullopt;
+  return placement_of(placement, c.scene.fingers, c.scene.object.dimension, "placement");
+}
+
+// The claims of simulate/mjcf: a placement's modes, or the sets (one cage).
+std::vector<Claim> simulate_claims_of(const Cages& c, const std::optional<Placement>& p, const py::object& cage) {
+  if (!p) return claims_of(c.run->result(), cage_id(cage));
   const CageOptions modes = cage_options_for(c.request, c.scene);
-  return validation::targets_of(p, c.run->query(p), modes.squeeze, modes.stretch);
+  return claims_of(*p, c.run->query(*p), modes.squeeze, modes.stretch);
 }
 
 Report simulate(const py::object& object, const py::object& placement, const py::object& cage,
@@ -154,14 +173,17 @@ Report simulate(const py::object& object, const py::object& placement, const py:
   o.take("save_mjcf", r.save_mjcf);
   Cages c = cages_for(object, o, /*disc_fingers=*/false);
   o.finish();
-  validation::check_physics_scene(c.scene, "simulate");
+  const CheckedSetting setting = checked_setting(c.scene);
+  validation::check_physics_scene(setting, "simulate");
+  const std::optional<Placement> p = placement_arg(c, placement, cage);
   compute(c);
-  const auto targets = simulate_targets_of(c, placement, cage);
+  const auto claims = simulate_claims_of(c, p, cage);
   r.within = !exceed;
   r.exceeded = exceed || control;
-  r.single = !cage.is_none() || !placement.is_none();
+  r.single = cage_id(cage) >= 0 || p.has_value();
+  r.one_run_json = r.single && !control;
   Report out{"simulate", {}, {}};
-  out.json = interruptible([&] { return validation::simulate_targets(c.scene, targets, r, collect(out)).json; });
+  out.json = interruptible([&] { return validation::simulate_claims(setting, claims, r, collect(out)).json; });
   return out;
 }
 
@@ -172,11 +194,12 @@ std::string mjcf(const py::object& object, const py::object& placement, const py
   take_physics(o, r);
   Cages c = cages_for(object, o, /*disc_fingers=*/false);
   o.finish();
-  validation::check_physics_scene(c.scene, "mjcf");
-  if (placement.is_none() && cage.is_none()) throw InputError("mjcf: give a placement or a cage id");
+  const CheckedSetting setting = checked_setting(c.scene);
+  validation::check_physics_scene(setting, "mjcf");
+  if (placement.is_none() && cage_id(cage) < 0) throw InputError("mjcf: give a placement or a cage id");
+  const std::optional<Placement> p = placement_arg(c, placement, cage);
   compute(c);
-  const auto targets = simulate_targets_of(c, placement, cage);
-  return validation::target_mjcf(c.scene, targets.front(), r);
+  return validation::claim_mjcf(setting, simulate_claims_of(c, p, cage).front(), r);
 }
 #endif
 
@@ -203,6 +226,16 @@ Report report(const py::object& objects, const std::string& out_dir, const py::k
   o.take("seed", options.seed);
   o.take("frames", options.frames);
   o.take("timing", options.timing);
+  // The CLI's ranges (CLI11 checks there).
+  if (options.checked_sets < 0 || options.checked_sets > 1000) throw InputError("--sets: expected 0 to 1000");
+  if (options.figure_sets < 0 || options.figure_sets > 1000) throw InputError("--figures: expected 0 to 1000");
+  if (options.crosscheck_iterations < 1 || options.crosscheck_iterations > 100000000)
+    throw InputError("--iterations: expected 1 to 100000000");
+  if (!(options.crosscheck_time >= 0.01 && options.crosscheck_time <= 3600.0))
+    throw InputError("--time: expected 0.01 to 3600");
+  if (options.trials < 1 || options.trials > 100000) throw InputError("--trials: expected 1 to 100000");
+  if (!(options.seconds >= 0.05 && options.seconds <= 600.0)) throw InputError("--seconds: expected 0.05 to 600");
+  if (options.frames < 0 || options.frames > 200) throw InputError("--frames: expected 0 to 200");
   std::string engine = "both", size = "640x480", snapshot_size = "480x360";
   bool no_crosscheck = false, no_physics = false, quiet = true;
   o.take("engine", engine);
@@ -230,11 +263,10 @@ Report report(const py::object& objects, const std::string& out_dir, const py::k
   Report out{"report", {}, {}};
   out.json = interruptible([&] {
     reports::Progress progress = reports::Progress::on_stderr(quiet);
-    const reports::ReportSummary s = reports::write_report(inputs, cage, options, out_dir, progress);
-    char line[256];
-    std::snprintf(line, sizeof line, "report: %d objects, %d solution sets, %d images, %d cross-check consistency failures",
-                  s.objects, s.solution_sets, s.images, s.consistency_failures);
-    out.lines.push_back(line);
+    const reports::ReportSummary s = reports::write_report(inputs, cage, options, out_dir, progress, collect(out));
+    out.lines.push_back(printf_line("report: %d objects, %d solution sets, %d images, %d cross-check consistency "
+                                    "failures, %.1f s",
+                                    s.objects, s.solution_sets, s.images, s.consistency_failures, s.seconds));
     out.lines.push_back("report: wrote " + s.index_html);
     return s.json;
   });
@@ -275,7 +307,7 @@ void bind_checks(py::module_& m) {
         "not_found or inconclusive; path).");
   m.def("crosscheck", &crosscheck, py::arg("object"),
         "OMPL consistency and tightness of every cage: object is a CageResult (its cages) or what cages() takes "
-        "(with its options). Options eps, time, seed, perturbed, tightness_runs, planner. Returns a Report whose "
+        "(with its options). Options eps, time, iterations, seed, perturbed, tightness_runs, planner. Returns a Report whose "
         "to_json() equals `caging crosscheck --json`.");
 #endif
 #ifdef CAGING_HAVE_VALIDATION

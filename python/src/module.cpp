@@ -49,6 +49,12 @@ void remember_main_thread() {
 
 bool install_interrupt_handler() {
   if (PyThread_get_thread_ident() != main_thread) return false;
+  // Ctrl-C ignored (nohup, a background job) or left to kill the process
+  // (signal.SIG_DFL): then so it stays.
+  struct sigaction current {};
+  if (sigaction(SIGINT, nullptr, &current) != 0) return false;
+  if (!(current.sa_flags & SA_SIGINFO) && (current.sa_handler == SIG_IGN || current.sa_handler == SIG_DFL))
+    return false;
   interrupted.store(false);
   struct sigaction ours {};
   ours.sa_handler = on_interrupt;

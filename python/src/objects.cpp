@@ -11,10 +11,20 @@ namespace {
 
 std::string where(const std::string& source, const std::string& what) { return input_message(source, what); }
 
+// Whether value, as a numpy array, has one of the dtype kinds (b, i, u, f, ...);
+// forcecast would otherwise turn strings into numbers and 0.7 into index 0.
+bool numeric_array(const py::handle& value, const char* kinds) {
+  const py::array a = py::array::ensure(value);
+  if (!a) return false;
+  const char kind = a.dtype().kind();
+  return kind != '\0' && std::string(kinds).find(kind) != std::string::npos;
+}
+
 // (rows, cols) of a float array-like; InputError naming `what` otherwise.
 py::array_t<double, py::array::c_style | py::array::forcecast> float_matrix(const py::handle& value, int cols,
                                                                            const std::string& what) {
   py::array_t<double, py::array::c_style | py::array::forcecast> a;
+  if (!numeric_array(value, "iuf")) throw InputError(what + ": expected an array of numbers");
   try {
     a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(value);
   } catch (const py::error_already_set&) {
@@ -55,6 +65,7 @@ Object mesh_object(const py::object& vertices, const py::object& faces, const st
   object.source = name;
   const auto v = float_matrix(vertices, 3, where(name, "vertices"));
   py::array_t<long long, py::array::c_style | py::array::forcecast> f;
+  if (!numeric_array(faces, "iu")) throw InputError(where(name, "faces: expected an integer array of shape (M, 3)"));
   try {
     f = py::array_t<long long, py::array::c_style | py::array::forcecast>::ensure(faces);
   } catch (const py::error_already_set&) {
@@ -167,6 +178,7 @@ Scene scene_of(const py::handle& object, Options& o, CageRequest& request, bool 
     if (o.take("finger_radius", radius)) request.finger_radius = radius, request.finger_radius_given = true;
   }
   check_cage_request(request);
+  o.finish();  // a mistyped keyword is said before any file is read
   if (inner.is_none() != outer.is_none()) throw InputError("inner and outer: give both bounds or neither");
   if (!inner.is_none()) {
     if (!object.is_none()) throw InputError("inner/outer: give the shape bounds instead of an object, not both");

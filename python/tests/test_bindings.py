@@ -210,6 +210,13 @@ def test_bad_arrays_raise_input_error():
         caging.polygon(np.array([[0, 0], [1, np.inf], [0, 1]]))
     with pytest.raises(caging.InputError, match="vertex index 7 out of range"):
         caging.mesh(np.eye(3), np.array([[0, 1, 7]]))
+    with pytest.raises(caging.InputError, match="faces: expected an integer array"):
+        caging.mesh(np.eye(3), np.array([[0.0, 1.0, 2.7]]))
+    with pytest.raises(caging.InputError, match="expected an array of numbers"):
+        caging.polygon(np.array([["0", "0"], ["1", "0"], ["0", "1"]]))
+    answers = result.query(np.array([[[6.0, 4.6], [4.6, 4.4]]]))
+    with pytest.raises(ValueError):
+        answers.placements[0, 0, 0] = 1.0  # read-only: the answers are of these placements
     assert issubclass(caging.InputError, ValueError)
 
 
@@ -257,12 +264,16 @@ def test_ctrl_c_interrupts_within_seconds():
             print("finished")
         except KeyboardInterrupt:
             print("interrupted %.3f" % (time.monotonic() - sent))
+        # Python's handler is back, the request is forgotten: the next call completes.
+        assert signal.getsignal(signal.SIGINT) is signal.default_int_handler
+        print(len(caging.cages({str(STAR)!r})))
         """
     )
     out = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=120,
                          env=os.environ).stdout.split()
     assert out[0] == "interrupted", out
     assert float(out[1]) < 3.0  # the computation polls every subproblem; 3 s leaves room for a loaded machine
+    assert out[2] == "14"  # the star's sets
 
 
 # ---------------------------------------------------------------- checks
@@ -280,23 +291,24 @@ def test_check_equals_cli(tmp_path):
     assert loads_without(report.to_json(), CLOCK_KEYS) == loads_without(expected, CLOCK_KEYS)
     assert report.result == "escaped"  # above the critical value 6.49 the fingers get out
     assert len(report.path) > 1
+    with pytest.raises(caging.InputError, match="1 fingers given, expected 2"):
+        caging.check(str(MAZE), placement[:1], 7.0)
+    with pytest.raises(TypeError):
+        caging.check(caging.cages(str(MAZE)), placement, 7.0)
 
 
 @pytest.mark.skipif(not hasattr(caging, "crosscheck"), reason="planners not built")
 def test_crosscheck_equals_cli(tmp_path):
     result = caging.cages(str(STAR), mode="squeeze")
-    report = caging.crosscheck(result, time=0.2, seed=1)
-    expected = cli_json(tmp_path, "crosscheck", STAR, "--mode", "squeeze", "--time", "0.2", "--seed", "1")
-    ours, theirs = loads_without(report.to_json(), CLOCK_KEYS), loads_without(expected, CLOCK_KEYS)
-    # Verdicts within a time budget can differ with the machine's load; the claims and the consistency cannot.
-    strip = {"tightness", "tightness_runs", "detail", "consistency_runs"}
-    assert without_cages(ours, strip) == without_cages(theirs, strip)
+    # An iteration budget (with a time far above it) makes the verdicts independent of the load.
+    report = caging.crosscheck(result, time=60, iterations=3000, seed=1)
+    expected = cli_json(tmp_path, "crosscheck", STAR, "--mode", "squeeze", "--time", "60", "--iterations", "3000",
+                        "--seed", "1")
+    assert loads_without(report.to_json(), CLOCK_KEYS) == loads_without(expected, CLOCK_KEYS)
+    assert report.iterations_per_run == 3000
     assert len(report.cages) == len(result.solution_sets) > 0
+    assert sum(c["tightness"] == "pass" for c in report.cages) > 0
     assert all(c["consistency"] != "fail" for c in report.cages)
-
-
-def without_cages(j, keys):
-    return {**j, "cages": [{k: v for k, v in c.items() if k not in keys} for c in j["cages"]]}
 
 
 @pytest.mark.skipif(not hasattr(caging, "validate"), reason="validation not built")
@@ -328,6 +340,19 @@ def test_simulate_and_mjcf(tmp_path):
     except ImportError:
         return
     mujoco.MjModel.from_xml_string(text)
+
+
+@pytest.mark.skipif(not hasattr(caging, "report"), reason="reports not built")
+def test_report_equals_cli(tmp_path):
+    options = ["--no-crosscheck", "--no-physics", "--figures", "1", "--size", "160x120", "--quiet"]
+    run_cli("report", STAR, "--out", tmp_path / "cli", *options)
+    report = caging.report(str(STAR), out=str(tmp_path / "py"), no_crosscheck=True, no_physics=True, figures=1,
+                           size="160x120")
+    assert report.to_json() == (tmp_path / "cli" / "report.json").read_text()
+    assert (tmp_path / "py" / "index.html").exists()
+    assert "1 objects, 14 solution sets" in str(report)
+    with pytest.raises(caging.InputError, match="--frames"):
+        caging.report(str(STAR), out=str(tmp_path / "bad"), frames=1)
 
 
 def test_options_of_a_result_are_fixed():

@@ -45,7 +45,8 @@ std::vector<std::pair<std::string, std::string>> canonical_objects(const std::st
 }
 
 ReportSummary write_report(const std::vector<std::pair<std::string, std::string>>& inputs, const CageRequest& cage,
-                           const ReportOptions& options, const std::string& out_dir, Progress& progress) {
+                           const ReportOptions& options, const std::string& out_dir, Progress& progress,
+                           const LineSink& notes) {
   const auto t0 = Clock::now();
   if (options.frames == 1) throw InputError("--frames: a sequence needs at least 2 frames (0: none)");
   // Every input is loaded before any work, so bad input fails fast.
@@ -53,7 +54,7 @@ ReportSummary write_report(const std::vector<std::pair<std::string, std::string>
   for (const auto& [path, shown] : inputs) {
     CageRequest o = cage;
     o.object = path;
-    Scene scene = load_scene_for(o, [&](const std::string& note) { progress.message(note); });
+    Scene scene = load_scene_for(o, notes);
     scene.object_path = shown;
     (void)cage_options_for(o, scene);  // validates the box
     scenes.push_back(std::move(scene));
@@ -75,7 +76,7 @@ ReportSummary write_report(const std::vector<std::pair<std::string, std::string>
     CageRequest o = cage;
     o.object = inputs[i].first;
     const auto tc = Clock::now();
-    const CagingRun run(scene, o, [&](const std::string& line) { progress.message(name + ": " + line); });
+    const CagingRun run(scene, o, notes);
     const double cage_seconds = std::chrono::duration<double>(Clock::now() - tc).count();
     for (const auto& n : run.notes()) progress.message(name + ": " + n);
     objects.push_back(build_object_report(scene, run.result(), cage_options_for(o, scene), cage_seconds, name,

@@ -9,6 +9,7 @@
 #include "caging/dispersion.h"
 #include "caging/error.h"
 #include "caging/finger_constraints.h"
+#include "caging/json.h"
 #include "caging/planners/escape.h"
 
 namespace caging::validation {
@@ -21,40 +22,29 @@ std::vector<Engine> engines_for(const std::string& name) {
   throw InputError("--engine: expected mujoco, bullet or both, got '" + name + "'");
 }
 
-bool two_finger_protocol(const Scene& scene) {
-  return scene.fingers == 2 && scene.dispersion == "distance" && scene.max_distances.empty() &&
-         scene.constraints.empty();
-}
-
-// The scene's dispersion and constraints (every maxdist, always-active or
+// The setting's dispersion and constraints (every maxdist, always-active or
 // toggleable, is kept during the trial); empty (the two-finger protocol) for
-// a two-finger scene.
-CageSpec formation_spec(const Scene& scene) {
+// two fingers with the distance.
+CageSpec formation_spec(const CheckedSetting& scene) {
   CageSpec spec;
-  if (two_finger_protocol(scene)) return spec;
+  if (two_finger_distance(scene)) return spec;
   spec.dispersion = make_dispersion(scene.dispersion, scene.fingers, scene.dispersion_params);
-  for (const auto& m : scene.max_distances) {
-    FingerConstraint c;
-    c.kind = FingerConstraint::Kind::kMaxDist;
-    c.i = m.i;
-    c.j = m.j;
-    c.distance = m.distance;
-    spec.constraints.push_back(c);
-  }
-  for (const auto& c : scene.constraints) spec.constraints.push_back(c);
+  spec.constraints = scene.constraints;
   return spec;
 }
 
-CageSpec spec_of(const Scene& scene, const CageTarget& target) {
+Mode mode_of(const Claim& claim) { return claim.squeeze ? Mode::kSqueeze : Mode::kStretch; }
+
+CageSpec spec_of(const CheckedSetting& scene, const Claim& claim) {
   CageSpec spec = formation_spec(scene);
-  spec.mode = target.mode;
-  spec.critical_value = target.critical_value;
-  spec.placement = target.placement;
+  spec.mode = mode_of(claim);
+  spec.critical_value = claim.critical_value;
+  spec.placement = claim.placement;
   return spec;
 }
 
 // "3 fingers, adj2 dispersion, constraints: maxdist 1 2 3" for the run's header.
-std::string formation_label(const Scene& scene) {
+std::string formation_label(const CheckedSetting& scene) {
   std::string s = std::to_string(scene.fingers) + " fingers, " + scene.dispersion + " dispersion";
   const CageSpec spec = formation_spec(scene);
   if (!spec.constraints.empty()) {
@@ -133,38 +123,14 @@ int add_ompl_control_paths(Validation& v, const Object& object, const CageSpec& 
 
 }  // namespace
 
-std::vector<CageTarget> targets_of(const CageResult& claims, int cage) {
-  std::vector<CageTarget> out;
-  for (const auto& s : claims.solution_sets) {
-    if (cage >= 0 && s.id != cage) continue;
-    out.push_back({s.id, s.mode == CageMode::kSqueeze ? Mode::kSqueeze : Mode::kStretch, s.critical_value,
-                   s.representative});
-  }
-  if (cage >= 0 && out.empty())
-    throw InputError("--cage: no solution set " + std::to_string(cage) + " (" +
-                     std::to_string(claims.solution_sets.size()) + " sets)");
-  return out;
-}
-
-std::vector<CageTarget> targets_of(const Placement& placement, const TwoFingerCaging::QueryAnswer& answer,
-                                   bool squeeze, bool stretch) {
-  std::vector<CageTarget> out;
-  if (answer.squeeze.caged && squeeze)
-    out.push_back({-1, Mode::kSqueeze, *answer.squeeze.critical_value, placement});
-  if (answer.stretch.caged && stretch)
-    out.push_back({-1, Mode::kStretch, *answer.stretch.critical_value, placement});
-  if (out.empty()) throw InputError("simulate: the placement is not caged (in the requested mode)");
-  return out;
-}
-
-void check_physics_scene(const Scene& scene, const char* command) {
+void check_physics_scene(const CheckedSetting& scene, const char* command) {
   if (scene.ghost_fingers > 0)
     throw InputError(std::string(command) + ": physics validation does not model ghost fingers (they would collide)");
 }
 
-std::string target_mjcf(const Scene& scene, const CageTarget& target, const PhysicsRequest& request) {
+std::string claim_mjcf(const CheckedSetting& scene, const Claim& claim, const PhysicsRequest& request) {
   try {
-    return Validation(scene.object, spec_of(scene, target), protocol_options(request, false)).mjcf();
+    return Validation(scene.object, spec_of(scene, claim), protocol_options(request, false)).mjcf();
   } catch (const UntestableCage& e) {
     throw InputError(e.what());
   } catch (const std::invalid_argument& e) {
@@ -255,7 +221,7 @@ Json mode_json(const ModeRun& m) {
 }
 
 // The table rows of one validated cage, a row per engine; the summary's counts.
-void tally_cage(const CageTarget& t, const ModeRun& within, const ModeRun* exceeded, ValidateSummary& sum,
+void tally_cage(const Claim& t, const ModeRun& within, const ModeRun* exceeded, ValidateSummary& sum,
                 const LineSink& print) {
   sum.verdicts_differ_within += within.differ;
   sum.verdicts_differ_exceeded += exceeded ? exceeded->differ : 0;
@@ -273,7 +239,7 @@ void tally_cage(const CageTarget& t, const ModeRun& within, const ModeRun* excee
     const std::string differ = within.engines.size() == 2
                                    ? std::to_string(within.differ) + "+" + std::to_string(exceeded ? exceeded->differ : 0)
                                    : std::string("-");
-    say(print, printf_line("%-5d %-7s %10.6g %-7s %6d %7d %8s %7s %10.2f %9.3g %7.3g %6s", t.id, to_string(t.mode),
+    say(print, printf_line("%-5d %-7s %10.6g %-7s %6d %7d %8s %7s %10.2f %9.3g %7.3g %6s", t.id, to_string(mode_of(t)),
                       t.critical_value, to_string(w.engine), w.trials, w.escapes, escapes.c_str(), invalid.c_str(),
                       penetration, within.setup.finger_radius, within.setup.margin, differ.c_str()));
   }
@@ -285,25 +251,28 @@ void tally_cage(const CageTarget& t, const ModeRun& within, const ModeRun* excee
 
 }  // namespace
 
-ValidateReport validate_targets(const Scene& scene, const std::vector<CageTarget>& targets,
-                                const ValidateRequest& request, const LineSink& print) {
+ValidateReport validate_claims(const CheckedSetting& scene, const std::vector<Claim>& targets,
+                               const ValidateRequest& request, const LineSink& print) {
   check_physics_scene(scene, "validate");
   const PhysicsRequest& physics = request.physics;
   (void)engines_for(physics.engine);
-  const bool two = two_finger_protocol(scene);
+  const bool two = two_finger_distance(scene);
   say(print, printf_line("%s: %zu cages; seed %llu, %d trials of %g s per cage, engine and experiment, margin %g",
-                    scene.object_path.c_str(), targets.size(), static_cast<unsigned long long>(physics.seed),
+                    scene.object_path.c_str(), request.sets > 0 ? request.sets : targets.size(), static_cast<unsigned long long>(physics.seed),
                     physics.trials, physics.seconds, physics.margin));
-  if (!two) say(print, formation_label(scene));
+  if (!two) {
+    say(print, formation_label(scene));
+    for (const auto& note : request.notes) say(print, note);
+  }
   say(print, printf_line("%-5s %-7s %10s %-7s %6s %7s %8s %7s %10s %9s %7s %6s", "cage", "mode", "critical", "engine",
                     "trials", "esc_tol", "esc_exc", "invalid", "pen/r", "radius", "margin", "differ"));
   ValidateReport report;
   ValidateSummary& sum = report.summary;
   Json cages = Json::array();
-  for (const CageTarget& t : targets) {
+  for (const Claim& t : targets) {
     throw_if_cancelled();
     const CageSpec spec = spec_of(scene, t);
-    Json entry{{"id", t.id}, {"mode", to_string(t.mode)}, {"critical_value", t.critical_value}};
+    Json entry{{"id", t.id}, {"mode", to_string(mode_of(t))}, {"critical_value", t.critical_value}, {"quality", t.quality}};
     try {
       const ModeRun within = run_mode(scene.object, spec, physics, false);
       ModeRun exceeded;
@@ -315,7 +284,7 @@ ValidateReport validate_targets(const Scene& scene, const std::vector<CageTarget
     } catch (const UntestableCage& e) {
       ++sum.untestable;
       entry["untestable"] = e.what();
-      say(print, printf_line("%-5d %-7s %10.6g untestable: %s", t.id, to_string(t.mode), t.critical_value, e.what()));
+      say(print, printf_line("%-5d %-7s %10.6g untestable: %s", t.id, to_string(mode_of(t)), t.critical_value, e.what()));
     } catch (const std::invalid_argument& e) {
       throw InputError(scene.object_path + ": cage " + std::to_string(t.id) + ": " + e.what());
     }
@@ -346,7 +315,7 @@ ValidateReport validate_targets(const Scene& scene, const std::vector<CageTarget
     out["fingers"] = scene.fingers;
     out["dispersion"] = scene.dispersion;
     Json constraints = Json::array();
-    for (const auto& c : formation_spec(scene).constraints) constraints.push_back(to_string(c));
+    for (const auto& c : scene.constraints) constraints.push_back(to_string(c));
     out["constraints"] = constraints;
   }
   report.json = std::move(out);
@@ -412,7 +381,7 @@ std::string mjcf_path(const std::string& path, int id, bool per_cage) {
 }
 
 // One protocol run (within tolerance or exceeded) of one target on the engines.
-Json run_protocol(const Scene& scene, const CageTarget& target, const SimulateRequest& request, bool exceed,
+Json run_protocol(const CheckedSetting& scene, const Claim& target, const SimulateRequest& request, bool exceed,
                   std::vector<std::string>& table, const std::string& label) {
   const ProtocolOptions o = protocol_options(request.physics, exceed);
   const CageSpec spec = spec_of(scene, target);
@@ -432,7 +401,7 @@ Json run_protocol(const Scene& scene, const CageTarget& target, const SimulateRe
     const EngineResult r = v->run(e);
     engines[to_string(e)] = simulate_engine_json(r, o);
     table.push_back(printf_line("%-8s %-8s %-8s %10.6g %-9s %7d %8d %8d %12.3g %10.3g %9.1f", label.c_str(),
-                           to_string(target.mode), to_string(e), target.critical_value, exceed ? "exceeded" : "within",
+                           to_string(mode_of(target)), to_string(e), target.critical_value, exceed ? "exceeded" : "within",
                            r.trials, r.escapes, r.invalid, r.max_penetration, v->setup().finger_radius,
                            r.trials_per_second));
   }
@@ -445,12 +414,12 @@ Json run_protocol(const Scene& scene, const CageTarget& target, const SimulateRe
 
 }  // namespace
 
-SimulateReport simulate_targets(const Scene& scene, const std::vector<CageTarget>& targets,
-                                const SimulateRequest& request, const LineSink& print) {
+SimulateReport simulate_claims(const CheckedSetting& scene, const std::vector<Claim>& targets,
+                               const SimulateRequest& request, const LineSink& print) {
   check_physics_scene(scene, "simulate");
   const PhysicsRequest& physics = request.physics;
   (void)engines_for(physics.engine);
-  if (!two_finger_protocol(scene)) say(print, formation_label(scene));
+  if (!two_finger_distance(scene)) say(print, formation_label(scene));
   if (targets.empty()) say(print, "no cages to validate");
   say(print, printf_line("seed %llu, %d trials of %g s per engine, margin %g", static_cast<unsigned long long>(physics.seed),
                     physics.trials, physics.seconds, physics.margin));
@@ -461,7 +430,7 @@ SimulateReport simulate_targets(const Scene& scene, const std::vector<CageTarget
     throw_if_cancelled();
     const std::string label = t.id >= 0 ? "cage " + std::to_string(t.id) : "placed";
     Json entry{{"id", t.id >= 0 ? Json(t.id) : Json(nullptr)},
-               {"mode", to_string(t.mode)},
+               {"mode", to_string(mode_of(t))},
                {"critical_value", t.critical_value},
                {"placement", placement_to_json(t.placement)}};
     try {
@@ -471,7 +440,7 @@ SimulateReport simulate_targets(const Scene& scene, const std::vector<CageTarget
       // No real finger fits the cage's quality band: say so, never a silent skip.
       if (single) throw InputError(e.what());
       entry["untestable"] = e.what();
-      table.push_back(printf_line("%-8s %-8s %-8s %10.6g untestable: %s", label.c_str(), to_string(t.mode), "-",
+      table.push_back(printf_line("%-8s %-8s %-8s %10.6g untestable: %s", label.c_str(), to_string(mode_of(t)), "-",
                              t.critical_value, e.what()));
     } catch (const InputError& e) {
       // A single placement or cage that cannot be validated is bad input; in
@@ -479,7 +448,7 @@ SimulateReport simulate_targets(const Scene& scene, const std::vector<CageTarget
       // below the margin: c (1 - m) under the grasp).
       if (single) throw;
       entry["skipped"] = e.what();
-      table.push_back(printf_line("%-8s %-8s %-8s %10.6g skipped: %s", label.c_str(), to_string(t.mode), "-",
+      table.push_back(printf_line("%-8s %-8s %-8s %10.6g skipped: %s", label.c_str(), to_string(mode_of(t)), "-",
                              t.critical_value, e.what()));
     }
     cages.push_back(entry);
@@ -488,7 +457,7 @@ SimulateReport simulate_targets(const Scene& scene, const std::vector<CageTarget
                     "tolerance", "trials", "escapes", "invalid", "max_pen", "radius", "trials/s"));
   for (const auto& line : table) say(print, line);
   SimulateReport report;
-  if (single && request.within != request.exceeded) {
+  if (single && request.one_run_json) {
     // DESIGN.md's shape for one run: {"engine": ...} or {"engines": {...}}, plus the cage.
     Json out = cages[0][request.exceeded ? "exceeded" : "within"];
     out["mode"] = cages[0]["mode"];

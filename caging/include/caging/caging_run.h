@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "caging/cages.h"
+#include "caging/claims.h"
 #include "caging/line_sink.h"
 #include "caging/n_finger_caging.h"
 #include "caging/scene.h"
@@ -96,6 +97,18 @@ class CagingRun {
   int placement_fingers_ = 2;
   int dimension_ = 2;
 };
+
+/// What the independent checks are told of the scene (claims.h).
+[[nodiscard]] CheckedSetting checked_setting(const Scene& scene);
+
+/// The claims of a result's solution sets (only set `cage` when >= 0;
+/// InputError naming --cage when there is none).
+[[nodiscard]] std::vector<Claim> claims_of(const CageResult& result, int cage = -1);
+
+/// The claims of a queried placement: one per mode in which it is caged and
+/// that was asked for; InputError when there is none.
+[[nodiscard]] std::vector<Claim> claims_of(const Placement& placement, const TwoFingerCaging::QueryAnswer& answer,
+                                           bool squeeze, bool stretch);
 
 /// Parses "x1,y1,x2,y2" (2D) or with z (3D) into a placement of `fingers` fingers.
 [[nodiscard]] Placement parse_placement(const std::string& text, int dimension, int fingers);

@@ -14,12 +14,15 @@ inline void say(const LineSink& sink, const std::string& line) {
   if (sink) sink(line);
 }
 
-/// printf into a string (one table row: at most 1023 characters).
+/// printf into a string, however long.
 template <class... Args>
 [[nodiscard]] std::string printf_line(const char* pattern, Args... args) {
-  char buf[1024];
-  std::snprintf(buf, sizeof buf, pattern, args...);
-  return buf;
+  const int n = std::snprintf(nullptr, 0, pattern, args...);
+  if (n <= 0) return {};
+  std::string out(static_cast<std::size_t>(n) + 1, '\0');
+  std::snprintf(out.data(), out.size(), pattern, args...);
+  out.resize(static_cast<std::size_t>(n));
+  return out;
 }
 
 }  // namespace caging

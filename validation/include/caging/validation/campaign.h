@@ -2,17 +2,16 @@
 // The physics runs as the user asks for them: `validate` (every claimed cage,
 // within tolerance and the exceeded control, on both engines) and `simulate`
 // (one placement or one cage), with their JSON and table lines. The CLI and
-// the Python module call these. Independence: they take the scene (object,
-// dispersion, constraints) and the claims (placement, mode, critical value),
-// never the roadmap that made them.
+// the Python module call these. Independence: they take the setting (object,
+// dispersion, constraints) and the claims (claims.h: placement, mode,
+// critical value), never the roadmap that made them.
 #include <cstdint>
 #include <string>
 #include <vector>
 
-#include "caging/cages.h"
+#include "caging/claims.h"
+#include "caging/json.h"
 #include "caging/line_sink.h"
-#include "caging/result_json.h"
-#include "caging/scene.h"
 #include "caging/validation/validation.h"
 
 namespace caging::validation {
@@ -29,31 +28,17 @@ struct PhysicsRequest {
   double timestep = 0.001;       ///< seconds
 };
 
-/// One claim to test: a solution set's (id >= 0) or a queried placement's (id = -1).
-struct CageTarget {
-  int id = -1;
-  Mode mode = Mode::kSqueeze;
-  double critical_value = 0.0;
-  Placement placement;
-};
-
-/// The sets of `claims` (only set `cage` when >= 0; InputError when there is none).
-[[nodiscard]] std::vector<CageTarget> targets_of(const CageResult& claims, int cage = -1);
-
-/// The modes in which a queried placement is caged (and asked for); InputError when none.
-[[nodiscard]] std::vector<CageTarget> targets_of(const Placement& placement,
-                                                 const TwoFingerCaging::QueryAnswer& answer, bool squeeze,
-                                                 bool stretch);
-
 /// Throws InputError for a scene physics cannot model (ghost fingers).
-void check_physics_scene(const Scene& scene, const char* command);
+void check_physics_scene(const CheckedSetting& setting, const char* command);
 
-/// The MuJoCo scene (MJCF) of a target's trial within tolerance.
-[[nodiscard]] std::string target_mjcf(const Scene& scene, const CageTarget& target, const PhysicsRequest& request);
+/// The MuJoCo scene (MJCF) of a claim's trial within tolerance.
+[[nodiscard]] std::string claim_mjcf(const CheckedSetting& setting, const Claim& claim, const PhysicsRequest& request);
 
 struct ValidateRequest {
   PhysicsRequest physics;
   bool control = true;  ///< also the exceeded control
+  std::size_t sets = 0;  ///< how many sets the run has, for the header (0: as many as claims)
+  std::vector<std::string> notes;  ///< the run's notes, printed after the formation (n fingers)
 };
 
 struct ValidateSummary {
@@ -72,10 +57,10 @@ struct ValidateReport {
   Json json;  ///< what `caging validate --json` writes
 };
 
-/// The protocol on every target (a table row per cage and engine, a summary
-/// line). A target no real finger fits is reported untestable, not an error.
-[[nodiscard]] ValidateReport validate_targets(const Scene& scene, const std::vector<CageTarget>& targets,
-                                              const ValidateRequest& request, const LineSink& print = {});
+/// The protocol on every claim (a table row per cage and engine, a summary
+/// line). A claim no real finger fits is reported untestable, not an error.
+[[nodiscard]] ValidateReport validate_claims(const CheckedSetting& setting, const std::vector<Claim>& claims,
+                                             const ValidateRequest& request, const LineSink& print = {});
 
 struct SimulateRequest {
   PhysicsRequest physics;
@@ -84,6 +69,7 @@ struct SimulateRequest {
   /// One target asked for by the user (--placement or --cage): what cannot be
   /// validated is then bad input, and the JSON has DESIGN.md's one-run shape.
   bool single = false;
+  bool one_run_json = false;  ///< DESIGN.md's one-run JSON (a single claim, one experiment)
   std::string save_mjcf;  ///< write each target's MJCF here (per cage: FILE_cageID.xml)
 };
 
@@ -91,8 +77,8 @@ struct SimulateReport {
   Json json;  ///< what `caging simulate --json` writes
 };
 
-/// Physics trials of each target; the table rows go to `print` after the runs.
-[[nodiscard]] SimulateReport simulate_targets(const Scene& scene, const std::vector<CageTarget>& targets,
-                                              const SimulateRequest& request, const LineSink& print = {});
+/// Physics trials of each claim; the table rows go to `print` after the runs.
+[[nodiscard]] SimulateReport simulate_claims(const CheckedSetting& setting, const std::vector<Claim>& claims,
+                                             const SimulateRequest& request, const LineSink& print = {});
 
 }  // namespace caging::validation
