@@ -63,3 +63,7 @@ caging_add_test(test_convex_cover_heavy SOURCES test_convex_cover_heavy.cpp LIBS
 caging_add_test(test_shape_bounds SOURCES test_shape_bounds.cpp LIBS caging::core)
 caging_add_test(test_shape_bounds_3d SOURCES test_shape_bounds_3d.cpp LIBS caging::core)
 caging_add_test(test_shape_bounds_3d_heavy SOURCES test_shape_bounds_3d_heavy.cpp LIBS caging::core LABELS heavy)
+
+# The checks never include the roadmap code they check (DESIGN.md, "Independence of the checks").
+add_test(NAME Independence.CheckersReachNoRoadmapHeader
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_independence.sh ${CMAKE_CXX_COMPILER} ${PROJECT_SOURCE_DIR})
