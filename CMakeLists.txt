@@ -52,6 +52,10 @@ find_package(PkgConfig REQUIRED)
 find_package(TBB REQUIRED)
 find_path(TETGEN_INCLUDE_DIR tetgen.h REQUIRED)
 find_library(TETGEN_LIBRARY tet REQUIRED)
+# TetGen ships no CMake package: an imported target, so that the exported link
+# interface names it (cagingConfig.cmake recreates it) rather than a path.
+add_library(TetGen::tet UNKNOWN IMPORTED)
+set_target_properties(TetGen::tet PROPERTIES IMPORTED_LOCATION "${TETGEN_LIBRARY}")
 
 add_subdirectory(caging)
 if(CAGING_BUILD_PLANNERS)
@@ -76,3 +80,6 @@ endif()
 if(CAGING_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
+
+# cmake --install: libraries, headers, the program, find_package(caging) and caging.pc.
+include(cmake/CagingInstall.cmake)

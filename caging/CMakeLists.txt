@@ -36,10 +36,10 @@ add_library(caging_core
   src/ipopt_solver.cpp
 )
 add_library(caging::core ALIAS caging_core)
-target_include_directories(caging_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(caging_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_include_directories(caging_core SYSTEM PRIVATE ${TETGEN_INCLUDE_DIR})
 target_link_libraries(caging_core
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
-  PRIVATE CGAL::CGAL ${TETGEN_LIBRARY} TBB::tbb PkgConfig::IPOPT caging_warnings)
+  PRIVATE CGAL::CGAL TetGen::tet TBB::tbb PkgConfig::IPOPT $<BUILD_INTERFACE:caging_warnings>)
 target_compile_definitions(caging_core PRIVATE CGAL_DISABLE_ROUNDING_MATH_CHECK)
 set_target_properties(caging_core PROPERTIES POSITION_INDEPENDENT_CODE ON)

@@ -3,6 +3,12 @@
 # cage is stated in, not code that finds cages); it must not use the decomposition, cell
 # complex or cage roadmap code it checks.
 find_package(ompl REQUIRED)
+# OMPL 1.5's config sets variables only; a target named like OMPL 1.6's own, so
+# that the exported link interface names it (cagingConfig.cmake recreates it).
+if(NOT TARGET ompl::ompl)
+  add_library(ompl::ompl INTERFACE IMPORTED)
+  set_target_properties(ompl::ompl PROPERTIES INTERFACE_LINK_LIBRARIES "${OMPL_LIBRARIES}")
+endif()
 find_package(Boost REQUIRED COMPONENTS filesystem serialization system)
 
 add_library(caging_planners
@@ -12,9 +18,9 @@ add_library(caging_planners
   src/bracket_crosscheck.cpp
 )
 add_library(caging::planners ALIAS caging_planners)
-target_include_directories(caging_planners PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(caging_planners PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_include_directories(caging_planners SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
 target_link_libraries(caging_planners
   PUBLIC caging::core Eigen3::Eigen
-  PRIVATE ${OMPL_LIBRARIES} Boost::filesystem Boost::serialization Boost::system caging_warnings)
+  PRIVATE ompl::ompl Boost::filesystem Boost::serialization Boost::system $<BUILD_INTERFACE:caging_warnings>)
 set_target_properties(caging_planners PROPERTIES POSITION_INDEPENDENT_CODE ON)

@@ -19,8 +19,8 @@ add_library(caging_reports
   src/report_writer.cpp
 )
 add_library(caging::reports ALIAS caging_reports)
-target_include_directories(caging_reports PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(caging_reports PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(caging_reports
   PUBLIC caging::core caging::planners caging::validation
-  PRIVATE mujoco::mujoco PkgConfig::OSMESA PkgConfig::CAIRO PkgConfig::LIBPNG caging_warnings)
+  PRIVATE mujoco::mujoco PkgConfig::OSMESA PkgConfig::CAIRO PkgConfig::LIBPNG $<BUILD_INTERFACE:caging_warnings>)
 set_target_properties(caging_reports PROPERTIES POSITION_INDEPENDENT_CODE ON)

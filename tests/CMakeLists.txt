@@ -62,3 +62,25 @@ caging_add_test(test_convex_cover_heavy SOURCES test_convex_cover_heavy.cpp LIBS
 caging_add_test(test_shape_bounds SOURCES test_shape_bounds.cpp LIBS caging::core)
 caging_add_test(test_shape_bounds_3d SOURCES test_shape_bounds_3d.cpp LIBS caging::core)
 caging_add_test(test_shape_bounds_3d_heavy SOURCES test_shape_bounds_3d_heavy.cpp LIBS caging::core LABELS heavy)
+
+# cmake --install into build/install-test, then tests/install/consumer/ uses the
+# package (find_package(caging), pkg-config caging) and must find the star's
+# solution sets as `caging cages scenes/objects/star.json` does. The consumer is
+# built with the flags the whole build adds (sanitizers), to match the libraries.
+get_directory_property(caging_global_options DIRECTORY ${PROJECT_SOURCE_DIR} COMPILE_OPTIONS)
+get_directory_property(caging_global_definitions DIRECTORY ${PROJECT_SOURCE_DIR} COMPILE_DEFINITIONS)
+get_directory_property(caging_global_link_options DIRECTORY ${PROJECT_SOURCE_DIR} LINK_OPTIONS)
+list(TRANSFORM caging_global_definitions PREPEND -D)
+list(JOIN caging_global_options " " caging_consumer_cxx_flags)
+list(JOIN caging_global_definitions " " caging_consumer_definitions)
+list(JOIN caging_global_link_options " " caging_consumer_linker_flags)
+string(STRIP "${CMAKE_CXX_FLAGS} ${caging_consumer_cxx_flags} ${caging_consumer_definitions}" caging_consumer_cxx_flags)
+string(STRIP "${CMAKE_EXE_LINKER_FLAGS} ${caging_consumer_linker_flags}" caging_consumer_linker_flags)
+add_test(NAME install_package COMMAND ${CMAKE_COMMAND}
+  -DBUILD_DIR=${PROJECT_BINARY_DIR} -DCONFIG=$<CONFIG> -DCONSUMER_DIR=${CMAKE_CURRENT_SOURCE_DIR}/install/consumer
+  -DOBJECT=${PROJECT_SOURCE_DIR}/scenes/objects/star.json -DEXPECTED_SETS=14 -DVERSION=${PROJECT_VERSION}
+  "-DGENERATOR=${CMAKE_GENERATOR}" -DCXX_COMPILER=${CMAKE_CXX_COMPILER} "-DCXX_LAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER}"
+  "-DCXX_FLAGS=${caging_consumer_cxx_flags}" "-DLINKER_FLAGS=${caging_consumer_linker_flags}"
+  -DPKG_CONFIG=${PKG_CONFIG_EXECUTABLE}
+  -P ${CMAKE_CURRENT_SOURCE_DIR}/install/run_install_test.cmake)
+set_tests_properties(install_package PROPERTIES TIMEOUT 300 LABELS install RESOURCE_LOCK caging_install_test)

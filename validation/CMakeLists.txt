@@ -27,11 +27,11 @@ add_library(caging_validation
   src/formation.cpp
 )
 add_library(caging::validation ALIAS caging_validation)
-target_include_directories(caging_validation PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(caging_validation PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_include_directories(caging_validation SYSTEM PRIVATE ${TETGEN_INCLUDE_DIR})
 target_link_libraries(caging_validation
   PUBLIC caging::core
-  PRIVATE caging::planners mujoco::mujoco PkgConfig::BULLET ${TETGEN_LIBRARY} caging_warnings)
+  PRIVATE caging::planners mujoco::mujoco PkgConfig::BULLET TetGen::tet $<BUILD_INTERFACE:caging_warnings>)
 set_target_properties(caging_validation PROPERTIES POSITION_INDEPENDENT_CODE ON)
 # Imported targets (mujoco::mujoco, PkgConfig::BULLET, which also carries
 # -DBT_USE_DOUBLE_PRECISION) are SYSTEM includes for us; TetGen is found by path.
