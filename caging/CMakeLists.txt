@@ -44,10 +44,10 @@ file(READ ${PROJECT_SOURCE_DIR}/scenes/objects/${CAGING_DEFAULT_OBJECT} CAGING_D
 configure_file(src/embedded_object.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/embedded_object.h @ONLY)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/scenes/objects/${CAGING_DEFAULT_OBJECT})
 target_include_directories(caging_core PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
-target_include_directories(caging_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(caging_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_include_directories(caging_core SYSTEM PRIVATE ${TETGEN_INCLUDE_DIR})
 target_link_libraries(caging_core
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
-  PRIVATE CGAL::CGAL ${TETGEN_LIBRARY} TBB::tbb PkgConfig::IPOPT caging_warnings)
+  PRIVATE CGAL::CGAL TetGen::tet TBB::tbb PkgConfig::IPOPT $<BUILD_INTERFACE:caging_warnings>)
 target_compile_definitions(caging_core PRIVATE CGAL_DISABLE_ROUNDING_MATH_CHECK)
 set_target_properties(caging_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
