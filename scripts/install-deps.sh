@@ -12,6 +12,7 @@ packages=(
   libgtest-dev libbenchmark-dev nlohmann-json3-dev libcli11-dev libtbb-dev
   libtet1.5-dev
   clang-14 libclang-rt-14-dev
+  python3-distributed python3-pytest
 )
 
 missing=()
