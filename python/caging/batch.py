@@ -27,6 +27,7 @@ from __future__ import annotations
 import argparse
 import contextlib
 import dataclasses
+import hashlib
 import json
 import logging
 import os
@@ -149,6 +150,7 @@ class ObjectEntry:
     index: int
     source: str  # as written in the manifest
     path: str  # absolute, normalized: what the tasks get (and what their JSON names)
+    sha256: str  # of the file's bytes: a changed file is computed again on a rerun
     name: str  # directory under --out
     tasks: tuple  # requested for this object, in TASKS order
     options: dict
@@ -330,6 +332,14 @@ def load_manifest(path: str) -> Manifest:
         obj_options = _check_options(where, entry.get("options", {}), run)
         obj_task_options = _check_task_options(where, entry.get("task_options", {}), run)
         raw.append((i, source, full, name, obj_tasks, obj_options, obj_task_options))
+    digests = {}
+    for r in raw:
+        if r[2] not in digests:
+            try:
+                with open(r[2], "rb") as f:
+                    digests[r[2]] = hashlib.sha256(f.read()).hexdigest()
+            except OSError as e:
+                raise ManifestError(f"{path}: objects[{r[0]}]: cannot read {r[1]}: {e.strerror}")
 
     # The manifest's options: each must be used by a task of some object.
     run = _with_dependencies({t for r in raw for t in r[4]})
@@ -353,17 +363,17 @@ def load_manifest(path: str) -> Manifest:
                 n += 1
                 name = f"{stem}-{n}"
             taken.add(name)
-        entries.append(ObjectEntry(i, source, full, name, obj_tasks, obj_options, obj_task_options))
+        entries.append(ObjectEntry(i, source, full, digests[full], name, obj_tasks, obj_options, obj_task_options))
 
     manifest = Manifest(os.path.abspath(path), tuple(entries), tasks, options, task_options)
-    _check_validate_consistency(manifest)
+    _check_validate_consistency(manifest, path)
     return manifest
 
 
-def _check_validate_consistency(m: Manifest):
+def _check_validate_consistency(m: Manifest, shown: str):
     """validate fans out over the cages task's solution sets: both must compute the same sets."""
     validated = [o for o in m.objects if "validate" in o.tasks]
-    generic = ([(m.path, m.options)] if validated else []) + [(f"{m.path}: objects[{o.index}]", o.options)
+    generic = ([(shown, m.options)] if validated else []) + [(f"{shown}: objects[{o.index}]", o.options)
                                                               for o in validated]
     for where, block in generic:
         if "finger_radius" in block:
@@ -371,7 +381,7 @@ def _check_validate_consistency(m: Manifest):
                                 f"physics finger radius for validate: give it in task_options")
     for o in validated:
         cages, validate = m.options_for(o, "cages"), m.options_for(o, "validate")
-        where = f"{m.path}: objects[{o.index}] ({o.source})"
+        where = f"{shown}: objects[{o.index}] ({o.source})"
         for k in _CAGE_SET_OPTIONS:
             if cages.get(k) != validate.get(k):
                 raise ManifestError(f"{where}: option '{k}' differs between cages and validate (validate runs one "
@@ -413,7 +423,7 @@ class Task:
 
     def spec(self):
         """What the output is computed from; a finished output is reused only for the same spec."""
-        s = {"object": self.obj.path, "task": self.task, "options": self.options}
+        s = {"object": self.obj.path, "sha256": self.obj.sha256, "task": self.task, "options": self.options}
         if self.cage is not None:
             s["cage"] = self.cage
         return json.loads(json.dumps(s))
@@ -768,7 +778,12 @@ def run_batch(manifest: Manifest, out_dir: str, client, progress: Progress | Non
             if future.status == "finished":
                 payload = future.result()
             else:
-                exc = future.exception()
+                try:
+                    exc = future.exception()
+                except BaseException as e:  # noqa: BLE001 - a cancelled or lost future
+                    if isinstance(e, KeyboardInterrupt):
+                        raise
+                    exc = e
                 if isinstance(exc, KilledWorker):
                     msg = (f"the worker died each of the {getattr(exc, 'allowed_failures', '?')}+1 times it ran this "
                            f"task (a crash, or out of memory)")

@@ -189,6 +189,14 @@ def test_bad_object_is_a_failed_task_not_a_crash(tmp_path):
     assert failed["status"] == "failed" and failed["error_kind"] == "input"
     assert "broken.json" in failed["error"] and "\n" not in failed["error"]
     assert not (tmp_path / "out" / "broken" / "cages.json").exists()
+    # Repaired, the failed task runs again on a rerun; the finished one is skipped.
+    (tmp_path / "broken.json").write_bytes((OBJECTS / "star.json").read_bytes())
+    r = run_batch_cli(tmp_path / "m.json", "--out", tmp_path / "out", "--workers", 1, "--quiet")
+    assert r.returncode == 0, r.stderr
+    assert {t["key"]: t["status"] for t in summary(tmp_path / "out")["tasks"]} == {
+        "broken/cages": "done", "convex_polygon/cages": "skipped"}
+    assert (tmp_path / "out" / "broken" / "cages.json").read_bytes() == (
+        caging.cages(str(tmp_path / "broken.json")).to_json().encode())
 
 
 BAD_MANIFESTS = [
