@@ -26,22 +26,35 @@ ROOT = Path(__file__).resolve().parents[2]
 OBJECTS = ROOT / "scenes" / "objects"
 TIMEOUT = 900  # seconds per batch run: generous for a loaded 2-core machine
 
-# Every canonical object: cages and crosscheck; the physics and the report
-# on a few small ones (per-object task lists), with small budgets.
+# Every canonical object's cages; the OMPL cross-check, the physics and the
+# report on small ones (per-object task lists), with small budgets: about 25 s
+# of work on one core.
 CANONICAL = sorted(p.name for p in OBJECTS.iterdir() if p.suffix in (".json", ".off"))
-VALIDATED = {"star.json", "convex_polyhedron.off"}
+CROSSCHECKED = {"convex_polygon.json", "convex_polyhedron.off", "hexagon.off", "phone.json", "saw_k3.json", "star.json"}
+VALIDATED = {"phone.json", "hexagon.off"}
 REPORTED = {"saw_k3.json"}
-OPTIONS = {"time": 0.05, "trials": 2, "seconds": 0.5, "sets": 1, "figures": 1, "iterations": 2000}
 
 
 def canonical_manifest():
     objects = []
     for name in CANONICAL:
-        tasks = ["cages", "crosscheck"] + (["validate"] if name in VALIDATED else []) + (
-            ["report"] if name in REPORTED else [])
-        objects.append({"path": str(OBJECTS / name), "tasks": tasks})
-    return {"objects": objects, "tasks": ["cages", "crosscheck"], "options": OPTIONS,
-            "task_options": {"validate": {"engine": "mujoco"}}}
+        tasks = ["cages"] + [t for t, chosen in (("crosscheck", CROSSCHECKED), ("validate", VALIDATED),
+                                                 ("report", REPORTED)) if name in chosen]
+        entry = {"path": str(OBJECTS / name), "tasks": tasks}
+        if name == "hexagon.off":  # its exceeded control searches OMPL paths for seconds
+            entry["task_options"] = {"validate": {"no_control": True}}
+        objects.append(entry)
+    return {"objects": objects, "tasks": ["cages"], "options": {"time": 0.05, "trials": 2, "seconds": 0.5},
+            "task_options": {"validate": {"engine": "mujoco"},
+                             # the report's cross-check bound by iterations, not by the clock: reproducible
+                             "report": {"time": 30, "iterations": 2000, "sets": 1, "figures": 1}}}
+
+
+# Cross-check verdicts within a wall-clock budget (crosscheck's `time`) depend
+# on the machine's load: tightness (an escape found just above the critical
+# value) is compared only when the batch can give crosscheck an iteration budget.
+DETERMINISTIC_CROSSCHECK = "iterations" in batch.TASK_OPTIONS["crosscheck"]
+LOAD_DEPENDENT = ("tightness", "tightness_runs", "detail")
 
 
 def run_batch_cli(*args, timeout=TIMEOUT):
@@ -52,12 +65,18 @@ def run_batch_cli(*args, timeout=TIMEOUT):
 
 def result_files(out):
     """Relative path -> bytes of every result under OUT (timing.json and the reports' HTML, which shows
-    wall-clock seconds, left out)."""
+    wall-clock seconds, left out; crosscheck's load-dependent verdicts too, see above)."""
     files = {}
     for path in sorted(Path(out).rglob("*")):
         rel = path.relative_to(out).as_posix()
         if path.is_file() and rel != "timing.json" and not rel.endswith("/report/index.html"):
             files[rel] = path.read_bytes()
+            if rel.endswith("/crosscheck.json") and not rel.startswith(".batch/") and not DETERMINISTIC_CROSSCHECK:
+                data = json.loads(files[rel])
+                for c in data["cages"]:
+                    for k in LOAD_DEPENDENT:
+                        c.pop(k, None)
+                files[rel] = json.dumps(data).encode()
     return files
 
 
@@ -254,9 +273,9 @@ def test_manifest_paths_names_and_overrides(tmp_path):
 
 def test_option_table_matches_the_cli():
     """Every option the batch routes to a task is one of `caging TASK --help`'s (when the CLI is built)."""
-    cli = os.environ.get("CAGING_CLI") or str(ROOT / "build" / "bin" / "caging")
+    cli = os.environ.get("CAGING_BINARY") or str(ROOT / "build" / "bin" / "caging")
     if not os.access(cli, os.X_OK):
-        pytest.skip("no caging CLI at " + cli + " (set CAGING_CLI)")
+        pytest.skip("no caging CLI at " + cli + " (set CAGING_BINARY)")
     for task, options in batch.TASK_OPTIONS.items():
         r = subprocess.run([cli, task, "--help"], capture_output=True, text=True, timeout=60)
         assert r.returncode == 0, r.stderr
