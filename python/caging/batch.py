@@ -616,6 +616,20 @@ def probe_worker() -> dict:
         return {"ok": False, "error": f"{type(e).__name__}: {e}"}
 
 
+class IgnoreInterrupts:
+    """Worker plugin of the local cluster (restarted workers get it too): Ctrl-C in the
+    terminal reaches the whole process group, and the batch stops its workers itself,
+    so they ignore it instead of dying mid-task with tracebacks."""
+
+    name = "caging-batch-ignore-sigint"
+
+    def setup(self, worker=None):
+        import threading
+
+        if threading.current_thread() is threading.main_thread():
+            signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
 # ---------------------------------------------------------------------------
 # Progress on stderr
 
@@ -864,6 +878,7 @@ def connect(scheduler=None, workers=None, retries=3, memory_limit=None):
         try:
             client = Client(cluster)
             try:
+                client.register_worker_plugin(IgnoreInterrupts())
                 yield client, f"{n} local worker{'s' if n != 1 else ''}"
             finally:
                 client.close()
