@@ -134,6 +134,20 @@ _WALL_CLOCK_FIELDS = {
     "report": [],
 }
 
+#: Options whose Python keyword differs from the command line's: (task, option)
+#: -> (keyword, value as the keyword wants it).
+_PYTHON_KEYWORDS = {("validate", "no_control"): ("control", lambda v: not v)}
+
+
+def python_options(task: str, options: dict) -> dict:
+    """A task's options (command-line names) as keyword arguments of caging.TASK()."""
+    out = {}
+    for k, v in options.items():
+        k, convert = _PYTHON_KEYWORDS.get((task, k), (k, None))
+        out[k] = convert(v) if convert else v
+    return out
+
+
 _MANIFEST_KEYS = ("objects", "tasks", "options", "task_options")
 _OBJECT_KEYS = ("path", "name", "tasks", "options", "task_options")
 _NAME_RE = re.compile(r"^[A-Za-z0-9][A-Za-z0-9._+-]*$")
@@ -570,7 +584,23 @@ def _read_tree(root):
     return files
 
 
-def execute_task(task: str, object_path: str, options: dict, cage=None) -> dict:
+#: The last cages computed for validate tasks on this worker process: the
+#: validations of one object's sets arrive together and share its roadmap.
+_LAST_CAGES = {}
+
+
+def _cages_for_validate(caging, object_path, digest, options):
+    """caging.cages(object, cage options) for validate(result, cage=ID): the same
+    sets and JSON as validate(object, cage=ID, options), the roadmap computed once."""
+    cage_options = {k: v for k, v in options.items() if k in _CAGE_OPTIONS}
+    key = (object_path, digest, json.dumps(cage_options, sort_keys=True))
+    if key not in _LAST_CAGES:
+        _LAST_CAGES.clear()  # one roadmap at a time: they can be large
+        _LAST_CAGES[key] = caging.cages(object_path, **cage_options)
+    return _LAST_CAGES[key], {k: v for k, v in options.items() if k not in _CAGE_OPTIONS}
+
+
+def execute_task(task: str, object_path: str, options: dict, cage=None, digest=None) -> dict:
     """Runs one task on a worker; never raises for a failing task (the failure is the result).
 
     Returns {"ok": True, "json": text, "files": {...} (report), "wall_clock": {...}, "seconds": s}
@@ -581,6 +611,7 @@ def execute_task(task: str, object_path: str, options: dict, cage=None) -> dict:
     except Exception as e:  # noqa: BLE001 - reported, not raised: the worker has no caging
         return {"ok": False, "kind": "error", "error": f"the worker cannot import caging: {type(e).__name__}: {e}"}
     input_error = getattr(caging, "InputError", ())
+    options = python_options(task, options)
     try:
         function = getattr(caging, TASK_FUNCTIONS[task])
         files = None
@@ -590,8 +621,9 @@ def execute_task(task: str, object_path: str, options: dict, cage=None) -> dict:
                 result = function(object_path, out=out, **options)
                 text = result.to_json()
                 files = _read_tree(out) if os.path.isdir(out) else {}
-        elif task == "validate":
-            text = function(object_path, cage=cage, **options).to_json()
+        elif task == "validate" and cage is not None:
+            result, physics = _cages_for_validate(caging, object_path, digest, options)
+            text = function(result, cage=cage, **physics).to_json()
         else:
             text = function(object_path, **options).to_json()
         text, wall_clock = split_wall_clock(task, text)
@@ -744,8 +776,9 @@ def run_batch(manifest: Manifest, out_dir: str, client, progress: Progress | Non
                 record(t)
             return t
         # cages first: validate waits for them; the rest in manifest order.
-        future = client.submit(execute_task, t.task, t.obj.path, t.options, t.cage, key=f"{t.task}-{run_id}-{len(tasks)}",
-                               pure=False, priority=1 if t.task == "cages" else 0)
+        future = client.submit(execute_task, t.task, t.obj.path, t.options, t.cage, t.obj.sha256,
+                               key=f"{t.task}-{run_id}-{len(tasks)}", pure=False,
+                               priority=1 if t.task == "cages" else 0)
         t.status = "running"
         by_future[future] = t
         pending.add(future)

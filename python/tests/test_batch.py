@@ -19,11 +19,10 @@ import pytest
 
 import caging
 from caging import batch
+from conftest import BINARY, OBJECTS
 
 distributed = pytest.importorskip("distributed")
 
-ROOT = Path(__file__).resolve().parents[2]
-OBJECTS = ROOT / "scenes" / "objects"
 TIMEOUT = 900  # seconds per batch run: generous for a loaded 2-core machine
 
 # Every canonical object's cages; the OMPL cross-check, the physics and the
@@ -130,6 +129,12 @@ def test_results_are_the_module_s_json(two_workers):
     # A cages result is the bytes of caging.cages(...).to_json() (= `caging cages --json`).
     text = caging.cages(str(OBJECTS / "star.json")).to_json()
     assert (two_workers / "star" / "cages.json").read_text() == text
+    # A validation is caging.validate(object, cage=ID) (= `caging validate --cage ID --json`) without its
+    # wall-clock fields, though the batch computes each object's roadmap once per worker.
+    text = caging.validate(str(OBJECTS / "phone.json"), cage=3, trials=2, seconds=0.5, engine="mujoco").to_json()
+    clean, timing = batch.split_wall_clock("validate", text)
+    assert (two_workers / "phone" / "validate" / "cage_3.json").read_text() == clean
+    assert timing and all(k.endswith("/trials_per_second") for k in timing)
 
 
 def test_two_workers_give_the_bytes_of_one(one_worker, two_workers):
@@ -273,11 +278,10 @@ def test_manifest_paths_names_and_overrides(tmp_path):
 
 def test_option_table_matches_the_cli():
     """Every option the batch routes to a task is one of `caging TASK --help`'s (when the CLI is built)."""
-    cli = os.environ.get("CAGING_BINARY") or str(ROOT / "build" / "bin" / "caging")
-    if not os.access(cli, os.X_OK):
-        pytest.skip("no caging CLI at " + cli + " (set CAGING_BINARY)")
+    if not os.access(BINARY, os.X_OK):
+        pytest.skip("no caging CLI at " + BINARY + " (set CAGING_BINARY)")
     for task, options in batch.TASK_OPTIONS.items():
-        r = subprocess.run([cli, task, "--help"], capture_output=True, text=True, timeout=60)
+        r = subprocess.run([BINARY, task, "--help"], capture_output=True, text=True, timeout=60)
         assert r.returncode == 0, r.stderr
         for name in options:
             assert "--" + name.replace("_", "-") in r.stdout, (task, name)
