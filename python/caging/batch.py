@@ -822,21 +822,17 @@ def run_batch(manifest: Manifest, out_dir: str, client, progress: Progress | Non
     try:
         for future in pending:
             t = by_future.pop(future)
-            if future.status == "finished":
+            # result() waits when a worker died holding the result before it
+            # reached us (the scheduler computes it again), and raises for a task
+            # that failed (KilledWorker: its workers died each time it ran).
+            try:
                 payload = future.result()
-            else:
-                try:
-                    exc = future.exception()
-                except BaseException as e:  # noqa: BLE001 - a cancelled or lost future
-                    if isinstance(e, KeyboardInterrupt):
-                        raise
-                    exc = e
-                if isinstance(exc, KilledWorker):
-                    msg = (f"the worker died each of the {getattr(exc, 'allowed_failures', '?')}+1 times it ran this "
-                           f"task (a crash, or out of memory)")
-                else:
-                    msg = f"{type(exc).__name__}: {exc}" if exc is not None else f"task {future.status}"
-                payload = {"ok": False, "kind": "error", "error": msg}
+            except KilledWorker as exc:
+                payload = {"ok": False, "kind": "error",
+                           "error": f"the worker died each of the {1 + getattr(exc, 'allowed_failures', 0)} times "
+                                    f"it ran this task (a crash, or out of memory)"}
+            except Exception as exc:  # noqa: BLE001 - cancelled, lost, or an error outside execute_task
+                payload = {"ok": False, "kind": "error", "error": f"{type(exc).__name__}: {exc}".rstrip(": ")}
             future.release()
             if payload["ok"]:
                 _commit(out_dir, t, payload)
@@ -907,7 +903,7 @@ def connect(scheduler=None, workers=None, retries=3, memory_limit=None):
     with dask.config.set({"distributed.scheduler.allowed-failures": retries}):
         cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, host="127.0.0.1",
                                dashboard_address=None, memory_limit=memory_limit or 0,
-                               silence_logs=logging.ERROR)
+                               silence_logs=logging.CRITICAL)
         try:
             client = Client(cluster)
             try:
