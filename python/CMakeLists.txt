@@ -62,6 +62,10 @@ if(CAGING_BUILD_TESTS)
       set_tests_properties(python_${name} PROPERTIES
         ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;CAGING_BINARY=$<TARGET_FILE:caging>;CAGING_SOURCE_DIR=${PROJECT_SOURCE_DIR};PYTHONDONTWRITEBYTECODE=1"
         LABELS python TIMEOUT 900)
+      if(name STREQUAL "test_batch")
+        # A local Dask cluster of two worker processes: two of ctest's -j slots.
+        set_tests_properties(python_${name} PROPERTIES PROCESSORS 2)
+      endif()
     endforeach()
   endif()
 endif()

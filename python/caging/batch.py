@@ -152,7 +152,8 @@ _MANIFEST_KEYS = ("objects", "tasks", "options", "task_options")
 _OBJECT_KEYS = ("path", "name", "tasks", "options", "task_options")
 _NAME_RE = re.compile(r"^[A-Za-z0-9][A-Za-z0-9._+-]*$")
 _RESERVED_NAMES = {"summary.json", "timing.json"}
-_STATE_DIR = ".batch"  # DIR/.batch/KEY.json: the spec each finished output was computed from
+_STATE_DIR = ".batch"
+_CAGES_PRIORITY = 1 << 30  # Dask runs higher priorities first  # DIR/.batch/KEY.json: the spec each finished output was computed from
 
 
 class ManifestError(Exception):
@@ -600,6 +601,11 @@ def _cages_for_validate(caging, object_path, digest, options):
     return _LAST_CAGES[key], {k: v for k, v in options.items() if k not in _CAGE_OPTIONS}
 
 
+def forget_cages():
+    """Drops the worker's cached roadmap (run on every worker when a batch ends)."""
+    _LAST_CAGES.clear()
+
+
 def execute_task(task: str, object_path: str, options: dict, cage=None, digest=None) -> dict:
     """Runs one task on a worker; never raises for a failing task (the failure is the result).
 
@@ -766,8 +772,22 @@ def run_batch(manifest: Manifest, out_dir: str, client, progress: Progress | Non
         counter["failed"] += t.status == "failed"
         progress.update(counter["finished"], len(tasks), counter["skipped"], counter["failed"], t)
 
+    cages_of = {}  # object index -> its cages task
+    waiting = {}  # object index -> its crosscheck/report tasks, until its cages are known
+
+    def submit(t: Task, priority):
+        future = client.submit(execute_task, t.task, t.obj.path, t.options, t.cage, t.obj.sha256,
+                               key=f"{t.task}-{run_id}-{counter['submitted']}", pure=False,
+                               priority=priority)
+        t.status = "running"
+        by_future[future] = t
+        pending.add(future)
+        counter["submitted"] += 1
+
     def add(t: Task, announce=True):
         tasks.append(t)
+        if t.task == "cages":
+            cages_of[t.obj.index] = t
         if _finished(out_dir, t):
             t.status = "skipped"
             if t.task == "cages":
@@ -775,15 +795,25 @@ def run_batch(manifest: Manifest, out_dir: str, client, progress: Progress | Non
             if announce:
                 record(t)
             return t
-        # cages first: validate waits for them; the rest in manifest order.
-        future = client.submit(execute_task, t.task, t.obj.path, t.options, t.cage, t.obj.sha256,
-                               key=f"{t.task}-{run_id}-{len(tasks)}", pure=False,
-                               priority=1 if t.task == "cages" else 0)
-        t.status = "running"
-        by_future[future] = t
-        pending.add(future)
-        counter["submitted"] += 1
+        # Order: every cages task first (they are quick, and the rest waits for
+        # them); then the cross-checks and reports, those of the objects with
+        # the most solution sets (the longest) first; the validations.
+        cages = cages_of.get(t.obj.index)
+        if t.task == "cages":
+            submit(t, _CAGES_PRIORITY)
+        elif t.task in ("crosscheck", "report") and cages is not None and cages.status == "running":
+            t.status = "waiting"
+            waiting.setdefault(t.obj.index, []).append(t)
+        elif t.task in ("crosscheck", "report") and cages is not None:
+            submit(t, cages.notes.get("solution_sets", 0))
+        else:
+            submit(t, 0)
         return t
+
+    def after_cages(cages_task: Task):
+        for t in waiting.pop(cages_task.obj.index, []):
+            submit(t, cages_task.notes.get("solution_sets", 0))
+        fan_out(cages_task)
 
     def fan_out(cages_task: Task):
         """validate: one task per solution set of the object's (finished) cages."""
@@ -809,9 +839,9 @@ def run_batch(manifest: Manifest, out_dir: str, client, progress: Progress | Non
     for t in initial:
         add(t, announce=False)
     skipped = [t for t in initial if t.status == "skipped"]
-    progress.message(f"{len(initial)} tasks" + (" (validations follow the cages)" if any("validate" in o.tasks for o in manifest.objects) else "")
-                     + f": {len(skipped)} finished before (skipped), {counter['submitted']} to run"
-                     + (f" on {workers_label}" if workers_label else ""))
+    validations = " (validations follow the cages)" if any("validate" in o.tasks for o in manifest.objects) else ""
+    progress.message(f"{len(initial)} tasks{validations}: {len(skipped)} finished before (skipped), "
+                     f"{len(initial) - len(skipped)} to run" + (f" on {workers_label}" if workers_label else ""))
     for t in skipped:
         record(t)
     for t in skipped:
@@ -846,15 +876,17 @@ def run_batch(manifest: Manifest, out_dir: str, client, progress: Progress | Non
                 t.status, t.error_kind, t.error = "failed", payload["kind"], payload["error"]
             record(t)
             if t.task == "cages":
-                fan_out(t)
+                after_cages(t)
     except KeyboardInterrupt:
         interrupted = True
         client.cancel(list(by_future))
         for t in tasks:
-            if t.status == "running":
+            if t.status in ("running", "waiting"):
                 t.status = "pending"
     finally:
         progress.close()
+        with contextlib.suppress(Exception):
+            client.run(forget_cages)
 
     code = 130 if interrupted else _exit_code(tasks)
     _write_atomically(os.path.join(out_dir, "summary.json"),

@@ -287,6 +287,25 @@ def test_option_table_matches_the_cli():
             assert "--" + name.replace("_", "-") in r.stdout, (task, name)
 
 
+# A valid value of every option the batch routes (convex_polygon: no cages, so every call is quick).
+SAMPLE_VALUES = {
+    "mode": "both", "fingers": 2, "dispersion": "distance", "constraint": [], "ghost_fingers": 0, "threads": 1,
+    "max_subproblems": 5e7, "box": 4.0, "decomposition": "auto", "triangulation": False, "finger_radius": 0.0,
+    "arc_segments": 16, "sphere_subdivisions": 1, "eps": 0.02, "time": 0.05, "seed": 1, "perturbed": 0,
+    "tightness_runs": 1, "planner": "RRTConnect", "engine": "mujoco", "seconds": 0.05, "exceed_factor": 1.75,
+    "timestep": 0.001, "trials": 1, "margin": 0.05, "no_control": True, "sets": 0, "figures": 0, "iterations": 10,
+    "size": "64x48", "snapshot_size": "64x48", "frames": 0, "no_crosscheck": True, "no_physics": True,
+}
+
+
+@pytest.mark.parametrize("task", batch.TASKS)
+def test_option_table_matches_the_module(task):
+    """caging.TASK() takes every option the batch may give it (an unknown keyword is a TypeError)."""
+    options = {k: SAMPLE_VALUES[k] for k in batch.TASK_OPTIONS[task]}
+    r = batch.execute_task(task, str(OBJECTS / "convex_polygon.json"), options)
+    assert r["ok"], r["error"]
+
+
 def test_wall_clock_fields_are_split_off():
     text = json.dumps({"cages": [{"id": 0, "seconds": 1.25, "tightness": "pass"}], "time_per_run": 0.5},
                       indent=2) + "\n"
