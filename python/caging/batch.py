@@ -637,10 +637,20 @@ def execute_task(task: str, object_path: str, options: dict, cage=None, digest=N
         return {"ok": False, "kind": "input", "error": str(e)}
     except Exception as e:  # noqa: BLE001 - a failing task must not look like a dead worker
         return {"ok": False, "kind": "error", "error": f"{type(e).__name__}: {e}"}
-    out = {"ok": True, "json": text, "wall_clock": wall_clock, "seconds": time.perf_counter() - start}
+    out = {"ok": True, "json": text, "wall_clock": wall_clock, "seconds": time.perf_counter() - start,
+           "worker": _worker_address()}
     if files is not None:
         out["files"] = files
     return out
+
+
+def _worker_address():
+    try:
+        from distributed import get_worker
+
+        return get_worker().address
+    except Exception:  # noqa: BLE001 - not on a worker (a direct call)
+        return None
 
 
 def probe_worker() -> dict:
@@ -867,7 +877,7 @@ def run_batch(manifest: Manifest, out_dir: str, client, progress: Progress | Non
             if payload["ok"]:
                 _commit(out_dir, t, payload)
                 t.status = "done"
-                t.timing = {"seconds": payload.get("seconds")}
+                t.timing = {"seconds": payload.get("seconds"), "worker": payload.get("worker")}
                 if payload.get("wall_clock"):
                     t.timing["wall_clock_fields"] = payload["wall_clock"]
                 if t.task in ("cages", "crosscheck"):
