@@ -83,6 +83,7 @@ TASK_OPTIONS = {
         **_DISC_FINGER_OPTIONS,
         "eps": "float",
         "time": "float",
+        "iterations": "int",
         "seed": "int",
         "perturbed": "int",
         "tightness_runs": "int",

@@ -45,6 +45,8 @@ def canonical_manifest():
         objects.append(entry)
     return {"objects": objects, "tasks": ["cages"], "options": {"time": 0.05, "trials": 2, "seconds": 0.5},
             "task_options": {"validate": {"engine": "mujoco"},
+                             # bound by iterations (a time far above them): verdicts that do not depend on the load
+                             "crosscheck": {"time": 30, "iterations": 1000},
                              # the report's cross-check bound by iterations, not by the clock: reproducible
                              "report": {"time": 30, "iterations": 2000, "sets": 1, "figures": 1}}}
 
