@@ -132,16 +132,21 @@ endif()
 
 # --- 4. the Python module from the install prefix (when the build has it),
 # with the interpreter the build found
-load_cache("${BUILD_DIR}" READ_WITH_PREFIX "" Python3_EXECUTABLE)
-set(PYTHON "${Python3_EXECUTABLE}")
+load_cache("${BUILD_DIR}" READ_WITH_PREFIX BUILD_ CAGING_PYTHON_EXECUTABLE)
+set(PYTHON "${BUILD_CAGING_PYTHON_EXECUTABLE}")
 if(PYTHON AND EXISTS "${prefix}/lib/python3/dist-packages/caging/__init__.py")
   set(ENV{PYTHONPATH} "${prefix}/lib/python3/dist-packages")
+  # (no ';' in the code: CMake would split it into several arguments)
   run("import caging from the install prefix" py_out "${PYTHON}" -c
-      "import caging, sys; r = caging.cages(sys.argv[1]); print(caging.__file__); print('python_sets', len(r.solution_sets))"
+      "import caging, sys\nr = caging.cages(sys.argv[1])\nprint(caging.__file__)\nprint('python_sets', len(r.solution_sets))"
       "${OBJECT}")
   if(NOT py_out MATCHES "^${prefix}/lib/python3/dist-packages/caging/__init__.py" OR NOT py_out MATCHES "python_sets ${EXPECTED_SETS}")
     message(FATAL_ERROR "the installed Python module: ${py_out}, expected ${EXPECTED_SETS} sets from ${prefix}")
   endif()
   message(STATUS "python from the install prefix: ${py_out}")
 endif()
-message(STATUS "install_package: ${EXPECTED_SETS} solution sets through find_package, pkg-config, bin/caging and Python")
+if(PYTHON)
+  message(STATUS "install_package: ${EXPECTED_SETS} solution sets through find_package, pkg-config, bin/caging and Python")
+else()
+  message(STATUS "install_package: ${EXPECTED_SETS} solution sets through find_package, pkg-config and bin/caging")
+endif()
