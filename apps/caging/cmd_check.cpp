@@ -23,11 +23,14 @@ Command add_check_command(CLI::App& root) {
   app->add_option("OBJECT", s->object, "polygon JSON, OFF/OBJ/STL mesh or scene JSON")->required();
   app->add_option("--placement", s->placement, "x1,y1[,z1],x2,y2[,z2]")->required();
   app->add_option("--level", s->level, "squeeze: dispersion stays below D; stretch: above D")->required();
-  app->add_option("--mode", r.mode, "squeeze or stretch")->check(CLI::IsMember({"squeeze", "stretch"}))->capture_default_str();
+  app->add_option("--mode", r.mode, "squeeze or stretch")
+      ->check(CLI::IsMember({"squeeze", "stretch"}))
+      ->capture_default_str();
   app->add_option("--planner", r.planner, "RRTConnect, RRT, RRTstar, BITstar or PRM")->capture_default_str();
   app->add_option("--time", r.time, "planning budget in seconds")->capture_default_str();
   app->add_option("--seed", r.seed, "random seed (same seed, same path)")->capture_default_str();
-  app->add_option("--iterations", r.iterations, "also stop after this many iterations (0: time only); reproducible budgets")
+  app->add_option("--iterations", r.iterations,
+                  "also stop after this many iterations (0: time only); reproducible budgets")
       ->capture_default_str();
   app->add_option("--box", r.box, "half-width of the workspace box in object radii (>= 3)")->capture_default_str();
   app->add_option("--json", s->json, "write the verdict and the escape path JSON here");

@@ -29,7 +29,8 @@ Command add_crosscheck_command(CLI::App& root) {
   app->add_option("--seed", r->seed, "random seed")->capture_default_str();
   app->add_option("--perturbed", r->perturbed, "perturbed placements of each set tried besides the representative")
       ->capture_default_str();
-  app->add_option("--tightness-runs", r->tightness_runs, "tightness attempts (fresh seeds) before a cage counts as not tight")
+  app->add_option("--tightness-runs", r->tightness_runs,
+                  "tightness attempts (fresh seeds) before a cage counts as not tight")
       ->capture_default_str();
   app->add_option("--planner", r->planner, "RRTConnect, RRT, RRTstar, BITstar or PRM")->capture_default_str();
   app->add_option("--json", s->json, "write the verdicts JSON here");

@@ -13,7 +13,8 @@ namespace caging::cli {
 
 Command add_simulate_command(CLI::App& root) {
   auto* app = root.add_subcommand(
-      "simulate", "physics perturbation trials (MuJoCo, Bullet) of a placement (--placement) or of one cage (--cage); "
+      "simulate",
+      "physics perturbation trials (MuJoCo, Bullet) of a placement (--placement) or of one cage (--cage); "
       "`caging validate` runs every cage");
   struct State {
     CageRequest options;
@@ -26,8 +27,8 @@ Command add_simulate_command(CLI::App& root) {
   };
   auto st = std::make_shared<State>();
   add_cage_options(*app, st->options, /*object_required=*/true, /*disc_fingers=*/false);
-  auto* placement = app->add_option("--placement", st->placement,
-                                    "x1,y1[,z1],x2,y2[,z2]; without it, the cages of `caging cages`");
+  auto* placement =
+      app->add_option("--placement", st->placement, "x1,y1[,z1],x2,y2[,z2]; without it, the cages of `caging cages`");
   auto* cage = app->add_option("--cage", st->cage, "validate only this solution set id of `caging cages`");
   placement->excludes(cage);
   add_physics_options(*app, st->request.physics, "trials per engine (and per cage)",
@@ -35,15 +36,17 @@ Command add_simulate_command(CLI::App& root) {
   app->add_flag("--exceed", st->exceed, "run only the control: the tolerance exceeded (must show escapes)");
   app->add_flag("--control", st->control, "run both: within tolerance and the exceeded control");
   app->add_option("--json", st->json, "write the result JSON here");
-  app->add_option("--save-mjcf", st->request.save_mjcf, "write the MuJoCo scene (MJCF) here (per cage: FILE_cageID.xml)");
+  app->add_option("--save-mjcf", st->request.save_mjcf,
+                  "write the MuJoCo scene (MJCF) here (per cage: FILE_cageID.xml)");
   return {app, [st]() {
             const Scene scene = load_scene_noting_repairs(st->options);
             const CheckedSetting setting = checked_setting(scene);
             validation::check_physics_scene(setting, "simulate");
             // The placement is read before the roadmap is built, so its mistakes are said at once.
             const std::optional<Placement> p =
-                st->placement.empty() ? std::nullopt
-                                      : std::optional(parse_placement(st->placement, scene.object.dimension, scene.fingers));
+                st->placement.empty()
+                    ? std::nullopt
+                    : std::optional(parse_placement(st->placement, scene.object.dimension, scene.fingers));
             const CagingRun run = run_announced(scene, st->options, /*with_notes=*/false);
             std::vector<Claim> claims;
             if (p) {

@@ -1,12 +1,11 @@
 #include "caging/caging_run.h"
 
-#include <cmath>
-#include <cstdio>
-#include <sstream>
-
 #include <unistd.h>
 
+#include <cmath>
+#include <cstdio>
 #include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "caging/cancellation.h"
 #include "caging/error.h"
@@ -59,17 +58,21 @@ Scene apply_request(Scene scene, const CageRequest& o) {
   if (o.fingers != 0) {
     if (o.fingers < 2 || o.fingers > 8)
       throw InputError("--fingers: expected 2 to 8 fingers, got " + std::to_string(o.fingers));
-    if (o.fingers != scene.fingers && (!scene.max_distances.empty() || !scene.constraints.empty() || scene.ghost_fingers > 0))
+    if (o.fingers != scene.fingers &&
+        (!scene.max_distances.empty() || !scene.constraints.empty() || scene.ghost_fingers > 0))
       throw InputError("--fingers: the scene's constraints are for " + std::to_string(scene.fingers) + " fingers");
     if (o.fingers != scene.fingers && o.dispersion.empty() && scene.dispersion == "distance" && o.fingers > 2)
       scene.dispersion = "adj2";
     scene.fingers = o.fingers;
   }
-  if (!o.dispersion.empty()) scene.dispersion = o.dispersion;
-  else if (scene.fingers > 2 && scene.dispersion == "distance") scene.dispersion = "adj2";
+  if (!o.dispersion.empty())
+    scene.dispersion = o.dispersion;
+  else if (scene.fingers > 2 && scene.dispersion == "distance")
+    scene.dispersion = "adj2";
   if (o.ghost_fingers >= 0) {
     if (o.ghost_fingers < scene.ghost_fingers)
-      throw InputError("--ghost-fingers: the scene already has " + std::to_string(scene.ghost_fingers) + " ghost fingers");
+      throw InputError("--ghost-fingers: the scene already has " + std::to_string(scene.ghost_fingers) +
+                       " ghost fingers");
     scene.ghost_fingers = o.ghost_fingers;
   }
   for (const auto& spec : o.constraints) {
@@ -123,15 +126,17 @@ CagingRun::CagingRun(const Scene& scene, const CageRequest& o, const Announce& a
   const CageOptions options = cage_options_for(o, scene);
   if (two_finger_scene(scene)) {
     if (o.decomposition == "cover")
-      throw InputError("--decomposition cover: only for n-finger squeezing (the two-finger roadmaps for the "
-                       "distance use merged or triangulation)");
+      throw InputError(
+          "--decomposition cover: only for n-finger squeezing (the two-finger roadmaps for the "
+          "distance use merged or triangulation)");
     two_ = scene.bounds ? std::make_unique<TwoFingerCaging>(*scene.bounds, options)
                         : std::make_unique<TwoFingerCaging>(scene.object, options);
     return;
   }
   if (!options.squeeze) {
-    throw InputError("--mode stretch: stretching is computed for two fingers with the distance and no constraints "
-                     "only in this version");
+    throw InputError(
+        "--mode stretch: stretching is computed for two fingers with the distance and no constraints "
+        "only in this version");
   }
   if (options.stretch) notes_.push_back("note: stretching is not computed for this setting (n-finger squeezing only)");
   NFingerOptions n;
@@ -159,19 +164,20 @@ CagingRun::CagingRun(const Scene& scene, const CageRequest& o, const Announce& a
     if (const double memory = physical_memory(); memory > 0.0 && size.bytes > memory) {
       char memory_text[32];
       std::snprintf(memory_text, sizeof memory_text, "%.3g", memory / 1e6);
-      throw InputError(std::string("n-finger roadmap too large: estimated ") + line + ", more than the " +
-                       memory_text + " MB of memory of this machine");
+      throw InputError(std::string("n-finger roadmap too large: estimated ") + line + ", more than the " + memory_text +
+                       " MB of memory of this machine");
     }
     // Minutes of work or more: say so before starting.
     if (size.subproblems > kLargeRoadmapSubproblems && announce) announce(std::string("estimate: ") + line);
   };
   many_ = scene.bounds ? std::make_unique<NFingerCaging>(*scene.bounds, n)
-                      : std::make_unique<NFingerCaging>(scene.object, n);
+                       : std::make_unique<NFingerCaging>(scene.object, n);
   if (scene.bounds)
     notes_.push_back("note: with shape bounds, n-finger queries answer for every shape between the bounds only");
   if (many_->numerical_failures() > 0)
     notes_.push_back("warning: " + std::to_string(many_->numerical_failures()) +
-                     " subproblems could not be solved; they were counted as escape routes at the lowest possible dispersion (cages may be missed or their critical values understated, never overstated)");
+                     " subproblems could not be solved; they were counted as escape routes at the lowest possible "
+                     "dispersion (cages may be missed or their critical values understated, never overstated)");
 }
 
 const CageResult& CagingRun::result() const { return two_ ? two_->result() : many_->result(); }
@@ -324,12 +330,16 @@ std::string format_cage_table(const Scene& scene, const CageResult& r) {
   out << "object: " << scene.object_path << " (" << r.dimension << "D, " << scene.object.vertex_count()
       << " vertices), " << r.fingers << " fingers, dispersion " << r.dispersion << "\n";
   if (r.ghost_fingers > 0)
-    out << "ghost fingers: " << r.ghost_fingers << " (numbered " << r.fingers + 1 << " to " << r.fingers + r.ghost_fingers
+    out << "ghost fingers: " << r.ghost_fingers << " (numbered " << r.fingers + 1 << " to "
+        << r.fingers + r.ghost_fingers
         << "; they never touch the object and do not count in the dispersion; marked ghost: in the representatives)\n";
   if (scene.bounds)
     out << "shape bounds: inner " << scene.bounds->inner.vertex_count() << " vertices, outer "
         << scene.bounds->outer.vertex_count() << " vertices"
-        << (scene.finger_radius > 0.0 ? (r.dimension == 3 ? ", sphere fingers of radius " : ", disc fingers of radius ") + fmt(scene.finger_radius) : std::string())
+        << (scene.finger_radius > 0.0
+                ? (r.dimension == 3 ? ", sphere fingers of radius " : ", disc fingers of radius ") +
+                      fmt(scene.finger_radius)
+                : std::string())
         << "; solution sets cage every shape between them\n";
   for (const auto& c : scene.max_distances)
     out << "constraint: |x" << c.i + 1 << " - x" << c.j + 1 << "| <= " << fmt(c.distance) << " (always active)\n";
@@ -344,8 +354,8 @@ std::string format_cage_table(const Scene& scene, const CageResult& r) {
       out << "constraint: x" << c.k + 1 << " = " << fmt(1.0 - c.ratio) << " x" << c.i + 1 << " + " << fmt(c.ratio)
           << " x" << c.j + 1 << "\n";
   }
-  out << "workspace: " << r.stats.workspace_cells << " convex cells, " << r.stats.workspace_cells_fine
-      << " simplices; " << r.stats.configuration_cells << " configuration cells, " << r.stats.roadmap_vertices
+  out << "workspace: " << r.stats.workspace_cells << " convex cells, " << r.stats.workspace_cells_fine << " simplices; "
+      << r.stats.configuration_cells << " configuration cells, " << r.stats.roadmap_vertices
       << " stretching roadmap vertices; " << r.stats.subproblems << " subproblems; " << fmt(r.stats.seconds * 1e3)
       << " ms\n";
   if (r.stats.thin_cells > 0)
@@ -356,8 +366,8 @@ std::string format_cage_table(const Scene& scene, const CageResult& r) {
   out << "solution sets: " << squeeze << " squeezing, " << stretch << " stretching\n";
   if (r.solution_sets.empty()) return out.str();
   char line[256];
-  std::snprintf(line, sizeof line, "%4s  %-8s %12s %12s %12s  %s\n", "id", "mode", "critical", "rep.disp",
-                "quality", "representative");
+  std::snprintf(line, sizeof line, "%4s  %-8s %12s %12s %12s  %s\n", "id", "mode", "critical", "rep.disp", "quality",
+                "representative");
   out << line;
   for (const auto& s : r.solution_sets) {
     std::string rep;

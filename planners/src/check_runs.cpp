@@ -20,8 +20,8 @@ Json path_json(const std::vector<Placement>& path) {
 
 }  // namespace
 
-CheckReport run_check(const CheckedSetting& scene, const Placement& placement, double level, const CheckRequest& request,
-                      const LineSink& print) {
+CheckReport run_check(const CheckedSetting& scene, const Placement& placement, double level,
+                      const CheckRequest& request, const LineSink& print) {
   const std::string& label = request.label.empty() ? scene.object_path : request.label;
   if (scene.dispersion != "distance")
     throw InputError(label + ": check supports the distance dispersion only, not '" + scene.dispersion + "'");
@@ -144,13 +144,15 @@ CrossCheckReport crosscheck_cages(const CheckedSetting& scene, const std::vector
   options.perturbed = request.perturbed;
   options.tightness_runs = request.tightness_runs;
 
-  say(print, printf_line("%-5s %-8s %14s %13s %13s %9s", "cage", "mode", "critical", "consistency", "tightness", "seconds"));
+  say(print,
+      printf_line("%-5s %-8s %14s %13s %13s %9s", "cage", "mode", "critical", "consistency", "tightness", "seconds"));
   CrossCheckReport report;
   Json cages = Json::array();
   for (const Claim& set : claims) {
     throw_if_cancelled();
     if (!std::isfinite(set.critical_value)) {
-      say(print, printf_line("%-5d %-8s %14s %13s %13s %9s", set.id, "squeeze", "unbounded", "skipped", "skipped", "-"));
+      say(print,
+          printf_line("%-5d %-8s %14s %13s %13s %9s", set.id, "squeeze", "unbounded", "skipped", "skipped", "-"));
       continue;  // no level to check: no escape at any dispersion is claimed
     }
     CageClaim claim;
@@ -160,15 +162,16 @@ CrossCheckReport crosscheck_cages(const CheckedSetting& scene, const std::vector
     claim.representative = set.placement;
     CageCheck c = crosscheck_cage(claim.mode == LevelMode::kSqueeze ? squeeze : stretch, claim, options);
     say(print, printf_line("%-5d %-8s %14.6g %13s %13s %9.2f", c.id, to_string(c.mode), c.critical_value,
-                      to_string(c.consistency), to_string(c.tightness), c.seconds));
+                           to_string(c.consistency), to_string(c.tightness), c.seconds));
     report.consistency_failures += c.consistency == Verdict::kFail;
     report.tight += c.tightness == Verdict::kPass;
     cages.push_back(check_json(c));
     report.checks.push_back(std::move(c));
   }
   const std::size_t n = claims.size();
-  say(print, printf_line("%zu cages: %d consistency failures, %d of %zu tight at eps %.3g (planner %s, seed %u)", n,
-                    report.consistency_failures, report.tight, n, request.eps, request.planner.c_str(), request.seed));
+  say(print,
+      printf_line("%zu cages: %d consistency failures, %d of %zu tight at eps %.3g (planner %s, seed %u)", n,
+                  report.consistency_failures, report.tight, n, request.eps, request.planner.c_str(), request.seed));
   Json& j = report.json;
   j["object"] = scene.object_path;
   j["eps"] = request.eps;

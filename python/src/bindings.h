@@ -2,18 +2,18 @@
 // What the binding files share: keyword options, the conversions between
 // numpy arrays and placements, and running a computation so that Ctrl-C
 // interrupts it.
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
 #include <csignal>
 #include <exception>
+#include <memory>
 #include <optional>
 #include <set>
 #include <string>
 #include <type_traits>
-#include <memory>
 #include <vector>
-
-#include <pybind11/numpy.h>
-#include <pybind11/pybind11.h>
-#include <pybind11/stl.h>
 
 #include "caging/caging_run.h"
 #include "caging/cancellation.h"
@@ -53,7 +53,8 @@ class Options {
     used_.insert(name);
     const py::handle value = kwargs_[name];
     if (value.is_none()) return false;
-    if (py::isinstance<py::str>(value)) field.push_back(value.cast<std::string>());
+    if (py::isinstance<py::str>(value))
+      field.push_back(value.cast<std::string>());
     else
       for (const auto& item : value) field.push_back(py::str(item).cast<std::string>());
     return true;

@@ -183,20 +183,23 @@ py::dict stats_of(const Cages& c) {
 void bind_cages(py::module_& m) {
   py::class_<SolutionSet>(m, "SolutionSet", "One solution set: a maximal connected set of caging placements.")
       .def_readonly("id", &SolutionSet::id)
-      .def_property_readonly("mode", [](const SolutionSet& s) { return std::string(to_string(s.mode)); },
-                             "'squeeze' (holds while the dispersion stays below critical_value) or 'stretch' (above)")
+      .def_property_readonly(
+          "mode", [](const SolutionSet& s) { return std::string(to_string(s.mode)); },
+          "'squeeze' (holds while the dispersion stays below critical_value) or 'stretch' (above)")
       .def_readonly("critical_value", &SolutionSet::critical_value,
                     "the error tolerance in the object's units (inf: caged at any dispersion)")
-      .def_property_readonly("representative", [](const SolutionSet& s) { return placement_array(s.representative); },
-                             "(fingers, dim) array: the placement of least (squeeze) / greatest (stretch) dispersion; "
-                             "for two fingers a grasp")
+      .def_property_readonly(
+          "representative", [](const SolutionSet& s) { return placement_array(s.representative); },
+          "(fingers, dim) array: the placement of least (squeeze) / greatest (stretch) dispersion; "
+          "for two fingers a grasp")
       .def_readonly("representative_dispersion", &SolutionSet::representative_dispersion)
       .def_readonly("quality", &SolutionSet::quality, "|critical_value - representative_dispersion|")
       .def_property_readonly(
           "finger_cells",
           [](const SolutionSet& s) {
             py::list out;
-            for (const auto& cells : s.finger_cells) out.append(py::array_t<int>(static_cast<py::ssize_t>(cells.size()), cells.data()));
+            for (const auto& cells : s.finger_cells)
+              out.append(py::array_t<int>(static_cast<py::ssize_t>(cells.size()), cells.data()));
             return out;
           },
           "per finger, an integer array of the workspace cell ids (squeeze) or fine-decomposition vertex ids "
@@ -208,8 +211,7 @@ void bind_cages(py::module_& m) {
         return std::string(buf);
       });
 
-  py::class_<QueryAnswers>(m, "QueryAnswers",
-                           "Answers of a vectorized query: per mode, arrays over the N placements.")
+  py::class_<QueryAnswers>(m, "QueryAnswers", "Answers of a vectorized query: per mode, arrays over the N placements.")
       .def("__len__", [](const QueryAnswers& q) { return q.answers.size(); })
       .def_property_readonly(
           "valid",
@@ -223,20 +225,22 @@ void bind_cages(py::module_& m) {
       .def_readonly("placements", &QueryAnswers::placements, "the (N, fingers, dim) placements answered")
       .def_readonly("errors", &QueryAnswers::errors, "per placement, why it could not be answered (empty if it was)")
       .def_property_readonly("squeeze_caged", [](const QueryAnswers& q) { return mode_arrays(q, false, false).caged; })
-      .def_property_readonly("squeeze_critical_value",
-                             [](const QueryAnswers& q) { return mode_arrays(q, false, false).critical_value; },
-                             "NaN where not caged")
-      .def_property_readonly("squeeze_solution_set",
-                             [](const QueryAnswers& q) { return mode_arrays(q, false, false).solution_set; },
-                             "-1 where in no reported set")
-      .def_property_readonly("dispersion", [](const QueryAnswers& q) { return mode_arrays(q, false, false).dispersion; })
+      .def_property_readonly(
+          "squeeze_critical_value", [](const QueryAnswers& q) { return mode_arrays(q, false, false).critical_value; },
+          "NaN where not caged")
+      .def_property_readonly(
+          "squeeze_solution_set", [](const QueryAnswers& q) { return mode_arrays(q, false, false).solution_set; },
+          "-1 where in no reported set")
+      .def_property_readonly("dispersion",
+                             [](const QueryAnswers& q) { return mode_arrays(q, false, false).dispersion; })
       .def_property_readonly("stretch_caged", [](const QueryAnswers& q) { return mode_arrays(q, true, false).caged; })
       .def_property_readonly("stretch_critical_value",
                              [](const QueryAnswers& q) { return mode_arrays(q, true, false).critical_value; })
       .def_property_readonly("stretch_solution_set",
                              [](const QueryAnswers& q) { return mode_arrays(q, true, false).solution_set; })
-      .def_property_readonly("inner_squeeze_caged", [](const QueryAnswers& q) { return mode_arrays(q, false, true).caged; },
-                             "shape bounds: caged by the inner bound alone (section 5.2)")
+      .def_property_readonly(
+          "inner_squeeze_caged", [](const QueryAnswers& q) { return mode_arrays(q, false, true).caged; },
+          "shape bounds: caged by the inner bound alone (section 5.2)")
       .def_property_readonly("inner_squeeze_critical_value",
                              [](const QueryAnswers& q) { return mode_arrays(q, false, true).critical_value; })
       .def(
@@ -245,8 +249,9 @@ void bind_cages(py::module_& m) {
             Json answers = Json::array();
             for (std::size_t k = 0; k < q.answers.size(); ++k) {
               const Placement p = q.placement(k);
-              answers.push_back(q.errors[k].empty() ? query_to_json(p, q.answers[k])
-                                                    : Json{{"placement", placement_to_json(p)}, {"error", q.errors[k]}});
+              answers.push_back(q.errors[k].empty()
+                                    ? query_to_json(p, q.answers[k])
+                                    : Json{{"placement", placement_to_json(p)}, {"error", q.errors[k]}});
             }
             return json_text(answers);
           },
@@ -260,8 +265,10 @@ void bind_cages(py::module_& m) {
       .def_property_readonly("fingers", [](const Cages& c) { return c.run->result().fingers; })
       .def_property_readonly("ghost_fingers", [](const Cages& c) { return c.run->result().ghost_fingers; })
       .def_property_readonly("dispersion", [](const Cages& c) { return c.run->result().dispersion; })
-      .def_property_readonly("object", [](const Cages& c) { return c.scene.object_path; }, "the object as results name it")
-      .def_property_readonly("shape", [](const Cages& c) { return c.scene.object; }, "the (inner) object, a caging.Object")
+      .def_property_readonly(
+          "object", [](const Cages& c) { return c.scene.object_path; }, "the object as results name it")
+      .def_property_readonly(
+          "shape", [](const Cages& c) { return c.scene.object; }, "the (inner) object, a caging.Object")
       .def_property_readonly(
           "notes",
           [](const Cages& c) {
@@ -288,8 +295,9 @@ void bind_cages(py::module_& m) {
           },
           py::arg("timing") = false,
           "The result JSON, byte for byte what `caging cages OBJECT --json FILE` writes (timing: add the seconds).")
-      .def("table", [](const Cages& c) { return format_cage_table(c.scene, c.run->result()); },
-           "The table `caging cages` prints.")
+      .def(
+          "table", [](const Cages& c) { return format_cage_table(c.scene, c.run->result()); },
+          "The table `caging cages` prints.")
       .def(
           "query",
           [](const Cages& c, const py::object& placements, int threads, const std::string& invalid) {
@@ -354,8 +362,10 @@ InputError (bad input, with the CLI's message) and KeyboardInterrupt on Ctrl-C.)
             const Scene scene = load_scene_for(request);
             const CagingRun run(scene, request);
           };
-          if (in_thread) std::thread(work).join();
-          else work();
+          if (in_thread)
+            std::thread(work).join();
+          else
+            work();
         }
         return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       },
@@ -369,9 +379,12 @@ InputError (bad input, with the CLI's message) and KeyboardInterrupt on Ctrl-C.)
         std::string invalid = "raise";
         for (const auto& item : kwargs) {
           const std::string key = py::str(item.first);
-          if (key == "query_threads") threads = item.second.cast<int>();
-          else if (key == "invalid") invalid = item.second.cast<std::string>();
-          else options[item.first] = item.second;
+          if (key == "query_threads")
+            threads = item.second.cast<int>();
+          else if (key == "invalid")
+            invalid = item.second.cast<std::string>();
+          else
+            options[item.first] = item.second;
         }
         const Cages c = compute_cages(object, py::kwargs(options));
         return query_all(c, placements, threads, invalid);

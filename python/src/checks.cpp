@@ -41,9 +41,9 @@ auto collect(Report& r) {
 // from the object with the call's cage options.
 Cages cages_for(const py::object& object, Options& o, bool disc_fingers) {
   if (py::isinstance<Cages>(object)) {
-    for (const char* name : {"mode", "fingers", "ghost_fingers", "dispersion", "box", "triangulation", "decomposition",
-                             "constraint", "constraints", "threads", "max_subproblems", "inner", "outer",
-                             "arc_segments", "sphere_subdivisions"})
+    for (const char* name :
+         {"mode", "fingers", "ghost_fingers", "dispersion", "box", "triangulation", "decomposition", "constraint",
+          "constraints", "threads", "max_subproblems", "inner", "outer", "arc_segments", "sphere_subdivisions"})
       if (o.has(name))
         throw py::type_error(std::string("option '") + name +
                              "' cannot change a CageResult: pass the object to recompute, or omit the option");
@@ -254,8 +254,10 @@ Report report(const py::object& objects, const std::string& out_dir, const py::k
   options.mujoco = engine != "bullet";
   options.bullet = engine != "mujoco";
   std::vector<std::pair<std::string, std::string>> inputs;
-  if (objects.is_none()) inputs = reports::canonical_objects(CAGING_SOURCE_DIR);
-  else if (!path_of(objects).empty()) inputs.emplace_back(path_of(objects), path_of(objects));
+  if (objects.is_none())
+    inputs = reports::canonical_objects(CAGING_SOURCE_DIR);
+  else if (!path_of(objects).empty())
+    inputs.emplace_back(path_of(objects), path_of(objects));
   else
     for (const auto& item : objects) inputs.emplace_back(path_of(item), path_of(item));
   for (const auto& [path, shown] : inputs)
@@ -264,9 +266,10 @@ Report report(const py::object& objects, const std::string& out_dir, const py::k
   out.json = interruptible([&] {
     reports::Progress progress = reports::Progress::on_stderr(quiet);
     const reports::ReportSummary s = reports::write_report(inputs, cage, options, out_dir, progress, collect(out));
-    out.lines.push_back(printf_line("report: %d objects, %d solution sets, %d images, %d cross-check consistency "
-                                    "failures, %.1f s",
-                                    s.objects, s.solution_sets, s.images, s.consistency_failures, s.seconds));
+    out.lines.push_back(
+        printf_line("report: %d objects, %d solution sets, %d images, %d cross-check consistency "
+                    "failures, %.1f s",
+                    s.objects, s.solution_sets, s.images, s.consistency_failures, s.seconds));
     out.lines.push_back("report: wrote " + s.index_html);
     return s.json;
   });
@@ -284,20 +287,23 @@ void bind_checks(py::module_& m) {
       .def_readonly("lines", &Report::lines, "the lines the CLI prints")
       .def("to_json", [](const Report& r) { return json_text(r.json); })
       .def("to_dict", [](const Report& r) { return json_object(r.json); })
-      .def("__getitem__", [](const Report& r, const std::string& key) {
-        if (!r.json.is_object() || !r.json.contains(key)) throw py::key_error(key);
-        return json_object(r.json[key]);
-      })
-      .def("__getattr__", [](const Report& r, const std::string& key) {
-        if (!r.json.is_object() || !r.json.contains(key))
-          throw py::attribute_error("'Report' (" + r.kind + ") has no key '" + key + "'");
-        return json_object(r.json[key]);
-      })
-      .def("__str__", [](const Report& r) {
-        std::string s;
-        for (const auto& line : r.lines) s += line + "\n";
-        return s;
-      })
+      .def("__getitem__",
+           [](const Report& r, const std::string& key) {
+             if (!r.json.is_object() || !r.json.contains(key)) throw py::key_error(key);
+             return json_object(r.json[key]);
+           })
+      .def("__getattr__",
+           [](const Report& r, const std::string& key) {
+             if (!r.json.is_object() || !r.json.contains(key))
+               throw py::attribute_error("'Report' (" + r.kind + ") has no key '" + key + "'");
+             return json_object(r.json[key]);
+           })
+      .def("__str__",
+           [](const Report& r) {
+             std::string s;
+             for (const auto& line : r.lines) s += line + "\n";
+             return s;
+           })
       .def("__repr__", [](const Report& r) { return "<caging.Report " + r.kind + ">"; });
 
 #ifdef CAGING_HAVE_PLANNERS
@@ -307,7 +313,8 @@ void bind_checks(py::module_& m) {
         "not_found or inconclusive; path).");
   m.def("crosscheck", &crosscheck, py::arg("object"),
         "OMPL consistency and tightness of every cage: object is a CageResult (its cages) or what cages() takes "
-        "(with its options). Options eps, time, iterations, seed, perturbed, tightness_runs, planner. Returns a Report whose "
+        "(with its options). Options eps, time, iterations, seed, perturbed, tightness_runs, planner. Returns a Report "
+        "whose "
         "to_json() equals `caging crosscheck --json`.");
 #endif
 #ifdef CAGING_HAVE_VALIDATION

@@ -10,7 +10,8 @@ PYBIND11_MODULE(_caging, m) {
   m.doc() = "caging: every cage of a rigid polygon or polyhedron with point fingers (the core of the caging toolkit)";
   m.attr("__version__") = CAGING_VERSION;
   static py::exception<caging::InputError> input_error(m, "InputError", PyExc_ValueError);
-  input_error.doc() = "Bad input (a file, an array, an option): the message names the file or option, the problem and where.";
+  input_error.doc() =
+      "Bad input (a file, an array, an option): the message names the file or option, the problem and where.";
   static py::exception<caging::Cancelled> cancelled(m, "Cancelled", PyExc_KeyboardInterrupt);
   py::register_exception_translator([](std::exception_ptr p) {
     try {

@@ -22,7 +22,7 @@ bool numeric_array(const py::handle& value, const char* kinds) {
 
 // (rows, cols) of a float array-like; InputError naming `what` otherwise.
 py::array_t<double, py::array::c_style | py::array::forcecast> float_matrix(const py::handle& value, int cols,
-                                                                           const std::string& what) {
+                                                                            const std::string& what) {
   py::array_t<double, py::array::c_style | py::array::forcecast> a;
   if (!numeric_array(value, "iuf")) throw InputError(what + ": expected an array of numbers");
   try {
@@ -45,7 +45,8 @@ Object polygon_object(const py::object& polygons, const std::string& name) {
   object.source = name;
   std::vector<py::object> rings;
   const py::array probe = py::array::ensure(polygons);
-  if (probe && probe.ndim() == 2) rings.push_back(polygons);
+  if (probe && probe.ndim() == 2)
+    rings.push_back(polygons);
   else
     for (const auto& ring : polygons) rings.push_back(py::reinterpret_borrow<py::object>(ring));
   if (rings.empty()) throw InputError(where(name, "no polygons given"));
@@ -70,7 +71,8 @@ Object mesh_object(const py::object& vertices, const py::object& faces, const st
     f = py::array_t<long long, py::array::c_style | py::array::forcecast>::ensure(faces);
   } catch (const py::error_already_set&) {
   }
-  if (!f || f.ndim() != 2 || f.shape(1) != 3) throw InputError(where(name, "faces: expected an integer array of shape (M, 3)"));
+  if (!f || f.ndim() != 2 || f.shape(1) != 3)
+    throw InputError(where(name, "faces: expected an integer array of shape (M, 3)"));
   for (py::ssize_t k = 0; k < v.shape(0); ++k) object.mesh.vertices.emplace_back(v.at(k, 0), v.at(k, 1), v.at(k, 2));
   const auto n = static_cast<long long>(v.shape(0));
   for (py::ssize_t t = 0; t < f.shape(0); ++t) {
@@ -135,9 +137,7 @@ Placement placement_of(const py::handle& value, int fingers, int dimension, cons
   return p;
 }
 
-py::object json_object(const Json& json) {
-  return py::module_::import("json").attr("loads")(py::str(json.dump()));
-}
+py::object json_object(const Json& json) { return py::module_::import("json").attr("loads")(py::str(json.dump())); }
 
 void take_cage_options(Options& o, CageRequest& r) {
   o.take("mode", r.mode);
@@ -164,7 +164,8 @@ void check_cage_request(const CageRequest& r) {
     throw InputError("--decomposition: expected auto, cover, merged or triangulation, got '" + r.decomposition + "'");
   if (r.ghost_fingers != -1 && (r.ghost_fingers < 0 || r.ghost_fingers > 4))
     throw InputError("--ghost-fingers: expected 0 to 4, got " + std::to_string(r.ghost_fingers));
-  if (r.threads < 1 || r.threads > 64) throw InputError("--threads: expected 1 to 64, got " + std::to_string(r.threads));
+  if (r.threads < 1 || r.threads > 64)
+    throw InputError("--threads: expected 1 to 64, got " + std::to_string(r.threads));
   if (!(r.max_subproblems > 0.0)) throw InputError("--max-subproblems: must be positive");
 }
 
@@ -214,7 +215,8 @@ Scene bounds_scene(const ShapeBounds& bounds, const CageRequest& request) {
 }
 
 void bind_objects(py::module_& m) {
-  py::class_<Object>(m, "Object", "A validated rigid object: 2D polygons or a 3D triangle mesh, in its own frame and units.")
+  py::class_<Object>(m, "Object",
+                     "A validated rigid object: 2D polygons or a 3D triangle mesh, in its own frame and units.")
       .def_readonly("dimension", &Object::dimension, "2 (polygons) or 3 (mesh)")
       .def_readonly("source", &Object::source, "the file (or name) it came from, as messages name it")
       .def_readonly("notes", &Object::notes, "repairs made while loading (merged vertices, flipped orientation, ...)")
@@ -251,9 +253,10 @@ void bind_objects(py::module_& m) {
       .def_readonly("inner", &ShapeBounds::inner)
       .def_readonly("outer", &ShapeBounds::outer);
 
-  m.def("load", [](const py::object& path) { return load_object(path_of(path)); }, py::arg("path"),
-        "Loads and validates an object file: polygon JSON, OFF, OBJ or STL. Raises InputError naming the file, the "
-        "problem and where.");
+  m.def(
+      "load", [](const py::object& path) { return load_object(path_of(path)); }, py::arg("path"),
+      "Loads and validates an object file: polygon JSON, OFF, OBJ or STL. Raises InputError naming the file, the "
+      "problem and where.");
   m.def("polygon", &polygon_object, py::arg("vertices"), py::arg("name") = "<array>",
         "An object from polygon vertices: an (N, 2) array, or a list of them (several components). Validated as a "
         "file would be (simple, disjoint, finite); raises InputError naming the polygon and the problem.");

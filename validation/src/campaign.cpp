@@ -155,8 +155,10 @@ Json validate_engine_json(const EngineResult& r) {
   int paths = 0;
   for (const auto& t : r.per_trial) {
     paths += t.control_path;
-    if (t.invalid) invalid.push_back(Json{{"trial", t.trial}, {"failure", t.failure}});
-    else if (t.escaped) escaped.push_back(t.trial);
+    if (t.invalid)
+      invalid.push_back(Json{{"trial", t.trial}, {"failure", t.failure}});
+    else if (t.escaped)
+      escaped.push_back(t.trial);
   }
   j["escaped_trials"] = escaped;
   if (!invalid.empty()) j["invalid_trials"] = invalid;
@@ -199,16 +201,15 @@ Json mode_json(const ModeRun& m) {
   for (const auto& r : m.engines) engines[to_string(r.engine)] = validate_engine_json(r);
   const auto& s = m.setup;
   Json j{{"engines", engines},
-         {"setup",
-          Json{{"finger_radius", s.finger_radius},
-               {"margin", s.margin},
-               {"margin_reduced", s.margin_reduced},
-               {"start_distance", s.start_distance},
-               {"bound", s.bound},
-               {"far_distance", s.far_distance},
-               {"escape_radius", s.escape_radius},
-               {"timestep", s.timestep},
-               {"pieces", s.pieces}}}};
+         {"setup", Json{{"finger_radius", s.finger_radius},
+                        {"margin", s.margin},
+                        {"margin_reduced", s.margin_reduced},
+                        {"start_distance", s.start_distance},
+                        {"bound", s.bound},
+                        {"far_distance", s.far_distance},
+                        {"escape_radius", s.escape_radius},
+                        {"timestep", s.timestep},
+                        {"pieces", s.pieces}}}};
   if (s.fingers != 2 || s.dispersion != "distance") {
     j["setup"]["fingers"] = s.fingers;
     j["setup"]["dispersion"] = s.dispersion;
@@ -236,12 +237,12 @@ void tally_cage(const Claim& t, const ModeRun& within, const ModeRun* exceeded, 
     const std::string escapes = x ? std::to_string(x->escapes) : std::string("-");
     const double penetration = std::max(w.max_penetration / within.setup.finger_radius,
                                         x ? x->max_penetration / exceeded->setup.finger_radius : 0.0);
-    const std::string differ = within.engines.size() == 2
-                                   ? std::to_string(within.differ) + "+" + std::to_string(exceeded ? exceeded->differ : 0)
-                                   : std::string("-");
+    const std::string differ = within.engines.size() == 2 ? std::to_string(within.differ) + "+" +
+                                                                std::to_string(exceeded ? exceeded->differ : 0)
+                                                          : std::string("-");
     say(print, printf_line("%-5d %-7s %10.6g %-7s %6d %7d %8s %7s %10.2f %9.3g %7.3g %6s", t.id, to_string(mode_of(t)),
-                      t.critical_value, to_string(w.engine), w.trials, w.escapes, escapes.c_str(), invalid.c_str(),
-                      penetration, within.setup.finger_radius, within.setup.margin, differ.c_str()));
+                           t.critical_value, to_string(w.engine), w.trials, w.escapes, escapes.c_str(), invalid.c_str(),
+                           penetration, within.setup.finger_radius, within.setup.margin, differ.c_str()));
   }
   if (exceeded) {
     ++sum.control_cages;
@@ -257,22 +258,24 @@ ValidateReport validate_claims(const CheckedSetting& scene, const std::vector<Cl
   const PhysicsRequest& physics = request.physics;
   (void)engines_for(physics.engine);
   const bool two = two_finger_distance(scene);
-  say(print, printf_line("%s: %zu cages; seed %llu, %d trials of %g s per cage, engine and experiment, margin %g",
-                    scene.object_path.c_str(), request.sets > 0 ? request.sets : targets.size(), static_cast<unsigned long long>(physics.seed),
-                    physics.trials, physics.seconds, physics.margin));
+  say(print,
+      printf_line("%s: %zu cages; seed %llu, %d trials of %g s per cage, engine and experiment, margin %g",
+                  scene.object_path.c_str(), request.sets > 0 ? request.sets : targets.size(),
+                  static_cast<unsigned long long>(physics.seed), physics.trials, physics.seconds, physics.margin));
   if (!two) {
     say(print, formation_label(scene));
     for (const auto& note : request.notes) say(print, note);
   }
   say(print, printf_line("%-5s %-7s %10s %-7s %6s %7s %8s %7s %10s %9s %7s %6s", "cage", "mode", "critical", "engine",
-                    "trials", "esc_tol", "esc_exc", "invalid", "pen/r", "radius", "margin", "differ"));
+                         "trials", "esc_tol", "esc_exc", "invalid", "pen/r", "radius", "margin", "differ"));
   ValidateReport report;
   ValidateSummary& sum = report.summary;
   Json cages = Json::array();
   for (const Claim& t : targets) {
     throw_if_cancelled();
     const CageSpec spec = spec_of(scene, t);
-    Json entry{{"id", t.id}, {"mode", to_string(mode_of(t))}, {"critical_value", t.critical_value}, {"quality", t.quality}};
+    Json entry{
+        {"id", t.id}, {"mode", to_string(mode_of(t))}, {"critical_value", t.critical_value}, {"quality", t.quality}};
     try {
       const ModeRun within = run_mode(scene.object, spec, physics, false);
       ModeRun exceeded;
@@ -284,17 +287,19 @@ ValidateReport validate_claims(const CheckedSetting& scene, const std::vector<Cl
     } catch (const UntestableCage& e) {
       ++sum.untestable;
       entry["untestable"] = e.what();
-      say(print, printf_line("%-5d %-7s %10.6g untestable: %s", t.id, to_string(mode_of(t)), t.critical_value, e.what()));
+      say(print,
+          printf_line("%-5d %-7s %10.6g untestable: %s", t.id, to_string(mode_of(t)), t.critical_value, e.what()));
     } catch (const std::invalid_argument& e) {
       throw InputError(scene.object_path + ": cage " + std::to_string(t.id) + ": " + e.what());
     }
     cages.push_back(entry);
   }
-  say(print, printf_line("summary: %d cages run, %d untestable; escapes within tolerance: %d; exceeded control escaped in "
-                    "%d of %d cages; invalid trials: %d; trials whose verdict differs between engines: %d within, %d "
-                    "exceeded",
-                    sum.cages_run, sum.untestable, sum.escapes_within_tolerance, sum.control_cages_escaping,
-                    sum.control_cages, sum.invalid_trials, sum.verdicts_differ_within, sum.verdicts_differ_exceeded));
+  say(print,
+      printf_line("summary: %d cages run, %d untestable; escapes within tolerance: %d; exceeded control escaped in "
+                  "%d of %d cages; invalid trials: %d; trials whose verdict differs between engines: %d within, %d "
+                  "exceeded",
+                  sum.cages_run, sum.untestable, sum.escapes_within_tolerance, sum.control_cages_escaping,
+                  sum.control_cages, sum.invalid_trials, sum.verdicts_differ_within, sum.verdicts_differ_exceeded));
   Json out{{"object", scene.object_path},
            {"seed", physics.seed},
            {"trials", physics.trials},
@@ -302,15 +307,14 @@ ValidateReport validate_claims(const CheckedSetting& scene, const std::vector<Cl
            {"margin", physics.margin},
            {"timestep", physics.timestep},
            {"cages", cages},
-           {"summary",
-            Json{{"cages_run", sum.cages_run},
-                 {"untestable", sum.untestable},
-                 {"escapes_within_tolerance", sum.escapes_within_tolerance},
-                 {"control_cages", sum.control_cages},
-                 {"control_cages_escaping", sum.control_cages_escaping},
-                 {"invalid_trials", sum.invalid_trials},
-                 {"verdicts_differ_within", sum.verdicts_differ_within},
-                 {"verdicts_differ_exceeded", sum.verdicts_differ_exceeded}}}};
+           {"summary", Json{{"cages_run", sum.cages_run},
+                            {"untestable", sum.untestable},
+                            {"escapes_within_tolerance", sum.escapes_within_tolerance},
+                            {"control_cages", sum.control_cages},
+                            {"control_cages_escaping", sum.control_cages_escaping},
+                            {"invalid_trials", sum.invalid_trials},
+                            {"verdicts_differ_within", sum.verdicts_differ_within},
+                            {"verdicts_differ_exceeded", sum.verdicts_differ_exceeded}}}};
   if (!two) {
     out["fingers"] = scene.fingers;
     out["dispersion"] = scene.dispersion;
@@ -327,13 +331,20 @@ ValidateReport validate_claims(const CheckedSetting& scene, const std::vector<Cl
 namespace {
 
 Json setup_json(const ProtocolSetup& s, const ProtocolOptions& o) {
-  return Json{{"finger_radius", s.finger_radius},   {"clearance", s.clearance},
-              {"start_distance", s.start_distance}, {"bound", s.bound},
-              {"far_distance", s.far_distance},     {"escape_radius", s.escape_radius},
-              {"circumradius", s.circumradius},     {"gravity", s.gravity},
-              {"pieces", s.pieces},                 {"bullet_margin", s.bullet_margin},
-              {"seconds", o.seconds},               {"timestep", s.timestep},
-              {"margin", s.margin},                 {"margin_reduced", s.margin_reduced}};
+  return Json{{"finger_radius", s.finger_radius},
+              {"clearance", s.clearance},
+              {"start_distance", s.start_distance},
+              {"bound", s.bound},
+              {"far_distance", s.far_distance},
+              {"escape_radius", s.escape_radius},
+              {"circumradius", s.circumradius},
+              {"gravity", s.gravity},
+              {"pieces", s.pieces},
+              {"bullet_margin", s.bullet_margin},
+              {"seconds", o.seconds},
+              {"timestep", s.timestep},
+              {"margin", s.margin},
+              {"margin_reduced", s.margin_reduced}};
 }
 
 // n fingers: the setup's formation numbers.
@@ -401,9 +412,9 @@ Json run_protocol(const CheckedSetting& scene, const Claim& target, const Simula
     const EngineResult r = v->run(e);
     engines[to_string(e)] = simulate_engine_json(r, o);
     table.push_back(printf_line("%-8s %-8s %-8s %10.6g %-9s %7d %8d %8d %12.3g %10.3g %9.1f", label.c_str(),
-                           to_string(mode_of(target)), to_string(e), target.critical_value, exceed ? "exceeded" : "within",
-                           r.trials, r.escapes, r.invalid, r.max_penetration, v->setup().finger_radius,
-                           r.trials_per_second));
+                                to_string(mode_of(target)), to_string(e), target.critical_value,
+                                exceed ? "exceeded" : "within", r.trials, r.escapes, r.invalid, r.max_penetration,
+                                v->setup().finger_radius, r.trials_per_second));
   }
   Json out = engines.size() == 1 ? Json(engines.begin().value()) : Json{{"engines", engines}};
   out["setup"] = setup_json(v->setup(), o);
@@ -421,8 +432,9 @@ SimulateReport simulate_claims(const CheckedSetting& scene, const std::vector<Cl
   (void)engines_for(physics.engine);
   if (!two_finger_distance(scene)) say(print, formation_label(scene));
   if (targets.empty()) say(print, "no cages to validate");
-  say(print, printf_line("seed %llu, %d trials of %g s per engine, margin %g", static_cast<unsigned long long>(physics.seed),
-                    physics.trials, physics.seconds, physics.margin));
+  say(print,
+      printf_line("seed %llu, %d trials of %g s per engine, margin %g", static_cast<unsigned long long>(physics.seed),
+                  physics.trials, physics.seconds, physics.margin));
   const bool single = request.single && targets.size() == 1;
   std::vector<std::string> table;
   Json cages = Json::array();
@@ -441,7 +453,7 @@ SimulateReport simulate_claims(const CheckedSetting& scene, const std::vector<Cl
       if (single) throw InputError(e.what());
       entry["untestable"] = e.what();
       table.push_back(printf_line("%-8s %-8s %-8s %10.6g untestable: %s", label.c_str(), to_string(mode_of(t)), "-",
-                             t.critical_value, e.what()));
+                                  t.critical_value, e.what()));
     } catch (const InputError& e) {
       // A single placement or cage that cannot be validated is bad input; in
       // the all-cages run the cage is skipped and reported (e.g. a quality
@@ -449,12 +461,12 @@ SimulateReport simulate_claims(const CheckedSetting& scene, const std::vector<Cl
       if (single) throw;
       entry["skipped"] = e.what();
       table.push_back(printf_line("%-8s %-8s %-8s %10.6g skipped: %s", label.c_str(), to_string(mode_of(t)), "-",
-                             t.critical_value, e.what()));
+                                  t.critical_value, e.what()));
     }
     cages.push_back(entry);
   }
   say(print, printf_line("%-8s %-8s %-8s %10s %-9s %7s %8s %8s %12s %10s %9s", "cage", "mode", "engine", "critical",
-                    "tolerance", "trials", "escapes", "invalid", "max_pen", "radius", "trials/s"));
+                         "tolerance", "trials", "escapes", "invalid", "max_pen", "radius", "trials/s"));
   for (const auto& line : table) say(print, line);
   SimulateReport report;
   if (single && request.one_run_json) {

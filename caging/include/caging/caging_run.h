@@ -19,25 +19,25 @@ namespace caging {
 /// What a user asks of a caging run: the object (a file, a scene, or shape
 /// bounds) and the overrides of the scene's settings. The defaults are the CLI's.
 struct CageRequest {
-  std::string object;       ///< object or scene file; empty = the embedded default object
-  std::string mode;         ///< squeeze | stretch | both (empty: the scene's, else both)
-  int fingers = 0;          ///< 0: the scene's
-  int ghost_fingers = -1;   ///< -1: the scene's
-  std::string dispersion;   ///< empty: the scene's
-  double box = 4.0;         ///< box half-width in object radii
-  bool triangulation = false;  ///< the same as decomposition = "triangulation"
-  std::string decomposition = "auto";  ///< auto | cover | merged | triangulation
+  std::string object;                    ///< object or scene file; empty = the embedded default object
+  std::string mode;                      ///< squeeze | stretch | both (empty: the scene's, else both)
+  int fingers = 0;                       ///< 0: the scene's
+  int ghost_fingers = -1;                ///< -1: the scene's
+  std::string dispersion;                ///< empty: the scene's
+  double box = 4.0;                      ///< box half-width in object radii
+  bool triangulation = false;            ///< the same as decomposition = "triangulation"
+  std::string decomposition = "auto";    ///< auto | cover | merged | triangulation
   std::vector<std::string> constraints;  ///< constraint specs (parse_constraint), appended to the scene's
   int threads = 1;
   /// n-finger runs whose roadmap would need more convex subproblems are refused.
   double max_subproblems = 5e7;
-  std::string inner;                 ///< shape bounds: the inner bound P- (with outer; instead of object)
-  std::string outer;                 ///< shape bounds: the outer bound P+
-  double finger_radius = 0.0;        ///< disc/sphere finger radius (when finger_radius_given; else the scene's)
+  std::string inner;           ///< shape bounds: the inner bound P- (with outer; instead of object)
+  std::string outer;           ///< shape bounds: the outer bound P+
+  double finger_radius = 0.0;  ///< disc/sphere finger radius (when finger_radius_given; else the scene's)
   bool finger_radius_given = false;
-  int arc_segments = 16;             ///< sides of the polygons standing for a disc finger
-  int sphere_subdivisions = 0;       ///< subdivisions of the polyhedra standing for a sphere finger
-  bool object_required = false;      ///< object (or inner/outer) must be given: no embedded default
+  int arc_segments = 16;         ///< sides of the polygons standing for a disc finger
+  int sphere_subdivisions = 0;   ///< subdivisions of the polyhedra standing for a sphere finger
+  bool object_required = false;  ///< object (or inner/outer) must be given: no embedded default
 };
 
 /// The name of the object compiled into the library, used when a request names none.

@@ -3,10 +3,9 @@
 // is told of a caging run: the object, how the fingers are measured and
 // constrained, and the claims to test; nothing of the roadmap that made them
 // (this header includes no decomposition, cell complex or roadmap header).
+#include <Eigen/Core>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "caging/dispersion.h"
 #include "caging/finger_constraints.h"
@@ -19,7 +18,7 @@ struct CheckedSetting {
   std::string object_path;  ///< as results name it
   Object object;            ///< with shape bounds: the inner bound
   int fingers = 2;
-  int ghost_fingers = 0;    ///< after the real fingers: in constraints only
+  int ghost_fingers = 0;  ///< after the real fingers: in constraints only
   std::string dispersion = "distance";
   DispersionParams dispersion_params;
   /// Every constraint as the user wrote it, always-active maxdists first.

@@ -1,11 +1,10 @@
 #pragma once
 // JSON as every result file is written: ordered keys, two-space indentation,
 // no NaN, atomic writes. (No roadmap types: the independent checks use it.)
-#include <string>
-#include <vector>
-
 #include <Eigen/Core>
 #include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
 
 namespace caging {
 

@@ -17,7 +17,7 @@ namespace caging::planners {
 struct CheckRequest {
   std::string mode = "squeeze";  ///< squeeze: the dispersion stays below the level; stretch: above
   std::string planner = "RRTConnect";
-  double time = 5.0;             ///< planning budget in seconds
+  double time = 5.0;  ///< planning budget in seconds
   std::uint32_t seed = 1;
   std::uint64_t iterations = 0;  ///< also stop after this many iterations (0: time only)
   double box = 4.0;              ///< box half-width in object radii
@@ -36,16 +36,16 @@ struct CheckReport {
                                     double level, const CheckRequest& request, const LineSink& print = {});
 
 struct CrossCheckRequest {
-  double eps = 0.02;        ///< consistency at c(1-eps), tightness at c(1+eps) (squeeze)
-  double time = 0.5;        ///< per planner run (measured: 96% of the canonical cages tight)
+  double eps = 0.02;  ///< consistency at c(1-eps), tightness at c(1+eps) (squeeze)
+  double time = 0.5;  ///< per planner run (measured: 96% of the canonical cages tight)
   /// Also stop each run after this many iterations (0: time only): with a
   /// time far above what they take, verdicts that do not depend on the load.
   std::uint64_t iterations = 0;
   std::uint32_t seed = 1;
-  int perturbed = 2;        ///< perturbed placements of each set besides the representative
-  int tightness_runs = 3;   ///< tightness attempts before a cage counts as not tight
+  int perturbed = 2;       ///< perturbed placements of each set besides the representative
+  int tightness_runs = 3;  ///< tightness attempts before a cage counts as not tight
   std::string planner = "RRTConnect";
-  double box = 4.0;         ///< box half-width in object radii (the roadmap's)
+  double box = 4.0;  ///< box half-width in object radii (the roadmap's)
 };
 
 struct CrossCheckReport {

@@ -33,8 +33,8 @@ struct ReportSummary {
 /// writes the report into `out` (created). Repairs made while loading and
 /// roadmap estimates go to `notes` (never silenced, unlike the progress).
 [[nodiscard]] ReportSummary write_report(const std::vector<std::pair<std::string, std::string>>& inputs,
-                                         const CageRequest& cage, const ReportOptions& options,
-                                         const std::string& out, Progress& progress, const LineSink& notes);
+                                         const CageRequest& cage, const ReportOptions& options, const std::string& out,
+                                         Progress& progress, const LineSink& notes);
 
 /// "WxH" with both in [16, 8192], into w and h; InputError naming `option` otherwise.
 void parse_size(const std::string& text, const char* option, int& w, int& h);

@@ -18,14 +18,14 @@ namespace caging::validation {
 
 /// The protocol settings both runs take (validation/README.md).
 struct PhysicsRequest {
-  std::string engine = "both";   ///< mujoco, bullet or both
-  int trials = 200;              ///< per cage, engine and experiment
-  double seconds = 2.0;          ///< simulated seconds per trial
-  double margin = 0.05;          ///< squeeze below c(1-m), stretch above c(1+m)
-  std::uint64_t seed = 1;        ///< trial i uses a seed derived from it and i
-  double exceed_factor = 1.75;   ///< control: squeeze opens to c x F, stretch closes to c / F
-  double finger_radius = 0.0;    ///< sphere finger radius (0: automatic, reported)
-  double timestep = 0.001;       ///< seconds
+  std::string engine = "both";  ///< mujoco, bullet or both
+  int trials = 200;             ///< per cage, engine and experiment
+  double seconds = 2.0;         ///< simulated seconds per trial
+  double margin = 0.05;         ///< squeeze below c(1-m), stretch above c(1+m)
+  std::uint64_t seed = 1;       ///< trial i uses a seed derived from it and i
+  double exceed_factor = 1.75;  ///< control: squeeze opens to c x F, stretch closes to c / F
+  double finger_radius = 0.0;   ///< sphere finger radius (0: automatic, reported)
+  double timestep = 0.001;      ///< seconds
 };
 
 /// Throws InputError for a scene physics cannot model (ghost fingers).
@@ -36,8 +36,8 @@ void check_physics_scene(const CheckedSetting& setting, const char* command);
 
 struct ValidateRequest {
   PhysicsRequest physics;
-  bool control = true;  ///< also the exceeded control
-  std::size_t sets = 0;  ///< how many sets the run has, for the header (0: as many as claims)
+  bool control = true;             ///< also the exceeded control
+  std::size_t sets = 0;            ///< how many sets the run has, for the header (0: as many as claims)
   std::vector<std::string> notes;  ///< the run's notes, printed after the formation (n fingers)
 };
 
@@ -70,7 +70,7 @@ struct SimulateRequest {
   /// validated is then bad input, and the JSON has DESIGN.md's one-run shape.
   bool single = false;
   bool one_run_json = false;  ///< DESIGN.md's one-run JSON (a single claim, one experiment)
-  std::string save_mjcf;  ///< write each target's MJCF here (per cage: FILE_cageID.xml)
+  std::string save_mjcf;      ///< write each target's MJCF here (per cage: FILE_cageID.xml)
 };
 
 struct SimulateReport {
