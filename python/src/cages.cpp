@@ -352,24 +352,18 @@ InputError (bad input, with the CLI's message) and KeyboardInterrupt on Ctrl-C.)
       py::arg("result"), py::arg("placements"), py::arg("repeats"));
   m.def(
       "_time_cages",
-      [](const std::string& path, int repeats, bool in_thread) {
+      [](const std::string& path, int repeats) {
         CageRequest request;
         request.object = path;
         py::gil_scoped_release release;
         const auto t0 = std::chrono::steady_clock::now();
         for (int r = 0; r < repeats; ++r) {
-          auto work = [&] {
-            const Scene scene = load_scene_for(request);
-            const CagingRun run(scene, request);
-          };
-          if (in_thread)
-            std::thread(work).join();
-          else
-            work();
+          const Scene scene = load_scene_for(request);
+          const CagingRun run(scene, request);
         }
         return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       },
-      py::arg("path"), py::arg("repeats"), py::arg("in_thread") = false);
+      py::arg("path"), py::arg("repeats"));
 
   m.def(
       "query",
