@@ -19,6 +19,6 @@ target_link_libraries(bench_n_finger PRIVATE caging::core benchmark::benchmark c
 target_compile_definitions(bench_n_finger PRIVATE CAGING_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_executable(bench_shape_bounds bench_shape_bounds.cpp)
 target_link_libraries(bench_shape_bounds PRIVATE caging::core benchmark::benchmark caging_warnings)
-# Shares the test suites' shapes (tests/test_shapes.h).
+# Shares the test suites' shapes (tests/support/test_shapes.h).
 target_include_directories(bench_shape_bounds PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 target_compile_definitions(bench_shape_bounds PRIVATE CAGING_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

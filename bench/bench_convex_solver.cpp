@@ -9,8 +9,8 @@
 #include <Eigen/Dense>
 #include <benchmark/benchmark.h>
 
-#include "caging/convex_solver.h"
-#include "caging/dispersion.h"
+#include "caging/solvers/convex_solver.h"
+#include "caging/solvers/dispersion.h"
 
 namespace {
 

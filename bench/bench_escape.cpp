@@ -8,8 +8,8 @@
 
 #include <benchmark/benchmark.h>
 
-#include "caging/cages.h"
-#include "caging/loaders.h"
+#include "caging/roadmaps/two_finger.h"
+#include "caging/geometry/loaders.h"
 #include "caging/planners/escape.h"
 
 namespace {

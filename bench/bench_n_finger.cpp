@@ -15,11 +15,11 @@
 
 #include <benchmark/benchmark.h>
 
-#include "caging/convex_cover.h"
-#include "caging/convex_solver.h"
-#include "caging/loaders.h"
-#include "caging/n_finger_caging.h"
-#include "caging/workspace.h"
+#include "caging/decomposition/convex_cover.h"
+#include "caging/solvers/convex_solver.h"
+#include "caging/geometry/loaders.h"
+#include "caging/roadmaps/n_finger_caging.h"
+#include "caging/decomposition/workspace.h"
 
 namespace {
 

@@ -7,12 +7,12 @@
 
 #include <benchmark/benchmark.h>
 
-#include "caging/cages.h"
-#include "caging/offset.h"
-#include "caging/shape_bounds.h"
-#include "caging/simplify.h"
-#include "shapes_3d.h"
-#include "test_shapes.h"
+#include "caging/roadmaps/two_finger.h"
+#include "caging/bounds/offset.h"
+#include "caging/geometry/shape_bounds.h"
+#include "caging/bounds/simplify.h"
+#include "support/shapes_3d.h"
+#include "support/test_shapes.h"
 
 namespace {
 

@@ -10,9 +10,9 @@
 
 #include <benchmark/benchmark.h>
 
-#include "caging/cages.h"
-#include "caging/error.h"
-#include "caging/loaders.h"
+#include "caging/roadmaps/two_finger.h"
+#include "caging/support/error.h"
+#include "caging/geometry/loaders.h"
 
 namespace {
 

@@ -15,10 +15,10 @@
 
 #include <benchmark/benchmark.h>
 
-#include "caging/cages.h"
-#include "caging/dispersion.h"
-#include "caging/n_finger_caging.h"
-#include "caging/loaders.h"
+#include "caging/roadmaps/two_finger.h"
+#include "caging/solvers/dispersion.h"
+#include "caging/roadmaps/n_finger_caging.h"
+#include "caging/geometry/loaders.h"
 #include "caging/validation/validation.h"
 
 namespace {

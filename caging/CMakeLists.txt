@@ -1,53 +1,51 @@
 # The core library: objects, decomposition, roadmaps, queries. No physics, no OMPL, no rendering.
 pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
-add_library(caging_core
-  src/error.cpp
-  src/cancellation.cpp
-  src/run_in_child.cpp
-  src/object.cpp
-  src/loaders_polygon.cpp
-  src/loaders_mesh.cpp
-  src/mesh_validation.cpp
-  src/normalization.cpp
-  src/cell_complex.cpp
-  src/convex_merge.cpp
-  src/convex_cover.cpp
-  src/finger_constraints.cpp
-  src/decomposition_2d.cpp
-  src/decomposition_3d.cpp
-  src/polytope_distance.cpp
-  src/convex_polygon_distance.cpp
-  src/bottleneck_graph.cpp
-  src/two_finger.cpp
-  src/squeeze_roadmap.cpp
-  src/roadmap_size.cpp
-  src/workspace.cpp
-  src/n_finger_caging.cpp
-  src/result_json.cpp
-  src/scene.cpp
-  src/shape_bounds.cpp
-  src/mesh_bounds.cpp
-  src/offset_3d.cpp
-  src/simplify_3d.cpp
-  src/offset.cpp
-  src/simplify.cpp
-  src/dispersion.cpp
-  src/convex_solver.cpp
-  src/ipopt_solver.cpp
-  src/caging_run.cpp
-)
+# Sources by folder, in the order data flows (ARCHITECTURE.md). The readers
+# (support, geometry, the scene and placement files) are a list of their own:
+# the fuzz build instruments and links only them.
+set(caging_reader_sources
+  src/support/error.cpp src/support/cancellation.cpp src/support/run_in_child.cpp
+  src/geometry/object.cpp src/geometry/loaders_polygon.cpp src/geometry/loaders_mesh.cpp
+  src/geometry/mesh_validation.cpp src/geometry/normalization.cpp src/geometry/shape_bounds.cpp
+  src/geometry/mesh_bounds.cpp
+  src/io/scene.cpp src/io/placements.cpp)
+set(caging_core_sources
+  ${caging_reader_sources}
+  src/decomposition/cell_complex.cpp src/decomposition/convex_merge.cpp src/decomposition/convex_cover.cpp
+  src/decomposition/decomposition_2d.cpp src/decomposition/decomposition_3d.cpp src/decomposition/workspace.cpp
+  src/solvers/finger_constraints.cpp src/solvers/polytope_distance.cpp src/solvers/convex_polygon_distance.cpp
+  src/solvers/dispersion.cpp src/solvers/convex_solver.cpp src/solvers/ipopt_solver.cpp
+  src/roadmaps/bottleneck_graph.cpp src/roadmaps/two_finger.cpp src/roadmaps/squeeze_roadmap.cpp
+  src/roadmaps/roadmap_size.cpp src/roadmaps/n_finger_caging.cpp
+  src/bounds/offset.cpp src/bounds/offset_3d.cpp src/bounds/simplify.cpp src/bounds/simplify_3d.cpp
+  src/io/result_json.cpp
+  src/run/caging_run.cpp)
+
+# Include paths, dependencies and flags of a library built from core sources.
+function(caging_setup_core_library target)
+  # Public headers as "caging/<folder>/x.h"; the core's private headers as "<folder>/x.h".
+  target_include_directories(${target} PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                                       PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${CMAKE_CURRENT_BINARY_DIR}/generated)
+  target_include_directories(${target} SYSTEM PRIVATE ${TETGEN_INCLUDE_DIR})
+  target_link_libraries(${target}
+    PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
+    PRIVATE CGAL::CGAL TetGen::tet TBB::tbb PkgConfig::IPOPT $<BUILD_INTERFACE:caging_warnings>)
+  target_compile_definitions(${target} PRIVATE CGAL_DISABLE_ROUNDING_MATH_CHECK)
+  set_target_properties(${target} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+endfunction()
+
+add_library(caging_core ${caging_core_sources})
+caging_setup_core_library(caging_core)
 add_library(caging::core ALIAS caging_core)
 # The default object of the main job is compiled in, so `caging cages` (and
 # caging.cages() in Python) work anywhere.
 set(CAGING_DEFAULT_OBJECT maze.json)
 file(READ ${PROJECT_SOURCE_DIR}/scenes/objects/${CAGING_DEFAULT_OBJECT} CAGING_DEFAULT_OBJECT_TEXT)
-configure_file(src/embedded_object.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/embedded_object.h @ONLY)
+configure_file(src/run/embedded_object.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/embedded_object.h @ONLY)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/scenes/objects/${CAGING_DEFAULT_OBJECT})
-target_include_directories(caging_core PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
-target_include_directories(caging_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
-target_include_directories(caging_core SYSTEM PRIVATE ${TETGEN_INCLUDE_DIR})
-target_link_libraries(caging_core
-  PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
-  PRIVATE CGAL::CGAL TetGen::tet TBB::tbb PkgConfig::IPOPT $<BUILD_INTERFACE:caging_warnings>)
-target_compile_definitions(caging_core PRIVATE CGAL_DISABLE_ROUNDING_MATH_CHECK)
-set_target_properties(caging_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+# The readers alone (fuzz/ links them instead of the whole core).
+if(CAGING_BUILD_FUZZ)
+  add_library(caging_readers STATIC EXCLUDE_FROM_ALL ${caging_reader_sources})
+  caging_setup_core_library(caging_readers)
+endif()

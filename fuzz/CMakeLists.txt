@@ -1,6 +1,7 @@
 # libFuzzer targets, one per parser (configure with -DCAGING_BUILD_FUZZ=ON and clang;
-# scripts/fuzz.sh does it in build-fuzz). The core library is instrumented for
-# coverage and built with ASan + UBSan; the targets link libFuzzer's main.
+# scripts/fuzz.sh does it in build-fuzz). The readers (caging_readers: the
+# core's support, geometry and io readers, not its roadmaps) are instrumented
+# for coverage and built with ASan + UBSan; the targets link libFuzzer's main.
 if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   message(FATAL_ERROR "CAGING_BUILD_FUZZ needs clang (libFuzzer), e.g. -DCMAKE_CXX_COMPILER=clang++-14; "
                       "this is ${CMAKE_CXX_COMPILER_ID}")
@@ -11,8 +12,8 @@ set(CAGING_FUZZ_COMPILE_FLAGS -fsanitize=fuzzer-no-link,${CAGING_FUZZ_SANITIZERS
     -fno-omit-frame-pointer -g)
 
 # The code under test: coverage instrumentation and sanitizers (consumers link the runtimes).
-target_compile_options(caging_core PRIVATE ${CAGING_FUZZ_COMPILE_FLAGS})
-target_link_options(caging_core INTERFACE -fsanitize=${CAGING_FUZZ_SANITIZERS})
+target_compile_options(caging_readers PRIVATE ${CAGING_FUZZ_COMPILE_FLAGS})
+target_link_options(caging_readers INTERFACE -fsanitize=${CAGING_FUZZ_SANITIZERS})
 
 function(caging_add_fuzzer name)
   cmake_parse_arguments(ARG "" "" "SOURCES;LIBS;INCLUDES;DEFINITIONS" ${ARGN})
@@ -21,7 +22,7 @@ function(caging_add_fuzzer name)
   target_link_options(${name} PRIVATE -fsanitize=fuzzer,${CAGING_FUZZ_SANITIZERS})
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${ARG_INCLUDES})
   target_compile_definitions(${name} PRIVATE ${ARG_DEFINITIONS})
-  target_link_libraries(${name} PRIVATE caging::core caging_warnings ${ARG_LIBS})
+  target_link_libraries(${name} PRIVATE caging_readers caging_warnings ${ARG_LIBS})
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/fuzz)
 endfunction()
 

@@ -15,9 +15,9 @@
 #include <unistd.h>
 #include <utility>
 
-#include "caging/error.h"
-#include "caging/loaders.h"
-#include "caging/object.h"
+#include "caging/support/error.h"
+#include "caging/geometry/loaders.h"
+#include "caging/geometry/object.h"
 
 namespace caging::fuzz {
 

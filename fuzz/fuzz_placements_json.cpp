@@ -1,7 +1,7 @@
 // libFuzzer target: placements, as the CLI and the Python module read them
-// (caging/caging_run.h): a JSON array of placements through read_placements (via a file),
+// (caging/io/placements.h): a JSON array of placements through read_placements (via a file),
 // and the same text as a --placement "x1,y1,x2,y2" string through parse_placement.
-#include "caging/caging_run.h"
+#include "caging/io/placements.h"
 #include "fuzz_common.h"
 
 namespace {

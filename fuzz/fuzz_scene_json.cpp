@@ -3,7 +3,7 @@
 // few valid objects, so that scenes naming them reach the object loaders.
 #include <filesystem>
 
-#include "caging/scene.h"
+#include "caging/io/scene.h"
 #include "fuzz_common.h"
 
 #ifndef CAGING_FUZZ_OBJECTS_DIR

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Writes tests/data/meshes/: broken and tricky meshes in OFF, OBJ, ASCII STL and
 binary STL, each either valid (must load) or broken (must be refused with a
-message naming the problem). tests/test_loaders_meshes.cpp asserts the outcome
+message naming the problem). tests/caging/geometry/test_loaders_meshes.cpp asserts the outcome
 of every file. Run from anywhere: python3 scripts/make_broken_meshes.py
 """
 import math

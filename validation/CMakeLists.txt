@@ -1,8 +1,8 @@
 # Physics validation (MuJoCo and Bullet scenes, the perturbation protocol).
 # Independent of the caging roadmap: it takes only the object geometry, a
 # finger placement, the dispersion (two fingers: their distance) and the
-# critical value and mode. It must not include decomposition.h, cell_complex.h
-# or cages.h. The n-finger control's escape paths come from the OMPL checker
+# critical value and mode. It must not include caging/decomposition/, caging/roadmaps/
+# or caging/run/ (tests/architecture/check_independence.sh). The n-finger control's escape paths come from the OMPL checker
 # (planners/, which itself never uses the roadmap).
 if(NOT TARGET caging::planners)
   message(FATAL_ERROR "validation/ needs planners/ (CAGING_BUILD_PLANNERS=ON) for the n-finger control")

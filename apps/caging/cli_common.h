@@ -5,7 +5,7 @@
 
 #include <CLI/CLI.hpp>
 
-#include "caging/caging_run.h"
+#include "caging/run/caging_run.h"
 
 namespace caging::cli {
 

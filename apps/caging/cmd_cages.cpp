@@ -1,7 +1,7 @@
 #include <iostream>
 #include <memory>
 
-#include "caging/result_json.h"
+#include "caging/io/result_json.h"
 #include "cli_common.h"
 #include "commands.h"
 

@@ -2,9 +2,9 @@
 #include <iostream>
 #include <memory>
 
-#include "caging/error.h"
-#include "caging/cancellation.h"
-#include "caging/result_json.h"
+#include "caging/support/error.h"
+#include "caging/support/cancellation.h"
+#include "caging/io/result_json.h"
 #include "cli_common.h"
 #include "commands.h"
 

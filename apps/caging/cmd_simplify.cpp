@@ -7,11 +7,11 @@
 
 #include <Eigen/Geometry>
 
-#include "caging/error.h"
-#include "caging/loaders.h"
-#include "caging/result_json.h"
-#include "caging/shape_bounds.h"
-#include "caging/simplify.h"
+#include "caging/support/error.h"
+#include "caging/geometry/loaders.h"
+#include "caging/io/result_json.h"
+#include "caging/geometry/shape_bounds.h"
+#include "caging/bounds/simplify.h"
 #include "commands.h"
 
 namespace caging::cli {

@@ -7,8 +7,8 @@
 
 #include <unistd.h>
 
-#include "caging/cancellation.h"
-#include "caging/error.h"
+#include "caging/support/cancellation.h"
+#include "caging/support/error.h"
 #include "commands.h"
 
 namespace {

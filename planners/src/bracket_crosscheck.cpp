@@ -3,7 +3,7 @@
 #include <cmath>
 #include <random>
 
-#include "caging/error.h"
+#include "caging/support/error.h"
 #include "caging/planners/escape.h"
 
 namespace caging::planners {

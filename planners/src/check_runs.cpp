@@ -4,10 +4,10 @@
 #include <cstdio>
 #include <memory>
 
-#include "caging/cancellation.h"
-#include "caging/dispersion.h"
-#include "caging/error.h"
-#include "caging/json.h"
+#include "caging/support/cancellation.h"
+#include "caging/solvers/dispersion.h"
+#include "caging/support/error.h"
+#include "caging/io/json.h"
 
 namespace caging::planners {
 namespace {

@@ -4,7 +4,7 @@
 #include <numbers>
 #include <sstream>
 
-#include "caging/error.h"
+#include "caging/support/error.h"
 #include "caging/planners/escape.h"
 
 namespace caging::planners {

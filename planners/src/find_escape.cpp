@@ -32,8 +32,8 @@
 #include <ompl/util/Console.h>
 #include <ompl/util/RandomNumbers.h>
 
-#include "caging/cancellation.h"
-#include "caging/error.h"
+#include "caging/support/cancellation.h"
+#include "caging/support/error.h"
 #include "caging/planners/escape.h"
 
 namespace caging::planners {

@@ -7,7 +7,7 @@
 
 #include <Eigen/Geometry>
 
-#include "caging/error.h"
+#include "caging/support/error.h"
 
 namespace caging::planners {
 namespace {

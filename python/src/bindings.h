@@ -15,11 +15,11 @@
 #include <type_traits>
 #include <vector>
 
-#include "caging/caging_run.h"
-#include "caging/cancellation.h"
-#include "caging/error.h"
-#include "caging/result_json.h"
-#include "caging/shape_bounds.h"
+#include "caging/run/caging_run.h"
+#include "caging/support/cancellation.h"
+#include "caging/support/error.h"
+#include "caging/io/result_json.h"
+#include "caging/geometry/shape_bounds.h"
 
 namespace caging::python {
 

@@ -3,8 +3,8 @@
 #include <cmath>
 
 #include "bindings.h"
-#include "caging/loaders.h"
-#include "caging/shape_bounds.h"
+#include "caging/geometry/loaders.h"
+#include "caging/geometry/shape_bounds.h"
 
 namespace caging::python {
 namespace {

@@ -6,7 +6,7 @@
 
 #include <png.h>
 
-#include "caging/result_json.h"
+#include "caging/io/result_json.h"
 
 namespace caging::reports {
 

@@ -9,7 +9,7 @@
 #include <optional>
 #include <stdexcept>
 
-#include "caging/error.h"
+#include "caging/support/error.h"
 #include "caging/planners/escape.h"
 #include "caging/reports/finger_regions.h"
 #include "caging/reports/plot_2d.h"

@@ -5,8 +5,8 @@
 #include <cstdio>
 #include <filesystem>
 
-#include "caging/error.h"
-#include "caging/result_json.h"
+#include "caging/support/error.h"
+#include "caging/io/result_json.h"
 
 namespace caging::reports {
 namespace {

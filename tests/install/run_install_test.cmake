@@ -47,7 +47,7 @@ endfunction()
 
 # --- 1. install
 run("cmake --install" out "${CMAKE_COMMAND}" --install "${BUILD_DIR}" --prefix "${prefix}" --config "${CONFIG}")
-foreach(file lib/libcaging_core.a include/caging/cages.h include/caging/loaders.h bin/caging
+foreach(file lib/libcaging_core.a include/caging/roadmaps/two_finger.h include/caging/geometry/loaders.h bin/caging
              lib/cmake/caging/cagingConfig.cmake lib/cmake/caging/cagingConfigVersion.cmake
              lib/cmake/caging/cagingCoreTargets.cmake lib/pkgconfig/caging.pc)
   if(NOT EXISTS "${prefix}/${file}")

@@ -10,7 +10,7 @@
 #include <Eigen/Eigenvalues>
 #include <btBulletDynamicsCommon.h>
 
-#include "caging/cancellation.h"
+#include "caging/support/cancellation.h"
 #include "internal.h"
 
 namespace caging::validation::detail {

@@ -5,11 +5,11 @@
 #include <memory>
 #include <stdexcept>
 
-#include "caging/cancellation.h"
-#include "caging/dispersion.h"
-#include "caging/error.h"
-#include "caging/finger_constraints.h"
-#include "caging/json.h"
+#include "caging/support/cancellation.h"
+#include "caging/solvers/dispersion.h"
+#include "caging/support/error.h"
+#include "caging/solvers/finger_constraints.h"
+#include "caging/io/json.h"
 #include "caging/planners/escape.h"
 
 namespace caging::validation {

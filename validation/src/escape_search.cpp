@@ -8,7 +8,7 @@
 
 #include <Eigen/Geometry>
 
-#include "caging/cancellation.h"
+#include "caging/support/cancellation.h"
 #include "internal.h"
 
 namespace caging::validation::detail {

@@ -11,7 +11,7 @@
 
 #include <Eigen/Geometry>
 
-#include "caging/cancellation.h"
+#include "caging/support/cancellation.h"
 #include "caging/planners/escape.h"
 #include "internal.h"
 

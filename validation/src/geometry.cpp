@@ -14,7 +14,7 @@
 #define TETLIBRARY
 #include <tetgen.h>
 
-#include "caging/run_in_child.h"
+#include "caging/support/run_in_child.h"
 
 namespace caging::validation {
 namespace {

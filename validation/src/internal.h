@@ -11,9 +11,9 @@
 
 #include <Eigen/Core>
 
-#include "caging/dispersion.h"
-#include "caging/finger_constraints.h"
-#include "caging/object.h"
+#include "caging/solvers/dispersion.h"
+#include "caging/solvers/finger_constraints.h"
+#include "caging/geometry/object.h"
 #include "caging/validation/validation.h"
 
 namespace caging::validation::detail {

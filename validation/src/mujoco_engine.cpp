@@ -15,7 +15,7 @@
 #include <Eigen/Geometry>
 #include <mujoco/mujoco.h>
 
-#include "caging/cancellation.h"
+#include "caging/support/cancellation.h"
 #include "internal.h"
 
 namespace caging::validation::detail {

@@ -8,8 +8,8 @@
 #include <stdexcept>
 #include <string>
 
-#include "caging/cancellation.h"
-#include "caging/error.h"
+#include "caging/support/cancellation.h"
+#include "caging/support/error.h"
 #include "internal.h"
 
 namespace caging::validation {

@@ -7,8 +7,8 @@
 #include <cstdio>
 #include <exception>
 
-#include "caging/cages.h"
-#include "caging/loaders.h"
+#include "caging/roadmaps/two_finger.h"
+#include "caging/geometry/loaders.h"
 #ifdef CONSUMER_HAVE_PLANNERS
 #include "caging/planners/escape.h"
 #endif

@@ -7,9 +7,9 @@
 #include <cstdint>
 #include <string>
 
-#include "caging/claims.h"
-#include "caging/json.h"
-#include "caging/line_sink.h"
+#include "caging/io/claims.h"
+#include "caging/io/json.h"
+#include "caging/support/line_sink.h"
 #include "caging/planners/escape.h"
 
 namespace caging::planners {

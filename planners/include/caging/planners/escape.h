@@ -10,8 +10,8 @@
 
 #include <Eigen/Core>
 
-#include "caging/dispersion.h"
-#include "caging/object.h"
+#include "caging/solvers/dispersion.h"
+#include "caging/geometry/object.h"
 #include "caging/planners/object_geometry.h"
 
 /// The independent escape-path checker. It uses the object geometry, the

@@ -6,10 +6,10 @@
 #include <array>
 #include <vector>
 
-#include "caging/cages.h"
-#include "caging/decomposition.h"
-#include "caging/object.h"
-#include "caging/workspace.h"
+#include "caging/roadmaps/two_finger.h"
+#include "caging/decomposition/decomposition.h"
+#include "caging/geometry/object.h"
+#include "caging/decomposition/workspace.h"
 
 namespace caging::reports {
 

@@ -6,9 +6,9 @@
 #include <string>
 #include <vector>
 
-#include "caging/cages.h"
-#include "caging/result_json.h"
-#include "caging/scene.h"
+#include "caging/roadmaps/two_finger.h"
+#include "caging/io/result_json.h"
+#include "caging/io/scene.h"
 #include "caging/reports/progress.h"
 
 namespace caging::reports {

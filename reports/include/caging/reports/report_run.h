@@ -7,7 +7,7 @@
 #include <utility>
 #include <vector>
 
-#include "caging/caging_run.h"
+#include "caging/run/caging_run.h"
 #include "caging/reports/progress.h"
 #include "caging/reports/report.h"
 

@@ -5,8 +5,8 @@
 #include <string>
 #include <vector>
 
-#include "caging/cages.h"
-#include "caging/object.h"
+#include "caging/roadmaps/two_finger.h"
+#include "caging/geometry/object.h"
 #include "caging/reports/image.h"
 #include "caging/reports/offscreen_renderer.h"
 #include "caging/validation/validation.h"

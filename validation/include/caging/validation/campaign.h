@@ -9,9 +9,9 @@
 #include <string>
 #include <vector>
 
-#include "caging/claims.h"
-#include "caging/json.h"
-#include "caging/line_sink.h"
+#include "caging/io/claims.h"
+#include "caging/io/json.h"
+#include "caging/support/line_sink.h"
 #include "caging/validation/validation.h"
 
 namespace caging::validation {

@@ -8,7 +8,7 @@
 
 #include <Eigen/Core>
 
-#include "caging/object.h"
+#include "caging/geometry/object.h"
 
 namespace caging::validation {
 

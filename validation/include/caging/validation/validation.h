@@ -5,8 +5,8 @@
 // finger placement, the dispersion (for two fingers the Euclidean distance
 // between them; for n fingers a caging::Dispersion), the finger constraints
 // and a critical value with its mode. It does not include or call the
-// caging roadmap or decomposition code (decomposition.h, cell_complex.h,
-// cages.h, n_finger_caging.h, squeeze_roadmap.h); the n-finger control's
+// caging roadmap or decomposition code (caging/decomposition/,
+// caging/roadmaps/, caging/run/); the n-finger control's
 // escape paths come from the independent OMPL checker (planners/).
 //
 // The protocol, per trial (each trial has its own seed, derived from the base
@@ -143,9 +143,9 @@
 
 #include <Eigen/Core>
 
-#include "caging/dispersion.h"
-#include "caging/finger_constraints.h"
-#include "caging/object.h"
+#include "caging/solvers/dispersion.h"
+#include "caging/solvers/finger_constraints.h"
+#include "caging/geometry/object.h"
 #include "caging/validation/geometry.h"
 
 namespace caging::validation {

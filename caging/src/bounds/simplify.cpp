@@ -1,0 +1,281 @@
+// Conservative polygon simplification (section 5.3): greedy area-cheapest
+// moves that only grow one side, with exact predicates (CGAL Epick) deciding
+// every orientation and intersection.
+#include "caging/bounds/simplify.h"
+
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/intersections.h>
+
+#include <algorithm>
+#include <cmath>
+#include <queue>
+#include <stdexcept>
+#include <tuple>
+
+#include "caging/support/error.h"
+#include "caging/geometry/loaders.h"
+
+namespace caging {
+namespace {
+
+using K = CGAL::Exact_predicates_inexact_constructions_kernel;
+using P2 = K::Point_2;
+using S2 = K::Segment_2;
+
+int orient(const Vec2& a, const Vec2& b, const Vec2& c) {
+  return static_cast<int>(CGAL::orientation(P2(a.x(), a.y()), P2(b.x(), b.y()), P2(c.x(), c.y())));
+}
+
+bool segments_meet(const Vec2& a, const Vec2& b, const Vec2& c, const Vec2& d) {
+  if (std::max(a.x(), b.x()) < std::min(c.x(), d.x()) || std::max(c.x(), d.x()) < std::min(a.x(), b.x()) ||
+      std::max(a.y(), b.y()) < std::min(c.y(), d.y()) || std::max(c.y(), d.y()) < std::min(a.y(), b.y()))
+    return false;
+  return CGAL::do_intersect(S2(P2(a.x(), a.y()), P2(b.x(), b.y())), S2(P2(c.x(), c.y()), P2(d.x(), d.y())));
+}
+
+// p on the closed segment ab (exact).
+bool on_segment(const Vec2& p, const Vec2& a, const Vec2& b) {
+  return orient(a, b, p) == 0 && std::min(a.x(), b.x()) <= p.x() && p.x() <= std::max(a.x(), b.x()) &&
+         std::min(a.y(), b.y()) <= p.y() && p.y() <= std::max(a.y(), b.y());
+}
+
+// p in the closed triangle abc (possibly degenerate), exact.
+bool in_closed_triangle(const Vec2& p, const Vec2& a, const Vec2& b, const Vec2& c) {
+  const int o = orient(a, b, c);
+  if (o == 0) return on_segment(p, a, b) || on_segment(p, b, c) || on_segment(p, c, a);
+  const int s1 = orient(a, b, p), s2 = orient(b, c, p), s3 = orient(c, a, p);
+  return s1 != -o && s2 != -o && s3 != -o;
+}
+
+// The region on the left of every ring's directed edges only grows. Outer
+// bound: counter-clockwise rings (the polygon grows). Inner bound: clockwise
+// rings (the exterior grows, the polygon shrinks).
+class Simplifier {
+ public:
+  explicit Simplifier(std::vector<std::vector<Vec2>> rings) {
+    for (auto& ring : rings) {
+      const int base = static_cast<int>(pt_.size());
+      const int n = static_cast<int>(ring.size());
+      for (int i = 0; i < n; ++i) {
+        pt_.push_back(ring[i]);
+        next_.push_back(base + (i + 1) % n);
+        prev_.push_back(base + (i + n - 1) % n);
+        ring_of_.push_back(static_cast<int>(size_.size()));
+      }
+      size_.push_back(n);
+    }
+    alive_.assign(pt_.size(), 1);
+    version_.assign(pt_.size(), 0);
+  }
+
+  // Greedy until at most target vertices remain; returns the vertex count reached.
+  int run(int target) {
+    int count = static_cast<int>(pt_.size());
+    for (int v = 0; v < static_cast<int>(pt_.size()); ++v) push_candidates(v);
+    while (count > target && !heap_.empty()) {
+      const Candidate c = heap_.top();
+      heap_.pop();
+      if (!alive_[c.v] || version_[c.v] != c.version) continue;
+      if (size_[ring_of_[c.v]] <= 3) continue;
+      if (c.kind == 0 ? try_remove(c.v) : try_extend(c.v)) --count;
+    }
+    return count;
+  }
+
+  [[nodiscard]] std::vector<std::vector<Vec2>> rings() const {
+    std::vector<std::vector<Vec2>> out(size_.size());
+    std::vector<char> seen(pt_.size(), 0);
+    for (int v = 0; v < static_cast<int>(pt_.size()); ++v) {
+      if (!alive_[v] || seen[v]) continue;
+      auto& ring = out[ring_of_[v]];
+      int u = v;
+      do {
+        seen[u] = 1;
+        ring.push_back(pt_[u]);
+        u = next_[u];
+      } while (u != v);
+    }
+    return out;
+  }
+
+ private:
+  struct Candidate {
+    double cost;
+    int v;
+    int kind;  // 0: remove v; 1: replace edge (v, next v) by the apex
+    int version;
+    bool operator<(const Candidate& o) const {  // min-heap on cost, ties by vertex then kind
+      return std::tie(cost, v, kind) > std::tie(o.cost, o.v, o.kind);
+    }
+  };
+
+  static double area2(const Vec2& a, const Vec2& b, const Vec2& c) {
+    return (b - a).x() * (c - a).y() - (b - a).y() * (c - a).x();
+  }
+
+  void push_candidates(int v) {
+    if (!alive_[v]) return;
+    const int u = prev_[v], w = next_[v];
+    if (orient(pt_[u], pt_[v], pt_[w]) <= 0)
+      heap_.push({std::abs(area2(pt_[u], pt_[v], pt_[w])) * 0.5, v, 0, version_[v]});
+    Vec2 x;
+    if (apex(v, x)) heap_.push({std::abs(area2(pt_[v], x, pt_[w])) * 0.5, v, 1, version_[v]});
+  }
+
+  void touch(int v) {
+    ++version_[v];
+    push_candidates(v);
+  }
+
+  // The apex X of edge (v1, v2) = (v, next v): where the lines of the edges
+  // before and after meet, beyond the edge on its right (both corners left turns).
+  bool apex(int v1, Vec2& x) const {
+    const int u = prev_[v1], v2 = next_[v1], w = next_[v2];
+    if (u == v2 || w == v1) return false;
+    if (orient(pt_[u], pt_[v1], pt_[v2]) <= 0 || orient(pt_[v1], pt_[v2], pt_[w]) <= 0) return false;
+    const Vec2 d1 = pt_[v1] - pt_[u], d2 = pt_[w] - pt_[v2];
+    const double den = d1.x() * d2.y() - d1.y() * d2.x();
+    if (!(std::abs(den) > 1e-300)) return false;
+    const Vec2 r = pt_[v2] - pt_[v1];
+    const double s = (r.x() * d2.y() - r.y() * d2.x()) / den;
+    if (!(s > 0.0) || !std::isfinite(s)) return false;
+    x = pt_[v1] + s * d1;
+    if (!((x - pt_[v2]).dot(d2) < 0.0)) return false;
+    return x.allFinite();
+  }
+
+  // No alive vertex other than `skip` in the closed triangle, and the new
+  // segments cross no edge other than the ones they replace or adjoin.
+  bool region_clear(const std::vector<std::array<Vec2, 3>>& triangles, const std::vector<int>& skip) const {
+    for (int q = 0; q < static_cast<int>(pt_.size()); ++q) {
+      if (!alive_[q] || std::find(skip.begin(), skip.end(), q) != skip.end()) continue;
+      for (const auto& t : triangles)
+        if (in_closed_triangle(pt_[q], t[0], t[1], t[2])) return false;
+    }
+    return true;
+  }
+
+  // Segment ab crosses no alive edge except those with an endpoint in `adjacent`.
+  bool segment_clear(const Vec2& a, const Vec2& b, const std::vector<int>& adjacent) const {
+    for (int q = 0; q < static_cast<int>(pt_.size()); ++q) {
+      if (!alive_[q]) continue;
+      const int r = next_[q];
+      if (std::find(adjacent.begin(), adjacent.end(), q) != adjacent.end() ||
+          std::find(adjacent.begin(), adjacent.end(), r) != adjacent.end())
+        continue;
+      if (segments_meet(a, b, pt_[q], pt_[r])) return false;
+    }
+    return true;
+  }
+
+  // Edge (t, a) followed by the new edge (a, b) must not double back.
+  static bool turns_back(const Vec2& t, const Vec2& a, const Vec2& b) {
+    return orient(t, a, b) == 0 && (a - t).dot(b - a) < 0.0;
+  }
+
+  bool try_remove(int v) {
+    const int u = prev_[v], w = next_[v];
+    const int t = prev_[u], x = next_[w];
+    if (orient(pt_[u], pt_[v], pt_[w]) > 0) return false;
+    if (turns_back(pt_[t], pt_[u], pt_[w]) || turns_back(pt_[u], pt_[w], pt_[x])) return false;
+    if (!region_clear({{pt_[u], pt_[v], pt_[w]}}, {u, v, w})) return false;
+    // Edges touching u or w other than (t,u), (u,v), (v,w), (w,x) are not adjacent in the ring.
+    if (!segment_clear(pt_[u], pt_[w], {t, u, v, w})) return false;
+    if (size_[ring_of_[v]] == 4 && orient(pt_[t], pt_[u], pt_[w]) == 0) return false;
+    alive_[v] = 0;
+    next_[u] = w;
+    prev_[w] = u;
+    --size_[ring_of_[v]];
+    for (int q : {t, u, w, x}) touch(q);
+    touch(prev_[t]);
+    return true;
+  }
+
+  bool try_extend(int v1) {
+    const int u = prev_[v1], v2 = next_[v1], w = next_[v2];
+    const int t = prev_[u], y = next_[w];
+    Vec2 x;
+    if (!apex(v1, x)) return false;
+    // Rounding may put X a hair off the lines: push it outward until the old
+    // corners are exactly on the kept side of the new edges.
+    const Vec2 m = 0.5 * (pt_[v1] + pt_[v2]);
+    bool ok = false;
+    for (int attempt = 0; attempt < 6 && !ok; ++attempt) {
+      ok = orient(pt_[u], x, pt_[v1]) >= 0 && orient(pt_[u], x, pt_[v2]) > 0 && orient(x, pt_[w], pt_[v1]) > 0 &&
+           orient(x, pt_[w], pt_[v2]) >= 0 && orient(pt_[v1], pt_[v2], x) < 0;
+      if (!ok) x = x + (x - m) * (1e-12 * std::pow(10.0, attempt));
+    }
+    if (!ok || !x.allFinite()) return false;
+    if (turns_back(pt_[t], pt_[u], x) || turns_back(x, pt_[w], pt_[y])) return false;
+    const std::vector<std::array<Vec2, 3>> added{
+        {pt_[u], x, pt_[v1]}, {pt_[v1], x, pt_[v2]}, {pt_[v2], x, pt_[w]}};
+    if (!region_clear(added, {u, v1, v2, w})) return false;
+    if (!segment_clear(pt_[u], x, {t, u, v1, v2}) || !segment_clear(x, pt_[w], {v1, v2, w})) return false;
+    if (size_[ring_of_[v1]] == 4 && orient(pt_[u], x, pt_[w]) == 0) return false;
+    // v1 becomes X; v2 goes.
+    pt_[v1] = x;
+    alive_[v2] = 0;
+    next_[v1] = w;
+    prev_[w] = v1;
+    --size_[ring_of_[v1]];
+    for (int q : {t, u, v1, w, y}) touch(q);
+    touch(prev_[t]);
+    return true;
+  }
+
+  std::vector<Vec2> pt_;
+  std::vector<int> next_, prev_, ring_of_, size_, version_;
+  std::vector<char> alive_;
+  std::priority_queue<Candidate> heap_;
+};
+
+double signed_area(const std::vector<Vec2>& ring) {
+  double a = 0.0;
+  for (std::size_t i = 0; i < ring.size(); ++i) {
+    const Vec2& p = ring[i];
+    const Vec2& q = ring[(i + 1) % ring.size()];
+    a += p.x() * q.y() - p.y() * q.x();
+  }
+  return 0.5 * a;
+}
+
+Object simplified(const Object& object, bool outer, int max_vertices) {
+  std::vector<std::vector<Vec2>> rings = object.polygons;  // validated: counter-clockwise
+  if (!outer)
+    for (auto& ring : rings) std::reverse(ring.begin(), ring.end());
+  Simplifier s(rings);
+  const int reached = s.run(max_vertices);
+  const char* which = outer ? "outer" : "inner";
+  if (reached > max_vertices)
+    throw_input_error(object.source, std::string("cannot simplify the ") + which + " bound to " +
+                                         std::to_string(max_vertices) + " vertices (stuck at " +
+                                         std::to_string(reached) + ")");
+  Object out;
+  out.dimension = 2;
+  out.source = object.source + " (simplified " + which + " bound)";
+  out.polygons = s.rings();
+  for (auto& ring : out.polygons)
+    if (signed_area(ring) < 0.0) std::reverse(ring.begin(), ring.end());
+  validate_polygons(out);
+  return out;
+}
+
+}  // namespace
+
+ShapeBounds simplify_conservative(const Object& object, int max_vertices) {
+  if (object.dimension != 2)
+    throw_input_error(object.source, "simplify: 3D meshes are not supported by this version (2D polygons only)");
+  const int minimum = 3 * static_cast<int>(object.polygons.size());
+  if (max_vertices < minimum)
+    throw_input_error(object.source, "simplify: --max-vertices " + std::to_string(max_vertices) +
+                                         " is below 3 per polygon (" + std::to_string(minimum) + ")");
+  ShapeBounds b{simplified(object, false, max_vertices), simplified(object, true, max_vertices)};
+  // Each move keeps the containment by construction; verify it exactly anyway.
+  if (auto p = polygon_containment_problem(b.inner.polygons, object.polygons, "simplified inner bound", "object"))
+    throw std::logic_error("simplify_conservative: " + *p);
+  if (auto p = polygon_containment_problem(object.polygons, b.outer.polygons, "object", "simplified outer bound"))
+    throw std::logic_error("simplify_conservative: " + *p);
+  return b;
+}
+
+}  // namespace caging

@@ -1,0 +1,551 @@
+// validate_mesh: closed, edge- and vertex-manifold, consistently oriented,
+// non-self-intersecting triangle meshes of positive volume, no component inside
+// another. Repairs: near-duplicate vertices merged, unreferenced vertices and
+// degenerate faces dropped, inside-out components flipped (each with a note).
+// Every value is checked finite and bounded before the first CGAL call.
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Polygon_mesh_processing/self_intersections.h>
+#include <CGAL/Side_of_triangle_mesh.h>
+#include <CGAL/Surface_mesh.h>
+#include <CGAL/box_intersection_d.h>
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <iterator>
+#include <limits>
+#include <map>
+#include <memory>
+#include <numeric>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "caging/support/error.h"
+#include "caging/geometry/loaders.h"
+
+namespace caging {
+namespace {
+
+using K = CGAL::Exact_predicates_inexact_constructions_kernel;
+using Point3 = K::Point_3;
+using SurfaceMesh = CGAL::Surface_mesh<Point3>;
+
+constexpr const char* kAxis[3] = {"x", "y", "z"};
+
+std::string number(double v) {
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, "%.17g", v);
+  return buffer;
+}
+
+std::string plural(std::size_t n, const std::string& word, const std::string& words) {
+  return std::to_string(n) + " " + (n == 1 ? word : words);
+}
+
+struct UnionFind {
+  std::vector<int> parent;
+  explicit UnionFind(std::size_t n) : parent(n) { std::iota(parent.begin(), parent.end(), 0); }
+  int find(int x) {
+    while (parent[static_cast<std::size_t>(x)] != x) {
+      parent[static_cast<std::size_t>(x)] = parent[static_cast<std::size_t>(parent[static_cast<std::size_t>(x)])];
+      x = parent[static_cast<std::size_t>(x)];
+    }
+    return x;
+  }
+  void unite(int a, int b) {  // the smaller index becomes the representative
+    a = find(a);
+    b = find(b);
+    if (a == b) return;
+    if (a < b)
+      parent[static_cast<std::size_t>(b)] = a;
+    else
+      parent[static_cast<std::size_t>(a)] = b;
+  }
+};
+
+struct EdgeUse {
+  int a, b;  // a < b
+  int triangle;
+  bool forward;  // the triangle runs a -> b
+  bool operator<(const EdgeUse& o) const { return std::tie(a, b, triangle) < std::tie(o.a, o.b, o.triangle); }
+};
+
+class Namer {
+ public:
+  Namer(const Object& object, const MeshSourceInfo& info) : object_(object), info_(info) {
+    use_info_ = info.triangle_face.empty() || info.triangle_face.size() == object.mesh.triangles.size();
+  }
+  /// File face number of (original) triangle t.
+  [[nodiscard]] long long face_number(std::size_t t) const {
+    if (use_info_ && !info_.triangle_face.empty()) return info_.triangle_face[t];
+    return static_cast<long long>(t);
+  }
+  [[nodiscard]] std::string face(std::size_t t) const {
+    const long long f = face_number(t);
+    std::string s = info_.face_word + " " + std::to_string(f);
+    if (use_info_ && f >= 0 && static_cast<std::size_t>(f) < info_.face_position.size())
+      s += " (" + info_.position_word + " " + std::to_string(info_.face_position[static_cast<std::size_t>(f)]) + ")";
+    return s;
+  }
+  [[nodiscard]] std::string faces(std::size_t t, std::size_t u) const {
+    return info_.face_word + "s " + std::to_string(face_number(t)) + " and " + std::to_string(face_number(u));
+  }
+  /// Vertex v (an index of the original vertex array) as the file numbers it.
+  [[nodiscard]] std::string vertex(int v) const {
+    if (info_.vertices_by_position) {
+      const Vec3& p = object_.mesh.vertices[static_cast<std::size_t>(v)];
+      return "(" + number(p.x()) + ", " + number(p.y()) + ", " + number(p.z()) + ")";
+    }
+    return std::to_string(v + info_.vertex_base);
+  }
+
+ private:
+  const Object& object_;
+  const MeshSourceInfo& info_;
+  bool use_info_ = true;
+};
+
+}  // namespace
+
+void validate_mesh(Object& object) { validate_mesh(object, MeshSourceInfo{}); }
+
+void validate_mesh(Object& object, const MeshSourceInfo& info) {
+  const std::string& source = object.source;
+  if (object.dimension != 3) throw_input_error(source, "expected a 3D object");
+  const auto& vertices = object.mesh.vertices;
+  const auto& input = object.mesh.triangles;
+  const Namer name(object, info);
+
+  // --- counts, values, indices (before anything is allocated or given to CGAL)
+  if (vertices.size() > kMaxInputVertices)
+    throw_input_error(source, plural(vertices.size(), "vertex", "vertices") + ", above the limit of " +
+                                  std::to_string(kMaxInputVertices));
+  if (input.size() > kMaxInputFaces)
+    throw_input_error(source, plural(input.size(), "triangle", "triangles") + ", above the limit of " +
+                                  std::to_string(kMaxInputFaces));
+  if (vertices.empty()) throw_input_error(source, "no vertices");
+  if (input.empty()) throw_input_error(source, "no faces");
+  for (std::size_t v = 0; v < vertices.size(); ++v) {
+    for (int c = 0; c < 3; ++c) {
+      const double x = vertices[v][c];
+      const std::string what = "vertex " + name.vertex(static_cast<int>(v)) + " coordinate " + kAxis[c];
+      if (!std::isfinite(x)) {
+        throw_input_error(source, (info.vertices_by_position ? "vertex " + std::to_string(v)
+                                                             : "vertex " + name.vertex(static_cast<int>(v))) +
+                                      " coordinate " + kAxis[c] + " is not finite");
+      }
+      if (std::abs(x) > kMaxAbsCoordinate)
+        throw_input_error(source, what + " is " + number(x) + ", beyond the limit |" + kAxis[c] + "| <= 1e12");
+    }
+  }
+  const int nv = static_cast<int>(vertices.size());
+  for (std::size_t t = 0; t < input.size(); ++t) {
+    for (const int v : input[t]) {
+      if (v < 0)
+        throw_input_error(source, name.face(t) + " has negative vertex index " + std::to_string(v + info.vertex_base));
+      if (v >= nv)
+        throw_input_error(source, name.face(t) + " has vertex index " + std::to_string(v + info.vertex_base) +
+                                      " out of range (" + plural(vertices.size(), "vertex", "vertices") + ")");
+    }
+  }
+
+  // --- size of the object (referenced vertices only)
+  std::vector<char> referenced(vertices.size(), 0);
+  for (const auto& t : input)
+    for (const int v : t) referenced[static_cast<std::size_t>(v)] = 1;
+  Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity());
+  Vec3 hi = -lo;
+  for (std::size_t v = 0; v < vertices.size(); ++v) {
+    if (!referenced[v]) continue;
+    lo = lo.cwiseMin(vertices[v]);
+    hi = hi.cwiseMax(vertices[v]);
+  }
+  const double diagonal = (hi - lo).norm();
+  if (!(diagonal >= kMinBoundingBoxExtent))
+    throw_input_error(
+        source, "object is too small: its bounding-box diagonal is " + number(diagonal) + ", below the limit 1e-9");
+
+  // --- merge duplicate and near-duplicate vertices (grid of cell size tol)
+  const double tol = kMergeRelativeTolerance * diagonal;
+  std::vector<std::array<std::int64_t, 3>> cell(vertices.size());
+  std::vector<int> order;
+  order.reserve(vertices.size());
+  for (std::size_t v = 0; v < vertices.size(); ++v) {
+    if (!referenced[v]) continue;
+    for (int c = 0; c < 3; ++c)
+      cell[v][static_cast<std::size_t>(c)] = static_cast<std::int64_t>(std::floor((vertices[v][c] - lo[c]) / tol));
+    order.push_back(static_cast<int>(v));
+  }
+  std::sort(order.begin(), order.end(), [&](int a, int b) {
+    return std::tie(cell[static_cast<std::size_t>(a)], a) < std::tie(cell[static_cast<std::size_t>(b)], b);
+  });
+  UnionFind merge(vertices.size());
+  for (const int v : order) {
+    const auto& c = cell[static_cast<std::size_t>(v)];
+    for (std::int64_t dx = -1; dx <= 1; ++dx) {
+      for (std::int64_t dy = -1; dy <= 1; ++dy) {
+        for (std::int64_t dz = -1; dz <= 1; ++dz) {
+          const std::array<std::int64_t, 3> key{c[0] + dx, c[1] + dy, c[2] + dz};
+          auto it = std::lower_bound(order.begin(), order.end(), key, [&](int a, const std::array<std::int64_t, 3>& k) {
+            return cell[static_cast<std::size_t>(a)] < k;
+          });
+          for (; it != order.end() && cell[static_cast<std::size_t>(*it)] == key; ++it) {
+            const int w = *it;
+            if (w <= v) continue;
+            if ((vertices[static_cast<std::size_t>(w)] - vertices[static_cast<std::size_t>(v)]).squaredNorm() <=
+                tol * tol)
+              merge.unite(v, w);
+          }
+        }
+      }
+    }
+  }
+  std::size_t exact_merged = 0;
+  std::size_t near_merged = 0;
+  std::size_t unreferenced = 0;
+  std::vector<int> rep(vertices.size());
+  for (std::size_t v = 0; v < vertices.size(); ++v) {
+    rep[v] = merge.find(static_cast<int>(v));
+    if (!referenced[v])
+      ++unreferenced;
+    else if (rep[v] != static_cast<int>(v)) {
+      if (vertices[v] == vertices[static_cast<std::size_t>(rep[v])])
+        ++exact_merged;
+      else
+        ++near_merged;
+    }
+  }
+
+  // --- degenerate (zero-area) faces, exact
+  std::vector<std::array<int, 3>> tri;  // remaining triangles, representative vertex indices
+  std::vector<std::size_t> origin;      // original triangle index of each remaining one
+  std::vector<std::size_t> degenerate;
+  auto point = [&](int v) {
+    const Vec3& p = vertices[static_cast<std::size_t>(v)];
+    return Point3(p.x(), p.y(), p.z());
+  };
+  for (std::size_t t = 0; t < input.size(); ++t) {
+    const std::array<int, 3> r{rep[static_cast<std::size_t>(input[t][0])], rep[static_cast<std::size_t>(input[t][1])],
+                               rep[static_cast<std::size_t>(input[t][2])]};
+    if (r[0] == r[1] || r[1] == r[2] || r[0] == r[2] || CGAL::collinear(point(r[0]), point(r[1]), point(r[2]))) {
+      degenerate.push_back(t);
+      continue;
+    }
+    tri.push_back(r);
+    origin.push_back(t);
+  }
+  if (tri.empty())
+    throw_input_error(source, "all " + plural(input.size(), "face is", "faces are") + " degenerate (zero area)");
+  const std::string after_removal =
+      degenerate.empty() ? std::string()
+                         : " (after removing " + plural(degenerate.size(), "degenerate face", "degenerate faces") +
+                               ", the first " + name.face(degenerate.front()) + ")";
+
+  // --- duplicate faces (the same three vertices, either orientation): a face listed
+  // twice, or two coincident walls; named before they show up as non-manifold edges
+  {
+    std::vector<std::pair<std::array<int, 3>, std::size_t>> keys;
+    keys.reserve(tri.size());
+    for (std::size_t t = 0; t < tri.size(); ++t) {
+      std::array<int, 3> key = tri[t];
+      std::sort(key.begin(), key.end());
+      keys.emplace_back(key, t);
+    }
+    std::sort(keys.begin(), keys.end());
+    for (std::size_t i = 0; i + 1 < keys.size(); ++i) {
+      if (keys[i].first != keys[i + 1].first) continue;
+      const std::size_t t = keys[i].second, u = keys[i + 1].second;
+      const auto& a = tri[t];
+      const auto& b = tri[u];
+      // Same orientation: b is a rotation of a.
+      const bool same =
+          (a == b) || (a[0] == b[1] && a[1] == b[2] && a[2] == b[0]) || (a[0] == b[2] && a[1] == b[0] && a[2] == b[1]);
+      throw_input_error(source, "duplicate faces: " + name.face(origin[t]) + " and " + name.face(origin[u]) +
+                                    " have the same 3 vertices " + name.vertex(a[0]) + ", " + name.vertex(a[1]) +
+                                    " and " + name.vertex(a[2]) +
+                                    (same ? "" : " (in opposite orientations: two coincident walls)") + after_removal);
+    }
+  }
+
+  // --- edges: edge-manifold, closed, consistently oriented
+  std::vector<EdgeUse> uses;
+  uses.reserve(3 * tri.size());
+  for (std::size_t t = 0; t < tri.size(); ++t) {
+    for (int k = 0; k < 3; ++k) {
+      const int a = tri[t][static_cast<std::size_t>(k)];
+      const int b = tri[t][static_cast<std::size_t>((k + 1) % 3)];
+      uses.push_back({std::min(a, b), std::max(a, b), static_cast<int>(t), a < b});
+    }
+  }
+  std::sort(uses.begin(), uses.end());
+  std::size_t open_at = uses.size(), nonmanifold_at = uses.size(), flipped_at = uses.size();
+  for (std::size_t i = 0; i < uses.size();) {
+    std::size_t j = i;
+    while (j < uses.size() && uses[j].a == uses[i].a && uses[j].b == uses[i].b) ++j;
+    const std::size_t count = j - i;
+    if (count == 1 && open_at == uses.size()) open_at = i;
+    if (count > 2 && nonmanifold_at == uses.size()) nonmanifold_at = i;
+    if (count == 2 && uses[i].forward == uses[i + 1].forward && flipped_at == uses.size()) flipped_at = i;
+    i = j;
+  }
+  auto tface = [&](int t) { return name.face(origin[static_cast<std::size_t>(t)]); };
+  if (nonmanifold_at != uses.size()) {
+    const EdgeUse& e = uses[nonmanifold_at];
+    std::size_t j = nonmanifold_at;
+    std::string list;
+    std::vector<long long> numbers;
+    while (j < uses.size() && uses[j].a == e.a && uses[j].b == e.b) {
+      numbers.push_back(name.face_number(origin[static_cast<std::size_t>(uses[j].triangle)]));
+      list += (j > nonmanifold_at ? ", " : "") + std::to_string(numbers.back());
+      ++j;
+    }
+    // Two triangles of one polygon face on the same edge: the polygon crosses itself.
+    std::string crossing;
+    std::sort(numbers.begin(), numbers.end());
+    const auto twice = std::adjacent_find(numbers.begin(), numbers.end());
+    if (twice != numbers.end())
+      crossing = " (" + info.face_word + " " + std::to_string(*twice) +
+                 " is listed twice: it is a polygon whose edges cross, so its triangles overlap)";
+    throw_input_error(source, "non-manifold mesh: the edge between vertices " + name.vertex(e.a) + " and " +
+                                  name.vertex(e.b) + " is shared by " + std::to_string(j - nonmanifold_at) + " " +
+                                  info.face_word + "s (" + list + "); an edge may have at most 2" + crossing);
+  }
+  if (open_at != uses.size()) {
+    const EdgeUse& e = uses[open_at];
+    throw_input_error(source, "open mesh" + after_removal + ": the edge between vertices " + name.vertex(e.a) +
+                                  " and " + name.vertex(e.b) + " belongs to only one face, " + tface(e.triangle) +
+                                  " (a boundary edge; the surface must be closed)");
+  }
+  if (flipped_at != uses.size()) {
+    const EdgeUse& e = uses[flipped_at];
+    throw_input_error(source, "inconsistent face orientation: " +
+                                  name.faces(origin[static_cast<std::size_t>(uses[flipped_at].triangle)],
+                                             origin[static_cast<std::size_t>(uses[flipped_at + 1].triangle)]) +
+                                  " run through their shared edge (vertices " + name.vertex(e.a) + " and " +
+                                  name.vertex(e.b) + ") in the same direction" + after_removal);
+  }
+
+  // --- vertex manifoldness: the faces around a vertex form one fan
+  {
+    struct Corner {
+      int v, from, to, triangle;
+    };
+    std::vector<Corner> corners;
+    corners.reserve(3 * tri.size());
+    for (std::size_t t = 0; t < tri.size(); ++t)
+      for (int k = 0; k < 3; ++k)
+        corners.push_back({tri[t][static_cast<std::size_t>(k)], tri[t][static_cast<std::size_t>((k + 1) % 3)],
+                           tri[t][static_cast<std::size_t>((k + 2) % 3)], static_cast<int>(t)});
+    std::sort(corners.begin(), corners.end(),
+              [](const Corner& x, const Corner& y) { return std::tie(x.v, x.from) < std::tie(y.v, y.from); });
+    std::vector<char> seen;
+    for (std::size_t i = 0; i < corners.size();) {
+      std::size_t j = i;
+      while (j < corners.size() && corners[j].v == corners[i].v) ++j;
+      // Closed and edge-manifold: "from -> to" is a permutation of the link; count its cycles.
+      seen.assign(j - i, 0);
+      int fans = 0;
+      int second_fan_triangle = -1;
+      for (std::size_t s = 0; s < j - i; ++s) {
+        if (seen[s]) continue;
+        ++fans;
+        if (fans == 2) second_fan_triangle = corners[i + s].triangle;
+        std::size_t cur = s;
+        while (!seen[cur]) {
+          seen[cur] = 1;
+          const int next = corners[i + cur].to;
+          const auto it = std::lower_bound(corners.begin() + static_cast<std::ptrdiff_t>(i),
+                                           corners.begin() + static_cast<std::ptrdiff_t>(j), next,
+                                           [](const Corner& c, int f) { return c.from < f; });
+          if (it == corners.begin() + static_cast<std::ptrdiff_t>(j) || it->from != next) break;  // cannot happen
+          cur = static_cast<std::size_t>(it - (corners.begin() + static_cast<std::ptrdiff_t>(i)));
+        }
+      }
+      if (fans > 1)
+        throw_input_error(source, "non-manifold mesh: " + std::to_string(fans) +
+                                      " separate fans of faces meet at vertex " + name.vertex(corners[i].v) + " (" +
+                                      name.faces(origin[static_cast<std::size_t>(corners[i].triangle)],
+                                                 origin[static_cast<std::size_t>(second_fan_triangle)]) +
+                                      " touch only there)");
+      i = j;
+    }
+  }
+
+  // --- connected components (through shared edges)
+  UnionFind components(tri.size());
+  for (std::size_t i = 0; i + 1 < uses.size(); ++i)
+    if (uses[i].a == uses[i + 1].a && uses[i].b == uses[i + 1].b)
+      components.unite(uses[i].triangle, uses[i + 1].triangle);
+  std::vector<int> component(tri.size());
+  std::vector<int> first_triangle;  // of each component (components are numbered by their first triangle)
+  {
+    std::map<int, int> id;
+    for (std::size_t t = 0; t < tri.size(); ++t) {
+      const int root = components.find(static_cast<int>(t));
+      auto [it, inserted] = id.emplace(root, static_cast<int>(first_triangle.size()));
+      if (inserted) first_triangle.push_back(static_cast<int>(t));
+      component[t] = it->second;
+    }
+  }
+  const std::size_t ncomp = first_triangle.size();
+  auto component_name = [&](int c) {
+    return "the component containing " + tface(first_triangle[static_cast<std::size_t>(c)]);
+  };
+
+  // --- zero volume (exact: all vertices of a component in one plane) and orientation
+  std::vector<std::vector<int>> comp_vertices(ncomp);
+  {
+    std::vector<int> mark(vertices.size(), -1);
+    for (std::size_t t = 0; t < tri.size(); ++t)
+      for (const int v : tri[t])
+        if (mark[static_cast<std::size_t>(v)] != component[t]) {
+          mark[static_cast<std::size_t>(v)] = component[t];
+          comp_vertices[static_cast<std::size_t>(component[t])].push_back(v);
+        }
+  }
+  for (std::size_t c = 0; c < ncomp; ++c) {
+    const auto& t0 = tri[static_cast<std::size_t>(first_triangle[c])];
+    const Point3 p = point(t0[0]), q = point(t0[1]), r = point(t0[2]);
+    bool flat = true;
+    for (const int v : comp_vertices[c])
+      if (CGAL::orientation(p, q, r, point(v)) != CGAL::COPLANAR) {
+        flat = false;
+        break;
+      }
+    if (flat)
+      throw_input_error(source, "zero volume: " + component_name(static_cast<int>(c)) +
+                                    " is flat (all its vertices lie in one plane)");
+  }
+  std::vector<double> volume(ncomp, 0.0);
+  for (std::size_t t = 0; t < tri.size(); ++t) {
+    const auto c = static_cast<std::size_t>(component[t]);
+    const Vec3& o = vertices[static_cast<std::size_t>(tri[static_cast<std::size_t>(first_triangle[c])][0])];
+    const Vec3 a = vertices[static_cast<std::size_t>(tri[t][0])] - o;
+    const Vec3 b = vertices[static_cast<std::size_t>(tri[t][1])] - o;
+    const Vec3 d = vertices[static_cast<std::size_t>(tri[t][2])] - o;
+    volume[c] += a.dot(b.cross(d)) / 6.0;
+  }
+
+  // --- self-intersection (CGAL, exact predicates), on a compact half-edge mesh
+  std::vector<int> compact(vertices.size(), -1);
+  std::vector<Vec3> out_vertices;
+  for (const auto& t : tri)
+    for (const int v : t)
+      if (compact[static_cast<std::size_t>(v)] < 0) {
+        compact[static_cast<std::size_t>(v)] = static_cast<int>(out_vertices.size());
+        out_vertices.push_back(vertices[static_cast<std::size_t>(v)]);
+      }
+  {
+    SurfaceMesh sm;
+    sm.reserve(static_cast<SurfaceMesh::size_type>(out_vertices.size()),
+               static_cast<SurfaceMesh::size_type>(3 * tri.size() / 2),
+               static_cast<SurfaceMesh::size_type>(tri.size()));
+    std::vector<SurfaceMesh::Vertex_index> handles;
+    handles.reserve(out_vertices.size());
+    for (const auto& p : out_vertices) handles.push_back(sm.add_vertex(Point3(p.x(), p.y(), p.z())));
+    for (std::size_t t = 0; t < tri.size(); ++t) {
+      const auto f = sm.add_face(handles[static_cast<std::size_t>(compact[static_cast<std::size_t>(tri[t][0])])],
+                                 handles[static_cast<std::size_t>(compact[static_cast<std::size_t>(tri[t][1])])],
+                                 handles[static_cast<std::size_t>(compact[static_cast<std::size_t>(tri[t][2])])]);
+      if (f == SurfaceMesh::null_face())
+        throw_input_error(source,
+                          "non-manifold mesh: " + tface(static_cast<int>(t)) + " cannot be joined to its neighbours");
+    }
+    std::vector<std::pair<SurfaceMesh::Face_index, SurfaceMesh::Face_index>> pairs;
+    CGAL::Polygon_mesh_processing::self_intersections(sm, std::back_inserter(pairs),
+                                                      CGAL::parameters::maximum_number(1));
+    if (!pairs.empty()) {
+      auto ta = static_cast<std::size_t>(static_cast<SurfaceMesh::size_type>(pairs.front().first));
+      auto tb = static_cast<std::size_t>(static_cast<SurfaceMesh::size_type>(pairs.front().second));
+      if (name.face_number(origin[ta]) > name.face_number(origin[tb])) std::swap(ta, tb);
+      if (name.face_number(origin[ta]) == name.face_number(origin[tb]))
+        throw_input_error(source, "self-intersecting mesh: " + tface(static_cast<int>(ta)) +
+                                      " overlaps itself (a polygon face that is not simple, or too far from planar "
+                                      "for its triangles not to cross)");
+      throw_input_error(source, "self-intersecting mesh: " + name.faces(origin[ta], origin[tb]) + " intersect (" +
+                                    tface(static_cast<int>(ta)) + ", " + tface(static_cast<int>(tb)) + ")");
+    }
+  }
+
+  // --- nesting: a component inside another one is (or encloses) an inaccessible hole
+  if (ncomp > 1) {
+    std::vector<CGAL::Bbox_3> box(ncomp);
+    for (std::size_t c = 0; c < ncomp; ++c)
+      for (const int v : comp_vertices[c]) box[c] += point(v).bbox();
+    using CBox = CGAL::Box_intersection_d::Box_with_info_d<double, 3, std::size_t>;
+    std::vector<CBox> cboxes;
+    for (std::size_t c = 0; c < ncomp; ++c) cboxes.emplace_back(box[c], c);
+    std::vector<std::pair<std::size_t, std::size_t>> candidates;  // (inner, outer)
+    auto inside_box = [&](std::size_t i, std::size_t o) {
+      return box[o].xmin() <= box[i].xmin() && box[o].ymin() <= box[i].ymin() && box[o].zmin() <= box[i].zmin() &&
+             box[i].xmax() <= box[o].xmax() && box[i].ymax() <= box[o].ymax() && box[i].zmax() <= box[o].zmax();
+    };
+    CGAL::box_self_intersection_d(cboxes.begin(), cboxes.end(), [&](const CBox& x, const CBox& y) {
+      if (inside_box(x.info(), y.info())) candidates.emplace_back(x.info(), y.info());
+      if (inside_box(y.info(), x.info())) candidates.emplace_back(y.info(), x.info());
+    });
+    std::sort(candidates.begin(), candidates.end());
+    std::map<std::size_t,
+             std::pair<std::unique_ptr<SurfaceMesh>, std::unique_ptr<CGAL::Side_of_triangle_mesh<SurfaceMesh, K>>>>
+        testers;
+    for (const auto& [inner, outer] : candidates) {
+      auto it = testers.find(outer);
+      if (it == testers.end()) {
+        auto sm = std::make_unique<SurfaceMesh>();
+        std::map<int, SurfaceMesh::Vertex_index> local;
+        for (const int v : comp_vertices[outer]) local.emplace(v, sm->add_vertex(point(v)));
+        for (std::size_t t = 0; t < tri.size(); ++t)
+          if (static_cast<std::size_t>(component[t]) == outer)
+            sm->add_face(local.at(tri[t][0]), local.at(tri[t][1]), local.at(tri[t][2]));
+        auto side = std::make_unique<CGAL::Side_of_triangle_mesh<SurfaceMesh, K>>(*sm);
+        it = testers.emplace(outer, std::make_pair(std::move(sm), std::move(side))).first;
+      }
+      if ((*it->second.second)(point(comp_vertices[inner].front())) == CGAL::ON_BOUNDED_SIDE)
+        throw_input_error(source, component_name(static_cast<int>(inner)) + " is inside " +
+                                      component_name(static_cast<int>(outer)) +
+                                      " (nested components enclose an inaccessible hole)");
+    }
+  }
+
+  // --- output: compact vertices, outward orientation
+  std::size_t flipped = 0;
+  for (std::size_t c = 0; c < ncomp; ++c)
+    if (volume[c] < 0) ++flipped;
+  std::vector<std::array<int, 3>> out_triangles;
+  out_triangles.reserve(tri.size());
+  for (std::size_t t = 0; t < tri.size(); ++t) {
+    std::array<int, 3> r{compact[static_cast<std::size_t>(tri[t][0])], compact[static_cast<std::size_t>(tri[t][1])],
+                         compact[static_cast<std::size_t>(tri[t][2])]};
+    if (volume[static_cast<std::size_t>(component[t])] < 0) std::swap(r[1], r[2]);
+    out_triangles.push_back(r);
+  }
+
+  if (!info.vertices_by_position && exact_merged > 0)
+    object.notes.push_back("merged " + plural(exact_merged, "duplicate vertex", "duplicate vertices") +
+                           " (same position as another vertex)");
+  if (near_merged > 0)
+    object.notes.push_back("merged " + plural(near_merged, "near-duplicate vertex", "near-duplicate vertices") +
+                           " (closer than 1e-12 times the bounding-box diagonal, " + number(tol) + ")");
+  if (unreferenced > 0)
+    object.notes.push_back("ignored " + plural(unreferenced, "unreferenced vertex", "unreferenced vertices"));
+  if (!degenerate.empty())
+    object.notes.push_back("removed " +
+                           plural(degenerate.size(), "degenerate (zero-area) face", "degenerate (zero-area) faces") +
+                           " (the first " + name.face(degenerate.front()) + "); the mesh stays closed");
+  if (flipped > 0) {
+    if (ncomp == 1)
+      object.notes.push_back("the mesh was inside out (negative signed volume); flipped its orientation to outward");
+    else
+      object.notes.push_back("flipped the orientation of " + std::to_string(flipped) + " of " + std::to_string(ncomp) +
+                             " components (negative signed volume) to outward");
+  }
+
+  object.mesh.vertices = std::move(out_vertices);
+  object.mesh.triangles = std::move(out_triangles);
+}
+
+}  // namespace caging

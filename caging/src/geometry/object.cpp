@@ -1,0 +1,14 @@
+#include "caging/geometry/object.h"
+
+namespace caging {
+
+int Object::vertex_count() const {
+  if (dimension == 2) {
+    std::size_t count = 0;
+    for (const auto& polygon : polygons) count += polygon.size();
+    return static_cast<int>(count);
+  }
+  return static_cast<int>(mesh.vertices.size());
+}
+
+}  // namespace caging

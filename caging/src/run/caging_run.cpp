@@ -1,0 +1,346 @@
+#include "caging/run/caging_run.h"
+
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "caging/support/cancellation.h"
+#include "caging/support/error.h"
+#include "caging/geometry/loaders.h"
+#include "caging/bounds/offset.h"
+#include "caging/geometry/shape_bounds.h"
+#include "embedded_object.h"
+
+namespace caging {
+namespace {
+
+// Roadmaps estimated above this many subproblems are announced
+// (about a minute of work in 2D, several in 3D, on one core).
+constexpr double kLargeRoadmapSubproblems = 1e6;
+
+// Physical memory of the machine in bytes (0 if unknown).
+double physical_memory() {
+  const long pages = ::sysconf(_SC_PHYS_PAGES), page = ::sysconf(_SC_PAGE_SIZE);
+  return pages > 0 && page > 0 ? static_cast<double>(pages) * static_cast<double>(page) : 0.0;
+}
+
+std::string fmt(double v);
+}  // namespace
+
+const char* default_object_name() { return kDefaultObjectName; }
+
+bool two_finger_scene(const Scene& scene) {
+  return scene.fingers == 2 && scene.dispersion == "distance" && scene.max_distances.empty() &&
+         scene.constraints.empty();
+}
+
+Scene load_scene_for(const CageRequest& o, const LineSink& notes) {
+  Scene scene;
+  if (!o.inner.empty()) {
+    scene.bounds = load_shape_bounds(o.inner, o.outer);
+    scene.object = scene.bounds->inner;
+    scene.object_path = o.inner + " .. " + o.outer;
+  } else if (o.object.empty()) {
+    if (o.object_required) throw InputError("OBJECT is required (or --inner FILE --outer FILE)");
+    scene.object_path = std::string("embedded:") + kDefaultObjectName;
+    scene.object = parse_polygon_json(kDefaultObjectText, scene.object_path);
+  } else {
+    scene = load_scene(o.object);
+    for (const auto& note : scene.object.notes) say(notes, "note: " + scene.object_path + ": " + note);
+  }
+  return apply_request(std::move(scene), o);
+}
+
+Scene apply_request(Scene scene, const CageRequest& o) {
+  if (o.fingers != 0) {
+    if (o.fingers < 2 || o.fingers > 8)
+      throw InputError("--fingers: expected 2 to 8 fingers, got " + std::to_string(o.fingers));
+    if (o.fingers != scene.fingers &&
+        (!scene.max_distances.empty() || !scene.constraints.empty() || scene.ghost_fingers > 0))
+      throw InputError("--fingers: the scene's constraints are for " + std::to_string(scene.fingers) + " fingers");
+    if (o.fingers != scene.fingers && o.dispersion.empty() && scene.dispersion == "distance" && o.fingers > 2)
+      scene.dispersion = "adj2";
+    scene.fingers = o.fingers;
+  }
+  if (!o.dispersion.empty())
+    scene.dispersion = o.dispersion;
+  else if (scene.fingers > 2 && scene.dispersion == "distance")
+    scene.dispersion = "adj2";
+  if (o.ghost_fingers >= 0) {
+    if (o.ghost_fingers < scene.ghost_fingers)
+      throw InputError("--ghost-fingers: the scene already has " + std::to_string(scene.ghost_fingers) +
+                       " ghost fingers");
+    scene.ghost_fingers = o.ghost_fingers;
+  }
+  for (const auto& spec : o.constraints) {
+    try {
+      add_constraints(scene, parse_constraint(spec, scene.fingers, &scene.ghost_fingers));
+    } catch (const InputError& e) {
+      throw InputError(std::string("--constraint: ") + e.what());
+    }
+  }
+  if (o.finger_radius_given) {
+    if (!std::isfinite(o.finger_radius) || o.finger_radius < 0.0)
+      throw InputError("--finger-radius: must be a finite number >= 0, got " + fmt(o.finger_radius));
+    scene.finger_radius = o.finger_radius;
+  }
+  if (scene.finger_radius > 0.0 && scene.object.dimension == 3) {
+    SphereOptions sphere;
+    sphere.subdivisions = o.sphere_subdivisions;
+    scene.bounds = scene.bounds ? grow_by_sphere(*scene.bounds, scene.finger_radius, sphere)
+                                : grow_by_sphere(scene.object, scene.finger_radius, sphere);
+    scene.object = scene.bounds->inner;
+  } else if (scene.finger_radius > 0.0) {
+    OffsetOptions offset;
+    offset.arc_segments = o.arc_segments;
+    scene.bounds = scene.bounds ? grow_by_disc(*scene.bounds, scene.finger_radius, offset)
+                                : grow_by_disc(scene.object, scene.finger_radius, offset);
+    scene.object = scene.bounds->inner;
+  }
+  return scene;
+}
+
+CageOptions cage_options_for(const CageRequest& o, const Scene& scene) {
+  CageOptions options;
+  const std::string mode = !o.mode.empty() ? o.mode : scene.mode.value_or("both");
+  options.squeeze = mode != "stretch";
+  options.stretch = mode != "squeeze";
+  if (!(o.box >= 3.0) || !std::isfinite(o.box) || o.box > 1e6)
+    throw InputError("--box: must be a finite number >= 3, got " + std::to_string(o.box));
+  options.decomposition.box_half_width = o.box;
+  if (o.triangulation && o.decomposition != "auto" && o.decomposition != "triangulation")
+    throw InputError("--triangulation conflicts with --decomposition " + o.decomposition);
+  options.decomposition.merge_cells = !o.triangulation && o.decomposition != "triangulation";
+  return options;
+}
+
+CagingRun::CagingRun(CagingRun&&) noexcept = default;
+CagingRun& CagingRun::operator=(CagingRun&&) noexcept = default;
+CagingRun::~CagingRun() = default;
+
+CagingRun::CagingRun(const Scene& scene, const CageRequest& o, const Announce& announce)
+    : placement_fingers_(scene.fingers + scene.ghost_fingers), dimension_(scene.object.dimension) {
+  const CageOptions options = cage_options_for(o, scene);
+  if (two_finger_scene(scene)) {
+    if (o.decomposition == "cover")
+      throw InputError(
+          "--decomposition cover: only for n-finger squeezing (the two-finger roadmaps for the "
+          "distance use merged or triangulation)");
+    two_ = scene.bounds ? std::make_unique<TwoFingerCaging>(*scene.bounds, options)
+                        : std::make_unique<TwoFingerCaging>(scene.object, options);
+    return;
+  }
+  if (!options.squeeze) {
+    throw InputError(
+        "--mode stretch: stretching is computed for two fingers with the distance and no constraints "
+        "only in this version");
+  }
+  if (options.stretch) notes_.push_back("note: stretching is not computed for this setting (n-finger squeezing only)");
+  NFingerOptions n;
+  n.fingers = scene.fingers;
+  n.ghost_fingers = scene.ghost_fingers;
+  n.dispersion = scene.dispersion;
+  n.dispersion_params = scene.dispersion_params;
+  n.max_distances = scene.max_distances;
+  n.constraints = scene.constraints;
+  n.decomposition = options.decomposition;
+  n.cells = o.triangulation ? SqueezeCells::kTriangulation : parse_squeeze_cells(o.decomposition);
+  n.threads = o.threads;
+  n.before_roadmap = [limit = o.max_subproblems, announce](const RoadmapSize& size) {
+    char line[256];
+    std::snprintf(line, sizeof line, "%.3g subproblems (%.3g configuration cells), about %.3g MB", size.subproblems,
+                  size.configuration_cells, size.bytes / 1e6);
+    if (size.subproblems > limit) {
+      char limit_text[32];
+      std::snprintf(limit_text, sizeof limit_text, "%.3g", limit);
+      throw InputError(std::string("n-finger roadmap too large: estimated ") + line + ", over the limit of " +
+                       limit_text + " (raise it with --max-subproblems)");
+    }
+    // The estimate is within about 25 % (measured): past the physical memory
+    // the run would swap or be killed, whatever the subproblem limit.
+    if (const double memory = physical_memory(); memory > 0.0 && size.bytes > memory) {
+      char memory_text[32];
+      std::snprintf(memory_text, sizeof memory_text, "%.3g", memory / 1e6);
+      throw InputError(std::string("n-finger roadmap too large: estimated ") + line + ", more than the " + memory_text +
+                       " MB of memory of this machine");
+    }
+    // Minutes of work or more: say so before starting.
+    if (size.subproblems > kLargeRoadmapSubproblems && announce) announce(std::string("estimate: ") + line);
+  };
+  many_ = scene.bounds ? std::make_unique<NFingerCaging>(*scene.bounds, n)
+                       : std::make_unique<NFingerCaging>(scene.object, n);
+  if (scene.bounds)
+    notes_.push_back("note: with shape bounds, n-finger queries answer for every shape between the bounds only");
+  if (many_->numerical_failures() > 0)
+    notes_.push_back("warning: " + std::to_string(many_->numerical_failures()) +
+                     " subproblems could not be solved; they were counted as escape routes at the lowest possible "
+                     "dispersion (cages may be missed or their critical values understated, never overstated)");
+}
+
+const CageResult& CagingRun::result() const { return two_ ? two_->result() : many_->result(); }
+
+TwoFingerCaging::QueryAnswer CagingRun::query(const Placement& placement) const {
+  if (static_cast<int>(placement.size()) != placement_fingers_)
+    throw InputError("placement: " + std::to_string(placement.size()) + " fingers given, expected " +
+                     std::to_string(placement_fingers_));
+  for (std::size_t f = 0; f < placement.size(); ++f)
+    if (placement[f].size() != dimension_)
+      throw InputError("placement: finger " + std::to_string(f + 1) + " has " + std::to_string(placement[f].size()) +
+                       " coordinates, expected " + std::to_string(dimension_));
+  if (two_) return two_->query(placement);
+  return many_->query_both(placement);
+}
+
+CheckedSetting checked_setting(const Scene& scene) {
+  CheckedSetting s;
+  s.object_path = scene.object_path;
+  s.object = scene.object;
+  s.fingers = scene.fingers;
+  s.ghost_fingers = scene.ghost_fingers;
+  s.dispersion = scene.dispersion;
+  s.dispersion_params = scene.dispersion_params;
+  for (const auto& m : scene.max_distances) {
+    FingerConstraint c;
+    c.kind = FingerConstraint::Kind::kMaxDist;
+    c.i = m.i;
+    c.j = m.j;
+    c.distance = m.distance;
+    s.constraints.push_back(c);
+  }
+  for (const auto& c : scene.constraints) s.constraints.push_back(c);
+  return s;
+}
+
+std::vector<Claim> claims_of(const CageResult& result, int cage) {
+  std::vector<Claim> out;
+  for (const auto& s : result.solution_sets) {
+    if (cage >= 0 && s.id != cage) continue;
+    out.push_back({s.id, s.mode == CageMode::kSqueeze, s.critical_value, s.quality, s.representative});
+  }
+  if (cage >= 0 && out.empty())
+    throw InputError("--cage: no solution set " + std::to_string(cage) + " (" +
+                     std::to_string(result.solution_sets.size()) + " sets)");
+  return out;
+}
+
+std::vector<Claim> claims_of(const Placement& placement, const TwoFingerCaging::QueryAnswer& answer, bool squeeze,
+                             bool stretch) {
+  std::vector<Claim> out;
+  if (answer.squeeze.caged && squeeze) out.push_back({-1, true, *answer.squeeze.critical_value, 0.0, placement});
+  if (answer.stretch.caged && stretch) out.push_back({-1, false, *answer.stretch.critical_value, 0.0, placement});
+  if (out.empty()) throw InputError("simulate: the placement is not caged (in the requested mode)");
+  return out;
+}
+
+namespace {
+
+std::string fmt(double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.6g", v);
+  return buf;
+}
+
+std::string point_text(const Eigen::VectorXd& x) {
+  std::string s = "(";
+  for (int i = 0; i < x.size(); ++i) {
+    if (i) s += ", ";
+    s += fmt(x(i));
+  }
+  s += ')';
+  return s;
+}
+
+}  // namespace
+
+std::string format_cage_table(const Scene& scene, const CageResult& r) {
+  std::ostringstream out;
+  out << "object: " << scene.object_path << " (" << r.dimension << "D, " << scene.object.vertex_count()
+      << " vertices), " << r.fingers << " fingers, dispersion " << r.dispersion << "\n";
+  if (r.ghost_fingers > 0)
+    out << "ghost fingers: " << r.ghost_fingers << " (numbered " << r.fingers + 1 << " to "
+        << r.fingers + r.ghost_fingers
+        << "; they never touch the object and do not count in the dispersion; marked ghost: in the representatives)\n";
+  if (scene.bounds)
+    out << "shape bounds: inner " << scene.bounds->inner.vertex_count() << " vertices, outer "
+        << scene.bounds->outer.vertex_count() << " vertices"
+        << (scene.finger_radius > 0.0
+                ? (r.dimension == 3 ? ", sphere fingers of radius " : ", disc fingers of radius ") +
+                      fmt(scene.finger_radius)
+                : std::string())
+        << "; solution sets cage every shape between them\n";
+  for (const auto& c : scene.max_distances)
+    out << "constraint: |x" << c.i + 1 << " - x" << c.j + 1 << "| <= " << fmt(c.distance) << " (always active)\n";
+  for (const auto& c : scene.constraints) {
+    if (c.kind == FingerConstraint::Kind::kMaxDist)
+      out << "constraint: |x" << c.i + 1 << " - x" << c.j + 1 << "| <= " << fmt(c.distance)
+          << (c.toggleable ? " (toggleable)" : " (always active)") << "\n";
+    if (c.kind == FingerConstraint::Kind::kMinDist)
+      out << "constraint: |x" << c.i + 1 << " - x" << c.j + 1 << "| >= " << fmt(c.distance) << " (" << c.pieces
+          << " convex pieces; cages are safe for the exact constraint)\n";
+    if (c.kind == FingerConstraint::Kind::kBetween)
+      out << "constraint: x" << c.k + 1 << " = " << fmt(1.0 - c.ratio) << " x" << c.i + 1 << " + " << fmt(c.ratio)
+          << " x" << c.j + 1 << "\n";
+  }
+  out << "workspace: " << r.stats.workspace_cells << " convex cells, " << r.stats.workspace_cells_fine << " simplices; "
+      << r.stats.configuration_cells << " configuration cells, " << r.stats.roadmap_vertices
+      << " stretching roadmap vertices; " << r.stats.subproblems << " subproblems; " << fmt(r.stats.seconds * 1e3)
+      << " ms\n";
+  if (r.stats.thin_cells > 0)
+    out << "note: " << r.stats.thin_cells
+        << " thin workspace cells (nearly coplanar faces) solved through a superset 1e-5 object radii wider\n";
+  int squeeze = 0, stretch = 0;
+  for (const auto& s : r.solution_sets) (s.mode == CageMode::kSqueeze ? squeeze : stretch)++;
+  out << "solution sets: " << squeeze << " squeezing, " << stretch << " stretching\n";
+  if (r.solution_sets.empty()) return out.str();
+  char line[256];
+  std::snprintf(line, sizeof line, "%4s  %-8s %12s %12s %12s  %s\n", "id", "mode", "critical", "rep.disp", "quality",
+                "representative");
+  out << line;
+  for (const auto& s : r.solution_sets) {
+    std::string rep;
+    for (std::size_t f = 0; f < s.representative.size(); ++f) {
+      if (f) rep += ' ';
+      if (static_cast<int>(f) >= r.fingers && r.ghost_fingers > 0) rep += "ghost:";
+      rep += point_text(s.representative[f]);
+    }
+    std::snprintf(line, sizeof line, "%4d  %-8s %12s %12s %12s  ", s.id, to_string(s.mode),
+                  fmt(s.critical_value).c_str(), fmt(s.representative_dispersion).c_str(), fmt(s.quality).c_str());
+    out << line << rep << "\n";
+  }
+  return out.str();
+}
+
+namespace {
+
+std::string describe(const char* mode, const TwoFingerCaging::ModeAnswer& a) {
+  char buf[256];
+  if (a.caged && a.solution_set)
+    std::snprintf(buf, sizeof buf, "%s: caged, critical value %.6g (solution set %d), dispersion %.6g", mode,
+                  *a.critical_value, *a.solution_set, a.dispersion);
+  else if (a.caged)
+    std::snprintf(buf, sizeof buf, "%s: caged, critical value %.6g (in no reported solution set), dispersion %.6g",
+                  mode, *a.critical_value, a.dispersion);
+  else
+    std::snprintf(buf, sizeof buf, "%s: not caged, dispersion %.6g", mode, a.dispersion);
+  return buf;
+}
+
+}  // namespace
+
+std::string format_query_answer(const TwoFingerCaging::QueryAnswer& a) {
+  std::string out;
+  const char* sq = a.inner ? "squeeze (every shape between the bounds)" : "squeeze";
+  const char* st = a.inner ? "stretch (every shape between the bounds)" : "stretch";
+  out += describe(sq, a.squeeze) + "\n" + describe(st, a.stretch) + "\n";
+  if (a.inner) {
+    out += describe("squeeze (inner bound only)", a.inner->squeeze) + "\n" +
+           describe("stretch (inner bound only)", a.inner->stretch) + "\n";
+    for (int f : a.inner->fingers_in_outer) out += "finger " + std::to_string(f) + " is inside the outer bound\n";
+  }
+  return out;
+}
+
+}  // namespace caging

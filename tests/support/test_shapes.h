@@ -1,0 +1,47 @@
+#pragma once
+// Small objects with hand-derived cages, shared by the suites.
+#include <cmath>
+#include <numbers>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "caging/geometry/loaders.h"
+#include "caging/geometry/object.h"
+
+namespace caging::test {
+
+inline Object polygon_object(std::vector<std::vector<Vec2>> polygons) {
+  Object o;
+  o.dimension = 2;
+  o.polygons = std::move(polygons);
+  o.source = "test";
+  return o;
+}
+
+/// The C shape of DESIGN.md: a 4 x 4 square with a 3 x 2 notch from the right.
+/// One squeezing cage, critical value sqrt(2); no stretching cage.
+inline Object c_shape() {
+  return polygon_object({{{0, 0}, {4, 0}, {4, 1}, {1, 1}, {1, 3}, {4, 3}, {4, 4}, {0, 4}}});
+}
+
+/// A dense star-shaped polygon: n vertices at radius 1 + 0.3 sin(5 t) plus
+/// uniform noise of +-0.01 (a stand-in for a scanned outline).
+inline Object dense_star(int n, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> noise(-0.01, 0.01);
+  std::vector<Vec2> ring;
+  for (int k = 0; k < n; ++k) {
+    const double t = 2 * std::numbers::pi * k / n;
+    const double r = 1.0 + 0.3 * std::sin(5 * t) + noise(rng);
+    ring.emplace_back(r * std::cos(t), r * std::sin(t));
+  }
+  return polygon_object({ring});
+}
+
+/// A canonical object from scenes/objects.
+inline Object canonical(const std::string& name) {
+  return load_object(std::string(CAGING_SOURCE_DIR) + "/scenes/objects/" + name);
+}
+
+}  // namespace caging::test
