@@ -22,3 +22,8 @@ target_link_libraries(bench_shape_bounds PRIVATE caging::core benchmark::benchma
 # Shares the test suites' shapes (tests/support/test_shapes.h).
 target_include_directories(bench_shape_bounds PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 target_compile_definitions(bench_shape_bounds PRIVATE CAGING_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+if(TARGET caging_importers)
+  add_executable(bench_real_objects bench_real_objects.cpp)
+  target_link_libraries(bench_real_objects PRIVATE caging::importers benchmark::benchmark caging_warnings)
+  target_compile_definitions(bench_real_objects PRIVATE CAGING_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endif()

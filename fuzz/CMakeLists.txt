@@ -34,4 +34,13 @@ caging_add_fuzzer(fuzz_scene_json SOURCES fuzz_scene_json.cpp
   DEFINITIONS CAGING_FUZZ_OBJECTS_DIR="${PROJECT_SOURCE_DIR}/tests/data/good")
 caging_add_fuzzer(fuzz_placements_json SOURCES fuzz_placements_json.cpp)
 
-add_custom_target(fuzz_all DEPENDS fuzz_polygon_json fuzz_off fuzz_obj fuzz_stl fuzz_scene_json fuzz_placements_json)
+# MJCF through MuJoCo's loader (MuJoCo itself is not instrumented): the
+# importer's source on the instrumented readers.
+set(caging_fuzz_targets fuzz_polygon_json fuzz_off fuzz_obj fuzz_stl fuzz_scene_json fuzz_placements_json)
+find_package(mujoco CONFIG QUIET)
+if(TARGET mujoco::mujoco)
+  caging_add_fuzzer(fuzz_mjcf SOURCES fuzz_mjcf.cpp ${PROJECT_SOURCE_DIR}/importers/src/mjcf_body.cpp
+    INCLUDES ${PROJECT_SOURCE_DIR}/importers/include LIBS mujoco::mujoco)
+  list(APPEND caging_fuzz_targets fuzz_mjcf)
+endif()
+add_custom_target(fuzz_all DEPENDS ${caging_fuzz_targets})

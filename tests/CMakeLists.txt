@@ -30,6 +30,7 @@ caging_add_test(test_cancellation SOURCES caging/support/test_cancellation.cpp L
 caging_add_test(test_loaders SOURCES caging/geometry/test_loaders.cpp LIBS caging::core)
 caging_add_test(test_loaders_meshes SOURCES caging/geometry/test_loaders_meshes.cpp LIBS caging::core)
 caging_add_test(test_fuzz_regressions SOURCES caging/geometry/test_fuzz_regressions.cpp LIBS caging::core)
+caging_add_test(test_pieces SOURCES caging/geometry/test_pieces.cpp LIBS caging::core)
 # caging/decomposition/
 caging_add_test(test_cell_complex SOURCES caging/decomposition/test_cell_complex.cpp LIBS caging::core)
 caging_add_test(test_convex_cover SOURCES caging/decomposition/test_convex_cover.cpp LIBS caging::core)
@@ -57,6 +58,8 @@ caging_add_test(test_shape_bounds_3d_heavy SOURCES caging/bounds/test_shape_boun
 caging_add_test(test_shape_bounds_escape SOURCES caging/bounds/test_shape_bounds_escape.cpp LIBS caging::planners)
 # caging/run/
 caging_add_test(test_caging_run SOURCES caging/run/test_caging_run.cpp LIBS caging::core)
+# importers/
+caging_add_test(test_mjcf_body SOURCES importers/test_mjcf_body.cpp LIBS caging::importers)
 # planners/
 caging_add_test(test_planners SOURCES planners/test_planners.cpp LIBS caging::planners)
 # validation/
@@ -64,6 +67,7 @@ caging_add_test(test_validation SOURCES validation/test_validation.cpp LIBS cagi
 caging_add_test(test_validation_heavy SOURCES validation/test_validation_heavy.cpp LIBS caging::validation LABELS heavy)
 caging_add_test(test_validation_n_finger SOURCES validation/test_validation_n_finger.cpp LIBS caging::validation)
 caging_add_test(test_validation_n_finger_heavy SOURCES validation/test_validation_n_finger_heavy.cpp LIBS caging::validation LABELS heavy)
+caging_add_test(test_untestable SOURCES validation/test_untestable.cpp LIBS caging::validation)
 # reports/
 caging_add_test(test_reports SOURCES reports/test_reports.cpp LIBS caging::reports)
 # apps/

@@ -1,5 +1,11 @@
 #include "cli_common.h"
 
+#include "caging/support/error.h"
+
+#ifdef CAGING_HAVE_IMPORTERS
+#include "caging/importers/mjcf_body.h"
+#endif
+
 #include <iostream>
 
 namespace caging::cli {
@@ -14,6 +20,14 @@ void add_cage_options(CLI::App& app, CageRequest& o, bool object_required, bool 
   outer->needs(inner);
   inner->excludes(object);
   outer->excludes(object);
+  auto* piece = app.add_option("--piece", o.pieces,
+                               "a further mesh or polygon file of the same rigid object (repeatable): the object is "
+                               "the union of OBJECT and the pieces, which may overlap");
+  piece->needs(object);
+#ifdef CAGING_HAVE_IMPORTERS
+  app.add_option("--body", o.body, "with a MuJoCo model (.xml) as OBJECT: the body whose collision geoms are the object")
+      ->needs(object);
+#endif
   o.object_required = object_required;  // OBJECT or --inner/--outer: checked in load_scene_for
   if (disc_fingers) {
     app.add_option_function<double>(
@@ -54,6 +68,9 @@ void add_cage_options(CLI::App& app, CageRequest& o, bool object_required, bool 
                  "need more memory than the machine has are refused anyway)")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
+  app.add_option("--min-quality", o.min_quality,
+                 "drop solution sets whose quality is below Q (object units) or Q% of the object's radius; the count "
+                 "dropped is reported");
   app.add_option("--box", o.box, "half-width of the workspace box in object radii (>= 3)")->capture_default_str();
   app.add_option("--decomposition", o.decomposition,
                  "convex cells for n-finger squeezing: cover (overlapping cells outside the faces; convex objects and "
@@ -70,7 +87,31 @@ void to_stderr(const std::string& line) { std::cerr << line << "\n"; }
 
 }  // namespace
 
-Scene load_scene_noting_repairs(const CageRequest& request) { return load_scene_for(request, to_stderr); }
+namespace {
+
+#ifdef CAGING_HAVE_IMPORTERS
+// A body of a MuJoCo model: the object exactly, or between bounds when it has curved geoms.
+Scene load_mjcf_scene(const CageRequest& request) {
+  if (!request.pieces.empty()) throw InputError("--piece: not with a MuJoCo model (its body's geoms are the pieces)");
+  MjcfBody body = load_mjcf_body(request.object, request.body);
+  Scene scene;
+  scene.object_path = request.object + "#" + request.body;
+  for (const auto& note : body.notes) to_stderr("note: " + scene.object_path + ": " + note);
+  scene.object = body.bounds.inner;
+  if (!body.exact) scene.bounds = std::move(body.bounds);
+  return apply_request(std::move(scene), request);
+}
+#endif
+
+}  // namespace
+
+Scene load_scene_noting_repairs(const CageRequest& request) {
+#ifdef CAGING_HAVE_IMPORTERS
+  if (!request.object.empty() && is_mjcf_file(request.object)) return load_mjcf_scene(request);
+#endif
+  if (!request.body.empty()) throw InputError("--body: only with a MuJoCo model (an .xml OBJECT)");
+  return load_scene_for(request, to_stderr);
+}
 
 CagingRun run_announced(const Scene& scene, const CageRequest& request, bool with_notes) {
   CagingRun run(scene, request, to_stderr);

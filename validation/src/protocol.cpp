@@ -145,8 +145,8 @@ Validation::Validation(const Object& object, const CageSpec& cage, const Protoco
     if (!(S.finger_radius > 0))
       throw std::invalid_argument("validation: the placement's distance " + std::to_string(d_place) +
                                   " is not inside the tolerance bound " + std::to_string(bound));
-    const double r_min = kMinFingerRadius * B.circumradius;
-    if (options.finger_radius <= 0 && S.finger_radius < r_min) {
+    if (options.finger_radius <= 0 && S.finger_radius < kMinFingerRadius * B.circumradius) {
+      const double r_min = kMinFingerRadius * B.circumradius;
       char why[400];
       std::snprintf(why, sizeof why,
                     "untestable with a real finger: quality %.6g (%.3g %% of the critical value %.6g) leaves room "
@@ -184,6 +184,22 @@ Validation::Validation(const Object& object, const CageSpec& cage, const Protoco
   };
   S.start = place(S.finger_radius);
   S.far_distance = far_for(S.finger_radius);
+  // Pushing the fingers out of the object can move them apart far more than
+  // 1.1 r each (a finger deep in a narrow pocket goes out sideways; a real
+  // contour's cage at 2.60 started at 3.71, beyond the bound 3.09): with the
+  // automatic radius, halve it until the start is on the tolerance's side,
+  // down to the smallest radius the engines resolve.
+  auto start_inside = [&](const std::vector<Vec3>& start, double far) {
+    const double d = (start[1] - start[0]).norm();
+    const double limit = options.exceed ? far : S.bound;
+    return squeeze ? d < limit : d > limit;
+  };
+  while (options.finger_radius <= 0 && !start_inside(S.start, S.far_distance) &&
+         0.5 * S.finger_radius >= kMinFingerRadius * B.circumradius) {
+    S.finger_radius *= 0.5;
+    S.start = place(S.finger_radius);
+    S.far_distance = far_for(S.finger_radius);
+  }
   if (options.exceed && options.finger_radius <= 0 && S.finger_radius < 0.02 * B.circumradius) {
     // The control need not start inside the tolerance, so a cage whose slack
     // limits the radius (thin cages, and cages whose placement lies close to
@@ -209,19 +225,20 @@ Validation::Validation(const Object& object, const CageSpec& cage, const Protoco
   S.timestep = options.timestep * std::min(1.0, S.finger_radius / (kSmallFingerRadius * B.circumradius));
   S.clearance = 1.1 * S.finger_radius;
   S.start_distance = (S.start[1] - S.start[0]).norm();
+  // A start on the wrong side cannot test this cage (with this radius): the
+  // cage is reported untestable with the reason, the campaign goes on.
   auto fmt = [](double v) { return std::to_string(v); };
+  const std::string radius_text = "with fingers of radius " + fmt(S.finger_radius) +
+                                  (options.finger_radius > 0 ? " (--finger-radius)" : " (the smallest tried)");
   if (!options.exceed && squeeze && !(S.start_distance < S.bound))
-    throw std::invalid_argument("validation: with fingers of radius " + fmt(S.finger_radius) +
-                                " the start distance " + fmt(S.start_distance) + " is not below the bound " +
-                                fmt(S.bound) + " = critical x (1 - margin); use a smaller --finger-radius or margin");
+    throw UntestableCage(radius_text + " the pushed-out start distance " + fmt(S.start_distance) +
+                         " is not below the bound " + fmt(S.bound) + " = critical x (1 - margin)");
   if (!options.exceed && !squeeze && !(S.start_distance > S.bound))
-    throw std::invalid_argument("validation: with fingers of radius " + fmt(S.finger_radius) +
-                                " the start distance " + fmt(S.start_distance) + " is not above the bound " +
-                                fmt(S.bound) + " = critical x (1 + margin); use a smaller --finger-radius or margin");
+    throw UntestableCage(radius_text + " the pushed-out start distance " + fmt(S.start_distance) +
+                         " is not above the bound " + fmt(S.bound) + " = critical x (1 + margin)");
   if (options.exceed && (squeeze ? !(S.start_distance < S.far_distance) : !(S.start_distance > S.far_distance)))
-    throw std::invalid_argument("validation: with fingers of radius " + fmt(S.finger_radius) +
-                                " the start distance " + fmt(S.start_distance) +
-                                " is beyond the exceeded distance " + fmt(S.far_distance));
+    throw UntestableCage(radius_text + " the pushed-out start distance " + fmt(S.start_distance) +
+                         " is beyond the exceeded distance " + fmt(S.far_distance));
   // Escape certificate: if the centroid is farther than L + d_max / 2 + r from
   // the fingers' midpoint (d_max the largest finger distance of the
   // trajectory), the object's circumscribed ball can translate straight away

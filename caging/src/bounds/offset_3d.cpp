@@ -15,7 +15,7 @@
 #include "caging/geometry/geodesic_sphere.h"
 #include "caging/geometry/loaders.h"
 #include "caging/bounds/offset.h"
-#include "geometry/mesh_booleans.h"
+#include "caging/geometry/mesh_booleans.h"
 
 namespace caging {
 namespace {

@@ -11,7 +11,7 @@
 #include "caging/geometry/loaders.h"
 #include "caging/geometry/shape_bounds.h"
 #include "caging/bounds/simplify.h"
-#include "geometry/mesh_booleans.h"
+#include "caging/geometry/mesh_booleans.h"
 
 namespace caging {
 namespace {

@@ -18,6 +18,7 @@
 
 #include "caging/support/error.h"
 #include "caging/geometry/loaders.h"
+#include "caging/geometry/pieces.h"
 
 namespace caging {
 namespace {
@@ -500,6 +501,87 @@ Object parse_off(const std::string& text, const std::string& source) {
   return object;
 }
 
+namespace {
+
+// The 'o' (else 'g') groups of an OBJ file: which group each face is in.
+class ObjGroups {
+ public:
+  void start(std::string_view keyword, const std::vector<std::string_view>& tokens, long long line) {
+    Kind& kind = keyword == "o" ? objects_ : groups_;
+    std::string name;
+    for (std::size_t i = 1; i < tokens.size(); ++i) name += (i > 1 ? " " : "") + std::string(tokens[i]);
+    kind.names.push_back("'" + std::string(keyword) + " " + show_name(name) + "' (line " + std::to_string(line) + ")");
+  }
+  void add_face() {
+    objects_.face_group.push_back(static_cast<int>(objects_.names.size()) - 1);
+    groups_.face_group.push_back(static_cast<int>(groups_.names.size()) - 1);
+  }
+  /// Per file face its group (0-based; faces before the first statement are
+  /// a group of their own), by 'o' statements if the file has any, else by 'g';
+  /// and the groups' names. Empty groups are dropped.
+  [[nodiscard]] std::pair<std::vector<int>, std::vector<std::string>> by_piece() const {
+    const Kind& kind = objects_.names.empty() ? groups_ : objects_;
+    std::vector<int> renumber(kind.names.size() + 1, -1);
+    std::vector<int> face_group;
+    std::vector<std::string> names;
+    face_group.reserve(kind.face_group.size());
+    for (const int g : kind.face_group) {
+      int& r = renumber[static_cast<std::size_t>(g + 1)];
+      if (r < 0) {
+        r = static_cast<int>(names.size());
+        names.push_back(g < 0 ? std::string("(the faces before the first group)") : kind.names[static_cast<std::size_t>(g)]);
+      }
+      face_group.push_back(r);
+    }
+    return {face_group, names};
+  }
+
+ private:
+  struct Kind {
+    std::vector<std::string> names;
+    std::vector<int> face_group;
+  };
+  static std::string show_name(const std::string& name) { return name.size() > 40 ? name.substr(0, 40) + "..." : name; }
+  Kind objects_;
+  Kind groups_;
+};
+
+// The whole file as one mesh, as always; when that fails and the file's
+// groups are closed pieces of their own (the hulls of a collision model),
+// the object is the union of the pieces.
+Object validate_obj_mesh(Object object, const MeshSourceInfo& info, const ObjGroups& groups) {
+  const auto [face_group, names] = groups.by_piece();
+  if (names.size() < 2) {
+    validate_mesh(object, info);
+    return object;
+  }
+  try {
+    Object whole = object;
+    validate_mesh(whole, info);
+    return whole;
+  } catch (const InputError&) {
+    std::vector<MeshPiece> pieces(names.size());
+    for (std::size_t i = 0; i < pieces.size(); ++i) {
+      pieces[i].name = names[i];
+      pieces[i].info = info;
+      pieces[i].info.triangle_face.clear();
+    }
+    for (std::size_t t = 0; t < object.mesh.triangles.size(); ++t) {
+      const long long f = info.triangle_face[t];
+      MeshPiece& piece = pieces[static_cast<std::size_t>(face_group[static_cast<std::size_t>(f)])];
+      piece.triangles.push_back(object.mesh.triangles[t]);
+      piece.info.triangle_face.push_back(f);
+    }
+    // Groups that are not closed on their own are parts of one surface: the
+    // whole file's message says what is wrong with it.
+    for (const auto& piece : pieces)
+      if (!closed_by_index(piece.triangles)) throw;
+    return unite_mesh_pieces(object.mesh.vertices, pieces, object.source, "piece");
+  }
+}
+
+}  // namespace
+
 Object parse_obj(const std::string& text, const std::string& source) {
   Lines lines(without_bom(text), true);
   std::vector<std::string_view> tokens;
@@ -517,10 +599,13 @@ Object parse_obj(const std::string& text, const std::string& source) {
   std::vector<int> polygon_indices;        // every face's vertex indices, 0-based
   std::vector<std::size_t> polygon_start;  // where each face starts in polygon_indices
   std::size_t triangle_count = 0;
+  ObjGroups groups;
 
   while (lines.next(tokens)) {
     const std::string_view keyword = tokens[0];
-    if (keyword == "v") {
+    if (keyword == "o" || keyword == "g") {
+      groups.start(keyword, tokens, lines.line());
+    } else if (keyword == "v") {
       const std::string name = "vertex " + std::to_string(object.mesh.vertices.size() + 1);
       if (tokens.size() < 4)
         throw_input_error(source, name + ": expected 'v x y z', got " + std::to_string(tokens.size() - 1) +
@@ -603,9 +688,10 @@ Object parse_obj(const std::string& text, const std::string& source) {
       triangle_count += face.size() - 2;
       polygon_start.push_back(polygon_indices.size());
       polygon_indices.insert(polygon_indices.end(), face.begin(), face.end());
+      groups.add_face();
       ++face_number;
     }
-    // vt, vn, vp, o, g, s, l, p, usemtl, mtllib and other statements do not describe the solid: ignored.
+    // vt, vn, vp, s, l, p, usemtl, mtllib and other statements do not describe the solid: ignored.
   }
   // Forward references are legal in OBJ as long as the vertex exists somewhere.
   const long long total = static_cast<long long>(object.mesh.vertices.size());
@@ -636,8 +722,7 @@ Object parse_obj(const std::string& text, const std::string& source) {
     info.triangle_face.resize(info.triangle_face.size() + (object.mesh.triangles.size() - before),
                               static_cast<long long>(f));
   }
-  validate_mesh(object, info);
-  return object;
+  return validate_obj_mesh(std::move(object), info, groups);
 }
 
 Object parse_stl(const std::string& bytes, const std::string& source) {

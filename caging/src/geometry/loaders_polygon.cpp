@@ -21,6 +21,7 @@
 
 #include "caging/support/error.h"
 #include "caging/geometry/loaders.h"
+#include "caging/geometry/mesh_booleans.h"
 
 namespace caging {
 namespace {
@@ -352,6 +353,36 @@ Object parse_polygon_json(const std::string& text, const std::string& source) {
   return object;
 }
 
+namespace {
+
+// The object's polygons cross one another (each is simple): the object is
+// their exact union, validated again (rounding the crossings to doubles could
+// make new contacts, which are then refused as usual).
+void unite_overlapping_polygons(Object& object) {
+  const std::size_t pieces = object.polygons.size();
+  std::size_t vertices = 0;
+  for (const auto& p : object.polygons) vertices += p.size();
+  const auto united = internal::union_of_polygons(object.polygons);
+  if (!united.holes.empty())
+    throw_input_error(object.source, "the union of the " + std::to_string(pieces) + " overlapping polygons encloses " +
+                                         std::to_string(united.holes.size()) + (united.holes.size() == 1 ? " hole" : " holes") +
+                                         " (an inaccessible part of the free space); give the object without it");
+  std::vector<std::string> notes = std::move(object.notes);
+  object.polygons = united.outlines;
+  object.notes.clear();
+  validate_polygons(object);
+  std::size_t out_vertices = 0;
+  for (const auto& p : object.polygons) out_vertices += p.size();
+  notes.push_back("the " + std::to_string(pieces) + " polygons (" + std::to_string(vertices) +
+                  " vertices) overlap: the object is their exact union (" + std::to_string(object.polygons.size()) +
+                  (object.polygons.size() == 1 ? " polygon, " : " polygons, ") + std::to_string(out_vertices) +
+                  " vertices)");
+  for (auto& n : object.notes) notes.push_back(std::move(n));
+  object.notes = std::move(notes);
+}
+
+}  // namespace
+
 void validate_polygons(Object& object) {
   const std::string& source = object.source;
   if (object.dimension != 2) throw_input_error(source, "expected a 2D object");
@@ -471,9 +502,10 @@ void validate_polygons(Object& object) {
     const auto& p = points[e.polygon];
     return Segment2(p[e.edge], p[(e.edge + 1) % p.size()]);
   };
-  // The smallest intersecting pair (by edge id), for a deterministic message.
-  std::pair<std::size_t, std::size_t> worst{std::numeric_limits<std::size_t>::max(), 0};
-  bool found = false;
+  // The smallest intersecting pairs (by edge id, for deterministic messages):
+  // within one polygon (always an error) and between two.
+  constexpr std::size_t kNone = std::numeric_limits<std::size_t>::max();
+  std::pair<std::size_t, std::size_t> worst_self{kNone, 0}, worst_between{kNone, 0};
   CGAL::box_self_intersection_d(boxes.begin(), boxes.end(), [&](const Box& x, const Box& y) {
     std::size_t u = x.info();
     std::size_t v = y.info();
@@ -484,12 +516,23 @@ void validate_polygons(Object& object) {
       const std::size_t n = points[eu.polygon].size();
       if (ev.edge == eu.edge + 1 || (eu.edge == 0 && ev.edge == n - 1)) return;  // adjacent: checked above
     }
-    if (found && std::make_pair(u, v) >= worst) return;
-    if (CGAL::do_intersect(segment(eu), segment(ev))) {
-      worst = {u, v};
-      found = true;
-    }
+    auto& worst = eu.polygon == ev.polygon ? worst_self : worst_between;
+    if (std::make_pair(u, v) >= worst) return;
+    if (CGAL::do_intersect(segment(eu), segment(ev))) worst = {u, v};
   });
+  const bool self_crossing = worst_self.first != kNone;
+  const bool found = self_crossing || worst_between.first != kNone;
+  const auto worst = self_crossing ? worst_self : worst_between;
+  if (found && !self_crossing && contact_kind(segment(edges[worst.first]), segment(edges[worst.second])) != "touch") {
+    // Simple polygons whose boundaries cross: pieces of one object, which is
+    // their union. (Pieces that only touch would make a pinched outline: refused below.)
+    for (std::size_t i = 0; i < points.size(); ++i) {
+      object.polygons[i].clear();
+      for (const auto& q : points[i]) object.polygons[i].emplace_back(q.x(), q.y());
+    }
+    unite_overlapping_polygons(object);
+    return;
+  }
   if (found) {
     const EdgeRef& a = edges[worst.first];
     const EdgeRef& b = edges[worst.second];

@@ -21,7 +21,7 @@
 
 #include "caging/support/error.h"
 #include "caging/geometry/shape_bounds.h"
-#include "geometry/mesh_booleans.h"
+#include "caging/geometry/mesh_booleans.h"
 
 namespace caging {
 namespace {

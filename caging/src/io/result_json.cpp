@@ -77,6 +77,13 @@ Json cages_to_json(const CageResult& result, const std::string& object, bool wit
   if (result.stats.thin_cells > 0) stats["thin_cells"] = result.stats.thin_cells;  // absent before: goldens unchanged
   if (with_timing) stats["seconds"] = result.stats.seconds;
   j["stats"] = stats;
+  if (result.quality_filter) {  // only with --min-quality: results without it are unchanged
+    Json filter;
+    filter["given"] = result.quality_filter->given;
+    filter["min_quality"] = result.quality_filter->min_quality;
+    filter["dropped_sets"] = result.quality_filter->dropped;
+    j["quality_filter"] = filter;
+  }
   return j;
 }
 

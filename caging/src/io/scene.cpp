@@ -12,6 +12,7 @@
 
 #include "caging/support/error.h"
 #include "caging/geometry/loaders.h"
+#include "caging/geometry/pieces.h"
 
 namespace caging {
 
@@ -43,6 +44,12 @@ std::string key_position(const std::string& text, const std::string& key) {
 
 }  // namespace
 
+std::string join_pieces(const std::vector<std::string>& paths) {
+  std::string out;
+  for (const auto& p : paths) out += (out.empty() ? "" : " + ") + p;
+  return out;
+}
+
 Scene load_scene(const std::string& path) {
   Scene scene;
   if (!is_scene_file(path)) {
@@ -58,6 +65,7 @@ Scene load_scene(const std::string& path) {
   };
   std::vector<Pending> pending_constraints;  // checked once the finger count is known
   std::string inner_path, outer_path;       // shape bounds
+  std::vector<std::string> piece_paths;     // an object given as pieces (their union)
   for (auto it = j.begin(); it != j.end(); ++it) {
     const std::string& key = it.key();
     const auto& v = it.value();
@@ -75,8 +83,14 @@ Scene load_scene(const std::string& path) {
           scene.object_path = inner_path;
         } else if (v.is_string()) {
           scene.object_path = (base / v.get<std::string>()).lexically_normal().string();
+        } else if (v.is_array() && !v.empty() &&
+                   std::all_of(v.begin(), v.end(), [](const auto& f) { return f.is_string(); })) {
+          piece_paths.clear();
+          for (const auto& f : v) piece_paths.push_back((base / f.get<std::string>()).lexically_normal().string());
+          scene.object_path = join_pieces(piece_paths);
         } else {
-          throw_input_error(path, "key 'object': expected a file name or {\"inner\": FILE, \"outer\": FILE}");
+          throw_input_error(path, "key 'object': expected a file name, a list of file names (the pieces of one "
+                                  "object) or {\"inner\": FILE, \"outer\": FILE}");
         }
       } else if (key == "fingers") {
         // Compare as 64-bit values: get<int>() would wrap 4294967298 to 2.
@@ -194,6 +208,8 @@ Scene load_scene(const std::string& path) {
     }
     scene.object = scene.bounds->inner;
     scene.object_path = inner_path + " .. " + outer_path;
+  } else if (!piece_paths.empty()) {
+    scene.object = load_object_pieces(piece_paths);
   } else {
     scene.object = load_object(scene.object_path);
   }

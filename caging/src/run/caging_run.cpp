@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <nlohmann/json.hpp>
@@ -10,6 +11,8 @@
 #include "caging/support/cancellation.h"
 #include "caging/support/error.h"
 #include "caging/geometry/loaders.h"
+#include "caging/geometry/normalization.h"
+#include "caging/geometry/pieces.h"
 #include "caging/bounds/offset.h"
 #include "caging/geometry/shape_bounds.h"
 #include "embedded_object.h"
@@ -47,6 +50,14 @@ Scene load_scene_for(const CageRequest& o, const LineSink& notes) {
     if (o.object_required) throw InputError("OBJECT is required (or --inner FILE --outer FILE)");
     scene.object_path = std::string("embedded:") + kDefaultObjectName;
     scene.object = parse_polygon_json(kDefaultObjectText, scene.object_path);
+  } else if (!o.pieces.empty()) {
+    if (is_scene_file(o.object))
+      throw InputError("--piece: " + o.object + " is a scene; list the pieces in its \"object\" key instead");
+    std::vector<std::string> paths{o.object};
+    paths.insert(paths.end(), o.pieces.begin(), o.pieces.end());
+    scene.object_path = join_pieces(paths);
+    scene.object = load_object_pieces(paths);
+    for (const auto& note : scene.object.notes) say(notes, "note: " + scene.object_path + ": " + note);
   } else {
     scene = load_scene(o.object);
     for (const auto& note : scene.object.notes) say(notes, "note: " + scene.object_path + ": " + note);
@@ -131,6 +142,7 @@ CagingRun::CagingRun(const Scene& scene, const CageRequest& o, const Announce& a
           "distance use merged or triangulation)");
     two_ = scene.bounds ? std::make_unique<TwoFingerCaging>(*scene.bounds, options)
                         : std::make_unique<TwoFingerCaging>(scene.object, options);
+    drop_low_quality_sets(scene, o.min_quality);
     return;
   }
   if (!options.squeeze) {
@@ -178,9 +190,46 @@ CagingRun::CagingRun(const Scene& scene, const CageRequest& o, const Announce& a
     notes_.push_back("warning: " + std::to_string(many_->numerical_failures()) +
                      " subproblems could not be solved; they were counted as escape routes at the lowest possible "
                      "dispersion (cages may be missed or their critical values understated, never overstated)");
+  drop_low_quality_sets(scene, o.min_quality);
 }
 
-const CageResult& CagingRun::result() const { return two_ ? two_->result() : many_->result(); }
+double parse_min_quality(const std::string& text, double radius) {
+  const bool percent = !text.empty() && text.back() == '%';
+  const std::string number = percent ? text.substr(0, text.size() - 1) : text;
+  std::size_t used = 0;
+  double value = 0.0;
+  try {
+    value = std::stod(number, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (number.empty() || used != number.size() || !std::isfinite(value))
+    throw InputError("--min-quality: expected a number (object units) or a percentage of the object's radius "
+                     "(e.g. 0.01 or 1%), got '" + text + "'");
+  if (value < 0.0) throw InputError("--min-quality: must be >= 0, got '" + text + "'");
+  return percent ? value * radius / 100.0 : value;
+}
+
+void CagingRun::drop_low_quality_sets(const Scene& scene, const std::string& min_quality) {
+  if (min_quality.empty()) return;
+  const Object& outermost = scene.bounds ? scene.bounds->outer : scene.object;
+  const double radius = outermost.dimension == 2 ? normalization_2d(outermost).scale : normalization_3d(outermost).scale;
+  CageResult r = two_ ? two_->result() : many_->result();
+  CageResult::QualityFilter filter{parse_min_quality(min_quality, radius), min_quality, 0};
+  const auto low = [&](const SolutionSet& s) { return s.quality < filter.min_quality; };
+  filter.dropped = static_cast<long>(std::count_if(r.solution_sets.begin(), r.solution_sets.end(), low));
+  r.solution_sets.erase(std::remove_if(r.solution_sets.begin(), r.solution_sets.end(), low), r.solution_sets.end());
+  r.quality_filter = filter;
+  filtered_ = std::move(r);
+  notes_.push_back("note: --min-quality " + min_quality + ": dropped " + std::to_string(filter.dropped) + " of " +
+                   std::to_string(filter.dropped + static_cast<long>(filtered_->solution_sets.size())) +
+                   " solution sets with quality below " + std::to_string(filter.min_quality));
+}
+
+const CageResult& CagingRun::result() const {
+  if (filtered_) return *filtered_;
+  return two_ ? two_->result() : many_->result();
+}
 
 TwoFingerCaging::QueryAnswer CagingRun::query(const Placement& placement) const {
   if (static_cast<int>(placement.size()) != placement_fingers_)

@@ -250,10 +250,31 @@ TEST(Loaders2DBad, EdgeNumbersRefertoTheFileAfterRepeatedVertices) {
                  {"edges 0 and 3 cross"});
 }
 
-TEST(Loaders2DBad, PolygonsIntersectOrTouch) {
-  expect_bad("polygons_intersect.json",
-             {"polygons 0 and 1 intersect: edge 1 of polygon 0 and edge 0 of polygon 1 cross"});
+TEST(Loaders2DBad, PolygonsThatOnlyTouch) {
+  // Pieces that meet in a point would make a pinched outline: still refused.
   expect_bad("polygons_touch.json", {"polygons 0 and 1 intersect: edge 1 of polygon 0 and edge 0 of polygon 1 touch"});
+}
+
+TEST(Loaders2D, OverlappingPolygonsAreTheirUnion) {
+  // [0,2]^2 and [1,3]^2 (issue 16: pieces of one object): one polygon of 8
+  // vertices and area 4 + 4 - 1 = 7, counter-clockwise.
+  const Object o = caging::load_object(good("polygons_overlapping.json"));
+  ASSERT_EQ(o.polygons.size(), 1u);
+  EXPECT_EQ(o.polygons[0].size(), 8u);
+  double area = 0.0;
+  const auto& p = o.polygons[0];
+  for (std::size_t i = 0; i < p.size(); ++i) area += p[i].x() * p[(i + 1) % p.size()].y() - p[(i + 1) % p.size()].x() * p[i].y();
+  EXPECT_DOUBLE_EQ(area / 2.0, 7.0);
+  ASSERT_EQ(o.notes.size(), 1u);
+  EXPECT_EQ(o.notes[0], "the 2 polygons (8 vertices) overlap: the object is their exact union (1 polygon, 8 vertices)");
+}
+
+TEST(Loaders2DBad, OverlappingPolygonsThatEncloseAHole) {
+  // Four bars overlapping at the corners of a frame: their union has a hole.
+  const char* text = R"({"dimension": 2, "polygons": [[[0,0],[4,0],[4,1],[0,1]], [[3,0],[4,0],[4,4],[3,4]],
+                          [[0,3],[4,3],[4,4],[0,4]], [[0,0],[1,0],[1,4],[0,4]]]})";
+  expect_message(error_of([&] { (void)caging::parse_polygon_json(text, "frame.json"); }), "frame.json",
+                 {"the union of the 4 overlapping polygons encloses 1 hole"});
 }
 
 TEST(Loaders2DBad, PolygonInsidePolygon) {

@@ -1,6 +1,7 @@
 #pragma once
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "caging/solvers/dispersion.h"
 #include "caging/roadmaps/n_finger_caging.h"
@@ -54,5 +55,8 @@ void add_constraints(Scene& scene, const std::vector<FingerConstraint>& constrai
 /// Object paths in a scene are relative to the scene file. Unknown keys and
 /// settings this version cannot honour are InputErrors naming the key.
 [[nodiscard]] Scene load_scene(const std::string& path);
+
+/// How a scene names an object given as pieces: "a.off + b.off".
+[[nodiscard]] std::string join_pieces(const std::vector<std::string>& paths);
 
 }  // namespace caging

@@ -71,6 +71,15 @@ struct CageResult {
   std::string dispersion = "distance";
   std::vector<SolutionSet> solution_sets;  ///< squeeze sets first, then stretch; each by decreasing quality
   CageStats stats;
+  /// Sets of quality below a threshold left out of solution_sets (--min-quality):
+  /// facets of a dense tessellation rather than cages anyone can use. The kept
+  /// sets keep their ids.
+  struct QualityFilter {
+    double min_quality = 0.0;  ///< in the user's units
+    std::string given;         ///< as the user wrote it ("0.01", "1%")
+    long dropped = 0;
+  };
+  std::optional<QualityFilter> quality_filter;
 };
 
 /// Pre-built caging roadmaps of one object for two point fingers, with the

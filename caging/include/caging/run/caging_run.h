@@ -5,6 +5,7 @@
 // same results and the same JSON.
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -21,6 +22,11 @@ namespace caging {
 /// bounds) and the overrides of the scene's settings. The defaults are the CLI's.
 struct CageRequest {
   std::string object;                    ///< object or scene file; empty = the embedded default object
+  /// Further files of the same rigid object (with an object file, not a scene): the object is their union.
+  std::vector<std::string> pieces;
+  /// With a MuJoCo model as the object: the body to cage (read by caging::importers, load_mjcf_body;
+  /// load_scene_for itself reads no MJCF).
+  std::string body;
   std::string mode;                      ///< squeeze | stretch | both (empty: the scene's, else both)
   int fingers = 0;                       ///< 0: the scene's
   int ghost_fingers = -1;                ///< -1: the scene's
@@ -39,7 +45,14 @@ struct CageRequest {
   int arc_segments = 16;         ///< sides of the polygons standing for a disc finger
   int sphere_subdivisions = 0;   ///< subdivisions of the polyhedra standing for a sphere finger
   bool object_required = false;  ///< object (or inner/outer) must be given: no embedded default
+  /// Solution sets of quality below this are dropped (their count reported):
+  /// "Q" in object units or "Q%" of the object's radius; empty: every set is kept.
+  std::string min_quality;
 };
+
+/// The threshold of --min-quality in object units: "Q" as it is, "Q%" times
+/// radius / 100. Throws InputError for anything else or a negative value.
+[[nodiscard]] double parse_min_quality(const std::string& text, double radius);
 
 /// The name of the object compiled into the library, used when a request names none.
 [[nodiscard]] const char* default_object_name();
@@ -92,8 +105,11 @@ class CagingRun {
   [[nodiscard]] int dimension() const { return dimension_; }
 
  private:
+  void drop_low_quality_sets(const Scene& scene, const std::string& min_quality);
+
   std::unique_ptr<TwoFingerCaging> two_;
   std::unique_ptr<NFingerCaging> many_;
+  std::optional<CageResult> filtered_;  ///< the roadmap's result without the low-quality sets
   std::vector<std::string> notes_;
   int placement_fingers_ = 2;
   int dimension_ = 2;

@@ -1,6 +1,7 @@
 #pragma once
-// Exact mesh operations used by the 3D shape bounds (chapter V): convex hulls
-// and unions of closed triangle meshes (CGAL, exact constructions).
+// Exact Boolean operations: convex hulls and unions of closed triangle meshes,
+// unions of polygons (CGAL, exact constructions), for the shape bounds, the
+// pieces of an object and the importers (MuJoCo geoms).
 #include <vector>
 
 #include "caging/geometry/object.h"
@@ -16,5 +17,14 @@ namespace caging::internal {
 /// corefinement, balanced pairwise), rounded to doubles at the end. Throws
 /// std::runtime_error when CGAL cannot build a manifold union.
 [[nodiscard]] TriangleMesh union_of_meshes(const std::vector<TriangleMesh>& meshes);
+
+/// The union of simple polygons that may overlap (exact, CGAL's Boolean set
+/// operations), rounded to doubles: its outlines (counter-clockwise, disjoint)
+/// and the holes it encloses.
+struct PolygonUnion {
+  std::vector<std::vector<Vec2>> outlines;
+  std::vector<std::vector<Vec2>> holes;
+};
+[[nodiscard]] PolygonUnion union_of_polygons(const std::vector<std::vector<Vec2>>& polygons);
 
 }  // namespace caging::internal

@@ -1,0 +1,1 @@
+<mujoco><worldbody><body name="object"><geom type="box" size="1 1 1"/><geom type="sphere" size="0.6" pos="0 0 1.2"/><geom type="capsule" size="0.2 0.5" pos="1 0 0" quat="0.7071 0 0.7071 0"/></body></worldbody></mujoco>

@@ -1,0 +1,1 @@
+<mujoco><worldbody><body name="object" pos="1 2 3"><geom type="cylinder" size="0.5 1"/><geom type="ellipsoid" size="0.5 1 1.5" pos="0 0 2"/><geom type="box" size="3 3 3" contype="0" conaffinity="0"/></body></worldbody></mujoco>

@@ -1,0 +1,119 @@
+// MuJoCo models as objects (issue 16): a body's collision geoms, loaded by
+// MuJoCo, in the body's frame, united; curved geoms between an inscribed and
+// a circumscribed polytope; MuJoCo's own message for a model that fails.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+
+#include "caging/importers/mjcf_body.h"
+#include "caging/support/error.h"
+#include "support/scratch_cli.h"
+
+namespace {
+
+using caging::InputError;
+namespace test = caging::test;
+
+double volume(const caging::TriangleMesh& m) {
+  double v = 0.0;
+  for (const auto& t : m.triangles) v += m.vertices[t[0]].dot(m.vertices[t[1]].cross(m.vertices[t[2]])) / 6.0;
+  return v;
+}
+
+std::string model(const std::string& body_geoms) {
+  return "<mujoco><worldbody><geom type='plane' size='5 5 0.1'/><body name='object' pos='3 2 1'>" + body_geoms +
+         "</body></worldbody></mujoco>";
+}
+
+std::string error_of(const std::string& path, const std::string& body) {
+  try {
+    (void)caging::load_mjcf_body(path, body);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(MjcfBody, BoxesAreUnitedInTheBodyFrame) {
+  // A 2x2x2 box and a 1x1x4 bar above it turned 90 degrees about x: the bar
+  // lies along y on top of the box (touching its face), union volume 8 + 4 = 12.
+  // Without the rotation it would stand along z into the box: 8 + 4 - 1.5 = 10.5.
+  // A visual-only geom (contype = conaffinity = 0) is not part of the object.
+  const auto path = test::write("boxes.xml", model("<geom type='box' size='1 1 1'/>"
+                                                   "<geom type='box' size='0.5 0.5 2' pos='0 0 1.5' "
+                                                   "quat='0.70710678118654757 0.70710678118654757 0 0'/>"
+                                                   "<geom type='sphere' size='3' contype='0' conaffinity='0'/>"));
+  const auto body = caging::load_mjcf_body(path, "object");
+  EXPECT_EQ(body.geoms, 2);
+  EXPECT_TRUE(body.exact);
+  EXPECT_NEAR(volume(body.bounds.inner.mesh), 12.0, 1e-9);
+  // The body's frame, not the world's: the body's pos (3 2 1) is not applied.
+  double zmax = -1e9;
+  for (const auto& v : body.bounds.inner.mesh.vertices) zmax = std::max(zmax, v.z());
+  EXPECT_NEAR(zmax, 2.0, 1e-9);
+}
+
+TEST(MjcfBody, CurvedGeomsLieBetweenTheBounds) {
+  struct Case {
+    const char* geom;
+    double volume;
+  };
+  const double pi = std::acos(-1.0);
+  for (const Case c : {Case{"<geom type='sphere' size='0.5'/>", 4.0 / 3.0 * pi * 0.125},
+                       Case{"<geom type='capsule' size='0.5 1'/>", pi * 0.25 * 2 + 4.0 / 3.0 * pi * 0.125},
+                       Case{"<geom type='cylinder' size='0.5 1'/>", pi * 0.25 * 2},
+                       Case{"<geom type='ellipsoid' size='0.5 1 1.5'/>", 4.0 / 3.0 * pi * 0.75}}) {
+    SCOPED_TRACE(c.geom);
+    const auto path = test::write("curved.xml", model(c.geom));
+    const auto body = caging::load_mjcf_body(path, "object");
+    EXPECT_FALSE(body.exact);
+    const double inner = volume(body.bounds.inner.mesh), outer = volume(body.bounds.outer.mesh);
+    EXPECT_LT(inner, c.volume);
+    EXPECT_GT(outer, c.volume);
+    EXPECT_GT(inner, 0.8 * c.volume);  // the polytopes are close to the geom
+    EXPECT_LT(outer, 1.25 * c.volume);
+  }
+}
+
+TEST(MjcfBody, ABoxAndASphereMakeNestedBounds) {
+  const auto path = test::write("mixed.xml", model("<geom type='box' size='1 1 1'/><geom type='sphere' size='0.6' "
+                                                   "pos='0 0 1.2'/>"));
+  const auto body = caging::load_mjcf_body(path, "object");
+  EXPECT_FALSE(body.exact);
+  EXPECT_EQ(body.geoms, 2);
+  // The box is in both bounds; the outer one is a little larger everywhere.
+  EXPECT_GT(volume(body.bounds.inner.mesh), 8.0);
+  EXPECT_GT(volume(body.bounds.outer.mesh), volume(body.bounds.inner.mesh));
+  EXPECT_NO_THROW(caging::validate_shape_bounds(body.bounds));
+}
+
+TEST(MjcfBody, BadModelsGetOneLine) {
+  const auto good = test::write("good.xml", model("<geom type='box' size='1 1 1'/>"));
+  EXPECT_NE(error_of(good, "nope").find("no body named 'nope' (bodies: 'object')"), std::string::npos);
+  EXPECT_NE(error_of(good, "").find("name the one to cage with --body"), std::string::npos);
+  const auto broken = test::write("broken.xml", "<mujoco><worldbody><body name='x'><geom type='box'/></worldbody>");
+  EXPECT_NE(error_of(broken, "x").find("MuJoCo: "), std::string::npos) << error_of(broken, "x");
+  const auto visual = test::write("visual.xml", model("<geom type='box' size='1 1 1' contype='0' conaffinity='0'/>"));
+  EXPECT_NE(error_of(visual, "object").find("has no collision geom"), std::string::npos);
+  EXPECT_NE(error_of((test::scratch() / "missing.xml").string(), "object").find("missing.xml"), std::string::npos);
+  for (const auto& message : {error_of(good, "nope"), error_of(broken, "x"), error_of(visual, "object")})
+    EXPECT_EQ(message.find('\n'), std::string::npos) << message;
+}
+
+TEST(MjcfBody, TheCliCagesABody) {
+  // A U of three boxes: its two-finger squeezing cages hold a finger in the U.
+  const auto path = test::write(
+      "u.xml", model("<geom type='box' size='1 0.2 0.2' pos='0 0 0'/><geom type='box' size='0.2 0.2 1' pos='-0.8 0 "
+                     "1'/><geom type='box' size='0.2 0.2 1' pos='0.8 0 1'/>"));
+  const auto ok = test::run("cages " + path + " --body object --json " + (test::scratch() / "u.json").string());
+  EXPECT_EQ(ok.code, 0) << ok.err;
+  EXPECT_NE(ok.out.find("object: " + path + "#object"), std::string::npos) << ok.out;
+  const auto bad = test::run("cages " + path + " --body nope");
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.err.find("no body named 'nope'"), std::string::npos) << bad.err;
+  const auto not_mjcf = test::run("cages scenes/objects/star.json --body object");
+  EXPECT_EQ(not_mjcf.code, 2);
+}
+
+}  // namespace
