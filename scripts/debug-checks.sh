@@ -40,19 +40,21 @@ if [[ $EXPENSIVE == 1 ]]; then
 else
   BUILD_DIR="${BUILD_DIR:-$ROOT/build-debug}"
 fi
-CMAKE_ARGS=(-DCMAKE_BUILD_TYPE=Debug "-DCMAKE_CXX_FLAGS_DEBUG=${DEBUG_FLAGS:--O1} $DEFINES" -DCAGING_SANITIZE=
-            -DCAGING_BUILD_BENCH=OFF)
+# The configuration is CMakePresets.json's "debug-checks" (core only: the CLI
+# tests of the subcommands absent from it skip themselves), with --all its
+# modules on; DEBUG_FLAGS replaces the -O1.
+PRESET=debug-checks
+CMAKE_ARGS=("-DCMAKE_CXX_FLAGS_DEBUG=${DEBUG_FLAGS:--O1} $DEFINES")
 command -v ccache >/dev/null && CMAKE_ARGS+=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
-# The CLI tests of the subcommands absent from the core-only build skip themselves.
-if [[ $ALL == 0 ]]; then
-  CMAKE_ARGS+=(-DCAGING_BUILD_PLANNERS=OFF -DCAGING_BUILD_VALIDATION=OFF -DCAGING_BUILD_REPORTS=OFF)
+if [[ $ALL == 1 ]]; then
+  CMAKE_ARGS+=(-DCAGING_BUILD_PLANNERS=ON -DCAGING_BUILD_VALIDATION=ON -DCAGING_BUILD_REPORTS=ON)
 fi
 read -r -a EXTRA <<<"${CMAKE_EXTRA_ARGS:-}"
 CMAKE_ARGS+=("${EXTRA[@]}")
 
 start=$(date +%s)
 echo "== configure $BUILD_DIR (Debug, $DEFINES, ${DEBUG_FLAGS:--O1})"
-cmake -S "$ROOT" -B "$BUILD_DIR" "${CMAKE_ARGS[@]}" >/dev/null
+(cd "$ROOT" && cmake --preset "$PRESET" -B "$BUILD_DIR" "${CMAKE_ARGS[@]}" >/dev/null)
 echo "== build (-j$JOBS)"
 cmake --build "$BUILD_DIR" -j"$JOBS"
 built=$(date +%s)

@@ -28,10 +28,8 @@ build() {
     # RelWithDebInfo without NDEBUG: CGAL and Eigen assertions stay on while fuzzing.
     local launcher=()
     command -v ccache >/dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
-    cmake -S "$ROOT" -B "$BUILD_DIR" -DCMAKE_CXX_COMPILER="$CXX" -DCMAKE_BUILD_TYPE=RelWithDebInfo "${launcher[@]}" \
-      -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" \
-      -DCAGING_BUILD_FUZZ=ON -DCAGING_BUILD_TESTS=OFF -DCAGING_BUILD_BENCH=OFF \
-      -DCAGING_BUILD_PLANNERS=OFF -DCAGING_BUILD_VALIDATION=OFF >/dev/null
+    # CMakePresets.json's "fuzz", with the clang found here.
+    (cd "$ROOT" && cmake --preset fuzz -B "$BUILD_DIR" -DCMAKE_CXX_COMPILER="$CXX" "${launcher[@]}" >/dev/null)
   fi
   cmake --build "$BUILD_DIR" --target "$1" -j"$JOBS"
 }

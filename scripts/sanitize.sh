@@ -25,7 +25,8 @@ command -v ccache >/dev/null && CMAKE_ARGS+=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccach
 read -r -a EXTRA <<<"${CMAKE_EXTRA_ARGS:-}"
 CMAKE_ARGS+=("${EXTRA[@]}")
 BUILD_DIR="${BUILD_DIR:-$ROOT/build-asan}"
-CMAKE_ARGS+=(-DCMAKE_BUILD_TYPE=RelWithDebInfo -DCAGING_SANITIZE="${SANITIZERS:-address,undefined}")
+# The configuration is CMakePresets.json's "asan"; SANITIZERS overrides its sanitizers.
+[[ -n "${SANITIZERS:-}" ]] && CMAKE_ARGS+=(-DCAGING_SANITIZE="$SANITIZERS")
 export ASAN_OPTIONS="${ASAN_OPTIONS:-halt_on_error=1:abort_on_error=1:print_stacktrace=1:detect_leaks=1:check_initialization_order=1:strict_init_order=1:detect_stack_use_after_return=1}"
 # Third-party reports we cannot fix are suppressed, each with its reason, in
 # scripts/ubsan.supp and scripts/lsan.supp.
@@ -33,7 +34,7 @@ export UBSAN_OPTIONS="${UBSAN_OPTIONS:-halt_on_error=1:print_stacktrace=1:suppre
 export LSAN_OPTIONS="${LSAN_OPTIONS:-print_suppressions=0:suppressions=$ROOT/scripts/lsan.supp}"
 
 echo "== configure $BUILD_DIR (asan)"
-cmake -S "$ROOT" -B "$BUILD_DIR" "${CMAKE_ARGS[@]}" >/dev/null
+(cd "$ROOT" && cmake --preset asan -B "$BUILD_DIR" "${CMAKE_ARGS[@]}" >/dev/null)
 echo "== build (-j$JOBS)"
 cmake --build "$BUILD_DIR" -j"$JOBS"
 echo "== ctest (excluding the heavy label)"
