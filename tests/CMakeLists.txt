@@ -1,6 +1,25 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
+# A suite's own code needs no -O3 (the libraries it tests keep their flags),
+# and parsing GoogleTest, Eigen and nlohmann/json is most of a suite's compile
+# time: every suite is built at -O1 with one shared precompiled header.
+# (GCC 12 at -O1 warns -Warray-bounds inside libstdc++'s std::string operator+,
+# a false positive of its inlining; off for the suites only.)
+set(caging_test_options -O1 $<$<CXX_COMPILER_ID:GNU>:-Wno-array-bounds>)
+function(caging_test_definitions target)
+  target_compile_definitions(${target} PRIVATE
+    CAGING_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    CAGING_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+    CAGING_BINARY="$<TARGET_FILE:caging>")
+endfunction()
+add_library(caging_test_pch OBJECT support/precompiled.cpp)
+target_link_libraries(caging_test_pch PRIVATE GTest::gtest caging::core caging_warnings)
+target_compile_options(caging_test_pch PRIVATE ${caging_test_options})
+caging_test_definitions(caging_test_pch)
+target_precompile_headers(caging_test_pch PRIVATE
+  <gtest/gtest.h> <Eigen/Core> <nlohmann/json.hpp> <filesystem> <fstream> <map> <sstream> <string> <vector>)
+
 # One executable per suite; the folders mirror the source tree (tests/caging/roadmaps/
 # tests caging/src/roadmaps/, and so on).
 function(caging_add_test name)
@@ -15,10 +34,9 @@ function(caging_add_test name)
   target_link_libraries(${name} PRIVATE GTest::gtest_main caging_warnings ${ARG_LIBS})
   # Shared helpers as "support/x.h".
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  target_compile_definitions(${name} PRIVATE
-    CAGING_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-    CAGING_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
-    CAGING_BINARY="$<TARGET_FILE:caging>")
+  caging_test_definitions(${name})
+  target_compile_options(${name} PRIVATE ${caging_test_options})
+  target_precompile_headers(${name} REUSE_FROM caging_test_pch)
   add_dependencies(${name} caging)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${ARG_LABELS}")
 endfunction()
