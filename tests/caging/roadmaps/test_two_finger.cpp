@@ -319,21 +319,25 @@ void check_stretch_against_grid(const Object& o, double lo, double hi, double st
   const Grid g = make_grid(o, lo, hi, step);
   const auto crit = grid_stretch_critical(g, center, radius);
   const int n = static_cast<int>(g.points.size());
+  std::vector<char> matched(caging.result().solution_sets.size(), 0);
   int caged = 0;
   for (int i = 0; i < n; ++i)
     for (int j = 0; j < n; ++j) {
       const auto a = caging.query(placement(g.points[i], g.points[j]));
       if (!a.stretch.caged) continue;
       ++caged;
+      const double grid = crit[static_cast<std::size_t>(i) * n + j];
       // Safety: the grid escapes while keeping the distance at least `grid`.
-      ASSERT_GE(*a.stretch.critical_value, crit[static_cast<std::size_t>(i) * n + j] - 1e-9)
+      ASSERT_GE(*a.stretch.critical_value, grid - 1e-9)
           << "unsafe stretching value at " << g.points[i].transpose() << " | " << g.points[j].transpose();
+      if (std::abs(*a.stretch.critical_value - grid) < 1e-9) matched[*a.stretch.solution_set] = 1;
     }
-  int sets = 0;
-  for (const auto& s : caging.result().solution_sets) sets += s.mode == CageMode::kStretch;
-  if (sets > 0) {
-    EXPECT_GT(caged, 0);
-  }
+  EXPECT_EQ(caged > 0, count(caging.result(), CageMode::kStretch) > 0);
+  // Tightness on grid-aligned objects: every stretching cage's value is attained by a grid path.
+  for (std::size_t k = 0; k < matched.size(); ++k)
+    if (caging.result().solution_sets[k].mode == CageMode::kStretch) {
+      EXPECT_TRUE(matched[k]) << "set " << k << " critical " << caging.result().solution_sets[k].critical_value;
+    }
 }
 
 // Canonical objects (vertices off the grid): safety at every grid placement, and
@@ -386,8 +390,16 @@ Object sack() {
 TEST(TwoFingerBruteForce, CShapeGrid) { check_against_grid(c_shape(), -1.0, 5.0, 0.25, 1); }
 TEST(TwoFingerBruteForce, EShapeGrid) { check_against_grid(e_shape(), -1.0, 6.0, 0.25, 2); }
 TEST(TwoFingerBruteForce, SackStretchGrid) {
+  // Two fingers pressing apart in the 2 x 2 pocket, on either diagonal
+  // (2 sqrt 2 apart): one leaves through the mouth [1.5, 2.5] x {3} while the
+  // other waits in the far corner, at best (1.5, 3) | (3, 1), 2.5 apart.
   const auto r = TwoFingerCaging(sack()).result();
-  EXPECT_GE(count(r, CageMode::kStretch), 1);
+  ASSERT_EQ(count(r, CageMode::kStretch), 2);
+  for (const auto& s : r.solution_sets)
+    if (s.mode == CageMode::kStretch) {
+      EXPECT_NEAR(s.critical_value, 2.5, 1e-9);
+      EXPECT_NEAR(s.representative_dispersion, std::sqrt(8.0), 1e-9);
+    }
   check_stretch_against_grid(sack(), -1.5, 5.5, 0.25);
 }
 TEST(TwoFingerBruteForce, CShapeStretchGrid) { check_stretch_against_grid(c_shape(), -1.5, 5.5, 0.25); }
