@@ -1,6 +1,6 @@
 // n-finger squeezing by dispersion control (chapter IV).
 #include <cmath>
-#include <iostream>
+#include <cstdio>
 
 #include <Eigen/Geometry>
 #include <gtest/gtest.h>
@@ -105,18 +105,47 @@ TEST(NFinger, RepresentativesAreCagedAndSetsAreOrderedByQuality) {
   EXPECT_EQ(caging.numerical_failures(), 0);
 }
 
-TEST(NFinger, MaxDistanceConstraintOnlyShrinksCages) {
+// The six relabellings of a three-finger placement that leave adj2 unchanged
+// (rotations and reflections of the ring).
+std::vector<Placement> ring_relabellings(const Placement& x) {
+  return {{x[0], x[1], x[2]}, {x[1], x[2], x[0]}, {x[2], x[0], x[1]},
+          {x[2], x[1], x[0]}, {x[1], x[0], x[2]}, {x[0], x[2], x[1]}};
+}
+
+// A maximum distance only removes escape paths (and the exits stay: the
+// formation still translates away), so at a placement that obeys it the
+// constrained critical value is at least the free one: a free cage stays
+// caged, possibly more tightly, and a constrained cage may be no free cage.
+TEST(NFinger, MaxDistanceConstraintNeverLowersACriticalValue) {
   NFingerOptions free;
   free.fingers = 3;
   NFingerOptions constrained = free;
-  constrained.max_distances = {{0, 1, 1.5}};
+  const double d = 1.5;
+  constrained.max_distances = {{0, 1, d}};
   const Object o = c_shape();
   const NFingerCaging a(o, free), b(o, constrained);
-  // Every constrained cage's representative satisfies the constraint.
-  for (const auto& s : b.result().solution_sets)
-    EXPECT_LE((s.representative[0] - s.representative[1]).norm(), 1.5 + 1e-7);
-  std::cout << "C shape, 3 fingers adj2: " << a.result().solution_sets.size() << " sets free, "
-            << b.result().solution_sets.size() << " with |x1 - x2| <= 1.5\n";
+  ASSERT_GT(a.result().solution_sets.size(), 0u);
+  ASSERT_GT(b.result().solution_sets.size(), 0u);
+  int compared = 0, free_caged = 0;
+  auto compare_at = [&](const Placement& x) {
+    if ((x[0] - x[1]).norm() > d) return;
+    const auto qa = a.query(x), qb = b.query(x);
+    ++compared;
+    if (!qa.caged) return;
+    ++free_caged;
+    ASSERT_TRUE(qb.caged) << x[0].transpose() << " | " << x[1].transpose() << " | " << x[2].transpose();
+    EXPECT_GE(*qb.critical_value, *qa.critical_value - 1e-9 * *qa.critical_value);
+  };
+  for (const auto& s : b.result().solution_sets) {
+    // Every constrained cage's representative obeys the constraint.
+    EXPECT_LE((s.representative[0] - s.representative[1]).norm(), d + 1e-7);
+    compare_at(s.representative);
+  }
+  for (const auto& s : a.result().solution_sets)
+    for (const auto& x : ring_relabellings(s.representative)) compare_at(x);
+  EXPECT_GT(free_caged, 0) << compared << " placements compared";
+  std::printf("C shape, 3 fingers adj2: %zu sets free, %zu with |x1 - x2| <= 1.5; %d placements obey it, %d caged free\n",
+              a.result().solution_sets.size(), b.result().solution_sets.size(), compared, free_caged);
 }
 
 TEST(NFinger, BadOptionsAreInputErrors) {
