@@ -13,6 +13,7 @@
 #include "caging/support/error.h"
 #include "caging/roadmaps/n_finger_caging.h"
 #include "caging/geometry/normalization.h"
+#include "support/cover_cases.h"
 #include "support/cover_compare.h"
 #include "support/test_shapes.h"
 
@@ -22,9 +23,10 @@ namespace {
 using test::c_shape;
 using test::canonical;
 using test::polygon_object;
-using test::expect_same;
+using test::expect_same_cages;
 using test::Outcome;
 using test::solve;
+using test::tetrahedron;
 
 template <int D>
 bool inside(const CellComplex<D>& cx, int cell, const Eigen::Matrix<double, D, 1>& p, double tol) {
@@ -133,6 +135,7 @@ TEST(ConvexCover, HellyIntersectionOfCells) {
   EXPECT_EQ(cx.facets.size(), 4u);
 }
 
+// Every case has cages (two fingers never cage a convex polygon, so none has two).
 TEST(ConvexCover, SameCagesAsThePartition2D) {
   const Object o = canonical("convex_polygon.json");
   struct Case {
@@ -140,9 +143,9 @@ TEST(ConvexCover, SameCagesAsThePartition2D) {
     const char* dispersion;
     std::vector<DistanceConstraint> max_distances;
   };
-  const std::vector<Case> cases{{2, "distance", {}}, {2, "adj2", {}},     {3, "adj2", {}},
-                                {3, "maxpair", {}},  {3, "ring1", {}},    {3, "adjmax", {}},
-                                {3, "adj2", {{0, 1, 2.0}}},                {4, "adj2", {}},
+  const std::vector<Case> cases{{3, "adj2", {}},          {3, "maxpair", {}}, {3, "ring1", {}},
+                                {3, "adjmax", {}},        {3, "adj2", {{0, 1, 4.0}}},
+                                {4, "adj2", {}},          {4, "maxpair", {}}, {4, "adj2", {{0, 2, 3.0}}},
                                 {4, "maxpair", {{0, 2, 3.0}}}};
   for (const auto& c : cases) {
     NFingerOptions options;
@@ -151,29 +154,33 @@ TEST(ConvexCover, SameCagesAsThePartition2D) {
     options.max_distances = c.max_distances;
     const std::string what = std::to_string(c.fingers) + " fingers " + c.dispersion +
                              (c.max_distances.empty() ? "" : " maxdist");
-    const Outcome cover = solve(o, options, SqueezeCells::kCover);
-    const Outcome merged = solve(o, options, SqueezeCells::kMerged);
-    EXPECT_EQ(cover.stats.squeeze_cells, SqueezeCells::kCover);
-    EXPECT_EQ(cover.stats.workspace_cells, 6);
-    expect_same(cover, merged, what);
-    if (c.fingers >= 3 && c.max_distances.empty()) {
-      EXPECT_FALSE(cover.critical.empty()) << what;  // three fingers cage a convex polygon
-    }
+    EXPECT_EQ(expect_same_cages(o, options, what).stats.workspace_cells, 6) << what;
   }
 }
 
+// Three fingers cage no convex polyhedron (every 3D case of the convex
+// polyhedron had no cage); four cage the tetrahedron with one finger on each
+// face, in 3 solution sets (the three orders around the ring) of critical
+// value 4 and least dispersion 3.2.
 TEST(ConvexCover, SameCagesAsThePartition3D) {
-  const Object o = canonical("convex_polyhedron.off");
+  const Object o = tetrahedron();
+  // `sets` solution sets, each of critical value 4 and least dispersion 3.2.
+  auto expect_sets_of_4_and_3_2 = [](const Outcome& r, std::size_t sets, const std::string& what) {
+    ASSERT_EQ(r.critical.size(), sets) << what;
+    for (std::size_t k = 0; k < sets; ++k) {
+      EXPECT_NEAR(r.critical[k], 4.0, 1e-7) << what << " " << k;
+      EXPECT_NEAR(r.representative[k], 3.2, 1e-7) << what << " " << k;
+    }
+  };
   NFingerOptions options;
-  options.fingers = 3;
-  expect_same(solve(o, options, SqueezeCells::kCover), solve(o, options, SqueezeCells::kMerged), "3 fingers adj2");
-  NFingerOptions two;
-  two.fingers = 2;
-  two.dispersion = "distance";
-  const Outcome cover = solve(o, two, SqueezeCells::kCover);
-  CageOptions squeeze_only;
-  squeeze_only.stretch = false;
-  EXPECT_EQ(cover.critical.size(), TwoFingerCaging(o, squeeze_only).result().solution_sets.size());
+  options.fingers = 4;
+  const Outcome free = expect_same_cages(o, options, "tetrahedron 4 fingers adj2");
+  EXPECT_EQ(free.stats.workspace_cells, 4);
+  expect_sets_of_4_and_3_2(free, 3, "free");
+  // A maximum distance on fingers 1 and 2 tells the fingers apart, so the
+  // labellings of a cage become distinct sets: 12, of the same values.
+  options.max_distances = {{0, 1, 1.5}};
+  expect_sets_of_4_and_3_2(expect_same_cages(o, options, "tetrahedron 4 fingers adj2 maxdist"), 12, "maxdist");
 }
 
 // Query answers agree on random placements (caged, critical value), so the
@@ -271,21 +278,14 @@ TEST(PiecesCover, TwoFingersEqualTheTwoFingerRoadmap) {
 }
 
 TEST(PiecesCover, SameCagesAsThePartition) {
-  for (const char* name : {"star.json", "saw_k3.json"}) {
-    NFingerOptions options;
-    options.fingers = 3;
-    const Object o = canonical(name);
-    expect_same(solve(o, options, SqueezeCells::kCover), solve(o, options, SqueezeCells::kMerged), name);
-  }
   NFingerOptions options;
   options.fingers = 3;
+  for (const char* name : {"star.json", "saw_k3.json"}) (void)expect_same_cages(canonical(name), options, name);
   options.max_distances = {{0, 1, 1.5}};
-  expect_same(solve(c_shape(), options, SqueezeCells::kCover), solve(c_shape(), options, SqueezeCells::kMerged),
-              "C shape maxdist");
+  (void)expect_same_cages(c_shape(), options, "C shape maxdist");
   options.fingers = 4;
   options.max_distances = {};
-  expect_same(solve(c_shape(), options, SqueezeCells::kCover), solve(c_shape(), options, SqueezeCells::kMerged),
-              "C shape 4 fingers");
+  (void)expect_same_cages(c_shape(), options, "C shape 4 fingers");
 }
 
 TEST(ConvexCover, ThreadCountDoesNotChangeTheResult) {

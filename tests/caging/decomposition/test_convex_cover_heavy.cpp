@@ -1,41 +1,42 @@
 // Heavier cover-versus-partition comparisons (ctest label "heavy"): four
-// fingers around the convex polyhedron, where the partition takes seconds.
+// fingers around the convex polyhedron, where the partition takes seconds,
+// and the non-smooth dispersions and a tighter maximum distance around the
+// tetrahedron (seconds each on the partition). Three fingers cage no convex
+// polyhedron, so every case here has four. The fast versions are in
+// test_convex_cover.cpp.
+#include <cstddef>
+#include <utility>
+
 #include <gtest/gtest.h>
 
-#include "caging/roadmaps/two_finger.h"
-#include "caging/decomposition/convex_cover.h"
-#include "support/cover_compare.h"
+#include "support/cover_cases.h"
 #include "support/test_shapes.h"
 
 namespace caging {
 namespace {
 
 TEST(ConvexCoverHeavy, FourFingersAroundThePolyhedron) {
-  const Object o = test::canonical("convex_polyhedron.off");
   NFingerOptions options;
   options.fingers = 4;
-  const test::Outcome cover = test::solve(o, options, SqueezeCells::kCover);
-  EXPECT_EQ(cover.critical.size(), 6u);
-  test::expect_same(cover, test::solve(o, options, SqueezeCells::kMerged), "4 fingers adj2");
+  EXPECT_EQ(test::expect_same_cages(test::canonical("convex_polyhedron.off"), options, "4 fingers adj2").critical.size(),
+            6u);
 }
 
-TEST(ConvexCoverHeavy, ThreeFingersWithAMaximumDistanceAroundThePolyhedron) {
-  const Object o = test::canonical("convex_polyhedron.off");
+TEST(ConvexCoverHeavy, FourFingersWithAMaximumDistanceAroundTheTetrahedron) {
   NFingerOptions options;
-  options.fingers = 3;
-  options.max_distances = {{0, 1, 1.2}};
-  test::expect_same(test::solve(o, options, SqueezeCells::kCover), test::solve(o, options, SqueezeCells::kMerged),
-                    "3 fingers adj2 maxdist");
+  options.fingers = 4;
+  options.max_distances = {{0, 2, 1.2}};
+  EXPECT_EQ(test::expect_same_cages(test::tetrahedron(), options, "4 fingers adj2 maxdist").critical.size(), 6u);
 }
 
-TEST(ConvexCoverHeavy, ThreeFingersNormDispersionsAroundThePolyhedron) {
-  const Object o = test::canonical("convex_polyhedron.off");
-  for (const char* dispersion : {"maxpair", "ring1"}) {
+TEST(ConvexCoverHeavy, FourFingersNormDispersionsAroundTheTetrahedron) {
+  // One cage for maxpair (every pair counts: the ring order does not), three for the ring dispersions.
+  const std::pair<const char*, std::size_t> cases[] = {{"maxpair", 1}, {"ring1", 3}, {"adjmax", 3}};
+  for (const auto& [dispersion, sets] : cases) {
     NFingerOptions options;
-    options.fingers = 3;
+    options.fingers = 4;
     options.dispersion = dispersion;
-    test::expect_same(test::solve(o, options, SqueezeCells::kCover), test::solve(o, options, SqueezeCells::kMerged),
-                      dispersion);
+    EXPECT_EQ(test::expect_same_cages(test::tetrahedron(), options, dispersion).critical.size(), sets) << dispersion;
   }
 }
 
