@@ -22,6 +22,7 @@
 #include "caging/io/result_json.h"
 #include "caging/geometry/shape_bounds.h"
 #include "caging/bounds/simplify.h"
+#include "support/validation_error.h"
 #include "support/scratch_cli.h"
 #include "support/equal_bounds_check.h"
 #include "support/test_shapes.h"
@@ -132,27 +133,19 @@ TEST(ShapeBounds, QueryAnswersBothQuestions) {
   }
 }
 
+using test::validation_error;
+
 TEST(ShapeBounds, InnerNotInsideOuterSaysWhere) {
   const Object square = polygon_object({{{0, 0}, {4, 0}, {4, 4}, {0, 4}}});
   const Object smaller = polygon_object({{{0.5, 0.5}, {3.5, 0.5}, {3.5, 3.5}, {0.5, 3.5}}});
-  try {
-    validate_shape_bounds({square, smaller});
-    FAIL() << "expected InputError";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("polygon 0 vertex 0 (0, 0) of the inner bound lies outside the outer bound"),
-              std::string::npos)
-        << e.what();
-  }
+  const std::string vertex = validation_error({square, smaller});
+  EXPECT_NE(vertex.find("polygon 0 vertex 0 (0, 0) of the inner bound lies outside the outer bound"), std::string::npos)
+      << vertex;
   // All inner vertices inside, but the top edge crosses a notch of the outer bound.
   const Object notched = polygon_object({{{-1, -1}, {5, -1}, {5, 5}, {2, 5}, {2, 3}, {1, 3}, {1, 5}, {-1, 5}}});
-  try {
-    validate_shape_bounds({square, notched});
-    FAIL() << "expected InputError";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("polygon 0 edge 2 of the inner bound leaves the outer bound at (1.5, 4)"),
-              std::string::npos)
-        << e.what();
-  }
+  const std::string edge = validation_error({square, notched});
+  EXPECT_NE(edge.find("polygon 0 edge 2 of the inner bound leaves the outer bound at (1.5, 4)"), std::string::npos)
+      << edge;
   EXPECT_THROW(TwoFingerCaging(ShapeBounds{square, smaller}), InputError);
   // Touching boundaries are fine (closed sets), also sharing an edge part.
   EXPECT_FALSE(polygon_containment_problem(smaller.polygons, square.polygons).has_value());

@@ -14,6 +14,7 @@
 #include "caging/io/result_json.h"
 #include "caging/geometry/shape_bounds.h"
 #include "caging/bounds/simplify.h"
+#include "support/validation_error.h"
 #include "support/scratch_cli.h"
 #include "support/shapes_3d.h"
 #include "support/equal_bounds_check.h"
@@ -114,6 +115,8 @@ TEST(ShapeBounds3D, CupBetweenBoundsHandDerived) {
   EXPECT_THROW((void)bounded.query(placement({0, 0, 0.25}, {0, 0, -0.2})), InputError);
 }
 
+using test::validation_error;
+
 TEST(ShapeBounds3D, NestingMessagesSayWhere) {
   const Object small = box({-1, -1, -1}, {1, 1, 1}, "small.off");
   const Object big = box({-1.1, -1.1, -1.1}, {1.1, 1.1, 1.1}, "big.off");
@@ -124,14 +127,9 @@ TEST(ShapeBounds3D, NestingMessagesSayWhere) {
   ASSERT_TRUE(v.has_value());
   EXPECT_NE(v->find("vertex 0 (-1.1"), std::string::npos) << *v;
   EXPECT_NE(v->find("of the inner bound lies outside the outer bound"), std::string::npos) << *v;
-  try {
-    validate_shape_bounds(ShapeBounds{big, small});
-    FAIL() << "expected InputError";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("big.off (inner), small.off (outer): the inner bound is not inside"),
-              std::string::npos)
-        << e.what();
-  }
+  const std::string nested = validation_error(ShapeBounds{big, small});
+  EXPECT_NE(nested.find("big.off (inner), small.off (outer): the inner bound is not inside"), std::string::npos)
+      << nested;
   // Every vertex inside the U, but the top face y = 1.5 crosses the groove.
   const Object slab = box({0.1, 0.1, 0.1}, {2.9, 1.5, 0.9}, "slab");
   const Object u = u_prism();
@@ -160,13 +158,8 @@ TEST(ShapeBounds3D, TouchingBoundsNamedOrAllowed) {
   ASSERT_TRUE(p.has_value());
   EXPECT_NE(p->find("of the inner bound meets triangle "), std::string::npos) << *p;
   EXPECT_NE(p->find(", -1) (the bounds may touch only in shared vertices"), std::string::npos) << *p;
-  try {
-    validate_shape_bounds(ShapeBounds{cube, open_box});
-    FAIL() << "expected InputError";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("cube.off (inner), wide.off (outer): triangle "), std::string::npos)
-        << e.what();
-  }
+  const std::string touching = validation_error(ShapeBounds{cube, open_box});
+  EXPECT_NE(touching.find("cube.off (inner), wide.off (outer): triangle "), std::string::npos) << touching;
   // A frustum on the cube's floor: the same floor triangles, the side faces
   // meet the cube's only along the floor's edges.
   Object frustum = cube;
@@ -182,18 +175,55 @@ TEST(ShapeBounds3D, TouchingBoundsNamedOrAllowed) {
   tip.mesh.vertices = {{-2, -2, -2}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
   tip.mesh.triangles = {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}};
   EXPECT_FALSE(mesh_contact_problem(tip.mesh, big.mesh).has_value());
-  // Both allowed contacts go through the bounded decomposition.
+  // Both allowed contacts go through the bounded decomposition. The inner
+  // bounds are convex, so no two fingers cage them; a finger between the
+  // bounds is named as such.
   CageOptions options;
   options.stretch = false;
-  EXPECT_NO_THROW(TwoFingerCaging(ShapeBounds{cube, frustum}, options));
-  EXPECT_NO_THROW(TwoFingerCaging(ShapeBounds{tip, big}, options));
+  const TwoFingerCaging cube_in_frustum(ShapeBounds{cube, frustum}, options);
+  EXPECT_EQ(cube_in_frustum.result().solution_sets.size(), 0u);
+  const auto q = cube_in_frustum.query(placement({1.5, 0, 1.5}, {0, 0, 3}));  // the first inside the frustum only
+  EXPECT_FALSE(q.squeeze.caged);
+  ASSERT_TRUE(q.inner.has_value());
+  EXPECT_EQ(q.inner->fingers_in_outer, std::vector<int>{1});  // numbered from 1
+  EXPECT_NEAR(q.inner->squeeze.dispersion, std::sqrt(4.5), 1e-12);
+  EXPECT_EQ(TwoFingerCaging(ShapeBounds{tip, big}, options).result().solution_sets.size(), 0u);
+}
+
+// The cup between itself and a flared cup on the same floor: the bounds share
+// the bottom face and its edges. The floor pinch keeps P-'s critical value
+// sqrt(1 + 0.25) (the escape around the shared bottom edge, as in
+// CupBetweenBoundsHandDerived), and its closest grasp off P+ is across P+'s
+// floor: from the bottom at 0 to P+'s hole floor at 0.55.
+TEST(ShapeBounds3D, CupTouchingItsBoundAlongTheBottomCages) {
+  const Object inner = test::cup(2, 1, 0, 0.5, 2, "inner");
+  test::QuadMesh m;
+  const auto base = m.ring(2, 0), rim = m.ring(2.5, 2.5), mouth = m.ring(0.9, 2.5), ground = m.ring(0.9, 0.55);
+  m.cap(base, false);
+  m.walls(base, rim, true);  // leans out from the shared bottom edges
+  m.annulus(rim, mouth, true);
+  m.walls(ground, mouth, false);
+  m.cap(ground, true);
+  const Object outer = m.done("flared");
+  EXPECT_FALSE(mesh_containment_problem(inner.mesh, outer.mesh).has_value());
+  EXPECT_FALSE(mesh_contact_problem(inner.mesh, outer.mesh).has_value());
+  CageOptions options;
+  options.stretch = false;
+  const TwoFingerCaging bounded(ShapeBounds{inner, outer}, options);
+  ASSERT_EQ(bounded.result().solution_sets.size(), 1u) << json_of(bounded.result());
+  const SolutionSet& s = bounded.result().solution_sets[0];
+  EXPECT_NEAR(s.critical_value, std::sqrt(1.25), 1e-9);
+  EXPECT_NEAR(s.representative_dispersion, 0.55, 1e-9);
 }
 
 TEST(SphereFingers, RadiusZeroIsPointFingers) {
-  const Object o = test::canonical("convex_polyhedron.off");
+  // The cup has a cage (the floor pinch), so the comparison compares one.
+  const Object o = test::cup(2, 1, 0, 0.5, 2);
   const ShapeBounds b = grow_by_sphere(o, 0.0);
   const TwoFingerCaging exact(o);
   const TwoFingerCaging grown(b);
+  ASSERT_GT(exact.result().solution_sets.size(), 0u);
+  ASSERT_NE(floor_set(exact.result(), std::sqrt(1.25)), nullptr) << json_of(exact.result());
   EXPECT_EQ(json_of(exact.result()), json_of(grown.result()));
   EXPECT_THROW((void)grow_by_sphere(o, -0.1), InputError);
   EXPECT_THROW((void)grow_by_sphere(test::c_shape(), 0.1), InputError);
@@ -222,6 +252,38 @@ TEST(SphereFingers, BoundsNestAroundTheGrownCube) {
       EXPECT_GE(n.dot(m[t[0]]) - n.cwiseAbs().sum(), r * (1 - 1e-9));
     }
   }
+}
+
+// The floor pinch of the cup grown by a ball of radius s (the fast version of
+// SphereFingers.NonConvexMeshFromConvexPieces): the inner finger waits in the
+// hole's floor corner (1 - s, 0.5 + s) (in the xz section) while the outer one
+// rounds the bottom edge, an arc of radius s around (2, 0), whose farthest
+// point from the corner is |corner - (2, 0)| + s away.
+double grown_cup_floor_critical(double s) { return std::hypot(1 + s, 0.5 + s) + s; }
+
+TEST(SphereFingers, NonConvexCupGrownBetweenBallBounds) {
+  const Object c = test::cup(2, 1, 0, 0.5, 2);
+  const double r = 0.3;
+  const ShapeBounds b = grow_by_sphere(c, r);  // icosahedra: inside the ball, and around it
+  EXPECT_FALSE(mesh_containment_problem(c.mesh, b.inner.mesh).has_value());
+  EXPECT_FALSE(mesh_containment_problem(b.inner.mesh, b.outer.mesh).has_value());
+  CageOptions options;
+  options.stretch = false;
+  const TwoFingerCaging grown(b, options);
+  ASSERT_EQ(grown.result().solution_sets.size(), 1u) << json_of(grown.result());
+  const SolutionSet& s = grown.result().solution_sets[0];
+  // P- lies between the cup grown by the icosahedron's inscribed ball
+  // (radius 0.7946544723 r) and by the ball, so its critical value lies between theirs.
+  const double inradius = 0.7946544723;
+  EXPECT_GE(s.critical_value, grown_cup_floor_critical(inradius * r) - 1e-9);
+  EXPECT_LE(s.critical_value, grown_cup_floor_critical(r) + 1e-9);
+  // The closest grasp off P+ (which holds cup + ball and lies within r / inradius
+  // of the cup) is across the floor: from 0.5 + 2 r to 0.5 + 2 r / inradius.
+  EXPECT_GE(s.representative_dispersion, 0.5 + 2 * r - 1e-9);
+  EXPECT_LE(s.representative_dispersion, 0.5 + 2 * r / inradius + 1e-9);
+  const auto q = grown.query(placement({0, 0.1, 0.9}, {0, 0.1, -0.4}));  // centres on the grown floor and under it
+  EXPECT_TRUE(q.squeeze.caged);
+  EXPECT_EQ(*q.squeeze.solution_set, s.id);
 }
 
 TEST(Simplify3D, EnclosingMeshContainsTheMesh) {
