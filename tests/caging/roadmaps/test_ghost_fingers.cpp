@@ -16,6 +16,7 @@
 #include "caging/solvers/finger_constraints.h"
 #include "caging/roadmaps/n_finger_caging.h"
 #include "caging/planners/escape.h"
+#include "support/escape_bracket.h"
 #include "caging/io/scene.h"
 #include "support/scratch_cli.h"
 #include "support/test_shapes.h"
@@ -275,6 +276,57 @@ TEST(HingeAxis, EveryBallJointPlacementHasAnAxisMeetingAllFiveDistances) {
   }
 }
 
+// A hinge whose joint is a ghost: two real fingers, each on a link of length
+// 0.8 to the ghost joint. Such a joint exists exactly when |x1 - x2| <= 1.6,
+// and follows any motion of the fingers (the links' circles meet in two
+// points that vary continuously and merge only at 1.6), so the equivalent
+// problem is the maximum distance 1.6 (GhostFinger's first test): one cage,
+// critical value sqrt 2. The hinge's fixed lengths are maxdist + mindist;
+// the mindist's convex pieces hold more than the exact annulus, which can only
+// add escapes: the hinge's sets lie in the equivalent cage, at most as
+// tight, and this one is still attained (the corner pinch needs no slack).
+TEST(Hinge, AGhostJointComputesTheCagesOfTwiceTheLinkLength) {
+  const Object c = c_shape();
+  const double link = 0.8;
+  const int pieces = 6;
+  NFingerOptions hinge;
+  hinge.fingers = 2;
+  hinge.dispersion = "distance";
+  hinge.ghost_fingers = 1;
+  int ghosts = 1;
+  hinge.constraints = parse_constraint("hinge 1 3 2 0.8 0.8 pieces=6", 2, &ghosts);
+  ASSERT_EQ(hinge.constraints.size(), 4u);  // two fixed distances
+  EXPECT_EQ(ghosts, 1);
+  const NFingerCaging jointed(c, hinge);
+  NFingerOptions plain;
+  plain.fingers = 2;
+  plain.dispersion = "distance";
+  plain.constraints = {maxdist(0, 1, 2 * link)};
+  const NFingerCaging reference(c, plain);
+  ASSERT_EQ(reference.result().solution_sets.size(), 1u);
+  const auto& cage = reference.result().solution_sets[0];
+  EXPECT_NEAR(cage.critical_value, std::sqrt(2.0), 1e-9);
+  const auto& sets = jointed.result().solution_sets;
+  ASSERT_EQ(sets.size(), 1u);
+  const auto& s = sets[0];
+  EXPECT_NEAR(s.critical_value, std::sqrt(2.0), 1e-7);
+  EXPECT_GE(s.representative_dispersion, cage.representative_dispersion - 1e-9);
+  EXPECT_LT(s.representative_dispersion, s.critical_value);
+  ASSERT_EQ(s.representative.size(), 3u);
+  // The links: exact maxdist, the mindist down to its pieces' inradius.
+  for (int f : {0, 1}) {
+    const double length = (s.representative[f] - s.representative[2]).norm();
+    EXPECT_LE(length, link + 1e-9) << f;
+    EXPECT_GE(length, link * std::cos(std::numbers::pi / pieces) - 1e-9) << f;
+  }
+  // Its real fingers are in the equivalent problem's cage, no less tightly.
+  const auto q = reference.query(Placement(s.representative.begin(), s.representative.begin() + 2));
+  ASSERT_TRUE(q.caged);
+  EXPECT_EQ(*q.solution_set, cage.id);
+  EXPECT_GE(*q.critical_value, s.critical_value - 1e-9);
+  EXPECT_EQ(jointed.numerical_failures(), 0);
+}
+
 TEST(HingeAxis, BadSpecsAreOneLineErrors) {
   int ghosts = 0;
   auto message = [&](const std::string& s, int* g) {
@@ -353,17 +405,9 @@ TEST(GhostFinger, OmplFindsNoEscapeBelowTheCriticalValueAndOneAbove) {
   EXPECT_EQ(problem.real_fingers(), 2);
   EXPECT_FALSE(problem.placement_problem(s.representative, s.critical_value).has_value());
   EXPECT_NEAR(problem.dispersion_of(s.representative), s.representative_dispersion, 1e-9);
-  cp::EscapeOptions opt;
-  opt.time_limit = 1.0;
-  opt.max_iterations = 200000;
-  opt.seed = 3;
-  const auto below = cp::find_escape(problem, s.representative, 0.97 * s.critical_value, opt);
-  EXPECT_EQ(below.status, cp::EscapeStatus::kNotFound) << below.detail;
-  opt.time_limit = 20.0;
-  opt.max_iterations = 2000000;
-  const auto above = cp::find_escape(problem, s.representative, 1.1 * s.critical_value, opt);
-  ASSERT_EQ(above.status, cp::EscapeStatus::kEscaped) << above.detail;
-  for (const auto& x : above.path) {
+  const auto path = test::expect_escape_only_above(problem, s.representative, s.critical_value);
+  ASSERT_FALSE(path.empty());
+  for (const auto& x : path) {
     EXPECT_LE((x[0] - x[2]).norm(), 0.8 + 1e-12);
     EXPECT_LE((x[1] - x[2]).norm(), 0.8 + 1e-12);
   }

@@ -12,6 +12,7 @@
 #include "caging/solvers/finger_constraints.h"
 #include "caging/roadmaps/n_finger_caging.h"
 #include "caging/planners/escape.h"
+#include "support/escape_bracket.h"
 #include "caging/io/result_json.h"
 #include "caging/io/scene.h"
 #include "support/scratch_cli.h"
@@ -352,17 +353,9 @@ TEST(CrossCheckMinDist, OmplFindsNoEscapeBelowTheCriticalValueAndOneAbove) {
   const cp::EscapeProblem problem(c_shape(), 2, cp::distance_dispersion(), cp::LevelMode::kSqueeze, {}, {},
                                   {{0, 1, 1.3}});
   EXPECT_FALSE(problem.placement_problem(s.representative, s.critical_value).has_value());
-  cp::EscapeOptions opt;
-  opt.time_limit = 1.0;
-  opt.max_iterations = 200000;
-  opt.seed = 3;
-  const auto below = cp::find_escape(problem, s.representative, 0.97 * s.critical_value, opt);
-  EXPECT_EQ(below.status, cp::EscapeStatus::kNotFound) << below.detail;
-  opt.time_limit = 20.0;
-  opt.max_iterations = 2000000;
-  const auto above = cp::find_escape(problem, s.representative, 1.1 * s.critical_value, opt);
-  ASSERT_EQ(above.status, cp::EscapeStatus::kEscaped) << above.detail;
-  for (const auto& x : above.path) EXPECT_GE((x[0] - x[1]).norm(), 1.3 - 1e-12);
+  const auto path = test::expect_escape_only_above(problem, s.representative, s.critical_value);
+  ASSERT_FALSE(path.empty());
+  for (const auto& x : path) EXPECT_GE((x[0] - x[1]).norm(), 1.3 - 1e-12);
   // A straight motion through a too-close placement is refused exactly.
   EXPECT_FALSE(problem.motion_valid(placement({{-2, 0}, {-0.5, 0}}), placement({{-2, 2}, {-3.5, 2}}), 100.0, 0.01));
   EXPECT_TRUE(problem.placement_problem(placement({{-2, 0}, {-1, 0}}), 100.0)->find("mindist") != std::string::npos);
