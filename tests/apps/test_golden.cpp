@@ -44,6 +44,7 @@ struct Setting {
   std::string dispersion = "distance";
   std::vector<caging::DistanceConstraint> constraints;  ///< 0-based fingers
   caging::DispersionParams params;                      ///< lattice only
+  std::string variant;  ///< tells apart settings the stem would not ("ring": lattice edges on a ring)
 
   /// "star.json 3 fingers adj2 maxdist 1 2 1.5": how diffs name it.
   [[nodiscard]] std::string label() const {
@@ -61,6 +62,7 @@ struct Setting {
     std::string s = object.substr(0, object.rfind('.')) + "." + std::to_string(fingers) + "f-" + dispersion;
     if (dispersion == "lattice") s += std::isinf(params.p) ? "-pinf" : "-p" + number(params.p);
     for (const auto& c : constraints) s += "-maxdist" + std::to_string(c.i + 1) + std::to_string(c.j + 1);
+    if (!variant.empty()) s += "-" + variant;
     return s;
   }
   static std::string number(double v) {
@@ -72,15 +74,23 @@ struct Setting {
 
 void PrintTo(const Setting& s, std::ostream* os) { *os << s.label(); }
 
-Setting two_finger(const std::string& object) { return {object, 2, "distance", {}, {}}; }
+Setting two_finger(const std::string& object) { return {object, 2, "distance", {}, {}, {}}; }
 Setting n_finger(const std::string& object, int fingers, const std::string& dispersion,
                  std::vector<caging::DistanceConstraint> constraints = {}) {
-  return {object, fingers, dispersion, std::move(constraints), {}};
+  return {object, fingers, dispersion, std::move(constraints), {}, {}};
 }
 Setting lattice(const std::string& object, double p) {
-  Setting s{object, 3, "lattice", {}, {}};
+  Setting s{object, 3, "lattice", {}, {}, {}};
   s.params.p = p;
   s.params.edges = {{0, 1, 1.0}, {1, 2, 2.0}};  // a weighted chain 1-2-3 (not a ring)
+  return s;
+}
+// The chain closed by 3-1 (weight 1): on the convex polygon the chain has no
+// cage (finger 1 and 3 are not held together), the ring has.
+Setting lattice_ring(const std::string& object, double p) {
+  Setting s = lattice(object, p);
+  s.params.edges.push_back({2, 0, 1.0});
+  s.variant = "ring";
   return s;
 }
 
@@ -101,6 +111,7 @@ std::vector<Setting> settings() {
   out.push_back(n_finger("convex_polygon.json", 3, "adjmax"));
   out.push_back(n_finger("convex_polygon.json", 3, "ring1"));
   out.push_back(lattice("convex_polygon.json", 2.0));
+  out.push_back(lattice_ring("convex_polygon.json", 2.0));
   out.push_back(lattice("star.json", 2.0));
   out.push_back(n_finger("star.json", 3, "adj2", {{0, 2, 3.0}}));
   // 3D n-finger on the overlapping cover (fast since the cover: 8 cells).
@@ -427,6 +438,29 @@ TEST(GoldenCompare, ReportsAOnePercentChange) {
   EXPECT_NE(diffs[0].find("convex_polygon.json 3 fingers adj2: set 0 critical value"), std::string::npos) << diffs[0];
   EXPECT_NE(diffs[0].find("!= golden"), std::string::npos) << diffs[0];
   EXPECT_NE(diffs[0].find("rel 9.9e-03"), std::string::npos) << diffs[0];
+}
+
+// The comparison catches a representative that moved while every number
+// stayed: compared with its own computation, every representative is unique
+// (not ambiguous), so its coordinates are compared.
+TEST(GoldenCompare, ReportsAMovedRepresentative) {
+  const Setting s = n_finger("convex_polygon.json", 3, "adj2");
+  const Computed c = compute(s);
+  ASSERT_FALSE(c.result.solution_sets.empty());
+  const Json golden = to_golden(s, c, &c);
+  ASSERT_FALSE(golden["solution_sets"][0]["representative_ambiguous"].get<bool>());
+  EXPECT_TRUE(compare(s, c, golden).empty());
+  Computed moved = c;
+  moved.result.solution_sets[0].representative[1](0) += 1e-4 * c.size;  // 100 times the tolerance
+  const auto diffs = compare(s, moved, golden);
+  ASSERT_EQ(diffs.size(), 1u);
+  EXPECT_NE(diffs[0].find("convex_polygon.json 3 fingers adj2: set 0 representative moved by "), std::string::npos)
+      << diffs[0];
+  EXPECT_NE(diffs[0].find("(object size " + num(c.size)), std::string::npos) << diffs[0];
+  // A tenth of the tolerance is no difference.
+  moved = c;
+  moved.result.solution_sets[0].representative[1](0) += 1e-7 * c.size;
+  EXPECT_TRUE(compare(s, moved, golden).empty());
 }
 
 }  // namespace
