@@ -116,20 +116,28 @@ CellComplex<2> l_shape() {
   return simplicial_complex<2>(p, {{{0, 1, 4}}, {{0, 4, 3}}, {{1, 2, 5}}, {{1, 5, 4}}, {{3, 4, 7}}, {{3, 7, 6}}});
 }
 
+// An L of three unit squares or cubes merges into a unit cell and a 2-cell
+// block, meeting in one facet; the merged complex is valid.
+template <int D>
+void expect_l_merged_into_two_cells(const CellComplex<D>& coarse) {
+  ASSERT_EQ(coarse.cells.size(), 2u);
+  ASSERT_EQ(coarse.facets.size(), 1u);
+  expect_valid(coarse);
+  EXPECT_NEAR(total_measure(coarse), 3.0, 1e-13);
+  std::vector<double> m = {coarse.measure(0), coarse.measure(1)};
+  std::sort(m.begin(), m.end());
+  EXPECT_NEAR(m[0], 1.0, 1e-14);
+  EXPECT_NEAR(m[1], 2.0, 1e-14);
+}
+
 TEST(MergeConvexCells, LShapeMergesIntoTwoCells) {
   const CellComplex<2> fine = l_shape();
   EXPECT_EQ(fine.facets.size(), 5u);
   expect_valid(fine);
   std::vector<int> f2c;
   const CellComplex<2> coarse = merge_convex_cells(fine, f2c);
-  ASSERT_EQ(coarse.cells.size(), 2u);
-  ASSERT_EQ(coarse.facets.size(), 1u);
-  expect_valid(coarse);
-  EXPECT_DOUBLE_EQ(total_measure(coarse), 3.0);
-  std::vector<double> m = {coarse.measure(0), coarse.measure(1)};
-  std::sort(m.begin(), m.end());
-  EXPECT_DOUBLE_EQ(m[0], 1.0);
-  EXPECT_DOUBLE_EQ(m[1], 2.0);
+  expect_l_merged_into_two_cells(coarse);
+  if (HasFatalFailure()) return;
   // The 2x1 rectangle keeps its flat vertex; both cells are 4-sided.
   for (const auto& cell : coarse.cells) EXPECT_EQ(cell.normals.size(), 4u);
   const int big = coarse.measure(0) > coarse.measure(1) ? 0 : 1;
@@ -231,15 +239,9 @@ TEST(MergeConvexCells, LOfThreeCubesMergesIntoTwoCells) {
   expect_valid(fine);
   std::vector<int> f2c;
   const CellComplex<3> coarse = merge_convex_cells(fine, f2c);
-  ASSERT_EQ(coarse.cells.size(), 2u);
-  ASSERT_EQ(coarse.facets.size(), 1u);
-  expect_valid(coarse);
+  expect_l_merged_into_two_cells(coarse);
+  if (HasFatalFailure()) return;
   EXPECT_EQ(coarse.facets[0].vertices.size(), 4u);  // one unit square
-  EXPECT_NEAR(total_measure(coarse), 3.0, 1e-13);
-  std::vector<double> m = {coarse.measure(0), coarse.measure(1)};
-  std::sort(m.begin(), m.end());
-  EXPECT_NEAR(m[0], 1.0, 1e-14);
-  EXPECT_NEAR(m[1], 2.0, 1e-14);
   for (const auto& cell : coarse.cells) EXPECT_EQ(cell.normals.size(), 6u);
 }
 

@@ -264,15 +264,20 @@ TEST(Loaders2DBad, PolygonInsidePolygon) {
 // 3D good
 // ============================================================================
 
-TEST(Loaders3D, CubeOff) {
-  const Object o = caging::load_object(good("cube.off"));
+// A closed, outward-oriented mesh of volume 1, loaded without a note.
+void expect_clean_unit_mesh(const Object& o, std::size_t vertices, std::size_t triangles) {
   EXPECT_EQ(o.dimension, 3);
-  EXPECT_EQ(o.mesh.vertices.size(), 8u);
-  EXPECT_EQ(o.mesh.triangles.size(), 12u);  // 6 quads, fan-triangulated
-  EXPECT_EQ(o.vertex_count(), 8);
+  EXPECT_EQ(o.mesh.vertices.size(), vertices);
+  EXPECT_EQ(o.mesh.triangles.size(), triangles);
   EXPECT_NEAR(signed_volume(o.mesh), 1.0, 1e-12);
   EXPECT_TRUE(closed_and_oriented(o.mesh));
   EXPECT_TRUE(o.notes.empty());
+}
+
+TEST(Loaders3D, CubeOff) {
+  const Object o = caging::load_object(good("cube.off"));
+  expect_clean_unit_mesh(o, 8, 12);  // 6 quads, fan-triangulated
+  EXPECT_EQ(o.vertex_count(), 8);
 }
 
 TEST(Loaders3D, InsideOutCubeIsFlipped) {
@@ -300,12 +305,7 @@ TEST(Loaders3D, Repairs) {
 TEST(Loaders3D, PolygonsWithCollinearVerticesAreTriangulatedWithoutZeroAreaTriangles) {
   // Two pentagons share vertex 8, the midpoint of edge 1-2: a fan from the first
   // vertex would make a zero-area triangle and, once it is removed, an open mesh.
-  const Object o = caging::load_object(good("degenerate_closed.off"));
-  EXPECT_EQ(o.mesh.vertices.size(), 9u);
-  EXPECT_EQ(o.mesh.triangles.size(), 14u);  // 3 + 3 for the pentagons, 2 for each quad
-  EXPECT_NEAR(signed_volume(o.mesh), 1.0, 1e-12);
-  EXPECT_TRUE(closed_and_oriented(o.mesh));
-  EXPECT_TRUE(o.notes.empty());
+  expect_clean_unit_mesh(caging::load_object(good("degenerate_closed.off")), 9, 14);  // 3 + 3 for the pentagons, 2 per quad
 }
 
 TEST(Loaders3D, TwoComponents) {

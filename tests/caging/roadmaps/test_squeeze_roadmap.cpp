@@ -81,13 +81,18 @@ TEST(SqueezeRoadmap, TwoFingersEqualTheTwoFingerRoadmap3D) {
   }
 }
 
-TEST(SqueezeRoadmap, ThreadCountDoesNotChangeTheGraph) {
+// The maze's decomposition in its normalized frame.
+Decomposition<2> maze_decomposition() {
   const Object o = load_object(std::string(CAGING_SOURCE_DIR) + "/scenes/objects/maze.json");
   const auto n = normalization_2d(o);
   auto polygons = o.polygons;
   for (auto& p : polygons)
     for (auto& x : p) x = n.to_normalized(x);
-  const auto d = decompose_2d(polygons);
+  return decompose_2d(polygons);
+}
+
+TEST(SqueezeRoadmap, ThreadCountDoesNotChangeTheGraph) {
+  const auto d = maze_decomposition();
   const SqueezeRoadmap<2> one(d.coarse, two_finger_distance<2>(d.coarse), 1e-9, 1);
   const SqueezeRoadmap<2> two(d.coarse, two_finger_distance<2>(d.coarse), 1e-9, 2);
   ASSERT_EQ(one.sets().size(), two.sets().size());
@@ -108,12 +113,7 @@ namespace {
 // about one subproblem in k failing, every reported set lies in a set of the
 // exact roadmap, with a critical value no higher.
 TEST(SqueezeRoadmap, FailedSubproblemsStayOnTheSafeSide) {
-  const Object o = load_object(std::string(CAGING_SOURCE_DIR) + "/scenes/objects/maze.json");
-  const auto n = normalization_2d(o);
-  auto polygons = o.polygons;
-  for (auto& p : polygons)
-    for (auto& x : p) x = n.to_normalized(x);
-  const Decomposition<2> d = decompose_2d(polygons);
+  const Decomposition<2> d = maze_decomposition();
   const SqueezeRoadmap<2> exact(d.coarse, two_finger_distance<2>(d.coarse), 1e-9, 1);
   for (int k : {2, 3, 7}) {
     SqueezeProblem<2> failing = two_finger_distance<2>(d.coarse);

@@ -13,6 +13,7 @@
 #include "caging/support/error.h"
 #include "caging/solvers/polytope_distance.h"
 #include "support/random_cells.h"
+#include "support/sweep_cases.h"
 
 namespace caging {
 namespace {
@@ -20,8 +21,6 @@ namespace {
 using testing::random_cell;
 using testing::random_simplex;
 using testing::simplex_hrep;
-using testing::sweep;
-using testing::Sweep;
 
 HPolytope triangle(double x0, double y0, double x1, double y1, double x2, double y2) {
   return simplex_hrep({Eigen::Vector2d(x0, y0), Eigen::Vector2d(x1, y1), Eigen::Vector2d(x2, y2)});
@@ -296,29 +295,14 @@ TEST(ConvexSolver, RejectsMismatchedCells) {
 // limited to keep the suite fast; test_convex_solver_heavy runs a bigger sweep.
 TEST(ConvexSolver, RandomCellsAgreeWithIpopt) {
   std::mt19937 rng(23);
-  struct Case {
-    const char* name;
-    int n, w, count;
-    bool maxdist;
-  };
   // About 1300 cells through Ipopt (milliseconds each on a loaded machine).
-  const std::vector<Case> cases{
+  const std::vector<testing::SweepCase> cases{
       {"adj2", 2, 2, 150, false},   {"adj2", 3, 2, 250, false},    {"adj2", 4, 2, 150, false},
       {"adj2", 2, 3, 150, false},   {"adj2", 3, 3, 150, false},    {"maxpair", 3, 2, 80, false},
       {"adjmax", 4, 2, 50, false},  {"maxpair", 3, 3, 50, false},  {"ring1", 3, 2, 50, false},
       {"lattice", 3, 2, 50, false}, {"adj2", 3, 2, 80, true},      {"maxpair", 3, 2, 40, true},
   };
-  int total = 0, ipopt_failed = 0;
-  for (const Case& c : cases) {
-    const Sweep s = sweep(c.name, c.n, c.w, c.count, rng, c.maxdist);
-    total += c.count;
-    ipopt_failed += s.ipopt_failed;
-    EXPECT_EQ(s.fast_failed, 0) << c.name;
-    EXPECT_LE(s.ipopt_failed, c.count / 20) << c.name << " n=" << c.n << " w=" << c.w;
-    std::printf("%-8s n=%d w=%d maxdist=%d: %d agree, worst |diff| %.2e, ipopt failures %d\n", c.name, c.n, c.w,
-                c.maxdist ? 1 : 0, s.agree, s.worst, s.ipopt_failed);
-  }
-  EXPECT_GE(total, 1200);
+  EXPECT_GE(testing::check_sweeps(cases, rng), 1200);
 }
 
 // Thousands of random cells through the fast path alone: every one optimal,
