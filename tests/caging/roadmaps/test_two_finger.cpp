@@ -267,31 +267,44 @@ std::vector<double> grid_squeeze_critical(const Grid& g) {
       [](double a, double b) { return std::max(a, b); });
 }
 
-void check_against_grid(const Object& o, double lo, double hi, double step, int expected_cages) {
-  const TwoFingerCaging caging(o);
-  const Grid g = make_grid(o, lo, hi, step);
-  const auto crit = grid_squeeze_critical(g);
+// Queries every ordered grid placement; each one caged in `mode` is compared
+// with the grid's critical value there. Safety: every grid path is a real
+// escape path, so a squeezing value above the grid's, or a stretching one
+// below it, would be unsafe. Tightness on grid-aligned objects: some grid
+// placement of every set attains its value. Returns the caged placements.
+int expect_safe_and_tight_on_grid(const TwoFingerCaging& caging, const Grid& g, const std::vector<double>& crit,
+                                  CageMode mode) {
   const int n = static_cast<int>(g.points.size());
-  std::vector<char> matched(caging.result().solution_sets.size(), 0);
+  const auto& sets = caging.result().solution_sets;
+  const double beyond = mode == CageMode::kSqueeze ? 1.0 : -1.0;  // the unsafe side of the grid's value
+  std::vector<char> matched(sets.size(), 0);
   int caged = 0;
   for (int i = 0; i < n; ++i)
     for (int j = 0; j < n; ++j) {
-      const auto a = caging.query(placement(g.points[i], g.points[j]));
-      const double grid = crit[static_cast<std::size_t>(i) * n + j];
-      if (!a.squeeze.caged) continue;
+      const auto q = caging.query(placement(g.points[i], g.points[j]));
+      const auto& a = mode == CageMode::kSqueeze ? q.squeeze : q.stretch;
+      if (!a.caged) continue;
       ++caged;
-      // Safety: the grid found an escape path with greatest distance `grid`.
-      ASSERT_LE(*a.squeeze.critical_value, grid + 1e-9)
-          << "unsafe critical value at " << g.points[i].transpose() << " | " << g.points[j].transpose();
-      if (std::abs(*a.squeeze.critical_value - grid) < 1e-9) matched[*a.squeeze.solution_set] = 1;
+      const double grid = crit[static_cast<std::size_t>(i) * n + j];
+      if (beyond * (*a.critical_value - grid) > 1e-9) {
+        ADD_FAILURE() << "unsafe " << to_string(mode) << " value " << *a.critical_value << " (grid " << grid << ") at "
+                      << g.points[i].transpose() << " | " << g.points[j].transpose();
+        return caged;
+      }
+      if (std::abs(*a.critical_value - grid) < 1e-9) matched[*a.solution_set] = 1;
     }
-  EXPECT_GT(caged, 0);
+  for (std::size_t k = 0; k < sets.size(); ++k)
+    if (sets[k].mode == mode) {
+      EXPECT_TRUE(matched[k]) << to_string(mode) << " set " << k << " critical " << sets[k].critical_value;
+    }
+  return caged;
+}
+
+void check_against_grid(const Object& o, double lo, double hi, double step, int expected_cages) {
+  const TwoFingerCaging caging(o);
+  const Grid g = make_grid(o, lo, hi, step);
+  EXPECT_GT(expect_safe_and_tight_on_grid(caging, g, grid_squeeze_critical(g), CageMode::kSqueeze), 0);
   EXPECT_EQ(count(caging.result(), CageMode::kSqueeze), expected_cages);
-  // Tightness on grid-aligned objects: every cage's value is attained by a grid path.
-  for (std::size_t k = 0; k < matched.size(); ++k)
-    if (caging.result().solution_sets[k].mode == CageMode::kSqueeze) {
-      EXPECT_TRUE(matched[k]) << "set " << k;
-    }
 }
 
 // Stretching critical value (greatest, over grid paths to an exit, of the least
@@ -317,27 +330,8 @@ void check_stretch_against_grid(const Object& o, double lo, double hi, double st
   for (const auto& p : o.polygons)
     for (const auto& x : p) radius = std::max(radius, (x - center).norm());
   const Grid g = make_grid(o, lo, hi, step);
-  const auto crit = grid_stretch_critical(g, center, radius);
-  const int n = static_cast<int>(g.points.size());
-  std::vector<char> matched(caging.result().solution_sets.size(), 0);
-  int caged = 0;
-  for (int i = 0; i < n; ++i)
-    for (int j = 0; j < n; ++j) {
-      const auto a = caging.query(placement(g.points[i], g.points[j]));
-      if (!a.stretch.caged) continue;
-      ++caged;
-      const double grid = crit[static_cast<std::size_t>(i) * n + j];
-      // Safety: the grid escapes while keeping the distance at least `grid`.
-      ASSERT_GE(*a.stretch.critical_value, grid - 1e-9)
-          << "unsafe stretching value at " << g.points[i].transpose() << " | " << g.points[j].transpose();
-      if (std::abs(*a.stretch.critical_value - grid) < 1e-9) matched[*a.stretch.solution_set] = 1;
-    }
+  const int caged = expect_safe_and_tight_on_grid(caging, g, grid_stretch_critical(g, center, radius), CageMode::kStretch);
   EXPECT_EQ(caged > 0, count(caging.result(), CageMode::kStretch) > 0);
-  // Tightness on grid-aligned objects: every stretching cage's value is attained by a grid path.
-  for (std::size_t k = 0; k < matched.size(); ++k)
-    if (caging.result().solution_sets[k].mode == CageMode::kStretch) {
-      EXPECT_TRUE(matched[k]) << "set " << k << " critical " << caging.result().solution_sets[k].critical_value;
-    }
 }
 
 // Canonical objects (vertices off the grid): safety at every grid placement, and
