@@ -10,6 +10,34 @@ namespace caging::planners {
 namespace {
 using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+// From `first`, the run at the level `escaping`, and `held`, the start's own dispersion (where it cannot move):
+// halves the gap, each step keeping the side where an escape is found, until it is within the relative
+// tolerance of the larger level or the steps run out. escape_above: escapes lie above (squeeze), else below.
+template <class Attempt>
+void bisect(double escaping, double held, const EscapeResult& first, bool escape_above, const BracketOptions& options,
+            Attempt& attempt, Bracket& out) {
+  if (first.status != EscapeStatus::kEscaped) {
+    out.no_escape_level = escaping;
+    return;
+  }
+  out.escape_level = escaping;
+  out.path = first.path;
+  auto gap = [&] { return escape_above ? escaping - held : held - escaping; };
+  auto larger = [&] { return escape_above ? escaping : held; };
+  while (gap() > options.relative_tolerance * larger() && out.steps < options.max_steps) {
+    const double mid = 0.5 * (escaping + held);
+    const EscapeResult r = attempt(mid);
+    if (r.status == EscapeStatus::kEscaped) {
+      escaping = mid;
+      out.escape_level = escaping;
+      out.path = r.path;
+    } else {
+      held = mid;
+    }
+  }
+  out.no_escape_level = held;
+}
 }  // namespace
 
 Bracket bracket_critical_value(const EscapeProblem& problem, const Placement& start, const BracketOptions& options) {
@@ -37,50 +65,11 @@ Bracket bracket_critical_value(const EscapeProblem& problem, const Placement& st
       hi *= 2.0;
       r = attempt(hi);
     }
-    if (r.status != EscapeStatus::kEscaped) {
-      out.no_escape_level = hi;
-      out.seconds = since(t0);
-      return out;
-    }
-    out.escape_level = hi;
-    out.path = r.path;
-    double lo = d0;
-    while (hi - lo > options.relative_tolerance * hi && out.steps < options.max_steps) {
-      const double mid = 0.5 * (lo + hi);
-      r = attempt(mid);
-      if (r.status == EscapeStatus::kEscaped) {
-        hi = mid;
-        out.escape_level = hi;
-        out.path = r.path;
-      } else {
-        lo = mid;
-      }
-    }
-    out.no_escape_level = lo;
+    bisect(hi, d0, r, /*escape_above=*/true, options, attempt, out);
   } else {
     double lo = options.initial_escape_level.value_or(0.0);
     if (lo >= d0) lo = 0.0;
-    EscapeResult r = attempt(lo);
-    if (r.status != EscapeStatus::kEscaped) {
-      out.no_escape_level = lo;
-      out.seconds = since(t0);
-      return out;
-    }
-    out.escape_level = lo;
-    out.path = r.path;
-    double hi = d0;
-    while (hi - lo > options.relative_tolerance * hi && out.steps < options.max_steps) {
-      const double mid = 0.5 * (lo + hi);
-      r = attempt(mid);
-      if (r.status == EscapeStatus::kEscaped) {
-        lo = mid;
-        out.escape_level = lo;
-        out.path = r.path;
-      } else {
-        hi = mid;
-      }
-    }
-    out.no_escape_level = hi;
+    bisect(lo, d0, attempt(lo), /*escape_above=*/false, options, attempt, out);
   }
   out.seconds = since(t0);
   return out;
