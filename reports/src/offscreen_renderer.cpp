@@ -5,7 +5,6 @@
 // mj_forward before the first mjv_updateScene, render, read, flip the rows.
 #include "caging/reports/offscreen_renderer.h"
 
-#include <cstdio>
 #include <cstring>
 #include <mutex>
 #include <stdexcept>
@@ -13,16 +12,14 @@
 #include <GL/osmesa.h>
 #include <mujoco/mujoco.h>
 
+#include "caging/validation/mjcf_text.h"
+
 namespace caging::reports {
 namespace {
 
 void throwing_mujoco_error(const char* msg) { throw std::runtime_error(std::string("MuJoCo error: ") + msg); }
 
-std::string num(double v) {
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.9g", v);
-  return buf;
-}
+std::string num(double v) { return validation::mjcf_number(v, 9); }
 
 // MuJoCo exits the process on an error unless a handler is set. The
 // validation library installs its own (which also throws); only fill the gap.

@@ -10,16 +10,14 @@
 #include <Eigen/Geometry>
 
 #include "caging/validation/geometry.h"
+#include "caging/validation/mjcf_text.h"
 
 namespace caging::reports {
 namespace {
 
-std::string num(double v) {
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.9g", v);
-  return buf;
-}
-std::string vec(const Vec3& v) { return num(v.x()) + " " + num(v.y()) + " " + num(v.z()); }
+constexpr int kDigits = 9;  // enough for a picture
+std::string num(double v) { return validation::mjcf_number(v, kDigits); }
+std::string vec(const Vec3& v) { return validation::mjcf_vector(v, kDigits); }
 Vec3 lift(const Eigen::VectorXd& p) { return Vec3(p[0], p[1], p.size() > 2 ? p[2] : 0.0); }
 
 constexpr const char* kObjectRgba = "rgba=\"0.8 0.6 0.3 1\"";  // the validation scene's object colour

@@ -10,7 +10,6 @@
 #include <Eigen/Eigenvalues>
 #include <btBulletDynamicsCommon.h>
 
-#include "caging/support/cancellation.h"
 #include "internal.h"
 
 namespace caging::validation::detail {
@@ -18,6 +17,41 @@ namespace {
 
 btVector3 bt(const Vec3& v) { return {v.x(), v.y(), v.z()}; }
 Vec3 eig(const btVector3& v) { return {v.x(), v.y(), v.z()}; }
+
+// A dynamics world with its own collision pipeline (members in construction order).
+struct BulletWorld {
+  btDefaultCollisionConfiguration config;
+  btCollisionDispatcher dispatcher{&config};
+  btDbvtBroadphase broadphase;
+  btSequentialImpulseConstraintSolver solver;
+  btDiscreteDynamicsWorld world{&dispatcher, &broadphase, &solver, &config};
+};
+
+// A rigid body with the motion state it moves (the body keeps a pointer to it).
+struct BulletBody {
+  btDefaultMotionState state;
+  btRigidBody body;
+  BulletBody(const btTransform& start, double mass, btCollisionShape* shape, const btVector3& inertia, double friction)
+      : state(start), body(info(mass, &state, shape, inertia, friction)) {}
+
+ private:
+  static btRigidBody::btRigidBodyConstructionInfo info(double mass, btMotionState* state, btCollisionShape* shape,
+                                                       const btVector3& inertia, double friction) {
+    btRigidBody::btRigidBodyConstructionInfo ci(mass, state, shape, inertia);
+    ci.m_friction = static_cast<btScalar>(friction);
+    ci.m_restitution = 0.0;
+    ci.m_linearDamping = 0.0;
+    ci.m_angularDamping = 0.0;
+    return ci;
+  }
+};
+
+btTransform at_point(const Vec3& p) {
+  btTransform t;
+  t.setIdentity();
+  t.setOrigin(bt(p));
+  return t;
+}
 
 }  // namespace
 
@@ -31,6 +65,20 @@ struct BulletRunner::Impl {
   double mass = 0.0;
   double margin = 0.0;
   int dimension = 2;
+
+  // The object in its start pose (body axes on the principal axes, at the centroid).
+  [[nodiscard]] std::unique_ptr<BulletBody> object_body() const {
+    btTransform start = at_point(centroid);
+    start.setBasis(principal);
+    return std::make_unique<BulletBody>(start, mass, compound.get(), local_inertia, kFriction);
+  }
+  // A kinematic finger sphere at p.
+  [[nodiscard]] std::unique_ptr<BulletBody> finger_body(const Vec3& p) const {
+    auto f = std::make_unique<BulletBody>(at_point(p), 0.0, finger.get(), btVector3(0, 0, 0), kBulletFingerFriction);
+    f->body.setCollisionFlags(f->body.getCollisionFlags() | btCollisionObject::CF_KINEMATIC_OBJECT);
+    f->body.setActivationState(DISABLE_DEACTIVATION);
+    return f;
+  }
 };
 
 BulletRunner::BulletRunner(const RigidBodyModel& body, const ProtocolSetup& setup) : impl_(std::make_unique<Impl>()) {
@@ -73,11 +121,8 @@ void BulletRunner::run(const TrialPlan& plan, const ProtocolSetup& setup, const 
                        FingerSource* source, const FormationRules* formation) {
   auto& I = *impl_;
   TrialMonitor monitor{&setup, &plan, &result, &shape, formation};
-  btDefaultCollisionConfiguration config;
-  btCollisionDispatcher dispatcher(&config);
-  btDbvtBroadphase broadphase;
-  btSequentialImpulseConstraintSolver solver;
-  btDiscreteDynamicsWorld world(&dispatcher, &broadphase, &solver, &config);
+  BulletWorld w;
+  btDiscreteDynamicsWorld& world = w.world;
   world.setGravity(btVector3(0, 0, 0));  // gravity is applied as a force, as in MuJoCo
   btContactSolverInfo& info = world.getSolverInfo();
   info.m_numIterations = 30;
@@ -85,17 +130,8 @@ void BulletRunner::run(const TrialPlan& plan, const ProtocolSetup& setup, const 
   // Default -0.04 (absolute units): use split impulses from a tiny depth on.
   info.m_splitImpulsePenetrationThreshold = static_cast<btScalar>(-0.01 * setup.finger_radius);
 
-  btTransform start;
-  start.setIdentity();
-  start.setBasis(I.principal);
-  start.setOrigin(bt(I.centroid));
-  btDefaultMotionState object_state(start);
-  btRigidBody::btRigidBodyConstructionInfo ci(I.mass, &object_state, I.compound.get(), I.local_inertia);
-  ci.m_friction = static_cast<btScalar>(kFriction);
-  ci.m_restitution = 0.0;
-  ci.m_linearDamping = 0.0;
-  ci.m_angularDamping = 0.0;
-  btRigidBody object(ci);
+  const std::unique_ptr<BulletBody> body = I.object_body();
+  btRigidBody& object = body->body;
   object.setActivationState(DISABLE_DEACTIVATION);
   if (I.dimension == 2) {
     object.setLinearFactor(btVector3(1, 1, 0));
@@ -104,11 +140,7 @@ void BulletRunner::run(const TrialPlan& plan, const ProtocolSetup& setup, const 
   world.addRigidBody(&object);
 
   std::unique_ptr<FingerSource> own;
-  if (!source) {
-    own = std::make_unique<TwoFingerSource>(plan, shape, setup);
-    source = own.get();
-  }
-  FingerSource& driver = *source;
+  FingerSource& driver = source_or_two_fingers(source, own, plan, shape, setup);
   const Eigen::Matrix3d principal_T = [&] {
     Eigen::Matrix3d P;
     for (int i = 0; i < 3; ++i)
@@ -124,53 +156,32 @@ void BulletRunner::run(const TrialPlan& plan, const ProtocolSetup& setup, const 
     R = B * principal_T;  // body basis = R_object * principal
   };
   std::vector<Vec3> p;
-  {
+  auto command_fingers = [&](double t) {
     Vec3 x;
     Eigen::Matrix3d R;
     pose(x, R);
-    driver.at(0.0, x, R, p);
-  }
+    driver.at(t, x, R, p);
+  };
+  command_fingers(0.0);
   const std::size_t nf = p.size();
-  std::vector<btTransform> ft(nf);
-  std::vector<std::unique_ptr<btDefaultMotionState>> fs;
-  std::vector<std::unique_ptr<btRigidBody>> fingers;
+  std::vector<std::unique_ptr<BulletBody>> fingers;
   for (std::size_t f = 0; f < nf; ++f) {
-    ft[f].setIdentity();
-    ft[f].setOrigin(bt(p[f]));
-    fs.push_back(std::make_unique<btDefaultMotionState>(ft[f]));
-    btRigidBody::btRigidBodyConstructionInfo fci(0.0, fs.back().get(), I.finger.get());
-    fci.m_friction = static_cast<btScalar>(kBulletFingerFriction);  // product: kFriction
-    fingers.push_back(std::make_unique<btRigidBody>(fci));
-    btRigidBody* b = fingers.back().get();
-    b->setCollisionFlags(b->getCollisionFlags() | btCollisionObject::CF_KINEMATIC_OBJECT);
-    b->setActivationState(DISABLE_DEACTIVATION);
-    world.addRigidBody(b);
+    fingers.push_back(I.finger_body(p[f]));
+    world.addRigidBody(&fingers.back()->body);
   }
 
   try {
-    const long steps = std::lround(plan.seconds / plan.timestep);
-    for (long k = 0; k < steps; ++k) {
-      if (cancellation_requested()) break;  // Validation::run throws Cancelled after the trial
-      const double t = static_cast<double>(k) * plan.timestep;
-      const double t1 = static_cast<double>(k + 1) * plan.timestep;
-      {
-        Vec3 x;
-        Eigen::Matrix3d R;
-        pose(x, R);
-        driver.at(t1, x, R, p);
-      }
+    for_each_step(plan, [&](double t, double t1) {
+      command_fingers(t1);
       if (p.size() != nf) throw std::runtime_error("Bullet: the finger count changed during the trial");
-      for (std::size_t f = 0; f < nf; ++f) {
-        ft[f].setOrigin(bt(p[f]));
-        fs[f]->setWorldTransform(ft[f]);
-      }
+      for (std::size_t f = 0; f < nf; ++f) fingers[f]->state.setWorldTransform(at_point(p[f]));
       object.applyCentralForce(bt(plan.force_at(t)));
       object.applyTorque(bt(plan.torque_at(t)));
       world.stepSimulation(static_cast<btScalar>(plan.timestep), 0);
       int touching = 0;
-      const int nm = dispatcher.getNumManifolds();
+      const int nm = w.dispatcher.getNumManifolds();
       for (int i = 0; i < nm; ++i) {
-        const btPersistentManifold* man = dispatcher.getManifoldByIndexInternal(i);
+        const btPersistentManifold* man = w.dispatcher.getManifoldByIndexInternal(i);
         const bool object_pair = man->getBody0() == &object || man->getBody1() == &object;
         if (!object_pair) continue;
         for (int c = 0; c < man->getNumContacts(); ++c) {
@@ -181,62 +192,42 @@ void BulletRunner::run(const TrialPlan& plan, const ProtocolSetup& setup, const 
           monitor.engine_depth(-(dist + I.margin));
         }
       }
-      result.contacts += touching;
-      driver.contact(touching > 0);
-      if (touching) ++result.contact_steps;
+      monitor.count_contacts(touching, driver);
       Vec3 x;
       Eigen::Matrix3d R;
       pose(x, R);
       if (touching) monitor.measure_penetration(x, R, p);
-      const Vec3 v = eig(object.getLinearVelocity()), w = eig(object.getAngularVelocity());
-      if (!v.allFinite() || !w.allFinite()) {
+      const Vec3 v = eig(object.getLinearVelocity()), omega = eig(object.getAngularVelocity());
+      if (!v.allFinite() || !omega.allFinite()) {
         monitor.fail("non-finite Bullet state");
-        break;
+        return false;
       }
-      if (!monitor.after_step(t1, x, p)) break;
-    }
+      return monitor.after_step(t1, x, p);
+    });
   } catch (const std::exception& e) {
     monitor.fail(e.what());
   }
   result.yield_steps = driver.yield_steps();
-  for (std::size_t f = nf; f-- > 0;) world.removeRigidBody(fingers[f].get());
+  for (std::size_t f = nf; f-- > 0;) world.removeRigidBody(&fingers[f]->body);
   world.removeRigidBody(&object);
 }
 
 double BulletRunner::contact_friction(const Vec3& p) {
   // The object and a finger as run() builds them, one collision pass.
   auto& I = *impl_;
-  btDefaultCollisionConfiguration config;
-  btCollisionDispatcher dispatcher(&config);
-  btDbvtBroadphase broadphase;
-  btSequentialImpulseConstraintSolver solver;
-  btDiscreteDynamicsWorld world(&dispatcher, &broadphase, &solver, &config);
-  btTransform start;
-  start.setIdentity();
-  start.setBasis(I.principal);
-  start.setOrigin(bt(I.centroid));
-  btDefaultMotionState object_state(start);
-  btRigidBody::btRigidBodyConstructionInfo ci(I.mass, &object_state, I.compound.get(), I.local_inertia);
-  ci.m_friction = static_cast<btScalar>(kFriction);
-  btRigidBody object(ci);
-  btTransform f;
-  f.setIdentity();
-  f.setOrigin(bt(p));
-  btDefaultMotionState fs(f);
-  btRigidBody::btRigidBodyConstructionInfo fci(0.0, &fs, I.finger.get());
-  fci.m_friction = static_cast<btScalar>(kBulletFingerFriction);
-  btRigidBody finger(fci);
-  finger.setCollisionFlags(finger.getCollisionFlags() | btCollisionObject::CF_KINEMATIC_OBJECT);
-  world.addRigidBody(&object);
-  world.addRigidBody(&finger);
-  world.performDiscreteCollisionDetection();
+  BulletWorld w;
+  const std::unique_ptr<BulletBody> object = I.object_body();
+  const std::unique_ptr<BulletBody> finger = I.finger_body(p);
+  w.world.addRigidBody(&object->body);
+  w.world.addRigidBody(&finger->body);
+  w.world.performDiscreteCollisionDetection();
   double friction = std::nan("");
-  for (int i = 0; i < dispatcher.getNumManifolds(); ++i) {
-    const btPersistentManifold* man = dispatcher.getManifoldByIndexInternal(i);
+  for (int i = 0; i < w.dispatcher.getNumManifolds(); ++i) {
+    const btPersistentManifold* man = w.dispatcher.getManifoldByIndexInternal(i);
     if (man->getNumContacts() > 0) friction = man->getContactPoint(0).m_combinedFriction;
   }
-  world.removeRigidBody(&finger);
-  world.removeRigidBody(&object);
+  w.world.removeRigidBody(&finger->body);
+  w.world.removeRigidBody(&object->body);
   return friction;
 }
 

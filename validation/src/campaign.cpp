@@ -67,6 +67,15 @@ ProtocolOptions protocol_options(const PhysicsRequest& r, bool exceed) {
   return o;
 }
 
+// n fingers: the setup's formation numbers.
+void add_formation_json(Json& j, const ProtocolSetup& s) {
+  if (s.fingers == 2 && s.dispersion == "distance") return;
+  j["fingers"] = s.fingers;
+  j["dispersion"] = s.dispersion;
+  j["formation_radius"] = s.formation_radius;
+  j["control_paths"] = s.control_paths;
+}
+
 // n fingers: what the commanded formations reached over the trials, the
 // largest dispersion and per constraint the worst violation (<= 0 within
 // tolerance: kept at every step). Nothing for two fingers.
@@ -210,12 +219,7 @@ Json mode_json(const ModeRun& m) {
                         {"escape_radius", s.escape_radius},
                         {"timestep", s.timestep},
                         {"pieces", s.pieces}}}};
-  if (s.fingers != 2 || s.dispersion != "distance") {
-    j["setup"]["fingers"] = s.fingers;
-    j["setup"]["dispersion"] = s.dispersion;
-    j["setup"]["formation_radius"] = s.formation_radius;
-    j["setup"]["control_paths"] = s.control_paths;
-  }
+  add_formation_json(j["setup"], s);
   if (m.engines.size() == 2) j["verdicts_differ"] = m.differ;
   if (m.ompl_paths > 0) j["ompl_control_paths"] = m.ompl_paths;
   return j;
@@ -345,15 +349,6 @@ Json setup_json(const ProtocolSetup& s, const ProtocolOptions& o) {
               {"timestep", s.timestep},
               {"margin", s.margin},
               {"margin_reduced", s.margin_reduced}};
-}
-
-// n fingers: the setup's formation numbers.
-void add_formation_json(Json& j, const ProtocolSetup& s) {
-  if (s.fingers == 2 && s.dispersion == "distance") return;
-  j["fingers"] = s.fingers;
-  j["dispersion"] = s.dispersion;
-  j["formation_radius"] = s.formation_radius;
-  j["control_paths"] = s.control_paths;
 }
 
 Json simulate_engine_json(const EngineResult& r, const ProtocolOptions& o) {

@@ -18,11 +18,6 @@
 namespace caging::validation::detail {
 namespace {
 
-double smoothstep(double x) {
-  x = std::clamp(x, 0.0, 1.0);
-  return x * x * (3.0 - 2.0 * x);
-}
-constexpr double kRamp = 0.2;  // seconds over which the rigid motion fades in (as TrialPlan::fingers)
 constexpr int kClearanceSamples = 8;  // points checked on the way to a key
 
 // Smallest |x_j - x_i| along the straight motion of the formation from a to b.
@@ -109,18 +104,8 @@ FormationPlan FormationPlan::make(std::uint64_t seed, const TrialPlan& base, con
   const double L = setup.circumradius;
   if (escape_path && !escape_path->empty()) {
     p.escape_path = *escape_path;
-    double length = 0.0;
-    std::vector<double> cumulative{0.0};
-    for (std::size_t i = 1; i < p.escape_path.size(); ++i) {
-      double step = 0.0;
-      for (std::size_t f = 0; f < p.escape_path[i].size(); ++f)
-        step = std::max(step, (p.escape_path[i][f] - p.escape_path[i - 1][f]).norm());
-      length += step;
-      cumulative.push_back(length);
-    }
     // As the two-finger control: L per second, faster if needed to finish in T / 2.
-    const double speed = std::max(L, length / (0.5 * base.seconds));
-    for (double c : cumulative) p.path_times.push_back(kRamp + c / speed);
+    p.path_times = path_arrival_times(p.escape_path, L, base.seconds);
     return p;
   }
   const std::vector<Vec3>& start = setup.start;
@@ -254,16 +239,7 @@ void FormationDriver::at(double t, const Vec3& position, const Eigen::Matrix3d& 
       fingers = hold_;
       return;
     }
-    std::vector<Vec3> q = path.front();
-    if (t >= plan_.path_times.back()) {
-      q = path.back();
-    } else if (t > plan_.path_times.front()) {
-      std::size_t i = 1;
-      while (plan_.path_times[i] < t) ++i;
-      const double t0 = plan_.path_times[i - 1], t1 = plan_.path_times[i];
-      const double u = t1 > t0 ? (t - t0) / (t1 - t0) : 1.0;
-      for (std::size_t f = 0; f < q.size(); ++f) q[f] = path[i - 1][f] + u * (path[i][f] - path[i - 1][f]);
-    }
+    const std::vector<Vec3> q = point_on_path(path, plan_.path_times, t);
     // Object frame -> world: x_world = position + R (x_object - centroid0).
     fingers.resize(q.size());
     for (std::size_t f = 0; f < q.size(); ++f) {

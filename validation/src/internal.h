@@ -3,6 +3,7 @@
 // engine runners.
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -11,6 +12,7 @@
 
 #include <Eigen/Core>
 
+#include "caging/support/cancellation.h"
 #include "caging/solvers/dispersion.h"
 #include "caging/solvers/finger_constraints.h"
 #include "caging/geometry/object.h"
@@ -81,6 +83,50 @@ struct TrialPlan {
   [[nodiscard]] Vec3 force_at(double t) const;       ///< random force + M g(t)
   [[nodiscard]] Vec3 torque_at(double t) const;
 };
+
+/// 3x^2 - 2x^3 of x clamped to [0, 1]: how the motion fades in and blends.
+inline double smoothstep(double x) {
+  x = std::clamp(x, 0.0, 1.0);
+  return x * x * (3.0 - 2.0 * x);
+}
+inline constexpr double kRamp = 0.2;  ///< seconds over which the motion fades in from rest
+
+/// Arrival time at each waypoint of a control's escape path (each waypoint a
+/// formation of fingers): after the ramp, at a relative finger speed of
+/// `circumradius` per second (the largest move of any finger), faster if
+/// needed to finish within half the trial.
+template <class Waypoint>
+std::vector<double> path_arrival_times(const std::vector<Waypoint>& path, double circumradius, double seconds) {
+  double length = 0.0;
+  std::vector<double> cumulative{0.0};
+  for (std::size_t i = 1; i < path.size(); ++i) {
+    double step = 0.0;
+    for (std::size_t f = 0; f < path[i].size(); ++f) step = std::max(step, (path[i][f] - path[i - 1][f]).norm());
+    length += step;
+    cumulative.push_back(length);
+  }
+  const double speed = std::max(circumradius, length / (0.5 * seconds));
+  std::vector<double> times;
+  for (double c : cumulative) times.push_back(kRamp + c / speed);
+  return times;
+}
+
+/// The fingers at time t on a path timed by `times` (path_arrival_times):
+/// the first waypoint until times.front() (the ramp), the last from
+/// times.back() on, linear in between.
+template <class Waypoint>
+Waypoint point_on_path(const std::vector<Waypoint>& path, const std::vector<double>& times, double t) {
+  if (t >= times.back()) return path.back();
+  Waypoint q = path.front();
+  if (t > times.front()) {
+    std::size_t i = 1;
+    while (times[i] < t) ++i;
+    const double t0 = times[i - 1], t1 = times[i];
+    const double u = t1 > t0 ? (t - t0) / (t1 - t0) : 1.0;
+    for (std::size_t f = 0; f < q.size(); ++f) q[f] = path[i - 1][f] + u * (path[i][f] - path[i - 1][f]);
+  }
+  return q;
+}
 
 /// Where the fingers are at each step of a trial, given the object's pose:
 /// the two-finger FingerDriver or the n-finger FormationDriver.
@@ -156,6 +202,29 @@ class TwoFingerSource final : public FingerSource {
  private:
   FingerDriver driver_;
 };
+
+/// The fingers an engine runs: `source`, or when it is null the plan's
+/// two-finger FingerDriver, made into `own`.
+inline FingerSource& source_or_two_fingers(FingerSource* source, std::unique_ptr<FingerSource>& own,
+                                           const TrialPlan& plan, const Object& object, const ProtocolSetup& setup) {
+  if (source) return *source;
+  own = std::make_unique<TwoFingerSource>(plan, object, setup);
+  return *own;
+}
+
+/// Runs step(t, t1) for each timestep of the plan (t = k dt, t1 = (k + 1) dt)
+/// until it returns false or cancellation is asked for (Validation::run
+/// throws Cancelled after the trial).
+template <class Step>
+void for_each_step(const TrialPlan& plan, Step&& step) {
+  const long steps = std::lround(plan.seconds / plan.timestep);
+  for (long k = 0; k < steps; ++k) {
+    if (cancellation_requested()) break;
+    const double t = static_cast<double>(k) * plan.timestep;
+    const double t1 = static_cast<double>(k + 1) * plan.timestep;
+    if (!step(t, t1)) break;
+  }
+}
 
 /// The n-finger formation's rules: the dispersion, the constraints, the
 /// bound, and how the monitor checks each commanded formation.
@@ -279,6 +348,12 @@ struct TrialMonitor {
   /// sphere into the object (r - signed distance of its centre, measured on
   /// the object's own geometry in its current pose), engine-independent.
   void measure_penetration(const Vec3& x, const Eigen::Matrix3d& R, const std::vector<Vec3>& fingers);
+  /// A step's finger-object contact points, counted and told to the fingers.
+  void count_contacts(int touching, FingerSource& fingers) {
+    result->contacts += touching;
+    fingers.contact(touching > 0);
+    if (touching) ++result->contact_steps;
+  }
   /// The engine's own contact depth (reported separately).
   void engine_depth(double depth) { result->engine_max_depth = std::max(result->engine_max_depth, depth); }
   /// After a step: object centroid x, fingers at time t. Returns false when the trial ends.

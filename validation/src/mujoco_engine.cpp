@@ -15,7 +15,6 @@
 #include <Eigen/Geometry>
 #include <mujoco/mujoco.h>
 
-#include "caging/support/cancellation.h"
 #include "internal.h"
 
 namespace caging::validation::detail {
@@ -128,11 +127,7 @@ void MujocoRunner::run(const TrialPlan& plan, const ProtocolSetup& setup, const 
   g_warning_count = 0;
   TrialMonitor monitor{&setup, &plan, &result, &object, formation};
   std::unique_ptr<FingerSource> own;
-  if (!source) {
-    own = std::make_unique<TwoFingerSource>(plan, object, setup);
-    source = own.get();
-  }
-  FingerSource& driver = *source;
+  FingerSource& driver = source_or_two_fingers(source, own, plan, object, setup);
   const std::size_t nf = impl_->mocap.size();
   std::vector<Vec3> p(nf, Vec3::Zero());
   auto pose = [&](Vec3& x, Eigen::Matrix3d& R) {
@@ -167,12 +162,8 @@ void MujocoRunner::run(const TrialPlan& plan, const ProtocolSetup& setup, const 
     set_fingers(0.0);
     mj_forward(m, d);
     observe(0.0);
-    const long steps = std::lround(plan.seconds / plan.timestep);
     const int ob = impl_->object_body;
-    for (long k = 0; k < steps; ++k) {
-      if (cancellation_requested()) break;  // Validation::run throws Cancelled after the trial
-      const double t = static_cast<double>(k) * plan.timestep;
-      const double t1 = static_cast<double>(k + 1) * plan.timestep;
+    for_each_step(plan, [&](double t, double t1) {
       Vec3 x_before;
       Eigen::Matrix3d R_before;
       pose(x_before, R_before);
@@ -187,7 +178,7 @@ void MujocoRunner::run(const TrialPlan& plan, const ProtocolSetup& setup, const 
       for (int w = 0; w < mjNWARNING; ++w)
         if (d->warning[w].number > 0) monitor.fail(std::string("MuJoCo warning: ") + warning_name(w));
       if (g_warning_count > 0 && !result.invalid) monitor.fail("MuJoCo warning: " + g_last_warning);
-      if (result.invalid) break;
+      if (result.invalid) return false;
       int touching = 0;
       for (int c = 0; c < d->ncon; ++c) {
         const mjContact& con = d->contact[c];
@@ -199,15 +190,13 @@ void MujocoRunner::run(const TrialPlan& plan, const ProtocolSetup& setup, const 
         ++touching;
         monitor.engine_depth(-con.dist);
       }
-      result.contacts += touching;
-      driver.contact(touching > 0);
-      if (touching) ++result.contact_steps;
+      monitor.count_contacts(touching, driver);
       bool finite = true;
       for (int i = 0; i < m->nq; ++i) finite = finite && std::isfinite(d->qpos[i]);
       for (int i = 0; i < m->nv; ++i) finite = finite && std::isfinite(d->qvel[i]);
       if (!finite) {
         monitor.fail("non-finite MuJoCo state");
-        break;
+        return false;
       }
       Vec3 x;
       Eigen::Matrix3d R;
@@ -217,8 +206,8 @@ void MujocoRunner::run(const TrialPlan& plan, const ProtocolSetup& setup, const 
       if (touching) monitor.measure_penetration(x_before, R_before, p_before);
       const bool going = monitor.after_step(t1, x, p);
       observe(t1);
-      if (!going) break;
-    }
+      return going;
+    });
   } catch (const std::exception& e) {
     monitor.fail(e.what());
   }

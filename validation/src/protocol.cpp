@@ -23,6 +23,22 @@ std::uint64_t trial_seed(std::uint64_t seed, int trial) {
   return rng.next();
 }
 
+namespace {
+
+// What both protocols need of the claim's critical value and the options.
+void check_run_numbers(double critical_value, const ProtocolOptions& options) {
+  if (!(critical_value > 0) || !std::isfinite(critical_value))
+    throw std::invalid_argument("validation: the critical value must be positive and finite");
+  if (!(options.margin >= 0 && options.margin < 1)) throw std::invalid_argument("validation: margin must be in [0, 1)");
+  if (options.trials < 0) throw std::invalid_argument("validation: trials must be >= 0");
+  if (!(options.seconds > 0) || !std::isfinite(options.seconds) || !(options.timestep > 0) ||
+      options.timestep > options.seconds)
+    throw std::invalid_argument("validation: seconds and timestep must be positive and finite");
+  if (!(options.exceed_factor > 1)) throw std::invalid_argument("validation: exceed factor must be > 1");
+}
+
+}  // namespace
+
 struct Validation::Impl {
   Object object;
   RigidBodyModel body;
@@ -104,13 +120,7 @@ Validation::Validation(const Object& object, const CageSpec& cage, const Protoco
     return;
   }
   if (cage.placement.size() != 2) throw std::invalid_argument("validation: exactly two fingers are supported");
-  if (!(cage.critical_value > 0) || !std::isfinite(cage.critical_value))
-    throw std::invalid_argument("validation: the critical value must be positive and finite");
-  if (!(options.margin >= 0 && options.margin < 1)) throw std::invalid_argument("validation: margin must be in [0, 1)");
-  if (options.trials < 0) throw std::invalid_argument("validation: trials must be >= 0");
-  if (!(options.seconds > 0) || !std::isfinite(options.seconds) || !(options.timestep > 0) || options.timestep > options.seconds)
-    throw std::invalid_argument("validation: seconds and timestep must be positive and finite");
-  if (!(options.exceed_factor > 1)) throw std::invalid_argument("validation: exceed factor must be > 1");
+  check_run_numbers(cage.critical_value, options);
   for (const auto& p : cage.placement)
     if (p.size() != dim) throw std::invalid_argument("validation: a finger has the wrong number of coordinates");
   impl_->body = make_rigid_body(object);
@@ -427,13 +437,7 @@ void Validation::Impl::setup_formation(const CageSpec& cage) {
   if (n < 2) throw std::invalid_argument("validation: the placement has " + std::to_string(n) + " fingers (at least 2)");
   if (cage.mode != Mode::kSqueeze)
     throw std::invalid_argument("validation: the n-finger protocol (a dispersion or constraints) is for squeezing only");
-  if (!(cage.critical_value > 0) || !std::isfinite(cage.critical_value))
-    throw std::invalid_argument("validation: the critical value must be positive and finite");
-  if (!(o.margin >= 0 && o.margin < 1)) throw std::invalid_argument("validation: margin must be in [0, 1)");
-  if (o.trials < 0) throw std::invalid_argument("validation: trials must be >= 0");
-  if (!(o.seconds > 0) || !std::isfinite(o.seconds) || !(o.timestep > 0) || o.timestep > o.seconds)
-    throw std::invalid_argument("validation: seconds and timestep must be positive and finite");
-  if (!(o.exceed_factor > 1)) throw std::invalid_argument("validation: exceed factor must be > 1");
+  check_run_numbers(cage.critical_value, o);
   for (int f = 0; f < n; ++f) {
     const auto& p = cage.placement[static_cast<std::size_t>(f)];
     if (p.size() != dim)

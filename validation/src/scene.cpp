@@ -1,20 +1,16 @@
 // MJCF text of a validation scene.
-#include <cstdio>
 #include <sstream>
 #include <string>
 
+#include "caging/validation/mjcf_text.h"
 #include "internal.h"
 
 namespace caging::validation::detail {
 namespace {
 
-std::string num(double v) {
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  return buf;
-}
-
-std::string vec(const Vec3& v) { return num(v.x()) + " " + num(v.y()) + " " + num(v.z()); }
+constexpr int kDigits = 17;  // the scene holds the very numbers validated
+std::string num(double v) { return mjcf_number(v, kDigits); }
+std::string vec(const Vec3& v) { return mjcf_vector(v, kDigits); }
 
 }  // namespace
 

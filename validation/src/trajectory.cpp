@@ -46,14 +46,6 @@ Signal Signal::random(Rng& rng, double amplitude, double fmin, double fmax, bool
   return s;
 }
 
-namespace {
-double smoothstep(double x) {
-  x = std::clamp(x, 0.0, 1.0);
-  return x * x * (3.0 - 2.0 * x);
-}
-constexpr double kRamp = 0.2;  // seconds over which the motion fades in from rest
-}  // namespace
-
 TrialPlan TrialPlan::make(std::uint64_t seed, const ProtocolSetup& setup, const ProtocolOptions& options,
                           const RigidBodyModel& body, const std::vector<std::array<Vec3, 2>>* escape_path) {
   Rng rng(seed);
@@ -107,18 +99,8 @@ TrialPlan TrialPlan::make(std::uint64_t seed, const ProtocolSetup& setup, const 
     // validation (Validation::Impl::control_paths, from the base seed).
     p.control_search = true;
     if (escape_path) p.escape_path = *escape_path;
-    if (!p.escape_path.empty()) {
-      double length = 0.0;
-      std::vector<double> cumulative{0.0};
-      for (std::size_t i = 1; i < p.escape_path.size(); ++i) {
-        length += std::max((p.escape_path[i][0] - p.escape_path[i - 1][0]).norm(),
-                           (p.escape_path[i][1] - p.escape_path[i - 1][1]).norm());
-        cumulative.push_back(length);
-      }
-      // Relative finger speed: L per second, faster if needed to finish in T / 2.
-      const double speed = std::max(L, length / (0.5 * options.seconds));
-      for (double c : cumulative) p.path_times.push_back(kRamp + c / speed);
-    }
+    // Relative finger speed: L per second, faster if needed to finish in T / 2.
+    if (!p.escape_path.empty()) p.path_times = path_arrival_times(p.escape_path, L, options.seconds);
   }
   return p;
 }
@@ -175,16 +157,7 @@ void FingerDriver::at(double t, const Vec3& position, const Eigen::Matrix3d& rot
     return;
   }
   // Relative positions on the path at time t (still at the start during the ramp).
-  std::array<Vec3, 2> q = path.front();
-  if (t >= plan_.path_times.back()) {
-    q = path.back();
-  } else if (t > plan_.path_times.front()) {
-    std::size_t i = 1;
-    while (plan_.path_times[i] < t) ++i;
-    const double t0 = plan_.path_times[i - 1], t1 = plan_.path_times[i];
-    const double u = t1 > t0 ? (t - t0) / (t1 - t0) : 1.0;
-    q = {path[i - 1][0] + u * (path[i][0] - path[i - 1][0]), path[i - 1][1] + u * (path[i][1] - path[i - 1][1])};
-  }
+  const std::array<Vec3, 2> q = point_on_path(path, plan_.path_times, t);
   // Object frame -> world: x_world = position + R (x_object - centroid0).
   const Vec3 c0 = plan_.pivot;
   p1 = position + rotation * (q[0] - c0);
