@@ -11,17 +11,10 @@ if(NOT TARGET ompl::ompl)
 endif()
 find_package(Boost REQUIRED COMPONENTS filesystem serialization system)
 
-add_library(caging_planners
-  src/object_geometry.cpp
-  src/escape_problem.cpp
-  src/find_escape.cpp
-  src/bracket_crosscheck.cpp
-  src/check_runs.cpp
-)
-add_library(caging::planners ALIAS caging_planners)
-target_include_directories(caging_planners PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
-target_include_directories(caging_planners SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
-target_link_libraries(caging_planners
+include(${PROJECT_SOURCE_DIR}/cmake/CagingModule.cmake)
+caging_add_module(planners
+  SOURCES src/object_geometry.cpp src/escape_problem.cpp src/find_escape.cpp src/bracket_crosscheck.cpp
+          src/check_runs.cpp
+  SYSTEM_INCLUDES ${OMPL_INCLUDE_DIRS}
   PUBLIC caging::core Eigen3::Eigen
-  PRIVATE ompl::ompl Boost::filesystem Boost::serialization Boost::system $<BUILD_INTERFACE:caging_warnings>)
-set_target_properties(caging_planners PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  PRIVATE ompl::ompl Boost::filesystem Boost::serialization Boost::system)

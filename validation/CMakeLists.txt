@@ -16,23 +16,12 @@ find_package(mujoco CONFIG REQUIRED)
 # origin; double costs little on scenes this small.
 pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
 
-add_library(caging_validation
-  src/geometry.cpp
-  src/scene.cpp
-  src/trajectory.cpp
-  src/mujoco_engine.cpp
-  src/bullet_engine.cpp
-  src/protocol.cpp
-  src/escape_search.cpp
-  src/formation.cpp
-  src/campaign.cpp
-)
-add_library(caging::validation ALIAS caging_validation)
-target_include_directories(caging_validation PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
-target_include_directories(caging_validation SYSTEM PRIVATE ${TETGEN_INCLUDE_DIR})
-target_link_libraries(caging_validation
-  PUBLIC caging::core
-  PRIVATE caging::planners mujoco::mujoco PkgConfig::BULLET TetGen::tet $<BUILD_INTERFACE:caging_warnings>)
-set_target_properties(caging_validation PROPERTIES POSITION_INDEPENDENT_CODE ON)
+include(${PROJECT_SOURCE_DIR}/cmake/CagingModule.cmake)
 # Imported targets (mujoco::mujoco, PkgConfig::BULLET, which also carries
 # -DBT_USE_DOUBLE_PRECISION) are SYSTEM includes for us; TetGen is found by path.
+caging_add_module(validation
+  SOURCES src/geometry.cpp src/scene.cpp src/trajectory.cpp src/mujoco_engine.cpp src/bullet_engine.cpp
+          src/protocol.cpp src/escape_search.cpp src/formation.cpp src/campaign.cpp
+  SYSTEM_INCLUDES ${TETGEN_INCLUDE_DIR}
+  PUBLIC caging::core
+  PRIVATE caging::planners mujoco::mujoco PkgConfig::BULLET TetGen::tet)
