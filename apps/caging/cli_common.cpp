@@ -72,6 +72,10 @@ void to_stderr(const std::string& line) { std::cerr << line << "\n"; }
 
 Scene load_scene_noting_repairs(const CageRequest& request) { return load_scene_for(request, to_stderr); }
 
+void write_json_if_asked(const std::string& path, const Json& json) {
+  if (!path.empty()) write_file_atomically(path, dump_json(json));
+}
+
 CagingRun run_announced(const Scene& scene, const CageRequest& request, bool with_notes) {
   CagingRun run(scene, request, to_stderr);
   if (with_notes)

@@ -1,10 +1,12 @@
 #pragma once
 // What the subcommands share: the cage options' flags (filling the library's
-// CageRequest) and loading the scene with the user told of repairs.
+// CageRequest), loading the scene with the user told of repairs, ranged
+// options and the --json file.
 #include <string>
 
 #include <CLI/CLI.hpp>
 
+#include "caging/io/json.h"
 #include "caging/run/caging_run.h"
 
 namespace caging::cli {
@@ -14,6 +16,16 @@ namespace caging::cli {
 /// disc_fingers = false leaves out --finger-radius/--arc-segments (for a
 /// subcommand that has its own --finger-radius, such as simulate).
 void add_cage_options(CLI::App& app, CageRequest& request, bool object_required, bool disc_fingers = true);
+
+/// An option CLI11 checks against [lo, hi], its default shown in --help.
+template <class T, class Bound>
+CLI::Option* add_ranged_option(CLI::App& app, const std::string& name, T& value, const std::string& help, Bound lo,
+                               Bound hi) {
+  return app.add_option(name, value, help)->check(CLI::Range(lo, hi))->capture_default_str();
+}
+
+/// Writes the JSON to path unless path is empty (no --json given).
+void write_json_if_asked(const std::string& path, const Json& json);
 
 /// load_scene_for, with the loader's repairs (merged vertices, removed
 /// zero-area faces, flipped orientation) printed as note: lines on stderr.

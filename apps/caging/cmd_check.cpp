@@ -41,7 +41,7 @@ Command add_check_command(CLI::App& root) {
             const planners::CheckReport report =
                 planners::run_check(checked_setting(scene), placement, s->level, s->request,
                                     [](const std::string& line) { std::printf("%s\n", line.c_str()); });
-            if (!s->json.empty()) write_file_atomically(s->json, dump_json(report.json));
+            write_json_if_asked(s->json, report.json);
             return 0;
           }};
 }

@@ -43,7 +43,7 @@ Command add_crosscheck_command(CLI::App& root) {
             const planners::CrossCheckReport report =
                 planners::crosscheck_cages(checked_setting(scene), claims_of(run.result()), s->request,
                                            [](const std::string& line) { std::printf("%s\n", line.c_str()); });
-            if (!s->json.empty()) write_file_atomically(s->json, dump_json(report.json));
+            write_json_if_asked(s->json, report.json);
             // A consistency failure is a bug in the library (an unsafe cage).
             return report.consistency_failures > 0 ? 1 : 0;
           }};

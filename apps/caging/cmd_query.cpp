@@ -55,8 +55,7 @@ Command add_query_command(CLI::App& root) {
               std::cout << placements.size() << " placements: " << sq << " squeeze-caged, " << st
                         << " stretch-caged\n";
             }
-            if (!state->json.empty())
-              write_file_atomically(state->json, dump_json(state->placement.empty() ? answers : answers[0]));
+            write_json_if_asked(state->json, state->placement.empty() ? answers : answers[0]);
             return 0;
           }};
 }

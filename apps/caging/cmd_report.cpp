@@ -37,24 +37,14 @@ Command add_report_command(CLI::App& root) {
   app->add_option("--constraint", s->cage.constraints, "\"maxdist I J D\": fingers I and J at most D apart");
   app->add_option("--box", s->cage.box, "half-width of the workspace box in object radii (>= 3)")->capture_default_str();
   app->add_option("--threads", s->cage.threads, "threads for the n-finger subproblems")->check(CLI::Range(1, 64));
-  app->add_option("--sets", s->report.checked_sets, "cross-check and simulate the first N sets of each mode")
-      ->check(CLI::Range(0, 1000))
-      ->capture_default_str();
-  app->add_option("--figures", s->report.figure_sets, "figures for the first N sets of each object")
-      ->check(CLI::Range(0, 1000))
-      ->capture_default_str();
-  app->add_option("--iterations", s->report.crosscheck_iterations, "OMPL iterations per cross-check run")
-      ->check(CLI::Range(1, 100000000))
-      ->capture_default_str();
-  app->add_option("--time", s->report.crosscheck_time, "cap in seconds per cross-check run")
-      ->check(CLI::Range(0.01, 3600.0))
-      ->capture_default_str();
-  app->add_option("--trials", s->report.trials, "physics trials per engine (within and exceeded)")
-      ->check(CLI::Range(1, 100000))
-      ->capture_default_str();
-  app->add_option("--seconds", s->report.seconds, "simulated seconds per physics trial")
-      ->check(CLI::Range(0.05, 600.0))
-      ->capture_default_str();
+  add_ranged_option(*app, "--sets", s->report.checked_sets, "cross-check and simulate the first N sets of each mode", 0,
+                    1000);
+  add_ranged_option(*app, "--figures", s->report.figure_sets, "figures for the first N sets of each object", 0, 1000);
+  add_ranged_option(*app, "--iterations", s->report.crosscheck_iterations, "OMPL iterations per cross-check run", 1,
+                    100000000);
+  add_ranged_option(*app, "--time", s->report.crosscheck_time, "cap in seconds per cross-check run", 0.01, 3600.0);
+  add_ranged_option(*app, "--trials", s->report.trials, "physics trials per engine (within and exceeded)", 1, 100000);
+  add_ranged_option(*app, "--seconds", s->report.seconds, "simulated seconds per physics trial", 0.05, 600.0);
   app->add_option("--engine", s->engine, "mujoco, bullet or both")
       ->check(CLI::IsMember({"mujoco", "bullet", "both"}))
       ->capture_default_str();

@@ -69,18 +69,47 @@ double area(const Object& object) {
   return a;
 }
 
+struct SimplifyArgs {
+  std::string object;
+  int max_vertices = 40;
+  std::string out;
+  std::string inner;
+};
+
+// How one dimension's bounds are written and measured.
+struct BoundsFormat {
+  const char* extension;  // of the bound files
+  std::string (*file_text)(const Object&);
+  const char* measure_name;
+  double (*measure)(const Object&);
+};
+
+// The two bound files beside the scene (FILE-stem.inner/.outer), the scene naming them, and the summary lines.
+void write_bounds(const SimplifyArgs& args, const Object& object, const ShapeBounds& b, const BoundsFormat& format) {
+  const std::filesystem::path out(args.out);
+  const std::filesystem::path dir = out.parent_path();
+  const std::string stem = out.stem().string();
+  const std::string inner_name = stem + ".inner" + format.extension, outer_name = stem + ".outer" + format.extension;
+  write_file_atomically((dir / inner_name).string(), format.file_text(b.inner));
+  write_file_atomically((dir / outer_name).string(), format.file_text(b.outer));
+  Json scene;
+  scene["object"] = {{"inner", inner_name}, {"outer", outer_name}};
+  write_file_atomically(args.out, dump_json(scene));
+  std::printf("object: %s, %d vertices, %s %.6g\n", args.object.c_str(), object.vertex_count(), format.measure_name,
+              format.measure(object));
+  std::printf("inner bound: %d vertices, %s %.6g (%s)\n", b.inner.vertex_count(), format.measure_name,
+              format.measure(b.inner), (dir / inner_name).string().c_str());
+  std::printf("outer bound: %d vertices, %s %.6g (%s)\n", b.outer.vertex_count(), format.measure_name,
+              format.measure(b.outer), (dir / outer_name).string().c_str());
+  std::printf("containment verified exactly; scene: %s\n", args.out.c_str());
+}
+
 }  // namespace
 
 Command add_simplify_command(CLI::App& root) {
   auto* app = root.add_subcommand(
       "simplify", "conservative simplification: an inner bound inside and an outer bound around a dense polygon (3D: the outer bound of a mesh)");
-  struct State {
-    std::string object;
-    int max_vertices = 40;
-    std::string out;
-    std::string inner;
-  };
-  auto state = std::make_shared<State>();
+  auto state = std::make_shared<SimplifyArgs>();
   app->add_option("OBJECT", state->object, "2D polygon JSON, or a 3D mesh (OFF/OBJ/STL)")->required();
   app->add_option("--inner", state->inner,
                   "3D: the inner bound P- (a mesh inside OBJECT; default OBJECT itself); the outer bound is "
@@ -91,10 +120,8 @@ Command add_simplify_command(CLI::App& root) {
       ->required();
   return {app, [state]() {
             const Object object = load_object(state->object);
-            const std::filesystem::path out(state->out);
-            if (out.extension() != ".json") throw InputError("--out: expected a .json scene file name");
-            const std::string stem = out.stem().string();
-            const std::filesystem::path dir = out.parent_path();
+            if (std::filesystem::path(state->out).extension() != ".json")
+              throw InputError("--out: expected a .json scene file name");
             if (object.dimension == 3) {
               // The outer side only (a convex enclosing polyhedron); the inner
               // bound is the user's, checked to lie inside the object.
@@ -104,36 +131,12 @@ Command add_simplify_command(CLI::App& root) {
                 throw InputError(state->inner + ": the inner bound is not inside " + state->object + ": " + *problem);
               const ShapeBounds b{inner, enclosing_mesh(object, state->max_vertices)};
               validate_shape_bounds(b);
-              const std::string inner_name = stem + ".inner.off", outer_name = stem + ".outer.off";
-              write_file_atomically((dir / inner_name).string(), off_file_text(b.inner));
-              write_file_atomically((dir / outer_name).string(), off_file_text(b.outer));
-              Json scene;
-              scene["object"] = {{"inner", inner_name}, {"outer", outer_name}};
-              write_file_atomically(state->out, dump_json(scene));
-              std::printf("object: %s, %d vertices, volume %.6g\n", state->object.c_str(), object.vertex_count(),
-                          volume(object));
-              std::printf("inner bound: %d vertices, volume %.6g (%s)\n", b.inner.vertex_count(), volume(b.inner),
-                          (dir / inner_name).string().c_str());
-              std::printf("outer bound: %d vertices, volume %.6g (%s)\n", b.outer.vertex_count(), volume(b.outer),
-                          (dir / outer_name).string().c_str());
-              std::printf("containment verified exactly; scene: %s\n", state->out.c_str());
+              write_bounds(*state, object, b, {".off", off_file_text, "volume", volume});
               return 0;
             }
             if (!state->inner.empty()) throw InputError("--inner: only for a 3D mesh (2D computes both bounds)");
-            const ShapeBounds b = simplify_conservative(object, state->max_vertices);
-            const std::string inner_name = stem + ".inner.json", outer_name = stem + ".outer.json";
-            write_file_atomically((dir / inner_name).string(), polygon_file_text(b.inner));
-            write_file_atomically((dir / outer_name).string(), polygon_file_text(b.outer));
-            Json scene;
-            scene["object"] = {{"inner", inner_name}, {"outer", outer_name}};
-            write_file_atomically(state->out, dump_json(scene));
-            std::printf("object: %s, %d vertices, area %.6g\n", state->object.c_str(), object.vertex_count(),
-                        area(object));
-            std::printf("inner bound: %d vertices, area %.6g (%s)\n", b.inner.vertex_count(), area(b.inner),
-                        (dir / inner_name).string().c_str());
-            std::printf("outer bound: %d vertices, area %.6g (%s)\n", b.outer.vertex_count(), area(b.outer),
-                        (dir / outer_name).string().c_str());
-            std::printf("containment verified exactly; scene: %s\n", state->out.c_str());
+            write_bounds(*state, object, simplify_conservative(object, state->max_vertices),
+                         {".json", polygon_file_text, "area", area});
             return 0;
           }};
 }

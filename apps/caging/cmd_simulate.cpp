@@ -39,9 +39,7 @@ Command add_simulate_command(CLI::App& root) {
   app->add_option("--save-mjcf", st->request.save_mjcf,
                   "write the MuJoCo scene (MJCF) here (per cage: FILE_cageID.xml)");
   return {app, [st]() {
-            const Scene scene = load_scene_noting_repairs(st->options);
-            const CheckedSetting setting = checked_setting(scene);
-            validation::check_physics_scene(setting, "simulate");
+            const auto [scene, setting] = load_physics_scene(st->options, "simulate");
             // The placement is read before the roadmap is built, so its mistakes are said at once.
             const std::optional<Placement> p =
                 st->placement.empty()
@@ -62,7 +60,7 @@ Command add_simulate_command(CLI::App& root) {
             r.single = st->cage >= 0 || !st->placement.empty();
             r.one_run_json = r.single && !st->control;
             const auto report = validation::simulate_claims(setting, claims, r, print_line);
-            if (!st->json.empty()) write_file_atomically(st->json, dump_json(report.json));
+            write_json_if_asked(st->json, report.json);
             return 0;
           }};
 }

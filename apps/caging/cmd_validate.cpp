@@ -31,9 +31,7 @@ Command add_validate_command(CLI::App& root) {
   app->add_flag("--no-control", st->no_control, "skip the exceeded control");
   app->add_option("--json", st->json, "write the result JSON here");
   return {app, [st]() {
-            const Scene scene = load_scene_noting_repairs(st->options);
-            const CheckedSetting setting = checked_setting(scene);
-            validation::check_physics_scene(setting, "validate");
+            const auto [scene, setting] = load_physics_scene(st->options, "validate");
             // The run's notes are printed with the table, after the formation.
             const CagingRun run = run_announced(scene, st->options, /*with_notes=*/false);
             auto& r = st->request;
@@ -41,7 +39,7 @@ Command add_validate_command(CLI::App& root) {
             r.sets = run.result().solution_sets.size();
             r.notes = run.notes();
             const auto report = validation::validate_claims(setting, claims_of(run.result(), st->cage), r, print_line);
-            if (!st->json.empty()) write_file_atomically(st->json, dump_json(report.json));
+            write_json_if_asked(st->json, report.json);
             return 0;
           }};
 }

@@ -1,12 +1,14 @@
 #pragma once
 // What `caging simulate` and `caging validate` share: the physics flags,
-// filling the validation library's PhysicsRequest, and printing its lines.
+// filling the validation library's PhysicsRequest, the scene checked for
+// physics, and printing its lines.
 #include <cstdio>
 #include <string>
 
 #include <CLI/CLI.hpp>
 
 #include "caging/validation/campaign.h"
+#include "cli_common.h"
 
 namespace caging::cli {
 
@@ -18,16 +20,29 @@ inline void add_physics_options(CLI::App& app, validation::PhysicsRequest& r, co
   app.add_option("--engine", r.engine, "mujoco, bullet or both")
       ->check(CLI::IsMember({"mujoco", "bullet", "both"}))
       ->capture_default_str();
-  app.add_option("--seconds", r.seconds, "simulated seconds per trial")->check(CLI::Range(0.01, 600.0))->capture_default_str();
+  add_ranged_option(app, "--seconds", r.seconds, "simulated seconds per trial", 0.01, 600.0);
   app.add_option("--seed", r.seed, "base seed; trial i uses a seed derived from it and i")->capture_default_str();
-  app.add_option("--exceed-factor", r.exceed_factor, "control: squeeze opens to critical x F, stretch closes to critical / F")
-      ->check(CLI::Range(1.01, 100.0))
-      ->capture_default_str();
+  add_ranged_option(app, "--exceed-factor", r.exceed_factor,
+                    "control: squeeze opens to critical x F, stretch closes to critical / F", 1.01, 100.0);
   app.add_option("--finger-radius", r.finger_radius, "sphere finger radius (default: automatic, reported)")
       ->check(CLI::Range(0.0, 1e12));
-  app.add_option("--timestep", r.timestep, "physics timestep in seconds")->check(CLI::Range(1e-5, 0.01))->capture_default_str();
-  app.add_option("--trials", r.trials, trials_help)->check(CLI::Range(1, 1000000))->capture_default_str();
-  app.add_option("--margin", r.margin, margin_help)->check(CLI::Range(0.0, 0.9))->capture_default_str();
+  add_ranged_option(app, "--timestep", r.timestep, "physics timestep in seconds", 1e-5, 0.01);
+  add_ranged_option(app, "--trials", r.trials, trials_help, 1, 1000000);
+  add_ranged_option(app, "--margin", r.margin, margin_help, 0.0, 0.9);
+}
+
+/// The scene of a physics command and what the validation library is given of it.
+struct PhysicsScene {
+  Scene scene;
+  CheckedSetting setting;
+};
+
+/// The scene loaded (repairs noted) and checked for the physics (no ghost fingers).
+inline PhysicsScene load_physics_scene(const CageRequest& options, const char* command) {
+  PhysicsScene s{load_scene_noting_repairs(options), {}};
+  s.setting = checked_setting(s.scene);
+  validation::check_physics_scene(s.setting, command);
+  return s;
 }
 
 /// Each line on stdout as it comes (a campaign runs for minutes).
