@@ -62,14 +62,20 @@ void compute(Cages& c) {
 }
 
 #ifdef CAGING_HAVE_PLANNERS
-Report check(const py::object& object, const py::object& placement, double level, const py::kwargs& kwargs) {
-  Options o("check", kwargs);
-  planners::CheckRequest r;
-  o.take("mode", r.mode);
+// The OMPL search's planner and budget, named alike in check() and crosscheck().
+template <class Request>
+void take_search_budget(Options& o, Request& r) {
   o.take("planner", r.planner);
   o.take("time", r.time);
   o.take("seed", r.seed);
   o.take("iterations", r.iterations);
+}
+
+Report check(const py::object& object, const py::object& placement, double level, const py::kwargs& kwargs) {
+  Options o("check", kwargs);
+  planners::CheckRequest r;
+  o.take("mode", r.mode);
+  take_search_budget(o, r);
   o.take("box", r.box);
   o.finish();
   Scene scene;
@@ -92,12 +98,9 @@ Report crosscheck(const py::object& object, const py::kwargs& kwargs) {
   Options o("crosscheck", kwargs);
   planners::CrossCheckRequest r;
   o.take("eps", r.eps);
-  o.take("time", r.time);
-  o.take("iterations", r.iterations);
-  o.take("seed", r.seed);
+  take_search_budget(o, r);
   o.take("perturbed", r.perturbed);
   o.take("tightness_runs", r.tightness_runs);
-  o.take("planner", r.planner);
   Cages c = cages_for(object, o, /*disc_fingers=*/true);
   o.finish();
   planners::validate_request(r);

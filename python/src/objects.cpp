@@ -214,6 +214,20 @@ Scene bounds_scene(const ShapeBounds& bounds, const CageRequest& request) {
   return apply_request(std::move(scene), request);
 }
 
+namespace {
+
+// Rows of three numbers (vertices, triangles) as an (N, 3) array.
+template <class T, class Rows>
+py::array_t<T> rows_array(const Rows& rows) {
+  py::array_t<T> a({static_cast<py::ssize_t>(rows.size()), py::ssize_t{3}});
+  auto v = a.template mutable_unchecked<2>();
+  for (std::size_t k = 0; k < rows.size(); ++k)
+    for (std::size_t i = 0; i < 3; ++i) v(k, i) = rows[k][i];
+  return a;
+}
+
+}  // namespace
+
 void bind_objects(py::module_& m) {
   py::class_<Object>(m, "Object",
                      "A validated rigid object: 2D polygons or a 3D triangle mesh, in its own frame and units.")
@@ -223,24 +237,10 @@ void bind_objects(py::module_& m) {
       .def_property_readonly("vertex_count", &Object::vertex_count)
       .def_property_readonly("polygons", &polygons_of, "2D: the polygons, each an (N, 2) array, counter-clockwise")
       .def_property_readonly(
-          "vertices",
-          [](const Object& o) {
-            py::array_t<double> a({static_cast<py::ssize_t>(o.mesh.vertices.size()), py::ssize_t{3}});
-            auto v = a.mutable_unchecked<2>();
-            for (std::size_t k = 0; k < o.mesh.vertices.size(); ++k)
-              for (int i = 0; i < 3; ++i) v(k, i) = o.mesh.vertices[k](i);
-            return a;
-          },
+          "vertices", [](const Object& o) { return rows_array<double>(o.mesh.vertices); },
           "3D: the mesh vertices, an (N, 3) array")
       .def_property_readonly(
-          "faces",
-          [](const Object& o) {
-            py::array_t<int> a({static_cast<py::ssize_t>(o.mesh.triangles.size()), py::ssize_t{3}});
-            auto f = a.mutable_unchecked<2>();
-            for (std::size_t k = 0; k < o.mesh.triangles.size(); ++k)
-              for (int i = 0; i < 3; ++i) f(k, i) = o.mesh.triangles[k][static_cast<std::size_t>(i)];
-            return a;
-          },
+          "faces", [](const Object& o) { return rows_array<int>(o.mesh.triangles); },
           "3D: the triangles, an (M, 3) integer array, outward oriented")
       .def("__repr__", [](const Object& o) {
         return "<caging.Object " + std::to_string(o.dimension) + "D, " + std::to_string(o.vertex_count()) +
