@@ -81,6 +81,25 @@ void expect_object_or_input_error(F&& f) {
   }
 }
 
+/// The fuzz input as the text (or bytes) a parser reads.
+inline std::string input_text(const std::uint8_t* data, std::size_t size) {
+  return std::string(reinterpret_cast<const char*>(data), size);
+}
+
+/// A loader of object text: parse_polygon_json, parse_off, parse_obj, parse_stl.
+using ObjectParser = Object (*)(const std::string& text, const std::string& source);
+
+/// The parsers' contract: `text` gives a valid object of `dimension`
+/// (wrong_dimension says otherwise) or an InputError.
+inline void expect_parsed_object(const std::string& text, ObjectParser parse, const char* source, int dimension,
+                                 const char* wrong_dimension) {
+  expect_object_or_input_error([&] {
+    const Object o = parse(text, source);
+    require(o.dimension == dimension, wrong_dimension);
+    check_object(o);
+  });
+}
+
 /// A private directory for the input files of this process, removed at exit.
 class TempDir {
  public:

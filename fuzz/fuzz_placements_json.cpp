@@ -21,7 +21,7 @@ void check(const std::vector<caging::Placement>& placements, int dimension, int 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   static const caging::fuzz::TempDir dir;
   const std::string path = dir.write("placements.json", data, size);
-  const std::string text(reinterpret_cast<const char*>(data), size);
+  const std::string text = caging::fuzz::input_text(data, size);
   constexpr int kShapes[][2] = {{2, 2}, {3, 2}, {2, 3}};
   for (const auto& shape : kShapes) {
     const int dimension = shape[0];

@@ -9,18 +9,13 @@
 namespace {
 
 void load(const std::string& bytes) {
-  caging::fuzz::expect_object_or_input_error([&] {
-    const caging::Object o = caging::parse_stl(bytes, "fuzz.stl");
-    caging::fuzz::require(o.dimension == 3, "STL gave a 2D object");
-    caging::fuzz::check_object(o);
-  });
+  caging::fuzz::expect_parsed_object(bytes, caging::parse_stl, "fuzz.stl", 3, "STL gave a 2D object");
 }
 
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  const std::string raw(reinterpret_cast<const char*>(data), size);
-  load(raw);
+  load(caging::fuzz::input_text(data, size));
 
   // Binary framing: the triangle records (50 bytes each) come from the input.
   const std::size_t count = size / 50;
