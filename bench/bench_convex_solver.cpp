@@ -6,59 +6,22 @@
 #include <string>
 #include <vector>
 
-#include <Eigen/Dense>
 #include <benchmark/benchmark.h>
 
 #include "caging/solvers/convex_solver.h"
 #include "caging/solvers/dispersion.h"
+#include "support/random_cells.h"
 
 namespace {
 
 using caging::ConfigurationCell;
-using caging::HPolytope;
 
-HPolytope random_simplex(int w, std::mt19937& rng) {
-  std::uniform_real_distribution<double> c(-1.0, 1.0), u(-0.6, 0.6);
-  for (;;) {
-    Eigen::VectorXd center(w);
-    for (int k = 0; k < w; ++k) center(k) = c(rng);
-    std::vector<Eigen::VectorXd> v;
-    for (int k = 0; k <= w; ++k) {
-      Eigen::VectorXd p(w);
-      for (int j = 0; j < w; ++j) p(j) = center(j) + u(rng);
-      v.push_back(p);
-    }
-    Eigen::MatrixXd m(w, w);
-    for (int k = 0; k < w; ++k) m.col(k) = v[k + 1] - v[0];
-    if (std::abs(m.determinant()) < 1e-3) continue;
-    HPolytope p;
-    p.A.resize(w + 1, w);
-    p.b.resize(w + 1);
-    for (int f = 0; f <= w; ++f) {
-      std::vector<Eigen::VectorXd> q;
-      for (int k = 0; k <= w; ++k)
-        if (k != f) q.push_back(v[k]);
-      Eigen::VectorXd nrm(w);
-      if (w == 2) {
-        nrm << q[1](1) - q[0](1), q[0](0) - q[1](0);
-      } else {
-        nrm = Eigen::Vector3d(q[1] - q[0]).cross(Eigen::Vector3d(q[2] - q[0]));
-      }
-      nrm.normalize();
-      double off = nrm.dot(q[0]);
-      if (nrm.dot(v[f]) > off) nrm = -nrm, off = -off;
-      p.A.row(f) = nrm.transpose();
-      p.b(f) = off;
-    }
-    return p;
-  }
-}
-
+// The test suites' random cells (tests/support/random_cells.h), so the timed cells are those whose answers are
+// checked against Ipopt there.
 std::vector<ConfigurationCell> cells(int n, int w, int count) {
   std::mt19937 rng(static_cast<unsigned>(1000 * n + w));
-  std::vector<ConfigurationCell> out(count);
-  for (auto& c : out)
-    for (int i = 0; i < n; ++i) c.fingers.push_back(random_simplex(w, rng));
+  std::vector<ConfigurationCell> out;
+  for (int k = 0; k < count; ++k) out.push_back(caging::testing::random_cell(n, w, rng));
   return out;
 }
 

@@ -103,29 +103,23 @@ caging::ShapeBounds spiky_bounds() {
 
 caging::ShapeBounds bounds_3d(int which) { return which == 0 ? cup_bounds() : spiky_bounds(); }
 
-// range(0): 0 cup, 1 spiky ball; range(1): 0 squeeze only, 1 both modes.
-void BM_Cage3DBetweenBounds(benchmark::State& state) {
-  const caging::ShapeBounds b = bounds_3d(static_cast<int>(state.range(0)));
+// The two-finger roadmap of a shape (the bounds or an exact object); range(1): 0 squeeze only, 1 both modes.
+template <class Shape>
+void cage_3d(benchmark::State& state, const Shape& shape) {
   caging::CageOptions o;
   o.stretch = state.range(1) != 0;
   for (auto _ : state) {
-    caging::TwoFingerCaging c(b, o);
+    caging::TwoFingerCaging c(shape, o);
     state.counters["cells"] = c.result().stats.workspace_cells;
     state.counters["sets"] = static_cast<double>(c.result().solution_sets.size());
   }
 }
+
+// range(0): 0 cup, 1 spiky ball.
+void BM_Cage3DBetweenBounds(benchmark::State& state) { cage_3d(state, bounds_3d(static_cast<int>(state.range(0)))); }
 BENCHMARK(BM_Cage3DBetweenBounds)->Args({0, 0})->Args({0, 1})->Args({1, 0})->Args({1, 1})->Unit(benchmark::kMillisecond);
 
-void BM_Cage3DExact(benchmark::State& state) {
-  const Object p = bounds_3d(static_cast<int>(state.range(0))).inner;
-  caging::CageOptions o;
-  o.stretch = state.range(1) != 0;
-  for (auto _ : state) {
-    caging::TwoFingerCaging c(p, o);
-    state.counters["cells"] = c.result().stats.workspace_cells;
-    state.counters["sets"] = static_cast<double>(c.result().solution_sets.size());
-  }
-}
+void BM_Cage3DExact(benchmark::State& state) { cage_3d(state, bounds_3d(static_cast<int>(state.range(0))).inner); }
 BENCHMARK(BM_Cage3DExact)->Args({0, 0})->Args({0, 1})->Args({1, 0})->Args({1, 1})->Unit(benchmark::kMillisecond);
 
 void BM_Nesting3D(benchmark::State& state) {

@@ -12,6 +12,7 @@
 // second of this thread.
 #include <memory>
 #include <string>
+#include <utility>
 
 #include <benchmark/benchmark.h>
 
@@ -99,25 +100,6 @@ void run(benchmark::State& state, const Validation& v, Engine e) {
   state.counters["invalid"] = invalid;
 }
 
-void BM_CShape_MuJoCo(benchmark::State& s) { run(s, c_shape(false), Engine::kMuJoCo); }
-void BM_CShape_Bullet(benchmark::State& s) { run(s, c_shape(false), Engine::kBullet); }
-void BM_CShapeExceeded_MuJoCo(benchmark::State& s) { run(s, c_shape(true), Engine::kMuJoCo); }
-void BM_CShapeExceeded_Bullet(benchmark::State& s) { run(s, c_shape(true), Engine::kBullet); }
-void BM_Culled_MuJoCo(benchmark::State& s) { run(s, culled(false), Engine::kMuJoCo); }
-void BM_Culled_Bullet(benchmark::State& s) { run(s, culled(false), Engine::kBullet); }
-void BM_CulledExceeded_MuJoCo(benchmark::State& s) { run(s, culled(true), Engine::kMuJoCo); }
-void BM_CulledExceeded_Bullet(benchmark::State& s) { run(s, culled(true), Engine::kBullet); }
-void BM_Maze0_MuJoCo(benchmark::State& s) { run(s, maze0(), Engine::kMuJoCo); }
-void BM_Maze0_Bullet(benchmark::State& s) { run(s, maze0(), Engine::kBullet); }
-void BM_Polygon3Adj2_MuJoCo(benchmark::State& s) { run(s, polygon3(false), Engine::kMuJoCo); }
-void BM_Polygon3Adj2_Bullet(benchmark::State& s) { run(s, polygon3(false), Engine::kBullet); }
-void BM_Polygon3Adj2Exceeded_MuJoCo(benchmark::State& s) { run(s, polygon3(true), Engine::kMuJoCo); }
-void BM_Polygon3Adj2Exceeded_Bullet(benchmark::State& s) { run(s, polygon3(true), Engine::kBullet); }
-void BM_Polyhedron4Maxpair_MuJoCo(benchmark::State& s) { run(s, polyhedron4(false), Engine::kMuJoCo); }
-void BM_Polyhedron4Maxpair_Bullet(benchmark::State& s) { run(s, polyhedron4(false), Engine::kBullet); }
-void BM_Polyhedron4MaxpairExceeded_MuJoCo(benchmark::State& s) { run(s, polyhedron4(true), Engine::kMuJoCo); }
-void BM_Polyhedron4MaxpairExceeded_Bullet(benchmark::State& s) { run(s, polyhedron4(true), Engine::kBullet); }
-
 // One default validation of the C shape's cage: 200 trials on each engine.
 void BM_Default200(benchmark::State& state) {
   static const Object o = parse_polygon_json(
@@ -137,24 +119,32 @@ void BM_Default200(benchmark::State& state) {
 
 }  // namespace
 
-BENCHMARK(BM_CShape_MuJoCo)->Unit(benchmark::kMillisecond)->MinTime(2.0);
-BENCHMARK(BM_CShape_Bullet)->Unit(benchmark::kMillisecond)->MinTime(2.0);
-BENCHMARK(BM_CShapeExceeded_MuJoCo)->Unit(benchmark::kMillisecond)->MinTime(2.0);
-BENCHMARK(BM_CShapeExceeded_Bullet)->Unit(benchmark::kMillisecond)->MinTime(2.0);
-BENCHMARK(BM_Culled_MuJoCo)->Unit(benchmark::kMillisecond)->MinTime(2.0);
-BENCHMARK(BM_Culled_Bullet)->Unit(benchmark::kMillisecond)->MinTime(2.0);
-BENCHMARK(BM_CulledExceeded_MuJoCo)->Unit(benchmark::kMillisecond)->MinTime(2.0);
-BENCHMARK(BM_CulledExceeded_Bullet)->Unit(benchmark::kMillisecond)->MinTime(2.0);
-BENCHMARK(BM_Maze0_MuJoCo)->Unit(benchmark::kMillisecond)->MinTime(2.0);
-BENCHMARK(BM_Maze0_Bullet)->Unit(benchmark::kMillisecond)->MinTime(2.0);
-BENCHMARK(BM_Polygon3Adj2_MuJoCo)->Unit(benchmark::kMillisecond)->MinTime(2.0);
-BENCHMARK(BM_Polygon3Adj2_Bullet)->Unit(benchmark::kMillisecond)->MinTime(2.0);
-BENCHMARK(BM_Polygon3Adj2Exceeded_MuJoCo)->Unit(benchmark::kMillisecond)->MinTime(2.0);
-BENCHMARK(BM_Polygon3Adj2Exceeded_Bullet)->Unit(benchmark::kMillisecond)->MinTime(2.0);
-BENCHMARK(BM_Polyhedron4Maxpair_MuJoCo)->Unit(benchmark::kMillisecond)->MinTime(2.0);
-BENCHMARK(BM_Polyhedron4Maxpair_Bullet)->Unit(benchmark::kMillisecond)->MinTime(2.0);
-BENCHMARK(BM_Polyhedron4MaxpairExceeded_MuJoCo)->Unit(benchmark::kMillisecond)->MinTime(2.0);
-BENCHMARK(BM_Polyhedron4MaxpairExceeded_Bullet)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+// BM_<case>_MuJoCo and BM_<case>_Bullet for each validation, one trial an iteration.
+const bool kTrialBenchmarks = [] {
+  using Case = std::pair<const char*, const Validation& (*)()>;
+  const Case cases[] = {
+      {"CShape", []() -> const Validation& { return c_shape(false); }},
+      {"CShapeExceeded", []() -> const Validation& { return c_shape(true); }},
+      {"Culled", []() -> const Validation& { return culled(false); }},
+      {"CulledExceeded", []() -> const Validation& { return culled(true); }},
+      {"Maze0", []() -> const Validation& { return maze0(); }},
+      {"Polygon3Adj2", []() -> const Validation& { return polygon3(false); }},
+      {"Polygon3Adj2Exceeded", []() -> const Validation& { return polygon3(true); }},
+      {"Polyhedron4Maxpair", []() -> const Validation& { return polyhedron4(false); }},
+      {"Polyhedron4MaxpairExceeded", []() -> const Validation& { return polyhedron4(true); }},
+  };
+  const std::pair<Engine, const char*> engines[] = {{Engine::kMuJoCo, "MuJoCo"}, {Engine::kBullet, "Bullet"}};
+  for (const Case& c : cases)
+    for (const auto& e : engines) {
+      const auto validation = c.second;
+      const Engine engine = e.first;
+      benchmark::RegisterBenchmark((std::string("BM_") + c.first + "_" + e.second).c_str(),
+                                   [validation, engine](benchmark::State& s) { run(s, validation(), engine); })
+          ->Unit(benchmark::kMillisecond)
+          ->MinTime(2.0);
+    }
+  return true;
+}();
 BENCHMARK(BM_Default200)->Unit(benchmark::kSecond)->Iterations(1);
 
 BENCHMARK_MAIN();
