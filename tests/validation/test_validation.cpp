@@ -1,10 +1,11 @@
 // Physics validation (MuJoCo and Bullet): the C shape's squeezing cage holds
 // within tolerance and breaks when exceeded, seeds determine trials, MJCF
-// parses, geometry helpers are right, and a 3D cage of the culled box holds.
-// The cages to validate come from TwoFingerCaging (allowed in tests); the
-// validation library itself never sees the roadmap.
+// parses, geometry helpers are right, a 3D cage of the culled box holds and
+// its exceeded control escapes, and every cage of the star holds (the fast
+// versions of test_validation_heavy). The cages to validate come from
+// TwoFingerCaging (allowed in tests); the validation library itself never
+// sees the roadmap.
 #include <cmath>
-#include <cstdlib>
 #include <iostream>
 #include <limits>
 #include <string>
@@ -14,22 +15,20 @@
 #include <gtest/gtest.h>
 
 #include "caging/roadmaps/two_finger.h"
-#include "caging/geometry/loaders.h"
 #include "caging/validation/geometry.h"
 #include "caging/validation/validation.h"
+#include "support/test_shapes.h"
+#include "validation/physics_trials.h"
 
 namespace caging::validation {
 namespace {
 
-const char* kCShape = R"({"dimension": 2, "polygons": [[[0,0],[4,0],[4,1],[1,1],[1,3],[4,3],[4,4],[0,4]]]})";
-
-Object c_shape() { return parse_polygon_json(kCShape, "c_shape"); }
-
-// Trials per engine in CI (override with CAGING_VALIDATION_TRIALS).
-int ci_trials(int fallback) {
-  if (const char* s = std::getenv("CAGING_VALIDATION_TRIALS")) return std::max(1, std::atoi(s));
-  return fallback;
-}
+using test::c_shape;
+using test::cage_of;
+using test::canonical;
+using test::ci_trials;
+using test::kEngines;
+using test::run_engines;
 
 CageSpec c_cage() {
   const Object o = c_shape();
@@ -39,36 +38,11 @@ CageSpec c_cage() {
   for (const auto& s : caging.result().solution_sets) {
     if (s.mode != CageMode::kSqueeze) continue;
     ++squeezing;
-    spec.mode = Mode::kSqueeze;
-    spec.critical_value = s.critical_value;
-    spec.placement = s.representative;
+    spec = test::cage_spec(s);
   }
   EXPECT_EQ(squeezing, 1);
   EXPECT_NEAR(spec.critical_value, std::sqrt(2.0), 1e-9);
   return spec;
-}
-
-void print(const char* what, const Validation& v, const EngineResult& r) {
-  std::cout << what << " " << to_string(r.engine) << ": trials " << r.trials << " escapes " << r.escapes << " invalid "
-            << r.invalid << " max_pen " << r.max_penetration << " (r " << v.setup().finger_radius << ") contacts/step "
-            << r.contacts_per_step << " contact_frac " << r.contact_fraction << " trials/s " << r.trials_per_second
-            << "\n";
-  for (const auto& t : r.per_trial)
-    if (t.invalid) std::cout << "  trial " << t.trial << " invalid: " << t.failure << "\n";
-}
-
-Object canonical(const std::string& name) {
-  return load_object(std::string(CAGING_SOURCE_DIR) + "/scenes/objects/" + name);
-}
-
-// Solution set `id` of an object (the roadmap is allowed in tests).
-CageSpec cage_of(const Object& o, int id) {
-  const TwoFingerCaging caging(o);
-  for (const auto& s : caging.result().solution_sets)
-    if (s.id == id)
-      return {s.mode == CageMode::kSqueeze ? Mode::kSqueeze : Mode::kStretch, s.critical_value, s.representative};
-  ADD_FAILURE() << "no solution set " << id;
-  return {};
 }
 
 TEST(Validation, MazeSet0RigidFingersCrushCompliantFingersHold) {
@@ -83,26 +57,22 @@ TEST(Validation, MazeSet0RigidFingersCrushCompliantFingersHold) {
   rigid.trials = 3;
   rigid.compliant = false;
   const Validation vr(o, spec, rigid);
-  for (Engine e : {Engine::kMuJoCo, Engine::kBullet}) {
-    const EngineResult r = vr.run(e);
-    print("maze 0 rigid", vr, r);
-    EXPECT_GE(r.invalid, 2) << to_string(e);
+  for (const EngineResult& r : run_engines(vr, "maze 0 rigid")) {
+    EXPECT_GE(r.invalid, 2) << to_string(r.engine);
     for (const auto& t : r.per_trial)
       if (t.invalid) {
         EXPECT_NE(t.failure.find("deeper than the finger radius"), std::string::npos) << t.failure;
       }
-    EXPECT_EQ(r.escapes, 0) << to_string(e);
+    EXPECT_EQ(r.escapes, 0) << to_string(r.engine);
   }
   ProtocolOptions opt;
   opt.trials = ci_trials(3);
   const Validation v(o, spec, opt);
-  for (Engine e : {Engine::kMuJoCo, Engine::kBullet}) {
-    const EngineResult r = v.run(e);
-    print("maze 0 compliant", v, r);
-    EXPECT_EQ(r.invalid, 0) << to_string(e);
-    EXPECT_EQ(r.escapes, 0) << to_string(e);
-    EXPECT_GT(r.yield_fraction, 0.0) << to_string(e);  // the yield is what saves these trials
-    EXPECT_LT(r.max_penetration, 0.7 * v.setup().finger_radius) << to_string(e);
+  for (const EngineResult& r : run_engines(v, "maze 0 compliant")) {
+    EXPECT_EQ(r.invalid, 0) << to_string(r.engine);
+    EXPECT_EQ(r.escapes, 0) << to_string(r.engine);
+    EXPECT_GT(r.yield_fraction, 0.0) << to_string(r.engine);  // the yield is what saves these trials
+    EXPECT_LT(r.max_penetration, 0.7 * v.setup().finger_radius) << to_string(r.engine);
     for (const auto& t : r.per_trial) EXPECT_LE(t.max_distance_error, 0.0) << "the yield left the tolerance";
   }
 }
@@ -115,7 +85,7 @@ TEST(Validation, EnginesApplyTheSameFriction) {
   const Object box = canonical("culled.off");
   const Validation v3(box, cage_of(box, 0), ProtocolOptions{});
   for (const Validation* v : {&v2, &v3})
-    for (Engine e : {Engine::kMuJoCo, Engine::kBullet})
+    for (Engine e : kEngines)
       EXPECT_NEAR(v->contact_friction(e), 0.5, 1e-6) << to_string(e) << " dimension " << v->setup().dimension;
 }
 
@@ -134,7 +104,7 @@ TEST(Validation, StretchYieldBacksOffInsteadOfCrushing) {
   opt.control_search = false;
   const Validation control(o, cage_of(o, 23), opt);
   ASSERT_LT(control.setup().far_distance, control.setup().start_distance);
-  for (Engine e : {Engine::kMuJoCo, Engine::kBullet})
+  for (Engine e : kEngines)
     for (int trial : {0, 1}) {
       const TrialResult t = control.run_trial(e, trial);
       EXPECT_FALSE(t.invalid) << to_string(e) << " trial " << trial << ": " << t.failure;
@@ -208,7 +178,7 @@ TEST(Validation, ThinCageControlSearchesTheRightDistances) {
   const Validation v(o, cage_of(o, 10), opt);
   ASSERT_GT(v.setup().start_distance, v.setup().bound);
   ASSERT_GT(v.setup().far_distance, v.setup().start_distance);
-  for (Engine e : {Engine::kMuJoCo, Engine::kBullet}) {
+  for (Engine e : kEngines) {
     const TrialResult t = v.run_trial(e, 0);
     EXPECT_TRUE(t.control_path) << to_string(e);
     EXPECT_TRUE(t.escaped) << to_string(e);
@@ -246,7 +216,7 @@ TEST(Validation, ExternalControlPathsArePushedOutAndChecked) {
   EXPECT_EQ(v.add_control_paths({too_wide, inside}), 0);
   EXPECT_THROW((void)v.add_control_paths({{pl(0, 2, 1, 2), P{Eigen::Vector2d(1, 1)}}}), std::invalid_argument);
   // The trials follow paths (the own ones and these) and stay valid.
-  for (Engine e : {Engine::kMuJoCo, Engine::kBullet})
+  for (Engine e : kEngines)
     for (int trial = 0; trial < 5; ++trial) {
       const TrialResult t = v.run_trial(e, trial);
       EXPECT_TRUE(t.control_path) << to_string(e) << " trial " << trial;
@@ -275,9 +245,7 @@ TEST(ValidationGeometry, PushOutLeavesANarrowNotch) {
     opt.trials = ci_trials(2);
     const Validation v(o, cage_of(o, id), opt);
     EXPECT_LT(v.setup().start_distance, v.setup().bound);
-    for (Engine e : {Engine::kMuJoCo, Engine::kBullet}) {
-      const EngineResult r = v.run(e);
-      print("saw_k6", v, r);
+    for (const EngineResult& r : run_engines(v, "saw_k6")) {
       EXPECT_EQ(r.escapes, 0);
       EXPECT_EQ(r.invalid, 0);
     }
@@ -317,9 +285,7 @@ TEST(Validation, ThinCagesReducedMarginOrUntestable) {
   EXPECT_NEAR(v.setup().margin, 0.5 * quality / spec.critical_value, 1e-12);
   EXPECT_NEAR(v.setup().bound, spec.critical_value - 0.5 * quality, 1e-9);
   EXPECT_GE(v.setup().finger_radius, kMinFingerRadius * v.setup().circumradius);
-  for (Engine e : {Engine::kMuJoCo, Engine::kBullet}) {
-    const EngineResult r = v.run(e);
-    print("maze 29", v, r);
+  for (const EngineResult& r : run_engines(v, "maze 29")) {
     EXPECT_EQ(r.escapes, 0);
     EXPECT_EQ(r.invalid, 0);
   }
@@ -345,19 +311,11 @@ TEST(Validation, SeedDeterminesTrialAcrossInstancesAndOrder) {
     opt.exceed = c.exceed;
     const CageSpec spec = cage_of(c.object, c.set);
     const Validation a(c.object, spec, opt), b(c.object, spec, opt);
-    for (Engine e : {Engine::kMuJoCo, Engine::kBullet}) {
+    for (Engine e : kEngines) {
       const TrialResult a1 = a.run_trial(e, 1), a0 = a.run_trial(e, 0);
       const TrialResult b0 = b.run_trial(e, 0), b1 = b.run_trial(e, 1);
-      for (const auto& [x, y] : {std::pair{a0, b0}, std::pair{a1, b1}}) {
-        EXPECT_EQ(x.seed, y.seed);
-        EXPECT_EQ(x.escaped, y.escaped);
-        EXPECT_EQ(x.invalid, y.invalid);
-        EXPECT_EQ(x.steps, y.steps);
-        EXPECT_EQ(x.contacts, y.contacts);
-        EXPECT_EQ(x.yield_steps, y.yield_steps);
-        EXPECT_EQ(x.max_penetration, y.max_penetration);
-        EXPECT_EQ(x.final_position, y.final_position);
-      }
+      test::expect_same_trial(a0, b0, to_string(e));
+      test::expect_same_trial(a1, b1, to_string(e));
       EXPECT_NE(a0.final_position, a1.final_position);
     }
   }
@@ -382,7 +340,7 @@ TEST(ValidationGeometry, CShapePartitionAndMass) {
 }
 
 TEST(ValidationGeometry, CulledDecompositionVolume) {
-  const Object o = load_object(std::string(CAGING_SOURCE_DIR) + "/scenes/objects/culled.off");
+  const Object o = canonical("culled.off");
   const RigidBodyModel b = make_rigid_body(o);
   EXPECT_NEAR(b.volume, 51.88, 1e-6);
   // The pieces' volumes (tetrahedra of each convex hull fan) add up to the mesh volume.
@@ -403,12 +361,10 @@ TEST(Validation, CShapeWithinToleranceHolds) {
   ProtocolOptions opt;
   opt.trials = ci_trials(20);
   const Validation v(c_shape(), c_cage(), opt);
-  for (Engine e : {Engine::kMuJoCo, Engine::kBullet}) {
-    const EngineResult r = v.run(e);
-    print("C within", v, r);
-    EXPECT_EQ(r.escapes, 0) << to_string(e);
-    EXPECT_EQ(r.invalid, 0) << to_string(e);
-    EXPECT_GT(r.contact_fraction, 0.05) << to_string(e);
+  for (const EngineResult& r : run_engines(v, "C within")) {
+    EXPECT_EQ(r.escapes, 0) << to_string(r.engine);
+    EXPECT_EQ(r.invalid, 0) << to_string(r.engine);
+    EXPECT_GT(r.contact_fraction, 0.05) << to_string(r.engine);
   }
 }
 
@@ -418,11 +374,9 @@ TEST(Validation, CShapeExceededEscapes) {
   opt.exceed = true;
   const Validation v(c_shape(), c_cage(), opt);
   EXPECT_GT(v.setup().far_distance, 2.4);
-  for (Engine e : {Engine::kMuJoCo, Engine::kBullet}) {
-    const EngineResult r = v.run(e);
-    print("C exceeded", v, r);
-    EXPECT_GT(2 * r.escapes, r.trials) << to_string(e);
-    EXPECT_EQ(r.invalid, 0) << to_string(e);
+  for (const EngineResult& r : run_engines(v, "C exceeded")) {
+    EXPECT_GT(2 * r.escapes, r.trials) << to_string(r.engine);
+    EXPECT_EQ(r.invalid, 0) << to_string(r.engine);
   }
 }
 
@@ -462,41 +416,61 @@ TEST(Validation, SeedDeterminesTrial) {
   ProtocolOptions opt;
   opt.exceed = true;
   const Validation v(c_shape(), c_cage(), opt);
-  for (Engine e : {Engine::kMuJoCo, Engine::kBullet}) {
-    for (int trial : {0, 3}) {
-      const TrialResult a = v.run_trial(e, trial);
-      const TrialResult b = v.run_trial(e, trial);
-      EXPECT_EQ(a.seed, b.seed);
-      EXPECT_EQ(a.escaped, b.escaped);
-      EXPECT_EQ(a.steps, b.steps);
-      EXPECT_EQ(a.contacts, b.contacts);
-      EXPECT_EQ(a.max_penetration, b.max_penetration);
-      EXPECT_EQ(a.final_position, b.final_position);
-    }
+  for (Engine e : kEngines) {
+    for (int trial : {0, 3})
+      test::expect_same_trial(v.run_trial(e, trial), v.run_trial(e, trial),
+                              std::string(to_string(e)) + " trial " + std::to_string(trial));
     // Different trials have different seeds and different outcomes.
     EXPECT_NE(v.run_trial(e, 0).final_position, v.run_trial(e, 1).final_position);
   }
 }
 
 TEST(Validation, CulledSqueezeCageHolds) {
-  const Object o = load_object(std::string(CAGING_SOURCE_DIR) + "/scenes/objects/culled.off");
+  const Object o = canonical("culled.off");
   const TwoFingerCaging caging(o);
   int squeezing = 0, stretching = 0;
   for (const auto& s : caging.result().solution_sets) (s.mode == CageMode::kSqueeze ? squeezing : stretching)++;
   ASSERT_EQ(squeezing, 5);
   ASSERT_EQ(stretching, 1);
-  const auto& s = caging.result().solution_sets.front();
-  CageSpec spec{Mode::kSqueeze, s.critical_value, s.representative};
+  ASSERT_EQ(caging.result().solution_sets.front().mode, CageMode::kSqueeze);
   ProtocolOptions opt;
   opt.trials = ci_trials(4);
-  const Validation v(o, spec, opt);
+  const Validation v(o, test::cage_spec(caging.result().solution_sets.front()), opt);
   EXPECT_EQ(mujoco_parse_error(v.mjcf()), "");
-  for (Engine e : {Engine::kMuJoCo, Engine::kBullet}) {
-    const EngineResult r = v.run(e);
-    print("culled within", v, r);
-    EXPECT_EQ(r.escapes, 0) << to_string(e);
-    EXPECT_EQ(r.invalid, 0) << to_string(e);
+  for (const EngineResult& r : run_engines(v, "culled within")) {
+    EXPECT_EQ(r.escapes, 0) << to_string(r.engine);
+    EXPECT_EQ(r.invalid, 0) << to_string(r.engine);
   }
+}
+
+// The fast versions of the heavy claims (test_validation_heavy runs 8 trials
+// per engine, on more objects).
+
+TEST(Validation, CulledExceededControlEscapesIn3D) {
+  // Culled set 0, 2 trials per engine: within tolerance the box stays; with
+  // the tolerance exceeded it escapes in both trials on both engines.
+  const Object o = canonical("culled.off");
+  const test::CageTally t = test::validate_cages(o, test::two_finger_cages(o, 1), ci_trials(2), "culled");
+  EXPECT_EQ(t.cages, 1);
+  EXPECT_EQ(t.within_escapes, 0);
+  EXPECT_EQ(t.within_invalid, 0);
+  EXPECT_EQ(t.exceeded_invalid, 0);
+  EXPECT_EQ(t.controls_mostly_escaping, 2);  // MuJoCo and Bullet
+}
+
+TEST(Validation, EveryStarCageHolds) {
+  // Every cage of the star, 2 trials per engine within tolerance and
+  // exceeded: none untestable, no escape within tolerance, and the exceeded
+  // control escapes in most cages (9 of 14, both engines alike).
+  const Object o = canonical("star.json");
+  const auto cages = test::two_finger_cages(o);
+  ASSERT_EQ(cages.size(), 14u);
+  const test::CageTally t = test::validate_cages(o, cages, ci_trials(2), "star");
+  EXPECT_EQ(t.cages, static_cast<int>(cages.size()));
+  EXPECT_EQ(t.within_escapes, 0);
+  EXPECT_EQ(t.within_invalid, 0);
+  EXPECT_EQ(t.exceeded_invalid, 0);
+  EXPECT_GT(2 * t.controls_escaping, t.cages);
 }
 
 }  // namespace

@@ -6,32 +6,28 @@
 // NFingerCaging (allowed in tests); the validation library never sees it.
 #include <algorithm>
 #include <cmath>
-#include <cstdlib>
-#include <iostream>
 #include <limits>
-#include <memory>
 #include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
 
+#include "caging/roadmaps/n_finger_caging.h"
 #include "caging/solvers/dispersion.h"
 #include "caging/solvers/finger_constraints.h"
-#include "caging/geometry/loaders.h"
-#include "caging/roadmaps/n_finger_caging.h"
 #include "caging/validation/validation.h"
+#include "support/test_shapes.h"
+#include "validation/physics_trials.h"
 
 namespace caging::validation {
 namespace {
 
-int ci_trials(int fallback) {
-  if (const char* s = std::getenv("CAGING_VALIDATION_TRIALS")) return std::max(1, std::atoi(s));
-  return fallback;
-}
+using test::canonical;
+using test::ci_trials;
+using test::finger_constraint;
+using test::kEngines;
+using test::run_engines;
 
-Object canonical(const std::string& name) {
-  return load_object(std::string(CAGING_SOURCE_DIR) + "/scenes/objects/" + name);
-}
 
 // The best (first) squeezing set of an n-finger roadmap as a CageSpec.
 CageSpec n_finger_cage(const Object& o, int fingers, const std::string& dispersion, std::size_t expected_sets) {
@@ -41,26 +37,13 @@ CageSpec n_finger_cage(const Object& o, int fingers, const std::string& dispersi
   const NFingerCaging caging(o, options);
   const auto& sets = caging.result().solution_sets;
   EXPECT_EQ(sets.size(), expected_sets);
-  CageSpec spec;
-  if (sets.empty()) return spec;
-  spec.mode = Mode::kSqueeze;
-  spec.critical_value = sets.front().critical_value;
-  spec.placement = sets.front().representative;
-  spec.dispersion = make_dispersion(dispersion, fingers);
-  return spec;
-}
-
-void print(const char* what, const Validation& v, const EngineResult& r) {
-  std::cout << what << " " << to_string(r.engine) << ": trials " << r.trials << " escapes " << r.escapes << " invalid "
-            << r.invalid << " max_pen " << r.max_penetration << " (r " << v.setup().finger_radius << ") yield "
-            << r.yield_fraction << " trials/s " << r.trials_per_second << "\n";
-  for (const auto& t : r.per_trial)
-    if (t.invalid) std::cout << "  trial " << t.trial << " invalid: " << t.failure << "\n";
+  if (sets.empty()) return {};
+  return test::cage_spec(sets.front(), make_dispersion(dispersion, fingers));
 }
 
 // Within tolerance: no escape, no invalid trial, every commanded dispersion
 // at most the bound. Exceeded: escapes in most trials.
-void expect_holds_and_breaks(const Object& o, const CageSpec& spec, int trials, const char* what) {
+void expect_holds_and_breaks(const Object& o, const CageSpec& spec, int trials, const std::string& what) {
   ProtocolOptions opt;
   opt.trials = trials;
   const Validation v(o, spec, opt);
@@ -71,11 +54,9 @@ void expect_holds_and_breaks(const Object& o, const CageSpec& spec, int trials, 
   EXPECT_NEAR(v.setup().bound, spec.critical_value * (1 - v.setup().margin), 1e-12 * spec.critical_value);
   EXPECT_NEAR(v.setup().escape_radius,
               v.setup().circumradius + v.setup().formation_radius + v.setup().finger_radius, 1e-12);
-  for (Engine e : {Engine::kMuJoCo, Engine::kBullet}) {
-    const EngineResult r = v.run(e);
-    print(what, v, r);
-    EXPECT_EQ(r.escapes, 0) << what << " " << to_string(e);
-    EXPECT_EQ(r.invalid, 0) << what << " " << to_string(e);
+  for (const EngineResult& r : run_engines(v, what)) {
+    EXPECT_EQ(r.escapes, 0) << what << " " << to_string(r.engine);
+    EXPECT_EQ(r.invalid, 0) << what << " " << to_string(r.engine);
     EXPECT_LT(r.max_penetration, v.setup().finger_radius) << what;
     for (const auto& t : r.per_trial) {
       EXPECT_LE(t.max_dispersion, v.setup().bound * (1 + 1e-9)) << what;
@@ -87,31 +68,40 @@ void expect_holds_and_breaks(const Object& o, const CageSpec& spec, int trials, 
   opt.exceed = true;
   const Validation x(o, spec, opt);
   EXPECT_GT(x.setup().control_paths, 0) << what;  // OMPL found escape paths at c x 1.75
-  for (Engine e : {Engine::kMuJoCo, Engine::kBullet}) {
-    const EngineResult r = x.run(e);
-    print(what, x, r);
-    EXPECT_EQ(r.invalid, 0) << what << " " << to_string(e);
+  for (const EngineResult& r : run_engines(x, what)) {
+    EXPECT_EQ(r.invalid, 0) << what << " " << to_string(r.engine);
     // Escapes (3D: the object must fall 2.5 away from the held fingers in
     // the rest of the trial; MuJoCo 8 / 8, Bullet 6 / 8 over 8 trials).
-    EXPECT_GE(r.escapes, 1) << what << " " << to_string(e);
+    EXPECT_GE(r.escapes, 1) << what << " " << to_string(r.engine);
     for (const auto& t : r.per_trial) EXPECT_TRUE(t.control_path);
   }
 }
 
+// The best cage of a canonical object (of `sets`): its critical value, then
+// expect_holds_and_breaks.
+struct BestCage {
+  const char* object;
+  int fingers;
+  const char* dispersion;
+  std::size_t sets;
+  double critical_value, tolerance;
+  int trials;
+};
+
+void expect_best_cage_holds_and_breaks(const BestCage& c) {
+  const Object o = canonical(c.object);
+  const CageSpec spec = n_finger_cage(o, c.fingers, c.dispersion, c.sets);
+  ASSERT_EQ(spec.placement.size(), static_cast<std::size_t>(c.fingers));
+  EXPECT_NEAR(spec.critical_value, c.critical_value, c.tolerance);
+  expect_holds_and_breaks(o, spec, ci_trials(c.trials), std::string(c.object) + " " + c.dispersion);
+}
+
 TEST(NFingerValidation, ThreeFingersAdj2AroundTheConvexPolygon) {
-  const Object o = canonical("convex_polygon.json");
-  const CageSpec spec = n_finger_cage(o, 3, "adj2", 2);
-  ASSERT_EQ(spec.placement.size(), 3u);
-  EXPECT_NEAR(spec.critical_value, 48.7455, 1e-3);
-  expect_holds_and_breaks(o, spec, ci_trials(4), "polygon adj2");
+  expect_best_cage_holds_and_breaks({"convex_polygon.json", 3, "adj2", 2, 48.7455, 1e-3, 4});
 }
 
 TEST(NFingerValidation, FourFingersMaxpairAroundTheConvexPolyhedron) {
-  const Object o = canonical("convex_polyhedron.off");
-  const CageSpec spec = n_finger_cage(o, 4, "maxpair", 1);
-  ASSERT_EQ(spec.placement.size(), 4u);
-  EXPECT_NEAR(spec.critical_value, 1.20447, 1e-4);
-  expect_holds_and_breaks(o, spec, ci_trials(3), "polyhedron maxpair");
+  expect_best_cage_holds_and_breaks({"convex_polyhedron.off", 4, "maxpair", 1, 1.20447, 1e-4, 3});
 }
 
 TEST(NFingerValidation, ASeedDeterminesATrial) {
@@ -122,30 +112,13 @@ TEST(NFingerValidation, ASeedDeterminesATrial) {
     opt.trials = 2;
     opt.exceed = exceed;
     const Validation v1(o, spec, opt), v2(o, spec, opt);
-    for (Engine e : {Engine::kMuJoCo, Engine::kBullet}) {
+    for (Engine e : kEngines) {
       const TrialResult a = v1.run_trial(e, 1), b = v2.run_trial(e, 1);
-      EXPECT_EQ(a.escaped, b.escaped);
-      EXPECT_EQ(a.invalid, b.invalid);
-      EXPECT_EQ(a.escape_time, b.escape_time);
-      EXPECT_EQ(a.max_penetration, b.max_penetration);
-      EXPECT_EQ(a.max_dispersion, b.max_dispersion);
-      EXPECT_EQ(a.steps, b.steps);
-      EXPECT_EQ(a.yield_steps, b.yield_steps);
-      EXPECT_EQ(a.final_position, b.final_position);
+      test::expect_same_trial(a, b, to_string(e));
       // Another trial of the same validation is another trial.
       EXPECT_NE(v1.run_trial(e, 0).final_position, a.final_position);
     }
   }
-}
-
-FingerConstraint constraint(FingerConstraint::Kind kind, int i, int j, double distance, int k = -1) {
-  FingerConstraint c;
-  c.kind = kind;
-  c.i = i;
-  c.j = j;
-  c.k = k;
-  c.distance = distance;
-  return c;
 }
 
 TEST(NFingerValidation, ConstraintsAreKeptByEveryFormation) {
@@ -161,13 +134,11 @@ TEST(NFingerValidation, ConstraintsAreKeptByEveryFormation) {
   const Validation plain(o, spec, opt);
   const double d01 = (plain.setup().start[1] - plain.setup().start[0]).norm();
   const double d12 = (spec.placement[2] - spec.placement[1]).norm();
-  spec.constraints = {constraint(FingerConstraint::Kind::kMaxDist, 0, 1, 1.001 * d01),
-                      constraint(FingerConstraint::Kind::kMinDist, 1, 2, 0.98 * d12)};
+  spec.constraints = {finger_constraint(FingerConstraint::Kind::kMaxDist, 0, 1, 1.001 * d01),
+                      finger_constraint(FingerConstraint::Kind::kMinDist, 1, 2, 0.98 * d12)};
   const Validation v(o, spec, opt);
   const double L = v.setup().circumradius;
-  for (Engine e : {Engine::kMuJoCo, Engine::kBullet}) {
-    const EngineResult r = v.run(e);
-    print("polygon adj2 maxdist+mindist", v, r);
+  for (const EngineResult& r : run_engines(v, "polygon adj2 maxdist+mindist")) {
     EXPECT_EQ(r.escapes, 0);
     EXPECT_EQ(r.invalid, 0);
     double worst_max = -std::numeric_limits<double>::infinity(), worst_min = worst_max;
@@ -177,15 +148,15 @@ TEST(NFingerValidation, ConstraintsAreKeptByEveryFormation) {
       worst_min = std::max(worst_min, t.max_constraint_violation[1]);
     }
     // Never violated, and the maxdist was reached (within 1e-4 of it).
-    EXPECT_LE(worst_max, 1e-9 * L) << to_string(e);
-    EXPECT_GT(worst_max, -1e-4 * d01) << to_string(e);
-    EXPECT_LE(worst_min, 1e-9 * L) << to_string(e);
+    EXPECT_LE(worst_max, 1e-9 * L) << to_string(r.engine);
+    EXPECT_GT(worst_max, -1e-4 * d01) << to_string(r.engine);
+    EXPECT_LE(worst_min, 1e-9 * L) << to_string(r.engine);
   }
   // A between constraint: finger 3 halfway between 1 and 2 (a placement that
   // keeps it). The control then uses the random trajectory opened to the
   // exceeded level (the OMPL problem cannot state it).
   CageSpec between = spec;
-  between.constraints = {constraint(FingerConstraint::Kind::kBetween, 0, 1, 0.0, 2)};
+  between.constraints = {finger_constraint(FingerConstraint::Kind::kBetween, 0, 1, 0.0, 2)};
   between.constraints[0].ratio = 0.5;
   // Not a cage (three collinear fingers beside the polygon, which lies in
   // [-0.8, 4.5] x [-0.5, 4.2]): only the checks matter.
@@ -230,7 +201,7 @@ TEST(NFingerValidation, BadInputIsRefused) {
   stretch.mode = Mode::kStretch;
   EXPECT_EQ(message(stretch), "validation: the n-finger protocol (a dispersion or constraints) is for squeezing only");
   CageSpec violated = spec;
-  violated.constraints = {constraint(FingerConstraint::Kind::kMaxDist, 0, 1, 0.1)};
+  violated.constraints = {finger_constraint(FingerConstraint::Kind::kMaxDist, 0, 1, 0.1)};
   EXPECT_NE(message(violated).find("validation: the placement violates the constraint"), std::string::npos)
       << message(violated);
   CageSpec loose = spec;
