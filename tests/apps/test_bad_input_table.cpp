@@ -4,7 +4,6 @@
 // what was repaired). The loaders' own suites test every message in detail.
 #include <gtest/gtest.h>
 
-#include <algorithm>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -16,6 +15,7 @@
 namespace {
 
 using caging::test::CliRun;
+using caging::test::expect_refused_with;
 using caging::test::run;
 using caging::test::scratch;
 using caging::test::write;
@@ -27,10 +27,8 @@ std::string mesh(const std::string& name) { return std::string(CAGING_TEST_DATA_
 /// `caging ARGS` exits 2 with exactly one line on stderr, "caging: FILE: ..." holding every part.
 void expect_refused(const std::string& args, const std::string& file, const std::vector<std::string>& parts) {
   const CliRun r = run(args);
-  EXPECT_EQ(r.code, 2) << args << "\n" << r.err;
-  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << args << "\n" << r.err;
+  expect_refused_with(r, parts, args);
   EXPECT_EQ(r.err.rfind("caging: " + file + ": ", 0), 0u) << args << "\n" << r.err;
-  for (const auto& part : parts) EXPECT_NE(r.err.find(part), std::string::npos) << args << "\n" << r.err;
 }
 
 /// Loading FILE alone: `cages FILE` refuses it.
@@ -76,9 +74,7 @@ TEST(BadInputTable, NanOrInfAnywhere) {
   expect_file_refused(bad("huge_number.json"), {"number 1e400 is not finite", "(line 1, column 52)"});
   // A placement (typed at the prompt) with a non-finite value.
   const auto square = write("square.json", kSquare);
-  const CliRun r = run("query " + square + " --placement 2,0.5,nan,0.5");
-  EXPECT_EQ(r.code, 2) << r.err;
-  EXPECT_NE(r.err.find("not finite"), std::string::npos) << r.err;
+  expect_refused_with(run("query " + square + " --placement 2,0.5,nan,0.5"), {"not finite"}, "a NaN placement");
 }
 
 TEST(BadInputTable, AbsurdSizes) {
@@ -140,17 +136,13 @@ TEST(BadInputTable, SceneJsonSyntaxTypeUnknownOrMissingKey) {
 
 TEST(BadInputTable, FingerPlacementInsideTheObjectOrWrongCoordinates) {
   const auto square = write("square.json", kSquare);
-  const CliRun inside = run("query " + square + " --placement 0.5,0.5,2,0.5");
-  EXPECT_EQ(inside.code, 2) << inside.err;
-  EXPECT_NE(inside.err.find("finger 1 is inside the object"), std::string::npos) << inside.err;
-  const CliRun count = run("query " + square + " --placement 2,0.5,-1");
-  EXPECT_EQ(count.code, 2) << count.err;
-  EXPECT_NE(count.err.find("3 numbers given, expected 4"), std::string::npos) << count.err;
+  expect_refused_with(run("query " + square + " --placement 0.5,0.5,2,0.5"), {"finger 1 is inside the object"},
+                      "a finger inside");
+  expect_refused_with(run("query " + square + " --placement 2,0.5,-1"), {"3 numbers given, expected 4"},
+                      "3 coordinates");
   const auto many = write("placements.json", "[[[2, 0.5], [-1, 0.5]], [[2, 0.5], [0.5, 0.5]]]");
-  const CliRun file = run("query " + square + " --placements " + many);
-  EXPECT_EQ(file.code, 2) << file.err;
-  EXPECT_NE(file.err.find("placement 1"), std::string::npos) << file.err;
-  EXPECT_NE(file.err.find("placement 1: placement: finger 2 is inside the object"), std::string::npos) << file.err;
+  expect_refused_with(run("query " + square + " --placements " + many),
+                      {"placement 1: placement: finger 2 is inside the object"}, "a placements file");
 }
 
 TEST(BadInputTable, NanInAnyOutputFailsLoudly) {

@@ -21,13 +21,18 @@
 #include <nlohmann/json.hpp>
 
 #include "support/scratch_cli.h"
+#include "support/test_shapes.h"
 
 namespace {
 
 namespace fs = std::filesystem;
 
+using caging::test::canonical_path;
 using caging::test::CliRun;
+using caging::test::expect_refused_with;
+using caging::test::JsonRun;
 using caging::test::run;
+using caging::test::run_json;
 using caging::test::scratch;
 using caging::test::slurp;
 using caging::test::write;
@@ -58,11 +63,10 @@ TEST(Cli, HelpOnEverySubcommand) {
 
 TEST(Cli, CagesTableAndJson) {
   const auto object = write("c.json", kCShape);
-  const auto json = (scratch() / "c_result.json").string();
-  const CliRun r = run("cages " + object + " --json " + json);
+  const JsonRun r = run_json("cages " + object, "c_result.json");
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.out.find("solution sets: 1 squeezing, 0 stretching"), std::string::npos) << r.out;
-  const auto j = nlohmann::json::parse(slurp(json));
+  const auto& j = r.json;
   EXPECT_EQ(j["dimension"], 2);
   EXPECT_EQ(j["fingers"], 2);
   ASSERT_EQ(j["solution_sets"].size(), 1u);
@@ -70,9 +74,9 @@ TEST(Cli, CagesTableAndJson) {
   EXPECT_NEAR(j["solution_sets"][0]["critical_value"].get<double>(), std::sqrt(2.0), 1e-9);
   EXPECT_GT(j["stats"]["subproblems"].get<long>(), 0);
   // Same input, byte-identical output.
-  const auto json2 = (scratch() / "c_result2.json").string();
-  ASSERT_EQ(run("cages " + object + " --json " + json2).code, 0);
-  EXPECT_EQ(slurp(json), slurp(json2));
+  const JsonRun again = run_json("cages " + object, "c_result2.json");
+  ASSERT_EQ(again.code, 0);
+  EXPECT_EQ(slurp(r.json_path), slurp(again.json_path));
 }
 
 TEST(Cli, ValidateEveryCageTable) {
@@ -80,15 +84,14 @@ TEST(Cli, ValidateEveryCageTable) {
   // tolerance and exceeded; sets 1 and 2 (quality 0.12 % of c) are reported
   // untestable, never skipped silently.
   if (!has_subcommand("validate")) GTEST_SKIP() << "validate is not built";
-  const std::string phone = std::string(CAGING_SOURCE_DIR) + "/scenes/objects/phone.json";
-  const auto json = (scratch() / "validate_phone.json").string();
-  const CliRun r = run("validate " + phone + " --trials 1 --engine bullet --json " + json);
+  const std::string phone = canonical_path("phone.json");
+  const JsonRun r = run_json("validate " + phone + " --trials 1 --engine bullet", "validate_phone.json");
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.out.find("esc_tol"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("1     squeeze    1.83576 untestable: untestable with a real finger: quality 0.00218023"),
             std::string::npos)
       << r.out;
-  const auto j = nlohmann::json::parse(slurp(json));
+  const auto& j = r.json;
   ASSERT_EQ(j["cages"].size(), 4u);
   EXPECT_EQ(j["summary"]["cages_run"], 2);
   EXPECT_EQ(j["summary"]["untestable"], 2);
@@ -100,9 +103,8 @@ TEST(Cli, ValidateEveryCageTable) {
   EXPECT_NEAR(j["cages"][1]["quality"].get<double>(), 0.00218023, 1e-8);
   EXPECT_NE(r.out.find(phone + ": 4 cages; seed 1"), std::string::npos) << r.out;
   // A missing set is bad input.
-  const CliRun bad = run("validate " + phone + " --cage 9 --trials 1");
-  EXPECT_EQ(bad.code, 2);
-  EXPECT_NE(bad.err.find("--cage: no solution set 9 (4 sets)"), std::string::npos) << bad.err;
+  expect_refused_with(run("validate " + phone + " --cage 9 --trials 1"), {"--cage: no solution set 9 (4 sets)"},
+                      "validate --cage 9");
 }
 
 TEST(Cli, ControlFallsBackOnOmplEscapePaths) {
@@ -113,11 +115,10 @@ TEST(Cli, ControlFallsBackOnOmplEscapePaths) {
   // point-finger paths, pushed out to the sphere fingers' clearance.
   if (!has_subcommand("simulate")) GTEST_SKIP() << "simulate is not built";
   if (!has_subcommand("check")) GTEST_SKIP() << "the OMPL checker is not built";
-  const std::string snake = std::string(CAGING_SOURCE_DIR) + "/scenes/objects/snake.json";
-  const auto json = (scratch() / "snake0_control.json").string();
-  const CliRun r = run("simulate " + snake + " --cage 0 --exceed --trials 2 --engine bullet --json " + json);
+  const JsonRun r = run_json("simulate " + canonical_path("snake.json") + " --cage 0 --exceed --trials 2 --engine bullet",
+                             "snake0_control.json");
   ASSERT_EQ(r.code, 0) << r.err;
-  const auto j = nlohmann::json::parse(slurp(json));
+  const auto& j = r.json;
   EXPECT_EQ(j["ompl_control_paths"], 3) << j.dump();
   EXPECT_EQ(j["control_paths_found"], 2) << j.dump();
   EXPECT_EQ(j["invalid"], 0) << j.dump();
@@ -126,11 +127,11 @@ TEST(Cli, ControlFallsBackOnOmplEscapePaths) {
 
 TEST(Cli, ThreeFingersWithAConstraint) {
   const auto object = write("c3.json", kCShape);
-  const auto json = (scratch() / "c3_result.json").string();
-  const CliRun r = run("cages " + object + " --fingers 3 --constraint \"maxdist 1 2 1.5\" --threads 2 --json " + json);
+  const std::string args = "cages " + object + " --fingers 3 --constraint \"maxdist 1 2 1.5\"";
+  const JsonRun r = run_json(args + " --threads 2", "c3_result.json");
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.out.find("constraint: |x1 - x2| <= 1.5"), std::string::npos) << r.out;
-  const auto j = nlohmann::json::parse(slurp(json));
+  const auto& j = r.json;
   EXPECT_EQ(j["fingers"], 3);
   EXPECT_EQ(j["dispersion"], "adj2");
   ASSERT_FALSE(j["solution_sets"].empty());
@@ -141,20 +142,19 @@ TEST(Cli, ThreeFingersWithAConstraint) {
     EXPECT_LE(std::hypot(dx, dy), 1.5 + 1e-7);
   }
   // One thread or two: the same bytes.
-  const auto json1 = (scratch() / "c3_result1.json").string();
-  ASSERT_EQ(run("cages " + object + " --fingers 3 --constraint \"maxdist 1 2 1.5\" --threads 1 --json " + json1).code, 0);
-  EXPECT_EQ(slurp(json), slurp(json1));
+  const JsonRun one = run_json(args + " --threads 1", "c3_result1.json");
+  ASSERT_EQ(one.code, 0);
+  EXPECT_EQ(slurp(r.json_path), slurp(one.json_path));
 }
 
 // The decomposition choice changes the cells, not the cages.
 TEST(Cli, DecompositionChoiceKeepsTheCages) {
-  const auto object = std::string(CAGING_SOURCE_DIR) + "/scenes/objects/convex_polygon.json";
+  const auto object = canonical_path("convex_polygon.json");
   std::vector<nlohmann::json> results;
-  for (const char* d : {"auto", "cover", "merged", "triangulation"}) {
-    const auto json = (scratch() / (std::string("convex_") + d + ".json")).string();
-    const CliRun r = run("cages " + object + " --fingers 3 --decomposition " + std::string(d) + " --json " + json);
+  for (const std::string d : {"auto", "cover", "merged", "triangulation"}) {
+    const JsonRun r = run_json("cages " + object + " --fingers 3 --decomposition " + d, "convex_" + d + ".json");
     ASSERT_EQ(r.code, 0) << r.err;
-    results.push_back(nlohmann::json::parse(slurp(json)));
+    results.push_back(r.json);
   }
   EXPECT_EQ(results[0], results[2]);  // auto: a convex polygon's cover has no fewer cells than the merged partition
   EXPECT_EQ(results[1]["stats"]["workspace_cells"], 6);
@@ -171,8 +171,7 @@ TEST(Cli, ModeSelection) {
   const CliRun r = run("cages " + object + " --mode stretch");
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.out.find("solution sets: 0 squeezing, 0 stretching"), std::string::npos) << r.out;
-  const CliRun bad = run("cages " + object + " --mode sideways");
-  EXPECT_EQ(bad.code, 2);
+  expect_refused_with(run("cages " + object + " --mode sideways"), {"sideways"}, "--mode sideways");
 }
 
 TEST(Cli, DefaultObjectRuns) {
@@ -184,11 +183,10 @@ TEST(Cli, DefaultObjectRuns) {
 
 TEST(Cli, QueryOne) {
   const auto object = write("c_query.json", kCShape);
-  const auto json = (scratch() / "q.json").string();
-  const CliRun r = run("query " + object + " --placement 1.1,2,-0.1,2 --json " + json);
+  const JsonRun r = run_json("query " + object + " --placement 1.1,2,-0.1,2", "q.json");
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.out.find("squeeze: caged"), std::string::npos) << r.out;
-  const auto j = nlohmann::json::parse(slurp(json));
+  const auto& j = r.json;
   EXPECT_TRUE(j["squeeze"]["caged"].get<bool>());
   EXPECT_NEAR(j["squeeze"]["critical_value"].get<double>(), std::sqrt(2.0), 1e-9);
   EXPECT_EQ(j["squeeze"]["solution_set"], 0);
@@ -199,10 +197,9 @@ TEST(Cli, QueryOne) {
 TEST(Cli, QueryMany) {
   const auto object = write("c_many.json", kCShape);
   const auto placements = write("p.json", "[[[1.1,2],[-0.1,2]], [[-1,2],[-2,2]], [[1.2,1.5],[-0.2,1.5]]]");
-  const auto json = (scratch() / "qm.json").string();
-  const CliRun r = run("query " + object + " --placements " + placements + " --json " + json);
+  const JsonRun r = run_json("query " + object + " --placements " + placements, "qm.json");
   ASSERT_EQ(r.code, 0) << r.err;
-  const auto j = nlohmann::json::parse(slurp(json));
+  const auto& j = r.json;
   ASSERT_EQ(j.size(), 3u);
   EXPECT_TRUE(j[0]["squeeze"]["caged"].get<bool>());
   EXPECT_FALSE(j[1]["squeeze"]["caged"].get<bool>());
@@ -227,7 +224,7 @@ TEST(Cli, BadInputExitsTwoWithOneLine) {
       {"cages " + object + " --fingers 3 --mode stretch", "stretching"},
       {"cages " + object + " --box 1", "--box"},
       {"cages " + object + " --no-such-option", "no-such-option"},
-      {"cages " + std::string(CAGING_SOURCE_DIR) + "/scenes/objects/crate.off --fingers 3 --decomposition cover",
+      {"cages " + canonical_path("crate.off") + " --fingers 3 --decomposition cover",
        "only when it is one convex component"},
       {"cages " + object + " --decomposition cover", "only for n-finger squeezing"},
       {"cages " + object + " --fingers 3 --triangulation --decomposition merged", "conflicts"},
@@ -237,12 +234,7 @@ TEST(Cli, BadInputExitsTwoWithOneLine) {
   const auto fifo = (scratch() / "placements.fifo").string();
   ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
   cases.push_back({"query " + object + " --placements " + fifo, "is not a regular file"});
-  for (const auto& c : cases) {
-    const CliRun r = run(c.args);
-    EXPECT_EQ(r.code, 2) << c.args << "\n" << r.err;
-    EXPECT_NE(r.err.find(c.message), std::string::npos) << c.args << "\n" << r.err;
-    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << c.args << "\n" << r.err;
-  }
+  for (const auto& c : cases) expect_refused_with(run(c.args), {c.message}, c.args);
 }
 
 TEST(Cli, DuplicateSceneKeysAreRejected) {
@@ -260,24 +252,18 @@ TEST(Cli, DuplicateSceneKeysAreRejected) {
   };
   for (std::size_t k = 0; k < cases.size(); ++k) {
     const auto scene = write("dup_scene" + std::to_string(k) + ".json", cases[k].text);
-    const CliRun r = run("cages " + scene);
-    EXPECT_EQ(r.code, 2) << cases[k].text << "\n" << r.err;
-    EXPECT_NE(r.err.find(scene + ": " + cases[k].message), std::string::npos) << r.err;
-    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    expect_refused_with(run("cages " + scene), {scene + ": " + cases[k].message}, cases[k].text);
   }
 }
 
 TEST(Cli, SubproblemLimit) {
   const auto object = write("c_limit.json", kCShape);
   // Below the estimate: refused before the roadmap is built, with the estimate.
-  const CliRun refused = run("cages " + object + " --fingers 3 --max-subproblems 100");
-  EXPECT_EQ(refused.code, 2) << refused.err;
-  EXPECT_NE(refused.err.find("n-finger roadmap too large: estimated "), std::string::npos) << refused.err;
-  EXPECT_NE(refused.err.find("over the limit of 100 (raise it with --max-subproblems)"), std::string::npos)
-      << refused.err;
-  EXPECT_EQ(std::count(refused.err.begin(), refused.err.end(), '\n'), 1) << refused.err;
+  expect_refused_with(run("cages " + object + " --fingers 3 --max-subproblems 100"),
+                      {"n-finger roadmap too large: estimated ", "over the limit of 100 (raise it with --max-subproblems)"},
+                      "--max-subproblems 100");
   // The default limit refuses a hopeless run at once (8 fingers on the maze).
-  const std::string maze = std::string(CAGING_SOURCE_DIR) + "/scenes/objects/maze.json";
+  const std::string maze = canonical_path("maze.json");
   const CliRun hopeless = run("cages " + maze + " --fingers 8 --mode squeeze");
   EXPECT_EQ(hopeless.code, 2) << hopeless.err;
   EXPECT_NE(hopeless.err.find("over the limit of 5e+07"), std::string::npos) << hopeless.err;
@@ -359,7 +345,7 @@ Interrupted interrupt_after(const std::vector<std::string>& args, std::chrono::m
 TEST(Cli, InterruptStopsALongRunWithoutAResult) {
   // Five fingers on the convex octahedron with the merged partition (not the
   // default cover, which takes about a second): minutes of subproblems.
-  const std::string object = std::string(CAGING_SOURCE_DIR) + "/scenes/objects/convex_polyhedron.off";
+  const std::string object = canonical_path("convex_polyhedron.off");
   const auto json = (scratch() / "interrupted.json").string();
   const Interrupted r = interrupt_after({"cages", object, "--fingers", "5", "--decomposition", "merged", "--json", json},
                                         std::chrono::milliseconds(500), std::chrono::milliseconds(2000));
@@ -391,8 +377,8 @@ TEST(Cli, InterruptStopsAQueryOfManyPlacements) {
 }
 
 TEST(Cli, InterruptStopsCrosscheckSimulateAndValidate) {
-  const std::string maze = std::string(CAGING_SOURCE_DIR) + "/scenes/objects/maze.json";
-  const std::string star = std::string(CAGING_SOURCE_DIR) + "/scenes/objects/star.json";
+  const std::string maze = canonical_path("maze.json");
+  const std::string star = canonical_path("star.json");
   struct Case {
     std::string command;
     std::vector<std::string> args;
@@ -424,21 +410,19 @@ TEST(Cli, InterruptStopsCrosscheckSimulateAndValidate) {
 // The same input gives the same bytes, run after run and with any thread
 // count: two-finger squeezing and stretching and n-finger squeezing.
 TEST(Cli, DeterministicAcrossRunsAndThreadCounts) {
-  const std::string objects = std::string(CAGING_SOURCE_DIR) + "/scenes/objects/";
   const std::vector<std::string> settings{
-      objects + "phone.json --mode both",
-      objects + "culled.off --mode both",
-      objects + "convex_polygon.json --fingers 4",
-      objects + "star.json --fingers 3 --constraint \"maxdist 1 3 3\"",
+      canonical_path("phone.json") + " --mode both",
+      canonical_path("culled.off") + " --mode both",
+      canonical_path("convex_polygon.json") + " --fingers 4",
+      canonical_path("star.json") + " --fingers 3 --constraint \"maxdist 1 3 3\"",
   };
   int k = 0;
   for (const auto& setting : settings) {
     std::vector<std::string> outputs;
     for (const char* threads : {"1", "1", "2"}) {
-      const auto json = (scratch() / ("det" + std::to_string(k++) + ".json")).string();
-      const CliRun r = run("cages " + setting + " --threads " + threads + " --json " + json);
+      const JsonRun r = run_json("cages " + setting + " --threads " + threads, "det" + std::to_string(k++) + ".json");
       ASSERT_EQ(r.code, 0) << setting << "\n" << r.err;
-      outputs.push_back(slurp(json));
+      outputs.push_back(slurp(r.json_path));
     }
     EXPECT_EQ(outputs[0], outputs[1]) << setting << ": two runs differ";
     EXPECT_EQ(outputs[0], outputs[2]) << setting << ": 1 and 2 threads differ";
@@ -450,12 +434,12 @@ TEST(Cli, DeterministicAcrossRunsAndThreadCounts) {
 
 TEST(Cli, CrossCheckOfNFingerCages) {
   if (!has_subcommand("crosscheck")) GTEST_SKIP() << "crosscheck is not built";
-  const std::string object = std::string(CAGING_SOURCE_DIR) + "/scenes/objects/convex_polygon.json";
-  const auto json = (scratch() / "xc_nfinger.json").string();
-  const CliRun r = run("crosscheck " + object + " --fingers 3 --dispersion adj2 --time 0.2 --perturbed 0 --json " + json);
+  const std::string object = canonical_path("convex_polygon.json");
+  const JsonRun r =
+      run_json("crosscheck " + object + " --fingers 3 --dispersion adj2 --time 0.2 --perturbed 0", "xc_nfinger.json");
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.out.find("2 cages: 0 consistency failures"), std::string::npos) << r.out;
-  const auto j = nlohmann::json::parse(slurp(json));
+  const auto& j = r.json;
   EXPECT_EQ(j["fingers"], 3);
   EXPECT_EQ(j["dispersion"], "adj2");
   ASSERT_EQ(j["cages"].size(), 2u);
@@ -464,9 +448,7 @@ TEST(Cli, CrossCheckOfNFingerCages) {
     EXPECT_NEAR(c["consistency_level"].get<double>(), 0.98 * c["critical_value"].get<double>(), 1e-9);
     EXPECT_GE(c["tightness_runs"].get<int>(), 1);
   }
-  const CliRun bad = run("crosscheck " + object + " --tightness-runs 0");
-  EXPECT_EQ(bad.code, 2);
-  EXPECT_NE(bad.err.find("--tightness-runs"), std::string::npos) << bad.err;
+  expect_refused_with(run("crosscheck " + object + " --tightness-runs 0"), {"--tightness-runs"}, "--tightness-runs 0");
 }
 
 TEST(Cli, ValidateAndSimulateNFingerCages) {
@@ -474,14 +456,14 @@ TEST(Cli, ValidateAndSimulateNFingerCages) {
   // cages run, the JSON names the setting; simulate refuses a placement with
   // the wrong finger count and a finger inside the object with one line each.
   if (!has_subcommand("validate")) GTEST_SKIP() << "validate is not built";
-  const std::string object = std::string(CAGING_SOURCE_DIR) + "/scenes/objects/convex_polygon.json";
-  const auto json = (scratch() / "validate_nfinger.json").string();
-  const CliRun r = run("validate " + object +
-                       " --fingers 3 --dispersion adj2 --constraint \"maxdist 1 2 4.2\" --trials 1 --engine bullet "
-                       "--no-control --json " + json);
+  const std::string object = canonical_path("convex_polygon.json");
+  const JsonRun r = run_json("validate " + object +
+                                 " --fingers 3 --dispersion adj2 --constraint \"maxdist 1 2 4.2\" --trials 1 --engine "
+                                 "bullet --no-control",
+                             "validate_nfinger.json");
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.out.find("3 fingers, adj2 dispersion, constraints: maxdist 1 2 4.2"), std::string::npos) << r.out;
-  const auto j = nlohmann::json::parse(slurp(json));
+  const auto& j = r.json;
   EXPECT_EQ(j["fingers"], 3);
   EXPECT_EQ(j["dispersion"], "adj2");
   ASSERT_EQ(j["constraints"].size(), 1u);
@@ -505,8 +487,6 @@ TEST(Cli, ValidateAndSimulateNFingerCages) {
   const CliRun wrong = run("simulate " + object + " --fingers 3 --placement 1,1,5,5 --trials 1");
   EXPECT_EQ(wrong.code, 2);
   EXPECT_EQ(wrong.err, "caging: --placement: 4 numbers given, expected 6 (3 fingers in 2D)\n");
-  const CliRun inside = run("simulate " + object + " --fingers 3 --placement 2,2,5,5,-3,-3 --trials 1");
-  EXPECT_EQ(inside.code, 2);
-  EXPECT_NE(inside.err.find("finger 1 is inside the object"), std::string::npos) << inside.err;
-  EXPECT_EQ(std::count(inside.err.begin(), inside.err.end(), '\n'), 1) << inside.err;
+  expect_refused_with(run("simulate " + object + " --fingers 3 --placement 2,2,5,5,-3,-3 --trials 1"),
+                      {"finger 1 is inside the object"}, "simulate, a finger inside");
 }

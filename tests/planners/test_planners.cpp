@@ -65,6 +65,16 @@ cp::EscapeOptions budget(double seconds, std::uint32_t seed = 1, const char* pla
   return o;
 }
 
+// No escape found at `caged_level` (1 s), an escape at `free_level` (2 s): its path.
+std::vector<Placement> caged_below_free_above(const cp::EscapeProblem& problem, const Placement& start,
+                                              double caged_level, double free_level) {
+  const auto caged = cp::find_escape(problem, start, caged_level, budget(1.0));
+  EXPECT_EQ(caged.status, EscapeStatus::kNotFound) << caged.detail;
+  const auto free = cp::find_escape(problem, start, free_level, budget(2.0));
+  EXPECT_EQ(free.status, EscapeStatus::kEscaped) << free.detail;
+  return free.path;
+}
+
 const double kSqrt2 = std::numbers::sqrt2;
 const double kJarCritical = std::sqrt(4.0 + 1.44);
 
@@ -131,13 +141,11 @@ TEST(EscapeChecker, ConvexSquareSqueezeEscapes) {
 TEST(EscapeChecker, CShapeSqueezeBelowAndAboveCritical) {
   cp::EscapeProblem problem(c_shape(), 2, cp::distance_dispersion(), LevelMode::kSqueeze);
   const Placement start{P(1.1, 2.0), P(-0.1, 2.0)};  // dispersion 1.2 < sqrt(2)
-  const auto caged = cp::find_escape(problem, start, 1.3, budget(1.0));
-  EXPECT_EQ(caged.status, EscapeStatus::kNotFound) << caged.detail;
-  const auto free = cp::find_escape(problem, start, 1.8, budget(2.0));
-  ASSERT_EQ(free.status, EscapeStatus::kEscaped) << free.detail;
+  const auto path = caged_below_free_above(problem, start, 1.3, 1.8);
+  ASSERT_FALSE(path.empty());
   // The path certifies an upper bound: its largest dispersion is below 1.8 and at least sqrt(2).
   double worst = 0.0;
-  for (const auto& x : free.path) worst = std::max(worst, problem.dispersion_of(x));
+  for (const auto& x : path) worst = std::max(worst, problem.dispersion_of(x));
   EXPECT_LT(worst, 1.8);
   EXPECT_GE(worst, kSqrt2 - 1e-6);
 }
@@ -145,12 +153,10 @@ TEST(EscapeChecker, CShapeSqueezeBelowAndAboveCritical) {
 TEST(EscapeChecker, JarStretchBelowAndAboveCritical) {
   cp::EscapeProblem problem(jar(), 2, cp::distance_dispersion(), LevelMode::kStretch);
   const Placement start{P(1.05, 1.05), P(2.95, 2.95)};  // dispersion 2.69 > 2.332
-  const auto caged = cp::find_escape(problem, start, 2.5, budget(1.0));
-  EXPECT_EQ(caged.status, EscapeStatus::kNotFound) << caged.detail;
-  const auto free = cp::find_escape(problem, start, 2.0, budget(2.0));
-  ASSERT_EQ(free.status, EscapeStatus::kEscaped) << free.detail;
+  const auto path = caged_below_free_above(problem, start, 2.5, 2.0);
+  ASSERT_FALSE(path.empty());
   double least = 1e9;
-  for (const auto& x : free.path) least = std::min(least, problem.dispersion_of(x));
+  for (const auto& x : path) least = std::min(least, problem.dispersion_of(x));
   EXPECT_GT(least, 2.0);
   EXPECT_LE(least, kJarCritical + 1e-6);
 }

@@ -364,24 +364,17 @@ TEST(Report, ObjectNamesAreUniqueAndSafe) {
   EXPECT_EQ(object_name("a b&c.json", taken), "a_b_c");
 }
 
-using caging::test::CliRun;
-
-int lines(const std::string& s) { return static_cast<int>(std::count(s.begin(), s.end(), '\n')); }
-
 TEST(ReportCli, BadArgumentsExitTwoWithOneLine) {
   const std::string out = (scratch() / "cli_out").string();
   const std::string file = (scratch() / "a_file").string();
   std::ofstream(file) << "x";
-  const std::string c_shape = std::string(CAGING_SOURCE_DIR) + "/scenes/objects/star.json";
+  const std::string star = test::canonical_path("star.json");
   for (const std::string& args :
        {std::string("report"), "report --out " + out + " /no/such/object.json", "report --out " + out + " --size 10x10",
         "report --out " + out + " --size big", "report --out " + out + " --snapshot-size 20x9000",
-        "report --out " + out + " --trials 0", "report --out " + file + " " + c_shape,
-        "report --out " + out + " --engine ode", "report --out " + out + " --frames 1 " + c_shape}) {
-    const CliRun r = caging::test::run(args);
-    EXPECT_EQ(r.code, 2) << args << "\n" << r.err;
-    EXPECT_EQ(lines(r.err), 1) << args << "\n" << r.err;
-  }
+        "report --out " + out + " --trials 0", "report --out " + file + " " + star,
+        "report --out " + out + " --engine ode", "report --out " + out + " --frames 1 " + star})
+    test::expect_refused_with(test::run(args), {}, args);
 }
 
 }  // namespace

@@ -5,13 +5,16 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 namespace caging::test {
 
@@ -67,6 +70,29 @@ inline CliRun run(const std::string& args) {
   r.out = slurp(out);
   r.err = slurp(err);
   return r;
+}
+
+/// A run with `--json FILE` (FILE in the scratch directory) and the JSON it
+/// wrote (null when it failed).
+struct JsonRun : CliRun {
+  std::string json_path;
+  nlohmann::json json;
+};
+
+/// Runs `caging ARGS --json scratch()/FILE`.
+inline JsonRun run_json(const std::string& args, const std::string& file) {
+  JsonRun r;
+  r.json_path = (scratch() / file).string();
+  static_cast<CliRun&>(r) = run(args + " --json " + r.json_path);
+  if (r.code == 0) r.json = nlohmann::json::parse(slurp(r.json_path));
+  return r;
+}
+
+/// The user's error: exit code 2 and exactly one line on stderr holding every part.
+inline void expect_refused_with(const CliRun& r, const std::vector<std::string>& parts, const std::string& what) {
+  EXPECT_EQ(r.code, 2) << what << "\n" << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << what << "\n" << r.err;
+  for (const auto& part : parts) EXPECT_NE(r.err.find(part), std::string::npos) << what << "\n" << r.err;
 }
 
 }  // namespace caging::test

@@ -39,9 +39,12 @@ inline Object dense_star(int n, unsigned seed) {
   return polygon_object({ring});
 }
 
-/// A canonical object from scenes/objects.
-inline Object canonical(const std::string& name) {
-  return load_object(std::string(CAGING_SOURCE_DIR) + "/scenes/objects/" + name);
+/// The path of a canonical object in scenes/objects.
+inline std::string canonical_path(const std::string& name) {
+  return std::string(CAGING_SOURCE_DIR) + "/scenes/objects/" + name;
 }
+
+/// A canonical object from scenes/objects.
+inline Object canonical(const std::string& name) { return load_object(canonical_path(name)); }
 
 }  // namespace caging::test
