@@ -1,75 +1,77 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# One executable per suite; the folders mirror the source tree (tests/caging/roadmaps/
-# tests caging/src/roadmaps/, and so on).
-function(caging_add_test name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS;LABELS" ${ARGN})
-  # A suite of a module that is not built (-DCAGING_BUILD_PLANNERS=OFF, ...) is skipped.
+# One executable per suite, named after its source file; the folders mirror
+# the source tree (tests/caging/roadmaps/ tests caging/src/roadmaps/, and so
+# on). A name ending in _heavy gets the label heavy (left out of the fast
+# suite, ctest -LE heavy).
+function(caging_add_tests)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  # The suites of a module that is not built (-DCAGING_BUILD_PLANNERS=OFF, ...) are skipped.
   foreach(lib IN LISTS ARG_LIBS)
     if(NOT TARGET ${lib})
       return()
     endif()
   endforeach()
-  add_executable(${name} ${ARG_SOURCES})
-  target_link_libraries(${name} PRIVATE GTest::gtest_main caging_warnings ${ARG_LIBS})
-  # Shared helpers as "support/x.h".
-  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  target_compile_definitions(${name} PRIVATE
-    CAGING_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-    CAGING_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
-    CAGING_BINARY="$<TARGET_FILE:caging>")
-  add_dependencies(${name} caging)
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${ARG_LABELS}")
+  foreach(source IN LISTS ARG_SOURCES)
+    get_filename_component(name ${source} NAME_WE)
+    set(labels "")
+    if(name MATCHES "_heavy$")
+      set(labels heavy)
+    endif()
+    add_executable(${name} ${source})
+    target_link_libraries(${name} PRIVATE GTest::gtest_main caging_warnings ${ARG_LIBS})
+    # Shared helpers as "support/x.h", a folder's own as "validation/x.h".
+    target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+    target_compile_definitions(${name} PRIVATE
+      CAGING_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+      CAGING_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+      CAGING_BINARY="$<TARGET_FILE:caging>")
+    add_dependencies(${name} caging)
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${labels}")
+  endforeach()
 endfunction()
 
-# --- suites, in the order of the source tree ---
-# caging/support/
-caging_add_test(test_cancellation SOURCES caging/support/test_cancellation.cpp LIBS caging::core)
-# caging/geometry/
-caging_add_test(test_loaders SOURCES caging/geometry/test_loaders.cpp LIBS caging::core)
-caging_add_test(test_loaders_meshes SOURCES caging/geometry/test_loaders_meshes.cpp LIBS caging::core)
-caging_add_test(test_fuzz_regressions SOURCES caging/geometry/test_fuzz_regressions.cpp LIBS caging::core)
-# caging/decomposition/
-caging_add_test(test_cell_complex SOURCES caging/decomposition/test_cell_complex.cpp LIBS caging::core)
-caging_add_test(test_convex_cover SOURCES caging/decomposition/test_convex_cover.cpp LIBS caging::core)
-caging_add_test(test_convex_cover_heavy SOURCES caging/decomposition/test_convex_cover_heavy.cpp LIBS caging::core LABELS heavy)
-caging_add_test(test_decomposition_2d SOURCES caging/decomposition/test_decomposition_2d.cpp LIBS caging::core)
-caging_add_test(test_decomposition_3d SOURCES caging/decomposition/test_decomposition_3d.cpp LIBS caging::core)
-# caging/solvers/
-caging_add_test(test_convex_solver SOURCES caging/solvers/test_convex_solver.cpp LIBS caging::core)
-caging_add_test(test_convex_solver_heavy SOURCES caging/solvers/test_convex_solver_heavy.cpp LIBS caging::core LABELS heavy)
-caging_add_test(test_dispersion SOURCES caging/solvers/test_dispersion.cpp LIBS caging::core)
-caging_add_test(test_finger_constraints SOURCES caging/solvers/test_finger_constraints.cpp LIBS caging::planners caging::core)
-caging_add_test(test_polytope_distance SOURCES caging/solvers/test_polytope_distance.cpp LIBS caging::core)
-# caging/roadmaps/
-caging_add_test(test_bottleneck_graph SOURCES caging/roadmaps/test_bottleneck_graph.cpp LIBS caging::core)
-caging_add_test(test_two_finger SOURCES caging/roadmaps/test_two_finger.cpp LIBS caging::core)
-caging_add_test(test_squeeze_roadmap SOURCES caging/roadmaps/test_squeeze_roadmap.cpp LIBS caging::core)
-caging_add_test(test_n_finger SOURCES caging/roadmaps/test_n_finger.cpp LIBS caging::core)
-caging_add_test(test_mindist_partitions SOURCES caging/roadmaps/test_mindist_partitions.cpp LIBS caging::core)
-caging_add_test(test_ghost_fingers SOURCES caging/roadmaps/test_ghost_fingers.cpp LIBS caging::planners caging::core)
-caging_add_test(test_roadmap_size SOURCES caging/roadmaps/test_roadmap_size.cpp LIBS caging::core)
-# caging/bounds/
-caging_add_test(test_shape_bounds SOURCES caging/bounds/test_shape_bounds.cpp LIBS caging::core)
-caging_add_test(test_shape_bounds_3d SOURCES caging/bounds/test_shape_bounds_3d.cpp LIBS caging::core)
-caging_add_test(test_shape_bounds_3d_heavy SOURCES caging/bounds/test_shape_bounds_3d_heavy.cpp LIBS caging::core LABELS heavy)
-caging_add_test(test_shape_bounds_escape SOURCES caging/bounds/test_shape_bounds_escape.cpp LIBS caging::planners)
-# caging/run/
-caging_add_test(test_caging_run SOURCES caging/run/test_caging_run.cpp LIBS caging::core)
-# planners/
-caging_add_test(test_planners SOURCES planners/test_planners.cpp LIBS caging::planners)
-# validation/
-caging_add_test(test_validation SOURCES validation/test_validation.cpp LIBS caging::validation)
-caging_add_test(test_validation_heavy SOURCES validation/test_validation_heavy.cpp LIBS caging::validation LABELS heavy)
-caging_add_test(test_validation_n_finger SOURCES validation/test_validation_n_finger.cpp LIBS caging::validation)
-caging_add_test(test_validation_n_finger_heavy SOURCES validation/test_validation_n_finger_heavy.cpp LIBS caging::validation LABELS heavy)
-# reports/
-caging_add_test(test_reports SOURCES reports/test_reports.cpp LIBS caging::reports)
-# apps/
-caging_add_test(test_cli SOURCES apps/test_cli.cpp LIBS caging::core)
-caging_add_test(test_bad_input_table SOURCES apps/test_bad_input_table.cpp LIBS caging::core)
-caging_add_test(test_golden SOURCES apps/test_golden.cpp LIBS caging::core)
+# --- suites, by the libraries they need, in the order of the source tree ---
+caging_add_tests(LIBS caging::core SOURCES
+  caging/support/test_cancellation.cpp
+  caging/geometry/test_loaders.cpp
+  caging/geometry/test_loaders_meshes.cpp
+  caging/geometry/test_fuzz_regressions.cpp
+  caging/decomposition/test_cell_complex.cpp
+  caging/decomposition/test_convex_cover.cpp
+  caging/decomposition/test_convex_cover_heavy.cpp
+  caging/decomposition/test_decomposition_2d.cpp
+  caging/decomposition/test_decomposition_3d.cpp
+  caging/solvers/test_convex_solver.cpp
+  caging/solvers/test_convex_solver_heavy.cpp
+  caging/solvers/test_dispersion.cpp
+  caging/solvers/test_polytope_distance.cpp
+  caging/roadmaps/test_bottleneck_graph.cpp
+  caging/roadmaps/test_two_finger.cpp
+  caging/roadmaps/test_squeeze_roadmap.cpp
+  caging/roadmaps/test_n_finger.cpp
+  caging/roadmaps/test_mindist_partitions.cpp
+  caging/roadmaps/test_roadmap_size.cpp
+  caging/bounds/test_shape_bounds.cpp
+  caging/bounds/test_shape_bounds_3d.cpp
+  caging/bounds/test_shape_bounds_3d_heavy.cpp
+  caging/run/test_caging_run.cpp
+  apps/test_cli.cpp
+  apps/test_bad_input_table.cpp
+  apps/test_golden.cpp)
+# The core suites that compare with the OMPL checker, and the checker's own.
+caging_add_tests(LIBS caging::planners caging::core SOURCES
+  caging/solvers/test_finger_constraints.cpp
+  caging/roadmaps/test_ghost_fingers.cpp
+  caging/bounds/test_shape_bounds_escape.cpp
+  planners/test_planners.cpp)
+caging_add_tests(LIBS caging::validation SOURCES
+  validation/test_validation.cpp
+  validation/test_validation_heavy.cpp
+  validation/test_validation_n_finger.cpp
+  validation/test_validation_n_finger_heavy.cpp)
+caging_add_tests(LIBS caging::reports SOURCES reports/test_reports.cpp)
 
 # The core's folders are layers: no file includes a later one (ARCHITECTURE.md).
 add_test(NAME Architecture.CoreFoldersAreLayers
