@@ -2,7 +2,7 @@
 #   lib/libcaging_<module>.a          the static libraries that were built
 #   include/caging/...                their public headers
 #   bin/caging                        the program
-#   lib/cmake/caging/                 find_package(caging): caging::core, caging::planners,
+#   lib/cmake/caging/                 find_package(caging): caging::core, caging::importers, caging::planners,
 #                                     caging::validation, caging::reports (those built)
 #   lib/pkgconfig/caging.pc           the core library for pkg-config
 # Included from the top-level CMakeLists.txt after every module's directory.
@@ -21,7 +21,7 @@ set(CAGING_INSTALL_PKGCONFIGDIR "${CMAKE_INSTALL_LIBDIR}/pkgconfig" CACHE STRING
 # The target caging_<m> is imported as caging::<m> (EXPORT_NAME); its headers are
 # <its source dir>/include.
 set(CAGING_INSTALLED_COMPONENTS "")
-foreach(_caging_module IN ITEMS core planners validation reports)
+foreach(_caging_module IN ITEMS core importers planners validation reports)
   set(_caging_target caging_${_caging_module})
   if(NOT TARGET ${_caging_target})
     continue()
