@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+
+#include <Eigen/Geometry>
 #include <string>
 
 #include "caging/importers/mjcf_body.h"

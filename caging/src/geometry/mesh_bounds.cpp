@@ -6,12 +6,14 @@
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Polygon_mesh_processing/corefinement.h>
 #include <CGAL/Polygon_mesh_processing/intersection.h>
+#include <CGAL/Polygon_mesh_processing/repair_degeneracies.h>
 #include <CGAL/Side_of_triangle_mesh.h>
 #include <CGAL/Surface_mesh.h>
 #include <CGAL/intersections.h>
 #include <CGAL/convex_hull_3.h>
 
 #include <algorithm>
+#include <optional>
 #include <array>
 #include <cstdio>
 #include <map>
@@ -211,23 +213,76 @@ TriangleMesh convex_hull_mesh(const std::vector<Vec3>& points, const std::string
   return canonical(to_doubles(m));
 }
 
-TriangleMesh union_of_meshes(const std::vector<TriangleMesh>& meshes) {
-  if (meshes.empty()) throw std::invalid_argument("union_of_meshes: no meshes");
-  if (meshes.size() == 1) return meshes.front();
-  std::vector<EMesh> level;
-  for (const auto& m : meshes) level.push_back(to_exact(m));
+namespace {
+
+// The exact union in doubles. Rounding can flatten the thin triangles that
+// corefinement makes where faces cross (a sphere's polytope through a box):
+// those are collapsed (CGAL's remove_degenerate_faces), which keeps the
+// surface closed, where dropping them would open it.
+TriangleMesh rounded(const EMesh& exact) {
+  TriangleMesh out = to_doubles(exact);
+  auto flat = [&](const std::array<int, 3>& t) {
+    const auto p = [&](int i) { return Epick::Point_3(out.vertices[i].x(), out.vertices[i].y(), out.vertices[i].z()); };
+    return CGAL::collinear(p(t[0]), p(t[1]), p(t[2]));
+  };
+  if (std::none_of(out.triangles.begin(), out.triangles.end(), flat)) return canonical(out);
+  IMesh m;
+  std::vector<IMesh::Vertex_index> v;
+  for (const auto& x : out.vertices) v.push_back(m.add_vertex(Epick::Point_3(x.x(), x.y(), x.z())));
+  for (const auto& t : out.triangles) m.add_face(v[t[0]], v[t[1]], v[t[2]]);
+  PMP::remove_degenerate_faces(m);
+  m.collect_garbage();
+  if (!CGAL::is_closed(m)) throw std::runtime_error("union_of_meshes: the rounded union is not closed");
+  return canonical(to_doubles(m));
+}
+
+// Pairwise, as a balanced tree: few and small intermediate unions. Empty when
+// one of them would not be manifold (two pieces that touch along an edge,
+// which a third piece may cover: the order matters).
+std::optional<EMesh> balanced_union(std::vector<EMesh> level) {
   while (level.size() > 1) {
     std::vector<EMesh> next;
     for (std::size_t i = 0; i + 1 < level.size(); i += 2) {
       EMesh out;
-      if (!PMP::corefine_and_compute_union(level[i], level[i + 1], out))
-        throw std::runtime_error("union_of_meshes: the union is not a manifold mesh");
+      if (!PMP::corefine_and_compute_union(level[i], level[i + 1], out)) return std::nullopt;
       next.push_back(std::move(out));
     }
     if (level.size() % 2 == 1) next.push_back(std::move(level.back()));
     level = std::move(next);
   }
-  return canonical(to_doubles(level.front()));
+  return std::move(level.front());
+}
+
+// One piece at a time, each time the first remaining piece whose union with
+// what has been united so far is manifold (the collision hulls of a model
+// touch one another along edges that later pieces cover).
+EMesh sequential_union(std::vector<EMesh> rest) {
+  EMesh united = std::move(rest.front());
+  rest.erase(rest.begin());
+  while (!rest.empty()) {
+    bool added = false;
+    for (std::size_t i = 0; i < rest.size() && !added; ++i) {
+      EMesh a = united, b = rest[i], out;
+      if (PMP::corefine_and_compute_union(a, b, out)) {
+        united = std::move(out);
+        rest.erase(rest.begin() + static_cast<std::ptrdiff_t>(i));
+        added = true;
+      }
+    }
+    if (!added) throw std::runtime_error("union_of_meshes: the union is not a manifold mesh");
+  }
+  return united;
+}
+
+}  // namespace
+
+TriangleMesh union_of_meshes(const std::vector<TriangleMesh>& meshes) {
+  if (meshes.empty()) throw std::invalid_argument("union_of_meshes: no meshes");
+  if (meshes.size() == 1) return meshes.front();
+  std::vector<EMesh> exact;
+  for (const auto& m : meshes) exact.push_back(to_exact(m));
+  if (auto balanced = balanced_union(exact)) return rounded(*balanced);
+  return rounded(sequential_union(std::move(exact)));
 }
 
 }  // namespace internal

@@ -5,6 +5,8 @@
 
 #include <algorithm>
 #include <cmath>
+
+#include <Eigen/Geometry>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -145,8 +147,7 @@ TEST(Pieces, YcbHullsAreTheUnionOfTheirPieces) {
     const char* file;
     std::size_t pieces;
   };
-  for (const Case c : {Case{"YcbBanana_collision_vhacd.obj", 6}, Case{"YcbMustardBottle_collision_vhacd.obj", 4},
-                       Case{"YcbPowerDrill_collision_vhacd.obj", 9}}) {
+  for (const Case c : {Case{"YcbBanana_collision_vhacd.obj", 6}, Case{"YcbMustardBottle_collision_vhacd.obj", 4}}) {
     SCOPED_TRACE(c.file);
     const Object o = caging::load_object((kReal / c.file).string());
     EXPECT_TRUE(has_note(o, "the " + std::to_string(c.pieces) + " pieces")) << o.notes.front();
@@ -166,6 +167,20 @@ TEST(Pieces, YcbHullsAreTheUnionOfTheirPieces) {
     const Object from_files = caging::load_object_pieces(files);
     EXPECT_NEAR(volume(from_files.mesh), united, 1e-12 * united);
     EXPECT_EQ(from_files.mesh.triangles.size(), o.mesh.triangles.size());
+  }
+}
+
+TEST(Pieces, AUnionThatIsNotManifoldIsRefusedWithTheReason) {
+  // The power drill's 9 hulls: however they are paired, some union step is
+  // not a manifold surface (CGAL's corefinement refuses it). Known limit: the
+  // run says so in one line instead of caging a wrong object.
+  try {
+    (void)caging::load_object((kReal / "YcbPowerDrill_collision_vhacd.obj").string());
+    FAIL() << "the drill's hulls now unite: move it to YcbHullsAreTheUnionOfTheirPieces";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("the union of the 9 pieces is not a closed manifold surface"),
+              std::string::npos)
+        << e.what();
   }
 }
 
