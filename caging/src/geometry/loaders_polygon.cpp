@@ -352,19 +352,18 @@ Object parse_polygon_json(const std::string& text, const std::string& source) {
   return object;
 }
 
-void validate_polygons(Object& object) {
-  const std::string& source = object.source;
-  if (object.dimension != 2) throw_input_error(source, "expected a 2D object");
-  auto& polygons = object.polygons;
-  if (polygons.empty()) throw_input_error(source, "no polygons");
+namespace {
 
+// Counts, finite and bounded values (before anything else: nothing
+// non-finite may reach CGAL), at least 3 vertices each, a size above the
+// limit. Returns the vertex count.
+std::size_t check_polygon_values(const std::string& source, const std::vector<std::vector<Vec2>>& polygons) {
   std::size_t total = 0;
   for (const auto& polygon : polygons) total += polygon.size();
   if (total > kMaxInputVertices)
     throw_input_error(source,
                       std::to_string(total) + " vertices, above the limit of " + std::to_string(kMaxInputVertices));
 
-  // Finite and bounded values before anything else (nothing non-finite may reach CGAL).
   for (std::size_t i = 0; i < polygons.size(); ++i) {
     for (std::size_t j = 0; j < polygons[i].size(); ++j) {
       for (int c = 0; c < 2; ++c) {
@@ -396,14 +395,29 @@ void validate_polygons(Object& object) {
       throw_input_error(
           source, "object is too small: its bounding-box diagonal is " + number(diagonal) + ", below the limit 1e-9");
   }
+  return total;
+}
 
-  // Repeated consecutive vertices (cyclically): keep vertex j iff it differs from
-  // vertex j + 1. That keeps the last of every run, so the edge that leaves a kept
-  // vertex has the number of an edge of the file (edge j runs from vertex j to j + 1).
-  std::vector<std::vector<Point2>> points(polygons.size());
-  std::vector<std::vector<std::size_t>> original(polygons.size());  // file vertex number of each kept vertex
+// The polygons without repeated consecutive vertices, exactly.
+struct DistinctRings {
+  std::vector<std::vector<Point2>> points;
+  std::vector<std::vector<std::size_t>> original;  // file vertex number of each kept vertex
   std::size_t removed = 0;
   std::vector<std::size_t> repaired_polygons;
+
+  // Edge j of a ring runs from its kept vertex j; its file number is that vertex's.
+  [[nodiscard]] std::size_t edge_name(std::size_t polygon, std::size_t edge) const { return original[polygon][edge]; }
+};
+
+// Repeated consecutive vertices (cyclically): keep vertex j iff it differs from
+// vertex j + 1. That keeps the last of every run, so the edge that leaves a kept
+// vertex has the number of an edge of the file (edge j runs from vertex j to j + 1).
+DistinctRings distinct_rings(const std::string& source, const std::vector<std::vector<Vec2>>& polygons) {
+  DistinctRings r;
+  auto& points = r.points;
+  auto& original = r.original;
+  points.resize(polygons.size());
+  original.resize(polygons.size());
   for (std::size_t i = 0; i < polygons.size(); ++i) {
     const auto& polygon = polygons[i];
     const std::size_t n = polygon.size();
@@ -414,15 +428,18 @@ void validate_polygons(Object& object) {
       }
     }
     if (points[i].size() < n) {
-      removed += n - points[i].size();
-      repaired_polygons.push_back(i);
+      r.removed += n - points[i].size();
+      r.repaired_polygons.push_back(i);
     }
     if (points[i].size() < 3)
       throw_input_error(source, "polygon " + std::to_string(i) + " has only " + std::to_string(points[i].size()) +
                                     " distinct consecutive vertices; a polygon needs at least 3");
   }
+  return r;
+}
 
-  // Zero area: all vertices on one line (exact).
+// Zero area: all vertices on one line (exact).
+void check_nonzero_area(const std::string& source, const std::vector<std::vector<Point2>>& points) {
   for (std::size_t i = 0; i < points.size(); ++i) {
     const auto& p = points[i];
     std::size_t k = 1;
@@ -433,10 +450,13 @@ void validate_polygons(Object& object) {
     if (flat)
       throw_input_error(source, "polygon " + std::to_string(i) + " has zero area (all its vertices are collinear)");
   }
+}
 
-  auto edge_name = [&](std::size_t polygon, std::size_t edge) { return original[polygon][edge]; };
-
-  // Adjacent edges may only share their common vertex: the boundary must not double back.
+// Adjacent edges may only share their common vertex: the boundary must not double back.
+void check_no_doubling_back(const std::string& source, const DistinctRings& r) {
+  const auto& points = r.points;
+  const auto& original = r.original;
+  auto edge_name = [&](std::size_t polygon, std::size_t edge) { return r.edge_name(polygon, edge); };
   for (std::size_t i = 0; i < points.size(); ++i) {
     const auto& p = points[i];
     const std::size_t n = p.size();
@@ -451,8 +471,13 @@ void validate_polygons(Object& object) {
                         " overlap (the boundary doubles back at vertex " + std::to_string(original[i][j]) + ")");
     }
   }
+}
 
-  // Non-adjacent edges (in one polygon or in two) must not meet at all: box filter + exact test.
+// Non-adjacent edges (in one polygon or in two) must not meet at all: box filter + exact test.
+void check_edges_disjoint(const std::string& source, const DistinctRings& r, std::size_t total) {
+  const auto& points = r.points;
+  const auto& original = r.original;
+  auto edge_name = [&](std::size_t polygon, std::size_t edge) { return r.edge_name(polygon, edge); };
   std::vector<EdgeRef> edges;
   edges.reserve(total);
   using Box = CGAL::Box_intersection_d::Box_with_info_d<double, 2, std::size_t>;
@@ -490,60 +515,65 @@ void validate_polygons(Object& object) {
       found = true;
     }
   });
-  if (found) {
-    const EdgeRef& a = edges[worst.first];
-    const EdgeRef& b = edges[worst.second];
-    const std::string kind = contact_kind(segment(a), segment(b));
-    const std::size_t na = points[a.polygon].size();
-    const std::size_t nb = points[b.polygon].size();
-    if (a.polygon == b.polygon) {
-      throw_input_error(source, "polygon " + std::to_string(a.polygon) + " is self-intersecting: edges " +
-                                    std::to_string(edge_name(a.polygon, a.edge)) + " and " +
-                                    std::to_string(edge_name(b.polygon, b.edge)) + " " + kind + " (edge " +
-                                    std::to_string(edge_name(a.polygon, a.edge)) + " runs from vertex " +
-                                    std::to_string(original[a.polygon][a.edge]) + " to vertex " +
-                                    std::to_string(original[a.polygon][(a.edge + 1) % na]) + ", edge " +
-                                    std::to_string(edge_name(b.polygon, b.edge)) + " from vertex " +
-                                    std::to_string(original[b.polygon][b.edge]) + " to vertex " +
-                                    std::to_string(original[b.polygon][(b.edge + 1) % nb]) + ")");
-    }
-    throw_input_error(source, "polygons " + std::to_string(a.polygon) + " and " + std::to_string(b.polygon) +
-                                  " intersect: edge " + std::to_string(edge_name(a.polygon, a.edge)) + " of polygon " +
-                                  std::to_string(a.polygon) + " and edge " +
-                                  std::to_string(edge_name(b.polygon, b.edge)) + " of polygon " +
-                                  std::to_string(b.polygon) + " " + kind);
+  if (!found) return;
+  const EdgeRef& a = edges[worst.first];
+  const EdgeRef& b = edges[worst.second];
+  const std::string kind = contact_kind(segment(a), segment(b));
+  const std::size_t na = points[a.polygon].size();
+  const std::size_t nb = points[b.polygon].size();
+  if (a.polygon == b.polygon) {
+    throw_input_error(source, "polygon " + std::to_string(a.polygon) + " is self-intersecting: edges " +
+                                  std::to_string(edge_name(a.polygon, a.edge)) + " and " +
+                                  std::to_string(edge_name(b.polygon, b.edge)) + " " + kind + " (edge " +
+                                  std::to_string(edge_name(a.polygon, a.edge)) + " runs from vertex " +
+                                  std::to_string(original[a.polygon][a.edge]) + " to vertex " +
+                                  std::to_string(original[a.polygon][(a.edge + 1) % na]) + ", edge " +
+                                  std::to_string(edge_name(b.polygon, b.edge)) + " from vertex " +
+                                  std::to_string(original[b.polygon][b.edge]) + " to vertex " +
+                                  std::to_string(original[b.polygon][(b.edge + 1) % nb]) + ")");
   }
+  throw_input_error(source, "polygons " + std::to_string(a.polygon) + " and " + std::to_string(b.polygon) +
+                                " intersect: edge " + std::to_string(edge_name(a.polygon, a.edge)) + " of polygon " +
+                                std::to_string(a.polygon) + " and edge " +
+                                std::to_string(edge_name(b.polygon, b.edge)) + " of polygon " +
+                                std::to_string(b.polygon) + " " + kind);
+}
 
-  // A polygon inside another one encloses (or is) an inaccessible hole. The
-  // boundaries are disjoint now, so one vertex decides.
-  if (points.size() > 1) {
-    using PBox = CGAL::Box_intersection_d::Box_with_info_d<double, 2, std::size_t>;
-    std::vector<PBox> pboxes;
-    std::vector<Box2> bounds(points.size());
-    for (std::size_t i = 0; i < points.size(); ++i) {
-      bounds[i] = bounding_box(polygons[i]);
-      pboxes.emplace_back(CGAL::Bbox_2(bounds[i].xmin, bounds[i].ymin, bounds[i].xmax, bounds[i].ymax), i);
-    }
-    std::pair<std::size_t, std::size_t> nested{std::numeric_limits<std::size_t>::max(), 0};  // (inner, outer)
-    auto test = [&](std::size_t inner, std::size_t outer) {
-      if (!bounds[outer].contains(bounds[inner])) return;
-      if (std::make_pair(inner, outer) >= nested) return;
-      const auto& ring = points[outer];
-      if (CGAL::bounded_side_2(ring.begin(), ring.end(), points[inner][0], K()) == CGAL::ON_BOUNDED_SIDE)
-        nested = {inner, outer};
-    };
-    CGAL::box_self_intersection_d(pboxes.begin(), pboxes.end(), [&](const PBox& x, const PBox& y) {
-      test(x.info(), y.info());
-      test(y.info(), x.info());
-    });
-    if (nested.first != std::numeric_limits<std::size_t>::max())
-      throw_input_error(source, "polygon " + std::to_string(nested.first) + " is inside polygon " +
-                                    std::to_string(nested.second) +
-                                    " (it would be an inaccessible hole in the free space)");
+// A polygon inside another one encloses (or is) an inaccessible hole. The
+// boundaries are disjoint now, so one vertex decides.
+void check_not_nested(const std::string& source, const std::vector<std::vector<Vec2>>& polygons,
+                      const std::vector<std::vector<Point2>>& points) {
+  if (points.size() <= 1) return;
+  using PBox = CGAL::Box_intersection_d::Box_with_info_d<double, 2, std::size_t>;
+  std::vector<PBox> pboxes;
+  std::vector<Box2> bounds(points.size());
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    bounds[i] = bounding_box(polygons[i]);
+    pboxes.emplace_back(CGAL::Bbox_2(bounds[i].xmin, bounds[i].ymin, bounds[i].xmax, bounds[i].ymax), i);
   }
+  std::pair<std::size_t, std::size_t> nested{std::numeric_limits<std::size_t>::max(), 0};  // (inner, outer)
+  auto test = [&](std::size_t inner, std::size_t outer) {
+    if (!bounds[outer].contains(bounds[inner])) return;
+    if (std::make_pair(inner, outer) >= nested) return;
+    const auto& ring = points[outer];
+    if (CGAL::bounded_side_2(ring.begin(), ring.end(), points[inner][0], K()) == CGAL::ON_BOUNDED_SIDE)
+      nested = {inner, outer};
+  };
+  CGAL::box_self_intersection_d(pboxes.begin(), pboxes.end(), [&](const PBox& x, const PBox& y) {
+    test(x.info(), y.info());
+    test(y.info(), x.info());
+  });
+  if (nested.first != std::numeric_limits<std::size_t>::max())
+    throw_input_error(source, "polygon " + std::to_string(nested.first) + " is inside polygon " +
+                                  std::to_string(nested.second) +
+                                  " (it would be an inaccessible hole in the free space)");
+}
 
-  // Orientation: counter-clockwise. At the lowest-leftmost vertex the turn is
-  // strict for a simple polygon, so its exact orientation decides.
+// Orientation: each polygon counter-clockwise, from its distinct vertices,
+// into polygons; returns the ones reversed. At the lowest-leftmost vertex the
+// turn is strict for a simple polygon, so its exact orientation decides.
+std::vector<std::size_t> orient_counter_clockwise(const std::vector<std::vector<Point2>>& points,
+                                                  std::vector<std::vector<Vec2>>& polygons) {
   std::vector<std::size_t> reversed;
   for (std::size_t i = 0; i < points.size(); ++i) {
     const auto& p = points[i];
@@ -561,7 +591,25 @@ void validate_polygons(Object& object) {
     }
     polygons[i] = std::move(out);
   }
+  return reversed;
+}
 
+}  // namespace
+
+void validate_polygons(Object& object) {
+  const std::string& source = object.source;
+  if (object.dimension != 2) throw_input_error(source, "expected a 2D object");
+  auto& polygons = object.polygons;
+  if (polygons.empty()) throw_input_error(source, "no polygons");
+  const std::size_t total = check_polygon_values(source, polygons);
+  const DistinctRings rings = distinct_rings(source, polygons);
+  check_nonzero_area(source, rings.points);
+  check_no_doubling_back(source, rings);
+  check_edges_disjoint(source, rings, total);
+  check_not_nested(source, polygons, rings.points);
+  const std::vector<std::size_t> reversed = orient_counter_clockwise(rings.points, polygons);
+  const std::size_t removed = rings.removed;
+  const auto& repaired_polygons = rings.repaired_polygons;
   if (removed > 0)
     object.notes.push_back("removed " + std::to_string(removed) + " repeated consecutive " +
                            (removed == 1 ? "vertex" : "vertices") + " (polygon" +

@@ -109,18 +109,30 @@ class Namer {
   bool use_info_ = true;
 };
 
-}  // namespace
+// What the stages of validate_mesh share: the input and its names, then the
+// faces that remain (representative vertices) and the input face of each.
+struct MeshCheck {
+  const std::string& source;
+  const std::vector<Vec3>& vertices;
+  const MeshSourceInfo& info;
+  const Namer& name;
+  std::vector<std::array<int, 3>> tri;  // remaining triangles, representative vertex indices
+  std::vector<std::size_t> origin;      // original triangle index of each remaining one
+  std::string after_removal;            // for messages: the degenerate faces removed, if any
 
-void validate_mesh(Object& object) { validate_mesh(object, MeshSourceInfo{}); }
+  [[nodiscard]] Point3 point(int v) const {
+    const Vec3& p = vertices[static_cast<std::size_t>(v)];
+    return Point3(p.x(), p.y(), p.z());
+  }
+  [[nodiscard]] std::string tface(int t) const { return name.face(origin[static_cast<std::size_t>(t)]); }
+};
 
-void validate_mesh(Object& object, const MeshSourceInfo& info) {
-  const std::string& source = object.source;
-  if (object.dimension != 3) throw_input_error(source, "expected a 3D object");
-  const auto& vertices = object.mesh.vertices;
-  const auto& input = object.mesh.triangles;
-  const Namer name(object, info);
-
-  // --- counts, values, indices (before anything is allocated or given to CGAL)
+// Counts, values, indices (before anything is allocated or given to CGAL).
+void check_counts_and_values(const MeshCheck& m, const std::vector<std::array<int, 3>>& input) {
+  const auto& source = m.source;
+  const auto& vertices = m.vertices;
+  const auto& info = m.info;
+  const auto& name = m.name;
   if (vertices.size() > kMaxInputVertices)
     throw_input_error(source, plural(vertices.size(), "vertex", "vertices") + ", above the limit of " +
                                   std::to_string(kMaxInputVertices));
@@ -152,8 +164,21 @@ void validate_mesh(Object& object, const MeshSourceInfo& info) {
                                       " out of range (" + plural(vertices.size(), "vertex", "vertices") + ")");
     }
   }
+}
 
-  // --- size of the object (referenced vertices only)
+// The vertices after merging: each one's representative, and the counts the notes report.
+struct MergedVertices {
+  std::vector<int> rep;
+  double tol = 0.0;  // the merging distance
+  std::size_t exact_merged = 0;
+  std::size_t near_merged = 0;
+  std::size_t unreferenced = 0;
+};
+
+// The size of the object (referenced vertices only), then duplicate and
+// near-duplicate vertices merged (grid of cell size tol).
+MergedVertices merge_vertices(const MeshCheck& m, const std::vector<std::array<int, 3>>& input) {
+  const auto& vertices = m.vertices;
   std::vector<char> referenced(vertices.size(), 0);
   for (const auto& t : input)
     for (const int v : t) referenced[static_cast<std::size_t>(v)] = 1;
@@ -167,10 +192,10 @@ void validate_mesh(Object& object, const MeshSourceInfo& info) {
   const double diagonal = (hi - lo).norm();
   if (!(diagonal >= kMinBoundingBoxExtent))
     throw_input_error(
-        source, "object is too small: its bounding-box diagonal is " + number(diagonal) + ", below the limit 1e-9");
+        m.source, "object is too small: its bounding-box diagonal is " + number(diagonal) + ", below the limit 1e-9");
 
-  // --- merge duplicate and near-duplicate vertices (grid of cell size tol)
-  const double tol = kMergeRelativeTolerance * diagonal;
+  MergedVertices out;
+  const double tol = out.tol = kMergeRelativeTolerance * diagonal;
   std::vector<std::array<std::int64_t, 3>> cell(vertices.size());
   std::vector<int> order;
   order.reserve(vertices.size());
@@ -204,74 +229,98 @@ void validate_mesh(Object& object, const MeshSourceInfo& info) {
       }
     }
   }
-  std::size_t exact_merged = 0;
-  std::size_t near_merged = 0;
-  std::size_t unreferenced = 0;
-  std::vector<int> rep(vertices.size());
+  out.rep.resize(vertices.size());
   for (std::size_t v = 0; v < vertices.size(); ++v) {
-    rep[v] = merge.find(static_cast<int>(v));
+    out.rep[v] = merge.find(static_cast<int>(v));
     if (!referenced[v])
-      ++unreferenced;
-    else if (rep[v] != static_cast<int>(v)) {
-      if (vertices[v] == vertices[static_cast<std::size_t>(rep[v])])
-        ++exact_merged;
+      ++out.unreferenced;
+    else if (out.rep[v] != static_cast<int>(v)) {
+      if (vertices[v] == vertices[static_cast<std::size_t>(out.rep[v])])
+        ++out.exact_merged;
       else
-        ++near_merged;
+        ++out.near_merged;
     }
   }
+  return out;
+}
 
-  // --- degenerate (zero-area) faces, exact
-  std::vector<std::array<int, 3>> tri;  // remaining triangles, representative vertex indices
-  std::vector<std::size_t> origin;      // original triangle index of each remaining one
+// Degenerate (zero-area) faces, exact: the others go to m.tri (with their
+// input face in m.origin); returns the degenerate ones.
+std::vector<std::size_t> drop_degenerate_faces(MeshCheck& m, const std::vector<std::array<int, 3>>& input,
+                                               const std::vector<int>& rep) {
   std::vector<std::size_t> degenerate;
-  auto point = [&](int v) {
-    const Vec3& p = vertices[static_cast<std::size_t>(v)];
-    return Point3(p.x(), p.y(), p.z());
-  };
   for (std::size_t t = 0; t < input.size(); ++t) {
     const std::array<int, 3> r{rep[static_cast<std::size_t>(input[t][0])], rep[static_cast<std::size_t>(input[t][1])],
                                rep[static_cast<std::size_t>(input[t][2])]};
-    if (r[0] == r[1] || r[1] == r[2] || r[0] == r[2] || CGAL::collinear(point(r[0]), point(r[1]), point(r[2]))) {
+    if (r[0] == r[1] || r[1] == r[2] || r[0] == r[2] || CGAL::collinear(m.point(r[0]), m.point(r[1]), m.point(r[2]))) {
       degenerate.push_back(t);
       continue;
     }
-    tri.push_back(r);
-    origin.push_back(t);
+    m.tri.push_back(r);
+    m.origin.push_back(t);
   }
-  if (tri.empty())
-    throw_input_error(source, "all " + plural(input.size(), "face is", "faces are") + " degenerate (zero area)");
-  const std::string after_removal =
-      degenerate.empty() ? std::string()
-                         : " (after removing " + plural(degenerate.size(), "degenerate face", "degenerate faces") +
-                               ", the first " + name.face(degenerate.front()) + ")";
+  if (m.tri.empty())
+    throw_input_error(m.source, "all " + plural(input.size(), "face is", "faces are") + " degenerate (zero area)");
+  m.after_removal = degenerate.empty()
+                        ? std::string()
+                        : " (after removing " + plural(degenerate.size(), "degenerate face", "degenerate faces") +
+                              ", the first " + m.name.face(degenerate.front()) + ")";
+  return degenerate;
+}
 
-  // --- duplicate faces (the same three vertices, either orientation): a face listed
-  // twice, or two coincident walls; named before they show up as non-manifold edges
-  {
-    std::vector<std::pair<std::array<int, 3>, std::size_t>> keys;
-    keys.reserve(tri.size());
-    for (std::size_t t = 0; t < tri.size(); ++t) {
-      std::array<int, 3> key = tri[t];
-      std::sort(key.begin(), key.end());
-      keys.emplace_back(key, t);
-    }
-    std::sort(keys.begin(), keys.end());
-    for (std::size_t i = 0; i + 1 < keys.size(); ++i) {
-      if (keys[i].first != keys[i + 1].first) continue;
-      const std::size_t t = keys[i].second, u = keys[i + 1].second;
-      const auto& a = tri[t];
-      const auto& b = tri[u];
-      // Same orientation: b is a rotation of a.
-      const bool same =
-          (a == b) || (a[0] == b[1] && a[1] == b[2] && a[2] == b[0]) || (a[0] == b[2] && a[1] == b[0] && a[2] == b[1]);
-      throw_input_error(source, "duplicate faces: " + name.face(origin[t]) + " and " + name.face(origin[u]) +
-                                    " have the same 3 vertices " + name.vertex(a[0]) + ", " + name.vertex(a[1]) +
-                                    " and " + name.vertex(a[2]) +
-                                    (same ? "" : " (in opposite orientations: two coincident walls)") + after_removal);
-    }
+// Duplicate faces (the same three vertices, either orientation): a face listed
+// twice, or two coincident walls; named before they show up as non-manifold edges.
+void check_duplicate_faces(const MeshCheck& m) {
+  const auto& tri = m.tri;
+  std::vector<std::pair<std::array<int, 3>, std::size_t>> keys;
+  keys.reserve(tri.size());
+  for (std::size_t t = 0; t < tri.size(); ++t) {
+    std::array<int, 3> key = tri[t];
+    std::sort(key.begin(), key.end());
+    keys.emplace_back(key, t);
   }
+  std::sort(keys.begin(), keys.end());
+  for (std::size_t i = 0; i + 1 < keys.size(); ++i) {
+    if (keys[i].first != keys[i + 1].first) continue;
+    const std::size_t t = keys[i].second, u = keys[i + 1].second;
+    const auto& a = tri[t];
+    const auto& b = tri[u];
+    // Same orientation: b is a rotation of a.
+    const bool same =
+        (a == b) || (a[0] == b[1] && a[1] == b[2] && a[2] == b[0]) || (a[0] == b[2] && a[1] == b[0] && a[2] == b[1]);
+    throw_input_error(m.source, "duplicate faces: " + m.name.face(m.origin[t]) + " and " + m.name.face(m.origin[u]) +
+                                    " have the same 3 vertices " + m.name.vertex(a[0]) + ", " + m.name.vertex(a[1]) +
+                                    " and " + m.name.vertex(a[2]) +
+                                    (same ? "" : " (in opposite orientations: two coincident walls)") + m.after_removal);
+  }
+}
 
-  // --- edges: edge-manifold, closed, consistently oriented
+// The first edge shared by more than two faces: InputError.
+void throw_nonmanifold_edge(const MeshCheck& m, const std::vector<EdgeUse>& uses, std::size_t at) {
+  const EdgeUse& e = uses[at];
+  std::size_t j = at;
+  std::string list;
+  std::vector<long long> numbers;
+  while (j < uses.size() && uses[j].a == e.a && uses[j].b == e.b) {
+    numbers.push_back(m.name.face_number(m.origin[static_cast<std::size_t>(uses[j].triangle)]));
+    list += (j > at ? ", " : "") + std::to_string(numbers.back());
+    ++j;
+  }
+  // Two triangles of one polygon face on the same edge: the polygon crosses itself.
+  std::string crossing;
+  std::sort(numbers.begin(), numbers.end());
+  const auto twice = std::adjacent_find(numbers.begin(), numbers.end());
+  if (twice != numbers.end())
+    crossing = " (" + m.info.face_word + " " + std::to_string(*twice) +
+               " is listed twice: it is a polygon whose edges cross, so its triangles overlap)";
+  throw_input_error(m.source, "non-manifold mesh: the edge between vertices " + m.name.vertex(e.a) + " and " +
+                                  m.name.vertex(e.b) + " is shared by " + std::to_string(j - at) + " " +
+                                  m.info.face_word + "s (" + list + "); an edge may have at most 2" + crossing);
+}
+
+// Edges: edge-manifold, closed, consistently oriented. Returns the edge uses, sorted.
+std::vector<EdgeUse> check_edges(const MeshCheck& m) {
+  const auto& tri = m.tri;
   std::vector<EdgeUse> uses;
   uses.reserve(3 * tri.size());
   for (std::size_t t = 0; t < tri.size(); ++t) {
@@ -292,259 +341,293 @@ void validate_mesh(Object& object, const MeshSourceInfo& info) {
     if (count == 2 && uses[i].forward == uses[i + 1].forward && flipped_at == uses.size()) flipped_at = i;
     i = j;
   }
-  auto tface = [&](int t) { return name.face(origin[static_cast<std::size_t>(t)]); };
-  if (nonmanifold_at != uses.size()) {
-    const EdgeUse& e = uses[nonmanifold_at];
-    std::size_t j = nonmanifold_at;
-    std::string list;
-    std::vector<long long> numbers;
-    while (j < uses.size() && uses[j].a == e.a && uses[j].b == e.b) {
-      numbers.push_back(name.face_number(origin[static_cast<std::size_t>(uses[j].triangle)]));
-      list += (j > nonmanifold_at ? ", " : "") + std::to_string(numbers.back());
-      ++j;
-    }
-    // Two triangles of one polygon face on the same edge: the polygon crosses itself.
-    std::string crossing;
-    std::sort(numbers.begin(), numbers.end());
-    const auto twice = std::adjacent_find(numbers.begin(), numbers.end());
-    if (twice != numbers.end())
-      crossing = " (" + info.face_word + " " + std::to_string(*twice) +
-                 " is listed twice: it is a polygon whose edges cross, so its triangles overlap)";
-    throw_input_error(source, "non-manifold mesh: the edge between vertices " + name.vertex(e.a) + " and " +
-                                  name.vertex(e.b) + " is shared by " + std::to_string(j - nonmanifold_at) + " " +
-                                  info.face_word + "s (" + list + "); an edge may have at most 2" + crossing);
-  }
+  if (nonmanifold_at != uses.size()) throw_nonmanifold_edge(m, uses, nonmanifold_at);
   if (open_at != uses.size()) {
     const EdgeUse& e = uses[open_at];
-    throw_input_error(source, "open mesh" + after_removal + ": the edge between vertices " + name.vertex(e.a) +
-                                  " and " + name.vertex(e.b) + " belongs to only one face, " + tface(e.triangle) +
-                                  " (a boundary edge; the surface must be closed)");
+    throw_input_error(m.source, "open mesh" + m.after_removal + ": the edge between vertices " + m.name.vertex(e.a) +
+                                    " and " + m.name.vertex(e.b) + " belongs to only one face, " +
+                                    m.tface(e.triangle) + " (a boundary edge; the surface must be closed)");
   }
   if (flipped_at != uses.size()) {
     const EdgeUse& e = uses[flipped_at];
-    throw_input_error(source, "inconsistent face orientation: " +
-                                  name.faces(origin[static_cast<std::size_t>(uses[flipped_at].triangle)],
-                                             origin[static_cast<std::size_t>(uses[flipped_at + 1].triangle)]) +
-                                  " run through their shared edge (vertices " + name.vertex(e.a) + " and " +
-                                  name.vertex(e.b) + ") in the same direction" + after_removal);
+    throw_input_error(m.source, "inconsistent face orientation: " +
+                                    m.name.faces(m.origin[static_cast<std::size_t>(uses[flipped_at].triangle)],
+                                                 m.origin[static_cast<std::size_t>(uses[flipped_at + 1].triangle)]) +
+                                    " run through their shared edge (vertices " + m.name.vertex(e.a) + " and " +
+                                    m.name.vertex(e.b) + ") in the same direction" + m.after_removal);
   }
+  return uses;
+}
 
-  // --- vertex manifoldness: the faces around a vertex form one fan
-  {
-    struct Corner {
-      int v, from, to, triangle;
-    };
-    std::vector<Corner> corners;
-    corners.reserve(3 * tri.size());
-    for (std::size_t t = 0; t < tri.size(); ++t)
-      for (int k = 0; k < 3; ++k)
-        corners.push_back({tri[t][static_cast<std::size_t>(k)], tri[t][static_cast<std::size_t>((k + 1) % 3)],
-                           tri[t][static_cast<std::size_t>((k + 2) % 3)], static_cast<int>(t)});
-    std::sort(corners.begin(), corners.end(),
-              [](const Corner& x, const Corner& y) { return std::tie(x.v, x.from) < std::tie(y.v, y.from); });
-    std::vector<char> seen;
-    for (std::size_t i = 0; i < corners.size();) {
-      std::size_t j = i;
-      while (j < corners.size() && corners[j].v == corners[i].v) ++j;
-      // Closed and edge-manifold: "from -> to" is a permutation of the link; count its cycles.
-      seen.assign(j - i, 0);
-      int fans = 0;
-      int second_fan_triangle = -1;
-      for (std::size_t s = 0; s < j - i; ++s) {
-        if (seen[s]) continue;
-        ++fans;
-        if (fans == 2) second_fan_triangle = corners[i + s].triangle;
-        std::size_t cur = s;
-        while (!seen[cur]) {
-          seen[cur] = 1;
-          const int next = corners[i + cur].to;
-          const auto it = std::lower_bound(corners.begin() + static_cast<std::ptrdiff_t>(i),
-                                           corners.begin() + static_cast<std::ptrdiff_t>(j), next,
-                                           [](const Corner& c, int f) { return c.from < f; });
-          if (it == corners.begin() + static_cast<std::ptrdiff_t>(j) || it->from != next) break;  // cannot happen
-          cur = static_cast<std::size_t>(it - (corners.begin() + static_cast<std::ptrdiff_t>(i)));
-        }
+// Vertex manifoldness: the faces around a vertex form one fan.
+void check_vertex_fans(const MeshCheck& m) {
+  const auto& tri = m.tri;
+  struct Corner {
+    int v, from, to, triangle;
+  };
+  std::vector<Corner> corners;
+  corners.reserve(3 * tri.size());
+  for (std::size_t t = 0; t < tri.size(); ++t)
+    for (int k = 0; k < 3; ++k)
+      corners.push_back({tri[t][static_cast<std::size_t>(k)], tri[t][static_cast<std::size_t>((k + 1) % 3)],
+                         tri[t][static_cast<std::size_t>((k + 2) % 3)], static_cast<int>(t)});
+  std::sort(corners.begin(), corners.end(),
+            [](const Corner& x, const Corner& y) { return std::tie(x.v, x.from) < std::tie(y.v, y.from); });
+  std::vector<char> seen;
+  for (std::size_t i = 0; i < corners.size();) {
+    std::size_t j = i;
+    while (j < corners.size() && corners[j].v == corners[i].v) ++j;
+    // Closed and edge-manifold: "from -> to" is a permutation of the link; count its cycles.
+    seen.assign(j - i, 0);
+    int fans = 0;
+    int second_fan_triangle = -1;
+    for (std::size_t s = 0; s < j - i; ++s) {
+      if (seen[s]) continue;
+      ++fans;
+      if (fans == 2) second_fan_triangle = corners[i + s].triangle;
+      std::size_t cur = s;
+      while (!seen[cur]) {
+        seen[cur] = 1;
+        const int next = corners[i + cur].to;
+        const auto it = std::lower_bound(corners.begin() + static_cast<std::ptrdiff_t>(i),
+                                         corners.begin() + static_cast<std::ptrdiff_t>(j), next,
+                                         [](const Corner& c, int f) { return c.from < f; });
+        if (it == corners.begin() + static_cast<std::ptrdiff_t>(j) || it->from != next) break;  // cannot happen
+        cur = static_cast<std::size_t>(it - (corners.begin() + static_cast<std::ptrdiff_t>(i)));
       }
-      if (fans > 1)
-        throw_input_error(source, "non-manifold mesh: " + std::to_string(fans) +
-                                      " separate fans of faces meet at vertex " + name.vertex(corners[i].v) + " (" +
-                                      name.faces(origin[static_cast<std::size_t>(corners[i].triangle)],
-                                                 origin[static_cast<std::size_t>(second_fan_triangle)]) +
-                                      " touch only there)");
-      i = j;
     }
+    if (fans > 1)
+      throw_input_error(m.source, "non-manifold mesh: " + std::to_string(fans) +
+                                      " separate fans of faces meet at vertex " + m.name.vertex(corners[i].v) + " (" +
+                                      m.name.faces(m.origin[static_cast<std::size_t>(corners[i].triangle)],
+                                                   m.origin[static_cast<std::size_t>(second_fan_triangle)]) +
+                                      " touch only there)");
+    i = j;
   }
+}
 
-  // --- connected components (through shared edges)
+// The connected components (through shared edges), numbered by their first
+// triangle: each triangle's, each one's first triangle, vertices and signed volume.
+struct Components {
+  std::vector<int> component;
+  std::vector<int> first_triangle;
+  std::vector<std::vector<int>> vertices;
+  std::vector<double> volume;
+
+  [[nodiscard]] std::size_t count() const { return first_triangle.size(); }
+  [[nodiscard]] std::string name(const MeshCheck& m, int c) const {
+    return "the component containing " + m.tface(first_triangle[static_cast<std::size_t>(c)]);
+  }
+};
+
+Components find_components(const MeshCheck& m, const std::vector<EdgeUse>& uses) {
+  const auto& tri = m.tri;
   UnionFind components(tri.size());
   for (std::size_t i = 0; i + 1 < uses.size(); ++i)
     if (uses[i].a == uses[i + 1].a && uses[i].b == uses[i + 1].b)
       components.unite(uses[i].triangle, uses[i + 1].triangle);
-  std::vector<int> component(tri.size());
-  std::vector<int> first_triangle;  // of each component (components are numbered by their first triangle)
-  {
-    std::map<int, int> id;
-    for (std::size_t t = 0; t < tri.size(); ++t) {
-      const int root = components.find(static_cast<int>(t));
-      auto [it, inserted] = id.emplace(root, static_cast<int>(first_triangle.size()));
-      if (inserted) first_triangle.push_back(static_cast<int>(t));
-      component[t] = it->second;
-    }
+  Components out;
+  out.component.resize(tri.size());
+  std::map<int, int> id;
+  for (std::size_t t = 0; t < tri.size(); ++t) {
+    const int root = components.find(static_cast<int>(t));
+    auto [it, inserted] = id.emplace(root, static_cast<int>(out.first_triangle.size()));
+    if (inserted) out.first_triangle.push_back(static_cast<int>(t));
+    out.component[t] = it->second;
   }
-  const std::size_t ncomp = first_triangle.size();
-  auto component_name = [&](int c) {
-    return "the component containing " + tface(first_triangle[static_cast<std::size_t>(c)]);
-  };
+  out.vertices.resize(out.count());
+  std::vector<int> mark(m.vertices.size(), -1);
+  for (std::size_t t = 0; t < tri.size(); ++t)
+    for (const int v : tri[t])
+      if (mark[static_cast<std::size_t>(v)] != out.component[t]) {
+        mark[static_cast<std::size_t>(v)] = out.component[t];
+        out.vertices[static_cast<std::size_t>(out.component[t])].push_back(v);
+      }
+  return out;
+}
 
-  // --- zero volume (exact: all vertices of a component in one plane) and orientation
-  std::vector<std::vector<int>> comp_vertices(ncomp);
-  {
-    std::vector<int> mark(vertices.size(), -1);
-    for (std::size_t t = 0; t < tri.size(); ++t)
-      for (const int v : tri[t])
-        if (mark[static_cast<std::size_t>(v)] != component[t]) {
-          mark[static_cast<std::size_t>(v)] = component[t];
-          comp_vertices[static_cast<std::size_t>(component[t])].push_back(v);
-        }
-  }
-  for (std::size_t c = 0; c < ncomp; ++c) {
-    const auto& t0 = tri[static_cast<std::size_t>(first_triangle[c])];
-    const Point3 p = point(t0[0]), q = point(t0[1]), r = point(t0[2]);
+// Zero volume (exact: all vertices of a component in one plane), then each
+// component's signed volume (its orientation).
+void check_volumes(const MeshCheck& m, Components& k) {
+  const auto& tri = m.tri;
+  for (std::size_t c = 0; c < k.count(); ++c) {
+    const auto& t0 = tri[static_cast<std::size_t>(k.first_triangle[c])];
+    const Point3 p = m.point(t0[0]), q = m.point(t0[1]), r = m.point(t0[2]);
     bool flat = true;
-    for (const int v : comp_vertices[c])
-      if (CGAL::orientation(p, q, r, point(v)) != CGAL::COPLANAR) {
+    for (const int v : k.vertices[c])
+      if (CGAL::orientation(p, q, r, m.point(v)) != CGAL::COPLANAR) {
         flat = false;
         break;
       }
     if (flat)
-      throw_input_error(source, "zero volume: " + component_name(static_cast<int>(c)) +
-                                    " is flat (all its vertices lie in one plane)");
+      throw_input_error(m.source, "zero volume: " + k.name(m, static_cast<int>(c)) +
+                                      " is flat (all its vertices lie in one plane)");
   }
-  std::vector<double> volume(ncomp, 0.0);
+  k.volume.assign(k.count(), 0.0);
+  const auto& vertices = m.vertices;
   for (std::size_t t = 0; t < tri.size(); ++t) {
-    const auto c = static_cast<std::size_t>(component[t]);
-    const Vec3& o = vertices[static_cast<std::size_t>(tri[static_cast<std::size_t>(first_triangle[c])][0])];
+    const auto c = static_cast<std::size_t>(k.component[t]);
+    const Vec3& o = vertices[static_cast<std::size_t>(tri[static_cast<std::size_t>(k.first_triangle[c])][0])];
     const Vec3 a = vertices[static_cast<std::size_t>(tri[t][0])] - o;
     const Vec3 b = vertices[static_cast<std::size_t>(tri[t][1])] - o;
     const Vec3 d = vertices[static_cast<std::size_t>(tri[t][2])] - o;
-    volume[c] += a.dot(b.cross(d)) / 6.0;
+    k.volume[c] += a.dot(b.cross(d)) / 6.0;
   }
+}
 
-  // --- self-intersection (CGAL, exact predicates), on a compact half-edge mesh
-  std::vector<int> compact(vertices.size(), -1);
-  std::vector<Vec3> out_vertices;
-  for (const auto& t : tri)
+// The vertices the remaining faces use, in order of first use, and each
+// input vertex's index among them (-1: unused).
+struct CompactVertices {
+  std::vector<int> index;
+  std::vector<Vec3> vertices;
+};
+
+CompactVertices compact_vertices(const MeshCheck& m) {
+  CompactVertices out;
+  out.index.assign(m.vertices.size(), -1);
+  for (const auto& t : m.tri)
     for (const int v : t)
-      if (compact[static_cast<std::size_t>(v)] < 0) {
-        compact[static_cast<std::size_t>(v)] = static_cast<int>(out_vertices.size());
-        out_vertices.push_back(vertices[static_cast<std::size_t>(v)]);
+      if (out.index[static_cast<std::size_t>(v)] < 0) {
+        out.index[static_cast<std::size_t>(v)] = static_cast<int>(out.vertices.size());
+        out.vertices.push_back(m.vertices[static_cast<std::size_t>(v)]);
       }
-  {
-    SurfaceMesh sm;
-    sm.reserve(static_cast<SurfaceMesh::size_type>(out_vertices.size()),
-               static_cast<SurfaceMesh::size_type>(3 * tri.size() / 2),
-               static_cast<SurfaceMesh::size_type>(tri.size()));
-    std::vector<SurfaceMesh::Vertex_index> handles;
-    handles.reserve(out_vertices.size());
-    for (const auto& p : out_vertices) handles.push_back(sm.add_vertex(Point3(p.x(), p.y(), p.z())));
-    for (std::size_t t = 0; t < tri.size(); ++t) {
-      const auto f = sm.add_face(handles[static_cast<std::size_t>(compact[static_cast<std::size_t>(tri[t][0])])],
-                                 handles[static_cast<std::size_t>(compact[static_cast<std::size_t>(tri[t][1])])],
-                                 handles[static_cast<std::size_t>(compact[static_cast<std::size_t>(tri[t][2])])]);
-      if (f == SurfaceMesh::null_face())
-        throw_input_error(source,
-                          "non-manifold mesh: " + tface(static_cast<int>(t)) + " cannot be joined to its neighbours");
-    }
-    std::vector<std::pair<SurfaceMesh::Face_index, SurfaceMesh::Face_index>> pairs;
-    CGAL::Polygon_mesh_processing::self_intersections(sm, std::back_inserter(pairs),
-                                                      CGAL::parameters::maximum_number(1));
-    if (!pairs.empty()) {
-      auto ta = static_cast<std::size_t>(static_cast<SurfaceMesh::size_type>(pairs.front().first));
-      auto tb = static_cast<std::size_t>(static_cast<SurfaceMesh::size_type>(pairs.front().second));
-      if (name.face_number(origin[ta]) > name.face_number(origin[tb])) std::swap(ta, tb);
-      if (name.face_number(origin[ta]) == name.face_number(origin[tb]))
-        throw_input_error(source, "self-intersecting mesh: " + tface(static_cast<int>(ta)) +
-                                      " overlaps itself (a polygon face that is not simple, or too far from planar "
-                                      "for its triangles not to cross)");
-      throw_input_error(source, "self-intersecting mesh: " + name.faces(origin[ta], origin[tb]) + " intersect (" +
-                                    tface(static_cast<int>(ta)) + ", " + tface(static_cast<int>(tb)) + ")");
-    }
-  }
+  return out;
+}
 
-  // --- nesting: a component inside another one is (or encloses) an inaccessible hole
-  if (ncomp > 1) {
-    std::vector<CGAL::Bbox_3> box(ncomp);
-    for (std::size_t c = 0; c < ncomp; ++c)
-      for (const int v : comp_vertices[c]) box[c] += point(v).bbox();
-    using CBox = CGAL::Box_intersection_d::Box_with_info_d<double, 3, std::size_t>;
-    std::vector<CBox> cboxes;
-    for (std::size_t c = 0; c < ncomp; ++c) cboxes.emplace_back(box[c], c);
-    std::vector<std::pair<std::size_t, std::size_t>> candidates;  // (inner, outer)
-    auto inside_box = [&](std::size_t i, std::size_t o) {
-      return box[o].xmin() <= box[i].xmin() && box[o].ymin() <= box[i].ymin() && box[o].zmin() <= box[i].zmin() &&
-             box[i].xmax() <= box[o].xmax() && box[i].ymax() <= box[o].ymax() && box[i].zmax() <= box[o].zmax();
-    };
-    CGAL::box_self_intersection_d(cboxes.begin(), cboxes.end(), [&](const CBox& x, const CBox& y) {
-      if (inside_box(x.info(), y.info())) candidates.emplace_back(x.info(), y.info());
-      if (inside_box(y.info(), x.info())) candidates.emplace_back(y.info(), x.info());
-    });
-    std::sort(candidates.begin(), candidates.end());
-    std::map<std::size_t,
-             std::pair<std::unique_ptr<SurfaceMesh>, std::unique_ptr<CGAL::Side_of_triangle_mesh<SurfaceMesh, K>>>>
-        testers;
-    for (const auto& [inner, outer] : candidates) {
-      auto it = testers.find(outer);
-      if (it == testers.end()) {
-        auto sm = std::make_unique<SurfaceMesh>();
-        std::map<int, SurfaceMesh::Vertex_index> local;
-        for (const int v : comp_vertices[outer]) local.emplace(v, sm->add_vertex(point(v)));
-        for (std::size_t t = 0; t < tri.size(); ++t)
-          if (static_cast<std::size_t>(component[t]) == outer)
-            sm->add_face(local.at(tri[t][0]), local.at(tri[t][1]), local.at(tri[t][2]));
-        auto side = std::make_unique<CGAL::Side_of_triangle_mesh<SurfaceMesh, K>>(*sm);
-        it = testers.emplace(outer, std::make_pair(std::move(sm), std::move(side))).first;
-      }
-      if ((*it->second.second)(point(comp_vertices[inner].front())) == CGAL::ON_BOUNDED_SIDE)
-        throw_input_error(source, component_name(static_cast<int>(inner)) + " is inside " +
-                                      component_name(static_cast<int>(outer)) +
-                                      " (nested components enclose an inaccessible hole)");
-    }
-  }
-
-  // --- output: compact vertices, outward orientation
-  std::size_t flipped = 0;
-  for (std::size_t c = 0; c < ncomp; ++c)
-    if (volume[c] < 0) ++flipped;
-  std::vector<std::array<int, 3>> out_triangles;
-  out_triangles.reserve(tri.size());
+// Self-intersection (CGAL, exact predicates), on a compact half-edge mesh.
+void check_self_intersection(const MeshCheck& m, const CompactVertices& compact) {
+  const auto& tri = m.tri;
+  SurfaceMesh sm;
+  sm.reserve(static_cast<SurfaceMesh::size_type>(compact.vertices.size()),
+             static_cast<SurfaceMesh::size_type>(3 * tri.size() / 2), static_cast<SurfaceMesh::size_type>(tri.size()));
+  std::vector<SurfaceMesh::Vertex_index> handles;
+  handles.reserve(compact.vertices.size());
+  for (const auto& p : compact.vertices) handles.push_back(sm.add_vertex(Point3(p.x(), p.y(), p.z())));
+  auto handle = [&](int v) { return handles[static_cast<std::size_t>(compact.index[static_cast<std::size_t>(v)])]; };
   for (std::size_t t = 0; t < tri.size(); ++t) {
-    std::array<int, 3> r{compact[static_cast<std::size_t>(tri[t][0])], compact[static_cast<std::size_t>(tri[t][1])],
-                         compact[static_cast<std::size_t>(tri[t][2])]};
-    if (volume[static_cast<std::size_t>(component[t])] < 0) std::swap(r[1], r[2]);
-    out_triangles.push_back(r);
+    const auto f = sm.add_face(handle(tri[t][0]), handle(tri[t][1]), handle(tri[t][2]));
+    if (f == SurfaceMesh::null_face())
+      throw_input_error(m.source,
+                        "non-manifold mesh: " + m.tface(static_cast<int>(t)) + " cannot be joined to its neighbours");
   }
+  std::vector<std::pair<SurfaceMesh::Face_index, SurfaceMesh::Face_index>> pairs;
+  CGAL::Polygon_mesh_processing::self_intersections(sm, std::back_inserter(pairs), CGAL::parameters::maximum_number(1));
+  if (pairs.empty()) return;
+  auto ta = static_cast<std::size_t>(static_cast<SurfaceMesh::size_type>(pairs.front().first));
+  auto tb = static_cast<std::size_t>(static_cast<SurfaceMesh::size_type>(pairs.front().second));
+  const auto& name = m.name;
+  if (name.face_number(m.origin[ta]) > name.face_number(m.origin[tb])) std::swap(ta, tb);
+  if (name.face_number(m.origin[ta]) == name.face_number(m.origin[tb]))
+    throw_input_error(m.source, "self-intersecting mesh: " + m.tface(static_cast<int>(ta)) +
+                                    " overlaps itself (a polygon face that is not simple, or too far from planar "
+                                    "for its triangles not to cross)");
+  throw_input_error(m.source, "self-intersecting mesh: " + name.faces(m.origin[ta], m.origin[tb]) + " intersect (" +
+                                  m.tface(static_cast<int>(ta)) + ", " + m.tface(static_cast<int>(tb)) + ")");
+}
 
-  if (!info.vertices_by_position && exact_merged > 0)
-    object.notes.push_back("merged " + plural(exact_merged, "duplicate vertex", "duplicate vertices") +
+// Nesting: a component inside another one is (or encloses) an inaccessible hole.
+void check_nesting(const MeshCheck& m, const Components& k) {
+  const std::size_t ncomp = k.count();
+  if (ncomp <= 1) return;
+  const auto& tri = m.tri;
+  std::vector<CGAL::Bbox_3> box(ncomp);
+  for (std::size_t c = 0; c < ncomp; ++c)
+    for (const int v : k.vertices[c]) box[c] += m.point(v).bbox();
+  using CBox = CGAL::Box_intersection_d::Box_with_info_d<double, 3, std::size_t>;
+  std::vector<CBox> cboxes;
+  for (std::size_t c = 0; c < ncomp; ++c) cboxes.emplace_back(box[c], c);
+  std::vector<std::pair<std::size_t, std::size_t>> candidates;  // (inner, outer)
+  auto inside_box = [&](std::size_t i, std::size_t o) {
+    return box[o].xmin() <= box[i].xmin() && box[o].ymin() <= box[i].ymin() && box[o].zmin() <= box[i].zmin() &&
+           box[i].xmax() <= box[o].xmax() && box[i].ymax() <= box[o].ymax() && box[i].zmax() <= box[o].zmax();
+  };
+  CGAL::box_self_intersection_d(cboxes.begin(), cboxes.end(), [&](const CBox& x, const CBox& y) {
+    if (inside_box(x.info(), y.info())) candidates.emplace_back(x.info(), y.info());
+    if (inside_box(y.info(), x.info())) candidates.emplace_back(y.info(), x.info());
+  });
+  std::sort(candidates.begin(), candidates.end());
+  std::map<std::size_t,
+           std::pair<std::unique_ptr<SurfaceMesh>, std::unique_ptr<CGAL::Side_of_triangle_mesh<SurfaceMesh, K>>>>
+      testers;
+  for (const auto& [inner, outer] : candidates) {
+    auto it = testers.find(outer);
+    if (it == testers.end()) {
+      auto sm = std::make_unique<SurfaceMesh>();
+      std::map<int, SurfaceMesh::Vertex_index> local;
+      for (const int v : k.vertices[outer]) local.emplace(v, sm->add_vertex(m.point(v)));
+      for (std::size_t t = 0; t < tri.size(); ++t)
+        if (static_cast<std::size_t>(k.component[t]) == outer)
+          sm->add_face(local.at(tri[t][0]), local.at(tri[t][1]), local.at(tri[t][2]));
+      auto side = std::make_unique<CGAL::Side_of_triangle_mesh<SurfaceMesh, K>>(*sm);
+      it = testers.emplace(outer, std::make_pair(std::move(sm), std::move(side))).first;
+    }
+    if ((*it->second.second)(m.point(k.vertices[inner].front())) == CGAL::ON_BOUNDED_SIDE)
+      throw_input_error(m.source, k.name(m, static_cast<int>(inner)) + " is inside " +
+                                      k.name(m, static_cast<int>(outer)) +
+                                      " (nested components enclose an inaccessible hole)");
+  }
+}
+
+// The notes on the repairs made.
+void add_repair_notes(Object& object, const MeshCheck& m, const MergedVertices& merged,
+                      const std::vector<std::size_t>& degenerate, const Components& k) {
+  std::size_t flipped = 0;
+  for (std::size_t c = 0; c < k.count(); ++c)
+    if (k.volume[c] < 0) ++flipped;
+  if (!m.info.vertices_by_position && merged.exact_merged > 0)
+    object.notes.push_back("merged " + plural(merged.exact_merged, "duplicate vertex", "duplicate vertices") +
                            " (same position as another vertex)");
-  if (near_merged > 0)
-    object.notes.push_back("merged " + plural(near_merged, "near-duplicate vertex", "near-duplicate vertices") +
-                           " (closer than 1e-12 times the bounding-box diagonal, " + number(tol) + ")");
-  if (unreferenced > 0)
-    object.notes.push_back("ignored " + plural(unreferenced, "unreferenced vertex", "unreferenced vertices"));
+  if (merged.near_merged > 0)
+    object.notes.push_back("merged " + plural(merged.near_merged, "near-duplicate vertex", "near-duplicate vertices") +
+                           " (closer than 1e-12 times the bounding-box diagonal, " + number(merged.tol) + ")");
+  if (merged.unreferenced > 0)
+    object.notes.push_back("ignored " + plural(merged.unreferenced, "unreferenced vertex", "unreferenced vertices"));
   if (!degenerate.empty())
     object.notes.push_back("removed " +
                            plural(degenerate.size(), "degenerate (zero-area) face", "degenerate (zero-area) faces") +
-                           " (the first " + name.face(degenerate.front()) + "); the mesh stays closed");
+                           " (the first " + m.name.face(degenerate.front()) + "); the mesh stays closed");
   if (flipped > 0) {
-    if (ncomp == 1)
+    if (k.count() == 1)
       object.notes.push_back("the mesh was inside out (negative signed volume); flipped its orientation to outward");
     else
-      object.notes.push_back("flipped the orientation of " + std::to_string(flipped) + " of " + std::to_string(ncomp) +
-                             " components (negative signed volume) to outward");
+      object.notes.push_back("flipped the orientation of " + std::to_string(flipped) + " of " +
+                             std::to_string(k.count()) + " components (negative signed volume) to outward");
   }
+}
 
-  object.mesh.vertices = std::move(out_vertices);
+}  // namespace
+
+void validate_mesh(Object& object) { validate_mesh(object, MeshSourceInfo{}); }
+
+void validate_mesh(Object& object, const MeshSourceInfo& info) {
+  if (object.dimension != 3) throw_input_error(object.source, "expected a 3D object");
+  const auto& input = object.mesh.triangles;
+  const Namer name(object, info);
+  MeshCheck m{object.source, object.mesh.vertices, info, name, {}, {}, {}};
+  check_counts_and_values(m, input);
+  const MergedVertices merged = merge_vertices(m, input);
+  const std::vector<std::size_t> degenerate = drop_degenerate_faces(m, input, merged.rep);
+  check_duplicate_faces(m);
+  const std::vector<EdgeUse> uses = check_edges(m);
+  check_vertex_fans(m);
+  Components components = find_components(m, uses);
+  check_volumes(m, components);
+  CompactVertices compact = compact_vertices(m);
+  check_self_intersection(m, compact);
+  check_nesting(m, components);
+
+  // Output: compact vertices, outward orientation.
+  std::vector<std::array<int, 3>> out_triangles;
+  out_triangles.reserve(m.tri.size());
+  for (std::size_t t = 0; t < m.tri.size(); ++t) {
+    std::array<int, 3> r{compact.index[static_cast<std::size_t>(m.tri[t][0])],
+                         compact.index[static_cast<std::size_t>(m.tri[t][1])],
+                         compact.index[static_cast<std::size_t>(m.tri[t][2])]};
+    if (components.volume[static_cast<std::size_t>(components.component[t])] < 0) std::swap(r[1], r[2]);
+    out_triangles.push_back(r);
+  }
+  add_repair_notes(object, m, merged, degenerate, components);
+  object.mesh.vertices = std::move(compact.vertices);
   object.mesh.triangles = std::move(out_triangles);
 }
 
