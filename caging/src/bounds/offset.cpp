@@ -13,6 +13,7 @@
 
 #include "caging/support/error.h"
 #include "caging/geometry/loaders.h"
+#include "bounds/growth_inputs.h"
 
 namespace caging {
 namespace {
@@ -70,17 +71,13 @@ Object grow(const Object& object, const Polygon& disc, double radius, const char
 }  // namespace
 
 ShapeBounds grow_by_disc(const ShapeBounds& bounds, double radius, const OffsetOptions& options) {
-  char r[64];
-  std::snprintf(r, sizeof r, "%.17g", radius);
-  if (!std::isfinite(radius) || radius < 0.0)
-    throw InputError(std::string("finger radius: must be a finite number >= 0, got ") + r);
+  internal::check_finger_radius(radius);
   if (bounds.inner.dimension != 2 || bounds.outer.dimension != 2)
     throw InputError("finger radius: spherical fingers (3D) are not supported by this version");
   if (options.arc_segments < 3 || options.arc_segments > 4096)
     throw InputError("finger radius: arc segments must be from 3 to 4096, got " +
                      std::to_string(options.arc_segments));
-  if (!(options.margin >= 0.0 && options.margin < 0.01))
-    throw std::invalid_argument("grow_by_disc: margin must be in [0, 0.01)");
+  internal::check_growth_margin(options.margin, "grow_by_disc");
   if (radius == 0.0) return bounds;
   const int k = options.arc_segments;
   // Inscribed: vertices on the circle (shrunk by the margin), so inside the disc.

@@ -14,6 +14,7 @@
 #include "caging/support/error.h"
 #include "caging/geometry/geodesic_sphere.h"
 #include "caging/geometry/loaders.h"
+#include "bounds/growth_inputs.h"
 #include "caging/bounds/offset.h"
 #include "geometry/mesh_booleans.h"
 
@@ -96,17 +97,13 @@ double extent(const Object& object) {
 }  // namespace
 
 ShapeBounds grow_by_sphere(const ShapeBounds& bounds, double radius, const SphereOptions& options) {
-  char r[64];
-  std::snprintf(r, sizeof r, "%.17g", radius);
-  if (!std::isfinite(radius) || radius < 0.0)
-    throw InputError(std::string("finger radius: must be a finite number >= 0, got ") + r);
+  internal::check_finger_radius(radius);
   if (bounds.inner.dimension != 3 || bounds.outer.dimension != 3)
     throw InputError("finger radius: sphere fingers need a 3D mesh (disc fingers: grow_by_disc)");
   if (options.subdivisions < 0 || options.subdivisions > 3)
     throw InputError("finger radius: sphere subdivisions must be from 0 to 3, got " +
                      std::to_string(options.subdivisions));
-  if (!(options.margin >= 0.0 && options.margin < 0.01))
-    throw std::invalid_argument("grow_by_sphere: margin must be in [0, 0.01)");
+  internal::check_growth_margin(options.margin, "grow_by_sphere");
   if (radius == 0.0) return bounds;
   const UnitBall ball = unit_ball(options.subdivisions);
   // The margin covers the rounding of the sums and of the unions' vertices

@@ -63,6 +63,19 @@ void mark_nesting(Cdt& cdt) {
 // (CDT+), so that crossing an edge tells which boundaries are crossed.
 using CdtPlus = CGAL::Constrained_triangulation_plus_2<Cdt>;
 
+// Inserts the points in order, each vertex's info its index; their handles.
+template <typename Triangulation>
+std::vector<typename Triangulation::Vertex_handle> insert_points(Triangulation& cdt, const std::vector<Vec2>& points) {
+  std::vector<typename Triangulation::Vertex_handle> handles;
+  handles.reserve(points.size());
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    auto vh = cdt.insert(Kernel::Point_2(points[i].x(), points[i].y()));
+    vh->info() = static_cast<int>(i);
+    handles.push_back(vh);
+  }
+  return handles;
+}
+
 // Region bits of a face: inside the box, inside the inner bound, inside the outer bound.
 constexpr int kInBox = 1, kInInner = 2, kInOuter = 4;
 
@@ -97,13 +110,7 @@ Decomposition<2> decompose_2d_bounded(const std::vector<std::vector<Vec2>>& inne
   }
 
   CdtPlus cdt;
-  std::vector<CdtPlus::Vertex_handle> handles;
-  handles.reserve(points.size());
-  for (std::size_t i = 0; i < points.size(); ++i) {
-    auto vh = cdt.insert(Kernel::Point_2(points[i].x(), points[i].y()));
-    vh->info() = static_cast<int>(i);
-    handles.push_back(vh);
-  }
+  const std::vector<CdtPlus::Vertex_handle> handles = insert_points(cdt, points);
   std::map<CdtPlus::Constraint_id, int> bit_of;
   for (int i = 0; i < 4; ++i) bit_of[cdt.insert_constraint(handles[i], handles[(i + 1) % 4])] = kInBox;
   for (std::size_t r = 0; r < rings.size(); ++r) {
@@ -191,13 +198,7 @@ Decomposition<2> decompose_2d(const std::vector<std::vector<Vec2>>& polygons, co
   for (const auto& polygon : polygons) points.insert(points.end(), polygon.begin(), polygon.end());
 
   Cdt cdt;
-  std::vector<Cdt::Vertex_handle> handles;
-  handles.reserve(points.size());
-  for (std::size_t i = 0; i < points.size(); ++i) {
-    auto vh = cdt.insert(Kernel::Point_2(points[i].x(), points[i].y()));
-    vh->info() = static_cast<int>(i);
-    handles.push_back(vh);
-  }
+  const std::vector<Cdt::Vertex_handle> handles = insert_points(cdt, points);
   for (int i = 0; i < 4; ++i) cdt.insert_constraint(handles[i], handles[(i + 1) % 4]);
   std::size_t base = 4;
   for (const auto& polygon : polygons) {
