@@ -1,8 +1,7 @@
 #include "caging/io/placements.h"
 
-#include <cctype>
 #include <cmath>
-#include <exception>
+#include <optional>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
@@ -10,6 +9,7 @@
 #include "caging/geometry/loaders.h"
 #include "caging/support/cancellation.h"
 #include "caging/support/error.h"
+#include "io/parse_number.h"
 
 namespace caging {
 
@@ -20,18 +20,10 @@ Placement parse_placement(const std::string& text, int dimension, int fingers) {
   int index = 0;
   while (std::getline(ss, item, ',')) {
     ++index;
-    std::size_t used = 0;
-    double v = 0.0;
-    try {
-      v = std::stod(item, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    while (used < item.size() && std::isspace(static_cast<unsigned char>(item[used]))) ++used;
-    if (used == 0 || used != item.size())
-      throw InputError("--placement: value " + std::to_string(index) + " ('" + item + "') is not a number");
-    if (!std::isfinite(v)) throw InputError("--placement: value " + std::to_string(index) + " is not finite");
-    values.push_back(v);
+    const std::optional<double> v = internal::whole_number<double>(item, /*trailing_space=*/true);
+    if (!v) throw InputError("--placement: value " + std::to_string(index) + " ('" + item + "') is not a number");
+    if (!std::isfinite(*v)) throw InputError("--placement: value " + std::to_string(index) + " is not finite");
+    values.push_back(*v);
   }
   const std::size_t expected = static_cast<std::size_t>(dimension) * fingers;
   if (values.size() != expected)

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <optional>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -12,6 +13,7 @@
 
 #include "caging/support/error.h"
 #include "caging/geometry/loaders.h"
+#include "io/parse_number.h"
 
 namespace caging {
 
@@ -41,6 +43,104 @@ std::string key_position(const std::string& text, const std::string& key) {
   return "";
 }
 
+
+// The scene's "object": a file name, or shape bounds {"inner": FILE, "outer": FILE}
+// (then their paths go to inner_path and outer_path), relative to the scene.
+void read_scene_object(const std::string& path, const nlohmann::json& v, Scene& scene, std::string& inner_path,
+                       std::string& outer_path) {
+  const auto base = std::filesystem::path(path).parent_path();
+  if (v.is_object()) {
+    for (auto b = v.begin(); b != v.end(); ++b)
+      if (b.key() != "inner" && b.key() != "outer")
+        throw_input_error(path, "key 'object': unknown key '" + b.key() + "' (expected \"inner\" and \"outer\")");
+    if (!v.contains("inner") || !v["inner"].is_string() || !v.contains("outer") || !v["outer"].is_string())
+      throw_input_error(path, "key 'object': shape bounds need file names \"inner\" and \"outer\"");
+    inner_path = (base / v["inner"].get<std::string>()).lexically_normal().string();
+    outer_path = (base / v["outer"].get<std::string>()).lexically_normal().string();
+    scene.object_path = inner_path;
+  } else if (v.is_string()) {
+    scene.object_path = (base / v.get<std::string>()).lexically_normal().string();
+  } else {
+    throw_input_error(path, "key 'object': expected a file name or {\"inner\": FILE, \"outer\": FILE}");
+  }
+}
+
+// The scene's "dispersion": {"name": ..., "p": ..., "edges": [[i, j, weight], ...]}.
+void read_scene_dispersion(const std::string& path, const nlohmann::json& v, Scene& scene) {
+  if (!v.is_object() || !v.contains("name") || !v["name"].is_string())
+    throw_input_error(path, "key 'dispersion': expected {\"name\": ...}");
+  for (auto d = v.begin(); d != v.end(); ++d) {
+    if (d.key() == "name") {
+      scene.dispersion = d.value().get<std::string>();
+    } else if (d.key() == "p") {
+      if (d.value().is_string() && d.value() == "inf") scene.dispersion_params.p = std::numeric_limits<double>::infinity();
+      else if (d.value().is_number()) scene.dispersion_params.p = d.value().get<double>();
+      else throw_input_error(path, "key 'dispersion.p': expected 1, 2 or \"inf\"");
+    } else if (d.key() == "edges") {
+      if (!d.value().is_array()) throw_input_error(path, "key 'dispersion.edges': expected [[i, j, weight], ...]");
+      for (std::size_t k = 0; k < d.value().size(); ++k) {
+        const auto& e = d.value()[k];
+        if (!e.is_array() || e.size() != 3 || !e[0].is_number_integer() || !e[1].is_number_integer() ||
+            !e[2].is_number())
+          throw_input_error(path, "key 'dispersion.edges' entry " + std::to_string(k) +
+                                      ": expected [i, j, weight] with fingers numbered from 1");
+        scene.dispersion_params.edges.push_back(
+            {static_cast<int>(e[0].get<std::int64_t>()) - 1, static_cast<int>(e[1].get<std::int64_t>()) - 1,
+             e[2].get<double>()});
+      }
+    } else {
+      throw_input_error(path, "key 'dispersion': unknown key '" + d.key() + "'");
+    }
+  }
+}
+
+// One entry of the scene's "constraints", checked, in the text form
+// parse_constraint reads (`where`: the entry, for messages). Appended piece
+// by piece: " " + string here makes GCC 12 warn falsely (-Wrestrict).
+std::string constraint_spec(const std::string& path, const nlohmann::json& c, const std::string& where) {
+  if (!c.is_object()) throw_input_error(path, where + ": expected an object");
+  for (auto f = c.begin(); f != c.end(); ++f)
+    if (f.key() != "type" && f.key() != "fingers" && f.key() != "value" && f.key() != "active" &&
+        f.key() != "pieces")
+      throw_input_error(path, where + ": unknown key '" + f.key() + "'");
+  if (!c.contains("type") || !c["type"].is_string()) throw_input_error(path, where + ": missing \"type\"");
+  const std::string type = c["type"].get<std::string>();
+  const std::size_t want = type == "between" || type == "hinge" ? 3 : 2;
+  bool fingers_ok = c.contains("fingers") && c["fingers"].is_array() && c["fingers"].size() == want;
+  for (std::size_t f = 0; fingers_ok && f < want; ++f) fingers_ok = c["fingers"][f].is_number_integer();
+  if (!fingers_ok)
+    throw_input_error(path, where + ": \"fingers\" must be " + std::to_string(want) + " finger numbers for " + type);
+  std::string spec = type;
+  for (std::size_t f = 0; f < want; ++f)
+    spec.append(" ").append(std::to_string(c["fingers"][f].get<std::int64_t>()));
+  if (type == "hinge") {
+    bool ok = c.contains("value") && c["value"].is_array() && (c["value"].size() == 2 || c["value"].size() == 3);
+    for (std::size_t f = 0; ok && f < c["value"].size(); ++f) ok = c["value"][f].is_number();
+    if (!ok) throw_input_error(path, where + ": hinge \"value\" must be [RA, RB] or, in 3D, [RA, RB, H]");
+    for (const auto& x : c["value"]) spec.append(" ").append(x.dump());
+  } else if (type == "between") {
+    if (c.contains("value")) {
+      if (!c["value"].is_number()) throw_input_error(path, where + ": \"value\" must be a number (the ratio)");
+      spec.append(" ").append(c["value"].dump());
+    }
+  } else {
+    if (!c.contains("value") || !c["value"].is_number()) throw_input_error(path, where + ": missing \"value\"");
+    spec.append(" ").append(c["value"].dump());
+  }
+  if (c.contains("pieces")) {
+    if (type != "mindist" && type != "hinge")
+      throw_input_error(path, where + ": \"pieces\" is for mindist and hinge constraints only");
+    if (!c["pieces"].is_number_integer()) throw_input_error(path, where + ": \"pieces\" must be an integer");
+    spec.append(" pieces=").append(std::to_string(c["pieces"].get<std::int64_t>()));
+  }
+  if (c.contains("active")) {
+    if (type != "maxdist") throw_input_error(path, where + ": \"active\" is for maxdist constraints only");
+    if (c["active"] == "toggleable") spec += " toggleable";
+    else if (c["active"] != "always") throw_input_error(path, where + ": \"active\" must be \"always\" or \"toggleable\"");
+  }
+  return spec;
+}
+
 }  // namespace
 
 Scene load_scene(const std::string& path) {
@@ -63,21 +163,7 @@ Scene load_scene(const std::string& path) {
     const auto& v = it.value();
     try {
       if (key == "object") {
-        const auto base = std::filesystem::path(path).parent_path();
-        if (v.is_object()) {
-          for (auto b = v.begin(); b != v.end(); ++b)
-            if (b.key() != "inner" && b.key() != "outer")
-              throw_input_error(path, "key 'object': unknown key '" + b.key() + "' (expected \"inner\" and \"outer\")");
-          if (!v.contains("inner") || !v["inner"].is_string() || !v.contains("outer") || !v["outer"].is_string())
-            throw_input_error(path, "key 'object': shape bounds need file names \"inner\" and \"outer\"");
-          inner_path = (base / v["inner"].get<std::string>()).lexically_normal().string();
-          outer_path = (base / v["outer"].get<std::string>()).lexically_normal().string();
-          scene.object_path = inner_path;
-        } else if (v.is_string()) {
-          scene.object_path = (base / v.get<std::string>()).lexically_normal().string();
-        } else {
-          throw_input_error(path, "key 'object': expected a file name or {\"inner\": FILE, \"outer\": FILE}");
-        }
+        read_scene_object(path, v, scene, inner_path, outer_path);
       } else if (key == "fingers") {
         // Compare as 64-bit values: get<int>() would wrap 4294967298 to 2.
         if (!v.is_number_integer() || v.get<std::int64_t>() < 2 || v.get<std::int64_t>() > 8 ||
@@ -94,76 +180,12 @@ Scene load_scene(const std::string& path) {
           throw_input_error(path, "key 'mode': expected \"squeeze\", \"stretch\" or \"both\"");
         scene.mode = v.get<std::string>();
       } else if (key == "dispersion") {
-        if (!v.is_object() || !v.contains("name") || !v["name"].is_string())
-          throw_input_error(path, "key 'dispersion': expected {\"name\": ...}");
-        for (auto d = v.begin(); d != v.end(); ++d) {
-          if (d.key() == "name") {
-            scene.dispersion = d.value().get<std::string>();
-          } else if (d.key() == "p") {
-            if (d.value().is_string() && d.value() == "inf") scene.dispersion_params.p = std::numeric_limits<double>::infinity();
-            else if (d.value().is_number()) scene.dispersion_params.p = d.value().get<double>();
-            else throw_input_error(path, "key 'dispersion.p': expected 1, 2 or \"inf\"");
-          } else if (d.key() == "edges") {
-            if (!d.value().is_array()) throw_input_error(path, "key 'dispersion.edges': expected [[i, j, weight], ...]");
-            for (std::size_t k = 0; k < d.value().size(); ++k) {
-              const auto& e = d.value()[k];
-              if (!e.is_array() || e.size() != 3 || !e[0].is_number_integer() || !e[1].is_number_integer() ||
-                  !e[2].is_number())
-                throw_input_error(path, "key 'dispersion.edges' entry " + std::to_string(k) +
-                                            ": expected [i, j, weight] with fingers numbered from 1");
-              scene.dispersion_params.edges.push_back(
-                  {static_cast<int>(e[0].get<std::int64_t>()) - 1, static_cast<int>(e[1].get<std::int64_t>()) - 1,
-                   e[2].get<double>()});
-            }
-          } else {
-            throw_input_error(path, "key 'dispersion': unknown key '" + d.key() + "'");
-          }
-        }
+        read_scene_dispersion(path, v, scene);
       } else if (key == "constraints") {
         if (!v.is_array()) throw_input_error(path, "key 'constraints': expected a list");
         for (std::size_t k = 0; k < v.size(); ++k) {
-          const auto& c = v[k];
           const std::string where = "constraint " + std::to_string(k);
-          if (!c.is_object()) throw_input_error(path, where + ": expected an object");
-          for (auto f = c.begin(); f != c.end(); ++f)
-            if (f.key() != "type" && f.key() != "fingers" && f.key() != "value" && f.key() != "active" &&
-                f.key() != "pieces")
-              throw_input_error(path, where + ": unknown key '" + f.key() + "'");
-          if (!c.contains("type") || !c["type"].is_string()) throw_input_error(path, where + ": missing \"type\"");
-          const std::string type = c["type"].get<std::string>();
-          const std::size_t want = type == "between" || type == "hinge" ? 3 : 2;
-          bool fingers_ok = c.contains("fingers") && c["fingers"].is_array() && c["fingers"].size() == want;
-          for (std::size_t f = 0; fingers_ok && f < want; ++f) fingers_ok = c["fingers"][f].is_number_integer();
-          if (!fingers_ok)
-            throw_input_error(path, where + ": \"fingers\" must be " + std::to_string(want) + " finger numbers for " + type);
-          std::string spec = type;
-          for (std::size_t f = 0; f < want; ++f) spec += " " + std::to_string(c["fingers"][f].get<std::int64_t>());
-          if (type == "hinge") {
-            bool ok = c.contains("value") && c["value"].is_array() && (c["value"].size() == 2 || c["value"].size() == 3);
-            for (std::size_t f = 0; ok && f < c["value"].size(); ++f) ok = c["value"][f].is_number();
-            if (!ok) throw_input_error(path, where + ": hinge \"value\" must be [RA, RB] or, in 3D, [RA, RB, H]");
-            for (const auto& x : c["value"]) spec += " " + x.dump();
-          } else if (type == "between") {
-            if (c.contains("value")) {
-              if (!c["value"].is_number()) throw_input_error(path, where + ": \"value\" must be a number (the ratio)");
-              spec += " " + c["value"].dump();
-            }
-          } else {
-            if (!c.contains("value") || !c["value"].is_number()) throw_input_error(path, where + ": missing \"value\"");
-            spec += " " + c["value"].dump();
-          }
-          if (c.contains("pieces")) {
-            if (type != "mindist" && type != "hinge")
-              throw_input_error(path, where + ": \"pieces\" is for mindist and hinge constraints only");
-            if (!c["pieces"].is_number_integer()) throw_input_error(path, where + ": \"pieces\" must be an integer");
-            spec += " pieces=" + std::to_string(c["pieces"].get<std::int64_t>());
-          }
-          if (c.contains("active")) {
-            if (type != "maxdist") throw_input_error(path, where + ": \"active\" is for maxdist constraints only");
-            if (c["active"] == "toggleable") spec += " toggleable";
-            else if (c["active"] != "always") throw_input_error(path, where + ": \"active\" must be \"always\" or \"toggleable\"");
-          }
-          pending_constraints.push_back({spec, where});
+          pending_constraints.push_back({constraint_spec(path, v[k], where), where});
         }
       } else if (key == "finger_radius") {
         if (!v.is_number() || !std::isfinite(v.get<double>()) || v.get<double>() < 0.0)
@@ -209,40 +231,21 @@ std::vector<FingerConstraint> parse_constraint(const std::string& spec, int fing
   const std::string& type = words[0];
   auto fail = [&](const std::string& what) { throw InputError("constraint '" + spec + "': " + what); };
   auto finger = [&](const std::string& w) {
-    std::size_t used = 0;
-    long v = 0;
-    try {
-      v = std::stol(w, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used != w.size() || v < 1 || v > declared)
+    const std::optional<long> v = internal::whole_number<long>(w);
+    if (!v || *v < 1 || *v > declared)
       fail("finger '" + w + "' is not a number from 1 to " + std::to_string(declared) +
            (declared > fingers ? " (" + std::to_string(declared - fingers) + " of them ghost fingers)" : ""));
-    return static_cast<int>(v) - 1;
+    return static_cast<int>(*v) - 1;
   };
   auto number = [&](const std::string& w, const std::string& what) {
-    std::size_t used = 0;
-    double v = 0.0;
-    try {
-      v = std::stod(w, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used != w.size() || !std::isfinite(v)) fail(what + " '" + w + "' is not a number");
-    return v;
+    const std::optional<double> v = internal::whole_number<double>(w);
+    if (!v || !std::isfinite(*v)) fail(what + " '" + w + "' is not a number");
+    return *v;
   };
   auto pieces = [&](const std::string& w) {
-    const std::string v = w.rfind("pieces=", 0) == 0 ? w.substr(7) : w;
-    std::size_t used = 0;
-    long p = 0;
-    try {
-      p = std::stol(v, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used != v.size() || v.empty() || p < 3 || p > 64) fail("pieces '" + w + "' is not a number from 3 to 64");
-    return static_cast<int>(p);
+    const std::optional<long> p = internal::whole_number<long>(w.rfind("pieces=", 0) == 0 ? w.substr(7) : w);
+    if (!p || *p < 3 || *p > 64) fail("pieces '" + w + "' is not a number from 3 to 64");
+    return static_cast<int>(*p);
   };
   auto positive = [&](double d) {
     if (!(d > 0.0)) fail("the distance must be a positive number");
