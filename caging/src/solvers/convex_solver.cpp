@@ -82,6 +82,34 @@ void add_group(Stacked& s, std::vector<VectorXd>& rows, std::vector<double>& off
   }
 }
 
+// One group of inequality rows A y <= b, y the variables from `column` on
+// (a finger's polytope, or the linear rows on all of z): unit rows appended
+// to s (opposite pairs as equalities), zero rows passed to zero_row. `row`:
+// the group's first row in the cell's numbering (advanced past the group);
+// `scale` grows to the largest unit offset.
+template <typename ZeroRow>
+void add_inequality_group(Stacked& s, const MatrixXd& A, const VectorXd& b, int column, int& row, double& scale,
+                          double eq_tol, ZeroRow&& zero_row) {
+  std::vector<VectorXd> rows;
+  std::vector<double> offs, norms;
+  std::vector<int> origin;
+  for (int r = 0; r < A.rows(); ++r, ++row) {
+    const double nr = A.row(r).norm();
+    if (nr == 0.0) {
+      zero_row(row, b(r));
+      continue;
+    }
+    VectorXd full = VectorXd::Zero(s.nv);
+    full.segment(column, A.cols()) = A.row(r).transpose() / nr;
+    rows.push_back(full);
+    offs.push_back(b(r) / nr);
+    norms.push_back(nr);
+    origin.push_back(row);
+    scale = std::max(scale, std::abs(b(r) / nr));
+  }
+  add_group(s, rows, offs, origin, norms, eq_tol);
+}
+
 Stacked build_stacked(const ConfigurationCell& cell, int n, int w, double eq_tol) {
   Stacked s;
   s.n = n;
@@ -105,45 +133,8 @@ Stacked build_stacked(const ConfigurationCell& cell, int n, int w, double eq_tol
       s.trivial_eta = VectorXd::Zero(s.total_equalities);
     }
   };
-  for (int i = 0; i < n; ++i) {
-    const HPolytope& p = cell.fingers[i];
-    std::vector<VectorXd> rows;
-    std::vector<double> offs, norms;
-    std::vector<int> origin;
-    for (int r = 0; r < p.A.rows(); ++r, ++row) {
-      const double nr = p.A.row(r).norm();
-      if (nr == 0.0) {
-        zero_row(row, p.b(r));
-        continue;
-      }
-      VectorXd full = VectorXd::Zero(s.nv);
-      full.segment(i * w, w) = p.A.row(r).transpose() / nr;
-      rows.push_back(full);
-      offs.push_back(p.b(r) / nr);
-      norms.push_back(nr);
-      origin.push_back(row);
-      scale = std::max(scale, std::abs(p.b(r) / nr));
-    }
-    add_group(s, rows, offs, origin, norms, eq_tol);
-  }
-  {
-    std::vector<VectorXd> rows;
-    std::vector<double> offs, norms;
-    std::vector<int> origin;
-    for (int r = 0; r < cell.linear_A.rows(); ++r, ++row) {
-      const double nr = cell.linear_A.row(r).norm();
-      if (nr == 0.0) {
-        zero_row(row, cell.linear_b(r));
-        continue;
-      }
-      rows.push_back(cell.linear_A.row(r).transpose() / nr);
-      offs.push_back(cell.linear_b(r) / nr);
-      norms.push_back(nr);
-      origin.push_back(row);
-      scale = std::max(scale, std::abs(cell.linear_b(r) / nr));
-    }
-    add_group(s, rows, offs, origin, norms, eq_tol);
-  }
+  for (int i = 0; i < n; ++i) add_inequality_group(s, cell.fingers[i].A, cell.fingers[i].b, i * w, row, scale, eq_tol, zero_row);
+  add_inequality_group(s, cell.linear_A, cell.linear_b, 0, row, scale, eq_tol, zero_row);
   for (int r = 0; r < cell.equality_A.rows(); ++r) {
     const double nr = cell.equality_A.row(r).norm();
     if (nr == 0.0) {
@@ -793,6 +784,21 @@ const char* to_string(SolveStatus status) {
   return "unknown";
 }
 
+namespace {
+
+// A block of rows on all the coordinates (`kind`: "linear" or "equality", for
+// the messages): its size and finite values.
+void check_constraint_rows(const std::string& src, const MatrixXd& A, const VectorXd& b, int columns,
+                           const std::string& kind) {
+  if (A.rows() > 0 && A.cols() != columns)
+    throw_input_error(src, kind + " constraints have " + std::to_string(A.cols()) + " columns, expected " +
+                               std::to_string(columns));
+  if (A.rows() != b.size()) throw_input_error(src, kind + " constraints: row count and offset count differ");
+  if (!A.allFinite() || !b.allFinite()) throw_input_error(src, kind + " constraint data is not finite");
+}
+
+}  // namespace
+
 void validate_cell(const ConfigurationCell& cell, int n, int w) {
   const std::string src = "configuration cell";
   if (static_cast<int>(cell.fingers.size()) != n)
@@ -809,20 +815,8 @@ void validate_cell(const ConfigurationCell& cell, int n, int w) {
                                  std::to_string(p.b.size()) + " offsets");
     if (!p.A.allFinite() || !p.b.allFinite()) throw_input_error(src, f + ": polytope data is not finite");
   }
-  if (cell.linear_A.rows() > 0 && cell.linear_A.cols() != n * w)
-    throw_input_error(src, "linear constraints have " + std::to_string(cell.linear_A.cols()) +
-                               " columns, expected " + std::to_string(n * w));
-  if (cell.linear_A.rows() != cell.linear_b.size())
-    throw_input_error(src, "linear constraints: row count and offset count differ");
-  if (!cell.linear_A.allFinite() || !cell.linear_b.allFinite())
-    throw_input_error(src, "linear constraint data is not finite");
-  if (cell.equality_A.rows() > 0 && cell.equality_A.cols() != n * w)
-    throw_input_error(src, "equality constraints have " + std::to_string(cell.equality_A.cols()) +
-                               " columns, expected " + std::to_string(n * w));
-  if (cell.equality_A.rows() != cell.equality_b.size())
-    throw_input_error(src, "equality constraints: row count and offset count differ");
-  if (!cell.equality_A.allFinite() || !cell.equality_b.allFinite())
-    throw_input_error(src, "equality constraint data is not finite");
+  check_constraint_rows(src, cell.linear_A, cell.linear_b, n * w, "linear");
+  check_constraint_rows(src, cell.equality_A, cell.equality_b, n * w, "equality");
   for (std::size_t k = 0; k < cell.max_distances.size(); ++k) {
     const MaxDistanceConstraint& c = cell.max_distances[k];
     const std::string f = "maximum distance " + std::to_string(k + 1);
