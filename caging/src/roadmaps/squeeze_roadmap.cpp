@@ -95,164 +95,218 @@ bool SqueezeRoadmap<D>::quick_infeasible(const Key& key) const {
 }
 
 template <int D>
-SqueezeRoadmap<D>::SqueezeRoadmap(const CellComplex<D>& complex, SqueezeProblem<D> problem, double tolerance,
-                                  int threads)
-    : complex_(&complex), problem_(std::move(problem)), tolerance_(tolerance) {
-  const int cells = static_cast<int>(complex.cells.size());
+void SqueezeRoadmap<D>::order_symmetries() {
   const int n = problem_.fingers;
   // The identity first: canonical() reports it when the key is already least.
   std::vector<int> identity(n);
   std::iota(identity.begin(), identity.end(), 0);
   const std::size_t slot_count = problem_.slots.size();
-  if (slot_count > 0) {
-    if (problem_.slot_symmetries.size() != problem_.symmetries.size())
-      throw std::invalid_argument("SqueezeRoadmap: slot_symmetries must parallel symmetries");
-    std::vector<std::vector<int>> perms;
-    std::vector<std::vector<typename SqueezeProblem<D>::SlotMap>> maps;
-    for (std::size_t s = 0; s < problem_.symmetries.size(); ++s) {
-      if (problem_.symmetries[s] == identity) continue;
-      perms.push_back(problem_.symmetries[s]);
-      maps.push_back(problem_.slot_symmetries[s]);
-    }
-    std::vector<typename SqueezeProblem<D>::SlotMap> id_map(slot_count);
-    for (std::size_t c = 0; c < slot_count; ++c) {
-      id_map[c].source = static_cast<int>(c);
-      id_map[c].piece_map.resize(problem_.slots[c].pieces);
-      std::iota(id_map[c].piece_map.begin(), id_map[c].piece_map.end(), 0);
-    }
-    perms.insert(perms.begin(), identity);
-    maps.insert(maps.begin(), id_map);
-    problem_.symmetries = std::move(perms);
-    problem_.slot_symmetries = std::move(maps);
-    // Slot values: a piece, or pieces + the index of an adjacent pair.
-    for (const auto& m : problem_.slot_symmetries) {
-      std::vector<std::vector<int>> per_slot(slot_count);
-      for (std::size_t c = 0; c < slot_count; ++c) {
-        const auto& src = problem_.slots[m[c].source];
-        const auto& dst = problem_.slots[c];
-        if (src.pieces != dst.pieces || src.adjacent.size() != dst.adjacent.size())
-          throw std::invalid_argument("SqueezeRoadmap: a symmetry maps a slot onto a different one");
-        auto& vm = per_slot[c];
-        vm.resize(src.pieces + src.adjacent.size());
-        for (int q = 0; q < src.pieces; ++q) vm[q] = m[c].piece_map[q];
-        for (std::size_t e = 0; e < src.adjacent.size(); ++e) {
-          int a = m[c].piece_map[src.adjacent[e].first], b = m[c].piece_map[src.adjacent[e].second];
-          if (a > b) std::swap(a, b);
-          const auto it = std::find(dst.adjacent.begin(), dst.adjacent.end(), std::make_pair(a, b));
-          if (it == dst.adjacent.end())
-            throw std::invalid_argument("SqueezeRoadmap: a symmetry maps an adjacent pair onto a non-adjacent one");
-          vm[src.pieces + e] = dst.pieces + static_cast<int>(it - dst.adjacent.begin());
-        }
-      }
-      slot_value_maps_.push_back(std::move(per_slot));
-    }
-  } else {
+  if (slot_count == 0) {
     std::erase(problem_.symmetries, identity);
     problem_.symmetries.insert(problem_.symmetries.begin(), identity);
     slot_value_maps_.assign(problem_.symmetries.size(), {});
+    return;
   }
-  std::vector<std::vector<int>> sorted_vertices(cells);
-  for (int c = 0; c < cells; ++c) {
-    sorted_vertices[c] = complex.cells[c].vertices;
-    std::sort(sorted_vertices[c].begin(), sorted_vertices[c].end());
+  if (problem_.slot_symmetries.size() != problem_.symmetries.size())
+    throw std::invalid_argument("SqueezeRoadmap: slot_symmetries must parallel symmetries");
+  std::vector<std::vector<int>> perms;
+  std::vector<std::vector<typename SqueezeProblem<D>::SlotMap>> maps;
+  for (std::size_t s = 0; s < problem_.symmetries.size(); ++s) {
+    if (problem_.symmetries[s] == identity) continue;
+    perms.push_back(problem_.symmetries[s]);
+    maps.push_back(problem_.slot_symmetries[s]);
   }
-  // Exit cells: the fingers can collapse to one point. In a face-to-face
-  // partition a common point means a common vertex; in a cover the cells'
-  // intersection is tested directly (memoized by the set of distinct cells).
-  std::map<std::vector<int>, bool> collapse_cache;
-  auto collapsible = [&](const Key& key) {
-    if (!problem_.halfspace_exit_cells.empty()) {
-      for (int i = 1; i < n; ++i)
-        if (key[i] != key[0]) return false;
-      return key[0] < cells && problem_.halfspace_exit_cells[key[0]] != 0;
+  std::vector<typename SqueezeProblem<D>::SlotMap> id_map(slot_count);
+  for (std::size_t c = 0; c < slot_count; ++c) {
+    id_map[c].source = static_cast<int>(c);
+    id_map[c].piece_map.resize(problem_.slots[c].pieces);
+    std::iota(id_map[c].piece_map.begin(), id_map[c].piece_map.end(), 0);
+  }
+  perms.insert(perms.begin(), identity);
+  maps.insert(maps.begin(), id_map);
+  problem_.symmetries = std::move(perms);
+  problem_.slot_symmetries = std::move(maps);
+  for (const auto& m : problem_.slot_symmetries) slot_value_maps_.push_back(slot_value_map(m));
+}
+
+// Slot values: a piece, or pieces + the index of an adjacent pair; per slot,
+// where the symmetry with slot maps `m` sends each.
+template <int D>
+std::vector<std::vector<int>> SqueezeRoadmap<D>::slot_value_map(
+    const std::vector<typename SqueezeProblem<D>::SlotMap>& m) const {
+  const std::size_t slot_count = problem_.slots.size();
+  std::vector<std::vector<int>> per_slot(slot_count);
+  for (std::size_t c = 0; c < slot_count; ++c) {
+    const auto& src = problem_.slots[m[c].source];
+    const auto& dst = problem_.slots[c];
+    if (src.pieces != dst.pieces || src.adjacent.size() != dst.adjacent.size())
+      throw std::invalid_argument("SqueezeRoadmap: a symmetry maps a slot onto a different one");
+    auto& vm = per_slot[c];
+    vm.resize(src.pieces + src.adjacent.size());
+    for (int q = 0; q < src.pieces; ++q) vm[q] = m[c].piece_map[q];
+    for (std::size_t e = 0; e < src.adjacent.size(); ++e) {
+      int a = m[c].piece_map[src.adjacent[e].first], b = m[c].piece_map[src.adjacent[e].second];
+      if (a > b) std::swap(a, b);
+      const auto it = std::find(dst.adjacent.begin(), dst.adjacent.end(), std::make_pair(a, b));
+      if (it == dst.adjacent.end())
+        throw std::invalid_argument("SqueezeRoadmap: a symmetry maps an adjacent pair onto a non-adjacent one");
+      vm[src.pieces + e] = dst.pieces + static_cast<int>(it - dst.adjacent.begin());
     }
-    if (complex.overlapping) {
+  }
+  return per_slot;
+}
+
+namespace {
+
+// Exit cells: the fingers can collapse to one point. In a face-to-face
+// partition a common point means a common vertex; in a cover the cells'
+// intersection is tested directly (memoized by the set of distinct cells).
+// With half-space exit cells: the nodes (c, ..., c) of such a cell c.
+template <int D>
+class CollapseTest {
+ public:
+  CollapseTest(const CellComplex<D>& complex, const std::vector<char>& halfspace_exit_cells, int fingers)
+      : complex_(complex), halfspace_exit_cells_(halfspace_exit_cells), n_(fingers),
+        sorted_vertices_(complex.cells.size()) {
+    for (std::size_t c = 0; c < complex.cells.size(); ++c) {
+      sorted_vertices_[c] = complex.cells[c].vertices;
+      std::sort(sorted_vertices_[c].begin(), sorted_vertices_[c].end());
+    }
+  }
+
+  bool operator()(const std::vector<int>& key) {
+    const int cells = static_cast<int>(complex_.cells.size());
+    if (!halfspace_exit_cells_.empty()) {
+      for (int i = 1; i < n_; ++i)
+        if (key[i] != key[0]) return false;
+      return key[0] < cells && halfspace_exit_cells_[key[0]] != 0;
+    }
+    if (complex_.overlapping) {
       std::vector<int> distinct = key;
       std::sort(distinct.begin(), distinct.end());
       distinct.erase(std::unique(distinct.begin(), distinct.end()), distinct.end());
-      const auto it = collapse_cache.find(distinct);
-      if (it != collapse_cache.end()) return it->second;
-      const bool meet = cells_intersect<D>(complex, distinct);
-      collapse_cache.emplace(std::move(distinct), meet);
+      const auto it = cache_.find(distinct);
+      if (it != cache_.end()) return it->second;
+      const bool meet = cells_intersect<D>(complex_, distinct);
+      cache_.emplace(std::move(distinct), meet);
       return meet;
     }
-    std::vector<int> common = sorted_vertices[key[0]];
-    for (std::size_t i = 1; i < static_cast<std::size_t>(n) && !common.empty(); ++i) {
+    std::vector<int> common = sorted_vertices_[key[0]];
+    for (std::size_t i = 1; i < static_cast<std::size_t>(n_) && !common.empty(); ++i) {
       std::vector<int> next;
-      std::set_intersection(common.begin(), common.end(), sorted_vertices[key[i]].begin(),
-                            sorted_vertices[key[i]].end(), std::back_inserter(next));
+      std::set_intersection(common.begin(), common.end(), sorted_vertices_[key[i]].begin(),
+                            sorted_vertices_[key[i]].end(), std::back_inserter(next));
       common = std::move(next);
     }
     return !common.empty();
-  };
-  auto inside_cell = [&](int cell, const Eigen::VectorXd& x) {
-    const auto& c = complex.cells[cell];
-    for (std::size_t k = 0; k < c.normals.size(); ++k)
-      if (c.normals[k].dot(x.template head<D>()) > c.offsets[k] + 1e-12) return false;
-    return true;
-  };
+  }
 
-  // An intersection between cell a (a node's key) and cell b, which differs
-  // from a in finger `finger` (b's own label for it: b_finger): that finger
-  // is confined to `facet`, its cell in a is `a_cell`, in b `b_cell`.
-  struct Intersection {
-    Key key;
-    Key a;
-    Key b;
-    int finger = 0;  ///< -1: a piece change (slot `slot`, b's piece `b_cell`)
-    int slot = -1;
-    int b_finger = 0;
-    int a_cell = 0;
-    int b_cell = 0;
-    SubproblemResult::Status status = SubproblemResult::Status::kInfeasible;
-    double value = 0.0;
-  };
-  std::vector<Intersection> intersections;
-  std::vector<std::vector<Eigen::VectorXd>> cell_minimizer;  // per node
-  std::unordered_set<Key, KeyHash> seen, scheduled;
-  std::vector<Key> level;
-  // Seeds: every (c, ..., c) (the exits and collapsed cells), with every
-  // choice of pieces, and the caller's extra seeds.
-  {
-    std::vector<Key> piece_choices{Key{}};
-    for (const auto& slot : problem_.slots) {
-      std::vector<Key> next;
-      for (const auto& k : piece_choices)
-        for (int q = 0; q < slot.pieces; ++q) {
-          Key e = k;
-          e.push_back(q);
-          next.push_back(std::move(e));
-        }
-      piece_choices = std::move(next);
+ private:
+  const CellComplex<D>& complex_;
+  const std::vector<char>& halfspace_exit_cells_;
+  int n_;
+  std::vector<std::vector<int>> sorted_vertices_;
+  std::map<std::vector<int>, bool> cache_;
+};
+
+template <int D>
+bool inside_cell(const CellComplex<D>& complex, int cell, const Eigen::VectorXd& x) {
+  const auto& c = complex.cells[cell];
+  for (std::size_t k = 0; k < c.normals.size(); ++k)
+    if (c.normals[k].dot(x.template head<D>()) > c.offsets[k] + 1e-12) return false;
+  return true;
+}
+
+}  // namespace
+
+// An intersection between cell a (a node's key) and cell b, which differs
+// from a in finger `finger` (b's own label for it: b_finger): that finger
+// is confined to `facet`, its cell in a is `a_cell`, in b `b_cell`.
+template <int D>
+struct SqueezeRoadmap<D>::Intersection {
+  Key key;
+  Key a;
+  Key b;
+  int finger = 0;  ///< -1: a piece change (slot `slot`, b's piece `b_cell`)
+  int slot = -1;
+  int b_finger = 0;
+  int a_cell = 0;
+  int b_cell = 0;
+  SubproblemResult::Status status = SubproblemResult::Status::kInfeasible;
+  double value = 0.0;
+};
+
+template <int D>
+template <class Visit>
+void SqueezeRoadmap<D>::for_each_neighbour(const Key& t, Visit&& visit) const {
+  const int cells = static_cast<int>(complex_->cells.size());
+  const int n = problem_.fingers;
+  for (int i = 0; i < n; ++i) {
+    for (int f : complex_->cell_facets[t[i]]) {
+      const auto& facet = complex_->facets[f];
+      Key ik = t;
+      ik[i] = cells + f;
+      visit(std::move(ik), i, facet.cells[0] == t[i] ? facet.cells[1] : facet.cells[0]);
     }
-    for (int c = 0; c < cells; ++c) {
-      if (!problem_.halfspace_exit_cells.empty() && problem_.halfspace_exit_cells[c] == 0) continue;
-      for (const auto& pc : piece_choices) {
-        Key k(n, c);
-        k.insert(k.end(), pc.begin(), pc.end());
-        k = canonical(k);
-        if (seen.insert(k).second) level.push_back(k);
+  }
+  for (std::size_t c = 0; c < problem_.slots.size(); ++c) {
+    const auto& slot = problem_.slots[c];
+    const int q = t[n + c];
+    for (std::size_t e = 0; e < slot.adjacent.size(); ++e) {
+      const auto [p0, p1] = slot.adjacent[e];
+      if (p0 != q && p1 != q) continue;
+      Key ik = t;
+      ik[n + c] = slot.pieces + static_cast<int>(e);
+      visit(std::move(ik), n + static_cast<int>(c), p0 == q ? p1 : p0);
+    }
+  }
+}
+
+// Seeds: every (c, ..., c) (the exits and collapsed cells), with every
+// choice of pieces, and the caller's extra seeds; canonical, each once.
+template <int D>
+std::vector<typename SqueezeRoadmap<D>::Key> SqueezeRoadmap<D>::seeds(std::unordered_set<Key, KeyHash>& seen) const {
+  const int cells = static_cast<int>(complex_->cells.size());
+  std::vector<Key> piece_choices{Key{}};
+  for (const auto& slot : problem_.slots) {
+    std::vector<Key> next;
+    for (const auto& k : piece_choices)
+      for (int q = 0; q < slot.pieces; ++q) {
+        Key e = k;
+        e.push_back(q);
+        next.push_back(std::move(e));
       }
-    }
-    for (const auto& s : problem_.seeds) {
-      Key k = canonical(s);
+    piece_choices = std::move(next);
+  }
+  std::vector<Key> level;
+  for (int c = 0; c < cells; ++c) {
+    if (!problem_.halfspace_exit_cells.empty() && problem_.halfspace_exit_cells[c] == 0) continue;
+    for (const auto& pc : piece_choices) {
+      Key k(problem_.fingers, c);
+      k.insert(k.end(), pc.begin(), pc.end());
+      k = canonical(k);
       if (seen.insert(k).second) level.push_back(k);
     }
   }
+  for (const auto& s : problem_.seeds) {
+    Key k = canonical(s);
+    if (seen.insert(k).second) level.push_back(k);
+  }
+  return level;
+}
+
+// The configuration cells, level by level from the seeds: each feasible one
+// a node (with its minimizer), each intersection with a neighbour scheduled
+// once (solved later, when both cells are known).
+template <int D>
+void SqueezeRoadmap<D>::enumerate_cells(int threads, std::vector<Intersection>& intersections,
+                                        std::vector<std::vector<Eigen::VectorXd>>& cell_minimizer) {
+  const int n = problem_.fingers;
+  CollapseTest<D> collapsible(*complex_, problem_.halfspace_exit_cells, problem_.fingers);
+  std::unordered_set<Key, KeyHash> seen, scheduled;
+  std::vector<Key> level = seeds(seen);
   while (!level.empty()) {
-    std::vector<SubproblemResult> values(level.size());
-    std::vector<char> rejected(level.size(), 0);
-    for_each_index(level.size(), threads, [&](std::size_t i) {
-      throw_if_cancelled();
-      if (quick_infeasible(level[i])) {
-        rejected[i] = 1;
-        values[i].status = SubproblemResult::Status::kInfeasible;
-        return;
-      }
-      values[i] = solve(level[i], false);
-    });
-    for (char r : rejected) stats_.quick_rejections += r;
-    stats_.subproblems += static_cast<long>(level.size()) - std::count(rejected.begin(), rejected.end(), 1);
+    std::vector<SubproblemResult> values = solve_level(level, threads);
     std::vector<int> feasible;
     for (std::size_t i = 0; i < level.size(); ++i) {
       if (values[i].status == SubproblemResult::Status::kInfeasible) {
@@ -274,49 +328,56 @@ SqueezeRoadmap<D>::SqueezeRoadmap(const CellComplex<D>& complex, SqueezeProblem<
     std::vector<Key> next;
     for (int id : feasible) {
       const Key t = keys_[id];
-      for (int i = 0; i < n; ++i) {
-        for (int f : complex.cell_facets[t[i]]) {
-          const auto& facet = complex.facets[f];
-          const int other = facet.cells[0] == t[i] ? facet.cells[1] : facet.cells[0];
-          Key ik = t;
-          ik[i] = cells + f;
-          ik = canonical(ik);
-          if (!scheduled.insert(ik).second) continue;
-          Key nk = t;
-          nk[i] = other;
+      for_each_neighbour(t, [&](Key ik, int position, int value) {
+        ik = canonical(ik);
+        if (!scheduled.insert(ik).second) return;
+        Key nk = t;
+        nk[position] = value;
+        if (position < n) {
           const std::vector<int>* p = nullptr;
           Key b = canonical(nk, &p);
           // b[j] = nk[p[j]]: finger i of nk is b's finger j with p[j] == i.
-          const int j = static_cast<int>(std::find(p->begin(), p->end(), i) - p->begin());
+          const int j = static_cast<int>(std::find(p->begin(), p->end(), position) - p->begin());
           if (seen.insert(b).second) next.push_back(b);
-          intersections.push_back({std::move(ik), t, std::move(b), i, -1, j, t[i], other});
-        }
-      }
-      for (std::size_t c = 0; c < slot_count; ++c) {
-        const auto& slot = problem_.slots[c];
-        const int q = t[n + c];
-        for (std::size_t e = 0; e < slot.adjacent.size(); ++e) {
-          const auto [p0, p1] = slot.adjacent[e];
-          if (p0 != q && p1 != q) continue;
-          Key ik = t;
-          ik[n + c] = slot.pieces + static_cast<int>(e);
-          ik = canonical(ik);
-          if (!scheduled.insert(ik).second) continue;
-          Key nk = t;
-          nk[n + c] = p0 == q ? p1 : p0;
+          intersections.push_back({std::move(ik), t, std::move(b), position, -1, j, t[position], value});
+        } else {
           Key b = canonical(nk);
           if (seen.insert(b).second) next.push_back(b);
-          intersections.push_back({std::move(ik), t, std::move(b), -1, static_cast<int>(c), 0, q, nk[n + c]});
+          intersections.push_back({std::move(ik), t, std::move(b), -1, position - n, 0, t[position], value});
         }
-      }
+      });
     }
     level = std::move(next);
   }
-  // Intersections, once every cell is known. Where a cell's minimizer lies in
-  // the intersection (the moving finger's point is in both cells), the
-  // intersection's minimum is that cell's: it lies in the cell, so its minimum
-  // is not lower. Overlapping covers hit this often. Intersections with an
-  // infeasible cell are never edges and are not solved.
+}
+
+// One level's subproblems (the quick test first), counted in the stats.
+template <int D>
+std::vector<SubproblemResult> SqueezeRoadmap<D>::solve_level(const std::vector<Key>& level, int threads) {
+  std::vector<SubproblemResult> values(level.size());
+  std::vector<char> rejected(level.size(), 0);
+  for_each_index(level.size(), threads, [&](std::size_t i) {
+    throw_if_cancelled();
+    if (quick_infeasible(level[i])) {
+      rejected[i] = 1;
+      values[i].status = SubproblemResult::Status::kInfeasible;
+      return;
+    }
+    values[i] = solve(level[i], false);
+  });
+  for (char r : rejected) stats_.quick_rejections += r;
+  stats_.subproblems += static_cast<long>(level.size()) - std::count(rejected.begin(), rejected.end(), 1);
+  return values;
+}
+
+// Intersections, once every cell is known. Where a cell's minimizer lies in
+// the intersection (the moving finger's point is in both cells), the
+// intersection's minimum is that cell's: it lies in the cell, so its minimum
+// is not lower. Overlapping covers hit this often. Intersections with an
+// infeasible cell are never edges and are not solved. Returns the others.
+template <int D>
+std::vector<std::size_t> SqueezeRoadmap<D>::decide_at_minimizers(
+    std::vector<Intersection>& intersections, const std::vector<std::vector<Eigen::VectorXd>>& cell_minimizer) {
   std::vector<std::size_t> to_solve;
   for (std::size_t k = 0; k < intersections.size(); ++k) {
     auto& x = intersections[k];
@@ -324,47 +385,49 @@ SqueezeRoadmap<D>::SqueezeRoadmap(const CellComplex<D>& complex, SqueezeProblem<
     if (a == index_.end() || b == index_.end()) continue;
     const auto& za = cell_minimizer[a->second];
     const auto& zb = cell_minimizer[b->second];
+    int decided_by = -1;  // the node whose minimizer decides it
     if (x.finger < 0) {
       // A piece change: a's minimizer decides it when it lies in b's piece.
-      if (!za.empty() && problem_.piece_contains && problem_.piece_contains(x.slot, x.b_cell, za)) {
-        x.status = SubproblemResult::Status::kOptimal;
-        x.value = graph_.value[a->second];
-        ++stats_.intersections_at_cell_minimizer;
-      } else {
-        to_solve.push_back(k);
-      }
-    } else if (!za.empty() && inside_cell(x.b_cell, za[x.finger])) {
-      x.status = SubproblemResult::Status::kOptimal;
-      x.value = graph_.value[a->second];
-      ++stats_.intersections_at_cell_minimizer;
-    } else if (!zb.empty() && inside_cell(x.a_cell, zb[x.b_finger])) {
-      x.status = SubproblemResult::Status::kOptimal;
-      x.value = graph_.value[b->second];
-      ++stats_.intersections_at_cell_minimizer;
-    } else {
-      to_solve.push_back(k);
+      if (!za.empty() && problem_.piece_contains && problem_.piece_contains(x.slot, x.b_cell, za)) decided_by = a->second;
+    } else if (!za.empty() && inside_cell<D>(*complex_, x.b_cell, za[x.finger])) {
+      decided_by = a->second;
+    } else if (!zb.empty() && inside_cell<D>(*complex_, x.a_cell, zb[x.b_finger])) {
+      decided_by = b->second;
     }
+    if (decided_by < 0) {
+      to_solve.push_back(k);
+      continue;
+    }
+    x.status = SubproblemResult::Status::kOptimal;
+    x.value = graph_.value[decided_by];
+    ++stats_.intersections_at_cell_minimizer;
   }
-  cell_minimizer.clear();
-  cell_minimizer.shrink_to_fit();
+  return to_solve;
+}
+
+template <int D>
+void SqueezeRoadmap<D>::solve_intersections(std::vector<Intersection>& intersections,
+                                            const std::vector<std::size_t>& to_solve, int threads) {
+  std::vector<char> rejected(to_solve.size(), 0);
   for_each_index(to_solve.size(), threads, [&](std::size_t i) {
     throw_if_cancelled();
     auto& x = intersections[to_solve[i]];
     if (quick_infeasible(x.key)) {
       x.status = SubproblemResult::Status::kInfeasible;
-      x.slot = -2;  // counted below
+      rejected[i] = 1;
       return;
     }
     const SubproblemResult r = solve(x.key, false);
     x.status = r.status;
     x.value = r.value;
   });
-  {
-    long quick = 0;
-    for (std::size_t i : to_solve) quick += intersections[i].slot == -2 ? 1 : 0;
-    stats_.quick_rejections += quick;
-    stats_.subproblems += static_cast<long>(to_solve.size()) - quick;
-  }
+  const long quick = std::count(rejected.begin(), rejected.end(), 1);
+  stats_.quick_rejections += quick;
+  stats_.subproblems += static_cast<long>(to_solve.size()) - quick;
+}
+
+template <int D>
+void SqueezeRoadmap<D>::add_edges(const std::vector<Intersection>& intersections) {
   for (const auto& x : intersections) {
     const bool failed = x.status == SubproblemResult::Status::kNumericalFailure;
     if (failed) ++stats_.numerical_failures;
@@ -379,7 +442,12 @@ SqueezeRoadmap<D>::SqueezeRoadmap(const CellComplex<D>& complex, SqueezeProblem<
     intersection_weight_.emplace(x.key, w);
     ++stats_.intersections;
   }
-  stats_.configuration_cells = static_cast<long>(keys_.size());
+}
+
+// The bottleneck solution and each set's least node.
+template <int D>
+void SqueezeRoadmap<D>::find_sets() {
+  const int n = problem_.fingers;
   if (!problem_.excluded_cells.empty()) {
     graph_.excluded.assign(graph_.vertex_count(), 0);
     for (int v = 0; v < graph_.vertex_count(); ++v)
@@ -395,6 +463,25 @@ SqueezeRoadmap<D>::SqueezeRoadmap(const CellComplex<D>& complex, SqueezeProblem<
       sets_[s].critical = solution_.critical[v];
     }
   }
+}
+
+template <int D>
+SqueezeRoadmap<D>::SqueezeRoadmap(const CellComplex<D>& complex, SqueezeProblem<D> problem, double tolerance,
+                                  int threads)
+    : complex_(&complex), problem_(std::move(problem)), tolerance_(tolerance) {
+  order_symmetries();
+  std::vector<Intersection> intersections;
+  {
+    std::vector<std::vector<Eigen::VectorXd>> cell_minimizer;  // per node
+    enumerate_cells(threads, intersections, cell_minimizer);
+    const std::vector<std::size_t> to_solve = decide_at_minimizers(intersections, cell_minimizer);
+    cell_minimizer.clear();
+    cell_minimizer.shrink_to_fit();  // before the intersections' solves, which may be many
+    solve_intersections(intersections, to_solve, threads);
+  }
+  add_edges(intersections);
+  stats_.configuration_cells = static_cast<long>(keys_.size());
+  find_sets();
 }
 
 template <int D>
@@ -431,7 +518,6 @@ int SqueezeRoadmap<D>::node_of(const Key& cells) const {
 
 template <int D>
 std::vector<std::vector<int>> SqueezeRoadmap<D>::finger_regions(int node) const {
-  const int cells = static_cast<int>(complex_->cells.size());
   const int n = problem_.fingers;
   const int set = solution_.set_of_vertex[node];
   const double critical = solution_.critical[node];
@@ -444,37 +530,15 @@ std::vector<std::vector<int>> SqueezeRoadmap<D>::finger_regions(int node) const 
     const Key t = queue.front();
     queue.pop_front();
     for (int i = 0; i < n; ++i) out[i].push_back(t[i]);
-    for (int i = 0; i < n; ++i) {
-      for (int f : complex_->cell_facets[t[i]]) {
-        const auto& facet = complex_->facets[f];
-        Key ik = t;
-        ik[i] = cells + f;
-        const auto w = intersection_weight_.find(canonical(ik));
-        if (w == intersection_weight_.end() || !(w->second < critical - tolerance_)) continue;
-        Key nk = t;
-        nk[i] = facet.cells[0] == t[i] ? facet.cells[1] : facet.cells[0];
-        const int other = node_of(nk);
-        if (other < 0 || solution_.set_of_vertex[other] != set) continue;
-        if (visited.insert(nk).second) queue.push_back(nk);
-      }
-    }
-    for (std::size_t c = 0; c < problem_.slots.size(); ++c) {
-      const auto& slot = problem_.slots[c];
-      const int q = t[n + c];
-      for (std::size_t e = 0; e < slot.adjacent.size(); ++e) {
-        const auto [p0, p1] = slot.adjacent[e];
-        if (p0 != q && p1 != q) continue;
-        Key ik = t;
-        ik[n + c] = slot.pieces + static_cast<int>(e);
-        const auto w = intersection_weight_.find(canonical(ik));
-        if (w == intersection_weight_.end() || !(w->second < critical - tolerance_)) continue;
-        Key nk = t;
-        nk[n + c] = p0 == q ? p1 : p0;
-        const int other = node_of(nk);
-        if (other < 0 || solution_.set_of_vertex[other] != set) continue;
-        if (visited.insert(nk).second) queue.push_back(nk);
-      }
-    }
+    for_each_neighbour(t, [&](Key ik, int position, int value) {
+      const auto w = intersection_weight_.find(canonical(ik));
+      if (w == intersection_weight_.end() || !(w->second < critical - tolerance_)) return;
+      Key nk = t;
+      nk[position] = value;
+      const int other = node_of(nk);
+      if (other < 0 || solution_.set_of_vertex[other] != set) return;
+      if (visited.insert(nk).second) queue.push_back(nk);
+    });
   }
   for (auto& r : out) {
     std::sort(r.begin(), r.end());

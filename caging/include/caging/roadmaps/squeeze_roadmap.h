@@ -1,6 +1,7 @@
 #pragma once
 #include <functional>
 #include <unordered_map>
+#include <unordered_set>
 #include <optional>
 #include <vector>
 
@@ -172,6 +173,28 @@ class SqueezeRoadmap {
   SqueezeRoadmapStats stats_;
   /// Per symmetry, per slot: the map of slot values (pieces and adjacent pairs).
   std::vector<std::vector<std::vector<int>>> slot_value_maps_;
+
+  // The constructor's stages (squeeze_roadmap.cpp).
+  struct Intersection;
+  void order_symmetries();
+  [[nodiscard]] std::vector<std::vector<int>> slot_value_map(
+      const std::vector<typename SqueezeProblem<D>::SlotMap>& maps) const;
+  [[nodiscard]] std::vector<Key> seeds(std::unordered_set<Key, KeyHash>& seen) const;
+  void enumerate_cells(int threads, std::vector<Intersection>& intersections,
+                       std::vector<std::vector<Eigen::VectorXd>>& cell_minimizer);
+  [[nodiscard]] std::vector<SubproblemResult> solve_level(const std::vector<Key>& level, int threads);
+  [[nodiscard]] std::vector<std::size_t> decide_at_minimizers(
+      std::vector<Intersection>& intersections, const std::vector<std::vector<Eigen::VectorXd>>& cell_minimizer);
+  void solve_intersections(std::vector<Intersection>& intersections, const std::vector<std::size_t>& to_solve,
+                           int threads);
+  void add_edges(const std::vector<Intersection>& intersections);
+  void find_sets();
+  /// visit(intersection key, position, value) for each neighbour of t (the
+  /// key uncanonical): the neighbour is t with t[position] = value, a finger
+  /// (position < fingers) changing cell through a facet or a change of piece
+  /// in slot position - fingers.
+  template <class Visit>
+  void for_each_neighbour(const Key& t, Visit&& visit) const;
 };
 
 }  // namespace caging
