@@ -39,21 +39,7 @@ template <int D>
 using Point = Eigen::Matrix<double, D, 1>;
 
 // Rows equal up to rounding are one row.
-template <int D>
-HalfSpaces<D> without_duplicate_rows(const HalfSpaces<D>& p) {
-  HalfSpaces<D> out;
-  for (std::size_t k = 0; k < p.normals.size(); ++k) {
-    bool seen = false;
-    for (std::size_t j = 0; j < out.normals.size() && !seen; ++j)
-      seen = (out.normals[j] - p.normals[k]).cwiseAbs().maxCoeff() <= 1e-12 &&
-             std::abs(out.offsets[j] - p.offsets[k]) <= 1e-12;
-    if (!seen) {
-      out.normals.push_back(p.normals[k]);
-      out.offsets.push_back(p.offsets[k]);
-    }
-  }
-  return out;
-}
+constexpr double kDuplicateRowTolerance = 1e-12;
 
 // A row is a facet when the vertices on it span a (D-1)-dimensional face.
 template <int D>
@@ -111,14 +97,6 @@ bool contains_all(const HalfSpaces<D>& p, const std::vector<Point<D>>& vertices)
 }
 
 template <int D>
-HalfSpaces<D> stacked(const HalfSpaces<D>& a, const HalfSpaces<D>& b) {
-  HalfSpaces<D> out = a;
-  out.normals.insert(out.normals.end(), b.normals.begin(), b.normals.end());
-  out.offsets.insert(out.offsets.end(), b.offsets.begin(), b.offsets.end());
-  return without_duplicate_rows(out);
-}
-
-template <int D>
 HalfSpaces<D> cell_rows(const CellComplex<D>& cx, int cell) {
   return {cx.cells[cell].normals, cx.cells[cell].offsets};
 }
@@ -154,7 +132,7 @@ template <int D>
 void add_overlap(CellComplex<D>& cx, int a, int b, const std::vector<Point<D>>& lo, const std::vector<Point<D>>& hi) {
   if (((lo[a].array() > hi[b].array() + kVertexTolerance) || (lo[b].array() > hi[a].array() + kVertexTolerance)).any())
     return;
-  const HalfSpaces<D> p = stacked(cell_rows(cx, a), cell_rows(cx, b));
+  const HalfSpaces<D> p = stacked(cell_rows(cx, a), cell_rows(cx, b), kDuplicateRowTolerance);
   const auto v = polytope_vertices<D>(p);
   const HalfSpaces<D> f = facet_rows<D>(p, v);
   if (!full_dimensional<D>(f, v)) return;
@@ -222,7 +200,7 @@ CellComplex<D> overlapping_complex(const std::vector<HalfSpaces<D>>& input, cons
   std::vector<char> pinned;
   for (std::size_t k = 0; k < input.size(); ++k) {
     const auto& c = input[k];
-    const HalfSpaces<D> p = without_duplicate_rows(c);
+    const HalfSpaces<D> p = without_duplicate_rows(c, kDuplicateRowTolerance);
     auto v = polytope_vertices<D>(p);
     const HalfSpaces<D> f = facet_rows<D>(p, v);
     if (!full_dimensional<D>(f, v)) continue;
@@ -264,7 +242,7 @@ CellComplex<D> with_overlaid_cells(const CellComplex<D>& partition, const std::v
   cx.overlapping = true;
   const int base = static_cast<int>(partition.cells.size());
   for (const auto& c : overlay) {
-    const HalfSpaces<D> p = without_duplicate_rows(c);
+    const HalfSpaces<D> p = without_duplicate_rows(c, kDuplicateRowTolerance);
     const auto v = polytope_vertices<D>(p);
     const HalfSpaces<D> f = facet_rows<D>(p, v);
     if (!full_dimensional<D>(f, v)) throw std::invalid_argument("with_overlaid_cells: an overlaid cell is not full-dimensional");
@@ -291,7 +269,7 @@ bool cells_intersect(const CellComplex<D>& cx, const std::vector<int>& cells) {
   c.erase(std::unique(c.begin(), c.end()), c.end());
   if (c.size() <= static_cast<std::size_t>(D + 1)) {
     HalfSpaces<D> rows;
-    for (int id : c) rows = stacked(rows, cell_rows(cx, id));
+    for (int id : c) rows = stacked(rows, cell_rows(cx, id), kDuplicateRowTolerance);
     return !polytope_vertices<D>(rows).empty();
   }
   // Helly: every (D + 1)-subset must meet.
@@ -413,13 +391,7 @@ template <int D>
 CellComplex<D> convex_object_cover(const HalfSpaces<D>& object_planes, double h) {
   std::vector<HalfSpaces<D>> cells;
   for (std::size_t f = 0; f < object_planes.normals.size(); ++f) {
-    HalfSpaces<D> c;
-    for (int k = 0; k < D; ++k) {
-      c.normals.push_back(Point<D>::Unit(k));
-      c.offsets.push_back(h);
-      c.normals.push_back(-Point<D>::Unit(k));
-      c.offsets.push_back(h);
-    }
+    HalfSpaces<D> c = box_half_spaces<D>(h);
     c.normals.push_back(-object_planes.normals[f]);
     c.offsets.push_back(-object_planes.offsets[f]);
     cells.push_back(std::move(c));
@@ -429,13 +401,7 @@ CellComplex<D> convex_object_cover(const HalfSpaces<D>& object_planes, double h)
 
 template <int D>
 CellComplex<D> pieces_cover(const CellComplex<D>& pieces, double h) {
-  HalfSpaces<D> box;
-  for (int k = 0; k < D; ++k) {
-    box.normals.push_back(Point<D>::Unit(k));
-    box.offsets.push_back(h);
-    box.normals.push_back(-Point<D>::Unit(k));
-    box.offsets.push_back(h);
-  }
+  const HalfSpaces<D> box = box_half_spaces<D>(h);
   struct Partial {
     HalfSpaces<D> rows;
     std::vector<Point<D>> vertices;
@@ -448,7 +414,7 @@ CellComplex<D> pieces_cover(const CellComplex<D>& pieces, double h) {
         HalfSpaces<D> outside;
         outside.normals.push_back(-piece.normals[k]);
         outside.offsets.push_back(-piece.offsets[k]);
-        HalfSpaces<D> p = stacked(c.rows, outside);
+        HalfSpaces<D> p = stacked(c.rows, outside, kDuplicateRowTolerance);
         auto v = polytope_vertices<D>(p);
         HalfSpaces<D> f = facet_rows<D>(p, v);
         if (full_dimensional<D>(f, v)) next.push_back({std::move(f), std::move(v)});

@@ -21,6 +21,7 @@
 #include "caging/solvers/polytope_distance.h"
 #include "caging/roadmaps/squeeze_roadmap.h"
 #include "caging/decomposition/workspace.h"
+#include "roadmaps/engine_by_dimension.h"
 #include "roadmaps/solution_order.h"
 
 namespace caging {
@@ -29,16 +30,8 @@ namespace {
 constexpr double kTolerance = 1e-9;  // normalized units, as in the two-finger roadmaps
 
 template <int D>
-HPolytope cell_polytope(const CellComplex<D>& cx, int cell) {
-  const auto& c = cx.cells[cell];
-  HPolytope p;
-  p.A.resize(static_cast<Eigen::Index>(c.normals.size()), D);
-  p.b.resize(static_cast<Eigen::Index>(c.normals.size()));
-  for (std::size_t k = 0; k < c.normals.size(); ++k) {
-    p.A.row(static_cast<Eigen::Index>(k)) = c.normals[k].transpose();
-    p.b(static_cast<Eigen::Index>(k)) = c.offsets[k];
-  }
-  return p;
+HalfSpaces<D> cell_half_spaces(const CellComplex<D>& cx, int cell) {
+  return {cx.cells[cell].normals, cx.cells[cell].offsets};
 }
 
 // Thin cells. A mesh whose coordinates were rounded has faces that are
@@ -57,17 +50,14 @@ constexpr double kThinWidth = 1e-6;
 constexpr double kThinMargin = 1e-5;
 
 template <int D>
-void append_row(HPolytope& p, const Eigen::Matrix<double, D, 1>& normal, double offset) {
-  const Eigen::Index k = p.A.rows();
-  p.A.conservativeResize(k + 1, D);
-  p.b.conservativeResize(k + 1);
-  p.A.row(k) = normal.transpose();
-  p.b(k) = offset;
+void append_row(HalfSpaces<D>& p, const Eigen::Matrix<double, D, 1>& normal, double offset) {
+  p.normals.push_back(normal);
+  p.offsets.push_back(offset);
 }
 
 // The superset described above, or nothing when the cell is not thin.
 template <int D>
-std::optional<HPolytope> thin_cell_superset(const CellComplex<D>& cx, int cell) {
+std::optional<HalfSpaces<D>> thin_cell_superset(const CellComplex<D>& cx, int cell) {
   using Vec = Eigen::Matrix<double, D, 1>;
   const auto& ids = cx.cells[cell].vertices;
   Vec centre = Vec::Zero();
@@ -88,9 +78,7 @@ std::optional<HPolytope> thin_cell_superset(const CellComplex<D>& cx, int cell) 
   const Vec n = V.col(D - 1);
   const auto [lo, hi] = extent(n);
   if (hi - lo >= kThinWidth) return std::nullopt;
-  HPolytope p;
-  p.A.resize(0, D);
-  p.b.resize(0);
+  HalfSpaces<D> p;
   append_row<D>(p, n, hi + kThinMargin);
   append_row<D>(p, -n, -(lo - kThinMargin));
   // The outline in the plane: in 3D the convex hull of the projected vertices.
@@ -135,46 +123,18 @@ std::optional<HPolytope> thin_cell_superset(const CellComplex<D>& cx, int cell) 
   return p;
 }
 
-// Two polytopes' rows stacked, rows repeated exactly (a shared box face) once.
-inline HPolytope stacked_rows(const HPolytope& a, const HPolytope& b) {
-  HPolytope p;
-  p.A.resize(a.A.rows() + b.A.rows(), a.A.cols());
-  p.b.resize(a.b.size() + b.b.size());
-  Eigen::Index k = 0;
-  for (const HPolytope* src : {&a, &b})
-    for (Eigen::Index r = 0; r < src->A.rows(); ++r) {
-      bool repeated = false;
-      for (Eigen::Index j = 0; j < k && !repeated; ++j)
-        repeated = p.A.row(j) == src->A.row(r) && p.b(j) == src->b(r);
-      if (repeated) continue;
-      p.A.row(k) = src->A.row(r);
-      p.b(k) = src->b(r);
-      ++k;
-    }
-  p.A.conservativeResize(k, a.A.cols());
-  p.b.conservativeResize(k);
-  return p;
-}
-
 // A shared facet is the intersection of its two cells: both H-representations
-// stacked (the solver turns the opposite rows into one equality). An overlap
-// of a cover has its own rows (stacking would repeat the box's rows), except
-// next to a thin cell, whose superset replaces its rows.
+// stacked, rows repeated exactly (a shared box face) once (the solver turns
+// the opposite rows into one equality). An overlap of a cover has its own
+// rows (stacking would repeat the box's rows), except next to a thin cell,
+// whose superset replaces its rows. `cells`: each cell's region as the
+// solvers see it.
 template <int D>
-HPolytope facet_polytope(const CellComplex<D>& cx, int facet, const std::vector<HPolytope>& cells,
+HPolytope facet_polytope(const CellComplex<D>& cx, int facet, const std::vector<HalfSpaces<D>>& cells,
                          const std::vector<char>& thin) {
   const auto& f = cx.facets[facet];
-  if (!f.normals.empty() && !thin[f.cells[0]] && !thin[f.cells[1]]) {
-    HPolytope p;
-    p.A.resize(static_cast<Eigen::Index>(f.normals.size()), D);
-    p.b.resize(static_cast<Eigen::Index>(f.normals.size()));
-    for (std::size_t k = 0; k < f.normals.size(); ++k) {
-      p.A.row(static_cast<Eigen::Index>(k)) = f.normals[k].transpose();
-      p.b(static_cast<Eigen::Index>(k)) = f.offsets[k];
-    }
-    return p;
-  }
-  return stacked_rows(cells[f.cells[0]], cells[f.cells[1]]);
+  if (!f.normals.empty() && !thin[f.cells[0]] && !thin[f.cells[1]]) return to_hpolytope<D>({f.normals, f.offsets});
+  return to_hpolytope<D>(stacked(cells[f.cells[0]], cells[f.cells[1]], /*tolerance=*/0.0));
 }
 
 // Minimum distances by convex pieces (chapter VI), and why the reported cages
@@ -758,23 +718,18 @@ SubproblemResult polytope_minimum_of(const CellComplex<D>& cx, const std::vector
   return out;
 }
 
-struct NFingerCaging::Impl {
-  std::unique_ptr<NFingerEngine<2>> e2;
-  std::unique_ptr<NFingerEngine<3>> e3;
-};
+struct NFingerCaging::Impl : internal::EngineByDimension<NFingerEngine> {};
 
 namespace {
 
-template <int D, typename Shape>
-std::unique_ptr<NFingerEngine<D>> build(const Shape& object, const NFingerOptions& options) {
-  const auto start = std::chrono::steady_clock::now();
-  auto e = std::make_unique<NFingerEngine<D>>();
-  const int n = options.fingers;
-  e->dispersion = make_dispersion(options.dispersion, n, options.dispersion_params);
+// Stage 1, the options: the checks that need no workspace (InputError on the
+// first that fails).
+template <int D>
+void validate_options(const NFingerOptions& options) {
   const int user_ghosts = options.ghost_fingers;
   if (user_ghosts < 0 || user_ghosts > 4)
     throw InputError("ghost fingers: expected 0 to 4, got " + std::to_string(user_ghosts));
-  const int user_all = n + user_ghosts;  // real fingers, then ghosts (the user's numbering)
+  const int user_all = options.fingers + user_ghosts;  // real fingers, then ghosts (the user's numbering)
   for (const auto& c : options.max_distances) {
     if (c.i < 0 || c.j < 0 || c.i >= user_all || c.j >= user_all || c.i == c.j)
       throw InputError("constraint maxdist " + std::to_string(c.i + 1) + " " + std::to_string(c.j + 1) +
@@ -789,445 +744,595 @@ std::unique_ptr<NFingerEngine<D>> build(const Shape& object, const NFingerOption
       throw InputError("constraint '" + c.hinge_axis_spec +
                        "': the hinge axis H (a ghost finger) is for 3D objects; in 2D a hinge is 'hinge I J K RA RB'");
   }
-  // Every constraint as written (user numbering and units), for queries.
-  for (const auto& c : options.max_distances) {
-    FingerConstraint f;
-    f.kind = FingerConstraint::Kind::kMaxDist;
-    f.i = c.i, f.j = c.j, f.distance = c.distance;
-    e->exact.push_back(f);
-  }
-  e->exact.insert(e->exact.end(), options.constraints.begin(), options.constraints.end());
-  e->user_ghosts = user_ghosts;
+}
+
+// The constraints the roadmap carries (user units, roadmap numbering: the
+// private hinge axes taken out), sorted by how it uses them.
+struct SortedConstraints {
+  std::vector<DistanceConstraint> always_max;  // always-active maxdist
+  std::vector<FingerConstraint> others;        // toggleable maxdist, mindist, between
+  bool has_mindist = false;
+  bool has_toggleable = false;
+};
+
+// Records every constraint as written (for queries) and the private hinge
+// axes in the engine; returns the rest, sorted.
+template <int D>
+SortedConstraints sort_constraints(NFingerEngine<D>& e, const NFingerOptions& options) {
+  e.exact = constraints_as_written(options.max_distances, options.constraints);
+  e.user_ghosts = options.ghost_fingers;
   std::vector<DistanceConstraint> max_in = options.max_distances;
   std::vector<FingerConstraint> cons_in = options.constraints;
-  e->hinge_axes = private_hinge_axes(n, user_ghosts, max_in, cons_in, e->ghost_source);
-  const int ghosts = static_cast<int>(e->ghost_source.size());  // the ghosts the roadmap carries
-  const int all = n + ghosts;
-  std::vector<DistanceConstraint> always_max = max_in;
-  std::vector<FingerConstraint> others;  // toggleable maxdist, mindist, between
-  bool has_mindist = false, has_toggleable = false;
+  e.hinge_axes = private_hinge_axes(options.fingers, options.ghost_fingers, max_in, cons_in, e.ghost_source);
+  SortedConstraints out;
+  out.always_max = max_in;
   for (const auto& c : cons_in) {
     if (c.kind == FingerConstraint::Kind::kMaxDist && !c.toggleable) {
-      always_max.push_back({c.i, c.j, c.distance});
+      out.always_max.push_back({c.i, c.j, c.distance});
       continue;
     }
-    has_mindist = has_mindist || c.kind == FingerConstraint::Kind::kMinDist;
-    has_toggleable = has_toggleable || c.toggleable;
-    others.push_back(c);
+    out.has_mindist = out.has_mindist || c.kind == FingerConstraint::Kind::kMinDist;
+    out.has_toggleable = out.has_toggleable || c.toggleable;
+    out.others.push_back(c);
   }
-  if (has_mindist && D == 3)
-    for (const auto& c : others)
+  if (out.has_mindist && D == 3)
+    for (const auto& c : out.others)
       if (c.kind == FingerConstraint::Kind::kMinDist && c.pieces != 12)
         throw InputError("constraint '" + to_string(c) + "': in 3D the pieces are the dodecahedron's 12 faces (pieces=12)");
-  // kAuto: the cover when it has fewer cells than the partition (ties go to
-  // the partition, whose cells meet at facets only, so it has fewer
-  // intersections). It is tried for one convex component, and for polygons
-  // small enough that the piece cover is cheap to build.
-  DecompositionOptions decomposition = options.decomposition;
-  if (options.cells == SqueezeCells::kMerged) decomposition.merge_cells = true;
-  if (options.cells == SqueezeCells::kTriangulation) decomposition.merge_cells = false;
-  if (options.cells == SqueezeCells::kCover) decomposition.merge_cells = false;  // only point location is used
-  e->workspace = make_workspace<D>(object, decomposition);
+  return out;
+}
+
+// Which cells the roadmap works on, and the decomposition that made them.
+struct CellChoice {
+  DecompositionOptions decomposition;
   bool use_cover = false;
+};
+
+// kAuto: the cover when it has fewer cells than the partition (ties go to
+// the partition, whose cells meet at facets only, so it has fewer
+// intersections). It is tried for one convex component, and for polygons
+// small enough that the piece cover is cheap to build. Builds e.cover when
+// tried; true when it is used.
+template <int D, typename Shape>
+bool build_cover(NFingerEngine<D>& e, const Shape& object, const NFingerOptions& options,
+                 const DecompositionOptions& decomposition) {
   if constexpr (std::is_same_v<Shape, ShapeBounds>) {
     // The inside/off-P+ labels are per cell of the partition.
     if (options.cells == SqueezeCells::kCover)
       throw InputError("--decomposition cover: not with shape bounds (use merged or triangulation)");
+    return false;
   } else {
-  const bool convex = is_convex_object(object);
-  const bool try_cover = options.cells == SqueezeCells::kCover ||
-                         (options.cells == SqueezeCells::kAuto && (convex || (D == 2 && object.vertex_count() <= 64)));
-  if (try_cover) {
+    const bool convex = is_convex_object(object);
+    const bool try_cover = options.cells == SqueezeCells::kCover ||
+                           (options.cells == SqueezeCells::kAuto && (convex || (D == 2 && object.vertex_count() <= 64)));
+    if (!try_cover) return false;
     if (convex) {
-      e->cover = convex_object_cover<D>(convex_object_planes<D>(object, e->workspace.normalization),
-                                        decomposition.box_half_width);
+      e.cover = convex_object_cover<D>(convex_object_planes<D>(object, e.workspace.normalization),
+                                       decomposition.box_half_width);
     } else if (D == 2) {
-      e->cover = pieces_cover<D>(e->workspace.decomposition.object_pieces, decomposition.box_half_width);
+      e.cover = pieces_cover<D>(e.workspace.decomposition.object_pieces, decomposition.box_half_width);
     } else {
       throw InputError(object.source + ": decomposition cover: for a 3D object only when it is one convex "
                        "component (use --decomposition merged or triangulation)");
     }
-    use_cover = options.cells == SqueezeCells::kCover ||
-                e->cover.cells.size() < e->workspace.decomposition.coarse.cells.size();
+    return options.cells == SqueezeCells::kCover ||
+           e.cover.cells.size() < e.workspace.decomposition.coarse.cells.size();
   }
-  }
-  if (has_mindist) {
-    // Proposition 16 exits: the fingers cannot collapse, so the exits are
-    // (H, ..., H) for cells H inside a half-space that misses the object. The
-    // normalized object lies in the unit ball, so the 2D slabs
-    // {x in box : +-x_k >= 1} are such cells; they are added to the cover
-    // (kept even where a cover cell contains them). Safety of these exits
-    // within the box: a path that leaves the box through the face x_k = h
-    // first has a finger at x_k = h; if the formation's diameter is below
-    // h - 1 = 3 there, all fingers are in that slab, an exit. Critical values
-    // whose formations are wider than 3 object radii are beyond this model
-    // (as for every roadmap here, which lives in the box). With shape bounds
-    // the normalized outer bound lies in the unit ball.
-    // On a partition (merged cells, the triangulation: non-convex meshes,
-    // shape bounds) the slabs are laid over its cells, which keep their
-    // numbering; a common vertex is then no exit.
-    std::vector<HalfSpaces<D>> slabs;
-    const double hw = decomposition.box_half_width;
-    for (int k = 0; k < D; ++k)
-      for (double sign : {1.0, -1.0}) {
-        HalfSpaces<D> h;
-        for (int a = 0; a < D; ++a)
-          for (double s2 : {1.0, -1.0}) {
-            Eigen::Matrix<double, D, 1> u = Eigen::Matrix<double, D, 1>::Zero();
-            u(a) = s2;
-            h.normals.push_back(u);
-            h.offsets.push_back(hw);
-          }
-        Eigen::Matrix<double, D, 1> u = Eigen::Matrix<double, D, 1>::Zero();
-        u(k) = -sign;
-        h.normals.push_back(u);
-        h.offsets.push_back(-1.0);
-        slabs.push_back(std::move(h));
-      }
-    if (use_cover) {
-      std::vector<HalfSpaces<D>> rows;
-      for (const auto& c : e->cover.cells) rows.push_back({c.normals, c.offsets});
-      std::vector<char> keep(rows.size(), 0);
-      rows.insert(rows.end(), slabs.begin(), slabs.end());
-      keep.resize(rows.size(), 1);
-      e->cover = overlapping_complex<D>(rows, keep);
-    } else {
-      e->cover = with_overlaid_cells<D>(e->workspace.decomposition.coarse, slabs);
-      e->overlay_base = static_cast<int>(e->workspace.decomposition.coarse.cells.size());
+}
+
+// Proposition 16 exits: the fingers cannot collapse, so the exits are
+// (H, ..., H) for cells H inside a half-space that misses the object. The
+// normalized object lies in the unit ball, so the 2D slabs
+// {x in box : +-x_k >= 1} are such cells. Safety of these exits within the
+// box: a path that leaves the box through the face x_k = h first has a
+// finger at x_k = h; if the formation's diameter is below h - 1 = 3 there,
+// all fingers are in that slab, an exit. Critical values whose formations
+// are wider than 3 object radii are beyond this model (as for every roadmap
+// here, which lives in the box). With shape bounds the normalized outer bound
+// lies in the unit ball.
+template <int D>
+std::vector<HalfSpaces<D>> exit_slabs(double box_half_width) {
+  std::vector<HalfSpaces<D>> slabs;
+  for (int k = 0; k < D; ++k)
+    for (double sign : {1.0, -1.0}) {
+      HalfSpaces<D> h = box_half_spaces<D>(box_half_width);
+      Eigen::Matrix<double, D, 1> u = Eigen::Matrix<double, D, 1>::Zero();
+      u(k) = -sign;
+      append_row<D>(h, u, -1.0);
+      slabs.push_back(std::move(h));
     }
-  }
-  if (use_cover || has_mindist) {
-    e->cells = &e->cover;
+  return slabs;
+}
+
+// The exit slabs added to the cover (kept even where a cover cell contains
+// them), or on a partition (merged cells, the triangulation: non-convex
+// meshes, shape bounds) laid over its cells, which keep their numbering; a
+// common vertex is then no exit.
+template <int D>
+void add_exit_slabs(NFingerEngine<D>& e, bool use_cover, double box_half_width) {
+  const std::vector<HalfSpaces<D>> slabs = exit_slabs<D>(box_half_width);
+  if (use_cover) {
+    std::vector<HalfSpaces<D>> rows;
+    for (int c = 0; c < static_cast<int>(e.cover.cells.size()); ++c) rows.push_back(cell_half_spaces(e.cover, c));
+    std::vector<char> keep(rows.size(), 0);
+    rows.insert(rows.end(), slabs.begin(), slabs.end());
+    keep.resize(rows.size(), 1);
+    e.cover = overlapping_complex<D>(rows, keep);
   } else {
-    e->cover = {};
-    e->cells = &e->workspace.decomposition.coarse;
+    e.cover = with_overlaid_cells<D>(e.workspace.decomposition.coarse, slabs);
+    e.overlay_base = static_cast<int>(e.workspace.decomposition.coarse.cells.size());
   }
-  const double scale = e->workspace.normalization.scale;
-  e->value_scale = std::pow(scale, e->dispersion->scaling_degree());
-  if (ghosts > 0) {
-    // Each ghost's shortest chain of always-active maxdist constraints to a
-    // real finger (Floyd-Warshall on the constraint graph, normalized units).
-    // A real finger lies in the workspace box, so the ghost lies within that
-    // chain's length of it: a box wider by the length (plus a margin) never
-    // binds, and the ghost's workspace is in effect the whole space.
-    const double inf = std::numeric_limits<double>::infinity();
-    std::vector<std::vector<double>> d(all, std::vector<double>(all, inf));
-    for (int a = 0; a < all; ++a) d[a][a] = 0.0;
-    for (const auto& c : always_max)
-      d[c.i][c.j] = d[c.j][c.i] = std::min(d[c.i][c.j], c.distance / scale);
-    for (int k = 0; k < all; ++k)
-      for (int a = 0; a < all; ++a)
-        for (int b = 0; b < all; ++b) d[a][b] = std::min(d[a][b], d[a][k] + d[k][b]);
-    const double hw = decomposition.box_half_width;
-    for (int g = n; g < all; ++g) {
-      double reach = inf;
-      for (int r = 0; r < n; ++r) reach = std::min(reach, d[g][r]);
-      if (!std::isfinite(reach))
-        throw InputError("ghost finger " + std::to_string(g + 1) +
-                         ": not tied to a real finger by always-active maxdist constraints (a 3D 'hinge I J K RA RB H' "
-                         "ties its ghost), so its position would be unconstrained");
-      const double half = hw + reach + 1.0;
-      HPolytope box;
-      box.A = Eigen::MatrixXd::Zero(2 * D, D);
-      box.b = Eigen::VectorXd::Constant(2 * D, half);
-      for (int k = 0; k < D; ++k) box.A(2 * k, k) = 1.0, box.A(2 * k + 1, k) = -1.0;
-      e->ghost_polytopes.push_back(std::move(box));
-      e->ghost_half_width.push_back(half);
-    }
-    e->ghosts = ghosts;
-    e->solver_dispersion = std::make_unique<PairDispersion>(e->dispersion->name(), all, e->dispersion->form(),
-                                                             e->dispersion->terms());
+}
+
+// Stage 2, the cells: the workspace, the cover or the partition, the exit
+// slabs with mindist constraints; e.cells points at the ones used.
+template <int D, typename Shape>
+CellChoice make_cells(NFingerEngine<D>& e, const Shape& object, const NFingerOptions& options, bool has_mindist) {
+  CellChoice choice;
+  choice.decomposition = options.decomposition;
+  DecompositionOptions& decomposition = choice.decomposition;
+  if (options.cells == SqueezeCells::kMerged) decomposition.merge_cells = true;
+  if (options.cells == SqueezeCells::kTriangulation) decomposition.merge_cells = false;
+  if (options.cells == SqueezeCells::kCover) decomposition.merge_cells = false;  // only point location is used
+  e.workspace = make_workspace<D>(object, decomposition);
+  choice.use_cover = build_cover<D, Shape>(e, object, options, decomposition);
+  if (has_mindist) add_exit_slabs<D>(e, choice.use_cover, decomposition.box_half_width);
+  if (choice.use_cover || has_mindist) {
+    e.cells = &e.cover;
+  } else {
+    e.cover = {};
+    e.cells = &e.workspace.decomposition.coarse;
   }
-  for (const auto& c : always_max) e->max_distances.push_back({c.i, c.j, c.distance / scale});
-  // Relabelling symmetries of the constraints; odd-count mindist slots oriented to follow them.
-  const auto perms = constraint_symmetries(*e->dispersion, ghosts, always_max, others);
-  orient_odd_mindist(perms, D, others);
-  std::vector<std::array<double, 3>> between_rows;  // (i, j, k, ratio) as rows below
+  return choice;
+}
+
+// Each ghost's shortest chain of always-active maxdist constraints to a real
+// finger (Floyd-Warshall on the constraint graph, normalized units). A real
+// finger lies in the workspace box, so the ghost lies within that chain's
+// length of it: a box wider by the length (plus a margin) never binds, and
+// the ghost's workspace is in effect the whole space.
+template <int D>
+void add_ghost_boxes(NFingerEngine<D>& e, const std::vector<DistanceConstraint>& always_max, double box_half_width) {
+  const int n = e.dispersion->fingers();
+  const int all = n + static_cast<int>(e.ghost_source.size());
+  const double scale = e.workspace.normalization.scale;
+  const double inf = std::numeric_limits<double>::infinity();
+  std::vector<std::vector<double>> d(all, std::vector<double>(all, inf));
+  for (int a = 0; a < all; ++a) d[a][a] = 0.0;
+  for (const auto& c : always_max) d[c.i][c.j] = d[c.j][c.i] = std::min(d[c.i][c.j], c.distance / scale);
+  for (int k = 0; k < all; ++k)
+    for (int a = 0; a < all; ++a)
+      for (int b = 0; b < all; ++b) d[a][b] = std::min(d[a][b], d[a][k] + d[k][b]);
+  for (int g = n; g < all; ++g) {
+    double reach = inf;
+    for (int r = 0; r < n; ++r) reach = std::min(reach, d[g][r]);
+    if (!std::isfinite(reach))
+      throw InputError("ghost finger " + std::to_string(g + 1) +
+                       ": not tied to a real finger by always-active maxdist constraints (a 3D 'hinge I J K RA RB H' "
+                       "ties its ghost), so its position would be unconstrained");
+    const double half = box_half_width + reach + 1.0;
+    e.ghost_polytopes.push_back(to_hpolytope<D>(box_half_spaces<D>(half)));
+    e.ghost_half_width.push_back(half);
+  }
+  e.ghosts = all - n;
+  e.solver_dispersion =
+      std::make_unique<PairDispersion>(e.dispersion->name(), all, e.dispersion->form(), e.dispersion->terms());
+}
+
+// The half-plane exits are safe while the formation fits in the slab between
+// the object's ball and the box; a wider minimum distance is refused rather
+// than reported as cages that may be false.
+void check_mindist_fits(const FingerConstraint& c, double scale, double box_half_width) {
+  const double slab = box_half_width - 1.0;  // in object radii
+  if (c.distance / scale <= slab) return;
+  std::ostringstream limit;
+  limit << std::setprecision(6) << slab * scale;
+  throw InputError("constraint '" + to_string(c) + "': the minimum distance is above " + limit.str() + " (" +
+                   std::to_string(static_cast<int>(slab)) +
+                   " object radii), wider than the half-plane exits of this model can hold");
+}
+
+// Between: x_k - (1 - c) x_i - c x_j = 0, one row per coordinate. Affine
+// invariant, so the same in the normalized frame.
+template <int D>
+void add_between_equalities(NFingerEngine<D>& e, const std::vector<FingerConstraint>& others) {
   int equalities = 0;
-  for (const auto& c : others) {
-    if (c.kind == FingerConstraint::Kind::kMaxDist) e->toggleable_max.push_back({c.i, c.j, c.distance / scale});
-    if (c.kind == FingerConstraint::Kind::kMinDist) {
-      // The half-plane exits below are safe while the formation fits in the
-      // slab between the object's ball and the box; refuse wider minimum
-      // distances rather than report cages that may be false.
-      const double slab = decomposition.box_half_width - 1.0;  // in object radii
-      if (c.distance / scale > slab) {
-        std::ostringstream limit;
-        limit << std::setprecision(6) << slab * scale;
-        throw InputError("constraint '" + to_string(c) + "': the minimum distance is above " + limit.str() + " (" +
-                         std::to_string(static_cast<int>(slab)) + " object radii), wider than the half-plane exits of this model can hold");
-      }
-    }
-    if (c.kind == FingerConstraint::Kind::kMinDist)
-      e->mindist.push_back({c.i, c.j, c.distance, mindist_pieces(D, c.distance / scale, c.pieces), c.distance / scale});
+  for (const auto& c : others)
     if (c.kind == FingerConstraint::Kind::kBetween) equalities += D;
-  }
-  // Between: x_k - (1 - c) x_i - c x_j = 0, one row per coordinate. Affine
-  // invariant, so the same in the normalized frame.
-  e->equality_A = Eigen::MatrixXd::Zero(equalities, all * D);
-  e->equality_b = Eigen::VectorXd::Zero(equalities);
-  {
-    int row = 0;
-    for (const auto& c : others) {
-      if (c.kind != FingerConstraint::Kind::kBetween) continue;
-      for (int k = 0; k < D; ++k, ++row) {
-        e->equality_A(row, c.k * D + k) = 1.0;
-        e->equality_A(row, c.i * D + k) = -(1.0 - c.ratio);
-        e->equality_A(row, c.j * D + k) = -c.ratio;
-      }
+  const int all = e.dispersion->fingers() + e.ghosts;
+  e.equality_A = Eigen::MatrixXd::Zero(equalities, all * D);
+  e.equality_b = Eigen::VectorXd::Zero(equalities);
+  int row = 0;
+  for (const auto& c : others) {
+    if (c.kind != FingerConstraint::Kind::kBetween) continue;
+    for (int k = 0; k < D; ++k, ++row) {
+      e.equality_A(row, c.k * D + k) = 1.0;
+      e.equality_A(row, c.i * D + k) = -(1.0 - c.ratio);
+      e.equality_A(row, c.j * D + k) = -c.ratio;
     }
   }
-  e->solver = std::make_unique<ConvexSolver>(e->solver_dispersion ? *e->solver_dispersion : *e->dispersion, D);
-  e->exact_distance = e->dispersion->name() == "distance" && always_max.empty() && others.empty();
-  const CellComplex<D>& cx = *e->cells;
-  e->thin.assign(cx.cells.size(), 0);
+}
+
+// Stage 3, symmetries and constraints: the ghosts' boxes, the relabelling
+// symmetries (odd-count mindist slots oriented to follow them), every
+// constraint in normalized units and the solver. Returns the symmetries.
+template <int D>
+std::vector<ProblemSymmetry> add_constraints(NFingerEngine<D>& e, SortedConstraints& sorted, double box_half_width) {
+  const double scale = e.workspace.normalization.scale;
+  e.value_scale = std::pow(scale, e.dispersion->scaling_degree());
+  const int ghosts = static_cast<int>(e.ghost_source.size());  // the ghosts the roadmap carries
+  if (ghosts > 0) add_ghost_boxes<D>(e, sorted.always_max, box_half_width);
+  for (const auto& c : sorted.always_max) e.max_distances.push_back({c.i, c.j, c.distance / scale});
+  const auto perms = constraint_symmetries(*e.dispersion, ghosts, sorted.always_max, sorted.others);
+  orient_odd_mindist(perms, D, sorted.others);
+  for (const auto& c : sorted.others) {
+    if (c.kind == FingerConstraint::Kind::kMaxDist) e.toggleable_max.push_back({c.i, c.j, c.distance / scale});
+    if (c.kind != FingerConstraint::Kind::kMinDist) continue;
+    check_mindist_fits(c, scale, box_half_width);
+    e.mindist.push_back({c.i, c.j, c.distance, mindist_pieces(D, c.distance / scale, c.pieces), c.distance / scale});
+  }
+  add_between_equalities<D>(e, sorted.others);
+  e.solver = std::make_unique<ConvexSolver>(e.solver_dispersion ? *e.solver_dispersion : *e.dispersion, D);
+  e.exact_distance = e.dispersion->name() == "distance" && sorted.always_max.empty() && sorted.others.empty();
+  return problem_symmetries(perms, e.dispersion->fingers(), e.mindist);
+}
+
+// The solvers' view of the cells: each cell's polytope (a thin cell's
+// superset), each facet's, and for maxdist constraints the least distance
+// between two cells (quick rejection, section 6.7).
+template <int D>
+void add_solver_regions(NFingerEngine<D>& e) {
+  const CellComplex<D>& cx = *e.cells;
+  e.thin.assign(cx.cells.size(), 0);
+  std::vector<HalfSpaces<D>> regions;
   for (int c = 0; c < static_cast<int>(cx.cells.size()); ++c) {
     auto superset = thin_cell_superset(cx, c);
-    e->thin[c] = superset.has_value();
-    e->cell_polytopes.push_back(superset ? std::move(*superset) : cell_polytope(cx, c));
+    e.thin[c] = superset.has_value();
+    regions.push_back(superset ? std::move(*superset) : cell_half_spaces(cx, c));
+    e.cell_polytopes.push_back(to_hpolytope<D>(regions.back()));
   }
-  e->thin_cells = static_cast<int>(std::count(e->thin.begin(), e->thin.end(), 1));
-  e->fingers_real = n;
+  e.thin_cells = static_cast<int>(std::count(e.thin.begin(), e.thin.end(), 1));
+  e.fingers_real = e.dispersion->fingers();
   for (int f = 0; f < static_cast<int>(cx.facets.size()); ++f)
-    e->facet_polytopes.push_back(facet_polytope(cx, f, e->cell_polytopes, e->thin));
-  if (!e->max_distances.empty() || !e->toggleable_max.empty()) {
-    // Quick rejection (section 6.7): the least distance between two cells.
-    const int m = static_cast<int>(cx.cells.size());
-    e->cell_distance.assign(m, std::vector<double>(m, 0.0));
-    for (int a = 0; a < m; ++a)
-      for (int b = a + 1; b < m; ++b) {
-        std::vector<Eigen::Matrix<double, D, 1>> pa, pb;
-        for (int v : cx.cells[a].vertices) pa.push_back(cx.points[v]);
-        for (int v : cx.cells[b].vertices) pb.push_back(cx.points[v]);
-        const auto d = polytope_distance<D>(pa, pb);
-        // Not converged: no rejection (0 is always a valid lower bound).
-        e->cell_distance[a][b] = e->cell_distance[b][a] = d.converged ? std::max(0.0, d.distance - 1e-9) : 0.0;
-      }
-  }
+    e.facet_polytopes.push_back(facet_polytope(cx, f, regions, e.thin));
+  if (e.max_distances.empty() && e.toggleable_max.empty()) return;
+  const int m = static_cast<int>(cx.cells.size());
+  e.cell_distance.assign(m, std::vector<double>(m, 0.0));
+  for (int a = 0; a < m; ++a)
+    for (int b = a + 1; b < m; ++b) {
+      std::vector<Eigen::Matrix<double, D, 1>> pa, pb;
+      for (int v : cx.cells[a].vertices) pa.push_back(cx.points[v]);
+      for (int v : cx.cells[b].vertices) pb.push_back(cx.points[v]);
+      const auto d = polytope_distance<D>(pa, pb);
+      // Not converged: no rejection (0 is always a valid lower bound).
+      e.cell_distance[a][b] = e.cell_distance[b][a] = d.converged ? std::max(0.0, d.distance - 1e-9) : 0.0;
+    }
+}
 
-  const NFingerEngine<D>* engine = e.get();
-  const auto symmetries = problem_symmetries(perms, n, e->mindist);
-  e->roadmap_sets = 0;
-  // One roadmap pass; `second`: with the toggleable constraints (section 4.6).
-  auto make_problem = [&](bool second) {
-    SqueezeProblem<D> problem;
-    problem.fingers = n;
-    for (const auto& sym : symmetries) {
-      problem.symmetries.push_back(sym.perm);
-      if (e->mindist.empty()) continue;
-      std::vector<typename SqueezeProblem<D>::SlotMap> maps;
-      for (const auto& [source, negated] : sym.slot_source) {
-        typename SqueezeProblem<D>::SlotMap m;
-        m.source = source;
-        const auto& pieces = e->mindist[source].pieces;
-        for (int q = 0; q < static_cast<int>(pieces.normals.size()); ++q) m.piece_map.push_back(negated ? pieces.negated[q] : q);
-        maps.push_back(std::move(m));
-      }
-      problem.slot_symmetries.push_back(std::move(maps));
-    }
-    problem.minimize = [engine, second](const std::vector<FingerRegion>& r, bool want) {
-      if (engine->exact_distance) return engine->minimize(r, want);
-      return engine->minimize(r, {}, second);
-    };
-    for (const auto& m : e->mindist) problem.slots.push_back({static_cast<int>(m.pieces.normals.size()), m.pieces.adjacent});
-    problem.minimize_pieces = [engine, second](const std::vector<FingerRegion>& r, const std::vector<PieceRegion>& p,
-                                               bool) { return engine->minimize(r, p, second); };
-    if (!e->mindist.empty() || !e->max_distances.empty() || (second && !e->toggleable_max.empty()))
-      problem.infeasible_quick = [engine, second](const std::vector<FingerRegion>& r, const std::vector<PieceRegion>& p) {
-        return engine->infeasible_quick(r, p, second);
-      };
-    problem.piece_contains = [engine](int slot, int piece, const std::vector<Eigen::VectorXd>& x) {
-      const auto& m = engine->mindist[slot];
-      return m.pieces.normals[piece].dot(x[m.j] - x[m.i]) >= m.pieces.offset;
-    };
-    if (has_mindist) {
-      // Cells inside a half-space missing the object (every object vertex on
-      // the far side of one of the cell's rows).
-      // With shape bounds, the outer bound's (it holds every shape between).
-      const Object* outermost = nullptr;
-      if constexpr (std::is_same_v<Shape, ShapeBounds>) outermost = &object.outer;
-      else outermost = &object;
-      std::vector<Eigen::Matrix<double, D, 1>> object_points;
-      if constexpr (D == 2) {
-        for (const auto& poly : outermost->polygons)
-          for (const auto& v : poly) object_points.push_back(e->workspace.normalization.to_normalized(v));
-      } else {
-        for (const auto& v : outermost->mesh.vertices) object_points.push_back(e->workspace.normalization.to_normalized(v));
-      }
-      problem.halfspace_exit_cells.assign(cx.cells.size(), 0);
-      for (std::size_t c = 0; c < cx.cells.size(); ++c)
-        for (std::size_t r = 0; r < cx.cells[c].normals.size() && !problem.halfspace_exit_cells[c]; ++r) {
-          bool separates = !object_points.empty();
-          for (const auto& v : object_points)
-            separates = separates && cx.cells[c].normals[r].dot(v) >= cx.cells[c].offsets[r] - 1e-12;
-          problem.halfspace_exit_cells[c] = separates;
-        }
-    }
-    problem.excluded_cells = e->workspace.decomposition.coarse_in_outer;  // shape bounds (else empty)
-    // Overlaid exit slabs lie outside the unit ball, hence off the outer bound.
-    if (!problem.excluded_cells.empty()) problem.excluded_cells.resize(cx.cells.size(), 0);
-    return problem;
-  };
-  if (options.before_roadmap) {
-    std::vector<std::vector<int>> perms;
-    for (const auto& sym : symmetries) perms.push_back(sym.perm);
-    RoadmapSize size = estimate_squeeze_roadmap(static_cast<int>(cx.cells.size()), static_cast<int>(cx.facets.size()),
-                                                D, n, perms);
-    // Every choice of pieces multiplies the cells (an upper bound, up to the
-    // symmetries, which the estimate above already divides out).
-    double factor = 1.0;
-    for (const auto& m : e->mindist) factor *= static_cast<double>(m.pieces.normals.size());
-    size.configuration_cells *= factor;
-    size.intersections *= factor;
-    size.subproblems *= factor * (has_toggleable ? 2.0 : 1.0);
-    size.bytes *= factor;
-    options.before_roadmap(size);
+// Cells inside a half-space missing the object (every object vertex on the
+// far side of one of the cell's rows). With shape bounds, the outer bound's
+// (it holds every shape between).
+template <int D, typename Shape>
+std::vector<char> halfspace_exit_cells(const NFingerEngine<D>& e, const Shape& object) {
+  const Object* outermost = nullptr;
+  if constexpr (std::is_same_v<Shape, ShapeBounds>) outermost = &object.outer;
+  else outermost = &object;
+  std::vector<Eigen::Matrix<double, D, 1>> object_points;
+  if constexpr (D == 2) {
+    for (const auto& poly : outermost->polygons)
+      for (const auto& v : poly) object_points.push_back(e.workspace.normalization.to_normalized(v));
+  } else {
+    for (const auto& v : outermost->mesh.vertices) object_points.push_back(e.workspace.normalization.to_normalized(v));
   }
-  long first_subproblems = 0, first_failures = 0;
-  SqueezeProblem<D> final_problem = make_problem(true);
+  const CellComplex<D>& cx = *e.cells;
+  std::vector<char> exits(cx.cells.size(), 0);
+  for (std::size_t c = 0; c < cx.cells.size(); ++c)
+    for (std::size_t r = 0; r < cx.cells[c].normals.size() && !exits[c]; ++r) {
+      bool separates = !object_points.empty();
+      for (const auto& v : object_points)
+        separates = separates && cx.cells[c].normals[r].dot(v) >= cx.cells[c].offsets[r] - 1e-12;
+      exits[c] = separates;
+    }
+  return exits;
+}
+
+// The symmetries as the roadmap takes them: finger permutations, and for
+// each the source slot and piece map of every mindist slot.
+template <int D>
+void add_problem_symmetries(SqueezeProblem<D>& problem, const NFingerEngine<D>& e,
+                            const std::vector<ProblemSymmetry>& symmetries) {
+  for (const auto& sym : symmetries) {
+    problem.symmetries.push_back(sym.perm);
+    if (e.mindist.empty()) continue;
+    std::vector<typename SqueezeProblem<D>::SlotMap> maps;
+    for (const auto& [source, negated] : sym.slot_source) {
+      typename SqueezeProblem<D>::SlotMap m;
+      m.source = source;
+      const auto& pieces = e.mindist[source].pieces;
+      for (int q = 0; q < static_cast<int>(pieces.normals.size()); ++q) m.piece_map.push_back(negated ? pieces.negated[q] : q);
+      maps.push_back(std::move(m));
+    }
+    problem.slot_symmetries.push_back(std::move(maps));
+  }
+}
+
+// Stage 4, the configuration graph: one roadmap pass's problem; `second`:
+// with the toggleable constraints (section 4.6). `exit_cells`: the half-space
+// exits (with mindist constraints only).
+template <int D>
+SqueezeProblem<D> squeeze_problem(const NFingerEngine<D>& e, const std::vector<ProblemSymmetry>& symmetries,
+                                  const std::vector<char>& exit_cells, bool second) {
+  const NFingerEngine<D>* engine = &e;
+  SqueezeProblem<D> problem;
+  problem.fingers = e.dispersion->fingers();
+  add_problem_symmetries<D>(problem, e, symmetries);
+  problem.minimize = [engine, second](const std::vector<FingerRegion>& r, bool want) {
+    if (engine->exact_distance) return engine->minimize(r, want);
+    return engine->minimize(r, {}, second);
+  };
+  for (const auto& m : e.mindist) problem.slots.push_back({static_cast<int>(m.pieces.normals.size()), m.pieces.adjacent});
+  problem.minimize_pieces = [engine, second](const std::vector<FingerRegion>& r, const std::vector<PieceRegion>& p,
+                                             bool) { return engine->minimize(r, p, second); };
+  if (!e.mindist.empty() || !e.max_distances.empty() || (second && !e.toggleable_max.empty()))
+    problem.infeasible_quick = [engine, second](const std::vector<FingerRegion>& r, const std::vector<PieceRegion>& p) {
+      return engine->infeasible_quick(r, p, second);
+    };
+  problem.piece_contains = [engine](int slot, int piece, const std::vector<Eigen::VectorXd>& x) {
+    const auto& m = engine->mindist[slot];
+    return m.pieces.normals[piece].dot(x[m.j] - x[m.i]) >= m.pieces.offset;
+  };
+  problem.halfspace_exit_cells = exit_cells;
+  problem.excluded_cells = e.workspace.decomposition.coarse_in_outer;  // shape bounds (else empty)
+  // Overlaid exit slabs lie outside the unit ball, hence off the outer bound.
+  if (!problem.excluded_cells.empty()) problem.excluded_cells.resize(e.cells->cells.size(), 0);
+  return problem;
+}
+
+// The roadmap's size estimate, for options.before_roadmap. Every choice of
+// pieces multiplies the cells (an upper bound, up to the symmetries, which
+// the estimate already divides out).
+template <int D>
+RoadmapSize roadmap_size(const NFingerEngine<D>& e, const std::vector<ProblemSymmetry>& symmetries,
+                         bool has_toggleable) {
+  std::vector<std::vector<int>> perms;
+  for (const auto& sym : symmetries) perms.push_back(sym.perm);
+  const CellComplex<D>& cx = *e.cells;
+  RoadmapSize size = estimate_squeeze_roadmap(static_cast<int>(cx.cells.size()), static_cast<int>(cx.facets.size()), D,
+                                              e.dispersion->fingers(), perms);
+  double factor = 1.0;
+  for (const auto& m : e.mindist) factor *= static_cast<double>(m.pieces.normals.size());
+  size.configuration_cells *= factor;
+  size.intersections *= factor;
+  size.subproblems *= factor * (has_toggleable ? 2.0 : 1.0);
+  size.bytes *= factor;
+  return size;
+}
+
+// What a first pass adds to the stats.
+struct FirstPassStats {
+  long subproblems = 0;
+  long failures = 0;
+};
+
+// Stage 5, propagation: the roadmap, and with toggleable constraints a first
+// pass with the always-active constraints only. The first pass's accessible
+// cells (connected to an exit, at any dispersion) seed the second pass, so
+// that it also enumerates the components the toggleable constraints cut off.
+template <int D>
+FirstPassStats propagate(NFingerEngine<D>& e, const std::vector<ProblemSymmetry>& symmetries,
+                         const std::vector<char>& exit_cells, bool has_toggleable, int threads) {
+  FirstPassStats stats;
+  const CellComplex<D>& cx = *e.cells;
+  SqueezeProblem<D> final_problem = squeeze_problem<D>(e, symmetries, exit_cells, true);
   if (has_toggleable) {
-    // First pass: the always-active constraints only. The accessible cells
-    // (connected to an exit, at any dispersion) seed the second pass, so that
-    // it also enumerates the components the toggleable constraints cut off.
-    e->first_pass = std::make_unique<SqueezeRoadmap<D>>(cx, make_problem(false), kTolerance, options.threads);
-    const auto& fp = *e->first_pass;
+    e.first_pass = std::make_unique<SqueezeRoadmap<D>>(cx, squeeze_problem<D>(e, symmetries, exit_cells, false),
+                                                       kTolerance, threads);
+    const auto& fp = *e.first_pass;
     for (int v = 0; v < fp.node_count(); ++v)
       if (std::isfinite(fp.critical(v))) final_problem.seeds.push_back(fp.cells_of(v));
-    first_subproblems = fp.stats().subproblems;
-    first_failures = fp.stats().numerical_failures;
+    stats.subproblems = fp.stats().subproblems;
+    stats.failures = fp.stats().numerical_failures;
   }
-  e->roadmap = std::make_unique<SqueezeRoadmap<D>>(cx, std::move(final_problem), kTolerance, options.threads);
+  e.roadmap = std::make_unique<SqueezeRoadmap<D>>(cx, std::move(final_problem), kTolerance, threads);
+  return stats;
+}
 
-  const auto& roadmap = *e->roadmap;
-  std::vector<SolutionSet> found;
-  std::vector<long> tie;
-  // Candidate sets: the roadmap's solution sets, and with toggleable
-  // constraints the components cut off from every exit that contain a cell
-  // accessible in the first pass. Those are cages at every dispersion: placed
-  // there without the toggleable constraints, the fingers can never escape
-  // once they are on (reported as unbounded). With always-active constraints
-  // such components are unreachable, hence no solution sets (section 4.5).
-  struct Candidate {
-    double critical = 0.0;
-    int representative = -1;
-    std::vector<int> nodes;  // filled when needed (mindist representatives)
-  };
+// A set that may be reported: a roadmap solution set, or a component cut off
+// by the toggleable constraints.
+struct Candidate {
+  double critical = 0.0;
+  int representative = -1;
+  std::vector<int> nodes;  // filled when needed (mindist representatives)
+};
+
+// The components cut off from every exit that contain a cell accessible in
+// the first pass, as candidates (appended). Those are cages at every
+// dispersion: placed there without the toggleable constraints, the fingers
+// can never escape once they are on (reported as unbounded). With
+// always-active constraints such components are unreachable, hence no
+// solution sets (section 4.5). Sets e.component and e.component_set.
+template <int D>
+void add_component_candidates(NFingerEngine<D>& e, std::vector<Candidate>& candidates) {
+  const auto& roadmap = *e.roadmap;
+  e.component = roadmap.unreachable_components();
+  int components = 0;
+  for (int c : e.component) components = std::max(components, c + 1);
+  std::vector<char> accessible(components, 0);
+  std::vector<int> lowest(components, -1);
+  for (int v = 0; v < roadmap.node_count(); ++v) {
+    const int c = e.component[v];
+    if (c < 0) continue;
+    if (lowest[c] < 0 || roadmap.value(v) < roadmap.value(lowest[c])) lowest[c] = v;
+    if (!accessible[c]) {
+      const int w = e.first_pass->node_of(roadmap.cells_of(v));
+      accessible[c] = w >= 0 && std::isfinite(e.first_pass->critical(w));
+    }
+  }
+  e.component_set.assign(components, -1);
+  for (int c = 0; c < components; ++c) {
+    if (!accessible[c]) continue;
+    e.component_set[c] = static_cast<int>(candidates.size());
+    candidates.push_back({std::numeric_limits<double>::infinity(), lowest[c], {}});
+  }
+}
+
+// The candidate sets: the roadmap's solution sets, then (toggleable
+// constraints) the cut-off components; with mindist constraints each with
+// its nodes.
+template <int D>
+std::vector<Candidate> candidate_sets(NFingerEngine<D>& e) {
+  const auto& roadmap = *e.roadmap;
   std::vector<Candidate> candidates;
   for (const auto& s : roadmap.sets()) candidates.push_back({s.critical, s.representative, {}});
-  const int roadmap_sets = static_cast<int>(candidates.size());
-  std::vector<int> component_candidate;
-  if (e->first_pass) {
-    e->component = roadmap.unreachable_components();
-    int components = 0;
-    for (int c : e->component) components = std::max(components, c + 1);
-    std::vector<char> accessible(components, 0);
-    std::vector<int> lowest(components, -1);
-    for (int v = 0; v < roadmap.node_count(); ++v) {
-      const int c = e->component[v];
-      if (c < 0) continue;
-      if (lowest[c] < 0 || roadmap.value(v) < roadmap.value(lowest[c])) lowest[c] = v;
-      if (!accessible[c]) {
-        const int w = e->first_pass->node_of(roadmap.cells_of(v));
-        accessible[c] = w >= 0 && std::isfinite(e->first_pass->critical(w));
-      }
-    }
-    component_candidate.assign(components, -1);
-    for (int c = 0; c < components; ++c) {
-      if (!accessible[c]) continue;
-      component_candidate[c] = static_cast<int>(candidates.size());
-      candidates.push_back({std::numeric_limits<double>::infinity(), lowest[c], {}});
-    }
-  }
-  std::vector<int> kept_sets;  // candidate of each found entry
-  e->roadmap_sets = roadmap_sets;
-  e->component_set = component_candidate;
-  // With mindist constraints the roadmap's minimizers satisfy the pieces,
-  // which may be closer than the user's distance. The representative is then
-  // the least placement of the set over the inner pieces (moved out to the
-  // exact distance, so they satisfy the user's constraint), found by branch
-  // and bound over the set's nodes in order of their value (a lower bound).
-  // A set without such a placement below its critical value holds no
-  // certified cage for the user's constraint and is not reported.
-  if (!e->mindist.empty())
+  e.roadmap_sets = static_cast<int>(candidates.size());
+  if (e.first_pass) add_component_candidates<D>(e, candidates);
+  if (!e.mindist.empty())
     for (int v = 0; v < roadmap.node_count(); ++v) {
       int c = roadmap.set_of(v);
-      if (c < 0 && !e->component.empty() && e->component[v] >= 0) c = component_candidate[e->component[v]];
+      if (c < 0 && !e.component.empty() && e.component[v] >= 0) c = e.component_set[e.component[v]];
       if (c >= 0) candidates[c].nodes.push_back(v);
     }
+  return candidates;
+}
+
+// A candidate's representative placement (normalized), its value and node.
+struct Representative {
+  std::vector<Eigen::VectorXd> point;
+  double value = 0.0;
+  int node = -1;
+};
+
+// With mindist constraints the roadmap's minimizers satisfy the pieces, which
+// may be closer than the user's distance. The representative is then the
+// least placement of the set over the inner pieces (moved out to the exact
+// distance, so they satisfy the user's constraint), found by branch and bound
+// over the set's nodes in order of their value (a lower bound). A set
+// without such a placement below its critical value holds no certified cage
+// for the user's constraint: nothing.
+template <int D>
+std::optional<Representative> inner_pieces_representative(const NFingerEngine<D>& e, const Candidate& s) {
+  const auto& roadmap = *e.roadmap;
+  const int n = e.fingers_real;
+  auto nodes = s.nodes;
+  std::sort(nodes.begin(), nodes.end(), [&](int a, int b) {
+    return roadmap.value(a) != roadmap.value(b) ? roadmap.value(a) < roadmap.value(b) : a < b;
+  });
+  Representative rep{{}, std::numeric_limits<double>::infinity(), s.representative};
+  for (int v : nodes) {
+    if (!(roadmap.value(v) < std::min(rep.value, s.critical - kTolerance))) break;
+    const auto& key = roadmap.cells_of(v);
+    std::vector<FingerRegion> regions;
+    for (int i = 0; i < n; ++i) regions.push_back({key[i], -1});
+    std::vector<PieceRegion> pieces;
+    for (std::size_t c = 0; c < e.mindist.size(); ++c) pieces.push_back({key[n + c], -1});
+    const SubproblemResult r = e.minimize(regions, pieces, true, /*inner=*/true);
+    if (r.status == SubproblemResult::Status::kOptimal && r.value < rep.value) {
+      rep.value = r.value;
+      rep.point = r.minimizer;
+      rep.node = v;
+    }
+  }
+  if (!(rep.value < s.critical - kTolerance)) return std::nullopt;
+  return rep;
+}
+
+// Stage 6, the representative of a candidate, or nothing when the set is
+// not reported.
+template <int D>
+std::optional<Representative> representative(const NFingerEngine<D>& e, const Candidate& s) {
+  const auto& roadmap = *e.roadmap;
+  std::optional<Representative> rep;
+  if (!e.mindist.empty()) rep = inner_pieces_representative<D>(e, s);
+  else rep = Representative{roadmap.minimizer(s.representative), roadmap.value(s.representative), s.representative};
+  if (!rep) return rep;
+  if (e.onto_thin_cells(rep->point, roadmap.cells_of(rep->node))) {
+    // Moved into the free space: still caged at the set's level if it is
+    // below it, in the node's pieces, and the constraints as written hold
+    // (the move is a segment inside the node's convex region, along which
+    // the convex dispersion stays below its ends' larger value). Otherwise
+    // the set was only a pocket of the superset's margin: not reported.
+    const int n = e.fingers_real;
+    Eigen::MatrixXd x(D, n);
+    for (int i = 0; i < n; ++i) x.col(i) = rep->point[i];
+    rep->value = e.dispersion->value(x);
+    if (!(rep->value < s.critical - kTolerance) || !e.in_pieces(rep->point, roadmap.cells_of(rep->node)))
+      return std::nullopt;
+    if (!e.satisfies_exact(e.user_placement(rep->point))) return std::nullopt;
+  }
+  return rep;
+}
+
+// The sets with a representative, in report order, into e.result (and
+// e.set_id).
+template <int D>
+void report_sets(NFingerEngine<D>& e, const std::vector<Candidate>& candidates) {
+  const auto& roadmap = *e.roadmap;
+  std::vector<SolutionSet> found;
+  std::vector<long> tie;
+  std::vector<int> kept_sets;  // candidate of each found entry
   for (std::size_t si = 0; si < candidates.size(); ++si) {
     const auto& s = candidates[si];
-    std::vector<Eigen::VectorXd> rep_point;
-    double rep_value = roadmap.value(s.representative);
-    int rep_node = s.representative;
-    if (!e->mindist.empty()) {
-      auto nodes = s.nodes;
-      std::sort(nodes.begin(), nodes.end(), [&](int a, int b) {
-        return roadmap.value(a) != roadmap.value(b) ? roadmap.value(a) < roadmap.value(b) : a < b;
-      });
-      double best = std::numeric_limits<double>::infinity();
-      for (int v : nodes) {
-        if (!(roadmap.value(v) < std::min(best, s.critical - kTolerance))) break;
-        const auto& key = roadmap.cells_of(v);
-        std::vector<FingerRegion> regions;
-        for (int i = 0; i < n; ++i) regions.push_back({key[i], -1});
-        std::vector<PieceRegion> pieces;
-        for (std::size_t c = 0; c < e->mindist.size(); ++c) pieces.push_back({key[n + c], -1});
-        const SubproblemResult r = e->minimize(regions, pieces, true, /*inner=*/true);
-        if (r.status == SubproblemResult::Status::kOptimal && r.value < best) {
-          best = r.value;
-          rep_point = r.minimizer;
-          rep_node = v;
-        }
-      }
-      if (!(best < s.critical - kTolerance)) continue;
-      rep_value = best;
-    } else {
-      rep_point = roadmap.minimizer(s.representative);
-    }
-    if (e->onto_thin_cells(rep_point, roadmap.cells_of(rep_node))) {
-      // Moved into the free space: still caged at the set's level if it is
-      // below it, in the node's pieces, and the constraints as written hold
-      // (the move is a segment inside the node's convex region, along which
-      // the convex dispersion stays below its ends' larger value). Otherwise
-      // the set was only a pocket of the superset's margin: not reported.
-      Eigen::MatrixXd x(D, n);
-      for (int i = 0; i < n; ++i) x.col(i) = rep_point[i];
-      rep_value = e->dispersion->value(x);
-      if (!(rep_value < s.critical - kTolerance) || !e->in_pieces(rep_point, roadmap.cells_of(rep_node))) continue;
-      if (!e->satisfies_exact(e->user_placement(rep_point))) continue;
-    }
+    const std::optional<Representative> rep = representative<D>(e, s);
+    if (!rep) continue;
     kept_sets.push_back(static_cast<int>(si));
     SolutionSet out;
     out.mode = CageMode::kSqueeze;
-    out.critical_value = s.critical * e->value_scale;
-    out.representative_dispersion = rep_value * e->value_scale;
+    out.critical_value = s.critical * e.value_scale;
+    out.representative_dispersion = rep->value * e.value_scale;
     out.quality = out.critical_value - out.representative_dispersion;
-    out.representative = e->user_placement(rep_point);
-    out.finger_cells = e->partition_regions(roadmap.finger_regions(s.representative));
+    out.representative = e.user_placement(rep->point);
+    out.finger_cells = e.partition_regions(roadmap.finger_regions(s.representative));
     found.push_back(std::move(out));
     tie.push_back(s.representative);
   }
-  e->set_id.assign(candidates.size(), -1);
+  e.set_id.assign(candidates.size(), -1);
   for (int k : internal::report_order(found, tie)) {
     SolutionSet s = found[k];
-    s.id = static_cast<int>(e->result.solution_sets.size());
-    e->set_id[kept_sets[k]] = s.id;
-    e->result.solution_sets.push_back(std::move(s));
+    s.id = static_cast<int>(e.result.solution_sets.size());
+    e.set_id[kept_sets[k]] = s.id;
+    e.result.solution_sets.push_back(std::move(s));
   }
-  e->result.dimension = D;
-  e->result.fingers = n;
-  e->result.ghost_fingers = user_ghosts;
-  e->result.dispersion = e->dispersion->name();
-  e->result.stats.workspace_cells = static_cast<int>(cx.cells.size());
-  e->result.stats.workspace_cells_fine = static_cast<int>(e->workspace.decomposition.fine.cells.size());
-  e->result.stats.configuration_cells = roadmap.stats().configuration_cells;
-  e->result.stats.squeeze_cells = use_cover ? SqueezeCells::kCover
-                                            : (decomposition.merge_cells ? SqueezeCells::kMerged
-                                                                         : SqueezeCells::kTriangulation);
-  e->result.stats.thin_cells = e->thin_cells;
-  e->result.stats.subproblems = roadmap.stats().subproblems + first_subproblems;
-  e->result.stats.numerical_failures = roadmap.stats().numerical_failures + first_failures;
-  e->result.stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+template <int D>
+void fill_stats(NFingerEngine<D>& e, const CellChoice& choice, const FirstPassStats& first,
+                std::chrono::steady_clock::time_point start) {
+  const auto& roadmap = *e.roadmap;
+  e.result.dimension = D;
+  e.result.fingers = e.dispersion->fingers();
+  e.result.ghost_fingers = e.user_ghosts;
+  e.result.dispersion = e.dispersion->name();
+  auto& stats = e.result.stats;
+  stats.workspace_cells = static_cast<int>(e.cells->cells.size());
+  stats.workspace_cells_fine = static_cast<int>(e.workspace.decomposition.fine.cells.size());
+  stats.configuration_cells = roadmap.stats().configuration_cells;
+  stats.squeeze_cells = choice.use_cover ? SqueezeCells::kCover
+                                         : (choice.decomposition.merge_cells ? SqueezeCells::kMerged
+                                                                             : SqueezeCells::kTriangulation);
+  stats.thin_cells = e.thin_cells;
+  stats.subproblems = roadmap.stats().subproblems + first.subproblems;
+  stats.numerical_failures = roadmap.stats().numerical_failures + first.failures;
+  stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+// The whole computation, stage by stage.
+template <int D, typename Shape>
+std::unique_ptr<NFingerEngine<D>> build(const Shape& object, const NFingerOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  auto e = std::make_unique<NFingerEngine<D>>();
+  e->dispersion = make_dispersion(options.dispersion, options.fingers, options.dispersion_params);
+  validate_options<D>(options);
+  SortedConstraints sorted = sort_constraints<D>(*e, options);
+  const CellChoice cells = make_cells<D, Shape>(*e, object, options, sorted.has_mindist);
+  const double box_half_width = cells.decomposition.box_half_width;
+  const std::vector<ProblemSymmetry> symmetries = add_constraints<D>(*e, sorted, box_half_width);
+  add_solver_regions<D>(*e);
+  if (options.before_roadmap) options.before_roadmap(roadmap_size<D>(*e, symmetries, sorted.has_toggleable));
+  std::vector<char> exit_cells;
+  if (sorted.has_mindist) exit_cells = halfspace_exit_cells<D, Shape>(*e, object);
+  const FirstPassStats first = propagate<D>(*e, symmetries, exit_cells, sorted.has_toggleable, options.threads);
+  report_sets<D>(*e, candidate_sets<D>(*e));
+  fill_stats<D>(*e, cells, first, start);
   return e;
 }
 
@@ -1349,26 +1454,39 @@ TwoFingerCaging::QueryAnswer query_engine(const NFingerEngine<D>& e, const Place
 
 }  // namespace
 
+std::vector<FingerConstraint> constraints_as_written(const std::vector<DistanceConstraint>& max_distances,
+                                                    const std::vector<FingerConstraint>& constraints) {
+  std::vector<FingerConstraint> out;
+  for (const auto& c : max_distances) {
+    FingerConstraint f;
+    f.kind = FingerConstraint::Kind::kMaxDist;
+    f.i = c.i, f.j = c.j, f.distance = c.distance;
+    out.push_back(f);
+  }
+  out.insert(out.end(), constraints.begin(), constraints.end());
+  return out;
+}
+
 NFingerCaging::NFingerCaging(const Object& object, const NFingerOptions& options) : impl_(std::make_unique<Impl>()) {
-  if (object.dimension == 2) impl_->e2 = build<2, Object>(object, options);
-  else impl_->e3 = build<3, Object>(object, options);
+  impl_->make(object.dimension, [&](auto d) { return build<decltype(d)::value, Object>(object, options); });
 }
 NFingerCaging::NFingerCaging(const ShapeBounds& bounds, const NFingerOptions& options)
     : impl_(std::make_unique<Impl>()) {
   validate_shape_bounds(bounds);
-  if (bounds.outer.dimension == 2) impl_->e2 = build<2, ShapeBounds>(bounds, options);
-  else impl_->e3 = build<3, ShapeBounds>(bounds, options);
+  impl_->make(bounds.outer.dimension, [&](auto d) { return build<decltype(d)::value, ShapeBounds>(bounds, options); });
 }
 NFingerCaging::~NFingerCaging() = default;
 NFingerCaging::NFingerCaging(NFingerCaging&&) noexcept = default;
 NFingerCaging& NFingerCaging::operator=(NFingerCaging&&) noexcept = default;
 
-const CageResult& NFingerCaging::result() const { return impl_->e2 ? impl_->e2->result : impl_->e3->result; }
+const CageResult& NFingerCaging::result() const {
+  return impl_->visit([](const auto& e) -> const CageResult& { return e.result; });
+}
 
 TwoFingerCaging::ModeAnswer NFingerCaging::query(const Placement& placement) const { return query_both(placement).squeeze; }
 
 TwoFingerCaging::QueryAnswer NFingerCaging::query_both(const Placement& placement) const {
-  return impl_->e2 ? query_engine(*impl_->e2, placement) : query_engine(*impl_->e3, placement);
+  return impl_->visit([&](const auto& e) { return query_engine(e, placement); });
 }
 
 long NFingerCaging::numerical_failures() const { return result().stats.numerical_failures; }

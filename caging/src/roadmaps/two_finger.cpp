@@ -1,6 +1,7 @@
 // Two-finger squeezing (section 3.4) and stretching (section 3.5) caging with
 // the separation distance, and the queries of section 3.7.
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -18,6 +19,7 @@
 #include "caging/geometry/normalization.h"
 #include "caging/solvers/polytope_distance.h"
 #include "caging/decomposition/workspace.h"
+#include "roadmaps/engine_by_dimension.h"
 #include "roadmaps/solution_order.h"
 
 namespace caging {
@@ -96,6 +98,8 @@ struct Engine {
   void build_squeeze();
   void build_stretch();
   void report(CageMode mode);
+  /// The answer "not caged", with the placement's dispersion.
+  [[nodiscard]] TwoFingerCaging::ModeAnswer uncaged(const Vec<D>& x1, const Vec<D>& x2) const;
   // all_shapes: locate the fingers in cells off the outer bound's interior and
   // answer for every shape between the bounds; otherwise answer for the
   // object (with bounds: the inner bound alone).
@@ -383,17 +387,30 @@ int locate_off_outer(const CellComplex<D>& cx, const std::vector<char>& in_outer
   return best;
 }
 
+// The cells holding the two fingers (-1: outside the box), among the cells
+// off the outer bound (labels in_outer) when all_shapes.
+template <int D>
+std::array<int, 2> locate_fingers(const CellComplex<D>& cx, const std::vector<char>& in_outer, bool all_shapes,
+                                  const Vec<D>& x1, const Vec<D>& x2) {
+  static const std::vector<char> none;
+  const auto& skip = all_shapes ? in_outer : none;
+  return {locate_off_outer<D>(cx, skip, x1), locate_off_outer<D>(cx, skip, x2)};
+}
+
 }  // namespace
 
 template <int D>
-TwoFingerCaging::ModeAnswer Engine<D>::query_squeeze(const Vec<D>& x1, const Vec<D>& x2, bool all_shapes) const {
+TwoFingerCaging::ModeAnswer Engine<D>::uncaged(const Vec<D>& x1, const Vec<D>& x2) const {
   TwoFingerCaging::ModeAnswer answer;
+  answer.dispersion = (x1 - x2).norm() * normalization.scale;
+  return answer;
+}
+
+template <int D>
+TwoFingerCaging::ModeAnswer Engine<D>::query_squeeze(const Vec<D>& x1, const Vec<D>& x2, bool all_shapes) const {
+  TwoFingerCaging::ModeAnswer answer = uncaged(x1, x2);
   const double delta = (x1 - x2).norm();
-  answer.dispersion = delta * normalization.scale;
-  const CellComplex<D>& cx = decomposition.coarse;
-  static const std::vector<char> none;
-  const auto& skip = all_shapes ? decomposition.coarse_in_outer : none;
-  const int a = locate_off_outer<D>(cx, skip, x1), b = locate_off_outer<D>(cx, skip, x2);
+  const auto [a, b] = locate_fingers<D>(decomposition.coarse, decomposition.coarse_in_outer, all_shapes, x1, x2);
   if (a < 0 || b < 0) return answer;  // outside the box (or inside P+): non-caging
   const long v = pair_index(a, b, squeeze.cells);
   const double critical = squeeze.solution.critical[v];
@@ -432,13 +449,10 @@ std::vector<double> barycentric(const std::vector<Vec<D>>& simplex, const Vec<D>
 // vertex of its configuration cell without the distance dropping below its value.
 template <int D>
 TwoFingerCaging::ModeAnswer Engine<D>::query_stretch(const Vec<D>& x1, const Vec<D>& x2, bool all_shapes) const {
-  TwoFingerCaging::ModeAnswer answer;
+  TwoFingerCaging::ModeAnswer answer = uncaged(x1, x2);
   const double delta = (x1 - x2).norm();
-  answer.dispersion = delta * normalization.scale;
   const CellComplex<D>& fx = decomposition.fine;
-  static const std::vector<char> none;
-  const auto& skip = all_shapes ? decomposition.fine_in_outer : none;
-  const int c1 = locate_off_outer<D>(fx, skip, x1), c2 = locate_off_outer<D>(fx, skip, x2);
+  const auto [c1, c2] = locate_fingers<D>(fx, decomposition.fine_in_outer, all_shapes, x1, x2);
   if (c1 < 0 || c2 < 0) return answer;
   std::vector<int> f1 = fx.cells[c1].vertices, f2 = fx.cells[c2].vertices;
   std::vector<double> l1 = barycentric<D>(gather<D>(fx.points, f1), x1);
@@ -518,9 +532,7 @@ TwoFingerCaging::ModeAnswer Engine<D>::query_stretch(const Vec<D>& x1, const Vec
   return answer;
 }
 
-struct TwoFingerCaging::Impl {
-  std::unique_ptr<Engine<2>> e2;
-  std::unique_ptr<Engine<3>> e3;
+struct TwoFingerCaging::Impl : internal::EngineByDimension<Engine> {
   const Object* object = nullptr;
   std::string source;
 };
@@ -600,23 +612,24 @@ TwoFingerCaging::QueryAnswer query_engine(const Engine<D>& e, const Placement& p
 }  // namespace
 
 TwoFingerCaging::TwoFingerCaging(const Object& object, const CageOptions& options) : impl_(std::make_unique<Impl>()) {
-  if (object.dimension == 2) impl_->e2 = build_engine<2, Object>(object, options);
-  else impl_->e3 = build_engine<3, Object>(object, options);
+  impl_->make(object.dimension, [&](auto d) { return build_engine<decltype(d)::value, Object>(object, options); });
 }
 TwoFingerCaging::TwoFingerCaging(const ShapeBounds& bounds, const CageOptions& options)
     : impl_(std::make_unique<Impl>()) {
   validate_shape_bounds(bounds);
-  if (bounds.outer.dimension == 2) impl_->e2 = build_engine<2>(bounds, options);
-  else impl_->e3 = build_engine<3>(bounds, options);
+  impl_->make(bounds.outer.dimension,
+              [&](auto d) { return build_engine<decltype(d)::value, ShapeBounds>(bounds, options); });
 }
 TwoFingerCaging::~TwoFingerCaging() = default;
 TwoFingerCaging::TwoFingerCaging(TwoFingerCaging&&) noexcept = default;
 TwoFingerCaging& TwoFingerCaging::operator=(TwoFingerCaging&&) noexcept = default;
 
-const CageResult& TwoFingerCaging::result() const { return impl_->e2 ? impl_->e2->result : impl_->e3->result; }
+const CageResult& TwoFingerCaging::result() const {
+  return impl_->visit([](const auto& e) -> const CageResult& { return e.result; });
+}
 
 TwoFingerCaging::QueryAnswer TwoFingerCaging::query(const Placement& placement) const {
-  return impl_->e2 ? query_engine(*impl_->e2, placement) : query_engine(*impl_->e3, placement);
+  return impl_->visit([&](const auto& e) { return query_engine(e, placement); });
 }
 
 }  // namespace caging

@@ -28,6 +28,17 @@ double physical_memory() {
 }
 
 std::string fmt(double v);
+
+// The scene's finger counts and dispersion, into the roadmap's options or
+// the checked setting (both carry them under the same names).
+template <typename Setting>
+void copy_fingers_and_dispersion(const Scene& scene, Setting& out) {
+  out.fingers = scene.fingers;
+  out.ghost_fingers = scene.ghost_fingers;
+  out.dispersion = scene.dispersion;
+  out.dispersion_params = scene.dispersion_params;
+}
+
 }  // namespace
 
 const char* default_object_name() { return kDefaultObjectName; }
@@ -140,10 +151,7 @@ CagingRun::CagingRun(const Scene& scene, const CageRequest& o, const Announce& a
   }
   if (options.stretch) notes_.push_back("note: stretching is not computed for this setting (n-finger squeezing only)");
   NFingerOptions n;
-  n.fingers = scene.fingers;
-  n.ghost_fingers = scene.ghost_fingers;
-  n.dispersion = scene.dispersion;
-  n.dispersion_params = scene.dispersion_params;
+  copy_fingers_and_dispersion(scene, n);
   n.max_distances = scene.max_distances;
   n.constraints = scene.constraints;
   n.decomposition = options.decomposition;
@@ -198,19 +206,8 @@ CheckedSetting checked_setting(const Scene& scene) {
   CheckedSetting s;
   s.object_path = scene.object_path;
   s.object = scene.object;
-  s.fingers = scene.fingers;
-  s.ghost_fingers = scene.ghost_fingers;
-  s.dispersion = scene.dispersion;
-  s.dispersion_params = scene.dispersion_params;
-  for (const auto& m : scene.max_distances) {
-    FingerConstraint c;
-    c.kind = FingerConstraint::Kind::kMaxDist;
-    c.i = m.i;
-    c.j = m.j;
-    c.distance = m.distance;
-    s.constraints.push_back(c);
-  }
-  for (const auto& c : scene.constraints) s.constraints.push_back(c);
+  copy_fingers_and_dispersion(scene, s);
+  s.constraints = constraints_as_written(scene.max_distances, scene.constraints);
   return s;
 }
 

@@ -5,6 +5,7 @@
 #include <Eigen/Core>
 
 #include "caging/decomposition/cell_complex.h"
+#include "caging/geometry/half_spaces.h"
 #include "caging/geometry/normalization.h"
 #include "caging/geometry/object.h"
 
@@ -21,13 +22,6 @@ enum class SqueezeCells {
 [[nodiscard]] const char* to_string(SqueezeCells cells);
 /// "auto", "cover", "merged" or "triangulation"; throws InputError otherwise.
 [[nodiscard]] SqueezeCells parse_squeeze_cells(const std::string& name);
-
-/// A convex polytope {x : normals[k] . x <= offsets[k]} (unit normals).
-template <int D>
-struct HalfSpaces {
-  std::vector<Eigen::Matrix<double, D, 1>> normals;
-  std::vector<double> offsets;
-};
 
 /// True when the object is one convex component: one polygon without reflex
 /// vertices (2D), or one connected closed mesh that is convex at every edge

@@ -21,6 +21,11 @@ struct DistanceConstraint {
   double distance = 0.0;
 };
 
+/// Every constraint as the user wrote it, the always-active maxdists first
+/// (user numbering and units): what queries and checks test.
+[[nodiscard]] std::vector<FingerConstraint> constraints_as_written(const std::vector<DistanceConstraint>& max_distances,
+                                                                  const std::vector<FingerConstraint>& constraints);
+
 struct NFingerOptions {
   int fingers = 3;
   /// Ghost fingers (thesis section 6.4), numbered after the real ones

@@ -6,6 +6,7 @@
 
 #include <Eigen/Core>
 
+#include "caging/geometry/half_spaces.h"
 #include "caging/solvers/dispersion.h"
 
 namespace caging {
@@ -17,6 +18,20 @@ struct HPolytope {
   Eigen::MatrixXd A;
   Eigen::VectorXd b;
 };
+
+/// The solvers' dense form of a polytope: one row of A and b per half-space,
+/// in order.
+template <int D>
+[[nodiscard]] HPolytope to_hpolytope(const HalfSpaces<D>& p) {
+  HPolytope out;
+  out.A.resize(static_cast<Eigen::Index>(p.normals.size()), D);
+  out.b.resize(static_cast<Eigen::Index>(p.normals.size()));
+  for (std::size_t k = 0; k < p.normals.size(); ++k) {
+    out.A.row(static_cast<Eigen::Index>(k)) = p.normals[k].transpose();
+    out.b(static_cast<Eigen::Index>(k)) = p.offsets[k];
+  }
+  return out;
+}
 
 /// |x_i - x_j| <= distance (0-based fingers), a second-order-cone constraint.
 struct MaxDistanceConstraint {
