@@ -20,7 +20,8 @@ inline void check_finger_radius(double radius) {
 /// Throws std::invalid_argument unless the rounding margin is in [0, 0.01)
 /// (`who`: the growth, for the message).
 inline void check_growth_margin(double margin, const char* who) {
-  if (!(margin >= 0.0 && margin < 0.01)) throw std::invalid_argument(std::string(who) + ": margin must be in [0, 0.01)");
+  if (!(margin >= 0.0 && margin < 0.01))
+    throw std::invalid_argument(std::string(who) + ": margin must be in [0, 0.01)");
 }
 
 }  // namespace caging::internal

@@ -291,7 +291,8 @@ void check_duplicate_faces(const MeshCheck& m) {
     throw_input_error(m.source, "duplicate faces: " + m.name.face(m.origin[t]) + " and " + m.name.face(m.origin[u]) +
                                     " have the same 3 vertices " + m.name.vertex(a[0]) + ", " + m.name.vertex(a[1]) +
                                     " and " + m.name.vertex(a[2]) +
-                                    (same ? "" : " (in opposite orientations: two coincident walls)") + m.after_removal);
+                                    (same ? "" : " (in opposite orientations: two coincident walls)") +
+                                    m.after_removal);
   }
 }
 

@@ -73,7 +73,8 @@ void read_scene_dispersion(const std::string& path, const nlohmann::json& v, Sce
     if (d.key() == "name") {
       scene.dispersion = d.value().get<std::string>();
     } else if (d.key() == "p") {
-      if (d.value().is_string() && d.value() == "inf") scene.dispersion_params.p = std::numeric_limits<double>::infinity();
+      if (d.value().is_string() && d.value() == "inf")
+        scene.dispersion_params.p = std::numeric_limits<double>::infinity();
       else if (d.value().is_number()) scene.dispersion_params.p = d.value().get<double>();
       else throw_input_error(path, "key 'dispersion.p': expected 1, 2 or \"inf\"");
     } else if (d.key() == "edges") {
@@ -136,7 +137,8 @@ std::string constraint_spec(const std::string& path, const nlohmann::json& c, co
   if (c.contains("active")) {
     if (type != "maxdist") throw_input_error(path, where + ": \"active\" is for maxdist constraints only");
     if (c["active"] == "toggleable") spec += " toggleable";
-    else if (c["active"] != "always") throw_input_error(path, where + ": \"active\" must be \"always\" or \"toggleable\"");
+    else if (c["active"] != "always")
+      throw_input_error(path, where + ": \"active\" must be \"always\" or \"toggleable\"");
   }
   return spec;
 }

@@ -803,8 +803,9 @@ bool build_cover(NFingerEngine<D>& e, const Shape& object, const NFingerOptions&
     return false;
   } else {
     const bool convex = is_convex_object(object);
+    const bool small_polygon = D == 2 && object.vertex_count() <= 64;
     const bool try_cover = options.cells == SqueezeCells::kCover ||
-                           (options.cells == SqueezeCells::kAuto && (convex || (D == 2 && object.vertex_count() <= 64)));
+                           (options.cells == SqueezeCells::kAuto && (convex || small_polygon));
     if (!try_cover) return false;
     if (convex) {
       e.cover = convex_object_cover<D>(convex_object_planes<D>(object, e.workspace.normalization),
@@ -1049,7 +1050,8 @@ void add_problem_symmetries(SqueezeProblem<D>& problem, const NFingerEngine<D>& 
       typename SqueezeProblem<D>::SlotMap m;
       m.source = source;
       const auto& pieces = e.mindist[source].pieces;
-      for (int q = 0; q < static_cast<int>(pieces.normals.size()); ++q) m.piece_map.push_back(negated ? pieces.negated[q] : q);
+      for (int q = 0; q < static_cast<int>(pieces.normals.size()); ++q)
+        m.piece_map.push_back(negated ? pieces.negated[q] : q);
       maps.push_back(std::move(m));
     }
     problem.slot_symmetries.push_back(std::move(maps));
@@ -1070,7 +1072,8 @@ SqueezeProblem<D> squeeze_problem(const NFingerEngine<D>& e, const std::vector<P
     if (engine->exact_distance) return engine->minimize(r, want);
     return engine->minimize(r, {}, second);
   };
-  for (const auto& m : e.mindist) problem.slots.push_back({static_cast<int>(m.pieces.normals.size()), m.pieces.adjacent});
+  for (const auto& m : e.mindist)
+    problem.slots.push_back({static_cast<int>(m.pieces.normals.size()), m.pieces.adjacent});
   problem.minimize_pieces = [engine, second](const std::vector<FingerRegion>& r, const std::vector<PieceRegion>& p,
                                              bool) { return engine->minimize(r, p, second); };
   if (!e.mindist.empty() || !e.max_distances.empty() || (second && !e.toggleable_max.empty()))

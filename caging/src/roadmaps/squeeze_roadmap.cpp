@@ -388,7 +388,8 @@ std::vector<std::size_t> SqueezeRoadmap<D>::decide_at_minimizers(
     int decided_by = -1;  // the node whose minimizer decides it
     if (x.finger < 0) {
       // A piece change: a's minimizer decides it when it lies in b's piece.
-      if (!za.empty() && problem_.piece_contains && problem_.piece_contains(x.slot, x.b_cell, za)) decided_by = a->second;
+      if (!za.empty() && problem_.piece_contains && problem_.piece_contains(x.slot, x.b_cell, za))
+        decided_by = a->second;
     } else if (!za.empty() && inside_cell<D>(*complex_, x.b_cell, za[x.finger])) {
       decided_by = a->second;
     } else if (!zb.empty() && inside_cell<D>(*complex_, x.a_cell, zb[x.b_finger])) {

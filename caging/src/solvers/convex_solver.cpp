@@ -133,7 +133,8 @@ Stacked build_stacked(const ConfigurationCell& cell, int n, int w, double eq_tol
       s.trivial_eta = VectorXd::Zero(s.total_equalities);
     }
   };
-  for (int i = 0; i < n; ++i) add_inequality_group(s, cell.fingers[i].A, cell.fingers[i].b, i * w, row, scale, eq_tol, zero_row);
+  for (int i = 0; i < n; ++i)
+    add_inequality_group(s, cell.fingers[i].A, cell.fingers[i].b, i * w, row, scale, eq_tol, zero_row);
   add_inequality_group(s, cell.linear_A, cell.linear_b, 0, row, scale, eq_tol, zero_row);
   for (int r = 0; r < cell.equality_A.rows(); ++r) {
     const double nr = cell.equality_A.row(r).norm();
