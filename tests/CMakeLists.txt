@@ -4,9 +4,11 @@ include(GoogleTest)
 # A suite's own code needs no -O3 (the libraries it tests keep their flags),
 # and parsing GoogleTest, Eigen and nlohmann/json is most of a suite's compile
 # time: every suite is built at -O1 with one shared precompiled header.
-# (GCC 12 at -O1 warns -Warray-bounds inside libstdc++'s std::string operator+,
-# a false positive of its inlining; off for the suites only.)
-set(caging_test_options -O1 $<$<CXX_COMPILER_ID:GNU>:-Wno-array-bounds>)
+# (GCC 12 at -O1 warns -Warray-bounds, -Wstringop-overflow and
+# -Wmaybe-uninitialized inside libstdc++'s std::string operator+ and Eigen's
+# storage: false positives of its partial inlining; off for the suites only.)
+set(caging_test_options -O1
+    "$<$<CXX_COMPILER_ID:GNU>:-Wno-array-bounds;-Wno-stringop-overflow;-Wno-maybe-uninitialized>")
 function(caging_test_definitions target)
   target_compile_definitions(${target} PRIVATE
     CAGING_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
