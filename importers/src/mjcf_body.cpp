@@ -60,7 +60,10 @@ std::string body_list(const mjModel* m) {
   std::string out;
   for (int b = 1; b < m->nbody && b <= 20; ++b) {
     const std::string n = name_of(m, mjOBJ_BODY, b);
-    out += (out.empty() ? "" : ", ") + (n.empty() ? "#" + std::to_string(b) : "'" + n + "'");
+    // Appended: GCC 12 warns -Wrestrict (falsely) on a + chain here.
+    if (!out.empty()) out.append(", ");
+    if (n.empty()) out.append("#").append(std::to_string(b));
+    else out.append("'").append(n).append("'");
   }
   if (m->nbody > 21) out += ", ...";
   return out.empty() ? "none but the world" : out;
@@ -241,8 +244,10 @@ MjcfBody load_mjcf_body(const std::string& path, const std::string& body, const 
   std::vector<MeshPiece> inner_pieces, outer_pieces;
   for (const int g : geoms) {
     const std::string geom_name = name_of(m, mjOBJ_GEOM, g);
-    const std::string what = "geom " + (geom_name.empty() ? "#" + std::to_string(g) : "'" + geom_name + "'") + " (" +
-                             type_name(m->geom_type[g]) + ")";
+    std::string what = "geom ";  // appended: GCC 12 warns -Wrestrict (falsely) on a + chain here
+    if (geom_name.empty()) what.append("#").append(std::to_string(g));
+    else what.append("'").append(geom_name).append("'");
+    what.append(" (").append(type_name(m->geom_type[g])).append(")");
     GeomMesh local = geom_mesh(m, g, path, what, options, ball, ball_out);
     if (curved && local.exact) local.outer = grown_outer(m->geom_type[g], m->geom_size + 3 * g, local.inner, what);
     const double* q = m->geom_quat + 4 * g;

@@ -18,6 +18,7 @@
 #include <cstdio>
 #include <map>
 #include <stdexcept>
+#include <tuple>
 
 #include <Eigen/Geometry>
 
@@ -215,6 +216,17 @@ TriangleMesh convex_hull_mesh(const std::vector<Vec3>& points, const std::string
 
 namespace {
 
+// The mesh in doubles as CGAL's, for the repairs below.
+IMesh to_cgal(const TriangleMesh& mesh) {
+  IMesh m;
+  std::vector<IMesh::Vertex_index> v;
+  for (const auto& x : mesh.vertices) v.push_back(m.add_vertex(Epick::Point_3(x.x(), x.y(), x.z())));
+  for (const auto& t : mesh.triangles)
+    if (m.add_face(v[t[0]], v[t[1]], v[t[2]]) == IMesh::null_face())
+      throw std::runtime_error("union_of_meshes: the rounded union is not manifold");
+  return m;
+}
+
 // The exact union in doubles. Rounding can flatten the thin triangles that
 // corefinement makes where faces cross (a sphere's polytope through a box):
 // those are collapsed (CGAL's remove_degenerate_faces), which keeps the
@@ -226,10 +238,7 @@ TriangleMesh rounded(const EMesh& exact) {
     return CGAL::collinear(p(t[0]), p(t[1]), p(t[2]));
   };
   if (std::none_of(out.triangles.begin(), out.triangles.end(), flat)) return canonical(out);
-  IMesh m;
-  std::vector<IMesh::Vertex_index> v;
-  for (const auto& x : out.vertices) v.push_back(m.add_vertex(Epick::Point_3(x.x(), x.y(), x.z())));
-  for (const auto& t : out.triangles) m.add_face(v[t[0]], v[t[1]], v[t[2]]);
+  IMesh m = to_cgal(out);
   PMP::remove_degenerate_faces(m);
   m.collect_garbage();
   if (!CGAL::is_closed(m)) throw std::runtime_error("union_of_meshes: the rounded union is not closed");
@@ -275,6 +284,37 @@ EMesh sequential_union(std::vector<EMesh> rest) {
 }
 
 }  // namespace
+
+TriangleMesh close_rounded_mesh(const TriangleMesh& mesh, double tolerance) {
+  // Near-duplicate vertices: a sweep along x, each merged into the first
+  // vertex within the tolerance.
+  const std::size_t n = mesh.vertices.size();
+  std::vector<int> order(n), same(n);
+  for (std::size_t i = 0; i < n; ++i) order[i] = static_cast<int>(i), same[i] = static_cast<int>(i);
+  std::sort(order.begin(), order.end(), [&](int a, int b) {
+    return std::tie(mesh.vertices[a].x(), a) < std::tie(mesh.vertices[b].x(), b);
+  });
+  for (std::size_t i = 0; i < n; ++i) {
+    const int a = order[i];
+    if (same[a] != a) continue;
+    for (std::size_t j = i + 1; j < n && mesh.vertices[order[j]].x() - mesh.vertices[a].x() <= tolerance; ++j) {
+      const int b = order[j];
+      if (same[b] == b && (mesh.vertices[b] - mesh.vertices[a]).norm() <= tolerance) same[b] = a;
+    }
+  }
+  // The triangles of the edges that collapsed go; the surface stays closed.
+  TriangleMesh merged;
+  merged.vertices = mesh.vertices;
+  for (const auto& t : mesh.triangles) {
+    const std::array<int, 3> u{same[t[0]], same[t[1]], same[t[2]]};
+    if (u[0] != u[1] && u[1] != u[2] && u[0] != u[2]) merged.triangles.push_back(u);
+  }
+  IMesh m = to_cgal(merged);
+  PMP::remove_degenerate_faces(m);
+  m.collect_garbage();
+  if (!CGAL::is_closed(m)) throw std::runtime_error("close_rounded_mesh: the mesh is not closed");
+  return canonical(to_doubles(m));
+}
 
 TriangleMesh union_of_meshes(const std::vector<TriangleMesh>& meshes) {
   if (meshes.empty()) throw std::invalid_argument("union_of_meshes: no meshes");

@@ -4,6 +4,8 @@
 #include <stdexcept>
 #include <utility>
 
+#include <Eigen/Geometry>
+
 #include "caging/support/error.h"
 #include "caging/geometry/mesh_booleans.h"
 
@@ -38,6 +40,18 @@ void keep_piece_notes(const Object& piece, const std::string& name, std::vector<
 
 std::string plural(std::size_t n, const char* one, const char* many) {
   return std::to_string(n) + " " + (n == 1 ? one : many);
+}
+
+// Vertices closer than the loaders' merge tolerance are one, as the validator
+// would merge them, but here the surface is kept closed while they merge.
+TriangleMesh close_rounded(const TriangleMesh& mesh) {
+  Eigen::AlignedBox3d box;
+  for (const auto& v : mesh.vertices) box.extend(v);
+  try {
+    return internal::close_rounded_mesh(mesh, kMergeRelativeTolerance * box.diagonal().norm());
+  } catch (const std::runtime_error&) {
+    return mesh;  // the validator then says what is wrong
+  }
 }
 
 }  // namespace
@@ -92,7 +106,16 @@ Object unite_mesh_pieces(const std::vector<Vec3>& vertices, const std::vector<Me
                                   " is not a closed manifold surface (pieces that touch only along an edge or in a "
                                   "point?); give it as one mesh");
   }
-  validate_mesh(united);
+  try {
+    Object checked = united;
+    validate_mesh(checked);
+    united = std::move(checked);
+  } catch (const InputError&) {
+    // Rounding the exact union made slivers (a sphere's polytope crossing a
+    // box): merge and collapse them as one repair, then judge again.
+    united.mesh = close_rounded(united.mesh);
+    validate_mesh(united);
+  }
   notes.push_back("the " + plural(pieces.size(), piece_kind.c_str(), (piece_kind + "s").c_str()) + " (" +
                   plural(input_triangles, "triangle", "triangles") +
                   ") overlap or touch: the object is their exact union (" +

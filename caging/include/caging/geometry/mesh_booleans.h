@@ -18,6 +18,12 @@ namespace caging::internal {
 /// std::runtime_error when CGAL cannot build a manifold union.
 [[nodiscard]] TriangleMesh union_of_meshes(const std::vector<TriangleMesh>& meshes);
 
+/// A rounded union made valid again: vertices within `tolerance` merged (the
+/// triangles of the edges that collapse dropped) and flattened triangles
+/// collapsed (CGAL's remove_degenerate_faces), so the surface stays closed.
+/// Throws std::runtime_error when it does not.
+[[nodiscard]] TriangleMesh close_rounded_mesh(const TriangleMesh& mesh, double tolerance);
+
 /// The union of simple polygons that may overlap (exact, CGAL's Boolean set
 /// operations), rounded to doubles: its outlines (counter-clockwise, disjoint)
 /// and the holes it encloses.
