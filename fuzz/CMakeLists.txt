@@ -8,8 +8,11 @@ if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
 endif()
 
 set(CAGING_FUZZ_SANITIZERS "address,undefined" CACHE STRING "Sanitizers of the fuzz build")
-set(CAGING_FUZZ_COMPILE_FLAGS -fsanitize=fuzzer-no-link,${CAGING_FUZZ_SANITIZERS} -fno-sanitize-recover=all
-    -fno-omit-frame-pointer -g)
+# Without the vptr check: CGAL's arrangements (the 2D union of polygon pieces)
+# downcast their DCEL records by design (scripts/ubsan.supp says why it is
+# harmless), and clang's runtime does not match those suppressions here.
+set(CAGING_FUZZ_COMPILE_FLAGS -fsanitize=fuzzer-no-link,${CAGING_FUZZ_SANITIZERS} -fno-sanitize=vptr
+    -fno-sanitize-recover=all -fno-omit-frame-pointer -gline-tables-only)
 
 # The code under test: coverage instrumentation and sanitizers (consumers link the runtimes).
 target_compile_options(caging_readers PRIVATE ${CAGING_FUZZ_COMPILE_FLAGS})
