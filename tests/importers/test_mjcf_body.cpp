@@ -10,18 +10,13 @@
 
 #include "caging/importers/mjcf_body.h"
 #include "caging/support/error.h"
+#include "support/mesh_volume.h"
 #include "support/scratch_cli.h"
 
 namespace {
 
 using caging::InputError;
 namespace test = caging::test;
-
-double volume(const caging::TriangleMesh& m) {
-  double v = 0.0;
-  for (const auto& t : m.triangles) v += m.vertices[t[0]].dot(m.vertices[t[1]].cross(m.vertices[t[2]])) / 6.0;
-  return v;
-}
 
 std::string model(const std::string& body_geoms) {
   return "<mujoco><worldbody><geom type='plane' size='5 5 0.1'/><body name='object' pos='3 2 1'>" + body_geoms +
@@ -49,7 +44,7 @@ TEST(MjcfBody, BoxesAreUnitedInTheBodyFrame) {
   const auto body = caging::load_mjcf_body(path, "object");
   EXPECT_EQ(body.geoms, 2);
   EXPECT_TRUE(body.exact);
-  EXPECT_NEAR(volume(body.bounds.inner.mesh), 12.0, 1e-9);
+  EXPECT_NEAR(test::mesh_volume(body.bounds.inner.mesh), 12.0, 1e-9);
   // The body's frame, not the world's: the body's pos (3 2 1) is not applied.
   double zmax = -1e9;
   for (const auto& v : body.bounds.inner.mesh.vertices) zmax = std::max(zmax, v.z());
@@ -70,7 +65,7 @@ TEST(MjcfBody, CurvedGeomsLieBetweenTheBounds) {
     const auto path = test::write("curved.xml", model(c.geom));
     const auto body = caging::load_mjcf_body(path, "object");
     EXPECT_FALSE(body.exact);
-    const double inner = volume(body.bounds.inner.mesh), outer = volume(body.bounds.outer.mesh);
+    const double inner = test::mesh_volume(body.bounds.inner.mesh), outer = test::mesh_volume(body.bounds.outer.mesh);
     EXPECT_LT(inner, c.volume);
     EXPECT_GT(outer, c.volume);
     EXPECT_GT(inner, 0.8 * c.volume);  // the polytopes are close to the geom
@@ -85,8 +80,8 @@ TEST(MjcfBody, ABoxAndASphereMakeNestedBounds) {
   EXPECT_FALSE(body.exact);
   EXPECT_EQ(body.geoms, 2);
   // The box is in both bounds; the outer one is a little larger everywhere.
-  EXPECT_GT(volume(body.bounds.inner.mesh), 8.0);
-  EXPECT_GT(volume(body.bounds.outer.mesh), volume(body.bounds.inner.mesh));
+  EXPECT_GT(test::mesh_volume(body.bounds.inner.mesh), 8.0);
+  EXPECT_GT(test::mesh_volume(body.bounds.outer.mesh), test::mesh_volume(body.bounds.inner.mesh));
   EXPECT_NO_THROW(caging::validate_shape_bounds(body.bounds));
 }
 

@@ -20,6 +20,7 @@
 #include "caging/roadmaps/two_finger.h"
 #include "caging/run/caging_run.h"
 #include "caging/support/error.h"
+#include "support/mesh_volume.h"
 #include "support/scratch_cli.h"
 
 namespace {
@@ -31,13 +32,6 @@ namespace fs = std::filesystem;
 namespace test = caging::test;
 
 const fs::path kReal = fs::path(CAGING_TEST_DATA_DIR) / "real";
-
-double volume(const caging::TriangleMesh& m) {
-  double v = 0.0;
-  for (const auto& t : m.triangles)
-    v += m.vertices[t[0]].dot(m.vertices[t[1]].cross(m.vertices[t[2]])) / 6.0;
-  return v;
-}
 
 // An axis-aligned box as OBJ text: 8 'v' lines and 12 triangles, the vertex
 // numbers shifted by `base` (the vertices written before it).
@@ -73,7 +67,7 @@ TEST(Pieces, OverlappingCubesAreTheirUnion) {
   const auto path = test::write("two_cubes.obj", box_obj({0, 0, 0}, {2, 2, 2}, 0, "a") +
                                                      box_obj({1, 1, 1}, {3, 3, 3}, 8, "b"));
   const Object o = caging::load_object(path);
-  EXPECT_NEAR(volume(o.mesh), 15.0, 1e-12);
+  EXPECT_NEAR(test::mesh_volume(o.mesh), 15.0, 1e-12);
   EXPECT_TRUE(has_note(o, "the 2 pieces (24 triangles) overlap or touch: the object is their exact union"));
 }
 
@@ -81,7 +75,7 @@ TEST(Pieces, NestedPieceIsAbsorbed) {
   const auto path = test::write("nested.obj", box_obj({0, 0, 0}, {4, 4, 4}, 0, "outer") +
                                                   box_obj({1, 1, 1}, {2, 2, 2}, 8, "inner"));
   const Object o = caging::load_object(path);
-  EXPECT_NEAR(volume(o.mesh), 64.0, 1e-12);
+  EXPECT_NEAR(test::mesh_volume(o.mesh), 64.0, 1e-12);
   EXPECT_EQ(o.mesh.vertices.size(), 8u);
 }
 
@@ -94,7 +88,7 @@ TEST(Pieces, DisjointGroupsLoadAsBefore) {
   EXPECT_EQ(o.mesh.vertices.size(), 16u);
   EXPECT_EQ(o.mesh.triangles.size(), 24u);
   EXPECT_FALSE(has_note(o, "union"));
-  EXPECT_NEAR(volume(o.mesh), 2.0, 1e-12);
+  EXPECT_NEAR(test::mesh_volume(o.mesh), 2.0, 1e-12);
 }
 
 TEST(Pieces, DefectInsideOnePieceIsStillRefused) {
@@ -155,17 +149,17 @@ TEST(Pieces, YcbHullsAreTheUnionOfTheirPieces) {
     ASSERT_EQ(files.size(), c.pieces);
     double largest = 0.0, sum = 0.0;
     for (const auto& f : files) {
-      const double v = volume(caging::load_object(f).mesh);
+      const double v = test::mesh_volume(caging::load_object(f).mesh);
       largest = std::max(largest, v);
       sum += v;
     }
     // The hulls overlap: the union is more than the largest and less than the sum.
-    const double united = volume(o.mesh);
+    const double united = test::mesh_volume(o.mesh);
     EXPECT_GT(united, largest);
     EXPECT_LT(united, sum * (1 - 1e-6));
     // The pieces given as separate files: the same union.
     const Object from_files = caging::load_object_pieces(files);
-    EXPECT_NEAR(volume(from_files.mesh), united, 1e-12 * united);
+    EXPECT_NEAR(test::mesh_volume(from_files.mesh), united, 1e-12 * united);
     EXPECT_EQ(from_files.mesh.triangles.size(), o.mesh.triangles.size());
   }
 }
@@ -202,18 +196,18 @@ TEST(Pieces, SeveralFilesAreOneObject) {
   const auto a = test::write("piece_a.obj", box_obj({0, 0, 0}, {2, 2, 2}, 0, ""));
   const auto b = test::write("piece_b.obj", box_obj({1, 1, 1}, {3, 3, 3}, 0, ""));
   const Object o = caging::load_object_pieces({a, b});
-  EXPECT_NEAR(volume(o.mesh), 15.0, 1e-12);
+  EXPECT_NEAR(test::mesh_volume(o.mesh), 15.0, 1e-12);
   EXPECT_TRUE(has_note(o, "the 2 files (24 triangles) overlap or touch"));
 
   // The same through a scene's list and through the facade's --piece.
   const auto scene_path = test::write("pieces_scene.json", R"({"object": ["piece_a.obj", "piece_b.obj"]})");
   const caging::Scene scene = caging::load_scene(scene_path);
-  EXPECT_NEAR(volume(scene.object.mesh), 15.0, 1e-12);
+  EXPECT_NEAR(test::mesh_volume(scene.object.mesh), 15.0, 1e-12);
   EXPECT_NE(scene.object_path.find(" + "), std::string::npos);
   caging::CageRequest request;
   request.object = a;
   request.pieces = {b};
-  EXPECT_NEAR(volume(caging::load_scene_for(request).object.mesh), 15.0, 1e-12);
+  EXPECT_NEAR(test::mesh_volume(caging::load_scene_for(request).object.mesh), 15.0, 1e-12);
   request.object = scene_path;
   EXPECT_THROW((void)caging::load_scene_for(request), InputError);
 }
