@@ -25,7 +25,7 @@ using Clock = std::chrono::steady_clock;
 
 double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
-std::string fmt(double v) {
+std::string four_digits(double v) {
   char buf[64];
   std::snprintf(buf, sizeof buf, "%.4g", v);
   return buf;
@@ -72,8 +72,8 @@ Json engine_json(const val::EngineResult& r, bool exceeded) {
 }
 
 std::string set_caption(const SolutionSet& s) {
-  return "set " + std::to_string(s.id) + " (" + to_string(s.mode) + "): critical " + fmt(s.critical_value) +
-         ", quality " + fmt(s.quality);
+  return "set " + std::to_string(s.id) + " (" + to_string(s.mode) + "): critical " + four_digits(s.critical_value) +
+         ", quality " + four_digits(s.quality);
 }
 
 }  // namespace
@@ -204,7 +204,7 @@ ObjectReport build_object_report(const Scene& scene, const CageResult& cages, co
             for (const auto& shotk : trial_snapshots(within, 0, options.snapshot_width, options.snapshot_height, r))
               snap.add(base + "_within_" + shotk.what + ".png",
                        "set " + std::to_string(s.id) + ", within tolerance (trial 0, MuJoCo): " + shotk.what +
-                           " at t = " + fmt(shotk.time) + " s",
+                           " at t = " + four_digits(shotk.time) + " s",
                        shotk.image);
             shot_within = true;
           }
@@ -214,7 +214,7 @@ ObjectReport build_object_report(const Scene& scene, const CageResult& cages, co
                  trial_snapshots(exceeded, escaped_trial, options.snapshot_width, options.snapshot_height, r))
               snap.add(base + "_exceeded_" + shotk.what + ".png",
                        "set " + std::to_string(s.id) + ", tolerance exceeded (trial " + std::to_string(escaped_trial) +
-                           ", MuJoCo): " + shotk.what + " at t = " + fmt(shotk.time) + " s",
+                           ", MuJoCo): " + shotk.what + " at t = " + four_digits(shotk.time) + " s",
                        shotk.image);
             if (options.frames >= 2) {
               int i = 0;
@@ -222,7 +222,7 @@ ObjectReport build_object_report(const Scene& scene, const CageResult& cages, co
                                                 options.snapshot_height / 2)) {
                 char file[64];
                 std::snprintf(file, sizeof file, "_escape_frame%02d.png", i++);
-                snap.add(base + file, "escape sequence, t = " + fmt(f.time) + " s", f.image);
+                snap.add(base + file, "escape sequence, t = " + four_digits(f.time) + " s", f.image);
               }
             }
             shot_escape = true;

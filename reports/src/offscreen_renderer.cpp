@@ -19,7 +19,7 @@ namespace {
 
 void throwing_mujoco_error(const char* msg) { throw std::runtime_error(std::string("MuJoCo error: ") + msg); }
 
-std::string num(double v) { return validation::mjcf_number(v, 9); }
+std::string xml_number(double v) { return validation::mjcf_number(v, 9); }
 
 // MuJoCo exits the process on an error unless a handler is set. The
 // validation library installs its own (which also throws); only fill the gap.
@@ -60,11 +60,12 @@ std::string prepare_for_rendering(const std::string& mjcf, int width, int height
     throw std::invalid_argument("prepare_for_rendering: the model already has a <visual> block");
   const auto end = mjcf.find('>', open);
   if (end == std::string::npos) throw std::invalid_argument("prepare_for_rendering: unterminated <mujoco> tag");
-  const std::string bg = num(style.background.x()) + " " + num(style.background.y()) + " " + num(style.background.z());
+  const std::string bg = xml_number(style.background.x()) + " " + xml_number(style.background.y()) + " " +
+                         xml_number(style.background.z());
   std::string add;
   add += "\n  <visual>\n";
   add += "    <global offwidth=\"" + std::to_string(width) + "\" offheight=\"" + std::to_string(height) +
-         "\" fovy=\"" + num(style.fovy) + "\"/>\n";
+         "\" fovy=\"" + xml_number(style.fovy) + "\"/>\n";
   add += "    <quality shadowsize=\"0\" offsamples=\"" + std::to_string(style.multisamples) + "\"/>\n";
   add += "    <headlight ambient=\"0.35 0.35 0.35\" diffuse=\"0.55 0.55 0.55\" specular=\"0.1 0.1 0.1\"/>\n";
   add += "    <map znear=\"0.01\" zfar=\"200\"/>\n";

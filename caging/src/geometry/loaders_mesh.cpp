@@ -17,19 +17,12 @@
 #include <vector>
 
 #include "caging/support/error.h"
+#include "support/text.h"
 #include "caging/geometry/loaders.h"
 #include "caging/geometry/pieces.h"
 
 namespace caging {
 namespace {
-
-constexpr const char* kAxis[3] = {"x", "y", "z"};
-
-std::string number(double v) {
-  char buffer[64];
-  std::snprintf(buffer, sizeof buffer, "%.17g", v);
-  return buffer;
-}
 
 bool is_space(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f'; }
 
@@ -115,10 +108,10 @@ bool parse_integer(std::string_view token, long long& out) {
 /// Checks one coordinate value; throws with the vertex name and position.
 void check_coordinate(const std::string& source, double v, const std::string& vertex, int axis,
                       const std::string& where) {
-  if (!std::isfinite(v)) throw_input_error(source, vertex + " coordinate " + kAxis[axis] + " is not finite" + where);
+  if (!std::isfinite(v)) throw_input_error(source, vertex + " coordinate " + kAxisName[axis] + " is not finite" + where);
   if (std::abs(v) > kMaxAbsCoordinate)
-    throw_input_error(source, vertex + " coordinate " + kAxis[axis] + " is " + number(v) + ", beyond the limit |" +
-                                  kAxis[axis] + "| <= 1e12" + where);
+    throw_input_error(source, vertex + " coordinate " + kAxisName[axis] + " is " + round_trip_number(v) + ", beyond the limit |" +
+                                  kAxisName[axis] + "| <= 1e12" + where);
 }
 
 /// Checks the triangle limit before a face of k vertices is added.
@@ -347,7 +340,7 @@ Object parse_ascii_stl(const std::string& text, const std::string& source) {
     for (int c = 0; c < 3; ++c) {
       double ignored;
       if (!parse_double(tokens[2 + static_cast<std::size_t>(c)], ignored))
-        throw_input_error(source, name + ": normal " + kAxis[c] + " " + show(tokens[2 + static_cast<std::size_t>(c)]) +
+        throw_input_error(source, name + ": normal " + kAxisName[c] + " " + show(tokens[2 + static_cast<std::size_t>(c)]) +
                                       " is not a number" + lines.where());
     }
     expect_line("outer loop", ("inside " + name).c_str());
@@ -368,7 +361,7 @@ Object parse_ascii_stl(const std::string& text, const std::string& source) {
         const auto token = tokens[1 + static_cast<std::size_t>(c)];
         if (!parse_double(token, p[c]))
           throw_input_error(
-              source, vname + " coordinate " + kAxis[c] + ": " + show(token) + " is not a number" + lines.where());
+              source, vname + " coordinate " + kAxisName[c] + ": " + show(token) + " is not a number" + lines.where());
         check_coordinate(source, p[c], vname, c, lines.where());
       }
       if (object.mesh.vertices.size() >= 3 * kMaxInputVertices)
@@ -458,7 +451,7 @@ Object parse_off(const std::string& text, const std::string& source) {
       const auto token = tokens[static_cast<std::size_t>(c)];
       if (!parse_double(token, p[c]))
         throw_input_error(source,
-                          name + " coordinate " + kAxis[c] + ": " + show(token) + " is not a number" + lines.where());
+                          name + " coordinate " + kAxisName[c] + ": " + show(token) + " is not a number" + lines.where());
       check_coordinate(source, p[c], name, c, lines.where());
     }
     object.mesh.vertices.push_back(p);
@@ -619,7 +612,7 @@ Object parse_obj(const std::string& text, const std::string& source) {
         const int axis = static_cast<int>(c - 1);
         if (!parse_double(tokens[c], value))
           throw_input_error(source, name +
-                                        (axis < 3 ? std::string(" coordinate ") + kAxis[axis]
+                                        (axis < 3 ? std::string(" coordinate ") + kAxisName[axis]
                                                   : std::string(" value ") + std::to_string(c)) +
                                         ": " + show(tokens[c]) + " is not a number" + lines.where());
         if (axis < 3) {

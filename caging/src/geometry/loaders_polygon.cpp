@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "caging/support/error.h"
+#include "support/text.h"
 #include "caging/geometry/loaders.h"
 #include "caging/geometry/mesh_booleans.h"
 
@@ -30,12 +31,6 @@ using json = nlohmann::json;
 using K = CGAL::Exact_predicates_inexact_constructions_kernel;
 using Point2 = K::Point_2;
 using Segment2 = K::Segment_2;
-
-std::string number(double v) {
-  char buffer[64];
-  std::snprintf(buffer, sizeof buffer, "%.17g", v);
-  return buffer;
-}
 
 std::string lowercase_extension(const std::string& path) {
   std::string ext = std::filesystem::path(path).extension().string();
@@ -373,7 +368,7 @@ std::size_t check_polygon_values(const std::string& source, const std::vector<st
             "polygon " + std::to_string(i) + " vertex " + std::to_string(j) + " coordinate " + (c ? "y" : "x");
         if (!std::isfinite(v)) throw_input_error(source, name + " is not finite");
         if (std::abs(v) > kMaxAbsCoordinate)
-          throw_input_error(source, name + " is " + number(v) + ", beyond the limit |" + (c ? "y" : "x") + "| <= 1e12");
+          throw_input_error(source, name + " is " + round_trip_number(v) + ", beyond the limit |" + (c ? "y" : "x") + "| <= 1e12");
       }
     }
   }
@@ -394,7 +389,7 @@ std::size_t check_polygon_values(const std::string& source, const std::vector<st
     const double diagonal = std::hypot(box.xmax - box.xmin, box.ymax - box.ymin);
     if (!(diagonal >= kMinBoundingBoxExtent))
       throw_input_error(
-          source, "object is too small: its bounding-box diagonal is " + number(diagonal) + ", below the limit 1e-9");
+          source, "object is too small: its bounding-box diagonal is " + round_trip_number(diagonal) + ", below the limit 1e-9");
   }
   return total;
 }

@@ -25,6 +25,7 @@
 #include <vector>
 
 #include "caging/support/error.h"
+#include "support/text.h"
 #include "caging/geometry/loaders.h"
 
 namespace caging {
@@ -33,18 +34,6 @@ namespace {
 using K = CGAL::Exact_predicates_inexact_constructions_kernel;
 using Point3 = K::Point_3;
 using SurfaceMesh = CGAL::Surface_mesh<Point3>;
-
-constexpr const char* kAxis[3] = {"x", "y", "z"};
-
-std::string number(double v) {
-  char buffer[64];
-  std::snprintf(buffer, sizeof buffer, "%.17g", v);
-  return buffer;
-}
-
-std::string plural(std::size_t n, const std::string& word, const std::string& words) {
-  return std::to_string(n) + " " + (n == 1 ? word : words);
-}
 
 struct UnionFind {
   std::vector<int> parent;
@@ -98,7 +87,7 @@ class Namer {
   [[nodiscard]] std::string vertex(int v) const {
     if (info_.vertices_by_position) {
       const Vec3& p = object_.mesh.vertices[static_cast<std::size_t>(v)];
-      return "(" + number(p.x()) + ", " + number(p.y()) + ", " + number(p.z()) + ")";
+      return "(" + round_trip_number(p.x()) + ", " + round_trip_number(p.y()) + ", " + round_trip_number(p.z()) + ")";
     }
     return std::to_string(v + info_.vertex_base);
   }
@@ -144,14 +133,14 @@ void check_counts_and_values(const MeshCheck& m, const std::vector<std::array<in
   for (std::size_t v = 0; v < vertices.size(); ++v) {
     for (int c = 0; c < 3; ++c) {
       const double x = vertices[v][c];
-      const std::string what = "vertex " + name.vertex(static_cast<int>(v)) + " coordinate " + kAxis[c];
+      const std::string what = "vertex " + name.vertex(static_cast<int>(v)) + " coordinate " + kAxisName[c];
       if (!std::isfinite(x)) {
         throw_input_error(source, (info.vertices_by_position ? "vertex " + std::to_string(v)
                                                              : "vertex " + name.vertex(static_cast<int>(v))) +
-                                      " coordinate " + kAxis[c] + " is not finite");
+                                      " coordinate " + kAxisName[c] + " is not finite");
       }
       if (std::abs(x) > kMaxAbsCoordinate)
-        throw_input_error(source, what + " is " + number(x) + ", beyond the limit |" + kAxis[c] + "| <= 1e12");
+        throw_input_error(source, what + " is " + round_trip_number(x) + ", beyond the limit |" + kAxisName[c] + "| <= 1e12");
     }
   }
   const int nv = static_cast<int>(vertices.size());
@@ -192,7 +181,7 @@ MergedVertices merge_vertices(const MeshCheck& m, const std::vector<std::array<i
   const double diagonal = (hi - lo).norm();
   if (!(diagonal >= kMinBoundingBoxExtent))
     throw_input_error(
-        m.source, "object is too small: its bounding-box diagonal is " + number(diagonal) + ", below the limit 1e-9");
+        m.source, "object is too small: its bounding-box diagonal is " + round_trip_number(diagonal) + ", below the limit 1e-9");
 
   MergedVertices out;
   const double tol = out.tol = kMergeRelativeTolerance * diagonal;
@@ -580,7 +569,7 @@ void add_repair_notes(Object& object, const MeshCheck& m, const MergedVertices& 
                            " (same position as another vertex)");
   if (merged.near_merged > 0)
     object.notes.push_back("merged " + plural(merged.near_merged, "near-duplicate vertex", "near-duplicate vertices") +
-                           " (closer than 1e-12 times the bounding-box diagonal, " + number(merged.tol) + ")");
+                           " (closer than 1e-12 times the bounding-box diagonal, " + round_trip_number(merged.tol) + ")");
   if (merged.unreferenced > 0)
     object.notes.push_back("ignored " + plural(merged.unreferenced, "unreferenced vertex", "unreferenced vertices"));
   if (!degenerate.empty())

@@ -7,6 +7,7 @@
 #include <Eigen/Geometry>
 
 #include "caging/support/error.h"
+#include "support/text.h"
 #include "caging/geometry/mesh_booleans.h"
 
 namespace caging {
@@ -36,10 +37,6 @@ TriangleMesh compact_mesh(const std::vector<Vec3>& vertices, const std::vector<s
 void keep_piece_notes(const Object& piece, const std::string& name, std::vector<std::string>& notes) {
   for (const auto& note : piece.notes)
     if (note.rfind("ignored ", 0) != 0) notes.push_back(name + ": " + note);
-}
-
-std::string plural(std::size_t n, const char* one, const char* many) {
-  return std::to_string(n) + " " + (n == 1 ? one : many);
 }
 
 // Vertices closer than the loaders' merge tolerance are one, as the validator
@@ -102,7 +99,7 @@ Object unite_mesh_pieces(const std::vector<Vec3>& vertices, const std::vector<Me
   try {
     united.mesh = internal::union_of_meshes(valid);
   } catch (const std::runtime_error&) {
-    throw_input_error(source, "the union of the " + plural(pieces.size(), piece_kind.c_str(), (piece_kind + "s").c_str()) +
+    throw_input_error(source, "the union of the " + plural(pieces.size(), piece_kind, piece_kind + "s") +
                                   " is not a closed manifold surface (pieces that touch only along an edge or in a "
                                   "point?); give it as one mesh");
   }
@@ -116,7 +113,7 @@ Object unite_mesh_pieces(const std::vector<Vec3>& vertices, const std::vector<Me
     united.mesh = close_rounded(united.mesh);
     validate_mesh(united);
   }
-  notes.push_back("the " + plural(pieces.size(), piece_kind.c_str(), (piece_kind + "s").c_str()) + " (" +
+  notes.push_back("the " + plural(pieces.size(), piece_kind, piece_kind + "s") + " (" +
                   plural(input_triangles, "triangle", "triangles") +
                   ") overlap or touch: the object is their exact union (" +
                   plural(united.mesh.vertices.size(), "vertex", "vertices") + ", " +

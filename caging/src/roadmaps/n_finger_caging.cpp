@@ -22,12 +22,13 @@
 #include "caging/roadmaps/squeeze_roadmap.h"
 #include "caging/decomposition/workspace.h"
 #include "roadmaps/engine_by_dimension.h"
+#include "roadmaps/roadmap_tolerance.h"
 #include "roadmaps/solution_order.h"
 
 namespace caging {
 namespace {
 
-constexpr double kTolerance = 1e-9;  // normalized units, as in the two-finger roadmaps
+using internal::kRoadmapTolerance;
 
 template <int D>
 HalfSpaces<D> cell_half_spaces(const CellComplex<D>& cx, int cell) {
@@ -1129,14 +1130,14 @@ FirstPassStats propagate(NFingerEngine<D>& e, const std::vector<ProblemSymmetry>
   SqueezeProblem<D> final_problem = squeeze_problem<D>(e, symmetries, exit_cells, true);
   if (has_toggleable) {
     e.first_pass = std::make_unique<SqueezeRoadmap<D>>(cx, squeeze_problem<D>(e, symmetries, exit_cells, false),
-                                                       kTolerance, threads);
+                                                       kRoadmapTolerance, threads);
     const auto& fp = *e.first_pass;
     for (int v = 0; v < fp.node_count(); ++v)
       if (std::isfinite(fp.critical(v))) final_problem.seeds.push_back(fp.cells_of(v));
     stats.subproblems = fp.stats().subproblems;
     stats.failures = fp.stats().numerical_failures;
   }
-  e.roadmap = std::make_unique<SqueezeRoadmap<D>>(cx, std::move(final_problem), kTolerance, threads);
+  e.roadmap = std::make_unique<SqueezeRoadmap<D>>(cx, std::move(final_problem), kRoadmapTolerance, threads);
   return stats;
 }
 
@@ -1222,7 +1223,7 @@ std::optional<Representative> inner_pieces_representative(const NFingerEngine<D>
   });
   Representative rep{{}, std::numeric_limits<double>::infinity(), s.representative};
   for (int v : nodes) {
-    if (!(roadmap.value(v) < std::min(rep.value, s.critical - kTolerance))) break;
+    if (!(roadmap.value(v) < std::min(rep.value, s.critical - kRoadmapTolerance))) break;
     const auto& key = roadmap.cells_of(v);
     std::vector<FingerRegion> regions;
     for (int i = 0; i < n; ++i) regions.push_back({key[i], -1});
@@ -1235,7 +1236,7 @@ std::optional<Representative> inner_pieces_representative(const NFingerEngine<D>
       rep.node = v;
     }
   }
-  if (!(rep.value < s.critical - kTolerance)) return std::nullopt;
+  if (!(rep.value < s.critical - kRoadmapTolerance)) return std::nullopt;
   return rep;
 }
 
@@ -1258,7 +1259,7 @@ std::optional<Representative> representative(const NFingerEngine<D>& e, const Ca
     Eigen::MatrixXd x(D, n);
     for (int i = 0; i < n; ++i) x.col(i) = rep->point[i];
     rep->value = e.dispersion->value(x);
-    if (!(rep->value < s.critical - kTolerance) || !e.in_pieces(rep->point, roadmap.cells_of(rep->node)))
+    if (!(rep->value < s.critical - kRoadmapTolerance) || !e.in_pieces(rep->point, roadmap.cells_of(rep->node)))
       return std::nullopt;
     if (!e.satisfies_exact(e.user_placement(rep->point))) return std::nullopt;
   }
@@ -1434,7 +1435,7 @@ TwoFingerCaging::QueryAnswer query_engine(const NFingerEngine<D>& e, const Place
     if (set < 0 && !e.component.empty() && e.component[node] >= 0) set = e.component_set[e.component[node]];
     const bool in_set = set >= 0 && e.set_id[set] >= 0;
     const bool node_ok = all_shapes ? in_set : (in_set || std::isfinite(critical));
-    if (node_ok && delta < critical - kTolerance) {
+    if (node_ok && delta < critical - kRoadmapTolerance) {
       a.caged = true;
       a.critical_value = critical * e.value_scale;
       if (in_set) a.solution_set = e.set_id[set];

@@ -20,6 +20,7 @@
 #include "caging/solvers/polytope_distance.h"
 #include "caging/decomposition/workspace.h"
 #include "roadmaps/engine_by_dimension.h"
+#include "roadmaps/roadmap_tolerance.h"
 #include "roadmaps/solution_order.h"
 
 namespace caging {
@@ -28,9 +29,7 @@ const char* to_string(CageMode mode) { return mode == CageMode::kSqueeze ? "sque
 
 namespace {
 
-// Normalized units: the object lies in the unit ball. Values that agree to
-// this much are taken as equal (see solve_bottleneck).
-constexpr double kTolerance = 1e-9;
+using internal::kRoadmapTolerance;
 
 template <int D>
 using Vec = Eigen::Matrix<double, D, 1>;
@@ -59,14 +58,14 @@ std::vector<std::vector<int>> cells_at_points(const CellComplex<D>& complex) {
 }
 
 template <int D>
-struct SqueezeRoadmap {
+struct SqueezeGraph {
   int cells = 0;
   BottleneckGraph graph;
   BottleneckSolution solution;
 };
 
 template <int D>
-struct StretchRoadmap {
+struct StretchGraph {
   int points = 0;
   BottleneckGraph graph;  // values negated (equation 3.5)
   BottleneckSolution solution;
@@ -79,8 +78,8 @@ struct Engine {
   Normalization<D> normalization;
   Decomposition<D> decomposition;
   std::vector<std::vector<int>> cell_touch;  // coarse: cells sharing a vertex with each cell (sorted)
-  SqueezeRoadmap<D> squeeze;
-  StretchRoadmap<D> stretch;
+  SqueezeGraph<D> squeeze;
+  StretchGraph<D> stretch;
   bool has_squeeze = false;
   bool has_stretch = false;
   std::vector<int> squeeze_set_id;  // bottleneck set -> SolutionSet::id
@@ -225,7 +224,7 @@ void Engine<D>::build_squeeze() {
       ++subproblems;
     }
   }
-  squeeze.solution = solve_bottleneck(g, kTolerance);
+  squeeze.solution = solve_bottleneck(g, kRoadmapTolerance);
   result.stats.workspace_cells += n;
   result.stats.configuration_cells += pairs;
   result.stats.subproblems += subproblems;
@@ -268,7 +267,7 @@ void Engine<D>::build_stretch() {
       ++subproblems;
     }
   }
-  stretch.solution = solve_bottleneck(g, kTolerance);
+  stretch.solution = solve_bottleneck(g, kRoadmapTolerance);
   result.stats.workspace_cells_fine = static_cast<int>(fx.cells.size());
   result.stats.roadmap_vertices += pairs;
   result.stats.subproblems += subproblems;
@@ -303,7 +302,7 @@ void Engine<D>::report(CageMode mode) {
     if (!g.excluded.empty() && (g.excluded[e.u] || g.excluded[e.v])) continue;
     if (!g.edge_joins.empty() && !g.edge_joins[k]) continue;
     const double c = s.critical[e.u];
-    if (!(e.weight < c - kTolerance && e.weight < s.critical[e.v] - kTolerance)) continue;
+    if (!(e.weight < c - kRoadmapTolerance && e.weight < s.critical[e.v] - kRoadmapTolerance)) continue;
     const auto [a0, b0] = decode[e.u];
     const auto [a1, b1] = decode[e.v];
     // The edge moves one finger; find which pairing of the endpoints is the move.
@@ -418,7 +417,7 @@ TwoFingerCaging::ModeAnswer Engine<D>::query_squeeze(const Vec<D>& x1, const Vec
   // Equation (3.2): the placement reaches the cell's vertex below delta. For
   // P- alone every vertex counts (its critical value is P-'s maximal distance).
   const bool vertex_ok = all_shapes ? set >= 0 : std::isfinite(critical);
-  if (vertex_ok && delta < critical - kTolerance) {
+  if (vertex_ok && delta < critical - kRoadmapTolerance) {
     answer.caged = true;
     answer.critical_value = critical * normalization.scale;
     if (set >= 0) answer.solution_set = squeeze_set_id[set];
@@ -479,7 +478,7 @@ TwoFingerCaging::ModeAnswer Engine<D>::query_stretch(const Vec<D>& x1, const Vec
     for (std::size_t i = 0; i < f1.size(); ++i) y1 += l1[i] * fx.points[f1[i]];
     for (std::size_t i = 0; i < f2.size(); ++i) y2 += l2[i] * fx.points[f2[i]];
     const double dy = (y1 - y2).norm();
-    if (dy - pd.distance <= kTolerance) {
+    if (dy - pd.distance <= kRoadmapTolerance) {
       // y minimizes the distance on this face: the whole face is above dy; go to a vertex.
       f1 = {f1[std::max_element(l1.begin(), l1.end()) - l1.begin()]};
       f2 = {f2[std::max_element(l2.begin(), l2.end()) - l2.begin()]};
@@ -524,7 +523,7 @@ TwoFingerCaging::ModeAnswer Engine<D>::query_stretch(const Vec<D>& x1, const Vec
   const double minimal = -stretch.solution.critical[v];
   const int set = stretch.solution.set_of_vertex[v];
   const bool vertex_ok = all_shapes ? set >= 0 : std::isfinite(minimal);
-  if (vertex_ok && delta > minimal + kTolerance) {
+  if (vertex_ok && delta > minimal + kRoadmapTolerance) {
     answer.caged = true;
     answer.critical_value = minimal * normalization.scale;
     if (set >= 0) answer.solution_set = stretch_set_id[set];
