@@ -295,14 +295,14 @@ TEST(ConvexSolver, RejectsMismatchedCells) {
 // limited to keep the suite fast; test_convex_solver_heavy runs a bigger sweep.
 TEST(ConvexSolver, RandomCellsAgreeWithIpopt) {
   std::mt19937 rng(23);
-  // About 1300 cells through Ipopt (milliseconds each on a loaded machine).
+  // 440 cells through Ipopt, every kind of case (ConvexSolverHeavy runs more).
   const std::vector<testing::SweepCase> cases{
-      {"adj2", 2, 2, 150, false},   {"adj2", 3, 2, 250, false},    {"adj2", 4, 2, 150, false},
-      {"adj2", 2, 3, 150, false},   {"adj2", 3, 3, 150, false},    {"maxpair", 3, 2, 80, false},
-      {"adjmax", 4, 2, 50, false},  {"maxpair", 3, 3, 50, false},  {"ring1", 3, 2, 50, false},
-      {"lattice", 3, 2, 50, false}, {"adj2", 3, 2, 80, true},      {"maxpair", 3, 2, 40, true},
+      {"adj2", 2, 2, 50, false},    {"adj2", 3, 2, 80, false},     {"adj2", 4, 2, 50, false},
+      {"adj2", 2, 3, 50, false},    {"adj2", 3, 3, 50, false},     {"maxpair", 3, 2, 30, false},
+      {"adjmax", 4, 2, 20, false},  {"maxpair", 3, 3, 20, false},  {"ring1", 3, 2, 20, false},
+      {"lattice", 3, 2, 20, false}, {"adj2", 3, 2, 30, true},      {"maxpair", 3, 2, 20, true},
   };
-  EXPECT_GE(testing::check_sweeps(cases, rng), 1200);
+  EXPECT_GE(testing::check_sweeps(cases, rng), 400);
 }
 
 // Thousands of random cells through the fast path alone: every one optimal,
