@@ -68,12 +68,14 @@ caging_add_tests(LIBS caging::core SOURCES
   caging/solvers/test_convex_solver_heavy.cpp
   caging/solvers/test_dispersion.cpp
   caging/solvers/test_polytope_distance.cpp
+  caging/solvers/test_deformation.cpp
   caging/roadmaps/test_bottleneck_graph.cpp
   caging/roadmaps/test_two_finger.cpp
   caging/roadmaps/test_squeeze_roadmap.cpp
   caging/roadmaps/test_n_finger.cpp
   caging/roadmaps/test_mindist_partitions.cpp
   caging/roadmaps/test_roadmap_size.cpp
+  caging/roadmaps/test_robust_caging.cpp
   caging/bounds/test_shape_bounds.cpp
   caging/bounds/test_shape_bounds_3d.cpp
   caging/bounds/test_shape_bounds_3d_heavy.cpp

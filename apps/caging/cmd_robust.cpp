@@ -1,0 +1,115 @@
+// `caging robust`: robust caging (thesis chapter VIII) of a 2D object by a
+// formation: every solution set, and the tolerance of one grasp.
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <iostream>
+#include <memory>
+#include <sstream>
+
+#include "caging/geometry/loaders.h"
+#include "caging/io/placements.h"
+#include "caging/io/robust_json.h"
+#include "caging/roadmaps/robust_caging.h"
+#include "caging/support/error.h"
+#include "cli_common.h"
+#include "commands.h"
+
+namespace caging::cli {
+namespace {
+
+// "x1,y1,x2,y2,...": an even count of finite numbers, at least two fingers.
+Formation parse_formation(const std::string& text) {
+  std::vector<double> values;
+  std::stringstream ss(text);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    const char* begin = item.c_str();
+    char* end = nullptr;
+    errno = 0;
+    const double v = std::strtod(begin, &end);
+    while (end != nullptr && *end == ' ') ++end;
+    if (end == begin || *end != '\0')
+      throw InputError("--formation: value " + std::to_string(values.size() + 1) + " ('" + item + "') is not a number");
+    if (!std::isfinite(v)) throw InputError("--formation: value " + std::to_string(values.size() + 1) + " is not finite");
+    values.push_back(v);
+  }
+  if (values.size() % 2 != 0)
+    throw InputError("--formation: " + std::to_string(values.size()) + " numbers given, an odd count (x,y per finger)");
+  if (values.size() < 4)
+    throw InputError("--formation: " + std::to_string(values.size() / 2) + " finger(s) given, at least 2 needed");
+  Formation f;
+  for (std::size_t i = 0; i < values.size(); i += 2) f.points.emplace_back(values[i], values[i + 1]);
+  return f;
+}
+
+std::string format_number(double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.6g", v);
+  return buf;
+}
+
+void print_result(const RobustResult& r) {
+  std::cout << "robust caging, p = " << to_string(r.norm) << ", m = " << r.m << ", M = " << r.M << ": "
+            << r.solution_sets.size() << " solution set(s) (" << r.stats.configuration_cells
+            << " configuration cells, " << r.stats.lower_subproblems + r.stats.upper_subproblems << " subproblems)\n";
+  for (const auto& s : r.solution_sets) {
+    std::cout << "  set " << s.id << ": tolerance " << format_number(s.tolerance) << ", min deformation "
+              << format_number(s.min_deformation) << ", quality " << format_number(s.quality) << ", at";
+    for (const auto& p : s.representative) std::cout << " (" << format_number(p(0)) << ", " << format_number(p(1)) << ")";
+    std::cout << "\n";
+  }
+}
+
+}  // namespace
+
+Command add_robust_command(CLI::App& root) {
+  auto* app = root.add_subcommand("robust", "robust caging (2D): every cage of a formation, and a grasp's tolerance");
+  struct State {
+    std::string object;
+    std::string formation;
+    std::string p = "2";
+    int m = 16;
+    int M = 64;
+    std::string placement;
+    std::string json;
+  };
+  auto state = std::make_shared<State>();
+  app->add_option("OBJECT", state->object, "the object: a 2D polygon file")->required();
+  app->add_option("--formation", state->formation, "the formation to keep: x1,y1,x2,y2,... (object frame)")->required();
+  app->add_option("--p", state->p, "the norm of the fingers' displacements: 1, 2 or inf")->capture_default_str();
+  app->add_option("--m", state->m, "convex pieces covering the unit circle (lower bound), >= 3")->capture_default_str();
+  app->add_option("--M", state->M, "rotations of the upper bound, >= 3")->capture_default_str();
+  app->add_option("--placement", state->placement, "the grasp to rate: x1,y1,x2,y2,... (default: the formation as placed)");
+  app->add_option("--json", state->json, "write the result JSON here");
+  return {app, [state]() {
+            RobustOptions options;
+            options.formation = parse_formation(state->formation);
+            options.norm = parse_deformation_norm(state->p);
+            options.m = state->m;
+            options.M = state->M;
+            const int n = options.formation.size();
+            Placement placement;
+            if (state->placement.empty())
+              for (const auto& p : options.formation.points) placement.push_back(Eigen::VectorXd(p));
+            else
+              placement = parse_placement(state->placement, 2, n);
+            const Object object = load_object(state->object);
+            if (object.dimension != 2) throw InputError(state->object + ": robust caging is 2D only");
+            const RobustCaging robust(object, options);
+            const RobustAnswer answer = robust.query(placement);
+            print_result(robust.result());
+            std::cout << "placement: deformation " << format_number(answer.deformation) << ", tolerance "
+                      << format_number(answer.tolerance) << (answer.capped ? " (the cap: no escape below it)" : "")
+                      << (answer.caged ? ", caged" : ", not caged");
+            if (answer.solution_set) std::cout << " (set " << *answer.solution_set << ")";
+            std::cout << "\n";
+            Json j = robust_to_json(robust.result(), state->object, /*with_timing=*/false);
+            j["query"] = robust_answer_to_json(placement, answer);
+            write_json_if_asked(state->json, j);
+            return 0;
+          }};
+}
+
+}  // namespace caging::cli

@@ -1,0 +1,524 @@
+// Robust caging (thesis chapter VIII) in 2D: the global roadmap of the lower
+// bound of the deformation measure, the single-source bottleneck search from
+// the exits, and the second roadmap of the upper bound that groups the
+// robust nodes into solution sets (section 8.6, steps 1-5).
+//
+// The roadmap. A configuration cell K is a product of n workspace cells (the
+// convex partition of box minus object, plus four exit slabs laid over it).
+// Its nodes are (K, j), one per rotation piece R_j: the sublevel set
+// S_Kj(l) = {x in K : delta^j(x) <= l} is convex (Proposition 22), empty
+// below the node's value min_K delta^j. {x in K : lower(x) <= l} is the union
+// of the S_Kj(l), so (the nerve of a union of convex sets) two placements are
+// joined at level l exactly when a chain of pairwise meeting sets joins
+// them. S_Kj and S_Kk meet from the level of (KP)_{j,k} over K (section 8.4);
+// S_Kj and S_K'j of configuration cells differing in one finger's cell meet
+// from the minimum of delta^j over K ∩ K' (finger i on the shared facet or
+// overlap; a transition part, 8.5). Pairs S_Kj, S_K'k with j != k meet only
+// where S_Kj and S_Kk also meet, so they add nothing; several fingers
+// changing cell at once is a limit of single changes. The bottleneck
+// distance to an exit on this graph is therefore lower*(x) for the nodes,
+// and every subproblem's value is a certified lower bound, so the computed
+// tolerance is never above the true one.
+//
+// Exits. The four slabs {x in box : +-x_k >= 1} miss the object (it lies in
+// the unit ball): a placement with every finger in one slab translates away
+// at constant deformation, and from there (free plane) the formation is
+// reached without exceeding it: exit nodes have critical value = value.
+// Conversely (section 8.2) while delta <= l a finger reaching the box's
+// boundary has every finger within d_f + 2 l of it, hence in one slab when
+// l <= cap = (B - 1 - d_f) / 2: escapes below the cap are all seen inside
+// the box. Tolerances are reported as min(computed, cap).
+//
+// Speed: the search is lazy. A node's critical value is at least its value
+// and an edge's weight at least both ends' values, so an edge is solved only
+// when the bound max(critical(u), value(v)) could still improve v.
+#include "caging/roadmaps/robust_caging.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <numeric>
+#include <queue>
+#include <string>
+
+#include "caging/decomposition/convex_cover.h"
+#include "caging/decomposition/workspace.h"
+#include "caging/geometry/half_spaces.h"
+#include "caging/solvers/deformation_subproblem.h"
+#include "caging/support/cancellation.h"
+#include "caging/support/disjoint_sets.h"
+#include "caging/support/error.h"
+
+namespace caging {
+namespace {
+
+using V2 = Eigen::Vector2d;
+constexpr double kInf = std::numeric_limits<double>::infinity();
+// A node cages when its critical value exceeds its value by more than this
+// (normalized units): values equal in exact arithmetic must not make a cage.
+constexpr double kMargin = 1e-8;
+
+}  // namespace
+
+struct RobustCaging::Impl {
+  RobustResult result;
+  Normalization<2> normalization;
+  Formation formation;  // centred and normalized
+  DeformationNorm norm = DeformationNorm::kTwo;
+  Object object;
+  CellComplex<2> cx;  // the partition with the exit slabs laid over it
+  int partition_cells = 0;
+  int W = 0, n = 0, m = 0, M = 0;
+  double box = 0.0, cap = 0.0;
+  std::vector<ConvexRegion> cell_regions, facet_regions, pieces, samples;
+  std::vector<std::vector<std::pair<int, int>>> neighbours;  // per cell: (facet, other cell)
+  std::vector<long> power;                                   // W^i
+  // The lower roadmap: per node (K m + j).
+  std::vector<double> value, critical;
+  std::vector<char> known;
+  std::vector<V2> node_points;  // node * n + i
+  // The second roadmap: per kept upper node, its set.
+  struct UpperNode {
+    long cell = 0;
+    int sample = 0;
+    double value = 0.0;     // delta-bar^j at its point (a true upper value)
+    double tolerance = 0.0; // lower* at its point
+    std::vector<V2> point;
+    int set = -1;  // the union-find root, then the reported set's id (-1: none)
+  };
+  std::vector<UpperNode> upper_nodes;
+
+  [[nodiscard]] int digit(long K, int i) const { return static_cast<int>((K / power[i]) % W); }
+  [[nodiscard]] bool is_exit(long K) const {
+    const int c = digit(K, 0);
+    if (c < partition_cells) return false;
+    for (int i = 1; i < n; ++i)
+      if (digit(K, i) != c) return false;
+    return true;
+  }
+  [[nodiscard]] std::vector<const ConvexRegion*> fingers_of(long K) const {
+    std::vector<const ConvexRegion*> f(n);
+    for (int i = 0; i < n; ++i) f[i] = &cell_regions[digit(K, i)];
+    return f;
+  }
+  DeformationSolution solve(std::vector<const ConvexRegion*> fingers, std::vector<const ConvexRegion*> rotations,
+                            long& counter) {
+    const DeformationSolution s = solve_deformation_subproblem({&formation, norm, std::move(fingers), std::move(rotations)});
+    ++counter;
+    result.stats.newton_steps += s.newton_steps;
+    if (!s.converged) ++result.stats.numerical_failures;
+    return s;
+  }
+  [[nodiscard]] double capped_critical(long node) const {
+    return known[node] ? std::min(critical[node], cap) : cap;
+  }
+
+  void validate(const Object& obj, const RobustOptions& options) const;
+  void build_cells(const Object& obj, const RobustOptions& options);
+  void ensure_node(long node);
+  void propagate();
+  std::vector<long> robust_nodes();
+  [[nodiscard]] double lower_star(long K, const std::vector<V2>& x) const;
+  void upper_roadmap(const std::vector<long>& robust);
+  void report_sets();
+  [[nodiscard]] std::vector<int> locate_fingers(const std::vector<V2>& x) const;
+};
+
+void RobustCaging::Impl::validate(const Object& obj, const RobustOptions& options) const {
+  if (obj.dimension != 2) throw InputError("robust: robust caging is 2D only (the object is " + std::to_string(obj.dimension) + "D)");
+  const auto& o = options.formation.points;
+  if (o.size() < 2) throw InputError("--formation: give at least 2 fingers (x1,y1,x2,y2,...), got " + std::to_string(o.size()));
+  for (std::size_t i = 0; i < o.size(); ++i)
+    if (!std::isfinite(o[i].x()) || !std::isfinite(o[i].y()))
+      throw InputError("--formation: finger " + std::to_string(i + 1) + " has a non-finite coordinate");
+  if (options.formation.diameter() <= 0.0) throw InputError("--formation: all fingers are at one point");
+  if (options.m < kMinRotationPieces)
+    throw InputError("--m: " + std::to_string(options.m) + " is below " + std::to_string(kMinRotationPieces) +
+                     " (the pieces covering the circle must keep the origin out)");
+  if (options.M < kMinRotationSamples)
+    throw InputError("--M: " + std::to_string(options.M) + " is below " + std::to_string(kMinRotationSamples));
+}
+
+// Step 1: the workspace's convex partition (box raised so that the cap is at
+// least the thesis's epsilon* = max(d_o, d_f) ||(1, ..., 1)||_p), the exit
+// slabs, and the regions the subproblems use.
+void RobustCaging::Impl::build_cells(const Object& obj, const RobustOptions& options) {
+  normalization = normalization_2d(obj);
+  n = options.formation.size();
+  m = options.m;
+  M = options.M;
+  norm = options.norm;
+  V2 mean = V2::Zero();
+  for (const auto& p : options.formation.points) mean += p;
+  mean /= n;
+  for (const auto& p : options.formation.points) formation.points.push_back((p - mean) / normalization.scale);
+  const double d_f = formation.diameter();
+  const double ones = norm == DeformationNorm::kOne ? n : norm == DeformationNorm::kTwo ? std::sqrt(double(n)) : 1.0;
+  DecompositionOptions decomposition = options.decomposition;
+  decomposition.box_half_width = std::max(decomposition.box_half_width, 1.0 + d_f + 2.0 * ones * std::max(2.0, d_f));
+  box = decomposition.box_half_width;
+  cap = (box - 1.0 - d_f) / 2.0;
+  const Workspace<2> ws = make_workspace<2>(obj, decomposition);
+  partition_cells = static_cast<int>(ws.decomposition.coarse.cells.size());
+  std::vector<HalfSpaces<2>> slabs;
+  for (int k = 0; k < 2; ++k)
+    for (double sign : {1.0, -1.0}) {
+      HalfSpaces<2> s = box_half_spaces<2>(box);
+      V2 u = V2::Zero();
+      u(k) = -sign;
+      s.normals.push_back(u);
+      s.offsets.push_back(-1.0);
+      slabs.push_back(std::move(s));
+    }
+  cx = with_overlaid_cells<2>(ws.decomposition.coarse, slabs);
+  W = static_cast<int>(cx.cells.size());
+  auto region_of = [&](const std::vector<int>& ids) {
+    std::vector<V2> pts;
+    for (int v : ids) pts.push_back(cx.points[v]);
+    return make_convex_region(pts);
+  };
+  for (const auto& c : cx.cells) cell_regions.push_back(region_of(c.vertices));
+  neighbours.assign(W, {});
+  for (std::size_t f = 0; f < cx.facets.size(); ++f) {
+    facet_regions.push_back(region_of(cx.facets[f].vertices));
+    const auto [a, b] = cx.facets[f].cells;
+    neighbours[a].emplace_back(static_cast<int>(f), b);
+    neighbours[b].emplace_back(static_cast<int>(f), a);
+  }
+  for (auto& nb : neighbours) std::sort(nb.begin(), nb.end());
+  for (const auto& p : rotation_pieces(m)) pieces.push_back(make_convex_region(p));
+  for (const auto& r : rotation_samples(M)) samples.push_back(make_convex_region({r}));
+  power.assign(n + 1, 1);
+  for (int i = 1; i <= n; ++i) power[i] = power[i - 1] * W;
+  const long nodes = power[n] * m;
+  if (nodes > options.max_nodes)
+    throw InputError("robust: the roadmap would have " + std::to_string(nodes) + " nodes (" + std::to_string(W) +
+                     " cells ^ " + std::to_string(n) + " fingers x m = " + std::to_string(m) + "), more than " +
+                     std::to_string(options.max_nodes) + "; use fewer fingers or a smaller m");
+  value.assign(nodes, 0.0);
+  critical.assign(nodes, kInf);
+  known.assign(nodes, 0);
+  node_points.assign(nodes * n, V2::Zero());
+  result.stats.workspace_cells = W;
+  result.stats.configuration_cells = power[n];
+  result.stats.tolerance_cap = cap * normalization.scale;
+}
+
+void RobustCaging::Impl::ensure_node(long node) {
+  if (known[node]) return;
+  const long K = node / m;
+  const int j = static_cast<int>(node % m);
+  const DeformationSolution s = solve(fingers_of(K), {&pieces[j]}, result.stats.lower_nodes_evaluated);
+  value[node] = s.lower;
+  for (int i = 0; i < n; ++i) node_points[node * n + i] = s.x[i];
+  known[node] = 1;
+}
+
+// Steps 2-3: the lazy bottleneck Dijkstra from the exit nodes. Ties go by
+// node index, so the result depends on nothing but the input.
+void RobustCaging::Impl::propagate() {
+  using Entry = std::pair<double, long>;
+  std::priority_queue<Entry, std::vector<Entry>, std::greater<>> queue;
+  for (int s = partition_cells; s < W; ++s) {
+    long K = 0;
+    for (int i = 0; i < n; ++i) K += s * power[i];
+    for (int j = 0; j < m; ++j) {
+      const long node = K * m + j;
+      ensure_node(node);
+      critical[node] = value[node];
+      queue.emplace(value[node], node);
+    }
+  }
+  long popped = 0;
+  auto relax = [&](double c, long v, auto&& weight) {
+    if (critical[v] <= c) return;
+    ensure_node(v);
+    if (value[v] >= cap || std::max(c, value[v]) >= critical[v]) return;
+    const double w = weight();
+    const double candidate = std::max({c, w, value[v]});
+    if (candidate < critical[v] && candidate < cap) {
+      critical[v] = candidate;
+      queue.emplace(candidate, v);
+    }
+  };
+  while (!queue.empty()) {
+    const auto [c, u] = queue.top();
+    queue.pop();
+    if (c > critical[u]) continue;
+    if (c >= cap) break;
+    if (++popped % 256 == 0) throw_if_cancelled();
+    const long K = u / m;
+    const int j = static_cast<int>(u % m);
+    const auto fingers = fingers_of(K);
+    for (int k = 0; k < m; ++k) {
+      if (k == j) continue;
+      relax(c, K * m + k, [&] { return solve(fingers, {&pieces[j], &pieces[k]}, result.stats.lower_edges_evaluated).lower; });
+    }
+    for (int i = 0; i < n; ++i) {
+      const int ci = digit(K, i);
+      for (const auto& [f, other] : neighbours[ci]) {
+        const long K2 = K + (static_cast<long>(other) - ci) * power[i];
+        relax(c, K2 * m + j, [&] {
+          auto regions = fingers;
+          regions[i] = &facet_regions[f];
+          return solve(regions, {&pieces[j]}, result.stats.lower_edges_evaluated).lower;
+        });
+      }
+    }
+  }
+  result.stats.lower_subproblems = result.stats.lower_nodes_evaluated + result.stats.lower_edges_evaluated;
+}
+
+// Nodes that cage (value below the tolerance) and, among them, those whose
+// upper bound is below it too (the sufficient condition of Proposition 21).
+std::vector<long> RobustCaging::Impl::robust_nodes() {
+  std::vector<long> robust;
+  std::vector<V2> x(n);
+  for (long node = 0; node < static_cast<long>(known.size()); ++node) {
+    if (!known[node]) continue;
+    const double tol = capped_critical(node);
+    if (!(value[node] < tol - kMargin)) continue;
+    ++result.stats.caging_nodes;
+    for (int i = 0; i < n; ++i) x[i] = node_points[node * n + i];
+    if (deformation_upper(formation, x, norm, M) < tol - kMargin) robust.push_back(node);
+  }
+  result.stats.robust_nodes = static_cast<long>(robust.size());
+  return robust;
+}
+
+// lower*(x) for x in K: min over j of max(lower^j(x), critical(K, j)), the
+// pieces in increasing order of their critical value so that the pointwise
+// bounds are solved only while they can lower the answer.
+double RobustCaging::Impl::lower_star(long K, const std::vector<V2>& x) const {
+  std::vector<std::pair<double, int>> order;
+  for (int j = 0; j < m; ++j) order.emplace_back(capped_critical(K * m + j), j);
+  std::sort(order.begin(), order.end());
+  std::vector<ConvexRegion> points;
+  for (const auto& p : x) points.push_back(make_convex_region({p}));
+  std::vector<const ConvexRegion*> fingers;
+  for (const auto& p : points) fingers.push_back(&p);
+  double best = cap;
+  for (const auto& [crit, j] : order) {
+    if (crit >= best) break;
+    const double f = solve_deformation_subproblem({&formation, norm, fingers, {&pieces[j]}}).lower;
+    best = std::min(best, std::max(f, crit));
+  }
+  return best;
+}
+
+// Steps 4-5: the second roadmap, of the upper bound, on the configuration
+// cells that hold a robust node. Its nodes (K, r_s) carry the least
+// delta-bar^s over K, measured at the solver's point with a feasible
+// translation (so a true upper value); a node is kept when that is below
+// lower* at its point. Kept nodes of one cell are joined through (KP) with
+// the two fixed rotations, of neighbouring cells through the transition
+// part, when the level is below both tolerances (Proposition 21); edges
+// whose ends are already joined or whose bound max(values) is too high are
+// not solved (the components do not depend on it).
+void RobustCaging::Impl::upper_roadmap(const std::vector<long>& robust) {
+  std::vector<long> cells;
+  for (long node : robust) cells.push_back(node / m);
+  std::sort(cells.begin(), cells.end());
+  cells.erase(std::unique(cells.begin(), cells.end()), cells.end());
+  result.stats.upper_cells = static_cast<int>(cells.size());
+  std::vector<std::vector<int>> kept(cells.size(), std::vector<int>(M, -1));  // per cell, per sample: node id
+  long& counter = result.stats.upper_subproblems;
+  for (std::size_t c = 0; c < cells.size(); ++c) {
+    throw_if_cancelled();
+    const auto fingers = fingers_of(cells[c]);
+    for (int s = 0; s < M; ++s) {
+      const DeformationSolution sol = solve(fingers, {&samples[s]}, counter);
+      if (sol.value >= cap) continue;
+      const double tol = lower_star(cells[c], sol.x);
+      if (!(sol.value < tol - kMargin)) continue;
+      kept[c][s] = static_cast<int>(upper_nodes.size());
+      upper_nodes.push_back({cells[c], s, sol.value, tol, sol.x, -1});
+    }
+  }
+  DisjointSets sets(static_cast<int>(upper_nodes.size()));
+  auto join = [&](int a, int b, auto&& weight) {
+    if (a < 0 || b < 0 || sets.find(a) == sets.find(b)) return;
+    const double level = std::min(upper_nodes[a].tolerance, upper_nodes[b].tolerance) - kMargin;
+    if (std::max(upper_nodes[a].value, upper_nodes[b].value) >= level) return;
+    if (weight() < level) sets.unite(a, b);
+  };
+  for (std::size_t c = 0; c < cells.size(); ++c) {
+    const auto fingers = fingers_of(cells[c]);
+    // Nearby rotations first: they join most often, and joined pairs are skipped.
+    for (int gap = 1; gap <= M / 2; ++gap)
+      for (int s = 0; s < M; ++s) {
+        const int t = (s + gap) % M;
+        if (gap * 2 == M && t < s) continue;
+        join(kept[c][s], kept[c][t], [&] { return solve(fingers, {&samples[s], &samples[t]}, counter).value; });
+      }
+    for (int i = 0; i < n; ++i) {
+      const int ci = digit(cells[c], i);
+      for (const auto& [f, other] : neighbours[ci]) {
+        const long K2 = cells[c] + (static_cast<long>(other) - ci) * power[i];
+        const auto at = std::lower_bound(cells.begin(), cells.end(), K2);
+        if (at == cells.end() || *at != K2 || K2 < cells[c]) continue;
+        const std::size_t c2 = static_cast<std::size_t>(at - cells.begin());
+        auto regions = fingers;
+        regions[i] = &facet_regions[f];
+        for (int s = 0; s < M; ++s)
+          join(kept[c][s], kept[c2][s], [&] { return solve(regions, {&samples[s]}, counter).value; });
+      }
+    }
+  }
+  for (std::size_t k = 0; k < upper_nodes.size(); ++k) upper_nodes[k].set = sets.find(static_cast<int>(k));
+}
+
+// Groups into solution sets, in the user's frame: tolerance = the least
+// tolerance of its nodes, the representative = its node of least
+// deformation; ordered by decreasing quality (ties: tolerance, then the
+// representative's coordinates), numbered in that order.
+void RobustCaging::Impl::report_sets() {
+  std::vector<int> roots;
+  for (const auto& u : upper_nodes) roots.push_back(u.set);
+  std::sort(roots.begin(), roots.end());
+  roots.erase(std::unique(roots.begin(), roots.end()), roots.end());
+  const double scale = normalization.scale;
+  std::vector<RobustSolutionSet> sets;
+  for (int root : roots) {
+    RobustSolutionSet set;
+    set.tolerance = kInf;
+    set.finger_cells.assign(n, {});
+    const UpperNode* best = nullptr;
+    for (const auto& u : upper_nodes) {
+      if (u.set != root) continue;
+      set.tolerance = std::min(set.tolerance, u.tolerance);
+      if (best == nullptr || u.value < best->value) best = &u;
+      for (int i = 0; i < n; ++i) set.finger_cells[i].push_back(digit(u.cell, i));
+    }
+    for (auto& cells : set.finger_cells) {
+      std::sort(cells.begin(), cells.end());
+      cells.erase(std::unique(cells.begin(), cells.end()), cells.end());
+    }
+    set.min_deformation = best->value;
+    if (!(set.min_deformation < set.tolerance)) continue;  // a node's own tolerance was above the set's least
+    set.quality = (set.tolerance - set.min_deformation) * scale;
+    set.tolerance *= scale;
+    set.min_deformation *= scale;
+    for (const auto& p : best->point) set.representative.push_back(normalization.to_user(p));
+    set.id = root;
+    sets.push_back(std::move(set));
+  }
+  std::sort(sets.begin(), sets.end(), [](const RobustSolutionSet& a, const RobustSolutionSet& b) {
+    if (a.quality != b.quality) return a.quality > b.quality;
+    if (a.tolerance != b.tolerance) return a.tolerance > b.tolerance;
+    for (std::size_t i = 0; i < a.representative.size(); ++i)
+      for (int k = 0; k < 2; ++k)
+        if (a.representative[i](k) != b.representative[i](k)) return a.representative[i](k) < b.representative[i](k);
+    return a.id < b.id;
+  });
+  std::vector<int> id_of_root(upper_nodes.size(), -1);
+  for (std::size_t k = 0; k < sets.size(); ++k) {
+    id_of_root[sets[k].id] = static_cast<int>(k);
+    sets[k].id = static_cast<int>(k);
+  }
+  for (auto& u : upper_nodes) u.set = id_of_root[u.set];
+  result.solution_sets = std::move(sets);
+}
+
+namespace {
+
+// Strictly inside a polygon of the object (even-odd: its polygons are
+// disjoint and none holds another). A finger on the boundary is outside.
+bool inside_object(const Object& object, const V2& p) {
+  for (const auto& poly : object.polygons) {
+    bool in = false, on_edge = false;
+    for (std::size_t i = 0, j = poly.size() - 1; i < poly.size(); j = i++) {
+      const V2& a = poly[i];
+      const V2& b = poly[j];
+      const double cr = (b - a).x() * (p - a).y() - (b - a).y() * (p - a).x();
+      if (std::abs(cr) <= 1e-12 * (b - a).norm() * (1.0 + p.norm()) && (p - a).dot(p - b) <= 0.0) on_edge = true;
+      if ((a.y() > p.y()) != (b.y() > p.y()) && p.x() < (b.x() - a.x()) * (p.y() - a.y()) / (b.y() - a.y()) + a.x())
+        in = !in;
+    }
+    if (in && !on_edge) return true;
+  }
+  return false;
+}
+
+}  // namespace
+
+// The workspace cell of each finger (normalized), -1 outside the box.
+std::vector<int> RobustCaging::Impl::locate_fingers(const std::vector<V2>& x) const {
+  std::vector<int> c(n);
+  for (int i = 0; i < n; ++i) {
+    c[i] = cx.locate(x[i], 1e-9);
+    if (c[i] < 0 && x[i].cwiseAbs().maxCoeff() <= box) c[i] = cx.locate(x[i], 1e-7);  // on the object's boundary
+  }
+  return c;
+}
+
+RobustCaging::RobustCaging(const Object& object, const RobustOptions& options) : impl_(std::make_unique<Impl>()) {
+  const auto start = std::chrono::steady_clock::now();
+  Impl& e = *impl_;
+  e.validate(object, options);
+  e.object = object;
+  e.build_cells(object, options);
+  e.propagate();
+  const auto lower_done = std::chrono::steady_clock::now();
+  e.upper_roadmap(e.robust_nodes());
+  e.report_sets();
+  const auto end = std::chrono::steady_clock::now();
+  RobustResult& r = e.result;
+  r.fingers = e.n;
+  r.norm = options.norm;
+  r.m = options.m;
+  r.M = options.M;
+  r.formation = options.formation;
+  r.stats.lower_seconds = std::chrono::duration<double>(lower_done - start).count();
+  r.stats.upper_seconds = std::chrono::duration<double>(end - lower_done).count();
+  r.stats.seconds = std::chrono::duration<double>(end - start).count();
+}
+
+RobustCaging::~RobustCaging() = default;
+RobustCaging::RobustCaging(RobustCaging&&) noexcept = default;
+RobustCaging& RobustCaging::operator=(RobustCaging&&) noexcept = default;
+
+const RobustResult& RobustCaging::result() const { return impl_->result; }
+
+RobustAnswer RobustCaging::query(const Placement& placement) const {
+  const Impl& e = *impl_;
+  if (static_cast<int>(placement.size()) != e.n)
+    throw InputError("--placement: " + std::to_string(placement.size()) + " fingers for a formation of " +
+                     std::to_string(e.n));
+  std::vector<V2> user(e.n), x(e.n);
+  for (int i = 0; i < e.n; ++i) {
+    if (placement[i].size() != 2) throw InputError("--placement: robust caging is 2D (x,y per finger)");
+    user[i] = placement[i];
+    if (!user[i].allFinite()) throw InputError("--placement: finger " + std::to_string(i + 1) + " is not finite");
+    if (inside_object(e.object, user[i]))
+      throw InputError("--placement: finger " + std::to_string(i + 1) + " is inside the object");
+    x[i] = e.normalization.to_normalized(user[i]);
+  }
+  const double scale = e.normalization.scale;
+  RobustAnswer a;
+  const double delta = deformation_exact(e.formation, x, e.norm);
+  a.deformation = delta * scale;
+  const std::vector<int> cells = e.locate_fingers(x);
+  double tol = 0.0;
+  if (std::find(cells.begin(), cells.end(), -1) == cells.end()) {
+    long K = 0;
+    for (int i = 0; i < e.n; ++i) K += cells[i] * e.power[i];
+    tol = e.lower_star(K, x);
+    a.capped = tol >= e.cap;
+    // The set: a kept upper node of K whose fixed rotation keeps x below
+    // the tolerances (the segment to the node stays below them: convexity).
+    for (const auto& u : e.upper_nodes) {
+      if (u.cell != K || u.set < 0 || a.solution_set) continue;
+      if (deformation_at_rotation(e.formation, x, e.samples[u.sample].origin, e.norm) < std::min(tol, u.tolerance) - kMargin)
+        a.solution_set = u.set;
+    }
+  } else {
+    tol = deformation_lower(e.formation, x, e.norm, e.m);  // outside the box: it escapes at its own level
+  }
+  a.tolerance = tol * scale;
+  a.caged = delta < tol - kMargin;
+  return a;
+}
+
+}  // namespace caging
