@@ -41,6 +41,7 @@
 #include <numeric>
 #include <queue>
 #include <string>
+#include <tuple>
 
 #include "caging/decomposition/convex_cover.h"
 #include "caging/decomposition/workspace.h"
@@ -58,6 +59,11 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 // A node cages when its critical value exceeds its value by more than this
 // (normalized units): values equal in exact arithmetic must not make a cage.
 constexpr double kMargin = 1e-8;
+// An edge whose weight is within this of its floor settles at the floor
+// (normalized units). Rounding the weight down is safe (it can only lower a
+// critical value) and keeps a node's equal-in-exact-arithmetic edges from
+// being solved one after another for 1e-10 differences.
+constexpr double kSettle = 1e-9;
 
 }  // namespace
 
@@ -78,6 +84,8 @@ struct RobustCaging::Impl {
   std::vector<double> value, critical;
   std::vector<char> known;
   std::vector<V2> node_points;  // node * n + i
+  std::vector<double> node_upper;  // the objective at the node's point (>= its min of delta^j)
+  std::vector<V2> node_rotation;   // the rotation there (in R_j)
   // The second roadmap: per kept upper node, its set.
   struct UpperNode {
     long cell = 0;
@@ -118,6 +126,8 @@ struct RobustCaging::Impl {
   void build_cells(const Object& obj, const RobustOptions& options);
   void ensure_node(long node);
   void propagate();
+  double kp_weight(double floor, long u, long v);
+  double transition_weight(double floor, long u, long v, long f, int i);
   std::vector<long> robust_nodes();
   [[nodiscard]] double lower_star(long K, const std::vector<V2>& x) const;
   void upper_roadmap(const std::vector<long>& robust);
@@ -200,6 +210,8 @@ void RobustCaging::Impl::build_cells(const Object& obj, const RobustOptions& opt
   critical.assign(nodes, kInf);
   known.assign(nodes, 0);
   node_points.assign(nodes * n, V2::Zero());
+  node_upper.assign(nodes, 0.0);
+  node_rotation.assign(nodes, V2::Zero());
   result.stats.workspace_cells = W;
   result.stats.configuration_cells = power[n];
   result.stats.tolerance_cap = cap * normalization.scale;
@@ -211,15 +223,24 @@ void RobustCaging::Impl::ensure_node(long node) {
   const int j = static_cast<int>(node % m);
   const DeformationSolution s = solve(fingers_of(K), {&pieces[j]}, result.stats.lower_nodes_evaluated);
   value[node] = s.lower;
+  node_upper[node] = s.value;
+  node_rotation[node] = s.r[0];
   for (int i = 0; i < n; ++i) node_points[node * n + i] = s.x[i];
   known[node] = 1;
 }
 
-// Steps 2-3: the lazy bottleneck Dijkstra from the exit nodes. Ties go by
-// node index, so the result depends on nothing but the input.
+// Steps 2-3: the lazy bottleneck Dijkstra from the exit nodes. A popped
+// node does not solve its edges: it queues each at its floor max(c, value(v))
+// (a lower bound of the candidate), and an edge is solved only when it comes
+// first in the queue and v is still above that floor, so most edges into a
+// node are dropped once the node is settled. Ties go by the entry's fields,
+// so the result depends on nothing but the input.
 void RobustCaging::Impl::propagate() {
-  using Entry = std::pair<double, long>;
+  // (key, u, v, edge): edge -1 for a node entry (u = v), -2 for (KP) within
+  // the cell, else i * F + f for finger i crossing facet f.
+  using Entry = std::tuple<double, long, long, long>;
   std::priority_queue<Entry, std::vector<Entry>, std::greater<>> queue;
+  const long F = static_cast<long>(cx.facets.size());
   for (int s = partition_cells; s < W; ++s) {
     long K = 0;
     for (int i = 0; i < n; ++i) K += s * power[i];
@@ -227,47 +248,74 @@ void RobustCaging::Impl::propagate() {
       const long node = K * m + j;
       ensure_node(node);
       critical[node] = value[node];
-      queue.emplace(value[node], node);
+      queue.emplace(value[node], node, node, -1);
     }
   }
-  long popped = 0;
-  auto relax = [&](double c, long v, auto&& weight) {
+  auto offer = [&](double c, long u, long v, long edge) {
     if (critical[v] <= c) return;
     ensure_node(v);
-    if (value[v] >= cap || std::max(c, value[v]) >= critical[v]) return;
-    const double w = weight();
-    const double candidate = std::max({c, w, value[v]});
+    const double floor = std::max(c, value[v]);
+    if (value[v] < cap && floor < critical[v]) queue.emplace(floor, u, v, edge);
+  };
+  long popped = 0;
+  while (!queue.empty()) {
+    const auto [key, u, v, edge] = queue.top();
+    queue.pop();
+    if (key >= cap) break;
+    if (++popped % 1024 == 0) throw_if_cancelled();
+    if (edge == -1) {
+      if (key > critical[u]) continue;
+      const long K = u / m;
+      const int j = static_cast<int>(u % m);
+      for (int k = 0; k < m; ++k)
+        if (k != j) offer(key, u, K * m + k, -2);
+      for (int i = 0; i < n; ++i) {
+        const int ci = digit(K, i);
+        for (const auto& [f, other] : neighbours[ci])
+          offer(key, u, (K + (static_cast<long>(other) - ci) * power[i]) * m + j, i * F + f);
+      }
+      continue;
+    }
+    if (critical[v] <= key) continue;  // settled at or below this floor meanwhile
+    double candidate = std::max(key, edge == -2 ? kp_weight(key, u, v)
+                                                : transition_weight(key, u, v, edge % F, static_cast<int>(edge / F)));
+    if (candidate <= key + kSettle) candidate = key;
     if (candidate < critical[v] && candidate < cap) {
       critical[v] = candidate;
-      queue.emplace(candidate, v);
-    }
-  };
-  while (!queue.empty()) {
-    const auto [c, u] = queue.top();
-    queue.pop();
-    if (c > critical[u]) continue;
-    if (c >= cap) break;
-    if (++popped % 256 == 0) throw_if_cancelled();
-    const long K = u / m;
-    const int j = static_cast<int>(u % m);
-    const auto fingers = fingers_of(K);
-    for (int k = 0; k < m; ++k) {
-      if (k == j) continue;
-      relax(c, K * m + k, [&] { return solve(fingers, {&pieces[j], &pieces[k]}, result.stats.lower_edges_evaluated).lower; });
-    }
-    for (int i = 0; i < n; ++i) {
-      const int ci = digit(K, i);
-      for (const auto& [f, other] : neighbours[ci]) {
-        const long K2 = K + (static_cast<long>(other) - ci) * power[i];
-        relax(c, K2 * m + j, [&] {
-          auto regions = fingers;
-          regions[i] = &facet_regions[f];
-          return solve(regions, {&pieces[j]}, result.stats.lower_edges_evaluated).lower;
-        });
-      }
+      queue.emplace(candidate, v, v, -1);
     }
   }
   result.stats.lower_subproblems = result.stats.lower_nodes_evaluated + result.stats.lower_edges_evaluated;
+}
+
+// (KP)_{j,k} over the cell of u = (K, j) and v = (K, k), or `floor` when a
+// cheap upper bound shows the weight is at most it: max(delta^j, delta^k)
+// at either node's point, each delta at a rotation of its piece.
+double RobustCaging::Impl::kp_weight(double floor, long u, long v) {
+  const long K = u / m;
+  const int j = static_cast<int>(u % m), k = static_cast<int>(v % m);
+  for (long a : {u, v}) {
+    const int other = a == u ? k : j;
+    const std::vector<V2> x(node_points.begin() + a * n, node_points.begin() + (a + 1) * n);
+    const double ub = std::max(node_upper[a], deformation_at_rotation(formation, x, pieces[other].closest(node_rotation[a]), norm));
+    if (ub <= floor + kSettle) return floor;
+  }
+  return solve(fingers_of(K), {&pieces[j], &pieces[k]}, result.stats.lower_edges_evaluated).lower;
+}
+
+// min of delta^j over the transition part of u = (K, j) and v = (K', j),
+// finger i on facet f; or `floor` when either node's point with finger i
+// moved onto the facet is at most it.
+double RobustCaging::Impl::transition_weight(double floor, long u, long v, long f, int i) {
+  const int j = static_cast<int>(u % m);
+  for (long a : {u, v}) {
+    std::vector<V2> z(node_points.begin() + a * n, node_points.begin() + (a + 1) * n);
+    z[i] = facet_regions[f].closest(z[i]);
+    if (deformation_at_rotation(formation, z, node_rotation[a], norm) <= floor + kSettle) return floor;
+  }
+  auto regions = fingers_of(u / m);
+  regions[i] = &facet_regions[f];
+  return solve(regions, {&pieces[j]}, result.stats.lower_edges_evaluated).lower;
 }
 
 // Nodes that cage (value below the tolerance) and, among them, those whose

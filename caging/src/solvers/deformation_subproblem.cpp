@@ -15,6 +15,23 @@ Eigen::Vector2d ConvexRegion::point(const Eigen::Vector2d& xi) const {
   return p;
 }
 
+Eigen::Vector2d ConvexRegion::closest(const Eigen::Vector2d& p) const {
+  if (vertices.size() == 1) return vertices[0];
+  if (dim == 2) {
+    bool inside = true;
+    for (std::size_t k = 0; k < rows.size() && inside; ++k) inside = rows[k].dot(p) <= offsets[k];
+    if (inside) return p;
+  }
+  Eigen::Vector2d best = vertices[0];
+  const std::size_t edges = vertices.size() == 2 ? 1 : vertices.size();
+  for (std::size_t k = 0; k < edges; ++k) {
+    const Eigen::Vector2d a = vertices[k], d = vertices[(k + 1) % vertices.size()] - a;
+    const double s = std::clamp((p - a).dot(d) / d.squaredNorm(), 0.0, 1.0);
+    if ((a + s * d - p).squaredNorm() < (best - p).squaredNorm()) best = a + s * d;
+  }
+  return best;
+}
+
 namespace {
 
 double cross(const Eigen::Vector2d& o, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
@@ -47,6 +64,7 @@ ConvexRegion make_convex_region(const std::vector<Eigen::Vector2d>& points) {
   double size = 0.0;
   for (const auto& p : points) size = std::max(size, (p - points.front()).norm());
   const double scale = 1.0 + points.front().norm();
+  region.vertices = {points.front()};
   if (size <= 1e-12 * scale) return region;  // a point
   // The two points farthest apart, and the width across their line.
   Eigen::Vector2d a = points.front(), b = a;
@@ -64,6 +82,7 @@ ConvexRegion make_convex_region(const std::vector<Eigen::Vector2d>& points) {
     region.rows = {Eigen::Vector2d(1.0, 0.0), Eigen::Vector2d(-1.0, 0.0)};
     region.offsets = {1.0, 0.0};
     region.start = Eigen::Vector2d(0.5, 0.0);
+    region.vertices = {a, b};
     return region;
   }
   const std::vector<Eigen::Vector2d> hull = convex_hull(points);
@@ -79,6 +98,7 @@ ConvexRegion make_convex_region(const std::vector<Eigen::Vector2d>& points) {
     mean += hull[i];
   }
   region.start = mean / static_cast<double>(hull.size());
+  region.vertices = hull;
   return region;
 }
 
@@ -106,6 +126,7 @@ struct Displacement {
 struct Cone {
   std::vector<int> terms;
   int level = 0;
+  std::vector<int> support;  // the variables psi depends on (sorted)
 };
 // Sparse linear row: sum coef * y[idx] <= offset.
 struct Row {
@@ -178,12 +199,12 @@ Program build_program(const DeformationSubproblem& pb) {
       const int k = static_cast<int>(prog.displacements.size()) - 1;
       switch (pb.norm) {
         case DeformationNorm::kInf:
-          prog.cones.push_back({{k}, level});
+          prog.cones.push_back({{k}, level, {}});
           block = std::max(block, len);
           break;
         case DeformationNorm::kOne: {
           const int s = s_at + b * n + i;
-          prog.cones.push_back({{k}, s});
+          prog.cones.push_back({{k}, s, {}});
           prog.start(s) = 1.1 * len + 0.1;
           block += prog.start(s);
           break;
@@ -194,7 +215,7 @@ Program build_program(const DeformationSubproblem& pb) {
       }
     }
     if (pb.norm == DeformationNorm::kTwo) {
-      Cone cone{{}, level};
+      Cone cone{{}, level, {}};
       for (int i = 0; i < n; ++i) cone.terms.push_back(b * n + i);
       prog.cones.push_back(std::move(cone));
       block = std::sqrt(sum_sq);
@@ -208,6 +229,13 @@ Program build_program(const DeformationSubproblem& pb) {
     start_level = std::max(start_level, block);
   }
   prog.start(level) = 1.1 * start_level + 0.1;
+  for (Cone& c : prog.cones) {
+    c.support = {c.level};
+    for (int k : c.terms)
+      for (int p = 0; p < prog.displacements[k].count; ++p) c.support.push_back(prog.displacements[k].cols[p]);
+    std::sort(c.support.begin(), c.support.end());
+    c.support.erase(std::unique(c.support.begin(), c.support.end()), c.support.end());
+  }
   return prog;
 }
 
@@ -263,8 +291,12 @@ struct Barrier {
         for (int p = 0; p < D.count; ++p) gpsi(D.cols[p]) -= 2.0 * D.vals[p].dot(u);
       }
       const double psi = a * a - q;
-      g -= gpsi / psi;
-      H.noalias() += gpsi * gpsi.transpose() / (psi * psi);
+      // gpsi vanishes off the support: the rank-one term over it only.
+      for (int p : c.support) {
+        g(p) -= gpsi(p) / psi;
+        const double w = gpsi(p) / (psi * psi);
+        for (int r : c.support) H(p, r) += w * gpsi(r);
+      }
       for (int k : c.terms) {
         const Displacement& D = prog.displacements[k];
         for (int p = 0; p < D.count; ++p)
@@ -329,6 +361,13 @@ DeformationSolution solve_deformation_subproblem(const DeformationSubproblem& pr
     for (int c = 0; c < f.dim; ++c) xi(c) = y(at + c);
     out.x[i] = f.point(xi);
     at += f.dim;
+  }
+  for (std::size_t b = 0; b < problem.rotations.size(); ++b) {
+    const ConvexRegion& rot = *problem.rotations[b];
+    Eigen::Vector2d xi = Eigen::Vector2d::Zero();
+    for (int c = 0; c < rot.dim; ++c) xi(c) = y(at + c);
+    out.r.push_back(rot.point(xi));
+    at += rot.dim + 2;
   }
   double value = 0.0;
   std::vector<double> lengths(n);

@@ -19,8 +19,11 @@ struct ConvexRegion {
   std::vector<Eigen::Vector2d> rows;                 ///< dim 1: only x() used
   std::vector<double> offsets;
   Eigen::Vector2d start = Eigen::Vector2d::Zero();  ///< a strictly interior xi (the vertices' mean)
+  std::vector<Eigen::Vector2d> vertices;  ///< the hull (counter-clockwise), the segment's ends, or the point
 
   [[nodiscard]] Eigen::Vector2d point(const Eigen::Vector2d& xi) const;
+  /// The point of the region closest to p.
+  [[nodiscard]] Eigen::Vector2d closest(const Eigen::Vector2d& p) const;
 };
 
 /// The region spanned by the points (their convex hull): a point when they
@@ -53,6 +56,7 @@ struct DeformationSolution {
   /// The objective at the returned point (an upper bound on the minimum).
   double value = 0.0;
   std::vector<Eigen::Vector2d> x;  ///< the finger positions of that point
+  std::vector<Eigen::Vector2d> r;  ///< the rotation of each block there
   int newton_steps = 0;
 };
 
