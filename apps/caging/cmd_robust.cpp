@@ -97,6 +97,10 @@ Command add_robust_command(CLI::App& root) {
               placement = parse_placement(state->placement, 2, n);
             const Object object = load_object(state->object);
             if (object.dimension != 2) throw InputError(state->object + ": robust caging is 2D only");
+            // Before the roadmap: a grasp with a finger inside the object is bad input.
+            std::vector<Eigen::Vector2d> points;
+            for (const auto& p : placement) points.emplace_back(p(0), p(1));
+            check_fingers_outside(object, points, state->placement.empty() ? "--formation" : "--placement");
             const RobustCaging robust(object, options);
             const RobustAnswer answer = robust.query(placement);
             print_result(robust.result());

@@ -491,6 +491,12 @@ bool inside_object(const Object& object, const V2& p) {
 
 }  // namespace
 
+void check_fingers_outside(const Object& object, const std::vector<V2>& points, const std::string& what) {
+  for (std::size_t i = 0; i < points.size(); ++i)
+    if (inside_object(object, points[i]))
+      throw InputError(what + ": finger " + std::to_string(i + 1) + " is inside the object");
+}
+
 // The workspace cell of each finger (normalized), -1 outside the box.
 std::vector<int> RobustCaging::Impl::locate_fingers(const std::vector<V2>& x) const {
   std::vector<int> c(n);
@@ -539,10 +545,9 @@ RobustAnswer RobustCaging::query(const Placement& placement) const {
     if (placement[i].size() != 2) throw InputError("--placement: robust caging is 2D (x,y per finger)");
     user[i] = placement[i];
     if (!user[i].allFinite()) throw InputError("--placement: finger " + std::to_string(i + 1) + " is not finite");
-    if (inside_object(e.object, user[i]))
-      throw InputError("--placement: finger " + std::to_string(i + 1) + " is inside the object");
     x[i] = e.normalization.to_normalized(user[i]);
   }
+  check_fingers_outside(e.object, user, "--placement");
   const double scale = e.normalization.scale;
   RobustAnswer a;
   const double delta = deformation_exact(e.formation, x, e.norm);

@@ -67,5 +67,135 @@ TEST(RobustCaging, SlotToleranceMatchesTheHandDerivedValue) {
   EXPECT_GE(a.tolerance, (kL * std::cos(std::numbers::pi / 16) - kD) / 2.0 - 1e-6);
 }
 
+
+double slot_tolerance(DeformationNorm norm, int m) {
+  const RobustCaging rc(slot_object(), slot_options(norm, m));
+  return rc.query(placement_of({V(-1.4, 0.0), V(1.4, 0.0)})).tolerance;
+}
+
+TEST(RobustCaging, ToleranceRisesWithMTowardsTheTruth) {
+  // For two fingers delta_1 = |d - L|, delta_2 = |d - L| / sqrt 2, delta_inf = |d - L| / 2.
+  for (auto [norm, factor] : {std::pair{DeformationNorm::kInf, 0.5}, std::pair{DeformationNorm::kOne, 1.0},
+                              std::pair{DeformationNorm::kTwo, 1.0 / std::sqrt(2.0)}}) {
+    double previous = 0.0;
+    for (int m : {8, 16, 32}) {
+      const double tol = slot_tolerance(norm, m);
+      std::printf("p=%s m=%d: tolerance %.6f (truth %.6f)\n", to_string(norm), m, tol, factor * (kL - kD));
+      EXPECT_GE(tol, previous - 1e-8) << to_string(norm) << " m=" << m;
+      EXPECT_LE(tol, factor * (kL - kD) + 1e-9) << to_string(norm) << " m=" << m;
+      EXPECT_GE(tol, factor * (kL * std::cos(std::numbers::pi / m) - kD) - 1e-6) << to_string(norm) << " m=" << m;
+      previous = tol;
+    }
+    EXPECT_NEAR(previous, factor * (kL - kD), factor * 0.02) << to_string(norm);  // m = 32: within 2% of L
+  }
+}
+
+TEST(RobustCaging, ARobustCageExistsAroundTheFormationAndItsFlip) {
+  const RobustCaging rc(slot_object(), slot_options(DeformationNorm::kInf, 16));
+  const auto& sets = rc.result().solution_sets;
+  // The formation and the formation turned half a turn (fingers swapped):
+  // the cavity is too low to turn it within the tolerance.
+  ASSERT_EQ(sets.size(), 2u);
+  for (const auto& s : sets) {
+    EXPECT_GT(s.tolerance, 0.36);
+    EXPECT_LT(s.min_deformation, 1e-6);
+    EXPECT_NEAR(s.quality, s.tolerance - s.min_deformation, 1e-12);
+    EXPECT_GT(std::abs(s.representative[0](0) - s.representative[1](0)), 2.5);  // across the cavity
+  }
+  const RobustAnswer a = rc.query(placement_of({V(-1.4, 0.0), V(1.4, 0.0)}));
+  ASSERT_TRUE(a.solution_set.has_value());
+  const RobustAnswer b = rc.query(placement_of({V(1.4, 0.0), V(-1.4, 0.0)}));
+  ASSERT_TRUE(b.solution_set.has_value());
+  EXPECT_NE(*a.solution_set, *b.solution_set);
+  // Outside, no cage: the formation above the object escapes at once.
+  const RobustAnswer c = rc.query(placement_of({V(-1.4, 3.0), V(1.4, 3.0)}));
+  EXPECT_FALSE(c.caged);
+  EXPECT_LT(c.tolerance, 1e-6);
+  EXPECT_FALSE(c.solution_set.has_value());
+}
+
+TEST(RobustCaging, InvariantUnderRigidMotionAndScaling) {
+  const double base = slot_tolerance(DeformationNorm::kTwo, 16);
+  const double angle = 0.7, scale = 2.5;
+  const V shift(3.0, -2.0);
+  auto move = [&](const V& p) { return V(scale * (std::cos(angle) * p.x() - std::sin(angle) * p.y()) + shift.x(),
+                                         scale * (std::sin(angle) * p.x() + std::cos(angle) * p.y()) + shift.y()); };
+  std::vector<V> poly;
+  for (const auto& p : slot_box()) poly.push_back(move(p));
+  RobustOptions o = slot_options(DeformationNorm::kTwo, 16);
+  for (auto& p : o.formation.points) p = move(p);
+  const RobustCaging rc(test::polygon_object({poly}), o);
+  const RobustAnswer a = rc.query(placement_of({move(V(-1.4, 0.0)), move(V(1.4, 0.0))}));
+  EXPECT_NEAR(a.tolerance, scale * base, 1e-6 * scale * base);
+  EXPECT_EQ(rc.result().solution_sets.size(), 2u);
+  for (const auto& s : rc.result().solution_sets) EXPECT_NEAR(s.tolerance, scale * base, 1e-6 * scale * base);
+}
+
+TEST(RobustCaging, RelabellingFingersLeavesTheToleranceUnchanged) {
+  RobustOptions o = slot_options(DeformationNorm::kInf, 16);
+  const RobustCaging a(slot_object(), o);
+  std::swap(o.formation.points[0], o.formation.points[1]);
+  const RobustCaging b(slot_object(), o);
+  const double ta = a.query(placement_of({V(-1.4, 0.0), V(1.4, 0.0)})).tolerance;
+  const double tb = b.query(placement_of({V(1.4, 0.0), V(-1.4, 0.0)})).tolerance;
+  EXPECT_NEAR(ta, tb, 1e-8);
+  ASSERT_EQ(a.result().solution_sets.size(), b.result().solution_sets.size());
+  for (std::size_t k = 0; k < a.result().solution_sets.size(); ++k)
+    EXPECT_NEAR(a.result().solution_sets[k].tolerance, b.result().solution_sets[k].tolerance, 1e-8);
+}
+
+TEST(RobustCaging, ThreeFingersAroundAnEHoldAPinchedProng) {
+  // An E; three fingers: two pinching the middle prong (1 apart across it)
+  // and one at the back. Each reported set's tolerance exceeds its deformation,
+  // and the pinch placement itself is caged.
+  const Object e = test::polygon_object({{V(0.5, 0), V(4, 0), V(4, 1), V(1, 1), V(1, 2), V(3, 2), V(3, 3), V(1, 3),
+                                          V(1, 4), V(4, 4), V(4, 5), V(0, 5), V(0, 0.5)}});
+  RobustOptions o;
+  o.formation.points = {V(2, 2), V(2, 3), V(-0.3, 2.5)};
+  o.norm = DeformationNorm::kInf;
+  o.m = 8;
+  o.M = 16;
+  const RobustCaging rc(e, o);
+  EXPECT_GE(rc.result().solution_sets.size(), 1u);
+  for (const auto& s : rc.result().solution_sets) {
+    EXPECT_GT(s.tolerance, s.min_deformation);
+    EXPECT_LE(s.tolerance, rc.result().stats.tolerance_cap);
+  }
+  EXPECT_EQ(rc.result().stats.numerical_failures, 0);
+  const RobustAnswer a = rc.query(placement_of(o.formation.points));
+  EXPECT_TRUE(a.caged);
+  // Loose bounds only (no closed form for three fingers): a positive
+  // tolerance, below the prong's length 2 (sliding off its end needs less).
+  EXPECT_GT(a.tolerance, 0.01);
+  EXPECT_LT(a.tolerance, 2.0);
+}
+
+TEST(RobustCaging, DeterministicAcrossRuns) {
+  const RobustCaging a(slot_object(), slot_options(DeformationNorm::kOne, 8));
+  const RobustCaging b(slot_object(), slot_options(DeformationNorm::kOne, 8));
+  ASSERT_EQ(a.result().solution_sets.size(), b.result().solution_sets.size());
+  for (std::size_t k = 0; k < a.result().solution_sets.size(); ++k) {
+    EXPECT_EQ(a.result().solution_sets[k].tolerance, b.result().solution_sets[k].tolerance);
+    EXPECT_EQ(a.result().solution_sets[k].representative, b.result().solution_sets[k].representative);
+  }
+  EXPECT_EQ(a.result().stats.lower_subproblems, b.result().stats.lower_subproblems);
+}
+
+TEST(RobustCaging, BadInputIsAnInputError) {
+  RobustOptions o = slot_options(DeformationNorm::kInf, 16);
+  o.m = 2;
+  EXPECT_THROW(RobustCaging(slot_object(), o), InputError);
+  o = slot_options(DeformationNorm::kInf, 16, 2);
+  EXPECT_THROW(RobustCaging(slot_object(), o), InputError);
+  o = slot_options(DeformationNorm::kInf, 16);
+  o.formation.points.resize(1);
+  EXPECT_THROW(RobustCaging(slot_object(), o), InputError);
+  o = slot_options(DeformationNorm::kInf, 16);
+  o.formation.points[1] = V(std::nan(""), 0.0);
+  EXPECT_THROW(RobustCaging(slot_object(), o), InputError);
+  const RobustCaging rc(slot_object(), slot_options(DeformationNorm::kInf, 8, 8));
+  EXPECT_THROW((void)rc.query(placement_of({V(-1.4, 0.0), V(1.8, 0.0)})), InputError);  // in the wall
+  EXPECT_THROW((void)rc.query(placement_of({V(-1.4, 0.0)})), InputError);
+}
 }  // namespace
 }  // namespace caging

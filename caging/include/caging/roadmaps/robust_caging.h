@@ -1,6 +1,7 @@
 #pragma once
 #include <memory>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "caging/decomposition/decomposition.h"
@@ -81,6 +82,10 @@ struct RobustAnswer {
   bool capped = false;       ///< the tolerance is the cap (no escape found below it)
   std::optional<int> solution_set;  ///< the set whose nodes the placement reaches, if any
 };
+
+/// Throws InputError("WHAT: finger k is inside the object") when a point
+/// lies strictly inside one of the object's polygons (the boundary is free).
+void check_fingers_outside(const Object& object, const std::vector<Eigen::Vector2d>& points, const std::string& what);
 
 /// Robust caging of one object by one formation (section 8.6 steps 1-5 and
 /// the query). Immutable after construction; deterministic.

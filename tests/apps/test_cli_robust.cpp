@@ -1,0 +1,78 @@
+// `caging robust` end to end: the tolerance it prints and writes, bad input
+// (exit 2, one line), byte-identical JSON across runs.
+#include <string>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "support/scratch_cli.h"
+
+namespace {
+
+using caging::test::expect_refused_with;
+using caging::test::run;
+using caging::test::run_json;
+using caging::test::slurp;
+using caging::test::write;
+
+// The slot box of tests/caging/roadmaps/test_robust_caging.cpp: a cavity
+// 3 x 1 under a slot 0.5 wide.
+const char* kSlotBox =
+    R"({"dimension": 2, "polygons": [[[-2,-1],[2,-1],[2,1],[0.25,1],[0.25,0.5],[1.5,0.5],[1.5,-0.5],[-1.5,-0.5],[-1.5,0.5],[-0.25,0.5],[-0.25,1],[-2,1]]]})";
+
+TEST(CliRobust, ToleranceOfTheFormationAsPlaced) {
+  const std::string object = write("slot_box.json", kSlotBox);
+  const auto r = run_json("robust " + object + " --formation -1.4,0,1.4,0 --p inf --m 16 --M 64", "robust.json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("caged (set"), std::string::npos) << r.out;
+  const auto& q = r.json["query"];
+  // (2.8 cos(pi/16) - sqrt(4.0625)) / 2 = 0.3653 <= tolerance <= (2.8 - sqrt(4.0625)) / 2 = 0.3922.
+  EXPECT_GE(q["tolerance"].get<double>(), 0.3653);
+  EXPECT_LE(q["tolerance"].get<double>(), 0.3923);
+  EXPECT_TRUE(q["caged"].get<bool>());
+  EXPECT_EQ(r.json["solution_sets"].size(), 2u);
+  EXPECT_EQ(r.json["p"], "inf");
+}
+
+TEST(CliRobust, AnotherPlacementIsRated) {
+  const std::string object = write("slot_box.json", kSlotBox);
+  const auto r = run_json("robust " + object + " --formation -1.4,0,1.4,0 --p 2 --m 8 --M 16 --placement -1.4,3,1.4,3",
+                          "robust_above.json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_FALSE(r.json["query"]["caged"].get<bool>());
+  EXPECT_LT(r.json["query"]["tolerance"].get<double>(), 1e-6);
+}
+
+TEST(CliRobust, JsonIsByteIdenticalAcrossRuns) {
+  const std::string object = write("slot_box.json", kSlotBox);
+  const std::string args = "robust " + object + " --formation -1.4,0,1.4,0 --p 1 --m 8 --M 16";
+  const auto a = run_json(args, "robust_a.json");
+  const auto b = run_json(args, "robust_b.json");
+  ASSERT_EQ(a.code, 0) << a.err;
+  ASSERT_EQ(b.code, 0) << b.err;
+  EXPECT_EQ(slurp(a.json_path), slurp(b.json_path));
+}
+
+TEST(CliRobust, BadInputExitsTwoWithOneLine) {
+  const std::string object = write("slot_box.json", kSlotBox);
+  const std::string base = "robust " + object + " ";
+  struct Case {
+    std::string args, message;
+  };
+  const std::vector<Case> cases{
+      {"--formation 1,2,3", "--formation: 3 numbers given, an odd count"},
+      {"--formation 0,0", "--formation: 1 finger(s) given, at least 2 needed"},
+      {"--formation -1.4,0,1.8,0", "--formation: finger 2 is inside the object"},
+      {"--formation -1.4,0,1.4,0 --placement -1.4,0,1.8,0", "--placement: finger 2 is inside the object"},
+      {"--formation -1.4,0,1.4,0 --placement 0,0", "--placement: 2 numbers given, expected 4"},
+      {"--formation -1.4,0,1.4,0 --p 3", "--p: '3' is not 1, 2 or inf"},
+      {"--formation -1.4,0,1.4,0 --m 2", "--m: 2 is below 3"},
+      {"--formation -1.4,0,1.4,0 --M 1", "--M: 1 is below 3"},
+      {"--formation -1.4,0,1.4,nan", "--formation: value 4 is not finite"},
+      {"--formation -1.4,0,1.4,x", "--formation: value 4 ('x') is not a number"},
+      {"--formation 1,1,1,1", "--formation: all fingers are at one point"},
+  };
+  for (const auto& c : cases) expect_refused_with(run(base + c.args), {c.message}, c.args);
+}
+
+}  // namespace
