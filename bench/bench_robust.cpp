@@ -1,0 +1,123 @@
+// Robust caging (thesis chapter VIII) on the cases of Table 8.1, recreated
+// from the text (the thesis gives neither its objects nor its formations):
+//   Fig8_5c  p = 2,   m = 32, M = 64: the maze (scenes/objects/maze.json), two
+//            fingers stretched across its first chamber (an immobilizing
+//            stretching grasp, as the text says of Figure 8.5's formation);
+//   Fig8_7   p = inf, m = 16, M = 64: the same;
+//   Letter_X p = inf, m = 16, M = 64: block letters I J R O C A G E (O and the
+//            others without closed holes: an accessible slit), three fingers
+//            at a grasp of each (Figure 8.8: cages from grasps).
+// Whole computation, object loaded -> solution sets and the query of the
+// formation as placed. Counters: subproblems of both roadmaps, the time per
+// subproblem (total time / subproblems), solution sets, configuration cells.
+// Run: build/bin/bench_robust --benchmark_repetitions=3 --benchmark_report_aggregates_only=true
+#include <string>
+#include <vector>
+
+#include <benchmark/benchmark.h>
+
+#include "caging/geometry/loaders.h"
+#include "caging/roadmaps/robust_caging.h"
+
+namespace {
+
+using caging::DeformationNorm;
+using caging::Object;
+using caging::RobustOptions;
+using V = Eigen::Vector2d;
+
+Object polygon(std::vector<caging::Vec2> points) {
+  Object o;
+  o.dimension = 2;
+  o.polygons = {std::move(points)};
+  o.source = "bench";
+  return o;
+}
+
+struct Case {
+  std::string name;
+  Object object;
+  RobustOptions options;
+};
+
+RobustOptions options_of(std::vector<V> formation, DeformationNorm norm, int m, int M) {
+  RobustOptions o;
+  o.formation.points = std::move(formation);
+  o.norm = norm;
+  o.m = m;
+  o.M = M;
+  return o;
+}
+
+std::vector<Case> cases() {
+  const Object maze = caging::load_object(std::string(CAGING_SOURCE_DIR) + "/scenes/objects/maze.json");
+  const std::vector<V> across{V(0.8, 1.8), V(4.2, 1.8)};
+  std::vector<Case> out{{"Fig8_5c", maze, options_of(across, DeformationNorm::kTwo, 32, 64)},
+                        {"Fig8_7", maze, options_of(across, DeformationNorm::kInf, 16, 64)}};
+  struct Letter {
+    const char* name;
+    std::vector<caging::Vec2> outline;
+    std::vector<V> grasp;
+  };
+  const std::vector<Letter> letters{
+      {"I", {{0, 0}, {3, 0}, {3, 1}, {2, 1}, {2, 4}, {3, 4}, {3, 5}, {0, 5}, {0, 4}, {1, 4}, {1, 1}, {0, 1}},
+       {V(1, 2.5), V(2, 2.5), V(1.5, 5)}},
+      {"J", {{0, 0}, {3, 0}, {3, 5}, {2, 5}, {2, 1}, {1, 1}, {1, 2}, {0, 2}}, {V(2, 3), V(3, 3), V(0.5, 2)}},
+      {"R", {{0, 0}, {1, 0}, {1, 2}, {2, 2}, {3, 0}, {4, 0}, {3, 2.3}, {4, 3}, {4, 5}, {0, 5}},
+       {V(1, 1), V(2.5, 1), V(0, 4)}},
+      {"O", {{0, 0}, {1.8, 0}, {1.8, 1}, {1, 1}, {1, 4}, {3, 4}, {3, 1}, {2.2, 1}, {2.2, 0}, {4, 0}, {4, 5}, {0, 5}},
+       {V(1, 2.5), V(3, 2.5), V(2, 4)}},
+      {"C", {{0, 0}, {4, 0}, {4, 1}, {1, 1}, {1, 4}, {4, 4}, {4, 5}, {0, 5}}, {V(1, 2.5), V(2.5, 1), V(2.5, 4)}},
+      {"A", {{0, 0}, {1, 0}, {1.4, 1.5}, {2.6, 1.5}, {3, 0}, {4, 0}, {2.5, 5}, {1.5, 5}},
+       {V(1.2, 0.75), V(2.8, 0.75), V(2, 5)}},
+      {"G", {{0, 0}, {4, 0}, {4, 2.5}, {2, 2.5}, {2, 1.5}, {3, 1.5}, {3, 1}, {1, 1}, {1, 4}, {4, 4}, {4, 5}, {0, 5}},
+       {V(1, 2.5), V(2, 2), V(2.5, 4)}},
+      {"E", {{0, 0}, {4, 0}, {4, 1}, {1, 1}, {1, 2}, {3, 2}, {3, 3}, {1, 3}, {1, 4}, {4, 4}, {4, 5}, {0, 5}},
+       {V(2, 2), V(2, 3), V(0, 2.5)}},
+  };
+  for (const auto& l : letters)
+    out.push_back({std::string("Letter_") + l.name, polygon(l.outline), options_of(l.grasp, DeformationNorm::kInf, 16, 64)});
+  return out;
+}
+
+void run_case(benchmark::State& state, const Case& c) {
+  caging::RobustStats stats;
+  std::size_t sets = 0;
+  double tolerance = 0.0;
+  for (auto _ : state) {
+    const caging::RobustCaging robust(c.object, c.options);
+    caging::Placement grasp;
+    for (const auto& p : c.options.formation.points) grasp.push_back(Eigen::VectorXd(p));
+    tolerance = robust.query(grasp).tolerance;
+    stats = robust.result().stats;
+    sets = robust.result().solution_sets.size();
+    benchmark::DoNotOptimize(tolerance);
+  }
+  const double subproblems = static_cast<double>(stats.lower_subproblems + stats.upper_subproblems);
+  state.counters["config_cells"] = static_cast<double>(stats.configuration_cells);
+  state.counters["lower_subproblems"] = static_cast<double>(stats.lower_subproblems);
+  state.counters["lower_nodes"] = static_cast<double>(stats.lower_nodes_evaluated);
+  state.counters["upper_subproblems"] = static_cast<double>(stats.upper_subproblems);
+  state.counters["upper_cells"] = stats.upper_cells;
+  state.counters["lower_s"] = stats.lower_seconds;
+  state.counters["upper_s"] = stats.upper_seconds;
+  state.counters["us_per_subproblem"] = 1e6 * stats.seconds / subproblems;
+  state.counters["newton_per_subproblem"] = static_cast<double>(stats.newton_steps) / subproblems;
+  state.counters["sets"] = static_cast<double>(sets);
+  state.counters["grasp_tolerance"] = tolerance;
+  state.counters["failures"] = static_cast<double>(stats.numerical_failures);
+}
+
+const bool registered = [] {
+  for (const Case& c : cases())
+    benchmark::RegisterBenchmark(c.name.c_str(), [c](benchmark::State& s) { run_case(s, c); })
+        ->Unit(benchmark::kSecond)
+        ->MeasureProcessCPUTime()
+        ->UseRealTime()
+        ->Iterations(1);
+  return true;
+}();
+
+}  // namespace
+
+BENCHMARK_MAIN();
