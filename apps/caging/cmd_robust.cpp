@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <sstream>
 
 #include "caging/geometry/loaders.h"
@@ -68,6 +69,7 @@ Command add_robust_command(CLI::App& root) {
   auto* app = root.add_subcommand("robust", "robust caging (2D): every cage of a formation, and a grasp's tolerance");
   struct State {
     std::string object;
+    std::string inner, outer;
     std::string formation;
     std::string p = "2";
     int m = 16;
@@ -76,7 +78,13 @@ Command add_robust_command(CLI::App& root) {
     std::string json;
   };
   auto state = std::make_shared<State>();
-  app->add_option("OBJECT", state->object, "the object: a 2D polygon file")->required();
+  auto* object = app->add_option("OBJECT", state->object, "the object: a 2D polygon file");
+  auto* inner = app->add_option("--inner", state->inner, "shape bounds (section 8.6.1): the inner bound P- (with --outer)");
+  auto* outer = app->add_option("--outer", state->outer, "shape bounds: the outer bound P+ (with --inner)");
+  inner->needs(outer);
+  outer->needs(inner);
+  inner->excludes(object);
+  outer->excludes(object);
   app->add_option("--formation", state->formation, "the formation to keep: x1,y1,x2,y2,... (object frame)")->required();
   app->add_option("--p", state->p, "the norm of the fingers' displacements: 1, 2 or inf")->capture_default_str();
   app->add_option("--m", state->m, "convex pieces covering the unit circle (lower bound), >= 3")->capture_default_str();
@@ -95,13 +103,22 @@ Command add_robust_command(CLI::App& root) {
               for (const auto& p : options.formation.points) placement.push_back(Eigen::VectorXd(p));
             else
               placement = parse_placement(state->placement, 2, n);
-            const Object object = load_object(state->object);
-            if (object.dimension != 2) throw InputError(state->object + ": robust caging is 2D only");
-            // Before the roadmap: a grasp with a finger inside the object is bad input.
+            if (state->object.empty() && state->inner.empty()) throw InputError("robust: give OBJECT or --inner and --outer");
+            std::optional<ShapeBounds> bounds;
+            Object object;
+            if (state->inner.empty()) {
+              object = load_object(state->object);
+            } else {
+              bounds = load_shape_bounds(state->inner, state->outer);
+              object = bounds->inner;
+            }
+            const std::string name = bounds ? state->inner : state->object;
+            if (object.dimension != 2) throw InputError(name + ": robust caging is 2D only");
+            // Before the roadmap: a grasp with a finger inside the object (P-) is bad input.
             std::vector<Eigen::Vector2d> points;
             for (const auto& p : placement) points.emplace_back(p(0), p(1));
             check_fingers_outside(object, points, state->placement.empty() ? "--formation" : "--placement");
-            const RobustCaging robust(object, options);
+            const RobustCaging robust = bounds ? RobustCaging(*bounds, options) : RobustCaging(object, options);
             const RobustAnswer answer = robust.query(placement);
             print_result(robust.result());
             std::cout << "placement: deformation " << format_number(answer.deformation) << ", tolerance "
@@ -109,7 +126,9 @@ Command add_robust_command(CLI::App& root) {
                       << (answer.caged ? ", caged" : ", not caged");
             if (answer.solution_set) std::cout << " (set " << *answer.solution_set << ")";
             std::cout << "\n";
-            Json j = robust_to_json(robust.result(), state->object, /*with_timing=*/false);
+            if (answer.fingers_in_outer) std::cout << "  (a finger is inside the outer bound: not claimed caged)\n";
+            Json j = robust_to_json(robust.result(), bounds ? state->inner + " / " + state->outer : state->object,
+                                    /*with_timing=*/false);
             j["query"] = robust_answer_to_json(placement, answer);
             write_json_if_asked(state->json, j);
             return 0;

@@ -54,6 +54,7 @@ Json robust_answer_to_json(const Placement& placement, const RobustAnswer& answe
   j["tolerance"] = answer.tolerance;
   j["caged"] = answer.caged;
   j["capped"] = answer.capped;
+  j["fingers_in_outer"] = answer.fingers_in_outer;
   j["solution_set"] = answer.solution_set ? Json(*answer.solution_set) : Json(nullptr);
   return j;
 }

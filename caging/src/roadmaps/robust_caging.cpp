@@ -45,6 +45,8 @@
 
 #include "caging/decomposition/convex_cover.h"
 #include "caging/decomposition/workspace.h"
+#include "caging/geometry/normalization.h"
+#include "caging/geometry/shape_bounds.h"
 #include "caging/geometry/half_spaces.h"
 #include "caging/solvers/deformation_subproblem.h"
 #include "caging/support/cancellation.h"
@@ -72,7 +74,9 @@ struct RobustCaging::Impl {
   Normalization<2> normalization;
   Formation formation;  // centred and normalized
   DeformationNorm norm = DeformationNorm::kTwo;
-  Object object;
+  Object object;  // the object, or the inner bound P- (fingers may not enter it)
+  std::optional<Object> outer;  // shape bounds only: P+ (a finger inside it may be inside the object)
+  std::vector<char> excluded;   // per workspace cell: inside P+ (no solution set holds a finger there)
   CellComplex<2> cx;  // the partition with the exit slabs laid over it
   int partition_cells = 0;
   int W = 0, n = 0, m = 0, M = 0;
@@ -123,7 +127,8 @@ struct RobustCaging::Impl {
   }
 
   void validate(const Object& obj, const RobustOptions& options) const;
-  void build_cells(const Object& obj, const RobustOptions& options);
+  void build_cells(const Object* obj, const ShapeBounds* bounds, const RobustOptions& options);
+  void run(const RobustOptions& options);
   void ensure_node(long node);
   void propagate();
   double kp_weight(double floor, long u, long v);
@@ -152,9 +157,11 @@ void RobustCaging::Impl::validate(const Object& obj, const RobustOptions& option
 
 // Step 1: the workspace's convex partition (box raised so that the cap is at
 // least the thesis's epsilon* = max(d_o, d_f) ||(1, ..., 1)||_p), the exit
-// slabs, and the regions the subproblems use.
-void RobustCaging::Impl::build_cells(const Object& obj, const RobustOptions& options) {
-  normalization = normalization_2d(obj);
+// slabs, and the regions the subproblems use. With shape bounds (8.6.1) the
+// free space is that of P- (the more spacious, for the tolerances), its
+// cells cut along P+ so that those inside P+ can be left out of the sets.
+void RobustCaging::Impl::build_cells(const Object* obj, const ShapeBounds* bounds, const RobustOptions& options) {
+  normalization = normalization_2d(bounds != nullptr ? bounds->outer : *obj);
   n = options.formation.size();
   m = options.m;
   M = options.M;
@@ -168,9 +175,18 @@ void RobustCaging::Impl::build_cells(const Object& obj, const RobustOptions& opt
   DecompositionOptions decomposition = options.decomposition;
   decomposition.box_half_width = std::max(decomposition.box_half_width, 1.0 + d_f + 2.0 * ones * std::max(2.0, d_f));
   box = decomposition.box_half_width;
-  cap = (box - 1.0 - d_f) / 2.0;
-  const Workspace<2> ws = make_workspace<2>(obj, decomposition);
+  const Workspace<2> ws =
+      bounds != nullptr ? make_workspace<2>(*bounds, decomposition) : make_workspace<2>(*obj, decomposition);
+  if (ws.normalization.scale != normalization.scale || ws.normalization.center != normalization.center) {
+    normalization = ws.normalization;  // the workspace's frame rules; the formation follows it
+    formation.points.clear();
+    for (const auto& p : options.formation.points) formation.points.push_back((p - mean) / normalization.scale);
+  }
+  cap = (box - 1.0 - formation.diameter()) / 2.0;
   partition_cells = static_cast<int>(ws.decomposition.coarse.cells.size());
+  excluded.assign(partition_cells + 4, 0);
+  for (int c = 0; c < partition_cells && c < static_cast<int>(ws.decomposition.coarse_in_outer.size()); ++c)
+    excluded[c] = ws.decomposition.coarse_in_outer[c];
   std::vector<HalfSpaces<2>> slabs;
   for (int k = 0; k < 2; ++k)
     for (double sign : {1.0, -1.0}) {
@@ -327,6 +343,9 @@ std::vector<long> RobustCaging::Impl::robust_nodes() {
     if (!known[node]) continue;
     const double tol = capped_critical(node);
     if (!(value[node] < tol - kMargin)) continue;
+    bool inside_outer = false;
+    for (int i = 0; i < n; ++i) inside_outer = inside_outer || excluded[digit(node / m, i)];
+    if (inside_outer) continue;  // a finger there may be inside the object
     ++result.stats.caging_nodes;
     for (int i = 0; i < n; ++i) x[i] = node_points[node * n + i];
     if (deformation_upper(formation, x, norm, M) < tol - kMargin) robust.push_back(node);
@@ -507,26 +526,44 @@ std::vector<int> RobustCaging::Impl::locate_fingers(const std::vector<V2>& x) co
   return c;
 }
 
+void RobustCaging::Impl::run(const RobustOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  propagate();
+  const auto lower_done = std::chrono::steady_clock::now();
+  upper_roadmap(robust_nodes());
+  report_sets();
+  const auto end = std::chrono::steady_clock::now();
+  RobustResult& r = result;
+  r.fingers = n;
+  r.norm = options.norm;
+  r.m = options.m;
+  r.M = options.M;
+  r.formation = options.formation;
+  r.stats.lower_seconds += std::chrono::duration<double>(lower_done - start).count();
+  r.stats.upper_seconds = std::chrono::duration<double>(end - lower_done).count();
+  r.stats.seconds = r.stats.lower_seconds + r.stats.upper_seconds;
+}
+
 RobustCaging::RobustCaging(const Object& object, const RobustOptions& options) : impl_(std::make_unique<Impl>()) {
   const auto start = std::chrono::steady_clock::now();
   Impl& e = *impl_;
   e.validate(object, options);
   e.object = object;
-  e.build_cells(object, options);
-  e.propagate();
-  const auto lower_done = std::chrono::steady_clock::now();
-  e.upper_roadmap(e.robust_nodes());
-  e.report_sets();
-  const auto end = std::chrono::steady_clock::now();
-  RobustResult& r = e.result;
-  r.fingers = e.n;
-  r.norm = options.norm;
-  r.m = options.m;
-  r.M = options.M;
-  r.formation = options.formation;
-  r.stats.lower_seconds = std::chrono::duration<double>(lower_done - start).count();
-  r.stats.upper_seconds = std::chrono::duration<double>(end - lower_done).count();
-  r.stats.seconds = std::chrono::duration<double>(end - start).count();
+  e.build_cells(&object, nullptr, options);
+  e.result.stats.lower_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  e.run(options);
+}
+
+RobustCaging::RobustCaging(const ShapeBounds& bounds, const RobustOptions& options) : impl_(std::make_unique<Impl>()) {
+  const auto start = std::chrono::steady_clock::now();
+  Impl& e = *impl_;
+  e.validate(bounds.inner, options);
+  validate_shape_bounds(bounds);
+  e.object = bounds.inner;
+  e.outer = bounds.outer;
+  e.build_cells(nullptr, &bounds, options);
+  e.result.stats.lower_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  e.run(options);
 }
 
 RobustCaging::~RobustCaging() = default;
@@ -571,6 +608,10 @@ RobustAnswer RobustCaging::query(const Placement& placement) const {
   }
   a.tolerance = tol * scale;
   a.caged = delta < tol - kMargin;
+  // Shape bounds: a finger inside P+ may be inside the actual object.
+  if (e.outer)
+    for (const auto& p : user)
+      if (inside_object(*e.outer, p)) a.caged = false, a.solution_set.reset(), a.fingers_in_outer = true;
   return a;
 }
 

@@ -197,5 +197,31 @@ TEST(RobustCaging, BadInputIsAnInputError) {
   EXPECT_THROW((void)rc.query(placement_of({V(-1.4, 0.0), V(1.8, 0.0)})), InputError);  // in the wall
   EXPECT_THROW((void)rc.query(placement_of({V(-1.4, 0.0)})), InputError);
 }
+
+TEST(RobustCaging, ShapeBoundsLowerTheToleranceToTheInnerBounds) {
+  // P- = the slot box with its slot widened to 0.7 (less material), P+ = the
+  // box as it is. The tolerance is that of P- (more room to escape):
+  // (L - D-) / 2 with D- = |(0.35, 0.5) - (-1.5, -0.5)|, and the pieces'
+  // shrinking as before.
+  std::vector<V> widened = slot_box();
+  for (auto& p : widened)
+    if (std::abs(p.x()) == 0.25) p.x() = std::copysign(0.35, p.x());
+  const ShapeBounds bounds{test::polygon_object({widened}), slot_object()};
+  const RobustCaging rc(bounds, slot_options(DeformationNorm::kInf, 16));
+  const RobustAnswer a = rc.query(placement_of({V(-1.4, 0.0), V(1.4, 0.0)}));
+  const double d_inner = std::hypot(1.85, 1.0);
+  EXPECT_LE(a.tolerance, (kL - d_inner) / 2.0 + 1e-9);
+  EXPECT_GE(a.tolerance, (kL * std::cos(std::numbers::pi / 16) - d_inner) / 2.0 - 1e-6);
+  EXPECT_LT(a.tolerance, slot_tolerance(DeformationNorm::kInf, 16));
+  EXPECT_TRUE(a.caged);
+  EXPECT_EQ(rc.result().solution_sets.size(), 2u);
+  // A finger in the slot's widening (inside P+, outside P-): not claimed caged.
+  const RobustAnswer b = rc.query(placement_of({V(-1.4, 0.0), V(0.3, 0.75)}));
+  EXPECT_TRUE(b.fingers_in_outer);
+  EXPECT_FALSE(b.caged);
+  // Equal bounds: the object itself.
+  const RobustCaging same(ShapeBounds{slot_object(), slot_object()}, slot_options(DeformationNorm::kInf, 16));
+  EXPECT_NEAR(same.query(placement_of({V(-1.4, 0.0), V(1.4, 0.0)})).tolerance, slot_tolerance(DeformationNorm::kInf, 16), 1e-7);
+}
 }  // namespace
 }  // namespace caging

@@ -7,6 +7,7 @@
 #include "caging/decomposition/decomposition.h"
 #include "caging/geometry/object.h"
 #include "caging/geometry/placement.h"
+#include "caging/geometry/shape_bounds.h"
 #include "caging/solvers/deformation.h"
 
 namespace caging {
@@ -80,6 +81,9 @@ struct RobustAnswer {
   double deformation = 0.0;  ///< delta_p(x) of the placement itself
   bool caged = false;        ///< deformation < tolerance
   bool capped = false;       ///< the tolerance is the cap (no escape found below it)
+  /// Shape bounds: a finger lies inside P+ (it may be inside the actual
+  /// object), so the grasp is not claimed caged; the tolerance stays valid.
+  bool fingers_in_outer = false;
   std::optional<int> solution_set;  ///< the set whose nodes the placement reaches, if any
 };
 
@@ -93,6 +97,10 @@ class RobustCaging {
  public:
   /// Throws InputError on bad options (2D only, formation size, m, M, non-finite numbers).
   RobustCaging(const Object& object, const RobustOptions& options);
+  /// Shape bounds (section 8.6.1): tolerances from the free space of P- (the
+  /// more spacious, so they hold for every shape between the bounds), solution
+  /// sets only where no finger is inside P+. Validates the bounds.
+  RobustCaging(const ShapeBounds& bounds, const RobustOptions& options);
   ~RobustCaging();
   RobustCaging(RobustCaging&&) noexcept;
   RobustCaging& operator=(RobustCaging&&) noexcept;
