@@ -6,6 +6,7 @@
 set -eu
 cd "$(dirname "$0")/.."
 build=${1:-build}
-cmake --build "$build" --target test_golden
+cmake --build "$build" --target test_golden test_golden_robust
 CAGING_REGENERATE_GOLDEN=1 "$build/bin/test_golden" --gtest_filter='CanonicalObjects/*'
+CAGING_REGENERATE_GOLDEN=1 "$build/bin/test_golden_robust"
 git status --short tests/golden
