@@ -74,6 +74,7 @@ Command add_robust_command(CLI::App& root) {
     std::string p = "2";
     int m = 16;
     int M = 64;
+    int threads = 1;
     std::string placement;
     std::string json;
   };
@@ -89,6 +90,7 @@ Command add_robust_command(CLI::App& root) {
   app->add_option("--p", state->p, "the norm of the fingers' displacements: 1, 2 or inf")->capture_default_str();
   app->add_option("--m", state->m, "convex pieces covering the unit circle (lower bound), >= 3")->capture_default_str();
   app->add_option("--M", state->M, "rotations of the upper bound, >= 3")->capture_default_str();
+  app->add_option("--threads", state->threads, "threads for the node subproblems (same result)")->capture_default_str();
   app->add_option("--placement", state->placement, "the grasp to rate: x1,y1,x2,y2,... (default: the formation as placed)");
   app->add_option("--json", state->json, "write the result JSON here");
   return {app, [state]() {
@@ -97,6 +99,7 @@ Command add_robust_command(CLI::App& root) {
             options.norm = parse_deformation_norm(state->p);
             options.m = state->m;
             options.M = state->M;
+            options.threads = state->threads;
             const int n = options.formation.size();
             Placement placement;
             if (state->placement.empty())

@@ -35,12 +35,14 @@
 #include "caging/roadmaps/robust_caging.h"
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <limits>
 #include <numeric>
 #include <queue>
 #include <string>
+#include <thread>
 #include <tuple>
 
 #include "caging/decomposition/convex_cover.h"
@@ -130,6 +132,9 @@ struct RobustCaging::Impl {
   void build_cells(const Object* obj, const ShapeBounds* bounds, const RobustOptions& options);
   void run(const RobustOptions& options);
   void ensure_node(long node);
+  [[nodiscard]] DeformationSolution node_solution(long node) const;
+  void store_node(long node, const DeformationSolution& s);
+  void evaluate_nodes(int threads);
   void propagate();
   double kp_weight(double floor, long u, long v);
   double transition_weight(double floor, long u, long v, long f, int i);
@@ -151,6 +156,7 @@ void RobustCaging::Impl::validate(const Object& obj, const RobustOptions& option
   if (options.m < kMinRotationPieces)
     throw InputError("--m: " + std::to_string(options.m) + " is below " + std::to_string(kMinRotationPieces) +
                      " (the pieces covering the circle must keep the origin out)");
+  if (options.threads < 1) throw InputError("--threads: " + std::to_string(options.threads) + " is below 1");
   if (options.M < kMinRotationSamples)
     throw InputError("--M: " + std::to_string(options.M) + " is below " + std::to_string(kMinRotationSamples));
 }
@@ -233,16 +239,55 @@ void RobustCaging::Impl::build_cells(const Object* obj, const ShapeBounds* bound
   result.stats.tolerance_cap = cap * normalization.scale;
 }
 
-void RobustCaging::Impl::ensure_node(long node) {
-  if (known[node]) return;
-  const long K = node / m;
-  const int j = static_cast<int>(node % m);
-  const DeformationSolution s = solve(fingers_of(K), {&pieces[j]}, result.stats.lower_nodes_evaluated);
+// One node's subproblem (the minimum of delta^j over its cell). A pure
+// function of the node, so evaluate_nodes may run it on any thread.
+DeformationSolution RobustCaging::Impl::node_solution(long node) const {
+  return solve_deformation_subproblem({&formation, norm, fingers_of(node / m), {&pieces[node % m]}});
+}
+
+void RobustCaging::Impl::store_node(long node, const DeformationSolution& s) {
   value[node] = s.lower;
   node_upper[node] = s.value;
   node_rotation[node] = s.r[0];
   for (int i = 0; i < n; ++i) node_points[node * n + i] = s.x[i];
   known[node] = 1;
+  ++result.stats.lower_nodes_evaluated;
+  result.stats.newton_steps += s.newton_steps;
+  if (!s.converged) ++result.stats.numerical_failures;
+}
+
+void RobustCaging::Impl::ensure_node(long node) {
+  if (!known[node]) store_node(node, node_solution(node));
+}
+
+// Every node, up front: the search reaches (nearly) all of them anyway, and
+// they are independent, so threads share them (in blocks, each thread its
+// own; stored in node order afterwards: nothing depends on the thread count).
+void RobustCaging::Impl::evaluate_nodes(int threads) {
+  const long nodes = static_cast<long>(known.size());
+  if (threads <= 1) {
+    for (long node = 0; node < nodes; ++node) {
+      if (node % 1024 == 0) throw_if_cancelled();
+      ensure_node(node);
+    }
+    return;
+  }
+  std::vector<DeformationSolution> solutions(nodes);
+  std::atomic<long> next{0};
+  std::atomic<bool> cancelled{false};
+  auto work = [&] {
+    constexpr long kBlock = 256;
+    for (long start = next.fetch_add(kBlock); start < nodes && !cancelled; start = next.fetch_add(kBlock)) {
+      if (cancellation_requested()) cancelled = true;
+      for (long node = start; node < std::min(nodes, start + kBlock); ++node) solutions[node] = node_solution(node);
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int t = 1; t < threads; ++t) pool.emplace_back(work);
+  work();
+  for (auto& t : pool) t.join();
+  throw_if_cancelled();
+  for (long node = 0; node < nodes; ++node) store_node(node, solutions[node]);
 }
 
 // Steps 2-3: the lazy bottleneck Dijkstra from the exit nodes. A popped
@@ -340,7 +385,9 @@ std::vector<long> RobustCaging::Impl::robust_nodes() {
   std::vector<long> robust;
   std::vector<V2> x(n);
   for (long node = 0; node < static_cast<long>(known.size()); ++node) {
-    if (!known[node]) continue;
+    // Reached nodes only: one the search never reached below the cap has
+    // tolerance >= the cap, and leaving it out is safe.
+    if (!known[node] || critical[node] == kInf) continue;
     const double tol = capped_critical(node);
     if (!(value[node] < tol - kMargin)) continue;
     bool inside_outer = false;
@@ -528,6 +575,7 @@ std::vector<int> RobustCaging::Impl::locate_fingers(const std::vector<V2>& x) co
 
 void RobustCaging::Impl::run(const RobustOptions& options) {
   const auto start = std::chrono::steady_clock::now();
+  evaluate_nodes(options.threads);
   propagate();
   const auto lower_done = std::chrono::steady_clock::now();
   upper_roadmap(robust_nodes());

@@ -170,15 +170,18 @@ TEST(RobustCaging, ThreeFingersAroundAnEHoldAPinchedProng) {
   EXPECT_LT(a.tolerance, 2.0);
 }
 
-TEST(RobustCaging, DeterministicAcrossRuns) {
+TEST(RobustCaging, DeterministicAcrossRunsAndThreads) {
   const RobustCaging a(slot_object(), slot_options(DeformationNorm::kOne, 8));
-  const RobustCaging b(slot_object(), slot_options(DeformationNorm::kOne, 8));
+  RobustOptions two = slot_options(DeformationNorm::kOne, 8);
+  two.threads = 2;
+  const RobustCaging b(slot_object(), two);
   ASSERT_EQ(a.result().solution_sets.size(), b.result().solution_sets.size());
   for (std::size_t k = 0; k < a.result().solution_sets.size(); ++k) {
     EXPECT_EQ(a.result().solution_sets[k].tolerance, b.result().solution_sets[k].tolerance);
     EXPECT_EQ(a.result().solution_sets[k].representative, b.result().solution_sets[k].representative);
   }
   EXPECT_EQ(a.result().stats.lower_subproblems, b.result().stats.lower_subproblems);
+  EXPECT_EQ(a.result().stats.newton_steps, b.result().stats.newton_steps);
 }
 
 TEST(RobustCaging, BadInputIsAnInputError) {

@@ -25,6 +25,9 @@ struct RobustOptions {
   DecompositionOptions decomposition;
   /// Refuse (InputError) a roadmap of more nodes (configuration cells x m).
   long max_nodes = 4'000'000;
+  /// Threads for the node subproblems (the search itself is sequential); the
+  /// result does not depend on it.
+  int threads = 1;
 };
 
 /// One solution set (section 8.6, steps 4-5): a connected set of placements
