@@ -109,12 +109,23 @@ void run_case(benchmark::State& state, const Case& c) {
 }
 
 const bool registered = [] {
-  for (const Case& c : cases())
+  for (const Case& c : cases()) {
     benchmark::RegisterBenchmark(c.name.c_str(), [c](benchmark::State& s) { run_case(s, c); })
         ->Unit(benchmark::kSecond)
         ->MeasureProcessCPUTime()
         ->UseRealTime()
         ->Iterations(1);
+    if (c.name == "Fig8_5c" || c.name == "Letter_G") {  // what two threads gain (the node subproblems)
+      Case two = c;
+      two.name += "_threads2";
+      two.options.threads = 2;
+      benchmark::RegisterBenchmark(two.name.c_str(), [two](benchmark::State& s) { run_case(s, two); })
+          ->Unit(benchmark::kSecond)
+          ->MeasureProcessCPUTime()
+          ->UseRealTime()
+          ->Iterations(1);
+    }
+  }
   return true;
 }();
 

@@ -334,7 +334,10 @@ DeformationSolution solve_deformation_subproblem(const DeformationSubproblem& pr
       ldlt.compute(H);
       dy = -ldlt.solve(g);
       const double dec2 = -g.dot(dy);
-      if (!std::isfinite(dec2) || dec2 < 0.0) break;
+      if (!std::isfinite(dec2) || dec2 < 0.0) {  // no Newton step: nothing certifies this point
+        lambda = std::numeric_limits<double>::infinity();
+        break;
+      }
       lambda = std::sqrt(dec2);
       if (lambda <= kCentered) break;
       double F0 = 0.0, F1 = 0.0;
