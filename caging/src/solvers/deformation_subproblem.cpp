@@ -310,7 +310,8 @@ struct Barrier {
 constexpr double kGap = 1e-9;        // nu / t at the end (normalized units)
 constexpr double kGrowth = 40.0;     // t's factor between centerings
 constexpr int kMaxNewton = 400;      // in all, over every centering
-constexpr double kCentered = 0.05;
+constexpr double kCentered = 0.05;      // the last centering (the certificate allows up to 0.1)
+constexpr double kRoughlyCentered = 0.5;  // the others: only a start for the next
 
 }  // namespace
 
@@ -339,7 +340,7 @@ DeformationSolution solve_deformation_subproblem(const DeformationSubproblem& pr
         break;
       }
       lambda = std::sqrt(dec2);
-      if (lambda <= kCentered) break;
+      if (lambda <= (last ? kCentered : kRoughlyCentered)) break;
       double F0 = 0.0, F1 = 0.0;
       (void)barrier.value(y, F0);
       double step = 1.0;
