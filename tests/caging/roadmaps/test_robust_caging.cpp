@@ -164,10 +164,27 @@ TEST(RobustCaging, ThreeFingersAroundAnEHoldAPinchedProng) {
   EXPECT_EQ(rc.result().stats.numerical_failures, 0);
   const RobustAnswer a = rc.query(placement_of(o.formation.points));
   EXPECT_TRUE(a.caged);
-  // Loose bounds only (no closed form for three fingers): a positive
-  // tolerance, below the prong's length 2 (sliding off its end needs less).
   EXPECT_GT(a.tolerance, 0.01);
-  EXPECT_LT(a.tolerance, 2.0);
+  // An explicit escape bounds the true tolerance from above: fingers 1 and 2
+  // stay, finger 3 goes round the top of the E to the right of the prong
+  // (deforming), then the three translate out of the notches to the right.
+  // delta_inf is 1-Lipschitz in one finger's position, so the path's
+  // supremum is at most the largest sample plus the step.
+  std::vector<V> route{V(-0.3, 2.5), V(-0.3, 5.3), V(4.3, 5.3), V(4.3, 2.5)};
+  const double step = 0.01;
+  double sup = 0.0;
+  std::vector<V> x = o.formation.points;
+  for (std::size_t k = 0; k + 1 < route.size(); ++k) {
+    const int steps = static_cast<int>(std::ceil((route[k + 1] - route[k]).norm() / step));
+    for (int s = 0; s <= steps; ++s) {
+      x[2] = route[k] + (route[k + 1] - route[k]) * (static_cast<double>(s) / steps);
+      sup = std::max(sup, deformation_exact(o.formation, x, DeformationNorm::kInf));
+    }
+  }
+  // Then a rigid translation to x > 5 keeps the deformation at its value at the end.
+  sup += step;
+  std::printf("three fingers on the E: tolerance %.4f, an explicit escape at %.4f\n", a.tolerance, sup);
+  EXPECT_LE(a.tolerance, sup);
 }
 
 TEST(RobustCaging, DeterministicAcrossRunsAndThreads) {
