@@ -4,9 +4,12 @@
 //            fingers stretched across its first chamber (an immobilizing
 //            stretching grasp, as the text says of Figure 8.5's formation);
 //   Fig8_7   p = inf, m = 16, M = 64: the same;
-//   Letter_X p = inf, m = 16, M = 64: block letters I J R O C A G E (O and the
-//            others without closed holes: an accessible slit), three fingers
-//            at a grasp of each (Figure 8.8: cages from grasps).
+//   Letter_X p = inf, m = 16, M = 64: block letters I J R O C A G E (O with an
+//            accessible slit: no closed hole), three fingers at a grasp of
+//            each (Figure 8.8: cages from grasps): two pinching a bar and one
+//            beyond the letter (I, J, R, C, G, E), inside the O's bowl, or
+//            stretched in the A's notch with one above (that grasp escapes by
+//            tilting: its tolerance is 0).
 // Whole computation, object loaded -> solution sets and the query of the
 // formation as placed. Counters: subproblems of both roadmaps, the time per
 // subproblem (total time / subproblems), solution sets, configuration cells.
@@ -62,16 +65,16 @@ std::vector<Case> cases() {
   const std::vector<Letter> letters{
       {"I", {{0, 0}, {3, 0}, {3, 1}, {2, 1}, {2, 4}, {3, 4}, {3, 5}, {0, 5}, {0, 4}, {1, 4}, {1, 1}, {0, 1}},
        {V(1, 2.5), V(2, 2.5), V(1.5, 5)}},
-      {"J", {{0, 0}, {3, 0}, {3, 5}, {2, 5}, {2, 1}, {1, 1}, {1, 2}, {0, 2}}, {V(2, 3), V(3, 3), V(0.5, 2)}},
+      {"J", {{0, 0}, {3, 0}, {3, 5}, {2, 5}, {2, 1}, {1, 1}, {1, 2}, {0, 2}}, {V(2, 3), V(3, 3), V(1.5, -0.3)}},
       {"R", {{0, 0}, {1, 0}, {1, 2}, {2, 2}, {3, 0}, {4, 0}, {3, 2.3}, {4, 3}, {4, 5}, {0, 5}},
-       {V(1, 1), V(2.5, 1), V(0, 4)}},
+       {V(0, 1), V(1, 1), V(2, 5.3)}},
       {"O", {{0, 0}, {1.8, 0}, {1.8, 1}, {1, 1}, {1, 4}, {3, 4}, {3, 1}, {2.2, 1}, {2.2, 0}, {4, 0}, {4, 5}, {0, 5}},
        {V(1, 2.5), V(3, 2.5), V(2, 4)}},
-      {"C", {{0, 0}, {4, 0}, {4, 1}, {1, 1}, {1, 4}, {4, 4}, {4, 5}, {0, 5}}, {V(1, 2.5), V(2.5, 1), V(2.5, 4)}},
+      {"C", {{0, 0}, {4, 0}, {4, 1}, {1, 1}, {1, 4}, {4, 4}, {4, 5}, {0, 5}}, {V(2.5, 0), V(2.5, 1), V(-0.3, 2.5)}},
       {"A", {{0, 0}, {1, 0}, {1.4, 1.5}, {2.6, 1.5}, {3, 0}, {4, 0}, {2.5, 5}, {1.5, 5}},
-       {V(1.2, 0.75), V(2.8, 0.75), V(2, 5)}},
+       {V(1.14, 0.5), V(2.86, 0.5), V(2, 5.3)}},
       {"G", {{0, 0}, {4, 0}, {4, 2.5}, {2, 2.5}, {2, 1.5}, {3, 1.5}, {3, 1}, {1, 1}, {1, 4}, {4, 4}, {4, 5}, {0, 5}},
-       {V(1, 2.5), V(2, 2), V(2.5, 4)}},
+       {V(2.5, 4), V(2.5, 5), V(-0.3, 2.5)}},
       {"E", {{0, 0}, {4, 0}, {4, 1}, {1, 1}, {1, 2}, {3, 2}, {3, 3}, {1, 3}, {1, 4}, {4, 4}, {4, 5}, {0, 5}},
        {V(2, 2), V(2, 3), V(0, 2.5)}},
   };
