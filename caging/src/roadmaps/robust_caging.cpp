@@ -29,9 +29,11 @@
 // l <= cap = (B - 1 - d_f) / 2: escapes below the cap are all seen inside
 // the box. Tolerances are reported as min(computed, cap).
 //
-// Speed: the search is lazy. A node's critical value is at least its value
-// and an edge's weight at least both ends' values, so an edge is solved only
-// when the bound max(critical(u), value(v)) could still improve v.
+// Speed: every node is solved up front (on threads); the edges lazily. A
+// node's critical value is at least its value and an edge's weight at least
+// both ends' values, so an edge waits in the queue at that floor and is
+// solved only if its target is still above it when it comes first, and not
+// at all when a cheap upper bound at a node's point already reaches it.
 #include "caging/roadmaps/robust_caging.h"
 
 #include <algorithm>
