@@ -3,6 +3,7 @@ pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
 # Sources by folder, in the order data flows (ARCHITECTURE.md). The readers
 # (support, geometry, the scene and placement files) are a list of their own:
 # the fuzz build instruments and links only them.
+include(${PROJECT_SOURCE_DIR}/cmake/CagingUnity.cmake)
 set(caging_reader_sources
   src/support/error.cpp src/support/cancellation.cpp src/support/run_in_child.cpp
   src/geometry/object.cpp src/geometry/loaders_polygon.cpp src/geometry/loaders_mesh.cpp
@@ -33,6 +34,7 @@ function(caging_setup_core_library target)
     PRIVATE CGAL::CGAL TetGen::tet TBB::tbb PkgConfig::IPOPT $<BUILD_INTERFACE:caging_warnings>)
   target_compile_definitions(${target} PRIVATE CGAL_DISABLE_ROUNDING_MATH_CHECK)
   set_target_properties(${target} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  caging_unity_build_by_folder(${target})
 endfunction()
 
 add_library(caging_core ${caging_core_sources})

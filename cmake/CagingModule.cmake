@@ -7,6 +7,7 @@
 # Python module links it). cmake/CagingInstall.cmake installs it as the
 # component NAME. Included from each module's CMakeLists.txt.
 include_guard(GLOBAL)
+include(${CMAKE_CURRENT_LIST_DIR}/CagingUnity.cmake)
 
 function(caging_add_module name)
   cmake_parse_arguments(PARSE_ARGV 1 ARG "" "" "SOURCES;PUBLIC;PRIVATE;SYSTEM_INCLUDES")
@@ -22,4 +23,5 @@ function(caging_add_module name)
   endif()
   target_link_libraries(${target} PUBLIC ${ARG_PUBLIC} PRIVATE ${ARG_PRIVATE} $<BUILD_INTERFACE:caging_warnings>)
   set_target_properties(${target} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  caging_unity_build(${target})
 endfunction()

@@ -33,6 +33,8 @@ foreach(module planners validation reports)
 endforeach()
 target_compile_definitions(_caging PRIVATE CAGING_SOURCE_DIR="${PROJECT_SOURCE_DIR}" CAGING_VERSION="${PROJECT_VERSION}")
 set_target_properties(_caging PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CAGING_PYTHON_DIR})
+include(${PROJECT_SOURCE_DIR}/cmake/CagingUnity.cmake)
+caging_unity_build(_caging)
 
 # The pure-Python files beside the extension, copied on every build that changes them.
 file(GLOB CAGING_PYTHON_FILES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/caging/*.py

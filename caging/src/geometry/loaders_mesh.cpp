@@ -14,6 +14,7 @@
 #include <cstring>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "caging/support/error.h"
@@ -502,8 +503,15 @@ class ObjGroups {
   void start(std::string_view keyword, const std::vector<std::string_view>& tokens, long long line) {
     Kind& kind = keyword == "o" ? objects_ : groups_;
     std::string name;
-    for (std::size_t i = 1; i < tokens.size(); ++i) name += (i > 1 ? " " : "") + std::string(tokens[i]);
-    kind.names.push_back("'" + std::string(keyword) + " " + show_name(name) + "' (line " + std::to_string(line) + ")");
+    for (std::size_t i = 1; i < tokens.size(); ++i) {
+      if (i > 1) name += ' ';
+      name += tokens[i];
+    }
+    // Appended piece by piece: GCC 12 reports a false -Wrestrict inside
+    // operator+("'", std::string&&) once this is inlined into a larger unit.
+    std::string label = "'";
+    label.append(keyword).append(" ").append(show_name(name)).append("' (line ").append(std::to_string(line)).append(")");
+    kind.names.push_back(std::move(label));
   }
   void add_face() {
     objects_.face_group.push_back(static_cast<int>(objects_.names.size()) - 1);

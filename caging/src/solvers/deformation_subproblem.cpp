@@ -34,7 +34,7 @@ Eigen::Vector2d ConvexRegion::closest(const Eigen::Vector2d& p) const {
 
 namespace {
 
-double cross(const Eigen::Vector2d& o, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+double turn(const Eigen::Vector2d& o, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
   return (a - o).x() * (b - o).y() - (a - o).y() * (b - o).x();
 }
 
@@ -45,11 +45,11 @@ std::vector<Eigen::Vector2d> convex_hull(std::vector<Eigen::Vector2d> q) {
   std::vector<Eigen::Vector2d> hull(2 * q.size());
   std::size_t k = 0;
   for (std::size_t i = 0; i < q.size(); ++i) {
-    while (k >= 2 && cross(hull[k - 2], hull[k - 1], q[i]) <= 0) --k;
+    while (k >= 2 && turn(hull[k - 2], hull[k - 1], q[i]) <= 0) --k;
     hull[k++] = q[i];
   }
   for (std::size_t i = q.size() - 1, t = k + 1; i > 0; --i) {
-    while (k >= t && cross(hull[k - 2], hull[k - 1], q[i - 1]) <= 0) --k;
+    while (k >= t && turn(hull[k - 2], hull[k - 1], q[i - 1]) <= 0) --k;
     hull[k++] = q[i - 1];
   }
   hull.resize(k - 1);
@@ -74,7 +74,7 @@ ConvexRegion make_convex_region(const std::vector<Eigen::Vector2d>& points) {
       if ((p - q).squaredNorm() > best) best = (p - q).squaredNorm(), a = p, b = q;
   const Eigen::Vector2d d = b - a;
   double width = 0.0;
-  for (const auto& p : points) width = std::max(width, std::abs(cross(a, b, p)) / d.norm());
+  for (const auto& p : points) width = std::max(width, std::abs(turn(a, b, p)) / d.norm());
   if (width <= 1e-12 * d.norm()) {  // a segment: a + xi (b - a), 0 <= xi <= 1
     region.dim = 1;
     region.origin = a;
@@ -123,7 +123,7 @@ struct Displacement {
   }
 };
 // ||(Delta_k for k in terms)|| <= y[level].
-struct Cone {
+struct NormCone {
   std::vector<int> terms;
   int level = 0;
   std::vector<int> support;  // the variables psi depends on (sorted)
@@ -138,7 +138,7 @@ struct Program {
   int N = 0;
   int objective = 0;  // minimize y[objective]
   std::vector<Displacement> displacements;
-  std::vector<Cone> cones;
+  std::vector<NormCone> cones;
   std::vector<Row> rows;
   Eigen::VectorXd start;
   [[nodiscard]] double nu() const { return static_cast<double>(rows.size() + 2 * cones.size()); }
@@ -215,7 +215,7 @@ Program build_program(const DeformationSubproblem& pb) {
       }
     }
     if (pb.norm == DeformationNorm::kTwo) {
-      Cone cone{{}, level, {}};
+      NormCone cone{{}, level, {}};
       for (int i = 0; i < n; ++i) cone.terms.push_back(b * n + i);
       prog.cones.push_back(std::move(cone));
       block = std::sqrt(sum_sq);
@@ -229,7 +229,7 @@ Program build_program(const DeformationSubproblem& pb) {
     start_level = std::max(start_level, block);
   }
   prog.start(level) = 1.1 * start_level + 0.1;
-  for (Cone& c : prog.cones) {
+  for (NormCone& c : prog.cones) {
     c.support = {c.level};
     for (int k : c.terms)
       for (int p = 0; p < prog.displacements[k].count; ++p) c.support.push_back(prog.displacements[k].cols[p]);
@@ -241,7 +241,7 @@ Program build_program(const DeformationSubproblem& pb) {
 
 // The barrier phi (and t y[objective]) with its gradient and Hessian; false
 // outside the domain.
-struct Barrier {
+struct DeformationBarrier {
   const Program& prog;
   double t = 1.0;
 
@@ -253,7 +253,7 @@ struct Barrier {
       if (!(s > 0.0)) return false;
       F -= std::log(s);
     }
-    for (const Cone& c : prog.cones) {
+    for (const NormCone& c : prog.cones) {
       const double a = y(c.level);
       double q = 0.0;
       for (int k : c.terms) q += prog.displacements[k].at(y).squaredNorm();
@@ -279,7 +279,7 @@ struct Barrier {
     }
     // psi = a^2 - sum |u_k|^2: grad psi = 2 a e_a - 2 sum J_k^T u_k,
     // Hess phi = grad psi grad psi^T / psi^2 - (2 e_a e_a^T - 2 sum J_k^T J_k) / psi.
-    for (const Cone& c : prog.cones) {
+    for (const NormCone& c : prog.cones) {
       const double a = y(c.level);
       gpsi.setZero();
       gpsi(c.level) = 2.0 * a;
@@ -320,7 +320,7 @@ DeformationSolution solve_deformation_subproblem(const DeformationSubproblem& pr
   DeformationSolution out;
   Eigen::VectorXd y = prog.start;
   const double nu = prog.nu();
-  Barrier barrier{prog, nu / std::max(prog.start(prog.objective), 1e-3)};
+  DeformationBarrier barrier{prog, nu / std::max(prog.start(prog.objective), 1e-3)};
   Eigen::VectorXd g(prog.N), dy(prog.N), trial(prog.N), gpsi(prog.N);
   Eigen::MatrixXd H(prog.N, prog.N);
   Eigen::LLT<Eigen::MatrixXd> ldlt(prog.N);
