@@ -8,9 +8,11 @@ set(caging_reader_sources
   src/geometry/object.cpp src/geometry/loaders_polygon.cpp src/geometry/loaders_mesh.cpp
   src/geometry/mesh_validation.cpp src/geometry/normalization.cpp src/geometry/shape_bounds.cpp
   src/geometry/mesh_bounds.cpp src/geometry/pieces.cpp src/geometry/polygon_union.cpp
+  src/geometry/polygon_nesting.cpp
   src/io/scene.cpp src/io/placements.cpp)
 set(caging_core_sources
   ${caging_reader_sources}
+  src/geometry/holes.cpp
   src/decomposition/cell_complex.cpp src/decomposition/convex_merge.cpp src/decomposition/convex_cover.cpp
   src/decomposition/decomposition_2d.cpp src/decomposition/decomposition_3d.cpp src/decomposition/workspace.cpp
   src/solvers/finger_constraints.cpp src/solvers/polytope_distance.cpp src/solvers/convex_polygon_distance.cpp

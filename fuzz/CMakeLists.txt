@@ -30,6 +30,9 @@ function(caging_add_fuzzer name)
 endfunction()
 
 caging_add_fuzzer(fuzz_polygon_json SOURCES fuzz_polygon_json.cpp)
+# Polygons with holes: the readers and the hole geometry of the run (its source on the instrumented readers).
+caging_add_fuzzer(fuzz_polygon_holes SOURCES fuzz_polygon_holes.cpp ${PROJECT_SOURCE_DIR}/caging/src/geometry/holes.cpp
+  LIBS CGAL::CGAL DEFINITIONS CGAL_DISABLE_ROUNDING_MATH_CHECK)
 caging_add_fuzzer(fuzz_off SOURCES fuzz_off.cpp)
 caging_add_fuzzer(fuzz_obj SOURCES fuzz_obj.cpp)
 caging_add_fuzzer(fuzz_stl SOURCES fuzz_stl.cpp)
@@ -39,7 +42,7 @@ caging_add_fuzzer(fuzz_placements_json SOURCES fuzz_placements_json.cpp)
 
 # MJCF through MuJoCo's loader (MuJoCo itself is not instrumented): the
 # importer's source on the instrumented readers.
-set(caging_fuzz_targets fuzz_polygon_json fuzz_off fuzz_obj fuzz_stl fuzz_scene_json fuzz_placements_json)
+set(caging_fuzz_targets fuzz_polygon_json fuzz_polygon_holes fuzz_off fuzz_obj fuzz_stl fuzz_scene_json fuzz_placements_json)
 find_package(mujoco CONFIG QUIET)
 if(TARGET mujoco::mujoco)
   caging_add_fuzzer(fuzz_mjcf SOURCES fuzz_mjcf.cpp ${PROJECT_SOURCE_DIR}/importers/src/mjcf_body.cpp

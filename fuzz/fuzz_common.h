@@ -48,10 +48,29 @@ inline void check_object(const Object& o) {
       }
       require(std::isfinite(area2), "polygon area not finite");
     }
+    // Holes and islands: levels, parents and orientation by level (object.h).
+    for (const auto& ring : o.nested) {
+      require(ring.points.size() >= 3, "nested ring with fewer than 3 vertices");
+      require(ring.level >= 1, "nested ring at level 0");
+      if (ring.level == 1) {
+        require(ring.parent >= 0 && ring.parent < static_cast<int>(o.polygons.size()), "hole without its outline");
+      } else {
+        require(ring.parent >= 0 && ring.parent < static_cast<int>(o.nested.size()), "island without its hole");
+        require(o.nested[static_cast<std::size_t>(ring.parent)].level == ring.level - 1, "parent not one level up");
+      }
+      double area2 = 0.0;
+      for (std::size_t j = 0; j < ring.points.size(); ++j) {
+        const auto& p = ring.points[j];
+        const auto& q = ring.points[(j + 1) % ring.points.size()];
+        require(bounded(p.x()) && bounded(p.y()), "nested ring vertex not finite or out of bounds");
+        area2 += p.x() * q.y() - q.x() * p.y();
+      }
+      require(std::isfinite(area2), "nested ring area not finite");
+    }
     return;
   }
   require(o.dimension == 3, "dimension neither 2 nor 3");
-  require(o.polygons.empty(), "3D object with polygons");
+  require(o.polygons.empty() && o.nested.empty(), "3D object with polygons");
   const auto& m = o.mesh;
   require(!m.vertices.empty() && !m.triangles.empty(), "empty mesh");
   require(m.vertices.size() <= kMaxInputVertices, "too many vertices");

@@ -5,7 +5,7 @@
 #   scripts/fuzz.sh --list       # the targets
 #   scripts/fuzz.sh --build      # configure build-fuzz and build every target
 #
-# TARGET: polygon_json, scene_json, off, obj, stl, placements_json, mjcf (or fuzz_<name>).
+# TARGET: polygon_json, polygon_holes, scene_json, off, obj, stl, placements_json, mjcf (or fuzz_<name>).
 # The corpus grows in build-fuzz/corpus/TARGET; it is seeded from scenes/objects,
 # tests/data/{good,bad,meshes}, tests/data/fuzz_regressions and fuzz/seeds/TARGET.
 # Crashes, leaks and timeouts are written to build-fuzz/artifacts/TARGET/; the
@@ -18,7 +18,7 @@ set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 BUILD_DIR="${BUILD_DIR:-$ROOT/build-fuzz}"
 JOBS="${JOBS:-2}"
-TARGETS=(polygon_json scene_json off obj stl placements_json mjcf)
+TARGETS=(polygon_json polygon_holes scene_json off obj stl placements_json mjcf)
 
 build() {
   if [[ -z "${CXX:-}" ]]; then
@@ -58,7 +58,7 @@ ARTIFACTS="$BUILD_DIR/artifacts/$TARGET"
 rm -rf "$SEEDS"
 mkdir -p "$SEEDS" "$CORPUS" "$ARTIFACTS"
 case "$TARGET" in
-  polygon_json|scene_json) pattern='*.json' ;;
+  polygon_json|polygon_holes|scene_json) pattern='*.json' ;;
   off) pattern='*.off' ;;
   obj) pattern='*.obj' ;;
   stl) pattern='*.stl' ;;

@@ -59,6 +59,7 @@ caging_add_tests(LIBS caging::core SOURCES
   caging/geometry/test_loaders_meshes.cpp
   caging/geometry/test_fuzz_regressions.cpp
   caging/geometry/test_pieces.cpp
+  caging/geometry/test_holes.cpp
   caging/decomposition/test_cell_complex.cpp
   caging/decomposition/test_convex_cover.cpp
   caging/decomposition/test_convex_cover_heavy.cpp
@@ -78,6 +79,7 @@ caging_add_tests(LIBS caging::core SOURCES
   caging/bounds/test_shape_bounds_3d.cpp
   caging/bounds/test_shape_bounds_3d_heavy.cpp
   caging/run/test_caging_run.cpp
+  caging/run/test_hole_cages.cpp
   apps/test_cli.cpp
   apps/test_bad_input_table.cpp
   apps/test_golden.cpp)

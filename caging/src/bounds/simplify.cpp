@@ -265,6 +265,11 @@ Object simplified(const Object& object, bool outer, int max_vertices) {
 ShapeBounds simplify_conservative(const Object& object, int max_vertices) {
   if (object.dimension != 2)
     throw_input_error(object.source, "simplify: 3D meshes are not supported by this version (2D polygons only)");
+  // The outlines' inner bound could cover a hole, which is not occupied: refused rather than written wrong.
+  for (const auto& ring : object.nested)
+    if (ring.level % 2 == 1)
+      throw_input_error(object.source, "simplify: objects with holes are not supported by this version (polygon " +
+                                           std::to_string(ring.file_polygon) + " is a hole)");
   const int minimum = 3 * static_cast<int>(object.polygons.size());
   if (max_vertices < minimum)
     throw_input_error(object.source, "simplify: --max-vertices " + std::to_string(max_vertices) +

@@ -22,6 +22,7 @@
 #include "caging/support/error.h"
 #include "caging/geometry/loaders.h"
 #include "caging/geometry/mesh_booleans.h"
+#include "geometry/polygon_nesting.h"
 
 namespace caging {
 namespace {
@@ -474,10 +475,18 @@ void check_no_doubling_back(const std::string& source, const DistinctRings& r) {
   }
 }
 
+// How the boundaries of the polygons meet, once no polygon meets itself.
+struct Contacts {
+  bool crossing = false;  ///< two polygons cross (pieces of one object, to be united)
+  std::set<std::pair<std::size_t, std::size_t>> meeting;  ///< polygon pairs (i < j) whose boundaries meet
+  std::string first;      ///< the first crossing, for messages: "edge 1 of polygon 0 and edge 3 of polygon 2 cross"
+  std::pair<std::size_t, std::size_t> first_pair{0, 0};
+};
+
 // Non-adjacent edges (in one polygon or in two) must not meet at all: box
-// filter + exact test. True when the only contacts are crossings between
-// simple polygons: the pieces of one object, to be united.
-bool check_edges_disjoint(const std::string& source, const DistinctRings& r, std::size_t total) {
+// filter + exact test. Crossings between simple polygons are allowed (the
+// pieces of one object, to be united); touching is refused.
+Contacts check_edges_disjoint(const std::string& source, const DistinctRings& r, std::size_t total) {
   const auto& points = r.points;
   const auto& original = r.original;
   auto edge_name = [&](std::size_t polygon, std::size_t edge) { return r.edge_name(polygon, edge); };
@@ -500,9 +509,11 @@ bool check_edges_disjoint(const std::string& source, const DistinctRings& r, std
     return Segment2(p[e.edge], p[(e.edge + 1) % p.size()]);
   };
   // The smallest intersecting pairs (by edge id, for deterministic messages):
-  // within one polygon (always an error) and between two.
+  // within one polygon (always an error) and between two; and every pair of
+  // polygons that meet (a polygon meeting another is never its hole).
   constexpr std::size_t kNone = std::numeric_limits<std::size_t>::max();
   std::pair<std::size_t, std::size_t> worst_self{kNone, 0}, worst_between{kNone, 0};
+  Contacts contacts;
   CGAL::box_self_intersection_d(boxes.begin(), boxes.end(), [&](const Box& x, const Box& y) {
     std::size_t u = x.info();
     std::size_t v = y.info();
@@ -514,17 +525,28 @@ bool check_edges_disjoint(const std::string& source, const DistinctRings& r, std
       if (ev.edge == eu.edge + 1 || (eu.edge == 0 && ev.edge == n - 1)) return;  // adjacent: checked above
     }
     auto& worst = eu.polygon == ev.polygon ? worst_self : worst_between;
-    if (std::make_pair(u, v) >= worst) return;
-    if (CGAL::do_intersect(segment(eu), segment(ev))) worst = {u, v};
+    const auto pair = std::minmax(eu.polygon, ev.polygon);
+    const bool known_pair = eu.polygon == ev.polygon || contacts.meeting.count(pair) > 0;
+    if (std::make_pair(u, v) >= worst && known_pair) return;
+    if (!CGAL::do_intersect(segment(eu), segment(ev))) return;
+    if (eu.polygon != ev.polygon) contacts.meeting.insert(pair);
+    if (std::make_pair(u, v) < worst) worst = {u, v};
   });
   const bool self_crossing = worst_self.first != kNone;
-  if (!self_crossing && worst_between.first == kNone) return false;
+  if (!self_crossing && worst_between.first == kNone) return contacts;
   const auto worst = self_crossing ? worst_self : worst_between;
-  // Pieces that only touch would make a pinched outline: refused below.
-  if (!self_crossing && contact_kind(segment(edges[worst.first]), segment(edges[worst.second])) != "touch") return true;
   const EdgeRef& a = edges[worst.first];
   const EdgeRef& b = edges[worst.second];
   const std::string kind = contact_kind(segment(a), segment(b));
+  // Pieces that only touch would make a pinched outline: refused below.
+  if (!self_crossing && kind != "touch") {
+    contacts.crossing = true;
+    contacts.first_pair = {a.polygon, b.polygon};
+    contacts.first = "edge " + std::to_string(edge_name(a.polygon, a.edge)) + " of polygon " +
+                     std::to_string(a.polygon) + " and edge " + std::to_string(edge_name(b.polygon, b.edge)) +
+                     " of polygon " + std::to_string(b.polygon) + " " + kind;
+    return contacts;
+  }
   const std::size_t na = points[a.polygon].size();
   const std::size_t nb = points[b.polygon].size();
   if (a.polygon == b.polygon) {
@@ -545,34 +567,24 @@ bool check_edges_disjoint(const std::string& source, const DistinctRings& r, std
                                 std::to_string(b.polygon) + " " + kind);
 }
 
-// A polygon inside another one encloses (or is) an inaccessible hole. The
-// boundaries are disjoint now, so one vertex decides.
-void check_not_nested(const std::string& source, const std::vector<std::vector<Vec2>>& polygons,
-                      const std::vector<std::vector<Point2>>& points) {
-  if (points.size() <= 1) return;
-  using PBox = CGAL::Box_intersection_d::Box_with_info_d<double, 2, std::size_t>;
-  std::vector<PBox> pboxes;
-  std::vector<Box2> bounds(points.size());
-  for (std::size_t i = 0; i < points.size(); ++i) {
-    bounds[i] = bounding_box(polygons[i]);
-    pboxes.emplace_back(CGAL::Bbox_2(bounds[i].xmin, bounds[i].ymin, bounds[i].xmax, bounds[i].ymax), i);
-  }
-  std::pair<std::size_t, std::size_t> nested{std::numeric_limits<std::size_t>::max(), 0};  // (inner, outer)
-  auto test = [&](std::size_t inner, std::size_t outer) {
-    if (!bounds[outer].contains(bounds[inner])) return;
-    if (std::make_pair(inner, outer) >= nested) return;
-    const auto& ring = points[outer];
-    if (CGAL::bounded_side_2(ring.begin(), ring.end(), points[inner][0], K()) == CGAL::ON_BOUNDED_SIDE)
-      nested = {inner, outer};
-  };
-  CGAL::box_self_intersection_d(pboxes.begin(), pboxes.end(), [&](const PBox& x, const PBox& y) {
-    test(x.info(), y.info());
-    test(y.info(), x.info());
-  });
-  if (nested.first != std::numeric_limits<std::size_t>::max())
-    throw_input_error(source, "polygon " + std::to_string(nested.first) + " is inside polygon " +
-                                  std::to_string(nested.second) +
-                                  " (it would be an inaccessible hole in the free space)");
+// Crossing polygons are pieces to unite; with polygons inside others (holes)
+// in the same file that would be ambiguous (a crossing hole, two overlapping
+// holes, or a piece swallowing a hole): refused, naming both.
+void refuse_crossing_with_holes(const std::string& source, const Contacts& contacts,
+                                const internal::RingNesting& nesting) {
+  std::size_t inner = 0;
+  while (nesting.level[inner] == 0) ++inner;
+  const auto [a, b] = contacts.first_pair;
+  const int pa = nesting.parent[a], pb = nesting.parent[b];
+  if (pa >= 0 && pa == pb)
+    throw_input_error(source, "polygons " + std::to_string(a) + " and " + std::to_string(b) + ", holes of polygon " +
+                                  std::to_string(pa) + ", overlap: " + contacts.first +
+                                  " (holes must be disjoint; an island in a hole lies strictly inside it)");
+  throw_input_error(source, "polygons " + std::to_string(a) + " and " + std::to_string(b) + " cross (" +
+                                contacts.first + ") and polygon " + std::to_string(inner) + " lies inside polygon " +
+                                std::to_string(nesting.parent[inner]) +
+                                ": in a file with holes polygons must not cross (a hole lies strictly inside its "
+                                "outer boundary)");
 }
 
 // Orientation: each polygon counter-clockwise, from its distinct vertices,
@@ -601,64 +613,89 @@ std::vector<std::size_t> orient_counter_clockwise(const std::vector<std::vector<
 }
 
 
+void validate_rings(Object& object, bool united);
+
 // The object's polygons cross one another (each is simple): the object is
 // their exact union, validated again (rounding the crossings to doubles could
-// make new contacts, which are then refused as usual).
+// make new contacts, which are then refused as usual). The holes the union
+// encloses are holes of the object.
 void unite_overlapping_polygons(Object& object) {
   const std::size_t pieces = object.polygons.size();
   std::size_t vertices = 0;
   for (const auto& p : object.polygons) vertices += p.size();
   const auto united = internal::union_of_polygons(object.polygons);
-  if (!united.holes.empty())
-    throw_input_error(object.source, "the union of the " + std::to_string(pieces) + " overlapping polygons encloses " +
-                                         std::to_string(united.holes.size()) +
-                                         (united.holes.size() == 1 ? " hole" : " holes") +
-                                         " (an inaccessible part of the free space); give the object without it");
   std::vector<std::string> notes = std::move(object.notes);
   object.polygons = united.outlines;
+  object.polygons.insert(object.polygons.end(), united.holes.begin(), united.holes.end());
+  object.nested.clear();
   object.notes.clear();
-  validate_polygons(object);
-  std::size_t out_vertices = 0;
-  for (const auto& p : object.polygons) out_vertices += p.size();
+  validate_rings(object, /*united=*/true);
+  const std::size_t outlines = object.polygons.size();
+  const auto holes = static_cast<std::size_t>(std::count_if(object.nested.begin(), object.nested.end(),
+                                                            [](const NestedRing& r) { return r.level % 2 == 1; }));
+  std::string what = std::to_string(outlines) + (outlines == 1 ? " polygon" : " polygons");
+  if (holes > 0) what += " with " + std::to_string(holes) + (holes == 1 ? " hole" : " holes");
   notes.push_back("the " + std::to_string(pieces) + " polygons (" + std::to_string(vertices) +
-                  " vertices) overlap: the object is their exact union (" + std::to_string(object.polygons.size()) +
-                  (object.polygons.size() == 1 ? " polygon, " : " polygons, ") + std::to_string(out_vertices) +
-                  " vertices)");
+                  " vertices) overlap: the object is their exact union (" + what + ", " +
+                  std::to_string(object.vertex_count()) + " vertices)");
   for (auto& n : object.notes) notes.push_back(std::move(n));
   object.notes = std::move(notes);
 }
 
-}  // namespace
-
-void validate_polygons(Object& object) {
+// One validation pass over every ring of the object (outlines and nested
+// rings, which go back into one list): values, simple rings, contacts, then
+// the union of crossing pieces or the nesting levels. `united`: the rings are
+// a union's, not the file's polygons.
+void validate_rings(Object& object, bool united) {
   const std::string& source = object.source;
   if (object.dimension != 2) throw_input_error(source, "expected a 2D object");
   auto& polygons = object.polygons;
+  for (auto& ring : object.nested) polygons.push_back(std::move(ring.points));
+  object.nested.clear();
   if (polygons.empty()) throw_input_error(source, "no polygons");
   const std::size_t total = check_polygon_values(source, polygons);
   const DistinctRings rings = distinct_rings(source, polygons);
   check_nonzero_area(source, rings.points);
   check_no_doubling_back(source, rings);
-  if (check_edges_disjoint(source, rings, total)) {
+  const Contacts contacts = check_edges_disjoint(source, rings, total);
+  auto distinct_polygons = [&] {
     for (std::size_t i = 0; i < polygons.size(); ++i) {
       polygons[i].clear();
       for (const auto& q : rings.points[i]) polygons[i].emplace_back(q.x(), q.y());
     }
+  };
+  if (contacts.crossing) {
+    distinct_polygons();
+    if (const auto nesting = internal::nest_rings(polygons, contacts.meeting); nesting.any_nested())
+      refuse_crossing_with_holes(source, contacts, nesting);
+    if (united)  // a second union could swallow a hole: refuse instead
+      throw_input_error(source, "the union of the overlapping polygons crosses itself once rounded to doubles (" +
+                                    contacts.first + ")");
     unite_overlapping_polygons(object);
     return;
   }
-  check_not_nested(source, polygons, rings.points);
   const std::vector<std::size_t> reversed = orient_counter_clockwise(rings.points, polygons);
+  const internal::RingNesting nesting = internal::nest_rings(polygons);
+  const std::string nesting_note = internal::assign_rings_by_level(object, std::move(polygons), nesting, !united);
   const std::size_t removed = rings.removed;
   const auto& repaired_polygons = rings.repaired_polygons;
   if (removed > 0)
     object.notes.push_back("removed " + std::to_string(removed) + " repeated consecutive " +
                            (removed == 1 ? "vertex" : "vertices") + " (polygon" +
                            (repaired_polygons.size() == 1 ? " " : "s ") + list_numbers(repaired_polygons) + ")");
-  if (!reversed.empty())
-    object.notes.push_back("reversed " + std::to_string(reversed.size()) + " clockwise polygon" +
-                           (reversed.size() == 1 ? "" : "s") + " to counter-clockwise (polygon" +
-                           (reversed.size() == 1 ? " " : "s ") + list_numbers(reversed) + ")");
+  // Orientation is normalised per level; only outlines given clockwise get a note (as before holes existed).
+  std::vector<std::size_t> reversed_outlines;
+  for (std::size_t i : reversed)
+    if (nesting.level[i] == 0) reversed_outlines.push_back(i);
+  if (!reversed_outlines.empty())
+    object.notes.push_back("reversed " + std::to_string(reversed_outlines.size()) + " clockwise polygon" +
+                           (reversed_outlines.size() == 1 ? "" : "s") + " to counter-clockwise (polygon" +
+                           (reversed_outlines.size() == 1 ? " " : "s ") + list_numbers(reversed_outlines) + ")");
+  if (!nesting_note.empty()) object.notes.push_back(nesting_note);
 }
+
+}  // namespace
+
+void validate_polygons(Object& object) { validate_rings(object, /*united=*/false); }
 
 }  // namespace caging

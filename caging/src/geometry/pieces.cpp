@@ -144,7 +144,10 @@ Object load_object_pieces(const std::vector<std::string>& paths) {
   for (const auto& o : objects)
     for (const auto& n : o.notes) together.notes.push_back(o.source + ": " + n);
   if (together.dimension == 2) {
-    for (const auto& o : objects) together.polygons.insert(together.polygons.end(), o.polygons.begin(), o.polygons.end());
+    for (const auto& o : objects) {  // every ring, holes and islands too: the nesting is judged again
+      together.polygons.insert(together.polygons.end(), o.polygons.begin(), o.polygons.end());
+      for (const auto& ring : o.nested) together.polygons.push_back(ring.points);
+    }
     validate_polygons(together);
     return together;
   }

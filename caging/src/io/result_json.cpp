@@ -67,6 +67,21 @@ Json cages_to_json(const CageResult& result, const std::string& object, bool wit
     sets.push_back(e);
   }
   j["solution_sets"] = sets;
+  if (!result.hole_cages.empty()) {  // only for objects with holes: other results are unchanged
+    Json holes = Json::array();
+    for (const auto& h : result.hole_cages) {
+      Json e;
+      e["hole"] = h.hole;
+      e["polygon"] = h.file_polygon >= 0 ? Json(h.file_polygon) : Json(nullptr);
+      e["critical_value"] = nullptr;  // caged at every dispersion
+      e["unbounded"] = true;
+      e["fingers"] = h.fingers;
+      e["point"] = Json::array({h.point.x(), h.point.y()});
+      e["clearance"] = h.clearance;
+      holes.push_back(e);
+    }
+    j["hole_cages"] = holes;
+  }
   Json stats;
   stats["workspace_cells"] = result.stats.workspace_cells;
   stats["workspace_simplices"] = result.stats.workspace_cells_fine;
@@ -98,6 +113,13 @@ Json query_to_json(const Placement& placement, const TwoFingerCaging::QueryAnswe
     inner["stretch"] = mode_answer(answer.inner->stretch);
     inner["fingers_in_outer"] = answer.inner->fingers_in_outer;
     j["inner_only"] = std::move(inner);
+  }
+  if (!answer.in_holes.empty()) {  // caged at every dispersion: a finger cannot leave a hole
+    Json holes = Json::array();
+    for (const auto& h : answer.in_holes)
+      holes.push_back({{"finger", h.finger}, {"hole", h.hole},
+                       {"polygon", h.file_polygon >= 0 ? Json(h.file_polygon) : Json(nullptr)}});
+    j["in_holes"] = holes;
   }
   return j;
 }

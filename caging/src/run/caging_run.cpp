@@ -5,11 +5,13 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "caging/support/cancellation.h"
 #include "caging/support/error.h"
+#include "caging/geometry/holes.h"
 #include "caging/geometry/loaders.h"
 #include "caging/geometry/normalization.h"
 #include "caging/geometry/pieces.h"
@@ -104,6 +106,8 @@ Scene apply_request(Scene scene, const CageRequest& o) {
       throw InputError(std::string("--constraint: ") + e.what());
     }
   }
+  if (!scene.bounds && scene.object.dimension == 2 && scene.nested_rings.empty())
+    scene.nested_rings = scene.object.nested;  // before a disc finger grows the (filled) object
   if (o.finger_radius_given) {
     if (!std::isfinite(o.finger_radius) || o.finger_radius < 0.0)
       throw InputError("--finger-radius: must be a finite number >= 0, got " + fmt(o.finger_radius));
@@ -154,6 +158,7 @@ CagingRun::CagingRun(const Scene& scene, const CageRequest& o, const Announce& a
     two_ = scene.bounds ? std::make_unique<TwoFingerCaging>(*scene.bounds, options)
                         : std::make_unique<TwoFingerCaging>(scene.object, options);
     drop_low_quality_sets(scene, o.min_quality);
+    add_hole_cages(scene);
     return;
   }
   if (!options.squeeze) {
@@ -199,6 +204,78 @@ CagingRun::CagingRun(const Scene& scene, const CageRequest& o, const Announce& a
                      " subproblems could not be solved; they were counted as escape routes at the lowest possible "
                      "dispersion (cages may be missed or their critical values understated, never overstated)");
   drop_low_quality_sets(scene, o.min_quality);
+  add_hole_cages(scene);
+}
+
+// The roadmaps cage the object with its holes filled: the same free space for
+// fingers outside, which never reach a hole. A finger in a hole cages the
+// object at every dispersion (geometry/holes.h), whatever the other fingers
+// do: those placements are reported as hole cages, one per hole a finger fits
+// in, and answered by query() without the roadmaps.
+void CagingRun::add_hole_cages(const Scene& scene) {
+  if (scene.object.dimension != 2 || scene.nested_rings.empty()) return;
+  const std::vector<int> holes = hole_rings(scene.nested_rings);
+  if (holes.empty()) return;
+  nested_ = scene.nested_rings;
+  outlines_ = scene.object.polygons;
+  bounded_ = scene.bounds.has_value();
+  fingers_ = scene.fingers;
+  finger_radius_ = scene.finger_radius;
+  dispersion_ = make_dispersion(scene.dispersion, scene.fingers, scene.dispersion_params);
+  CageResult r = result();
+  for (int h = 0; h < static_cast<int>(holes.size()); ++h) {
+    HoleCage cage = hole_representative(nested_, h);
+    if (!(cage.clearance > finger_radius_)) {
+      notes_.push_back("note: hole " + std::to_string(h) + " is narrower than the finger (clearance " +
+                       fmt(cage.clearance) + ", finger radius " + fmt(finger_radius_) + "): no hole cage");
+      continue;
+    }
+    for (int f = 1; f <= scene.fingers; ++f) cage.fingers.push_back(f);
+    r.hole_cages.push_back(std::move(cage));
+  }
+  filtered_ = std::move(r);
+}
+
+// A placement with a real finger in a hole (a ghost passes through the object
+// and cages nothing): caged in both modes at every dispersion. The other real
+// fingers must be off the object, as for the roadmaps' queries.
+std::optional<TwoFingerCaging::QueryAnswer> CagingRun::hole_answer(const Placement& placement) const {
+  const std::vector<int> holes = hole_rings(nested_);
+  std::vector<TwoFingerCaging::InHole> in;
+  std::vector<bool> in_hole(static_cast<std::size_t>(fingers_), false);
+  for (int f = 0; f < fingers_; ++f) {
+    const Vec2 p = placement[static_cast<std::size_t>(f)];
+    for (int c = 0; c < 2; ++c)
+      if (!std::isfinite(p[c]))
+        throw InputError("placement: finger " + std::to_string(f + 1) + " coordinate " + std::to_string(c + 1) +
+                         " is not finite");
+    const int h = hole_containing(nested_, p);
+    if (h < 0) continue;
+    if (finger_radius_ > 0.0 && hole_clearance(nested_, h, p) < finger_radius_)
+      throw InputError("placement: finger " + std::to_string(f + 1) + " overlaps the object: it is in hole " +
+                       std::to_string(h) + ", closer than the finger radius " + fmt(finger_radius_) +
+                       " to the hole's boundary");
+    in.push_back({f + 1, h, nested_[static_cast<std::size_t>(holes[static_cast<std::size_t>(h)])].file_polygon});
+    in_hole[static_cast<std::size_t>(f)] = true;
+  }
+  if (in.empty()) return std::nullopt;
+  for (int f = 0; f < fingers_; ++f) {
+    if (in_hole[static_cast<std::size_t>(f)]) continue;
+    const Vec2 p = placement[static_cast<std::size_t>(f)];
+    for (const auto& outline : outlines_) {
+      if (strictly_inside_ring(outline, p))
+        throw InputError("placement: finger " + std::to_string(f + 1) +
+                         (bounded_ ? " is inside the object's inner bound" : " is inside the object"));
+    }
+  }
+  Eigen::MatrixXd x(2, fingers_);
+  for (int f = 0; f < fingers_; ++f) x.col(f) = placement[static_cast<std::size_t>(f)];
+  TwoFingerCaging::QueryAnswer a;
+  const double d = dispersion_->value(x);
+  a.squeeze = {true, std::numeric_limits<double>::infinity(), d, std::nullopt};
+  a.stretch = {true, -std::numeric_limits<double>::infinity(), d, std::nullopt};
+  a.in_holes = std::move(in);
+  return a;
 }
 
 double parse_min_quality(const std::string& text, double radius) {
@@ -247,6 +324,8 @@ TwoFingerCaging::QueryAnswer CagingRun::query(const Placement& placement) const 
     if (placement[f].size() != dimension_)
       throw InputError("placement: finger " + std::to_string(f + 1) + " has " + std::to_string(placement[f].size()) +
                        " coordinates, expected " + std::to_string(dimension_));
+  if (!nested_.empty())
+    if (auto answer = hole_answer(placement)) return *answer;
   if (two_) return two_->query(placement);
   return many_->query_both(placement);
 }
@@ -274,6 +353,11 @@ std::vector<Claim> claims_of(const CageResult& result, int cage) {
 
 std::vector<Claim> claims_of(const Placement& placement, const TwoFingerCaging::QueryAnswer& answer, bool squeeze,
                              bool stretch) {
+  if (!answer.in_holes.empty())
+    throw InputError("simulate: finger " + std::to_string(answer.in_holes.front().finger) + " is in hole " +
+                     std::to_string(answer.in_holes.front().hole) +
+                     ": the placement is caged at every dispersion (a finger cannot leave a hole); nothing to "
+                     "simulate");
   std::vector<Claim> out;
   if (answer.squeeze.caged && squeeze) out.push_back({-1, true, *answer.squeeze.critical_value, 0.0, placement});
   if (answer.stretch.caged && stretch) out.push_back({-1, false, *answer.stretch.critical_value, 0.0, placement});
@@ -297,6 +381,26 @@ std::string point_text(const Eigen::VectorXd& x) {
   }
   s += ')';
   return s;
+}
+
+}  // namespace
+
+namespace {
+
+// The hole cages of a result (nothing for an object without holes).
+std::string format_hole_cages(const CageResult& r) {
+  if (r.hole_cages.empty()) return {};
+  std::string out = "hole cages: " + std::to_string(r.hole_cages.size()) +
+                    " (a finger in the hole cages the object at every dispersion: critical value unbounded)\n";
+  for (const auto& h : r.hole_cages) {
+    std::string fingers;
+    for (std::size_t k = 0; k < h.fingers.size(); ++k) fingers += (k ? ", " : "") + std::to_string(h.fingers[k]);
+    out += "hole " + std::to_string(h.hole) +
+           (h.file_polygon >= 0 ? " (polygon " + std::to_string(h.file_polygon) + ")" : std::string()) +
+           ": caged, unbounded, with any of fingers " + fingers + " in it, e.g. at (" + fmt(h.point.x()) + ", " +
+           fmt(h.point.y()) + "), clearance " + fmt(h.clearance) + "\n";
+  }
+  return out;
 }
 
 }  // namespace
@@ -340,6 +444,7 @@ std::string format_cage_table(const Scene& scene, const CageResult& r) {
   int squeeze = 0, stretch = 0;
   for (const auto& s : r.solution_sets) (s.mode == CageMode::kSqueeze ? squeeze : stretch)++;
   out << "solution sets: " << squeeze << " squeezing, " << stretch << " stretching\n";
+  out << format_hole_cages(r);
   if (r.solution_sets.empty()) return out.str();
   char line[256];
   std::snprintf(line, sizeof line, "%4s  %-8s %12s %12s %12s  %s\n", "id", "mode", "critical", "rep.disp", "quality",
@@ -378,6 +483,14 @@ std::string describe(const char* mode, const TwoFingerCaging::ModeAnswer& a) {
 
 std::string format_query_answer(const TwoFingerCaging::QueryAnswer& a) {
   std::string out;
+  if (!a.in_holes.empty()) {  // caged at every dispersion: say which finger is in which hole
+    std::string where;
+    for (const auto& h : a.in_holes)
+      where += ", finger " + std::to_string(h.finger) + " in hole " + std::to_string(h.hole) +
+               (h.file_polygon >= 0 ? " (polygon " + std::to_string(h.file_polygon) + ")" : std::string());
+    return "squeeze: caged, unbounded" + where + ", dispersion " + fmt(a.squeeze.dispersion) + "\n" +
+           "stretch: caged, unbounded" + where + ", dispersion " + fmt(a.stretch.dispersion) + "\n";
+  }
   const char* sq = a.inner ? "squeeze (every shape between the bounds)" : "squeeze";
   const char* st = a.inner ? "stretch (every shape between the bounds)" : "stretch";
   out += describe(sq, a.squeeze) + "\n" + describe(st, a.stretch) + "\n";

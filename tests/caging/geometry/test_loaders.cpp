@@ -269,16 +269,25 @@ TEST(Loaders2D, OverlappingPolygonsAreTheirUnion) {
   EXPECT_EQ(o.notes[0], "the 2 polygons (8 vertices) overlap: the object is their exact union (1 polygon, 8 vertices)");
 }
 
-TEST(Loaders2DBad, OverlappingPolygonsThatEncloseAHole) {
-  // Four bars overlapping at the corners of a frame: their union has a hole.
+TEST(Loaders2D, OverlappingPolygonsThatEncloseAHoleGiveAHole) {
+  // Four bars overlapping at the corners of a frame: their union is the
+  // square [0,4]^2 (area 16) with the hole [1,3]^2 (area 4, clockwise).
   const char* text = R"({"dimension": 2, "polygons": [[[0,0],[4,0],[4,1],[0,1]], [[3,0],[4,0],[4,4],[3,4]],
                           [[0,3],[4,3],[4,4],[0,4]], [[0,0],[1,0],[1,4],[0,4]]]})";
-  expect_message(error_of([&] { (void)caging::parse_polygon_json(text, "frame.json"); }), "frame.json",
-                 {"the union of the 4 overlapping polygons encloses 1 hole"});
-}
-
-TEST(Loaders2DBad, PolygonInsidePolygon) {
-  expect_bad("hole_inside.json", {"polygon 1 is inside polygon 0", "inaccessible hole"});
+  const Object o = caging::parse_polygon_json(text, "frame.json");
+  ASSERT_EQ(o.polygons.size(), 1u);
+  ASSERT_EQ(o.nested.size(), 1u);
+  auto area = [](const std::vector<caging::Vec2>& p) {
+    double a = 0.0;
+    for (std::size_t i = 0; i < p.size(); ++i) a += p[i].x() * p[(i + 1) % p.size()].y() - p[(i + 1) % p.size()].x() * p[i].y();
+    return a / 2.0;
+  };
+  EXPECT_DOUBLE_EQ(area(o.polygons[0]), 16.0);
+  EXPECT_DOUBLE_EQ(area(o.nested[0].points), -4.0);
+  EXPECT_EQ(o.nested[0].level, 1);
+  EXPECT_EQ(o.nested[0].file_polygon, -1);  // made by the union, not a polygon of the file
+  ASSERT_EQ(o.notes.size(), 1u);
+  EXPECT_NE(o.notes[0].find("their exact union (1 polygon with 1 hole,"), std::string::npos) << o.notes[0];
 }
 
 // ============================================================================

@@ -17,15 +17,32 @@ struct TriangleMesh {
   std::vector<std::array<int, 3>> triangles;
 };
 
+/// A ring of a 2D object that lies inside one of its outlines (a polygon of
+/// the file inside another): a hole (odd level: the region inside it, minus
+/// its islands, is free space enclosed by the object) or an island in a hole
+/// (even level >= 2: solid again), and so on by nesting level.
+struct NestedRing {
+  std::vector<Vec2> points;  ///< holes clockwise, islands counter-clockwise (orientation by level)
+  int level = 1;             ///< nesting depth: 1 = a hole of an outline, 2 = an island in a hole, ...
+  /// The ring directly around it: for level 1 an index into Object::polygons,
+  /// deeper an index into Object::nested.
+  int parent = 0;
+  int file_polygon = -1;     ///< its polygon number in the file (-1 when made by a union)
+};
+
 /// A rigid object in its own frame and the user's units, already validated:
 /// 2D: simple, pairwise disjoint polygons, each counter-clockwise, no repeated
-///     consecutive vertices, positive area, none inside another (that would be
-///     an inaccessible hole);
+///     consecutive vertices, positive area, none inside another: the outlines
+///     (nesting level 0). Rings inside them (holes, islands in holes) are in
+///     `nested`, disjoint from each other and from the outlines. Code that
+///     reads only `polygons` sees the object with its holes filled, which has
+///     the same free space outside (a finger outside never reaches a hole);
 /// 3D: a closed, edge-manifold, outward-oriented, non-self-intersecting
 ///     triangle mesh of positive volume (possibly several components).
 struct Object {
   int dimension = 2;
-  std::vector<std::vector<Vec2>> polygons;  ///< 2D only
+  std::vector<std::vector<Vec2>> polygons;  ///< 2D only: the outlines (holes filled)
+  std::vector<NestedRing> nested;           ///< 2D only: holes and islands, in file order
   TriangleMesh mesh;                        ///< 3D only
   std::string source;                       ///< the file it came from (for messages)
   std::vector<std::string> notes;           ///< repairs made while loading, for the user

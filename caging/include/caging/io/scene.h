@@ -18,6 +18,11 @@ struct Scene {
   /// Shape bounds (chapter V): "object": {"inner": FILE, "outer": FILE}, or
   /// made by growing the object for disc fingers. object == bounds->inner.
   std::optional<ShapeBounds> bounds;
+  /// 2D: the object's holes and islands as loaded (user frame), kept when
+  /// disc fingers replace the object by grown bounds (apply_request). Empty
+  /// for shape bounds given as files: their holes count as filled, which
+  /// only leaves hole cages out (safe).
+  std::vector<NestedRing> nested_rings;
   double finger_radius = 0.0;       ///< disc finger radius (0: point fingers), the scene's units
   int fingers = 2;
   /// Ghost fingers (section 6.4), numbered fingers + 1 ..: in constraints

@@ -8,6 +8,7 @@
 
 #include "caging/decomposition/convex_cover.h"
 #include "caging/decomposition/decomposition.h"
+#include "caging/geometry/holes.h"
 #include "caging/geometry/object.h"
 #include "caging/geometry/placement.h"
 #include "caging/geometry/shape_bounds.h"
@@ -80,6 +81,10 @@ struct CageResult {
     long dropped = 0;
   };
   std::optional<QualityFilter> quality_filter;
+  /// 2D objects with holes: a finger in a hole cages the object at every
+  /// dispersion (geometry/holes.h). Not solution sets of the roadmaps (these
+  /// are all placements with every finger outside); added by the run facade.
+  std::vector<HoleCage> hole_cages;
 };
 
 /// Pre-built caging roadmaps of one object for two point fingers, with the
@@ -114,10 +119,19 @@ class TwoFingerCaging {
     ModeAnswer stretch;
     std::vector<int> fingers_in_outer;  ///< fingers (from 1) inside the outer bound's interior
   };
+  /// A finger of the placement inside a hole of the object.
+  struct InHole {
+    int finger = 0;         ///< from 1
+    int hole = 0;
+    int file_polygon = -1;  ///< the hole's polygon number in the file
+  };
   struct QueryAnswer {
     ModeAnswer squeeze;  ///< with shape bounds: caged for every shape between them
     ModeAnswer stretch;
     std::optional<InnerAnswer> inner;  ///< set with shape bounds
+    /// Fingers in holes (set by the run facade): then both modes are caged,
+    /// unbounded (critical values +inf for squeeze, -inf for stretch).
+    std::vector<InHole> in_holes;
   };
   /// Answers for one placement (user frame). Throws InputError when the
   /// placement has the wrong size or a finger lies inside the object (with

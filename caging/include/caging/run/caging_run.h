@@ -106,6 +106,8 @@ class CagingRun {
 
  private:
   void drop_low_quality_sets(const Scene& scene, const std::string& min_quality);
+  void add_hole_cages(const Scene& scene);
+  [[nodiscard]] std::optional<TwoFingerCaging::QueryAnswer> hole_answer(const Placement& placement) const;
 
   std::unique_ptr<TwoFingerCaging> two_;
   std::unique_ptr<NFingerCaging> many_;
@@ -113,6 +115,13 @@ class CagingRun {
   std::vector<std::string> notes_;
   int placement_fingers_ = 2;
   int dimension_ = 2;
+  // Objects with holes (2D): what query() needs to answer a finger in a hole.
+  std::vector<NestedRing> nested_;
+  std::vector<std::vector<Vec2>> outlines_;  ///< the object the roadmaps saw (holes filled; grown for disc fingers)
+  bool bounded_ = false;
+  int fingers_ = 2;
+  double finger_radius_ = 0.0;
+  std::shared_ptr<const Dispersion> dispersion_;
 };
 
 /// What the independent checks are told of the scene (claims.h).
