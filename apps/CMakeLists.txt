@@ -5,6 +5,7 @@ set(CAGING_APP_SOURCES
   caging/cmd_cages.cpp
   caging/cmd_query.cpp
   caging/cmd_simplify.cpp
+  caging/cmd_silhouette.cpp
 )
 if(CAGING_BUILD_PLANNERS)
   list(APPEND CAGING_APP_SOURCES caging/cmd_check.cpp caging/cmd_crosscheck.cpp)

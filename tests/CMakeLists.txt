@@ -60,6 +60,7 @@ caging_add_tests(LIBS caging::core SOURCES
   caging/geometry/test_fuzz_regressions.cpp
   caging/geometry/test_pieces.cpp
   caging/geometry/test_holes.cpp
+  caging/geometry/test_silhouette.cpp
   caging/decomposition/test_cell_complex.cpp
   caging/decomposition/test_convex_cover.cpp
   caging/decomposition/test_convex_cover_heavy.cpp

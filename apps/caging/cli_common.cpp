@@ -6,6 +6,7 @@
 #include "caging/importers/mjcf_body.h"
 #endif
 
+#include <cstdio>
 #include <iostream>
 
 namespace caging::cli {
@@ -122,6 +123,25 @@ CagingRun run_announced(const Scene& scene, const CageRequest& request, bool wit
   if (with_notes)
     for (const auto& note : run.notes()) to_stderr(note);
   return run;
+}
+
+std::string polygon_file_text(const Object& object) {
+  std::vector<const std::vector<Vec2>*> rings;
+  for (const auto& p : object.polygons) rings.push_back(&p);
+  for (const auto& r : object.nested) rings.push_back(&r.points);
+  std::string out = "{\"dimension\": 2, \"polygons\": [";
+  char buf[96];
+  for (std::size_t i = 0; i < rings.size(); ++i) {
+    out += i ? ",\n  [" : "\n  [";
+    for (std::size_t k = 0; k < rings[i]->size(); ++k) {
+      const auto& p = (*rings[i])[k];
+      std::snprintf(buf, sizeof buf, "%s[%.17g, %.17g]", k ? ", " : "", p.x(), p.y());
+      out += buf;
+    }
+    out += "]";
+  }
+  out += "\n]}\n";
+  return out;
 }
 
 }  // namespace caging::cli

@@ -24,6 +24,11 @@ CLI::Option* add_ranged_option(CLI::App& app, const std::string& name, T& value,
   return app.add_option(name, value, help)->check(CLI::Range(lo, hi))->capture_default_str();
 }
 
+/// The polygon file of a 2D object (DESIGN.md): its outlines, then its holes
+/// and islands (the loader finds their nesting again); %.17g round-trips every
+/// double, so the file loads as exactly the object written.
+[[nodiscard]] std::string polygon_file_text(const Object& object);
+
 /// Writes the JSON to path unless path is empty (no --json given).
 void write_json_if_asked(const std::string& path, const Json& json);
 

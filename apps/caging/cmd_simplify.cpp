@@ -12,27 +12,11 @@
 #include "caging/io/result_json.h"
 #include "caging/geometry/shape_bounds.h"
 #include "caging/bounds/simplify.h"
+#include "cli_common.h"
 #include "commands.h"
 
 namespace caging::cli {
 namespace {
-
-std::string polygon_file_text(const Object& object) {
-  // %.17g round-trips every double, so the written bounds are the verified ones.
-  std::string out = "{\"dimension\": 2, \"polygons\": [";
-  char buf[96];
-  for (std::size_t i = 0; i < object.polygons.size(); ++i) {
-    out += i ? ",\n  [" : "\n  [";
-    for (std::size_t k = 0; k < object.polygons[i].size(); ++k) {
-      const auto& p = object.polygons[i][k];
-      std::snprintf(buf, sizeof buf, "%s[%.17g, %.17g]", k ? ", " : "", p.x(), p.y());
-      out += buf;
-    }
-    out += "]";
-  }
-  out += "\n]}\n";
-  return out;
-}
 
 std::string off_file_text(const Object& object) {
   std::string out = "OFF\n" + std::to_string(object.mesh.vertices.size()) + " " +

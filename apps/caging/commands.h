@@ -16,6 +16,7 @@ struct Command {
 Command add_cages_command(CLI::App& root);
 Command add_query_command(CLI::App& root);
 Command add_simplify_command(CLI::App& root);
+Command add_silhouette_command(CLI::App& root);
 #ifdef CAGING_HAVE_PLANNERS
 Command add_check_command(CLI::App& root);
 Command add_crosscheck_command(CLI::App& root);

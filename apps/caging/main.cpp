@@ -65,7 +65,8 @@ int main(int argc, char** argv) {
   root.require_subcommand(1);
   std::vector<caging::cli::Command> commands{caging::cli::add_cages_command(root),
                                              caging::cli::add_query_command(root),
-                                             caging::cli::add_simplify_command(root)};
+                                             caging::cli::add_simplify_command(root),
+                                             caging::cli::add_silhouette_command(root)};
 #ifdef CAGING_HAVE_PLANNERS
   commands.push_back(caging::cli::add_check_command(root));
   commands.push_back(caging::cli::add_crosscheck_command(root));

@@ -131,9 +131,12 @@ Image plot_figure(const Object& object, const PlotFigure& figure, const PlotView
   }
   // The object, shaded, on top of the regions (regions lie in the free space anyway).
   cairo_new_path(cr);
-  for (const auto& polygon : object.polygons) {
-    move(polygon.front());
-    for (std::size_t i = 1; i < polygon.size(); ++i) line(polygon[i]);
+  std::vector<const std::vector<Vec2>*> rings;  // outlines, then holes and islands: even-odd fills them by level
+  for (const auto& polygon : object.polygons) rings.push_back(&polygon);
+  for (const auto& ring : object.nested) rings.push_back(&ring.points);
+  for (const auto* polygon : rings) {
+    move(polygon->front());
+    for (std::size_t i = 1; i < polygon->size(); ++i) line((*polygon)[i]);
     cairo_close_path(cr);
   }
   set(cr, object_colour());

@@ -1,0 +1,60 @@
+// caging silhouette: the exact projection of a mesh along an axis (an object
+// lying on a table seen from above), written as a polygon file with holes.
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+
+#include "caging/geometry/loaders.h"
+#include "caging/geometry/silhouette.h"
+#include "caging/io/result_json.h"
+#include "caging/support/error.h"
+#include "cli_common.h"
+#include "commands.h"
+
+namespace caging::cli {
+namespace {
+
+struct SilhouetteArgs {
+  std::string mesh;
+  std::string axis;
+  std::string out;
+};
+
+double area(const Object& object) {
+  auto ring_area = [](const std::vector<Vec2>& ring) {
+    double a = 0.0;
+    for (std::size_t i = 0; i < ring.size(); ++i)
+      a += 0.5 * (ring[i].x() * ring[(i + 1) % ring.size()].y() - ring[i].y() * ring[(i + 1) % ring.size()].x());
+    return a;
+  };
+  double a = 0.0;  // outlines and islands counter-clockwise, holes clockwise: the signed sum is the area
+  for (const auto& p : object.polygons) a += ring_area(p);
+  for (const auto& r : object.nested) a += ring_area(r.points);
+  return a;
+}
+
+}  // namespace
+
+Command add_silhouette_command(CLI::App& root) {
+  auto* app = root.add_subcommand(
+      "silhouette", "the exact projection of a mesh along an axis (holes included), as a 2D polygon file");
+  auto state = std::make_shared<SilhouetteArgs>();
+  app->add_option("MESH", state->mesh, "a closed 3D mesh (OFF/OBJ/STL)")->required();
+  app->add_option("--axis", state->axis, "the direction of projection: x, y or z (the plane of the other two)")
+      ->required()
+      ->check(CLI::IsMember({"x", "y", "z"}));
+  app->add_option("--out", state->out, "the polygon file (.json) to write, for `caging cages`")->required();
+  return {app, [state]() {
+            if (std::filesystem::path(state->out).extension() != ".json")
+              throw InputError("--out: expected a .json polygon file name, got '" + state->out + "'");
+            const Object mesh = load_object(state->mesh);
+            const Object flat = silhouette(mesh, state->axis.front());  // refuses a 2D object first
+            for (const auto& note : mesh.notes) std::fprintf(stderr, "note: %s: %s\n", state->mesh.c_str(), note.c_str());
+            write_file_atomically(state->out, polygon_file_text(flat));
+            std::printf("%s: %s; area %.6g; written to %s\n", state->mesh.c_str(), flat.notes.front().c_str(),
+                        area(flat), state->out.c_str());
+            return 0;
+          }};
+}
+
+}  // namespace caging::cli
