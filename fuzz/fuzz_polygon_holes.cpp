@@ -2,7 +2,7 @@
 // fuzz_polygon_json, then, for an object with holes, the hole geometry the
 // caging run uses (caging/geometry/holes.h): each nested ring lies strictly
 // inside the ring it is nested in, and each hole's representative point lies
-// in its hole, strictly away from its boundary.
+// in its hole, strictly away from its boundary (or says there is no room).
 #include "caging/geometry/holes.h"
 #include "fuzz_common.h"
 
@@ -18,8 +18,9 @@ void check_holes(const caging::Object& o) {
   const auto holes = caging::hole_rings(o.nested);
   for (int h = 0; h < static_cast<int>(holes.size()); ++h) {
     const caging::HoleCage c = caging::hole_representative(o.nested, h);
-    require(c.clearance > 0.0, "hole representative on the boundary");
-    require(caging::hole_containing(o.nested, c.point) == h, "hole representative not in its hole");
+    require(c.clearance >= 0.0 && std::isfinite(c.clearance), "hole representative clearance negative");
+    if (c.clearance > 0.0)  // 0: no room found (then the run reports no hole cage)
+      require(caging::hole_containing(o.nested, c.point) == h, "hole representative not in its hole");
   }
 }
 

@@ -3,7 +3,9 @@
 #include <cstdio>
 #include <memory>
 
+#include "caging/geometry/holes.h"
 #include "caging/planners/check_runs.h"
+#include "caging/support/error.h"
 #include "cli_common.h"
 #include "commands.h"
 
@@ -37,6 +39,14 @@ Command add_check_command(CLI::App& root) {
   return {app, [s]() {
             const Scene scene = load_scene(s->object);
             const Placement placement = parse_placement(s->placement, scene.object.dimension, scene.fingers);
+            // A finger in a hole has no escape to search for (it cannot leave the hole); the checker's
+            // object has its holes filled (the free space outside), so it would call the finger inside.
+            if (scene.object.dimension == 2)
+              for (int f = 0; f < scene.fingers; ++f)
+                if (const int h = hole_containing(scene.object.nested, placement[static_cast<std::size_t>(f)]); h >= 0)
+                  throw InputError("check: finger " + std::to_string(f + 1) + " is in hole " + std::to_string(h) +
+                                   " of the object: caged at every dispersion (a finger cannot leave a hole), so "
+                                   "there is no escape to search for");
             s->request.label = s->object;
             const planners::CheckReport report =
                 planners::run_check(checked_setting(scene), placement, s->level, s->request,

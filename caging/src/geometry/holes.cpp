@@ -167,7 +167,10 @@ HoleCage hole_representative(const std::vector<NestedRing>& nested, int hole) {
       best.point = point;
     }
   }
-  if (!(best.clearance > 0.0)) throw std::runtime_error("hole_representative: no point strictly inside the hole");
+  if (!(best.clearance > 0.0)) {  // no candidate strictly inside (a hole thinner than rounding): no room for a finger
+    best.clearance = 0.0;
+    best.point = rings.front()->points.front();
+  }
   return best;
 }
 

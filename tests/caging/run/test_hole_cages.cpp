@@ -220,6 +220,9 @@ TEST(HoleCagesCli, CagesQueryAndRefusals) {
   EXPECT_NE(query.out.find("squeeze: caged, unbounded, finger 1 in hole 0 (polygon 1)"), std::string::npos)
       << query.out;
   EXPECT_EQ(query.json["squeeze"]["unbounded"], true);
+  // The OMPL check has nothing to search for; simulate nothing to shake: both say why (exit 2, one line).
+  test::expect_refused_with(test::run("check " + good("ring_square.json") + " --placement 2,2,10,10 --level 5"),
+                            {"check: finger 1 is in hole 0 of the object: caged at every dispersion"}, "check");
   for (const auto& [file, part] :
        {std::pair{"hole_crossing_outline.json", "polygons 0 and 2 cross"},
         std::pair{"holes_overlapping.json", "polygons 1 and 2, holes of polygon 0, overlap"},

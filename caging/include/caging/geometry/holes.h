@@ -36,7 +36,8 @@ struct HoleCage {
 /// A point of hole h's free region and its clearance: among the centroids of
 /// a constrained triangulation of the region (the hole minus its islands),
 /// the one farthest from the boundary (of the largest triangles), checked to
-/// lie strictly inside with exact predicates.
+/// lie strictly inside with exact predicates. Clearance 0 (and the hole's
+/// first vertex) when no candidate is strictly inside: no finger fits.
 [[nodiscard]] HoleCage hole_representative(const std::vector<NestedRing>& nested, int hole);
 
 }  // namespace caging
