@@ -97,14 +97,24 @@ Object object_of(const py::handle& value, const char* what) {
   return load_object(path);
 }
 
+py::array_t<double> ring_array(const std::vector<Vec2>& ring) {
+  py::array_t<double> a({static_cast<py::ssize_t>(ring.size()), py::ssize_t{2}});
+  auto m = a.mutable_unchecked<2>();
+  for (std::size_t k = 0; k < ring.size(); ++k) m(k, 0) = ring[k].x(), m(k, 1) = ring[k].y();
+  return a;
+}
+
 py::list polygons_of(const Object& o) {
   py::list out;
-  for (const auto& ring : o.polygons) {
-    py::array_t<double> a({static_cast<py::ssize_t>(ring.size()), py::ssize_t{2}});
-    auto m = a.mutable_unchecked<2>();
-    for (std::size_t k = 0; k < ring.size(); ++k) m(k, 0) = ring[k].x(), m(k, 1) = ring[k].y();
-    out.append(a);
-  }
+  for (const auto& ring : o.polygons) out.append(ring_array(ring));
+  return out;
+}
+
+// The nested rings of one parity: holes (odd levels) or islands (even levels >= 2).
+py::list nested_of(const Object& o, bool holes) {
+  py::list out;
+  for (const auto& ring : o.nested)
+    if ((ring.level % 2 == 1) == holes) out.append(ring_array(ring.points));
   return out;
 }
 
@@ -235,7 +245,15 @@ void bind_objects(py::module_& m) {
       .def_readonly("source", &Object::source, "the file (or name) it came from, as messages name it")
       .def_readonly("notes", &Object::notes, "repairs made while loading (merged vertices, flipped orientation, ...)")
       .def_property_readonly("vertex_count", &Object::vertex_count)
-      .def_property_readonly("polygons", &polygons_of, "2D: the polygons, each an (N, 2) array, counter-clockwise")
+      .def_property_readonly("polygons", &polygons_of,
+                             "2D: the outlines (the polygons not inside another), each an (N, 2) array, "
+                             "counter-clockwise")
+      .def_property_readonly(
+          "holes", [](const Object& o) { return nested_of(o, true); },
+          "2D: the holes (polygons inside an outline or an island), each an (N, 2) array, clockwise")
+      .def_property_readonly(
+          "islands", [](const Object& o) { return nested_of(o, false); },
+          "2D: the islands (polygons inside a hole), each an (N, 2) array, counter-clockwise")
       .def_property_readonly(
           "vertices", [](const Object& o) { return rows_array<double>(o.mesh.vertices); },
           "3D: the mesh vertices, an (N, 3) array")

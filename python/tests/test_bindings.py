@@ -70,6 +70,18 @@ def test_numpy_polygon_equals_file():
     assert len(a["solution_sets"]) > 0
 
 
+def test_polygon_with_a_hole_gives_a_hole_cage():
+    outer = np.array([[0, 0], [4, 0], [4, 4], [0, 4]], dtype=float)
+    inner = np.array([[1, 1], [3, 1], [3, 3], [1, 3]], dtype=float)
+    ring = caging.polygon([outer, inner])
+    assert len(ring.polygons) == 1 and len(ring.holes) == 1 and ring.islands == []
+    result = caging.cages(ring)
+    holes = json.loads(result.to_json())["hole_cages"]
+    assert len(holes) == 1 and holes[0]["unbounded"] is True and holes[0]["point"] == [2.0, 2.0]
+    answers = json.loads(result.query(np.array([[[2.0, 2.0], [10.0, 10.0]]])).to_json())
+    assert answers[0]["squeeze"]["unbounded"] is True and answers[0]["in_holes"][0]["finger"] == 1
+
+
 def test_numpy_mesh_equals_file():
     crate = caging.load(CRATE)
     rebuilt = caging.mesh(crate.vertices, crate.faces, name="crate")

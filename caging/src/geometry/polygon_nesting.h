@@ -3,7 +3,6 @@
 // so on by nesting level), decided exactly once the boundaries are known to be
 // pairwise disjoint.
 #include <cstddef>
-#include <optional>
 #include <set>
 #include <string>
 #include <utility>
