@@ -144,4 +144,17 @@ std::string polygon_file_text(const Object& object) {
   return out;
 }
 
+double polygon_object_area(const Object& object) {
+  auto ring_area = [](const std::vector<Vec2>& ring) {
+    double a = 0.0;
+    for (std::size_t i = 0; i < ring.size(); ++i)
+      a += 0.5 * (ring[i].x() * ring[(i + 1) % ring.size()].y() - ring[i].y() * ring[(i + 1) % ring.size()].x());
+    return a;
+  };
+  double a = 0.0;  // outlines and islands counter-clockwise, holes clockwise: the signed sum is the area
+  for (const auto& p : object.polygons) a += ring_area(p);
+  for (const auto& r : object.nested) a += ring_area(r.points);
+  return a;
+}
+
 }  // namespace caging::cli

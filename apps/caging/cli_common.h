@@ -39,4 +39,7 @@ void write_json_if_asked(const std::string& path, const Json& json);
 /// A CagingRun whose estimates (and, with_notes, notes) go to stderr.
 [[nodiscard]] CagingRun run_announced(const Scene& scene, const CageRequest& request, bool with_notes = true);
 
+/// The area of a 2D object: its outlines and islands less its holes.
+double polygon_object_area(const Object& object);
+
 }  // namespace caging::cli

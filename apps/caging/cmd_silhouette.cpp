@@ -20,19 +20,6 @@ struct SilhouetteArgs {
   std::string out;
 };
 
-double area(const Object& object) {
-  auto ring_area = [](const std::vector<Vec2>& ring) {
-    double a = 0.0;
-    for (std::size_t i = 0; i < ring.size(); ++i)
-      a += 0.5 * (ring[i].x() * ring[(i + 1) % ring.size()].y() - ring[i].y() * ring[(i + 1) % ring.size()].x());
-    return a;
-  };
-  double a = 0.0;  // outlines and islands counter-clockwise, holes clockwise: the signed sum is the area
-  for (const auto& p : object.polygons) a += ring_area(p);
-  for (const auto& r : object.nested) a += ring_area(r.points);
-  return a;
-}
-
 }  // namespace
 
 Command add_silhouette_command(CLI::App& root) {
@@ -52,7 +39,7 @@ Command add_silhouette_command(CLI::App& root) {
             for (const auto& note : mesh.notes) std::fprintf(stderr, "note: %s: %s\n", state->mesh.c_str(), note.c_str());
             write_file_atomically(state->out, polygon_file_text(flat));
             std::printf("%s: %s; area %.6g; written to %s\n", state->mesh.c_str(), flat.notes.front().c_str(),
-                        area(flat), state->out.c_str());
+                        polygon_object_area(flat), state->out.c_str());
             return 0;
           }};
 }

@@ -42,17 +42,6 @@ double volume(const Object& object) {
   return v;
 }
 
-double area(const Object& object) {
-  double a = 0.0;
-  for (const auto& ring : object.polygons)
-    for (std::size_t i = 0; i < ring.size(); ++i) {
-      const auto& p = ring[i];
-      const auto& q = ring[(i + 1) % ring.size()];
-      a += 0.5 * (p.x() * q.y() - p.y() * q.x());
-    }
-  return a;
-}
-
 struct SimplifyArgs {
   std::string object;
   int max_vertices = 40;
@@ -120,7 +109,7 @@ Command add_simplify_command(CLI::App& root) {
             }
             if (!state->inner.empty()) throw InputError("--inner: only for a 3D mesh (2D computes both bounds)");
             write_bounds(*state, object, simplify_conservative(object, state->max_vertices),
-                         {".json", polygon_file_text, "area", area});
+                         {".json", polygon_file_text, "area", polygon_object_area});
             return 0;
           }};
 }
