@@ -21,19 +21,15 @@
 #include "caging/roadmaps/n_finger_caging.h"
 #include "caging/decomposition/workspace.h"
 
+#include "support/test_shapes.h"
+
 namespace {
 
 using caging::NFingerOptions;
 using caging::Object;
 using caging::SqueezeCells;
 
-Object polygon(std::vector<caging::Vec2> points) {
-  Object o;
-  o.dimension = 2;
-  o.polygons = {std::move(points)};
-  o.source = "bench";
-  return o;
-}
+Object polygon(std::vector<caging::Vec2> points) { return caging::test::polygon_object({std::move(points)}); }
 
 // 13 vertices: an E (three prongs, two notches) with a bevelled corner.
 Object e13() {

@@ -22,6 +22,8 @@
 #include "caging/geometry/loaders.h"
 #include "caging/roadmaps/robust_caging.h"
 
+#include "support/test_shapes.h"
+
 namespace {
 
 using caging::DeformationNorm;
@@ -29,13 +31,7 @@ using caging::Object;
 using caging::RobustOptions;
 using V = Eigen::Vector2d;
 
-Object polygon(std::vector<caging::Vec2> points) {
-  Object o;
-  o.dimension = 2;
-  o.polygons = {std::move(points)};
-  o.source = "bench";
-  return o;
-}
+Object polygon(std::vector<caging::Vec2> points) { return caging::test::polygon_object({std::move(points)}); }
 
 struct Case {
   std::string name;

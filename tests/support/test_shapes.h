@@ -19,6 +19,14 @@ inline Object polygon_object(std::vector<std::vector<Vec2>> polygons) {
   return o;
 }
 
+/// The signed area of a ring: positive when counter-clockwise.
+inline double signed_area(const std::vector<Vec2>& ring) {
+  double a = 0.0;
+  for (std::size_t i = 0; i < ring.size(); ++i)
+    a += ring[i].x() * ring[(i + 1) % ring.size()].y() - ring[(i + 1) % ring.size()].x() * ring[i].y();
+  return a / 2.0;
+}
+
 /// The C shape of DESIGN.md: a 4 x 4 square with a 3 x 2 notch from the right.
 /// One squeezing cage, critical value sqrt(2); no stretching cage.
 inline Object c_shape() {

@@ -10,6 +10,7 @@
 #include "caging/geometry/holes.h"
 #include "caging/geometry/loaders.h"
 #include "caging/support/error.h"
+#include "support/test_shapes.h"
 
 namespace {
 
@@ -20,12 +21,7 @@ using caging::Vec2;
 std::string good(const std::string& name) { return std::string(CAGING_TEST_DATA_DIR) + "/good/" + name; }
 std::string bad(const std::string& name) { return std::string(CAGING_TEST_DATA_DIR) + "/bad/" + name; }
 
-double signed_area(const std::vector<Vec2>& p) {
-  double a = 0.0;
-  for (std::size_t i = 0; i < p.size(); ++i)
-    a += p[i].x() * p[(i + 1) % p.size()].y() - p[(i + 1) % p.size()].x() * p[i].y();
-  return a / 2.0;
-}
+using caging::test::signed_area;
 
 std::string error_of(const std::string& path) {
   try {

@@ -11,6 +11,7 @@
 #include "caging/geometry/silhouette.h"
 #include "caging/support/error.h"
 #include "support/scratch_cli.h"
+#include "support/test_shapes.h"
 
 namespace {
 
@@ -19,12 +20,7 @@ using caging::Vec2;
 
 std::string good(const std::string& name) { return std::string(CAGING_TEST_DATA_DIR) + "/good/" + name; }
 
-double signed_area(const std::vector<Vec2>& p) {
-  double a = 0.0;
-  for (std::size_t i = 0; i < p.size(); ++i)
-    a += p[i].x() * p[(i + 1) % p.size()].y() - p[(i + 1) % p.size()].x() * p[i].y();
-  return a / 2.0;
-}
+using caging::test::signed_area;
 
 void expect_box(const std::vector<Vec2>& ring, double x0, double y0, double x1, double y1) {
   for (const auto& p : ring) {
