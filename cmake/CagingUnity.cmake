@@ -10,7 +10,9 @@
 # CGAL kernels and mesh algorithms, and compiling them together took 123 s
 # instead of 191 s.
 # The debug-checks presets turn it off, so that every file still compiles on
-# its own (no file may rely on an include of the file before it).
+# its own (no file may rely on an include of the file before it). So does the
+# fuzz preset: it builds only the readers, and their files compiled two at a
+# time (166 s) beat the geometry folder as one unit on one core (228 s).
 include_guard(GLOBAL)
 
 option(CAGING_UNITY_BUILD "Compile the sources of each module, the program and the Python module as one translation unit" ON)
