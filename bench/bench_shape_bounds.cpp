@@ -40,6 +40,24 @@ void BM_CageBetweenBounds2000(benchmark::State& state) {
 }
 BENCHMARK(BM_CageBetweenBounds2000)->Arg(40)->Arg(20)->Unit(benchmark::kMillisecond);
 
+// A noisy 4,000-point contour (the star's radius 1 +- 0.3, noise +-0.01) at a
+// stated tolerance, end to end: the bounds within it, then both two-finger
+// roadmaps between them. state.range(0): the tolerance in thousandths.
+void BM_NoisyContour4000AtTolerance(benchmark::State& state) {
+  const Object dense = dense_star(4000, 3);
+  const double tolerance = static_cast<double>(state.range(0)) / 1000.0;
+  std::size_t sets = 0;
+  for (auto _ : state) {
+    const caging::ShapeBounds b = caging::simplify_within(dense, tolerance);
+    caging::TwoFingerCaging c(b);
+    sets = c.result().solution_sets.size();
+    state.counters["inner_vertices"] = b.inner.vertex_count();
+    state.counters["outer_vertices"] = b.outer.vertex_count();
+  }
+  state.counters["sets"] = static_cast<double>(sets);
+}
+BENCHMARK(BM_NoisyContour4000AtTolerance)->Arg(20)->Arg(50)->Unit(benchmark::kMillisecond);
+
 void BM_SqueezeBetweenBounds2000(benchmark::State& state) {
   const caging::ShapeBounds b = caging::simplify_conservative(dense_star(2000, 3), static_cast<int>(state.range(0)));
   caging::CageOptions o;

@@ -72,6 +72,15 @@ void add_cage_options(CLI::App& app, CageRequest& o, bool object_required, bool 
   app.add_option("--min-quality", o.min_quality,
                  "drop solution sets whose quality is below Q (object units) or Q% of the object's radius; the count "
                  "dropped is reported");
+  app.add_option("--tolerance", o.tolerance,
+                 "2D: the scale (object units) below which the contour's shape is not known: cage between "
+                 "conservative bounds within this distance of it, so that pockets narrower than the noise hold no cage")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--max-vertices", o.max_vertices,
+                 "2D: an object with more vertices (and no --tolerance) is caged between conservative bounds of at "
+                 "most this many each, with a note; 0: never")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
   app.add_option("--box", o.box, "half-width of the workspace box in object radii (>= 3)")->capture_default_str();
   app.add_option("--decomposition", o.decomposition,
                  "convex cells for n-finger squeezing: cover (overlapping cells outside the faces; convex objects and "

@@ -8,12 +8,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <queue>
 #include <stdexcept>
 #include <tuple>
 
 #include "caging/support/error.h"
 #include "caging/geometry/loaders.h"
+#include "support/text.h"
 
 namespace caging {
 namespace {
@@ -66,7 +68,16 @@ class Simplifier {
     }
     alive_.assign(pt_.size(), 1);
     version_.assign(pt_.size(), 0);
+    original_ = pt_;
+    original_next_ = next_;
+    origin_.resize(pt_.size());
+    for (int v = 0; v < static_cast<int>(pt_.size()); ++v) origin_[v] = v;
   }
+
+  // Moves are taken only while every input vertex stays within `tolerance` of
+  // the new boundary and every new vertex within `tolerance` of the input's
+  // boundary (infinite: no limit, as many moves as the target needs).
+  void set_tolerance(double tolerance) { tolerance_ = tolerance; }
 
   // Greedy until at most target vertices remain; returns the vertex count reached.
   int run(int target) {
@@ -182,6 +193,7 @@ class Simplifier {
     // Edges touching u or w other than (t,u), (u,v), (v,w), (w,x) are not adjacent in the ring.
     if (!segment_clear(pt_[u], pt_[w], {t, u, v, w})) return false;
     if (size_[ring_of_[v]] == 4 && orient(pt_[t], pt_[u], pt_[w]) == 0) return false;
+    if (!within_tolerance(u, w, {pt_[u], pt_[w]})) return false;
     alive_[v] = 0;
     next_[u] = w;
     prev_[w] = u;
@@ -212,6 +224,7 @@ class Simplifier {
     if (!region_clear(added, {u, v1, v2, w})) return false;
     if (!segment_clear(pt_[u], x, {t, u, v1, v2}) || !segment_clear(x, pt_[w], {v1, v2, w})) return false;
     if (size_[ring_of_[v1]] == 4 && orient(pt_[u], x, pt_[w]) == 0) return false;
+    if (!within_tolerance(u, w, {pt_[u], x, pt_[w]}) || !near_input(x, u, w)) return false;
     // v1 becomes X; v2 goes.
     pt_[v1] = x;
     alive_[v2] = 0;
@@ -223,7 +236,37 @@ class Simplifier {
     return true;
   }
 
+  static double segment_distance(const Vec2& p, const Vec2& a, const Vec2& b) {
+    const Vec2 d = b - a;
+    const double dd = d.squaredNorm();
+    const double t = dd > 0.0 ? std::clamp((p - a).dot(d) / dd, 0.0, 1.0) : 0.0;
+    return (p - (a + t * d)).norm();
+  }
+
+  // Every input vertex of the stretch of input boundary that the current
+  // vertices u .. w stand for lies within the tolerance of `path`.
+  bool within_tolerance(int u, int w, const std::vector<Vec2>& path) const {
+    if (!std::isfinite(tolerance_)) return true;
+    for (int q = origin_[u];; q = original_next_[q]) {
+      double d = std::numeric_limits<double>::infinity();
+      for (std::size_t k = 0; k + 1 < path.size(); ++k) d = std::min(d, segment_distance(original_[q], path[k], path[k + 1]));
+      if (d > tolerance_) return false;
+      if (q == origin_[w]) return true;
+    }
+  }
+
+  // A new vertex x lies within the tolerance of that stretch of input boundary.
+  bool near_input(const Vec2& x, int u, int w) const {
+    if (!std::isfinite(tolerance_)) return true;
+    for (int q = origin_[u]; q != origin_[w]; q = original_next_[q])
+      if (segment_distance(x, original_[q], original_[original_next_[q]]) <= tolerance_) return true;
+    return false;
+  }
+
   std::vector<Vec2> pt_;
+  std::vector<Vec2> original_;
+  std::vector<int> original_next_, origin_;
+  double tolerance_ = std::numeric_limits<double>::infinity();
   std::vector<int> next_, prev_, ring_of_, size_, version_;
   std::vector<char> alive_;
   std::priority_queue<Candidate> heap_;
@@ -239,14 +282,15 @@ double signed_area(const std::vector<Vec2>& ring) {
   return 0.5 * a;
 }
 
-Object simplified(const Object& object, bool outer, int max_vertices) {
+Object simplified(const Object& object, bool outer, int max_vertices, double tolerance) {
   std::vector<std::vector<Vec2>> rings = object.polygons;  // validated: counter-clockwise
   if (!outer)
     for (auto& ring : rings) std::reverse(ring.begin(), ring.end());
   Simplifier s(rings);
+  s.set_tolerance(tolerance);
   const int reached = s.run(max_vertices);
   const char* which = outer ? "outer" : "inner";
-  if (reached > max_vertices)
+  if (reached > max_vertices && !std::isfinite(tolerance))
     throw_input_error(object.source, std::string("cannot simplify the ") + which + " bound to " +
                                          std::to_string(max_vertices) + " vertices (stuck at " +
                                          std::to_string(reached) + ")");
@@ -260,9 +304,7 @@ Object simplified(const Object& object, bool outer, int max_vertices) {
   return out;
 }
 
-}  // namespace
-
-ShapeBounds simplify_conservative(const Object& object, int max_vertices) {
+void check_simplifiable(const Object& object) {
   if (object.dimension != 2)
     throw_input_error(object.source, "simplify: 3D meshes are not supported by this version (2D polygons only)");
   // The outlines' inner bound could cover a hole, which is not occupied: refused rather than written wrong.
@@ -270,17 +312,36 @@ ShapeBounds simplify_conservative(const Object& object, int max_vertices) {
     if (ring.level % 2 == 1)
       throw_input_error(object.source, "simplify: objects with holes are not supported by this version (polygon " +
                                            std::to_string(ring.file_polygon) + " is a hole)");
-  const int minimum = 3 * static_cast<int>(object.polygons.size());
-  if (max_vertices < minimum)
-    throw_input_error(object.source, "simplify: --max-vertices " + std::to_string(max_vertices) +
-                                         " is below 3 per polygon (" + std::to_string(minimum) + ")");
-  ShapeBounds b{simplified(object, false, max_vertices), simplified(object, true, max_vertices)};
-  // Each move keeps the containment by construction; verify it exactly anyway.
+}
+
+// Each move keeps the containment by construction; verify it exactly anyway.
+ShapeBounds verified(const Object& object, ShapeBounds b) {
   if (auto p = polygon_containment_problem(b.inner.polygons, object.polygons, "simplified inner bound", "object"))
     throw std::logic_error("simplify_conservative: " + *p);
   if (auto p = polygon_containment_problem(object.polygons, b.outer.polygons, "object", "simplified outer bound"))
     throw std::logic_error("simplify_conservative: " + *p);
   return b;
+}
+
+}  // namespace
+
+ShapeBounds simplify_conservative(const Object& object, int max_vertices) {
+  check_simplifiable(object);
+  const int minimum = 3 * static_cast<int>(object.polygons.size());
+  if (max_vertices < minimum)
+    throw_input_error(object.source, "simplify: --max-vertices " + std::to_string(max_vertices) +
+                                         " is below 3 per polygon (" + std::to_string(minimum) + ")");
+  const double unlimited = std::numeric_limits<double>::infinity();
+  return verified(object, {simplified(object, false, max_vertices, unlimited),
+                           simplified(object, true, max_vertices, unlimited)});
+}
+
+ShapeBounds simplify_within(const Object& object, double tolerance) {
+  check_simplifiable(object);
+  if (!std::isfinite(tolerance) || !(tolerance > 0.0))
+    throw_input_error(object.source, "--tolerance: must be a finite number > 0, got " + round_trip_number(tolerance));
+  const int minimum = 3 * static_cast<int>(object.polygons.size());
+  return verified(object, {simplified(object, false, minimum, tolerance), simplified(object, true, minimum, tolerance)});
 }
 
 }  // namespace caging

@@ -16,6 +16,7 @@
 #include "caging/geometry/normalization.h"
 #include "caging/geometry/pieces.h"
 #include "caging/bounds/offset.h"
+#include "caging/bounds/simplify.h"
 #include "caging/geometry/shape_bounds.h"
 #include "embedded_object.h"
 
@@ -42,6 +43,44 @@ void copy_fingers_and_dispersion(const Scene& scene, Setting& out) {
   out.ghost_fingers = scene.ghost_fingers;
   out.dispersion = scene.dispersion;
   out.dispersion_params = scene.dispersion_params;
+}
+
+// --min-quality, else the --tolerance: a set whose quality (the room between
+// its critical value and its representative) is below the stated noise is a
+// pocket of the noise, not a cage a hand can use.
+std::string effective_min_quality(const CageRequest& o) {
+  if (!o.min_quality.empty() || !(o.tolerance > 0.0)) return o.min_quality;
+  return fmt(o.tolerance);
+}
+
+// --tolerance, or a 2D object denser than --max-vertices: conservative bounds
+// instead of the object (Proposition 15: a cage of the bounds cages it).
+void simplify_dense_object(Scene& scene, const CageRequest& o) {
+  if (!std::isfinite(o.tolerance) || o.tolerance < 0.0)
+    throw InputError("--tolerance: must be a finite number > 0, got " + fmt(o.tolerance));
+  if (o.max_vertices < 0) throw InputError("--max-vertices: must be >= 0, got " + std::to_string(o.max_vertices));
+  const int vertices = scene.object.vertex_count();
+  if (o.tolerance > 0.0) {
+    if (scene.bounds) throw InputError("--tolerance: the object is already given by shape bounds (--inner/--outer)");
+    if (scene.object.dimension != 2)
+      throw InputError("--tolerance: for 2D polygons only by this version (" + scene.object_path + " is a 3D mesh)");
+    scene.bounds = simplify_within(scene.object, o.tolerance);
+    scene.simplification = "note: --tolerance " + fmt(o.tolerance) + ": caged between conservative bounds within " +
+                           fmt(o.tolerance) + " of the object's " + std::to_string(vertices) +
+                           " vertices, sets of quality below it dropped unless --min-quality says otherwise";
+  } else if (o.max_vertices > 0 && vertices > o.max_vertices && !scene.bounds && scene.object.dimension == 2 &&
+             scene.object.nested.empty()) {
+    scene.bounds = simplify_conservative(scene.object, o.max_vertices);
+    scene.simplification = "note: the object has " + std::to_string(vertices) + " vertices, more than --max-vertices " +
+                           std::to_string(o.max_vertices) +
+                           ": caged between conservative bounds of at most that many (--tolerance EPS states the "
+                           "scale of its noise instead; --max-vertices 0 cages it as it is)";
+  } else {
+    return;
+  }
+  scene.simplification += " (inner " + std::to_string(scene.bounds->inner.vertex_count()) + ", outer " +
+                          std::to_string(scene.bounds->outer.vertex_count()) + " vertices)";
+  scene.object = scene.bounds->inner;
 }
 
 }  // namespace
@@ -108,6 +147,7 @@ Scene apply_request(Scene scene, const CageRequest& o) {
   }
   if (!scene.bounds && scene.object.dimension == 2 && scene.nested_rings.empty())
     scene.nested_rings = scene.object.nested;  // before a disc finger grows the (filled) object
+  simplify_dense_object(scene, o);
   if (o.finger_radius_given) {
     if (!std::isfinite(o.finger_radius) || o.finger_radius < 0.0)
       throw InputError("--finger-radius: must be a finite number >= 0, got " + fmt(o.finger_radius));
@@ -149,6 +189,7 @@ CagingRun::~CagingRun() = default;
 
 CagingRun::CagingRun(const Scene& scene, const CageRequest& o, const Announce& announce)
     : placement_fingers_(scene.fingers + scene.ghost_fingers), dimension_(scene.object.dimension) {
+  if (!scene.simplification.empty()) notes_.push_back(scene.simplification);
   const CageOptions options = cage_options_for(o, scene);
   if (two_finger_scene(scene)) {
     if (o.decomposition == "cover")
@@ -157,7 +198,7 @@ CagingRun::CagingRun(const Scene& scene, const CageRequest& o, const Announce& a
           "distance use merged or triangulation)");
     two_ = scene.bounds ? std::make_unique<TwoFingerCaging>(*scene.bounds, options)
                         : std::make_unique<TwoFingerCaging>(scene.object, options);
-    drop_low_quality_sets(scene, o.min_quality);
+    drop_low_quality_sets(scene, effective_min_quality(o));
     add_hole_cages(scene);
     return;
   }
@@ -203,7 +244,7 @@ CagingRun::CagingRun(const Scene& scene, const CageRequest& o, const Announce& a
     notes_.push_back("warning: " + std::to_string(many_->numerical_failures()) +
                      " subproblems could not be solved; they were counted as escape routes at the lowest possible "
                      "dispersion (cages may be missed or their critical values understated, never overstated)");
-  drop_low_quality_sets(scene, o.min_quality);
+  drop_low_quality_sets(scene, effective_min_quality(o));
   add_hole_cages(scene);
 }
 

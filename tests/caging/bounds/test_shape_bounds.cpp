@@ -5,15 +5,18 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <numbers>
 #include <random>
 #include <sstream>
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include "caging/roadmaps/two_finger.h"
 #include "caging/support/error.h"
@@ -479,6 +482,100 @@ TEST(Simplify, IsDeterministic) {
   EXPECT_EQ(a.outer.polygons, b.outer.polygons);
 }
 
+// The C shape's outline sampled every `spacing` along its edges, each sample
+// but the corners moved off the edge by +-amplitude (alternating, random
+// size): a noisy contour whose pockets hold cages of their own.
+Object noisy_c_shape(double spacing, double amplitude, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> size(0.5, 1.0);
+  const std::vector<Vec2> corners = c_shape().polygons[0];
+  std::vector<Vec2> ring;
+  int sign = 1;
+  for (std::size_t k = 0; k < corners.size(); ++k) {
+    const Vec2 a = corners[k], b = corners[(k + 1) % corners.size()];
+    const Vec2 normal = Vec2((b - a).y(), -(b - a).x()).normalized();
+    const int steps = static_cast<int>(std::ceil((b - a).norm() / spacing));
+    ring.push_back(a);
+    for (int i = 1; i < steps; ++i, sign = -sign)
+      ring.push_back(a + (b - a) * (static_cast<double>(i) / steps) + sign * amplitude * size(rng) * normal);
+  }
+  return polygon_object({ring});
+}
+
+double distance_to_boundary(const Vec2& p, const Object& o) {
+  double best = std::numeric_limits<double>::infinity();
+  for (const auto& ring : o.polygons)
+    for (std::size_t k = 0; k < ring.size(); ++k) {
+      const Vec2 a = ring[k], d = ring[(k + 1) % ring.size()] - a;
+      const double t = std::clamp((p - a).dot(d) / d.squaredNorm(), 0.0, 1.0);
+      best = std::min(best, (p - (a + t * d)).norm());
+    }
+  return best;
+}
+
+TEST(SimplifyWithin, BoundsStayWithinTheToleranceOfTheNoisyContour) {
+  const Object noisy = noisy_c_shape(0.04, 0.01, 7);
+  ASSERT_GT(noisy.vertex_count(), 500);
+  const double tolerance = 0.05;
+  const ShapeBounds b = simplify_within(noisy, tolerance);
+  // Most of the noise is gone (the greedy moves stop where any further one
+  // would leave the tolerance).
+  EXPECT_LT(b.inner.vertex_count(), noisy.vertex_count() / 4);
+  EXPECT_LT(b.outer.vertex_count(), noisy.vertex_count() / 4);
+  EXPECT_FALSE(polygon_containment_problem(b.inner.polygons, noisy.polygons).has_value());
+  EXPECT_FALSE(polygon_containment_problem(noisy.polygons, b.outer.polygons).has_value());
+  // Every input vertex within the tolerance of each bound, every bound vertex within it of the input.
+  for (const Object* bound : {&b.inner, &b.outer}) {
+    for (const auto& p : noisy.polygons[0]) EXPECT_LE(distance_to_boundary(p, *bound), tolerance + 1e-12);
+    for (const auto& p : bound->polygons[0]) EXPECT_LE(distance_to_boundary(p, noisy), tolerance + 1e-12);
+  }
+  // A tolerance below the noise keeps most of it.
+  EXPECT_GT(simplify_within(noisy, 0.002).outer.vertex_count(), noisy.vertex_count() / 2);
+  // Deterministic.
+  const ShapeBounds again = simplify_within(noisy, tolerance);
+  EXPECT_EQ(again.inner.polygons, b.inner.polygons);
+  EXPECT_EQ(again.outer.polygons, b.outer.polygons);
+}
+
+TEST(SimplifyWithin, PocketsNarrowerThanTheNoiseHoldNoCage) {
+  // The clean C shape has one squeezing cage (critical value sqrt 2, over the
+  // left wall) and no stretching cage; its noisy contour has hundreds more,
+  // in the pockets between the noise. Between bounds within a tolerance above
+  // the noise a few are left, and only the wall's has a quality above the
+  // tolerance, its critical value within the noise and tolerance of sqrt 2.
+  const Object noisy = noisy_c_shape(0.04, 0.01, 7);
+  const TwoFingerCaging exact(noisy);
+  EXPECT_GT(exact.result().solution_sets.size(), 500u);
+  const double tolerance = 0.05;
+  const TwoFingerCaging within(simplify_within(noisy, tolerance));
+  EXPECT_LE(within.result().solution_sets.size(), 15u);
+  int above = 0;
+  for (const SolutionSet& s : within.result().solution_sets) {
+    // Conservative: each representative is caged for the noisy contour, at least as tightly.
+    const auto q = exact.query(s.representative);
+    ASSERT_TRUE(q.squeeze.caged || q.stretch.caged) << "set " << s.id;
+    if (s.mode == CageMode::kSqueeze) {
+      ASSERT_TRUE(q.squeeze.caged);
+      EXPECT_GE(*q.squeeze.critical_value, s.critical_value - 1e-9);
+    }
+    if (s.quality < tolerance) continue;
+    ++above;
+    EXPECT_EQ(s.mode, CageMode::kSqueeze);
+    EXPECT_NEAR(s.critical_value, std::numbers::sqrt2, 2 * (tolerance + 0.01) * std::numbers::sqrt2);
+  }
+  EXPECT_EQ(above, 1);
+}
+
+TEST(SimplifyWithin, BadToleranceOr3DIsInputError) {
+  const Object noisy = noisy_c_shape(0.2, 0.01, 1);
+  for (double bad : {0.0, -0.1, std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity()})
+    EXPECT_THROW((void)simplify_within(noisy, bad), InputError) << bad;
+  Object cube;
+  cube.dimension = 3;
+  cube.source = "cube";
+  EXPECT_THROW((void)simplify_within(cube, 0.1), InputError);
+}
+
 // --- CLI ---
 
 namespace fs = std::filesystem;
@@ -563,6 +660,41 @@ TEST(ShapeBoundsCli, FingerRadiusAndSimplify) {
   EXPECT_NE(between.out.find("shape bounds: inner 6 vertices, outer 6 vertices"), std::string::npos) << between.out;
   const auto low = run("simplify " + c + " --max-vertices 2 --out " + (scratch() / "x.json").string());
   EXPECT_EQ(low.code, 2);
+}
+
+TEST(ShapeBoundsCli, ToleranceAndMaxVerticesCageBetweenBoundsWithANote) {
+  const Object contour = noisy_c_shape(0.04, 0.01, 7);
+  nlohmann::json ring = nlohmann::json::array();
+  for (const auto& p : contour.polygons[0]) ring.push_back({p.x(), p.y()});
+  nlohmann::json doc;
+  doc["dimension"] = 2;
+  doc["polygons"] = nlohmann::json::array();
+  doc["polygons"].push_back(ring);
+  const std::string noisy = write("noisy_c.json", doc.dump());
+  const auto within = run("cages " + noisy + " --tolerance 0.05");
+  ASSERT_EQ(within.code, 0) << within.err;
+  EXPECT_NE(within.err.find("note: --tolerance 0.05: caged between conservative bounds within 0.05 of the object's"),
+            std::string::npos)
+      << within.err;
+  // With --tolerance and no --min-quality, sets of quality below the tolerance are dropped.
+  EXPECT_NE(within.out.find("solution sets: 1 squeezing, 0 stretching"), std::string::npos) << within.out;
+  EXPECT_NE(within.err.find("note: --min-quality 0.05: dropped "), std::string::npos) << within.err;
+  // Denser than --max-vertices: bounds of at most that many, said in a note.
+  const auto capped = run("cages " + noisy + " --max-vertices 60");
+  ASSERT_EQ(capped.code, 0) << capped.err;
+  EXPECT_NE(capped.err.find("more than --max-vertices 60: caged between conservative bounds"), std::string::npos)
+      << capped.err;
+  EXPECT_NE(capped.out.find("shape bounds: inner "), std::string::npos);
+  // --max-vertices 0 cages the contour as it is: no bounds.
+  const auto exact = run("cages " + noisy + " --max-vertices 0");
+  ASSERT_EQ(exact.code, 0) << exact.err;
+  EXPECT_EQ(exact.out.find("shape bounds:"), std::string::npos);
+  EXPECT_EQ(run("cages " + noisy + " --tolerance -1").code, 2);
+  const std::string c = write("c4.json", kC);
+  const std::string outer = write("c4_outer.json", kCOuter);
+  const auto both = run("cages --inner " + c + " --outer " + outer + " --tolerance 0.1");
+  EXPECT_EQ(both.code, 2);
+  EXPECT_NE(both.err.find("--tolerance: the object is already given by shape bounds"), std::string::npos) << both.err;
 }
 
 }  // namespace

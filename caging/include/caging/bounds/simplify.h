@@ -17,6 +17,17 @@ namespace caging {
 /// below 3 per polygon, or the target cannot be reached.
 [[nodiscard]] ShapeBounds simplify_conservative(const Object& object, int max_vertices);
 
+/// The same conservative simplification at a stated scale of noise: the
+/// moves of simplify_conservative, cheapest first, each taken only while every
+/// vertex of the input stays within `tolerance` of the bound's boundary and
+/// every new vertex lies within `tolerance` of the input's boundary, for as
+/// long as any move is left (at least 3 vertices per polygon). Pockets and
+/// spikes narrower than the tolerance disappear from the outer and the inner
+/// bound respectively, so the cages they held are not reported. Throws
+/// InputError for a 3D object, an object with holes, or a tolerance that is
+/// not a finite number > 0.
+[[nodiscard]] ShapeBounds simplify_within(const Object& object, double tolerance);
+
 /// The outer side of a conservative simplification of a dense 3D mesh
 /// (section 5.3; the inner bound comes from the user): a convex polyhedron
 /// containing the mesh with at most max_vertices vertices. The mesh's convex

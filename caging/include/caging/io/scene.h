@@ -23,6 +23,9 @@ struct Scene {
   /// for shape bounds given as files: their holes count as filled, which
   /// only leaves hole cages out (safe).
   std::vector<NestedRing> nested_rings;
+  /// What replaced a dense 2D object by conservative bounds (--tolerance, or
+  /// --max-vertices exceeded), for the run's notes; empty when nothing did.
+  std::string simplification;
   double finger_radius = 0.0;       ///< disc finger radius (0: point fingers), the scene's units
   int fingers = 2;
   /// Ghost fingers (section 6.4), numbered fingers + 1 ..: in constraints

@@ -48,6 +48,15 @@ struct CageRequest {
   /// Solution sets of quality below this are dropped (their count reported):
   /// "Q" in object units or "Q%" of the object's radius; empty: every set is kept.
   std::string min_quality;
+  /// > 0: the scale (object units) below which a 2D object's shape is not
+  /// known: it is caged between conservative bounds within this distance of
+  /// it (simplify_within), so that pockets narrower than the noise hold no cage.
+  double tolerance = 0.0;
+  /// A 2D object with more vertices than this (and no --tolerance) is caged
+  /// between conservative bounds of at most this many vertices each, with a
+  /// note; 0: never.
+  int max_vertices = kDefaultMaxVertices;
+  static constexpr int kDefaultMaxVertices = 1000;
 };
 
 /// The threshold of --min-quality in object units: "Q" as it is, "Q%" times
