@@ -148,6 +148,9 @@ def cages(
     finger_radius: float = ...,
     arc_segments: int = ...,
     sphere_subdivisions: int = ...,
+    min_quality: Union[str, float] = ...,
+    tolerance: float = ...,
+    max_vertices: int = ...,
 ) -> CageResult: ...
 def query(object: ObjectLike, placements: ArrayLike, *, query_threads: int = 1, invalid: str = "raise",
           **options: Any) -> QueryAnswers: ...

@@ -326,7 +326,10 @@ fingers (2 to 8), dispersion ('distance', 'maxpair', 'adjmax', 'adj2',
 'mindist I J D [pieces=N]', 'between I J K [C]', 'hinge I J K RA RB [H]'),
 ghost_fingers, decomposition ('auto', 'cover', 'merged', 'triangulation'),
 threads, box, max_subproblems, inner, outer (paths or Objects),
-finger_radius, arc_segments, sphere_subdivisions.
+finger_radius, arc_segments, sphere_subdivisions, min_quality ('Q' or
+'Q%'), tolerance (2D: cage between conservative bounds within it), and
+max_vertices (2D: denser objects are caged between bounds of at most this
+many vertices; 0: never).
 
 Returns a CageResult; its to_json() equals the CLI's JSON. Raises
 InputError (bad input, with the CLI's message) and KeyboardInterrupt on Ctrl-C.)doc");

@@ -163,6 +163,13 @@ void take_cage_options(Options& o, CageRequest& r) {
   o.take("max_subproblems", r.max_subproblems);
   o.take("arc_segments", r.arc_segments);
   o.take("sphere_subdivisions", r.sphere_subdivisions);
+  // "Q", "Q%" or a number (object units), as --min-quality takes it.
+  py::object min_quality = py::none();
+  if (o.take("min_quality", min_quality))
+    r.min_quality = py::isinstance<py::str>(min_quality) ? min_quality.cast<std::string>()
+                                                         : std::string(py::str(min_quality));
+  o.take("tolerance", r.tolerance);
+  o.take("max_vertices", r.max_vertices);
 }
 
 void check_cage_request(const CageRequest& r) {

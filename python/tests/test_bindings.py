@@ -91,6 +91,39 @@ def test_numpy_mesh_equals_file():
     assert a["solution_sets"] == b["solution_sets"] and len(a["solution_sets"]) > 0
 
 
+def noisy_c_shape():
+    """The C shape's outline every 0.04 along its edges, each sample but the corners 0.005-0.01 off the edge."""
+    rng = np.random.default_rng(7)
+    corners = np.array([[0, 0], [4, 0], [4, 1], [1, 1], [1, 3], [4, 3], [4, 4], [0, 4]], dtype=float)
+    ring, sign = [], 1.0
+    for k in range(len(corners)):
+        a, b = corners[k], corners[(k + 1) % len(corners)]
+        normal = np.array([(b - a)[1], -(b - a)[0]]) / np.linalg.norm(b - a)
+        steps = int(np.ceil(np.linalg.norm(b - a) / 0.04))
+        ring.append(a)
+        for i in range(1, steps):
+            ring.append(a + (b - a) * i / steps + sign * 0.01 * rng.uniform(0.5, 1.0) * normal)
+            sign = -sign
+    return caging.polygon(np.array(ring))
+
+
+def test_tolerance_min_quality_and_max_vertices_as_on_the_cli():
+    noisy = noisy_c_shape()
+    exact = caging.cages(noisy, max_vertices=0)
+    assert len(exact.solution_sets) > 500  # the pockets between the noise
+    within = caging.cages(noisy, tolerance=0.05)
+    assert len(within.solution_sets) == 1  # the wall's cage; sets of quality below the tolerance dropped
+    assert within.solution_sets[0].mode == "squeeze"
+    assert abs(within.solution_sets[0].critical_value - np.sqrt(2)) < 2 * 0.06 * np.sqrt(2)
+    assert any("--tolerance 0.05" in note for note in within.notes)
+    # The same sets as --min-quality given as a number or as text.
+    kept = caging.cages(noisy, tolerance=0.05, min_quality=0.0)
+    assert len(kept.solution_sets) > 1
+    assert len(caging.cages(noisy, tolerance=0.05, min_quality="0.05").solution_sets) == 1
+    with pytest.raises(caging.InputError, match="--tolerance"):
+        caging.cages(noisy, tolerance=-1.0)
+
+
 def test_shape_bounds_from_objects_equal_files(tmp_path):
     scene = json.loads((OBJECTS.parent / "partial_observation.json").read_text())
     paths = {k: (OBJECTS.parent / v) for k, v in scene["object"].items()}
