@@ -93,7 +93,8 @@ caging_add_tests(LIBS caging::planners caging::core SOURCES
   caging/solvers/test_finger_constraints.cpp
   caging/roadmaps/test_ghost_fingers.cpp
   caging/bounds/test_shape_bounds_escape.cpp
-  planners/test_planners.cpp)
+  planners/test_planners.cpp
+  planners/test_formation_escape.cpp)
 caging_add_tests(LIBS caging::validation SOURCES
   validation/test_validation.cpp
   validation/test_validation_heavy.cpp

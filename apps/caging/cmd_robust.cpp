@@ -12,6 +12,8 @@
 #include "caging/geometry/loaders.h"
 #include "caging/io/placements.h"
 #include "caging/io/robust_json.h"
+#include "caging/planners/check_runs.h"
+#include "caging/planners/object_geometry.h"
 #include "caging/roadmaps/robust_caging.h"
 #include "caging/support/error.h"
 #include "cli_common.h"
@@ -63,6 +65,28 @@ void print_result(const RobustResult& r) {
   }
 }
 
+// What the OMPL checker is told: the object (P- with bounds), the formation
+// and the norm, and each set's tolerance as a claim (nothing of the roadmap).
+planners::CrossCheckReport crosscheck_robust(const Object& object, const std::string& name, const RobustResult& r,
+                                             const Placement& placement, const RobustAnswer& answer,
+                                             planners::CrossCheckRequest request) {
+  CheckedSetting setting;
+  setting.object_path = name;
+  setting.object = object;
+  setting.fingers = r.fingers;
+  setting.formation = r.formation;
+  setting.deformation_norm = r.norm;
+  std::vector<Claim> claims;
+  for (const auto& s : r.solution_sets) claims.push_back({s.id, true, s.tolerance, s.quality, s.representative});
+  if (answer.caged && !answer.solution_set) claims.push_back({-1, true, answer.tolerance, 0.0, placement});
+  // The checker's box holds the formation at any rotation around the object, as the roadmap's does (section 8.2).
+  const double radius = planners::ObjectGeometry(object).circumradius();
+  request.box = std::max(request.box, 2.0 + 2.0 * r.formation.diameter() / radius);
+  std::cout << "crosscheck (OMPL, the deformation kept below each tolerance):\n";
+  return planners::crosscheck_cages(setting, claims, request,
+                                    [](const std::string& line) { std::cout << line << "\n"; });
+}
+
 }  // namespace
 
 Command add_robust_command(CLI::App& root) {
@@ -77,8 +101,13 @@ Command add_robust_command(CLI::App& root) {
     int threads = 1;
     std::string placement;
     std::string json;
+    bool crosscheck = false;
+    planners::CrossCheckRequest check;
   };
   auto state = std::make_shared<State>();
+  // The tolerances are lower bounds, a few percent below the truth at m = 16
+  // (the rotation pieces' chords): tightness is looked for 10% above them.
+  state->check.eps = 0.1;
   auto* object = app->add_option("OBJECT", state->object, "the object: a 2D polygon file");
   auto* inner = app->add_option("--inner", state->inner, "shape bounds (section 8.6.1): the inner bound P- (with --outer)");
   auto* outer = app->add_option("--outer", state->outer, "shape bounds: the outer bound P+ (with --inner)");
@@ -93,7 +122,14 @@ Command add_robust_command(CLI::App& root) {
   app->add_option("--threads", state->threads, "threads for the node subproblems (same result)")->capture_default_str();
   app->add_option("--placement", state->placement, "the grasp to rate: x1,y1,x2,y2,... (default: the formation as placed)");
   app->add_option("--json", state->json, "write the result JSON here");
+  app->add_flag("--crosscheck", state->crosscheck,
+                "test every set with the independent OMPL checker: no escape while the deformation stays below "
+                "tolerance (1 - eps), an escape found below tolerance (1 + eps); exit 1 on an escape below");
+  app->add_option("--eps", state->check.eps, "--crosscheck: the relative margin")->capture_default_str();
+  app->add_option("--time", state->check.time, "--crosscheck: budget per planner run in seconds")->capture_default_str();
+  app->add_option("--seed", state->check.seed, "--crosscheck: random seed")->capture_default_str();
   return {app, [state]() {
+            if (state->crosscheck) planners::validate_request(state->check);
             RobustOptions options;
             options.formation = parse_formation(state->formation);
             options.norm = parse_deformation_norm(state->p);
@@ -133,8 +169,15 @@ Command add_robust_command(CLI::App& root) {
             Json j = robust_to_json(robust.result(), bounds ? state->inner + " / " + state->outer : state->object,
                                     /*with_timing=*/false);
             j["query"] = robust_answer_to_json(placement, answer);
+            int status = 0;
+            if (state->crosscheck) {
+              const planners::CrossCheckReport report =
+                  crosscheck_robust(object, name, robust.result(), placement, answer, state->check);
+              j["crosscheck"] = report.json;
+              if (report.consistency_failures > 0) status = 1;  // an escape below a tolerance: an unsafe claim
+            }
             write_json_if_asked(state->json, j);
-            return 0;
+            return status;
           }};
 }
 

@@ -158,10 +158,13 @@ CageCheck crosscheck_cage(const EscapeProblem& problem, const CageClaim& claim, 
     // bias found escapes through the saws' and the snake's sequences of
     // bottlenecks that RRTConnect's goal tree (rooted all over the huge
     // escape set) did not, in a fraction of the time.
+    // A kept formation (robust caging) escapes along corridors RRT follows
+    // best (measured on the maze: see the robust crosscheck's note): RRT first.
+    const int rrt_turn = problem.dispersion().formation.empty() ? 1 : 0;
     EscapeResult res;
     for (int k = 0; k < std::max(1, options.tightness_runs); ++k) {
       EscapeOptions run = options.escape;
-      if (k % 2 == 1) run.planner = "RRT";
+      if (k % 2 == rrt_turn) run.planner = "RRT";
       run.seed = options.escape.seed + 1000u + static_cast<std::uint32_t>(k);
       run.time_limit = options.escape.time_limit * std::ldexp(1.0, k);
       res = find_escape(problem, claim.representative, out.tightness_level, run);

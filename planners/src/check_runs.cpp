@@ -77,9 +77,17 @@ struct CheckedScene {
 CheckedScene checked_scene(const CheckedSetting& scene) {
   CheckedScene out;
   const bool two_finger_distance = scene.fingers == 2 && scene.dispersion == "distance";
-  out.dispersion = two_finger_distance ? distance_dispersion()
-                                       : library_dispersion(std::shared_ptr<const caging::Dispersion>(make_dispersion(
-                                             scene.dispersion, scene.fingers, scene.dispersion_params)));
+  if (scene.formation.size() > 0) {
+    if (scene.formation.size() != scene.fingers)
+      throw InputError("the formation has " + std::to_string(scene.formation.size()) + " fingers, the setting " +
+                       std::to_string(scene.fingers));
+    out.dispersion = deformation_dispersion(scene.formation, scene.deformation_norm);
+  } else if (two_finger_distance) {
+    out.dispersion = distance_dispersion();
+  } else {
+    out.dispersion = library_dispersion(std::shared_ptr<const caging::Dispersion>(
+        make_dispersion(scene.dispersion, scene.fingers, scene.dispersion_params)));
+  }
   for (const FingerConstraint& c : scene.constraints) {
     if (c.kind == FingerConstraint::Kind::kMaxDist) out.max_distances.push_back({c.i, c.j, c.distance});
     if (c.kind == FingerConstraint::Kind::kMinDist) out.min_distances.push_back({c.i, c.j, c.distance});
@@ -177,7 +185,7 @@ CrossCheckReport crosscheck_cages(const CheckedSetting& scene, const std::vector
   j["eps"] = request.eps;
   j["planner"] = request.planner;
   j["fingers"] = scene.fingers;
-  j["dispersion"] = scene.dispersion;
+  j["dispersion"] = scene.formation.size() > 0 ? checked.dispersion.name : scene.dispersion;
   j["seed"] = request.seed;
   j["time_per_run"] = request.time;
   if (request.iterations > 0) j["iterations_per_run"] = request.iterations;

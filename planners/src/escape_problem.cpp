@@ -31,6 +31,50 @@ double max_finger_displacement(const Placement& a, const Placement& b) {
   return m;
 }
 
+// The least deformation over rotations, by the checker's own certified
+// search: g(a) = min over translations at rotation a (the library's
+// definition, deformation_at_rotation) is Lipschitz in a with constant
+// L = || (|o_i - mean o|)_i ||_p, so an interval of half-width w around a
+// sample cannot go below g(centre) - L w; intervals that could still beat
+// the best value are halved until none can by more than `slack`.
+double certified_deformation(const caging::Formation& o, const std::vector<Eigen::Vector2d>& x,
+                             caging::DeformationNorm norm) {
+  if (norm == caging::DeformationNorm::kTwo) return caging::deformation_exact(o, x, norm);  // closed form
+  Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+  for (const auto& p : o.points) mean += p;
+  mean /= o.size();
+  std::vector<double> arms;
+  for (const auto& p : o.points) arms.push_back((p - mean).norm());
+  const double lipschitz = caging::norm_of(norm, arms);
+  auto at = [&](double a) { return caging::deformation_at_rotation(o, x, {std::cos(a), std::sin(a)}, norm); };
+  constexpr int kSamples = 32;
+  const double h = std::numbers::pi / kSamples;  // half-width of each first interval
+  struct Interval {
+    double centre, half_width, value;
+  };
+  std::vector<Interval> open;
+  double best = std::numeric_limits<double>::infinity();
+  for (int k = 0; k < kSamples; ++k) {
+    const double a = 2.0 * h * k;
+    open.push_back({a, h, at(a)});
+    best = std::min(best, open.back().value);
+  }
+  // Below any tolerance worth checking (those are percents of the formation):
+  // the value is never below the true least and exceeds it by at most this.
+  const double slack = 1e-4 * lipschitz;
+  while (!open.empty()) {
+    const Interval i = open.back();
+    open.pop_back();
+    if (i.value - lipschitz * i.half_width >= best - slack) continue;
+    for (const double side : {-0.5, 0.5}) {
+      const double c = i.centre + side * i.half_width;
+      open.push_back({c, 0.5 * i.half_width, at(c)});
+      best = std::min(best, open.back().value);
+    }
+  }
+  return best;
+}
+
 }  // namespace
 
 Dispersion distance_dispersion() {
@@ -63,6 +107,26 @@ Dispersion library_dispersion(std::shared_ptr<const caging::Dispersion> dispersi
     for (std::size_t i = 0; i < x.size(); ++i) m.col(static_cast<Eigen::Index>(i)) = x[i];
     return dispersion->value(m);
   };
+  return d;
+}
+
+Dispersion deformation_dispersion(const caging::Formation& formation, caging::DeformationNorm norm) {
+  if (formation.size() < 2) throw InputError("deformation_dispersion: a formation of at least 2 fingers is needed");
+  if (!(formation.diameter() > 0.0)) throw InputError("deformation_dispersion: the formation's points coincide");
+  Dispersion d;
+  d.name = std::string("deformation p=") + caging::to_string(norm);
+  d.value = [formation, norm](const Placement& x) {
+    std::vector<Eigen::Vector2d> points;
+    points.reserve(x.size());
+    for (const auto& p : x) points.emplace_back(p[0], p[1]);
+    return certified_deformation(formation, points, norm);
+  };
+  for (const auto& p : formation.points) d.formation.push_back(Eigen::VectorXd(p));
+  // Every finger moved by s: the p-norm of the displacements is s n^(1/p).
+  const double n = formation.size();
+  d.finger_share = norm == caging::DeformationNorm::kOne   ? 1.0 / n
+                   : norm == caging::DeformationNorm::kTwo ? 1.0 / std::sqrt(n)
+                                                           : 1.0;
   return d;
 }
 
@@ -122,6 +186,12 @@ EscapeProblem::EscapeProblem(const Object& object, int fingers, Dispersion dispe
       throw InputError("a mindist constraint's distance must be positive and finite");
   }
   if (!dispersion_.value) throw InputError("the dispersion function is empty");
+  if (!dispersion_.formation.empty()) {
+    if (geometry_.dimension() != 2) throw InputError("a formation-keeping measure is 2D only");
+    if (static_cast<int>(dispersion_.formation.size()) != fingers_ - ghosts_)
+      throw InputError("the formation has " + std::to_string(dispersion_.formation.size()) + " fingers, the problem " +
+                       std::to_string(fingers_ - ghosts_));
+  }
   if (!(workspace_.box_half_width >= 3.0) || !std::isfinite(workspace_.box_half_width))
     throw InputError("workspace box half-width must be >= 3 circumradii");
   if (!(workspace_.escape_ball >= 1.0) || workspace_.escape_ball >= workspace_.box_half_width)
@@ -220,8 +290,9 @@ bool EscapeProblem::motion_valid(const Placement& a, const Placement& b, double 
     const double t = vv > 0.0 ? std::clamp(-da.dot(v) / vv, 0.0, 1.0) : 0.0;
     if ((da + t * v).norm() < c.distance) return false;
   }
-  if (mode_ == LevelMode::kSqueeze) return true;  // convexity: the maximum is at an end
-  if (dispersion_.segment_min) {
+  // A convex dispersion: the maximum is at an end. A formation-keeping measure is not convex: sampled.
+  if (mode_ == LevelMode::kSqueeze && dispersion_.formation.empty()) return true;
+  if (mode_ == LevelMode::kStretch && dispersion_.segment_min) {
     const double m = dispersion_.segment_min(a, b);
     if (std::isfinite(m)) return satisfies_level(m, level);
   }

@@ -81,7 +81,13 @@ struct RunContext {
   /// critical boundary pairs [pairs_begin, pairs_end) within 15% of it on the
   /// allowed side (squeeze below, stretch above).
   double pair_scale = 0.0;
-  Placement start;  ///< the start formation (moved rigidly by the sampler)
+  /// The formation the sampler moves rigidly (the start, or the formation
+  /// of a formation-keeping measure), each finger displaced by up to `jitter`.
+  Placement shape;
+  double jitter = 0.0;
+  /// Formation-keeping: how far below the level two fingers' distance can move from the formation's.
+  double pair_reach = 0.0;
+  bool keeps_formation = false;  ///< the dispersion is a formation-keeping measure
   std::size_t pairs_begin = 0, pairs_end = 0;
   std::shared_ptr<SeedSequence> seeds;
 };
@@ -166,8 +172,8 @@ class SeededStateSampler : public ob::RealVectorStateSampler {
         v[i * w + k] = close ? rng_.uniformReal(c[k] - near, c[k] + near) : rng_.uniformReal(lo[k], hi[k]);
     };
     finger(0, rng_.uniform01() < 0.5);
-    if (!ctx_->start.empty() && rng_.uniform01() < kRigidFraction) {
-      sample_moved_start(v);
+    if (!ctx_->shape.empty() && rng_.uniform01() < (ctx_->keeps_formation ? kKeptFormationFraction : kRigidFraction)) {
+      sample_moved_shape(v, 0);
       return;
     }
     const bool formation = ctx_->formation_radius > 0.0 && rng_.uniform01() < 0.5;
@@ -191,8 +197,14 @@ class SeededStateSampler : public ob::RealVectorStateSampler {
   // under rigid motions, so such samples keep the level and lead the trees
   // along corridors the formation must travel in lockstep.
   static constexpr double kRigidFraction = 0.25;
+  // A formation-keeping measure is below the level only near rigid copies of
+  // its formation (a thin tube around a 3-dimensional set in 2n dimensions):
+  // most samples are such copies.
+  static constexpr double kKeptFormationFraction = 0.8;
 
-  void sample_moved_start(double* v) {
+  // The shape moved rigidly, finger `anchor` to the point already drawn at v
+  // (as finger `anchor`'s coordinates), the others displaced by up to the jitter.
+  void sample_moved_shape(double* v, int anchor_finger) {
     const auto& problem = *ctx_->problem;
     const int w = ctx_->w;
     const auto& lo = problem.box_lower();
@@ -206,12 +218,13 @@ class SeededStateSampler : public ob::RealVectorStateSampler {
       rng_.quaternion(q);  // x, y, z, w
       rotation = Eigen::Quaterniond(q[3], q[0], q[1], q[2]).toRotationMatrix();
     }
-    const Eigen::VectorXd anchor = Eigen::Map<const Eigen::VectorXd>(v, w);
-    const double jitter = 0.02 * problem.geometry().circumradius();
+    const Eigen::VectorXd anchor = Eigen::Map<const Eigen::VectorXd>(v + anchor_finger * w, w);
+    const auto& shape = ctx_->shape;
     std::vector<double> u(w);
-    for (int i = 1; i < ctx_->n; ++i) {
-      rng_.uniformInBall(jitter, u);
-      const Eigen::VectorXd p = anchor + rotation * (ctx_->start[i] - ctx_->start[0]) +
+    for (int i = 0; i < static_cast<int>(shape.size()); ++i) {
+      if (i == anchor_finger) continue;
+      rng_.uniformInBall(ctx_->jitter, u);
+      const Eigen::VectorXd p = anchor + rotation * (shape[i] - shape[anchor_finger]) +
                                 Eigen::Map<const Eigen::VectorXd>(u.data(), w);
       for (int k = 0; k < w; ++k) v[i * w + k] = std::clamp(p[k], lo[k], hi[k]);
     }
@@ -243,6 +256,19 @@ class SeededStateSampler : public ob::RealVectorStateSampler {
     const bool squeeze = problem.mode() == LevelMode::kSqueeze;
     const double level = ctx_->level;
     Placement x(ctx_->n);
+    if (ctx_->keeps_formation) {
+      if (rng_.uniform01() < 0.5 && sample_formation_at_pair(x)) {
+        for (int i = 0; i < ctx_->n; ++i)
+          for (int k = 0; k < w; ++k) v[i * w + k] = std::clamp(x[i][k], lo[k], hi[k]);
+        return;
+      }
+      // A rigid copy of the formation with one of its fingers at the boundary.
+      const int k = rng_.uniformInt(0, static_cast<int>(ctx_->shape.size()) - 1);
+      const Eigen::VectorXd p = near_boundary();
+      for (int c = 0; c < w; ++c) v[k * w + c] = p[c];
+      sample_moved_shape(v, k);
+      return;
+    }
     if (ctx_->pairs_end > ctx_->pairs_begin && rng_.uniform01() < 0.5) {
       sample_critical_pair(x);
       for (int i = 0; i < ctx_->n; ++i)
@@ -261,6 +287,49 @@ class SeededStateSampler : public ob::RealVectorStateSampler {
     }
     for (int i = 0; i < ctx_->n; ++i)
       for (int k = 0; k < w; ++k) v[i * w + k] = std::clamp(x[i][k], lo[k], hi[k]);
+  }
+
+  // Formation-keeping: two fingers i, j at a boundary pair whose distance
+  // is within the level's reach of theirs in the formation, the
+  // others where the rigid copy that lines the pair up puts them, jittered.
+  // A bottleneck of a kept formation has two fingers in contact, so.
+  bool sample_formation_at_pair(Placement& x) {
+    const auto& shape = ctx_->shape;
+    const auto& pairs = ctx_->problem->geometry().critical_pairs();
+    const int n = static_cast<int>(shape.size());
+    const int i = rng_.uniformInt(0, n - 1);
+    int j = rng_.uniformInt(0, n - 2);
+    if (j >= i) ++j;
+    const double d = (shape[j] - shape[i]).norm();
+    auto at = [&](double v) {
+      return static_cast<int>(std::lower_bound(pairs.begin(), pairs.end(), v, [](const BoundaryPair& p, double value) {
+                                return p.distance < value;
+                              }) - pairs.begin());
+    };
+    const int begin = at(d - ctx_->pair_reach), end = at(d + ctx_->pair_reach);
+    if (end <= begin) return false;
+    const auto& pair = pairs[static_cast<std::size_t>(rng_.uniformInt(begin, end - 1))];
+    const bool swap = rng_.uniform01() < 0.5;
+    const Eigen::Vector2d a = swap ? pair.b : pair.a, b = swap ? pair.a : pair.b;
+    const Eigen::Vector2d from = shape[j] - shape[i], to = b - a;
+    const double angle = std::atan2(to.y(), to.x()) - std::atan2(from.y(), from.x());
+    Eigen::Matrix2d rotation;
+    rotation << std::cos(angle), -std::sin(angle), std::sin(angle), std::cos(angle);
+    const Eigen::Vector2d mid_shape = 0.5 * (shape[i] + shape[j]), mid = 0.5 * (a + b);
+    const auto& geometry = ctx_->problem->geometry();
+    std::vector<double> u(2);
+    for (int k = 0; k < n; ++k) {
+      if (k == i || k == j) {
+        // Off the boundary by a little, to the free side.
+        rng_.uniformInBall(std::min(0.01 * geometry.circumradius(), 0.1 * ctx_->jitter), u);
+        const Eigen::Vector2d p = k == i ? a : b, e(u[0], u[1]);
+        x[k] = geometry.interior(p + e) ? Eigen::VectorXd(p - e) : Eigen::VectorXd(p + e);
+        continue;
+      }
+      rng_.uniformInBall(ctx_->jitter, u);
+      x[k] = mid + rotation * (shape[k] - mid_shape) + Eigen::Vector2d(u[0], u[1]);
+    }
+    return true;
   }
 
   // Two fingers at a boundary pair whose distance is just on the allowed side
@@ -427,6 +496,18 @@ class EscapeGoal : public ob::GoalSampleableRegion {
     } while (u.norm() < 1e-9);
     return u.normalized();
   }
+  // A rigid copy of the kept formation, finger 1 at `anchor`, slightly deformed.
+  Placement moved_formation(const Eigen::VectorXd& anchor) const {
+    const auto& shape = ctx_->shape;
+    const double a = uniform(-std::numbers::pi, std::numbers::pi);
+    Eigen::Matrix2d rotation;
+    rotation << std::cos(a), -std::sin(a), std::sin(a), std::cos(a);
+    Placement x(shape.size());
+    x[0] = anchor;
+    for (std::size_t i = 1; i < shape.size(); ++i)
+      x[i] = anchor + rotation * (shape[i] - shape[0]) + uniform(0.0, ctx_->jitter) * unit();
+    return x;
+  }
   Placement propose() const {
     const auto& problem = *ctx_->problem;
     const int n = ctx_->n;
@@ -441,6 +522,7 @@ class EscapeGoal : public ob::GoalSampleableRegion {
       return x;
     }
     x[0] = outside_ball();
+    if (ctx_->keeps_formation) return moved_formation(x[0]);
     if (squeeze) {
       const double reach = std::min(ctx_->level, 2.0 * (problem.box_upper() - problem.box_lower()).maxCoeff());
       const double radius = (n == 2 ? 0.999 : 0.499) * reach;
@@ -613,9 +695,20 @@ EscapeResult find_escape(const EscapeProblem& problem, const Placement& start, d
   ctx->n = problem.fingers();
   ctx->w = problem.dimension();
   ctx->seeds = seeds;
-  if (problem.mode() == LevelMode::kSqueeze) ctx->formation_radius = formation_radius(problem, level);
-  ctx->start = start;
-  {
+  ctx->keeps_formation = !problem.dispersion().formation.empty();
+  if (ctx->keeps_formation) {
+    ctx->shape = problem.dispersion().formation;
+    ctx->jitter = 0.95 * problem.dispersion().finger_share * level;
+    // Below the level two fingers' distance changes by at most |u_i| + |u_j| <= 2 level, whatever p.
+    ctx->pair_reach = 2.0 * level;
+  } else {
+    ctx->shape = start;
+    ctx->jitter = 0.02 * problem.geometry().circumradius();
+  }
+  // The scales of formations below a level do not apply to a formation-keeping measure (not monotone in spread).
+  if (problem.mode() == LevelMode::kSqueeze && !ctx->keeps_formation)
+    ctx->formation_radius = formation_radius(problem, level);
+  if (!ctx->keeps_formation) {
     ctx->pair_scale = formation_radius(problem, level);
     const auto& pairs = problem.geometry().critical_pairs();
     auto at = [&](double d) {

@@ -53,6 +53,26 @@ TEST(CliRobust, JsonIsByteIdenticalAcrossRuns) {
   EXPECT_EQ(slurp(a.json_path), slurp(b.json_path));
 }
 
+// The OMPL checker on every set: no escape while the deformation stays
+// below 0.9 x the tolerance (exit 0), the verdicts in the JSON.
+TEST(CliRobust, CrosscheckFindsNoEscapeBelowAnyTolerance) {
+  const std::string object = write("slot_box.json", kSlotBox);
+  const auto r = run_json("robust " + object + " --formation -1.4,0,1.4,0 --p 2 --m 16 --M 64 --crosscheck --time 0.3",
+                          "robust_checked.json");
+  ASSERT_EQ(r.code, 0) << r.err << r.out;
+  EXPECT_NE(r.out.find("2 cages: 0 consistency failures"), std::string::npos) << r.out;
+  const auto& check = r.json["crosscheck"];
+  EXPECT_EQ(check["eps"].get<double>(), 0.1);
+  EXPECT_EQ(check["dispersion"], "deformation p=2");
+  ASSERT_EQ(check["cages"].size(), 2u);
+  for (const auto& c : check["cages"]) {
+    EXPECT_EQ(c["consistency"], "pass") << c.dump();
+    // (2.8 - sqrt(4.0625)) / sqrt(2) = 0.5547 is the true tolerance, the claim a lower bound of it.
+    EXPECT_GT(c["critical_value"].get<double>(), 0.5);
+    EXPECT_LE(c["critical_value"].get<double>(), 0.5547);
+  }
+}
+
 TEST(CliRobust, BadInputExitsTwoWithOneLine) {
   const std::string object = write("slot_box.json", kSlotBox);
   const std::string base = "robust " + object + " ";
@@ -71,6 +91,8 @@ TEST(CliRobust, BadInputExitsTwoWithOneLine) {
       {"--formation -1.4,0,1.4,nan", "--formation: value 4 is not finite"},
       {"--formation -1.4,0,1.4,x", "--formation: value 4 ('x') is not a number"},
       {"--formation 1,1,1,1", "--formation: all fingers are at one point"},
+      {"--formation -1.4,0,1.4,0 --crosscheck --eps 1.5", "--eps: must be in (0, 1)"},
+      {"--formation -1.4,0,1.4,0 --crosscheck --time 0", "--time: must be a positive number of seconds"},
   };
   for (const auto& c : cases) expect_refused_with(run(base + c.args), {c.message}, c.args);
 }

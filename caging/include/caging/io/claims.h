@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "caging/solvers/deformation.h"
 #include "caging/solvers/dispersion.h"
 #include "caging/solvers/finger_constraints.h"
 #include "caging/geometry/object.h"
@@ -24,6 +25,12 @@ struct CheckedSetting {
   DispersionParams dispersion_params;
   /// Every constraint as the user wrote it, always-active maxdists first.
   std::vector<FingerConstraint> constraints;
+  /// Robust caging (thesis chapter VIII, 2D): the formation the fingers try
+  /// to keep. When given, the fingers are measured by the deformation
+  /// delta_p from it (`deformation_norm`), not by `dispersion`, and a claim's
+  /// critical value is a tolerance on that measure.
+  Formation formation;
+  DeformationNorm deformation_norm = DeformationNorm::kTwo;
 };
 
 /// Two fingers, the distance, no constraints: the two-finger protocols.

@@ -10,6 +10,7 @@
 
 #include <Eigen/Core>
 
+#include "caging/solvers/deformation.h"
 #include "caging/solvers/dispersion.h"
 #include "caging/geometry/object.h"
 #include "caging/planners/object_geometry.h"
@@ -33,6 +34,15 @@ struct Dispersion {
   /// to b (used for stretching). When empty, the segment is sampled at
   /// EscapeOptions::motion_resolution.
   std::function<double(const Placement&, const Placement&)> segment_min;
+  /// A formation-keeping measure (robust caging, thesis chapter VIII): the
+  /// formation whose rigid copies measure 0. When given, value() is not
+  /// convex (squeeze motions are sampled at the motion resolution, the
+  /// fingers may still collapse when the collapsed formation is below the
+  /// level) and the samplers place rigid copies of it, each finger moved by
+  /// less than `finger_share` x level (a displacement of every finger by
+  /// that much keeps the measure below the level).
+  Placement formation;
+  double finger_share = 1.0;
 };
 
 /// Separation distance for two fingers (with an exact segment minimum); for
@@ -43,6 +53,15 @@ struct Dispersion {
 /// under test is shared, the code that finds cages is not), with the stretch
 /// segment minimum left to sampling.
 [[nodiscard]] Dispersion library_dispersion(std::shared_ptr<const caging::Dispersion> dispersion);
+
+/// The deformation measure delta_p from a 2D formation (thesis section 8.2):
+/// the least p-norm of the fingers' displacements from a rigid copy of it.
+/// The least over translations at one rotation is the library's (the
+/// definition under test is shared, the robust roadmap is not); the least
+/// over rotations is the checker's own, certified to 1e-4 of the formation's size by a Lipschitz
+/// branch and bound (p = 1, inf) or in closed form (p = 2). Throws InputError for a formation of fewer
+/// than 2 fingers or of diameter 0.
+[[nodiscard]] Dispersion deformation_dispersion(const caging::Formation& formation, caging::DeformationNorm norm);
 
 /// Squeeze: the fingers keep dispersion < level. Stretch: dispersion > level.
 enum class LevelMode { kSqueeze, kStretch };
