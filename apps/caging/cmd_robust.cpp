@@ -87,6 +87,46 @@ planners::CrossCheckReport crosscheck_robust(const Object& object, const std::st
                                     [](const std::string& line) { std::cout << line << "\n"; });
 }
 
+// Cages as pregrasps: each two-finger set's representative, a grasp reached
+// by squeezing or stretching, rated as a formation of its own (its robust
+// tolerance at itself). Two fingers keeping the deformation below t keep
+// their distance within 2t (p = inf) of the grasp's, so a squeezing set's
+// grasp at distance d with critical value c has a true tolerance of at least
+// (c - d) / 2, a stretching set's (d - c) / 2.
+Json rate_pregrasps(const std::string& object_path, const std::string& mode, const RobustOptions& base) {
+  CageRequest request;
+  request.object = object_path;
+  request.mode = mode;
+  request.object_required = true;
+  const Scene scene = load_scene_noting_repairs(request);
+  if (!two_finger_scene(scene) || scene.object.dimension != 2)
+    throw InputError("--pregrasps: for two fingers, the distance and a 2D object (" + object_path + ")");
+  const CagingRun run = run_announced(scene, request);
+  Json out = Json::array();
+  std::cout << "pregrasps (each set's representative as the formation), p = " << to_string(base.norm)
+            << ", m = " << base.m << ", M = " << base.M << ":\n";
+  for (const SolutionSet& set : run.result().solution_sets) {
+    throw_if_cancelled();
+    RobustOptions options = base;
+    options.formation.points.clear();
+    for (const auto& p : set.representative) options.formation.points.emplace_back(p(0), p(1));
+    const RobustCaging robust = scene.bounds ? RobustCaging(*scene.bounds, options) : RobustCaging(scene.object, options);
+    const RobustAnswer answer = robust.query(set.representative);
+    const char* kind = set.mode == CageMode::kSqueeze ? "squeeze" : "stretch";
+    std::cout << "  set " << set.id << " (" << kind << ", critical " << format_number(set.critical_value)
+              << ", distance " << format_number(set.representative_dispersion) << "): tolerance "
+              << format_number(answer.tolerance) << (answer.caged ? ", caged" : ", not caged") << "\n";
+    Json e;
+    e["set"] = set.id;
+    e["mode"] = kind;
+    e["critical_value"] = set.critical_value;
+    e["distance"] = set.representative_dispersion;
+    e["query"] = robust_answer_to_json(set.representative, answer);
+    out.push_back(std::move(e));
+  }
+  return out;
+}
+
 }  // namespace
 
 Command add_robust_command(CLI::App& root) {
@@ -103,6 +143,7 @@ Command add_robust_command(CLI::App& root) {
     std::string json;
     bool crosscheck = false;
     planners::CrossCheckRequest check;
+    std::string pregrasps;
   };
   auto state = std::make_shared<State>();
   // The tolerances are lower bounds, a few percent below the truth at m = 16
@@ -115,7 +156,14 @@ Command add_robust_command(CLI::App& root) {
   outer->needs(inner);
   inner->excludes(object);
   outer->excludes(object);
-  app->add_option("--formation", state->formation, "the formation to keep: x1,y1,x2,y2,... (object frame)")->required();
+  auto* formation =
+      app->add_option("--formation", state->formation, "the formation to keep: x1,y1,x2,y2,... (object frame)");
+  auto* pregrasps = app->add_option("--pregrasps", state->pregrasps,
+                                    "instead of --formation: rate every two-finger cage of the object (squeeze, "
+                                    "stretch or both) as a pregrasp, its representative as the formation");
+  pregrasps->check(CLI::IsMember({"squeeze", "stretch", "both"}));
+  pregrasps->excludes(formation);
+  pregrasps->excludes(inner);
   app->add_option("--p", state->p, "the norm of the fingers' displacements: 1, 2 or inf")->capture_default_str();
   app->add_option("--m", state->m, "convex pieces covering the unit circle (lower bound), >= 3")->capture_default_str();
   app->add_option("--M", state->M, "rotations of the upper bound, >= 3")->capture_default_str();
@@ -131,11 +179,25 @@ Command add_robust_command(CLI::App& root) {
   return {app, [state]() {
             if (state->crosscheck) planners::validate_request(state->check);
             RobustOptions options;
-            options.formation = parse_formation(state->formation);
             options.norm = parse_deformation_norm(state->p);
             options.m = state->m;
             options.M = state->M;
             options.threads = state->threads;
+            if (!state->pregrasps.empty()) {
+              if (state->crosscheck || !state->placement.empty())
+                throw InputError("--pregrasps: not with --crosscheck or --placement");
+              if (state->object.empty()) throw InputError("--pregrasps: give OBJECT");
+              Json j;
+              j["object"] = state->object;
+              j["p"] = to_string(options.norm);
+              j["m"] = options.m;
+              j["M"] = options.M;
+              j["pregrasps"] = rate_pregrasps(state->object, state->pregrasps, options);
+              write_json_if_asked(state->json, j);
+              return 0;
+            }
+            if (state->formation.empty()) throw InputError("robust: give --formation (or --pregrasps)");
+            options.formation = parse_formation(state->formation);
             const int n = options.formation.size();
             Placement placement;
             if (state->placement.empty())

@@ -1,6 +1,8 @@
 // `caging robust` end to end: the tolerance it prints and writes, bad input
 // (exit 2, one line), byte-identical JSON across runs.
+#include <cmath>
 #include <string>
+#include <utility>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -73,6 +75,52 @@ TEST(CliRobust, CrosscheckFindsNoEscapeBelowAnyTolerance) {
   }
 }
 
+// Cages as pregrasps: the C shape's one squeezing cage holds two fingers 1
+// apart across its bar, critical sqrt 2. Kept as a formation, the grasp
+// lets the object go once the fingers' distance can reach sqrt 2: each
+// moving (sqrt 2 - 1) / 2 (p = inf), the two together sqrt 2 - 1 (p = 1),
+// or (sqrt 2 - 1) / sqrt 2 (p = 2).
+TEST(CliRobust, PregraspToleranceOfTheCShapesCageIsHandDerived) {
+  const std::string object =
+      write("c_shape.json", R"({"dimension": 2, "polygons": [[[0,0],[4,0],[4,1],[1,1],[1,3],[4,3],[4,4],[0,4]]]})");
+  const double room = std::sqrt(2.0) - 1.0;
+  for (const auto& [p, expected] : {std::pair{"inf", room / 2.0}, std::pair{"1", room}, std::pair{"2", room / std::sqrt(2.0)}}) {
+    const auto r = run_json("robust " + object + " --pregrasps both --p " + p, std::string("pregrasps_") + p + ".json");
+    ASSERT_EQ(r.code, 0) << r.err;
+    ASSERT_EQ(r.json["pregrasps"].size(), 1u) << r.out;
+    const auto& g = r.json["pregrasps"][0];
+    EXPECT_EQ(g["mode"], "squeeze");
+    EXPECT_NEAR(g["critical_value"].get<double>(), std::sqrt(2.0), 1e-9);
+    EXPECT_NEAR(g["distance"].get<double>(), 1.0, 1e-9);
+    EXPECT_TRUE(g["query"]["caged"].get<bool>());
+    EXPECT_NEAR(g["query"]["tolerance"].get<double>(), expected, 1e-6) << p;
+  }
+}
+
+// The star's squeezing cages: a grasp at distance d with critical value c
+// keeps the object while each finger moves less than (c - d) / 2 (p = inf),
+// so the certified tolerance is at least that less the rotation pieces'
+// chord gap, d (1 - cos(pi / m)), and more pieces never lower it.
+TEST(CliRobust, PregraspsOfTheStarHoldAtLeastHalfTheirSqueezeRoom) {
+  const std::string object = std::string(CAGING_SOURCE_DIR) + "/scenes/objects/star.json";
+  const auto coarse = run_json("robust " + object + " --pregrasps squeeze --p inf --m 8 --M 16", "pregrasps_8.json");
+  const auto fine = run_json("robust " + object + " --pregrasps squeeze --p inf --m 12 --M 16", "pregrasps_12.json");
+  ASSERT_EQ(coarse.code, 0) << coarse.err;
+  ASSERT_EQ(fine.code, 0) << fine.err;
+  ASSERT_EQ(coarse.json["pregrasps"].size(), 14u);
+  ASSERT_EQ(fine.json["pregrasps"].size(), 14u);
+  for (std::size_t k = 0; k < 14; ++k) {
+    const auto& g8 = coarse.json["pregrasps"][k];
+    const auto& g12 = fine.json["pregrasps"][k];
+    const double c = g8["critical_value"].get<double>(), d = g8["distance"].get<double>();
+    for (const auto& [g, m] : {std::pair{&g8, 8.0}, std::pair{&g12, 12.0}}) {
+      EXPECT_TRUE((*g)["query"]["caged"].get<bool>()) << k;
+      EXPECT_GE((*g)["query"]["tolerance"].get<double>(), (c - d) / 2.0 - d * (1.0 - std::cos(M_PI / m))) << k;
+    }
+    EXPECT_GE(g12["query"]["tolerance"].get<double>(), g8["query"]["tolerance"].get<double>() - 1e-12) << k;
+  }
+}
+
 TEST(CliRobust, BadInputExitsTwoWithOneLine) {
   const std::string object = write("slot_box.json", kSlotBox);
   const std::string base = "robust " + object + " ";
@@ -92,6 +140,8 @@ TEST(CliRobust, BadInputExitsTwoWithOneLine) {
       {"--formation -1.4,0,1.4,x", "--formation: value 4 ('x') is not a number"},
       {"--formation 1,1,1,1", "--formation: all fingers are at one point"},
       {"--formation -1.4,0,1.4,0 --crosscheck --eps 1.5", "--eps: must be in (0, 1)"},
+      {"--pregrasps squeeze --placement 0,0,1,1", "--pregrasps: not with --crosscheck or --placement"},
+      {"--p 2", "robust: give --formation (or --pregrasps)"},
       {"--formation -1.4,0,1.4,0 --crosscheck --time 0", "--time: must be a positive number of seconds"},
   };
   for (const auto& c : cases) expect_refused_with(run(base + c.args), {c.message}, c.args);

@@ -547,8 +547,10 @@ bool inside_object(const Object& object, const V2& p) {
     for (std::size_t i = 0, j = poly.size() - 1; i < poly.size(); j = i++) {
       const V2& a = poly[i];
       const V2& b = poly[j];
-      const double cr = (b - a).x() * (p - a).y() - (b - a).y() * (p - a).x();
-      if (std::abs(cr) <= 1e-12 * (b - a).norm() * (1.0 + p.norm()) && (p - a).dot(p - b) <= 0.0) on_edge = true;
+      // Within rounding of the edge (a representative placed at a vertex lands a few ulps either side).
+      const V2 e = b - a;
+      const double t = e.squaredNorm() > 0.0 ? std::clamp((p - a).dot(e) / e.squaredNorm(), 0.0, 1.0) : 0.0;
+      if ((p - (a + t * e)).norm() <= 1e-12 * (1.0 + p.norm())) on_edge = true;
       if ((a.y() > p.y()) != (b.y() > p.y()) && p.x() < (b.x() - a.x()) * (p.y() - a.y()) / (b.y() - a.y()) + a.x())
         in = !in;
     }
