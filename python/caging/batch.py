@@ -51,7 +51,8 @@ TASK_FUNCTIONS = {"cages": "cages", "crosscheck": "crosscheck", "validate": "val
 # ---------------------------------------------------------------------------
 # Options: the command-line options of each subcommand, by long name with
 # '-' replaced by '_' (apps/caging/*.cpp). Kinds: int, float, str, flag,
-# strlist (repeatable), or a tuple of allowed strings.
+# strlist (repeatable), quality (a number, or a string such as "5%"), or a
+# tuple of allowed strings.
 
 _CAGE_OPTIONS = {
     "mode": ("squeeze", "stretch", "both"),
@@ -64,6 +65,9 @@ _CAGE_OPTIONS = {
     "box": "float",
     "decomposition": ("auto", "cover", "merged", "triangulation"),
     "triangulation": "flag",
+    "min_quality": "quality",
+    "tolerance": "float",
+    "max_vertices": "int",
 }
 _DISC_FINGER_OPTIONS = {"finger_radius": "float", "arc_segments": "int", "sphere_subdivisions": "int"}
 _PHYSICS_OPTIONS = {
@@ -122,7 +126,7 @@ _RESERVED_OPTIONS = {
 #: Options that decide an object's solution sets. "validate" runs one task per
 #: set the "cages" task found, so both must see the same values.
 _CAGE_SET_OPTIONS = ("mode", "fingers", "dispersion", "constraint", "ghost_fingers", "box", "decomposition",
-                     "triangulation")
+                     "triangulation", "min_quality", "tolerance", "max_vertices")
 
 #: Fields of a task's JSON that hold wall-clock measurements, as paths ('*':
 #: every element or member). They are moved to timing.json so that a task's
@@ -249,6 +253,10 @@ def _check_value(where, name, kind, value):
         if not isinstance(value, str):
             raise ManifestError(f"{where}: option '{name}': expected a string, got {_type_name(value)}")
         return value
+    if kind == "quality":
+        if isinstance(value, str):
+            return value  # "Q" or "Q%": the module checks it as the CLI does
+        return _check_value(where, name, "float", value)
     if kind == "strlist":
         values = [value] if isinstance(value, str) else value
         if not isinstance(values, list) or not all(isinstance(v, str) for v in values):

@@ -278,6 +278,27 @@ def test_manifest_paths_names_and_overrides(tmp_path):
     assert m.options_for(m.objects[0], "crosscheck")["seed"] == 2
 
 
+def test_dense_contour_options_are_routed(tmp_path):
+    """--min-quality (a number or "Q%"), --tolerance and --max-vertices reach cages and validate alike."""
+    (tmp_path / "star.json").write_bytes((OBJECTS / "star.json").read_bytes())
+    (tmp_path / "m.json").write_text(json.dumps({
+        "objects": ["star.json", {"path": "star.json", "options": {"min_quality": 0.02}}],
+        "tasks": ["cages", "validate"], "options": {"min_quality": "5%", "tolerance": 0.05, "max_vertices": 200}}))
+    m = batch.load_manifest(str(tmp_path / "m.json"))
+    for task in ("cages", "validate"):
+        assert m.options_for(m.objects[0], task) == {"min_quality": "5%", "tolerance": 0.05, "max_vertices": 200}
+        assert m.options_for(m.objects[1], task)["min_quality"] == 0.02
+    every = json.loads(batch.execute_task("cages", str(OBJECTS / "star.json"), {})["json"])
+    r = batch.execute_task("cages", str(OBJECTS / "star.json"), {"min_quality": "30%"})
+    assert r["ok"], r["error"]
+    kept = json.loads(r["json"])
+    assert 0 < kept["quality_filter"]["dropped_sets"] < len(every["solution_sets"])
+    assert len(kept["solution_sets"]) + kept["quality_filter"]["dropped_sets"] == len(every["solution_sets"])
+    (tmp_path / "bad.json").write_text(json.dumps({"objects": ["star.json"], "tasks": ["cages"], "options": {"min_quality": True}}))
+    with pytest.raises(batch.ManifestError, match="min_quality"):
+        batch.load_manifest(str(tmp_path / "bad.json"))
+
+
 def test_option_table_matches_the_cli():
     """Every option the batch routes to a task is one of `caging TASK --help`'s (when the CLI is built)."""
     if not os.access(BINARY, os.X_OK):
@@ -297,6 +318,7 @@ SAMPLE_VALUES = {
     "tightness_runs": 1, "planner": "RRTConnect", "engine": "mujoco", "seconds": 0.05, "exceed_factor": 1.75,
     "timestep": 0.001, "trials": 1, "margin": 0.05, "no_control": True, "sets": 0, "figures": 0, "iterations": 10,
     "size": "64x48", "snapshot_size": "64x48", "frames": 0, "no_crosscheck": True, "no_physics": True,
+    "min_quality": "1%", "tolerance": 0.01, "max_vertices": 1000,
 }
 
 
