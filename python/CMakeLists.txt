@@ -21,7 +21,7 @@ endif()
 set(CAGING_PYTHON_DIR ${CMAKE_BINARY_DIR}/python/caging)
 # For tests/install: the interpreter the module is built for.
 set(CAGING_PYTHON_EXECUTABLE ${Python3_EXECUTABLE} CACHE INTERNAL "interpreter of the caging module")
-pybind11_add_module(_caging MODULE NO_EXTRAS src/module.cpp src/objects.cpp src/cages.cpp src/checks.cpp)
+pybind11_add_module(_caging MODULE NO_EXTRAS src/module.cpp src/objects.cpp src/cages.cpp src/checks.cpp src/robust.cpp)
 target_include_directories(_caging PRIVATE src)
 target_link_libraries(_caging PRIVATE caging::core caging_warnings)
 foreach(module planners validation reports)

@@ -13,7 +13,6 @@
 #include "caging/io/placements.h"
 #include "caging/io/robust_json.h"
 #include "caging/planners/check_runs.h"
-#include "caging/planners/object_geometry.h"
 #include "caging/roadmaps/robust_caging.h"
 #include "caging/support/error.h"
 #include "cli_common.h"
@@ -65,26 +64,13 @@ void print_result(const RobustResult& r) {
   }
 }
 
-// What the OMPL checker is told: the object (P- with bounds), the formation
-// and the norm, and each set's tolerance as a claim (nothing of the roadmap).
+// The OMPL checker on the sets (and the rated grasp), told the setting and the claims only.
 planners::CrossCheckReport crosscheck_robust(const Object& object, const std::string& name, const RobustResult& r,
                                              const Placement& placement, const RobustAnswer& answer,
-                                             planners::CrossCheckRequest request) {
-  CheckedSetting setting;
-  setting.object_path = name;
-  setting.object = object;
-  setting.fingers = r.fingers;
-  setting.formation = r.formation;
-  setting.deformation_norm = r.norm;
-  std::vector<Claim> claims;
-  for (const auto& s : r.solution_sets) claims.push_back({s.id, true, s.tolerance, s.quality, s.representative});
-  if (answer.caged && !answer.solution_set) claims.push_back({-1, true, answer.tolerance, 0.0, placement});
-  // The checker's box holds the formation at any rotation around the object, as the roadmap's does (section 8.2).
-  const double radius = planners::ObjectGeometry(object).circumradius();
-  request.box = std::max(request.box, 2.0 + 2.0 * r.formation.diameter() / radius);
+                                             const planners::CrossCheckRequest& request) {
   std::cout << "crosscheck (OMPL, the deformation kept below each tolerance):\n";
-  return planners::crosscheck_cages(setting, claims, request,
-                                    [](const std::string& line) { std::cout << line << "\n"; });
+  return planners::crosscheck_cages(robust_checked_setting(object, name, r), robust_claims(r, placement, answer),
+                                    request, [](const std::string& line) { std::cout << line << "\n"; });
 }
 
 // Cages as pregrasps: each two-finger set's representative, a grasp reached

@@ -137,6 +137,10 @@ CrossCheckReport crosscheck_cages(const CheckedSetting& scene, const std::vector
   const CheckedScene checked = checked_scene(scene);
   WorkspaceOptions ws;
   ws.box_half_width = request.box;
+  // A kept formation: the box holds it at any rotation around the object, as the robust roadmap's does (section 8.2).
+  if (scene.formation.size() > 0)
+    ws.box_half_width = std::max(ws.box_half_width, 2.0 + 2.0 * scene.formation.diameter() /
+                                                          ObjectGeometry(scene.object).circumradius());
   // Ghost fingers (after the real ones) skip collisions and the escape test.
   const int all = scene.fingers + scene.ghost_fingers;
   const EscapeProblem squeeze(scene.object, all, checked.dispersion, LevelMode::kSqueeze, ws, checked.max_distances,

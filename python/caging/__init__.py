@@ -7,6 +7,7 @@
     answers = result.query(placements)                       # (N, fingers, dim) array
     caging.crosscheck(result)                                # the OMPL escape search on every cage
     caging.validate(result, trials=20)                       # MuJoCo and Bullet
+    caging.robust("maze.json", [[0.8, 1.8], [4.2, 1.8]], p="inf")  # a grasp's tolerance (chapter VIII)
 
 Objects: paths (polygon JSON, OFF/OBJ/STL, scene JSON), caging.polygon(array),
 caging.mesh(vertices, faces), caging.bounds(inner, outer). Options are the
@@ -35,6 +36,7 @@ from ._caging import (  # noqa: F401
     mesh,
     polygon,
     query,
+    robust,
 )
 from . import _caging as _ext
 

@@ -102,9 +102,23 @@ struct Cages {
 /// The roadmap of a scene (interruptible; a large one's estimate on stderr).
 [[nodiscard]] std::shared_ptr<const CagingRun> build_run(const Scene& scene, const CageRequest& request);
 
+/// What a check (or robust caging) returns to Python: caging.Report, the
+/// CLI's JSON and the lines it prints.
+struct Report {
+  std::string kind;
+  Json json;
+  std::vector<std::string> lines;
+};
+
+/// A line sink that keeps the lines in the report.
+[[nodiscard]] inline auto collect(Report& r) {
+  return [&r](const std::string& line) { r.lines.push_back(line); };
+}
+
 void bind_objects(py::module_& m);
 void bind_cages(py::module_& m);
-void bind_checks(py::module_& m);
+void bind_checks(py::module_& m);  // registers caging.Report
+void bind_robust(py::module_& m);  // after bind_checks
 
 /// A path (str or os.PathLike) as a string; empty for None.
 [[nodiscard]] std::string path_of(const py::handle& value);

@@ -19,11 +19,6 @@ namespace caging::python {
 namespace {
 
 /// What a check returns: the JSON the CLI writes with --json, and the lines it prints.
-struct Report {
-  std::string kind;
-  Json json;
-  std::vector<std::string> lines;
-};
 
 // A cage id argument: None = every set (-1); an int; else TypeError.
 int cage_id(const py::object& cage) {
@@ -33,9 +28,6 @@ int cage_id(const py::object& cage) {
 }
 
 // Each of its lines into report.lines.
-auto collect(Report& r) {
-  return [&r](const std::string& line) { r.lines.push_back(line); };
-}
 
 // The cages a check works on: a CageResult's (its options fixed), or computed
 // from the object with the call's cage options.
@@ -287,7 +279,7 @@ void bind_checks(py::module_& m) {
   py::class_<Report>(m, "Report",
                      "The result of a check: to_json() is what the CLI writes with --json; str() the lines it prints; "
                      "top-level JSON keys read as attributes (r.summary, r.cages).")
-      .def_readonly("kind", &Report::kind, "check, crosscheck, validate, simulate or report")
+      .def_readonly("kind", &Report::kind, "check, crosscheck, validate, simulate, report or robust")
       .def_readonly("lines", &Report::lines, "the lines the CLI prints")
       .def("to_json", [](const Report& r) { return json_text(r.json); })
       .def("to_dict", [](const Report& r) { return json_object(r.json); })

@@ -28,6 +28,7 @@ PYBIND11_MODULE(_caging, m) {
   caging::python::bind_objects(m);
   caging::python::bind_cages(m);
   caging::python::bind_checks(m);
+  caging::python::bind_robust(m);
 }
 
 namespace caging::python {

@@ -400,6 +400,41 @@ def test_report_equals_cli(tmp_path):
         caging.report(str(STAR), out=str(tmp_path / "bad"), frames=1)
 
 
+# The slot box of tests/apps/test_cli_robust.cpp: two fingers 2.8 apart in a
+# 3 x 1 cavity under a slot 0.5 wide get out only when each moves
+# (2.8 - sqrt(4.0625)) / 2 = 0.3922 towards the other (p = inf).
+SLOT_BOX = np.array([[-2, -1], [2, -1], [2, 1], [0.25, 1], [0.25, 0.5], [1.5, 0.5], [1.5, -0.5], [-1.5, -0.5],
+                     [-1.5, 0.5], [-0.25, 0.5], [-0.25, 1], [-2, 1]], dtype=float)
+
+
+def test_robust_equals_cli_and_rates_the_grasp(tmp_path):
+    path = tmp_path / "slot_box.json"
+    path.write_text(json.dumps({"dimension": 2, "polygons": [SLOT_BOX.tolist()]}))
+    formation = np.array([[-1.4, 0.0], [1.4, 0.0]])
+    r = caging.robust(str(path), formation, p="inf", m=16, M=64)
+    assert r.kind == "robust"
+    assert r.to_json() == cli_json(tmp_path, "robust", path, "--formation", "-1.4,0,1.4,0", "--p", "inf")
+    q = r.query
+    assert q["caged"]
+    # Certified never above the truth, within the chord gap of m = 16 below it.
+    assert (2.8 * np.cos(np.pi / 16) - np.sqrt(4.0625)) / 2 <= q["tolerance"] <= (2.8 - np.sqrt(4.0625)) / 2
+    assert len(r.solution_sets) == 2
+    # The same object from an array, p as a number, another grasp: not caged above the slot.
+    obj = caging.polygon(SLOT_BOX)
+    above = caging.robust(obj, formation, p=2, m=8, M=16, placement=[[-1.4, 3.0], [1.4, 3.0]])
+    assert not above.query["caged"]
+    with pytest.raises(caging.InputError, match="finger 2 is inside the object"):
+        caging.robust(obj, [[-1.4, 0.0], [1.8, 0.0]])
+    with pytest.raises(caging.InputError, match="is not 1, 2 or inf"):
+        caging.robust(obj, formation, p=3)
+    with pytest.raises(TypeError, match="unexpected keyword argument 'q'"):
+        caging.robust(obj, formation, q=1)
+    if hasattr(caging, "crosscheck"):
+        checked = caging.robust(obj, formation, p=2, m=16, crosscheck=True, time=0.3)
+        verdicts = checked.crosscheck["cages"]
+        assert len(verdicts) == 2 and all(v["consistency"] == "pass" for v in verdicts)
+
+
 def test_options_of_a_result_are_fixed():
     if not hasattr(caging, "crosscheck"):
         pytest.skip("planners not built")
@@ -413,7 +448,8 @@ def test_help_explains():
     assert "InputError" in caging.cages.__doc__
     assert "numpy" in caging.__doc__ or "array" in caging.__doc__
     stub = (SOURCE / "python" / "caging" / "_caging.pyi").read_text()
-    for name in ["cages", "query", "polygon", "mesh", "bounds", "check", "crosscheck", "validate", "simulate", "report"]:
+    for name in ["cages", "query", "polygon", "mesh", "bounds", "check", "crosscheck", "validate", "simulate", "report",
+                 "robust"]:
         assert f"def {name}(" in stub
 
 

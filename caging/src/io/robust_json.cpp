@@ -59,4 +59,21 @@ Json robust_answer_to_json(const Placement& placement, const RobustAnswer& answe
   return j;
 }
 
+CheckedSetting robust_checked_setting(const Object& object, const std::string& name, const RobustResult& result) {
+  CheckedSetting setting;
+  setting.object_path = name;
+  setting.object = object;
+  setting.fingers = result.fingers;
+  setting.formation = result.formation;
+  setting.deformation_norm = result.norm;
+  return setting;
+}
+
+std::vector<Claim> robust_claims(const RobustResult& result, const Placement& placement, const RobustAnswer& answer) {
+  std::vector<Claim> claims;
+  for (const auto& s : result.solution_sets) claims.push_back({s.id, true, s.tolerance, s.quality, s.representative});
+  if (answer.caged && !answer.solution_set) claims.push_back({-1, true, answer.tolerance, 0.0, placement});
+  return claims;
+}
+
 }  // namespace caging

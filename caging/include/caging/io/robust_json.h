@@ -1,6 +1,9 @@
 #pragma once
 #include <string>
 
+#include <vector>
+
+#include "caging/io/claims.h"
 #include "caging/io/json.h"
 #include "caging/roadmaps/robust_caging.h"
 
@@ -14,5 +17,15 @@ namespace caging {
 
 /// One tolerance query answer.
 [[nodiscard]] Json robust_answer_to_json(const Placement& placement, const RobustAnswer& answer);
+
+/// What the independent checks are told of a robust run (claims.h): the
+/// object (P- with bounds), the formation and the norm; nothing of the roadmap.
+[[nodiscard]] CheckedSetting robust_checked_setting(const Object& object, const std::string& name,
+                                                    const RobustResult& result);
+
+/// Each set's tolerance as a squeeze claim on the deformation, and the rated
+/// placement's when it is caged outside every set (id -1).
+[[nodiscard]] std::vector<Claim> robust_claims(const RobustResult& result, const Placement& placement,
+                                               const RobustAnswer& answer);
 
 }  // namespace caging

@@ -1,0 +1,124 @@
+// Robust caging from Python (thesis chapter VIII): caging.robust(), the
+// tolerance of a grasp and every robust cage of a formation, with the OMPL
+// checker on them when asked; what `caging robust` prints and writes.
+#include <cmath>
+#include <limits>
+#include <optional>
+
+#include "bindings.h"
+#include "caging/geometry/loaders.h"
+#include "caging/io/robust_json.h"
+#include "caging/roadmaps/robust_caging.h"
+#ifdef CAGING_HAVE_PLANNERS
+#include "caging/planners/check_runs.h"
+#endif
+
+namespace caging::python {
+namespace {
+
+// p as the CLI writes it ("1", "2", "inf") or as a number (1, 2, math.inf).
+DeformationNorm robust_norm(const py::handle& p) {
+  if (py::isinstance<py::str>(p)) return parse_deformation_norm(p.cast<std::string>());
+  double v = 0.0;
+  try {
+    v = p.cast<double>();
+  } catch (const py::cast_error&) {
+    throw py::type_error("robust(): p must be 1, 2, 'inf' or math.inf (" + std::string(py::str(py::repr(p))) + ")");
+  }
+  if (v == 1.0) return DeformationNorm::kOne;
+  if (v == 2.0) return DeformationNorm::kTwo;
+  if (v == std::numeric_limits<double>::infinity()) return DeformationNorm::kInf;
+  throw InputError("--p: '" + std::string(py::str(p)) + "' is not 1, 2 or inf");
+}
+
+struct RobustInput {
+  Object object;  // P- with bounds
+  std::optional<ShapeBounds> bounds;
+  std::string name;
+};
+
+RobustInput robust_input(const py::object& object) {
+  RobustInput in;
+  if (py::isinstance<ShapeBounds>(object)) {
+    in.bounds = object.cast<ShapeBounds>();
+    validate_shape_bounds(*in.bounds);
+    in.object = in.bounds->inner;
+    in.name = in.object.source.empty() ? "<bounds>" : in.object.source;
+  } else if (py::isinstance<Object>(object)) {
+    in.object = object.cast<Object>();
+    in.name = in.object.source;
+  } else if (!path_of(object).empty()) {
+    in.name = path_of(object);
+    in.object = load_object(in.name);
+  } else {
+    throw py::type_error("robust(): object must be a path, a caging.Object or caging.Bounds");
+  }
+  if (in.object.dimension != 2) throw InputError(in.name + ": robust caging is 2D only");
+  return in;
+}
+
+Report robust(const py::object& object, const py::object& formation, const py::kwargs& kwargs) {
+  Options o("robust", kwargs);
+  RobustOptions options;
+  py::object p = py::str("2");
+  o.take("p", p);
+  options.norm = robust_norm(p);
+  o.take("m", options.m);
+  o.take("M", options.M);
+  o.take("threads", options.threads);
+  py::object placement_arg = py::none();
+  o.take("placement", placement_arg);
+  bool crosscheck = false;
+  o.take("crosscheck", crosscheck);
+#ifdef CAGING_HAVE_PLANNERS
+  planners::CrossCheckRequest check;
+  check.eps = 0.1;  // the CLI's default for robust cages (lower bounds a few percent below the truth)
+  o.take("eps", check.eps);
+  o.take("time", check.time);
+  o.take("seed", check.seed);
+  o.take("iterations", check.iterations);
+#endif
+  o.finish();
+  const RobustInput in = robust_input(object);
+  const Placement f = placement_of(formation, static_cast<int>(py::len(formation)), 2, "formation");
+  for (const auto& q : f) options.formation.points.emplace_back(q(0), q(1));
+  if (options.formation.size() < 2) throw InputError("formation: at least 2 fingers needed");
+  const Placement placement =
+      placement_arg.is_none() ? f : placement_of(placement_arg, options.formation.size(), 2, "placement");
+  std::vector<Eigen::Vector2d> points;
+  for (const auto& q : placement) points.emplace_back(q(0), q(1));
+  check_fingers_outside(in.object, points, placement_arg.is_none() ? "formation" : "placement");
+  Report out{"robust", {}, {}};
+  out.json = interruptible([&] {
+    const RobustCaging caging = in.bounds ? RobustCaging(*in.bounds, options) : RobustCaging(in.object, options);
+    const RobustAnswer answer = caging.query(placement);
+    Json j = robust_to_json(caging.result(), in.name, /*with_timing=*/false);
+    j["query"] = robust_answer_to_json(placement, answer);
+    if (crosscheck) {
+#ifdef CAGING_HAVE_PLANNERS
+      planners::validate_request(check);
+      j["crosscheck"] = planners::crosscheck_cages(robust_checked_setting(in.object, in.name, caging.result()),
+                                                   robust_claims(caging.result(), placement, answer), check,
+                                                   collect(out))
+                            .json;
+#else
+      throw InputError("robust(): crosscheck needs the module built with the planners");
+#endif
+    }
+    return j;
+  });
+  return out;
+}
+
+}  // namespace
+
+void bind_robust(py::module_& m) {
+  m.def("robust", &robust, py::arg("object"), py::arg("formation"),
+        "Robust caging (2D, thesis chapter VIII): object is a path, a caging.Object or caging.Bounds; formation an "
+        "(n, 2) array of the fingers to keep up to a rigid motion. Options p (1, 2 or 'inf'), m, M, threads, "
+        "placement (the grasp to rate; default the formation as placed), crosscheck (the OMPL checker on every set; "
+        "with eps, time, seed, iterations). Returns a Report whose to_json() equals `caging robust --json`: "
+        "solution_sets, query (the grasp's tolerance), crosscheck.");
+}
+
+}  // namespace caging::python
