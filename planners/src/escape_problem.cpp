@@ -246,7 +246,7 @@ std::optional<std::string> EscapeProblem::constraint_problem(const Placement& x)
 }
 
 bool EscapeProblem::satisfies_level(double dispersion, double level) const {
-  return mode_ == LevelMode::kSqueeze ? dispersion < level : dispersion > level;
+  return mode_ == LevelMode::kSqueeze ? dispersion < level && dispersion >= dispersion_.floor : dispersion > level;
 }
 
 std::optional<std::string> EscapeProblem::placement_problem(const Placement& x, double level) const {
@@ -262,6 +262,12 @@ std::optional<std::string> EscapeProblem::placement_problem(const Placement& x, 
   }
   if (auto e = constraint_problem(x)) return e;
   const double d = dispersion_of(x);
+  if (mode_ == LevelMode::kSqueeze && d < dispersion_.floor) {
+    std::ostringstream out;
+    out.precision(9);
+    out << "the placement's dispersion " << d << " is below the floor " << dispersion_.floor;
+    return out.str();
+  }
   if (!satisfies_level(d, level)) {
     std::ostringstream out;
     out.precision(9);
@@ -291,10 +297,12 @@ bool EscapeProblem::motion_valid(const Placement& a, const Placement& b, double 
     if ((da + t * v).norm() < c.distance) return false;
   }
   // A convex dispersion: the maximum is at an end. A formation-keeping measure is not convex: sampled.
-  if (mode_ == LevelMode::kSqueeze && dispersion_.formation.empty()) return true;
-  if (mode_ == LevelMode::kStretch && dispersion_.segment_min) {
-    const double m = dispersion_.segment_min(a, b);
-    if (std::isfinite(m)) return satisfies_level(m, level);
+  const bool convex_below = mode_ == LevelMode::kSqueeze && dispersion_.formation.empty();
+  const bool floored = mode_ == LevelMode::kSqueeze && std::isfinite(dispersion_.floor);
+  if (convex_below && !floored) return true;
+  if ((mode_ == LevelMode::kStretch || convex_below) && dispersion_.segment_min) {
+    const double m = dispersion_.segment_min(a, b);  // the least along the motion: the stretch level or the floor
+    if (std::isfinite(m)) return mode_ == LevelMode::kStretch ? m > level : m >= dispersion_.floor;
   }
   const double step = resolution * geometry_.circumradius();
   const int steps = std::max(1, static_cast<int>(std::ceil(max_finger_displacement(a, b) / step)));

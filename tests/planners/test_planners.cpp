@@ -3,6 +3,7 @@
 // bracketing and cross-checking. No core roadmap code is used here.
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 
 #include <gtest/gtest.h>
@@ -352,4 +353,30 @@ TEST(EscapeChecker, LibraryDispersionIsTheCoreValue) {
   const cp::EscapeProblem problem(c_shape(), 3, adj2, LevelMode::kSqueeze);
   const auto r = cp::find_escape(problem, {P(1.1, 2.0), P(-0.1, 2.0), P(-0.1, 2.5)}, 40.0, budget(2.0, 5));
   EXPECT_EQ(r.status, EscapeStatus::kEscaped) << r.detail;
+}
+
+// Caging by a dispersion inside an interval (chapter VII): the fingers keep
+// floor <= distance < level. Crossing each other or collapsing breaks the
+// floor; an escape from the jar's cavity still exists above it, along a
+// path that never brings the fingers closer than the floor.
+TEST(EscapeChecker, FloorKeepsTheDispersionInAnInterval) {
+  cp::Dispersion floored = cp::distance_dispersion();
+  floored.floor = 0.9;
+  const cp::EscapeProblem free(jar(), 2, cp::distance_dispersion(), LevelMode::kSqueeze);
+  const cp::EscapeProblem held(jar(), 2, floored, LevelMode::kSqueeze);
+  const Placement a{P(1.5, 1.5), P(2.5, 1.5)}, swapped{P(2.5, 1.5), P(1.5, 1.5)};
+  EXPECT_TRUE(free.motion_valid(a, swapped, 2.5, 0.01));
+  EXPECT_FALSE(held.motion_valid(a, swapped, 2.5, 0.01));  // they meet halfway
+  const Placement together{P(2.0, 2.0), P(2.0005, 2.0)};
+  EXPECT_TRUE(free.in_escape_set(together, 2.5));   // collapsed
+  EXPECT_FALSE(held.in_escape_set(together, 2.5));  // below the floor: not even a valid state
+  EXPECT_NE(held.placement_problem(together, 2.5)->find("below the floor 0.9"), std::string::npos);
+  cp::EscapeResult res;
+  for (std::uint32_t seed = 1; seed <= 3 && res.status != EscapeStatus::kEscaped; ++seed)
+    res = cp::find_escape(held, a, 2.5, budget(2.0, seed));
+  ASSERT_EQ(res.status, EscapeStatus::kEscaped) << res.detail;
+  EXPECT_FALSE(held.dense_problem(res.path, 2.5, 0.002).has_value());
+  double closest = 1e9;
+  for (const auto& x : res.path) closest = std::min(closest, (x[0] - x[1]).norm());
+  EXPECT_GE(closest, 0.9);
 }

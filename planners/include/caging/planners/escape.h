@@ -3,6 +3,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <functional>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <string>
@@ -43,6 +44,11 @@ struct Dispersion {
   /// that much keeps the measure below the level).
   Placement formation;
   double finger_share = 1.0;
+  /// Squeeze: the fingers also keep the dispersion at or above this (caging
+  /// by a dispersion inside an interval, thesis chapter VII). Motions are
+  /// then checked by segment_min or sampled, and the fingers collapse only
+  /// onto a formation at or above it.
+  double floor = -std::numeric_limits<double>::infinity();
 };
 
 /// Separation distance for two fingers (with an exact segment minimum); for
@@ -144,7 +150,7 @@ class EscapeProblem {
     if (ghosts_ == 0) return dispersion_.value(x);
     return dispersion_.value(Placement(x.begin(), x.begin() + std::min<std::ptrdiff_t>(x.size(), real_fingers())));
   }
-  /// The level constraint: squeeze dispersion < level, stretch dispersion > level.
+  /// The level constraint: squeeze floor <= dispersion < level, stretch dispersion > level.
   [[nodiscard]] bool satisfies_level(double dispersion, double level) const;
 
   /// Empty when x is a valid start at this level; otherwise the reason, naming
