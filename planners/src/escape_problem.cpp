@@ -121,6 +121,7 @@ Dispersion deformation_dispersion(const caging::Formation& formation, caging::De
     for (const auto& p : x) points.emplace_back(p[0], p[1]);
     return certified_deformation(formation, points, norm);
   };
+  d.convex = false;  // the least over rotations of convex functions
   for (const auto& p : formation.points) d.formation.push_back(Eigen::VectorXd(p));
   // Every finger moved by s: the p-norm of the displacements is s n^(1/p).
   const double n = formation.size();
@@ -297,7 +298,7 @@ bool EscapeProblem::motion_valid(const Placement& a, const Placement& b, double 
     if ((da + t * v).norm() < c.distance) return false;
   }
   // A convex dispersion: the maximum is at an end. A formation-keeping measure is not convex: sampled.
-  const bool convex_below = mode_ == LevelMode::kSqueeze && dispersion_.formation.empty();
+  const bool convex_below = mode_ == LevelMode::kSqueeze && dispersion_.convex;
   const bool floored = mode_ == LevelMode::kSqueeze && std::isfinite(dispersion_.floor);
   if (convex_below && !floored) return true;
   if ((mode_ == LevelMode::kStretch || convex_below) && dispersion_.segment_min) {

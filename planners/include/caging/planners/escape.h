@@ -35,13 +35,14 @@ struct Dispersion {
   /// to b (used for stretching). When empty, the segment is sampled at
   /// EscapeOptions::motion_resolution.
   std::function<double(const Placement&, const Placement&)> segment_min;
-  /// A formation-keeping measure (robust caging, thesis chapter VIII): the
-  /// formation whose rigid copies measure 0. When given, value() is not
-  /// convex (squeeze motions are sampled at the motion resolution, the
-  /// fingers may still collapse when the collapsed formation is below the
-  /// level) and the samplers place rigid copies of it, each finger moved by
-  /// less than `finger_share` x level (a displacement of every finger by
-  /// that much keeps the measure below the level).
+  /// False: value() is not convex (a formation-keeping measure), so squeeze
+  /// motions are sampled at the motion resolution, not judged by their ends.
+  bool convex = true;
+  /// A formation-keeping or formation-fixing measure (thesis chapters VII,
+  /// VIII): the formation whose rigid copies measure (about) 0. The samplers
+  /// then place rigid copies of it, each finger moved by less than
+  /// `finger_share` x level (a displacement of every finger by that much
+  /// keeps the measure below the level).
   Placement formation;
   double finger_share = 1.0;
   /// Squeeze: the fingers also keep the dispersion at or above this (caging
