@@ -18,9 +18,10 @@ set(caging_core_sources
   src/decomposition/decomposition_2d.cpp src/decomposition/decomposition_3d.cpp src/decomposition/workspace.cpp
   src/solvers/finger_constraints.cpp src/solvers/polytope_distance.cpp src/solvers/convex_polygon_distance.cpp
   src/solvers/dispersion.cpp src/solvers/convex_solver.cpp src/solvers/ipopt_solver.cpp
-  src/solvers/deformation.cpp src/solvers/deformation_subproblem.cpp
+  src/solvers/deformation.cpp src/solvers/deformation_subproblem.cpp src/solvers/formation_dispersion.cpp
   src/roadmaps/bottleneck_graph.cpp src/roadmaps/two_finger.cpp src/roadmaps/squeeze_roadmap.cpp
   src/roadmaps/roadmap_size.cpp src/roadmaps/n_finger_caging.cpp src/roadmaps/robust_caging.cpp
+  src/roadmaps/combined_caging.cpp
   src/bounds/offset.cpp src/bounds/offset_3d.cpp src/bounds/simplify.cpp src/bounds/simplify_3d.cpp
   src/io/result_json.cpp src/io/robust_json.cpp
   src/run/caging_run.cpp)

@@ -78,6 +78,7 @@ caging_add_tests(LIBS caging::core SOURCES
   caging/roadmaps/test_mindist_partitions.cpp
   caging/roadmaps/test_roadmap_size.cpp
   caging/roadmaps/test_robust_caging.cpp
+  caging/roadmaps/test_combined_caging.cpp
   caging/bounds/test_shape_bounds.cpp
   caging/bounds/test_shape_bounds_3d.cpp
   caging/bounds/test_shape_bounds_3d_heavy.cpp

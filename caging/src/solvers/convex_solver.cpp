@@ -863,10 +863,12 @@ struct ConvexSolver::Impl {
   std::vector<DistanceTerm> terms;
   SolverSettings settings;
   MatrixXd H;         // true Hessian (quadratic forms), else empty
+  MatrixXd Qform;     // a general quadratic form z^T Q z (the formation dispersion), else empty
   MatrixXd J_reg;     // L^{-T} of H regularized along its null space (quadratic), or identity
   MatrixXd J_ident;   // identity (feasibility phase)
 
   [[nodiscard]] double value(const VectorXd& z) const {
+    if (Qform.size() > 0) return z.dot(Qform * z);
     double v = 0.0;
     for (const DistanceTerm& t : terms) {
       const double sq = (z.segment(t.i * w, w) - z.segment(t.j * w, w)).squaredNorm();
@@ -1157,6 +1159,26 @@ SolveResult ConvexSolver::Impl::solve_barrier(const ConfigurationCell& cell, con
   return r;
 }
 
+// L^{-T} of the Hessian regularized along its null space (the translations)
+// with its smallest positive curvature, so the dual method sees a
+// well-conditioned positive definite matrix with the same minimizers.
+namespace {
+MatrixXd convex_solver_regularized_factor(const MatrixXd& H) {
+  Eigen::SelfAdjointEigenSolver<MatrixXd> es(H);
+  const VectorXd ev = es.eigenvalues();
+  const double top = std::max(ev.maxCoeff(), 1e-300);
+  double pos = top;
+  for (int k = 0; k < ev.size(); ++k)
+    if (ev(k) > 1e-9 * top) pos = std::min(pos, ev(k));
+  MatrixXd reg = H;
+  for (int k = 0; k < ev.size(); ++k)
+    if (ev(k) <= 1e-9 * top) reg += pos * es.eigenvectors().col(k) * es.eigenvectors().col(k).transpose();
+  Eigen::LLT<MatrixXd> llt(reg);
+  const MatrixXd Lt = llt.matrixU();  // reg = U^T U, L = U^T, J = L^{-T} = U^{-1}
+  return Lt.triangularView<Eigen::Upper>().solve(MatrixXd::Identity(H.rows(), H.cols()));
+}
+}  // namespace
+
 ConvexSolver::ConvexSolver(const Dispersion& dispersion, int dimension, SolverSettings settings) {
   if (dimension != 2 && dimension != 3)
     throw_input_error("convex solver", "dimension must be 2 or 3, got " + std::to_string(dimension));
@@ -1171,26 +1193,28 @@ ConvexSolver::ConvexSolver(const Dispersion& dispersion, int dimension, SolverSe
   impl->J_ident = MatrixXd::Identity(nv, nv);
   if (impl->form == DispersionForm::kSumOfSquares) {
     impl->H = dispersion.hessian(dimension);
-    // Regularize along the null space of the Laplacian with the smallest
-    // positive curvature, so the dual method sees a well-conditioned PD matrix.
-    const MatrixXd lap = dispersion.laplacian();
-    Eigen::SelfAdjointEigenSolver<MatrixXd> es(lap);
-    const VectorXd ev = es.eigenvalues();
-    const double top = std::max(ev.maxCoeff(), 1e-300);
-    double pos = top;
-    for (int k = 0; k < ev.size(); ++k)
-      if (ev(k) > 1e-9 * top) pos = std::min(pos, ev(k));
-    MatrixXd pn = MatrixXd::Zero(impl->n, impl->n);
-    for (int k = 0; k < ev.size(); ++k)
-      if (ev(k) <= 1e-9 * top) pn += es.eigenvectors().col(k) * es.eigenvectors().col(k).transpose();
-    MatrixXd reg = impl->H;
-    for (int i = 0; i < impl->n; ++i)
-      for (int j = 0; j < impl->n; ++j)
-        for (int k = 0; k < dimension; ++k) reg(i * dimension + k, j * dimension + k) += 2.0 * pos * pn(i, j);
-    Eigen::LLT<MatrixXd> llt(reg);
-    const MatrixXd Lt = llt.matrixU();  // reg = U^T U, L = U^T, J = L^{-T} = U^{-1}
-    impl->J_reg = Lt.triangularView<Eigen::Upper>().solve(MatrixXd::Identity(nv, nv));
+    impl->J_reg = convex_solver_regularized_factor(impl->H);
   }
+  impl_ = std::move(impl);
+}
+
+ConvexSolver::ConvexSolver(const Eigen::MatrixXd& quadratic_form, int fingers, int dimension, SolverSettings settings) {
+  if (dimension != 2 && dimension != 3)
+    throw_input_error("convex solver", "dimension must be 2 or 3, got " + std::to_string(dimension));
+  const int nv = fingers * dimension;
+  if (fingers < 2 || quadratic_form.rows() != nv || quadratic_form.cols() != nv || !quadratic_form.allFinite())
+    throw_input_error("convex solver", "the quadratic form must be a finite " + std::to_string(nv) + " x " +
+                                           std::to_string(nv) + " matrix");
+  auto impl = std::make_unique<Impl>();
+  impl->n = fingers;
+  impl->w = dimension;
+  impl->nv = nv;
+  impl->form = DispersionForm::kSumOfSquares;
+  impl->settings = settings;
+  impl->J_ident = MatrixXd::Identity(nv, nv);
+  impl->Qform = 0.5 * (quadratic_form + quadratic_form.transpose());
+  impl->H = 2.0 * impl->Qform;
+  impl->J_reg = convex_solver_regularized_factor(impl->H);
   impl_ = std::move(impl);
 }
 

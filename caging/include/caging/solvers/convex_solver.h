@@ -113,6 +113,11 @@ class ConvexSolver {
  public:
   /// Throws InputError if dimension is not 2 or 3.
   ConvexSolver(const Dispersion& dispersion, int dimension, SolverSettings settings = {});
+  /// A convex quadratic z^T Q z on stacked placements (Q symmetric positive
+  /// semidefinite, n w x n w, its null space the translations), e.g. the
+  /// formation dispersion of formation_dispersion.h without its constant.
+  /// Takes the active-set path. Throws InputError on a wrong size.
+  ConvexSolver(const Eigen::MatrixXd& quadratic_form, int fingers, int dimension, SolverSettings settings = {});
   ~ConvexSolver();
   ConvexSolver(const ConvexSolver& other);
   ConvexSolver& operator=(const ConvexSolver& other);
