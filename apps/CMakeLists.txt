@@ -6,6 +6,7 @@ set(CAGING_APP_SOURCES
   caging/cmd_query.cpp
   caging/cmd_simplify.cpp
   caging/cmd_robust.cpp
+  caging/cmd_combined.cpp
   caging/cmd_silhouette.cpp
 )
 if(CAGING_BUILD_PLANNERS)

@@ -6,10 +6,39 @@
 #include "caging/importers/mjcf_body.h"
 #endif
 
+#include <cerrno>
+#include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <iostream>
+#include <sstream>
 
 namespace caging::cli {
+
+// "x1,y1,x2,y2,...": an even count of finite numbers, at least two fingers.
+std::vector<Eigen::Vector2d> parse_formation_points(const std::string& text, const std::string& option) {
+  std::vector<double> values;
+  std::stringstream ss(text);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    const char* begin = item.c_str();
+    char* end = nullptr;
+    errno = 0;
+    const double v = std::strtod(begin, &end);
+    while (end != nullptr && *end == ' ') ++end;
+    if (end == begin || *end != '\0')
+      throw InputError(option + ": value " + std::to_string(values.size() + 1) + " ('" + item + "') is not a number");
+    if (!std::isfinite(v)) throw InputError(option + ": value " + std::to_string(values.size() + 1) + " is not finite");
+    values.push_back(v);
+  }
+  if (values.size() % 2 != 0)
+    throw InputError(option + ": " + std::to_string(values.size()) + " numbers given, an odd count (x,y per finger)");
+  if (values.size() < 4)
+    throw InputError(option + ": " + std::to_string(values.size() / 2) + " finger(s) given, at least 2 needed");
+  std::vector<Eigen::Vector2d> points;
+  for (std::size_t i = 0; i < values.size(); i += 2) points.emplace_back(values[i], values[i + 1]);
+  return points;
+}
 
 void add_cage_options(CLI::App& app, CageRequest& o, bool object_required, bool disc_fingers) {
   auto* object = app.add_option("OBJECT", o.object,

@@ -3,6 +3,9 @@
 // CageRequest), loading the scene with the user told of repairs, ranged
 // options and the --json file.
 #include <string>
+#include <vector>
+
+#include <Eigen/Core>
 
 #include <CLI/CLI.hpp>
 
@@ -28,6 +31,10 @@ CLI::Option* add_ranged_option(CLI::App& app, const std::string& name, T& value,
 /// and islands (the loader finds their nesting again); %.17g round-trips every
 /// double, so the file loads as exactly the object written.
 [[nodiscard]] std::string polygon_file_text(const Object& object);
+
+/// A formation "x1,y1,x2,y2,...": an even count of finite numbers, at least
+/// two fingers; InputError naming `option` otherwise (robust, combined).
+[[nodiscard]] std::vector<Eigen::Vector2d> parse_formation_points(const std::string& text, const std::string& option);
 
 /// Writes the JSON to path unless path is empty (no --json given).
 void write_json_if_asked(const std::string& path, const Json& json);

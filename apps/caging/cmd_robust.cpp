@@ -1,13 +1,10 @@
 // `caging robust`: robust caging (thesis chapter VIII) of a 2D object by a
 // formation: every solution set, and the tolerance of one grasp.
-#include <cerrno>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <iostream>
 #include <memory>
 #include <optional>
-#include <sstream>
 
 #include "caging/geometry/loaders.h"
 #include "caging/io/placements.h"
@@ -19,31 +16,6 @@
 
 namespace caging::cli {
 namespace {
-
-// "x1,y1,x2,y2,...": an even count of finite numbers, at least two fingers.
-Formation parse_formation(const std::string& text) {
-  std::vector<double> values;
-  std::stringstream ss(text);
-  std::string item;
-  while (std::getline(ss, item, ',')) {
-    const char* begin = item.c_str();
-    char* end = nullptr;
-    errno = 0;
-    const double v = std::strtod(begin, &end);
-    while (end != nullptr && *end == ' ') ++end;
-    if (end == begin || *end != '\0')
-      throw InputError("--formation: value " + std::to_string(values.size() + 1) + " ('" + item + "') is not a number");
-    if (!std::isfinite(v)) throw InputError("--formation: value " + std::to_string(values.size() + 1) + " is not finite");
-    values.push_back(v);
-  }
-  if (values.size() % 2 != 0)
-    throw InputError("--formation: " + std::to_string(values.size()) + " numbers given, an odd count (x,y per finger)");
-  if (values.size() < 4)
-    throw InputError("--formation: " + std::to_string(values.size() / 2) + " finger(s) given, at least 2 needed");
-  Formation f;
-  for (std::size_t i = 0; i < values.size(); i += 2) f.points.emplace_back(values[i], values[i + 1]);
-  return f;
-}
 
 std::string format_number(double v) {
   char buf[64];
@@ -95,7 +67,7 @@ Command add_robust_command(CLI::App& root) {
   app->add_option("--json", state->json, "write the result JSON here");
   return {app, [state]() {
             RobustOptions options;
-            options.formation = parse_formation(state->formation);
+            options.formation.points = parse_formation_points(state->formation, "--formation");
             options.norm = parse_deformation_norm(state->p);
             options.m = state->m;
             options.M = state->M;

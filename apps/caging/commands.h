@@ -17,6 +17,7 @@ Command add_cages_command(CLI::App& root);
 Command add_query_command(CLI::App& root);
 Command add_simplify_command(CLI::App& root);
 Command add_robust_command(CLI::App& root);
+Command add_combined_command(CLI::App& root);
 Command add_silhouette_command(CLI::App& root);
 #ifdef CAGING_HAVE_PLANNERS
 Command add_check_command(CLI::App& root);

@@ -67,6 +67,7 @@ int main(int argc, char** argv) {
                                              caging::cli::add_query_command(root),
                                              caging::cli::add_simplify_command(root),
                                              caging::cli::add_robust_command(root),
+                                             caging::cli::add_combined_command(root),
                                              caging::cli::add_silhouette_command(root)};
 #ifdef CAGING_HAVE_PLANNERS
   commands.push_back(caging::cli::add_check_command(root));

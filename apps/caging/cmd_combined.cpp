@@ -1,0 +1,138 @@
+// `caging combined`: combined squeezing and stretching caging (thesis
+// chapter VII) of a 2D object: every cage held by keeping a dispersion in
+// [lower, critical), and the answer for one placement.
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <iostream>
+#include <limits>
+#include <memory>
+
+#include "caging/geometry/loaders.h"
+#include "caging/io/combined_json.h"
+#include "caging/io/placements.h"
+#include "caging/roadmaps/combined_caging.h"
+#include "caging/roadmaps/robust_caging.h"
+#include "caging/solvers/formation_dispersion.h"
+#include "caging/support/error.h"
+#include "cli_common.h"
+#include "commands.h"
+
+namespace caging::cli {
+namespace {
+
+std::string combined_format(double v) {
+  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.6g", v);
+  return buf;
+}
+
+// A number or "-inf" (no lower bound).
+double parse_lower_bound(const std::string& text) {
+  if (text == "-inf") return -std::numeric_limits<double>::infinity();
+  char* end = nullptr;
+  const double v = std::strtod(text.c_str(), &end);
+  if (text.empty() || end == text.c_str() || *end != '\0' || !std::isfinite(v))
+    throw InputError("--lower: '" + text + "' is not a finite number or -inf");
+  return v;
+}
+
+void print_combined(const CombinedResult& r) {
+  const CombinedStats& st = r.stats;
+  std::cout << "combined caging, dispersion " << r.dispersion;
+  if (r.dispersion == "formation") std::cout << " (lambda " << combined_format(r.lambda) << ")";
+  std::cout << ", lower bound " << combined_format(r.lower) << (r.squeezing ? " (none: squeezing)" : "") << ": "
+            << r.solution_sets.size() << " solution set(s) (" << st.configuration_cells << " configuration cells, "
+            << st.cell_subproblems + st.facet_subproblems << " subproblems";
+  if (std::isfinite(st.cap)) std::cout << ", cap " << combined_format(st.cap);
+  std::cout << ")\n";
+  for (const auto& s : r.solution_sets) {
+    std::cout << "  set " << s.id << ": critical " << combined_format(s.critical_value) << (s.capped ? " (cap)" : "")
+              << ", min dispersion " << combined_format(s.min_dispersion) << ", quality " << combined_format(s.quality)
+              << ", at";
+    for (const auto& p : s.representative) std::cout << " (" << combined_format(p(0)) << ", " << combined_format(p(1)) << ")";
+    std::cout << "\n";
+  }
+}
+
+}  // namespace
+
+Command add_combined_command(CLI::App& root) {
+  auto* app = root.add_subcommand(
+      "combined", "combined squeezing-stretching caging (2D): cages held by keeping a dispersion in [lower, critical)");
+  struct State {
+    std::string object;
+    std::string formation;
+    double lambda = 0.5;
+    std::string dispersion;
+    int fingers = 0;
+    std::string lower = "0";
+    int threads = 1;
+    std::string placement;
+    std::string json;
+    bool timing = false;
+  };
+  auto state = std::make_shared<State>();
+  app->add_option("OBJECT", state->object, "the object: a 2D polygon file")->required();
+  auto* formation = app->add_option("--formation", state->formation,
+                                    "the formation p of the formation-fixing dispersion: x1,y1,x2,y2,... (object frame)");
+  app->add_option("--lambda", state->lambda, "the formation dispersion's blend, in (0, 1)")->capture_default_str();
+  auto* dispersion = app->add_option("--dispersion", state->dispersion,
+                                     "instead of --formation: a quadratic pair dispersion (adj2) with --fingers");
+  auto* fingers = app->add_option("--fingers", state->fingers, "fingers of --dispersion");
+  dispersion->excludes(formation);
+  dispersion->needs(fingers);
+  app->add_option("--lower", state->lower, "the lower bound of the dispersion (a number or -inf: squeezing)")
+      ->capture_default_str();
+  app->add_option("--threads", state->threads, "threads for the subproblems (same result)")->capture_default_str();
+  app->add_option("--placement", state->placement,
+                  "a placement to query: x1,y1,x2,y2,... (default: the formation as placed)");
+  app->add_option("--json", state->json, "write the result JSON here");
+  app->add_flag("--timing", state->timing, "include wall-clock seconds in the JSON");
+  return {app, [state]() {
+            CombinedOptions options;
+            if (!state->formation.empty()) options.formation = parse_formation_points(state->formation, "--formation");
+            else if (state->dispersion.empty()) throw InputError("combined: give --formation or --dispersion");
+            options.lambda = state->lambda;
+            options.dispersion = state->dispersion;
+            options.fingers = state->fingers;
+            options.lower = parse_lower_bound(state->lower);
+            options.threads = state->threads;
+            // The dispersion's own checks (lambda, a degenerate formation) come first.
+            if (!options.formation.empty()) (void)QuadraticDispersion::formation(options.formation, options.lambda);
+            const Object object = load_object(state->object);
+            if (object.dimension != 2) throw InputError(state->object + ": combined caging is 2D only");
+            Placement placement;
+            std::string what = "--placement";
+            if (!state->placement.empty()) {
+              placement = parse_placement(state->placement, 2, options.formation.empty() ? state->fingers
+                                                                                        : static_cast<int>(options.formation.size()));
+            } else if (!options.formation.empty()) {
+              for (const auto& p : options.formation) placement.push_back(Eigen::VectorXd(p));
+              what = "--formation";
+            }
+            // Before the roadmap: a placement with a finger inside the object is bad input.
+            std::vector<Eigen::Vector2d> points;
+            for (const auto& p : placement) points.emplace_back(p(0), p(1));
+            check_fingers_outside(object, points, what);
+            const CombinedCaging combined(object, options);
+            print_combined(combined.result());
+            Json j = combined_to_json(combined.result(), state->object, state->timing);
+            if (!placement.empty()) {
+              const CombinedAnswer a = combined.query(placement);
+              std::cout << "placement: dispersion " << combined_format(a.dispersion);
+              if (a.below_lower) std::cout << ", below the lower bound: not caged";
+              else if (a.unreachable) std::cout << ", cannot reach the exits above the lower bound: caged up to the cap";
+              else if (a.caged) std::cout << ", caged below " << combined_format(*a.critical_value) << (a.capped ? " (cap)" : "");
+              else std::cout << ", not caged";
+              if (a.solution_set) std::cout << " (set " << *a.solution_set << ")";
+              std::cout << "\n";
+              j["query"] = combined_answer_to_json(placement, a);
+            }
+            write_json_if_asked(state->json, j);
+            return 0;
+          }};
+}
+
+}  // namespace caging::cli

@@ -1,0 +1,20 @@
+#pragma once
+#include <string>
+
+#include "caging/io/json.h"
+#include "caging/roadmaps/combined_caging.h"
+
+namespace caging {
+
+/// The result JSON of `caging combined`: the dispersion (formation and
+/// lambda, or the pair dispersion), the lower bound, every solution set
+/// (critical value, least dispersion, quality, representative, finger
+/// cells), the stats, and optionally the query answer. Infinite numbers
+/// (a lower bound of -inf, no cap) are written as the strings "-inf" and
+/// "inf". Wall-clock seconds only when asked for (they differ run to run).
+[[nodiscard]] Json combined_to_json(const CombinedResult& result, const std::string& object, bool with_timing);
+
+/// One query answer.
+[[nodiscard]] Json combined_answer_to_json(const Placement& placement, const CombinedAnswer& answer);
+
+}  // namespace caging

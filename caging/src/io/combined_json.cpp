@@ -1,0 +1,82 @@
+#include "caging/io/combined_json.h"
+
+#include <cmath>
+
+namespace caging {
+namespace {
+
+// JSON has no infinities: they are written as strings.
+Json combined_number(double v) {
+  if (std::isfinite(v)) return v;
+  return v > 0 ? "inf" : "-inf";
+}
+
+}  // namespace
+
+Json combined_to_json(const CombinedResult& result, const std::string& object, bool with_timing) {
+  Json j;
+  j["object"] = object;
+  j["mode"] = "combined";
+  j["fingers"] = result.fingers;
+  j["dispersion"] = result.dispersion;
+  if (result.dispersion == "formation") {
+    j["lambda"] = result.lambda;
+    Json formation = Json::array();
+    for (const auto& p : result.formation) formation.push_back(Json::array({p.x(), p.y()}));
+    j["formation"] = formation;
+  }
+  j["lower"] = combined_number(result.lower);
+  j["squeezing"] = result.squeezing;
+  Json sets = Json::array();
+  for (const auto& s : result.solution_sets) {
+    Json e;
+    e["id"] = s.id;
+    e["critical_value"] = s.critical_value;
+    e["capped"] = s.capped;
+    e["min_dispersion"] = s.min_dispersion;
+    e["quality"] = s.quality;
+    e["representative"] = placement_to_json(s.representative);
+    e["finger_cells"] = s.finger_cells;
+    sets.push_back(std::move(e));
+  }
+  j["solution_sets"] = std::move(sets);
+  const CombinedStats& st = result.stats;
+  Json stats;
+  stats["workspace_cells"] = st.workspace_cells;
+  stats["workspace_points"] = st.workspace_points;
+  stats["configuration_cells"] = st.configuration_cells;
+  stats["configuration_vertices"] = st.configuration_vertices;
+  stats["stretching_edges"] = st.stretching_edges;
+  stats["removed_edges"] = st.removed_edges;
+  stats["nodes"] = st.nodes;
+  stats["exit_nodes"] = st.exit_nodes;
+  stats["unreachable_nodes"] = st.unreachable_nodes;
+  stats["transitions"] = st.transitions;
+  stats["cell_subproblems"] = st.cell_subproblems;
+  stats["facet_subproblems"] = st.facet_subproblems;
+  stats["facets_decided"] = st.facets_decided;
+  stats["numerical_failures"] = st.numerical_failures;
+  stats["cap"] = combined_number(st.cap);
+  stats["box_half_width"] = st.box_half_width;
+  if (with_timing) {
+    stats["subproblem_seconds"] = st.subproblem_seconds;
+    stats["seconds"] = st.seconds;
+  }
+  j["stats"] = std::move(stats);
+  return j;
+}
+
+Json combined_answer_to_json(const Placement& placement, const CombinedAnswer& answer) {
+  Json j;
+  j["placement"] = placement_to_json(placement);
+  j["dispersion"] = answer.dispersion;
+  j["below_lower"] = answer.below_lower;
+  j["unreachable"] = answer.unreachable;
+  j["caged"] = answer.caged;
+  j["critical_value"] = answer.critical_value ? combined_number(*answer.critical_value) : Json(nullptr);
+  j["capped"] = answer.capped;
+  j["solution_set"] = answer.solution_set ? Json(*answer.solution_set) : Json(nullptr);
+  return j;
+}
+
+}  // namespace caging
