@@ -60,6 +60,7 @@ Json combined_to_json(const CombinedResult& result, const std::string& object, b
   stats["box_half_width"] = st.box_half_width;
   if (with_timing) {
     stats["subproblem_seconds"] = st.subproblem_seconds;
+    stats["qp_seconds"] = st.qp_seconds;
     stats["seconds"] = st.seconds;
   }
   j["stats"] = std::move(stats);

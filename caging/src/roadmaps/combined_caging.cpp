@@ -321,8 +321,11 @@ struct CombinedCaging::Impl {
     return cell;
   }
   // min over a configuration cell (or facet), certified lower bound; `floor` on failure.
-  double solve(const ConfigurationCell& cell, double floor, Eigen::VectorXd* point, long& failures) const {
+  double solve(const ConfigurationCell& cell, double floor, Eigen::VectorXd* point, long& failures,
+               double& seconds) const {
+    const auto start = std::chrono::steady_clock::now();
     const SolveResult r = solver->solve(cell);
+    seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (r.status != SolveStatus::kOptimal) {
       ++failures;
       return floor;
@@ -453,6 +456,7 @@ void CombinedCaging::Impl::build_nodes(int threads) {
   const long KC = power[n];
   cells.assign(KC, {});
   std::vector<long> edges(KC, 0), removed(KC, 0), failures(KC, 0), qps(KC, 0);
+  std::vector<double> seconds(KC, 0.0);
   const double floor = std::max(lower, delta->collapsed_value());
   combined_parallel_for(KC, threads, [&](long K) {
     CellData& d = cells[K];
@@ -460,7 +464,7 @@ void CombinedCaging::Impl::build_nodes(int threads) {
     d.minimum = floor;
     if (d.components > 0 && d.above) {
       qps[K] = 1;
-      d.minimum = solve(configuration(tuple_of(K)), floor, &d.point, failures[K]);
+      d.minimum = solve(configuration(tuple_of(K)), floor, &d.point, failures[K], seconds[K]);
       d.have_point = failures[K] == 0;
     }
   });
@@ -472,6 +476,7 @@ void CombinedCaging::Impl::build_nodes(int threads) {
     st.removed_edges += removed[K];
     st.numerical_failures += failures[K];
     st.cell_subproblems += qps[K];
+    st.qp_seconds += seconds[K];
     if (d.components == 0) continue;
     d.first_node = graph.vertex_count();
     const std::vector<int> c = tuple_of(K);
@@ -564,6 +569,7 @@ void CombinedCaging::Impl::build_transitions(int threads) {
       }
   }
   std::vector<long> failures(found.size(), 0);
+  std::vector<double> seconds(found.size(), 0.0);
   combined_parallel_for(static_cast<long>(found.size()), threads, [&](long k) {
     Candidate& cand = found[k];
     if (cand.decided) return;
@@ -576,12 +582,14 @@ void CombinedCaging::Impl::build_transitions(int threads) {
     fj.b.conservativeResize(r0 + other.A.rows());
     fj.A.bottomRows(other.A.rows()) = other.A;
     fj.b.tail(other.A.rows()) = other.b;
-    cand.weight = solve(cell, std::max(cells[cand.K].minimum, cells[cand.K2].minimum), nullptr, failures[k]);
+    cand.weight =
+        solve(cell, std::max(cells[cand.K].minimum, cells[cand.K2].minimum), nullptr, failures[k], seconds[k]);
   });
   CombinedStats& st = result.stats;
   for (std::size_t k = 0; k < found.size(); ++k) {
     const Candidate& cand = found[k];
     st.numerical_failures += failures[k];
+    st.qp_seconds += seconds[k];
     (cand.decided ? st.facets_decided : st.facet_subproblems) += 1;
     for (const auto& [x, y] : cand.pairs) graph.edges.push_back({x, y, cand.weight});
   }

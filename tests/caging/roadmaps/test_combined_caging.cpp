@@ -311,7 +311,7 @@ TEST(CombinedCaging, QueriesAgreeWithTheSets) {
   const auto q = two.query(held);
   ASSERT_TRUE(q.squeeze.caged);
   EXPECT_NEAR(*a.critical_value, 0.5 * (*q.squeeze.critical_value * *q.squeeze.critical_value / L2 - 1.0), 1e-6);
-  Placement close{Eigen::VectorXd(V(6, 4.6)), Eigen::VectorXd(V(5.6, 4.6))};
+  Placement close{Eigen::VectorXd(V(6, 4.6)), Eigen::VectorXd(V(6.5, 4.6))};  // on the wall, 0.5 apart
   EXPECT_TRUE(c.query(close).below_lower);
   EXPECT_FALSE(c.query(close).caged);
   EXPECT_THROW((void)c.query({Eigen::VectorXd(V(6, 4.6))}), InputError);

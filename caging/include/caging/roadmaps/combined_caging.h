@@ -76,7 +76,8 @@ struct CombinedStats {
   double cap = std::numeric_limits<double>::infinity();
   double box_half_width = 0.0;
   double seconds = 0.0;
-  double subproblem_seconds = 0.0;
+  double subproblem_seconds = 0.0;  ///< steps 2-5: vertices, edges, QPs (wall clock)
+  double qp_seconds = 0.0;          ///< the QPs alone, summed over threads
 };
 
 struct CombinedResult {
