@@ -88,6 +88,8 @@ caging_add_tests(LIBS caging::core SOURCES
   apps/test_bad_input_table.cpp
   apps/test_cli_robust.cpp
   apps/test_golden_robust.cpp
+  apps/test_cli_combined.cpp
+  apps/test_golden_combined.cpp
   apps/test_golden.cpp)
 # The core suites that compare with the OMPL checker, and the checker's own.
 caging_add_tests(LIBS caging::planners caging::core SOURCES

@@ -254,9 +254,10 @@ TEST(CombinedCaging, InvariantUnderRigidMotionScalingAndRelabelling) {
 }
 
 TEST(CombinedCaging, ThreeFingerFormationInvariantUnderRigidMotionAndRelabelling) {
-  const Object object = test::canonical("convex_polygon.json");
+  // A triangle held by a triangle of fingers around it (few cells: fast).
+  const Object object = test::polygon_object({{{0, 0}, {3, 0}, {1.5, 2.6}}});
   CombinedOptions o;
-  o.formation = {V(-2.0, 0.0), V(2.0, 0.5), V(0.0, 2.5)};
+  o.formation = {V(1.5, -0.6), V(3.3, 2.0), V(-0.3, 2.0)};
   o.lambda = 0.5;
   o.lower = 0.0;
   const CombinedCaging base(object, o);

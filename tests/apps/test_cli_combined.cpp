@@ -1,0 +1,80 @@
+// `caging combined` end to end: the sets and the query it prints and writes,
+// bad input (exit 2, one line), byte-identical JSON across runs and threads.
+#include <cmath>
+#include <string>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "support/scratch_cli.h"
+#include "support/test_shapes.h"
+
+namespace {
+
+using caging::test::expect_refused_with;
+using caging::test::run;
+using caging::test::run_json;
+using caging::test::slurp;
+
+// Two fingers held across the maze's first chamber: 16 sets with the lower
+// bound 0, the formation itself caged in the best one.
+TEST(CliCombined, FormationCagesTheMaze) {
+  const std::string maze = caging::test::canonical_path("maze.json");
+  const auto r = run_json("combined " + maze + " --formation 6,4.6,4.6,4.4 --lambda 0.5", "combined.json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("caged below"), std::string::npos) << r.out;
+  EXPECT_EQ(r.json["mode"], "combined");
+  EXPECT_EQ(r.json["dispersion"], "formation");
+  EXPECT_EQ(r.json["lower"].get<double>(), 0.0);
+  const auto& q = r.json["query"];
+  EXPECT_TRUE(q["caged"].get<bool>());
+  // Two fingers: lambda (d_c^2 / |p|^2 - 1) with the squeezing critical distance of the README's query (6.49).
+  const double L2 = 1.4 * 1.4 + 0.2 * 0.2;
+  const double dc = std::sqrt(L2 * (1.0 + q["critical_value"].get<double>() / 0.5));
+  EXPECT_NEAR(dc, 6.49, 0.005);
+  ASSERT_FALSE(r.json["solution_sets"].empty());
+}
+
+TEST(CliCombined, WithoutALowerBoundItIsSqueezing) {
+  const std::string maze = caging::test::canonical_path("maze.json");
+  const auto r = run_json("combined " + maze + " --dispersion adj2 --fingers 2 --lower -inf", "combined_adj2.json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(r.json["squeezing"].get<bool>());
+  EXPECT_EQ(r.json["lower"], "-inf");
+  EXPECT_EQ(r.json["stats"]["cap"], "inf");
+  EXPECT_FALSE(r.json.contains("query"));
+}
+
+TEST(CliCombined, JsonIsByteIdenticalAcrossRunsAndThreads) {
+  const std::string maze = caging::test::canonical_path("maze.json");
+  const std::string args = "combined " + maze + " --formation 0.8,1.8,4.2,1.8 --lambda 0.3";
+  const auto a = run_json(args, "combined_a.json");
+  const auto b = run_json(args + " --threads 2", "combined_b.json");
+  ASSERT_EQ(a.code, 0) << a.err;
+  ASSERT_EQ(b.code, 0) << b.err;
+  EXPECT_EQ(slurp(a.json_path), slurp(b.json_path));
+}
+
+TEST(CliCombined, BadInputExitsTwoWithOneLine) {
+  const std::string base = "combined " + caging::test::canonical_path("maze.json") + " ";
+  struct Case {
+    std::string args, message;
+  };
+  const std::vector<Case> cases{
+      {"--formation 1,2,3", "--formation: 3 numbers given, an odd count"},
+      {"--formation 0,0", "--formation: 1 finger(s) given, at least 2 needed"},
+      {"--formation 0.8,1.8,5,5", "--formation: finger 2 is inside the object"},
+      {"--formation 0.8,1.8,4.2,1.8 --placement 0.8,1.8,5,5", "--placement: finger 2 is inside the object"},
+      {"--formation 0.8,1.8,4.2,1.8 --placement 0,0", "--placement: 2 numbers given, expected 4"},
+      {"--formation 0.8,1.8,4.2,1.8 --lambda 1", "--lambda: 1.000000 is not in (0, 1)"},
+      {"--formation 0.8,1.8,4.2,1.8 --lambda 0", "--lambda: 0.000000 is not in (0, 1)"},
+      {"--formation 0.8,1.8,0.8,1.8", "--formation: all 2 fingers are at one point"},
+      {"--formation 0.8,1.8,4.2,1.8 --lower x", "--lower: 'x' is not a finite number or -inf"},
+      {"--formation 0.8,1.8,4.2,x", "--formation: value 4 ('x') is not a number"},
+      {"--dispersion ring1 --fingers 3", "--dispersion: ring1 is not a sum of squares"},
+      {"", "combined: give --formation or --dispersion"},
+  };
+  for (const auto& c : cases) expect_refused_with(run(base + c.args), {c.message}, c.args);
+}
+
+}  // namespace
