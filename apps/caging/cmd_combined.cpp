@@ -7,6 +7,9 @@
 #include <iostream>
 #include <limits>
 #include <memory>
+#include <sstream>
+#include <string>
+#include <vector>
 
 #include "caging/geometry/loaders.h"
 #include "caging/io/combined_json.h"
@@ -71,6 +74,7 @@ Command add_combined_command(CLI::App& root) {
     int threads = 1;
     std::string placement;
     std::string json;
+    std::string sweep;
     bool timing = false;
   };
   auto state = std::make_shared<State>();
@@ -89,6 +93,8 @@ Command add_combined_command(CLI::App& root) {
   app->add_option("--placement", state->placement,
                   "a placement to query: x1,y1,x2,y2,... (default: the formation as placed)");
   app->add_option("--json", state->json, "write the result JSON here");
+  app->add_option("--sweep", state->sweep,
+                  "also the sets at each of these lower bounds: A1,A2,... (snapshots of section 7.4's sweep)");
   app->add_flag("--timing", state->timing, "include wall-clock seconds in the JSON");
   return {app, [state]() {
             CombinedOptions options;
@@ -129,6 +135,18 @@ Command add_combined_command(CLI::App& root) {
               if (a.solution_set) std::cout << " (set " << *a.solution_set << ")";
               std::cout << "\n";
               j["query"] = combined_answer_to_json(placement, a);
+            }
+            if (!state->sweep.empty()) {
+              std::vector<double> lowers;
+              std::stringstream ss(state->sweep);
+              for (std::string item; std::getline(ss, item, ',');) lowers.push_back(parse_lower_bound(item));
+              const auto snapshots = sweep_lower_bound(object, options, lowers);
+              for (const auto& s : snapshots) {
+                std::cout << "lower bound " << combined_format(s.lower) << ": " << s.solution_sets.size() << " set(s)";
+                for (const auto& set : s.solution_sets) std::cout << " " << combined_format(set.critical_value);
+                std::cout << "\n";
+              }
+              j["snapshots"] = combined_snapshots_to_json(snapshots);
             }
             write_json_if_asked(state->json, j);
             return 0;

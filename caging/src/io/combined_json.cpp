@@ -11,6 +11,22 @@ Json combined_number(double v) {
   return v > 0 ? "inf" : "-inf";
 }
 
+Json combined_sets_to_json(const std::vector<CombinedSolutionSet>& solution_sets) {
+  Json sets = Json::array();
+  for (const auto& s : solution_sets) {
+    Json e;
+    e["id"] = s.id;
+    e["critical_value"] = s.critical_value;
+    e["capped"] = s.capped;
+    e["min_dispersion"] = s.min_dispersion;
+    e["quality"] = s.quality;
+    e["representative"] = placement_to_json(s.representative);
+    e["finger_cells"] = s.finger_cells;
+    sets.push_back(std::move(e));
+  }
+  return sets;
+}
+
 }  // namespace
 
 Json combined_to_json(const CombinedResult& result, const std::string& object, bool with_timing) {
@@ -27,19 +43,7 @@ Json combined_to_json(const CombinedResult& result, const std::string& object, b
   }
   j["lower"] = combined_number(result.lower);
   j["squeezing"] = result.squeezing;
-  Json sets = Json::array();
-  for (const auto& s : result.solution_sets) {
-    Json e;
-    e["id"] = s.id;
-    e["critical_value"] = s.critical_value;
-    e["capped"] = s.capped;
-    e["min_dispersion"] = s.min_dispersion;
-    e["quality"] = s.quality;
-    e["representative"] = placement_to_json(s.representative);
-    e["finger_cells"] = s.finger_cells;
-    sets.push_back(std::move(e));
-  }
-  j["solution_sets"] = std::move(sets);
+  j["solution_sets"] = combined_sets_to_json(result.solution_sets);
   const CombinedStats& st = result.stats;
   Json stats;
   stats["workspace_cells"] = st.workspace_cells;
@@ -65,6 +69,18 @@ Json combined_to_json(const CombinedResult& result, const std::string& object, b
   }
   j["stats"] = std::move(stats);
   return j;
+}
+
+Json combined_snapshots_to_json(const std::vector<CombinedSnapshot>& snapshots) {
+  Json out = Json::array();
+  for (const auto& s : snapshots) {
+    Json e;
+    e["lower"] = combined_number(s.lower);
+    e["cap"] = combined_number(s.stats.cap);
+    e["solution_sets"] = combined_sets_to_json(s.solution_sets);
+    out.push_back(std::move(e));
+  }
+  return out;
 }
 
 Json combined_answer_to_json(const Placement& placement, const CombinedAnswer& answer) {

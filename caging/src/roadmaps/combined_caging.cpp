@@ -799,4 +799,16 @@ CombinedAnswer CombinedCaging::query(const Placement& placement) const {
   return a;
 }
 
+std::vector<CombinedSnapshot> sweep_lower_bound(const Object& object, const CombinedOptions& options,
+                                                const std::vector<double>& lowers) {
+  std::vector<CombinedSnapshot> out;
+  for (double a : lowers) {
+    CombinedOptions o = options;
+    o.lower = a;
+    const CombinedCaging run(object, o);
+    out.push_back({a, run.result().solution_sets, run.result().stats});
+  }
+  return out;
+}
+
 }  // namespace caging

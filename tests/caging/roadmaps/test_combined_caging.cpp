@@ -319,6 +319,24 @@ TEST(CombinedCaging, QueriesAgreeWithTheSets) {
   EXPECT_THROW((void)c.query({Eigen::VectorXd(V(6, 4.6)), Eigen::VectorXd(V(100, 100))}), InputError);
 }
 
+// The lower-bound sweep (section 7.4's last paragraph): without a lower bound
+// all 14 squeezing sets of the star; above -0.2146 (the low sets' critical
+// value) only the 7 whose critical value is 0.1591; above that none.
+TEST(CombinedCaging, SweepSnapshotsAreTheRunsAtEachLowerBound) {
+  const Object star = test::canonical("star.json");
+  const auto snapshots = sweep_lower_bound(star, two_finger_formation(0.5, 0.0), {kNoLower, -0.2, 0.2});
+  ASSERT_EQ(snapshots.size(), 3u);
+  EXPECT_EQ(snapshots[0].solution_sets.size(), 14u);
+  EXPECT_EQ(snapshots[1].solution_sets.size(), 7u);
+  EXPECT_EQ(snapshots[2].solution_sets.size(), 0u);
+  const CombinedCaging direct(star, two_finger_formation(0.5, -0.2));
+  ASSERT_EQ(direct.result().solution_sets.size(), 7u);
+  for (std::size_t k = 0; k < 7; ++k) {
+    EXPECT_EQ(snapshots[1].solution_sets[k].critical_value, direct.result().solution_sets[k].critical_value);
+    EXPECT_NEAR(snapshots[1].solution_sets[k].critical_value, 0.159112, 1e-6);
+  }
+}
+
 TEST(CombinedCaging, BadOptionsAreRefused) {
   const Object maze = test::canonical("maze.json");
   CombinedOptions o = two_finger_formation(1.5, 0.0);

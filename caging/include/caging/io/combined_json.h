@@ -14,6 +14,9 @@ namespace caging {
 /// "inf". Wall-clock seconds only when asked for (they differ run to run).
 [[nodiscard]] Json combined_to_json(const CombinedResult& result, const std::string& object, bool with_timing);
 
+/// The snapshots of a lower-bound sweep: per lower bound, its solution sets.
+[[nodiscard]] Json combined_snapshots_to_json(const std::vector<CombinedSnapshot>& snapshots);
+
 /// One query answer.
 [[nodiscard]] Json combined_answer_to_json(const Placement& placement, const CombinedAnswer& answer);
 

@@ -121,4 +121,17 @@ class CombinedCaging {
   std::unique_ptr<Impl> impl_;
 };
 
+/// One snapshot of the lower-bound sweep (section 7.4's last paragraph).
+struct CombinedSnapshot {
+  double lower = 0.0;
+  std::vector<CombinedSolutionSet> solution_sets;
+  CombinedStats stats;
+};
+
+/// The solution sets at each lower bound of `lowers` (in the order given),
+/// the naive approach of section 7.4: one run per value (options.lower is
+/// ignored). Throws InputError as CombinedCaging does.
+[[nodiscard]] std::vector<CombinedSnapshot> sweep_lower_bound(const Object& object, const CombinedOptions& options,
+                                                              const std::vector<double>& lowers);
+
 }  // namespace caging
