@@ -155,6 +155,24 @@ TEST(CombinedCaging, WithoutALowerBoundTwoFingersAreTwoFingerSqueezing) {
   expect_same_values(minima(combined.result()), low, 1e-6, "least");
 }
 
+// The same on every 2D canonical object.
+TEST(CombinedCaging, WithoutALowerBoundEveryCanonicalObjectIsTwoFingerSqueezing) {
+  const double lambda = 0.999, L2 = 3.4 * 3.4;
+  for (const char* name : {"convex_polygon.json", "gun.json", "jigsaw.json", "maze.json", "phone.json", "saw_k3.json",
+                           "saw_k4.json", "saw_k6.json", "snake.json"}) {
+    const Object object = test::canonical(name);
+    const CombinedCaging combined(object, two_finger_formation(lambda, kNoLower));
+    CageOptions co;
+    co.stretch = false;
+    const TwoFingerCaging two(object, co);
+    std::vector<double> crit;
+    for (const auto& s : two.result().solution_sets)
+      crit.push_back(lambda * (s.critical_value * s.critical_value / L2 - 1.0));
+    std::sort(crit.begin(), crit.end());
+    expect_same_values(criticals(combined.result()), crit, 1e-6, name);
+  }
+}
+
 // The plain dispersion (adj2, three fingers) and no lower bound: the n-finger
 // squeezing sets and critical values.
 TEST(CombinedCaging, WithoutALowerBoundAdj2IsNFingerSqueezing) {
