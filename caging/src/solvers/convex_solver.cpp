@@ -1159,9 +1159,9 @@ SolveResult ConvexSolver::Impl::solve_barrier(const ConfigurationCell& cell, con
   return r;
 }
 
-// L^{-T} of the Hessian regularized along its null space (the translations)
-// with its smallest positive curvature, so the dual method sees a
-// well-conditioned positive definite matrix with the same minimizers.
+// For a general quadratic form: L^{-T} of the Hessian regularized along its
+// null space (the translations) with its smallest positive curvature, as the
+// pair dispersions' Laplacian path below does.
 namespace {
 MatrixXd convex_solver_regularized_factor(const MatrixXd& H) {
   Eigen::SelfAdjointEigenSolver<MatrixXd> es(H);
@@ -1193,7 +1193,25 @@ ConvexSolver::ConvexSolver(const Dispersion& dispersion, int dimension, SolverSe
   impl->J_ident = MatrixXd::Identity(nv, nv);
   if (impl->form == DispersionForm::kSumOfSquares) {
     impl->H = dispersion.hessian(dimension);
-    impl->J_reg = convex_solver_regularized_factor(impl->H);
+    // Regularize along the null space of the Laplacian with the smallest
+    // positive curvature, so the dual method sees a well-conditioned PD matrix.
+    const MatrixXd lap = dispersion.laplacian();
+    Eigen::SelfAdjointEigenSolver<MatrixXd> es(lap);
+    const VectorXd ev = es.eigenvalues();
+    const double top = std::max(ev.maxCoeff(), 1e-300);
+    double pos = top;
+    for (int k = 0; k < ev.size(); ++k)
+      if (ev(k) > 1e-9 * top) pos = std::min(pos, ev(k));
+    MatrixXd pn = MatrixXd::Zero(impl->n, impl->n);
+    for (int k = 0; k < ev.size(); ++k)
+      if (ev(k) <= 1e-9 * top) pn += es.eigenvectors().col(k) * es.eigenvectors().col(k).transpose();
+    MatrixXd reg = impl->H;
+    for (int i = 0; i < impl->n; ++i)
+      for (int j = 0; j < impl->n; ++j)
+        for (int k = 0; k < dimension; ++k) reg(i * dimension + k, j * dimension + k) += 2.0 * pos * pn(i, j);
+    Eigen::LLT<MatrixXd> llt(reg);
+    const MatrixXd Lt = llt.matrixU();  // reg = U^T U, L = U^T, J = L^{-T} = U^{-1}
+    impl->J_reg = Lt.triangularView<Eigen::Upper>().solve(MatrixXd::Identity(nv, nv));
   }
   impl_ = std::move(impl);
 }
