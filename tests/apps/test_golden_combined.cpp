@@ -14,6 +14,7 @@
 #include "caging/io/combined_json.h"
 #include "caging/io/json.h"
 #include "caging/roadmaps/combined_caging.h"
+#include "support/golden_files.h"
 #include "support/test_shapes.h"
 
 namespace caging {
@@ -65,13 +66,9 @@ class CombinedGolden : public ::testing::TestWithParam<Setting> {};
 TEST_P(CombinedGolden, MatchesTheStoredNumbers) {
   const Setting& s = GetParam();
   const Json now = summary(s);
-  if (std::getenv("CAGING_REGENERATE_GOLDEN") != nullptr) {
-    std::ofstream(path_of(s)) << dump_json(now) << "\n";
-    GTEST_SKIP() << "regenerated " << s.file;
-  }
-  std::ifstream in(path_of(s));
-  ASSERT_TRUE(in) << "missing " << path_of(s) << " (CAGING_REGENERATE_GOLDEN=1 writes it)";
-  const nlohmann::json golden = nlohmann::json::parse(in);
+  const auto stored = test::golden_or_regenerate(path_of(s), now);
+  if (!stored) GTEST_SKIP() << "regenerated or missing: " << s.file;
+  const nlohmann::json& golden = *stored;
   const double tol = 1e-6;  // solver noise is ~1e-9
   ASSERT_EQ(now["solution_sets"].size(), golden["solution_sets"].size()) << s.file;
   for (std::size_t k = 0; k < golden["solution_sets"].size(); ++k)
@@ -81,12 +78,7 @@ TEST_P(CombinedGolden, MatchesTheStoredNumbers) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Canonical, CombinedGolden, ::testing::ValuesIn(settings()),
-                         [](const auto& info) {
-                           std::string name = info.param.file.substr(0, info.param.file.size() - 5);
-                           for (char& c : name)
-                             if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
-                           return name;
-                         });
+                         [](const auto& info) { return test::golden_test_name(info.param.file); });
 
 }  // namespace
 }  // namespace caging

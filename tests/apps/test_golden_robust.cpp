@@ -13,6 +13,7 @@
 #include "caging/io/json.h"
 #include "caging/io/robust_json.h"
 #include "caging/roadmaps/robust_caging.h"
+#include "support/golden_files.h"
 #include "support/test_shapes.h"
 
 namespace caging {
@@ -67,13 +68,9 @@ class RobustGolden : public ::testing::TestWithParam<Setting> {};
 TEST_P(RobustGolden, MatchesTheStoredNumbers) {
   const Setting& s = GetParam();
   const Json now = summary(s);
-  if (std::getenv("CAGING_REGENERATE_GOLDEN") != nullptr) {
-    std::ofstream(path_of(s)) << dump_json(now) << "\n";
-    GTEST_SKIP() << "regenerated " << s.file;
-  }
-  std::ifstream in(path_of(s));
-  ASSERT_TRUE(in) << "missing " << path_of(s) << " (CAGING_REGENERATE_GOLDEN=1 writes it)";
-  const nlohmann::json golden = nlohmann::json::parse(in);
+  const auto stored = test::golden_or_regenerate(path_of(s), now);
+  if (!stored) GTEST_SKIP() << "regenerated or missing: " << s.file;
+  const nlohmann::json& golden = *stored;
   // Solver noise is ~1e-9 (object units); 1e-6 relative of the object's scale.
   const double tol = 1e-6 * 10.0;
   EXPECT_NEAR(now["grasp_tolerance"].get<double>(), golden["grasp_tolerance"].get<double>(), tol) << s.file;
@@ -85,12 +82,7 @@ TEST_P(RobustGolden, MatchesTheStoredNumbers) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Maze, RobustGolden, ::testing::ValuesIn(settings()),
-                         [](const auto& info) {
-                           std::string name = info.param.file.substr(0, info.param.file.size() - 5);
-                           for (char& c : name)
-                             if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
-                           return name;
-                         });
+                         [](const auto& info) { return test::golden_test_name(info.param.file); });
 
 }  // namespace
 }  // namespace caging

@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include <Eigen/Geometry>
+
 #include "caging/geometry/loaders.h"
 #include "caging/geometry/object.h"
 
@@ -45,6 +47,15 @@ inline Object dense_star(int n, unsigned seed) {
     ring.emplace_back(r * std::cos(t), r * std::sin(t));
   }
   return polygon_object({ring});
+}
+
+/// The object rotated by `angle`, scaled by `scale` and shifted by `shift` (2D).
+inline Object transformed(const Object& o, double angle, const Vec2& shift, double scale) {
+  Object out = o;
+  const Eigen::Rotation2Dd r(angle);
+  for (auto& polygon : out.polygons)
+    for (auto& p : polygon) p = scale * (r * p) + shift;
+  return out;
 }
 
 /// The path of a canonical object in scenes/objects.

@@ -58,6 +58,7 @@
 #include "caging/support/disjoint_sets.h"
 #include "caging/support/error.h"
 #include "roadmaps/roadmap_tolerance.h"
+#include "roadmaps/solution_order.h"
 
 namespace caging {
 namespace {
@@ -691,13 +692,7 @@ void CombinedCaging::Impl::report() {
     sets.push_back(std::move(set));
     raw_of.push_back(s);
   }
-  std::vector<int> order(sets.size());
-  std::iota(order.begin(), order.end(), 0);
-  std::sort(order.begin(), order.end(), [&](int i, int j) {
-    if (sets[i].quality != sets[j].quality) return sets[i].quality > sets[j].quality;
-    if (sets[i].critical_value != sets[j].critical_value) return sets[i].critical_value > sets[j].critical_value;
-    return raw_of[i] < raw_of[j];
-  });
+  const std::vector<int> order = internal::report_order(sets, std::vector<long>(raw_of.begin(), raw_of.end()));
   reported_set.assign(S, -1);
   for (std::size_t k = 0; k < order.size(); ++k) {
     CombinedSolutionSet set = std::move(sets[order[k]]);

@@ -10,7 +10,9 @@ namespace caging::internal {
 
 /// Indices of `sets` by decreasing quality, then decreasing critical value,
 /// then increasing `tie` (a roadmap vertex), so the order is deterministic.
-inline std::vector<int> report_order(const std::vector<SolutionSet>& sets, const std::vector<long>& tie) {
+/// Set: anything with `quality` and `critical_value` (SolutionSet, CombinedSolutionSet).
+template <class Set>
+std::vector<int> report_order(const std::vector<Set>& sets, const std::vector<long>& tie) {
   std::vector<int> order(sets.size());
   std::iota(order.begin(), order.end(), 0);
   std::sort(order.begin(), order.end(), [&](int i, int j) {

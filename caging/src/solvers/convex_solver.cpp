@@ -1159,23 +1159,32 @@ SolveResult ConvexSolver::Impl::solve_barrier(const ConfigurationCell& cell, con
   return r;
 }
 
-// For a general quadratic form: L^{-T} of the Hessian regularized along its
-// null space (the translations) with its smallest positive curvature, as the
-// pair dispersions' Laplacian path below does.
+// The smallest positive eigenvalue of a symmetric positive semidefinite
+// matrix and the projector onto its null space (eigenvalues below 1e-9 of the
+// largest): what the regularization along the translations needs.
 namespace {
-MatrixXd convex_solver_regularized_factor(const MatrixXd& H) {
-  Eigen::SelfAdjointEigenSolver<MatrixXd> es(H);
+struct ConvexSolverNullSpace {
+  double positive = 0.0;
+  MatrixXd projector;
+};
+ConvexSolverNullSpace convex_solver_null_space(const MatrixXd& S) {
+  Eigen::SelfAdjointEigenSolver<MatrixXd> es(S);
   const VectorXd ev = es.eigenvalues();
   const double top = std::max(ev.maxCoeff(), 1e-300);
-  double pos = top;
+  ConvexSolverNullSpace out;
+  out.positive = top;
   for (int k = 0; k < ev.size(); ++k)
-    if (ev(k) > 1e-9 * top) pos = std::min(pos, ev(k));
-  MatrixXd reg = H;
+    if (ev(k) > 1e-9 * top) out.positive = std::min(out.positive, ev(k));
+  out.projector = MatrixXd::Zero(S.rows(), S.cols());
   for (int k = 0; k < ev.size(); ++k)
-    if (ev(k) <= 1e-9 * top) reg += pos * es.eigenvectors().col(k) * es.eigenvectors().col(k).transpose();
+    if (ev(k) <= 1e-9 * top) out.projector += es.eigenvectors().col(k) * es.eigenvectors().col(k).transpose();
+  return out;
+}
+// J = L^{-T} of a positive definite reg = L L^T.
+MatrixXd convex_solver_inverse_factor(const MatrixXd& reg) {
   Eigen::LLT<MatrixXd> llt(reg);
   const MatrixXd Lt = llt.matrixU();  // reg = U^T U, L = U^T, J = L^{-T} = U^{-1}
-  return Lt.triangularView<Eigen::Upper>().solve(MatrixXd::Identity(H.rows(), H.cols()));
+  return Lt.triangularView<Eigen::Upper>().solve(MatrixXd::Identity(reg.rows(), reg.cols()));
 }
 }  // namespace
 
@@ -1195,23 +1204,13 @@ ConvexSolver::ConvexSolver(const Dispersion& dispersion, int dimension, SolverSe
     impl->H = dispersion.hessian(dimension);
     // Regularize along the null space of the Laplacian with the smallest
     // positive curvature, so the dual method sees a well-conditioned PD matrix.
-    const MatrixXd lap = dispersion.laplacian();
-    Eigen::SelfAdjointEigenSolver<MatrixXd> es(lap);
-    const VectorXd ev = es.eigenvalues();
-    const double top = std::max(ev.maxCoeff(), 1e-300);
-    double pos = top;
-    for (int k = 0; k < ev.size(); ++k)
-      if (ev(k) > 1e-9 * top) pos = std::min(pos, ev(k));
-    MatrixXd pn = MatrixXd::Zero(impl->n, impl->n);
-    for (int k = 0; k < ev.size(); ++k)
-      if (ev(k) <= 1e-9 * top) pn += es.eigenvectors().col(k) * es.eigenvectors().col(k).transpose();
+    const ConvexSolverNullSpace null = convex_solver_null_space(dispersion.laplacian());
     MatrixXd reg = impl->H;
     for (int i = 0; i < impl->n; ++i)
       for (int j = 0; j < impl->n; ++j)
-        for (int k = 0; k < dimension; ++k) reg(i * dimension + k, j * dimension + k) += 2.0 * pos * pn(i, j);
-    Eigen::LLT<MatrixXd> llt(reg);
-    const MatrixXd Lt = llt.matrixU();  // reg = U^T U, L = U^T, J = L^{-T} = U^{-1}
-    impl->J_reg = Lt.triangularView<Eigen::Upper>().solve(MatrixXd::Identity(nv, nv));
+        for (int k = 0; k < dimension; ++k)
+          reg(i * dimension + k, j * dimension + k) += 2.0 * null.positive * null.projector(i, j);
+    impl->J_reg = convex_solver_inverse_factor(reg);
   }
   impl_ = std::move(impl);
 }
@@ -1232,7 +1231,9 @@ ConvexSolver::ConvexSolver(const Eigen::MatrixXd& quadratic_form, int fingers, i
   impl->J_ident = MatrixXd::Identity(nv, nv);
   impl->Qform = 0.5 * (quadratic_form + quadratic_form.transpose());
   impl->H = 2.0 * impl->Qform;
-  impl->J_reg = convex_solver_regularized_factor(impl->H);
+  // The same regularization, along the Hessian's own null space.
+  const ConvexSolverNullSpace null = convex_solver_null_space(impl->H);
+  impl->J_reg = convex_solver_inverse_factor(impl->H + null.positive * null.projector);
   impl_ = std::move(impl);
 }
 

@@ -24,6 +24,7 @@ namespace caging {
 namespace {
 
 using V = Eigen::Vector2d;
+using test::transformed;
 constexpr double kNoLower = -std::numeric_limits<double>::infinity();
 
 std::vector<double> criticals(const CombinedResult& r) {
@@ -51,14 +52,6 @@ CombinedOptions two_finger_formation(double lambda, double lower) {
   o.lambda = lambda;
   o.lower = lower;
   return o;
-}
-
-Object transformed(const Object& o, double angle, const V& shift, double scale) {
-  Object out = o;
-  const Eigen::Rotation2Dd R(angle);
-  for (auto& poly : out.polygons)
-    for (auto& p : poly) p = scale * (R * p) + shift;
-  return out;
 }
 
 TEST(FormationDispersion, TwoFingersReduceToTheScaledSquaredDistance) {

@@ -21,19 +21,12 @@ namespace {
 
 using test::c_shape;
 using test::polygon_object;
+using test::transformed;
 
 // An E shape: two notches.
 Object e_shape() {
   return polygon_object(
       {{{0, 0}, {4, 0}, {4, 1}, {1, 1}, {1, 2}, {4, 2}, {4, 3}, {1, 3}, {1, 4}, {4, 4}, {4, 5}, {0, 5}}});
-}
-
-Object transformed(const Object& o, double angle, const Vec2& shift, double scale) {
-  Object out = o;
-  const Eigen::Rotation2Dd r(angle);
-  for (auto& polygon : out.polygons)
-    for (auto& p : polygon) p = scale * (r * p) + shift;
-  return out;
 }
 
 int count(const CageResult& r, CageMode mode) {
