@@ -339,6 +339,7 @@ struct CombinedCaging::Impl {
   void build_transitions(int threads);
   void report();
   [[nodiscard]] int node_of(const std::vector<int>& c, const std::vector<int>& vertex_ids) const;
+  [[nodiscard]] double box_wanted() const;
 };
 
 void CombinedCaging::Impl::setup(const Object& obj, const CombinedOptions& options) {
@@ -705,17 +706,39 @@ void CombinedCaging::Impl::report() {
     if (solution.critical[v] == kCombinedInf) ++result.stats.unreachable_nodes;
 }
 
-CombinedCaging::CombinedCaging(const Object& object, const CombinedOptions& options) : impl_(std::make_unique<Impl>()) {
+// The box that would lift the cap above every critical value it cut (0: none cut).
+double CombinedCaging::Impl::box_wanted() const {
+  double want = 0.0;
+  for (int v = 0; v < graph.vertex_count(); ++v) {
+    const double c = solution.critical[v];
+    if (solution.set_of_vertex[v] >= 0 && c >= result.stats.cap && std::isfinite(c))
+      want = std::max(want, 2.0 + 1.25 * delta->diameter_bound(c));
+  }
+  return want;
+}
+
+// A critical value at the cap may be an artefact of the box: the box is
+// grown (the cells stay the same, only larger) until the cap clears every
+// critical value, at most three times and up to a half-width of 256.
+CombinedCaging::CombinedCaging(const Object& object, const CombinedOptions& options) {
   const auto start = std::chrono::steady_clock::now();
-  Impl& m = *impl_;
-  m.setup(object, options);
-  const auto sub_start = std::chrono::steady_clock::now();
-  m.build_nodes(options.threads);
-  m.build_transitions(options.threads);
-  m.result.stats.subproblem_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - sub_start).count();
-  m.solution = solve_bottleneck(m.graph, m.tol);
-  m.report();
-  m.result.stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  CombinedOptions o = options;
+  for (int round = 0;; ++round) {
+    impl_ = std::make_unique<Impl>();
+    Impl& m = *impl_;
+    m.setup(object, o);
+    const auto sub_start = std::chrono::steady_clock::now();
+    m.build_nodes(o.threads);
+    m.build_transitions(o.threads);
+    m.result.stats.subproblem_seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - sub_start).count();
+    m.solution = solve_bottleneck(m.graph, m.tol);
+    const double want = std::min(256.0, m.box_wanted());
+    if (round == 3 || !(want > 1.01 * m.result.stats.box_half_width)) break;
+    o.decomposition.box_half_width = want;
+  }
+  impl_->report();
+  impl_->result.stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
 CombinedCaging::~CombinedCaging() = default;

@@ -189,6 +189,16 @@ TEST(CombinedCaging, WithoutALowerBoundAdj2IsNFingerSqueezing) {
   ASSERT_FALSE(crit.empty());
   expect_same_values(criticals(combined.result()), crit, 1e-6, "critical");
   expect_same_values(minima(combined.result()), low, 1e-6, "least");
+  // A lower bound (0.1) below every set only restricts the escapes: the same
+  // sets, critical values no lower, none cut by the cap (the box grows until
+  // the cap clears them).
+  o.lower = 0.1;
+  const CombinedCaging bounded(object, o);
+  const std::vector<double> b = criticals(bounded.result());
+  ASSERT_EQ(b.size(), crit.size());
+  for (std::size_t k = 0; k < b.size(); ++k) EXPECT_GE(b[k], crit[k] - 1e-9);
+  for (const auto& s : bounded.result().solution_sets) EXPECT_FALSE(s.capped);
+  EXPECT_GT(bounded.result().stats.cap, b.back());
 }
 
 // Lower bound 0 (the fingers at least |p| apart): the squeezing sets whose

@@ -31,7 +31,8 @@ struct CombinedOptions {
   /// most the collapsed value (delta_p^2: -lambda; pair dispersions: 0) means
   /// none: the result is squeezing caging.
   double lower = 0.0;
-  /// box_half_width is raised so that the tolerance cap (CombinedStats::cap) is positive.
+  /// box_half_width is raised so that the tolerance cap (CombinedStats::cap)
+  /// is positive, and again (up to 256, three times) while it cuts a critical value.
   DecompositionOptions decomposition;
   /// Refuse (InputError) more configuration cells (workspace cells ^ n).
   long max_configuration_cells = 2'000'000;
