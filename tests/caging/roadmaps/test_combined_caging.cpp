@@ -189,9 +189,19 @@ TEST(CombinedCaging, WithoutALowerBoundAdj2IsNFingerSqueezing) {
   ASSERT_FALSE(crit.empty());
   expect_same_values(criticals(combined.result()), crit, 1e-6, "critical");
   expect_same_values(minima(combined.result()), low, 1e-6, "least");
-  // A lower bound (0.1) below every set only restricts the escapes: the same
-  // sets, critical values no lower, none cut by the cap (the box grows until
-  // the cap clears them).
+}
+
+// A lower bound (0.1) below every set only restricts the escapes: the same
+// sets as without it, critical values no lower, none cut by the cap (the box
+// grows until the cap clears them).
+TEST(CombinedCaging, ALowerBoundBelowEverySetKeepsTheSqueezingSets) {
+  const Object object = test::canonical("convex_polygon.json");
+  CombinedOptions o;
+  o.dispersion = "adj2";
+  o.fingers = 3;
+  o.lower = kNoLower;
+  const std::vector<double> crit = criticals(CombinedCaging(object, o).result());
+  ASSERT_EQ(crit.size(), 2u);
   o.lower = 0.1;
   const CombinedCaging bounded(object, o);
   const std::vector<double> b = criticals(bounded.result());
