@@ -21,9 +21,9 @@ set(caging_core_sources
   src/solvers/deformation.cpp src/solvers/deformation_subproblem.cpp
   src/roadmaps/bottleneck_graph.cpp src/roadmaps/two_finger.cpp src/roadmaps/squeeze_roadmap.cpp
   src/roadmaps/roadmap_size.cpp src/roadmaps/n_finger_caging.cpp src/roadmaps/robust_caging.cpp
-  src/bounds/offset.cpp src/bounds/offset_3d.cpp src/bounds/simplify.cpp src/bounds/simplify_3d.cpp
+  src/bounds/offset.cpp src/bounds/offset_3d.cpp src/bounds/simplify.cpp src/bounds/simplify_3d.cpp src/bounds/scan_bounds.cpp
   src/io/result_json.cpp src/io/robust_json.cpp
-  src/run/caging_run.cpp)
+  src/run/caging_run.cpp src/run/scan_scene.cpp)
 
 # Include paths, dependencies and flags of a library built from core sources.
 function(caging_setup_core_library target)

@@ -81,6 +81,7 @@ caging_add_tests(LIBS caging::core SOURCES
   caging/bounds/test_shape_bounds.cpp
   caging/bounds/test_shape_bounds_3d.cpp
   caging/bounds/test_shape_bounds_3d_heavy.cpp
+  caging/bounds/test_scan_bounds.cpp
   caging/run/test_caging_run.cpp
   caging/run/test_hole_cages.cpp
   apps/test_cli.cpp

@@ -73,9 +73,18 @@ void add_cage_options(CLI::App& app, CageRequest& o, bool object_required, bool 
                  "drop solution sets whose quality is below Q (object units) or Q% of the object's radius; the count "
                  "dropped is reported");
   app.add_option("--tolerance", o.tolerance,
-                 "2D: the scale (object units) below which the contour's shape is not known: cage between "
-                 "conservative bounds within this distance of it, so that pockets narrower than the noise hold no cage")
+                 "the scale (object units) below which the shape is not known: cage between conservative bounds "
+                 "within about this distance of it (2D contours; 3D: alpha wrap and voxels of this size), so that "
+                 "pockets narrower than the noise hold no cage")
       ->check(CLI::PositiveNumber);
+  app.add_option("--max-cells", o.max_cells,
+                 "3D: a mesh with more triangles is caged between conservative bounds (outer alpha wrap, inner "
+                 "voxels) with at most this many convex cells between them, with a note")
+      ->capture_default_str();
+  app.add_flag("--repair", o.repair,
+               "3D: read the mesh as a triangle soup (self-intersections, holes, non-manifold edges, duplicated or "
+               "flipped faces) and cage between conservative bounds of it (meshes refused for such defects are "
+               "repaired so anyway, with a note)");
   app.add_option("--max-vertices", o.max_vertices,
                  "2D: an object with more vertices (and no --tolerance) is caged between conservative bounds of at "
                  "most this many each, with a note; 0: never")

@@ -109,17 +109,39 @@ TEST(BadInputTable, SelfIntersectingPolygonNamesTheEdges) {
   expect_file_refused(bad("self_intersecting.json"), {"polygon 0 is self-intersecting: edges 0 and 2 cross"});
 }
 
+/// A mesh refused for a defect the conservative bounds repair (issue 16):
+/// caged between them (exit 0), with a note quoting the precise refusal.
+void expect_repaired(const std::string& file, const std::vector<std::string>& parts) {
+  const CliRun r = run("cages '" + file + "' --mode squeeze");
+  EXPECT_EQ(r.code, 0) << file << "\n" << r.err;
+  const auto note = r.err.find("note: " + file + ": refused as it is (");
+  ASSERT_NE(note, std::string::npos) << r.err;
+  const std::string line = r.err.substr(note, r.err.find('\n', note) - note);
+  for (const auto& part : parts) EXPECT_NE(line.find(part), std::string::npos) << line;
+  EXPECT_NE(line.find("so repaired: caged between conservative bounds: outer P+ = alpha wrap ("), std::string::npos)
+      << line;
+}
+
 TEST(BadInputTable, NonManifoldOpenOrSelfIntersectingMesh) {
-  expect_file_refused(mesh("open_box.obj"), {"open mesh", "only one face, face 1 (line 11)"});
-  expect_file_refused(mesh("internal_wall_binary.stl"), {"non-manifold mesh", "shared by 3 facets"});
-  expect_file_refused(mesh("cubes_sharing_vertex.off"), {"non-manifold mesh", "meet at vertex 6"});
-  expect_file_refused(mesh("folded_ascii.stl"), {"self-intersecting mesh", "facets 0 and 2 intersect", "(line 2)"});
+  expect_repaired(mesh("open_box.obj"), {"open mesh", "only one face, face 1 (line 11)", "1 hole closed"});
+  expect_repaired(mesh("internal_wall_binary.stl"), {"non-manifold mesh", "shared by 3 facets"});
+  expect_repaired(mesh("cubes_sharing_vertex.off"), {"non-manifold mesh", "meet at vertex 6"});
+  expect_repaired(mesh("folded_ascii.stl"), {"self-intersecting mesh", "facets 0 and 2 intersect", "(line 2)"});
+  // --repair states it up front; a 2D file is refused for it.
+  const CliRun r = run("cages '" + mesh("open_box.obj") + "' --repair --mode squeeze");
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("note: " + mesh("open_box.obj") + ": --repair: caged between conservative bounds"),
+            std::string::npos) << r.err;
+  expect_refused_with(run("cages '" + good("square.json") + "' --repair"), {"--repair: for 3D mesh files"}, "2D");
+  expect_refused_with(run("cages '" + mesh("open_box.obj") + "' --max-cells 0"),
+                      {"--max-cells: must be a whole number > 0, got 0"}, "--max-cells 0");
+  expect_refused_with(run("cages '" + mesh("open_box.obj") + "' --tolerance -1"), {"--tolerance"}, "negative");
 }
 
 TEST(BadInputTable, InvertedOrientationIsRepairedAndSaid) {
   const CliRun r = run("cages '" + mesh("inside_out.obj") + "' --fingers 9");
   EXPECT_NE(r.err.find("note: " + mesh("inside_out.obj") + ": the mesh was inside out"), std::string::npos) << r.err;
-  expect_file_refused(mesh("one_face_flipped.off"), {"inconsistent face orientation", "faces 4 and 7"});
+  expect_repaired(mesh("one_face_flipped.off"), {"inconsistent face orientation", "faces 4 and 7"});
 }
 
 TEST(BadInputTable, SceneJsonSyntaxTypeUnknownOrMissingKey) {

@@ -25,6 +25,14 @@
 namespace caging {
 namespace {
 
+// Set while load_mesh_soup parses: the parsers then keep the triangles as
+// read (syntax and limits still checked) instead of validating the mesh.
+thread_local bool loading_soup = false;
+
+void finish_mesh(Object& object, const MeshSourceInfo& info) {
+  if (!loading_soup) validate_mesh(object, info);
+}
+
 bool is_space(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f'; }
 
 bool iequals(std::string_view a, std::string_view b) {
@@ -302,7 +310,7 @@ Object parse_binary_stl(const std::string& bytes, const std::string& source) {
     const int v0 = static_cast<int>(3 * t);
     object.mesh.triangles.push_back({v0, v0 + 1, v0 + 2});
   }
-  validate_mesh(object, info);
+  finish_mesh(object, info);
   return object;
 }
 
@@ -385,7 +393,7 @@ Object parse_ascii_stl(const std::string& text, const std::string& source) {
     throw_input_error(source, "file ends before 'endsolid', after " + std::to_string(facet) +
                                   (facet == 1 ? " facet" : " facets") + lines.where());
   if (facet == 0) throw_input_error(source, "no faces (no 'facet' in the ASCII STL)");
-  validate_mesh(object, info);
+  finish_mesh(object, info);
   return object;
 }
 
@@ -491,7 +499,7 @@ Object parse_off(const std::string& text, const std::string& source) {
   }
   if (lines.next(tokens))
     throw_input_error(source, "unexpected content after the last face: " + show(tokens[0]) + lines.where());
-  validate_mesh(object, info);
+  finish_mesh(object, info);
   return object;
 }
 
@@ -551,9 +559,10 @@ class ObjGroups {
 // groups are closed pieces of their own (the hulls of a collision model),
 // the object is the union of the pieces.
 Object validate_obj_mesh(Object object, const MeshSourceInfo& info, const ObjGroups& groups) {
+  if (loading_soup) return object;
   const auto [face_group, names] = groups.by_piece();
   if (names.size() < 2) {
-    validate_mesh(object, info);
+    finish_mesh(object, info);
     return object;
   }
   try {
@@ -745,6 +754,18 @@ Object parse_stl(const std::string& bytes, const std::string& source) {
   });
   if (solid && looks_like_text) return parse_ascii_stl(bytes, source);
   return parse_binary_stl(bytes, source);
+}
+
+Object load_mesh_soup(const std::string& path) {
+  struct Guard {
+    Guard() { loading_soup = true; }
+    ~Guard() { loading_soup = false; }
+    Guard(const Guard&) = delete;
+    Guard& operator=(const Guard&) = delete;
+  } guard;
+  Object object = load_object(path);
+  if (object.dimension != 3) throw_input_error(path, "--repair: for 3D meshes (.off, .obj, .stl) only");
+  return object;
 }
 
 }  // namespace caging

@@ -19,6 +19,7 @@
 #include "caging/bounds/simplify.h"
 #include "caging/geometry/shape_bounds.h"
 #include "embedded_object.h"
+#include "run/scan_scene.h"
 
 namespace caging {
 namespace {
@@ -59,11 +60,13 @@ void simplify_dense_object(Scene& scene, const CageRequest& o) {
   if (!std::isfinite(o.tolerance) || o.tolerance < 0.0)
     throw InputError("--tolerance: must be a finite number > 0, got " + fmt(o.tolerance));
   if (o.max_vertices < 0) throw InputError("--max-vertices: must be >= 0, got " + std::to_string(o.max_vertices));
+  if (o.max_cells <= 0) throw InputError("--max-cells: must be a whole number > 0, got " + std::to_string(o.max_cells));
+  if (!scene.simplification.empty()) return;  // a repaired scan: already between its bounds
   const int vertices = scene.object.vertex_count();
+  if (o.tolerance > 0.0 && scene.bounds)
+    throw InputError("--tolerance: the object is already given by shape bounds (--inner/--outer)");
+  if (internal::bound_dense_mesh(scene, o)) return;
   if (o.tolerance > 0.0) {
-    if (scene.bounds) throw InputError("--tolerance: the object is already given by shape bounds (--inner/--outer)");
-    if (scene.object.dimension != 2)
-      throw InputError("--tolerance: for 2D polygons only by this version (" + scene.object_path + " is a 3D mesh)");
     scene.bounds = simplify_within(scene.object, o.tolerance);
     scene.simplification = "note: --tolerance " + fmt(o.tolerance) + ": caged between conservative bounds within " +
                            fmt(o.tolerance) + " of the object's " + std::to_string(vertices) +
@@ -110,8 +113,22 @@ Scene load_scene_for(const CageRequest& o, const LineSink& notes) {
     scene.object_path = join_pieces(paths);
     scene.object = load_object_pieces(paths);
     for (const auto& note : scene.object.notes) say(notes, "note: " + scene.object_path + ": " + note);
+  } else if (o.repair) {
+    if (!internal::mesh_file(o.object))
+      throw InputError("--repair: for 3D mesh files (.off, .obj, .stl) only, got " + o.object);
+    scene = internal::repaired_mesh_scene(o, "");
   } else {
-    scene = load_scene(o.object);
+    try {
+      scene = load_scene(o.object);
+    } catch (const InputError& e) {
+      // A scan refused for a defect the bounds repair: caged conservatively, with a note.
+      if (!internal::mesh_file(o.object) || !internal::repairable_mesh_refusal(e.what())) throw;
+      try {
+        scene = internal::repaired_mesh_scene(o, e.what());
+      } catch (const InputError& failed) {
+        throw InputError(std::string(e.what()) + " (and the conservative repair failed: " + failed.what() + ")");
+      }
+    }
     for (const auto& note : scene.object.notes) say(notes, "note: " + scene.object_path + ": " + note);
   }
   return apply_request(std::move(scene), o);

@@ -34,6 +34,12 @@ inline constexpr double kMergeRelativeTolerance = 1e-12;          ///< times the
 /// Throws InputError with file, problem and position on any bad input.
 [[nodiscard]] Object load_object(const std::string& path);
 
+/// A 3D mesh file read as a triangle soup: the parsers' syntax, index and
+/// size checks, but no validate_mesh (self-intersections, holes, non-manifold
+/// edges, duplicated or flipped faces are kept as they are, for scan_bounds).
+/// Throws InputError for a 2D file and for what the parsers refuse.
+[[nodiscard]] Object load_mesh_soup(const std::string& path);
+
 /// Parses and validates 2D polygon JSON text ({"dimension": 2, "polygons": [...]}).
 [[nodiscard]] Object parse_polygon_json(const std::string& text, const std::string& source);
 

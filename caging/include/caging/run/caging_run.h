@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "caging/bounds/scan_bounds.h"
 #include "caging/roadmaps/two_finger.h"
 #include "caging/io/claims.h"
 #include "caging/support/line_sink.h"
@@ -57,6 +58,15 @@ struct CageRequest {
   /// note; 0: never.
   int max_vertices = kDefaultMaxVertices;
   static constexpr int kDefaultMaxVertices = 1000;
+  /// 3D: a mesh with more triangles than this (each makes about a cell or
+  /// more) is caged between conservative bounds (scan_bounds) with at most
+  /// this many convex cells between them, with a note. Must be > 0.
+  int max_cells = kDefaultMaxCells;
+  /// 3D: read the mesh file as a triangle soup and cage between its
+  /// conservative bounds (self-intersections, holes, non-manifold edges,
+  /// duplicated or flipped faces allowed). Without it such a mesh is repaired
+  /// the same way automatically, with a note saying why.
+  bool repair = false;
 };
 
 /// The threshold of --min-quality in object units: "Q" as it is, "Q%" times

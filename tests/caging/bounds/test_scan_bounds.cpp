@@ -1,0 +1,175 @@
+// Conservative bounds of defective and dense 3D soups (scan_bounds): valid,
+// nested meshes, the inner bound inside the input, the outer around it,
+// handles kept, within the cell budget.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <map>
+#include <set>
+
+#include "caging/bounds/scan_bounds.h"
+#include "caging/geometry/geodesic_sphere.h"
+#include "caging/support/error.h"
+#include "support/shapes_3d.h"
+
+namespace caging {
+namespace {
+
+// The torus around the z axis: ring radius R, tube radius r, n x m quads.
+TriangleMesh torus(double R, double r, int n, int m) {
+  TriangleMesh t;
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < m; ++j) {
+      const double u = 2 * M_PI * i / n, v = 2 * M_PI * j / m;
+      t.vertices.emplace_back((R + r * std::cos(v)) * std::cos(u), (R + r * std::cos(v)) * std::sin(u), r * std::sin(v));
+    }
+  auto id = [&](int i, int j) { return (i % n) * m + (j % m); };
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < m; ++j) {
+      t.triangles.push_back({id(i, j), id(i + 1, j), id(i + 1, j + 1)});
+      t.triangles.push_back({id(i, j), id(i + 1, j + 1), id(i, j + 1)});
+    }
+  return t;
+}
+
+// V - E + F of a closed triangle mesh (2 - 2 genus per component).
+int euler_characteristic(const TriangleMesh& m) {
+  std::set<std::pair<int, int>> edges;
+  for (const auto& t : m.triangles)
+    for (int k = 0; k < 3; ++k) edges.insert(std::minmax(t[k], t[(k + 1) % 3]));
+  return static_cast<int>(m.vertices.size()) - static_cast<int>(edges.size()) + static_cast<int>(m.triangles.size());
+}
+
+// Winding number by solid angles (the test's own, independent of the library's).
+double winding(const TriangleMesh& mesh, const Vec3& p) {
+  double sum = 0.0;
+  for (const auto& t : mesh.triangles) {
+    const Vec3 a = mesh.vertices[t[0]] - p, b = mesh.vertices[t[1]] - p, c = mesh.vertices[t[2]] - p;
+    const double la = a.norm(), lb = b.norm(), lc = c.norm();
+    sum += 2.0 * std::atan2(a.dot(b.cross(c)), la * lb * lc + a.dot(b) * lc + a.dot(c) * lb + b.dot(c) * la);
+  }
+  return sum / (4.0 * M_PI);
+}
+
+void expect_valid_nested(const ScanBounds& b, const TriangleMesh& truth, const ScanBoundsOptions& options) {
+  Object inner = b.bounds.inner, outer = b.bounds.outer;
+  EXPECT_NO_THROW(validate_mesh(inner));
+  EXPECT_NO_THROW(validate_mesh(outer));
+  EXPECT_NO_THROW(validate_shape_bounds(b.bounds));
+  EXPECT_FALSE(mesh_contact_problem(b.bounds.inner.mesh, b.bounds.outer.mesh));
+  EXPECT_LE(b.cells, options.max_cells);
+  EXPECT_GT(b.cells, 0);
+  // Every input vertex strictly inside P+, every P- vertex inside the input.
+  for (const auto& v : truth.vertices) EXPECT_NEAR(winding(b.bounds.outer.mesh, v), 1.0, 1e-6);
+  for (const auto& v : b.bounds.inner.mesh.vertices) EXPECT_GT(winding(truth, v), 0.999);
+}
+
+TEST(ScanBounds, TorusKeepsItsHoleInBothBounds) {
+  const TriangleMesh t = torus(1.0, 0.4, 40, 20);
+  ScanBoundsOptions options;
+  options.max_cells = 3000;
+  const ScanBounds b = scan_bounds(t, "torus", options);
+  expect_valid_nested(b, t, options);
+  EXPECT_FALSE(mesh_containment_problem(b.bounds.inner.mesh, t));
+  EXPECT_FALSE(mesh_containment_problem(t, b.bounds.outer.mesh));
+  EXPECT_EQ(euler_characteristic(b.bounds.inner.mesh), 0);
+  EXPECT_EQ(euler_characteristic(b.bounds.outer.mesh), 0);
+  // The centre of the ring is outside both bounds.
+  EXPECT_NEAR(winding(b.bounds.outer.mesh, Vec3::Zero()), 0.0, 1e-9);
+  EXPECT_NEAR(winding(b.bounds.inner.mesh, Vec3::Zero()), 0.0, 1e-9);
+  EXPECT_TRUE(b.repairs.empty());
+  EXPECT_GT(b.offset, 0.0);
+}
+
+TEST(ScanBounds, TorusAtATolerance) {
+  const TriangleMesh t = torus(1.0, 0.4, 40, 20);
+  ScanBoundsOptions options;
+  options.tolerance = 0.25;
+  options.max_cells = 6000;
+  const ScanBounds b = scan_bounds(t, "torus", options);
+  expect_valid_nested(b, t, options);
+  EXPECT_DOUBLE_EQ(b.alpha, 0.25);
+  EXPECT_DOUBLE_EQ(b.offset, 0.25 / 8);
+  EXPECT_DOUBLE_EQ(b.voxel, 0.125);
+  EXPECT_LE(b.outer_distance, 0.25);
+  EXPECT_LE(b.inner_distance, 0.5);
+  EXPECT_EQ(euler_characteristic(b.bounds.inner.mesh), 0);
+  EXPECT_EQ(euler_characteristic(b.bounds.outer.mesh), 0);
+}
+
+TEST(ScanBounds, DefectiveBoxesAreRepaired) {
+  const TriangleMesh clean = test::box({0, 0, 0}, {2, 1, 1}).mesh;
+  // Holes: two triangles removed; a duplicated and a flipped face.
+  TriangleMesh holed = clean;
+  holed.triangles.erase(holed.triangles.begin() + 1);  // one triangle of the top and one of the bottom
+  holed.triangles.erase(holed.triangles.begin());
+  TriangleMesh duplicated = clean;
+  duplicated.triangles.push_back(clean.triangles[3]);
+  duplicated.triangles.push_back(clean.triangles[5]);
+  TriangleMesh flipped = clean;
+  std::swap(flipped.triangles[2][1], flipped.triangles[2][2]);
+  std::swap(flipped.triangles[7][1], flipped.triangles[7][2]);
+  ScanBoundsOptions options;
+  options.max_cells = 400;
+  const std::map<std::string, TriangleMesh> cases{{"holes", holed}, {"duplicated", duplicated}, {"flipped", flipped}};
+  for (const auto& [name, soup] : cases) {
+    SCOPED_TRACE(name);
+    const ScanBounds b = scan_bounds(soup, name, options);
+    expect_valid_nested(b, clean, options);
+    EXPECT_FALSE(b.repairs.empty());
+  }
+  EXPECT_EQ(scan_bounds(holed, "holes", options).repairs.back(), "2 holes closed");
+  EXPECT_EQ(scan_bounds(flipped, "flipped", options).repairs.back(), "2 faces flipped to a consistent orientation");
+  EXPECT_EQ(scan_bounds(duplicated, "duplicated", options).repairs.back(), "2 duplicate or degenerate faces removed");
+}
+
+TEST(ScanBounds, SelfIntersectingSoupIsTheUnion) {
+  // Two boxes crossing each other, as one soup (faces intersect on purpose).
+  const TriangleMesh a = test::box({0, 0, 0}, {3, 1, 1}).mesh, b = test::box({1, -1, 0.3}, {2, 2, 0.7}).mesh;
+  TriangleMesh soup = a;
+  const int base = static_cast<int>(a.vertices.size());
+  soup.vertices.insert(soup.vertices.end(), b.vertices.begin(), b.vertices.end());
+  for (auto t : b.triangles) soup.triangles.push_back({t[0] + base, t[1] + base, t[2] + base});
+  ScanBoundsOptions options;
+  options.max_cells = 800;
+  const ScanBounds bounds = scan_bounds(soup, "crossed", options);
+  Object inner = bounds.bounds.inner;
+  EXPECT_NO_THROW(validate_shape_bounds(bounds.bounds));
+  EXPECT_LE(bounds.cells, 800);
+  auto in_box = [](const Vec3& p, const Vec3& lo, const Vec3& hi) {
+    return (p.array() >= lo.array()).all() && (p.array() <= hi.array()).all();
+  };
+  for (const auto& v : bounds.bounds.inner.mesh.vertices)
+    EXPECT_TRUE(in_box(v, {0, 0, 0}, {3, 1, 1}) || in_box(v, {1, -1, 0.3}, {2, 2, 0.7}));
+  for (const auto& v : soup.vertices) EXPECT_NEAR(winding(bounds.bounds.outer.mesh, v), 1.0, 1e-6);
+  EXPECT_EQ(bounds.repairs.back(), "self-intersections kept (inside: winding number >= 1)");
+}
+
+TEST(ScanBounds, DenseSphereStaysWithinTheBudget) {
+  const GeodesicSphere g = geodesic_sphere(4);  // 5,120 triangles
+  TriangleMesh sphere;
+  sphere.vertices = g.directions;
+  sphere.triangles = g.triangles;
+  ScanBoundsOptions options;
+  options.max_cells = 300;
+  const ScanBounds b = scan_bounds(sphere, "sphere", options);
+  expect_valid_nested(b, sphere, options);
+  EXPECT_LT(b.bounds.inner.mesh.triangles.size() + b.bounds.outer.mesh.triangles.size(), sphere.triangles.size() / 4);
+}
+
+TEST(ScanBounds, BadOptionsAreRefused) {
+  const TriangleMesh t = test::box({0, 0, 0}, {1, 1, 1}).mesh;
+  ScanBoundsOptions zero;
+  zero.max_cells = 0;
+  EXPECT_THROW((void)scan_bounds(t, "box", zero), InputError);
+  ScanBoundsOptions negative;
+  negative.tolerance = -0.5;
+  EXPECT_THROW((void)scan_bounds(t, "box", negative), InputError);
+  EXPECT_THROW((void)scan_bounds(TriangleMesh{}, "empty", {}), InputError);
+  TriangleMesh bad = t;
+  bad.triangles[0][0] = 99;
+  EXPECT_THROW((void)scan_bounds(bad, "bad", {}), InputError);
+}
+
+}  // namespace
+}  // namespace caging
