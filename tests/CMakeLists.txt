@@ -94,6 +94,7 @@ caging_add_tests(LIBS caging::planners caging::core SOURCES
   caging/solvers/test_finger_constraints.cpp
   caging/roadmaps/test_ghost_fingers.cpp
   caging/bounds/test_shape_bounds_escape.cpp
+  caging/bounds/test_scan_bounds_escape_heavy.cpp
   planners/test_planners.cpp)
 caging_add_tests(LIBS caging::validation SOURCES
   validation/test_validation.cpp
