@@ -1,15 +1,21 @@
 // Real objects end to end (issue 16): YCB collision models (V-HACD hulls,
 // 4-9 overlapping convex pieces: the exact union, then both two-finger
 // modes) and a MuJoCo body of 10 geoms (boxes and curved geoms between
-// bounds). Run: build/bin/bench_real_objects --benchmark_repetitions=5
+// bounds), and the YCB scans (15,728 triangles, read from ../shared/real/ycb
+// next to the source tree; skipped when absent) and one subdivided to
+// 100,016 triangles: load as a soup, scan bounds within the default
+// --max-cells, both two-finger modes. Run: build/bin/bench_real_objects --benchmark_repetitions=5
 //   --benchmark_report_aggregates_only=true
 #include <sys/resource.h>
 
+#include <filesystem>
 #include <fstream>
+#include <map>
 #include <string>
 
 #include <benchmark/benchmark.h>
 
+#include "caging/bounds/scan_bounds.h"
 #include "caging/geometry/loaders.h"
 #include "caging/importers/mjcf_body.h"
 #include "caging/roadmaps/two_finger.h"
@@ -34,6 +40,60 @@ void collision_hulls(benchmark::State& state, const std::string& name) {
     const caging::Object object = caging::load_object(path);
     result = caging::TwoFingerCaging(object).result();
     triangles = object.mesh.triangles.size();
+    benchmark::DoNotOptimize(result);
+  }
+  report(state, result, triangles);
+}
+
+std::string scan_path(const std::string& name) {
+  return std::string(CAGING_SOURCE_DIR) + "/../shared/real/ycb/" + name + "_textured_simple_reoriented.obj";
+}
+
+// Every triangle cut in 4 at its edge midpoints, then the first ones in 3 at
+// their centroids until `target` triangles: the same surface, denser.
+caging::TriangleMesh subdivided(caging::TriangleMesh m, std::size_t target) {
+  std::map<std::pair<int, int>, int> midpoint;
+  auto mid = [&](int a, int b) {
+    auto [it, fresh] = midpoint.emplace(std::minmax(a, b), static_cast<int>(m.vertices.size()));
+    if (fresh) m.vertices.push_back(0.5 * (m.vertices[a] + m.vertices[b]));
+    return it->second;
+  };
+  std::vector<std::array<int, 3>> out;
+  for (const auto& t : m.triangles) {
+    const int ab = mid(t[0], t[1]), bc = mid(t[1], t[2]), ca = mid(t[2], t[0]);
+    out.insert(out.end(), {{t[0], ab, ca}, {ab, t[1], bc}, {ca, bc, t[2]}, {ab, bc, ca}});
+  }
+  std::vector<std::array<int, 3>> result;
+  for (std::size_t k = 0; k < out.size(); ++k) {
+    const auto& t = out[k];
+    if (out.size() + 2 * k >= target) {
+      result.push_back(t);
+      continue;
+    }
+    const int c = static_cast<int>(m.vertices.size());
+    m.vertices.push_back((m.vertices[t[0]] + m.vertices[t[1]] + m.vertices[t[2]]) / 3.0);
+    result.insert(result.end(), {{t[0], t[1], c}, {t[1], t[2], c}, {t[2], t[0], c}});
+  }
+  m.triangles = std::move(result);
+  return m;
+}
+
+void scan(benchmark::State& state, const std::string& name, std::size_t triangles_wanted) {
+  const std::string path = scan_path(name);
+  if (!std::filesystem::exists(path)) {
+    state.SkipWithError(("no " + path).c_str());
+    return;
+  }
+  caging::CageResult result;
+  std::size_t triangles = 0;
+  for (auto _ : state) {
+    caging::Object soup = caging::load_mesh_soup(path);
+    if (triangles_wanted > soup.mesh.triangles.size()) soup.mesh = subdivided(soup.mesh, triangles_wanted);
+    const caging::ScanBounds bounds = caging::scan_bounds(soup.mesh, path);
+    result = caging::TwoFingerCaging(bounds.bounds).result();
+    triangles = soup.mesh.triangles.size();
+    state.counters["inner_triangles"] = static_cast<double>(bounds.bounds.inner.mesh.triangles.size());
+    state.counters["outer_triangles"] = static_cast<double>(bounds.bounds.outer.mesh.triangles.size());
     benchmark::DoNotOptimize(result);
   }
   report(state, result, triangles);
@@ -75,6 +135,13 @@ const bool registered = [] {
     benchmark::RegisterBenchmark((std::string("hulls/") + name).c_str(), collision_hulls, std::string(name))
         ->Unit(benchmark::kMillisecond);
   benchmark::RegisterBenchmark("mjcf/mug_10_geoms", mjcf_body)->Unit(benchmark::kMillisecond);
+  for (const char* name : {"YcbBanana", "YcbMustardBottle", "YcbPowerDrill"})
+    benchmark::RegisterBenchmark((std::string("scan/") + name).c_str(), scan, std::string(name), std::size_t{0})
+        ->Unit(benchmark::kMillisecond)
+        ->Iterations(1);
+  benchmark::RegisterBenchmark("scan/YcbBanana_subdivided_100k", scan, std::string("YcbBanana"), std::size_t{100016})
+      ->Unit(benchmark::kMillisecond)
+      ->Iterations(1);
   return true;
 }();
 
