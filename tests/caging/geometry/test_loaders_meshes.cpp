@@ -253,6 +253,19 @@ TEST(LoadersMeshes, CliRefusesBrokenFilesWithExitTwoAndOneLine) {
     ++ran;
     const std::string path = (kDir / e.file).string();
     const auto r = caging::test::run("cages '" + path + "'");
+    // Defects the conservative repair handles (issue 16) are caged between
+    // scan bounds instead, with the precise refusal quoted in a note.
+    bool repairable = false;
+    for (const char* kind : {"self-intersecting mesh", "open mesh", "non-manifold mesh", "duplicate faces",
+                             "inconsistent face orientation"})
+      repairable = repairable || e.error.find(kind) != std::string::npos;
+    if (repairable) {
+      EXPECT_EQ(r.code, 0) << e.file << "\n" << r.err;
+      EXPECT_NE(r.err.find("note: " + path + ": refused as it is (" + e.error + "), so repaired: caged between"),
+                std::string::npos)
+          << e.file << "\n" << r.err;
+      continue;
+    }
     EXPECT_EQ(r.code, 2) << e.file << "\n" << r.err;
     EXPECT_EQ(r.err, "caging: " + path + ": " + e.error + "\n") << e.file;
     EXPECT_TRUE(r.out.empty()) << e.file << "\n" << r.out;
