@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "caging/geometry/geodesic_sphere.h"
 #include "caging/io/result_json.h"
 #include "support/scratch_cli.h"
 
@@ -136,6 +137,24 @@ TEST(BadInputTable, NonManifoldOpenOrSelfIntersectingMesh) {
   expect_refused_with(run("cages '" + mesh("open_box.obj") + "' --max-cells 0"),
                       {"--max-cells: must be a whole number > 0, got 0"}, "--max-cells 0");
   expect_refused_with(run("cages '" + mesh("open_box.obj") + "' --tolerance -1"), {"--tolerance"}, "negative");
+}
+
+TEST(BadInputTable, DenseMeshIsCagedBetweenBoundsWithANote) {
+  // A clean sphere of 5,120 triangles, over --max-cells 300.
+  const caging::GeodesicSphere g = caging::geodesic_sphere(4);
+  std::string off = "OFF\n" + std::to_string(g.directions.size()) + " " + std::to_string(g.triangles.size()) + " 0\n";
+  for (const auto& v : g.directions)
+    off += std::to_string(v.x()) + " " + std::to_string(v.y()) + " " + std::to_string(v.z()) + "\n";
+  for (const auto& t : g.triangles)
+    off += "3 " + std::to_string(t[0]) + " " + std::to_string(t[1]) + " " + std::to_string(t[2]) + "\n";
+  const std::string file = write("dense_sphere.off", off);
+  const CliRun r = run("cages '" + file + "' --max-cells 300 --mode squeeze");
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("note: " + file + ": 5120 triangles (at least about as many cells), more than --max-cells 300: "
+                       "caged between conservative bounds: outer P+ = alpha wrap ("),
+            std::string::npos)
+      << r.err;
+  EXPECT_NE(r.out.find("shape bounds: inner"), std::string::npos) << r.out;
 }
 
 TEST(BadInputTable, InvertedOrientationIsRepairedAndSaid) {
