@@ -11,6 +11,7 @@
 #include "caging/geometry/geodesic_sphere.h"
 #include "caging/support/error.h"
 #include "support/shapes_3d.h"
+#include "support/winding_number.h"
 
 namespace caging {
 namespace {
@@ -40,17 +41,6 @@ int euler_characteristic(const TriangleMesh& m) {
   return static_cast<int>(m.vertices.size()) - static_cast<int>(edges.size()) + static_cast<int>(m.triangles.size());
 }
 
-// Winding number by solid angles (the test's own, independent of the library's).
-double winding(const TriangleMesh& mesh, const Vec3& p) {
-  double sum = 0.0;
-  for (const auto& t : mesh.triangles) {
-    const Vec3 a = mesh.vertices[t[0]] - p, b = mesh.vertices[t[1]] - p, c = mesh.vertices[t[2]] - p;
-    const double la = a.norm(), lb = b.norm(), lc = c.norm();
-    sum += 2.0 * std::atan2(a.dot(b.cross(c)), la * lb * lc + a.dot(b) * lc + a.dot(c) * lb + b.dot(c) * la);
-  }
-  return sum / (4.0 * M_PI);
-}
-
 void expect_valid_nested(const ScanBounds& b, const TriangleMesh& truth, const ScanBoundsOptions& options) {
   Object inner = b.bounds.inner, outer = b.bounds.outer;
   EXPECT_NO_THROW(validate_mesh(inner));
@@ -60,8 +50,8 @@ void expect_valid_nested(const ScanBounds& b, const TriangleMesh& truth, const S
   EXPECT_LE(b.cells, options.max_cells);
   EXPECT_GT(b.cells, 0);
   // Every input vertex strictly inside P+, every P- vertex inside the input.
-  for (const auto& v : truth.vertices) EXPECT_NEAR(winding(b.bounds.outer.mesh, v), 1.0, 1e-6);
-  for (const auto& v : b.bounds.inner.mesh.vertices) EXPECT_GT(winding(truth, v), 0.999);
+  for (const auto& v : truth.vertices) EXPECT_NEAR(test::winding_number(b.bounds.outer.mesh, v), 1.0, 1e-6);
+  for (const auto& v : b.bounds.inner.mesh.vertices) EXPECT_GT(test::winding_number(truth, v), 0.999);
 }
 
 TEST(ScanBounds, TorusKeepsItsHoleInBothBounds) {
@@ -75,8 +65,8 @@ TEST(ScanBounds, TorusKeepsItsHoleInBothBounds) {
   EXPECT_EQ(euler_characteristic(b.bounds.inner.mesh), 0);
   EXPECT_EQ(euler_characteristic(b.bounds.outer.mesh), 0);
   // The centre of the ring is outside both bounds.
-  EXPECT_NEAR(winding(b.bounds.outer.mesh, Vec3::Zero()), 0.0, 1e-9);
-  EXPECT_NEAR(winding(b.bounds.inner.mesh, Vec3::Zero()), 0.0, 1e-9);
+  EXPECT_NEAR(test::winding_number(b.bounds.outer.mesh, Vec3::Zero()), 0.0, 1e-9);
+  EXPECT_NEAR(test::winding_number(b.bounds.inner.mesh, Vec3::Zero()), 0.0, 1e-9);
   EXPECT_TRUE(b.repairs.empty());
   EXPECT_GT(b.offset, 0.0);
 }
@@ -141,7 +131,7 @@ TEST(ScanBounds, SelfIntersectingSoupIsTheUnion) {
   };
   for (const auto& v : bounds.bounds.inner.mesh.vertices)
     EXPECT_TRUE(in_box(v, {0, 0, 0}, {3, 1, 1}) || in_box(v, {1, -1, 0.3}, {2, 2, 0.7}));
-  for (const auto& v : soup.vertices) EXPECT_NEAR(winding(bounds.bounds.outer.mesh, v), 1.0, 1e-6);
+  for (const auto& v : soup.vertices) EXPECT_NEAR(test::winding_number(bounds.bounds.outer.mesh, v), 1.0, 1e-6);
   EXPECT_EQ(bounds.repairs.back(), "self-intersections kept (inside: winding number >= 1)");
 }
 

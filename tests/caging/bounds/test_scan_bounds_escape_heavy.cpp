@@ -10,21 +10,12 @@
 #include "caging/planners/escape.h"
 #include "caging/roadmaps/two_finger.h"
 #include "support/shapes_3d.h"
+#include "support/winding_number.h"
 
 namespace caging {
 namespace {
 
 namespace cp = caging::planners;
-
-double solid_angle_winding(const TriangleMesh& mesh, const Vec3& p) {
-  double sum = 0.0;
-  for (const auto& t : mesh.triangles) {
-    const Vec3 a = mesh.vertices[t[0]] - p, b = mesh.vertices[t[1]] - p, c = mesh.vertices[t[2]] - p;
-    const double la = a.norm(), lb = b.norm(), lc = c.norm();
-    sum += 2.0 * std::atan2(a.dot(b.cross(c)), la * lb * lc + a.dot(b) * lc + a.dot(c) * lb + b.dot(c) * la);
-  }
-  return sum / (4.0 * M_PI);
-}
 
 TEST(ScanBoundsEscape, DefectiveCupKeepsItsCageAndTheOriginalCannotEscape) {
   // The cup [-2.5,2.5]^2 x [0,2] with the hole [-1.5,1.5]^2 down to 1: one
@@ -51,7 +42,7 @@ TEST(ScanBoundsEscape, DefectiveCupKeepsItsCageAndTheOriginalCannotEscape) {
     EXPECT_LE(set.critical_value, std::sqrt(2.0));
     EXPECT_GT(set.critical_value, set.representative_dispersion);
     for (int f = 0; f < 2; ++f)
-      EXPECT_NEAR(solid_angle_winding(cup.mesh, Vec3(set.representative[static_cast<std::size_t>(f)].head<3>())), 0.0,
+      EXPECT_NEAR(test::winding_number(cup.mesh, Vec3(set.representative[static_cast<std::size_t>(f)].head<3>())), 0.0,
                   1e-6);
     cp::EscapeProblem problem(cup, 2, cp::distance_dispersion(), cp::LevelMode::kSqueeze);
     cp::EscapeOptions escape;
