@@ -3,6 +3,7 @@
 // handles kept, within the cell budget.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <set>
@@ -10,6 +11,7 @@
 #include "caging/bounds/scan_bounds.h"
 #include "caging/geometry/geodesic_sphere.h"
 #include "caging/support/error.h"
+#include "support/mesh_volume.h"
 #include "support/shapes_3d.h"
 #include "support/winding_number.h"
 
@@ -145,6 +147,26 @@ TEST(ScanBounds, DenseSphereStaysWithinTheBudget) {
   const ScanBounds b = scan_bounds(sphere, "sphere", options);
   expect_valid_nested(b, sphere, options);
   EXPECT_LT(b.bounds.inner.mesh.triangles.size() + b.bounds.outer.mesh.triangles.size(), sphere.triangles.size() / 4);
+}
+
+TEST(ScanBounds, DeterministicAndIndependentOfTriangleOrder) {
+  TriangleMesh holed = test::box({0, 0, 0}, {2, 1, 1}).mesh;
+  holed.triangles.erase(holed.triangles.begin() + 3);
+  ScanBoundsOptions options;
+  options.max_cells = 400;
+  const ScanBounds a = scan_bounds(holed, "a", options), b = scan_bounds(holed, "b", options);
+  EXPECT_EQ(a.bounds.inner.mesh.vertices, b.bounds.inner.mesh.vertices);
+  EXPECT_EQ(a.bounds.inner.mesh.triangles, b.bounds.inner.mesh.triangles);
+  EXPECT_EQ(a.bounds.outer.mesh.vertices, b.bounds.outer.mesh.vertices);
+  EXPECT_EQ(a.cells, b.cells);
+  // The same soup listed backwards: the same voxels (the inner bound's volume).
+  TriangleMesh reversed = holed;
+  std::reverse(reversed.triangles.begin(), reversed.triangles.end());
+  const ScanBounds c = scan_bounds(reversed, "c", options);
+  EXPECT_NEAR(test::mesh_volume(c.bounds.inner.mesh), test::mesh_volume(a.bounds.inner.mesh), 1e-12);
+  EXPECT_GT(test::mesh_volume(a.bounds.inner.mesh), 0.0);
+  EXPECT_LT(test::mesh_volume(a.bounds.inner.mesh), 2.0);
+  EXPECT_GT(test::mesh_volume(a.bounds.outer.mesh), 2.0);
 }
 
 TEST(ScanBounds, BadOptionsAreRefused) {
