@@ -82,6 +82,7 @@ caging_add_tests(LIBS caging::core SOURCES
   caging/bounds/test_shape_bounds.cpp
   caging/bounds/test_shape_bounds_3d.cpp
   caging/bounds/test_shape_bounds_3d_heavy.cpp
+  caging/bounds/test_scan_bounds.cpp
   caging/run/test_caging_run.cpp
   caging/run/test_hole_cages.cpp
   apps/test_cli.cpp
@@ -96,6 +97,7 @@ caging_add_tests(LIBS caging::planners caging::core SOURCES
   caging/solvers/test_finger_constraints.cpp
   caging/roadmaps/test_ghost_fingers.cpp
   caging/bounds/test_shape_bounds_escape.cpp
+  caging/bounds/test_scan_bounds_escape_heavy.cpp
   planners/test_planners.cpp
   planners/test_formation_escape.cpp)
 caging_add_tests(LIBS caging::validation SOURCES
