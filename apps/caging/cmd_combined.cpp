@@ -14,6 +14,7 @@
 #include "caging/geometry/loaders.h"
 #include "caging/io/combined_json.h"
 #include "caging/io/placements.h"
+#include "caging/planners/check_runs.h"
 #include "caging/roadmaps/combined_caging.h"
 #include "caging/roadmaps/robust_caging.h"
 #include "caging/solvers/formation_dispersion.h"
@@ -76,6 +77,8 @@ Command add_combined_command(CLI::App& root) {
     std::string json;
     std::string sweep;
     bool timing = false;
+    bool crosscheck = false;
+    planners::CrossCheckRequest check;
   };
   auto state = std::make_shared<State>();
   app->add_option("OBJECT", state->object, "the object: a 2D polygon file")->required();
@@ -96,7 +99,14 @@ Command add_combined_command(CLI::App& root) {
   app->add_option("--sweep", state->sweep,
                   "also the sets at each of these lower bounds: A1,A2,... (snapshots of section 7.4's sweep)");
   app->add_flag("--timing", state->timing, "include wall-clock seconds in the JSON");
+  app->add_flag("--crosscheck", state->crosscheck,
+                "test every set with the independent OMPL checker, the dispersion kept in [lower, c (1 - eps)): no "
+                "escape may exist (exit 1 if one does); an escape is looked for at c (1 + eps)");
+  app->add_option("--eps", state->check.eps, "--crosscheck: the relative margin")->capture_default_str();
+  app->add_option("--time", state->check.time, "--crosscheck: budget per planner run in seconds")->capture_default_str();
+  app->add_option("--seed", state->check.seed, "--crosscheck: random seed")->capture_default_str();
   return {app, [state]() {
+            if (state->crosscheck) planners::validate_request(state->check);
             CombinedOptions options;
             if (!state->formation.empty()) options.formation = parse_formation_points(state->formation, "--formation");
             else if (state->dispersion.empty()) throw InputError("combined: give --formation or --dispersion");
@@ -148,8 +158,19 @@ Command add_combined_command(CLI::App& root) {
               }
               j["snapshots"] = combined_snapshots_to_json(snapshots);
             }
+            int status = 0;
+            if (state->crosscheck) {
+              // The checker is told the setting and the claims, nothing of the roadmap.
+              std::cout << "crosscheck (OMPL, the dispersion kept in [lower, each critical value)):\n";
+              const planners::CrossCheckReport report = planners::crosscheck_cages(
+                  combined_checked_setting(object, state->object, combined.result()),
+                  combined_claims(combined.result()), state->check,
+                  [](const std::string& line) { std::cout << line << "\n"; });
+              j["crosscheck"] = report.json;
+              if (report.consistency_failures > 0) status = 1;  // an escape below a critical value: unsafe
+            }
             write_json_if_asked(state->json, j);
-            return 0;
+            return status;
           }};
 }
 

@@ -1,11 +1,13 @@
 #include "caging/planners/check_runs.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <memory>
 
 #include "caging/support/cancellation.h"
 #include "caging/solvers/dispersion.h"
+#include "caging/solvers/formation_dispersion.h"
 #include "caging/support/error.h"
 #include "caging/io/json.h"
 
@@ -74,10 +76,50 @@ struct CheckedScene {
   std::vector<MinDistance> min_distances;
 };
 
+// Combined caging (chapter VII): the library's quadratic dispersion (its
+// value only), its least along a segment from three values of the parabola
+// (the checker's own), kept in [lower bound, level). A formation-fixing
+// dispersion also guides the samplers with its formation.
+Dispersion interval_dispersion(const CheckedSetting& scene) {
+  const auto q = std::make_shared<const QuadraticDispersion>(
+      !scene.fixed_formation.empty()
+          ? QuadraticDispersion::formation(scene.fixed_formation, scene.lambda)
+          : QuadraticDispersion::pair(*make_dispersion(scene.dispersion, scene.fingers, scene.dispersion_params)));
+  if (q->fingers() != scene.fingers)
+    throw InputError("the dispersion is for " + std::to_string(q->fingers()) + " fingers, the setting " +
+                     std::to_string(scene.fingers));
+  Dispersion d;
+  d.name = q->name();
+  auto points = [](const Placement& x) {
+    std::vector<Eigen::Vector2d> p;
+    for (const auto& v : x) p.emplace_back(v[0], v[1]);
+    return p;
+  };
+  d.value = [q, points](const Placement& x) { return q->value(points(x)); };
+  d.segment_min = [q, points](const Placement& a, const Placement& b) {
+    Placement mid(a.size());
+    for (std::size_t i = 0; i < a.size(); ++i) mid[i] = 0.5 * (a[i] + b[i]);
+    const double f0 = q->value(points(a)), f1 = q->value(points(b)), fm = q->value(points(mid));
+    // f(s) = f0 + (4 fm - 3 f0 - f1) s + 2 (f0 + f1 - 2 fm) s^2.
+    const double curvature = 2.0 * (f0 + f1 - 2.0 * fm), slope = 4.0 * fm - 3.0 * f0 - f1;
+    double best = std::min(f0, f1);
+    if (curvature > 0.0) {
+      const double s = std::clamp(-slope / (2.0 * curvature), 0.0, 1.0);
+      best = std::min(best, f0 + slope * s + curvature * s * s);
+    }
+    return best;
+  };
+  d.floor = scene.lower_bound;
+  for (const auto& p : scene.fixed_formation) d.formation.push_back(Eigen::VectorXd(p));
+  return d;
+}
+
 CheckedScene checked_scene(const CheckedSetting& scene) {
   CheckedScene out;
   const bool two_finger_distance = scene.fingers == 2 && scene.dispersion == "distance";
-  if (scene.formation.size() > 0) {
+  if (!scene.fixed_formation.empty() || std::isfinite(scene.lower_bound)) {
+    out.dispersion = interval_dispersion(scene);
+  } else if (scene.formation.size() > 0) {
     if (scene.formation.size() != scene.fingers)
       throw InputError("the formation has " + std::to_string(scene.formation.size()) + " fingers, the setting " +
                        std::to_string(scene.fingers));
@@ -189,7 +231,9 @@ CrossCheckReport crosscheck_cages(const CheckedSetting& scene, const std::vector
   j["eps"] = request.eps;
   j["planner"] = request.planner;
   j["fingers"] = scene.fingers;
-  j["dispersion"] = scene.formation.size() > 0 ? checked.dispersion.name : scene.dispersion;
+  const bool own_measure = scene.formation.size() > 0 || !scene.fixed_formation.empty();
+  j["dispersion"] = own_measure ? checked.dispersion.name : scene.dispersion;
+  if (std::isfinite(scene.lower_bound)) j["lower_bound"] = scene.lower_bound;
   j["seed"] = request.seed;
   j["time_per_run"] = request.time;
   if (request.iterations > 0) j["iterations_per_run"] = request.iterations;

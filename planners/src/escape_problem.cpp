@@ -247,7 +247,7 @@ std::optional<std::string> EscapeProblem::constraint_problem(const Placement& x)
 }
 
 bool EscapeProblem::satisfies_level(double dispersion, double level) const {
-  return mode_ == LevelMode::kSqueeze ? dispersion < level && dispersion >= dispersion_.floor : dispersion > level;
+  return mode_ == LevelMode::kSqueeze ? dispersion < level && dispersion >= floor_with_rounding() : dispersion > level;
 }
 
 std::optional<std::string> EscapeProblem::placement_problem(const Placement& x, double level) const {
@@ -263,7 +263,7 @@ std::optional<std::string> EscapeProblem::placement_problem(const Placement& x, 
   }
   if (auto e = constraint_problem(x)) return e;
   const double d = dispersion_of(x);
-  if (mode_ == LevelMode::kSqueeze && d < dispersion_.floor) {
+  if (mode_ == LevelMode::kSqueeze && d < floor_with_rounding()) {
     std::ostringstream out;
     out.precision(9);
     out << "the placement's dispersion " << d << " is below the floor " << dispersion_.floor;
@@ -303,7 +303,7 @@ bool EscapeProblem::motion_valid(const Placement& a, const Placement& b, double 
   if (convex_below && !floored) return true;
   if ((mode_ == LevelMode::kStretch || convex_below) && dispersion_.segment_min) {
     const double m = dispersion_.segment_min(a, b);  // the least along the motion: the stretch level or the floor
-    if (std::isfinite(m)) return mode_ == LevelMode::kStretch ? m > level : m >= dispersion_.floor;
+    if (std::isfinite(m)) return mode_ == LevelMode::kStretch ? m > level : m >= floor_with_rounding();
   }
   const double step = resolution * geometry_.circumradius();
   const int steps = std::max(1, static_cast<int>(std::ceil(max_finger_displacement(a, b) / step)));

@@ -386,6 +386,37 @@ double formation_radius(const EscapeProblem& problem, double level) {
   return a;
 }
 
+// A formation-fixing dispersion (convex, 0 at its formation): how far every
+// finger may move from the formation in eight fixed directions with the
+// value still below the level, the least of them (bisection).
+double probed_jitter(const EscapeProblem& problem, double level) {
+  const Placement& shape = problem.dispersion().formation;
+  if (!(problem.dispersion_of(shape) < level)) return 0.0;
+  double diameter = 0.0;
+  for (const auto& a : shape)
+    for (const auto& b : shape) diameter = std::max(diameter, (a - b).norm());
+  std::mt19937 rng(17);
+  std::normal_distribution<double> g(0.0, 1.0);
+  double least = diameter;
+  for (int k = 0; k < 8; ++k) {
+    Placement direction = shape;
+    for (auto& e : direction) {
+      for (Eigen::Index c = 0; c < e.size(); ++c) e[c] = g(rng);
+      e.normalize();
+    }
+    auto moved = [&](double s) {
+      Placement x = shape;
+      for (std::size_t i = 0; i < x.size(); ++i) x[i] += s * direction[i];
+      return x;
+    };
+    double lo = 0.0, hi = diameter;
+    if (problem.dispersion_of(moved(hi)) < level) continue;
+    for (int it = 0; it < 40; ++it) ((problem.dispersion_of(moved(0.5 * (lo + hi))) < level) ? lo : hi) = 0.5 * (lo + hi);
+    least = std::min(least, lo);
+  }
+  return 0.9 * least;
+}
+
 class Validity : public ob::StateValidityChecker {
  public:
   Validity(const ob::SpaceInformationPtr& si, std::shared_ptr<const RunContext> ctx)
@@ -698,9 +729,11 @@ EscapeResult find_escape(const EscapeProblem& problem, const Placement& start, d
   ctx->keeps_formation = !problem.dispersion().formation.empty();
   if (ctx->keeps_formation) {
     ctx->shape = problem.dispersion().formation;
-    ctx->jitter = 0.95 * problem.dispersion().finger_share * level;
-    // Below the level two fingers' distance changes by at most |u_i| + |u_j| <= 2 level, whatever p.
-    ctx->pair_reach = 2.0 * level;
+    ctx->jitter = problem.dispersion().convex ? probed_jitter(problem, level)
+                                              : 0.95 * problem.dispersion().finger_share * level;
+    // Deformation below the level: two fingers' distance changes by at most |u_i| + |u_j| <= 2 level,
+    // whatever p; a formation-fixing dispersion: by about twice the probed reach of one finger.
+    ctx->pair_reach = problem.dispersion().convex ? 2.0 * ctx->jitter / 0.9 : 2.0 * level;
   } else {
     ctx->shape = start;
     ctx->jitter = 0.02 * problem.geometry().circumradius();

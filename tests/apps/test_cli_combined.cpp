@@ -55,6 +55,25 @@ TEST(CliCombined, JsonIsByteIdenticalAcrossRunsAndThreads) {
   EXPECT_EQ(slurp(a.json_path), slurp(b.json_path));
 }
 
+// The OMPL checker with the dispersion kept in [0, c (1 - eps)): the C
+// shape's pinch (fingers 1.2 apart around its bar, lambda 0.5) gets out
+// once their distance reaches sqrt 2, delta_p^2 = 0.5 (2 / 1.44 - 1); no
+// escape below it, exit 0, the verdicts in the JSON.
+TEST(CliCombined, CrosscheckFindsNoEscapeInsideTheInterval) {
+  const std::string c_shape = caging::test::write(
+      "c_shape.json", R"({"dimension": 2, "polygons": [[[0,0],[4,0],[4,1],[1,1],[1,3],[4,3],[4,4],[0,4]]]})");
+  const auto r = run_json("combined " + c_shape + " --formation -0.1,2,1.1,2 --lower 0 --crosscheck --time 0.2",
+                          "combined_checked.json");
+  ASSERT_EQ(r.code, 0) << r.err << r.out;
+  ASSERT_EQ(r.json["solution_sets"].size(), 1u);
+  EXPECT_NEAR(r.json["solution_sets"][0]["critical_value"].get<double>(), 0.5 * (2.0 / 1.44 - 1.0), 1e-9);
+  const auto& check = r.json["crosscheck"];
+  EXPECT_EQ(check["lower_bound"].get<double>(), 0.0);
+  ASSERT_EQ(check["cages"].size(), 1u);
+  EXPECT_EQ(check["cages"][0]["consistency"], "pass") << check.dump();
+  EXPECT_NE(r.out.find("1 cages: 0 consistency failures"), std::string::npos) << r.out;
+}
+
 TEST(CliCombined, BadInputExitsTwoWithOneLine) {
   const std::string base = "combined " + caging::test::canonical_path("maze.json") + " ";
   struct Case {

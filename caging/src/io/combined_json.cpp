@@ -1,6 +1,7 @@
 #include "caging/io/combined_json.h"
 
 #include <cmath>
+#include <limits>
 
 namespace caging {
 namespace {
@@ -94,6 +95,28 @@ Json combined_answer_to_json(const Placement& placement, const CombinedAnswer& a
   j["capped"] = answer.capped;
   j["solution_set"] = answer.solution_set ? Json(*answer.solution_set) : Json(nullptr);
   return j;
+}
+
+CheckedSetting combined_checked_setting(const Object& object, const std::string& name, const CombinedResult& result) {
+  CheckedSetting setting;
+  setting.object_path = name;
+  setting.object = object;
+  setting.fingers = result.fingers;
+  setting.lower_bound = result.squeezing ? -std::numeric_limits<double>::infinity() : result.lower;
+  if (result.dispersion == "formation") {
+    setting.dispersion = "formation";
+    setting.fixed_formation = result.formation;
+    setting.lambda = result.lambda;
+  } else {
+    setting.dispersion = result.dispersion;
+  }
+  return setting;
+}
+
+std::vector<Claim> combined_claims(const CombinedResult& result) {
+  std::vector<Claim> claims;
+  for (const auto& s : result.solution_sets) claims.push_back({s.id, true, s.critical_value, s.quality, s.representative});
+  return claims;
 }
 
 }  // namespace caging

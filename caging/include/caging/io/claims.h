@@ -4,6 +4,7 @@
 // constrained, and the claims to test; nothing of the roadmap that made them
 // (this header includes no decomposition, cell complex or roadmap header).
 #include <Eigen/Core>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -31,6 +32,13 @@ struct CheckedSetting {
   /// critical value is a tolerance on that measure.
   Formation formation;
   DeformationNorm deformation_norm = DeformationNorm::kTwo;
+  /// Combined squeezing-stretching caging (thesis chapter VII, 2D): the
+  /// fingers also keep the dispersion at or above this lower bound (-inf:
+  /// none), and with `fixed_formation` given the dispersion is the
+  /// formation-fixing delta_p^2 of that formation with blend `lambda`.
+  double lower_bound = -std::numeric_limits<double>::infinity();
+  std::vector<Eigen::Vector2d> fixed_formation;
+  double lambda = 0.5;
 };
 
 /// Two fingers, the distance, no constraints: the two-finger protocols.

@@ -1,6 +1,7 @@
 #pragma once
 #include <string>
 
+#include "caging/io/claims.h"
 #include "caging/io/json.h"
 #include "caging/roadmaps/combined_caging.h"
 
@@ -19,5 +20,15 @@ namespace caging {
 
 /// One query answer.
 [[nodiscard]] Json combined_answer_to_json(const Placement& placement, const CombinedAnswer& answer);
+
+/// What the independent checks are told of a combined run (claims.h): the
+/// object, the dispersion (delta_p^2 of the formation, or the pair
+/// dispersion for `fingers`) and the lower bound; nothing of the roadmap.
+[[nodiscard]] CheckedSetting combined_checked_setting(const Object& object, const std::string& name,
+                                                      const CombinedResult& result);
+
+/// Each set's critical value as a squeeze claim (the dispersion kept in
+/// [lower, critical)); capped sets too (no escape is claimed below the cap).
+[[nodiscard]] std::vector<Claim> combined_claims(const CombinedResult& result);
 
 }  // namespace caging

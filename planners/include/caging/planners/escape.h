@@ -1,6 +1,7 @@
 #pragma once
 #include <algorithm>
 #include <cstddef>
+#include <cmath>
 #include <cstdint>
 #include <functional>
 #include <limits>
@@ -150,6 +151,11 @@ class EscapeProblem {
   [[nodiscard]] double dispersion_of(const Placement& x) const {
     if (ghosts_ == 0) return dispersion_.value(x);
     return dispersion_.value(Placement(x.begin(), x.begin() + std::min<std::ptrdiff_t>(x.size(), real_fingers())));
+  }
+  /// The floor less rounding (1e-12 relative): a claimed set's placement of
+  /// least dispersion sits on it, computed a few ulps either side.
+  [[nodiscard]] double floor_with_rounding() const {
+    return dispersion_.floor - 1e-12 * (1.0 + std::abs(dispersion_.floor));
   }
   /// The level constraint: squeeze floor <= dispersion < level, stretch dispersion > level.
   [[nodiscard]] bool satisfies_level(double dispersion, double level) const;
