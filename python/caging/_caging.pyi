@@ -151,6 +151,8 @@ def cages(
     min_quality: Union[str, float] = ...,
     tolerance: float = ...,
     max_vertices: int = ...,
+    max_cells: int = ...,
+    repair: bool = ...,
 ) -> CageResult: ...
 def query(object: ObjectLike, placements: ArrayLike, *, query_threads: int = 1, invalid: str = "raise",
           **options: Any) -> QueryAnswers: ...

@@ -68,6 +68,8 @@ _CAGE_OPTIONS = {
     "min_quality": "quality",
     "tolerance": "float",
     "max_vertices": "int",
+    "max_cells": "int",
+    "repair": "flag",
 }
 _DISC_FINGER_OPTIONS = {"finger_radius": "float", "arc_segments": "int", "sphere_subdivisions": "int"}
 _PHYSICS_OPTIONS = {
@@ -126,7 +128,7 @@ _RESERVED_OPTIONS = {
 #: Options that decide an object's solution sets. "validate" runs one task per
 #: set the "cages" task found, so both must see the same values.
 _CAGE_SET_OPTIONS = ("mode", "fingers", "dispersion", "constraint", "ghost_fingers", "box", "decomposition",
-                     "triangulation", "min_quality", "tolerance", "max_vertices")
+                     "triangulation", "min_quality", "tolerance", "max_vertices", "max_cells", "repair")
 
 #: Fields of a task's JSON that hold wall-clock measurements, as paths ('*':
 #: every element or member). They are moved to timing.json so that a task's

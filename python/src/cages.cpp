@@ -327,9 +327,12 @@ fingers (2 to 8), dispersion ('distance', 'maxpair', 'adjmax', 'adj2',
 ghost_fingers, decomposition ('auto', 'cover', 'merged', 'triangulation'),
 threads, box, max_subproblems, inner, outer (paths or Objects),
 finger_radius, arc_segments, sphere_subdivisions, min_quality ('Q' or
-'Q%'), tolerance (2D: cage between conservative bounds within it), and
-max_vertices (2D: denser objects are caged between bounds of at most this
-many vertices; 0: never).
+'Q%'), tolerance (cage between conservative bounds within it; 3D: the
+alpha wrap's and the voxels' size), max_vertices (2D: denser objects are
+caged between bounds of at most this many vertices; 0: never), max_cells
+(3D: denser meshes are caged between scan bounds of at most this many
+cells) and repair (3D: read the mesh as a triangle soup and cage between
+conservative bounds of it).
 
 Returns a CageResult; its to_json() equals the CLI's JSON. Raises
 InputError (bad input, with the CLI's message) and KeyboardInterrupt on Ctrl-C.)doc");

@@ -36,7 +36,7 @@ Cages cages_for(const py::object& object, Options& o, bool disc_fingers) {
     for (const char* name :
          {"mode", "fingers", "ghost_fingers", "dispersion", "box", "triangulation", "decomposition", "constraint",
           "constraints", "threads", "max_subproblems", "inner", "outer", "arc_segments", "sphere_subdivisions",
-          "min_quality", "tolerance", "max_vertices"})
+          "min_quality", "tolerance", "max_vertices", "max_cells", "repair"})
       if (o.has(name))
         throw py::type_error(std::string("option '") + name +
                              "' cannot change a CageResult: pass the object to recompute, or omit the option");

@@ -141,7 +141,7 @@ Placement placement_of(const py::handle& value, int fingers, int dimension, cons
   const auto a = float_matrix(value, dimension, what);
   if (a.shape(0) != fingers)
     throw InputError(what + ": " + std::to_string(a.shape(0)) + " fingers given, expected " + std::to_string(fingers));
-  Placement p(static_cast<std::size_t>(fingers), Eigen::VectorXd(dimension));
+  Placement p(static_cast<std::size_t>(fingers), Eigen::VectorXd::Zero(dimension));
   for (int f = 0; f < fingers; ++f)
     for (int i = 0; i < dimension; ++i) p[static_cast<std::size_t>(f)](i) = a.at(f, i);
   return p;
@@ -170,6 +170,8 @@ void take_cage_options(Options& o, CageRequest& r) {
                                                          : std::string(py::str(min_quality));
   o.take("tolerance", r.tolerance);
   o.take("max_vertices", r.max_vertices);
+  o.take("max_cells", r.max_cells);
+  o.take("repair", r.repair);
 }
 
 void check_cage_request(const CageRequest& r) {

@@ -318,7 +318,7 @@ SAMPLE_VALUES = {
     "tightness_runs": 1, "planner": "RRTConnect", "engine": "mujoco", "seconds": 0.05, "exceed_factor": 1.75,
     "timestep": 0.001, "trials": 1, "margin": 0.05, "no_control": True, "sets": 0, "figures": 0, "iterations": 10,
     "size": "64x48", "snapshot_size": "64x48", "frames": 0, "no_crosscheck": True, "no_physics": True,
-    "min_quality": "1%", "tolerance": 0.01, "max_vertices": 1000,
+    "min_quality": "1%", "tolerance": 0.01, "max_vertices": 1000, "max_cells": 2000, "repair": False,
 }
 
 

@@ -124,6 +124,18 @@ def test_tolerance_min_quality_and_max_vertices_as_on_the_cli():
         caging.cages(noisy, tolerance=-1.0)
 
 
+def test_repair_and_max_cells_as_on_the_cli(tmp_path):
+    """A mesh refused as it is (a duplicated face) is caged between scan bounds, with the note, as the CLI does."""
+    broken = SOURCE / "tests" / "data" / "meshes" / "duplicate_face.off"
+    result = caging.cages(str(broken), repair=True, max_cells=400)
+    assert result.to_json() == cli_json(tmp_path, "cages", broken, "--repair", "--max-cells", "400")
+    assert any("caged between" in note for note in result.notes)
+    with pytest.raises(caging.InputError, match="--max-cells"):
+        caging.cages(str(broken), repair=True, max_cells=0)
+    with pytest.raises(TypeError, match="cannot change a CageResult"):
+        caging.crosscheck(result, repair=True) if hasattr(caging, "crosscheck") else caging.validate(result, repair=True)
+
+
 def test_shape_bounds_from_objects_equal_files(tmp_path):
     scene = json.loads((OBJECTS.parent / "partial_observation.json").read_text())
     paths = {k: (OBJECTS.parent / v) for k, v in scene["object"].items()}
