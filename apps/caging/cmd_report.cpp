@@ -37,6 +37,16 @@ Command add_report_command(CLI::App& root) {
   app->add_option("--constraint", s->cage.constraints, "\"maxdist I J D\": fingers I and J at most D apart");
   app->add_option("--box", s->cage.box, "half-width of the workspace box in object radii (>= 3)")->capture_default_str();
   app->add_option("--threads", s->cage.threads, "threads for the n-finger subproblems")->check(CLI::Range(1, 64));
+  // Real objects, as `caging cages` takes them (issue 16): the same scene loading.
+  app->add_flag("--repair", s->cage.repair, "3D: read meshes as triangle soups and cage between conservative bounds");
+  app->add_option("--max-cells", s->cage.max_cells, "3D: meshes denser than this are caged between scan bounds")
+      ->capture_default_str();
+  app->add_option("--tolerance", s->cage.tolerance, "the scale below which the shape is not known (object units)")
+      ->check(CLI::PositiveNumber);
+  app->add_option("--max-vertices", s->cage.max_vertices, "2D: denser contours are caged between bounds of this many")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  app->add_option("--min-quality", s->cage.min_quality, "drop sets of quality below Q (object units) or Q%");
   add_ranged_option(*app, "--sets", s->report.checked_sets, "cross-check and simulate the first N sets of each mode", 0,
                     1000);
   add_ranged_option(*app, "--figures", s->report.figure_sets, "figures for the first N sets of each object", 0, 1000);

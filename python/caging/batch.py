@@ -97,7 +97,8 @@ TASK_OPTIONS = {
     },
     "validate": {**_CAGE_OPTIONS, **_PHYSICS_OPTIONS, "trials": "int", "margin": "float", "no_control": "flag"},
     "report": {
-        **{k: _CAGE_OPTIONS[k] for k in ("mode", "fingers", "dispersion", "constraint", "box", "threads")},
+        **{k: _CAGE_OPTIONS[k] for k in ("mode", "fingers", "dispersion", "constraint", "box", "threads", "repair",
+                                         "max_cells", "tolerance", "max_vertices", "min_quality")},
         "sets": "int",
         "figures": "int",
         "iterations": "int",

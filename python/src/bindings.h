@@ -77,6 +77,9 @@ class Options {
   std::set<std::string> used_;
 };
 
+/// min_quality= as --min-quality takes it: "Q", "Q%" or a number (object units).
+void take_min_quality(Options& options, std::string& field);
+
 /// The cage options of the CLI (add_cage_options), by their Python names.
 void take_cage_options(Options& options, CageRequest& request);
 

@@ -211,6 +211,11 @@ Report report(const py::object& objects, const std::string& out_dir, const py::k
   o.take_strings("constraints", cage.constraints);
   o.take("box", cage.box);
   o.take("threads", cage.threads);
+  o.take("repair", cage.repair);
+  o.take("max_cells", cage.max_cells);
+  o.take("tolerance", cage.tolerance);
+  o.take("max_vertices", cage.max_vertices);
+  take_min_quality(o, cage.min_quality);
   check_cage_request(cage);
   reports::ReportOptions options;
   o.take("sets", options.checked_sets);

@@ -149,6 +149,13 @@ Placement placement_of(const py::handle& value, int fingers, int dimension, cons
 
 py::object json_object(const Json& json) { return py::module_::import("json").attr("loads")(py::str(json.dump())); }
 
+void take_min_quality(Options& o, std::string& field) {
+  // "Q", "Q%" or a number (object units), as --min-quality takes it.
+  py::object min_quality = py::none();
+  if (o.take("min_quality", min_quality))
+    field = py::isinstance<py::str>(min_quality) ? min_quality.cast<std::string>() : std::string(py::str(min_quality));
+}
+
 void take_cage_options(Options& o, CageRequest& r) {
   o.take("mode", r.mode);
   o.take("fingers", r.fingers);
@@ -163,11 +170,7 @@ void take_cage_options(Options& o, CageRequest& r) {
   o.take("max_subproblems", r.max_subproblems);
   o.take("arc_segments", r.arc_segments);
   o.take("sphere_subdivisions", r.sphere_subdivisions);
-  // "Q", "Q%" or a number (object units), as --min-quality takes it.
-  py::object min_quality = py::none();
-  if (o.take("min_quality", min_quality))
-    r.min_quality = py::isinstance<py::str>(min_quality) ? min_quality.cast<std::string>()
-                                                         : std::string(py::str(min_quality));
+  take_min_quality(o, r.min_quality);
   o.take("tolerance", r.tolerance);
   o.take("max_vertices", r.max_vertices);
   o.take("max_cells", r.max_cells);

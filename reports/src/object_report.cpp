@@ -101,6 +101,8 @@ ObjectReport build_object_report(const Scene& scene, const CageResult& cages, co
   rep.timings["cages"] = cage_seconds;
   Json notes = Json::array();
   for (const auto& n : object.notes) notes.push_back(n);
+  // Caged between conservative bounds (a repaired scan, a dense mesh or contour): which, how large, how far.
+  if (!scene.simplification.empty()) notes.push_back(scene.simplification);
   const bool two_distance = cages.fingers == 2 && cages.dispersion == "distance";
   if (!two_distance)
     notes.push_back("cross-check and physics validation not run: they cover two fingers with the distance dispersion");

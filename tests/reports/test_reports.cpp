@@ -364,6 +364,24 @@ TEST(Report, ObjectNamesAreUniqueAndSafe) {
   EXPECT_EQ(object_name("a b&c.json", taken), "a_b_c");
 }
 
+// A mesh refused as it is (a duplicated face) is reported between scan
+// bounds, as `caging cages --repair` cages it, and the report says so.
+TEST(ReportCli, RepairedMeshIsReportedWithItsBounds) {
+  const std::string out = (scratch() / "repaired").string();
+  const std::string mesh = std::string(CAGING_SOURCE_DIR) + "/tests/data/meshes/duplicate_face.off";
+  const auto r = test::run("report --out " + out + " " + mesh +
+                           " --repair --max-cells 400 --no-crosscheck --no-physics --figures 0 --quiet");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const Json report = Json::parse(slurp(fs::path(out) / "report.json"));
+  bool noted = false;
+  for (const auto& n : report["objects"][0]["notes"]) noted = noted || n.get<std::string>().find("caged between") != std::string::npos;
+  EXPECT_TRUE(noted) << report["objects"][0]["notes"].dump();
+  EXPECT_NE(slurp(fs::path(out) / "index.html").find("caged between"), std::string::npos);
+  const auto bad = test::run("report --out " + out + " " + mesh + " --repair --max-cells 0");
+  EXPECT_EQ(bad.code, 2) << bad.err;
+  EXPECT_NE(bad.err.find("--max-cells"), std::string::npos) << bad.err;
+}
+
 TEST(ReportCli, BadArgumentsExitTwoWithOneLine) {
   const std::string out = (scratch() / "cli_out").string();
   const std::string file = (scratch() / "a_file").string();
