@@ -189,6 +189,7 @@ EscapeProblem::EscapeProblem(const Object& object, int fingers, Dispersion dispe
   if (!dispersion_.value) throw InputError("the dispersion function is empty");
   if (!dispersion_.formation.empty()) {
     if (geometry_.dimension() != 2) throw InputError("a formation-keeping measure is 2D only");
+    if (ghosts_ > 0) throw InputError("a formation-keeping measure takes no ghost fingers");
     if (static_cast<int>(dispersion_.formation.size()) != fingers_ - ghosts_)
       throw InputError("the formation has " + std::to_string(dispersion_.formation.size()) + " fingers, the problem " +
                        std::to_string(fingers_ - ghosts_));

@@ -152,6 +152,10 @@ TEST(FormationEscape, BadFormationsAreInputErrors) {
   Formation same;
   same.points = {{1, 1}, {1, 1}};
   EXPECT_THROW((void)cp::deformation_dispersion(same, DeformationNorm::kInf), caging::InputError);
+  // Ghost fingers do not keep a formation.
+  EXPECT_THROW(cp::EscapeProblem(slot_box(), 3, cp::deformation_dispersion(across(), DeformationNorm::kTwo),
+                                 LevelMode::kSqueeze, {}, {{0, 2, 1.0}}, {}, 1),
+               caging::InputError);
   // Three fingers against a formation of two.
   EXPECT_THROW(cp::EscapeProblem(slot_box(), 3, cp::deformation_dispersion(across(), DeformationNorm::kTwo),
                                  LevelMode::kSqueeze),
