@@ -292,7 +292,7 @@ class SeededStateSampler : public ob::RealVectorStateSampler {
   // Formation-keeping: two fingers i, j at a boundary pair whose distance
   // is within the level's reach of theirs in the formation, the
   // others where the rigid copy that lines the pair up puts them, jittered.
-  // A bottleneck of a kept formation has two fingers in contact, so.
+  // (A bottleneck of a kept formation has two fingers in contact.)
   bool sample_formation_at_pair(Placement& x) {
     const auto& shape = ctx_->shape;
     const auto& pairs = ctx_->problem->geometry().critical_pairs();
