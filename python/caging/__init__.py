@@ -31,6 +31,7 @@ from ._caging import (  # noqa: F401
     __version__,
     bounds,
     cages,
+    combined,
     default_object_name,
     load,
     mesh,

@@ -1,13 +1,16 @@
-// Robust caging from Python (thesis chapter VIII): caging.robust(), the
-// tolerance of a grasp and every robust cage of a formation, with the OMPL
-// checker on them when asked; what `caging robust` prints and writes.
+// Robust caging (thesis chapter VIII) and combined squeezing-stretching
+// caging (chapter VII) from Python: caging.robust() and caging.combined(),
+// with the OMPL checker on their cages when asked; what `caging robust` and
+// `caging combined` write with --json.
 #include <cmath>
 #include <limits>
 #include <optional>
 
 #include "bindings.h"
 #include "caging/geometry/loaders.h"
+#include "caging/io/combined_json.h"
 #include "caging/io/robust_json.h"
+#include "caging/roadmaps/combined_caging.h"
 #include "caging/roadmaps/robust_caging.h"
 #ifdef CAGING_HAVE_PLANNERS
 #include "caging/planners/check_runs.h"
@@ -57,6 +60,11 @@ RobustInput robust_input(const py::object& object) {
   return in;
 }
 
+// A placement as an (n, 2) array-like with n its length.
+Placement points_of(const py::object& value, const std::string& what) {
+  return placement_of(value, static_cast<int>(py::len(value)), 2, what);
+}
+
 Report robust(const py::object& object, const py::object& formation, const py::kwargs& kwargs) {
   Options o("robust", kwargs);
   RobustOptions options;
@@ -80,7 +88,7 @@ Report robust(const py::object& object, const py::object& formation, const py::k
 #endif
   o.finish();
   const RobustInput in = robust_input(object);
-  const Placement f = placement_of(formation, static_cast<int>(py::len(formation)), 2, "formation");
+  const Placement f = points_of(formation, "formation");
   for (const auto& q : f) options.formation.points.emplace_back(q(0), q(1));
   if (options.formation.size() < 2) throw InputError("formation: at least 2 fingers needed");
   const Placement placement =
@@ -110,9 +118,77 @@ Report robust(const py::object& object, const py::object& formation, const py::k
   return out;
 }
 
+Report combined(const py::object& object, const py::kwargs& kwargs) {
+  Options o("combined", kwargs);
+  CombinedOptions options;
+  py::object formation = py::none(), placement_arg = py::none();
+  o.take("formation", formation);
+  o.take("lambda_", options.lambda);  // `lambda` is a Python keyword: lambda_=, or **{"lambda": ...}
+  o.take("lambda", options.lambda);
+  o.take("dispersion", options.dispersion);
+  o.take("fingers", options.fingers);
+  o.take("lower", options.lower);  // a number; -math.inf: none (squeezing)
+  o.take("threads", options.threads);
+  o.take("placement", placement_arg);
+  bool crosscheck = false;
+  o.take("crosscheck", crosscheck);
+#ifdef CAGING_HAVE_PLANNERS
+  planners::CrossCheckRequest check;
+  o.take("eps", check.eps);
+  o.take("time", check.time);
+  o.take("seed", check.seed);
+  o.take("iterations", check.iterations);
+#endif
+  o.finish();
+  if (formation.is_none() && options.dispersion.empty())
+    throw InputError("combined: give formation or dispersion (with fingers)");
+  if (!formation.is_none() && !options.dispersion.empty())
+    throw InputError("combined: formation or dispersion, not both");
+  if (!formation.is_none())
+    for (const auto& q : points_of(formation, "formation")) options.formation.emplace_back(q(0), q(1));
+  if (std::isnan(options.lower)) throw InputError("--lower: not a number");
+  const RobustInput in = robust_input(object);
+  if (in.bounds) throw InputError("combined: shape bounds are not supported (give the object)");
+  Placement placement;
+  std::string what = "placement";
+  if (!placement_arg.is_none()) {
+    placement = points_of(placement_arg, "placement");
+  } else if (!options.formation.empty()) {
+    for (const auto& q : options.formation) placement.push_back(Eigen::VectorXd(q));
+    what = "formation";
+  }
+  std::vector<Eigen::Vector2d> points;
+  for (const auto& q : placement) points.emplace_back(q(0), q(1));
+  check_fingers_outside(in.object, points, what);
+  Report out{"combined", {}, {}};
+  out.json = interruptible([&] {
+    const CombinedCaging caging(in.object, options);
+    Json j = combined_to_json(caging.result(), in.name, /*with_timing=*/false);
+    if (!placement.empty()) j["query"] = combined_answer_to_json(placement, caging.query(placement));
+    if (crosscheck) {
+#ifdef CAGING_HAVE_PLANNERS
+      planners::validate_request(check);
+      j["crosscheck"] = planners::crosscheck_cages(combined_checked_setting(in.object, in.name, caging.result()),
+                                                   combined_claims(caging.result()), check, collect(out))
+                            .json;
+#else
+      throw InputError("combined(): crosscheck needs the module built with the planners");
+#endif
+    }
+    return j;
+  });
+  return out;
+}
+
 }  // namespace
 
 void bind_robust(py::module_& m) {
+  m.def("combined", &combined, py::arg("object"),
+        "Combined squeezing-stretching caging (2D, thesis chapter VII): object is a path or a caging.Object. "
+        "Options formation ((n, 2) array: the formation-fixing dispersion delta_p^2) with lambda_, or dispersion "
+        "('adj2') with fingers; lower (the lower bound, default 0; -math.inf: squeezing), threads, placement (to "
+        "query; default the formation), crosscheck (with eps, time, seed, iterations). Returns a Report whose "
+        "to_json() equals `caging combined --json`.");
   m.def("robust", &robust, py::arg("object"), py::arg("formation"),
         "Robust caging (2D, thesis chapter VIII): object is a path, a caging.Object or caging.Bounds; formation an "
         "(n, 2) array of the fingers to keep up to a rigid motion. Options p (1, 2 or 'inf'), m, M, threads, "

@@ -447,6 +447,28 @@ def test_robust_equals_cli_and_rates_the_grasp(tmp_path):
         assert len(verdicts) == 2 and all(v["consistency"] == "pass" for v in verdicts)
 
 
+def test_combined_equals_cli(tmp_path):
+    c_shape = tmp_path / "c_shape.json"
+    c_shape.write_text(json.dumps({"dimension": 2, "polygons": [[[0, 0], [4, 0], [4, 1], [1, 1], [1, 3], [4, 3], [4, 4],
+                                                                 [0, 4]]]}))
+    r = caging.combined(str(c_shape), formation=[[-0.1, 2.0], [1.1, 2.0]], lower=0.0)
+    assert r.kind == "combined"
+    assert r.to_json() == cli_json(tmp_path, "combined", c_shape, "--formation", "-0.1,2,1.1,2", "--lower", "0")
+    # Two fingers 1.2 apart around the bar get out at distance sqrt 2: lambda (2 / 1.44 - 1), lambda = 0.5.
+    assert [s["critical_value"] for s in r.solution_sets] == pytest.approx([0.5 * (2 / 1.44 - 1)], abs=1e-9)
+    squeezing = caging.combined(str(MAZE), dispersion="adj2", fingers=2, lower=-np.inf)
+    assert len(squeezing.solution_sets) > 0
+    with pytest.raises(caging.InputError, match="formation or dispersion"):
+        caging.combined(str(c_shape))
+    with pytest.raises(caging.InputError, match="lambda"):
+        caging.combined(str(c_shape), formation=[[-0.1, 2.0], [1.1, 2.0]], lambda_=1.5)
+    blended = caging.combined(str(c_shape), formation=[[-0.1, 2.0], [1.1, 2.0]], lambda_=0.25)
+    assert blended.solution_sets[0]["critical_value"] == pytest.approx(0.25 * (2 / 1.44 - 1), abs=1e-9)
+    if hasattr(caging, "crosscheck"):
+        checked = caging.combined(str(c_shape), formation=[[-0.1, 2.0], [1.1, 2.0]], crosscheck=True, time=0.2)
+        assert [v["consistency"] for v in checked.crosscheck["cages"]] == ["pass"]
+
+
 def test_options_of_a_result_are_fixed():
     if not hasattr(caging, "crosscheck"):
         pytest.skip("planners not built")
@@ -461,7 +483,7 @@ def test_help_explains():
     assert "numpy" in caging.__doc__ or "array" in caging.__doc__
     stub = (SOURCE / "python" / "caging" / "_caging.pyi").read_text()
     for name in ["cages", "query", "polygon", "mesh", "bounds", "check", "crosscheck", "validate", "simulate", "report",
-                 "robust"]:
+                 "robust", "combined"]:
         assert f"def {name}(" in stub
 
 
