@@ -60,6 +60,16 @@ RobustInput robust_input(const py::object& object) {
   return in;
 }
 
+#ifdef CAGING_HAVE_PLANNERS
+// crosscheck=True's budget, named as the CLI's --eps, --time, --seed, --iterations.
+void take_check_budget(Options& o, planners::CrossCheckRequest& check) {
+  o.take("eps", check.eps);
+  o.take("time", check.time);
+  o.take("seed", check.seed);
+  o.take("iterations", check.iterations);
+}
+#endif
+
 // A placement as an (n, 2) array-like with n its length.
 Placement points_of(const py::object& value, const std::string& what) {
   return placement_of(value, static_cast<int>(py::len(value)), 2, what);
@@ -81,10 +91,7 @@ Report robust(const py::object& object, const py::object& formation, const py::k
 #ifdef CAGING_HAVE_PLANNERS
   planners::CrossCheckRequest check;
   check.eps = 0.1;  // the CLI's default for robust cages (lower bounds a few percent below the truth)
-  o.take("eps", check.eps);
-  o.take("time", check.time);
-  o.take("seed", check.seed);
-  o.take("iterations", check.iterations);
+  take_check_budget(o, check);
 #endif
   o.finish();
   const RobustInput in = robust_input(object);
@@ -134,10 +141,7 @@ Report combined(const py::object& object, const py::kwargs& kwargs) {
   o.take("crosscheck", crosscheck);
 #ifdef CAGING_HAVE_PLANNERS
   planners::CrossCheckRequest check;
-  o.take("eps", check.eps);
-  o.take("time", check.time);
-  o.take("seed", check.seed);
-  o.take("iterations", check.iterations);
+  take_check_budget(o, check);
 #endif
   o.finish();
   if (formation.is_none() && options.dispersion.empty())
