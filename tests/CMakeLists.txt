@@ -107,7 +107,7 @@ caging_add_tests(LIBS caging::validation SOURCES
   validation/test_validation_n_finger_heavy.cpp)
 caging_add_tests(LIBS caging::validation SOURCES validation/test_untestable.cpp)
 caging_add_tests(LIBS caging::importers SOURCES importers/test_mjcf_body.cpp)
-caging_add_tests(LIBS caging::reports SOURCES reports/test_reports.cpp)
+caging_add_tests(LIBS caging::reports SOURCES reports/test_reports.cpp reports/test_formation_report.cpp)
 
 # The core's folders are layers: no file includes a later one (ARCHITECTURE.md).
 add_test(NAME Architecture.CoreFoldersAreLayers

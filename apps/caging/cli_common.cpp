@@ -11,11 +11,21 @@
 #include <cstdio>
 #include <cstdlib>
 #include <iostream>
+#include <limits>
 #include <sstream>
 
 namespace caging::cli {
 
 // "x1,y1,x2,y2,...": an even count of finite numbers, at least two fingers.
+double parse_dispersion_floor(const std::string& text, const std::string& option) {
+  if (text == "-inf") return -std::numeric_limits<double>::infinity();
+  char* end = nullptr;
+  const double v = std::strtod(text.c_str(), &end);
+  if (text.empty() || end == text.c_str() || *end != '\0' || !std::isfinite(v))
+    throw InputError(option + ": '" + text + "' is not a finite number or -inf");
+  return v;
+}
+
 std::vector<Eigen::Vector2d> parse_formation_points(const std::string& text, const std::string& option) {
   std::vector<double> values;
   std::stringstream ss(text);

@@ -36,6 +36,10 @@ CLI::Option* add_ranged_option(CLI::App& app, const std::string& name, T& value,
 /// two fingers; InputError naming `option` otherwise (robust, combined).
 [[nodiscard]] std::vector<Eigen::Vector2d> parse_formation_points(const std::string& text, const std::string& option);
 
+/// A lower bound of a dispersion: a finite number, or "-inf" for none;
+/// InputError naming `option` otherwise (combined caging).
+[[nodiscard]] double parse_dispersion_floor(const std::string& text, const std::string& option);
+
 /// Writes the JSON to path unless path is empty (no --json given).
 void write_json_if_asked(const std::string& path, const Json& json);
 

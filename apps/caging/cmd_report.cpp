@@ -25,6 +25,8 @@ Command add_report_command(CLI::App& root) {
     std::string size = "640x480";
     std::string snapshot_size = "480x360";
     bool no_crosscheck = false, no_physics = false, quiet = false;
+    std::string formation, p = "inf", lower = "0";
+    reports::FormationRequest kept;
   };
   auto s = std::make_shared<State>();
   app->add_option("SCENE", s->scenes, "objects or scene files (default: the canonical set, scenes/objects/*)");
@@ -47,6 +49,19 @@ Command add_report_command(CLI::App& root) {
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   app->add_option("--min-quality", s->cage.min_quality, "drop sets of quality below Q (object units) or Q%");
+  app->add_option("--formation", s->formation,
+                  "2D: also the robust cages of this formation x1,y1,x2,y2,... (object frame), with figures and the "
+                  "cross-check");
+  app->add_option("--p", s->p, "--formation: the norm of the fingers' displacements, 1, 2 or inf")->capture_default_str();
+  app->add_option("--m", s->kept.m, "--formation: convex pieces covering the unit circle, >= 3")->capture_default_str();
+  app->add_option("--M", s->kept.M, "--formation: rotations of the upper bound, >= 3")->capture_default_str();
+  app->add_option("--formation-eps", s->kept.robust_eps,
+                  "--formation: the cross-check's relative margin about each tolerance")->capture_default_str();
+  app->add_flag("--combined", s->kept.combined,
+                "--formation: also combined squeezing-stretching caging with the formation's delta_p^2");
+  app->add_option("--lambda", s->kept.lambda, "--combined: delta_p^2's blend, in (0, 1)")->capture_default_str();
+  app->add_option("--lower", s->lower, "--combined: the dispersion's lower bound (a number or -inf)")
+      ->capture_default_str();
   add_ranged_option(*app, "--sets", s->report.checked_sets, "cross-check and simulate the first N sets of each mode", 0,
                     1000);
   add_ranged_option(*app, "--figures", s->report.figure_sets, "figures for the first N sets of each object", 0, 1000);
@@ -75,13 +90,22 @@ Command add_report_command(CLI::App& root) {
             options.physics = !s->no_physics;
             options.mujoco = s->engine != "bullet";
             options.bullet = s->engine != "mujoco";
+            reports::FormationRequest kept = s->kept;
+            if (!s->formation.empty()) {
+              kept.formation = parse_formation_points(s->formation, "--formation");
+              kept.norm = parse_deformation_norm(s->p);
+              kept.lower = parse_dispersion_floor(s->lower, "--lower");
+            } else if (kept.combined) {
+              throw InputError("--combined: give --formation");
+            }
             std::vector<std::pair<std::string, std::string>> inputs;  // path to load, path to show
             if (s->scenes.empty()) inputs = reports::canonical_objects(CAGING_SOURCE_DIR);
             else
               for (const auto& p : s->scenes) inputs.emplace_back(p, p);
             reports::Progress progress = reports::Progress::on_stderr(s->quiet);
             const reports::ReportSummary r = reports::write_report(
-                inputs, s->cage, options, s->out, progress, [](const std::string& line) { std::fprintf(stderr, "%s\n", line.c_str()); });
+                inputs, s->cage, options, s->out, progress, [](const std::string& line) { std::fprintf(stderr, "%s\n", line.c_str()); },
+                kept);
             std::printf("report: %d objects, %d solution sets, %d images, %d cross-check consistency failures, %.1f s\n",
                         r.objects, r.solution_sets, r.images, r.consistency_failures, r.seconds);
             std::printf("report: wrote %s\n", r.index_html.c_str());

@@ -1,5 +1,7 @@
 #include "caging/reports/finger_regions.h"
 
+#include <algorithm>
+#include <cmath>
 #include <map>
 #include <set>
 #include <stdexcept>
@@ -25,7 +27,65 @@ FingerRegion region_of(const std::vector<std::array<int, 3>>& triangles, const s
   return r;
 }
 
+// A convex cell's vertices in counter-clockwise order about their centroid.
+std::vector<Vec2> counter_clockwise(std::vector<Vec2> points) {
+  Vec2 c = Vec2::Zero();
+  for (const auto& p : points) c += p;
+  c /= static_cast<double>(std::max<std::size_t>(1, points.size()));
+  std::sort(points.begin(), points.end(), [&](const Vec2& a, const Vec2& b) {
+    return std::atan2(a.y() - c.y(), a.x() - c.x()) < std::atan2(b.y() - c.y(), b.x() - c.x());
+  });
+  return points;
+}
+
+// The pieces of segment a-b between the points of `on` that lie on it.
+std::vector<std::array<Vec2, 2>> split_at(const Vec2& a, const Vec2& b, const std::vector<Vec2>& on) {
+  const Vec2 d = b - a;
+  const double len2 = d.squaredNorm();
+  std::vector<std::pair<double, Vec2>> cuts{{0.0, a}, {1.0, b}};
+  if (len2 > 0)
+    for (const auto& p : on) {
+      const double s = (p - a).dot(d) / len2;
+      if (s <= 0.0 || s >= 1.0) continue;
+      const Vec2 off = p - (a + s * d);
+      if (off.squaredNorm() <= 1e-18 * len2) cuts.emplace_back(s, p);
+    }
+  std::sort(cuts.begin(), cuts.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
+  std::vector<std::array<Vec2, 2>> out;
+  for (std::size_t k = 1; k < cuts.size(); ++k)
+    if (cuts[k].second != cuts[k - 1].second) out.push_back({cuts[k - 1].second, cuts[k].second});
+  return out;
+}
+
+bool lexicographic_less(const Vec2& a, const Vec2& b) { return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y()); }
+
 }  // namespace
+
+FingerRegion region_of_cells(const std::vector<std::vector<Vec2>>& cells, const std::vector<int>& ids) {
+  FingerRegion r;
+  std::vector<std::vector<Vec2>> chosen;
+  std::vector<Vec2> corners;
+  for (int id : std::set<int>(ids.begin(), ids.end())) {
+    if (id < 0 || id >= static_cast<int>(cells.size()))
+      throw std::out_of_range("region_of_cells: cell id " + std::to_string(id) + " out of range");
+    chosen.push_back(counter_clockwise(cells[static_cast<std::size_t>(id)]));
+    corners.insert(corners.end(), chosen.back().begin(), chosen.back().end());
+  }
+  // Edges used once, after splitting at every chosen corner, bound the union.
+  auto key = [](const Vec2& a, const Vec2& b) {
+    return lexicographic_less(a, b) ? std::make_pair(std::make_pair(a.x(), a.y()), std::make_pair(b.x(), b.y()))
+                                    : std::make_pair(std::make_pair(b.x(), b.y()), std::make_pair(a.x(), a.y()));
+  };
+  std::map<std::pair<std::pair<double, double>, std::pair<double, double>>, int> use;
+  for (const auto& poly : chosen) {
+    for (std::size_t k = 1; k + 1 < poly.size(); ++k) r.triangles.push_back({poly[0], poly[k], poly[k + 1]});
+    for (std::size_t k = 0; k < poly.size() && poly.size() >= 2; ++k)
+      for (const auto& e : split_at(poly[k], poly[(k + 1) % poly.size()], corners)) ++use[key(e[0], e[1])];
+  }
+  for (const auto& [e, n] : use)
+    if (n == 1) r.outline.push_back({Vec2(e.first.first, e.first.second), Vec2(e.second.first, e.second.second)});
+  return r;
+}
 
 RegionMap::RegionMap(const Object& object, const DecompositionOptions& options) {
   if (object.dimension != 2) throw std::invalid_argument("RegionMap: 2D objects only");

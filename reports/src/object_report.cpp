@@ -15,21 +15,18 @@
 #include "caging/reports/plot_2d.h"
 #include "caging/reports/report.h"
 #include "caging/reports/scene_views.h"
+#include "report_parts.h"
 #include "caging/validation/validation.h"
 
 namespace caging::reports {
 namespace {
 
 namespace val = caging::validation;
+using detail::four_digits;
+using Writer = detail::ImageWriter;
 using Clock = std::chrono::steady_clock;
 
 double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
-
-std::string four_digits(double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.4g", v);
-  return buf;
-}
 
 // Largest distance from the bounding-box centre to a vertex, and that centre.
 std::pair<Vec3, double> bounding_ball(const Object& object) {
@@ -47,19 +44,6 @@ std::pair<Vec3, double> bounding_ball(const Object& object) {
   for (const auto& p : pts) r = std::max(r, (p - c).norm());
   return {c, r};
 }
-
-Json image_json(const std::string& file, const std::string& caption, const Image& image) {
-  return Json{{"file", file}, {"caption", caption}, {"width", image.width}, {"height", image.height}};
-}
-
-struct Writer {
-  std::string dir;
-  Json& list;
-  void add(const std::string& file, const std::string& caption, const Image& image) {
-    write_png((std::filesystem::path(dir) / file).string(), image);
-    list.push_back(image_json(file, caption, image));
-  }
-};
 
 Json engine_json(const val::EngineResult& r, bool exceeded) {
   Json j{{"trials", r.trials}, {"escapes", r.escapes}, {"invalid", r.invalid}, {"max_penetration", r.max_penetration}};
@@ -342,19 +326,7 @@ ObjectReport build_object_report(const Scene& scene, const CageResult& cages, co
            {"quality", s.quality},
            {"representative", placement_to_json(s.representative)}};
     if (auto it = checks.find(s.id); it != checks.end()) {
-      const auto& c = it->second;
-      j["crosscheck"] = Json{{"consistency", planners::to_string(c.consistency)},
-                             {"tightness", planners::to_string(c.tightness)},
-                             {"consistency_level", c.consistency_level},
-                             {"tightness_level", c.tightness_level},
-                             {"consistency_runs", c.consistency_runs},
-                             {"escape_path_states", c.tightness_path.size()}};
-      if (!c.detail.empty()) j["crosscheck"]["detail"] = c.detail;
-      if (!c.counterexample.empty()) {
-        Json path = Json::array();
-        for (const auto& x : c.counterexample) path.push_back(placement_to_json(x));
-        j["crosscheck"]["counterexample"] = path;
-      }
+      j["crosscheck"] = detail::cage_check_json(it->second);
     } else if (auto e = check_errors.find(s.id); e != check_errors.end()) {
       j["crosscheck"] = Json{{"error", e->second}};
     }

@@ -193,6 +193,30 @@ Image plot_figure(const Object& object, const PlotFigure& figure, const PlotView
       cairo_show_text(cr, pl.label.c_str());
     }
   }
+  // The formation: a cross per finger, and its circle dashed.
+  for (std::size_t f = 0; f < figure.crosses.size(); ++f) {
+    const PlotCross& c = figure.crosses[f];
+    const Vec2 q = view.to_pixel(c.at);
+    const double arm = 4.5 * unit;
+    cairo_new_path(cr);
+    cairo_move_to(cr, q.x() - arm, q.y() - arm);
+    cairo_line_to(cr, q.x() + arm, q.y() + arm);
+    cairo_move_to(cr, q.x() - arm, q.y() + arm);
+    cairo_line_to(cr, q.x() + arm, q.y() - arm);
+    cairo_set_source_rgb(cr, 0, 0, 0);
+    cairo_set_line_width(cr, 1.4 * unit);
+    cairo_stroke(cr);
+    if (c.radius > 0) {
+      cairo_new_path(cr);
+      cairo_arc(cr, q.x(), q.y(), c.radius * view.scale, 0, 2 * M_PI);
+      set(cr, finger_colour(static_cast<int>(f)), 0.9);
+      const double dash[] = {4.0 * unit, 2.5 * unit};
+      cairo_set_dash(cr, dash, 2, 0);
+      cairo_set_line_width(cr, 1.2 * unit);
+      cairo_stroke(cr);
+      cairo_set_dash(cr, nullptr, 0, 0);
+    }
+  }
   if (!figure.caption.empty()) {
     cairo_set_font_size(cr, 13.0 * unit);
     cairo_move_to(cr, 8 * unit, 18 * unit);

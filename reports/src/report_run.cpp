@@ -46,9 +46,10 @@ std::vector<std::pair<std::string, std::string>> canonical_objects(const std::st
 
 ReportSummary write_report(const std::vector<std::pair<std::string, std::string>>& inputs, const CageRequest& cage,
                            const ReportOptions& options, const std::string& out_dir, Progress& progress,
-                           const LineSink& notes) {
+                           const LineSink& notes, const FormationRequest& formation) {
   const auto t0 = Clock::now();
   if (options.frames == 1) throw InputError("--frames: a sequence needs at least 2 frames (0: none)");
+  validate_formation_request(formation);
   // Every input is loaded before any work, so bad input fails fast.
   std::vector<Scene> scenes;
   for (const auto& [path, shown] : inputs) {
@@ -81,6 +82,8 @@ ReportSummary write_report(const std::vector<std::pair<std::string, std::string>
     for (const auto& n : run.notes()) progress.message(name + ": " + n);
     objects.push_back(build_object_report(scene, run.result(), cage_options_for(o, scene), cage_seconds, name,
                                           out.string(), options, progress, static_cast<int>(i)));
+    add_formation_report(objects.back(), scene, formation, name, out.string(), options, progress,
+                         static_cast<int>(i));
   }
   progress.finish();
   ReportSummary summary;
@@ -93,9 +96,14 @@ ReportSummary write_report(const std::vector<std::pair<std::string, std::string>
   for (const auto& ob : objects) {
     summary.solution_sets += static_cast<int>(ob.data["solution_sets"].size());
     summary.images += static_cast<int>(ob.data["figures"].size() + ob.data["snapshots"].size());
-    for (const auto& st : ob.data["solution_sets"])
-      if (st.contains("crosscheck") && st["crosscheck"].value("consistency", "") == "fail")
-        ++summary.consistency_failures;
+    auto count_failures = [&](const Json& sets) {
+      for (const auto& st : sets)
+        if (st.contains("crosscheck") && st["crosscheck"].value("consistency", "") == "fail")
+          ++summary.consistency_failures;
+    };
+    count_failures(ob.data["solution_sets"]);
+    for (const char* part : {"robust", "combined"})
+      if (ob.data.contains(part)) count_failures(ob.data[part]["solution_sets"]);
   }
   return summary;
 }

@@ -91,6 +91,68 @@ void gallery(std::ostringstream& h, const Json& images) {
   h << "</div>\n";
 }
 
+// A cross-check's two verdict cells, or dashes.
+std::string check_cells(const Json& set) {
+  if (!set.contains("crosscheck")) return "<td>-</td><td>-</td>";
+  return verdict_cell(set["crosscheck"]["consistency"].get<std::string>()) +
+         tightness_cell(set["crosscheck"]["tightness"].get<std::string>());
+}
+
+std::string figure_cell(const Json& set) {
+  if (!set.contains("figure")) return "<td></td>";
+  return "<td class=\"l\"><a href=\"" + esc(set["figure"].get<std::string>()) + "\">figure</a></td>";
+}
+
+std::string formation_text(const Json& formation) {
+  std::string t;
+  for (const auto& p : formation)
+    t += (t.empty() ? "(" : ", (") + fmt(p[0].get<double>()) + ", " + fmt(p[1].get<double>()) + ")";
+  return t;
+}
+
+// The kept-formation sets of one object: robust (chapter VIII), combined (VII).
+void formation_tables(std::ostringstream& h, const Json& d) {
+  if (d.contains("robust")) {
+    const Json& r = d["robust"];
+    h << "<h3>Robust cages of the formation " << esc(formation_text(r["formation"])) << "</h3>\n<p>p = "
+      << esc(r["p"].get<std::string>()) << ", m = " << r["m"] << ", M = " << r["M"] << ": "
+      << r["solution_sets"].size()
+      << " solution sets. While the fingers' displacement from the formation (under some rigid motion) stays below "
+         "the tolerance in the p-norm, the object cannot escape. Tolerances are lower bounds";
+    if (r.contains("crosscheck_eps"))
+      h << "; the cross-check looks for no escape at t(1-" << fmt(r["crosscheck_eps"].get<double>())
+        << ") and an escape at t(1+" << fmt(r["crosscheck_eps"].get<double>()) << ")";
+    h << ".</p>\n";
+    if (!r["solution_sets"].empty()) {
+      h << "<table>\n<tr><th>set</th><th>tolerance</th><th>least deformation</th><th>quality</th>"
+           "<th>consistency</th><th>tightness</th><th class=\"l\">figure</th></tr>\n";
+      for (const auto& s : r["solution_sets"])
+        h << "<tr><td>" << s["id"] << "</td><td>" << fmt(s["tolerance"].get<double>()) << "</td><td>"
+          << fmt(s["min_deformation"].get<double>()) << "</td><td>" << fmt(s["quality"].get<double>()) << "</td>"
+          << check_cells(s) << figure_cell(s) << "</tr>\n";
+      h << "</table>\n";
+    }
+  }
+  if (d.contains("combined")) {
+    const Json& c = d["combined"];
+    const std::string lower = c["lower"].is_string() ? c["lower"].get<std::string>() : fmt(c["lower"].get<double>());
+    h << "<h3>Combined squeezing-stretching cages</h3>\n<p>delta_p^2 of the formation, lambda "
+      << fmt(c["lambda"].get<double>()) << ", lower bound " << esc(lower) << ": " << c["solution_sets"].size()
+      << " solution sets. While the dispersion stays in [lower bound, critical value), the object cannot "
+         "escape.</p>\n";
+    if (!c["solution_sets"].empty()) {
+      h << "<table>\n<tr><th>set</th><th>critical value</th><th>least dispersion</th><th>quality</th>"
+           "<th>consistency</th><th>tightness</th><th class=\"l\">figure</th></tr>\n";
+      for (const auto& s : c["solution_sets"])
+        h << "<tr><td>" << s["id"] << "</td><td>" << fmt(s["critical_value"].get<double>())
+          << (s["capped"].get<bool>() ? " (cap)" : "") << "</td><td>" << fmt(s["min_dispersion"].get<double>())
+          << "</td><td>" << fmt(s["quality"].get<double>()) << "</td>" << check_cells(s) << figure_cell(s)
+          << "</tr>\n";
+      h << "</table>\n";
+    }
+  }
+}
+
 }  // namespace
 
 std::string object_name(const std::string& path, std::vector<std::string>& taken) {
@@ -163,6 +225,10 @@ std::string report_html(const std::vector<ObjectReport>& objects, const ReportOp
       if (s.contains("physics") && s["physics"].contains("within"))
         for (const auto& [engine, r] : s["physics"]["within"].items()) within += r["escapes"].get<int>();
     }
+    for (const char* part : {"robust", "combined"})
+      if (d.contains(part))
+        for (const auto& s : d[part]["solution_sets"])
+          if (s.contains("crosscheck") && s["crosscheck"].value("consistency", "") == "fail") ++fails;
     const std::string name = d["name"].get<std::string>();
     h << "<tr><td class=\"l\"><a href=\"#" << esc(name) << "\">" << esc(name) << "</a></td><td>" << d["dimension"]
       << "</td><td>" << d["vertices"] << "</td><td>" << sq << "</td><td>" << st << "</td><td>" << fails << "</td><td>"
@@ -215,6 +281,7 @@ std::string report_html(const std::vector<ObjectReport>& objects, const ReportOp
       }
       h << "</table>\n";
     }
+    formation_tables(h, d);
     h << "<h3>Figures</h3>\n";
     gallery(h, d["figures"]);
     h << "<h3>Snapshots</h3>\n";

@@ -408,6 +408,10 @@ void CombinedCaging::Impl::setup(const Object& obj, const CombinedOptions& optio
   result.squeezing = squeezing;
   result.stats.workspace_cells = W;
   result.stats.workspace_points = static_cast<int>(cx.points.size());
+  for (const auto& cell : cx.cells) {
+    auto& out = result.cells.emplace_back();
+    for (int v : cell.vertices) out.push_back(normalization.to_user(cx.points[v]));
+  }
   result.stats.configuration_cells = power[n];
 }
 

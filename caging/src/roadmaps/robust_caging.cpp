@@ -212,7 +212,11 @@ void RobustCaging::Impl::build_cells(const Object* obj, const ShapeBounds* bound
     for (int v : ids) pts.push_back(cx.points[v]);
     return make_convex_region(pts);
   };
-  for (const auto& c : cx.cells) cell_regions.push_back(region_of(c.vertices));
+  for (const auto& c : cx.cells) {
+    cell_regions.push_back(region_of(c.vertices));
+    auto& out = result.cells.emplace_back();
+    for (int v : c.vertices) out.push_back(normalization.to_user(cx.points[v]));
+  }
   neighbours.assign(W, {});
   for (std::size_t f = 0; f < cx.facets.size(); ++f) {
     facet_regions.push_back(region_of(cx.facets[f].vertices));

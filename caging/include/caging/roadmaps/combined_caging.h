@@ -89,6 +89,9 @@ struct CombinedResult {
   double lower = 0.0;      ///< as given (-inf allowed)
   bool squeezing = false;  ///< the lower bound is vacuous (at most the collapsed value)
   std::vector<CombinedSolutionSet> solution_sets;  ///< by decreasing quality
+  /// The vertices of each workspace cell that finger_cells names (convex,
+  /// user frame, in no particular order), for drawing.
+  std::vector<std::vector<Eigen::Vector2d>> cells;
   CombinedStats stats;
 };
 

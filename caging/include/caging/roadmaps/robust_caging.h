@@ -73,6 +73,9 @@ struct RobustResult {
   int M = 0;
   Formation formation;                        ///< as given
   std::vector<RobustSolutionSet> solution_sets;  ///< by decreasing quality
+  /// The vertices of each workspace cell that finger_cells names (convex,
+  /// user frame, in no particular order; the exit slabs last), for drawing.
+  std::vector<std::vector<Eigen::Vector2d>> cells;
   RobustStats stats;
 };
 

@@ -24,6 +24,14 @@ struct FingerRegion {
   std::vector<Vec2> points;
 };
 
+/// The region of a finger that may be in any of the convex cells `ids` of
+/// `cells` (each by its vertices, in any order; the robust and combined
+/// roadmaps' workspace cells): their triangles, and the boundary of their
+/// union. Edges are split where another chosen cell's vertex lies on them,
+/// so neighbours that meet in a T-junction show no seam. Throws
+/// std::out_of_range for an id outside `cells`.
+[[nodiscard]] FingerRegion region_of_cells(const std::vector<std::vector<Vec2>>& cells, const std::vector<int>& ids);
+
 /// The decomposition of one 2D object, to turn finger_cells into regions.
 class RegionMap {
  public:

@@ -33,11 +33,19 @@ struct PlotPlacement {
   std::string label;  ///< drawn beside the first finger (may be empty)
 };
 
+/// A finger's place in a formation (Figures 8.5-8.7): a cross, and a circle
+/// of `radius` about it when > 0 (how far the finger may drift on its own).
+struct PlotCross {
+  Vec2 at = Vec2::Zero();
+  double radius = 0.0;
+};
+
 struct PlotFigure {
   std::string caption;                   ///< top-left text (e.g. the critical value)
   std::vector<FingerRegion> regions;     ///< one per finger (may be empty)
   std::vector<PlotPlacement> placements; ///< dots, one colour per finger
   std::vector<Placement> path;           ///< escape path (each finger's polyline); may be empty
+  std::vector<PlotCross> crosses;        ///< a formation, one cross per finger (finger k's colour)
 };
 
 /// Draws the figure. Finger k's colour is the same in regions, dots and paths.

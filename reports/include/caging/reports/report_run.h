@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "caging/run/caging_run.h"
+#include "caging/reports/formation_report.h"
 #include "caging/reports/progress.h"
 #include "caging/reports/report.h"
 
@@ -32,9 +33,12 @@ struct ReportSummary {
 /// each object's cages with `cage` (its object replaced), builds its part and
 /// writes the report into `out` (created). Repairs made while loading and
 /// roadmap estimates go to `notes` (never silenced, unlike the progress).
+/// With a formation, each 2D object also gets its kept-formation part
+/// (formation_report.h); consistency_failures counts those sets too.
 [[nodiscard]] ReportSummary write_report(const std::vector<std::pair<std::string, std::string>>& inputs,
                                          const CageRequest& cage, const ReportOptions& options, const std::string& out,
-                                         Progress& progress, const LineSink& notes);
+                                         Progress& progress, const LineSink& notes,
+                                         const FormationRequest& formation = {});
 
 /// "WxH" with both in [16, 8192], into w and h; InputError naming `option` otherwise.
 void parse_size(const std::string& text, const char* option, int& w, int& h);

@@ -1,0 +1,238 @@
+// The kept-formation part of an object's report: robust and combined sets,
+// their figures and their cross-check.
+#include "caging/reports/formation_report.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <functional>
+#include <limits>
+#include <map>
+#include <optional>
+
+#include "caging/io/combined_json.h"
+#include "caging/io/robust_json.h"
+#include "caging/planners/check_runs.h"
+#include "caging/roadmaps/combined_caging.h"
+#include "caging/roadmaps/robust_caging.h"
+#include "caging/support/error.h"
+#include "caging/reports/formation_figures.h"
+#include "report_parts.h"
+
+namespace caging::reports {
+namespace {
+
+Json number_or_text(double v) {
+  if (std::isinf(v)) return v > 0 ? Json("inf") : Json("-inf");
+  return Json(v);
+}
+
+Json formation_json(const std::vector<Eigen::Vector2d>& formation) {
+  Json j = Json::array();
+  for (const auto& p : formation) j.push_back(Json::array({p.x(), p.y()}));
+  return j;
+}
+
+// The first `count` claims (the sets come by decreasing quality).
+std::vector<Claim> first_claims(std::vector<Claim> claims, int count) {
+  if (static_cast<int>(claims.size()) > count) claims.resize(static_cast<std::size_t>(std::max(0, count)));
+  return claims;
+}
+
+planners::CrossCheckRequest check_request(const ReportOptions& options, double eps) {
+  planners::CrossCheckRequest r;
+  r.eps = eps;
+  r.time = options.crosscheck_time;
+  r.iterations = options.crosscheck_iterations;
+  r.seed = options.seed;
+  r.perturbed = options.crosscheck_perturbed;
+  return r;
+}
+
+// The checks by set id, from a run over `claims`.
+std::map<int, const planners::CageCheck*> checks_by_id(const planners::CrossCheckReport& report) {
+  std::map<int, const planners::CageCheck*> out;
+  for (const auto& c : report.checks) out[c.id] = &c;
+  return out;
+}
+
+// Draws a set (the first figure_sets, and every checked one) into the report's figures.
+struct SetFigures {
+  const Object& object;
+  const ReportOptions& options;
+  detail::ImageWriter writer;
+  std::optional<PlotView> view;
+
+  // A view of the object and every set's representative and formation.
+  void fit(const std::vector<Vec2>& extra) { view = fit_view(object, extra, options.width, options.height); }
+
+  std::string add(PlotFigure figure, const planners::CageCheck* check, const std::string& file) {
+    if (check != nullptr) figure.path = check->tightness_path;
+    writer.add(file,
+               figure.caption + "; loops: where each finger may be in the set; dots: the representative; crosses: " +
+                   "the formation placed nearest to it" +
+                   (figure.crosses.empty() || figure.crosses.front().radius <= 0
+                        ? std::string()
+                        : "; dashed circles: how far each finger may drift on its own") +
+                   (figure.path.empty() ? std::string() : "; dashed lines: the OMPL escape path just above the bound"),
+               plot_figure(object, figure, *view));
+    return file;
+  }
+};
+
+bool drawn(int index, int checked, const ReportOptions& options) {
+  return index < options.figure_sets || index < checked;
+}
+
+std::vector<Vec2> extent(const std::vector<PlotFigure>& figures) {
+  std::vector<Vec2> pts;
+  for (const auto& f : figures) {
+    for (const auto& x : f.placements)
+      for (const auto& p : x.fingers) pts.emplace_back(p(0), p(1));
+    for (const auto& c : f.crosses) pts.push_back(c.at);
+  }
+  return pts;
+}
+
+using Say = std::function<void(const std::string&)>;
+
+// One kind's sets: each row (its numbers, by decreasing quality, as the
+// claims) with the cross-check of the first options.checked_sets and the
+// figures of the first options.figure_sets and every checked one.
+Json checked_sets(std::vector<Json> rows, std::vector<PlotFigure> plots, const CheckedSetting& setting,
+                  const std::vector<Claim>& claims, double eps, const std::string& stem, SetFigures& figures,
+                  const ReportOptions& options, const Say& say) {
+  const int checked = std::min<int>(options.checked_sets, static_cast<int>(rows.size()));
+  std::optional<planners::CrossCheckReport> report;
+  if (options.crosscheck && checked > 0) {
+    say("cross-check of " + std::to_string(checked) + " sets (" + stem + ")");
+    report = planners::crosscheck_cages(setting, first_claims(claims, checked), check_request(options, eps));
+  }
+  const auto checks = report ? checks_by_id(*report) : std::map<int, const planners::CageCheck*>{};
+  figures.fit(extent(plots));
+  Json sets = Json::array();
+  for (std::size_t k = 0; k < rows.size(); ++k) {
+    Json& j = rows[k];
+    const auto it = checks.find(j["id"].get<int>());
+    if (it != checks.end()) j["crosscheck"] = detail::cage_check_json(*it->second);
+    if (drawn(static_cast<int>(k), checked, options))
+      j["figure"] = figures.add(std::move(plots[k]), it == checks.end() ? nullptr : it->second,
+                                stem + "_set" + j["id"].dump() + ".png");
+    sets.push_back(std::move(j));
+  }
+  return sets;
+}
+
+Json robust_part(const Scene& scene, const FormationRequest& request, const std::string& name, SetFigures& figures,
+                 const ReportOptions& options, const Say& say) {
+  RobustOptions ro;
+  ro.formation.points = request.formation;
+  ro.norm = request.norm;
+  ro.m = request.m;
+  ro.M = request.M;
+  say("robust caging (p = " + std::string(to_string(request.norm)) + ")");
+  const RobustCaging robust = scene.bounds ? RobustCaging(*scene.bounds, ro) : RobustCaging(scene.object, ro);
+  const RobustResult& r = robust.result();
+  Json part{{"formation", formation_json(request.formation)},
+            {"p", to_string(r.norm)},
+            {"m", r.m},
+            {"M", r.M},
+            {"stats",
+             Json{{"workspace_cells", r.stats.workspace_cells},
+                  {"lower_subproblems", r.stats.lower_subproblems},
+                  {"numerical_failures", r.stats.numerical_failures}}}};
+  if (options.crosscheck) part["crosscheck_eps"] = request.robust_eps;
+  std::vector<Json> rows;
+  std::vector<PlotFigure> plots;
+  for (const auto& s : r.solution_sets) {
+    rows.push_back(Json{{"id", s.id},
+                        {"tolerance", s.tolerance},
+                        {"min_deformation", s.min_deformation},
+                        {"quality", s.quality},
+                        {"representative", placement_to_json(s.representative)}});
+    plots.push_back(robust_set_figure(r, s));
+  }
+  part["solution_sets"] =
+      checked_sets(std::move(rows), std::move(plots), robust_checked_setting(scene.object, scene.object_path, r),
+                   robust_claims(r, {}, {}), request.robust_eps, name + "_robust", figures, options, say);
+  return part;
+}
+
+Json combined_part(const Scene& scene, const FormationRequest& request, const std::string& name, SetFigures& figures,
+                   const ReportOptions& options, const Say& say) {
+  CombinedOptions co;
+  co.formation = request.formation;
+  co.lambda = request.lambda;
+  co.lower = request.lower;
+  say("combined caging (lambda " + detail::four_digits(request.lambda) + ")");
+  const CombinedCaging combined(scene.object, co);
+  const CombinedResult& r = combined.result();
+  Json part{{"formation", formation_json(request.formation)},
+            {"lambda", r.lambda},
+            {"lower", number_or_text(r.lower)},
+            {"squeezing", r.squeezing},
+            {"stats",
+             Json{{"workspace_cells", r.stats.workspace_cells},
+                  {"cell_subproblems", r.stats.cell_subproblems},
+                  {"facet_subproblems", r.stats.facet_subproblems},
+                  {"numerical_failures", r.stats.numerical_failures}}}};
+  std::vector<Json> rows;
+  std::vector<PlotFigure> plots;
+  for (const auto& s : r.solution_sets) {
+    rows.push_back(Json{{"id", s.id},
+                        {"critical_value", s.critical_value},
+                        {"capped", s.capped},
+                        {"min_dispersion", s.min_dispersion},
+                        {"quality", s.quality},
+                        {"representative", placement_to_json(s.representative)}});
+    plots.push_back(combined_set_figure(r, s));
+  }
+  part["solution_sets"] =
+      checked_sets(std::move(rows), std::move(plots), combined_checked_setting(scene.object, scene.object_path, r),
+                   combined_claims(r), options.crosscheck_eps, name + "_combined", figures, options, say);
+  return part;
+}
+
+}  // namespace
+
+void validate_formation_request(const FormationRequest& request) {
+  if (request.formation.empty()) return;
+  if (request.formation.size() < 2)
+    throw InputError("--formation: needs at least 2 fingers, got " + std::to_string(request.formation.size()));
+  if (request.m < kMinRotationPieces)
+    throw InputError("--m: " + std::to_string(request.m) + " is below " + std::to_string(kMinRotationPieces));
+  if (request.M < kMinRotationSamples)
+    throw InputError("--M: " + std::to_string(request.M) + " is below " + std::to_string(kMinRotationSamples));
+  if (request.combined && !(request.lambda > 0.0 && request.lambda < 1.0))
+    throw InputError("--lambda: must be in (0, 1), got " + detail::four_digits(request.lambda));
+  if (!(request.robust_eps > 0.0 && request.robust_eps < 1.0))
+    throw InputError("--formation-eps: must be in (0, 1), got " + detail::four_digits(request.robust_eps));
+}
+
+void add_formation_report(ObjectReport& report, const Scene& scene, const FormationRequest& request,
+                          const std::string& name, const std::string& dir, const ReportOptions& options,
+                          Progress& progress, int progress_index) {
+  if (request.formation.empty()) return;
+  Json& d = report.data;
+  if (scene.object.dimension != 2) {
+    d["notes"].push_back("kept formations (--formation): robust and combined caging are 2D only; not run");
+    return;
+  }
+  auto say = [&](const std::string& what) { progress.update(progress_index, name + ": " + what); };
+  const auto t0 = std::chrono::steady_clock::now();
+  // Collected apart: d is an ordered_json, whose insertions move its members.
+  Json images = Json::array();
+  SetFigures figures{scene.object, options, detail::ImageWriter{dir, images}, std::nullopt};
+  Json robust = robust_part(scene, request, name, figures, options, say);
+  Json combined;
+  if (request.combined && !scene.bounds) combined = combined_part(scene, request, name, figures, options, say);
+  d["robust"] = std::move(robust);
+  if (request.combined && scene.bounds)
+    d["notes"].push_back("combined caging (--combined) takes no shape bounds: not run for this object");
+  else if (request.combined)
+    d["combined"] = std::move(combined);
+  for (auto& im : images) d["figures"].push_back(std::move(im));
+  report.timings["formation"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+}  // namespace caging::reports
