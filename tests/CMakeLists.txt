@@ -73,6 +73,7 @@ caging_add_tests(LIBS caging::core SOURCES
   caging/solvers/test_deformation.cpp
   caging/roadmaps/test_bottleneck_graph.cpp
   caging/roadmaps/test_two_finger.cpp
+  caging/roadmaps/test_cage_states.cpp
   caging/roadmaps/test_squeeze_roadmap.cpp
   caging/roadmaps/test_n_finger.cpp
   caging/roadmaps/test_mindist_partitions.cpp

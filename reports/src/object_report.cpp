@@ -268,10 +268,15 @@ ObjectReport build_object_report(const Scene& scene, const CageResult& cages, co
       f.caption = set_caption(s);
       f.regions = regions->regions(s);
       f.placements.push_back({s.representative, ""});
+      // The other grasps squeezing (stretching) may end in (section 2.4).
+      for (std::size_t g = 1; g < s.grasps.size(); ++g)
+        f.placements.push_back({s.grasps[g].placement, "grasp " + std::to_string(g)});
       f.path = path_of(s.id);
       const std::string file = name + "_set" + std::to_string(s.id) + ".png";
       fig.add(file,
               set_caption(s) + "; shaded loops: where each finger may be in the set" +
+                  (s.grasps.size() > 1 ? "; labelled dots: the other grasps the fingers may converge to"
+                                       : std::string()) +
                   (f.path.empty() ? std::string() : "; dashed: the OMPL escape path at the tightness level"),
               plot_figure(object, f, view));
       set_figure[s.id] = file;
@@ -325,6 +330,7 @@ ObjectReport build_object_report(const Scene& scene, const CageResult& cages, co
            {"representative_dispersion", s.representative_dispersion},
            {"quality", s.quality},
            {"representative", placement_to_json(s.representative)}};
+    if (!s.grasps.empty()) j["grasps"] = static_cast<int>(s.grasps.size());
     if (auto it = checks.find(s.id); it != checks.end()) {
       j["crosscheck"] = detail::cage_check_json(it->second);
     } else if (auto e = check_errors.find(s.id); e != check_errors.end()) {

@@ -250,12 +250,13 @@ std::string report_html(const std::vector<ObjectReport>& objects, const ReportOp
       h << "</ul>\n";
     }
     if (!d["solution_sets"].empty()) {
-      h << "<table>\n<tr><th>set</th><th class=\"l\">mode</th><th>critical value</th><th>quality</th>"
+      h << "<table>\n<tr><th>set</th><th class=\"l\">mode</th><th>critical value</th><th>quality</th><th>grasps</th>"
            "<th>consistency</th><th>tightness</th><th>MuJoCo escapes within</th><th>Bullet escapes within</th>"
            "<th>MuJoCo escapes exceeded</th><th>Bullet escapes exceeded</th><th class=\"l\">figure</th></tr>\n";
       for (const auto& s : d["solution_sets"]) {
         h << "<tr><td>" << s["id"] << "</td><td class=\"l\">" << esc(s["mode"].get<std::string>()) << "</td><td>"
-          << fmt(s["critical_value"].get<double>()) << "</td><td>" << fmt(s["quality"].get<double>()) << "</td>";
+          << fmt(s["critical_value"].get<double>()) << "</td><td>" << fmt(s["quality"].get<double>()) << "</td><td>"
+          << (s.contains("grasps") ? std::to_string(s["grasps"].get<int>()) : std::string("-")) << "</td>";
         if (s.contains("crosscheck") && s["crosscheck"].contains("consistency")) {
           h << verdict_cell(s["crosscheck"]["consistency"].get<std::string>())
             << tightness_cell(s["crosscheck"]["tightness"].get<std::string>());

@@ -66,4 +66,23 @@ inline std::string canonical_path(const std::string& name) {
 /// A canonical object from scenes/objects.
 inline Object canonical(const std::string& name) { return load_object(canonical_path(name)); }
 
+/// p strictly inside the 2D object's outlines (even-odd; the boundary, within
+/// 1e-12, is outside).
+inline bool strictly_inside(const Object& o, const Vec2& p) {
+  bool inside = false;
+  for (const auto& poly : o.polygons) {
+    const std::size_t n = poly.size();
+    for (std::size_t i = 0; i < n; ++i) {
+      const Vec2& a = poly[i];
+      const Vec2& b = poly[(i + 1) % n];
+      const Vec2 ab = b - a, ap = p - a;
+      if (std::abs(ab.x() * ap.y() - ab.y() * ap.x()) < 1e-12 && ap.dot(ab) >= -1e-12 &&
+          (p - b).dot(-ab) >= -1e-12)
+        return false;  // on the boundary
+      if ((a.y() > p.y()) != (b.y() > p.y()) && p.x() < a.x() + (p.y() - a.y()) * ab.x() / ab.y()) inside = !inside;
+    }
+  }
+  return inside;
+}
+
 }  // namespace caging::test

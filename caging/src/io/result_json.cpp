@@ -30,6 +30,7 @@ Json mode_answer(const TwoFingerCaging::ModeAnswer& a) {
   if (a.critical_value && !std::isfinite(*a.critical_value)) j["unbounded"] = true;
   j["dispersion"] = a.dispersion;
   j["solution_set"] = a.solution_set ? Json(*a.solution_set) : Json(nullptr);
+  if (a.grasp) j["grasp"] = *a.grasp;  // the one grasp squeezing (stretching) from here converges to
   return j;
 }
 
@@ -64,6 +65,15 @@ Json cages_to_json(const CageResult& result, const std::string& object, bool wit
     e["representative_dispersion"] = s.representative_dispersion;
     e["quality"] = unbounded ? Json(nullptr) : Json(s.quality);
     e["finger_regions"] = s.finger_cells;
+    if (!s.grasps.empty()) {  // two fingers: the cage states (section 2.4)
+      Json grasps = Json::array();
+      for (const auto& g : s.grasps)
+        grasps.push_back(Json{{"placement", placement_to_json(g.placement)},
+                              {"dispersion", g.dispersion},
+                              {"unique_cells", g.unique_cells}});
+      e["grasps"] = grasps;
+      e["ambiguous_cells"] = s.ambiguous_cells;
+    }
     sets.push_back(e);
   }
   j["solution_sets"] = sets;

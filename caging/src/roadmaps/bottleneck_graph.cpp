@@ -3,6 +3,7 @@
 #include "caging/support/disjoint_sets.h"
 
 #include <algorithm>
+#include <cmath>
 #include <functional>
 #include <numeric>
 #include <utility>
@@ -93,6 +94,89 @@ BottleneckSolution solve_bottleneck(const BottleneckGraph& graph, double toleran
   if (adjacent.capacity() > kKeptArcs) std::vector<Arc>().swap(adjacent);
   if (offset.capacity() > kKeptArcs) std::vector<int>().swap(offset), std::vector<int>().swap(fill);
   if (heap.capacity() > kKeptArcs) std::vector<Entry>().swap(heap);
+  return out;
+}
+
+DescentStates descent_states(const BottleneckGraph& graph, const BottleneckSolution& solution, double tolerance) {
+  const int n = graph.vertex_count();
+  const auto& set = solution.set_of_vertex;
+  const auto& f = graph.value;
+  auto inside = [&](std::size_t k) {  // an edge of one solution set that may join it
+    const auto& e = graph.edges[k];
+    return set[e.u] >= 0 && set[e.u] == set[e.v] && (graph.edge_joins.empty() || graph.edge_joins[k]);
+  };
+  // Plateaus: vertices joined by an edge at their common value.
+  DisjointSets plateau(n);
+  for (std::size_t k = 0; k < graph.edges.size(); ++k) {
+    const auto& e = graph.edges[k];
+    if (inside(k) && std::abs(e.weight - f[e.u]) <= tolerance && std::abs(e.weight - f[e.v]) <= tolerance)
+      plateau.unite(e.u, e.v);
+  }
+  // Descents between plateaus, from a vertex whose least point lies on the intersection.
+  std::vector<std::vector<int>> down(n);
+  for (std::size_t k = 0; k < graph.edges.size(); ++k) {
+    if (!inside(k)) continue;
+    const auto& e = graph.edges[k];
+    for (const auto& [from, to] : {std::pair{e.u, e.v}, std::pair{e.v, e.u}})
+      if (e.weight <= f[from] + tolerance && f[to] < f[from] - tolerance)
+        down[plateau.find(from)].push_back(plateau.find(to));
+  }
+  for (auto& d : down) {
+    std::sort(d.begin(), d.end());
+    d.erase(std::unique(d.begin(), d.end()), d.end());
+  }
+  // Minima and their numbering.
+  std::vector<int> lowest(n, -1);  // per plateau root
+  for (int v = 0; v < n; ++v) {
+    if (set[v] < 0) continue;
+    const int r = plateau.find(v);
+    if (lowest[r] < 0 || f[v] < f[lowest[r]]) lowest[r] = v;
+  }
+  std::vector<int> minima;
+  for (int r = 0; r < n; ++r)
+    if (lowest[r] >= 0 && plateau.find(r) == r && down[r].empty()) minima.push_back(r);
+  std::sort(minima.begin(), minima.end(), [&](int a, int b) {
+    const int va = lowest[a], vb = lowest[b];
+    if (set[va] != set[vb]) return set[va] < set[vb];
+    if (f[va] != f[vb]) return f[va] < f[vb];
+    return va < vb;
+  });
+  DescentStates out;
+  std::vector<int> reached(n, DescentStates::kNotCaging);  // per plateau root
+  for (std::size_t i = 0; i < minima.size(); ++i) {
+    reached[minima[i]] = static_cast<int>(i);
+    out.minimum_vertex.push_back(lowest[minima[i]]);
+    out.minimum_set.push_back(set[lowest[minima[i]]]);
+  }
+  // The minima each plateau reaches: depth first with memo; a cycle (values
+  // that drift within the tolerance along a plateau) counts as several.
+  constexpr int kOpen = -3;
+  for (int r = 0; r < n; ++r) {
+    if (lowest[r] < 0 || plateau.find(r) != r || reached[r] != DescentStates::kNotCaging) continue;
+    std::vector<std::pair<int, std::size_t>> stack{{r, 0}};
+    reached[r] = kOpen;
+    while (!stack.empty()) {
+      auto& [p, next] = stack.back();
+      if (next < down[p].size()) {
+        const int q = down[p][next++];
+        if (reached[q] == DescentStates::kNotCaging) {
+          reached[q] = kOpen;
+          stack.push_back({q, 0});
+        }
+        continue;
+      }
+      int only = DescentStates::kNotCaging;
+      for (int q : down[p]) {
+        const int m = reached[q] == kOpen ? DescentStates::kSeveral : reached[q];
+        only = only == DescentStates::kNotCaging || only == m ? m : DescentStates::kSeveral;
+      }
+      reached[p] = only;
+      stack.pop_back();
+    }
+  }
+  out.minimum_of_vertex.assign(n, DescentStates::kNotCaging);
+  for (int v = 0; v < n; ++v)
+    if (set[v] >= 0) out.minimum_of_vertex[v] = reached[plateau.find(v)];
   return out;
 }
 

@@ -62,6 +62,8 @@ struct SqueezeGraph {
   int cells = 0;
   BottleneckGraph graph;
   BottleneckSolution solution;
+  DescentStates states;
+  std::vector<int> grasp_of_minimum;  // index in its set's SolutionSet::grasps
 };
 
 template <int D>
@@ -69,6 +71,8 @@ struct StretchGraph {
   int points = 0;
   BottleneckGraph graph;  // values negated (equation 3.5)
   BottleneckSolution solution;
+  DescentStates states;
+  std::vector<int> grasp_of_minimum;
 };
 
 }  // namespace
@@ -315,6 +319,37 @@ void Engine<D>::report(CageMode mode) {
     else link(a0, b0, b1, a1);  // b0 == a1
   }
 
+  // A vertex's least placement (squeeze: the closest points of its two
+  // cells; stretch: its two fine points), user frame.
+  auto placement_of = [&](long v) -> Placement {
+    const auto [a, b] = decode[v];
+    if (!sq) return {normalization.to_user(decomposition.fine.points[a]), normalization.to_user(decomposition.fine.points[b])};
+    const CellComplex<D>& cx = decomposition.coarse;
+    const auto pd =
+        polytope_distance<D>(gather<D>(cx.points, cx.cells[a].vertices), gather<D>(cx.points, cx.cells[b].vertices));
+    return {normalization.to_user(pd.point_a), normalization.to_user(pd.point_b)};
+  };
+  const double sign = sq ? 1.0 : -1.0;  // stretch values are negated distances
+
+  // Section 2.4: the grasps each set's fingers converge to, and how many
+  // configuration cells lead to one alone.
+  DescentStates& states = sq ? squeeze.states : stretch.states;
+  std::vector<int>& grasp_of_minimum = sq ? squeeze.grasp_of_minimum : stretch.grasp_of_minimum;
+  states = descent_states(g, s, kRoadmapTolerance);
+  std::vector<std::vector<SolutionSet::Grasp>> grasps(s.set_count);
+  std::vector<long> ambiguous(s.set_count, 0);
+  for (std::size_t i = 0; i < states.minimum_vertex.size(); ++i) {
+    const int v = states.minimum_vertex[i];
+    auto& list = grasps[states.minimum_set[i]];
+    grasp_of_minimum.push_back(static_cast<int>(list.size()));
+    list.push_back({placement_of(v), sign * g.value[v] * scale, 0});
+  }
+  for (long v = 0; v < g.vertex_count(); ++v) {
+    const int m = states.minimum_of_vertex[v];
+    if (m >= 0) ++grasps[states.minimum_set[m]][grasp_of_minimum[m]].unique_cells;
+    else if (m == DescentStates::kSeveral) ++ambiguous[s.set_of_vertex[v]];
+  }
+
   std::vector<SolutionSet> found;
   std::vector<long> tie;
   for (int k = 0; k < s.set_count; ++k) {
@@ -322,23 +357,12 @@ void Engine<D>::report(CageMode mode) {
     const auto [a, b] = decode[v];
     SolutionSet out;
     out.mode = mode;
-    Vec<D> x1, x2;
-    if (sq) {
-      const CellComplex<D>& cx = decomposition.coarse;
-      const auto pd = polytope_distance<D>(gather<D>(cx.points, cx.cells[a].vertices),
-                                           gather<D>(cx.points, cx.cells[b].vertices));
-      x1 = pd.point_a;
-      x2 = pd.point_b;
-      out.critical_value = s.critical[v] * scale;
-      out.representative_dispersion = g.value[v] * scale;
-    } else {
-      x1 = decomposition.fine.points[a];
-      x2 = decomposition.fine.points[b];
-      out.critical_value = -s.critical[v] * scale;
-      out.representative_dispersion = -g.value[v] * scale;
-    }
+    out.critical_value = sign * s.critical[v] * scale;
+    out.representative_dispersion = sign * g.value[v] * scale;
     out.quality = std::abs(out.critical_value - out.representative_dispersion);
-    out.representative = {normalization.to_user(x1), normalization.to_user(x2)};
+    out.representative = placement_of(v);
+    out.grasps = std::move(grasps[k]);
+    out.ambiguous_cells = ambiguous[k];
     out.finger_cells.resize(2);
     const int root = ordered.find(a * n + b);
     for (int i = 0; i < n; ++i)
@@ -421,6 +445,7 @@ TwoFingerCaging::ModeAnswer Engine<D>::query_squeeze(const Vec<D>& x1, const Vec
     answer.caged = true;
     answer.critical_value = critical * normalization.scale;
     if (set >= 0) answer.solution_set = squeeze_set_id[set];
+    if (const int m = squeeze.states.minimum_of_vertex[v]; m >= 0) answer.grasp = squeeze.grasp_of_minimum[m];
   }
   return answer;
 }
@@ -527,6 +552,7 @@ TwoFingerCaging::ModeAnswer Engine<D>::query_stretch(const Vec<D>& x1, const Vec
     answer.caged = true;
     answer.critical_value = minimal * normalization.scale;
     if (set >= 0) answer.solution_set = stretch_set_id[set];
+    if (const int m = stretch.states.minimum_of_vertex[v]; m >= 0) answer.grasp = stretch.grasp_of_minimum[m];
   }
   return answer;
 }

@@ -330,8 +330,8 @@ std::optional<TwoFingerCaging::QueryAnswer> CagingRun::hole_answer(const Placeme
   for (int f = 0; f < fingers_; ++f) x.col(f) = placement[static_cast<std::size_t>(f)];
   TwoFingerCaging::QueryAnswer a;
   const double d = dispersion_->value(x);
-  a.squeeze = {true, std::numeric_limits<double>::infinity(), d, std::nullopt};
-  a.stretch = {true, -std::numeric_limits<double>::infinity(), d, std::nullopt};
+  a.squeeze = {true, std::numeric_limits<double>::infinity(), d, std::nullopt, std::nullopt};
+  a.stretch = {true, -std::numeric_limits<double>::infinity(), d, std::nullopt, std::nullopt};
   a.in_holes = std::move(in);
   return a;
 }
@@ -534,6 +534,8 @@ std::string describe(const char* mode, const TwoFingerCaging::ModeAnswer& a) {
                   mode, *a.critical_value, a.dispersion);
   else
     std::snprintf(buf, sizeof buf, "%s: not caged, dispersion %.6g", mode, a.dispersion);
+  if (a.grasp) return std::string(buf) + "; " + (std::string(mode).rfind("squeeze", 0) == 0 ? "squeezing" : "stretching") + " leads to grasp " +
+                      std::to_string(*a.grasp) + " of the set alone";
   return buf;
 }
 

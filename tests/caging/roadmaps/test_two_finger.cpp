@@ -147,22 +147,7 @@ TEST(TwoFinger, JsonIsByteIdenticalAcrossRuns) {
 // value is an upper bound: a reported squeezing critical value above it would
 // be unsafe.
 
-bool strictly_inside(const Object& o, const Vec2& p) {
-  bool inside = false;
-  for (const auto& poly : o.polygons) {
-    const std::size_t n = poly.size();
-    for (std::size_t i = 0; i < n; ++i) {
-      const Vec2& a = poly[i];
-      const Vec2& b = poly[(i + 1) % n];
-      const Vec2 ab = b - a, ap = p - a;
-      if (std::abs(ab.x() * ap.y() - ab.y() * ap.x()) < 1e-12 && ap.dot(ab) >= -1e-12 &&
-          (p - b).dot(-ab) >= -1e-12)
-        return false;  // on the boundary
-      if ((a.y() > p.y()) != (b.y() > p.y()) && p.x() < a.x() + (p.y() - a.y()) * ab.x() / ab.y()) inside = !inside;
-    }
-  }
-  return inside;
-}
+using caging::test::strictly_inside;
 
 // A move is valid when it crosses no edge properly and no sample along it is
 // strictly inside (exact enough for the test objects, all of whose vertices

@@ -53,4 +53,26 @@ struct BottleneckSolution {
 /// routes must not create or merge sets. Deterministic: ties go by index.
 [[nodiscard]] BottleneckSolution solve_bottleneck(const BottleneckGraph& graph, double tolerance = 0.0);
 
+/// The cage states of section 2.4 ("vertices belong to the same state if the
+/// set of minima reachable by gradient descending from every vertex is
+/// equal"), on the vertices of the solution sets. Descending from a vertex
+/// follows an edge of its set whose weight is the vertex's own value (the
+/// piece's least point lies on the intersection) to a strictly lower vertex;
+/// a minimum is a plateau (vertices joined by edges at their common value)
+/// that no descent leaves: a grasp the fingers converge to by squeezing
+/// (stretching, with negated values). Values within `tolerance` are equal.
+struct DescentStates {
+  static constexpr int kSeveral = -1;    ///< descents from the vertex reach more than one minimum
+  static constexpr int kNotCaging = -2;  ///< the vertex is in no solution set
+  /// Per vertex: the only minimum its descents reach, kSeveral or kNotCaging.
+  std::vector<int> minimum_of_vertex;
+  /// Per minimum (numbered by set, then value, then vertex index): its
+  /// lowest vertex and its solution set.
+  std::vector<int> minimum_vertex;
+  std::vector<int> minimum_set;
+};
+
+[[nodiscard]] DescentStates descent_states(const BottleneckGraph& graph, const BottleneckSolution& solution,
+                                           double tolerance);
+
 }  // namespace caging

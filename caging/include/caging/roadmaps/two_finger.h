@@ -38,6 +38,18 @@ struct SolutionSet {
   /// they overlap; or for the cover its cells); for stretch, fine
   /// decomposition vertex ids.
   std::vector<std::vector<int>> finger_cells;
+  /// Two fingers: the cage states of section 2.4. A grasp is a least
+  /// placement of the roadmap that squeezing (stretching) converges to
+  /// inside the set; the representative is the lowest (highest) one.
+  struct Grasp {
+    Placement placement;
+    double dispersion = 0.0;
+    /// Configuration cells of the set whose descents reach this grasp alone:
+    /// fingers there squeeze (stretch) into it, whichever way they go.
+    long unique_cells = 0;
+  };
+  std::vector<Grasp> grasps;  ///< squeeze: by increasing dispersion; stretch: decreasing
+  long ambiguous_cells = 0;   ///< configuration cells of the set whose descents reach several grasps
 };
 
 struct CageStats {
@@ -110,6 +122,9 @@ class TwoFingerCaging {
     std::optional<double> critical_value;  ///< set when caged
     double dispersion = 0.0;               ///< the placement's separation distance
     std::optional<int> solution_set;       ///< SolutionSet::id when caged
+    /// Index into the set's grasps when the placement's configuration cell
+    /// leads to that grasp alone (section 2.4); empty otherwise.
+    std::optional<int> grasp;
   };
   /// Shape bounds only: the second question of section 5.2, the fundamental
   /// query with the inner bound as the object (a reactive planner whose
