@@ -278,6 +278,21 @@ TEST(Cli, SubproblemLimit) {
   EXPECT_EQ(run("cages " + object + " --fingers 3 --max-subproblems -5").code, 2);
 }
 
+// Two fingers too: the estimate is the roadmaps' exact subproblem count
+// (cell pairs, facet-cell pairs, fine point pairs, edge-point pairs), so a
+// limit one below what the run reports refuses it before allocating.
+TEST(Cli, TwoFingerSubproblemLimit) {
+  const auto object = write("c_limit2.json", kCShape);
+  const JsonRun full = run_json("cages " + object, "c_limit2_result.json");
+  ASSERT_EQ(full.code, 0) << full.err;
+  const long subproblems = full.json["stats"]["subproblems"].get<long>();
+  ASSERT_GT(subproblems, 100);
+  const std::string below = std::to_string(subproblems - 1);
+  expect_refused_with(run("cages " + object + " --max-subproblems " + below),
+                      {"two-finger roadmaps too large: estimated ", "over the limit of"}, "--max-subproblems " + below);
+  EXPECT_EQ(run("cages " + object + " --max-subproblems " + std::to_string(subproblems)).code, 0);
+}
+
 // Starts the CLI, sends SIGINT after `delay`, and waits up to `limit` for it.
 struct Interrupted {
   int code = -1;            ///< exit code, -1 if it did not exit normally

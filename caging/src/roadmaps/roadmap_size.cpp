@@ -47,4 +47,23 @@ RoadmapSize estimate_squeeze_roadmap(int cells, int facets, int dimension, int f
   return out;
 }
 
+RoadmapSize estimate_two_finger_roadmaps(long cells, long facets, long points, long edges, bool squeeze, bool stretch) {
+  // Bytes per roadmap vertex: its value and flags (10), the bottleneck
+  // search's critical value, set, heap and union-find entries (~60), the cage
+  // states' plateau, descent list and labels (~44), the report's pair decoding
+  // and ordered union-find (~16); per edge: the edge (16) and its two
+  // adjacency arcs (32).
+  constexpr double kPerVertex = 130.0, kPerEdge = 48.0;
+  RoadmapSize out;
+  auto add = [&](double vertices, double arcs) {
+    out.configuration_cells += vertices;
+    out.intersections += arcs;
+    out.bytes += vertices * kPerVertex + arcs * kPerEdge;
+  };
+  if (squeeze) add(0.5 * static_cast<double>(cells) * (static_cast<double>(cells) + 1.0), static_cast<double>(facets) * cells);
+  if (stretch) add(0.5 * static_cast<double>(points) * (static_cast<double>(points) + 1.0), static_cast<double>(edges) * points);
+  out.subproblems = out.configuration_cells + out.intersections;
+  return out;
+}
+
 }  // namespace caging

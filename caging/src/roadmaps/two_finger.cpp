@@ -574,6 +574,13 @@ std::unique_ptr<Engine<D>> build_engine(const Shape& shape, const CageOptions& o
   e->normalization = workspace.normalization;
   e->decomposition = std::move(workspace.decomposition);
   e->label_outer();
+  if (options.before_roadmap) {
+    const auto& d = e->decomposition;
+    options.before_roadmap(estimate_two_finger_roadmaps(
+        static_cast<long>(d.coarse.cells.size()), static_cast<long>(d.coarse.facets.size()),
+        static_cast<long>(d.fine.points.size()), static_cast<long>(d.fine_edges.size()), options.squeeze,
+        options.stretch));
+  }
   if (options.squeeze) e->build_squeeze();
   if (options.stretch) e->build_stretch();
   if (options.squeeze) e->report(CageMode::kSqueeze);

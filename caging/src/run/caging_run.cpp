@@ -186,6 +186,37 @@ Scene apply_request(Scene scene, const CageRequest& o) {
   return scene;
 }
 
+namespace {
+
+// Refuses, before it is allocated, a roadmap whose estimate passes the
+// subproblem limit or this machine's memory, and announces a large one.
+std::function<void(const RoadmapSize&)> roadmap_guard(const std::string& what, double limit,
+                                                      const CagingRun::Announce& announce) {
+  return [what, limit, announce](const RoadmapSize& size) {
+    char line[256];
+    std::snprintf(line, sizeof line, "%.3g subproblems (%.3g configuration cells), about %.3g MB", size.subproblems,
+                  size.configuration_cells, size.bytes / 1e6);
+    if (size.subproblems > limit) {
+      char limit_text[32];
+      std::snprintf(limit_text, sizeof limit_text, "%.3g", limit);
+      throw InputError(what + " too large: estimated " + line + ", over the limit of " + limit_text +
+                       " (raise it with --max-subproblems)");
+    }
+    // The estimate is within about 25 % (measured): past the physical memory
+    // the run would swap or be killed, whatever the subproblem limit.
+    if (const double memory = physical_memory(); memory > 0.0 && size.bytes > memory) {
+      char memory_text[32];
+      std::snprintf(memory_text, sizeof memory_text, "%.3g", memory / 1e6);
+      throw InputError(what + " too large: estimated " + line + ", more than the " + memory_text +
+                       " MB of memory of this machine");
+    }
+    // Minutes of work or more: say so before starting.
+    if (size.subproblems > kLargeRoadmapSubproblems && announce) announce(std::string("estimate: ") + line);
+  };
+}
+
+}  // namespace
+
 CageOptions cage_options_for(const CageRequest& o, const Scene& scene) {
   CageOptions options;
   const std::string mode = !o.mode.empty() ? o.mode : scene.mode.value_or("both");
@@ -207,8 +238,9 @@ CagingRun::~CagingRun() = default;
 CagingRun::CagingRun(const Scene& scene, const CageRequest& o, const Announce& announce)
     : placement_fingers_(scene.fingers + scene.ghost_fingers), dimension_(scene.object.dimension) {
   if (!scene.simplification.empty()) notes_.push_back(scene.simplification);
-  const CageOptions options = cage_options_for(o, scene);
+  CageOptions options = cage_options_for(o, scene);
   if (two_finger_scene(scene)) {
+    options.before_roadmap = roadmap_guard("two-finger roadmaps", o.max_subproblems, announce);
     if (o.decomposition == "cover")
       throw InputError(
           "--decomposition cover: only for n-finger squeezing (the two-finger roadmaps for the "
@@ -232,27 +264,7 @@ CagingRun::CagingRun(const Scene& scene, const CageRequest& o, const Announce& a
   n.decomposition = options.decomposition;
   n.cells = o.triangulation ? SqueezeCells::kTriangulation : parse_squeeze_cells(o.decomposition);
   n.threads = o.threads;
-  n.before_roadmap = [limit = o.max_subproblems, announce](const RoadmapSize& size) {
-    char line[256];
-    std::snprintf(line, sizeof line, "%.3g subproblems (%.3g configuration cells), about %.3g MB", size.subproblems,
-                  size.configuration_cells, size.bytes / 1e6);
-    if (size.subproblems > limit) {
-      char limit_text[32];
-      std::snprintf(limit_text, sizeof limit_text, "%.3g", limit);
-      throw InputError(std::string("n-finger roadmap too large: estimated ") + line + ", over the limit of " +
-                       limit_text + " (raise it with --max-subproblems)");
-    }
-    // The estimate is within about 25 % (measured): past the physical memory
-    // the run would swap or be killed, whatever the subproblem limit.
-    if (const double memory = physical_memory(); memory > 0.0 && size.bytes > memory) {
-      char memory_text[32];
-      std::snprintf(memory_text, sizeof memory_text, "%.3g", memory / 1e6);
-      throw InputError(std::string("n-finger roadmap too large: estimated ") + line + ", more than the " + memory_text +
-                       " MB of memory of this machine");
-    }
-    // Minutes of work or more: say so before starting.
-    if (size.subproblems > kLargeRoadmapSubproblems && announce) announce(std::string("estimate: ") + line);
-  };
+  n.before_roadmap = roadmap_guard("n-finger roadmap", o.max_subproblems, announce);
   many_ = scene.bounds ? std::make_unique<NFingerCaging>(*scene.bounds, n)
                        : std::make_unique<NFingerCaging>(scene.object, n);
   if (scene.bounds)

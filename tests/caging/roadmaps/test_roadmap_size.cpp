@@ -5,6 +5,7 @@
 
 #include "caging/roadmaps/n_finger_caging.h"
 #include "caging/roadmaps/roadmap_size.h"
+#include "caging/roadmaps/two_finger.h"
 #include "support/test_shapes.h"
 
 namespace caging {
@@ -63,6 +64,28 @@ TEST(RoadmapSize, TheCallbackMayRefuse) {
   options.fingers = 3;
   options.before_roadmap = [](const RoadmapSize&) { throw std::runtime_error("refused"); };
   EXPECT_THROW(NFingerCaging(test::canonical("convex_polygon.json"), options), std::runtime_error);
+}
+
+// Two fingers: cell pairs and facet-cell pairs (squeeze), point pairs and
+// edge-point pairs (stretch), exactly what the roadmaps then count.
+TEST(RoadmapSize, TwoFingerCountsAreExact) {
+  const RoadmapSize both = estimate_two_finger_roadmaps(10, 12, 20, 40, true, true);
+  EXPECT_DOUBLE_EQ(both.configuration_cells, 55.0 + 210.0);
+  EXPECT_DOUBLE_EQ(both.subproblems, 55.0 + 120.0 + 210.0 + 800.0);
+  EXPECT_DOUBLE_EQ(estimate_two_finger_roadmaps(10, 12, 20, 40, false, true).subproblems, 210.0 + 800.0);
+  for (const bool squeeze : {true, false}) {
+    CageOptions options;
+    options.squeeze = squeeze;
+    options.stretch = !squeeze;
+    RoadmapSize estimate;
+    options.before_roadmap = [&](const RoadmapSize& s) { estimate = s; };
+    const TwoFingerCaging caging(test::canonical("maze.json"), options);
+    EXPECT_DOUBLE_EQ(estimate.subproblems, static_cast<double>(caging.result().stats.subproblems));
+    EXPECT_GT(estimate.bytes, 0.0);
+  }
+  CageOptions refuse;
+  refuse.before_roadmap = [](const RoadmapSize&) { throw std::runtime_error("refused"); };
+  EXPECT_THROW(TwoFingerCaging(test::canonical("maze.json"), refuse), std::runtime_error);
 }
 
 }  // namespace

@@ -23,4 +23,12 @@ struct RoadmapSize {
 [[nodiscard]] RoadmapSize estimate_squeeze_roadmap(int cells, int facets, int dimension, int fingers,
                                                    const std::vector<std::vector<int>>& symmetries);
 
+/// The size of the two-finger roadmaps of one decomposition (chapter III):
+/// squeezing on pairs of the `cells` coarse cells with an edge per shared
+/// facet and cell, stretching on pairs of the `points` fine vertices with an
+/// edge per fine edge and vertex. Exact vertex and edge counts; bytes
+/// estimated from the containers each entry lives in.
+[[nodiscard]] RoadmapSize estimate_two_finger_roadmaps(long cells, long facets, long points, long edges, bool squeeze,
+                                                       bool stretch);
+
 }  // namespace caging

@@ -1,4 +1,5 @@
 #pragma once
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -8,6 +9,7 @@
 
 #include "caging/decomposition/convex_cover.h"
 #include "caging/decomposition/decomposition.h"
+#include "caging/roadmaps/roadmap_size.h"
 #include "caging/geometry/holes.h"
 #include "caging/geometry/object.h"
 #include "caging/geometry/placement.h"
@@ -73,6 +75,9 @@ struct CageOptions {
   bool squeeze = true;
   bool stretch = true;
   DecompositionOptions decomposition;
+  /// Called with the roadmaps' size once the free space is decomposed,
+  /// before they are allocated; it may throw to refuse the run.
+  std::function<void(const RoadmapSize&)> before_roadmap;
 };
 
 struct CageResult {
