@@ -4,6 +4,6 @@
 find_package(mujoco CONFIG REQUIRED)
 include(${PROJECT_SOURCE_DIR}/cmake/CagingModule.cmake)
 caging_add_module(importers
-  SOURCES src/mjcf_body.cpp
+  SOURCES src/mjcf_body.cpp src/model_scene.cpp
   PUBLIC caging::core
   PRIVATE mujoco::mujoco)

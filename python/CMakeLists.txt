@@ -24,7 +24,7 @@ set(CAGING_PYTHON_EXECUTABLE ${Python3_EXECUTABLE} CACHE INTERNAL "interpreter o
 pybind11_add_module(_caging MODULE NO_EXTRAS src/module.cpp src/objects.cpp src/cages.cpp src/checks.cpp src/robust.cpp)
 target_include_directories(_caging PRIVATE src)
 target_link_libraries(_caging PRIVATE caging::core caging_warnings)
-foreach(module planners validation reports)
+foreach(module planners validation reports importers)
   if(TARGET caging_${module})
     target_link_libraries(_caging PRIVATE caging::${module})
     string(TOUPPER ${module} upper)

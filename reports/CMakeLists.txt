@@ -13,4 +13,4 @@ caging_add_module(reports
   SOURCES src/image.cpp src/offscreen_renderer.cpp src/scene_views.cpp src/finger_regions.cpp src/plot_2d.cpp
           src/progress.cpp src/object_report.cpp src/formation_figures.cpp src/formation_report.cpp src/report_writer.cpp src/report_run.cpp
   PUBLIC caging::core caging::planners caging::validation
-  PRIVATE mujoco::mujoco PkgConfig::OSMESA PkgConfig::CAIRO PkgConfig::LIBPNG)
+  PRIVATE caging::importers mujoco::mujoco PkgConfig::OSMESA PkgConfig::CAIRO PkgConfig::LIBPNG)

@@ -3,7 +3,7 @@
 #include "caging/support/error.h"
 
 #ifdef CAGING_HAVE_IMPORTERS
-#include "caging/importers/mjcf_body.h"
+#include "caging/importers/model_scene.h"
 #endif
 
 #include <cerrno>
@@ -145,30 +145,13 @@ void to_stderr(const std::string& line) { std::cerr << line << "\n"; }
 
 }  // namespace
 
-namespace {
-
-#ifdef CAGING_HAVE_IMPORTERS
-// A body of a MuJoCo model: the object exactly, or between bounds when it has curved geoms.
-Scene load_mjcf_scene(const CageRequest& request) {
-  if (!request.pieces.empty()) throw InputError("--piece: not with a MuJoCo model (its body's geoms are the pieces)");
-  MjcfBody body = load_mjcf_body(request.object, request.body);
-  Scene scene;
-  scene.object_path = request.object + "#" + request.body;
-  for (const auto& note : body.notes) to_stderr("note: " + scene.object_path + ": " + note);
-  scene.object = body.bounds.inner;
-  if (!body.exact) scene.bounds = std::move(body.bounds);
-  return apply_request(std::move(scene), request);
-}
-#endif
-
-}  // namespace
-
 Scene load_scene_noting_repairs(const CageRequest& request) {
 #ifdef CAGING_HAVE_IMPORTERS
-  if (!request.object.empty() && is_mjcf_file(request.object)) return load_mjcf_scene(request);
-#endif
+  return load_scene_with_models(request, to_stderr);
+#else
   if (!request.body.empty()) throw InputError("--body: only with a MuJoCo model (an .xml OBJECT)");
   return load_scene_for(request, to_stderr);
+#endif
 }
 
 void write_json_if_asked(const std::string& path, const Json& json) {

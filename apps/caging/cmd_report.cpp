@@ -40,6 +40,7 @@ Command add_report_command(CLI::App& root) {
   app->add_option("--box", s->cage.box, "half-width of the workspace box in object radii (>= 3)")->capture_default_str();
   app->add_option("--threads", s->cage.threads, "threads for the n-finger subproblems")->check(CLI::Range(1, 64));
   // Real objects, as `caging cages` takes them (issue 16): the same scene loading.
+  app->add_option("--body", s->cage.body, "with a MuJoCo model (.xml) as SCENE: the body whose collision geoms are the object");
   app->add_flag("--repair", s->cage.repair, "3D: read meshes as triangle soups and cage between conservative bounds");
   app->add_option("--max-cells", s->cage.max_cells, "3D: meshes denser than this are caged between scan bounds")
       ->capture_default_str();

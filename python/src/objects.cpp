@@ -3,6 +3,10 @@
 #include <cmath>
 
 #include "bindings.h"
+
+#ifdef CAGING_HAVE_IMPORTERS
+#include "caging/importers/model_scene.h"
+#endif
 #include "caging/geometry/loaders.h"
 #include "caging/geometry/shape_bounds.h"
 
@@ -193,6 +197,7 @@ void check_cage_request(const CageRequest& r) {
 
 Scene scene_of(const py::handle& object, Options& o, CageRequest& request, bool disc_fingers) {
   take_cage_options(o, request);
+  o.take("body", request.body);  // with a MuJoCo model as the object
   py::object inner = py::none(), outer = py::none();
   if (o.has("inner")) o.take("inner", inner);
   if (o.has("outer")) o.take("outer", outer);
@@ -210,10 +215,13 @@ Scene scene_of(const py::handle& object, Options& o, CageRequest& request, bool 
       validate_shape_bounds(b);
       return bounds_scene(b, request);
     }
+    if (!request.body.empty()) throw InputError("body: only with a MuJoCo model as the object");
     request.inner = path_of(inner);
     request.outer = path_of(outer);
     return load_scene_for(request);
   }
+  if (!request.body.empty() && (py::isinstance<ShapeBounds>(object) || py::isinstance<Object>(object)))
+    throw InputError("body: only with a MuJoCo model file as the object");
   if (py::isinstance<ShapeBounds>(object)) return bounds_scene(object.cast<ShapeBounds>(), request);
   if (py::isinstance<Object>(object)) {
     Scene scene;
@@ -225,7 +233,11 @@ Scene scene_of(const py::handle& object, Options& o, CageRequest& request, bool 
     throw py::type_error("object: expected a path, a caging.Object or caging.Bounds, got " +
                          std::string(py::str(py::type::handle_of(object).attr("__name__"))));
   request.object = path_of(object);
+#ifdef CAGING_HAVE_IMPORTERS
+  return load_scene_with_models(request);
+#else
   return load_scene_for(request);
+#endif
 }
 
 Scene bounds_scene(const ShapeBounds& bounds, const CageRequest& request) {

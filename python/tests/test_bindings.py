@@ -136,6 +136,23 @@ def test_repair_and_max_cells_as_on_the_cli(tmp_path):
         caging.crosscheck(result, repair=True) if hasattr(caging, "crosscheck") else caging.validate(result, repair=True)
 
 
+def test_mujoco_body_equals_cli(tmp_path):
+    """A MuJoCo model's body is caged from Python as `caging cages MODEL --body NAME` does."""
+    model = tmp_path / "cup.xml"
+    model.write_text(
+        "<mujoco><worldbody><body name='u'><geom type='box' size='1 1 0.1'/>"
+        "<geom type='box' size='0.1 1 0.6' pos='-0.9 0 0.7'/><geom type='box' size='0.1 1 0.6' pos='0.9 0 0.7'/>"
+        "<geom type='box' size='0.8 0.1 0.6' pos='0 -0.9 0.7'/><geom type='box' size='0.8 0.1 0.6' pos='0 0.9 0.7'/>"
+        "</body></worldbody></mujoco>")
+    result = caging.cages(str(model), body="u")
+    assert result.to_json() == cli_json(tmp_path, "cages", model, "--body", "u")
+    assert [round(s["critical_value"], 9) for s in json.loads(result.to_json())["solution_sets"]] == [round(0.2 * 2 ** 0.5, 9)]
+    with pytest.raises(caging.InputError, match="no body named 'nope'"):
+        caging.cages(str(model), body="nope")
+    with pytest.raises(caging.InputError, match="--body: only with a MuJoCo model"):
+        caging.cages(str(OBJECTS / "star.json"), body="u")
+
+
 def test_shape_bounds_from_objects_equal_files(tmp_path):
     scene = json.loads((OBJECTS.parent / "partial_observation.json").read_text())
     paths = {k: (OBJECTS.parent / v) for k, v in scene["object"].items()}

@@ -6,6 +6,7 @@
 #include <filesystem>
 
 #include "caging/support/error.h"
+#include "caging/importers/model_scene.h"
 #include "caging/io/result_json.h"
 
 namespace caging::reports {
@@ -55,7 +56,7 @@ ReportSummary write_report(const std::vector<std::pair<std::string, std::string>
   for (const auto& [path, shown] : inputs) {
     CageRequest o = cage;
     o.object = path;
-    Scene scene = load_scene_for(o, notes);
+    Scene scene = load_scene_with_models(o, notes);
     scene.object_path = shown;
     (void)cage_options_for(o, scene);  // validates the box
     scenes.push_back(std::move(scene));

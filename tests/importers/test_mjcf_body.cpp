@@ -9,9 +9,12 @@
 #include <string>
 
 #include "caging/importers/mjcf_body.h"
+#include "caging/importers/model_scene.h"
+#include "caging/io/json.h"
 #include "caging/support/error.h"
 #include "support/mesh_volume.h"
 #include "support/scratch_cli.h"
+#include "support/test_shapes.h"
 
 namespace {
 
@@ -99,7 +102,7 @@ TEST(MjcfBody, BadModelsGetOneLine) {
 }
 
 TEST(MjcfBody, TheCliCagesABody) {
-  // A U of three boxes: its two-finger squeezing cages hold a finger in the U.
+  // A U of three boxes (it has no two-finger cage in 3D: it slides off sideways).
   const auto path = test::write(
       "u.xml", model("<geom type='box' size='1 0.2 0.2' pos='0 0 0'/><geom type='box' size='0.2 0.2 1' pos='-0.8 0 "
                      "1'/><geom type='box' size='0.2 0.2 1' pos='0.8 0 1'/>"));
@@ -111,6 +114,40 @@ TEST(MjcfBody, TheCliCagesABody) {
   EXPECT_NE(bad.err.find("no body named 'nope'"), std::string::npos) << bad.err;
   const auto not_mjcf = test::run("cages scenes/objects/star.json --body object");
   EXPECT_EQ(not_mjcf.code, 2);
+}
+
+// The report and the shared scene loader read a body too, as `cages` does. A
+// cup of five boxes (bottom 0.2 thick, walls 0.2 thick and 1.2 high) has one
+// squeezing cage, fingers across the bottom, critical 0.2 sqrt 2: the two
+// fingers straddle the inner and outer corner where the bottom meets a wall,
+// then slide up that wall 0.2 apart and over its rim.
+TEST(MjcfBody, TheReportCagesABody) {
+  const auto path = test::write(
+      "cup.xml", "<mujoco><worldbody><body name='cup'><geom type='box' size='1 1 0.1'/>"
+                 "<geom type='box' size='0.1 1 0.6' pos='-0.9 0 0.7'/><geom type='box' size='0.1 1 0.6' pos='0.9 0 0.7'/>"
+                 "<geom type='box' size='0.8 0.1 0.6' pos='0 -0.9 0.7'/><geom type='box' size='0.8 0.1 0.6' pos='0 0.9 "
+                 "0.7'/></body></worldbody></mujoco>");
+  caging::CageRequest request;
+  request.object = path;
+  request.body = "cup";
+  const caging::Scene scene = caging::load_scene_with_models(request);
+  EXPECT_EQ(scene.object.dimension, 3);
+  EXPECT_FALSE(scene.bounds.has_value());  // boxes are exact
+  EXPECT_EQ(scene.object_path, path + "#cup");
+  const auto out = test::scratch() / "cup_report";
+  const auto r = test::run("report " + path + " --body cup --out " + out.string() +
+                           " --no-crosscheck --no-physics --figures 0 --quiet");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto report = caging::Json::parse(test::slurp(out / "report.json"));
+  EXPECT_EQ(report["objects"][0]["dimension"], 3);
+  ASSERT_EQ(report["objects"][0]["solution_sets"].size(), 1u);
+  EXPECT_NEAR(report["objects"][0]["solution_sets"][0]["critical_value"].get<double>(), 0.2 * std::sqrt(2.0), 1e-9);
+  request.body = "nope";
+  EXPECT_THROW((void)caging::load_scene_with_models(request), InputError);
+  caging::CageRequest not_a_model;
+  not_a_model.object = test::canonical_path("star.json");
+  not_a_model.body = "object";
+  EXPECT_THROW((void)caging::load_scene_with_models(not_a_model), InputError);
 }
 
 }  // namespace
