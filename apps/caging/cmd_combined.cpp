@@ -21,6 +21,9 @@
 #include "caging/support/error.h"
 #include "cli_common.h"
 #include "commands.h"
+#ifdef CAGING_HAVE_VALIDATION
+#include "physics_cli.h"
+#endif
 
 namespace caging::cli {
 namespace {
@@ -79,6 +82,9 @@ Command add_combined_command(CLI::App& root) {
     bool timing = false;
     bool crosscheck = false;
     planners::CrossCheckRequest check;
+#ifdef CAGING_HAVE_VALIDATION
+    KeptFormationValidation physics;
+#endif
   };
   auto state = std::make_shared<State>();
   app->add_option("OBJECT", state->object, "the object: a 2D polygon file")->required();
@@ -104,7 +110,11 @@ Command add_combined_command(CLI::App& root) {
                 "escape may exist (exit 1 if one does); an escape is looked for at c (1 + eps)");
   app->add_option("--eps", state->check.eps, "--crosscheck: the relative margin")->capture_default_str();
   app->add_option("--time", state->check.time, "--crosscheck: budget per planner run in seconds")->capture_default_str();
-  app->add_option("--seed", state->check.seed, "--crosscheck: random seed")->capture_default_str();
+  app->add_option("--seed", state->check.seed, "--crosscheck: random seed; --validate: the physics base seed")
+      ->capture_default_str();
+#ifdef CAGING_HAVE_VALIDATION
+  add_kept_formation_validation(*app, state->physics, "the dispersion inside each interval");
+#endif
   return {app, [state]() {
             if (state->crosscheck) planners::validate_request(state->check);
             CombinedOptions options;
@@ -169,6 +179,16 @@ Command add_combined_command(CLI::App& root) {
               j["crosscheck"] = report.json;
               if (report.consistency_failures > 0) status = 1;  // an escape below a critical value: unsafe
             }
+#ifdef CAGING_HAVE_VALIDATION
+            if (state->physics.validate) {
+              // The validation is told the setting and the claims, nothing of the roadmap; as
+              // `caging validate`, the exit code does not depend on its verdicts (the table and
+              // the JSON's summary carry them).
+              j["validation"] = validate_kept_formation(combined_checked_setting(object, state->object, combined.result()), combined_claims(combined.result()),
+                                                        state->physics, state->check.seed, "combined")
+                                    .json;
+            }
+#endif
             write_json_if_asked(state->json, j);
             return status;
           }};

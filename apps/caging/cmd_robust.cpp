@@ -14,6 +14,9 @@
 #include "caging/support/error.h"
 #include "cli_common.h"
 #include "commands.h"
+#ifdef CAGING_HAVE_VALIDATION
+#include "physics_cli.h"
+#endif
 
 namespace caging::cli {
 namespace {
@@ -101,6 +104,9 @@ Command add_robust_command(CLI::App& root) {
     std::string json;
     bool crosscheck = false;
     planners::CrossCheckRequest check;
+#ifdef CAGING_HAVE_VALIDATION
+    KeptFormationValidation physics;
+#endif
     std::string pregrasps;
   };
   auto state = std::make_shared<State>();
@@ -133,7 +139,11 @@ Command add_robust_command(CLI::App& root) {
                 "tolerance (1 - eps), an escape found below tolerance (1 + eps); exit 1 on an escape below");
   app->add_option("--eps", state->check.eps, "--crosscheck: the relative margin")->capture_default_str();
   app->add_option("--time", state->check.time, "--crosscheck: budget per planner run in seconds")->capture_default_str();
-  app->add_option("--seed", state->check.seed, "--crosscheck: random seed")->capture_default_str();
+  app->add_option("--seed", state->check.seed, "--crosscheck: random seed; --validate: the physics base seed")
+      ->capture_default_str();
+#ifdef CAGING_HAVE_VALIDATION
+  add_kept_formation_validation(*app, state->physics, "the deformation below each tolerance");
+#endif
   return {app, [state]() {
             if (state->crosscheck) planners::validate_request(state->check);
             RobustOptions options;
@@ -196,6 +206,16 @@ Command add_robust_command(CLI::App& root) {
               j["crosscheck"] = report.json;
               if (report.consistency_failures > 0) status = 1;  // an escape below a tolerance: an unsafe claim
             }
+#ifdef CAGING_HAVE_VALIDATION
+            if (state->physics.validate) {
+              // The validation is told the setting and the claims, nothing of the roadmap; as
+              // `caging validate`, the exit code does not depend on its verdicts (the table and
+              // the JSON's summary carry them).
+              j["validation"] = validate_kept_formation(robust_checked_setting(object, name, robust.result()), robust_claims(robust.result(), placement, answer),
+                                                        state->physics, state->check.seed, "robust")
+                                    .json;
+            }
+#endif
             write_json_if_asked(state->json, j);
             return status;
           }};

@@ -2,8 +2,10 @@
 // What `caging simulate` and `caging validate` share: the physics flags,
 // filling the validation library's PhysicsRequest, the scene checked for
 // physics, and printing its lines.
+#include <cstdint>
 #include <cstdio>
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
@@ -15,13 +17,16 @@ namespace caging::cli {
 /// The physics flags both commands take with the same meaning (--engine,
 /// --seconds, --seed, --exceed-factor, --finger-radius, --timestep, --trials,
 /// --margin); trials_help and margin_help word the last two per command.
+/// Without `with_seed` the command's own --seed is the base seed (robust and
+/// combined: the crosscheck's).
 inline void add_physics_options(CLI::App& app, validation::PhysicsRequest& r, const std::string& trials_help,
-                                const std::string& margin_help) {
+                                const std::string& margin_help, bool with_seed = true) {
   app.add_option("--engine", r.engine, "mujoco, bullet or both")
       ->check(CLI::IsMember({"mujoco", "bullet", "both"}))
       ->capture_default_str();
   add_ranged_option(app, "--seconds", r.seconds, "simulated seconds per trial", 0.01, 600.0);
-  app.add_option("--seed", r.seed, "base seed; trial i uses a seed derived from it and i")->capture_default_str();
+  if (with_seed)
+    app.add_option("--seed", r.seed, "base seed; trial i uses a seed derived from it and i")->capture_default_str();
   add_ranged_option(app, "--exceed-factor", r.exceed_factor,
                     "control: squeeze opens to critical x F, stretch closes to critical / F", 1.01, 100.0);
   app.add_option("--finger-radius", r.finger_radius, "sphere finger radius (default: automatic, reported)")
@@ -49,6 +54,39 @@ inline PhysicsScene load_physics_scene(const CageRequest& options, const char* c
 inline void print_line(const std::string& line) {
   std::printf("%s\n", line.c_str());
   std::fflush(stdout);
+}
+
+/// `caging robust --validate` and `caging combined --validate`: the physics
+/// protocol on every solution set of the kept formation, within tolerance and
+/// exceeded (validation/README.md, "Kept formations").
+struct KeptFormationValidation {
+  bool validate = false;
+  validation::ValidateRequest request;
+};
+
+/// --validate and the physics flags (few trials by default: the roadmap ran first).
+inline void add_kept_formation_validation(CLI::App& app, KeptFormationValidation& v, const std::string& what) {
+  v.request.physics.trials = 5;
+  app.add_flag("--validate", v.validate,
+               "physics (MuJoCo and Bullet) on every set: shaking with the fingers keeping " + what +
+                   " must never free the object, the exceeded control should");
+  add_physics_options(app, v.request.physics, "--validate: trials per set, per engine and per experiment",
+                      "--validate: tolerance margin m (a share of the claim's interval)", /*with_seed=*/false);
+}
+
+/// Runs the protocol on the sets' claims (a queried placement's claim, id -1,
+/// is left out) with base seed `seed`; the table goes to stdout, the report
+/// is returned (JSON `validation`).
+inline validation::ValidateReport validate_kept_formation(const CheckedSetting& setting, std::vector<Claim> claims,
+                                                          KeptFormationValidation& v, std::uint64_t seed,
+                                                          const char* command) {
+  validation::check_physics_scene(setting, command);
+  std::erase_if(claims, [](const Claim& c) { return c.id < 0; });
+  v.request.physics.seed = seed;
+  v.request.control = true;
+  v.request.sets = claims.size();
+  std::printf("physics validation:\n");
+  return validation::validate_claims(setting, claims, v.request, print_line);
 }
 
 }  // namespace caging::cli

@@ -1,7 +1,9 @@
 #include "caging/validation/campaign.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
+#include <limits>
 #include <memory>
 #include <stdexcept>
 
@@ -9,6 +11,7 @@
 #include "caging/solvers/dispersion.h"
 #include "caging/support/error.h"
 #include "caging/solvers/finger_constraints.h"
+#include "caging/solvers/formation_dispersion.h"
 #include "caging/io/json.h"
 #include "caging/planners/escape.h"
 
@@ -22,10 +25,38 @@ std::vector<Engine> engines_for(const std::string& name) {
   throw InputError("--engine: expected mujoco, bullet or both, got '" + name + "'");
 }
 
+// A robust cage's formation (chapter VIII) or a combined cage's interval
+// (chapter VII): the fingers keep a formation rather than a dispersion.
+bool keeps_formation(const CheckedSetting& scene) {
+  return scene.formation.size() > 0 || !scene.fixed_formation.empty() || std::isfinite(scene.lower_bound);
+}
+
+// The two-finger protocol's setting: two fingers, the distance, nothing kept.
+bool plain_two_fingers(const CheckedSetting& scene) { return two_finger_distance(scene) && !keeps_formation(scene); }
+
+// The kept formation of a robust or combined setting as the validation's spec.
+CageSpec kept_formation_spec(const CheckedSetting& scene) {
+  CageSpec spec;
+  if (scene.formation.size() > 0) {
+    spec.deformation = DeformationTolerance{scene.formation, scene.deformation_norm};
+    return spec;
+  }
+  DispersionInterval interval;
+  interval.dispersion = std::make_shared<const QuadraticDispersion>(
+      !scene.fixed_formation.empty()
+          ? QuadraticDispersion::formation(scene.fixed_formation, scene.lambda)
+          : QuadraticDispersion::pair(*make_dispersion(scene.dispersion, scene.fingers, scene.dispersion_params)));
+  interval.lower = scene.lower_bound;
+  interval.formation = scene.fixed_formation;
+  spec.interval = std::move(interval);
+  return spec;
+}
+
 // The setting's dispersion and constraints (every maxdist, always-active or
-// toggleable, is kept during the trial); empty (the two-finger protocol) for
-// two fingers with the distance.
+// toggleable, is kept during the trial), or its kept formation; empty (the
+// two-finger protocol) for two fingers with the distance.
 CageSpec formation_spec(const CheckedSetting& scene) {
+  if (keeps_formation(scene)) return kept_formation_spec(scene);
   CageSpec spec;
   if (two_finger_distance(scene)) return spec;
   spec.dispersion = make_dispersion(scene.dispersion, scene.fingers, scene.dispersion_params);
@@ -43,8 +74,31 @@ CageSpec spec_of(const CheckedSetting& scene, const Claim& claim) {
   return spec;
 }
 
+std::string number_text(double v) {
+  char b[40];
+  std::snprintf(b, sizeof b, "%.6g", v);
+  return b;
+}
+
+// "2 fingers keep the formation (-1.4, 0) (1.4, 0) within the p = 2
+// deformation tolerance" / "... keep the formation dispersion (lambda 0.5)
+// in [0, critical)".
+std::string kept_formation_label(const CheckedSetting& scene) {
+  std::string s = std::to_string(scene.fingers) + " fingers keep ";
+  if (scene.formation.size() > 0) {
+    s += "the formation";
+    for (const auto& p : scene.formation.points) s += " (" + number_text(p.x()) + ", " + number_text(p.y()) + ")";
+    return s + " within the p = " + to_string(scene.deformation_norm) + " deformation tolerance";
+  }
+  s += "the " + scene.dispersion + " dispersion";
+  if (!scene.fixed_formation.empty()) s += " (lambda " + number_text(scene.lambda) + ")";
+  return s + (std::isfinite(scene.lower_bound) ? " in [" + number_text(scene.lower_bound) + ", critical)"
+                                               : " below critical (no lower end)");
+}
+
 // "3 fingers, adj2 dispersion, constraints: maxdist 1 2 3" for the run's header.
 std::string formation_label(const CheckedSetting& scene) {
+  if (keeps_formation(scene)) return kept_formation_label(scene);
   std::string s = std::to_string(scene.fingers) + " fingers, " + scene.dispersion + " dispersion";
   const CageSpec spec = formation_spec(scene);
   if (!spec.constraints.empty()) {
@@ -74,6 +128,7 @@ void add_formation_json(Json& j, const ProtocolSetup& s) {
   j["dispersion"] = s.dispersion;
   j["formation_radius"] = s.formation_radius;
   j["control_paths"] = s.control_paths;
+  if (std::isfinite(s.floor)) j["floor"] = s.floor;
 }
 
 // n fingers: what the commanded formations reached over the trials, the
@@ -92,6 +147,9 @@ void add_formation_trials_json(Json& j, const EngineResult& r) {
       worst[i] = std::max(worst[i], t.max_constraint_violation[i]);
   }
   j["max_dispersion"] = dmax;
+  double dmin = std::numeric_limits<double>::infinity();
+  for (const auto& t : r.per_trial) dmin = std::min(dmin, t.min_dispersion);
+  if (std::isfinite(dmin)) j["min_dispersion"] = dmin;
   if (!worst.empty()) j["max_constraint_violation"] = worst;
 }
 
@@ -261,7 +319,7 @@ ValidateReport validate_claims(const CheckedSetting& scene, const std::vector<Cl
   check_physics_scene(scene, "validate");
   const PhysicsRequest& physics = request.physics;
   (void)engines_for(physics.engine);
-  const bool two = two_finger_distance(scene);
+  const bool two = plain_two_fingers(scene);
   say(print,
       printf_line("%s: %zu cages; seed %llu, %d trials of %g s per cage, engine and experiment, margin %g",
                   scene.object_path.c_str(), request.sets > 0 ? request.sets : targets.size(),
@@ -321,7 +379,11 @@ ValidateReport validate_claims(const CheckedSetting& scene, const std::vector<Cl
                             {"verdicts_differ_exceeded", sum.verdicts_differ_exceeded}}}};
   if (!two) {
     out["fingers"] = scene.fingers;
-    out["dispersion"] = scene.dispersion;
+    out["dispersion"] = scene.formation.size() > 0
+                            ? std::string("deformation p=") + to_string(scene.deformation_norm)
+                            : scene.dispersion;
+    if (keeps_formation(scene)) out["kept_formation"] = kept_formation_label(scene);
+    if (std::isfinite(scene.lower_bound)) out["lower_bound"] = scene.lower_bound;
     Json constraints = Json::array();
     for (const auto& c : scene.constraints) constraints.push_back(to_string(c));
     out["constraints"] = constraints;
@@ -425,7 +487,7 @@ SimulateReport simulate_claims(const CheckedSetting& scene, const std::vector<Cl
   check_physics_scene(scene, "simulate");
   const PhysicsRequest& physics = request.physics;
   (void)engines_for(physics.engine);
-  if (!two_finger_distance(scene)) say(print, formation_label(scene));
+  if (!plain_two_fingers(scene)) say(print, formation_label(scene));
   if (targets.empty()) say(print, "no cages to validate");
   say(print,
       printf_line("seed %llu, %d trials of %g s per engine, margin %g", static_cast<unsigned long long>(physics.seed),

@@ -13,6 +13,7 @@
 
 #include "caging/support/cancellation.h"
 #include "caging/planners/escape.h"
+#include "formation_measure.h"
 #include "internal.h"
 
 namespace caging::validation::detail {
@@ -54,6 +55,22 @@ double max_scale(const FormationRules& rules, const std::vector<Vec3>& shape, do
   return std::isfinite(alpha) ? alpha : 1.0;
 }
 
+// The same for a kept formation: the measure's provable scale, capped at the
+// formation radius.
+double kept_max_scale(const FormationRules& rules, const std::vector<Vec3>& shape, double level) {
+  double alpha = rules.measure->max_scale(shape, rules.reference, level);
+  const double rho = FormationRules::radius(shape);
+  if (rho > 0) alpha = std::min(alpha, rules.formation_radius * (1 - 1e-9) / rho);
+  return alpha;
+}
+
+// A kept formation's floor (combined caging) holds at the key and along the
+// straight way to it (the least of the parabola, exact).
+bool floor_kept_along(const FormationRules& rules, const std::vector<Vec3>& a, const std::vector<Vec3>& b) {
+  if (!std::isfinite(rules.floor)) return true;
+  return rules.value(b) >= rules.floor && rules.measure->segment_min(rules.matrix(a), rules.matrix(b)) >= rules.floor;
+}
+
 }  // namespace
 
 Eigen::MatrixXd FormationRules::matrix(const std::vector<Vec3>& p) const {
@@ -62,7 +79,9 @@ Eigen::MatrixXd FormationRules::matrix(const std::vector<Vec3>& p) const {
   return m;
 }
 
-double FormationRules::value(const std::vector<Vec3>& p) const { return dispersion->value(matrix(p)); }
+double FormationRules::value(const std::vector<Vec3>& p) const {
+  return measure ? measure->value(matrix(p)) : dispersion->value(matrix(p));
+}
 
 double FormationRules::violation(const std::vector<Vec3>& p, std::vector<double>* each) const {
   double worst = -std::numeric_limits<double>::infinity();
@@ -114,7 +133,7 @@ FormationPlan FormationPlan::make(std::uint64_t seed, const TrialPlan& base, con
   const double level = base.exceed ? rules.far : rules.bound;
   double rho0 = FormationRules::radius(start);
   if (!(rho0 > 1e-9 * L)) rho0 = 0.1 * L;
-  const int degree = rules.dispersion->scaling_degree();
+  const int degree = rules.measure ? 2 : rules.dispersion->scaling_degree();
   const std::size_t n = start.size();
   // Keys: the first within 0.3-0.5 s (the two-finger deformation opens within
   // 0.4 s), then every 0.3-1.0 s to past the end of the trial.
@@ -125,12 +144,15 @@ FormationPlan FormationPlan::make(std::uint64_t seed, const TrialPlan& base, con
     // Within: 40-100 % of the way from the start dispersion to the bound (as
     // the two-finger deformation after 0.4 s); control: 80-100 %.
     const double u = base.exceed ? rng.uniform(0.8, 1.0) : rng.uniform(0.4, 1.0);
-    const double target = std::min(d0 + u * (level - d0), level * (1 - 1e-9));
-    bool accepted = false;
-    for (int attempt = 0; attempt < 30 && !accepted; ++attempt) {
-      // A random deformation of the start shape (up to 15 % of its radius
-      // per finger), the between fingers put back on their segments, then
-      // scaled about the centroid to the target dispersion.
+    double target = std::min(d0 + u * (level - d0), level * (1 - 1e-9));
+    // A combined cage's keys go toward either end of the interval: half of
+    // them down toward the floor (stretching), the same share of the way.
+    if (rules.measure && std::isfinite(rules.floor) && !base.exceed && rng.uniform() < 0.5)
+      target = std::max(d0 - u * (d0 - rules.floor), rules.floor + 1e-9 * std::abs(level - rules.floor));
+    // A homogeneous dispersion's key: a random deformation of the start shape
+    // (up to 15 % of its radius per finger), the between fingers put back on
+    // their segments, then scaled about the centroid to the target dispersion.
+    auto scaled_key = [&]() {
       const double sigma = rng.uniform(0.0, 0.15) * rho0;
       for (std::size_t f = 0; f < n; ++f) {
         Vec3 g(rng.normal(), rng.normal(), setup.dimension == 3 ? rng.normal() : 0.0);
@@ -143,7 +165,7 @@ FormationPlan FormationPlan::make(std::uint64_t seed, const TrialPlan& base, con
       const Vec3 cy = FormationRules::centroid(y);
       for (auto& q : y) q -= cy;
       const double dy = rules.value(y);
-      if (!(dy > 0)) continue;
+      if (!(dy > 0)) return false;
       double alpha = std::pow(target / dy, 1.0 / degree);
       for (const auto& c : rules.constraints) {
         if (c.kind != FingerConstraint::Kind::kMaxDist) continue;
@@ -153,6 +175,16 @@ FormationPlan FormationPlan::make(std::uint64_t seed, const TrialPlan& base, con
       for (std::size_t f = 0; f < n; ++f) {
         key[f] = c0 + alpha * y[f];
         if (setup.dimension == 2) key[f].z() = 0.0;
+      }
+      return true;
+    };
+    bool accepted = false;
+    for (int attempt = 0; attempt < 30 && !accepted; ++attempt) {
+      if (rules.measure) {
+        if (!rules.measure->draw_key(rng, start, rules.reference, target, setup.dimension, key)) continue;
+        if (!floor_kept_along(rules, previous, key)) continue;
+      } else if (!scaled_key()) {
+        continue;
       }
       if (FormationRules::radius(key) > rules.formation_radius * (1 - 1e-9)) continue;
       if (rules.value(key) > level) continue;
@@ -216,7 +248,8 @@ void FormationDriver::yielded(double opening, const std::vector<Vec3>& shape, st
     // Open: scale about the centroid, at most to the level, the maxdist
     // limits and the formation radius.
     const double level = plan_.base->exceed ? rules_.far : rules_.bound;
-    const double alpha = 1.0 + opening * (std::max(1.0, max_scale(rules_, shape, level)) - 1.0);
+    const double most = rules_.measure ? kept_max_scale(rules_, shape, level) : max_scale(rules_, shape, level);
+    const double alpha = 1.0 + opening * (std::max(1.0, most) - 1.0);
     const Vec3 c = FormationRules::centroid(shape);
     for (std::size_t f = 0; f < shape.size(); ++f) out[f] = c + alpha * (shape[f] - c);
   } else {
@@ -227,8 +260,10 @@ void FormationDriver::yielded(double opening, const std::vector<Vec3>& shape, st
   }
   if (plan_.base->dimension == 2)
     for (auto& q : out) q.z() = 0.0;
-  // A yield that would break a constraint (mindist) is not commanded.
+  // A yield that would break a constraint (mindist) or a kept formation's
+  // floor (closing toward the start can dip below it) is not commanded.
   if (rules_.violation(out) > rules_.constraint_tolerance) out = shape;
+  if (std::isfinite(rules_.floor) && rules_.value(out) < rules_.floor) out = shape;
 }
 
 void FormationDriver::at(double t, const Vec3& position, const Eigen::Matrix3d& rotation, std::vector<Vec3>& fingers) {
@@ -294,6 +329,7 @@ bool TrialMonitor::after_formation_step(double t, const Vec3& x, const std::vect
   const FormationRules& F = *formation;
   const double value = F.value(fingers);
   result->max_dispersion = std::max(result->max_dispersion, value);
+  result->min_dispersion = std::min(result->min_dispersion, value);
   std::vector<double> each;
   F.violation(fingers, &each);
   auto& worst = result->max_constraint_violation;
@@ -310,6 +346,11 @@ bool TrialMonitor::after_formation_step(double t, const Vec3& x, const std::vect
     result->max_distance_error = std::max(result->max_distance_error, excess);
     if (excess > F.tolerance) {
       fail("dispersion " + std::to_string(value) + " left the tolerance " + std::to_string(F.bound) +
+           " at t=" + std::to_string(t));
+      return false;
+    }
+    if (value < F.floor - F.tolerance) {
+      fail("dispersion " + std::to_string(value) + " left the tolerance below " + std::to_string(F.floor) +
            " at t=" + std::to_string(t));
       return false;
     }
@@ -345,8 +386,12 @@ std::vector<std::vector<std::vector<Vec3>>> search_formation_escapes(const Objec
     if (c.kind == FingerConstraint::Kind::kMinDist) mind.push_back({c.i, c.j, c.distance});
   }
   const int w = setup.dimension;
-  const planners::EscapeProblem problem(object, rules.fingers, planners::library_dispersion(rules.dispersion),
-                                        planners::LevelMode::kSqueeze, {}, maxd, mind);
+  const planners::EscapeProblem problem =
+      rules.measure ? planners::EscapeProblem(object, rules.fingers, rules.measure->checker(rules.floor),
+                                              planners::LevelMode::kSqueeze,
+                                              rules.measure->workspace(setup.circumradius))
+                    : planners::EscapeProblem(object, rules.fingers, planners::library_dispersion(rules.dispersion),
+                                              planners::LevelMode::kSqueeze, {}, maxd, mind);
   planners::Placement start;
   for (const auto& p : setup.start) start.push_back(p.head(w));
   const double L = setup.circumradius;

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdint>
 #include <functional>
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -226,10 +227,18 @@ void for_each_step(const TrialPlan& plan, Step&& step) {
   }
 }
 
+class FormationMeasure;  // formation_measure.h
+
 /// The n-finger formation's rules: the dispersion, the constraints, the
 /// bound, and how the monitor checks each commanded formation.
 struct FormationRules {
   std::shared_ptr<const Dispersion> dispersion;
+  /// Kept formations (robust, combined): the measure instead of `dispersion`,
+  /// the rigid copy of the robust formation the keys displace, and the floor
+  /// every formation keeps (-inf: none).
+  std::shared_ptr<const FormationMeasure> measure;
+  std::vector<Vec3> reference;
+  double floor = -std::numeric_limits<double>::infinity();
   std::vector<FingerConstraint> constraints;
   int dimension = 2;
   int fingers = 2;

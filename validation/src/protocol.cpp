@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 #include <functional>
+#include <limits>
 #include <map>
 #include <memory>
 #include <stdexcept>
@@ -10,6 +11,7 @@
 
 #include "caging/support/cancellation.h"
 #include "caging/support/error.h"
+#include "formation_measure.h"
 #include "internal.h"
 
 namespace caging::validation {
@@ -26,9 +28,12 @@ std::uint64_t trial_seed(std::uint64_t seed, int trial) {
 namespace {
 
 // What both protocols need of the claim's critical value and the options.
-void check_run_numbers(double critical_value, const ProtocolOptions& options) {
-  if (!(critical_value > 0) || !std::isfinite(critical_value))
-    throw std::invalid_argument("validation: the critical value must be positive and finite");
+// A combined cage's critical value may be zero or negative (a quadratic
+// dispersion's least value is below 0), so `positive` is asked for separately.
+void check_run_numbers(double critical_value, const ProtocolOptions& options, bool positive = true) {
+  if ((positive && !(critical_value > 0)) || !std::isfinite(critical_value))
+    throw std::invalid_argument(std::string("validation: the critical value must be ") +
+                                (positive ? "positive and " : "") + "finite");
   if (!(options.margin >= 0 && options.margin < 1)) throw std::invalid_argument("validation: margin must be in [0, 1)");
   if (options.trials < 0) throw std::invalid_argument("validation: trials must be >= 0");
   if (!(options.seconds > 0) || !std::isfinite(options.seconds) || !(options.timestep > 0) ||
@@ -434,7 +439,7 @@ int Validation::add_control_paths(const std::vector<std::vector<std::vector<Eige
 }
 
 bool uses_formation_protocol(const CageSpec& cage) {
-  if (!cage.constraints.empty()) return true;
+  if (!cage.constraints.empty() || cage.deformation || cage.interval) return true;
   return cage.dispersion && !(cage.dispersion->name() == "distance" && cage.placement.size() == 2);
 }
 
@@ -454,7 +459,7 @@ void Validation::Impl::setup_formation(const CageSpec& cage) {
   if (n < 2) throw std::invalid_argument("validation: the placement has " + std::to_string(n) + " fingers (at least 2)");
   if (cage.mode != Mode::kSqueeze)
     throw std::invalid_argument("validation: the n-finger protocol (a dispersion or constraints) is for squeezing only");
-  check_run_numbers(cage.critical_value, o);
+  check_run_numbers(cage.critical_value, o, /*positive=*/!cage.interval);
   for (int f = 0; f < n; ++f) {
     const auto& p = cage.placement[static_cast<std::size_t>(f)];
     if (p.size() != dim)
@@ -462,7 +467,8 @@ void Validation::Impl::setup_formation(const CageSpec& cage) {
                                   " coordinates, the object is " + std::to_string(dim) + "D");
     if (!p.allFinite()) throw std::invalid_argument("validation: finger " + std::to_string(f + 1) + " is not finite");
   }
-  try {
+  rules.measure = detail::make_formation_measure(cage, dim, n);
+  if (!rules.measure) try {
     rules.dispersion = cage.dispersion ? cage.dispersion : std::shared_ptr<const Dispersion>(make_dispersion("distance", n));
     if (rules.dispersion->fingers() != n)
       throw std::invalid_argument("validation: the placement has " + std::to_string(n) + " fingers, the dispersion " +
@@ -482,7 +488,13 @@ void Validation::Impl::setup_formation(const CageSpec& cage) {
   S.dimension = dim;
   S.circumradius = L;
   S.fingers = n;
-  S.dispersion = rules.dispersion->name();
+  S.dispersion = rules.measure ? rules.measure->name() : rules.dispersion->name();
+  // A kept formation that does not fit the protocol's band is untestable (the
+  // run goes on), a dispersion's is bad input (as before).
+  auto refuse = [&](const std::string& why) -> void {
+    if (rules.measure) throw UntestableCage(why);
+    throw std::invalid_argument(why);
+  };
   S.pieces = static_cast<int>(B.pieces.size());
   rules.constraint_tolerance = 1e-9 * L;
   std::vector<Vec3> placed;
@@ -497,17 +509,50 @@ void Validation::Impl::setup_formation(const CageSpec& cage) {
   const double d_place = rules.value(placed);
   const double quality = c - d_place;
   S.quality = quality;
+  // The claim's interval [a, c): a the combined cage's lower end, else the
+  // measure's least value (0 for a dispersion and the deformation); the
+  // margin is a share of its span.
+  const double lower = cage.interval ? cage.interval->lower : -std::numeric_limits<double>::infinity();
+  const double a = std::isfinite(lower) ? lower : (rules.measure ? rules.measure->least() : 0.0);
+  const double span = c - a;
+  if (d_place < lower - 1e-9 * std::max(1.0, std::abs(span)))
+    throw std::invalid_argument("validation: the placement's " + S.dispersion + " dispersion " + fmt(d_place) +
+                                " is below the interval's lower end " + fmt(lower));
+  // A thin cage: half the band (as for two fingers); with a floor a quarter
+  // from each end, so the band between floor and bound stays open when the
+  // placement sits on the lower end (a combined set's representative does).
+  const double share = std::isfinite(lower) ? 0.25 : 0.5;
   double margin = o.margin;
-  if (o.adapt_margin && quality > 0 && o.finger_radius <= 0 && margin * c > 0.5 * quality) {
-    margin = 0.5 * quality / c;  // a thin cage: half the band (as for two fingers)
+  if (o.adapt_margin && quality > 0 && o.finger_radius <= 0 && margin * span > share * quality) {
+    margin = share * quality / span;
     S.margin_reduced = true;
   }
   S.margin = margin;
-  S.bound = c * (1 - margin);
-  const double slack = S.bound - d_place;
+  S.bound = a == 0.0 ? c * (1 - margin) : c - margin * span;
+  S.floor = std::isfinite(lower) ? lower + margin * span : lower;
+  const double slack = S.bound - std::max(d_place, S.floor);
   if (!(slack > 0))
-    throw std::invalid_argument("validation: the placement's " + S.dispersion + " dispersion " + fmt(d_place) +
-                                " is not inside the tolerance bound " + fmt(S.bound));
+    refuse("validation: the placement's " + S.dispersion + " " + fmt(d_place) + " is not inside the tolerance bound " +
+           fmt(S.bound) + (S.margin_reduced ? "" : " (the margin " + fmt(margin) + " of the claim's interval)"));
+  // A combined set's representative has its least dispersion, often the
+  // lower end itself: the start is lifted into the band by scaling the
+  // pushed-out grasp about its centroid (the dispersion rises monotonically
+  // along the way, below c: the same set) a quarter into the band.
+  const double lift_to = S.floor + 0.25 * (S.bound - S.floor);
+  auto lift_into_band = [&](std::vector<Vec3>& start, double r) {
+    if (!rules.measure || !std::isfinite(S.floor)) return;
+    const double v = rules.value(start), least = rules.measure->least();
+    if (v >= lift_to || !(v > least)) return;
+    const double alpha = std::sqrt((lift_to - least) / (v - least));
+    const Vec3 centre = detail::FormationRules::centroid(start);
+    std::vector<Vec3> lifted(start);
+    for (auto& q : lifted) q = centre + alpha * (q - centre);
+    // Each finger's straight way out must clear the object (sampled).
+    for (std::size_t f = 0; f < start.size(); ++f)
+      for (int k = 1; k <= 32; ++k)
+        if (signed_distance(object, start[f] + (k / 32.0) * (lifted[f] - start[f])) < 1.1 * r) return;
+    start = std::move(lifted);
+  };
   // Every finger pushed out of the object to a clearance 1.1 r; a finger on a
   // between constraint's segment is put back on it (and must clear r).
   auto place = [&](double r) {
@@ -544,6 +589,7 @@ void Validation::Impl::setup_formation(const CageSpec& cage) {
       if (k.kind == FingerConstraint::Kind::kBetween)
         start[static_cast<std::size_t>(k.k)] =
             (1 - k.ratio) * start[static_cast<std::size_t>(k.i)] + k.ratio * start[static_cast<std::size_t>(k.j)];
+    lift_into_band(start, r);
     return start;
   };
   // Does the start at radius r fit: constraints kept, segment fingers clear
@@ -562,8 +608,13 @@ void Validation::Impl::setup_formation(const CageSpec& cage) {
         if (why) *why = "finger " + std::to_string(f + 1) + " of the start is within r of the object";
         return false;
       }
-    if (rules.value(start) - d_place > 0.5 * slack) {
+    const double from = std::isfinite(S.floor) ? std::max(d_place, lift_to) : d_place;
+    if (rules.value(start) - from > 0.5 * (S.bound - from)) {
       if (why) *why = "the push-out raises the dispersion to " + fmt(rules.value(start)) + ", beyond half the slack";
+      return false;
+    }
+    if (rules.value(start) < S.floor) {
+      if (why) *why = "the pushed-out start's dispersion " + fmt(rules.value(start)) + " is below the floor " + fmt(S.floor);
       return false;
     }
     return true;
@@ -596,7 +647,9 @@ void Validation::Impl::setup_formation(const CageSpec& cage) {
       }
     }
   }
-  S.far_distance = o.exceed ? std::max(c * (1 + margin), c * o.exceed_factor) : S.bound;
+  S.far_distance = o.exceed ? a + std::max(1 + margin, o.exceed_factor) * span : S.bound;
+  // The control keeps the claim's lower end itself (the planners' floor).
+  rules.floor = o.exceed ? lower : S.floor;
   if (o.exceed && o.finger_radius <= 0 && r < 0.02 * L) {
     // As for two fingers: the control need not start inside the tolerance,
     // so it gets fingers of the default radius when their start keeps the
@@ -607,7 +660,8 @@ void Validation::Impl::setup_formation(const CageSpec& cage) {
       auto start = place(r2);
       const bool clear = std::all_of(start.begin(), start.end(),
                                      [&](const Vec3& q) { return signed_distance(object, q) >= r2; });
-      if (clear && rules.violation(start) <= rules.constraint_tolerance && rules.value(start) < S.far_distance) {
+      if (clear && rules.violation(start) <= rules.constraint_tolerance && rules.value(start) < S.far_distance &&
+          rules.value(start) >= rules.floor) {
         r = r2;
         S.start = std::move(start);
       }
@@ -621,21 +675,31 @@ void Validation::Impl::setup_formation(const CageSpec& cage) {
   S.timestep = o.timestep * std::min(1.0, r / (kSmallFingerRadius * L));  // as for two fingers
   S.start_distance = rules.value(S.start);
   if (!o.exceed && !(S.start_distance < S.bound))
-    throw std::invalid_argument("validation: with fingers of radius " + fmt(r) + " the start dispersion " +
-                                fmt(S.start_distance) + " is not below the bound " + fmt(S.bound) +
-                                " = critical x (1 - margin); use a smaller --finger-radius or margin");
+    refuse("validation: with fingers of radius " + fmt(r) + " the start dispersion " + fmt(S.start_distance) +
+           " is not below the bound " + fmt(S.bound) + " = critical x (1 - margin); use a smaller --finger-radius or margin");
+  if (!o.exceed && S.start_distance < S.floor)
+    refuse("validation: with fingers of radius " + fmt(r) + " the start dispersion " + fmt(S.start_distance) +
+           " is below the floor " + fmt(S.floor) + " = lower + margin x (critical - lower)");
   if (o.exceed && !(S.start_distance < S.far_distance))
-    throw std::invalid_argument("validation: with fingers of radius " + fmt(r) + " the start dispersion " +
-                                fmt(S.start_distance) + " is beyond the exceeded level " + fmt(S.far_distance));
+    refuse("validation: with fingers of radius " + fmt(r) + " the start dispersion " + fmt(S.start_distance) +
+           " is beyond the exceeded level " + fmt(S.far_distance));
   rules.bound = S.bound;
   rules.far = S.far_distance;
-  rules.tolerance = 1e-9 * S.far_distance;
+  rules.tolerance = 1e-9 * std::max(std::abs(S.far_distance), std::abs(span));
   // Formation radius: the keys may open the start shape to the level (the
   // dispersion is homogeneous of degree k: scale (level / start)^(1/k)) with
   // a deformation on top; keys and yields beyond it are not commanded.
-  const double rho0 = std::max(detail::FormationRules::radius(S.start), 0.1 * L);
-  const double k = rules.dispersion->scaling_degree();
-  rules.formation_radius = 1.25 * rho0 * std::max(1.0, std::pow(S.far_distance / std::max(S.start_distance, 1e-300), 1.0 / k));
+  if (rules.measure) {
+    // Kept formations: the measure bounds its keys (robust: about the start's
+    // nearest rigid copy of the formation, which the keys displace).
+    rules.reference = rules.measure->reference(S.start);
+    rules.formation_radius = rules.measure->formation_radius(S.start, rules.reference, S.far_distance);
+  } else {
+    const double rho0 = std::max(detail::FormationRules::radius(S.start), 0.1 * L);
+    const double k = rules.dispersion->scaling_degree();
+    rules.formation_radius =
+        1.25 * rho0 * std::max(1.0, std::pow(S.far_distance / std::max(S.start_distance, 1e-300), 1.0 / k));
+  }
   if (o.exceed && o.control_search) {
     formation_paths = detail::search_formation_escapes(object, S, rules, o.seed, kControlPaths);
     if (!formation_paths.empty()) {

@@ -136,7 +136,9 @@
 // control experiment (the sphere-finger cage can hold up to roughly
 // critical + 2 r, so the control opens well beyond that).
 #include <cstdint>
+#include <limits>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -146,6 +148,8 @@
 #include "caging/solvers/dispersion.h"
 #include "caging/solvers/finger_constraints.h"
 #include "caging/geometry/object.h"
+#include "caging/validation/deformation_tolerance.h"
+#include "caging/validation/dispersion_interval.h"
 #include "caging/validation/geometry.h"
 
 namespace caging::validation {
@@ -169,10 +173,17 @@ struct CageSpec {
   /// Finger constraints kept by every formation (a hinge is a maxdist and a
   /// mindist on one pair; toggleable maxdists are on during the trial).
   std::vector<FingerConstraint> constraints = {};
+  /// A robust cage (chapter VIII): the fingers keep this formation within
+  /// the deformation critical_value (the tolerance t); see "kept formations".
+  std::optional<DeformationTolerance> deformation = std::nullopt;
+  /// A combined cage (chapter VII): the fingers keep this dispersion in
+  /// [lower, critical_value); see "kept formations".
+  std::optional<DispersionInterval> interval = std::nullopt;
 };
 
 /// True when `cage` is validated by the n-finger protocol (a dispersion other
-/// than the two-finger distance, or constraints).
+/// than the two-finger distance, constraints, a deformation tolerance or a
+/// dispersion interval).
 [[nodiscard]] bool uses_formation_protocol(const CageSpec& cage);
 
 struct ProtocolOptions {
@@ -248,6 +259,9 @@ struct ProtocolSetup {
   // and quality are dispersion values, not distances.
   int fingers = 2;
   std::string dispersion = "distance";
+  /// Kept formations: the least value every formation keeps within tolerance
+  /// (a combined cage's a + m (c - a); -inf: none) or in the control (a).
+  double floor = -std::numeric_limits<double>::infinity();
   /// n fingers: every commanded formation has all fingers within this
   /// distance of their centroid (the escape radius is L + it + r).
   double formation_radius = 0.0;
@@ -273,6 +287,8 @@ struct TrialResult {
   /// CageSpec the largest constraint_violation of the commanded formation
   /// over the trial (<= 0: kept at every step). Empty / 0 for two fingers.
   double max_dispersion = 0.0;
+  /// n fingers: the least commanded dispersion (a combined cage's floor check).
+  double min_dispersion = std::numeric_limits<double>::infinity();
   std::vector<double> max_constraint_violation;
   Vec3 final_position = Vec3::Zero();  ///< the object's centroid at the end (world)
   bool control_path = false;      ///< exceeded control: an escape path was found and followed
