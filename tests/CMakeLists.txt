@@ -105,7 +105,8 @@ caging_add_tests(LIBS caging::validation SOURCES
   validation/test_validation_heavy.cpp
   validation/test_validation_n_finger.cpp
   validation/test_validation_n_finger_heavy.cpp
-  validation/test_validation_kept_formation.cpp)
+  validation/test_validation_kept_formation.cpp
+  validation/test_validation_kept_formation_heavy.cpp)
 caging_add_tests(LIBS caging::validation SOURCES validation/test_untestable.cpp)
 caging_add_tests(LIBS caging::importers SOURCES importers/test_mjcf_body.cpp)
 caging_add_tests(LIBS caging::reports SOURCES reports/test_reports.cpp)

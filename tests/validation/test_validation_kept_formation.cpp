@@ -6,6 +6,7 @@
 // formation is inside the band; a seed determines a trial; bad specs are
 // refused. The cages come from RobustCaging and CombinedCaging (allowed in
 // tests); the validation library never sees them.
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <memory>
@@ -101,21 +102,31 @@ TEST(KeptFormationValidation, TheRobustSlotBoxHoldsWithinTheToleranceAndNotBeyon
   for (const EngineResult& r : run_engines(within, "slot box robust within")) {
     EXPECT_EQ(r.escapes, 0) << to_string(r.engine);
     EXPECT_EQ(r.invalid, 0) << to_string(r.engine);
+    double reached = 0.0;
     for (const TrialResult& t : r.per_trial) {
       // The monitor's deformation_exact of every commanded formation: at most
-      // t (1 - m), and the keys used a good part of it.
+      // t (1 - m); the fingers did deform (a key is ||u||_p = 40-100 % of the
+      // bound, its delta_p at most that: another rigid copy may fit better).
       EXPECT_LE(t.max_dispersion, s.bound * (1 + 1e-9)) << t.trial;
-      EXPECT_GT(t.max_dispersion, 0.4 * s.bound) << t.trial;
+      EXPECT_GT(t.max_dispersion, 0.1 * s.bound) << t.trial;
       EXPECT_LE(t.max_distance_error, 1e-9 * s.bound) << t.trial;
+      reached = std::max(reached, t.max_dispersion);
     }
+    EXPECT_GT(reached, 0.5 * s.bound) << to_string(r.engine);
   }
+  // The control: the fingers leave the cavity on an OMPL path, then hold;
+  // the object must then fall L + rho + r = 3.8 from their centroid, which
+  // 2 s leave short in about half the trials, 4 s in few.
   opt.exceed = true;
+  opt.seconds = 4.0;
   const Validation exceeded(o, spec, opt);
   EXPECT_DOUBLE_EQ(exceeded.setup().far_distance, spec.critical_value * opt.exceed_factor);
   EXPECT_GT(exceeded.setup().control_paths, 0);
   for (const EngineResult& r : run_engines(exceeded, "slot box robust exceeded")) {
     EXPECT_EQ(r.invalid, 0) << to_string(r.engine);
     EXPECT_GE(2 * r.escapes, r.trials + 1) << to_string(r.engine);  // most trials
+    // The control's paths keep the exceeded level at every waypoint.
+    for (const TrialResult& t : r.per_trial) EXPECT_LE(t.max_dispersion, exceeded.setup().far_distance * (1 + 1e-9));
   }
 }
 
@@ -126,23 +137,34 @@ TEST(KeptFormationValidation, TheCombinedPinchHoldsInsideItsInterval) {
   const double c = spec.critical_value;
   ProtocolOptions opt;
   opt.trials = ci_trials(4);
+  // Fingers of radius 0.02 (0.0066 L): a sphere finger's centre must open
+  // about 2.2 r wider than a point finger to get round the bar's corners, so
+  // with the default 0.02 L (0.061) the spheres need a distance of about
+  // 1.58 (delta 0.37), beyond the exceeded level's 1.555 (delta 0.34), and
+  // the control could not show an escape.
+  opt.finger_radius = 0.02;
   const Validation within(o, spec, opt);
   const ProtocolSetup& s = within.setup();
   // The band [a + m (c - a), c - m (c - a)] with a = 0.
   EXPECT_NEAR(s.floor, s.margin * c, 1e-12);
   EXPECT_NEAR(s.bound, c * (1 - s.margin), 1e-12);
-  // The representative is the formation itself (dispersion 0 = a): the
-  // start is lifted a quarter into the band.
-  EXPECT_NEAR(s.start_distance, s.floor + 0.25 * (s.bound - s.floor), 1e-9);
+  // The representative (1, 1.337) (0, 0.673) has the least dispersion 0 =
+  // a on the bar's corners; pushed out by 1.1 r it is inside the band.
+  EXPECT_GT(s.start_distance, s.floor);
+  EXPECT_LT(s.start_distance, s.bound);
   for (const EngineResult& r : run_engines(within, "C pinch combined within")) {
     EXPECT_EQ(r.escapes, 0) << to_string(r.engine);
     EXPECT_EQ(r.invalid, 0) << to_string(r.engine);
+    double highest = -1.0, lowest = 1.0;
     for (const TrialResult& t : r.per_trial) {
       EXPECT_LE(t.max_dispersion, s.bound * (1 + 1e-9)) << t.trial;
       EXPECT_GE(t.min_dispersion, s.floor - 1e-9 * c) << t.trial;
-      // The keys went toward both ends of the band.
-      EXPECT_GT(t.max_dispersion, s.start_distance) << t.trial;
+      highest = std::max(highest, t.max_dispersion);
+      lowest = std::min(lowest, t.min_dispersion);
     }
+    // The keys went most of the way toward both ends of the band.
+    EXPECT_GT(highest, s.start_distance + 0.5 * (s.bound - s.start_distance)) << to_string(r.engine);
+    EXPECT_LT(lowest, s.start_distance - 0.5 * (s.start_distance - s.floor)) << to_string(r.engine);
   }
   opt.exceed = true;
   const Validation exceeded(o, spec, opt);
@@ -150,8 +172,12 @@ TEST(KeptFormationValidation, TheCombinedPinchHoldsInsideItsInterval) {
   for (const EngineResult& r : run_engines(exceeded, "C pinch combined exceeded")) {
     EXPECT_EQ(r.invalid, 0) << to_string(r.engine);
     EXPECT_GE(2 * r.escapes, r.trials + 1) << to_string(r.engine);
-    // The control keeps the lower end a = 0 (the planners' floor).
-    for (const TrialResult& t : r.per_trial) EXPECT_GE(t.min_dispersion, -1e-9) << t.trial;
+    // The control keeps the lower end a = 0 (the planners' floor) and the
+    // exceeded level a + 1.75 (c - a).
+    for (const TrialResult& t : r.per_trial) {
+      EXPECT_GE(t.min_dispersion, -1e-9) << t.trial;
+      EXPECT_LE(t.max_dispersion, exceeded.setup().far_distance * (1 + 1e-9)) << t.trial;
+    }
   }
 }
 

@@ -64,6 +64,15 @@ double kept_max_scale(const FormationRules& rules, const std::vector<Vec3>& shap
   return alpha;
 }
 
+// Every waypoint of a control path (0.05 L apart or closer) keeps the
+// exceeded level and the floor.
+bool kept_along(const FormationRules& rules, const std::vector<std::vector<Vec3>>& path) {
+  return std::all_of(path.begin(), path.end(), [&](const std::vector<Vec3>& q) {
+    const double v = rules.value(q);
+    return v <= rules.far && v >= rules.floor;
+  });
+}
+
 // A kept formation's floor (combined caging) holds at the key and along the
 // straight way to it (the least of the parabola, exact).
 bool floor_kept_along(const FormationRules& rules, const std::vector<Vec3>& a, const std::vector<Vec3>& b) {
@@ -395,7 +404,14 @@ std::vector<std::vector<std::vector<Vec3>>> search_formation_escapes(const Objec
   planners::Placement start;
   for (const auto& p : setup.start) start.push_back(p.head(w));
   const double L = setup.circumradius;
-  for (int attempt = 0; attempt < 2 * count && static_cast<int>(paths.size()) < count; ++attempt) {
+  // A kept formation's path pushed out to the start clearance can leave the
+  // level (a pinch grazing a corner opens by up to 2.2 r) or dip below the
+  // floor: such a path is dropped and the search goes on 15 % of the way
+  // lower (toward the lower end a), with more attempts.
+  double level = rules.far;
+  const double lower_end = !rules.measure ? 0.0 : std::isfinite(rules.floor) ? rules.floor : rules.measure->least();
+  const int attempts = rules.measure ? 4 * count : 2 * count;
+  for (int attempt = 0; attempt < attempts && static_cast<int>(paths.size()) < count; ++attempt) {
     planners::EscapeOptions eo;
     eo.planner = "RRTConnect";
     // The iteration budget binds long before the time limit, so a seed
@@ -405,7 +421,7 @@ std::vector<std::vector<std::vector<Vec3>>> search_formation_escapes(const Objec
     eo.seed = static_cast<std::uint32_t>(trial_seed(seed ^ 0x0E5CA9E5ull, attempt) >> 32);
     planners::EscapeResult found;
     try {
-      found = planners::find_escape(problem, start, rules.far, eo);
+      found = planners::find_escape(problem, start, level, eo);
     } catch (const Cancelled&) {
       throw;
     } catch (const std::exception&) {
@@ -466,6 +482,10 @@ std::vector<std::vector<std::vector<Vec3>>> search_formation_escapes(const Objec
       refined.push_back(b);
     };
     for (std::size_t i = 1; i < path.size(); ++i) refine(refine, path[i - 1], path[i], 0);
+    if (rules.measure && !kept_along(rules, refined)) {
+      level = lower_end + 0.85 * (level - lower_end);
+      continue;
+    }
     paths.push_back(std::move(refined));
   }
   return paths;

@@ -127,6 +127,40 @@
 //    below the level (as for two fingers); the constraints are recorded, not
 //    enforced, along the control (the push-out may cross a maxdist by ~r).
 //
+// Kept formations (CageSpec::deformation or ::interval; 2D, the n-finger
+// protocol's engines, loads, seeds, compliance, certificate and invalidity
+// rules), see formation_measure.h:
+//  * robust (chapter VIII): the measure is delta_p from the formation o
+//    (deformation_exact), the critical value the tolerance t, the bound
+//    t (1 - m). The start's nearest rigid copy g0(o) is the reference; keys
+//    are g0(o) + u_k with ||u_k||_p = 40-100 % of the way from delta_p(start)
+//    to the bound, so every planned formation g0(o) + u(t) has
+//    ||u(t)||_p <= t (1 - m) (a convex combination of displacements; a norm is
+//    convex) and the trial's rigid motion on top does not change delta_p.
+//    Compliance: opening scales about the centroid only as far as the
+//    displacement from g0(o) keeps the bound (convex in the scale:
+//    bisection); closing blends toward the start (g0(o) + u_0).
+//  * combined (chapter VII): a quadratic dispersion delta kept in the band
+//    [a + m (c - a), c - m (c - a)] (without a lower end a: below
+//    c - m (c - least), no floor). Keys scale a deformed start shape about its
+//    centroid to a target toward either end (delta - least scales by the
+//    square); a key whose straight way from the previous one dips below the
+//    floor (the parabola's least, exact) is redrawn, and a yield below it is
+//    not commanded. A representative on the floor (a combined set's has the
+//    least dispersion) is lifted a quarter into the band by scaling about its
+//    centroid (the dispersion rises along the way, so it is the same set).
+//    Thin cages: the margin becomes quality / (4 (c - a)).
+//  * a placement or pushed-out start outside the band makes the cage
+//    untestable (UntestableCage with the reason), not bad input.
+//  * the monitor records the largest and least commanded value
+//    (TrialResult::max_dispersion, min_dispersion) and fails a within trial
+//    that leaves the band.
+//  * exceeded control: the level a + exceed_factor (c - a) (robust: 1.75 t),
+//    the floor a kept; escape paths from planners::find_escape with
+//    deformation_dispersion (the box widened as `caging robust --crosscheck`
+//    does) or the quadratic dispersion with its exact segment minimum and
+//    Dispersion::floor.
+//
 // Finger radius: a sphere finger excludes more of the object's configuration
 // space than a point finger at its centre, so a placement of centres in a
 // point-finger cage stays caged with sphere fingers as long as the centres
