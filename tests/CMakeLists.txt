@@ -108,6 +108,7 @@ caging_add_tests(LIBS caging::validation SOURCES
   validation/test_validation_kept_formation.cpp
   validation/test_validation_kept_formation_heavy.cpp)
 caging_add_tests(LIBS caging::validation SOURCES validation/test_untestable.cpp)
+caging_add_tests(LIBS caging::validation SOURCES apps/test_cli_kept_formation_validate.cpp)
 caging_add_tests(LIBS caging::importers SOURCES importers/test_mjcf_body.cpp)
 caging_add_tests(LIBS caging::reports SOURCES reports/test_reports.cpp)
 
