@@ -18,6 +18,7 @@
 #include "caging/roadmaps/combined_caging.h"
 #include "caging/roadmaps/robust_caging.h"
 #include "caging/solvers/deformation.h"
+#include "caging/solvers/dispersion.h"
 #include "caging/solvers/formation_dispersion.h"
 #include "caging/validation/validation.h"
 #include "support/test_shapes.h"
@@ -130,55 +131,80 @@ TEST(KeptFormationValidation, TheRobustSlotBoxHoldsWithinTheToleranceAndNotBeyon
   }
 }
 
-TEST(KeptFormationValidation, TheCombinedPinchHoldsInsideItsInterval) {
+// Within the band [a + m (c - a), c - m (c - a)]: no escape, no invalid
+// trial, every commanded dispersion inside it and the keys most of the way
+// to both ends. Exceeded (a + 1.75 (c - a), the floor a kept): escapes in
+// most trials, every commanded dispersion in [a, a + 1.75 (c - a)].
+void expect_interval_holds_and_breaks(const CageSpec& spec, const std::string& what) {
   const Object o = c_shape();
-  const CageSpec spec = combined_pinch_cage();
-  ASSERT_NEAR(spec.critical_value, 0.5 * (2.0 / 1.44 - 1.0), 1e-9);
-  const double c = spec.critical_value;
+  const double c = spec.critical_value, a = spec.interval->lower;
   ProtocolOptions opt;
   opt.trials = ci_trials(4);
   // Fingers of radius 0.02 (0.0066 L): a sphere finger's centre must open
   // about 2.2 r wider than a point finger to get round the bar's corners, so
   // with the default 0.02 L (0.061) the spheres need a distance of about
-  // 1.58 (delta 0.37), beyond the exceeded level's 1.555 (delta 0.34), and
-  // the control could not show an escape.
+  // 1.58 (formation delta 0.37), beyond the exceeded level's 1.555 (delta
+  // 0.34), and the control could not show an escape.
   opt.finger_radius = 0.02;
   const Validation within(o, spec, opt);
   const ProtocolSetup& s = within.setup();
-  // The band [a + m (c - a), c - m (c - a)] with a = 0.
-  EXPECT_NEAR(s.floor, s.margin * c, 1e-12);
-  EXPECT_NEAR(s.bound, c * (1 - s.margin), 1e-12);
-  // The representative (1, 1.337) (0, 0.673) has the least dispersion 0 =
-  // a on the bar's corners; pushed out by 1.1 r it is inside the band.
-  EXPECT_GT(s.start_distance, s.floor);
-  EXPECT_LT(s.start_distance, s.bound);
-  for (const EngineResult& r : run_engines(within, "C pinch combined within")) {
-    EXPECT_EQ(r.escapes, 0) << to_string(r.engine);
-    EXPECT_EQ(r.invalid, 0) << to_string(r.engine);
-    double highest = -1.0, lowest = 1.0;
+  EXPECT_NEAR(s.floor, a + s.margin * (c - a), 1e-12 * c) << what;
+  EXPECT_NEAR(s.bound, c - s.margin * (c - a), 1e-12 * c) << what;
+  // The representative (1, 1.337) (0, 0.673) has the least dispersion a on
+  // the bar's corners; pushed out by 1.1 r (and lifted) it is inside the band.
+  EXPECT_GT(s.start_distance, s.floor) << what;
+  EXPECT_LT(s.start_distance, s.bound) << what;
+  for (const EngineResult& r : run_engines(within, what + " within")) {
+    EXPECT_EQ(r.escapes, 0) << what << " " << to_string(r.engine);
+    EXPECT_EQ(r.invalid, 0) << what << " " << to_string(r.engine);
+    double highest = -1e300, lowest = 1e300;
     for (const TrialResult& t : r.per_trial) {
-      EXPECT_LE(t.max_dispersion, s.bound * (1 + 1e-9)) << t.trial;
-      EXPECT_GE(t.min_dispersion, s.floor - 1e-9 * c) << t.trial;
+      EXPECT_LE(t.max_dispersion, s.bound + 1e-9 * c) << what << " " << t.trial;
+      EXPECT_GE(t.min_dispersion, s.floor - 1e-9 * c) << what << " " << t.trial;
       highest = std::max(highest, t.max_dispersion);
       lowest = std::min(lowest, t.min_dispersion);
     }
-    // The keys went most of the way toward both ends of the band.
-    EXPECT_GT(highest, s.start_distance + 0.5 * (s.bound - s.start_distance)) << to_string(r.engine);
-    EXPECT_LT(lowest, s.start_distance - 0.5 * (s.start_distance - s.floor)) << to_string(r.engine);
+    EXPECT_GT(highest, s.start_distance + 0.5 * (s.bound - s.start_distance)) << what << " " << to_string(r.engine);
+    EXPECT_LT(lowest, s.start_distance - 0.5 * (s.start_distance - s.floor)) << what << " " << to_string(r.engine);
   }
   opt.exceed = true;
   const Validation exceeded(o, spec, opt);
-  EXPECT_NEAR(exceeded.setup().far_distance, opt.exceed_factor * c, 1e-12);
-  for (const EngineResult& r : run_engines(exceeded, "C pinch combined exceeded")) {
-    EXPECT_EQ(r.invalid, 0) << to_string(r.engine);
-    EXPECT_GE(2 * r.escapes, r.trials + 1) << to_string(r.engine);
-    // The control keeps the lower end a = 0 (the planners' floor) and the
-    // exceeded level a + 1.75 (c - a).
+  EXPECT_NEAR(exceeded.setup().far_distance, a + opt.exceed_factor * (c - a), 1e-12 * c) << what;
+  for (const EngineResult& r : run_engines(exceeded, what + " exceeded")) {
+    EXPECT_EQ(r.invalid, 0) << what << " " << to_string(r.engine);
+    EXPECT_GE(2 * r.escapes, r.trials + 1) << what << " " << to_string(r.engine);
     for (const TrialResult& t : r.per_trial) {
-      EXPECT_GE(t.min_dispersion, -1e-9) << t.trial;
-      EXPECT_LE(t.max_dispersion, exceeded.setup().far_distance * (1 + 1e-9)) << t.trial;
+      EXPECT_GE(t.min_dispersion, a - 1e-9 * c) << what << " " << t.trial;
+      EXPECT_LE(t.max_dispersion, exceeded.setup().far_distance + 1e-9 * c) << what << " " << t.trial;
     }
   }
+}
+
+TEST(KeptFormationValidation, TheCombinedPinchHoldsInsideItsInterval) {
+  const CageSpec spec = combined_pinch_cage();
+  ASSERT_NEAR(spec.critical_value, 0.5 * (2.0 / 1.44 - 1.0), 1e-9);
+  expect_interval_holds_and_breaks(spec, "C pinch, formation dispersion");
+}
+
+// adj2 for two fingers is 2 d^2: the pinch's lower end 2 x 1.2^2 = 2.88,
+// the critical value 2 x sqrt(2)^2 = 4.
+TEST(KeptFormationValidation, TheAdj2PinchHoldsInsideItsInterval) {
+  CombinedOptions options;
+  options.dispersion = "adj2";
+  options.fingers = 2;
+  options.lower = 2.88;
+  const CombinedCaging combined(c_shape(), options);
+  const auto& sets = combined.result().solution_sets;
+  ASSERT_EQ(sets.size(), 1u);
+  ASSERT_NEAR(sets[0].critical_value, 4.0, 1e-9);
+  CageSpec spec;
+  spec.critical_value = sets[0].critical_value;
+  spec.placement = sets[0].representative;
+  DispersionInterval interval;
+  interval.dispersion = std::make_shared<const QuadraticDispersion>(QuadraticDispersion::pair(*make_dispersion("adj2", 2)));
+  interval.lower = 2.88;
+  spec.interval = interval;
+  expect_interval_holds_and_breaks(spec, "C pinch, adj2");
 }
 
 TEST(KeptFormationValidation, ASeedDeterminesATrial) {
