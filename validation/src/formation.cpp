@@ -407,7 +407,9 @@ std::vector<std::vector<std::vector<Vec3>>> search_formation_escapes(const Objec
   // A kept formation's path pushed out to the start clearance can leave the
   // level (a pinch grazing a corner opens by up to 2.2 r) or dip below the
   // floor: such a path is dropped and the search goes on 15 % of the way
-  // lower (toward the lower end a), with more attempts.
+  // lower (toward the lower end a), with more attempts, the budget doubling
+  // after each `count` of them (the maze's corridors: 20000 iterations found
+  // no path for 7 of its 25 combined sets).
   double level = rules.far;
   const double lower_end = !rules.measure ? 0.0 : std::isfinite(rules.floor) ? rules.floor : rules.measure->least();
   const int attempts = rules.measure ? 4 * count : 2 * count;
@@ -417,7 +419,7 @@ std::vector<std::vector<std::vector<Vec3>>> search_formation_escapes(const Objec
     // The iteration budget binds long before the time limit, so a seed
     // determines the path whatever the machine load.
     eo.time_limit = 1e6;
-    eo.max_iterations = 20000;
+    eo.max_iterations = 20000ull << (rules.measure ? attempt / count : 0);
     eo.seed = static_cast<std::uint32_t>(trial_seed(seed ^ 0x0E5CA9E5ull, attempt) >> 32);
     planners::EscapeResult found;
     try {

@@ -535,23 +535,50 @@ void Validation::Impl::setup_formation(const CageSpec& cage) {
     refuse("validation: the placement's " + S.dispersion + " " + fmt(d_place) + " is not inside the tolerance bound " +
            fmt(S.bound) + (S.margin_reduced ? "" : " (the margin " + fmt(margin) + " of the claim's interval)"));
   // A combined set's representative has its least dispersion, often the
-  // lower end itself: the start is lifted into the band by scaling the
-  // pushed-out grasp about its centroid (the dispersion rises monotonically
-  // along the way, below c: the same set) a quarter into the band.
+  // lower end itself: the start is lifted a quarter into the band by a
+  // straight move of the pushed-out grasp that keeps the dispersion in
+  // [a, c) (the same set) and every finger clear of the object (sampled):
+  // scaling about its centroid or one of its fingers (translation
+  // invariance: the dispersion less its least value scales by the square),
+  // else along up to 64 random directions (the quadratic's crossing of the
+  // target from three values; fingers pressed into corners along their line).
   const double lift_to = S.floor + 0.25 * (S.bound - S.floor);
   auto lift_into_band = [&](std::vector<Vec3>& start, double r) {
     if (!rules.measure || !std::isfinite(S.floor)) return;
     const double v = rules.value(start), least = rules.measure->least();
     if (v >= lift_to || !(v > least)) return;
+    auto try_move = [&](const std::vector<Vec3>& to) {
+      if (rules.measure->segment_min(rules.matrix(start), rules.matrix(to)) < lower) return false;
+      for (std::size_t f = 0; f < start.size(); ++f)
+        for (int k = 1; k <= 32; ++k)
+          if (signed_distance(object, start[f] + (k / 32.0) * (to[f] - start[f])) < 1.1 * r) return false;
+      start = to;
+      return true;
+    };
     const double alpha = std::sqrt((lift_to - least) / (v - least));
-    const Vec3 centre = detail::FormationRules::centroid(start);
-    std::vector<Vec3> lifted(start);
-    for (auto& q : lifted) q = centre + alpha * (q - centre);
-    // Each finger's straight way out must clear the object (sampled).
-    for (std::size_t f = 0; f < start.size(); ++f)
-      for (int k = 1; k <= 32; ++k)
-        if (signed_distance(object, start[f] + (k / 32.0) * (lifted[f] - start[f])) < 1.1 * r) return;
-    start = std::move(lifted);
+    std::vector<Vec3> pivots{detail::FormationRules::centroid(start)};
+    pivots.insert(pivots.end(), start.begin(), start.end());
+    std::vector<Vec3> to(start.size());
+    for (const Vec3& pivot : pivots) {
+      for (std::size_t f = 0; f < start.size(); ++f) to[f] = pivot + alpha * (start[f] - pivot);
+      if (try_move(to)) return;
+    }
+    detail::Rng rng(0x11F7B4DDull);
+    for (int attempt = 0; attempt < 64; ++attempt) {
+      std::vector<Vec3> u(start.size(), Vec3::Zero());
+      for (auto& d : u) d.head<2>() = Eigen::Vector2d(rng.normal(), rng.normal()) * (0.1 * L);
+      auto at = [&](double t) {
+        for (std::size_t f = 0; f < start.size(); ++f) to[f] = start[f] + t * u[f];
+        return rules.value(to);
+      };
+      // value(t) = v + b t + q t^2 from t = 0, 1/2, 1.
+      const double f1 = at(1.0), fm = at(0.5);
+      const double q = 2.0 * (v + f1 - 2.0 * fm), b = 4.0 * fm - 3.0 * v - f1;
+      const double disc = b * b + 4.0 * q * (lift_to - v);
+      if (!(q > 0) || !(disc >= 0)) continue;
+      (void)at((-b + std::sqrt(disc)) / (2.0 * q));
+      if (try_move(to)) return;
+    }
   };
   // Every finger pushed out of the object to a clearance 1.1 r; a finger on a
   // between constraint's segment is put back on it (and must clear r).
