@@ -74,19 +74,15 @@ inline void add_kept_formation_validation(CLI::App& app, KeptFormationValidation
                       "--validate: tolerance margin m (a share of the claim's interval)", /*with_seed=*/false);
 }
 
-/// Runs the protocol on the sets' claims (a queried placement's claim, id -1,
-/// is left out) with base seed `seed`; the table goes to stdout, the report
-/// is returned (JSON `validation`).
-inline validation::ValidateReport validate_kept_formation(const CheckedSetting& setting, std::vector<Claim> claims,
+/// Runs the protocol on the sets' claims with base seed `seed`; the table
+/// goes to stdout, the report is returned (JSON `validation`).
+inline validation::ValidateReport validate_kept_formation(const CheckedSetting& setting, const std::vector<Claim>& claims,
                                                           KeptFormationValidation& v, std::uint64_t seed,
                                                           const char* command) {
   validation::check_physics_scene(setting, command);
-  std::erase_if(claims, [](const Claim& c) { return c.id < 0; });
   v.request.physics.seed = seed;
-  v.request.control = true;
-  v.request.sets = claims.size();
   std::printf("physics validation:\n");
-  return validation::validate_claims(setting, claims, v.request, print_line);
+  return validation::validate_solution_sets(setting, claims, v.request, print_line);
 }
 
 }  // namespace caging::cli

@@ -20,6 +20,9 @@
 #include "caging/support/error.h"
 #include "caging/io/result_json.h"
 #include "caging/geometry/shape_bounds.h"
+#ifdef CAGING_HAVE_VALIDATION
+#include "caging/validation/campaign.h"
+#endif
 
 namespace caging::python {
 
@@ -85,6 +88,13 @@ void take_cage_options(Options& options, CageRequest& request);
 
 /// The CLI's range checks of the cage options (CLI11 validators there).
 void check_cage_request(const CageRequest& request);
+
+#ifdef CAGING_HAVE_VALIDATION
+/// The physics options (engine, trials, seconds, margin, seed, exceed_factor,
+/// finger_radius, timestep) with the CLI's ranges; without `with_seed` the
+/// caller takes "seed" itself (robust() and combined(): the crosscheck's).
+void take_physics(Options& options, validation::PhysicsRequest& request, bool with_seed = true);
+#endif
 
 /// The scene of a call's object argument (None: the embedded default object;
 /// a path; a caging.Object; caging.Bounds; or inner=/outer= options) with the

@@ -108,12 +108,14 @@ Report crosscheck(const py::object& object, const py::kwargs& kwargs) {
 #endif
 
 #ifdef CAGING_HAVE_VALIDATION
-void take_physics(Options& o, validation::PhysicsRequest& r) {
+}  // namespace
+
+void take_physics(Options& o, validation::PhysicsRequest& r, bool with_seed) {
   o.take("engine", r.engine);
   o.take("trials", r.trials);
   o.take("seconds", r.seconds);
   o.take("margin", r.margin);
-  o.take("seed", r.seed);
+  if (with_seed) o.take("seed", r.seed);
   o.take("exceed_factor", r.exceed_factor);
   o.take("finger_radius", r.finger_radius);
   o.take("timestep", r.timestep);
@@ -125,6 +127,8 @@ void take_physics(Options& o, validation::PhysicsRequest& r) {
   if (!(r.finger_radius >= 0.0 && r.finger_radius <= 1e12)) throw InputError("--finger-radius: expected 0 to 1e12");
   if (!(r.timestep >= 1e-5 && r.timestep <= 0.01)) throw InputError("--timestep: expected 1e-5 to 0.01");
 }
+
+namespace {
 
 Report validate(const py::object& object, const py::object& cage, const py::kwargs& kwargs) {
   Options o("validate", kwargs);

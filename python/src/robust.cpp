@@ -3,6 +3,7 @@
 // with the OMPL checker on their cages when asked; what `caging robust` and
 // `caging combined` write with --json.
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <optional>
 
@@ -12,6 +13,7 @@
 #include "caging/io/robust_json.h"
 #include "caging/roadmaps/combined_caging.h"
 #include "caging/roadmaps/robust_caging.h"
+#include "caging/support/line_sink.h"
 #ifdef CAGING_HAVE_PLANNERS
 #include "caging/planners/check_runs.h"
 #endif
@@ -70,6 +72,41 @@ void take_check_budget(Options& o, planners::CrossCheckRequest& check) {
 }
 #endif
 
+// validate=True and its physics options (as the CLI's --validate: 5 trials
+// by default; the seed is the crosscheck's).
+struct SetValidation {
+  bool validate = false;
+  std::uint64_t seed = 1;
+#ifdef CAGING_HAVE_VALIDATION
+  validation::ValidateRequest request;
+#endif
+};
+
+SetValidation take_set_validation(Options& o) {
+  SetValidation v;
+  o.take("validate", v.validate);
+#ifdef CAGING_HAVE_VALIDATION
+  v.request.physics.trials = 5;
+  take_physics(o, v.request.physics, /*with_seed=*/false);
+#endif
+  return v;
+}
+
+// The physics protocol on every set when asked (JSON `validation`), else null.
+Json validated_sets(const SetValidation& v, const CheckedSetting& setting, const std::vector<Claim>& claims,
+                    const char* function, const LineSink& print) {
+  if (!v.validate) return nullptr;
+#ifdef CAGING_HAVE_VALIDATION
+  validation::check_physics_scene(setting, function);
+  validation::ValidateRequest request = v.request;
+  request.physics.seed = v.seed;
+  return validation::validate_solution_sets(setting, claims, request, print).json;
+#else
+  (void)setting, (void)claims, (void)print;
+  throw InputError(std::string(function) + "(): validate needs the module built with the physics validation");
+#endif
+}
+
 // A placement as an (n, 2) array-like with n its length.
 Placement points_of(const py::object& value, const std::string& what) {
   return placement_of(value, static_cast<int>(py::len(value)), 2, what);
@@ -92,6 +129,10 @@ Report robust(const py::object& object, const py::object& formation, const py::k
   planners::CrossCheckRequest check;
   check.eps = 0.1;  // the CLI's default for robust cages (lower bounds a few percent below the truth)
   take_check_budget(o, check);
+#endif
+  SetValidation physics = take_set_validation(o);
+#ifdef CAGING_HAVE_PLANNERS
+  physics.seed = check.seed;  // --seed: the crosscheck's and the physics' base seed
 #endif
   o.finish();
   const RobustInput in = robust_input(object);
@@ -120,6 +161,9 @@ Report robust(const py::object& object, const py::object& formation, const py::k
       throw InputError("robust(): crosscheck needs the module built with the planners");
 #endif
     }
+    if (physics.validate)
+      j["validation"] = validated_sets(physics, robust_checked_setting(in.object, in.name, caging.result()),
+                                       robust_claims(caging.result(), placement, answer), "robust", collect(out));
     return j;
   });
   return out;
@@ -142,6 +186,10 @@ Report combined(const py::object& object, const py::kwargs& kwargs) {
 #ifdef CAGING_HAVE_PLANNERS
   planners::CrossCheckRequest check;
   take_check_budget(o, check);
+#endif
+  SetValidation physics = take_set_validation(o);
+#ifdef CAGING_HAVE_PLANNERS
+  physics.seed = check.seed;  // --seed: the crosscheck's and the physics' base seed
 #endif
   o.finish();
   if (formation.is_none() && options.dispersion.empty())
@@ -179,6 +227,9 @@ Report combined(const py::object& object, const py::kwargs& kwargs) {
       throw InputError("combined(): crosscheck needs the module built with the planners");
 #endif
     }
+    if (physics.validate)
+      j["validation"] = validated_sets(physics, combined_checked_setting(in.object, in.name, caging.result()),
+                                       combined_claims(caging.result()), "combined", collect(out));
     return j;
   });
   return out;
@@ -191,14 +242,17 @@ void bind_robust(py::module_& m) {
         "Combined squeezing-stretching caging (2D, thesis chapter VII): object is a path or a caging.Object. "
         "Options formation ((n, 2) array: the formation-fixing dispersion delta_p^2) with lambda_, or dispersion "
         "('adj2') with fingers; lower (the lower bound, default 0; -math.inf: squeezing), threads, placement (to "
-        "query; default the formation), crosscheck (with eps, time, seed, iterations). Returns a Report whose "
-        "to_json() equals `caging combined --json`.");
+        "query; default the formation), crosscheck (with eps, time, seed, iterations), validate (the physics protocol "
+        "on every set, with trials (default 5), engine, seconds, margin, finger_radius, exceed_factor, timestep; seed "
+        "as for crosscheck). Returns a Report whose to_json() equals `caging combined --json`.");
   m.def("robust", &robust, py::arg("object"), py::arg("formation"),
         "Robust caging (2D, thesis chapter VIII): object is a path, a caging.Object or caging.Bounds; formation an "
         "(n, 2) array of the fingers to keep up to a rigid motion. Options p (1, 2 or 'inf'), m, M, threads, "
         "placement (the grasp to rate; default the formation as placed), crosscheck (the OMPL checker on every set; "
-        "with eps, time, seed, iterations). Returns a Report whose to_json() equals `caging robust --json`: "
-        "solution_sets, query (the grasp's tolerance), crosscheck.");
+        "with eps, time, seed, iterations), validate (the physics protocol on every set, with trials (default 5), "
+        "engine, seconds, margin, finger_radius, exceed_factor, timestep; seed as for crosscheck). Returns a Report "
+        "whose to_json() equals `caging robust --json`: solution_sets, query (the grasp's tolerance), crosscheck, "
+        "validation.");
 }
 
 }  // namespace caging::python

@@ -469,6 +469,28 @@ def test_combined_equals_cli(tmp_path):
         assert [v["consistency"] for v in checked.crosscheck["cages"]] == ["pass"]
 
 
+def test_combined_and_robust_validate_equal_cli(tmp_path):
+    if not hasattr(caging, "validate"):
+        pytest.skip("physics validation not built")
+    c_shape = tmp_path / "c_shape.json"
+    c_shape.write_text(json.dumps({"dimension": 2, "polygons": [[[0, 0], [4, 0], [4, 1], [1, 1], [1, 3], [4, 3], [4, 4],
+                                                                 [0, 4]]]}))
+    wall_clock = {"trials_per_second"}
+    r = caging.combined(str(c_shape), formation=[[-0.1, 2.0], [1.1, 2.0]], lower=0.0, validate=True, trials=2,
+                        finger_radius=0.02, seed=3)
+    cli = cli_json(tmp_path, "combined", c_shape, "--formation", "-0.1,2,1.1,2", "--lower", "0", "--validate",
+                   "--trials", "2", "--finger-radius", "0.02", "--seed", "3")
+    assert loads_without(r.to_json(), wall_clock) == loads_without(cli, wall_clock)
+    summary = json.loads(r.to_json())["validation"]["summary"]
+    assert summary["cages_run"] == 1 and summary["escapes_within_tolerance"] == 0 and summary["invalid_trials"] == 0
+    robust = json.loads(caging.robust(str(c_shape), [[-0.1, 2.0], [1.1, 2.0]], p=2, validate=True, trials=1,
+                                      engine="bullet").to_json())
+    assert robust["validation"]["trials"] == 1
+    assert robust["validation"]["summary"]["escapes_within_tolerance"] == 0
+    with pytest.raises(caging.InputError, match="--trials"):
+        caging.combined(str(c_shape), formation=[[-0.1, 2.0], [1.1, 2.0]], validate=True, trials=0)
+
+
 def test_options_of_a_result_are_fixed():
     if not hasattr(caging, "crosscheck"):
         pytest.skip("planners not built")

@@ -392,6 +392,14 @@ ValidateReport validate_claims(const CheckedSetting& scene, const std::vector<Cl
   return report;
 }
 
+ValidateReport validate_solution_sets(const CheckedSetting& setting, std::vector<Claim> claims, ValidateRequest request,
+                                      const LineSink& print) {
+  std::erase_if(claims, [](const Claim& c) { return c.id < 0; });
+  request.control = true;
+  request.sets = claims.size();
+  return validate_claims(setting, claims, request, print);
+}
+
 // ---------------------------------------------------------------- simulate
 
 namespace {

@@ -62,6 +62,13 @@ struct ValidateReport {
 [[nodiscard]] ValidateReport validate_claims(const CheckedSetting& setting, const std::vector<Claim>& claims,
                                              const ValidateRequest& request, const LineSink& print = {});
 
+/// `caging robust|combined --validate` (and the Python validate=): validate_claims
+/// on the solution sets' claims of a kept formation's setting (a queried
+/// placement's claim, id -1, is left out), with the exceeded control.
+/// Throws InputError for a scene physics cannot model.
+[[nodiscard]] ValidateReport validate_solution_sets(const CheckedSetting& setting, std::vector<Claim> claims,
+                                                    ValidateRequest request, const LineSink& print = {});
+
 struct SimulateRequest {
   PhysicsRequest physics;
   bool within = true;     ///< the trials within tolerance
