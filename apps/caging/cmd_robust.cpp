@@ -154,6 +154,9 @@ Command add_robust_command(CLI::App& root) {
             if (!state->pregrasps.empty()) {
               if (state->crosscheck || !state->placement.empty())
                 throw InputError("--pregrasps: not with --crosscheck or --placement");
+#ifdef CAGING_HAVE_VALIDATION
+              if (state->physics.validate) throw InputError("--pregrasps: not with --validate");
+#endif
               if (state->object.empty()) throw InputError("--pregrasps: give OBJECT");
               Json j;
               j["object"] = state->object;

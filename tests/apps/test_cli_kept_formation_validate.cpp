@@ -64,6 +64,8 @@ TEST(CliKeptFormationValidate, BadPhysicsOptionsExitTwoWithOneLine) {
   const std::string robust = "robust " + c_shape + " --formation -0.1,2,1.1,2 --validate ";
   expect_refused_with(run(robust + "--seconds 0"), {"--seconds"}, "no time");
   expect_refused_with(run(robust + "--margin 0.95"), {"--margin"}, "a margin beyond the range");
+  expect_refused_with(run("robust " + c_shape + " --pregrasps squeeze --validate"), {"--pregrasps: not with --validate"},
+                      "pregrasps are not validated");
 }
 
 }  // namespace

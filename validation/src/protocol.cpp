@@ -42,6 +42,54 @@ void check_run_numbers(double critical_value, const ProtocolOptions& options, bo
   if (!(options.exceed_factor > 1)) throw std::invalid_argument("validation: exceed factor must be > 1");
 }
 
+// A combined set's representative has its least dispersion, often the
+// lower end itself: the start is lifted to `lift_to` (a quarter into the
+// band) by a straight move of the pushed-out grasp that keeps the dispersion
+// in [lower, c) (the same set) and every finger clear of the object by 1.1 r
+// (sampled): scaling about its centroid or one of its fingers (translation
+// invariance: the dispersion less its least value scales by the square),
+// else along up to 64 random directions (the quadratic's crossing of the
+// target from three values; for fingers pressed into corners along their
+// line). Unchanged when no move is found (the radius rule then says why).
+void lift_start_into_band(const Object& object, const detail::FormationRules& rules, double lower, double lift_to,
+                          double r, std::vector<Vec3>& start) {
+  const double v = rules.value(start), least = rules.measure->least();
+  if (v >= lift_to || !(v > least)) return;
+  auto try_move = [&](const std::vector<Vec3>& to) {
+    if (rules.measure->segment_min(rules.matrix(start), rules.matrix(to)) < lower) return false;
+    for (std::size_t f = 0; f < start.size(); ++f)
+      for (int k = 1; k <= 32; ++k)
+        if (signed_distance(object, start[f] + (k / 32.0) * (to[f] - start[f])) < 1.1 * r) return false;
+    start = to;
+    return true;
+  };
+  const double alpha = std::sqrt((lift_to - least) / (v - least));
+  std::vector<Vec3> pivots{detail::FormationRules::centroid(start)};
+  pivots.insert(pivots.end(), start.begin(), start.end());
+  std::vector<Vec3> to(start.size());
+  for (const Vec3& pivot : pivots) {
+    for (std::size_t f = 0; f < start.size(); ++f) to[f] = pivot + alpha * (start[f] - pivot);
+    if (try_move(to)) return;
+  }
+  const double step = 0.1 * detail::FormationRules::radius(start) + 1e-3 * r;
+  detail::Rng rng(0x11F7B4DDull);
+  for (int attempt = 0; attempt < 64; ++attempt) {
+    std::vector<Vec3> u(start.size(), Vec3::Zero());
+    for (auto& d : u) d.head<2>() = step * Eigen::Vector2d(rng.normal(), rng.normal());
+    auto at = [&](double t) {
+      for (std::size_t f = 0; f < start.size(); ++f) to[f] = start[f] + t * u[f];
+      return rules.value(to);
+    };
+    // value(t) = v + b t + q t^2 from t = 0, 1/2, 1.
+    const double f1 = at(1.0), fm = at(0.5);
+    const double q = 2.0 * (v + f1 - 2.0 * fm), b = 4.0 * fm - 3.0 * v - f1;
+    const double disc = b * b + 4.0 * q * (lift_to - v);
+    if (!(q > 0) || !(disc >= 0)) continue;
+    (void)at((-b + std::sqrt(disc)) / (2.0 * q));
+    if (try_move(to)) return;
+  }
+}
+
 }  // namespace
 
 struct Validation::Impl {
@@ -534,51 +582,9 @@ void Validation::Impl::setup_formation(const CageSpec& cage) {
   if (!(slack > 0))
     refuse("validation: the placement's " + S.dispersion + " " + fmt(d_place) + " is not inside the tolerance bound " +
            fmt(S.bound) + (S.margin_reduced ? "" : " (the margin " + fmt(margin) + " of the claim's interval)"));
-  // A combined set's representative has its least dispersion, often the
-  // lower end itself: the start is lifted a quarter into the band by a
-  // straight move of the pushed-out grasp that keeps the dispersion in
-  // [a, c) (the same set) and every finger clear of the object (sampled):
-  // scaling about its centroid or one of its fingers (translation
-  // invariance: the dispersion less its least value scales by the square),
-  // else along up to 64 random directions (the quadratic's crossing of the
-  // target from three values; fingers pressed into corners along their line).
   const double lift_to = S.floor + 0.25 * (S.bound - S.floor);
   auto lift_into_band = [&](std::vector<Vec3>& start, double r) {
-    if (!rules.measure || !std::isfinite(S.floor)) return;
-    const double v = rules.value(start), least = rules.measure->least();
-    if (v >= lift_to || !(v > least)) return;
-    auto try_move = [&](const std::vector<Vec3>& to) {
-      if (rules.measure->segment_min(rules.matrix(start), rules.matrix(to)) < lower) return false;
-      for (std::size_t f = 0; f < start.size(); ++f)
-        for (int k = 1; k <= 32; ++k)
-          if (signed_distance(object, start[f] + (k / 32.0) * (to[f] - start[f])) < 1.1 * r) return false;
-      start = to;
-      return true;
-    };
-    const double alpha = std::sqrt((lift_to - least) / (v - least));
-    std::vector<Vec3> pivots{detail::FormationRules::centroid(start)};
-    pivots.insert(pivots.end(), start.begin(), start.end());
-    std::vector<Vec3> to(start.size());
-    for (const Vec3& pivot : pivots) {
-      for (std::size_t f = 0; f < start.size(); ++f) to[f] = pivot + alpha * (start[f] - pivot);
-      if (try_move(to)) return;
-    }
-    detail::Rng rng(0x11F7B4DDull);
-    for (int attempt = 0; attempt < 64; ++attempt) {
-      std::vector<Vec3> u(start.size(), Vec3::Zero());
-      for (auto& d : u) d.head<2>() = Eigen::Vector2d(rng.normal(), rng.normal()) * (0.1 * L);
-      auto at = [&](double t) {
-        for (std::size_t f = 0; f < start.size(); ++f) to[f] = start[f] + t * u[f];
-        return rules.value(to);
-      };
-      // value(t) = v + b t + q t^2 from t = 0, 1/2, 1.
-      const double f1 = at(1.0), fm = at(0.5);
-      const double q = 2.0 * (v + f1 - 2.0 * fm), b = 4.0 * fm - 3.0 * v - f1;
-      const double disc = b * b + 4.0 * q * (lift_to - v);
-      if (!(q > 0) || !(disc >= 0)) continue;
-      (void)at((-b + std::sqrt(disc)) / (2.0 * q));
-      if (try_move(to)) return;
-    }
+    if (rules.measure && std::isfinite(S.floor)) lift_start_into_band(object, rules, lower, lift_to, r, start);
   };
   // Every finger pushed out of the object to a clearance 1.1 r; a finger on a
   // between constraint's segment is put back on it (and must clear r).
