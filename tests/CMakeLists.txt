@@ -105,8 +105,11 @@ caging_add_tests(LIBS caging::validation SOURCES
   validation/test_validation.cpp
   validation/test_validation_heavy.cpp
   validation/test_validation_n_finger.cpp
-  validation/test_validation_n_finger_heavy.cpp)
+  validation/test_validation_n_finger_heavy.cpp
+  validation/test_validation_kept_formation.cpp
+  validation/test_validation_kept_formation_heavy.cpp)
 caging_add_tests(LIBS caging::validation SOURCES validation/test_untestable.cpp)
+caging_add_tests(LIBS caging::validation SOURCES apps/test_cli_kept_formation_validate.cpp)
 caging_add_tests(LIBS caging::importers SOURCES importers/test_mjcf_body.cpp)
 caging_add_tests(LIBS caging::reports SOURCES reports/test_reports.cpp reports/test_formation_report.cpp)
 

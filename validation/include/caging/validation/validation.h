@@ -127,6 +127,40 @@
 //    below the level (as for two fingers); the constraints are recorded, not
 //    enforced, along the control (the push-out may cross a maxdist by ~r).
 //
+// Kept formations (CageSpec::deformation or ::interval; 2D, the n-finger
+// protocol's engines, loads, seeds, compliance, certificate and invalidity
+// rules), see formation_measure.h:
+//  * robust (chapter VIII): the measure is delta_p from the formation o
+//    (deformation_exact), the critical value the tolerance t, the bound
+//    t (1 - m). The start's nearest rigid copy g0(o) is the reference; keys
+//    are g0(o) + u_k with ||u_k||_p = 40-100 % of the way from delta_p(start)
+//    to the bound, so every planned formation g0(o) + u(t) has
+//    ||u(t)||_p <= t (1 - m) (a convex combination of displacements; a norm is
+//    convex) and the trial's rigid motion on top does not change delta_p.
+//    Compliance: opening scales about the centroid only as far as the
+//    displacement from g0(o) keeps the bound (convex in the scale:
+//    bisection); closing blends toward the start (g0(o) + u_0).
+//  * combined (chapter VII): a quadratic dispersion delta kept in the band
+//    [a + m (c - a), c - m (c - a)] (without a lower end a: below
+//    c - m (c - least), no floor). Keys scale a deformed start shape about its
+//    centroid to a target toward either end (delta - least scales by the
+//    square); a key whose straight way from the previous one dips below the
+//    floor (the parabola's least, exact) is redrawn, and a yield below it is
+//    not commanded. A representative on the floor (a combined set's has the
+//    least dispersion) is lifted a quarter into the band by scaling about its
+//    centroid (the dispersion rises along the way, so it is the same set).
+//    Thin cages: the margin becomes quality / (4 (c - a)).
+//  * a placement or pushed-out start outside the band makes the cage
+//    untestable (UntestableCage with the reason), not bad input.
+//  * the monitor records the largest and least commanded value
+//    (TrialResult::max_dispersion, min_dispersion) and fails a within trial
+//    that leaves the band.
+//  * exceeded control: the level a + exceed_factor (c - a) (robust: 1.75 t),
+//    the floor a kept; escape paths from planners::find_escape with
+//    deformation_dispersion (the box widened as `caging robust --crosscheck`
+//    does) or the quadratic dispersion with its exact segment minimum and
+//    Dispersion::floor.
+//
 // Finger radius: a sphere finger excludes more of the object's configuration
 // space than a point finger at its centre, so a placement of centres in a
 // point-finger cage stays caged with sphere fingers as long as the centres
@@ -136,7 +170,9 @@
 // control experiment (the sphere-finger cage can hold up to roughly
 // critical + 2 r, so the control opens well beyond that).
 #include <cstdint>
+#include <limits>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -146,6 +182,8 @@
 #include "caging/solvers/dispersion.h"
 #include "caging/solvers/finger_constraints.h"
 #include "caging/geometry/object.h"
+#include "caging/validation/deformation_tolerance.h"
+#include "caging/validation/dispersion_interval.h"
 #include "caging/validation/geometry.h"
 
 namespace caging::validation {
@@ -169,10 +207,17 @@ struct CageSpec {
   /// Finger constraints kept by every formation (a hinge is a maxdist and a
   /// mindist on one pair; toggleable maxdists are on during the trial).
   std::vector<FingerConstraint> constraints = {};
+  /// A robust cage (chapter VIII): the fingers keep this formation within
+  /// the deformation critical_value (the tolerance t); see "kept formations".
+  std::optional<DeformationTolerance> deformation = std::nullopt;
+  /// A combined cage (chapter VII): the fingers keep this dispersion in
+  /// [lower, critical_value); see "kept formations".
+  std::optional<DispersionInterval> interval = std::nullopt;
 };
 
 /// True when `cage` is validated by the n-finger protocol (a dispersion other
-/// than the two-finger distance, or constraints).
+/// than the two-finger distance, constraints, a deformation tolerance or a
+/// dispersion interval).
 [[nodiscard]] bool uses_formation_protocol(const CageSpec& cage);
 
 struct ProtocolOptions {
@@ -248,6 +293,9 @@ struct ProtocolSetup {
   // and quality are dispersion values, not distances.
   int fingers = 2;
   std::string dispersion = "distance";
+  /// Kept formations: the least value every formation keeps within tolerance
+  /// (a combined cage's a + m (c - a); -inf: none) or in the control (a).
+  double floor = -std::numeric_limits<double>::infinity();
   /// n fingers: every commanded formation has all fingers within this
   /// distance of their centroid (the escape radius is L + it + r).
   double formation_radius = 0.0;
@@ -273,6 +321,8 @@ struct TrialResult {
   /// CageSpec the largest constraint_violation of the commanded formation
   /// over the trial (<= 0: kept at every step). Empty / 0 for two fingers.
   double max_dispersion = 0.0;
+  /// n fingers: the least commanded dispersion (a combined cage's floor check).
+  double min_dispersion = std::numeric_limits<double>::infinity();
   std::vector<double> max_constraint_violation;
   Vec3 final_position = Vec3::Zero();  ///< the object's centroid at the end (world)
   bool control_path = false;      ///< exceeded control: an escape path was found and followed
