@@ -35,16 +35,6 @@ std::string combined_format(double v) {
   return buf;
 }
 
-// A number or "-inf" (no lower bound).
-double parse_lower_bound(const std::string& text) {
-  if (text == "-inf") return -std::numeric_limits<double>::infinity();
-  char* end = nullptr;
-  const double v = std::strtod(text.c_str(), &end);
-  if (text.empty() || end == text.c_str() || *end != '\0' || !std::isfinite(v))
-    throw InputError("--lower: '" + text + "' is not a finite number or -inf");
-  return v;
-}
-
 void print_combined(const CombinedResult& r) {
   const CombinedStats& st = r.stats;
   std::cout << "combined caging, dispersion " << r.dispersion;
@@ -123,7 +113,7 @@ Command add_combined_command(CLI::App& root) {
             options.lambda = state->lambda;
             options.dispersion = state->dispersion;
             options.fingers = state->fingers;
-            options.lower = parse_lower_bound(state->lower);
+            options.lower = parse_dispersion_floor(state->lower, "--lower");
             options.threads = state->threads;
             // The dispersion's own checks (lambda, a degenerate formation) come first.
             if (!options.formation.empty()) (void)QuadraticDispersion::formation(options.formation, options.lambda);
@@ -159,7 +149,7 @@ Command add_combined_command(CLI::App& root) {
             if (!state->sweep.empty()) {
               std::vector<double> lowers;
               std::stringstream ss(state->sweep);
-              for (std::string item; std::getline(ss, item, ',');) lowers.push_back(parse_lower_bound(item));
+              for (std::string item; std::getline(ss, item, ',');) lowers.push_back(parse_dispersion_floor(item, "--lower"));
               const auto snapshots = sweep_lower_bound(object, options, lowers);
               for (const auto& s : snapshots) {
                 std::cout << "lower bound " << combined_format(s.lower) << ": " << s.solution_sets.size() << " set(s)";

@@ -16,6 +16,7 @@
 #include "caging/roadmaps/combined_caging.h"
 #include "caging/roadmaps/robust_caging.h"
 #include "caging/support/error.h"
+#include "caging/validation/campaign.h"
 #include "caging/reports/formation_figures.h"
 #include "report_parts.h"
 
@@ -96,6 +97,44 @@ std::vector<Vec2> extent(const std::vector<PlotFigure>& figures) {
 
 using Say = std::function<void(const std::string&)>;
 
+// The report's physics for the checked sets: the protocol for kept
+// formations (validation/campaign.h), within tolerance and the exceeded
+// control, reduced to its deterministic numbers (trials, escapes, invalid
+// and the deepest penetration per engine; the radius), by set id.
+std::map<int, Json> physics_by_id(const CheckedSetting& setting, const std::vector<Claim>& claims,
+                                  const ReportOptions& options) {
+  std::map<int, Json> out;
+  if (!options.physics || claims.empty() || (!options.mujoco && !options.bullet)) return out;
+  validation::ValidateRequest request;
+  request.physics.engine = options.mujoco && options.bullet ? "both" : options.mujoco ? "mujoco" : "bullet";
+  request.physics.trials = options.trials;
+  request.physics.seconds = options.seconds;
+  request.physics.margin = options.margin;
+  request.physics.seed = options.seed;
+  request.physics.exceed_factor = options.exceed_factor;
+  const validation::ValidateReport report = validation::validate_solution_sets(setting, claims, request);
+  for (const auto& cage : report.json["cages"]) {
+    Json p;
+    if (cage.contains("untestable")) {
+      p["skipped"] = "untestable: " + cage["untestable"].get<std::string>();
+    } else {
+      for (const char* side : {"within", "exceeded"}) {
+        if (!cage.contains(side)) continue;
+        Json engines = Json::object();
+        for (const auto& [engine, r] : cage[side]["engines"].items())
+          engines[engine] = Json{{"trials", r["trials"]},
+                                 {"escapes", r["escapes"]},
+                                 {"invalid", r["invalid"]},
+                                 {"max_penetration", r["max_penetration"]}};
+        p[side] = engines;
+      }
+      p["finger_radius"] = cage["within"]["setup"]["finger_radius"];
+    }
+    out[cage["id"].get<int>()] = p;
+  }
+  return out;
+}
+
 // One kind's sets: each row (its numbers, by decreasing quality, as the
 // claims) with the cross-check of the first options.checked_sets and the
 // figures of the first options.figure_sets and every checked one.
@@ -109,12 +148,15 @@ Json checked_sets(std::vector<Json> rows, std::vector<PlotFigure> plots, const C
     report = planners::crosscheck_cages(setting, first_claims(claims, checked), check_request(options, eps));
   }
   const auto checks = report ? checks_by_id(*report) : std::map<int, const planners::CageCheck*>{};
+  if (options.physics && checked > 0) say("physics of " + std::to_string(checked) + " sets (" + stem + ")");
+  const auto physics = physics_by_id(setting, first_claims(claims, checked), options);
   figures.fit(extent(plots));
   Json sets = Json::array();
   for (std::size_t k = 0; k < rows.size(); ++k) {
     Json& j = rows[k];
     const auto it = checks.find(j["id"].get<int>());
     if (it != checks.end()) j["crosscheck"] = detail::cage_check_json(*it->second);
+    if (const auto p = physics.find(j["id"].get<int>()); p != physics.end()) j["physics"] = p->second;
     if (drawn(static_cast<int>(k), checked, options))
       j["figure"] = figures.add(std::move(plots[k]), it == checks.end() ? nullptr : it->second,
                                 stem + "_set" + j["id"].dump() + ".png");

@@ -98,6 +98,19 @@ std::string check_cells(const Json& set) {
          tightness_cell(set["crosscheck"]["tightness"].get<std::string>());
 }
 
+// The four physics cells (escapes within and exceeded, per engine), or why not.
+std::string physics_cells(const Json& set) {
+  if (!set.contains("physics")) return "<td>-</td><td>-</td><td>-</td><td>-</td>";
+  const Json& p = set["physics"];
+  if (p.contains("skipped")) return "<td class=\"l\" colspan=\"4\">skipped: " + esc(p["skipped"].get<std::string>()) + "</td>";
+  return "<td>" + escapes(p, "within", "mujoco") + "</td><td>" + escapes(p, "within", "bullet") + "</td><td>" +
+         escapes(p, "exceeded", "mujoco") + "</td><td>" + escapes(p, "exceeded", "bullet") + "</td>";
+}
+
+constexpr const char* kPhysicsHeads =
+    "<th>MuJoCo escapes within</th><th>Bullet escapes within</th><th>MuJoCo escapes exceeded</th>"
+    "<th>Bullet escapes exceeded</th>";
+
 std::string figure_cell(const Json& set) {
   if (!set.contains("figure")) return "<td></td>";
   return "<td class=\"l\"><a href=\"" + esc(set["figure"].get<std::string>()) + "\">figure</a></td>";
@@ -125,11 +138,12 @@ void formation_tables(std::ostringstream& h, const Json& d) {
     h << ".</p>\n";
     if (!r["solution_sets"].empty()) {
       h << "<table>\n<tr><th>set</th><th>tolerance</th><th>least deformation</th><th>quality</th>"
-           "<th>consistency</th><th>tightness</th><th class=\"l\">figure</th></tr>\n";
+           "<th>consistency</th><th>tightness</th>"
+        << kPhysicsHeads << "<th class=\"l\">figure</th></tr>\n";
       for (const auto& s : r["solution_sets"])
         h << "<tr><td>" << s["id"] << "</td><td>" << fmt(s["tolerance"].get<double>()) << "</td><td>"
           << fmt(s["min_deformation"].get<double>()) << "</td><td>" << fmt(s["quality"].get<double>()) << "</td>"
-          << check_cells(s) << figure_cell(s) << "</tr>\n";
+          << check_cells(s) << physics_cells(s) << figure_cell(s) << "</tr>\n";
       h << "</table>\n";
     }
   }
@@ -142,12 +156,13 @@ void formation_tables(std::ostringstream& h, const Json& d) {
          "escape.</p>\n";
     if (!c["solution_sets"].empty()) {
       h << "<table>\n<tr><th>set</th><th>critical value</th><th>least dispersion</th><th>quality</th>"
-           "<th>consistency</th><th>tightness</th><th class=\"l\">figure</th></tr>\n";
+           "<th>consistency</th><th>tightness</th>"
+        << kPhysicsHeads << "<th class=\"l\">figure</th></tr>\n";
       for (const auto& s : c["solution_sets"])
         h << "<tr><td>" << s["id"] << "</td><td>" << fmt(s["critical_value"].get<double>())
           << (s["capped"].get<bool>() ? " (cap)" : "") << "</td><td>" << fmt(s["min_dispersion"].get<double>())
-          << "</td><td>" << fmt(s["quality"].get<double>()) << "</td>" << check_cells(s) << figure_cell(s)
-          << "</tr>\n";
+          << "</td><td>" << fmt(s["quality"].get<double>()) << "</td>" << check_cells(s) << physics_cells(s)
+          << figure_cell(s) << "</tr>\n";
       h << "</table>\n";
     }
   }
@@ -227,8 +242,11 @@ std::string report_html(const std::vector<ObjectReport>& objects, const ReportOp
     }
     for (const char* part : {"robust", "combined"})
       if (d.contains(part))
-        for (const auto& s : d[part]["solution_sets"])
+        for (const auto& s : d[part]["solution_sets"]) {
           if (s.contains("crosscheck") && s["crosscheck"].value("consistency", "") == "fail") ++fails;
+          if (s.contains("physics") && s["physics"].contains("within"))
+            for (const auto& [engine, r] : s["physics"]["within"].items()) within += r["escapes"].get<int>();
+        }
     const std::string name = d["name"].get<std::string>();
     h << "<tr><td class=\"l\"><a href=\"#" << esc(name) << "\">" << esc(name) << "</a></td><td>" << d["dimension"]
       << "</td><td>" << d["vertices"] << "</td><td>" << sq << "</td><td>" << st << "</td><td>" << fails << "</td><td>"
@@ -265,20 +283,7 @@ std::string report_html(const std::vector<ObjectReport>& objects, const ReportOp
         } else {
           h << "<td>-</td><td>-</td>";
         }
-        if (s.contains("physics") && s["physics"].contains("skipped")) {
-          h << "<td class=\"l\" colspan=\"4\">skipped: " << esc(s["physics"]["skipped"].get<std::string>()) << "</td>";
-        } else if (s.contains("physics")) {
-          const Json& p = s["physics"];
-          h << "<td>" << escapes(p, "within", "mujoco") << "</td><td>" << escapes(p, "within", "bullet") << "</td><td>"
-            << escapes(p, "exceeded", "mujoco") << "</td><td>" << escapes(p, "exceeded", "bullet") << "</td>";
-        } else {
-          h << "<td>-</td><td>-</td><td>-</td><td>-</td>";
-        }
-        if (s.contains("figure"))
-          h << "<td class=\"l\"><a href=\"" << esc(s["figure"].get<std::string>()) << "\">figure</a></td>";
-        else
-          h << "<td></td>";
-        h << "</tr>\n";
+        h << physics_cells(s) << figure_cell(s) << "</tr>\n";
       }
       h << "</table>\n";
     }

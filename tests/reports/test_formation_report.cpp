@@ -128,13 +128,13 @@ TEST(FormationFigures, RobustSetsOfTheSlotBox) {
 // the robust sets with their tolerances in the hand-derived range
 // [(2.8 cos(pi/16) - sqrt 4.0625) / 2, (2.8 - sqrt 4.0625) / 2], the C
 // shape's combined pinch at 0.5 (2 / 1.44 - 1), cross-checked consistent,
-// drawn, in report.json and index.html.
+// drawn, in report.json and index.html; the best robust set through physics.
 TEST(ReportCli, FormationPartHasRobustAndCombinedSets) {
   const std::string out = (scratch() / "formation_report").string();
   const std::string box = caging::test::write("slot_box.json", kSlotBox);
   auto r = caging::test::run("report --out " + out + " " + box +
-                             " --formation -1.4,0,1.4,0 --p inf --sets 1 --iterations 3000 --no-physics --figures 2 "
-                             "--quiet");
+                             " --formation -1.4,0,1.4,0 --p inf --sets 1 --iterations 3000 --trials 1 --seconds 1 "
+                             "--engine mujoco --figures 2 --quiet");
   ASSERT_EQ(r.code, 0) << r.err;
   Json report = Json::parse(slurp(fs::path(out) / "report.json"));
   const Json& robust = report["objects"][0]["robust"];
@@ -145,6 +145,15 @@ TEST(ReportCli, FormationPartHasRobustAndCombinedSets) {
   EXPECT_LE(best["tolerance"].get<double>(), 0.3923);
   EXPECT_EQ(best["crosscheck"]["consistency"], "pass") << best.dump();
   EXPECT_FALSE(robust["solution_sets"][1].contains("crosscheck"));  // --sets 1
+  // Physics (the kept-formation protocol): the object stays while the formation is kept.
+  const Json& physics = best["physics"];
+  ASSERT_TRUE(physics.contains("within")) << physics.dump();
+  EXPECT_EQ(physics["within"]["mujoco"]["trials"], 1);
+  EXPECT_EQ(physics["within"]["mujoco"]["escapes"], 0);
+  EXPECT_EQ(physics["within"]["mujoco"]["invalid"], 0);
+  EXPECT_EQ(physics["exceeded"]["mujoco"]["trials"], 1);
+  EXPECT_FALSE(physics["within"].contains("bullet"));  // --engine mujoco
+  EXPECT_FALSE(robust["solution_sets"][1].contains("physics"));
   for (const auto& s : robust["solution_sets"]) {
     ASSERT_TRUE(s.contains("figure")) << s.dump();  // --figures 2
     const Image png = decode_png(slurp(fs::path(out) / s["figure"].get<std::string>()));
