@@ -48,20 +48,26 @@ planners::CrossCheckReport crosscheck_robust(const Object& object, const std::st
                                     request, [](const std::string& line) { std::cout << line << "\n"; });
 }
 
-// Cages as pregrasps: each two-finger set's representative, a grasp reached
-// by squeezing or stretching, rated as a formation of its own (its robust
+// Cages as pregrasps: each set's representative, a grasp reached by
+// squeezing or stretching, rated as a formation of its own (its robust
 // tolerance at itself). Two fingers keeping the deformation below t keep
 // their distance within 2t (p = inf) of the grasp's, so a squeezing set's
 // grasp at distance d with critical value c has a true tolerance of at least
-// (c - d) / 2, a stretching set's (d - c) / 2.
-Json rate_pregrasps(const std::string& object_path, const std::string& mode, const RobustOptions& base) {
+// (c - d) / 2, a stretching set's (d - c) / 2. With n fingers and a
+// dispersion (Figure 8.9: dispersion cages converted into robust ones) every
+// pair distance stays within 2t likewise, so the dispersion stays below c.
+Json rate_pregrasps(const std::string& object_path, const std::string& mode, int fingers,
+                    const std::string& dispersion, const RobustOptions& base) {
   CageRequest request;
   request.object = object_path;
   request.mode = mode;
+  request.fingers = fingers;
+  request.dispersion = dispersion;
   request.object_required = true;
   const Scene scene = load_scene_noting_repairs(request);
-  if (!two_finger_scene(scene) || scene.object.dimension != 2)
-    throw InputError("--pregrasps: for two fingers, the distance and a 2D object (" + object_path + ")");
+  if (scene.object.dimension != 2 || scene.ghost_fingers > 0 || !scene.constraints.empty() ||
+      !scene.max_distances.empty())
+    throw InputError("--pregrasps: for a 2D object without ghost fingers or constraints (" + object_path + ")");
   const CagingRun run = run_announced(scene, request);
   Json out = Json::array();
   std::cout << "pregrasps (each set's representative as the formation), p = " << to_string(base.norm)
@@ -74,14 +80,16 @@ Json rate_pregrasps(const std::string& object_path, const std::string& mode, con
     const RobustCaging robust = scene.bounds ? RobustCaging(*scene.bounds, options) : RobustCaging(scene.object, options);
     const RobustAnswer answer = robust.query(set.representative);
     const char* kind = set.mode == CageMode::kSqueeze ? "squeeze" : "stretch";
+    const bool distance = run.result().dispersion == "distance";
     std::cout << "  set " << set.id << " (" << kind << ", critical " << format_number(set.critical_value)
-              << ", distance " << format_number(set.representative_dispersion) << "): tolerance "
+              << (distance ? ", distance " : ", dispersion ") << format_number(set.representative_dispersion)
+              << "): tolerance "
               << format_number(answer.tolerance) << (answer.caged ? ", caged" : ", not caged") << "\n";
     Json e;
     e["set"] = set.id;
     e["mode"] = kind;
     e["critical_value"] = set.critical_value;
-    e["distance"] = set.representative_dispersion;
+    e[distance ? "distance" : "dispersion"] = set.representative_dispersion;
     e["query"] = robust_answer_to_json(set.representative, answer);
     out.push_back(std::move(e));
   }
@@ -108,6 +116,8 @@ Command add_robust_command(CLI::App& root) {
     KeptFormationValidation physics;
 #endif
     std::string pregrasps;
+    int fingers = 0;
+    std::string dispersion;
   };
   auto state = std::make_shared<State>();
   // The tolerances are lower bounds, a few percent below the truth at m = 16
@@ -123,9 +133,13 @@ Command add_robust_command(CLI::App& root) {
   auto* formation =
       app->add_option("--formation", state->formation, "the formation to keep: x1,y1,x2,y2,... (object frame)");
   auto* pregrasps = app->add_option("--pregrasps", state->pregrasps,
-                                    "instead of --formation: rate every two-finger cage of the object (squeeze, "
-                                    "stretch or both) as a pregrasp, its representative as the formation");
+                                    "instead of --formation: rate every cage of the object (squeeze, stretch or "
+                                    "both; n fingers: squeeze) as a pregrasp, its representative as the formation");
   pregrasps->check(CLI::IsMember({"squeeze", "stretch", "both"}));
+  app->add_option("--fingers", state->fingers, "--pregrasps: the cages of this many fingers (default 2)")
+      ->needs(pregrasps);
+  app->add_option("--dispersion", state->dispersion, "--pregrasps: their dispersion (default: distance, or adj2)")
+      ->needs(pregrasps);
   pregrasps->excludes(formation);
   pregrasps->excludes(inner);
   app->add_option("--p", state->p, "the norm of the fingers' displacements: 1, 2 or inf")->capture_default_str();
@@ -163,7 +177,7 @@ Command add_robust_command(CLI::App& root) {
               j["p"] = to_string(options.norm);
               j["m"] = options.m;
               j["M"] = options.M;
-              j["pregrasps"] = rate_pregrasps(state->object, state->pregrasps, options);
+              j["pregrasps"] = rate_pregrasps(state->object, state->pregrasps, state->fingers, state->dispersion, options);
               write_json_if_asked(state->json, j);
               return 0;
             }

@@ -121,6 +121,43 @@ TEST(CliRobust, PregraspsOfTheStarHoldAtLeastHalfTheirSqueezeRoom) {
   }
 }
 
+// Figure 8.9: dispersion cages converted into robust ones. The convex
+// polygon's two 3-finger adj2 cages (critical c, dispersion d at the grasp)
+// as formations: fingers within t of the grasp (p = inf) keep every adjacent
+// distance l within 2t, so adj2 stays below c while sum (l + 2t)^2 < c; the
+// true tolerance is at least that root t*, the computed one (a lower bound)
+// at least t* less the chord gap D (1 - cos(pi / m)), D the formation's diameter.
+TEST(CliRobust, PregraspsOfThreeFingerDispersionCages) {
+  const std::string object = std::string(CAGING_SOURCE_DIR) + "/scenes/objects/convex_polygon.json";
+  const auto r = run_json(
+      "robust " + object + " --pregrasps squeeze --fingers 3 --dispersion adj2 --p inf --m 32 --M 16", "pregrasps_3.json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  ASSERT_EQ(r.json["pregrasps"].size(), 2u) << r.out;
+  for (const auto& g : r.json["pregrasps"]) {
+    const auto& x = g["query"]["placement"];
+    ASSERT_EQ(x.size(), 3u);
+    std::vector<Eigen::Vector2d> p;
+    for (const auto& q : x) p.emplace_back(q[0].get<double>(), q[1].get<double>());
+    double sum = 0.0, sum2 = 0.0, diameter = 0.0;
+    for (int i = 0; i < 3; ++i) {
+      const double l = (p[(i + 1) % 3] - p[i]).norm();
+      sum += l, sum2 += l * l, diameter = std::max(diameter, l);
+    }
+    const double c = g["critical_value"].get<double>();
+    EXPECT_NEAR(g["dispersion"].get<double>(), sum2, 1e-9);
+    // 12 t^2 + 4 sum t + sum2 - c = 0.
+    const double t_star = (-4.0 * sum + std::sqrt(16.0 * sum * sum - 48.0 * (sum2 - c))) / 24.0;
+    const double bound = t_star - diameter * (1.0 - std::cos(M_PI / 32.0));
+    ASSERT_GT(bound, 0.0);
+    EXPECT_TRUE(g["query"]["caged"].get<bool>());
+    EXPECT_GE(g["query"]["tolerance"].get<double>(), bound) << g.dump();
+  }
+  const auto stretch = run("robust " + object + " --pregrasps stretch --fingers 3");
+  EXPECT_EQ(stretch.code, 2) << stretch.err;
+  const auto no_pregrasps = run("robust " + object + " --formation 0,-1,1,-1 --fingers 3");
+  EXPECT_EQ(no_pregrasps.code, 2) << no_pregrasps.err;
+}
+
 TEST(CliRobust, BadInputExitsTwoWithOneLine) {
   const std::string object = write("slot_box.json", kSlotBox);
   const std::string base = "robust " + object + " ";
