@@ -20,6 +20,7 @@
 #include "caging/support/error.h"
 #include "caging/io/result_json.h"
 #include "caging/geometry/shape_bounds.h"
+#include "caging/solvers/deformation.h"
 #ifdef CAGING_HAVE_VALIDATION
 #include "caging/validation/campaign.h"
 #endif
@@ -100,6 +101,11 @@ void take_physics(Options& options, validation::PhysicsRequest& request, bool wi
 /// a path; a caging.Object; caging.Bounds; or inner=/outer= options) with the
 /// cage options taken from `options` into `request`. disc_fingers: also
 /// finger_radius (grow the object for disc/sphere fingers).
+/// p as the CLI writes it ("1", "2", "inf") or as a number (1, 2, math.inf).
+[[nodiscard]] DeformationNorm robust_norm(const py::handle& p);
+/// A 2D placement or formation as an (n, 2) array-like, n its length.
+[[nodiscard]] Placement points_of(const py::object& value, const std::string& what);
+
 [[nodiscard]] Scene scene_of(const py::handle& object, Options& options, CageRequest& request, bool disc_fingers);
 
 /// A scene of in-memory shape bounds with the request's overrides.

@@ -249,7 +249,25 @@ Report report(const py::object& objects, const std::string& out_dir, const py::k
   o.take("no_crosscheck", no_crosscheck);
   o.take("no_physics", no_physics);
   o.take("quiet", quiet);
+  // Kept formations (2D): robust and, with combined=True, combined caging of a formation.
+  reports::FormationRequest kept;
+  py::object formation = py::none(), p = py::str("inf");
+  o.take("formation", formation);
+  o.take("p", p);
+  o.take("m", kept.m);
+  o.take("M", kept.M);
+  o.take("combined", kept.combined);
+  o.take("lambda_", kept.lambda);
+  o.take("lower", kept.lower);
+  o.take("formation_eps", kept.robust_eps);
   o.finish();
+  if (!formation.is_none()) {
+    for (const auto& q : points_of(formation, "formation")) kept.formation.emplace_back(q(0), q(1));
+    kept.norm = robust_norm(p);
+    if (std::isnan(kept.lower)) throw InputError("--lower: not a number");
+  } else if (kept.combined) {
+    throw InputError("--combined: give formation");
+  }
   if (engine != "mujoco" && engine != "bullet" && engine != "both")
     throw InputError("--engine: expected mujoco, bullet or both, got '" + engine + "'");
   reports::parse_size(size, "--size", options.width, options.height);
@@ -270,7 +288,8 @@ Report report(const py::object& objects, const std::string& out_dir, const py::k
   Report out{"report", {}, {}};
   out.json = interruptible([&] {
     reports::Progress progress = reports::Progress::on_stderr(quiet);
-    const reports::ReportSummary s = reports::write_report(inputs, cage, options, out_dir, progress, collect(out));
+    const reports::ReportSummary s =
+        reports::write_report(inputs, cage, options, out_dir, progress, collect(out), kept);
     out.lines.push_back(
         printf_line("report: %d objects, %d solution sets, %d images, %d cross-check consistency "
                     "failures, %.1f s",
@@ -339,7 +358,8 @@ void bind_checks(py::module_& m) {
         "The whole pipeline (cages, OMPL cross-check, physics, figures) for objects (paths; None: the canonical "
         "set) written to out/index.html, report.json and PNGs. Options as `caging report` (sets, figures, "
         "iterations, time, trials, seconds, engine, seed, size, snapshot_size, frames, no_crosscheck, no_physics, "
-        "timing, quiet). Returns a Report whose to_json() is report.json.");
+        "timing, quiet; formation=[(x, y), ...] with p, m, M, formation_eps and combined=True with lambda_ and "
+        "lower for the kept-formation part). Returns a Report whose to_json() is report.json.");
 #endif
 }
 

@@ -19,7 +19,6 @@
 #endif
 
 namespace caging::python {
-namespace {
 
 // p as the CLI writes it ("1", "2", "inf") or as a number (1, 2, math.inf).
 DeformationNorm robust_norm(const py::handle& p) {
@@ -35,6 +34,12 @@ DeformationNorm robust_norm(const py::handle& p) {
   if (v == std::numeric_limits<double>::infinity()) return DeformationNorm::kInf;
   throw InputError("--p: '" + std::string(py::str(p)) + "' is not 1, 2 or inf");
 }
+
+Placement points_of(const py::object& value, const std::string& what) {
+  return placement_of(value, static_cast<int>(py::len(value)), 2, what);
+}
+
+namespace {
 
 struct RobustInput {
   Object object;  // P- with bounds
@@ -105,11 +110,6 @@ Json validated_sets(const SetValidation& v, const CheckedSetting& setting, const
   (void)setting, (void)claims, (void)print;
   throw InputError(std::string(function) + "(): validate needs the module built with the physics validation");
 #endif
-}
-
-// A placement as an (n, 2) array-like with n its length.
-Placement points_of(const py::object& value, const std::string& what) {
-  return placement_of(value, static_cast<int>(py::len(value)), 2, what);
 }
 
 Report robust(const py::object& object, const py::object& formation, const py::kwargs& kwargs) {

@@ -436,6 +436,24 @@ SLOT_BOX = np.array([[-2, -1], [2, -1], [2, 1], [0.25, 1], [0.25, 0.5], [1.5, 0.
                      [-1.5, 0.5], [-0.25, 0.5], [-0.25, 1], [-2, 1]], dtype=float)
 
 
+def test_report_with_a_formation_equals_cli(tmp_path):
+    """report(formation=..., combined=True) writes the robust and combined sets as `caging report --formation`."""
+    path = tmp_path / "slot_box.json"
+    path.write_text(json.dumps({"dimension": 2, "polygons": [SLOT_BOX.tolist()]}))
+    options = ["--no-crosscheck", "--no-physics", "--figures", "1", "--size", "160x120", "--quiet"]
+    run_cli("report", path, "--out", tmp_path / "cli", "--formation", "-1.4,0,1.4,0", "--p", "inf", "--combined",
+            "--lambda", "0.5", *options)
+    report = caging.report(str(path), out=str(tmp_path / "py"), formation=[(-1.4, 0.0), (1.4, 0.0)], p="inf",
+                           combined=True, lambda_=0.5, no_crosscheck=True, no_physics=True, figures=1, size="160x120")
+    assert report.to_json() == (tmp_path / "cli" / "report.json").read_text()
+    data = json.loads(report.to_json())["objects"][0]
+    assert len(data["robust"]["solution_sets"]) == 2
+    assert 0.3653 <= data["robust"]["solution_sets"][0]["tolerance"] <= 0.3923
+    assert "combined" in data
+    with pytest.raises(caging.InputError, match="--combined: give formation"):
+        caging.report(str(path), out=str(tmp_path / "bad"), combined=True)
+
+
 def test_robust_equals_cli_and_rates_the_grasp(tmp_path):
     path = tmp_path / "slot_box.json"
     path.write_text(json.dumps({"dimension": 2, "polygons": [SLOT_BOX.tolist()]}))
