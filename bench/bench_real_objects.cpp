@@ -4,7 +4,8 @@
 // bounds), and the YCB scans (15,728 triangles, read from ../shared/real/ycb
 // next to the source tree; skipped when absent) and one subdivided to
 // 100,016 triangles: load as a soup, scan bounds within the default
-// --max-cells, both two-finger modes. Run: build/bin/bench_real_objects --benchmark_repetitions=5
+// --max-cells, both two-finger modes, with the wrapped inner bound (scan/)
+// and the voxel one (scan_voxels/). Run: build/bin/bench_real_objects --benchmark_repetitions=5
 //   --benchmark_report_aggregates_only=true
 #include <sys/resource.h>
 
@@ -19,6 +20,7 @@
 #include "caging/geometry/loaders.h"
 #include "caging/importers/mjcf_body.h"
 #include "caging/roadmaps/two_finger.h"
+#include "caging/support/error.h"
 
 namespace {
 
@@ -37,7 +39,13 @@ void collision_hulls(benchmark::State& state, const std::string& name) {
   caging::CageResult result;
   std::size_t triangles = 0;
   for (auto _ : state) {
-    const caging::Object object = caging::load_object(path);
+    caging::Object object;
+    try {
+      object = caging::load_object(path);
+    } catch (const caging::InputError& e) {  // the drill's 9 hulls: their union is not a closed manifold
+      state.SkipWithError(e.what());
+      return;
+    }
     result = caging::TwoFingerCaging(object).result();
     triangles = object.mesh.triangles.size();
     benchmark::DoNotOptimize(result);
@@ -78,7 +86,7 @@ caging::TriangleMesh subdivided(caging::TriangleMesh m, std::size_t target) {
   return m;
 }
 
-void scan(benchmark::State& state, const std::string& name, std::size_t triangles_wanted) {
+void scan(benchmark::State& state, const std::string& name, std::size_t triangles_wanted, caging::ScanInner inner) {
   const std::string path = scan_path(name);
   if (!std::filesystem::exists(path)) {
     state.SkipWithError(("no " + path).c_str());
@@ -89,11 +97,17 @@ void scan(benchmark::State& state, const std::string& name, std::size_t triangle
   for (auto _ : state) {
     caging::Object soup = caging::load_mesh_soup(path);
     if (triangles_wanted > soup.mesh.triangles.size()) soup.mesh = subdivided(soup.mesh, triangles_wanted);
-    const caging::ScanBounds bounds = caging::scan_bounds(soup.mesh, path);
+    caging::ScanBoundsOptions options;
+    options.inner = inner;
+    const caging::ScanBounds bounds = caging::scan_bounds(soup.mesh, path, options);
     result = caging::TwoFingerCaging(bounds.bounds).result();
     triangles = soup.mesh.triangles.size();
     state.counters["inner_triangles"] = static_cast<double>(bounds.bounds.inner.mesh.triangles.size());
     state.counters["outer_triangles"] = static_cast<double>(bounds.bounds.outer.mesh.triangles.size());
+    // Distances in millimetres (the YCB files are in metres).
+    state.counters["inner_mm"] = 1000.0 * bounds.inner_distance;
+    state.counters["outer_mm"] = 1000.0 * bounds.outer_distance;
+    state.counters["wrapped_inner"] = bounds.inner_construction == "voxels" ? 0.0 : 1.0;
     benchmark::DoNotOptimize(result);
   }
   report(state, result, triangles);
@@ -135,11 +149,16 @@ const bool registered = [] {
     benchmark::RegisterBenchmark((std::string("hulls/") + name).c_str(), collision_hulls, std::string(name))
         ->Unit(benchmark::kMillisecond);
   benchmark::RegisterBenchmark("mjcf/mug_10_geoms", mjcf_body)->Unit(benchmark::kMillisecond);
+  // scan/: the inner bound a wrap of the eroded inside (the default);
+  // scan_voxels/: the voxel staircase (before it), side by side.
   for (const char* name : {"YcbBanana", "YcbMustardBottle", "YcbPowerDrill"})
-    benchmark::RegisterBenchmark((std::string("scan/") + name).c_str(), scan, std::string(name), std::size_t{0})
-        ->Unit(benchmark::kMillisecond)
-        ->Iterations(1);
-  benchmark::RegisterBenchmark("scan/YcbBanana_subdivided_100k", scan, std::string("YcbBanana"), std::size_t{100016})
+    for (const auto& [row, inner] : {std::pair{"scan/", caging::ScanInner::kErodedWrap},
+                                     std::pair{"scan_voxels/", caging::ScanInner::kVoxels}})
+      benchmark::RegisterBenchmark((std::string(row) + name).c_str(), scan, std::string(name), std::size_t{0}, inner)
+          ->Unit(benchmark::kMillisecond)
+          ->Iterations(1);
+  benchmark::RegisterBenchmark("scan/YcbBanana_subdivided_100k", scan, std::string("YcbBanana"), std::size_t{100016},
+                               caging::ScanInner::kErodedWrap)
       ->Unit(benchmark::kMillisecond)
       ->Iterations(1);
   return true;

@@ -1,5 +1,7 @@
 // Conservative bounds of a dense or defective 3D scan (issue 16, thesis
-// chapter V): an alpha wrap outside, a voxel union inside, both verified.
+// chapter V): an alpha wrap outside; inside, an alpha wrap of the eroded
+// inside voxels (few triangles, close to the surface), or the voxel union
+// itself where that wrap cannot be verified; both bounds verified exactly.
 // Private helpers are prefixed scan_ (unity build with the other bounds files).
 #include <CGAL/AABB_face_graph_triangle_primitive.h>
 #include <CGAL/AABB_traits.h>
@@ -25,6 +27,7 @@
 #include <cmath>
 #include <deque>
 #include <map>
+#include <optional>
 #include <set>
 #include <stdexcept>
 #include <unordered_map>
@@ -94,6 +97,10 @@ TriangleMesh scan_close_surface(const TriangleMesh& soup, const std::string& sou
     }
     polygons.push_back(std::move(p));
   }
+  // The faces in a canonical order (each from its least vertex, orientation
+  // kept; then sorted): what follows depends on the set of faces only.
+  for (auto& p : polygons) std::rotate(p.begin(), std::min_element(p.begin(), p.end()), p.end());
+  std::sort(polygons.begin(), polygons.end());
   const std::size_t before = polygons.size();
   PMP::repair_polygon_soup(points, polygons);
   if (polygons.empty()) throw_input_error(source, "repair: every face is degenerate (zero area)");
@@ -179,12 +186,11 @@ void scan_block_triangles(const TriangleMesh& mesh, const ScanGrid& g, std::vect
   }
 }
 
-// Inside voxels: free of both surfaces, inside both (one winding number per
+// Inside voxels: free of every surface, inside each (one winding number per
 // 6-connected set of free voxels: constant there as no surface crosses it).
-std::vector<char> scan_inside_voxels(const TriangleMesh& surface, const TriangleMesh& outer, const ScanGrid& g) {
+std::vector<char> scan_inside_voxels(const std::vector<const TriangleMesh*>& surfaces, const ScanGrid& g) {
   std::vector<char> blocked(g.size(), 0);
-  scan_block_triangles(surface, g, blocked);
-  scan_block_triangles(outer, g, blocked);
+  for (const TriangleMesh* s : surfaces) scan_block_triangles(*s, g, blocked);
   std::vector<char> inside(g.size(), 0), seen(g.size(), 0);
   std::vector<std::array<int, 3>> component;
   for (int i = 0; i < g.n[0]; ++i)
@@ -212,7 +218,9 @@ std::vector<char> scan_inside_voxels(const TriangleMesh& surface, const Triangle
         }
         if (border) continue;
         const Vec3 p = g.centre(i, j, k);
-        if (scan_integer_winding(surface, p) < 1 || scan_integer_winding(outer, p) < 1) continue;
+        if (std::any_of(surfaces.begin(), surfaces.end(),
+                        [&](const TriangleMesh* s) { return scan_integer_winding(*s, p) < 1; }))
+          continue;
         for (const auto& c : component) inside[g.index(c[0], c[1], c[2])] = 1;
       }
   return inside;
@@ -382,6 +390,176 @@ void scan_verify_outer(const TriangleMesh& surface, const TriangleMesh& outer) {
       throw std::runtime_error("scan_bounds: the alpha wrap meets an input triangle");
 }
 
+// CGAL's alpha wrap of a triangle soup: watertight, manifold, outside it.
+TriangleMesh scan_wrap(const std::vector<ScanPoint>& points, const std::vector<std::array<std::size_t, 3>>& faces,
+                       double alpha, double offset) {
+  ScanSurface wrap;
+  CGAL::alpha_wrap_3(points, faces, alpha, offset, wrap);
+  return scan_from_surface(wrap);
+}
+
+// A grid of edge h over the box [lo, hi], off round coordinates (so that
+// voxel faces of axis-aligned inputs do not come nearly coplanar with the
+// input's or the wrap's: TetGen dislikes it), with two voxels to spare.
+ScanGrid scan_grid_over(const Vec3& lo, const Vec3& hi, double h) {
+  ScanGrid g;
+  g.h = h;
+  g.lo = lo - h * Vec3(2.3183, 2.2718, 2.1414);
+  for (int ax = 0; ax < 3; ++ax) g.n[static_cast<std::size_t>(ax)] = static_cast<int>(std::ceil((hi[ax] - lo[ax]) / h)) + 4;
+  return g;
+}
+
+// Removes every voxel of `in` closer than `clearance` to a voxel not in it:
+// the boxes left are at least `clearance` from the surface (which lies in
+// voxels not in the set). Only the non-members with a member as a face
+// neighbour need looking at: the box gap grows with each index offset.
+void scan_erode(std::vector<char>& in, const ScanGrid& g, double clearance) {
+  const int reach = static_cast<int>(std::ceil(clearance / g.h)) + 1;
+  std::vector<std::array<int, 3>> near;
+  for (int a = -reach; a <= reach; ++a)
+    for (int b = -reach; b <= reach; ++b)
+      for (int c = -reach; c <= reach; ++c) {
+        double gap2 = 0.0;
+        for (int d : {a, b, c}) gap2 += std::pow(std::max(std::abs(d) - 1, 0) * g.h, 2);
+        if (gap2 < clearance * clearance) near.push_back({a, b, c});
+      }
+  auto member = [&](int i, int j, int k) {
+    return i >= 0 && j >= 0 && k >= 0 && i < g.n[0] && j < g.n[1] && k < g.n[2] && in[g.index(i, j, k)];
+  };
+  std::vector<char> out = in;
+  for (int i = 0; i < g.n[0]; ++i)
+    for (int j = 0; j < g.n[1]; ++j)
+      for (int k = 0; k < g.n[2]; ++k) {
+        if (in[g.index(i, j, k)]) continue;
+        if (!(member(i - 1, j, k) || member(i + 1, j, k) || member(i, j - 1, k) || member(i, j + 1, k) ||
+              member(i, j, k - 1) || member(i, j, k + 1)))
+          continue;
+        for (const auto& d : near)
+          if (member(i + d[0], j + d[1], k + d[2])) out[g.index(i + d[0], j + d[1], k + d[2])] = 0;
+      }
+  in = std::move(out);
+}
+
+// The boundary squares of a voxel set, two triangles each, as a soup in grid
+// order (deterministic; orientation does not matter to the wrap).
+void scan_voxel_soup(const std::vector<char>& in, const ScanGrid& g, std::vector<ScanPoint>& points,
+                     std::vector<std::array<std::size_t, 3>>& faces) {
+  std::unordered_map<long long, std::size_t> vertex_of;
+  auto vertex = [&](int i, int j, int k) {
+    const long long key = (static_cast<long long>(i) * (g.n[1] + 1) + j) * (g.n[2] + 1) + k;
+    auto [it, fresh] = vertex_of.emplace(key, points.size());
+    if (fresh) points.emplace_back(g.corner(0, i), g.corner(1, j), g.corner(2, k));
+    return it->second;
+  };
+  for (int i = 0; i < g.n[0]; ++i)
+    for (int j = 0; j < g.n[1]; ++j)
+      for (int k = 0; k < g.n[2]; ++k) {
+        if (!in[g.index(i, j, k)]) continue;
+        const std::array<int, 3> c{i, j, k};
+        for (int ax = 0; ax < 3; ++ax)
+          for (int d : {-1, 1}) {
+            auto m = c;
+            m[static_cast<std::size_t>(ax)] += d;
+            if (m[ax] >= 0 && m[ax] < g.n[ax] && in[g.index(m[0], m[1], m[2])]) continue;
+            // The square's corners: the face's layer along ax, both steps along the other two axes.
+            std::array<std::size_t, 4> q{};
+            for (int s = 0; s < 4; ++s) {
+              auto p = c;
+              p[static_cast<std::size_t>(ax)] += d > 0 ? 1 : 0;
+              p[static_cast<std::size_t>((ax + 1) % 3)] += (s == 1 || s == 2) ? 1 : 0;
+              p[static_cast<std::size_t>((ax + 2) % 3)] += s >= 2 ? 1 : 0;
+              q[static_cast<std::size_t>(s)] = vertex(p[0], p[1], p[2]);
+            }
+            faces.push_back({q[0], q[1], q[2]});
+            faces.push_back({q[0], q[2], q[3]});
+          }
+      }
+}
+
+// The triangles of `inner` that meet a triangle of the surface (exact predicates).
+std::vector<std::size_t> scan_triangles_meeting(const TriangleMesh& inner, const TriangleMesh& surface) {
+  std::vector<ScanTriangle> triangles;
+  for (const auto& t : surface.triangles)
+    triangles.emplace_back(scan_point(surface.vertices[t[0]]), scan_point(surface.vertices[t[1]]),
+                           scan_point(surface.vertices[t[2]]));
+  using Primitive = CGAL::AABB_triangle_primitive<ScanK, std::vector<ScanTriangle>::const_iterator>;
+  CGAL::AABB_tree<CGAL::AABB_traits<ScanK, Primitive>> tree(triangles.cbegin(), triangles.cend());
+  std::vector<std::size_t> meeting;
+  for (std::size_t f = 0; f < inner.triangles.size(); ++f) {
+    const auto& t = inner.triangles[f];
+    if (tree.do_intersect(ScanTriangle(scan_point(inner.vertices[t[0]]), scan_point(inner.vertices[t[1]]),
+                                       scan_point(inner.vertices[t[2]]))))
+      meeting.push_back(f);
+  }
+  return meeting;
+}
+
+// One vertex of each connected component of a mesh (smallest index first).
+std::vector<int> scan_component_vertices(const TriangleMesh& mesh) {
+  std::vector<int> parent(mesh.vertices.size());
+  for (std::size_t v = 0; v < parent.size(); ++v) parent[v] = static_cast<int>(v);
+  auto root = [&](int v) {
+    while (parent[static_cast<std::size_t>(v)] != v) v = parent[static_cast<std::size_t>(v)] = parent[static_cast<std::size_t>(parent[static_cast<std::size_t>(v)])];
+    return v;
+  };
+  for (const auto& t : mesh.triangles)
+    for (int k = 1; k < 3; ++k) {
+      const int a = root(t[0]), b = root(t[static_cast<std::size_t>(k)]);
+      parent[static_cast<std::size_t>(std::max(a, b))] = std::min(a, b);
+    }
+  std::vector<int> first;
+  for (std::size_t v = 0; v < parent.size(); ++v)
+    if (root(static_cast<int>(v)) == static_cast<int>(v)) first.push_back(static_cast<int>(v));
+  return first;
+}
+
+// The inner bound as a wrap of the eroded inside (voxels of edge h whose boxes
+// lie inside S at `clearance` or more from it, wrapped at an offset below the
+// clearance). Verified exactly: no wrap triangle meets S, and each connected
+// component of the wrap (which then lies in one region of space minus S,
+// where the winding number is constant) has winding number >= 1 at a
+// vertex. Where the wrap meets S (it bridged a concavity narrower than
+// alpha), the voxels near the meeting triangles go and it is wrapped again,
+// at most five times. Empty when no voxel is left or no wrap verifies.
+TriangleMesh scan_eroded_wrap(const TriangleMesh& surface, double alpha, double offset, double h, double clearance) {
+  Vec3 lo = surface.vertices.front(), hi = lo;
+  for (const auto& v : surface.vertices) lo = lo.cwiseMin(v), hi = hi.cwiseMax(v);
+  const ScanGrid g = scan_grid_over(lo, hi, h);
+  std::vector<char> in = scan_inside_voxels({&surface}, g);
+  scan_erode(in, g, clearance);
+  for (int attempt = 0; attempt < 5; ++attempt) {
+    std::vector<ScanPoint> points;
+    std::vector<std::array<std::size_t, 3>> faces;
+    scan_voxel_soup(in, g, points, faces);
+    if (faces.empty()) return {};
+    TriangleMesh wrap = scan_wrap(points, faces, alpha, offset);
+    const std::vector<std::size_t> meeting = scan_triangles_meeting(wrap, surface);
+    if (meeting.empty()) {
+      for (int v : scan_component_vertices(wrap))
+        if (scan_integer_winding(surface, wrap.vertices[static_cast<std::size_t>(v)]) < 1) return {};
+      return wrap;
+    }
+    // The voxels near a meeting triangle's box go: a quarter of alpha at
+    // first, twice as far each time.
+    const double reach = std::ldexp(alpha / 4.0, attempt);
+    for (std::size_t f : meeting) {
+      Vec3 a = wrap.vertices[static_cast<std::size_t>(wrap.triangles[f][0])], b = a;
+      for (int v : wrap.triangles[f])
+        a = a.cwiseMin(wrap.vertices[static_cast<std::size_t>(v)]), b = b.cwiseMax(wrap.vertices[static_cast<std::size_t>(v)]);
+      std::array<int, 3> from{}, to{};
+      for (int ax = 0; ax < 3; ++ax) {
+        from[static_cast<std::size_t>(ax)] = std::max(0, static_cast<int>(std::floor((a[ax] - reach - g.lo[ax]) / h)));
+        to[static_cast<std::size_t>(ax)] =
+            std::min(g.n[ax] - 1, static_cast<int>(std::floor((b[ax] + reach - g.lo[ax]) / h)));
+      }
+      for (int i = from[0]; i <= to[0]; ++i)
+        for (int j = from[1]; j <= to[1]; ++j)
+          for (int k = from[2]; k <= to[2]; ++k) in[g.index(i, j, k)] = 0;
+    }
+  }
+  return {};
+}
+
 // Largest distance from a vertex of `from` to the surface `to`.
 double scan_max_distance(const std::vector<Vec3>& from, const TriangleMesh& to) {
   std::vector<ScanTriangle> triangles;
@@ -409,10 +587,33 @@ Object scan_object(TriangleMesh mesh, const std::string& source, const std::stri
   return o;
 }
 
-// Both bounds at one resolution, verified; the inner bound is empty (no
-// triangles) when no voxel fits.
-ScanBounds scan_bounds_at(const TriangleMesh& surface, const std::string& source, double alpha, double offset,
-                          double h) {
+// The voxel edge of the eroded inside at wrap size alpha: an eighth of
+// alpha, coarser where the object's box would need over 1.5e7 voxels.
+double scan_eroded_voxel(const TriangleMesh& surface, double alpha) {
+  Vec3 lo = surface.vertices.front(), hi = lo;
+  for (const auto& v : surface.vertices) lo = lo.cwiseMin(v), hi = hi.cwiseMax(v);
+  const Vec3 extent = (hi - lo).cwiseMax(Vec3::Constant(1e-12 * (hi - lo).norm()));
+  return std::max(alpha / 8.0, std::cbrt(extent.prod() / 1.5e7));
+}
+
+// `inner` made the inner bound if it is a valid mesh strictly inside P+
+// without contact (exact); the problem otherwise.
+std::optional<std::string> scan_set_inner(ScanBounds& b, TriangleMesh inner, const std::string& source,
+                                          const std::string& what) {
+  try {
+    b.bounds.inner = scan_object(std::move(inner), source, "inner bound: " + what);
+  } catch (const std::runtime_error& e) {
+    return std::string(e.what());
+  }
+  if (auto problem = mesh_containment_problem(b.bounds.inner.mesh, b.bounds.outer.mesh)) return problem;
+  if (auto problem = mesh_contact_problem(b.bounds.inner.mesh, b.bounds.outer.mesh)) return problem;
+  b.inner_construction = what;
+  return std::nullopt;
+}
+
+// The outer bound at one resolution, verified (the inner one still empty).
+ScanBounds scan_outer_at(const TriangleMesh& surface, const std::string& source, double alpha, double offset,
+                         double h) {
   ScanBounds out;
   out.alpha = alpha, out.offset = offset, out.voxel = h;
   std::vector<ScanPoint> points;
@@ -420,35 +621,46 @@ ScanBounds scan_bounds_at(const TriangleMesh& surface, const std::string& source
   std::vector<std::array<std::size_t, 3>> faces;
   for (const auto& t : surface.triangles)
     faces.push_back({static_cast<std::size_t>(t[0]), static_cast<std::size_t>(t[1]), static_cast<std::size_t>(t[2])});
-  ScanSurface wrap;
-  CGAL::alpha_wrap_3(points, faces, alpha, offset, wrap);
-  const TriangleMesh outer = scan_from_surface(wrap);
+  const TriangleMesh outer = scan_wrap(points, faces, alpha, offset);
   scan_verify_outer(surface, outer);
   out.bounds.outer = scan_object(outer, source, "outer bound: alpha wrap");
+  return out;
+}
 
-  ScanGrid g;
-  Vec3 lo = outer.vertices.front(), hi = lo;
-  for (const auto& v : outer.vertices) lo = lo.cwiseMin(v), hi = hi.cwiseMax(v);
-  g.h = h;
-  // Off the input's round coordinates, so that voxel faces of axis-aligned
-  // inputs do not come nearly coplanar with the wrap's (TetGen dislikes it).
-  g.lo = lo - h * Vec3(2.3183, 2.2718, 2.1414);
-  for (int ax = 0; ax < 3; ++ax) g.n[static_cast<std::size_t>(ax)] = static_cast<int>(std::ceil((hi[ax] - lo[ax]) / h)) + 4;
+// The inner bound of `out` (its outer one made), verified; empty (no
+// triangles) when no voxel fits. The wrap of the eroded inside when asked
+// for and verified, else the voxel union of edge out.voxel.
+void scan_inner_at(ScanBounds& out, const TriangleMesh& surface, const std::string& source, ScanInner inner_kind) {
+  const double alpha = out.alpha, offset = out.offset, h = out.voxel;
+  const TriangleMesh& outer = out.bounds.outer.mesh;
+  if (inner_kind == ScanInner::kErodedWrap) {
+    // The wrap's offset (alpha / 8) stays below the clearance (two voxels, >= alpha / 4).
+    const double fine = scan_eroded_voxel(surface, alpha), clearance = 2.0 * fine;
+    TriangleMesh wrapped = scan_eroded_wrap(surface, alpha, offset, fine, clearance);
+    if (!wrapped.triangles.empty() &&
+        !scan_set_inner(out, std::move(wrapped), source, "alpha wrap of the eroded inside")) {
+      out.voxel = fine, out.clearance = clearance;
+      return;
+    }
+    out.bounds.inner = Object{};
+  }
+
+  const ScanGrid g = [&] {
+    Vec3 lo = outer.vertices.front(), hi = lo;
+    for (const auto& v : outer.vertices) lo = lo.cwiseMin(v), hi = hi.cwiseMax(v);
+    return scan_grid_over(lo, hi, h);
+  }();
   if (static_cast<double>(g.n[0]) * g.n[1] * g.n[2] > 3e7)
     throw_input_error(source, "repair: voxel size " + std::to_string(h) + " is too fine for the object (over 3e7 voxels)");
-  std::vector<char> in = scan_inside_voxels(surface, outer, g);
+  std::vector<char> in = scan_inside_voxels({&surface, &outer}, g);
   scan_make_manifold(in, g);
   TriangleMesh inner = scan_voxel_mesh(in, g);
-  if (inner.triangles.empty()) return out;
+  if (inner.triangles.empty()) return;
   // Every inner vertex (a voxel corner, off the surface) inside the surface.
   for (const auto& v : inner.vertices)
     if (scan_integer_winding(surface, v) < 1) throw std::runtime_error("scan_bounds: an inner vertex is outside the input");
-  out.bounds.inner = scan_object(std::move(inner), source, "inner bound: voxels");
-  if (auto problem = mesh_containment_problem(out.bounds.inner.mesh, out.bounds.outer.mesh))
+  if (auto problem = scan_set_inner(out, std::move(inner), source, "voxels"))
     throw std::runtime_error("scan_bounds: " + *problem);
-  if (auto problem = mesh_contact_problem(out.bounds.inner.mesh, out.bounds.outer.mesh))
-    throw std::runtime_error("scan_bounds: " + *problem);
-  return out;
 }
 
 }  // namespace
@@ -472,7 +684,17 @@ ScanBounds scan_bounds(const TriangleMesh& soup, const std::string& source, cons
   DecompositionOptions decomposition;
   decomposition.box_half_width = options.box_half_width;
   for (int attempt = 0; attempt < 12; ++attempt) {
-    ScanBounds b = scan_bounds_at(surface, source, alpha, alpha / 8.0, h);
+    ScanBounds b = scan_outer_at(surface, source, alpha, alpha / 8.0, h);
+    // The wrapped inner bound has about as many triangles as the outer one:
+    // too many already, a coarser resolution before building it.
+    const double outer_estimate = 4.0 * static_cast<double>(b.bounds.outer.mesh.triangles.size());
+    if (options.inner == ScanInner::kErodedWrap && !fixed && outer_estimate > 1.3 * budget) {
+      const double factor = std::max(1.1, std::sqrt(outer_estimate / (0.9 * budget)));
+      alpha *= factor;
+      h *= factor;
+      continue;
+    }
+    scan_inner_at(b, surface, source, options.inner);
     if (b.bounds.inner.mesh.triangles.empty()) {  // no voxel fits: a finer grid
       if (fixed || h < alpha / 16.0)
         throw_input_error(source, "repair: no voxel of size " + std::to_string(h) +

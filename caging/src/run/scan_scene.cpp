@@ -33,9 +33,10 @@ std::string scan_note(const std::string& path, const std::string& reason, const 
   std::string note = "note: " + path + ": " + reason + ": caged between conservative bounds: outer P+ = alpha wrap (" +
                      std::to_string(b.bounds.outer.mesh.triangles.size()) + " triangles, alpha " +
                      scan_number(b.alpha) + ", offset " + scan_number(b.offset) + ", within " +
-                     scan_number(b.outer_distance) + " of the input), inner P- = voxels (" +
+                     scan_number(b.outer_distance) + " of the input), inner P- = " + b.inner_construction + " (" +
                      std::to_string(b.bounds.inner.mesh.triangles.size()) + " triangles, voxel " +
-                     scan_number(b.voxel) + ", every input vertex within " + scan_number(b.inner_distance) +
+                     scan_number(b.voxel) +
+                     (b.clearance > 0.0 ? ", clearance " + scan_number(b.clearance) : std::string()) + ", every input vertex within " + scan_number(b.inner_distance) +
                      " of it), " + std::to_string(b.cells) + " cells (--max-cells " + std::to_string(max_cells) + ")";
   if (!b.repairs.empty()) {
     note += "; repairs:";

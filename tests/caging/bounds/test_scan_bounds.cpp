@@ -1,6 +1,7 @@
 // Conservative bounds of defective and dense 3D soups (scan_bounds): valid,
 // nested meshes, the inner bound inside the input, the outer around it,
-// handles kept, within the cell budget.
+// handles kept, within the cell budget; the wrapped inner bound closer to
+// the surface than the voxel one, and a cup's cage kept between the bounds.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -10,6 +11,7 @@
 
 #include "caging/bounds/scan_bounds.h"
 #include "caging/geometry/geodesic_sphere.h"
+#include "caging/roadmaps/two_finger.h"
 #include "caging/support/error.h"
 #include "support/mesh_volume.h"
 #include "support/shapes_3d.h"
@@ -56,13 +58,28 @@ void expect_valid_nested(const ScanBounds& b, const TriangleMesh& truth, const S
   for (const auto& v : b.bounds.inner.mesh.vertices) EXPECT_GT(test::winding_number(truth, v), 0.999);
 }
 
+// The inner bound is the verified wrap of the eroded inside (no fallback),
+// at a clearance above the wrap's offset.
+void expect_eroded_wrap(const ScanBounds& b) {
+  EXPECT_EQ(b.inner_construction, "alpha wrap of the eroded inside");
+  EXPECT_GT(b.clearance, b.offset);
+  EXPECT_GT(b.voxel, 0.0);
+}
+
+// P- inside the clean solid and without contact with it (exact).
+void expect_inside(const ScanBounds& b, const TriangleMesh& clean) {
+  EXPECT_FALSE(mesh_containment_problem(b.bounds.inner.mesh, clean));
+  EXPECT_FALSE(mesh_contact_problem(b.bounds.inner.mesh, clean));
+}
+
 TEST(ScanBounds, TorusKeepsItsHoleInBothBounds) {
   const TriangleMesh t = torus(1.0, 0.4, 40, 20);
   ScanBoundsOptions options;
   options.max_cells = 3000;
   const ScanBounds b = scan_bounds(t, "torus", options);
   expect_valid_nested(b, t, options);
-  EXPECT_FALSE(mesh_containment_problem(b.bounds.inner.mesh, t));
+  expect_eroded_wrap(b);
+  expect_inside(b, t);
   EXPECT_FALSE(mesh_containment_problem(t, b.bounds.outer.mesh));
   EXPECT_EQ(euler_characteristic(b.bounds.inner.mesh), 0);
   EXPECT_EQ(euler_characteristic(b.bounds.outer.mesh), 0);
@@ -82,7 +99,9 @@ TEST(ScanBounds, TorusAtATolerance) {
   expect_valid_nested(b, t, options);
   EXPECT_DOUBLE_EQ(b.alpha, 0.25);
   EXPECT_DOUBLE_EQ(b.offset, 0.25 / 8);
-  EXPECT_DOUBLE_EQ(b.voxel, 0.125);
+  EXPECT_DOUBLE_EQ(b.voxel, 0.25 / 8);  // the eroded inside's voxels
+  EXPECT_DOUBLE_EQ(b.clearance, 0.25 / 4);
+  expect_eroded_wrap(b);
   EXPECT_LE(b.outer_distance, 0.25);
   EXPECT_LE(b.inner_distance, 0.5);
   EXPECT_EQ(euler_characteristic(b.bounds.inner.mesh), 0);
@@ -108,6 +127,8 @@ TEST(ScanBounds, DefectiveBoxesAreRepaired) {
     SCOPED_TRACE(name);
     const ScanBounds b = scan_bounds(soup, name, options);
     expect_valid_nested(b, clean, options);
+    expect_eroded_wrap(b);
+    expect_inside(b, clean);
     EXPECT_FALSE(b.repairs.empty());
   }
   EXPECT_EQ(scan_bounds(holed, "holes", options).repairs.back(), "2 holes closed");
@@ -135,6 +156,10 @@ TEST(ScanBounds, SelfIntersectingSoupIsTheUnion) {
     EXPECT_TRUE(in_box(v, {0, 0, 0}, {3, 1, 1}) || in_box(v, {1, -1, 0.3}, {2, 2, 0.7}));
   for (const auto& v : soup.vertices) EXPECT_NEAR(test::winding_number(bounds.bounds.outer.mesh, v), 1.0, 1e-6);
   EXPECT_EQ(bounds.repairs.back(), "self-intersections kept (inside: winding number >= 1)");
+  // The wrap of the eroded inside bridges the faces inside the union (it
+  // cannot be verified against them): the voxel bound, which keeps off them.
+  EXPECT_EQ(bounds.inner_construction, "voxels");
+  EXPECT_FALSE(mesh_contact_problem(bounds.bounds.inner.mesh, soup));
 }
 
 TEST(ScanBounds, DenseSphereStaysWithinTheBudget) {
@@ -146,6 +171,7 @@ TEST(ScanBounds, DenseSphereStaysWithinTheBudget) {
   options.max_cells = 300;
   const ScanBounds b = scan_bounds(sphere, "sphere", options);
   expect_valid_nested(b, sphere, options);
+  expect_eroded_wrap(b);
   EXPECT_LT(b.bounds.inner.mesh.triangles.size() + b.bounds.outer.mesh.triangles.size(), sphere.triangles.size() / 4);
 }
 
@@ -167,6 +193,131 @@ TEST(ScanBounds, DeterministicAndIndependentOfTriangleOrder) {
   EXPECT_GT(test::mesh_volume(a.bounds.inner.mesh), 0.0);
   EXPECT_LT(test::mesh_volume(a.bounds.inner.mesh), 2.0);
   EXPECT_GT(test::mesh_volume(a.bounds.outer.mesh), 2.0);
+}
+
+TEST(ScanBounds, ErodedWrapLiesCloserToTheSurfaceThanVoxels) {
+  // The same budget, both inner constructions: the wrap of the eroded inside
+  // keeps every input vertex nearer to P- (fewer triangles: finer bounds fit).
+  const GeodesicSphere g = geodesic_sphere(4);
+  TriangleMesh sphere;
+  sphere.vertices = g.directions;
+  sphere.triangles = g.triangles;
+  struct Case {
+    std::string name;
+    TriangleMesh mesh;
+    int max_cells;
+    double wrap_below, voxels_above;  // measured: wrap 0.098 and 0.096, voxels 0.288 and 0.249
+  };
+  const std::vector<Case> cases{{"sphere", sphere, 1500, 0.12, 0.25}, {"torus", torus(1.0, 0.4, 40, 20), 3000, 0.12, 0.22}};
+  for (const auto& c : cases) {
+    SCOPED_TRACE(c.name);
+    ScanBoundsOptions wrap_options;
+    wrap_options.max_cells = c.max_cells;
+    ScanBoundsOptions voxel_options = wrap_options;
+    voxel_options.inner = ScanInner::kVoxels;
+    const ScanBounds wrap = scan_bounds(c.mesh, c.name, wrap_options), voxels = scan_bounds(c.mesh, c.name, voxel_options);
+    expect_valid_nested(wrap, c.mesh, wrap_options);
+    expect_eroded_wrap(wrap);
+    expect_inside(wrap, c.mesh);
+    EXPECT_EQ(voxels.inner_construction, "voxels");
+    EXPECT_DOUBLE_EQ(voxels.clearance, 0.0);
+    EXPECT_LT(wrap.inner_distance, c.wrap_below);
+    EXPECT_GT(voxels.inner_distance, c.voxels_above);
+    EXPECT_LT(wrap.inner_distance, 0.5 * voxels.inner_distance);
+  }
+}
+
+TEST(ScanBounds, ErodedWrapIsDeterministicAndIndependentOfTriangleOrder) {
+  // A torus with a hole punched and a face flipped, listed forwards and backwards.
+  TriangleMesh t = torus(1.0, 0.4, 40, 20);
+  t.triangles.erase(t.triangles.begin() + 7);
+  std::swap(t.triangles[30][1], t.triangles[30][2]);
+  ScanBoundsOptions options;
+  options.max_cells = 3000;
+  const ScanBounds a = scan_bounds(t, "a", options), b = scan_bounds(t, "b", options);
+  expect_eroded_wrap(a);
+  EXPECT_EQ(a.bounds.inner.mesh.vertices, b.bounds.inner.mesh.vertices);
+  EXPECT_EQ(a.bounds.inner.mesh.triangles, b.bounds.inner.mesh.triangles);
+  EXPECT_EQ(a.bounds.outer.mesh.vertices, b.bounds.outer.mesh.vertices);
+  EXPECT_EQ(a.cells, b.cells);
+  TriangleMesh reversed = t;
+  std::reverse(reversed.triangles.begin(), reversed.triangles.end());
+  const ScanBounds c = scan_bounds(reversed, "c", options);
+  EXPECT_EQ(c.alpha, a.alpha);
+  EXPECT_EQ(c.bounds.inner.mesh.vertices, a.bounds.inner.mesh.vertices);
+  EXPECT_EQ(c.bounds.inner.mesh.triangles, a.bounds.inner.mesh.triangles);
+}
+
+// The solid of revolution about the z axis of a closed profile (r, z), from
+// the axis around and back to it, with n sides.
+TriangleMesh revolved(const std::vector<std::pair<double, double>>& profile, int n) {
+  TriangleMesh m;
+  const int last = static_cast<int>(profile.size()) - 1;
+  m.vertices.emplace_back(0.0, 0.0, profile.front().second);  // the ends on the axis
+  m.vertices.emplace_back(0.0, 0.0, profile.back().second);
+  for (int p = 1; p < last; ++p)
+    for (int i = 0; i < n; ++i) {
+      const double u = 2 * M_PI * i / n;
+      m.vertices.emplace_back(profile[p].first * std::cos(u), profile[p].first * std::sin(u), profile[p].second);
+    }
+  auto id = [&](int p, int i) { return p == 0 ? 0 : p == last ? 1 : 2 + (p - 1) * n + (i % n); };
+  for (int p = 0; p < last; ++p)
+    for (int i = 0; i < n; ++i) {
+      const int a = id(p, i), b = id(p, i + 1), c = id(p + 1, i + 1), d = id(p + 1, i);
+      if (p > 0) m.triangles.push_back({a, d, b});
+      if (p + 1 < last) m.triangles.push_back({b, d, c});
+    }
+  return m;
+}
+
+TEST(ScanBounds, DefectiveCupKeepsItsFloorCageBetweenTheBounds) {
+  // A round cup (24 sides; a U in section): radius 2.5, height 2, a conical
+  // hole from radius 1.7 at the top down to the floor of radius 0.7 at
+  // height 1. One finger on the floor and one under it pinch the floor (1
+  // thick). To escape, the lower finger must pass the bottom rim (r >= 2.5,
+  // z = 0) while the upper one is on the cone r = z - 0.3: their distance is
+  // then at least (2.5 + 0.3) / sqrt 2 = 1.98 (1.965 for the inscribed
+  // 24-gon's rim), the critical value. As a soup with a hole punched and a
+  // face flipped, caged between its scan bounds (a 45-degree cone: the
+  // inner wrap needs no bridging of a sharp concave edge): a squeezing cage
+  // whose critical value is at most the exact one, above the
+  // representative's distance (at least the floor's thickness), both fingers
+  // outside the cup.
+  Object cup;
+  cup.dimension = 3;
+  cup.source = "round cup";
+  cup.mesh = revolved({{0, 0}, {2.5, 0}, {2.5, 2}, {1.7, 2}, {0.7, 1}, {0, 1}}, 24);
+  validate_mesh(cup);
+  CageOptions cage;
+  cage.stretch = false;
+  const TwoFingerCaging exact(cup, cage);
+  ASSERT_EQ(exact.result().solution_sets.size(), 1u);
+  const double critical = exact.result().solution_sets[0].critical_value;
+  EXPECT_GE(critical, 1.965 - 1e-3);
+  EXPECT_LE(critical, 1.98 + 1e-3);
+  EXPECT_NEAR(exact.result().solution_sets[0].representative_dispersion, 1.0, 1e-9);
+  TriangleMesh soup = cup.mesh;
+  std::swap(soup.triangles[5][1], soup.triangles[5][2]);
+  soup.triangles.erase(soup.triangles.begin() + 30);
+  ScanBoundsOptions options;
+  options.tolerance = 0.6;
+  options.max_cells = 1500;
+  const ScanBounds b = scan_bounds(soup, "cup soup", options);
+  expect_eroded_wrap(b);
+  expect_inside(b, cup.mesh);
+  EXPECT_LE(b.cells, 1500);
+  EXPECT_LT(b.inner_distance, 0.6);
+  const TwoFingerCaging caging(b.bounds, cage);
+  const auto& sets = caging.result().solution_sets;
+  ASSERT_EQ(sets.size(), 1u);
+  const SolutionSet& set = sets[0];
+  EXPECT_EQ(set.mode, CageMode::kSqueeze);
+  EXPECT_LE(set.critical_value, critical + 1e-9);
+  EXPECT_GE(set.representative_dispersion, 1.0);
+  EXPECT_GT(set.critical_value, set.representative_dispersion + 0.2);
+  for (int f = 0; f < 2; ++f)
+    EXPECT_NEAR(test::winding_number(cup.mesh, Vec3(set.representative[static_cast<std::size_t>(f)].head<3>())), 0.0,
+                1e-6);
 }
 
 TEST(ScanBounds, BadOptionsAreRefused) {
