@@ -135,7 +135,13 @@ void mjcf_body(benchmark::State& state) {
   caging::CageResult result;
   std::size_t triangles = 0;
   for (auto _ : state) {
-    const caging::MjcfBody body = caging::load_mjcf_body(path, "mug");
+    caging::MjcfBody body;
+    try {
+      body = caging::load_mjcf_body(path, "mug");
+    } catch (const caging::InputError& e) {  // refused as self-intersecting by the importer
+      state.SkipWithError(e.what());
+      return;
+    }
     result = caging::TwoFingerCaging(body.bounds).result();
     triangles = body.bounds.outer.mesh.triangles.size();
     benchmark::DoNotOptimize(result);

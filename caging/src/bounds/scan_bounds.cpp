@@ -315,12 +315,10 @@ void scan_mark_nesting(ScanCdt& cdt) {
   }
 }
 
-// The union of the voxels as a closed mesh: the faces of each plane merged
-// into polygons, triangulated keeping every grid point of their boundaries
-// (so neighbouring planes share edges exactly: no T-junctions).
-TriangleMesh scan_voxel_mesh(const std::vector<char>& in, const ScanGrid& g) {
-  // (axis, sign, layer) -> squares (u, v); (u, v) = the next two axes in cyclic order.
-  std::map<std::array<int, 3>, std::set<std::pair<int, int>>> planes;
+// Calls face(voxel, axis, side) for each face of a member voxel that no
+// member shares (side -1 or 1 along the axis), in grid order.
+template <class Face>
+void scan_for_each_boundary_face(const std::vector<char>& in, const ScanGrid& g, Face&& face) {
   for (int i = 0; i < g.n[0]; ++i)
     for (int j = 0; j < g.n[1]; ++j)
       for (int k = 0; k < g.n[2]; ++k) {
@@ -329,11 +327,22 @@ TriangleMesh scan_voxel_mesh(const std::vector<char>& in, const ScanGrid& g) {
         for (int ax = 0; ax < 3; ++ax)
           for (int d : {-1, 1}) {
             auto m = c;
-            m[ax] += d;
+            m[static_cast<std::size_t>(ax)] += d;
             if (m[ax] >= 0 && m[ax] < g.n[ax] && in[g.index(m[0], m[1], m[2])]) continue;
-            planes[{ax, d, c[ax] + (d > 0 ? 1 : 0)}].insert({c[(ax + 1) % 3], c[(ax + 2) % 3]});
+            face(c, ax, d);
           }
       }
+}
+
+// The union of the voxels as a closed mesh: the faces of each plane merged
+// into polygons, triangulated keeping every grid point of their boundaries
+// (so neighbouring planes share edges exactly: no T-junctions).
+TriangleMesh scan_voxel_mesh(const std::vector<char>& in, const ScanGrid& g) {
+  // (axis, sign, layer) -> squares (u, v); (u, v) = the next two axes in cyclic order.
+  std::map<std::array<int, 3>, std::set<std::pair<int, int>>> planes;
+  scan_for_each_boundary_face(in, g, [&](const std::array<int, 3>& c, int ax, int d) {
+    planes[{ax, d, c[ax] + (d > 0 ? 1 : 0)}].insert({c[(ax + 1) % 3], c[(ax + 2) % 3]});
+  });
   TriangleMesh out;
   std::unordered_map<long long, int> vertex_of;
   auto vertex = [&](int ax, int layer, int u, int v) {
@@ -451,29 +460,19 @@ void scan_voxel_soup(const std::vector<char>& in, const ScanGrid& g, std::vector
     if (fresh) points.emplace_back(g.corner(0, i), g.corner(1, j), g.corner(2, k));
     return it->second;
   };
-  for (int i = 0; i < g.n[0]; ++i)
-    for (int j = 0; j < g.n[1]; ++j)
-      for (int k = 0; k < g.n[2]; ++k) {
-        if (!in[g.index(i, j, k)]) continue;
-        const std::array<int, 3> c{i, j, k};
-        for (int ax = 0; ax < 3; ++ax)
-          for (int d : {-1, 1}) {
-            auto m = c;
-            m[static_cast<std::size_t>(ax)] += d;
-            if (m[ax] >= 0 && m[ax] < g.n[ax] && in[g.index(m[0], m[1], m[2])]) continue;
-            // The square's corners: the face's layer along ax, both steps along the other two axes.
-            std::array<std::size_t, 4> q{};
-            for (int s = 0; s < 4; ++s) {
-              auto p = c;
-              p[static_cast<std::size_t>(ax)] += d > 0 ? 1 : 0;
-              p[static_cast<std::size_t>((ax + 1) % 3)] += (s == 1 || s == 2) ? 1 : 0;
-              p[static_cast<std::size_t>((ax + 2) % 3)] += s >= 2 ? 1 : 0;
-              q[static_cast<std::size_t>(s)] = vertex(p[0], p[1], p[2]);
-            }
-            faces.push_back({q[0], q[1], q[2]});
-            faces.push_back({q[0], q[2], q[3]});
-          }
-      }
+  scan_for_each_boundary_face(in, g, [&](const std::array<int, 3>& c, int ax, int d) {
+    // The square's corners: the face's layer along ax, both steps along the other two axes.
+    std::array<std::size_t, 4> q{};
+    for (int s = 0; s < 4; ++s) {
+      auto p = c;
+      p[static_cast<std::size_t>(ax)] += d > 0 ? 1 : 0;
+      p[static_cast<std::size_t>((ax + 1) % 3)] += (s == 1 || s == 2) ? 1 : 0;
+      p[static_cast<std::size_t>((ax + 2) % 3)] += s >= 2 ? 1 : 0;
+      q[static_cast<std::size_t>(s)] = vertex(p[0], p[1], p[2]);
+    }
+    faces.push_back({q[0], q[1], q[2]});
+    faces.push_back({q[0], q[2], q[3]});
+  });
 }
 
 // The triangles of `inner` that meet a triangle of the surface (exact predicates).

@@ -13,6 +13,7 @@
 #include "caging/geometry/geodesic_sphere.h"
 #include "caging/roadmaps/two_finger.h"
 #include "caging/support/error.h"
+#include "caging/bounds/round_cup.h"
 #include "support/mesh_volume.h"
 #include "support/shapes_3d.h"
 #include "support/winding_number.h"
@@ -70,6 +71,16 @@ void expect_eroded_wrap(const ScanBounds& b) {
 void expect_inside(const ScanBounds& b, const TriangleMesh& clean) {
   EXPECT_FALSE(mesh_containment_problem(b.bounds.inner.mesh, clean));
   EXPECT_FALSE(mesh_contact_problem(b.bounds.inner.mesh, clean));
+}
+
+// The same bounds, byte for byte.
+void expect_same_bounds(const ScanBounds& a, const ScanBounds& b) {
+  EXPECT_EQ(a.bounds.inner.mesh.vertices, b.bounds.inner.mesh.vertices);
+  EXPECT_EQ(a.bounds.inner.mesh.triangles, b.bounds.inner.mesh.triangles);
+  EXPECT_EQ(a.bounds.outer.mesh.vertices, b.bounds.outer.mesh.vertices);
+  EXPECT_EQ(a.bounds.outer.mesh.triangles, b.bounds.outer.mesh.triangles);
+  EXPECT_EQ(a.alpha, b.alpha);
+  EXPECT_EQ(a.cells, b.cells);
 }
 
 TEST(ScanBounds, TorusKeepsItsHoleInBothBounds) {
@@ -181,10 +192,7 @@ TEST(ScanBounds, DeterministicAndIndependentOfTriangleOrder) {
   ScanBoundsOptions options;
   options.max_cells = 400;
   const ScanBounds a = scan_bounds(holed, "a", options), b = scan_bounds(holed, "b", options);
-  EXPECT_EQ(a.bounds.inner.mesh.vertices, b.bounds.inner.mesh.vertices);
-  EXPECT_EQ(a.bounds.inner.mesh.triangles, b.bounds.inner.mesh.triangles);
-  EXPECT_EQ(a.bounds.outer.mesh.vertices, b.bounds.outer.mesh.vertices);
-  EXPECT_EQ(a.cells, b.cells);
+  expect_same_bounds(a, b);
   // The same soup listed backwards: the same voxels (the inner bound's volume).
   TriangleMesh reversed = holed;
   std::reverse(reversed.triangles.begin(), reversed.triangles.end());
@@ -236,58 +244,20 @@ TEST(ScanBounds, ErodedWrapIsDeterministicAndIndependentOfTriangleOrder) {
   options.max_cells = 3000;
   const ScanBounds a = scan_bounds(t, "a", options), b = scan_bounds(t, "b", options);
   expect_eroded_wrap(a);
-  EXPECT_EQ(a.bounds.inner.mesh.vertices, b.bounds.inner.mesh.vertices);
-  EXPECT_EQ(a.bounds.inner.mesh.triangles, b.bounds.inner.mesh.triangles);
-  EXPECT_EQ(a.bounds.outer.mesh.vertices, b.bounds.outer.mesh.vertices);
-  EXPECT_EQ(a.cells, b.cells);
+  expect_same_bounds(a, b);
   TriangleMesh reversed = t;
   std::reverse(reversed.triangles.begin(), reversed.triangles.end());
-  const ScanBounds c = scan_bounds(reversed, "c", options);
-  EXPECT_EQ(c.alpha, a.alpha);
-  EXPECT_EQ(c.bounds.inner.mesh.vertices, a.bounds.inner.mesh.vertices);
-  EXPECT_EQ(c.bounds.inner.mesh.triangles, a.bounds.inner.mesh.triangles);
-}
-
-// The solid of revolution about the z axis of a closed profile (r, z), from
-// the axis around and back to it, with n sides.
-TriangleMesh revolved(const std::vector<std::pair<double, double>>& profile, int n) {
-  TriangleMesh m;
-  const int last = static_cast<int>(profile.size()) - 1;
-  m.vertices.emplace_back(0.0, 0.0, profile.front().second);  // the ends on the axis
-  m.vertices.emplace_back(0.0, 0.0, profile.back().second);
-  for (int p = 1; p < last; ++p)
-    for (int i = 0; i < n; ++i) {
-      const double u = 2 * M_PI * i / n;
-      m.vertices.emplace_back(profile[p].first * std::cos(u), profile[p].first * std::sin(u), profile[p].second);
-    }
-  auto id = [&](int p, int i) { return p == 0 ? 0 : p == last ? 1 : 2 + (p - 1) * n + (i % n); };
-  for (int p = 0; p < last; ++p)
-    for (int i = 0; i < n; ++i) {
-      const int a = id(p, i), b = id(p, i + 1), c = id(p + 1, i + 1), d = id(p + 1, i);
-      if (p > 0) m.triangles.push_back({a, d, b});
-      if (p + 1 < last) m.triangles.push_back({b, d, c});
-    }
-  return m;
+  expect_same_bounds(scan_bounds(reversed, "c", options), a);
 }
 
 TEST(ScanBounds, DefectiveCupKeepsItsFloorCageBetweenTheBounds) {
-  // A round cup (24 sides; a U in section): radius 2.5, height 2, a conical
-  // hole from radius 1.7 at the top down to the floor of radius 0.7 at
-  // height 1. One finger on the floor and one under it pinch the floor (1
-  // thick). To escape, the lower finger must pass the bottom rim (r >= 2.5,
-  // z = 0) while the upper one is on the cone r = z - 0.3: their distance is
-  // then at least (2.5 + 0.3) / sqrt 2 = 1.98 (1.965 for the inscribed
-  // 24-gon's rim), the critical value. As a soup with a hole punched and a
-  // face flipped, caged between its scan bounds (a 45-degree cone: the
-  // inner wrap needs no bridging of a sharp concave edge): a squeezing cage
-  // whose critical value is at most the exact one, above the
-  // representative's distance (at least the floor's thickness), both fingers
-  // outside the cup.
-  Object cup;
-  cup.dimension = 3;
-  cup.source = "round cup";
-  cup.mesh = revolved({{0, 0}, {2.5, 0}, {2.5, 2}, {1.7, 2}, {0.7, 1}, {0, 1}}, 24);
-  validate_mesh(cup);
+  // The round cup (a U in section; round_cup.h derives its critical value,
+  // 1.965 to 1.98) as a soup with a hole punched and a face flipped, caged
+  // between its scan bounds (a 45-degree cone: the inner wrap bridges no
+  // sharp concave edge): one squeezing cage whose critical value is at most
+  // the exact one, above the representative's distance (at least the
+  // floor's thickness), both fingers outside the cup.
+  const Object cup = test::round_cup();
   CageOptions cage;
   cage.stretch = false;
   const TwoFingerCaging exact(cup, cage);
@@ -296,13 +266,10 @@ TEST(ScanBounds, DefectiveCupKeepsItsFloorCageBetweenTheBounds) {
   EXPECT_GE(critical, 1.965 - 1e-3);
   EXPECT_LE(critical, 1.98 + 1e-3);
   EXPECT_NEAR(exact.result().solution_sets[0].representative_dispersion, 1.0, 1e-9);
-  TriangleMesh soup = cup.mesh;
-  std::swap(soup.triangles[5][1], soup.triangles[5][2]);
-  soup.triangles.erase(soup.triangles.begin() + 30);
   ScanBoundsOptions options;
   options.tolerance = 0.6;
   options.max_cells = 1500;
-  const ScanBounds b = scan_bounds(soup, "cup soup", options);
+  const ScanBounds b = scan_bounds(test::defective(cup.mesh), "cup soup", options);
   expect_eroded_wrap(b);
   expect_inside(b, cup.mesh);
   EXPECT_LE(b.cells, 1500);
