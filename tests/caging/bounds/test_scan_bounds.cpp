@@ -1,6 +1,7 @@
 // Conservative bounds of defective and dense 3D soups (scan_bounds): valid,
 // nested meshes, the inner bound inside the input, the outer around it,
-// handles kept, within the cell budget.
+// handles kept, within the cell budget; the wrapped inner bound closer to
+// the surface than the voxel one, and a cup's cage kept between the bounds.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -10,7 +11,9 @@
 
 #include "caging/bounds/scan_bounds.h"
 #include "caging/geometry/geodesic_sphere.h"
+#include "caging/roadmaps/two_finger.h"
 #include "caging/support/error.h"
+#include "caging/bounds/round_cup.h"
 #include "support/mesh_volume.h"
 #include "support/shapes_3d.h"
 #include "support/winding_number.h"
@@ -56,13 +59,38 @@ void expect_valid_nested(const ScanBounds& b, const TriangleMesh& truth, const S
   for (const auto& v : b.bounds.inner.mesh.vertices) EXPECT_GT(test::winding_number(truth, v), 0.999);
 }
 
+// The inner bound is the verified wrap of the eroded inside (no fallback),
+// at a clearance above the wrap's offset.
+void expect_eroded_wrap(const ScanBounds& b) {
+  EXPECT_EQ(b.inner_construction, "alpha wrap of the eroded inside");
+  EXPECT_GT(b.clearance, b.offset);
+  EXPECT_GT(b.voxel, 0.0);
+}
+
+// P- inside the clean solid and without contact with it (exact).
+void expect_inside(const ScanBounds& b, const TriangleMesh& clean) {
+  EXPECT_FALSE(mesh_containment_problem(b.bounds.inner.mesh, clean));
+  EXPECT_FALSE(mesh_contact_problem(b.bounds.inner.mesh, clean));
+}
+
+// The same bounds, byte for byte.
+void expect_same_bounds(const ScanBounds& a, const ScanBounds& b) {
+  EXPECT_EQ(a.bounds.inner.mesh.vertices, b.bounds.inner.mesh.vertices);
+  EXPECT_EQ(a.bounds.inner.mesh.triangles, b.bounds.inner.mesh.triangles);
+  EXPECT_EQ(a.bounds.outer.mesh.vertices, b.bounds.outer.mesh.vertices);
+  EXPECT_EQ(a.bounds.outer.mesh.triangles, b.bounds.outer.mesh.triangles);
+  EXPECT_EQ(a.alpha, b.alpha);
+  EXPECT_EQ(a.cells, b.cells);
+}
+
 TEST(ScanBounds, TorusKeepsItsHoleInBothBounds) {
   const TriangleMesh t = torus(1.0, 0.4, 40, 20);
   ScanBoundsOptions options;
   options.max_cells = 3000;
   const ScanBounds b = scan_bounds(t, "torus", options);
   expect_valid_nested(b, t, options);
-  EXPECT_FALSE(mesh_containment_problem(b.bounds.inner.mesh, t));
+  expect_eroded_wrap(b);
+  expect_inside(b, t);
   EXPECT_FALSE(mesh_containment_problem(t, b.bounds.outer.mesh));
   EXPECT_EQ(euler_characteristic(b.bounds.inner.mesh), 0);
   EXPECT_EQ(euler_characteristic(b.bounds.outer.mesh), 0);
@@ -82,7 +110,9 @@ TEST(ScanBounds, TorusAtATolerance) {
   expect_valid_nested(b, t, options);
   EXPECT_DOUBLE_EQ(b.alpha, 0.25);
   EXPECT_DOUBLE_EQ(b.offset, 0.25 / 8);
-  EXPECT_DOUBLE_EQ(b.voxel, 0.125);
+  EXPECT_DOUBLE_EQ(b.voxel, 0.25 / 8);  // the eroded inside's voxels
+  EXPECT_DOUBLE_EQ(b.clearance, 0.25 / 4);
+  expect_eroded_wrap(b);
   EXPECT_LE(b.outer_distance, 0.25);
   EXPECT_LE(b.inner_distance, 0.5);
   EXPECT_EQ(euler_characteristic(b.bounds.inner.mesh), 0);
@@ -108,6 +138,8 @@ TEST(ScanBounds, DefectiveBoxesAreRepaired) {
     SCOPED_TRACE(name);
     const ScanBounds b = scan_bounds(soup, name, options);
     expect_valid_nested(b, clean, options);
+    expect_eroded_wrap(b);
+    expect_inside(b, clean);
     EXPECT_FALSE(b.repairs.empty());
   }
   EXPECT_EQ(scan_bounds(holed, "holes", options).repairs.back(), "2 holes closed");
@@ -135,6 +167,10 @@ TEST(ScanBounds, SelfIntersectingSoupIsTheUnion) {
     EXPECT_TRUE(in_box(v, {0, 0, 0}, {3, 1, 1}) || in_box(v, {1, -1, 0.3}, {2, 2, 0.7}));
   for (const auto& v : soup.vertices) EXPECT_NEAR(test::winding_number(bounds.bounds.outer.mesh, v), 1.0, 1e-6);
   EXPECT_EQ(bounds.repairs.back(), "self-intersections kept (inside: winding number >= 1)");
+  // The wrap of the eroded inside bridges the faces inside the union (it
+  // cannot be verified against them): the voxel bound, which keeps off them.
+  EXPECT_EQ(bounds.inner_construction, "voxels");
+  EXPECT_FALSE(mesh_contact_problem(bounds.bounds.inner.mesh, soup));
 }
 
 TEST(ScanBounds, DenseSphereStaysWithinTheBudget) {
@@ -146,6 +182,7 @@ TEST(ScanBounds, DenseSphereStaysWithinTheBudget) {
   options.max_cells = 300;
   const ScanBounds b = scan_bounds(sphere, "sphere", options);
   expect_valid_nested(b, sphere, options);
+  expect_eroded_wrap(b);
   EXPECT_LT(b.bounds.inner.mesh.triangles.size() + b.bounds.outer.mesh.triangles.size(), sphere.triangles.size() / 4);
 }
 
@@ -155,10 +192,7 @@ TEST(ScanBounds, DeterministicAndIndependentOfTriangleOrder) {
   ScanBoundsOptions options;
   options.max_cells = 400;
   const ScanBounds a = scan_bounds(holed, "a", options), b = scan_bounds(holed, "b", options);
-  EXPECT_EQ(a.bounds.inner.mesh.vertices, b.bounds.inner.mesh.vertices);
-  EXPECT_EQ(a.bounds.inner.mesh.triangles, b.bounds.inner.mesh.triangles);
-  EXPECT_EQ(a.bounds.outer.mesh.vertices, b.bounds.outer.mesh.vertices);
-  EXPECT_EQ(a.cells, b.cells);
+  expect_same_bounds(a, b);
   // The same soup listed backwards: the same voxels (the inner bound's volume).
   TriangleMesh reversed = holed;
   std::reverse(reversed.triangles.begin(), reversed.triangles.end());
@@ -167,6 +201,90 @@ TEST(ScanBounds, DeterministicAndIndependentOfTriangleOrder) {
   EXPECT_GT(test::mesh_volume(a.bounds.inner.mesh), 0.0);
   EXPECT_LT(test::mesh_volume(a.bounds.inner.mesh), 2.0);
   EXPECT_GT(test::mesh_volume(a.bounds.outer.mesh), 2.0);
+}
+
+TEST(ScanBounds, ErodedWrapLiesCloserToTheSurfaceThanVoxels) {
+  // The same budget, both inner constructions: the wrap of the eroded inside
+  // keeps every input vertex nearer to P- (fewer triangles: finer bounds fit).
+  const GeodesicSphere g = geodesic_sphere(4);
+  TriangleMesh sphere;
+  sphere.vertices = g.directions;
+  sphere.triangles = g.triangles;
+  struct Case {
+    std::string name;
+    TriangleMesh mesh;
+    int max_cells;
+    double wrap_below, voxels_above;  // measured: wrap 0.098 and 0.096, voxels 0.288 and 0.249
+  };
+  const std::vector<Case> cases{{"sphere", sphere, 1500, 0.12, 0.25}, {"torus", torus(1.0, 0.4, 40, 20), 3000, 0.12, 0.22}};
+  for (const auto& c : cases) {
+    SCOPED_TRACE(c.name);
+    ScanBoundsOptions wrap_options;
+    wrap_options.max_cells = c.max_cells;
+    ScanBoundsOptions voxel_options = wrap_options;
+    voxel_options.inner = ScanInner::kVoxels;
+    const ScanBounds wrap = scan_bounds(c.mesh, c.name, wrap_options), voxels = scan_bounds(c.mesh, c.name, voxel_options);
+    expect_valid_nested(wrap, c.mesh, wrap_options);
+    expect_eroded_wrap(wrap);
+    expect_inside(wrap, c.mesh);
+    EXPECT_EQ(voxels.inner_construction, "voxels");
+    EXPECT_DOUBLE_EQ(voxels.clearance, 0.0);
+    EXPECT_LT(wrap.inner_distance, c.wrap_below);
+    EXPECT_GT(voxels.inner_distance, c.voxels_above);
+    EXPECT_LT(wrap.inner_distance, 0.5 * voxels.inner_distance);
+  }
+}
+
+TEST(ScanBounds, ErodedWrapIsDeterministicAndIndependentOfTriangleOrder) {
+  // A torus with a hole punched and a face flipped, listed forwards and backwards.
+  TriangleMesh t = torus(1.0, 0.4, 40, 20);
+  t.triangles.erase(t.triangles.begin() + 7);
+  std::swap(t.triangles[30][1], t.triangles[30][2]);
+  ScanBoundsOptions options;
+  options.max_cells = 3000;
+  const ScanBounds a = scan_bounds(t, "a", options), b = scan_bounds(t, "b", options);
+  expect_eroded_wrap(a);
+  expect_same_bounds(a, b);
+  TriangleMesh reversed = t;
+  std::reverse(reversed.triangles.begin(), reversed.triangles.end());
+  expect_same_bounds(scan_bounds(reversed, "c", options), a);
+}
+
+TEST(ScanBounds, DefectiveCupKeepsItsFloorCageBetweenTheBounds) {
+  // The round cup (a U in section; round_cup.h derives its critical value,
+  // 1.965 to 1.98) as a soup with a hole punched and a face flipped, caged
+  // between its scan bounds (a 45-degree cone: the inner wrap bridges no
+  // sharp concave edge): one squeezing cage whose critical value is at most
+  // the exact one, above the representative's distance (at least the
+  // floor's thickness), both fingers outside the cup.
+  const Object cup = test::round_cup();
+  CageOptions cage;
+  cage.stretch = false;
+  const TwoFingerCaging exact(cup, cage);
+  ASSERT_EQ(exact.result().solution_sets.size(), 1u);
+  const double critical = exact.result().solution_sets[0].critical_value;
+  EXPECT_GE(critical, 1.965 - 1e-3);
+  EXPECT_LE(critical, 1.98 + 1e-3);
+  EXPECT_NEAR(exact.result().solution_sets[0].representative_dispersion, 1.0, 1e-9);
+  ScanBoundsOptions options;
+  options.tolerance = 0.6;
+  options.max_cells = 1500;
+  const ScanBounds b = scan_bounds(test::defective(cup.mesh), "cup soup", options);
+  expect_eroded_wrap(b);
+  expect_inside(b, cup.mesh);
+  EXPECT_LE(b.cells, 1500);
+  EXPECT_LT(b.inner_distance, 0.6);
+  const TwoFingerCaging caging(b.bounds, cage);
+  const auto& sets = caging.result().solution_sets;
+  ASSERT_EQ(sets.size(), 1u);
+  const SolutionSet& set = sets[0];
+  EXPECT_EQ(set.mode, CageMode::kSqueeze);
+  EXPECT_LE(set.critical_value, critical + 1e-9);
+  EXPECT_GE(set.representative_dispersion, 1.0);
+  EXPECT_GT(set.critical_value, set.representative_dispersion + 0.2);
+  for (int f = 0; f < 2; ++f)
+    EXPECT_NEAR(test::winding_number(cup.mesh, Vec3(set.representative[static_cast<std::size_t>(f)].head<3>())), 0.0,
+                1e-6);
 }
 
 TEST(ScanBounds, BadOptionsAreRefused) {
