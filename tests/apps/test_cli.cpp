@@ -278,6 +278,19 @@ TEST(Cli, SubproblemLimit) {
   EXPECT_EQ(run("cages " + object + " --fingers 3 --max-subproblems -5").code, 2);
 }
 
+// The power drill's 9 collision hulls do not unite into a closed manifold: a
+// mesh defect (typed, InputErrorKind::kMeshDefect), so the run cages the
+// object between scan bounds and its note quotes the refusal.
+TEST(Cli, DrillHullsAreRepairedAutomatically) {
+  const std::string drill = std::string(CAGING_SOURCE_DIR) + "/tests/data/real/YcbPowerDrill_collision_vhacd.obj";
+  const CliRun r = run("cages " + drill + " --max-cells 400");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("refused as it is (the union of the 9 pieces is not a closed manifold surface"),
+            std::string::npos)
+      << r.err;
+  EXPECT_NE(r.out.find("shape bounds: inner"), std::string::npos) << r.out;
+}
+
 // Two fingers too: the estimate is the roadmaps' exact subproblem count
 // (cell pairs, facet-cell pairs, fine point pairs, edge-point pairs), so a
 // limit one below what the run reports refuses it before allocating.

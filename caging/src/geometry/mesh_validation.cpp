@@ -277,7 +277,7 @@ void check_duplicate_faces(const MeshCheck& m) {
     // Same orientation: b is a rotation of a.
     const bool same =
         (a == b) || (a[0] == b[1] && a[1] == b[2] && a[2] == b[0]) || (a[0] == b[2] && a[1] == b[0] && a[2] == b[1]);
-    throw_input_error(m.source, "duplicate faces: " + m.name.face(m.origin[t]) + " and " + m.name.face(m.origin[u]) +
+    throw_mesh_defect(m.source, "duplicate faces: " + m.name.face(m.origin[t]) + " and " + m.name.face(m.origin[u]) +
                                     " have the same 3 vertices " + m.name.vertex(a[0]) + ", " + m.name.vertex(a[1]) +
                                     " and " + m.name.vertex(a[2]) +
                                     (same ? "" : " (in opposite orientations: two coincident walls)") +
@@ -303,7 +303,7 @@ void throw_nonmanifold_edge(const MeshCheck& m, const std::vector<EdgeUse>& uses
   if (twice != numbers.end())
     crossing = " (" + m.info.face_word + " " + std::to_string(*twice) +
                " is listed twice: it is a polygon whose edges cross, so its triangles overlap)";
-  throw_input_error(m.source, "non-manifold mesh: the edge between vertices " + m.name.vertex(e.a) + " and " +
+  throw_mesh_defect(m.source, "non-manifold mesh: the edge between vertices " + m.name.vertex(e.a) + " and " +
                                   m.name.vertex(e.b) + " is shared by " + std::to_string(j - at) + " " +
                                   m.info.face_word + "s (" + list + "); an edge may have at most 2" + crossing);
 }
@@ -334,13 +334,13 @@ std::vector<EdgeUse> check_edges(const MeshCheck& m) {
   if (nonmanifold_at != uses.size()) throw_nonmanifold_edge(m, uses, nonmanifold_at);
   if (open_at != uses.size()) {
     const EdgeUse& e = uses[open_at];
-    throw_input_error(m.source, "open mesh" + m.after_removal + ": the edge between vertices " + m.name.vertex(e.a) +
+    throw_mesh_defect(m.source, "open mesh" + m.after_removal + ": the edge between vertices " + m.name.vertex(e.a) +
                                     " and " + m.name.vertex(e.b) + " belongs to only one face, " +
                                     m.tface(e.triangle) + " (a boundary edge; the surface must be closed)");
   }
   if (flipped_at != uses.size()) {
     const EdgeUse& e = uses[flipped_at];
-    throw_input_error(m.source, "inconsistent face orientation: " +
+    throw_mesh_defect(m.source, "inconsistent face orientation: " +
                                     m.name.faces(m.origin[static_cast<std::size_t>(uses[flipped_at].triangle)],
                                                  m.origin[static_cast<std::size_t>(uses[flipped_at + 1].triangle)]) +
                                     " run through their shared edge (vertices " + m.name.vertex(e.a) + " and " +
@@ -387,7 +387,7 @@ void check_vertex_fans(const MeshCheck& m) {
       }
     }
     if (fans > 1)
-      throw_input_error(m.source, "non-manifold mesh: " + std::to_string(fans) +
+      throw_mesh_defect(m.source, "non-manifold mesh: " + std::to_string(fans) +
                                       " separate fans of faces meet at vertex " + m.name.vertex(corners[i].v) + " (" +
                                       m.name.faces(m.origin[static_cast<std::size_t>(corners[i].triangle)],
                                                    m.origin[static_cast<std::size_t>(second_fan_triangle)]) +
@@ -497,7 +497,7 @@ void check_self_intersection(const MeshCheck& m, const CompactVertices& compact)
   for (std::size_t t = 0; t < tri.size(); ++t) {
     const auto f = sm.add_face(handle(tri[t][0]), handle(tri[t][1]), handle(tri[t][2]));
     if (f == SurfaceMesh::null_face())
-      throw_input_error(m.source,
+      throw_mesh_defect(m.source,
                         "non-manifold mesh: " + m.tface(static_cast<int>(t)) + " cannot be joined to its neighbours");
   }
   std::vector<std::pair<SurfaceMesh::Face_index, SurfaceMesh::Face_index>> pairs;
@@ -508,10 +508,10 @@ void check_self_intersection(const MeshCheck& m, const CompactVertices& compact)
   const auto& name = m.name;
   if (name.face_number(m.origin[ta]) > name.face_number(m.origin[tb])) std::swap(ta, tb);
   if (name.face_number(m.origin[ta]) == name.face_number(m.origin[tb]))
-    throw_input_error(m.source, "self-intersecting mesh: " + m.tface(static_cast<int>(ta)) +
+    throw_mesh_defect(m.source, "self-intersecting mesh: " + m.tface(static_cast<int>(ta)) +
                                     " overlaps itself (a polygon face that is not simple, or too far from planar "
                                     "for its triangles not to cross)");
-  throw_input_error(m.source, "self-intersecting mesh: " + name.faces(m.origin[ta], m.origin[tb]) + " intersect (" +
+  throw_mesh_defect(m.source, "self-intersecting mesh: " + name.faces(m.origin[ta], m.origin[tb]) + " intersect (" +
                                   m.tface(static_cast<int>(ta)) + ", " + m.tface(static_cast<int>(tb)) + ")");
 }
 

@@ -86,7 +86,7 @@ Object unite_mesh_pieces(const std::vector<Vec3>& vertices, const std::vector<Me
       std::string what = e.what();
       const std::string prefix = source + ": ";
       if (what.rfind(prefix, 0) == 0) what = what.substr(prefix.size());
-      throw_input_error(source, piece_kind + " " + piece.name + ": " + what);
+      throw InputError(input_message(source, piece_kind + " " + piece.name + ": " + what), e.kind());
     }
     keep_piece_notes(object, piece_kind + " " + piece.name, notes);
     valid.push_back(compact_mesh(object.mesh.vertices, object.mesh.triangles));
@@ -99,7 +99,7 @@ Object unite_mesh_pieces(const std::vector<Vec3>& vertices, const std::vector<Me
   try {
     united.mesh = internal::union_of_meshes(valid);
   } catch (const std::runtime_error&) {
-    throw_input_error(source, "the union of the " + plural(pieces.size(), piece_kind, piece_kind + "s") +
+    throw_mesh_defect(source, "the union of the " + plural(pieces.size(), piece_kind, piece_kind + "s") +
                                   " is not a closed manifold surface (pieces that touch only along an edge or in a "
                                   "point?); give it as one mesh");
   }

@@ -122,7 +122,7 @@ Scene load_scene_for(const CageRequest& o, const LineSink& notes) {
       scene = load_scene(o.object);
     } catch (const InputError& e) {
       // A scan refused for a defect the bounds repair: caged conservatively, with a note.
-      if (!internal::mesh_file(o.object) || !internal::repairable_mesh_refusal(e.what())) throw;
+      if (!internal::mesh_file(o.object) || e.kind() != InputErrorKind::kMeshDefect) throw;
       try {
         scene = internal::repaired_mesh_scene(o, e.what());
       } catch (const InputError& failed) {

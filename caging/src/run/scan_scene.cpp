@@ -47,13 +47,6 @@ std::string scan_note(const std::string& path, const std::string& reason, const 
 
 }  // namespace
 
-bool repairable_mesh_refusal(const std::string& message) {
-  for (const char* kind : {"self-intersecting mesh", "open mesh", "non-manifold mesh", "duplicate faces",
-                           "inconsistent face orientation"})
-    if (message.find(kind) != std::string::npos) return true;
-  return false;
-}
-
 bool mesh_file(const std::string& path) {
   const auto dot = path.find_last_of('.');
   if (dot == std::string::npos || path.find('/', dot) != std::string::npos) return false;

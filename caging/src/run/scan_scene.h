@@ -8,11 +8,6 @@
 
 namespace caging::internal {
 
-/// Whether a refusal of validate_mesh is one scan_bounds repairs
-/// (self-intersection, open boundary, non-manifold edge or vertex, duplicate
-/// faces, inconsistent orientation).
-[[nodiscard]] bool repairable_mesh_refusal(const std::string& message);
-
 /// Whether the path names a 3D mesh file (.off, .obj, .stl).
 [[nodiscard]] bool mesh_file(const std::string& path);
 

@@ -16,4 +16,8 @@ void throw_input_error(const std::string& source, const std::string& what) {
   throw InputError(input_message(source, what));
 }
 
+void throw_mesh_defect(const std::string& source, const std::string& what) {
+  throw InputError(input_message(source, what), InputErrorKind::kMeshDefect);
+}
+
 }  // namespace caging

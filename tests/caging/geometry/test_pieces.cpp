@@ -175,7 +175,34 @@ TEST(Pieces, AUnionThatIsNotManifoldIsRefusedWithTheReason) {
     EXPECT_NE(std::string(e.what()).find("the union of the 9 pieces is not a closed manifold surface"),
               std::string::npos)
         << e.what();
+    // A defect conservative bounds repair (the run then cages between them, with a note).
+    EXPECT_EQ(e.kind(), caging::InputErrorKind::kMeshDefect);
   }
+}
+
+// The refusals the automatic repair acts on are typed, not recognised by
+// their words: mesh defects (also inside a named piece) are kMeshDefect,
+// syntax and other bad input kOther.
+TEST(Pieces, MeshDefectsAreTypedRefusals) {
+  auto kind_of = [](const std::string& path) {
+    try {
+      (void)caging::load_object(path);
+    } catch (const InputError& e) {
+      return e.kind();
+    }
+    return static_cast<caging::InputErrorKind>(-1);
+  };
+  const std::string bad = std::string(CAGING_SOURCE_DIR) + "/tests/data/meshes/";
+  EXPECT_EQ(kind_of(bad + "duplicate_face.off"), caging::InputErrorKind::kMeshDefect);
+  const auto crossing = test::write(
+      "crossing_piece.obj",
+      "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\no first\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n"
+      "v 0.2 0.2 -0.5\nv 0.3 0.2 -0.5\nv 0.2 0.3 -0.5\nv 0.25 0.25 2\no second\nf 5 7 6\nf 5 6 8\nf 5 8 7\nf 6 7 8\n"
+      "f 5 7 6\n");
+  EXPECT_EQ(kind_of(crossing), caging::InputErrorKind::kMeshDefect);  // piece 'o second': duplicate faces
+  const auto syntax = test::write("syntax.off", "OFF\n3 1 0\n0 0 0\n1 0 x\n");
+  EXPECT_EQ(kind_of(syntax), caging::InputErrorKind::kOther);
+  EXPECT_EQ(InputError("plain").kind(), caging::InputErrorKind::kOther);
 }
 
 TEST(Pieces, YcbHullsGiveTheSameCagesAsTheirUnionAsOneFile) {
