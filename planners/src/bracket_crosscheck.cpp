@@ -161,12 +161,18 @@ CageCheck crosscheck_cage(const EscapeProblem& problem, const CageClaim& claim, 
     // A kept formation (robust caging) escapes along corridors RRT follows
     // best (measured on the maze: see the robust crosscheck's note): RRT first.
     const int rrt_turn = problem.dispersion().formation.empty() ? 1 : 0;
+    // n fingers search a 2n- or 3n-dimensional space: each tightness run gets
+    // (n / 2)^2 the two-finger budget (the star's 3-finger adj2 cages: 43 of
+    // 63 shown tight at 0.5 s per run, 56 at 1.5 s).
+    const double room = std::max(1.0, std::pow(problem.fingers() / 2.0, 2.0));
     EscapeResult res;
     for (int k = 0; k < std::max(1, options.tightness_runs); ++k) {
       EscapeOptions run = options.escape;
       if (k % 2 == rrt_turn) run.planner = "RRT";
       run.seed = options.escape.seed + 1000u + static_cast<std::uint32_t>(k);
-      run.time_limit = options.escape.time_limit * std::ldexp(1.0, k);
+      run.time_limit = options.escape.time_limit * std::ldexp(1.0, k) * room;
+      if (run.max_iterations > 0)
+        run.max_iterations = static_cast<std::uint64_t>(std::ceil(static_cast<double>(run.max_iterations) * room));
       res = find_escape(problem, claim.representative, out.tightness_level, run);
       ++out.tightness_runs;
       if (res.status == EscapeStatus::kEscaped) break;
