@@ -112,19 +112,22 @@ DescentStates descent_states(const BottleneckGraph& graph, const BottleneckSolut
     if (inside(k) && std::abs(e.weight - f[e.u]) <= tolerance && std::abs(e.weight - f[e.v]) <= tolerance)
       plateau.unite(e.u, e.v);
   }
-  // Descents between plateaus, from a vertex whose least point lies on the intersection.
-  std::vector<std::vector<int>> down(n);
+  // Descents between plateaus, from a vertex whose least point lies on the
+  // intersection: arcs (from, to) of plateau roots, sorted, as offsets.
+  std::vector<std::pair<int, int>> arcs;
   for (std::size_t k = 0; k < graph.edges.size(); ++k) {
     if (!inside(k)) continue;
     const auto& e = graph.edges[k];
     for (const auto& [from, to] : {std::pair{e.u, e.v}, std::pair{e.v, e.u}})
       if (e.weight <= f[from] + tolerance && f[to] < f[from] - tolerance)
-        down[plateau.find(from)].push_back(plateau.find(to));
+        arcs.emplace_back(plateau.find(from), plateau.find(to));
   }
-  for (auto& d : down) {
-    std::sort(d.begin(), d.end());
-    d.erase(std::unique(d.begin(), d.end()), d.end());
-  }
+  std::sort(arcs.begin(), arcs.end());
+  arcs.erase(std::unique(arcs.begin(), arcs.end()), arcs.end());
+  std::vector<int> first(n + 1, 0);  // plateau r's arcs: arcs[first[r] .. first[r + 1])
+  for (const auto& a : arcs) ++first[a.first + 1];
+  for (int i = 0; i < n; ++i) first[i + 1] += first[i];
+  auto descents = [&](int r) { return first[r + 1] - first[r]; };
   // Minima and their numbering.
   std::vector<int> lowest(n, -1);  // per plateau root
   for (int v = 0; v < n; ++v) {
@@ -134,7 +137,7 @@ DescentStates descent_states(const BottleneckGraph& graph, const BottleneckSolut
   }
   std::vector<int> minima;
   for (int r = 0; r < n; ++r)
-    if (lowest[r] >= 0 && plateau.find(r) == r && down[r].empty()) minima.push_back(r);
+    if (lowest[r] >= 0 && plateau.find(r) == r && descents(r) == 0) minima.push_back(r);
   std::sort(minima.begin(), minima.end(), [&](int a, int b) {
     const int va = lowest[a], vb = lowest[b];
     if (set[va] != set[vb]) return set[va] < set[vb];
@@ -151,22 +154,24 @@ DescentStates descent_states(const BottleneckGraph& graph, const BottleneckSolut
   // The minima each plateau reaches: depth first with memo; a cycle (values
   // that drift within the tolerance along a plateau) counts as several.
   constexpr int kOpen = -3;
+  std::vector<std::pair<int, int>> stack;  // (plateau, its next arc)
   for (int r = 0; r < n; ++r) {
     if (lowest[r] < 0 || plateau.find(r) != r || reached[r] != DescentStates::kNotCaging) continue;
-    std::vector<std::pair<int, std::size_t>> stack{{r, 0}};
+    stack.assign(1, {r, first[r]});
     reached[r] = kOpen;
     while (!stack.empty()) {
       auto& [p, next] = stack.back();
-      if (next < down[p].size()) {
-        const int q = down[p][next++];
+      if (next < first[p + 1]) {
+        const int q = arcs[static_cast<std::size_t>(next++)].second;
         if (reached[q] == DescentStates::kNotCaging) {
           reached[q] = kOpen;
-          stack.push_back({q, 0});
+          stack.emplace_back(q, first[q]);
         }
         continue;
       }
       int only = DescentStates::kNotCaging;
-      for (int q : down[p]) {
+      for (int k = first[p]; k < first[p + 1]; ++k) {
+        const int q = arcs[static_cast<std::size_t>(k)].second;
         const int m = reached[q] == kOpen ? DescentStates::kSeveral : reached[q];
         only = only == DescentStates::kNotCaging || only == m ? m : DescentStates::kSeveral;
       }

@@ -338,9 +338,11 @@ void Engine<D>::report(CageMode mode) {
   states = descent_states(g, s, kRoadmapTolerance);
   std::vector<std::vector<SolutionSet::Grasp>> grasps(s.set_count);
   std::vector<long> ambiguous(s.set_count, 0);
+  std::vector<long> first_grasp_vertex(s.set_count, -1);  // the lowest grasp: the representative, computed once
   for (std::size_t i = 0; i < states.minimum_vertex.size(); ++i) {
     const int v = states.minimum_vertex[i];
     auto& list = grasps[states.minimum_set[i]];
+    if (list.empty()) first_grasp_vertex[states.minimum_set[i]] = v;
     grasp_of_minimum.push_back(static_cast<int>(list.size()));
     list.push_back({placement_of(v), sign * g.value[v] * scale, 0});
   }
@@ -360,7 +362,7 @@ void Engine<D>::report(CageMode mode) {
     out.critical_value = sign * s.critical[v] * scale;
     out.representative_dispersion = sign * g.value[v] * scale;
     out.quality = std::abs(out.critical_value - out.representative_dispersion);
-    out.representative = placement_of(v);
+    out.representative = first_grasp_vertex[k] == v ? grasps[k].front().placement : placement_of(v);
     out.grasps = std::move(grasps[k]);
     out.ambiguous_cells = ambiguous[k];
     out.finger_cells.resize(2);
