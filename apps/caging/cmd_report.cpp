@@ -25,7 +25,7 @@ Command add_report_command(CLI::App& root) {
     std::string size = "640x480";
     std::string snapshot_size = "480x360";
     bool no_crosscheck = false, no_physics = false, quiet = false;
-    std::string formation, p = "inf", lower = "0";
+    std::string formation, p = "2", lower = "0";  // p as `caging robust`
     reports::FormationRequest kept;
   };
   auto s = std::make_shared<State>();

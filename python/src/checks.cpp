@@ -251,7 +251,7 @@ Report report(const py::object& objects, const std::string& out_dir, const py::k
   o.take("quiet", quiet);
   // Kept formations (2D): robust and, with combined=True, combined caging of a formation.
   reports::FormationRequest kept;
-  py::object formation = py::none(), p = py::str("inf");
+  py::object formation = py::none(), p = py::str("2");  // as robust()
   o.take("formation", formation);
   o.take("p", p);
   o.take("m", kept.m);

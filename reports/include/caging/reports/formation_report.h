@@ -17,7 +17,7 @@ namespace caging::reports {
 /// What `caging report --formation` asks for.
 struct FormationRequest {
   std::vector<Eigen::Vector2d> formation;  ///< object frame; empty: no kept-formation part
-  DeformationNorm norm = DeformationNorm::kInf;
+  DeformationNorm norm = DeformationNorm::kTwo;  // as `caging robust`
   int m = 16;
   int M = 64;
   bool combined = false;  ///< also combined caging with delta_p^2 of the formation
