@@ -101,6 +101,17 @@ TEST(MjcfBody, BadModelsGetOneLine) {
     EXPECT_EQ(message.find('\n'), std::string::npos) << message;
 }
 
+// fuzz_mjcf found it: a box and a sphere's polytope touching it made CGAL's
+// corefinement dereference null (a segfault). The union now runs in a child
+// process, so that is a refused union: one line, exit 2.
+TEST(MjcfBody, ACorefinementCrashIsARefusal) {
+  const std::string path = std::string(CAGING_SOURCE_DIR) + "/tests/data/fuzz_regressions/mjcf_corefinement_crash.xml";
+  EXPECT_NE(error_of(path, "object").find("the union of the 3 geoms is not a closed manifold surface"), std::string::npos)
+      << error_of(path, "object");
+  const auto r = test::run("cages " + path + " --body object");
+  EXPECT_EQ(r.code, 2) << r.err;
+}
+
 TEST(MjcfBody, TheCliCagesABody) {
   // A U of three boxes (it has no two-finger cage in 3D: it slides off sideways).
   const auto path = test::write(

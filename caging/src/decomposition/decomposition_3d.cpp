@@ -23,6 +23,7 @@
 #include "caging/support/cancellation.h"
 #include "caging/decomposition/decomposition.h"
 #include "caging/support/run_in_child.h"
+#include "support/raw_bytes.h"
 
 namespace caging {
 namespace {
@@ -183,16 +184,11 @@ TetgenResult run_tetgen_here(const TriangleMesh& mesh, double h, const char* swi
   return r;
 }
 
-// Raw copies of the counts and arrays: the child and the parent are the same binary.
-template <class T>
-void put(std::string& out, const T* data, std::size_t count) {
-  out.append(reinterpret_cast<const char*>(data), count * sizeof(T));
-}
+using internal::put_raw;
+
 template <class T>
 void take(const std::string& in, std::size_t& at, T* data, std::size_t count) {
-  if (at + count * sizeof(T) > in.size()) throw std::runtime_error("decompose_3d: truncated TetGen reply");
-  std::memcpy(data, in.data() + at, count * sizeof(T));
-  at += count * sizeof(T);
+  internal::take_raw(in, at, data, count, "decompose_3d: TetGen");
 }
 
 // TetGen in a child process: its assertions abort and some failures corrupt
@@ -203,9 +199,9 @@ TetgenResult run_tetgen(const TriangleMesh& mesh, double h, const char* switches
         const TetgenResult r = run_tetgen_here(mesh, h, switches);
         std::string out;
         const std::size_t counts[2] = {r.points.size(), r.tets.size()};
-        put(out, counts, 2);
-        for (const Vec3& p : r.points) put(out, p.data(), 3);
-        put(out, r.tets.data(), r.tets.size());
+        put_raw(out, counts, 2);
+        for (const Vec3& p : r.points) put_raw(out, p.data(), 3);
+        put_raw(out, r.tets.data(), r.tets.size());
         return out;
       },
       "decompose_3d: TetGen");

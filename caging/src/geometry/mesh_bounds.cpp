@@ -25,6 +25,8 @@
 #include "caging/support/error.h"
 #include "caging/geometry/shape_bounds.h"
 #include "caging/geometry/mesh_booleans.h"
+#include "caging/support/run_in_child.h"
+#include "support/raw_bytes.h"
 
 namespace caging {
 namespace {
@@ -319,10 +321,34 @@ TriangleMesh close_rounded_mesh(const TriangleMesh& mesh, double tolerance) {
 TriangleMesh union_of_meshes(const std::vector<TriangleMesh>& meshes) {
   if (meshes.empty()) throw std::invalid_argument("union_of_meshes: no meshes");
   if (meshes.size() == 1) return meshes.front();
-  std::vector<EMesh> exact;
-  for (const auto& m : meshes) exact.push_back(to_exact(m));
-  if (auto balanced = balanced_union(exact)) return rounded(*balanced);
-  return rounded(sequential_union(std::move(exact)));
+  // In a child process: CGAL 5.5's corefinement dereferences null in its
+  // constrained triangulation on some degenerate contacts (a sphere's
+  // polytope touching a box face, found by fuzz_mjcf), which must be a
+  // failed union (std::runtime_error), not the end of the program.
+  const std::string bytes = run_in_child(
+      [&] {
+        std::vector<EMesh> exact;
+        for (const auto& m : meshes) exact.push_back(to_exact(m));
+        auto balanced = balanced_union(exact);
+        const TriangleMesh u = balanced ? rounded(*balanced) : rounded(sequential_union(std::move(exact)));
+        std::string out;
+        const std::size_t counts[2] = {u.vertices.size(), u.triangles.size()};
+        internal::put_raw(out, counts, 2);
+        internal::put_raw(out, u.vertices.data(), u.vertices.size());
+        internal::put_raw(out, u.triangles.data(), u.triangles.size());
+        return out;
+      },
+      "union_of_meshes: CGAL corefinement");
+  constexpr const char* kWhat = "union_of_meshes";
+  std::size_t at = 0, counts[2];
+  internal::take_raw(bytes, at, counts, 2, kWhat);
+  TriangleMesh u;
+  u.vertices.resize(counts[0]);
+  u.triangles.resize(counts[1]);
+  internal::take_raw(bytes, at, u.vertices.data(), counts[0], kWhat);
+  internal::take_raw(bytes, at, u.triangles.data(), counts[1], kWhat);
+  if (at != bytes.size()) throw std::runtime_error("union_of_meshes: reply of the wrong size");
+  return u;
 }
 
 }  // namespace internal

@@ -1,0 +1,1 @@
+<mujoco><worldbody><body name="object"><geom type="box" size="2 1 1"/><geom type="sphere" size="0.6" pos="0 0 1.6"/>,ame="object"><geom type="box" size="3 1 1"/>pos="1 0 0" quat="0.7071 0 0.7071 0"/></body></worldbody></mujoco>
