@@ -154,6 +154,14 @@ Scene load_scene_noting_repairs(const CageRequest& request) {
 #endif
 }
 
+ModelReader scene_model_reader() {
+#ifdef CAGING_HAVE_IMPORTERS
+  return mjcf_model_reader();
+#else
+  return {};
+#endif
+}
+
 void write_json_if_asked(const std::string& path, const Json& json) {
   if (!path.empty()) write_file_atomically(path, dump_json(json));
 }

@@ -46,6 +46,8 @@ void write_json_if_asked(const std::string& path, const Json& json);
 /// load_scene_for, with the loader's repairs (merged vertices, removed
 /// zero-area faces, flipped orientation) printed as note: lines on stderr.
 [[nodiscard]] Scene load_scene_noting_repairs(const CageRequest& request);
+/// The reader of a scene's MuJoCo body for load_scene (none without the importers).
+[[nodiscard]] ModelReader scene_model_reader();
 
 /// A CagingRun whose estimates (and, with_notes, notes) go to stderr.
 [[nodiscard]] CagingRun run_announced(const Scene& scene, const CageRequest& request, bool with_notes = true);

@@ -37,7 +37,7 @@ Command add_check_command(CLI::App& root) {
   app->add_option("--box", r.box, "half-width of the workspace box in object radii (>= 3)")->capture_default_str();
   app->add_option("--json", s->json, "write the verdict and the escape path JSON here");
   return {app, [s]() {
-            const Scene scene = load_scene(s->object);
+            const Scene scene = load_scene(s->object, scene_model_reader());
             const Placement placement = parse_placement(s->placement, scene.object.dimension, scene.fingers);
             // A finger in a hole has no escape to search for (it cannot leave the hole); the checker's
             // object has its holes filled (the free space outside), so it would call the finger inside.

@@ -11,8 +11,8 @@
 #include <string>
 #include <vector>
 
-#include "caging/geometry/loaders.h"
 #include "caging/io/combined_json.h"
+#include "caging/io/scene.h"
 #include "caging/io/placements.h"
 #include "caging/planners/check_runs.h"
 #include "caging/roadmaps/combined_caging.h"
@@ -77,17 +77,21 @@ Command add_combined_command(CLI::App& root) {
 #endif
   };
   auto state = std::make_shared<State>();
-  app->add_option("OBJECT", state->object, "the object: a 2D polygon file")->required();
+  app->add_option("OBJECT", state->object,
+                  "the object: a 2D polygon file, or a scene (its \"formation\" and \"combined\" keys are the "
+                  "defaults of --formation, --lambda and --lower)")
+      ->required();
   auto* formation = app->add_option("--formation", state->formation,
                                     "the formation p of the formation-fixing dispersion: x1,y1,x2,y2,... (object frame)");
-  app->add_option("--lambda", state->lambda, "the formation dispersion's blend, in (0, 1)")->capture_default_str();
+  auto* lambda =
+      app->add_option("--lambda", state->lambda, "the formation dispersion's blend, in (0, 1)")->capture_default_str();
   auto* dispersion = app->add_option("--dispersion", state->dispersion,
                                      "instead of --formation: a quadratic pair dispersion (adj2) with --fingers");
   auto* fingers = app->add_option("--fingers", state->fingers, "fingers of --dispersion");
   dispersion->excludes(formation);
   dispersion->needs(fingers);
-  app->add_option("--lower", state->lower, "the lower bound of the dispersion (a number or -inf: squeezing)")
-      ->capture_default_str();
+  auto* lower = app->add_option("--lower", state->lower, "the lower bound of the dispersion (a number or -inf: squeezing)")
+                    ->capture_default_str();
   app->add_option("--threads", state->threads, "threads for the subproblems (same result)")->capture_default_str();
   app->add_option("--placement", state->placement,
                   "a placement to query: x1,y1,x2,y2,... (default: the formation as placed)");
@@ -105,20 +109,35 @@ Command add_combined_command(CLI::App& root) {
 #ifdef CAGING_HAVE_VALIDATION
   add_kept_formation_validation(*app, state->physics, "the dispersion inside each interval");
 #endif
-  return {app, [state]() {
+  return {app, [state, lambda, lower]() {
             if (state->crosscheck) planners::validate_request(state->check);
+            const Scene scene = load_scene(state->object, scene_model_reader());
+            if (scene.bounds || scene.finger_radius > 0.0)
+              throw InputError(state->object + ": combined caging takes an exact object (this one has shape bounds " +
+                               "or a finger radius)");
+            const Object& object = scene.object;
+            if (object.dimension != 2) throw InputError(state->object + ": combined caging is 2D only");
+            const SceneFormation from_scene = scene.formation.value_or(SceneFormation{});
             CombinedOptions options;
             if (!state->formation.empty()) options.formation = parse_formation_points(state->formation, "--formation");
+            else if (state->dispersion.empty() && !from_scene.points.empty())
+              for (const auto& p : from_scene.points) options.formation.emplace_back(p[0], p[1]);
             else if (state->dispersion.empty()) throw InputError("combined: give --formation or --dispersion");
             options.lambda = state->lambda;
+            if (lambda->count() == 0 && from_scene.lambda) {
+              options.lambda = *from_scene.lambda;
+              if (!(options.lambda > 0.0 && options.lambda < 1.0))
+                throw InputError(state->object + ": key 'combined.lambda': " + combined_format(options.lambda) +
+                                 " is not in (0, 1)");
+            }
             options.dispersion = state->dispersion;
             options.fingers = state->fingers;
-            options.lower = parse_dispersion_floor(state->lower, "--lower");
+            const bool lower_from_scene = lower->count() == 0 && from_scene.lower;
+            options.lower = parse_dispersion_floor(lower_from_scene ? *from_scene.lower : state->lower,
+                                                   lower_from_scene ? "key 'combined.lower'" : "--lower");
             options.threads = state->threads;
             // The dispersion's own checks (lambda, a degenerate formation) come first.
             if (!options.formation.empty()) (void)QuadraticDispersion::formation(options.formation, options.lambda);
-            const Object object = load_object(state->object);
-            if (object.dimension != 2) throw InputError(state->object + ": combined caging is 2D only");
             Placement placement;
             std::string what = "--placement";
             if (!state->placement.empty()) {

@@ -8,7 +8,7 @@ namespace caging {
 Scene load_scene_with_models(const CageRequest& request, const LineSink& notes) {
   if (request.object.empty() || !is_mjcf_file(request.object)) {
     if (!request.body.empty()) throw InputError("--body: only with a MuJoCo model (an .xml OBJECT)");
-    return load_scene_for(request, notes);
+    return load_scene_for(request, notes, mjcf_model_reader());
   }
   if (!request.pieces.empty()) throw InputError("--piece: not with a MuJoCo model (its body's geoms are the pieces)");
   MjcfBody body = load_mjcf_body(request.object, request.body);
@@ -18,6 +18,17 @@ Scene load_scene_with_models(const CageRequest& request, const LineSink& notes) 
   scene.object = body.bounds.inner;
   if (!body.exact) scene.bounds = std::move(body.bounds);
   return apply_request(std::move(scene), request);
+}
+
+ModelReader mjcf_model_reader() {
+  return [](const std::string& model_path, const std::string& body_name) {
+    MjcfBody body = load_mjcf_body(model_path, body_name);
+    ModelObject model;
+    model.object = body.bounds.inner;
+    model.object.notes.insert(model.object.notes.end(), body.notes.begin(), body.notes.end());
+    if (!body.exact) model.bounds = std::move(body.bounds);
+    return model;
+  };
 }
 
 }  // namespace caging

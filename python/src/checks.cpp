@@ -6,6 +6,9 @@
 #include "bindings.h"
 
 #ifdef CAGING_HAVE_PLANNERS
+#ifdef CAGING_HAVE_IMPORTERS
+#include "caging/importers/model_scene.h"
+#endif
 #include "caging/planners/check_runs.h"
 #endif
 #ifdef CAGING_HAVE_VALIDATION
@@ -76,7 +79,11 @@ Report check(const py::object& object, const py::object& placement, double level
     scene.object = object.cast<Object>();
     scene.object_path = scene.object.source;
   } else if (!path_of(object).empty()) {
+#ifdef CAGING_HAVE_IMPORTERS
+    scene = load_scene(path_of(object), mjcf_model_reader());
+#else
     scene = load_scene(path_of(object));
+#endif
     r.label = path_of(object);
   } else {
     throw py::type_error("check(): object must be a path or a caging.Object (two fingers, or a scene's count)");

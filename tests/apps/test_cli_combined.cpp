@@ -96,4 +96,49 @@ TEST(CliCombined, BadInputExitsTwoWithOneLine) {
   for (const auto& c : cases) expect_refused_with(run(base + c.args), {c.message}, c.args);
 }
 
+// A scene names the formation and the settings ("formation", "combined"):
+// the same sets as the options give, the options override the scene, and a
+// bad key is one line naming it.
+TEST(CliCombined, ASceneGivesTheFormationAndSettings) {
+  const std::string maze = caging::test::canonical_path("maze.json");
+  const std::string scene = caging::test::write(
+      "maze_combined.json", "{\"object\": \"" + maze +
+                                "\", \"formation\": [[0.8, 1.8], [4.2, 1.8]], \"combined\": {\"lambda\": 0.3, "
+                                "\"lower\": 0}}");
+  const auto from_scene = run_json("combined " + scene, "combined_scene.json");
+  const auto from_options = run_json("combined " + maze + " --formation 0.8,1.8,4.2,1.8 --lambda 0.3", "combined_opt.json");
+  ASSERT_EQ(from_scene.code, 0) << from_scene.err;
+  ASSERT_EQ(from_options.code, 0) << from_options.err;
+  EXPECT_EQ(from_scene.json["lambda"].get<double>(), 0.3);
+  ASSERT_GT(from_scene.json["solution_sets"].size(), 1u);
+  auto same = from_scene.json;
+  same["object"] = from_options.json["object"];
+  EXPECT_EQ(same.dump(), from_options.json.dump());
+  // --lambda overrides the scene's 0.3 (and changes the sets' critical values).
+  const auto overridden = run_json("combined " + scene + " --lambda 0.5", "combined_scene_05.json");
+  ASSERT_EQ(overridden.code, 0) << overridden.err;
+  EXPECT_EQ(overridden.json["lambda"].get<double>(), 0.5);
+  EXPECT_NE(overridden.json["solution_sets"][0]["critical_value"], from_scene.json["solution_sets"][0]["critical_value"]);
+  struct Case {
+    std::string keys, message;
+  };
+  const std::vector<Case> cases{
+      {R"("formation": [[6, 4.6, 1], [4.6, 4.4, 1]])", "key 'formation': 3 coordinates per finger for a 2D object"},
+      {R"("formation": [[6, 4.6], [4.6]])", "key 'formation': finger 2: expected [x, y] or [x, y, z]"},
+      {R"("formation": [[6, 4.6], [4.6, "a"]])", "key 'formation': finger 2: not a finite number"},
+      {R"("formation": [[6, 4.6]])", "key 'formation': expected a list of at least 2 fingers"},
+      {R"("combined": {"lambda": 0.5})", "keys 'robust' and 'combined' need the key 'formation'"},
+      {R"("formation": [[6, 4.6], [4.6, 4.4]], "combined": {"lambda": 2})", "key 'combined.lambda': 2 is not in (0, 1)"},
+      {R"("formation": [[6, 4.6], [4.6, 4.4]], "combined": {"lower": "x"})", "key 'combined.lower': expected a number"},
+      {R"("formation": [[6, 4.6], [4.6, 4.4]], "combined": {"lamda": 0.5})", "key 'combined': unknown key 'lamda'"},
+      {R"("formation": [[6, 4.6], [4.6, 4.4]], "robust": {"m": 0})", "key 'robust.m': expected an integer from 1"},
+      {R"("formation": [[6, 4.6], [4.6, 4.4]], "finger_radius": 0.1)", "combined caging takes an exact object"},
+  };
+  for (std::size_t k = 0; k < cases.size(); ++k) {
+    const std::string bad = caging::test::write("bad_combined_" + std::to_string(k) + ".json",
+                                                "{\"object\": \"" + maze + "\", " + cases[k].keys + "}");
+    expect_refused_with(run("combined " + bad), {cases[k].message}, cases[k].keys);
+  }
+}
+
 }  // namespace

@@ -161,4 +161,37 @@ TEST(MjcfBody, TheReportCagesABody) {
   EXPECT_THROW((void)caging::load_scene_with_models(not_a_model), InputError);
 }
 
+// A scene's object may be a body ("object": {"model": FILE, "body": NAME},
+// the model relative to the scene): the same cage as --body; the core's
+// loader without a model reader refuses it with one line.
+TEST(MjcfBody, ASceneNamesABody) {
+  (void)test::write("scene_cup.xml",
+                    "<mujoco><worldbody><body name='cup'><geom type='box' size='1 1 0.1'/>"
+                    "<geom type='box' size='0.1 1 0.6' pos='-0.9 0 0.7'/><geom type='box' size='0.1 1 0.6' pos='0.9 0 0.7'/>"
+                    "<geom type='box' size='0.8 0.1 0.6' pos='0 -0.9 0.7'/><geom type='box' size='0.8 0.1 0.6' pos='0 0.9 "
+                    "0.7'/></body></worldbody></mujoco>");
+  const auto scene = test::write("cup_scene.json", R"({"object": {"model": "scene_cup.xml", "body": "cup"}, "mode": "squeeze"})");
+  const auto r = test::run("cages " + scene + " --json " + (test::scratch() / "cup_scene_result.json").string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto result = caging::Json::parse(test::slurp(test::scratch() / "cup_scene_result.json"));
+  ASSERT_EQ(result["solution_sets"].size(), 1u);
+  EXPECT_NEAR(result["solution_sets"][0]["critical_value"].get<double>(), 0.2 * std::sqrt(2.0), 1e-9);
+  try {
+    (void)caging::load_scene(scene);
+    ADD_FAILURE() << "a model object without a reader was loaded";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("key 'object': a MuJoCo model is read by the commands"), std::string::npos)
+        << e.what();
+  }
+  const auto wrong_body = test::write("cup_scene_bad.json", R"({"object": {"model": "scene_cup.xml", "body": "mug"}})");
+  const auto bad = test::run("cages " + wrong_body);
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.err.find("no body named 'mug'"), std::string::npos) << bad.err;
+  const auto no_body = test::write("cup_scene_nobody.json", R"({"object": {"model": "scene_cup.xml"}})");
+  const auto refused = test::run("cages " + no_body);
+  EXPECT_EQ(refused.code, 2);
+  EXPECT_NE(refused.err.find("a MuJoCo body needs a file name \"model\" and a name \"body\""), std::string::npos)
+      << refused.err;
+}
+
 }  // namespace

@@ -45,30 +45,106 @@ std::string key_position(const std::string& text, const std::string& key) {
 }
 
 
-// The scene's "object": a file name, or shape bounds {"inner": FILE, "outer": FILE}
-// (then their paths go to inner_path and outer_path), relative to the scene.
-void read_scene_object(const std::string& path, const nlohmann::json& v, Scene& scene, std::string& inner_path,
-                       std::string& outer_path, std::vector<std::string>& piece_paths) {
+// Where a scene's object comes from, relative to the scene's folder: one
+// file, pieces (their union), shape bounds, or a body of a MuJoCo model.
+struct SceneObjectSource {
+  std::string inner_path, outer_path;     // shape bounds
+  std::vector<std::string> piece_paths;   // an object given as pieces
+  std::string model_path, model_body;     // a MuJoCo body
+};
+
+// The scene's "object": a file name, a list of them, {"inner": FILE, "outer":
+// FILE} or {"model": FILE, "body": NAME}.
+void read_scene_object(const std::string& path, const nlohmann::json& v, Scene& scene, SceneObjectSource& source) {
   const auto base = std::filesystem::path(path).parent_path();
-  if (v.is_object()) {
+  auto relative = [&](const nlohmann::json& f) { return (base / f.get<std::string>()).lexically_normal().string(); };
+  if (v.is_object() && (v.contains("model") || v.contains("body"))) {
+    for (auto b = v.begin(); b != v.end(); ++b)
+      if (b.key() != "model" && b.key() != "body")
+        throw_input_error(path, "key 'object': unknown key '" + b.key() + "' (expected \"model\" and \"body\")");
+    if (!v.contains("model") || !v["model"].is_string() || !v.contains("body") || !v["body"].is_string() ||
+        v["body"].get<std::string>().empty())
+      throw_input_error(path, "key 'object': a MuJoCo body needs a file name \"model\" and a name \"body\"");
+    source.model_path = relative(v["model"]);
+    source.model_body = v["body"].get<std::string>();
+    scene.object_path = source.model_path + "#" + source.model_body;
+  } else if (v.is_object()) {
     for (auto b = v.begin(); b != v.end(); ++b)
       if (b.key() != "inner" && b.key() != "outer")
         throw_input_error(path, "key 'object': unknown key '" + b.key() + "' (expected \"inner\" and \"outer\")");
     if (!v.contains("inner") || !v["inner"].is_string() || !v.contains("outer") || !v["outer"].is_string())
       throw_input_error(path, "key 'object': shape bounds need file names \"inner\" and \"outer\"");
-    inner_path = (base / v["inner"].get<std::string>()).lexically_normal().string();
-    outer_path = (base / v["outer"].get<std::string>()).lexically_normal().string();
-    scene.object_path = inner_path;
+    source.inner_path = relative(v["inner"]);
+    source.outer_path = relative(v["outer"]);
+    scene.object_path = source.inner_path;
   } else if (v.is_string()) {
-    scene.object_path = (base / v.get<std::string>()).lexically_normal().string();
+    scene.object_path = relative(v);
   } else if (v.is_array() && !v.empty() &&
              std::all_of(v.begin(), v.end(), [](const auto& f) { return f.is_string(); })) {
-    piece_paths.clear();
-    for (const auto& f : v) piece_paths.push_back((base / f.get<std::string>()).lexically_normal().string());
-    scene.object_path = join_pieces(piece_paths);
+    source.piece_paths.clear();
+    for (const auto& f : v) source.piece_paths.push_back(relative(f));
+    scene.object_path = join_pieces(source.piece_paths);
   } else {
     throw_input_error(path, "key 'object': expected a file name, a list of file names (the pieces of one "
-                            "object) or {\"inner\": FILE, \"outer\": FILE}");
+                            "object), {\"inner\": FILE, \"outer\": FILE} or {\"model\": FILE, \"body\": NAME}");
+  }
+}
+
+// The scene's "formation": [[x, y], ...], every finger with as many finite coordinates (2 or 3).
+void read_scene_formation_points(const std::string& path, const nlohmann::json& v, SceneFormation& formation) {
+  const std::string expected = "key 'formation': expected a list of at least 2 fingers [[x, y], ...] or [[x, y, z], ...]";
+  if (!v.is_array() || v.size() < 2) throw_input_error(path, expected);
+  for (std::size_t k = 0; k < v.size(); ++k) {
+    const auto& f = v[k];
+    const std::string where = "key 'formation': finger " + std::to_string(k + 1);
+    if (!f.is_array() || f.size() < 2 || f.size() > 3) throw_input_error(path, where + ": expected [x, y] or [x, y, z]");
+    if (f.size() != v[0].size())
+      throw_input_error(path, where + ": " + std::to_string(f.size()) + " coordinates, finger 1 has " +
+                                  std::to_string(v[0].size()));
+    auto& point = formation.points.emplace_back();
+    for (const auto& c : f) {
+      if (!c.is_number() || !std::isfinite(c.get<double>())) throw_input_error(path, where + ": not a finite number");
+      point.push_back(c.get<double>());
+    }
+  }
+}
+
+// The scene's "robust": {"p": ..., "m": ..., "M": ...}; the values are checked by the command.
+void read_scene_robust(const std::string& path, const nlohmann::json& v, SceneFormation& formation) {
+  if (!v.is_object()) throw_input_error(path, "key 'robust': expected {\"p\": ..., \"m\": ..., \"M\": ...}");
+  for (auto r = v.begin(); r != v.end(); ++r) {
+    const auto& x = r.value();
+    if (r.key() == "p") {
+      if (x.is_string()) formation.p = x.get<std::string>();
+      else if (x.is_number_integer()) formation.p = std::to_string(x.get<std::int64_t>());
+      else throw_input_error(path, "key 'robust.p': expected 1, 2 or \"inf\"");
+    } else if (r.key() == "m" || r.key() == "M") {
+      if (!x.is_number_integer() || x.get<std::int64_t>() < 1 || x.get<std::int64_t>() > 100000 ||
+          (x.is_number_unsigned() && x.get<std::uint64_t>() > 100000))
+        throw_input_error(path, "key 'robust." + r.key() + "': expected an integer from 1 to 100000, got " + x.dump());
+      (r.key() == "m" ? formation.m : formation.M) = static_cast<int>(x.get<std::int64_t>());
+    } else {
+      throw_input_error(path, "key 'robust': unknown key '" + r.key() + "' (expected \"p\", \"m\" or \"M\")");
+    }
+  }
+}
+
+// The scene's "combined": {"lambda": ..., "lower": ...}; the values are checked by the command.
+void read_scene_combined(const std::string& path, const nlohmann::json& v, SceneFormation& formation) {
+  if (!v.is_object()) throw_input_error(path, "key 'combined': expected {\"lambda\": ..., \"lower\": ...}");
+  for (auto c = v.begin(); c != v.end(); ++c) {
+    const auto& x = c.value();
+    if (c.key() == "lambda") {
+      if (!x.is_number() || !std::isfinite(x.get<double>()))
+        throw_input_error(path, "key 'combined.lambda': expected a number in (0, 1), got " + x.dump());
+      formation.lambda = x.get<double>();
+    } else if (c.key() == "lower") {
+      if (x.is_string() && x == "-inf") formation.lower = "-inf";
+      else if (x.is_number() && std::isfinite(x.get<double>())) formation.lower = x.dump();
+      else throw_input_error(path, "key 'combined.lower': expected a number or \"-inf\", got " + x.dump());
+    } else {
+      throw_input_error(path, "key 'combined': unknown key '" + c.key() + "' (expected \"lambda\" or \"lower\")");
+    }
   }
 }
 
@@ -158,7 +234,7 @@ std::string join_pieces(const std::vector<std::string>& paths) {
   return out;
 }
 
-Scene load_scene(const std::string& path) {
+Scene load_scene(const std::string& path, const ModelReader& models) {
   Scene scene;
   if (!is_scene_file(path)) {
     scene.object_path = path;
@@ -172,14 +248,24 @@ Scene load_scene(const std::string& path) {
     std::string where;
   };
   std::vector<Pending> pending_constraints;  // checked once the finger count is known
-  std::string inner_path, outer_path;       // shape bounds
-  std::vector<std::string> piece_paths;     // an object given as pieces (their union)
+  SceneObjectSource source;
+  SceneFormation formation;
+  bool has_formation = false, has_formation_settings = false;
   for (auto it = j.begin(); it != j.end(); ++it) {
     const std::string& key = it.key();
     const auto& v = it.value();
     try {
       if (key == "object") {
-        read_scene_object(path, v, scene, inner_path, outer_path, piece_paths);
+        read_scene_object(path, v, scene, source);
+      } else if (key == "formation") {
+        read_scene_formation_points(path, v, formation);
+        has_formation = true;
+      } else if (key == "robust") {
+        read_scene_robust(path, v, formation);
+        has_formation_settings = true;
+      } else if (key == "combined") {
+        read_scene_combined(path, v, formation);
+        has_formation_settings = true;
       } else if (key == "fingers") {
         // Compare as 64-bit values: get<int>() would wrap 4294967298 to 2.
         if (!v.is_number_integer() || v.get<std::int64_t>() < 2 || v.get<std::int64_t>() > 8 ||
@@ -224,19 +310,32 @@ Scene load_scene(const std::string& path) {
     }
   }
   if (scene.object_path.empty()) throw_input_error(path, "missing key 'object'");
-  if (!inner_path.empty()) {
+  if (has_formation_settings && !has_formation)
+    throw_input_error(path, "keys 'robust' and 'combined' need the key 'formation' (the fingers to keep)");
+  if (has_formation) scene.formation = std::move(formation);
+  if (!source.model_path.empty()) {
+    if (!models)
+      throw_input_error(path, "key 'object': a MuJoCo model is read by the commands that load models (caging "
+                              "cages, crosscheck, validate, report, robust, combined), not here");
+    ModelObject model = models(source.model_path, source.model_body);
+    scene.object = std::move(model.object);
+    scene.bounds = std::move(model.bounds);
+  } else if (!source.inner_path.empty()) {
     try {
-      scene.bounds = load_shape_bounds(inner_path, outer_path);
+      scene.bounds = load_shape_bounds(source.inner_path, source.outer_path);
     } catch (const InputError& e) {
       throw_input_error(path, e.what());
     }
     scene.object = scene.bounds->inner;
-    scene.object_path = inner_path + " .. " + outer_path;
-  } else if (!piece_paths.empty()) {
-    scene.object = load_object_pieces(piece_paths);
+    scene.object_path = source.inner_path + " .. " + source.outer_path;
+  } else if (!source.piece_paths.empty()) {
+    scene.object = load_object_pieces(source.piece_paths);
   } else {
     scene.object = load_object(scene.object_path);
   }
+  if (scene.formation && static_cast<int>(scene.formation->points[0].size()) != scene.object.dimension)
+    throw_input_error(path, "key 'formation': " + std::to_string(scene.formation->points[0].size()) +
+                                " coordinates per finger for a " + std::to_string(scene.object.dimension) + "D object");
   return scene;
 }
 

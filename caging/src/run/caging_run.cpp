@@ -95,7 +95,7 @@ bool two_finger_scene(const Scene& scene) {
          scene.constraints.empty();
 }
 
-Scene load_scene_for(const CageRequest& o, const LineSink& notes) {
+Scene load_scene_for(const CageRequest& o, const LineSink& notes, const ModelReader& models) {
   Scene scene;
   if (!o.inner.empty()) {
     scene.bounds = load_shape_bounds(o.inner, o.outer);
@@ -119,7 +119,7 @@ Scene load_scene_for(const CageRequest& o, const LineSink& notes) {
     scene = internal::repaired_mesh_scene(o, "");
   } else {
     try {
-      scene = load_scene(o.object);
+      scene = load_scene(o.object, models);
     } catch (const InputError& e) {
       // A scan refused for a defect the bounds repair: caged conservatively, with a note.
       if (!internal::mesh_file(o.object) || e.kind() != InputErrorKind::kMeshDefect) throw;

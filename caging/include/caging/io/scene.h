@@ -1,4 +1,5 @@
 #pragma once
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -9,6 +10,31 @@
 #include "caging/geometry/shape_bounds.h"
 
 namespace caging {
+
+/// The formation a scene asks to keep (chapters VII-VIII): "formation":
+/// [[x, y], ...] (3 numbers per finger for a 3D object), with the settings of
+/// `caging robust` in "robust": {"p": 1 | 2 | "inf", "m": M, "M": M} and of
+/// `caging combined` in "combined": {"lambda": L, "lower": A | "-inf"}. The
+/// commands' options override what is given here.
+struct SceneFormation {
+  std::vector<std::vector<double>> points;  ///< user frame, one list of coordinates per finger
+  std::optional<std::string> p;             ///< "1", "2" or "inf"
+  std::optional<int> m;
+  std::optional<int> M;
+  std::optional<double> lambda;
+  std::optional<std::string> lower;  ///< a number or "-inf"
+};
+
+/// A scene's object given as a body of a MuJoCo model: "object": {"model":
+/// FILE, "body": NAME}. The core reads no MJCF, so whoever can (the importers)
+/// passes the reader to load_scene; the reader returns the body's object
+/// (with shape bounds when a curved geom is approximated) and puts its notes
+/// in object.notes.
+struct ModelObject {
+  Object object;                    ///< the inner bound when bounds are given
+  std::optional<ShapeBounds> bounds;
+};
+using ModelReader = std::function<ModelObject(const std::string& model_path, const std::string& body)>;
 
 /// What a run is about: an object and the caging settings. Loaded from a
 /// scene JSON (DESIGN.md) or made from a bare object file with defaults.
@@ -36,6 +62,7 @@ struct Scene {
   DispersionParams dispersion_params;
   std::vector<DistanceConstraint> max_distances;  ///< always-active maxdist constraints
   std::vector<FingerConstraint> constraints;      ///< the others: toggleable maxdist, mindist, between
+  std::optional<SceneFormation> formation;        ///< "formation" (with "robust", "combined")
 };
 
 /// Parses a command-line constraint (fingers numbered from 1):
@@ -61,8 +88,9 @@ void add_constraints(Scene& scene, const std::vector<FingerConstraint>& constrai
 
 /// Loads a scene file, or an object file as a scene with default settings.
 /// Object paths in a scene are relative to the scene file. Unknown keys and
-/// settings this version cannot honour are InputErrors naming the key.
-[[nodiscard]] Scene load_scene(const std::string& path);
+/// settings this version cannot honour are InputErrors naming the key; a
+/// model object without a reader is one too.
+[[nodiscard]] Scene load_scene(const std::string& path, const ModelReader& models = {});
 
 /// How a scene names an object given as pieces: "a.off + b.off".
 [[nodiscard]] std::string join_pieces(const std::vector<std::string>& paths);

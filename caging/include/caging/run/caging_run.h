@@ -82,8 +82,10 @@ struct CageRequest {
 /// polyhedral ones (grow_by_sphere). The loader's repairs (merged vertices,
 /// removed zero-area faces, flipped orientation) are said to `notes` as
 /// "note: FILE: ..." lines as soon as the file is loaded, before the
-/// overrides are checked. Throws InputError for bad input.
-[[nodiscard]] Scene load_scene_for(const CageRequest& request, const LineSink& notes = {});
+/// overrides are checked. A scene whose object is a MuJoCo body needs
+/// `models` (load_scene). Throws InputError for bad input.
+[[nodiscard]] Scene load_scene_for(const CageRequest& request, const LineSink& notes = {},
+                                   const ModelReader& models = {});
 
 /// The request's overrides (fingers, dispersion, ghost fingers, constraints,
 /// finger radius) applied to a scene loaded or made by the caller (for

@@ -12,6 +12,11 @@ namespace caging {
 /// or between inner and outer polytopes when a geom is curved (the notes say
 /// which). Throws InputError for --body without a model, --piece with one, or
 /// a model, body or geom MuJoCo or the loader refuses (load_mjcf_body).
+/// A scene file may name a body too ("object": {"model": FILE, "body": NAME}).
 [[nodiscard]] Scene load_scene_with_models(const CageRequest& request, const LineSink& notes = {});
+
+/// The reader load_scene takes for a scene's MuJoCo body (load_mjcf_body;
+/// its notes go to the object's notes).
+[[nodiscard]] ModelReader mjcf_model_reader();
 
 }  // namespace caging
