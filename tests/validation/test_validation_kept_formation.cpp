@@ -133,8 +133,9 @@ TEST(KeptFormationValidation, TheRobustSlotBoxHoldsWithinTheToleranceAndNotBeyon
 
 // Within the band [a + m (c - a), c - m (c - a)]: no escape, no invalid
 // trial, every commanded dispersion inside it and the keys most of the way
-// to both ends. Exceeded (a + 1.75 (c - a), the floor a kept): escapes in
-// most trials, every commanded dispersion in [a, a + 1.75 (c - a)].
+// to both ends. Exceeded (a + 1.75 (c - a) or as much higher as sphere
+// fingers need, the floor a kept): escapes in most trials, every commanded
+// dispersion between a and that level.
 void expect_interval_holds_and_breaks(const CageSpec& spec, const std::string& what) {
   const Object o = c_shape();
   const double c = spec.critical_value, a = spec.interval->lower;
@@ -168,14 +169,26 @@ void expect_interval_holds_and_breaks(const CageSpec& spec, const std::string& w
     EXPECT_LT(lowest, s.start_distance - 0.5 * (s.start_distance - s.floor)) << what << " " << to_string(r.engine);
   }
   opt.exceed = true;
-  const Validation exceeded(o, spec, opt);
-  EXPECT_NEAR(exceeded.setup().far_distance, a + opt.exceed_factor * (c - a), 1e-12 * c) << what;
-  for (const EngineResult& r : run_engines(exceeded, what + " exceeded")) {
-    EXPECT_EQ(r.invalid, 0) << what << " " << to_string(r.engine);
-    EXPECT_GE(2 * r.escapes, r.trials + 1) << what << " " << to_string(r.engine);
-    for (const TrialResult& t : r.per_trial) {
-      EXPECT_GE(t.min_dispersion, a - 1e-9 * c) << what << " " << t.trial;
-      EXPECT_LE(t.max_dispersion, exceeded.setup().far_distance + 1e-9 * c) << what << " " << t.trial;
+  // The exceeded level a + 1.75 (c - a), raised as far as a pushed-out
+  // escape path needs, at most to a + 1.5 x 1.75 (c - a); with the default
+  // radius (0.061: the spheres need delta 0.37 > 0.34) the level must rise,
+  // and the control still escapes (before the raise it found no path).
+  for (const double radius : {0.02, 0.0}) {
+    opt.finger_radius = radius;
+    const std::string run = what + (radius > 0 ? " exceeded, r 0.02" : " exceeded, default radius");
+    const Validation exceeded(o, spec, opt);
+    const double far = exceeded.setup().far_distance;
+    EXPECT_GE(far, a + opt.exceed_factor * (c - a) - 1e-12 * c) << run;
+    EXPECT_LE(far, a + 1.5 * opt.exceed_factor * (c - a) + 1e-12 * c) << run;
+    EXPECT_GT(exceeded.setup().control_paths, 0) << run;
+    if (radius == 0.0) EXPECT_GT(far, a + opt.exceed_factor * (c - a)) << run;
+    for (const EngineResult& r : run_engines(exceeded, run)) {
+      EXPECT_EQ(r.invalid, 0) << run << " " << to_string(r.engine);
+      EXPECT_GE(2 * r.escapes, r.trials + 1) << run << " " << to_string(r.engine);
+      for (const TrialResult& t : r.per_trial) {
+        EXPECT_GE(t.min_dispersion, a - 1e-9 * c) << run << " " << t.trial;
+        EXPECT_LE(t.max_dispersion, far + 1e-9 * c) << run << " " << t.trial;
+      }
     }
   }
 }

@@ -104,6 +104,7 @@ TEST(KeptFormationValidationHeavy, TheMazesRobustSetsP2) {
   print_tally("maze robust p=2 (8 best)", tally);
   EXPECT_EQ(tally.within_escapes, 0);
   EXPECT_GT(tally.cages, 0);
+  EXPECT_GE(10 * tally.controls_escaping, 9 * tally.cages);  // the control shows escapes in >= 90 % of the cages
 }
 
 TEST(KeptFormationValidationHeavy, TheMazesCombinedSets) {
@@ -131,6 +132,7 @@ TEST(KeptFormationValidationHeavy, TheMazesCombinedSets) {
   print_tally("maze combined", tally);
   EXPECT_EQ(tally.within_escapes, 0);
   EXPECT_GT(tally.cages, 0);
+  EXPECT_GE(10 * tally.controls_escaping, 9 * tally.cages);  // the control shows escapes in >= 90 % of the cages
 }
 
 }  // namespace

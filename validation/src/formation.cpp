@@ -64,12 +64,12 @@ double kept_max_scale(const FormationRules& rules, const std::vector<Vec3>& shap
   return alpha;
 }
 
-// Every waypoint of a control path (0.05 L apart or closer) keeps the
-// exceeded level and the floor.
-bool kept_along(const FormationRules& rules, const std::vector<std::vector<Vec3>>& path) {
+// Every waypoint of a control path (0.05 L apart or closer) stays at most
+// `ceiling` and keeps the floor.
+bool kept_along(const FormationRules& rules, const std::vector<std::vector<Vec3>>& path, double ceiling) {
   return std::all_of(path.begin(), path.end(), [&](const std::vector<Vec3>& q) {
     const double v = rules.value(q);
-    return v <= rules.far && v >= rules.floor;
+    return v <= ceiling && v >= rules.floor;
   });
 }
 
@@ -404,12 +404,13 @@ std::vector<std::vector<std::vector<Vec3>>> search_formation_escapes(const Objec
   planners::Placement start;
   for (const auto& p : setup.start) start.push_back(p.head(w));
   const double L = setup.circumradius;
-  // A kept formation's path pushed out to the start clearance can leave the
-  // level (a pinch grazing a corner opens by up to 2.2 r) or dip below the
-  // floor: such a path is dropped and the search goes on 15 % of the way
-  // lower (toward the lower end a), with more attempts, the budget doubling
-  // after each `count` of them (the maze's corridors: 20000 iterations found
-  // no path for 7 of its 25 combined sets).
+  // A kept formation's path pushed out to the start clearance can rise above
+  // the level (a pinch grazing a corner opens by up to 2.2 r): it is kept if
+  // it stays below rules.far_ceiling (the caller then raises the level to
+  // it), else, as a path that dips below the floor, dropped, and the search
+  // goes on 15 % of the way lower (toward the lower end a), with more
+  // attempts, the budget doubling after each `count` of them (the maze's
+  // corridors: 20000 iterations found no path for 7 of its 25 combined sets).
   double level = rules.far;
   const double lower_end = !rules.measure ? 0.0 : std::isfinite(rules.floor) ? rules.floor : rules.measure->least();
   const int attempts = rules.measure ? 4 * count : 2 * count;
@@ -484,7 +485,7 @@ std::vector<std::vector<std::vector<Vec3>>> search_formation_escapes(const Objec
       refined.push_back(b);
     };
     for (std::size_t i = 1; i < path.size(); ++i) refine(refine, path[i - 1], path[i], 0);
-    if (rules.measure && !kept_along(rules, refined)) {
+    if (rules.measure && !kept_along(rules, refined, rules.far_ceiling)) {
       level = lower_end + 0.85 * (level - lower_end);
       continue;
     }

@@ -244,6 +244,9 @@ struct FormationRules {
   int fingers = 2;
   double bound = 0.0;            ///< within tolerance: dispersion <= bound
   double far = 0.0;              ///< the other end (bound, or the exceeded level)
+  /// Kept formations' control: a pushed-out escape path may rise to here
+  /// (the exceeded level is then raised to the path's highest value).
+  double far_ceiling = 0.0;
   double formation_radius = 0.0; ///< every formation within this of its centroid
   double tolerance = 0.0;        ///< absolute slack of the checks (rounding)
   double constraint_tolerance = 0.0;

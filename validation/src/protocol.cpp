@@ -683,30 +683,53 @@ void Validation::Impl::setup_formation(const CageSpec& cage) {
   S.far_distance = o.exceed ? a + std::max(1 + margin, o.exceed_factor) * span : S.bound;
   // The control keeps the claim's lower end itself (the planners' floor).
   rules.floor = o.exceed ? lower : S.floor;
+  // The fingers' radius and start, first choice first.
+  std::vector<std::pair<double, std::vector<Vec3>>> fingers{{r, S.start}};
   if (o.exceed && o.finger_radius <= 0 && r < 0.02 * L) {
     // As for two fingers: the control need not start inside the tolerance,
     // so it gets fingers of the default radius when their start keeps the
     // constraints and stays below the exceeded level (a thin finger held
-    // still is tunnelled through by the object falling onto it).
+    // still is tunnelled through by the object falling onto it); those of
+    // the tolerance run stay the second choice.
     try {
       const double r2 = 0.02 * L;
       auto start = place(r2);
       const bool clear = std::all_of(start.begin(), start.end(),
                                      [&](const Vec3& q) { return signed_distance(object, q) >= r2; });
       if (clear && rules.violation(start) <= rules.constraint_tolerance && rules.value(start) < S.far_distance &&
-          rules.value(start) >= rules.floor) {
-        r = r2;
-        S.start = std::move(start);
-      }
+          rules.value(start) >= rules.floor)
+        fingers.insert(fingers.begin(), {r2, std::move(start)});
     } catch (const std::invalid_argument&) {
       // keep the radius of the tolerance run
     }
   }
-  S.finger_radius = r;
-  S.clearance = 1.1 * r;
-  S.bullet_margin = 0.05 * r;
-  S.timestep = o.timestep * std::min(1.0, r / (kSmallFingerRadius * L));  // as for two fingers
-  S.start_distance = rules.value(S.start);
+  const double exceeded_level = S.far_distance;
+  auto use_fingers = [&](double radius, const std::vector<Vec3>& start) {
+    S.finger_radius = radius;
+    S.clearance = 1.1 * radius;
+    S.bullet_margin = 0.05 * radius;
+    S.timestep = o.timestep * std::min(1.0, radius / (kSmallFingerRadius * L));  // as for two fingers
+    S.start = start;
+    S.start_distance = rules.value(S.start);
+    S.far_distance = exceeded_level;
+    rules.far = S.far_distance;
+    // Formation radius: the keys may open the start shape to the level (the
+    // dispersion is homogeneous of degree k: scale (level / start)^(1/k)) with
+    // a deformation on top; keys and yields beyond it are not commanded.
+    if (rules.measure) {
+      // Kept formations: the measure bounds its keys (robust: about the start's
+      // nearest rigid copy of the formation, which the keys displace).
+      rules.reference = rules.measure->reference(S.start);
+      rules.formation_radius = rules.measure->formation_radius(S.start, rules.reference, S.far_distance);
+    } else {
+      const double rho0 = std::max(detail::FormationRules::radius(S.start), 0.1 * L);
+      const double k = rules.dispersion->scaling_degree();
+      rules.formation_radius =
+          1.25 * rho0 * std::max(1.0, std::pow(S.far_distance / std::max(S.start_distance, 1e-300), 1.0 / k));
+    }
+  };
+  use_fingers(fingers[0].first, fingers[0].second);
+  r = S.finger_radius;
   if (!o.exceed && !(S.start_distance < S.bound))
     refuse("validation: with fingers of radius " + fmt(r) + " the start dispersion " + fmt(S.start_distance) +
            " is not below the bound " + fmt(S.bound) + " = critical x (1 - margin); use a smaller --finger-radius or margin");
@@ -717,24 +740,23 @@ void Validation::Impl::setup_formation(const CageSpec& cage) {
     refuse("validation: with fingers of radius " + fmt(r) + " the start dispersion " + fmt(S.start_distance) +
            " is beyond the exceeded level " + fmt(S.far_distance));
   rules.bound = S.bound;
-  rules.far = S.far_distance;
   rules.tolerance = 1e-9 * std::max(std::abs(S.far_distance), std::abs(span));
-  // Formation radius: the keys may open the start shape to the level (the
-  // dispersion is homogeneous of degree k: scale (level / start)^(1/k)) with
-  // a deformation on top; keys and yields beyond it are not commanded.
-  if (rules.measure) {
-    // Kept formations: the measure bounds its keys (robust: about the start's
-    // nearest rigid copy of the formation, which the keys displace).
-    rules.reference = rules.measure->reference(S.start);
-    rules.formation_radius = rules.measure->formation_radius(S.start, rules.reference, S.far_distance);
-  } else {
-    const double rho0 = std::max(detail::FormationRules::radius(S.start), 0.1 * L);
-    const double k = rules.dispersion->scaling_degree();
-    rules.formation_radius =
-        1.25 * rho0 * std::max(1.0, std::pow(S.far_distance / std::max(S.start_distance, 1e-300), 1.0 / k));
-  }
   if (o.exceed && o.control_search) {
-    formation_paths = detail::search_formation_escapes(object, S, rules, o.seed, kControlPaths);
+    // Sphere fingers need more room than the point fingers of the claim (the
+    // C pinch: sqrt 2 apart for points, about 1.58 for spheres of 0.02 L,
+    // above a + 1.75 (c - a)): a pushed-out path may rise to 1.5 times the
+    // exceeded span, and the level becomes the highest value it reaches. The
+    // default radius may leave no room for a path (a thin cage): then the
+    // tolerance run's fingers search again.
+    rules.far_ceiling = rules.measure ? a + 1.5 * (exceeded_level - a) : exceeded_level;
+    for (std::size_t k = 0; k < fingers.size() && formation_paths.empty(); ++k) {
+      if (k > 0) use_fingers(fingers[k].first, fingers[k].second);
+      formation_paths = detail::search_formation_escapes(object, S, rules, o.seed, kControlPaths);
+    }
+    if (formation_paths.empty() && fingers.size() > 1) use_fingers(fingers[0].first, fingers[0].second);
+    for (const auto& path : formation_paths)
+      for (const auto& q : path) S.far_distance = std::max(S.far_distance, rules.value(q));
+    rules.far = S.far_distance;
     if (!formation_paths.empty()) {
       // Every trial follows a path (then holds): its formations bound rho,
       // a tighter certificate than the keys' bound.
@@ -748,7 +770,7 @@ void Validation::Impl::setup_formation(const CageSpec& cage) {
   S.formation_radius = rules.formation_radius;
   // Escape certificate (validation.h): every finger sphere lies in the ball
   // of radius formation_radius + r about the fingers' centroid.
-  S.escape_radius = L + S.formation_radius + r;
+  S.escape_radius = L + S.formation_radius + S.finger_radius;
   S.gravity = o.gravity * L;
   mjcf = detail::make_mjcf(B, S, S.timestep);
 }
