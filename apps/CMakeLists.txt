@@ -2,6 +2,7 @@
 set(CAGING_APP_SOURCES
   caging/main.cpp
   caging/cli_common.cpp
+  caging/progress_display.cpp
   caging/cmd_cages.cpp
   caging/cmd_query.cpp
   caging/cmd_simplify.cpp

@@ -5,7 +5,7 @@ pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
 # the fuzz build instruments and links only them.
 include(${PROJECT_SOURCE_DIR}/cmake/CagingUnity.cmake)
 set(caging_reader_sources
-  src/support/error.cpp src/support/cancellation.cpp src/support/run_in_child.cpp
+  src/support/error.cpp src/support/cancellation.cpp src/support/progress.cpp src/support/run_in_child.cpp
   src/geometry/object.cpp src/geometry/loaders_polygon.cpp src/geometry/loaders_mesh.cpp
   src/geometry/mesh_validation.cpp src/geometry/normalization.cpp src/geometry/shape_bounds.cpp
   src/geometry/mesh_bounds.cpp src/geometry/pieces.cpp src/geometry/polygon_union.cpp

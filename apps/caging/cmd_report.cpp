@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "caging/reports/report_run.h"
+#include "caging/support/progress.h"
 #include "cli_common.h"
 #include "commands.h"
 
@@ -104,6 +105,15 @@ Command add_report_command(CLI::App& root) {
             else
               for (const auto& p : s->scenes) inputs.emplace_back(p, p);
             reports::Progress progress = reports::Progress::on_stderr(s->quiet);
+            // The core's stages show after the report's own bar, not over it.
+            struct StagesOnTheBar {
+              ProgressHandler previous;
+              ~StagesOnTheBar() { set_progress_handler(std::move(previous)); }
+            } stages{set_progress_handler([&progress](const std::string& stage, double fraction) {
+              progress.detail(fraction >= 1.0   ? ""
+                              : fraction > 0.0 ? stage + " " + std::to_string(static_cast<int>(100 * fraction)) + "%"
+                                               : stage);
+            })};
             const reports::ReportSummary r = reports::write_report(
                 inputs, s->cage, options, s->out, progress, [](const std::string& line) { std::fprintf(stderr, "%s\n", line.c_str()); },
                 kept);

@@ -10,6 +10,7 @@
 #include "caging/support/cancellation.h"
 #include "caging/support/error.h"
 #include "commands.h"
+#include "progress_display.h"
 
 namespace {
 
@@ -92,6 +93,7 @@ int main(int argc, char** argv) {
     std::cerr << "caging: " << e.what() << "\n";
     return 2;
   }
+  caging::cli::install_progress_display();
   try {
     for (const auto& c : commands)
       if (c.app->parsed()) return c.run();

@@ -16,18 +16,31 @@ void Progress::set_total(int total) { total_ = std::max(total, 0); }
 
 void Progress::update(int index, const std::string& what) {
   if (quiet_) return;
-  const int total = std::max(total_, 1);
+  index_ = index;
+  what_ = what;
   if (terminal_) {
-    constexpr int kWidth = 24;
-    const int filled = std::clamp(index * kWidth / total, 0, kWidth);
-    std::string bar(static_cast<std::size_t>(filled), '#');
-    bar.append(static_cast<std::size_t>(kWidth - filled), '-');
-    std::string text = what.size() > 60 ? what.substr(0, 57) + "..." : what;
-    std::fprintf(out_, "\r\033[K[%s] %d/%d %s", bar.c_str(), index + 1, total, text.c_str());
-    bar_shown_ = true;
+    draw("");
   } else {
-    std::fprintf(out_, "report: [%d/%d] %s\n", index + 1, total, what.c_str());
+    std::fprintf(out_, "report: [%d/%d] %s\n", index + 1, std::max(total_, 1), what.c_str());
+    std::fflush(out_);
   }
+}
+
+void Progress::detail(const std::string& detail) {
+  if (quiet_ || !terminal_ || !bar_shown_) return;
+  draw(detail);
+}
+
+void Progress::draw(const std::string& detail) {
+  const int total = std::max(total_, 1);
+  constexpr int kWidth = 24;
+  const int filled = std::clamp(index_ * kWidth / total, 0, kWidth);
+  std::string bar(static_cast<std::size_t>(filled), '#');
+  bar.append(static_cast<std::size_t>(kWidth - filled), '-');
+  std::string text = what_.size() > 60 ? what_.substr(0, 57) + "..." : what_;
+  if (!detail.empty()) text += " | " + (detail.size() > 60 ? "..." + detail.substr(detail.size() - 57) : detail);
+  std::fprintf(out_, "\r\033[K[%s] %d/%d %s", bar.c_str(), index_ + 1, total, text.c_str());
+  bar_shown_ = true;
   std::fflush(out_);
 }
 

@@ -36,6 +36,7 @@
 #include "caging/decomposition/workspace.h"
 #include "caging/geometry/loaders.h"
 #include "caging/support/error.h"
+#include "caging/support/progress.h"
 
 namespace caging {
 namespace {
@@ -670,7 +671,10 @@ ScanBounds scan_bounds(const TriangleMesh& soup, const std::string& source, cons
   if (!std::isfinite(options.tolerance) || options.tolerance < 0.0)
     throw_input_error(source, "--tolerance: must be a finite number > 0, got " + std::to_string(options.tolerance));
   std::vector<std::string> repairs;
-  const TriangleMesh surface = scan_close_surface(soup, source, repairs);
+  const TriangleMesh surface = [&] {
+    const ProgressStage progress("repair: closing the surface");
+    return scan_close_surface(soup, source, repairs);
+  }();
   Vec3 lo = surface.vertices.front(), hi = lo;
   for (const auto& v : surface.vertices) lo = lo.cwiseMin(v), hi = hi.cwiseMax(v);
   const double diag = (hi - lo).norm();
@@ -683,7 +687,11 @@ ScanBounds scan_bounds(const TriangleMesh& soup, const std::string& source, cons
   DecompositionOptions decomposition;
   decomposition.box_half_width = options.box_half_width;
   for (int attempt = 0; attempt < 12; ++attempt) {
-    ScanBounds b = scan_outer_at(surface, source, alpha, alpha / 8.0, h);
+    const std::string at = " (attempt " + std::to_string(attempt + 1) + ", alpha " + std::to_string(alpha) + ")";
+    ScanBounds b = [&] {
+      const ProgressStage progress("repair: outer bound, alpha wrap" + at);
+      return scan_outer_at(surface, source, alpha, alpha / 8.0, h);
+    }();
     // The wrapped inner bound has about as many triangles as the outer one:
     // too many already, a coarser resolution before building it.
     const double outer_estimate = 4.0 * static_cast<double>(b.bounds.outer.mesh.triangles.size());
@@ -693,7 +701,10 @@ ScanBounds scan_bounds(const TriangleMesh& soup, const std::string& source, cons
       h *= factor;
       continue;
     }
-    scan_inner_at(b, surface, source, options.inner);
+    {
+      const ProgressStage progress("repair: inner bound" + at);
+      scan_inner_at(b, surface, source, options.inner);
+    }
     if (b.bounds.inner.mesh.triangles.empty()) {  // no voxel fits: a finer grid
       if (fixed || h < alpha / 16.0)
         throw_input_error(source, "repair: no voxel of size " + std::to_string(h) +
@@ -712,6 +723,7 @@ ScanBounds scan_bounds(const TriangleMesh& soup, const std::string& source, cons
       continue;
     }
     try {
+      const ProgressStage progress("repair: counting the cells between the bounds" + at);
       b.cells = static_cast<int>(make_workspace<3>(b.bounds, decomposition).decomposition.coarse.cells.size());
     } catch (const std::runtime_error&) {
       // TetGen refused this pair (nearly degenerate contacts): the next resolution.

@@ -1,5 +1,6 @@
 // CellComplex queries, simplicial complexes from simplices, and the common end
 // of both decompositions (edges, box flags, convex merging).
+#include "caging/support/progress.h"
 #include "caging/decomposition/cell_complex.h"
 
 #include <algorithm>
@@ -257,6 +258,7 @@ void finish_decomposition(Decomposition<D>& decomposition, bool merge_cells) {
   if (labels && labels->size() != fine.cells.size())
     throw std::invalid_argument("finish_decomposition: one fine_in_outer label per fine cell expected");
   if (merge_cells) {
+    const ProgressStage progress("decomposition: merging " + std::to_string(fine.cells.size()) + " cells into convex ones");
     decomposition.coarse = merge_convex_cells<D>(fine, decomposition.fine_to_coarse, labels);
   } else {
     decomposition.coarse = fine;

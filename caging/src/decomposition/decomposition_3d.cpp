@@ -21,6 +21,7 @@
 #include <Eigen/Geometry>
 
 #include "caging/support/cancellation.h"
+#include "caging/support/progress.h"
 #include "caging/decomposition/decomposition.h"
 #include "caging/support/run_in_child.h"
 #include "support/raw_bytes.h"
@@ -281,15 +282,23 @@ Decomposition<3> decompose_3d(const TriangleMesh& mesh, const DecompositionOptio
 
   // Y: keep the input surfaces (box faces and mesh triangles) unsplit, so no
   // Steiner point lands on the box; Steiner points only in the interior.
-  TetgenResult tg = run_tetgen(mesh, h, "pYzQ");
+  TetgenResult tg;
+  {
+    const ProgressStage progress("decomposition: tetrahedralizing (TetGen)");
+    tg = run_tetgen(mesh, h, "pYzQ");
+  }
 
   // Keep the tetrahedra outside the object.
   const InsideTest inside(mesh);
   std::vector<std::array<int, 4>> kept;
   kept.reserve(tg.tets.size());
-  for (const auto& t : tg.tets) {
-    const Vec3 c = 0.25 * (tg.points[t[0]] + tg.points[t[1]] + tg.points[t[2]] + tg.points[t[3]]);
-    if (!inside(c)) kept.push_back(t);
+  {
+    ProgressStage labelling("decomposition: keeping the free tetrahedra");
+    for (const auto& t : tg.tets) {
+      labelling.step(&t - tg.tets.data(), static_cast<long long>(tg.tets.size()));
+      const Vec3 c = 0.25 * (tg.points[t[0]] + tg.points[t[1]] + tg.points[t[2]] + tg.points[t[3]]);
+      if (!inside(c)) kept.push_back(t);
+    }
   }
   if (kept.empty()) throw std::runtime_error("decompose_3d: no free tetrahedra (is the mesh outward-oriented?)");
 
@@ -343,6 +352,7 @@ Decomposition<3> decompose_3d_bounded(const TriangleMesh& inner, const TriangleM
   const bool equal = plc.vertices.size() == inner.vertices.size() && plc.triangles.size() == inner.triangles.size();
   TetgenResult tg;
   try {
+    const ProgressStage progress("decomposition: tetrahedralizing between the bounds (TetGen)");
     tg = run_tetgen(plc, h, equal ? "pYzQ" : "pzQb/1");
   } catch (const Cancelled&) {
     throw;
@@ -354,11 +364,15 @@ Decomposition<3> decompose_3d_bounded(const TriangleMesh& inner, const TriangleM
   const InsideTest in_inner(inner), in_outer(outer);
   std::vector<std::array<int, 4>> kept;
   Decomposition<3> d;
-  for (const auto& t : tg.tets) {
-    const Vec3 c = 0.25 * (tg.points[t[0]] + tg.points[t[1]] + tg.points[t[2]] + tg.points[t[3]]);
-    if (in_inner(c)) continue;
-    kept.push_back(t);
-    d.fine_in_outer.push_back(in_outer(c) ? 1 : 0);
+  {
+    ProgressStage labelling("decomposition: labelling the tetrahedra between the bounds");
+    for (const auto& t : tg.tets) {
+      labelling.step(&t - tg.tets.data(), static_cast<long long>(tg.tets.size()));
+      const Vec3 c = 0.25 * (tg.points[t[0]] + tg.points[t[1]] + tg.points[t[2]] + tg.points[t[3]]);
+      if (in_inner(c)) continue;
+      kept.push_back(t);
+      d.fine_in_outer.push_back(in_outer(c) ? 1 : 0);
+    }
   }
   if (kept.empty()) throw std::runtime_error("decompose_3d_bounded: no free tetrahedra");
   std::vector<Vec3> points = compact_points(tg.points, kept);

@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "caging/support/error.h"
+#include "caging/support/progress.h"
 #include "support/text.h"
 #include "caging/geometry/loaders.h"
 #include "caging/geometry/mesh_booleans.h"
@@ -270,6 +271,7 @@ Object load_object(const std::string& path) {
     throw_input_error(path, "unknown file extension '" + ext +
                                 "' (expected .json for 2D polygons, or .off, .obj, .stl for 3D meshes)");
 
+  const ProgressStage progress("loading " + path);
   const std::string bytes = read_input_file(path);
   if (ext == ".json") return parse_polygon_json(bytes, path);
   if (ext == ".off") return parse_off(bytes, path);

@@ -25,6 +25,7 @@
 #include <vector>
 
 #include "caging/support/error.h"
+#include "caging/support/progress.h"
 #include "support/text.h"
 #include "caging/geometry/loaders.h"
 
@@ -603,7 +604,10 @@ void validate_mesh(Object& object, const MeshSourceInfo& info) {
   Components components = find_components(m, uses);
   check_volumes(m, components);
   CompactVertices compact = compact_vertices(m);
-  check_self_intersection(m, compact);
+  {
+    const ProgressStage progress("checking " + std::to_string(m.tri.size()) + " triangles for self-intersections");
+    check_self_intersection(m, compact);
+  }
   check_nesting(m, components);
 
   // Output: compact vertices, outward orientation.

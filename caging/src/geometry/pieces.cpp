@@ -7,6 +7,7 @@
 #include <Eigen/Geometry>
 
 #include "caging/support/error.h"
+#include "caging/support/progress.h"
 #include "support/text.h"
 #include "caging/geometry/mesh_booleans.h"
 
@@ -70,6 +71,7 @@ bool closed_by_index(const std::vector<std::array<int, 3>>& triangles) {
 
 Object unite_mesh_pieces(const std::vector<Vec3>& vertices, const std::vector<MeshPiece>& pieces,
                          const std::string& source, const std::string& piece_kind) {
+  const ProgressStage progress("uniting " + std::to_string(pieces.size()) + " mesh pieces");
   std::vector<TriangleMesh> valid;
   std::vector<std::string> notes;
   valid.reserve(pieces.size());

@@ -1,6 +1,7 @@
 #include "caging/roadmaps/squeeze_roadmap.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <deque>
 #include <map>
@@ -12,6 +13,7 @@
 #include <oneapi/tbb/task_arena.h>
 
 #include "caging/support/cancellation.h"
+#include "caging/support/progress.h"
 #include "caging/decomposition/convex_cover.h"
 
 namespace caging {
@@ -356,8 +358,11 @@ template <int D>
 std::vector<SubproblemResult> SqueezeRoadmap<D>::solve_level(const std::vector<Key>& level, int threads) {
   std::vector<SubproblemResult> values(level.size());
   std::vector<char> rejected(level.size(), 0);
+  ProgressStage progress("n-finger roadmap: " + std::to_string(level.size()) + " configuration cells");
+  std::atomic<long long> done{0};
   for_each_index(level.size(), threads, [&](std::size_t i) {
     throw_if_cancelled();
+    progress.step(++done, static_cast<long long>(level.size()));
     if (quick_infeasible(level[i])) {
       rejected[i] = 1;
       values[i].status = SubproblemResult::Status::kInfeasible;
@@ -410,8 +415,11 @@ template <int D>
 void SqueezeRoadmap<D>::solve_intersections(std::vector<Intersection>& intersections,
                                             const std::vector<std::size_t>& to_solve, int threads) {
   std::vector<char> rejected(to_solve.size(), 0);
+  ProgressStage progress("n-finger roadmap: " + std::to_string(to_solve.size()) + " intersections");
+  std::atomic<long long> done{0};
   for_each_index(to_solve.size(), threads, [&](std::size_t i) {
     throw_if_cancelled();
+    progress.step(++done, static_cast<long long>(to_solve.size()));
     auto& x = intersections[to_solve[i]];
     if (quick_infeasible(x.key)) {
       x.status = SubproblemResult::Status::kInfeasible;

@@ -13,6 +13,7 @@
 #include "caging/roadmaps/bottleneck_graph.h"
 #include "caging/roadmaps/two_finger.h"
 #include "caging/support/cancellation.h"
+#include "caging/support/progress.h"
 #include "caging/solvers/convex_polygon_distance.h"
 #include "caging/support/disjoint_sets.h"
 #include "caging/support/error.h"
@@ -186,8 +187,13 @@ void Engine<D>::build_squeeze() {
       for (const auto& cell : cx.cells) ring.push_back(convex_ring(cx.points, cell.vertices));
   }
   auto ring_cell = [&](int c) { return !ring.empty() && in_outer[c]; };
+  ProgressStage progress("squeezing roadmap");
+  // Pairs, then one row of pairs per facet: the work in pair distances.
+  const long long work = static_cast<long long>(pairs) + static_cast<long long>(cx.facets.size()) * n;
+  long long done = 0;
   for (int a = 0; a < n; ++a) {
     throw_if_cancelled();  // once per row of pairs: well under a millisecond
+    progress.step(done += n - a, work);
     for (int b = a; b < n; ++b) {
       const long id = pair_index(a, b, n);
       double d = 0.0;
@@ -210,6 +216,7 @@ void Engine<D>::build_squeeze() {
   std::vector<char> facet_touch(n);
   for (const auto& facet : cx.facets) {
     throw_if_cancelled();
+    progress.step(done += n, work);
     std::fill(facet_touch.begin(), facet_touch.end(), 0);
     for (int p : facet.vertices)
       for (int c : at[p]) facet_touch[c] = 1;
@@ -244,8 +251,12 @@ void Engine<D>::build_stretch() {
   const long pairs = static_cast<long>(n) * (n + 1) / 2;
   g.value.resize(pairs);
   g.exit.resize(pairs);
+  ProgressStage progress("stretching roadmap");
+  const long long work = static_cast<long long>(pairs) + static_cast<long long>(decomposition.fine_edges.size()) * n;
+  long long done = 0;
   for (int p = 0; p < n; ++p) {
     throw_if_cancelled();
+    progress.step(done += n - p, work);
     for (int q = p; q < n; ++q) {
       const long id = pair_index(p, q, n);
       g.value[id] = -(fx.points[p] - fx.points[q]).norm();
@@ -263,6 +274,7 @@ void Engine<D>::build_stretch() {
   if (bounded) g.edge_joins.reserve(g.edges.capacity());
   for (std::size_t k = 0; k < decomposition.fine_edges.size(); ++k) {
     throw_if_cancelled();
+    progress.step(done += n, work);
     const auto [p1, p2] = decomposition.fine_edges[k];
     for (int q = 0; q < n; ++q) {
       const double m = point_segment_distance<D>(fx.points[q], fx.points[p1], fx.points[p2]);

@@ -19,6 +19,9 @@ class Progress {
   void set_total(int total);
   /// Item `index` (from 0) of the total is being worked on; `what` says what.
   void update(int index, const std::string& what);
+  /// On a terminal, the current item's line again with `detail` after it (a
+  /// stage of the core's computation; empty: none). Nothing in a log.
+  void detail(const std::string& detail);
   /// A line that stays (a warning, a summary).
   void message(const std::string& line);
   void finish();
@@ -29,6 +32,9 @@ class Progress {
   bool quiet_;
   int total_ = 0;
   bool bar_shown_ = false;
+  int index_ = 0;
+  std::string what_;
+  void draw(const std::string& detail);
 };
 
 }  // namespace caging::reports
