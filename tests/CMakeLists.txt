@@ -55,6 +55,7 @@ endfunction()
 # --- suites, by the libraries they need, in the order of the source tree ---
 caging_add_tests(LIBS caging::core SOURCES
   caging/support/test_cancellation.cpp
+  caging/support/test_progress.cpp
   caging/geometry/test_loaders.cpp
   caging/geometry/test_loaders_meshes.cpp
   caging/geometry/test_fuzz_regressions.cpp

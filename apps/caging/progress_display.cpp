@@ -64,8 +64,11 @@ class ProgressDisplay {
       if (text.size() > 100) text = "..." + text.substr(text.size() - 97);
       if (percent >= 0) text += " " + std::to_string(percent) + "%";
       std::fprintf(stderr, "\r\033[K%s", text.c_str());
-    } else if (percent > 0 && Clock::now() - last_line_ >= std::chrono::seconds(kLogLineSeconds)) {
-      // A log gets a line every few seconds of a long stage, and none for a short one.
+    } else if (percent == 0) {
+      std::fprintf(stderr, "progress: %s\n", line().c_str());
+      last_line_ = Clock::now();
+    } else if (Clock::now() - last_line_ >= std::chrono::seconds(kLogLineSeconds)) {
+      // A log gets a line every few seconds of a long stage.
       std::fprintf(stderr, "progress: %s: %d%%\n", line().c_str(), percent);
       last_line_ = Clock::now();
     }

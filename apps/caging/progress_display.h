@@ -1,8 +1,8 @@
 #pragma once
 // The core's stage progress (caging/support/progress.h) on stderr: a line
 // redrawn in place on a terminal, plain lines in a log when asked for
-// (CAGING_PROGRESS=1: a stage's end when it took a second or more, its
-// percentage every 5 s), nothing otherwise (CAGING_PROGRESS=0, or stderr is
+// (CAGING_PROGRESS=1: a stage's start, its percentage every 5 s, its end
+// when it took a second or more), nothing otherwise (CAGING_PROGRESS=0, or stderr is
 // not a terminal), so that scripts and tests see only the one-line errors.
 
 namespace caging::cli {

@@ -59,11 +59,13 @@ struct CliRun {
 };
 
 /// Runs `caging ARGS` through the shell (ARGS may quote), capturing both streams.
-inline CliRun run(const std::string& args) {
+/// `environment`: VAR=VALUE words put before the command.
+inline CliRun run(const std::string& args, const std::string& environment = "") {
   static int counter = 0;
   const auto out = scratch() / ("out" + std::to_string(counter) + ".txt");
   const auto err = scratch() / ("err" + std::to_string(counter++) + ".txt");
-  const std::string cmd = std::string(CAGING_BINARY) + " " + args + " >" + out.string() + " 2>" + err.string();
+  const std::string cmd =
+      environment + " " + std::string(CAGING_BINARY) + " " + args + " >" + out.string() + " 2>" + err.string();
   const int status = std::system(cmd.c_str());
   CliRun r;
   r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
