@@ -2,8 +2,45 @@
 // and the checks (each in its own file).
 #include <atomic>
 #include <csignal>
+#include <memory>
+#include <string>
 
 #include "bindings.h"
+#include "caging/support/progress.h"
+
+namespace {
+
+// The core's stage progress to a Python callable (stage, fraction), called
+// with the GIL from whichever thread reports; None removes it. The handler is
+// swapped with the GIL released: a worker may hold the progress lock while it
+// waits for the GIL.
+void set_progress(const pybind11::object& callback) {
+  namespace py = pybind11;
+  caging::ProgressHandler handler;
+  if (!callback.is_none()) {
+    if (PyCallable_Check(callback.ptr()) == 0)
+      throw py::type_error("set_progress(): expected a callable (stage, fraction) or None");
+    std::shared_ptr<py::object> fn(new py::object(callback), [](py::object* f) {
+      py::gil_scoped_acquire gil;
+      delete f;
+    });
+    handler = [fn](const std::string& stage, double fraction) {
+      py::gil_scoped_acquire gil;
+      try {
+        (*fn)(stage, fraction);
+      } catch (py::error_already_set& e) {
+        e.discard_as_unraisable("caging progress callback");
+      }
+    };
+  }
+  caging::ProgressHandler previous;
+  {
+    py::gil_scoped_release release;
+    previous = caging::set_progress_handler(std::move(handler));
+  }
+}
+
+}  // namespace
 
 PYBIND11_MODULE(_caging, m) {
   namespace py = pybind11;
@@ -25,6 +62,11 @@ PYBIND11_MODULE(_caging, m) {
   // Python runs signal handlers on its main thread only.
   caging::python::remember_main_thread();
   m.def("default_object_name", &caging::default_object_name, "The object used when cages() is given none.");
+  m.def("set_progress", &set_progress, py::arg("callback"),
+        "Calls callback(stage, fraction) as long computations go (loading, repair, decomposition, roadmaps): 0 "
+        "when a stage starts, percentages, 1 when it ends; None stops it. Results do not depend on it.");
+  // No Python callable may outlive the interpreter inside the core's handler.
+  py::module_::import("atexit").attr("register")(py::cpp_function([] { set_progress(py::none()); }));
   caging::python::bind_objects(m);
   caging::python::bind_cages(m);
   caging::python::bind_checks(m);

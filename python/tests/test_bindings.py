@@ -60,6 +60,35 @@ def test_cages_of_the_maze_are_its_known_sets():
     assert [s.critical_value for s in caging.cages().solution_sets] == [s.critical_value for s in result.solution_sets]
 
 
+def test_progress_reaches_a_python_callback():
+    events = []
+    caging.set_progress(lambda stage, fraction: events.append((stage, fraction)))
+    try:
+        with_progress = caging.cages(MAZE)
+    finally:
+        caging.set_progress(None)
+    stages = [s for s, f in events if f == 0.0]
+    assert "squeezing roadmap" in stages and "stretching roadmap" in stages
+    assert [s for s, f in events if f == 1.0].count("squeezing roadmap") == 1
+    assert all(0.0 <= f <= 1.0 for _, f in events)
+    events.clear()
+    without = caging.cages(MAZE)
+    assert events == []
+    assert [s.critical_value for s in without.solution_sets] == [s.critical_value for s in with_progress.solution_sets]
+    # A failing callback does not stop the computation; its error goes to sys.unraisablehook.
+    unraisable = []
+    hook, sys.unraisablehook = sys.unraisablehook, unraisable.append
+    caging.set_progress(lambda stage, fraction: 1 / 0)
+    try:
+        assert len(caging.cages(MAZE).solution_sets) == len(without.solution_sets)
+    finally:
+        caging.set_progress(None)
+        sys.unraisablehook = hook
+    assert unraisable and all(u.exc_type is ZeroDivisionError for u in unraisable)
+    with pytest.raises(TypeError):
+        caging.set_progress(5)
+
+
 def test_numpy_polygon_equals_file():
     polygons = json.loads(MAZE.read_text())["polygons"]
     from_arrays = caging.cages(caging.polygon([np.array(p, dtype=float) for p in polygons]))

@@ -181,7 +181,9 @@ void expect_interval_holds_and_breaks(const CageSpec& spec, const std::string& w
     EXPECT_GE(far, a + opt.exceed_factor * (c - a) - 1e-12 * c) << run;
     EXPECT_LE(far, a + 1.5 * opt.exceed_factor * (c - a) + 1e-12 * c) << run;
     EXPECT_GT(exceeded.setup().control_paths, 0) << run;
-    if (radius == 0.0) EXPECT_GT(far, a + opt.exceed_factor * (c - a)) << run;
+    if (radius == 0.0) {
+      EXPECT_GT(far, a + opt.exceed_factor * (c - a)) << run;
+    }
     for (const EngineResult& r : run_engines(exceeded, run)) {
       EXPECT_EQ(r.invalid, 0) << run << " " << to_string(r.engine);
       EXPECT_GE(2 * r.escapes, r.trials + 1) << run << " " << to_string(r.engine);
