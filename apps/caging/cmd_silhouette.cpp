@@ -26,7 +26,9 @@ Command add_silhouette_command(CLI::App& root) {
   auto* app = root.add_subcommand(
       "silhouette", "the exact projection of a mesh along an axis (holes included), as a 2D polygon file");
   auto state = std::make_shared<SilhouetteArgs>();
-  app->add_option("MESH", state->mesh, "a closed 3D mesh (OFF/OBJ/STL)")->required();
+  app->add_option("MESH", state->mesh,
+                  "a 3D mesh (OFF/OBJ/STL); a scan with defects is projected as a triangle soup, with a note")
+      ->required();
   app->add_option("--axis", state->axis, "the direction of projection: x, y or z (the plane of the other two)")
       ->required()
       ->check(CLI::IsMember({"x", "y", "z"}));
@@ -34,7 +36,18 @@ Command add_silhouette_command(CLI::App& root) {
   return {app, [state]() {
             if (std::filesystem::path(state->out).extension() != ".json")
               throw InputError("--out: expected a .json polygon file name, got '" + state->out + "'");
-            const Object mesh = load_object(state->mesh);
+            Object mesh;
+            try {
+              mesh = load_object(state->mesh);
+            } catch (const InputError& e) {
+              // The projection needs triangles only: a scan's defects (self-intersections,
+              // holes, duplicated faces) do not change the union of its projected triangles.
+              if (e.kind() != InputErrorKind::kMeshDefect) throw;
+              mesh = load_mesh_soup(state->mesh);
+              mesh.notes.push_back(std::string("the mesh is refused as a solid (") + e.what() +
+                                   "): its triangles are projected as they are (a soup; a hole in the surface "
+                                   "shows only where nothing else covers it)");
+            }
             const Object flat = silhouette(mesh, state->axis.front());  // refuses a 2D object first
             for (const auto& note : mesh.notes) std::fprintf(stderr, "note: %s: %s\n", state->mesh.c_str(), note.c_str());
             write_file_atomically(state->out, polygon_file_text(flat));

@@ -3,6 +3,7 @@
 // as a polygon file that `caging cages` takes.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -95,6 +96,34 @@ TEST(SilhouetteCli, WritesAPolygonFileThatCagesTakes) {
   caging::test::expect_refused_with(caging::test::run("silhouette " + good("cube.off") + " --axis w --out " + none),
                                     {"--axis"}, "a bad axis");
   EXPECT_FALSE(std::filesystem::exists(none));
+}
+
+// A scan's defects do not change the union of its projected triangles: a
+// mesh refused as a solid is projected as a soup, with a note, not refused.
+TEST(SilhouetteCli, ProjectsADefectiveMeshAsASoup) {
+  const std::string bad_dir = std::string(CAGING_TEST_DATA_DIR) + "/bad/";
+  struct Case {
+    std::string file, defect;
+    double area;
+  };
+  // Two unit cubes overlapping in a quarter of their top view; a box without a lid.
+  for (const Case& c : {Case{"self_intersecting.off", "self-intersecting", 1.75}, Case{"open_box.off", "", 1.0}}) {
+    const std::string out = (caging::test::scratch() / ("soup_" + c.file + ".json")).string();
+    const auto r = caging::test::run("silhouette " + bad_dir + c.file + " --axis z --out " + out);
+    ASSERT_EQ(r.code, 0) << c.file << "\n" << r.err;
+    EXPECT_NE(r.err.find("is refused as a solid"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find(c.defect), std::string::npos) << r.err;
+    const Object loaded = caging::load_object(out);
+    ASSERT_EQ(loaded.polygons.size(), 1u) << c.file;
+    double twice_area = 0.0;
+    const auto& ring = loaded.polygons[0];
+    for (std::size_t k = 0; k < ring.size(); ++k) {
+      const auto& a = ring[k];
+      const auto& b = ring[(k + 1) % ring.size()];
+      twice_area += a.x() * b.y() - a.y() * b.x();
+    }
+    EXPECT_NEAR(std::abs(twice_area) / 2.0, c.area, 1e-12) << c.file;
+  }
 }
 
 }  // namespace
