@@ -115,14 +115,26 @@ Command add_combined_command(CLI::App& root) {
             if (scene.bounds || scene.finger_radius > 0.0)
               throw InputError(state->object + ": combined caging takes an exact object (this one has shape bounds " +
                                "or a finger radius)");
+            // Settings combined caging cannot honour are refused, not dropped (a cage without the
+            // scene's constraints would be claimed for fingers the user cannot move so).
+            if (!scene.constraints.empty() || !scene.max_distances.empty() || scene.ghost_fingers > 0)
+              throw InputError(state->object + ": combined caging takes no finger constraints or ghost fingers (the "
+                               "scene has them)");
+            for (const auto& note : scene.object.notes) std::cerr << "note: " << scene.object_path << ": " << note << "\n";
             const Object& object = scene.object;
             if (object.dimension != 2) throw InputError(state->object + ": combined caging is 2D only");
             const SceneFormation from_scene = scene.formation.value_or(SceneFormation{});
             CombinedOptions options;
-            if (!state->formation.empty()) options.formation = parse_formation_points(state->formation, "--formation");
-            else if (state->dispersion.empty() && !from_scene.points.empty())
+            // Where the formation comes from, for messages: the option or the scene's key.
+            std::string formation_source = "--formation";
+            if (!state->formation.empty()) {
+              options.formation = parse_formation_points(state->formation, "--formation");
+            } else if (state->dispersion.empty() && !from_scene.points.empty()) {
               for (const auto& p : from_scene.points) options.formation.emplace_back(p[0], p[1]);
-            else if (state->dispersion.empty()) throw InputError("combined: give --formation or --dispersion");
+              formation_source = state->object + ": key 'formation'";
+            } else if (state->dispersion.empty()) {
+              throw InputError("combined: give --formation or --dispersion");
+            }
             options.lambda = state->lambda;
             if (lambda->count() == 0 && from_scene.lambda) {
               options.lambda = *from_scene.lambda;
@@ -137,7 +149,15 @@ Command add_combined_command(CLI::App& root) {
                                                    lower_from_scene ? "key 'combined.lower'" : "--lower");
             options.threads = state->threads;
             // The dispersion's own checks (lambda, a degenerate formation) come first.
-            if (!options.formation.empty()) (void)QuadraticDispersion::formation(options.formation, options.lambda);
+            if (!options.formation.empty()) {
+              try {
+                (void)QuadraticDispersion::formation(options.formation, options.lambda);
+              } catch (const InputError& e) {
+                const std::string why = e.what();
+                if (formation_source == "--formation" || why.rfind("--formation: ", 0) != 0) throw;
+                throw InputError(formation_source + ": " + why.substr(std::string("--formation: ").size()));
+              }
+            }
             Placement placement;
             std::string what = "--placement";
             if (!state->placement.empty()) {
@@ -145,7 +165,7 @@ Command add_combined_command(CLI::App& root) {
                                                                                         : static_cast<int>(options.formation.size()));
             } else if (!options.formation.empty()) {
               for (const auto& p : options.formation) placement.push_back(Eigen::VectorXd(p));
-              what = "--formation";
+              what = formation_source;
             }
             // Before the roadmap: a placement with a finger inside the object is bad input.
             std::vector<Eigen::Vector2d> points;

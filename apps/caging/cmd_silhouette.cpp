@@ -43,8 +43,10 @@ Command add_silhouette_command(CLI::App& root) {
               // The projection needs triangles only: a scan's defects (self-intersections,
               // holes, duplicated faces) do not change the union of its projected triangles.
               if (e.kind() != InputErrorKind::kMeshDefect) throw;
+              std::string why = e.what();
+              if (why.rfind(state->mesh + ": ", 0) == 0) why.erase(0, state->mesh.size() + 2);  // the note names the file
               mesh = load_mesh_soup(state->mesh);
-              mesh.notes.push_back(std::string("the mesh is refused as a solid (") + e.what() +
+              mesh.notes.push_back("the mesh is refused as a solid (" + why +
                                    "): its triangles are projected as they are (a soup; a hole in the surface "
                                    "shows only where nothing else covers it)");
             }

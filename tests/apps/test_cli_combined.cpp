@@ -133,6 +133,10 @@ TEST(CliCombined, ASceneGivesTheFormationAndSettings) {
       {R"("formation": [[6, 4.6], [4.6, 4.4]], "combined": {"lamda": 0.5})", "key 'combined': unknown key 'lamda'"},
       {R"("formation": [[6, 4.6], [4.6, 4.4]], "robust": {"m": 0})", "key 'robust.m': expected an integer from 1"},
       {R"("formation": [[6, 4.6], [4.6, 4.4]], "finger_radius": 0.1)", "combined caging takes an exact object"},
+      {R"("formation": [[6, 4.6], [5, 5]])", "key 'formation': finger 2 is inside the object"},
+      {R"("formation": [[6, 4.6], [6, 4.6]])", "key 'formation': all 2 fingers are at one point"},
+      {R"("formation": [[6, 4.6], [4.6, 4.4]], "constraints": [{"type": "maxdist", "fingers": [1, 2], "value": 3}])",
+       "combined caging takes no finger constraints"},
   };
   for (std::size_t k = 0; k < cases.size(); ++k) {
     const std::string bad = caging::test::write("bad_combined_" + std::to_string(k) + ".json",

@@ -180,18 +180,22 @@ TEST(MjcfBody, ASceneNamesABody) {
     (void)caging::load_scene(scene);
     ADD_FAILURE() << "a model object without a reader was loaded";
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("key 'object': a MuJoCo model is read by the commands"), std::string::npos)
+    EXPECT_NE(std::string(e.what()).find("key 'object': a MuJoCo model needs the importers"), std::string::npos)
         << e.what();
   }
   const auto wrong_body = test::write("cup_scene_bad.json", R"({"object": {"model": "scene_cup.xml", "body": "mug"}})");
   const auto bad = test::run("cages " + wrong_body);
   EXPECT_EQ(bad.code, 2);
   EXPECT_NE(bad.err.find("no body named 'mug'"), std::string::npos) << bad.err;
-  const auto no_body = test::write("cup_scene_nobody.json", R"({"object": {"model": "scene_cup.xml"}})");
-  const auto refused = test::run("cages " + no_body);
-  EXPECT_EQ(refused.code, 2);
-  EXPECT_NE(refused.err.find("a MuJoCo body needs a file name \"model\" and a name \"body\""), std::string::npos)
-      << refused.err;
+  EXPECT_NE(bad.err.find("cup_scene_bad.json: key 'object': "), std::string::npos) << bad.err;
+  for (const char* object : {R"({"model": "scene_cup.xml"})", R"({"model": "", "body": "cup"})",
+                                    R"({"model": "scene_cup.xml", "body": ""})", R"({"model": 3, "body": "cup"})"}) {
+    const auto no_body = test::write("cup_scene_nobody.json", std::string("{\"object\": ") + object + "}");
+    test::expect_refused_with(test::run("cages " + no_body),
+                              {"a MuJoCo body needs a file name \"model\" and a name \"body\""}, object);
+  }
+  const auto extra = test::write("cup_scene_extra.json", R"({"object": {"model": "scene_cup.xml", "body": "cup", "pos": 1}})");
+  test::expect_refused_with(test::run("cages " + extra), {"key 'object': unknown key 'pos'"}, "an unknown key");
 }
 
 }  // namespace

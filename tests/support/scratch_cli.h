@@ -59,8 +59,10 @@ struct CliRun {
 };
 
 /// Runs `caging ARGS` through the shell (ARGS may quote), capturing both streams.
-/// `environment`: VAR=VALUE words put before the command.
-inline CliRun run(const std::string& args, const std::string& environment = "") {
+/// `environment`: VAR=VALUE words put before the command (by default none
+/// but CAGING_PROGRESS=0, so a developer's exported CAGING_PROGRESS=1 does
+/// not add lines to stderr).
+inline CliRun run(const std::string& args, const std::string& environment = "CAGING_PROGRESS=0") {
   static int counter = 0;
   const auto out = scratch() / ("out" + std::to_string(counter) + ".txt");
   const auto err = scratch() / ("err" + std::to_string(counter++) + ".txt");

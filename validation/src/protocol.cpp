@@ -703,6 +703,9 @@ void Validation::Impl::setup_formation(const CageSpec& cage) {
       // keep the radius of the tolerance run
     }
   }
+  // Dispersion cages keep the one choice (as before kept formations came):
+  // their control's level and fingers do not move.
+  if (!rules.measure) fingers.resize(1);
   const double exceeded_level = S.far_distance;
   auto use_fingers = [&](double radius, const std::vector<Vec3>& start) {
     S.finger_radius = radius;
@@ -742,21 +745,25 @@ void Validation::Impl::setup_formation(const CageSpec& cage) {
   rules.bound = S.bound;
   rules.tolerance = 1e-9 * std::max(std::abs(S.far_distance), std::abs(span));
   if (o.exceed && o.control_search) {
-    // Sphere fingers need more room than the point fingers of the claim (the
-    // C pinch: sqrt 2 apart for points, about 1.58 for spheres of 0.02 L,
-    // above a + 1.75 (c - a)): a pushed-out path may rise to 1.5 times the
-    // exceeded span, and the level becomes the highest value it reaches. The
-    // default radius may leave no room for a path (a thin cage): then the
-    // tolerance run's fingers search again.
+    // Kept formations: sphere fingers need more room than the point fingers
+    // of the claim (the C pinch: sqrt 2 apart for points, about 1.58 for
+    // spheres of 0.02 L, above a + 1.75 (c - a)), so a pushed-out path may
+    // rise to a + 1.5 (level - a) and the level becomes the highest value it
+    // reaches; and when the default radius leaves no room for a path (a thin
+    // cage), the tolerance run's fingers search again (their smaller
+    // timestep keeps them from being tunnelled through). The JSON's
+    // far_distance and finger_radius say which.
     rules.far_ceiling = rules.measure ? a + 1.5 * (exceeded_level - a) : exceeded_level;
     for (std::size_t k = 0; k < fingers.size() && formation_paths.empty(); ++k) {
       if (k > 0) use_fingers(fingers[k].first, fingers[k].second);
       formation_paths = detail::search_formation_escapes(object, S, rules, o.seed, kControlPaths);
     }
     if (formation_paths.empty() && fingers.size() > 1) use_fingers(fingers[0].first, fingers[0].second);
-    for (const auto& path : formation_paths)
-      for (const auto& q : path) S.far_distance = std::max(S.far_distance, rules.value(q));
-    rules.far = S.far_distance;
+    if (rules.measure) {
+      for (const auto& path : formation_paths)
+        for (const auto& q : path) S.far_distance = std::max(S.far_distance, rules.value(q));
+      rules.far = S.far_distance;
+    }
     if (!formation_paths.empty()) {
       // Every trial follows a path (then holds): its formations bound rho,
       // a tighter certificate than the keys' bound.

@@ -62,8 +62,8 @@ void read_scene_object(const std::string& path, const nlohmann::json& v, Scene& 
     for (auto b = v.begin(); b != v.end(); ++b)
       if (b.key() != "model" && b.key() != "body")
         throw_input_error(path, "key 'object': unknown key '" + b.key() + "' (expected \"model\" and \"body\")");
-    if (!v.contains("model") || !v["model"].is_string() || !v.contains("body") || !v["body"].is_string() ||
-        v["body"].get<std::string>().empty())
+    if (!v.contains("model") || !v["model"].is_string() || v["model"].get<std::string>().empty() ||
+        !v.contains("body") || !v["body"].is_string() || v["body"].get<std::string>().empty())
       throw_input_error(path, "key 'object': a MuJoCo body needs a file name \"model\" and a name \"body\"");
     source.model_path = relative(v["model"]);
     source.model_body = v["body"].get<std::string>();
@@ -315,9 +315,14 @@ Scene load_scene(const std::string& path, const ModelReader& models) {
   if (has_formation) scene.formation = std::move(formation);
   if (!source.model_path.empty()) {
     if (!models)
-      throw_input_error(path, "key 'object': a MuJoCo model is read by the commands that load models (caging "
-                              "cages, crosscheck, validate, report, robust, combined), not here");
-    ModelObject model = models(source.model_path, source.model_body);
+      throw_input_error(path, "key 'object': a MuJoCo model needs the importers (a build with MuJoCo), which this "
+                              "reader of scenes lacks");
+    ModelObject model;
+    try {
+      model = models(source.model_path, source.model_body);
+    } catch (const InputError& e) {
+      throw_input_error(path, std::string("key 'object': ") + e.what());
+    }
     scene.object = std::move(model.object);
     scene.bounds = std::move(model.bounds);
   } else if (!source.inner_path.empty()) {

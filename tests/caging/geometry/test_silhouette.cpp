@@ -107,7 +107,7 @@ TEST(SilhouetteCli, ProjectsADefectiveMeshAsASoup) {
     double area;
   };
   // Two unit cubes overlapping in a quarter of their top view; a box without a lid.
-  for (const Case& c : {Case{"self_intersecting.off", "self-intersecting", 1.75}, Case{"open_box.off", "", 1.0}}) {
+  for (const Case& c : {Case{"self_intersecting.off", "self-intersecting", 1.75}, Case{"open_box.off", "open mesh", 1.0}}) {
     const std::string out = (caging::test::scratch() / ("soup_" + c.file + ".json")).string();
     const auto r = caging::test::run("silhouette " + bad_dir + c.file + " --axis z --out " + out);
     ASSERT_EQ(r.code, 0) << c.file << "\n" << r.err;

@@ -79,7 +79,7 @@ TEST(Progress, StepsFromTwoThreadsReportEachPercentOnce) {
   EXPECT_LE(r.events.size(), 101u);
 }
 
-TEST(Progress, WithoutAHandlerNothingIsCalledAndResultsAreTheSame) {
+TEST(Progress, AHandlerSeesTheRoadmapStagesAndResultsDoNotChange) {
   caging::CageOptions options;
   const auto object = caging::test::canonical("maze.json");
   std::vector<Event> events;
@@ -110,7 +110,7 @@ TEST(Progress, WithoutAHandlerNothingIsCalledAndResultsAreTheSame) {
 // clean); CAGING_PROGRESS=1: a log line per stage, the output unchanged.
 TEST(Progress, TheCliPrintsProgressOnlyWhenAsked) {
   const std::string mesh = std::string(CAGING_SOURCE_DIR) + "/tests/data/real/YcbBanana_collision_vhacd.obj";
-  const auto quiet = caging::test::run("cages " + mesh + " --mode squeeze");
+  const auto quiet = caging::test::run("cages " + mesh + " --mode squeeze", "env -u CAGING_PROGRESS");
   ASSERT_EQ(quiet.code, 0) << quiet.err;
   EXPECT_EQ(quiet.err.find("progress:"), std::string::npos) << quiet.err;
   const auto logged = caging::test::run("cages " + mesh + " --mode squeeze", "CAGING_PROGRESS=1");

@@ -156,8 +156,10 @@
 //    (TrialResult::max_dispersion, min_dispersion) and fails a within trial
 //    that leaves the band.
 //  * exceeded control: the level a + exceed_factor (c - a) (robust: 1.75 t),
-//    raised to what a pushed-out escape path reaches (at most 1.5 times the
-//    span: sphere fingers need more room than points), the floor a kept;
+//    raised to what a pushed-out escape path reaches (at most a + 1.5 x
+//    exceeded_factor (c - a): sphere fingers need more room than points;
+//    when fingers of 0.02 L find no path, those of the tolerance run search
+//    again), the floor a kept;
 //    escape paths from planners::find_escape with
 //    deformation_dispersion (the box widened as `caging robust --crosscheck`
 //    does) or the quadratic dispersion with its exact segment minimum and
