@@ -13,7 +13,7 @@ set(caging_reader_sources
   src/io/scene.cpp src/io/placements.cpp)
 set(caging_core_sources
   ${caging_reader_sources}
-  src/geometry/holes.cpp src/geometry/silhouette.cpp
+  src/geometry/holes.cpp src/geometry/voids.cpp src/geometry/silhouette.cpp
   src/decomposition/cell_complex.cpp src/decomposition/convex_merge.cpp src/decomposition/convex_cover.cpp
   src/decomposition/decomposition_2d.cpp src/decomposition/decomposition_3d.cpp src/decomposition/workspace.cpp
   src/solvers/finger_constraints.cpp src/solvers/polytope_distance.cpp src/solvers/convex_polygon_distance.cpp

@@ -84,8 +84,10 @@ caging_add_tests(LIBS caging::core SOURCES
   caging/bounds/test_shape_bounds_3d.cpp
   caging/bounds/test_shape_bounds_3d_heavy.cpp
   caging/bounds/test_scan_bounds.cpp
+  caging/bounds/test_simplify_holes.cpp
   caging/run/test_caging_run.cpp
   caging/run/test_hole_cages.cpp
+  caging/run/test_void_cages.cpp
   apps/test_cli.cpp
   apps/test_bad_input_table.cpp
   apps/test_cli_robust.cpp
@@ -107,7 +109,8 @@ caging_add_tests(LIBS caging::validation SOURCES
   validation/test_validation_n_finger.cpp
   validation/test_validation_n_finger_heavy.cpp
   validation/test_validation_kept_formation.cpp
-  validation/test_validation_kept_formation_heavy.cpp)
+  validation/test_validation_kept_formation_heavy.cpp
+  validation/test_validation_holes.cpp)
 caging_add_tests(LIBS caging::validation SOURCES validation/test_untestable.cpp)
 caging_add_tests(LIBS caging::validation SOURCES apps/test_cli_kept_formation_validate.cpp)
 caging_add_tests(LIBS caging::importers SOURCES importers/test_mjcf_body.cpp)

@@ -22,6 +22,7 @@ include(${PROJECT_SOURCE_DIR}/cmake/CagingModule.cmake)
 caging_add_module(validation
   SOURCES src/geometry.cpp src/scene.cpp src/trajectory.cpp src/mujoco_engine.cpp src/bullet_engine.cpp
           src/protocol.cpp src/escape_search.cpp src/formation.cpp src/formation_measure.cpp src/campaign.cpp
+          src/hole_protocol.cpp
   SYSTEM_INCLUDES ${TETGEN_INCLUDE_DIR}
   PUBLIC caging::core
   PRIVATE caging::planners mujoco::mujoco PkgConfig::BULLET TetGen::tet)

@@ -45,6 +45,7 @@ double volume(const Object& object) {
 struct SimplifyArgs {
   std::string object;
   int max_vertices = 40;
+  double tolerance = 0.0;
   std::string out;
   std::string inner;
 };
@@ -88,6 +89,9 @@ Command add_simplify_command(CLI::App& root) {
                   "3D: the inner bound P- (a mesh inside OBJECT; default OBJECT itself); the outer bound is "
                   "computed");
   app->add_option("--max-vertices", state->max_vertices, "vertices of each bound, at most")->capture_default_str();
+  app->add_option("--tolerance", state->tolerance,
+                  "2D: instead of --max-vertices, simplify as far as every bound stays within this distance of "
+                  "the object (simplify_within)");
   app->add_option("--out", state->out,
                   "scene file to write (FILE); the bounds go beside it as FILE-stem.inner.json and .outer.json")
       ->required();
@@ -96,6 +100,7 @@ Command add_simplify_command(CLI::App& root) {
             if (std::filesystem::path(state->out).extension() != ".json")
               throw InputError("--out: expected a .json scene file name");
             if (object.dimension == 3) {
+              if (state->tolerance != 0.0) throw InputError("--tolerance: only for a 2D polygon object");
               // The outer side only (a convex enclosing polyhedron); the inner
               // bound is the user's, checked to lie inside the object.
               const Object inner = state->inner.empty() ? object : load_object(state->inner);
@@ -108,8 +113,9 @@ Command add_simplify_command(CLI::App& root) {
               return 0;
             }
             if (!state->inner.empty()) throw InputError("--inner: only for a 3D mesh (2D computes both bounds)");
-            write_bounds(*state, object, simplify_conservative(object, state->max_vertices),
-                         {".json", polygon_file_text, "area", polygon_object_area});
+            const ShapeBounds b = state->tolerance != 0.0 ? simplify_within(object, state->tolerance)
+                                                              : simplify_conservative(object, state->max_vertices);
+            write_bounds(*state, object, b, {".json", polygon_file_text, "area", polygon_object_area});
             return 0;
           }};
 }

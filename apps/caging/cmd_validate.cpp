@@ -38,6 +38,7 @@ Command add_validate_command(CLI::App& root) {
             r.control = !st->no_control;
             r.sets = run.result().solution_sets.size();
             r.notes = run.notes();
+            if (st->cage < 0) r.hole_cages = run.result().hole_cages;  // --cage ID: that solution set only
             const auto report = validation::validate_claims(setting, claims_of(run.result(), st->cage), r, print_line);
             write_json_if_asked(st->json, report.json);
             return 0;

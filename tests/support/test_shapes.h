@@ -49,6 +49,24 @@ inline Object dense_star(int n, unsigned seed) {
   return polygon_object({ring});
 }
 
+/// A closed polygonal path through `corners` sampled every `spacing`, each
+/// sample but the corners moved off its edge by +-amplitude (alternating sign,
+/// random size): a noisy scanned contour.
+inline std::vector<Vec2> noisy_ring(const std::vector<Vec2>& corners, double spacing, double amplitude, std::mt19937& rng) {
+  std::uniform_real_distribution<double> size(0.5, 1.0);
+  std::vector<Vec2> ring;
+  int sign = 1;
+  for (std::size_t k = 0; k < corners.size(); ++k) {
+    const Vec2 a = corners[k], b = corners[(k + 1) % corners.size()];
+    const Vec2 normal = Vec2((b - a).y(), -(b - a).x()).normalized();
+    const int steps = static_cast<int>(std::ceil((b - a).norm() / spacing));
+    ring.push_back(a);
+    for (int i = 1; i < steps; ++i, sign = -sign)
+      ring.push_back(a + (b - a) * (static_cast<double>(i) / steps) + sign * amplitude * size(rng) * normal);
+  }
+  return ring;
+}
+
 /// The object rotated by `angle`, scaled by `scale` and shifted by `shift` (2D).
 inline Object transformed(const Object& o, double angle, const Vec2& shift, double scale) {
   Object out = o;

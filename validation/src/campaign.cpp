@@ -14,6 +14,7 @@
 #include "caging/solvers/formation_dispersion.h"
 #include "caging/io/json.h"
 #include "caging/planners/escape.h"
+#include "caging/validation/hole_cage.h"
 
 namespace caging::validation {
 namespace {
@@ -284,8 +285,8 @@ Json mode_json(const ModeRun& m) {
 }
 
 // The table rows of one validated cage, a row per engine; the summary's counts.
-void tally_cage(const Claim& t, const ModeRun& within, const ModeRun* exceeded, ValidateSummary& sum,
-                const LineSink& print) {
+void tally_cage(const std::string& id, const char* mode, double critical_value, const ModeRun& within,
+                const ModeRun* exceeded, ValidateSummary& sum, const LineSink& print) {
   sum.verdicts_differ_within += within.differ;
   sum.verdicts_differ_exceeded += exceeded ? exceeded->differ : 0;
   bool any_control_escape = false;
@@ -302,14 +303,68 @@ void tally_cage(const Claim& t, const ModeRun& within, const ModeRun* exceeded, 
     const std::string differ = within.engines.size() == 2 ? std::to_string(within.differ) + "+" +
                                                                 std::to_string(exceeded ? exceeded->differ : 0)
                                                           : std::string("-");
-    say(print, printf_line("%-5d %-7s %10.6g %-7s %6d %7d %8s %7s %10.2f %9.3g %7.3g %6s", t.id, to_string(mode_of(t)),
-                           t.critical_value, to_string(w.engine), w.trials, w.escapes, escapes.c_str(), invalid.c_str(),
+    say(print, printf_line("%-5s %-7s %10.6g %-7s %6d %7d %8s %7s %10.2f %9.3g %7.3g %6s", id.c_str(), mode,
+                           critical_value, to_string(w.engine), w.trials, w.escapes, escapes.c_str(), invalid.c_str(),
                            penetration, within.setup.finger_radius, within.setup.margin, differ.c_str()));
   }
   if (exceeded) {
     ++sum.control_cages;
     sum.control_cages_escaping += any_control_escape;
   }
+}
+
+// The hole-cage protocol on one hole cage (hole_cage.h), both experiments' shape as run_mode's.
+ModeRun run_hole_mode(const Object& object, const HoleCage& cage, const PhysicsRequest& request, bool exceed) {
+  const HoleValidation v(object, cage, protocol_options(request, exceed));
+  ModeRun out;
+  out.setup = v.setup();
+  for (Engine e : engines_for(request.engine)) out.engines.push_back(v.run(e));
+  if (out.engines.size() == 2) out.differ = verdict_differences(out.engines[0], out.engines[1]);
+  return out;
+}
+
+// mode_json with each engine's largest distance of the finger outside the hole (<= 0: inside at every step).
+Json hole_mode_json(const ModeRun& m) {
+  Json j = mode_json(m);
+  for (const auto& r : m.engines) {
+    double worst = -std::numeric_limits<double>::infinity();
+    for (const auto& t : r.per_trial)
+      if (!t.invalid) worst = std::max(worst, t.max_hole_exit);
+    j["engines"][to_string(r.engine)]["max_hole_exit"] = std::isfinite(worst) ? Json(worst) : Json(nullptr);
+  }
+  return j;
+}
+
+// Every hole cage of the run: table rows, JSON entries, the summary's counts.
+Json validate_hole_cages(const CheckedSetting& scene, const ValidateRequest& request, ValidateSummary& sum,
+                         const LineSink& print) {
+  Json out = Json::array();
+  for (const HoleCage& cage : request.hole_cages) {
+    throw_if_cancelled();
+    const std::string id = std::string("h").append(std::to_string(cage.hole));  // (GCC 12 -Wrestrict misfires on "h" + ...)
+    Json entry{{"hole", cage.hole},
+               {"polygon", cage.file_polygon >= 0 ? Json(cage.file_polygon) : Json(nullptr)},
+               {"point", Json::array({cage.point.x(), cage.point.y()})},
+               {"clearance", cage.clearance}};
+    try {
+      const ModeRun within = run_hole_mode(scene.object, cage, request.physics, false);
+      ModeRun exceeded;
+      if (request.control) exceeded = run_hole_mode(scene.object, cage, request.physics, true);
+      ++sum.cages_run;
+      entry["within"] = hole_mode_json(within);
+      if (request.control) entry["exceeded"] = hole_mode_json(exceeded);
+      tally_cage(id, "hole", std::numeric_limits<double>::infinity(), within, request.control ? &exceeded : nullptr,
+                 sum, print);
+    } catch (const UntestableCage& e) {
+      ++sum.untestable;
+      entry["untestable"] = e.what();
+      say(print, printf_line("%-5s %-7s %10s untestable: %s", id.c_str(), "hole", "inf", e.what()));
+    } catch (const std::invalid_argument& e) {
+      throw InputError(scene.object_path + ": hole cage " + std::to_string(cage.hole) + ": " + e.what());
+    }
+    out.push_back(entry);
+  }
+  return out;
 }
 
 }  // namespace
@@ -345,7 +400,8 @@ ValidateReport validate_claims(const CheckedSetting& scene, const std::vector<Cl
       ++sum.cages_run;
       entry["within"] = mode_json(within);
       if (request.control) entry["exceeded"] = mode_json(exceeded);
-      tally_cage(t, within, request.control ? &exceeded : nullptr, sum, print);
+      tally_cage(std::to_string(t.id), to_string(mode_of(t)), t.critical_value, within,
+                 request.control ? &exceeded : nullptr, sum, print);
     } catch (const UntestableCage& e) {
       ++sum.untestable;
       entry["untestable"] = e.what();
@@ -356,6 +412,7 @@ ValidateReport validate_claims(const CheckedSetting& scene, const std::vector<Cl
     }
     cages.push_back(entry);
   }
+  const Json hole_cages = validate_hole_cages(scene, request, sum, print);
   say(print,
       printf_line("summary: %d cages run, %d untestable; escapes within tolerance: %d; exceeded control escaped in "
                   "%d of %d cages; invalid trials: %d; trials whose verdict differs between engines: %d within, %d "
@@ -388,6 +445,7 @@ ValidateReport validate_claims(const CheckedSetting& scene, const std::vector<Cl
     for (const auto& c : scene.constraints) constraints.push_back(to_string(c));
     out["constraints"] = constraints;
   }
+  if (!hole_cages.empty()) out["hole_cages"] = hole_cages;
   report.json = std::move(out);
   return report;
 }

@@ -14,6 +14,7 @@
 #define TETLIBRARY
 #include <tetgen.h>
 
+#include "caging/geometry/holes.h"
 #include "caging/support/run_in_child.h"
 
 namespace caging::validation {
@@ -92,6 +93,14 @@ struct Piece3 {
   bool alive = true;
 };
 
+// Every ring of a 2D object: outlines and islands counter-clockwise, holes clockwise.
+std::vector<const std::vector<Vec2>*> rings_of(const Object& object) {
+  std::vector<const std::vector<Vec2>*> rings;
+  for (const auto& p : object.polygons) rings.push_back(&p);
+  for (const auto& r : object.nested) rings.push_back(&r.points);
+  return rings;
+}
+
 bool coplanar(const Plane& a, const Plane& b, double eps) {
   return a.n.dot(b.n) > 1.0 - 1e-9 && std::abs(a.d - b.d) <= eps;
 }
@@ -142,10 +151,11 @@ std::vector<std::array<int, 3>> ear_clip(const std::vector<Vec2>& polygon) {
   return out;
 }
 
-std::vector<std::vector<int>> convex_partition(const std::vector<Vec2>& polygon) {
+std::vector<std::vector<int>> merge_convex(const std::vector<Vec2>& polygon,
+                                          const std::vector<std::array<int, 3>>& triangles) {
   const double eps = 1e-14 * polygon_scale(polygon) * polygon_scale(polygon);
   std::vector<std::vector<int>> pieces;
-  for (const auto& t : ear_clip(polygon)) pieces.push_back({t[0], t[1], t[2]});
+  for (const auto& t : triangles) pieces.push_back({t[0], t[1], t[2]});
   // Hertel-Mehlhorn: merge two pieces across a shared diagonal while convex.
   bool merged = true;
   while (merged) {
@@ -175,6 +185,10 @@ std::vector<std::vector<int>> convex_partition(const std::vector<Vec2>& polygon)
     }
   }
   return pieces;
+}
+
+std::vector<std::vector<int>> convex_partition(const std::vector<Vec2>& polygon) {
+  return merge_convex(polygon, ear_clip(polygon));
 }
 
 std::vector<std::vector<Vec3>> convex_decomposition_3d(const TriangleMesh& mesh) {
@@ -319,7 +333,8 @@ RigidBodyModel make_rigid_body(const Object& object, double thickness_fraction) 
     // Area moments of the polygons (CCW): area, first and second moments about the origin.
     double area = 0.0, sxx = 0.0, syy = 0.0;
     Vec2 first = Vec2::Zero();
-    for (const auto& poly : object.polygons) {
+    for (const auto* ring : rings_of(object)) {
+      const auto& poly = *ring;
       for (std::size_t i = 0; i < poly.size(); ++i) {
         const Vec2& a = poly[i];
         const Vec2& b = poly[(i + 1) % poly.size()];
@@ -344,13 +359,20 @@ RigidBodyModel make_rigid_body(const Object& object, double thickness_fraction) 
     const double izz = jzz * body.thickness;
     body.inertia = Eigen::Matrix3d::Identity() * izz;
     const double h = body.thickness / 2;
-    for (const auto& poly : object.polygons) {
-      for (const auto& idx : convex_partition(poly)) {
+    auto add_pieces = [&](const std::vector<Vec2>& points, const std::vector<std::vector<int>>& partition) {
+      for (const auto& idx : partition) {
         ConvexPiece piece;
         for (int z = -1; z <= 1; z += 2)
-          for (int i : idx) piece.vertices.emplace_back(poly[i].x() - c.x(), poly[i].y() - c.y(), z * h);
+          for (int i : idx) piece.vertices.emplace_back(points[i].x() - c.x(), points[i].y() - c.y(), z * h);
         body.pieces.push_back(std::move(piece));
       }
+    };
+    if (object.nested.empty()) {
+      for (const auto& poly : object.polygons) add_pieces(poly, convex_partition(poly));
+    } else {
+      // Holes: the solid triangulated around them (ear clipping takes simple polygons only).
+      const SolidTriangulation solid = solid_triangulation(object);
+      add_pieces(solid.vertices, merge_convex(solid.vertices, solid.triangles));
     }
     return body;
   }
@@ -397,8 +419,9 @@ double signed_distance(const Object& object, const Vec3& p) {
   if (object.dimension == 2) {
     const Vec2 q(p.x(), p.y());
     double dist = std::numeric_limits<double>::infinity();
-    int winding = 0;
-    for (const auto& poly : object.polygons) {
+    int winding = 0;  // holes are clockwise: inside one the windings cancel
+    for (const auto* ring : rings_of(object)) {
+      const auto& poly = *ring;
       for (std::size_t i = 0; i < poly.size(); ++i) {
         const Vec2& a = poly[i];
         const Vec2& b = poly[(i + 1) % poly.size()];

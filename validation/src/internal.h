@@ -412,6 +412,9 @@ class BulletRunner {
   std::unique_ptr<Impl> impl_;
 };
 
+/// `trials` trials (trial(i) runs number i), timed and summed into one engine's result.
+EngineResult run_trials(Engine engine, int trials, const std::function<TrialResult(int)>& trial);
+
 /// MJCF text of the scene.
 std::string make_mjcf(const RigidBodyModel& body, const ProtocolSetup& setup, double timestep);
 

@@ -109,7 +109,7 @@ MujocoRunner::MujocoRunner(const std::string& mjcf, int dimension) : impl_(std::
     impl_->mocap.push_back(impl_->m->body_mocapid[b]);
     if (impl_->mocap.back() < 0) throw std::runtime_error("MuJoCo scene: " + n + " is not a mocap body");
   }
-  if (impl_->object_body < 0 || impl_->mocap.size() < 2)
+  if (impl_->object_body < 0 || impl_->mocap.empty())  // one finger: a hole cage (hole_protocol.cpp)
     throw std::runtime_error("MuJoCo scene lacks the object or the mocap fingers");
   for (int k = 0; k < 3; ++k) impl_->body_pos0[k] = impl_->m->body_pos[3 * impl_->object_body + k];
 }

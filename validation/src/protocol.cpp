@@ -383,8 +383,6 @@ TrialResult Validation::record_trial(int trial, double interval, std::vector<Tri
 }
 
 EngineResult Validation::run(Engine engine) const {
-  EngineResult out;
-  out.engine = engine;
   // Build the engine's model outside the timed loop.
   if (engine == Engine::kMuJoCo && !impl_->mujoco)
     impl_->mujoco = std::make_unique<detail::MujocoRunner>(impl_->mjcf, impl_->setup.dimension);
@@ -392,10 +390,18 @@ EngineResult Validation::run(Engine engine) const {
     impl_->bullet = std::make_unique<detail::BulletRunner>(impl_->body, impl_->setup);
   // The control's path search is setup, outside the timed trials.
   if (impl_->options.exceed && impl_->options.control_search) impl_->search_control_paths();
+  return detail::run_trials(engine, impl_->options.trials, [&](int i) { return run_trial(engine, i); });
+}
+
+namespace detail {
+
+EngineResult run_trials(Engine engine, int trials, const std::function<TrialResult(int)>& trial) {
+  EngineResult out;
+  out.engine = engine;
   const auto t0 = std::chrono::steady_clock::now();
   long steps = 0, contacts = 0, contact_steps = 0, yield_steps = 0;
-  for (int i = 0; i < impl_->options.trials; ++i) {
-    TrialResult r = run_trial(engine, i);
+  for (int i = 0; i < trials; ++i) {
+    TrialResult r = trial(i);
     throw_if_cancelled();  // the trial may have stopped early: it counts for nothing
     ++out.trials;
     if (r.invalid) {
@@ -418,6 +424,8 @@ EngineResult Validation::run(Engine engine) const {
   out.yield_fraction = steps ? static_cast<double>(yield_steps) / static_cast<double>(steps) : 0.0;
   return out;
 }
+
+}  // namespace detail
 
 double Validation::contact_friction(Engine engine) const {
   const Vec3 p = impl_->body.centroid + impl_->body.pieces.at(0).vertices.at(0);

@@ -238,9 +238,11 @@ bool TrialMonitor::after_step(double t, const Vec3& x, const std::vector<Vec3>& 
     return false;
   }
   if (formation) return after_formation_step(t, x, fingers);
+  // One finger: a hole cage's (hole_protocol.cpp), which watches the hole itself.
+  const bool pair = fingers.size() >= 2;
   const Vec3& p1 = fingers[0];
-  const Vec3& p2 = fingers[1];
-  if (!plan->exceed) {
+  const Vec3& p2 = pair ? fingers[1] : fingers[0];
+  if (!plan->exceed && pair) {
     // The protocol itself must keep the tolerance (a check of our own trajectory).
     const double d = (p2 - p1).norm();
     const double excess = setup->bound > setup->start_distance ? d - setup->bound : setup->bound - d;

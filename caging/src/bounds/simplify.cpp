@@ -6,9 +6,12 @@
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/intersections.h>
 
+#include <Eigen/Geometry>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <queue>
 #include <stdexcept>
 #include <tuple>
@@ -243,16 +246,42 @@ class Simplifier {
     return (p - (a + t * d)).norm();
   }
 
-  // Every input vertex of the stretch of input boundary that the current
-  // vertices u .. w stand for lies within the tolerance of `path`.
+  static double path_distance(const Vec2& p, const std::vector<Vec2>& path) {
+    double d = std::numeric_limits<double>::infinity();
+    for (std::size_t k = 0; k + 1 < path.size(); ++k) d = std::min(d, segment_distance(p, path[k], path[k + 1]));
+    return d;
+  }
+
+  // The move replacing the edges from u to w by `path` keeps every input
+  // vertex within the tolerance of the boundary: those of the stretch of
+  // input boundary that u .. w stand for within it of `path`, and any other
+  // that was within it of a replaced edge (it may have leant on that edge:
+  // an apex move leaves the input vertices of the edge it removes to its
+  // neighbours) within it of `path` or of the kept edges on either side.
   bool within_tolerance(int u, int w, const std::vector<Vec2>& path) const {
     if (!std::isfinite(tolerance_)) return true;
     for (int q = origin_[u];; q = original_next_[q]) {
-      double d = std::numeric_limits<double>::infinity();
-      for (std::size_t k = 0; k + 1 < path.size(); ++k) d = std::min(d, segment_distance(original_[q], path[k], path[k + 1]));
-      if (d > tolerance_) return false;
-      if (q == origin_[w]) return true;
+      if (path_distance(original_[q], path) > tolerance_) return false;
+      if (q == origin_[w]) break;
     }
+    std::vector<Vec2> replaced{pt_[u]};
+    Eigen::AlignedBox2d reach;
+    reach.extend(pt_[u]);
+    for (int q = next_[u];; q = next_[q]) {
+      replaced.push_back(pt_[q]);
+      reach.extend(pt_[q]);
+      if (q == w) break;
+    }
+    reach.min().array() -= tolerance_;
+    reach.max().array() += tolerance_;
+    const std::vector<Vec2> before{pt_[prev_[u]], pt_[u]}, after{pt_[w], pt_[next_[w]]};
+    for (const Vec2& p : original_) {
+      if (!reach.contains(p) || path_distance(p, replaced) > tolerance_) continue;
+      if (path_distance(p, path) > tolerance_ && path_distance(p, before) > tolerance_ &&
+          path_distance(p, after) > tolerance_)
+        return false;
+    }
+    return true;
   }
 
   // A new vertex x lies within the tolerance of that stretch of input boundary.
@@ -272,18 +301,32 @@ class Simplifier {
   std::priority_queue<Candidate> heap_;
 };
 
-double signed_area(const std::vector<Vec2>& ring) {
-  double a = 0.0;
-  for (std::size_t i = 0; i < ring.size(); ++i) {
-    const Vec2& p = ring[i];
-    const Vec2& q = ring[(i + 1) % ring.size()];
-    a += p.x() * q.y() - p.y() * q.x();
+// Every ring of the object in its stored orientation (outlines and islands
+// counter-clockwise, holes clockwise) has the object on its left, so growing
+// the left of every ring grows the object (outer bound: outlines and islands
+// grow, holes shrink) and growing the right shrinks it (inner bound: holes
+// grow). All rings are simplified together, so none crosses another.
+std::vector<std::vector<Vec2>> rings_with_object_on_left(const Object& object) {
+  std::vector<std::vector<Vec2>> rings = object.polygons;
+  for (const auto& ring : object.nested) rings.push_back(ring.points);
+  return rings;
+}
+
+int ring_count(const Object& object) { return static_cast<int>(object.polygons.size() + object.nested.size()); }
+
+// The bound's rings nest as the object's do (no move crosses a ring), so each
+// nested ring keeps its level, parent and file number; checked, not assumed.
+void keep_nesting_of(const Object& object, Object& bound) {
+  bool same = bound.polygons.size() == object.polygons.size() && bound.nested.size() == object.nested.size();
+  for (std::size_t i = 0; same && i < object.nested.size(); ++i) {
+    same = bound.nested[i].level == object.nested[i].level && bound.nested[i].parent == object.nested[i].parent;
+    bound.nested[i].file_polygon = object.nested[i].file_polygon;
   }
-  return 0.5 * a;
+  if (!same) throw std::logic_error("simplify: a bound's rings do not nest as the object's (" + bound.source + ")");
 }
 
 Object simplified(const Object& object, bool outer, int max_vertices, double tolerance) {
-  std::vector<std::vector<Vec2>> rings = object.polygons;  // validated: counter-clockwise
+  std::vector<std::vector<Vec2>> rings = rings_with_object_on_left(object);
   if (!outer)
     for (auto& ring : rings) std::reverse(ring.begin(), ring.end());
   Simplifier s(rings);
@@ -298,27 +341,43 @@ Object simplified(const Object& object, bool outer, int max_vertices, double tol
   out.dimension = 2;
   out.source = object.source + " (simplified " + which + " bound)";
   out.polygons = s.rings();
-  for (auto& ring : out.polygons)
-    if (signed_area(ring) < 0.0) std::reverse(ring.begin(), ring.end());
-  validate_polygons(out);
+  if (!outer)
+    for (auto& ring : out.polygons) std::reverse(ring.begin(), ring.end());
+  validate_polygons(out);  // sorts the rings back into outlines and nested rings by level
+  out.notes.clear();
+  keep_nesting_of(object, out);
   return out;
 }
 
 void check_simplifiable(const Object& object) {
   if (object.dimension != 2)
     throw_input_error(object.source, "simplify: 3D meshes are not supported by this version (2D polygons only)");
-  // The outlines' inner bound could cover a hole, which is not occupied: refused rather than written wrong.
-  for (const auto& ring : object.nested)
-    if (ring.level % 2 == 1)
-      throw_input_error(object.source, "simplify: objects with holes are not supported by this version (polygon " +
-                                           std::to_string(ring.file_polygon) + " is a hole)");
+}
+
+// `small` inside `large`, ring by ring (the two nest alike): outlines and
+// islands (even levels) of `small` inside the same ring of `large`, holes
+// (odd levels) of `large` inside the same hole of `small`. A point of small
+// then lies in some solid ring of small and none of its holes, so in the same
+// ring of large and none of large's (smaller) holes.
+std::optional<std::string> nested_containment_problem(const Object& small, const Object& large,
+                                                      const std::string& small_name, const std::string& large_name) {
+  if (auto p = polygon_containment_problem(small.polygons, large.polygons, small_name, large_name)) return p;
+  for (std::size_t i = 0; i < small.nested.size(); ++i) {
+    const bool hole = small.nested[i].level % 2 == 1;
+    const auto& a = hole ? large.nested[i] : small.nested[i];
+    const auto& b = hole ? small.nested[i] : large.nested[i];
+    const std::string a_name = (hole ? large_name : small_name) + "'s nested ring " + std::to_string(i);
+    const std::string b_name = (hole ? small_name : large_name) + "'s nested ring " + std::to_string(i);
+    if (auto p = polygon_containment_problem({a.points}, {b.points}, a_name, b_name)) return p;
+  }
+  return std::nullopt;
 }
 
 // Each move keeps the containment by construction; verify it exactly anyway.
 ShapeBounds verified(const Object& object, ShapeBounds b) {
-  if (auto p = polygon_containment_problem(b.inner.polygons, object.polygons, "simplified inner bound", "object"))
+  if (auto p = nested_containment_problem(b.inner, object, "simplified inner bound", "object"))
     throw std::logic_error("simplify_conservative: " + *p);
-  if (auto p = polygon_containment_problem(object.polygons, b.outer.polygons, "object", "simplified outer bound"))
+  if (auto p = nested_containment_problem(object, b.outer, "object", "simplified outer bound"))
     throw std::logic_error("simplify_conservative: " + *p);
   return b;
 }
@@ -327,7 +386,7 @@ ShapeBounds verified(const Object& object, ShapeBounds b) {
 
 ShapeBounds simplify_conservative(const Object& object, int max_vertices) {
   check_simplifiable(object);
-  const int minimum = 3 * static_cast<int>(object.polygons.size());
+  const int minimum = 3 * ring_count(object);
   if (max_vertices < minimum)
     throw_input_error(object.source, "simplify: --max-vertices " + std::to_string(max_vertices) +
                                          " is below 3 per polygon (" + std::to_string(minimum) + ")");
@@ -340,7 +399,7 @@ ShapeBounds simplify_within(const Object& object, double tolerance) {
   check_simplifiable(object);
   if (!std::isfinite(tolerance) || !(tolerance > 0.0))
     throw_input_error(object.source, "--tolerance: must be a finite number > 0, got " + round_trip_number(tolerance));
-  const int minimum = 3 * static_cast<int>(object.polygons.size());
+  const int minimum = 3 * ring_count(object);
   return verified(object, {simplified(object, false, minimum, tolerance), simplified(object, true, minimum, tolerance)});
 }
 

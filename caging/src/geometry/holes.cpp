@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <queue>
 #include <stdexcept>
 
@@ -172,6 +173,30 @@ HoleCage hole_representative(const std::vector<NestedRing>& nested, int hole) {
     best.point = rings.front()->points.front();
   }
   return best;
+}
+
+SolidTriangulation solid_triangulation(const Object& object) {
+  Cdt cdt;
+  auto insert_ring = [&](const std::vector<Vec2>& ring) {
+    std::vector<Point2> points;
+    points.reserve(ring.size());
+    for (const auto& v : ring) points.emplace_back(v.x(), v.y());
+    cdt.insert_constraint(points.begin(), points.end(), /*close=*/true);
+  };
+  for (const auto& ring : object.polygons) insert_ring(ring);
+  for (const auto& ring : object.nested) insert_ring(ring.points);
+  mark_depths(cdt);  // the rings are disjoint: a face's depth is how many rings enclose it
+  SolidTriangulation out;
+  std::map<const void*, int> index;  // numbered in the order the faces meet them (deterministic)
+  auto index_of = [&](Cdt::Vertex_handle v) {
+    const auto [it, added] = index.emplace(&*v, static_cast<int>(out.vertices.size()));
+    if (added) out.vertices.emplace_back(v->point().x(), v->point().y());
+    return it->second;
+  };
+  for (auto f = cdt.finite_faces_begin(); f != cdt.finite_faces_end(); ++f)
+    if (f->info().depth % 2 == 1)
+      out.triangles.push_back({index_of(f->vertex(0)), index_of(f->vertex(1)), index_of(f->vertex(2))});
+  return out;
 }
 
 }  // namespace caging

@@ -17,6 +17,7 @@
 #include <cstdio>
 #include <iterator>
 #include <limits>
+#include <functional>
 #include <map>
 #include <memory>
 #include <numeric>
@@ -515,10 +516,15 @@ void check_self_intersection(const MeshCheck& m, const CompactVertices& compact)
                                   m.tface(static_cast<int>(ta)) + ", " + m.tface(static_cast<int>(tb)) + ")");
 }
 
-// Nesting: a component inside another one is (or encloses) an inaccessible hole.
-void check_nesting(const MeshCheck& m, const Components& k) {
+// Nesting: a component inside another one that faces the other way (its
+// signed volume has the other sign: its faces look into the space it bounds)
+// is an enclosed void of that one. Returns, per component, the component it
+// is a void of (-1: none). Any other nesting (a shell inside another facing
+// the same way, a component inside a void) is refused.
+std::vector<int> find_voids(const MeshCheck& m, const Components& k) {
   const std::size_t ncomp = k.count();
-  if (ncomp <= 1) return;
+  std::vector<int> void_of(ncomp, -1);
+  if (ncomp <= 1) return void_of;
   const auto& tri = m.tri;
   std::vector<CGAL::Bbox_3> box(ncomp);
   for (std::size_t c = 0; c < ncomp; ++c)
@@ -539,6 +545,7 @@ void check_nesting(const MeshCheck& m, const Components& k) {
   std::map<std::size_t,
            std::pair<std::unique_ptr<SurfaceMesh>, std::unique_ptr<CGAL::Side_of_triangle_mesh<SurfaceMesh, K>>>>
       testers;
+  std::vector<std::vector<std::size_t>> around(ncomp);  // the components each one lies inside
   for (const auto& [inner, outer] : candidates) {
     auto it = testers.find(outer);
     if (it == testers.end()) {
@@ -551,19 +558,61 @@ void check_nesting(const MeshCheck& m, const Components& k) {
       auto side = std::make_unique<CGAL::Side_of_triangle_mesh<SurfaceMesh, K>>(*sm);
       it = testers.emplace(outer, std::make_pair(std::move(sm), std::move(side))).first;
     }
+    // The surfaces do not meet (checked before): one vertex decides.
     if ((*it->second.second)(m.point(k.vertices[inner].front())) == CGAL::ON_BOUNDED_SIDE)
-      throw_input_error(m.source, k.name(m, static_cast<int>(inner)) + " is inside " +
-                                      k.name(m, static_cast<int>(outer)) +
-                                      " (nested components enclose an inaccessible hole)");
+      around[inner].push_back(outer);
   }
+  for (std::size_t inner = 0; inner < ncomp; ++inner) {
+    if (around[inner].empty()) continue;
+    const std::size_t outer = around[inner].front();
+    const auto name = [&](std::size_t c) { return k.name(m, static_cast<int>(c)); };
+    if (around[inner].size() > 1)
+      throw_input_error(m.source, name(inner) + " is inside " + name(outer) + " and " + name(around[inner][1]) +
+                                      " (a solid inside an enclosed void is not supported by this version)");
+    if ((k.volume[inner] < 0) == (k.volume[outer] < 0))
+      throw_input_error(m.source, name(inner) + " is inside " + name(outer) +
+                                      " (nested components enclose an inaccessible hole; an enclosed void's surface "
+                                      "must face into the void, the other way from the surface around it)");
+    void_of[inner] = static_cast<int>(outer);
+  }
+  return void_of;
+}
+
+// The triangles of the components `keep` selects, on their own compact
+// vertices, each component oriented outward from the region it bounds.
+TriangleMesh mesh_of_components(const MeshCheck& m, const Components& k, const std::function<bool(int)>& keep) {
+  TriangleMesh out;
+  std::vector<int> index(m.vertices.size(), -1);
+  for (std::size_t t = 0; t < m.tri.size(); ++t) {
+    const int c = k.component[t];
+    if (!keep(c)) continue;
+    std::array<int, 3> r{};
+    for (int i = 0; i < 3; ++i) {
+      int& at = index[static_cast<std::size_t>(m.tri[t][static_cast<std::size_t>(i)])];
+      if (at < 0) {
+        at = static_cast<int>(out.vertices.size());
+        out.vertices.push_back(m.vertices[static_cast<std::size_t>(m.tri[t][static_cast<std::size_t>(i)])]);
+      }
+      r[static_cast<std::size_t>(i)] = at;
+    }
+    if (k.volume[static_cast<std::size_t>(c)] < 0) std::swap(r[1], r[2]);
+    out.triangles.push_back(r);
+  }
+  return out;
 }
 
 // The notes on the repairs made.
 void add_repair_notes(Object& object, const MeshCheck& m, const MergedVertices& merged,
-                      const std::vector<std::size_t>& degenerate, const Components& k) {
-  std::size_t flipped = 0;
-  for (std::size_t c = 0; c < k.count(); ++c)
-    if (k.volume[c] < 0) ++flipped;
+                      const std::vector<std::size_t>& degenerate, const Components& k,
+                      const std::vector<int>& void_of) {
+  std::size_t flipped = 0, voids = 0;
+  for (std::size_t c = 0; c < k.count(); ++c) {
+    if (void_of[c] >= 0) {
+      ++voids;  // faces into the void: facing the other way is what makes it one
+    } else if (k.volume[c] < 0) {
+      ++flipped;
+    }
+  }
   if (!m.info.vertices_by_position && merged.exact_merged > 0)
     object.notes.push_back("merged " + plural(merged.exact_merged, "duplicate vertex", "duplicate vertices") +
                            " (same position as another vertex)");
@@ -576,8 +625,16 @@ void add_repair_notes(Object& object, const MeshCheck& m, const MergedVertices& 
     object.notes.push_back("removed " +
                            plural(degenerate.size(), "degenerate (zero-area) face", "degenerate (zero-area) faces") +
                            " (the first " + m.name.face(degenerate.front()) + "); the mesh stays closed");
+  if (voids > 0) {
+    std::string which;
+    for (std::size_t c = 0; c < k.count(); ++c)
+      if (void_of[c] >= 0)
+        which += (which.empty() ? "" : "; ") + k.name(m, static_cast<int>(c)) + " inside " + k.name(m, void_of[c]);
+    object.notes.push_back(plural(voids, "enclosed void", "enclosed voids") + " (" + which +
+                           "): free space the object encloses; a finger in it cages the object at every dispersion");
+  }
   if (flipped > 0) {
-    if (k.count() == 1)
+    if (k.count() - voids == 1)
       object.notes.push_back("the mesh was inside out (negative signed volume); flipped its orientation to outward");
     else
       object.notes.push_back("flipped the orientation of " + std::to_string(flipped) + " of " +
@@ -602,23 +659,19 @@ void validate_mesh(Object& object, const MeshSourceInfo& info) {
   check_vertex_fans(m);
   Components components = find_components(m, uses);
   check_volumes(m, components);
-  CompactVertices compact = compact_vertices(m);
-  check_self_intersection(m, compact);
-  check_nesting(m, components);
+  check_self_intersection(m, compact_vertices(m));
+  const std::vector<int> void_of = find_voids(m, components);
 
-  // Output: compact vertices, outward orientation.
-  std::vector<std::array<int, 3>> out_triangles;
-  out_triangles.reserve(m.tri.size());
-  for (std::size_t t = 0; t < m.tri.size(); ++t) {
-    std::array<int, 3> r{compact.index[static_cast<std::size_t>(m.tri[t][0])],
-                         compact.index[static_cast<std::size_t>(m.tri[t][1])],
-                         compact.index[static_cast<std::size_t>(m.tri[t][2])]};
-    if (components.volume[static_cast<std::size_t>(components.component[t])] < 0) std::swap(r[1], r[2]);
-    out_triangles.push_back(r);
-  }
-  add_repair_notes(object, m, merged, degenerate, components);
-  object.mesh.vertices = std::move(compact.vertices);
-  object.mesh.triangles = std::move(out_triangles);
+  // Output: each component on compact vertices, outward from the region it
+  // bounds; voids apart, so that `mesh` is the object with its voids filled.
+  add_repair_notes(object, m, merged, degenerate, components, void_of);
+  std::vector<TriangleMesh> voids;
+  for (std::size_t c = 0; c < components.count(); ++c)
+    if (void_of[c] >= 0)
+      voids.push_back(mesh_of_components(m, components, [&](int d) { return d == static_cast<int>(c); }));
+  // Vertices in order of first use, as compact_vertices numbers them.
+  object.mesh = mesh_of_components(m, components, [&](int c) { return void_of[static_cast<std::size_t>(c)] < 0; });
+  object.voids = std::move(voids);
 }
 
 }  // namespace caging

@@ -92,6 +92,17 @@ Json cages_to_json(const CageResult& result, const std::string& object, bool wit
     }
     j["hole_cages"] = holes;
   }
+  if (!result.void_cages.empty()) {  // only for 3D objects with enclosed voids
+    Json voids = Json::array();
+    for (const auto& v : result.void_cages)
+      voids.push_back({{"void", v.void_index},
+                       {"critical_value", nullptr},
+                       {"unbounded", true},
+                       {"fingers", v.fingers},
+                       {"point", Json::array({v.point.x(), v.point.y(), v.point.z()})},
+                       {"clearance", v.clearance}});
+    j["void_cages"] = voids;
+  }
   Json stats;
   stats["workspace_cells"] = result.stats.workspace_cells;
   stats["workspace_simplices"] = result.stats.workspace_cells_fine;
@@ -124,12 +135,17 @@ Json query_to_json(const Placement& placement, const TwoFingerCaging::QueryAnswe
     inner["fingers_in_outer"] = answer.inner->fingers_in_outer;
     j["inner_only"] = std::move(inner);
   }
-  if (!answer.in_holes.empty()) {  // caged at every dispersion: a finger cannot leave a hole
-    Json holes = Json::array();
-    for (const auto& h : answer.in_holes)
-      holes.push_back({{"finger", h.finger}, {"hole", h.hole},
-                       {"polygon", h.file_polygon >= 0 ? Json(h.file_polygon) : Json(nullptr)}});
-    j["in_holes"] = holes;
+  if (!answer.in_holes.empty()) {  // caged at every dispersion: a finger cannot leave a hole or a void
+    Json holes = Json::array(), voids = Json::array();
+    for (const auto& h : answer.in_holes) {
+      if (h.in_void)
+        voids.push_back({{"finger", h.finger}, {"void", h.hole}});
+      else
+        holes.push_back({{"finger", h.finger}, {"hole", h.hole},
+                         {"polygon", h.file_polygon >= 0 ? Json(h.file_polygon) : Json(nullptr)}});
+    }
+    if (!holes.empty()) j["in_holes"] = holes;
+    if (!voids.empty()) j["in_voids"] = voids;
   }
   return j;
 }

@@ -12,6 +12,7 @@
 #include "caging/support/cancellation.h"
 #include "caging/support/error.h"
 #include "caging/geometry/holes.h"
+#include "caging/geometry/voids.h"
 #include "caging/geometry/loaders.h"
 #include "caging/geometry/normalization.h"
 #include "caging/geometry/pieces.h"
@@ -71,8 +72,7 @@ void simplify_dense_object(Scene& scene, const CageRequest& o) {
     scene.simplification = "note: --tolerance " + fmt(o.tolerance) + ": caged between conservative bounds within " +
                            fmt(o.tolerance) + " of the object's " + std::to_string(vertices) +
                            " vertices, sets of quality below it dropped unless --min-quality says otherwise";
-  } else if (o.max_vertices > 0 && vertices > o.max_vertices && !scene.bounds && scene.object.dimension == 2 &&
-             scene.object.nested.empty()) {
+  } else if (o.max_vertices > 0 && vertices > o.max_vertices && !scene.bounds && scene.object.dimension == 2) {
     scene.bounds = simplify_conservative(scene.object, o.max_vertices);
     scene.simplification = "note: the object has " + std::to_string(vertices) + " vertices, more than --max-vertices " +
                            std::to_string(o.max_vertices) +
@@ -84,6 +84,9 @@ void simplify_dense_object(Scene& scene, const CageRequest& o) {
   scene.simplification += " (inner " + std::to_string(scene.bounds->inner.vertex_count()) + ", outer " +
                           std::to_string(scene.bounds->outer.vertex_count()) + " vertices)";
   scene.object = scene.bounds->inner;
+  // A finger is surely in a hole of every shape between the bounds when it is
+  // in the outer bound's (smaller) hole: the hole cages are the outer bound's.
+  scene.nested_rings = scene.bounds->outer.nested;
 }
 
 }  // namespace
@@ -164,6 +167,7 @@ Scene apply_request(Scene scene, const CageRequest& o) {
   }
   if (!scene.bounds && scene.object.dimension == 2 && scene.nested_rings.empty())
     scene.nested_rings = scene.object.nested;  // before a disc finger grows the (filled) object
+  if (!scene.bounds && scene.object.dimension == 3 && scene.voids.empty()) scene.voids = scene.object.voids;
   simplify_dense_object(scene, o);
   if (o.finger_radius_given) {
     if (!std::isfinite(o.finger_radius) || o.finger_radius < 0.0)
@@ -282,26 +286,41 @@ CagingRun::CagingRun(const Scene& scene, const CageRequest& o, const Announce& a
 // object at every dispersion (geometry/holes.h), whatever the other fingers
 // do: those placements are reported as hole cages, one per hole a finger fits
 // in, and answered by query() without the roadmaps.
+//
+// The same for enclosed voids (3D, geometry/voids.h): the roadmaps saw the
+// object with its voids filled, which has the same free space outside.
 void CagingRun::add_hole_cages(const Scene& scene) {
-  if (scene.object.dimension != 2 || scene.nested_rings.empty()) return;
-  const std::vector<int> holes = hole_rings(scene.nested_rings);
-  if (holes.empty()) return;
-  nested_ = scene.nested_rings;
-  outlines_ = scene.object.polygons;
+  const bool voids = scene.object.dimension == 3;
+  const int count = voids ? static_cast<int>(scene.voids.size())
+                          : static_cast<int>(hole_rings(scene.nested_rings).size());
+  if (count == 0) return;
+  if (voids) {
+    voids_ = scene.voids;
+    solid_ = scene.object.mesh;
+  } else {
+    nested_ = scene.nested_rings;
+    outlines_ = scene.object.polygons;
+  }
   bounded_ = scene.bounds.has_value();
   fingers_ = scene.fingers;
   finger_radius_ = scene.finger_radius;
   dispersion_ = make_dispersion(scene.dispersion, scene.fingers, scene.dispersion_params);
   CageResult r = result();
-  for (int h = 0; h < static_cast<int>(holes.size()); ++h) {
-    HoleCage cage = hole_representative(nested_, h);
+  const std::string what = voids ? "void" : "hole";
+  auto add = [&](auto cage, int k, auto& cages) {
     if (!(cage.clearance > finger_radius_)) {
-      notes_.push_back("note: hole " + std::to_string(h) + " is narrower than the finger (clearance " +
-                       fmt(cage.clearance) + ", finger radius " + fmt(finger_radius_) + "): no hole cage");
-      continue;
+      notes_.push_back("note: " + what + " " + std::to_string(k) + " is narrower than the finger (clearance " +
+                       fmt(cage.clearance) + ", finger radius " + fmt(finger_radius_) + "): no " + what + " cage");
+      return;
     }
     for (int f = 1; f <= scene.fingers; ++f) cage.fingers.push_back(f);
-    r.hole_cages.push_back(std::move(cage));
+    cages.push_back(std::move(cage));
+  };
+  for (int k = 0; k < count; ++k) {
+    if (voids)
+      add(void_representative(voids_, k), k, r.void_cages);
+    else
+      add(hole_representative(nested_, k), k, r.hole_cages);
   }
   filtered_ = std::move(r);
 }
@@ -309,36 +328,55 @@ void CagingRun::add_hole_cages(const Scene& scene) {
 // A placement with a real finger in a hole (a ghost passes through the object
 // and cages nothing): caged in both modes at every dispersion. The other real
 // fingers must be off the object, as for the roadmaps' queries.
-std::optional<TwoFingerCaging::QueryAnswer> CagingRun::hole_answer(const Placement& placement) const {
-  const std::vector<int> holes = hole_rings(nested_);
-  std::vector<TwoFingerCaging::InHole> in;
-  std::vector<bool> in_hole(static_cast<std::size_t>(fingers_), false);
-  for (int f = 0; f < fingers_; ++f) {
-    const Vec2 p = placement[static_cast<std::size_t>(f)];
-    for (int c = 0; c < 2; ++c)
-      if (!std::isfinite(p[c]))
-        throw InputError("placement: finger " + std::to_string(f + 1) + " coordinate " + std::to_string(c + 1) +
-                         " is not finite");
-    const int h = hole_containing(nested_, p);
-    if (h < 0) continue;
-    if (finger_radius_ > 0.0 && hole_clearance(nested_, h, p) < finger_radius_)
-      throw InputError("placement: finger " + std::to_string(f + 1) + " overlaps the object: it is in hole " +
-                       std::to_string(h) + ", closer than the finger radius " + fmt(finger_radius_) +
-                       " to the hole's boundary");
-    in.push_back({f + 1, h, nested_[static_cast<std::size_t>(holes[static_cast<std::size_t>(h)])].file_polygon});
-    in_hole[static_cast<std::size_t>(f)] = true;
+std::optional<TwoFingerCaging::InHole> CagingRun::enclosure_of(int f, const Eigen::VectorXd& p) const {
+  for (int c = 0; c < dimension_; ++c)
+    if (!std::isfinite(p[c]))
+      throw InputError("placement: finger " + std::to_string(f + 1) + " coordinate " + std::to_string(c + 1) +
+                       " is not finite");
+  TwoFingerCaging::InHole in{f + 1, -1, -1, dimension_ == 3};
+  double clearance = 0.0;
+  if (dimension_ == 2) {
+    in.hole = hole_containing(nested_, p.head<2>());
+    if (in.hole < 0) return std::nullopt;
+    clearance = hole_clearance(nested_, in.hole, p.head<2>());
+    in.file_polygon = nested_[static_cast<std::size_t>(hole_rings(nested_)[static_cast<std::size_t>(in.hole)])].file_polygon;
+  } else {
+    in.hole = void_containing(voids_, p.head<3>());
+    if (in.hole < 0) return std::nullopt;
+    clearance = void_clearance(voids_[static_cast<std::size_t>(in.hole)], p.head<3>());
   }
-  if (in.empty()) return std::nullopt;
+  const char* what = dimension_ == 2 ? "hole" : "void";
+  if (finger_radius_ > 0.0 && clearance < finger_radius_)
+    throw InputError("placement: finger " + std::to_string(f + 1) + " overlaps the object: it is in " + what + " " +
+                     std::to_string(in.hole) + ", closer than the finger radius " + fmt(finger_radius_) + " to the " +
+                     what + "'s boundary");
+  return in;
+}
+
+bool CagingRun::inside_filled_object(const Eigen::VectorXd& p) const {
+  if (dimension_ == 3) return strictly_inside_mesh(solid_, p.head<3>());
+  return std::any_of(outlines_.begin(), outlines_.end(),
+                     [&](const std::vector<Vec2>& outline) { return strictly_inside_ring(outline, p.head<2>()); });
+}
+
+// A placement with a real finger in a hole or void (a ghost passes through
+// the object and cages nothing): caged in both modes at every dispersion. The
+// other real fingers must be off the object, as for the roadmaps' queries.
+std::optional<TwoFingerCaging::QueryAnswer> CagingRun::hole_answer(const Placement& placement) const {
+  std::vector<TwoFingerCaging::InHole> in;
+  std::vector<bool> enclosed(static_cast<std::size_t>(fingers_), false);
   for (int f = 0; f < fingers_; ++f) {
-    if (in_hole[static_cast<std::size_t>(f)]) continue;
-    const Vec2 p = placement[static_cast<std::size_t>(f)];
-    for (const auto& outline : outlines_) {
-      if (strictly_inside_ring(outline, p))
-        throw InputError("placement: finger " + std::to_string(f + 1) +
-                         (bounded_ ? " is inside the object's inner bound" : " is inside the object"));
+    if (auto e = enclosure_of(f, placement[static_cast<std::size_t>(f)])) {
+      in.push_back(*e);
+      enclosed[static_cast<std::size_t>(f)] = true;
     }
   }
-  Eigen::MatrixXd x(2, fingers_);
+  if (in.empty()) return std::nullopt;
+  for (int f = 0; f < fingers_; ++f)
+    if (!enclosed[static_cast<std::size_t>(f)] && inside_filled_object(placement[static_cast<std::size_t>(f)]))
+      throw InputError("placement: finger " + std::to_string(f + 1) +
+                       (bounded_ ? " is inside the object's inner bound" : " is inside the object"));
+  Eigen::MatrixXd x(dimension_, fingers_);
   for (int f = 0; f < fingers_; ++f) x.col(f) = placement[static_cast<std::size_t>(f)];
   TwoFingerCaging::QueryAnswer a;
   const double d = dispersion_->value(x);
@@ -394,7 +432,7 @@ TwoFingerCaging::QueryAnswer CagingRun::query(const Placement& placement) const 
     if (placement[f].size() != dimension_)
       throw InputError("placement: finger " + std::to_string(f + 1) + " has " + std::to_string(placement[f].size()) +
                        " coordinates, expected " + std::to_string(dimension_));
-  if (!nested_.empty())
+  if (!nested_.empty() || !voids_.empty())
     if (auto answer = hole_answer(placement)) return *answer;
   if (two_) return two_->query(placement);
   return many_->query_both(placement);
@@ -457,17 +495,33 @@ std::string point_text(const Eigen::VectorXd& x) {
 
 namespace {
 
+std::string finger_list(const std::vector<int>& fingers) {
+  std::string out;
+  for (std::size_t k = 0; k < fingers.size(); ++k) out += (k ? ", " : "") + std::to_string(fingers[k]);
+  return out;
+}
+
+// The void cages of a result (nothing for an object without voids).
+std::string format_void_cages(const CageResult& r) {
+  if (r.void_cages.empty()) return {};
+  std::string out = "void cages: " + std::to_string(r.void_cages.size()) +
+                    " (a finger in the void cages the object at every dispersion: critical value unbounded)\n";
+  for (const auto& v : r.void_cages)
+    out += "void " + std::to_string(v.void_index) + ": caged, unbounded, with any of fingers " +
+           finger_list(v.fingers) + " in it, e.g. at (" + fmt(v.point.x()) + ", " + fmt(v.point.y()) + ", " +
+           fmt(v.point.z()) + "), clearance " + fmt(v.clearance) + "\n";
+  return out;
+}
+
 // The hole cages of a result (nothing for an object without holes).
 std::string format_hole_cages(const CageResult& r) {
-  if (r.hole_cages.empty()) return {};
+  if (r.hole_cages.empty()) return format_void_cages(r);
   std::string out = "hole cages: " + std::to_string(r.hole_cages.size()) +
                     " (a finger in the hole cages the object at every dispersion: critical value unbounded)\n";
   for (const auto& h : r.hole_cages) {
-    std::string fingers;
-    for (std::size_t k = 0; k < h.fingers.size(); ++k) fingers += (k ? ", " : "") + std::to_string(h.fingers[k]);
     out += "hole " + std::to_string(h.hole) +
            (h.file_polygon >= 0 ? " (polygon " + std::to_string(h.file_polygon) + ")" : std::string()) +
-           ": caged, unbounded, with any of fingers " + fingers + " in it, e.g. at (" + fmt(h.point.x()) + ", " +
+           ": caged, unbounded, with any of fingers " + finger_list(h.fingers) + " in it, e.g. at (" + fmt(h.point.x()) + ", " +
            fmt(h.point.y()) + "), clearance " + fmt(h.clearance) + "\n";
   }
   return out;
@@ -558,7 +612,7 @@ std::string format_query_answer(const TwoFingerCaging::QueryAnswer& a) {
   if (!a.in_holes.empty()) {  // caged at every dispersion: say which finger is in which hole
     std::string where;
     for (const auto& h : a.in_holes)
-      where += ", finger " + std::to_string(h.finger) + " in hole " + std::to_string(h.hole) +
+      where += ", finger " + std::to_string(h.finger) + (h.in_void ? " in void " : " in hole ") + std::to_string(h.hole) +
                (h.file_polygon >= 0 ? " (polygon " + std::to_string(h.file_polygon) + ")" : std::string());
     return "squeeze: caged, unbounded" + where + ", dispersion " + fmt(a.squeeze.dispersion) + "\n" +
            "stretch: caged, unbounded" + where + ", dispersion " + fmt(a.stretch.dispersion) + "\n";

@@ -487,19 +487,7 @@ TEST(Simplify, IsDeterministic) {
 // size): a noisy contour whose pockets hold cages of their own.
 Object noisy_c_shape(double spacing, double amplitude, unsigned seed) {
   std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> size(0.5, 1.0);
-  const std::vector<Vec2> corners = c_shape().polygons[0];
-  std::vector<Vec2> ring;
-  int sign = 1;
-  for (std::size_t k = 0; k < corners.size(); ++k) {
-    const Vec2 a = corners[k], b = corners[(k + 1) % corners.size()];
-    const Vec2 normal = Vec2((b - a).y(), -(b - a).x()).normalized();
-    const int steps = static_cast<int>(std::ceil((b - a).norm() / spacing));
-    ring.push_back(a);
-    for (int i = 1; i < steps; ++i, sign = -sign)
-      ring.push_back(a + (b - a) * (static_cast<double>(i) / steps) + sign * amplitude * size(rng) * normal);
-  }
-  return polygon_object({ring});
+  return polygon_object({test::noisy_ring(c_shape().polygons[0], spacing, amplitude, rng)});
 }
 
 double distance_to_boundary(const Vec2& p, const Object& o) {

@@ -11,6 +11,7 @@
 #include "caging/io/result_json.h"
 #include "caging/run/caging_run.h"
 #include "caging/support/error.h"
+#include "support/run_of.h"
 #include "support/scratch_cli.h"
 
 namespace caging {
@@ -23,19 +24,7 @@ constexpr const char* kRingOutline = R"({"dimension": 2, "polygons": [[[0, 0], [
 constexpr const char* kKeyRingOutline =
     R"({"dimension": 2, "polygons": [[[0, 0], [6, 0], [6, 1], [9, 1], [9, 2], [6, 2], [6, 6], [0, 6]]]})";
 
-struct RunOf {
-  Scene scene;
-  CagingRun run;
-  RunOf(const std::string& path, CageRequest request)
-      : scene([&] {
-          request.object = path;
-          return load_scene_for(request);
-        }()),
-        run(scene, [&] {
-          request.object = path;
-          return request;
-        }()) {}
-};
+using test::RunOf;
 
 Placement placement(std::initializer_list<double> xy) {
   Placement p;

@@ -13,8 +13,13 @@ namespace caging {
 /// changes side) or replacing an edge by the apex of its two neighbouring
 /// edges' lines - and only when the result stays simple and no other vertex
 /// is swept (exact predicates). Both containments are verified exactly at the
-/// end. 2D only. Throws InputError when the object is 3D, max_vertices is
-/// below 3 per polygon, or the target cannot be reached.
+/// end. 2D only. Objects with holes: every ring (outlines, holes, islands in
+/// holes) is simplified together with the others, so none crosses another and
+/// each keeps its nesting; the inner bound's holes are larger than the
+/// object's and its islands smaller, the outer bound's the other way round
+/// (a hole is never dropped: at least 3 vertices per ring). Throws InputError
+/// when the object is 3D, max_vertices is below 3 per ring, or the target
+/// cannot be reached.
 [[nodiscard]] ShapeBounds simplify_conservative(const Object& object, int max_vertices);
 
 /// The same conservative simplification at a stated scale of noise: the
@@ -23,9 +28,9 @@ namespace caging {
 /// every new vertex lies within `tolerance` of the input's boundary, for as
 /// long as any move is left (at least 3 vertices per polygon). Pockets and
 /// spikes narrower than the tolerance disappear from the outer and the inner
-/// bound respectively, so the cages they held are not reported. Throws
-/// InputError for a 3D object, an object with holes, or a tolerance that is
-/// not a finite number > 0.
+/// bound respectively, so the cages they held are not reported. Holes as in
+/// simplify_conservative. Throws InputError for a 3D object or a tolerance
+/// that is not a finite number > 0.
 [[nodiscard]] ShapeBounds simplify_within(const Object& object, double tolerance);
 
 /// The outer side of a conservative simplification of a dense 3D mesh

@@ -4,6 +4,7 @@
 // can never get away from that finger: the placement is caged at every
 // dispersion, whatever the other fingers do. Holes are numbered 0, 1, ... in
 // the order of Object::nested.
+#include <array>
 #include <vector>
 
 #include "caging/geometry/object.h"
@@ -39,5 +40,16 @@ struct HoleCage {
 /// lie strictly inside with exact predicates. Clearance 0 (and the hole's
 /// first vertex) when no candidate is strictly inside: no finger fits.
 [[nodiscard]] HoleCage hole_representative(const std::vector<NestedRing>& nested, int hole);
+
+/// A triangulation of the object's solid: its outlines minus their holes,
+/// plus the islands in the holes, and so on by level (the physics needs convex
+/// pieces of an object with holes). Triangles counter-clockwise, indexing
+/// `vertices`; a constrained Delaunay triangulation of every ring (exact
+/// predicates), faces kept by the parity of the rings around them.
+struct SolidTriangulation {
+  std::vector<Vec2> vertices;
+  std::vector<std::array<int, 3>> triangles;
+};
+[[nodiscard]] SolidTriangulation solid_triangulation(const Object& object);
 
 }  // namespace caging

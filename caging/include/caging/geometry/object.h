@@ -38,12 +38,18 @@ struct NestedRing {
 ///     reads only `polygons` sees the object with its holes filled, which has
 ///     the same free space outside (a finger outside never reaches a hole);
 /// 3D: a closed, edge-manifold, outward-oriented, non-self-intersecting
-///     triangle mesh of positive volume (possibly several components).
+///     triangle mesh of positive volume (possibly several components). A
+///     shell inside another that faces the other way (into the space it
+///     bounds) is an enclosed void: it is in `voids`, and `mesh` is the
+///     object with its voids filled (the same free space outside).
 struct Object {
   int dimension = 2;
   std::vector<std::vector<Vec2>> polygons;  ///< 2D only: the outlines (holes filled)
   std::vector<NestedRing> nested;           ///< 2D only: holes and islands, in file order
-  TriangleMesh mesh;                        ///< 3D only
+  TriangleMesh mesh;                        ///< 3D only (voids filled)
+  /// 3D only: each enclosed void as a closed mesh of the void's region,
+  /// oriented outward from it (positive volume), in file order.
+  std::vector<TriangleMesh> voids;
   std::string source;                       ///< the file it came from (for messages)
   std::vector<std::string> notes;           ///< repairs made while loading, for the user
 

@@ -23,6 +23,8 @@ struct Scene {
   /// for shape bounds given as files: their holes count as filled, which
   /// only leaves hole cages out (safe).
   std::vector<NestedRing> nested_rings;
+  /// 3D: the object's enclosed voids as loaded, kept as nested_rings are.
+  std::vector<TriangleMesh> voids;
   /// What replaced a dense 2D object by conservative bounds (--tolerance, or
   /// --max-vertices exceeded), for the run's notes; empty when nothing did.
   std::string simplification;

@@ -11,6 +11,7 @@
 #include "caging/decomposition/decomposition.h"
 #include "caging/roadmaps/roadmap_size.h"
 #include "caging/geometry/holes.h"
+#include "caging/geometry/voids.h"
 #include "caging/geometry/object.h"
 #include "caging/geometry/placement.h"
 #include "caging/geometry/shape_bounds.h"
@@ -102,6 +103,8 @@ struct CageResult {
   /// dispersion (geometry/holes.h). Not solution sets of the roadmaps (these
   /// are all placements with every finger outside); added by the run facade.
   std::vector<HoleCage> hole_cages;
+  /// 3D objects with enclosed voids: the same for a finger in a void (geometry/voids.h).
+  std::vector<VoidCage> void_cages;
 };
 
 /// Pre-built caging roadmaps of one object for two point fingers, with the
@@ -144,6 +147,7 @@ class TwoFingerCaging {
     int finger = 0;         ///< from 1
     int hole = 0;
     int file_polygon = -1;  ///< the hole's polygon number in the file
+    bool in_void = false;   ///< 3D: `hole` is the number of an enclosed void (Object::voids)
   };
   struct QueryAnswer {
     ModeAnswer squeeze;  ///< with shape bounds: caged for every shape between them

@@ -127,6 +127,10 @@ class CagingRun {
   void drop_low_quality_sets(const Scene& scene, const std::string& min_quality);
   void add_hole_cages(const Scene& scene);
   [[nodiscard]] std::optional<TwoFingerCaging::QueryAnswer> hole_answer(const Placement& placement) const;
+  /// The hole (2D) or void (3D) holding finger f at p, and p's clearance there; nullopt when none does.
+  [[nodiscard]] std::optional<TwoFingerCaging::InHole> enclosure_of(int f, const Eigen::VectorXd& p) const;
+  /// p strictly inside the object the roadmaps saw (holes and voids filled).
+  [[nodiscard]] bool inside_filled_object(const Eigen::VectorXd& p) const;
 
   std::unique_ptr<TwoFingerCaging> two_;
   std::unique_ptr<NFingerCaging> many_;
@@ -137,6 +141,9 @@ class CagingRun {
   // Objects with holes (2D): what query() needs to answer a finger in a hole.
   std::vector<NestedRing> nested_;
   std::vector<std::vector<Vec2>> outlines_;  ///< the object the roadmaps saw (holes filled; grown for disc fingers)
+  // Objects with enclosed voids (3D): the same for a finger in a void.
+  std::vector<TriangleMesh> voids_;
+  TriangleMesh solid_;  ///< the object the roadmaps saw (voids filled; grown for sphere fingers)
   bool bounded_ = false;
   int fingers_ = 2;
   double finger_radius_ = 0.0;

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "caging/geometry/holes.h"
 #include "caging/io/claims.h"
 #include "caging/io/json.h"
 #include "caging/support/line_sink.h"
@@ -39,6 +40,11 @@ struct ValidateRequest {
   bool control = true;             ///< also the exceeded control
   std::size_t sets = 0;            ///< how many sets the run has, for the header (0: as many as claims)
   std::vector<std::string> notes;  ///< the run's notes, printed after the formation (n fingers)
+  /// The run's hole cages (2D objects with holes): validated after the
+  /// claims by the hole-cage protocol (hole_cage.h), a row per hole and
+  /// engine (cage "hN", mode "hole", critical value inf), in the JSON under
+  /// "hole_cages", and counted in the summary like the other cages.
+  std::vector<HoleCage> hole_cages;
 };
 
 struct ValidateSummary {

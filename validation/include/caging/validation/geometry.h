@@ -38,16 +38,23 @@ struct RigidBodyModel {
 /// across diagonals while the union stays convex): each piece a CCW index list.
 [[nodiscard]] std::vector<std::vector<int>> convex_partition(const std::vector<Vec2>& polygon);
 
+/// Hertel-Mehlhorn merging of triangles (counter-clockwise, indexing
+/// `points`) across shared edges while the union stays convex.
+[[nodiscard]] std::vector<std::vector<int>> merge_convex(const std::vector<Vec2>& points,
+                                                         const std::vector<std::array<int, 3>>& triangles);
+
 /// Tetrahedralization of a closed mesh (TetGen -p, no quality refinement), then
 /// greedy merging of face-adjacent pieces whose union is convex. Each piece a
 /// list of points (object frame).
 [[nodiscard]] std::vector<std::vector<Vec3>> convex_decomposition_3d(const TriangleMesh& mesh);
 
-/// Convex pieces and mass properties. thickness_fraction: 2D prism thickness
-/// as a fraction of the circumradius.
+/// Convex pieces and mass properties (2D: holes are empty, islands in them
+/// solid). thickness_fraction: 2D prism thickness as a fraction of the
+/// circumradius.
 [[nodiscard]] RigidBodyModel make_rigid_body(const Object& object, double thickness_fraction = 0.5);
 
-/// Signed distance from p to the object boundary, negative inside (2D: p.z ignored).
+/// Signed distance from p to the object boundary, negative inside (2D: p.z
+/// ignored; a point in a hole is outside).
 [[nodiscard]] double signed_distance(const Object& object, const Vec3& p);
 
 /// Central-difference gradient of signed_distance at p with step h (the

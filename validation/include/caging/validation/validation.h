@@ -324,6 +324,10 @@ struct TrialResult {
   /// n fingers: the least commanded dispersion (a combined cage's floor check).
   double min_dispersion = std::numeric_limits<double>::infinity();
   std::vector<double> max_constraint_violation;
+  /// Hole cages (hole_cage.h): the largest signed distance of the finger's
+  /// centre from the hole's free region over the steps, in the object's
+  /// frame (< 0: inside the hole at every step). -inf for the other protocols.
+  double max_hole_exit = -std::numeric_limits<double>::infinity();
   Vec3 final_position = Vec3::Zero();  ///< the object's centroid at the end (world)
   bool control_path = false;      ///< exceeded control: an escape path was found and followed
 };
