@@ -58,14 +58,20 @@ struct HoleFingerPath {
     return keys[k] + detail::smoothstep(s - static_cast<double>(k)) * (keys[k + 1] - keys[k]);
   }
 
+  // The pushes: the velocity turns smoothly (smoothstep over each interval)
+  // from one direction to the next, from rest at push_start, so that the
+  // finger never jerks the object (a velocity jump would need an unbounded
+  // contact impulse). Within interval k, at u in [0, 1]: v = speed (d_{k-1}
+  // + s(u) (d_k - d_{k-1})), whose integral has S(u) = u^3 - u^4 / 2.
   [[nodiscard]] Vec3 at(double t) const {
     if (t <= push_start) return keyed(t);
-    Vec3 p = keyed(push_start);
+    Vec3 p = keyed(push_start), from = Vec3::Zero();
     double done = push_start;
     for (std::size_t k = 0; k < push_dirs.size() && done < t; ++k) {
-      const double span = std::min(kPushInterval, t - done);
-      p += push_speed * span * push_dirs[k];
-      done += span;
+      const double u = std::min(1.0, (t - done) / kPushInterval);
+      p += push_speed * kPushInterval * (u * from + (u * u * u - 0.5 * u * u * u * u) * (push_dirs[k] - from));
+      from = push_dirs[k];
+      done += kPushInterval;
     }
     return p;
   }
@@ -80,22 +86,33 @@ double hole_exit(const std::vector<NestedRing>& nested, int hole, const Vec2& q)
 }
 
 // The path as a FingerSource, measuring after every step where the finger
-// it commanded for that step lies in the object's frame.
+// it commanded for that step lies in the object's frame. Compliant as the
+// two-finger protocol's fingers (FingerDriver): while the sphere is pressed
+// deeper than kYield r into the object (true geometry, steps with contact)
+// the path's clock holds, so a kinematic finger never drives through a wall
+// it pushes (real fingers have a bounded force).
 class HoleFingerSource final : public detail::FingerSource {
  public:
-  HoleFingerSource(const HoleFingerPath& path, const Object& object, int hole, const Vec3& pivot)
-      : path_(path), object_(object), hole_(hole), pivot_(pivot) {}
+  HoleFingerSource(const HoleFingerPath& path, const Object& object, int hole, const Vec3& pivot, double radius)
+      : path_(path), object_(object), hole_(hole), pivot_(pivot), radius_(radius) {}
   void at(double t, const Vec3& position, const Eigen::Matrix3d& rotation, std::vector<Vec3>& fingers) override {
     if (started_) {
-      const Vec3 q = pivot_ + rotation.transpose() * (last_ - position);
+      Vec3 q = pivot_ + rotation.transpose() * (last_ - position);
+      q.z() = 0.0;
       max_exit_ = std::max(max_exit_, hole_exit(object_.nested, hole_, Vec2(q.x(), q.y())));
+      const bool pressed = touching_ && radius_ - signed_distance(object_, q) > detail::FingerDriver::kYield * radius_;
+      if (pressed)
+        ++yield_steps_;
+      else
+        clock_ += t - last_t_;
     }
     started_ = true;
-    last_ = path_.at(t);
+    last_t_ = t;
+    last_ = path_.at(clock_);
     fingers.assign(1, last_);
   }
-  void contact(bool /*touching*/) override {}
-  [[nodiscard]] long yield_steps() const override { return 0; }
+  void contact(bool touching) override { touching_ = touching; }
+  [[nodiscard]] long yield_steps() const override { return yield_steps_; }
   [[nodiscard]] double max_exit() const { return max_exit_; }
 
  private:
@@ -103,7 +120,10 @@ class HoleFingerSource final : public detail::FingerSource {
   const Object& object_;
   int hole_;
   Vec3 pivot_;
-  bool started_ = false;
+  double radius_;
+  bool started_ = false, touching_ = false;
+  double last_t_ = 0.0, clock_ = 0.0;
+  long yield_steps_ = 0;
   Vec3 last_ = Vec3::Zero();
   double max_exit_ = -std::numeric_limits<double>::infinity();
 };
@@ -213,21 +233,26 @@ TrialResult HoleValidation::run_trial(Engine engine, int trial) const {
   loads_setup.start = {I.setup.start[0], I.setup.start[0] + Vec3::UnitX()};
   const detail::TrialPlan plan = detail::TrialPlan::make(r.seed, loads_setup, loads, I.body, nullptr);
   const HoleFingerPath path = HoleFingerPath::make(r.seed, I.setup.start[0], I.setup.circumradius, I.options.seconds);
-  HoleFingerSource finger(path, I.object, I.cage.hole, I.body.centroid);
-  if (engine == Engine::kMuJoCo) {
-    if (!I.mujoco) I.mujoco = std::make_unique<detail::MujocoRunner>(I.mjcf, 2);
+  HoleFingerSource finger(path, I.object, I.cage.hole, I.body.centroid, I.setup.finger_radius);
+  prepare(engine);
+  if (engine == Engine::kMuJoCo)
     I.mujoco->run(plan, I.setup, I.object, r, {}, &finger);
-  } else {
-    if (!I.bullet) I.bullet = std::make_unique<detail::BulletRunner>(I.body, I.setup);
+  else
     I.bullet->run(plan, I.setup, I.object, r, &finger);
-  }
   r.max_hole_exit = finger.max_exit();
   // Within the cage the finger must stay in the hole; the control escapes by the certificate alone.
   if (!I.options.exceed && r.max_hole_exit > 0.0 && !r.invalid) r.escaped = true;
   return r;
 }
 
+void HoleValidation::prepare(Engine engine) const {
+  auto& I = *impl_;
+  if (engine == Engine::kMuJoCo && !I.mujoco) I.mujoco = std::make_unique<detail::MujocoRunner>(I.mjcf, 2);
+  if (engine == Engine::kBullet && !I.bullet) I.bullet = std::make_unique<detail::BulletRunner>(I.body, I.setup);
+}
+
 EngineResult HoleValidation::run(Engine engine) const {
+  prepare(engine);  // the engine's model is built outside the timed trials
   return detail::run_trials(engine, impl_->options.trials, [&](int i) { return run_trial(engine, i); });
 }
 

@@ -10,7 +10,9 @@
 // r starts at the hole cage's representative point and moves kinematically,
 // first through random keys (every 0.5 s, each within 0.5 L of the start,
 // smoothstep between them) for half the trial, then pushing at L per second
-// in a random direction that changes every 0.25 s. The finger is followed in
+// in a direction that turns smoothly to a new random one every 0.25 s; it
+// yields as the two-finger protocol's fingers do (the path's clock holds
+// while it is pressed deeper than 0.3 r into the object). The finger is followed in
 // the object's frame after every step: TrialResult::max_hole_exit is the
 // largest signed distance of its centre from the hole's free region (< 0:
 // inside at every step). A trial within the cage escapes when the finger
@@ -53,6 +55,7 @@ class HoleValidation {
   [[nodiscard]] EngineResult run(Engine engine) const;
 
  private:
+  void prepare(Engine engine) const;  ///< builds the engine's model on first use
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
