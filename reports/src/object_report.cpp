@@ -16,6 +16,7 @@
 #include "caging/reports/report.h"
 #include "caging/reports/scene_views.h"
 #include "report_parts.h"
+#include "caging/validation/hole_cage.h"
 #include "caging/validation/validation.h"
 
 namespace caging::reports {
@@ -53,6 +54,17 @@ Json engine_json(const val::EngineResult& r, bool exceeded) {
     j["control_paths"] = paths;
   }
   return j;
+}
+
+// The physics settings of the report, for every protocol it runs.
+val::ProtocolOptions protocol_options(const ReportOptions& options) {
+  val::ProtocolOptions po;
+  po.trials = options.trials;
+  po.seconds = options.seconds;
+  po.margin = options.margin;
+  po.seed = options.seed;
+  po.exceed_factor = options.exceed_factor;
+  return po;
 }
 
 std::string set_caption(const SolutionSet& s) {
@@ -153,12 +165,7 @@ ObjectReport build_object_report(const Scene& scene, const CageResult& cages, co
           ")");
       val::CageSpec spec{s.mode == CageMode::kSqueeze ? val::Mode::kSqueeze : val::Mode::kStretch, s.critical_value,
                          s.representative};
-      val::ProtocolOptions po;
-      po.trials = options.trials;
-      po.seconds = options.seconds;
-      po.margin = options.margin;
-      po.seed = options.seed;
-      po.exceed_factor = options.exceed_factor;
+      val::ProtocolOptions po = protocol_options(options);
       Json p;
       try {
         const val::Validation within(object, spec, po);
@@ -226,6 +233,33 @@ ObjectReport build_object_report(const Scene& scene, const CageResult& cages, co
       }
       physics[s.id] = p;
     }
+  }
+  // Hole cages (2D objects with holes): the hole-cage protocol (validation/hole_cage.h), within and the control.
+  Json hole_cages = Json::array();
+  for (const HoleCage& h : cages.hole_cages) {
+    Json j{{"hole", h.hole},
+           {"polygon", h.file_polygon >= 0 ? Json(h.file_polygon) : Json(nullptr)},
+           {"point", Json::array({h.point.x(), h.point.y()})},
+           {"clearance", h.clearance}};
+    if (options.physics && !engines.empty()) {
+      say("physics hole " + std::to_string(h.hole));
+      Json p;
+      try {
+        for (const bool exceed : {false, true}) {
+          val::ProtocolOptions po = protocol_options(options);
+          po.exceed = exceed;
+          const val::HoleValidation v(object, h, po);
+          p["finger_radius"] = v.setup().finger_radius;
+          Json e = Json::object();
+          for (val::Engine engine : engines) e[val::to_string(engine)] = engine_json(v.run(engine), exceed);
+          p[exceed ? "exceeded" : "within"] = e;
+        }
+      } catch (const std::invalid_argument& e) {
+        p = Json{{"skipped", e.what()}};
+      }
+      j["physics"] = p;
+    }
+    hole_cages.push_back(j);
   }
   if (shot_within && !shot_escape)
     notes.push_back("no MuJoCo trial of an exceeded control escaped in the checked sets: no escape snapshot");
@@ -341,6 +375,7 @@ ObjectReport build_object_report(const Scene& scene, const CageResult& cages, co
     sets.push_back(j);
   }
   d["solution_sets"] = sets;
+  if (!hole_cages.empty()) d["hole_cages"] = hole_cages;  // only for objects with holes: other reports unchanged
   d["figures"] = figures;
   d["snapshots"] = snapshots;
   d["notes"] = notes;

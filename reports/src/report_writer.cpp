@@ -287,6 +287,16 @@ std::string report_html(const std::vector<ObjectReport>& objects, const ReportOp
       }
       h << "</table>\n";
     }
+    if (d.contains("hole_cages")) {  // a finger in the hole cages the object at every dispersion
+      h << "<h3>Hole cages</h3>\n<table>\n<tr><th>hole</th><th>polygon</th><th class=\"l\">point</th>"
+           "<th>clearance</th>"
+        << kPhysicsHeads << "</tr>\n";
+      for (const auto& c : d["hole_cages"])
+        h << "<tr><td>" << c["hole"] << "</td><td>" << (c["polygon"].is_null() ? std::string("-") : c["polygon"].dump())
+          << "</td><td class=\"l\">(" << fmt(c["point"][0].get<double>()) << ", " << fmt(c["point"][1].get<double>())
+          << ")</td><td>" << fmt(c["clearance"].get<double>()) << "</td>" << physics_cells(c) << "</tr>\n";
+      h << "</table>\n";
+    }
     formation_tables(h, d);
     h << "<h3>Figures</h3>\n";
     gallery(h, d["figures"]);

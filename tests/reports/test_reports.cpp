@@ -364,6 +364,25 @@ TEST(Report, ObjectNamesAreUniqueAndSafe) {
   EXPECT_EQ(object_name("a b&c.json", taken), "a_b_c");
 }
 
+// The square ring's hole cage gets the hole-cage physics (a row of its own):
+// no escape within, the control escapes.
+TEST(ReportCli, HoleCageHasItsPhysicsRow) {
+  const std::string out = (scratch() / "ring").string();
+  const std::string ring = std::string(CAGING_TEST_DATA_DIR) + "/good/ring_square.json";
+  const auto r = test::run("report --out " + out + " " + ring + " --no-crosscheck --trials 2 --figures 0 --quiet");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const Json report = Json::parse(slurp(fs::path(out) / "report.json"));
+  const Json& holes = report["objects"][0]["hole_cages"];
+  ASSERT_EQ(holes.size(), 1u) << report["objects"][0].dump();
+  EXPECT_EQ(holes[0]["polygon"], 1);
+  for (const char* engine : {"mujoco", "bullet"}) {
+    EXPECT_EQ(holes[0]["physics"]["within"][engine]["escapes"], 0) << engine;
+    EXPECT_EQ(holes[0]["physics"]["within"][engine]["trials"], 2) << engine;
+    EXPECT_EQ(holes[0]["physics"]["exceeded"][engine]["trials"], 2) << engine;
+  }
+  EXPECT_NE(slurp(fs::path(out) / "index.html").find("<h3>Hole cages</h3>"), std::string::npos);
+}
+
 // A mesh refused as it is (a duplicated face) is reported between scan
 // bounds, as `caging cages --repair` cages it, and the report says so.
 TEST(ReportCli, RepairedMeshIsReportedWithItsBounds) {
