@@ -55,6 +55,40 @@ std::string effective_min_quality(const CageRequest& o) {
   return fmt(o.tolerance);
 }
 
+// Shape bounds given as files (2D): the outer bound's holes that lie in a
+// hole of the inner bound (exact), with the rings inside them. A finger in
+// one is off every shape P between the bounds (P+ has no solid there) and
+// enclosed by P- (inside one of its hole rings), so by every such P: the
+// hole cages between the bounds. The other holes of P+ count as filled.
+std::vector<NestedRing> holes_of_every_shape_between(const ShapeBounds& b) {
+  const auto& outer = b.outer.nested;
+  // By level, as a ring's parent may come after it in the file.
+  std::vector<char> keep(outer.size(), 0);
+  int deepest = 0;
+  for (const auto& r : outer) deepest = std::max(deepest, r.level);
+  for (int level = 1; level <= deepest; ++level)
+    for (std::size_t i = 0; i < outer.size(); ++i) {
+      const NestedRing& r = outer[i];
+      if (r.level != level) continue;
+      if (level > 1) {
+        keep[i] = keep[static_cast<std::size_t>(r.parent)];
+        continue;
+      }
+      for (const NestedRing& h : b.inner.nested)
+        keep[i] = keep[i] || (h.level % 2 == 1 && !polygon_containment_problem({r.points}, {h.points}).has_value());
+    }
+  std::vector<int> kept_index(outer.size(), -1);
+  std::vector<NestedRing> kept;
+  for (std::size_t i = 0; i < outer.size(); ++i)
+    if (keep[i]) {
+      kept_index[i] = static_cast<int>(kept.size());
+      kept.push_back(outer[i]);
+    }
+  for (auto& r : kept)
+    if (r.level > 1) r.parent = kept_index[static_cast<std::size_t>(r.parent)];
+  return kept;
+}
+
 // --tolerance, or a 2D object denser than --max-vertices: conservative bounds
 // instead of the object (Proposition 15: a cage of the bounds cages it).
 void simplify_dense_object(Scene& scene, const CageRequest& o) {
@@ -167,6 +201,8 @@ Scene apply_request(Scene scene, const CageRequest& o) {
   }
   if (!scene.bounds && scene.object.dimension == 2 && scene.nested_rings.empty())
     scene.nested_rings = scene.object.nested;  // before a disc finger grows the (filled) object
+  else if (scene.bounds && scene.object.dimension == 2 && scene.nested_rings.empty())
+    scene.nested_rings = holes_of_every_shape_between(*scene.bounds);
   if (!scene.bounds && scene.object.dimension == 3 && scene.voids.empty()) scene.voids = scene.object.voids;
   simplify_dense_object(scene, o);
   if (o.finger_radius_given) {

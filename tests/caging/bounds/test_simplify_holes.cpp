@@ -248,6 +248,33 @@ TEST(SimplifyHoles, OuterCagesBetweenBoundsBracketTheExactOnes) {
   EXPECT_EQ(hole_containing(noisy.nested, r.run.result().hole_cages[0].point), 0);
 }
 
+TEST(SimplifyHoles, BoundsGivenAsFilesHaveTheOuterBoundsHolesInsideTheInnerBoundsHoles) {
+  // P- = the 4 x 4 square with the hole [0.9, 3.1]^2, P+ = the 4.2 x 4.2
+  // square with the hole [1.1, 2.9]^2: a finger in P+'s hole is in a hole of
+  // every shape between them.
+  const std::string inner = test::write("bounds_inner.json", R"({"dimension": 2, "polygons": [
+    [[0, 0], [4, 0], [4, 4], [0, 4]], [[0.9, 0.9], [3.1, 0.9], [3.1, 3.1], [0.9, 3.1]]]})");
+  const std::string outer = test::write("bounds_outer.json", R"({"dimension": 2, "polygons": [
+    [[-0.1, -0.1], [4.1, -0.1], [4.1, 4.1], [-0.1, 4.1]], [[1.1, 1.1], [2.9, 1.1], [2.9, 2.9], [1.1, 2.9]]]})");
+  CageRequest request;
+  request.inner = inner;
+  request.outer = outer;
+  const Scene scene = load_scene_for(request);
+  const CagingRun run(scene, request);
+  ASSERT_EQ(run.result().hole_cages.size(), 1u);
+  EXPECT_EQ(run.result().hole_cages[0].file_polygon, 1);
+  EXPECT_NEAR(run.result().hole_cages[0].clearance, 0.9, 1e-12);
+  const auto a = run.query(Placement{Vec2(2, 2), Vec2(9, 9)});
+  EXPECT_TRUE(a.squeeze.caged);
+  EXPECT_EQ(a.in_holes.size(), 1u);
+  // P- only the ring's left wall: P+'s hole is not enclosed by it, so not by
+  // every shape between them (P- itself): no hole cage.
+  request.inner = test::write("bounds_inner_wall.json", R"({"dimension": 2, "polygons": [
+    [[0, 0], [0.9, 0], [0.9, 4], [0, 4]]]})");
+  const Scene wall = load_scene_for(request);
+  EXPECT_TRUE(CagingRun(wall, request).result().hole_cages.empty());
+}
+
 TEST(SimplifyHolesCli, SimplifyWritesBoundsWithHoles) {
   const std::string path = test::write("cli_noisy_annulus.json", polygon_json(noisy_annulus()));
   const std::string out = (test::scratch() / "annulus_bounds.json").string();

@@ -19,9 +19,10 @@ struct Scene {
   /// made by growing the object for disc fingers. object == bounds->inner.
   std::optional<ShapeBounds> bounds;
   /// 2D: the object's holes and islands as loaded (user frame), kept when
-  /// disc fingers replace the object by grown bounds (apply_request). Empty
-  /// for shape bounds given as files: their holes count as filled, which
-  /// only leaves hole cages out (safe).
+  /// disc fingers replace the object by grown bounds (apply_request). Between
+  /// shape bounds (given as files, or made by simplification) the outer
+  /// bound's holes that lie in holes of the inner bound: a finger there is in
+  /// a hole of every shape between them (the others count as filled: safe).
   std::vector<NestedRing> nested_rings;
   /// 3D: the object's enclosed voids as loaded, kept as nested_rings are.
   std::vector<TriangleMesh> voids;
