@@ -132,6 +132,7 @@ TEST(HoleValidationCli, ValidateHasARowPerHoleCageAndEngine) {
   const std::string path = std::string(CAGING_TEST_DATA_DIR) + "/good/ring_square.json";
   const test::JsonRun r = test::run_json("validate " + path + " --trials 2", "validate_ring.json");
   ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("ring_square.json: 0 cages and 1 hole cage; seed 1, 2 trials"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("h0    hole           inf mujoco"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("h0    hole           inf bullet"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("summary: 1 cages run, 0 untestable; escapes within tolerance: 0; exceeded control escaped in 1 of 1"),

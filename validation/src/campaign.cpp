@@ -375,9 +375,13 @@ ValidateReport validate_claims(const CheckedSetting& scene, const std::vector<Cl
   const PhysicsRequest& physics = request.physics;
   (void)engines_for(physics.engine);
   const bool two = plain_two_fingers(scene);
+  const std::string hole_count =
+      request.hole_cages.empty() ? std::string()
+                                 : printf_line(" and %zu hole cage%s", request.hole_cages.size(),
+                                               request.hole_cages.size() == 1 ? "" : "s");
   say(print,
-      printf_line("%s: %zu cages; seed %llu, %d trials of %g s per cage, engine and experiment, margin %g",
-                  scene.object_path.c_str(), request.sets > 0 ? request.sets : targets.size(),
+      printf_line("%s: %zu cages%s; seed %llu, %d trials of %g s per cage, engine and experiment, margin %g",
+                  scene.object_path.c_str(), request.sets > 0 ? request.sets : targets.size(), hole_count.c_str(),
                   static_cast<unsigned long long>(physics.seed), physics.trials, physics.seconds, physics.margin));
   if (!two) {
     say(print, formation_label(scene));
