@@ -10,6 +10,17 @@
 //            beyond the letter (I, J, R, C, G, E), inside the O's bowl, or
 //            stretched in the A's notch with one above (that grasp escapes by
 //            tilting: its tolerance is 0).
+// And 3D with the rotation about a fixed axis (section 8.7), next to its 2D
+// counterpart in the same run:
+//   Slot2d       p = inf, m = 16, M = 64: the slot box of the robust tests,
+//                two fingers across its cavity;
+//   Slot3d_closed  the same section extruded along z and closed at both ends
+//                (tests/support/robust_3d_shapes.h), formation and axis z:
+//                the same tolerance, from a 3D roadmap;
+//   Slot3d_open  open at both ends: no cage (tolerance 0);
+//   FrameBox3d   tests/data/good/frame_box.off (a 4 x 4 x 1 frame round a
+//                square hole along z), one finger in the hole and one
+//                outside, about z: they slide out along z (tolerance 0).
 // Whole computation, object loaded -> solution sets and the query of the
 // formation as placed. Counters: subproblems of both roadmaps, the time per
 // subproblem (total time / subproblems), solution sets, configuration cells.
@@ -22,6 +33,7 @@
 #include "caging/geometry/loaders.h"
 #include "caging/roadmaps/robust_caging.h"
 
+#include "support/robust_3d_shapes.h"
 #include "support/test_shapes.h"
 
 namespace {
@@ -76,6 +88,18 @@ std::vector<Case> cases() {
   };
   for (const auto& l : letters)
     out.push_back({std::string("Letter_") + l.name, polygon(l.outline), options_of(l.grasp, DeformationNorm::kInf, 16, 64)});
+  const std::vector<caging::Vec2> slot{{-2, -1},   {2, -1},     {2, 1},     {0.25, 1},  {0.25, 0.5}, {1.5, 0.5},
+                                       {1.5, -0.5}, {-1.5, -0.5}, {-1.5, 0.5}, {-0.25, 0.5}, {-0.25, 1}, {-2, 1}};
+  out.push_back({"Slot2d", polygon(slot), options_of({V(-1.4, 0.0), V(1.4, 0.0)}, DeformationNorm::kInf, 16, 64)});
+  for (const bool closed : {true, false}) {
+    RobustOptions o = caging::test::prism_options(DeformationNorm::kInf, 16);
+    o.M = 64;
+    out.push_back({closed ? "Slot3d_closed" : "Slot3d_open", caging::test::slot_prism(closed), o});
+  }
+  RobustOptions frame = caging::test::prism_options(DeformationNorm::kInf, 16);
+  frame.formation_3d.points = {Eigen::Vector3d(2.0, 2.0, 0.5), Eigen::Vector3d(4.5, 2.0, 0.5)};
+  frame.M = 64;
+  out.push_back({"FrameBox3d", caging::load_object(std::string(CAGING_SOURCE_DIR) + "/tests/data/good/frame_box.off"), frame});
   return out;
 }
 
@@ -87,12 +111,14 @@ void run_case(benchmark::State& state, const Case& c) {
     const caging::RobustCaging robust(c.object, c.options);
     caging::Placement grasp;
     for (const auto& p : c.options.formation.points) grasp.push_back(Eigen::VectorXd(p));
+    for (const auto& p : c.options.formation_3d.points) grasp.push_back(Eigen::VectorXd(p));
     tolerance = robust.query(grasp).tolerance;
     stats = robust.result().stats;
     sets = robust.result().solution_sets.size();
     benchmark::DoNotOptimize(tolerance);
   }
   const double subproblems = static_cast<double>(stats.lower_subproblems + stats.upper_subproblems);
+  state.counters["workspace_cells"] = stats.workspace_cells;
   state.counters["config_cells"] = static_cast<double>(stats.configuration_cells);
   state.counters["lower_subproblems"] = static_cast<double>(stats.lower_subproblems);
   state.counters["lower_nodes"] = static_cast<double>(stats.lower_nodes_evaluated);

@@ -71,6 +71,7 @@ caging_add_tests(LIBS caging::core SOURCES
   caging/solvers/test_dispersion.cpp
   caging/solvers/test_polytope_distance.cpp
   caging/solvers/test_deformation.cpp
+  caging/solvers/test_deformation_axis.cpp
   caging/roadmaps/test_bottleneck_graph.cpp
   caging/roadmaps/test_two_finger.cpp
   caging/roadmaps/test_cage_states.cpp
@@ -79,6 +80,8 @@ caging_add_tests(LIBS caging::core SOURCES
   caging/roadmaps/test_mindist_partitions.cpp
   caging/roadmaps/test_roadmap_size.cpp
   caging/roadmaps/test_robust_caging.cpp
+  caging/roadmaps/test_robust_caging_3d.cpp
+  caging/roadmaps/test_robust_caging_3d_heavy.cpp
   caging/roadmaps/test_combined_caging.cpp
   caging/bounds/test_shape_bounds.cpp
   caging/bounds/test_shape_bounds_3d.cpp

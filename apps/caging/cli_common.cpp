@@ -26,7 +26,10 @@ double parse_dispersion_floor(const std::string& text, const std::string& option
   return v;
 }
 
-std::vector<Eigen::Vector2d> parse_formation_points(const std::string& text, const std::string& option) {
+namespace {
+
+// The comma-separated numbers of a formation, each finite.
+std::vector<double> formation_values(const std::string& text, const std::string& option) {
   std::vector<double> values;
   std::stringstream ss(text);
   std::string item;
@@ -41,12 +44,31 @@ std::vector<Eigen::Vector2d> parse_formation_points(const std::string& text, con
     if (!std::isfinite(v)) throw InputError(option + ": value " + std::to_string(values.size() + 1) + " is not finite");
     values.push_back(v);
   }
+  return values;
+}
+
+}  // namespace
+
+std::vector<Eigen::Vector2d> parse_formation_points(const std::string& text, const std::string& option) {
+  const std::vector<double> values = formation_values(text, option);
   if (values.size() % 2 != 0)
     throw InputError(option + ": " + std::to_string(values.size()) + " numbers given, an odd count (x,y per finger)");
   if (values.size() < 4)
     throw InputError(option + ": " + std::to_string(values.size() / 2) + " finger(s) given, at least 2 needed");
   std::vector<Eigen::Vector2d> points;
   for (std::size_t i = 0; i < values.size(); i += 2) points.emplace_back(values[i], values[i + 1]);
+  return points;
+}
+
+std::vector<Eigen::Vector3d> parse_formation_points_3d(const std::string& text, const std::string& option) {
+  const std::vector<double> values = formation_values(text, option);
+  if (values.size() % 3 != 0)
+    throw InputError(option + ": " + std::to_string(values.size()) +
+                     " numbers given, expected 3 per finger (x,y,z for a 3D object)");
+  if (values.size() < 6)
+    throw InputError(option + ": " + std::to_string(values.size() / 3) + " finger(s) given, at least 2 needed");
+  std::vector<Eigen::Vector3d> points;
+  for (std::size_t i = 0; i < values.size(); i += 3) points.emplace_back(values[i], values[i + 1], values[i + 2]);
   return points;
 }
 

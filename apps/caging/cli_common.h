@@ -35,6 +35,8 @@ CLI::Option* add_ranged_option(CLI::App& app, const std::string& name, T& value,
 /// A formation "x1,y1,x2,y2,...": an even count of finite numbers, at least
 /// two fingers; InputError naming `option` otherwise (robust, combined).
 [[nodiscard]] std::vector<Eigen::Vector2d> parse_formation_points(const std::string& text, const std::string& option);
+/// 3D likewise: x1,y1,z1,x2,y2,z2,... (a count not a multiple of 3 says so).
+[[nodiscard]] std::vector<Eigen::Vector3d> parse_formation_points_3d(const std::string& text, const std::string& option);
 
 /// A lower bound of a dispersion: a finite number, or "-inf" for none;
 /// InputError naming `option` otherwise (combined caging).

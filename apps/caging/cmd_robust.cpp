@@ -1,5 +1,6 @@
-// `caging robust`: robust caging (thesis chapter VIII) of a 2D object by a
-// formation: every solution set, and the tolerance of one grasp.
+// `caging robust`: robust caging (thesis chapter VIII) of an object by a
+// formation (2D; 3D with the rotation about a fixed axis): every solution
+// set, and the tolerance of one grasp.
 #include <cmath>
 #include <cstdio>
 #include <iostream>
@@ -34,7 +35,11 @@ void print_result(const RobustResult& r) {
   for (const auto& s : r.solution_sets) {
     std::cout << "  set " << s.id << ": tolerance " << format_number(s.tolerance) << ", min deformation "
               << format_number(s.min_deformation) << ", quality " << format_number(s.quality) << ", at";
-    for (const auto& p : s.representative) std::cout << " (" << format_number(p(0)) << ", " << format_number(p(1)) << ")";
+    for (const auto& p : s.representative) {
+      std::cout << " (";
+      for (int k = 0; k < p.size(); ++k) std::cout << (k > 0 ? ", " : "") << format_number(p(k));
+      std::cout << ")";
+    }
     std::cout << "\n";
   }
 }
@@ -99,11 +104,13 @@ Json rate_pregrasps(const std::string& object_path, const std::string& mode, int
 }  // namespace
 
 Command add_robust_command(CLI::App& root) {
-  auto* app = root.add_subcommand("robust", "robust caging (2D): every cage of a formation, and a grasp's tolerance");
+  auto* app = root.add_subcommand(
+      "robust", "robust caging (2D; 3D about a fixed axis): every cage of a formation, and a grasp's tolerance");
   struct State {
     std::string object;
     std::string inner, outer;
     std::string formation;
+    std::string axis;
     std::string p = "2";
     int m = 16;
     int M = 64;
@@ -123,7 +130,7 @@ Command add_robust_command(CLI::App& root) {
   // The tolerances are lower bounds, a few percent below the truth at m = 16
   // (the rotation pieces' chords): tightness is looked for 10% above them.
   state->check.eps = 0.1;
-  auto* object = app->add_option("OBJECT", state->object, "the object: a 2D polygon file");
+  auto* object = app->add_option("OBJECT", state->object, "the object: a 2D polygon file or a 3D mesh (.off, .obj, .stl)");
   auto* inner = app->add_option("--inner", state->inner, "shape bounds (section 8.6.1): the inner bound P- (with --outer)");
   auto* outer = app->add_option("--outer", state->outer, "shape bounds: the outer bound P+ (with --inner)");
   inner->needs(outer);
@@ -131,7 +138,12 @@ Command add_robust_command(CLI::App& root) {
   inner->excludes(object);
   outer->excludes(object);
   auto* formation =
-      app->add_option("--formation", state->formation, "the formation to keep: x1,y1,x2,y2,... (object frame)");
+      app->add_option("--formation", state->formation,
+                      "the formation to keep: x1,y1,x2,y2,... (object frame); x1,y1,z1,... for a 3D object");
+  app->add_option("--axis", state->axis,
+                  "3D objects: the fixed axis the formation and the object may turn about: x, y, z or ax,ay,az "
+                  "(default z)")
+      ->needs(formation);
   auto* pregrasps = app->add_option("--pregrasps", state->pregrasps,
                                     "instead of --formation: rate every cage of the object (squeeze, stretch or "
                                     "both; n fingers: squeeze) as a pregrasp, its representative as the formation");
@@ -146,7 +158,8 @@ Command add_robust_command(CLI::App& root) {
   app->add_option("--m", state->m, "convex pieces covering the unit circle (lower bound), >= 3")->capture_default_str();
   app->add_option("--M", state->M, "rotations of the upper bound, >= 3")->capture_default_str();
   app->add_option("--threads", state->threads, "threads for the node subproblems (same result)")->capture_default_str();
-  app->add_option("--placement", state->placement, "the grasp to rate: x1,y1,x2,y2,... (default: the formation as placed)");
+  app->add_option("--placement", state->placement,
+                  "the grasp to rate: x1,y1,x2,y2,... (x1,y1,z1,... in 3D; default: the formation as placed)");
   app->add_option("--json", state->json, "write the result JSON here");
   app->add_flag("--crosscheck", state->crosscheck,
                 "test every set with the independent OMPL checker: no escape while the deformation stays below "
@@ -182,13 +195,6 @@ Command add_robust_command(CLI::App& root) {
               return 0;
             }
             if (state->formation.empty()) throw InputError("robust: give --formation (or --pregrasps)");
-            options.formation.points = parse_formation_points(state->formation, "--formation");
-            const int n = options.formation.size();
-            Placement placement;
-            if (state->placement.empty())
-              for (const auto& p : options.formation.points) placement.push_back(Eigen::VectorXd(p));
-            else
-              placement = parse_placement(state->placement, 2, n);
             if (state->object.empty() && state->inner.empty()) throw InputError("robust: give OBJECT or --inner and --outer");
             std::optional<ShapeBounds> bounds;
             Object object;
@@ -199,11 +205,37 @@ Command add_robust_command(CLI::App& root) {
               object = bounds->inner;
             }
             const std::string name = bounds ? state->inner : state->object;
-            if (object.dimension != 2) throw InputError(name + ": robust caging is 2D only");
-            // Before the roadmap: a grasp with a finger inside the object (P-) is bad input.
-            std::vector<Eigen::Vector2d> points;
-            for (const auto& p : placement) points.emplace_back(p(0), p(1));
-            check_fingers_outside(object, points, state->placement.empty() ? "--formation" : "--placement");
+            const int dimension = object.dimension;
+            Placement placement;
+            const std::string what = state->placement.empty() ? "--formation" : "--placement";
+            if (dimension == 2) {
+              if (!state->axis.empty()) throw InputError("--axis: for a 3D object only (" + name + " is 2D)");
+              options.formation.points = parse_formation_points(state->formation, "--formation");
+              const int n = options.formation.size();
+              if (state->placement.empty())
+                for (const auto& p : options.formation.points) placement.push_back(Eigen::VectorXd(p));
+              else
+                placement = parse_placement(state->placement, 2, n);
+              // Before the roadmap: a grasp with a finger inside the object (P-) is bad input.
+              std::vector<Eigen::Vector2d> points;
+              for (const auto& p : placement) points.emplace_back(p(0), p(1));
+              check_fingers_outside(object, points, what);
+            } else {
+              if (state->crosscheck) throw InputError("--crosscheck: 2D objects only (" + name + " is 3D)");
+#ifdef CAGING_HAVE_VALIDATION
+              if (state->physics.validate) throw InputError("--validate: 2D objects only (" + name + " is 3D)");
+#endif
+              options.formation_3d.points = parse_formation_points_3d(state->formation, "--formation");
+              options.formation_3d.set_axis(parse_axis(state->axis.empty() ? "z" : state->axis));
+              const int n = options.formation_3d.size();
+              if (state->placement.empty())
+                for (const auto& p : options.formation_3d.points) placement.push_back(Eigen::VectorXd(p));
+              else
+                placement = parse_placement(state->placement, 3, n);
+              std::vector<Eigen::Vector3d> points;
+              for (const auto& p : placement) points.emplace_back(p(0), p(1), p(2));
+              check_fingers_outside(object, points, what);
+            }
             const RobustCaging robust = bounds ? RobustCaging(*bounds, options) : RobustCaging(object, options);
             const RobustAnswer answer = robust.query(placement);
             print_result(robust.result());

@@ -63,7 +63,6 @@ RobustInput robust_input(const py::object& object) {
   } else {
     throw py::type_error("robust(): object must be a path, a caging.Object or caging.Bounds");
   }
-  if (in.object.dimension != 2) throw InputError(in.name + ": robust caging is 2D only");
   return in;
 }
 
@@ -121,8 +120,9 @@ Report robust(const py::object& object, const py::object& formation, const py::k
   o.take("m", options.m);
   o.take("M", options.M);
   o.take("threads", options.threads);
-  py::object placement_arg = py::none();
+  py::object placement_arg = py::none(), axis = py::none();
   o.take("placement", placement_arg);
+  o.take("axis", axis);  // 3D objects: "x", "y", "z", "ax,ay,az" or a 3-sequence (default z)
   bool crosscheck = false;
   o.take("crosscheck", crosscheck);
 #ifdef CAGING_HAVE_PLANNERS
@@ -136,14 +136,30 @@ Report robust(const py::object& object, const py::object& formation, const py::k
 #endif
   o.finish();
   const RobustInput in = robust_input(object);
-  const Placement f = points_of(formation, "formation");
-  for (const auto& q : f) options.formation.points.emplace_back(q(0), q(1));
-  if (options.formation.size() < 2) throw InputError("formation: at least 2 fingers needed");
-  const Placement placement =
-      placement_arg.is_none() ? f : placement_of(placement_arg, options.formation.size(), 2, "placement");
-  std::vector<Eigen::Vector2d> points;
-  for (const auto& q : placement) points.emplace_back(q(0), q(1));
-  check_fingers_outside(in.object, points, placement_arg.is_none() ? "formation" : "placement");
+  const int dimension = in.object.dimension;
+  const Placement f = placement_of(formation, static_cast<int>(py::len(formation)), dimension, "formation");
+  if (f.size() < 2) throw InputError("formation: at least 2 fingers needed");
+  const int n = static_cast<int>(f.size());
+  const Placement placement = placement_arg.is_none() ? f : placement_of(placement_arg, n, dimension, "placement");
+  const std::string what = placement_arg.is_none() ? "formation" : "placement";
+  if (dimension == 2) {
+    if (!axis.is_none()) throw InputError("axis: for a 3D object only (" + in.name + " is 2D)");
+    for (const auto& q : f) options.formation.points.emplace_back(q(0), q(1));
+    std::vector<Eigen::Vector2d> points;
+    for (const auto& q : placement) points.emplace_back(q(0), q(1));
+    check_fingers_outside(in.object, points, what);
+  } else {
+    if (crosscheck) throw InputError("robust(): crosscheck is for 2D objects only (" + in.name + " is 3D)");
+    if (physics.validate) throw InputError("robust(): validate is for 2D objects only (" + in.name + " is 3D)");
+    for (const auto& q : f) options.formation_3d.points.emplace_back(q(0), q(1), q(2));
+    Eigen::Vector3d a = Eigen::Vector3d::UnitZ();
+    if (py::isinstance<py::str>(axis)) a = parse_axis(axis.cast<std::string>());
+    else if (!axis.is_none()) a = placement_of(py::make_tuple(axis), 1, 3, "axis")[0];
+    options.formation_3d.set_axis(a);
+    std::vector<Eigen::Vector3d> points;
+    for (const auto& q : placement) points.emplace_back(q(0), q(1), q(2));
+    check_fingers_outside(in.object, points, what);
+  }
   Report out{"robust", {}, {}};
   out.json = interruptible([&] {
     const RobustCaging caging = in.bounds ? RobustCaging(*in.bounds, options) : RobustCaging(in.object, options);
@@ -246,8 +262,10 @@ void bind_robust(py::module_& m) {
         "on every set, with trials (default 5), engine, seconds, margin, finger_radius, exceed_factor, timestep; seed "
         "as for crosscheck). Returns a Report whose to_json() equals `caging combined --json`.");
   m.def("robust", &robust, py::arg("object"), py::arg("formation"),
-        "Robust caging (2D, thesis chapter VIII): object is a path, a caging.Object or caging.Bounds; formation an "
-        "(n, 2) array of the fingers to keep up to a rigid motion. Options p (1, 2 or 'inf'), m, M, threads, "
+        "Robust caging (thesis chapter VIII): object is a path, a caging.Object or caging.Bounds; formation an "
+        "(n, 2) array of the fingers to keep up to a rigid motion, or (n, 3) for a 3D object, whose formation "
+        "turns about a fixed axis only (axis: 'x', 'y', 'z' (default), 'ax,ay,az' or a 3-sequence; crosscheck and "
+        "validate are 2D only). Options p (1, 2 or 'inf'), m, M, threads, "
         "placement (the grasp to rate; default the formation as placed), crosscheck (the OMPL checker on every set; "
         "with eps, time, seed, iterations), validate (the physics protocol on every set, with trials (default 5), "
         "engine, seconds, margin, finger_radius, exceed_factor, timestep; seed as for crosscheck). Returns a Report "

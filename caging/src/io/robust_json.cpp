@@ -11,7 +11,13 @@ Json robust_to_json(const RobustResult& result, const std::string& object, bool 
   j["m"] = result.m;
   j["M"] = result.M;
   Json formation = Json::array();
-  for (const auto& p : result.formation.points) formation.push_back(Json::array({p.x(), p.y()}));
+  if (result.dimension == 3) {
+    for (const auto& p : result.formation_3d.points) formation.push_back(Json::array({p.x(), p.y(), p.z()}));
+    const Eigen::Vector3d& a = result.formation_3d.axis();
+    j["axis"] = Json::array({a.x(), a.y(), a.z()});
+  } else {
+    for (const auto& p : result.formation.points) formation.push_back(Json::array({p.x(), p.y()}));
+  }
   j["formation"] = formation;
   Json sets = Json::array();
   for (const auto& s : result.solution_sets) {

@@ -1,10 +1,14 @@
-// Robust caging (thesis chapter VIII) in 2D: the global roadmap of the lower
-// bound of the deformation measure, the single-source bottleneck search from
-// the exits, and the second roadmap of the upper bound that groups the
-// robust nodes into solution sets (section 8.6, steps 1-5).
+// Robust caging (thesis chapter VIII) in 2D, and in 3D with the rotation
+// about a fixed axis (section 8.7): the global roadmap of the lower bound of
+// the deformation measure, the single-source bottleneck search from the
+// exits, and the second roadmap of the upper bound that groups the robust
+// nodes into solution sets (section 8.6, steps 1-5). One engine, templated
+// on the dimension D: only the formation type (AxisFormation in 3D), the
+// regions (polytopes and planar facets in 3D) and the exits (2 D slabs)
+// differ; the rotation stays a unit 2-vector in both.
 //
 // The roadmap. A configuration cell K is a product of n workspace cells (the
-// convex partition of box minus object, plus four exit slabs laid over it).
+// convex partition of box minus object, plus 2 D exit slabs laid over it).
 // Its nodes are (K, j), one per rotation piece R_j: the sublevel set
 // S_Kj(l) = {x in K : delta^j(x) <= l} is convex (Proposition 22), empty
 // below the node's value min_K delta^j. {x in K : lower(x) <= l} is the union
@@ -20,7 +24,7 @@
 // and every subproblem's value is a certified lower bound, so the computed
 // tolerance is never above the true one.
 //
-// Exits. The four slabs {x in box : +-x_k >= 1} miss the object (it lies in
+// Exits. The 2 D slabs {x in box : +-x_k >= 1} miss the object (it lies in
 // the unit ball): a placement with every finger in one slab translates away
 // at constant deformation, and from there (free plane) the formation is
 // reached without exceeding it: exit nodes have critical value = value.
@@ -46,6 +50,8 @@
 #include <string>
 #include <thread>
 #include <tuple>
+
+#include <Eigen/Geometry>
 
 #include "caging/decomposition/convex_cover.h"
 #include "caging/decomposition/workspace.h"
@@ -73,25 +79,28 @@ constexpr double kSettle = 1e-9;
 
 }  // namespace
 
-struct RobustCaging::Impl {
+template <int D>
+struct RobustEngine {
+  using Vec = Eigen::Matrix<double, D, 1>;
   RobustResult result;
-  Normalization<2> normalization;
-  Formation formation;  // centred and normalized
+  Normalization<D> normalization;
+  FormationOf<D> formation;  // centred and normalized
   DeformationNorm norm = DeformationNorm::kTwo;
   Object object;  // the object, or the inner bound P- (fingers may not enter it)
   std::optional<Object> outer;  // shape bounds only: P+ (a finger inside it may be inside the object)
   std::vector<char> excluded;   // per workspace cell: inside P+ (no solution set holds a finger there)
-  CellComplex<2> cx;  // the partition with the exit slabs laid over it
+  CellComplex<D> cx;  // the partition with the exit slabs laid over it
   int partition_cells = 0;
   int W = 0, n = 0, m = 0, M = 0;
   double box = 0.0, cap = 0.0;
-  std::vector<ConvexRegion> cell_regions, facet_regions, pieces, samples;
+  std::vector<ConvexRegionOf<D>> cell_regions, facet_regions;
+  std::vector<ConvexRegionOf<2>> pieces, samples;
   std::vector<std::vector<std::pair<int, int>>> neighbours;  // per cell: (facet, other cell)
   std::vector<long> power;                                   // W^i
   // The lower roadmap: per node (K m + j).
   std::vector<double> value, critical;
   std::vector<char> known;
-  std::vector<V2> node_points;  // node * n + i
+  std::vector<Vec> node_points;  // node * n + i
   std::vector<double> node_upper;  // the objective at the node's point (>= its min of delta^j)
   std::vector<V2> node_rotation;   // the rotation there (in R_j)
   // The second roadmap: per kept upper node, its set.
@@ -100,7 +109,7 @@ struct RobustCaging::Impl {
     int sample = 0;
     double value = 0.0;     // delta-bar^j at its point (a true upper value)
     double tolerance = 0.0; // lower* at its point
-    std::vector<V2> point;
+    std::vector<Vec> point;
     int set = -1;  // the union-find root, then the reported set's id (-1: none)
   };
   std::vector<UpperNode> upper_nodes;
@@ -113,14 +122,15 @@ struct RobustCaging::Impl {
       if (digit(K, i) != c) return false;
     return true;
   }
-  [[nodiscard]] std::vector<const ConvexRegion*> fingers_of(long K) const {
-    std::vector<const ConvexRegion*> f(n);
+  [[nodiscard]] std::vector<const ConvexRegionOf<D>*> fingers_of(long K) const {
+    std::vector<const ConvexRegionOf<D>*> f(n);
     for (int i = 0; i < n; ++i) f[i] = &cell_regions[digit(K, i)];
     return f;
   }
-  DeformationSolution solve(std::vector<const ConvexRegion*> fingers, std::vector<const ConvexRegion*> rotations,
-                            long& counter) {
-    const DeformationSolution s = solve_deformation_subproblem({&formation, norm, std::move(fingers), std::move(rotations)});
+  DeformationSolutionOf<D> solve(std::vector<const ConvexRegionOf<D>*> fingers,
+                                 std::vector<const ConvexRegionOf<2>*> rotations, long& counter) {
+    const DeformationSolutionOf<D> s =
+        solve_deformation_subproblem(DeformationSubproblemOf<D>{&formation, norm, std::move(fingers), std::move(rotations)});
     ++counter;
     result.stats.newton_steps += s.newton_steps;
     if (!s.converged) ++result.stats.numerical_failures;
@@ -134,27 +144,40 @@ struct RobustCaging::Impl {
   void build_cells(const Object* obj, const ShapeBounds* bounds, const RobustOptions& options);
   void run(const RobustOptions& options);
   void ensure_node(long node);
-  [[nodiscard]] DeformationSolution node_solution(long node) const;
-  void store_node(long node, const DeformationSolution& s);
+  [[nodiscard]] DeformationSolutionOf<D> node_solution(long node) const;
+  void store_node(long node, const DeformationSolutionOf<D>& s);
   void evaluate_nodes(int threads);
   void propagate();
   double kp_weight(double floor, long u, long v);
   double transition_weight(double floor, long u, long v, long f, int i);
   std::vector<long> robust_nodes();
-  [[nodiscard]] double lower_star(long K, const std::vector<V2>& x) const;
+  [[nodiscard]] double lower_star(long K, const std::vector<Vec>& x) const;
   void upper_roadmap(const std::vector<long>& robust);
   void report_sets();
-  [[nodiscard]] std::vector<int> locate_fingers(const std::vector<V2>& x) const;
+  [[nodiscard]] std::vector<int> locate_fingers(const std::vector<Vec>& x) const;
+  [[nodiscard]] RobustAnswer query(const Placement& placement) const;
 };
 
-void RobustCaging::Impl::validate(const Object& obj, const RobustOptions& options) const {
-  if (obj.dimension != 2) throw InputError("robust: robust caging is 2D only (the object is " + std::to_string(obj.dimension) + "D)");
-  const auto& o = options.formation.points;
-  if (o.size() < 2) throw InputError("--formation: give at least 2 fingers (x1,y1,x2,y2,...), got " + std::to_string(o.size()));
+// The formation of the options for this dimension.
+template <int D>
+const FormationOf<D>& given_formation(const RobustOptions& options) {
+  if constexpr (D == 2) return options.formation;
+  else return options.formation_3d;
+}
+
+template <int D>
+void RobustEngine<D>::validate(const Object& obj, const RobustOptions& options) const {
+  if (obj.dimension != D)
+    throw InputError("robust: the object is " + std::to_string(obj.dimension) + "D, the formation " +
+                     std::to_string(D) + "D");
+  const FormationOf<D>& formation_given = given_formation<D>(options);
+  const auto& o = formation_given.points;
+  const std::string coordinates = D == 2 ? "x1,y1,x2,y2,..." : "x1,y1,z1,x2,y2,z2,...";
+  if (o.size() < 2) throw InputError("--formation: give at least 2 fingers (" + coordinates + "), got " + std::to_string(o.size()));
   for (std::size_t i = 0; i < o.size(); ++i)
-    if (!std::isfinite(o[i].x()) || !std::isfinite(o[i].y()))
+    if (!o[i].allFinite())
       throw InputError("--formation: finger " + std::to_string(i + 1) + " has a non-finite coordinate");
-  if (options.formation.diameter() <= 0.0) throw InputError("--formation: all fingers are at one point");
+  if (formation_given.diameter() <= 0.0) throw InputError("--formation: all fingers are at one point");
   if (options.m < kMinRotationPieces)
     throw InputError("--m: " + std::to_string(options.m) + " is below " + std::to_string(kMinRotationPieces) +
                      " (the pieces covering the circle must keep the origin out)");
@@ -168,54 +191,70 @@ void RobustCaging::Impl::validate(const Object& obj, const RobustOptions& option
 // slabs, and the regions the subproblems use. With shape bounds (8.6.1) the
 // free space is that of P- (the more spacious, for the tolerances), its
 // cells cut along P+ so that those inside P+ can be left out of the sets.
-void RobustCaging::Impl::build_cells(const Object* obj, const ShapeBounds* bounds, const RobustOptions& options) {
-  normalization = normalization_2d(bounds != nullptr ? bounds->outer : *obj);
-  n = options.formation.size();
+template <int D>
+void RobustEngine<D>::build_cells(const Object* obj, const ShapeBounds* bounds, const RobustOptions& options) {
+  const Object& framed = bounds != nullptr ? bounds->outer : *obj;
+  if constexpr (D == 2) normalization = normalization_2d(framed);
+  else normalization = normalization_3d(framed);
+  const FormationOf<D>& given = given_formation<D>(options);
+  n = given.size();
   m = options.m;
   M = options.M;
   norm = options.norm;
-  V2 mean = V2::Zero();
-  for (const auto& p : options.formation.points) mean += p;
+  // A similarity with a uniform scale: the axis is the same in both frames.
+  if constexpr (D == 3) formation.set_axis(given.axis());
+  Vec mean = Vec::Zero();
+  for (const auto& p : given.points) mean += p;
   mean /= n;
-  for (const auto& p : options.formation.points) formation.points.push_back((p - mean) / normalization.scale);
+  for (const auto& p : given.points) formation.points.push_back((p - mean) / normalization.scale);
   const double d_f = formation.diameter();
   const double ones = norm == DeformationNorm::kOne ? n : norm == DeformationNorm::kTwo ? std::sqrt(double(n)) : 1.0;
   DecompositionOptions decomposition = options.decomposition;
   decomposition.box_half_width = std::max(decomposition.box_half_width, 1.0 + d_f + 2.0 * ones * std::max(2.0, d_f));
   box = decomposition.box_half_width;
-  const Workspace<2> ws =
-      bounds != nullptr ? make_workspace<2>(*bounds, decomposition) : make_workspace<2>(*obj, decomposition);
+  const Workspace<D> ws =
+      bounds != nullptr ? make_workspace<D>(*bounds, decomposition) : make_workspace<D>(*obj, decomposition);
   if (ws.normalization.scale != normalization.scale || ws.normalization.center != normalization.center) {
     normalization = ws.normalization;  // the workspace's frame rules; the formation follows it
     formation.points.clear();
-    for (const auto& p : options.formation.points) formation.points.push_back((p - mean) / normalization.scale);
+    for (const auto& p : given.points) formation.points.push_back((p - mean) / normalization.scale);
   }
   cap = (box - 1.0 - formation.diameter()) / 2.0;
   partition_cells = static_cast<int>(ws.decomposition.coarse.cells.size());
-  excluded.assign(partition_cells + 4, 0);
+  excluded.assign(partition_cells + 2 * D, 0);
   for (int c = 0; c < partition_cells && c < static_cast<int>(ws.decomposition.coarse_in_outer.size()); ++c)
     excluded[c] = ws.decomposition.coarse_in_outer[c];
-  std::vector<HalfSpaces<2>> slabs;
-  for (int k = 0; k < 2; ++k)
+  std::vector<HalfSpaces<D>> slabs;
+  for (int k = 0; k < D; ++k)
     for (double sign : {1.0, -1.0}) {
-      HalfSpaces<2> s = box_half_spaces<2>(box);
-      V2 u = V2::Zero();
+      HalfSpaces<D> s = box_half_spaces<D>(box);
+      Vec u = Vec::Zero();
       u(k) = -sign;
       s.normals.push_back(u);
       s.offsets.push_back(-1.0);
       slabs.push_back(std::move(s));
     }
-  cx = with_overlaid_cells<2>(ws.decomposition.coarse, slabs);
+  cx = with_overlaid_cells<D>(ws.decomposition.coarse, slabs);
   W = static_cast<int>(cx.cells.size());
+  // The node guard, before anything of the roadmap's size is allocated (and
+  // before W^n can overflow).
+  double nodes_wanted = m;
+  for (int i = 0; i < n; ++i) nodes_wanted *= W;
+  if (nodes_wanted > static_cast<double>(options.max_nodes))
+    throw InputError("robust: the roadmap would have " + std::to_string(static_cast<long long>(nodes_wanted)) + " nodes (" +
+                     std::to_string(W) + " cells ^ " + std::to_string(n) + " fingers x m = " + std::to_string(m) +
+                     "), more than " + std::to_string(options.max_nodes) + "; use fewer fingers or a smaller m");
   auto region_of = [&](const std::vector<int>& ids) {
-    std::vector<V2> pts;
+    std::vector<Vec> pts;
     for (int v : ids) pts.push_back(cx.points[v]);
     return make_convex_region(pts);
   };
   for (const auto& c : cx.cells) {
     cell_regions.push_back(region_of(c.vertices));
-    auto& out = result.cells.emplace_back();
+    std::vector<Vec> out;
     for (int v : c.vertices) out.push_back(normalization.to_user(cx.points[v]));
+    if constexpr (D == 2) result.cells.push_back(std::move(out));
+    else result.cells_3d.push_back(std::move(out));
   }
   neighbours.assign(W, {});
   for (std::size_t f = 0; f < cx.facets.size(); ++f) {
@@ -226,18 +265,14 @@ void RobustCaging::Impl::build_cells(const Object* obj, const ShapeBounds* bound
   }
   for (auto& nb : neighbours) std::sort(nb.begin(), nb.end());
   for (const auto& p : rotation_pieces(m)) pieces.push_back(make_convex_region(p));
-  for (const auto& r : rotation_samples(M)) samples.push_back(make_convex_region({r}));
+  for (const auto& r : rotation_samples(M)) samples.push_back(make_convex_region(std::vector<V2>{r}));
   power.assign(n + 1, 1);
   for (int i = 1; i <= n; ++i) power[i] = power[i - 1] * W;
   const long nodes = power[n] * m;
-  if (nodes > options.max_nodes)
-    throw InputError("robust: the roadmap would have " + std::to_string(nodes) + " nodes (" + std::to_string(W) +
-                     " cells ^ " + std::to_string(n) + " fingers x m = " + std::to_string(m) + "), more than " +
-                     std::to_string(options.max_nodes) + "; use fewer fingers or a smaller m");
   value.assign(nodes, 0.0);
   critical.assign(nodes, kInf);
   known.assign(nodes, 0);
-  node_points.assign(nodes * n, V2::Zero());
+  node_points.assign(nodes * n, Vec::Zero());
   node_upper.assign(nodes, 0.0);
   node_rotation.assign(nodes, V2::Zero());
   result.stats.workspace_cells = W;
@@ -247,11 +282,13 @@ void RobustCaging::Impl::build_cells(const Object* obj, const ShapeBounds* bound
 
 // One node's subproblem (the minimum of delta^j over its cell). A pure
 // function of the node, so evaluate_nodes may run it on any thread.
-DeformationSolution RobustCaging::Impl::node_solution(long node) const {
-  return solve_deformation_subproblem({&formation, norm, fingers_of(node / m), {&pieces[node % m]}});
+template <int D>
+DeformationSolutionOf<D> RobustEngine<D>::node_solution(long node) const {
+  return solve_deformation_subproblem(DeformationSubproblemOf<D>{&formation, norm, fingers_of(node / m), {&pieces[node % m]}});
 }
 
-void RobustCaging::Impl::store_node(long node, const DeformationSolution& s) {
+template <int D>
+void RobustEngine<D>::store_node(long node, const DeformationSolutionOf<D>& s) {
   value[node] = s.lower;
   node_upper[node] = s.value;
   node_rotation[node] = s.r[0];
@@ -262,14 +299,16 @@ void RobustCaging::Impl::store_node(long node, const DeformationSolution& s) {
   if (!s.converged) ++result.stats.numerical_failures;
 }
 
-void RobustCaging::Impl::ensure_node(long node) {
+template <int D>
+void RobustEngine<D>::ensure_node(long node) {
   if (!known[node]) store_node(node, node_solution(node));
 }
 
 // Every node, up front: the search reaches (nearly) all of them anyway, and
 // they are independent, so threads share them (in blocks, each thread its
 // own; stored in node order afterwards: nothing depends on the thread count).
-void RobustCaging::Impl::evaluate_nodes(int threads) {
+template <int D>
+void RobustEngine<D>::evaluate_nodes(int threads) {
   const long nodes = static_cast<long>(known.size());
   if (threads <= 1) {
     for (long node = 0; node < nodes; ++node) {
@@ -278,7 +317,7 @@ void RobustCaging::Impl::evaluate_nodes(int threads) {
     }
     return;
   }
-  std::vector<DeformationSolution> solutions(nodes);
+  std::vector<DeformationSolutionOf<D>> solutions(nodes);
   std::atomic<long> next{0};
   std::atomic<bool> cancelled{false};
   auto work = [&] {
@@ -302,7 +341,8 @@ void RobustCaging::Impl::evaluate_nodes(int threads) {
 // first in the queue and v is still above that floor, so most edges into a
 // node are dropped once the node is settled. Ties go by the entry's fields,
 // so the result depends on nothing but the input.
-void RobustCaging::Impl::propagate() {
+template <int D>
+void RobustEngine<D>::propagate() {
   // (key, u, v, edge): edge -1 for a node entry (u = v), -2 for (KP) within
   // the cell, else i * F + f for finger i crossing facet f.
   using Entry = std::tuple<double, long, long, long>;
@@ -358,12 +398,13 @@ void RobustCaging::Impl::propagate() {
 // (KP)_{j,k} over the cell of u = (K, j) and v = (K, k), or `floor` when a
 // cheap upper bound shows the weight is at most it: max(delta^j, delta^k)
 // at either node's point, each delta at a rotation of its piece.
-double RobustCaging::Impl::kp_weight(double floor, long u, long v) {
+template <int D>
+double RobustEngine<D>::kp_weight(double floor, long u, long v) {
   const long K = u / m;
   const int j = static_cast<int>(u % m), k = static_cast<int>(v % m);
   for (long a : {u, v}) {
     const int other = a == u ? k : j;
-    const std::vector<V2> x(node_points.begin() + a * n, node_points.begin() + (a + 1) * n);
+    const std::vector<Vec> x(node_points.begin() + a * n, node_points.begin() + (a + 1) * n);
     const double ub = std::max(node_upper[a], deformation_at_rotation(formation, x, pieces[other].closest(node_rotation[a]), norm));
     if (ub <= floor + kSettle) return floor;
   }
@@ -373,10 +414,11 @@ double RobustCaging::Impl::kp_weight(double floor, long u, long v) {
 // min of delta^j over the transition part of u = (K, j) and v = (K', j),
 // finger i on facet f; or `floor` when either node's point with finger i
 // moved onto the facet is at most it.
-double RobustCaging::Impl::transition_weight(double floor, long u, long v, long f, int i) {
+template <int D>
+double RobustEngine<D>::transition_weight(double floor, long u, long v, long f, int i) {
   const int j = static_cast<int>(u % m);
   for (long a : {u, v}) {
-    std::vector<V2> z(node_points.begin() + a * n, node_points.begin() + (a + 1) * n);
+    std::vector<Vec> z(node_points.begin() + a * n, node_points.begin() + (a + 1) * n);
     z[i] = facet_regions[f].closest(z[i]);
     if (deformation_at_rotation(formation, z, node_rotation[a], norm) <= floor + kSettle) return floor;
   }
@@ -387,9 +429,10 @@ double RobustCaging::Impl::transition_weight(double floor, long u, long v, long 
 
 // Nodes that cage (value below the tolerance) and, among them, those whose
 // upper bound is below it too (the sufficient condition of Proposition 21).
-std::vector<long> RobustCaging::Impl::robust_nodes() {
+template <int D>
+std::vector<long> RobustEngine<D>::robust_nodes() {
   std::vector<long> robust;
-  std::vector<V2> x(n);
+  std::vector<Vec> x(n);
   for (long node = 0; node < static_cast<long>(known.size()); ++node) {
     // Reached nodes only: one the search never reached below the cap has
     // tolerance >= the cap, and leaving it out is safe.
@@ -410,18 +453,19 @@ std::vector<long> RobustCaging::Impl::robust_nodes() {
 // lower*(x) for x in K: min over j of max(lower^j(x), critical(K, j)), the
 // pieces in increasing order of their critical value so that the pointwise
 // bounds are solved only while they can lower the answer.
-double RobustCaging::Impl::lower_star(long K, const std::vector<V2>& x) const {
+template <int D>
+double RobustEngine<D>::lower_star(long K, const std::vector<Vec>& x) const {
   std::vector<std::pair<double, int>> order;
   for (int j = 0; j < m; ++j) order.emplace_back(capped_critical(K * m + j), j);
   std::sort(order.begin(), order.end());
-  std::vector<ConvexRegion> points;
-  for (const auto& p : x) points.push_back(make_convex_region({p}));
-  std::vector<const ConvexRegion*> fingers;
+  std::vector<ConvexRegionOf<D>> points;
+  for (const auto& p : x) points.push_back(make_convex_region(std::vector<Vec>{p}));
+  std::vector<const ConvexRegionOf<D>*> fingers;
   for (const auto& p : points) fingers.push_back(&p);
   double best = cap;
   for (const auto& [crit, j] : order) {
     if (crit >= best) break;
-    const double f = solve_deformation_subproblem({&formation, norm, fingers, {&pieces[j]}}).lower;
+    const double f = solve_deformation_subproblem(DeformationSubproblemOf<D>{&formation, norm, fingers, {&pieces[j]}}).lower;
     best = std::min(best, std::max(f, crit));
   }
   return best;
@@ -436,7 +480,8 @@ double RobustCaging::Impl::lower_star(long K, const std::vector<V2>& x) const {
 // part, when the level is below both tolerances (Proposition 21); edges
 // whose ends are already joined or whose bound max(values) is too high are
 // not solved (the components do not depend on it).
-void RobustCaging::Impl::upper_roadmap(const std::vector<long>& robust) {
+template <int D>
+void RobustEngine<D>::upper_roadmap(const std::vector<long>& robust) {
   std::vector<long> cells;
   for (long node : robust) cells.push_back(node / m);
   std::sort(cells.begin(), cells.end());
@@ -448,7 +493,7 @@ void RobustCaging::Impl::upper_roadmap(const std::vector<long>& robust) {
     throw_if_cancelled();
     const auto fingers = fingers_of(cells[c]);
     for (int s = 0; s < M; ++s) {
-      const DeformationSolution sol = solve(fingers, {&samples[s]}, counter);
+      const DeformationSolutionOf<D> sol = solve(fingers, {&samples[s]}, counter);
       if (sol.value >= cap) continue;
       const double tol = lower_star(cells[c], sol.x);
       if (!(sol.value < tol - kMargin)) continue;
@@ -493,7 +538,8 @@ void RobustCaging::Impl::upper_roadmap(const std::vector<long>& robust) {
 // tolerance of its nodes, the representative = its node of least
 // deformation; ordered by decreasing quality (ties: tolerance, then the
 // representative's coordinates), numbered in that order.
-void RobustCaging::Impl::report_sets() {
+template <int D>
+void RobustEngine<D>::report_sets() {
   std::vector<int> roots;
   for (const auto& u : upper_nodes) roots.push_back(u.set);
   std::sort(roots.begin(), roots.end());
@@ -528,7 +574,7 @@ void RobustCaging::Impl::report_sets() {
     if (a.quality != b.quality) return a.quality > b.quality;
     if (a.tolerance != b.tolerance) return a.tolerance > b.tolerance;
     for (std::size_t i = 0; i < a.representative.size(); ++i)
-      for (int k = 0; k < 2; ++k)
+      for (int k = 0; k < a.representative[i].size(); ++k)
         if (a.representative[i](k) != b.representative[i](k)) return a.representative[i](k) < b.representative[i](k);
     return a.id < b.id;
   });
@@ -563,16 +609,67 @@ bool inside_object(const Object& object, const V2& p) {
   return false;
 }
 
-}  // namespace
+// The closest point to p of the triangle abc (Ericson, Real-Time Collision
+// Detection 5.1.5: by the Voronoi regions of its vertices and edges).
+Vec3 closest_on_triangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
+  const Vec3 ab = b - a, ac = c - a, ap = p - a;
+  const double d1 = ab.dot(ap), d2 = ac.dot(ap);
+  if (d1 <= 0.0 && d2 <= 0.0) return a;
+  const Vec3 bp = p - b;
+  const double d3 = ab.dot(bp), d4 = ac.dot(bp);
+  if (d3 >= 0.0 && d4 <= d3) return b;
+  const double vc = d1 * d4 - d3 * d2;
+  if (vc <= 0.0 && d1 >= 0.0 && d3 <= 0.0) return a + d1 / (d1 - d3) * ab;
+  const Vec3 cp = p - c;
+  const double d5 = ab.dot(cp), d6 = ac.dot(cp);
+  if (d6 >= 0.0 && d5 <= d6) return c;
+  const double vb = d5 * d2 - d1 * d6;
+  if (vb <= 0.0 && d2 >= 0.0 && d6 <= 0.0) return a + d2 / (d2 - d6) * ac;
+  const double va = d3 * d6 - d5 * d4;
+  if (va <= 0.0 && d4 - d3 >= 0.0 && d5 - d6 >= 0.0) return b + (d4 - d3) / ((d4 - d3) + (d5 - d6)) * (c - b);
+  const double denominator = 1.0 / (va + vb + vc);
+  return a + ab * (vb * denominator) + ac * (vc * denominator);
+}
 
-void check_fingers_outside(const Object& object, const std::vector<V2>& points, const std::string& what) {
+// Strictly inside the closed mesh: its winding number at p (the solid
+// angles of its triangles, Van Oosterom and Strackee, summed over 4 pi) is
+// 1 inside and 0 outside, and p is farther than rounding from every
+// triangle (a finger on the boundary is outside).
+bool inside_object(const Object& object, const Vec3& p) {
+  const TriangleMesh& mesh = object.mesh;
+  const double tol = 1e-12 * (1.0 + p.norm());
+  double solid_angle = 0.0;
+  for (const auto& t : mesh.triangles) {
+    const Vec3& A = mesh.vertices[t[0]];
+    const Vec3& B = mesh.vertices[t[1]];
+    const Vec3& C = mesh.vertices[t[2]];
+    if ((closest_on_triangle(p, A, B, C) - p).norm() <= tol) return false;
+    const Vec3 a = A - p, b = B - p, c = C - p;
+    const double la = a.norm(), lb = b.norm(), lc = c.norm();
+    solid_angle += 2.0 * std::atan2(a.dot(b.cross(c)), la * lb * lc + a.dot(b) * lc + a.dot(c) * lb + b.dot(c) * la);
+  }
+  return solid_angle / (4.0 * std::numbers::pi) > 0.5;
+}
+
+template <typename Point>
+void check_outside(const Object& object, const std::vector<Point>& points, const std::string& what) {
   for (std::size_t i = 0; i < points.size(); ++i)
     if (inside_object(object, points[i]))
       throw InputError(what + ": finger " + std::to_string(i + 1) + " is inside the object");
 }
 
+}  // namespace
+
+void check_fingers_outside(const Object& object, const std::vector<V2>& points, const std::string& what) {
+  check_outside(object, points, what);
+}
+
+void check_fingers_outside(const Object& object, const std::vector<Vec3>& points, const std::string& what) {
+  check_outside(object, points, what);
+}
 // The workspace cell of each finger (normalized), -1 outside the box.
-std::vector<int> RobustCaging::Impl::locate_fingers(const std::vector<V2>& x) const {
+template <int D>
+std::vector<int> RobustEngine<D>::locate_fingers(const std::vector<Vec>& x) const {
   std::vector<int> c(n);
   for (int i = 0; i < n; ++i) {
     c[i] = cx.locate(x[i], 1e-9);
@@ -581,7 +678,8 @@ std::vector<int> RobustCaging::Impl::locate_fingers(const std::vector<V2>& x) co
   return c;
 }
 
-void RobustCaging::Impl::run(const RobustOptions& options) {
+template <int D>
+void RobustEngine<D>::run(const RobustOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   evaluate_nodes(options.threads);
   propagate();
@@ -594,81 +692,112 @@ void RobustCaging::Impl::run(const RobustOptions& options) {
   r.norm = options.norm;
   r.m = options.m;
   r.M = options.M;
-  r.formation = options.formation;
+  r.dimension = D;
+  if constexpr (D == 2) r.formation = options.formation;
+  else r.formation_3d = options.formation_3d;
   r.stats.lower_seconds += std::chrono::duration<double>(lower_done - start).count();
   r.stats.upper_seconds = std::chrono::duration<double>(end - lower_done).count();
   r.stats.seconds = r.stats.lower_seconds + r.stats.upper_seconds;
 }
 
-RobustCaging::RobustCaging(const Object& object, const RobustOptions& options) : impl_(std::make_unique<Impl>()) {
+// The placement's fingers in the user's frame: D finite coordinates each.
+template <int D>
+std::vector<Eigen::Matrix<double, D, 1>> placement_points(const Placement& placement, int fingers) {
+  if (static_cast<int>(placement.size()) != fingers)
+    throw InputError("--placement: " + std::to_string(placement.size()) + " fingers for a formation of " +
+                     std::to_string(fingers));
+  std::vector<Eigen::Matrix<double, D, 1>> user(fingers);
+  for (int i = 0; i < fingers; ++i) {
+    if (placement[i].size() != D)
+      throw InputError(D == 2 ? "--placement: robust caging is 2D (x,y per finger)"
+                              : "--placement: the object is 3D (x,y,z per finger)");
+    user[i] = placement[i];
+    if (!user[i].allFinite()) throw InputError("--placement: finger " + std::to_string(i + 1) + " is not finite");
+  }
+  return user;
+}
+
+template <int D>
+RobustAnswer RobustEngine<D>::query(const Placement& placement) const {
+  const std::vector<Vec> user = placement_points<D>(placement, n);
+  std::vector<Vec> x(n);
+  for (int i = 0; i < n; ++i) x[i] = normalization.to_normalized(user[i]);
+  check_fingers_outside(object, user, "--placement");
+  const double scale = normalization.scale;
+  RobustAnswer a;
+  const double delta = deformation_exact(formation, x, norm);
+  a.deformation = delta * scale;
+  const std::vector<int> cells = locate_fingers(x);
+  double tol = 0.0;
+  if (std::find(cells.begin(), cells.end(), -1) == cells.end()) {
+    long K = 0;
+    for (int i = 0; i < n; ++i) K += cells[i] * power[i];
+    tol = lower_star(K, x);
+    a.capped = tol >= cap;
+    // The set: a kept upper node of K whose fixed rotation keeps x below
+    // the tolerances (the segment to the node stays below them: convexity).
+    for (const auto& u : upper_nodes) {
+      if (u.cell != K || u.set < 0 || a.solution_set) continue;
+      if (deformation_at_rotation(formation, x, samples[u.sample].origin, norm) < std::min(tol, u.tolerance) - kMargin)
+        a.solution_set = u.set;
+    }
+  } else {
+    tol = deformation_lower(formation, x, norm, m);  // outside the box: it escapes at its own level
+  }
+  a.tolerance = tol * scale;
+  a.caged = delta < tol - kMargin;
+  // Shape bounds: a finger inside P+ may be inside the actual object.
+  if (outer)
+    for (const auto& p : user)
+      if (inside_object(*outer, p)) a.caged = false, a.solution_set.reset(), a.fingers_in_outer = true;
+  return a;
+}
+
+// One engine per dimension; the object's (or the bounds') dimension picks it.
+struct RobustCaging::Impl {
+  std::unique_ptr<RobustEngine<2>> planar;
+  std::unique_ptr<RobustEngine<3>> spatial;
+};
+
+namespace {
+
+template <int D>
+std::unique_ptr<RobustEngine<D>> make_engine(const Object& object, const ShapeBounds* bounds,
+                                             const RobustOptions& options) {
   const auto start = std::chrono::steady_clock::now();
-  Impl& e = *impl_;
-  e.validate(object, options);
-  e.object = object;
-  e.build_cells(&object, nullptr, options);
-  e.result.stats.lower_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  e.run(options);
+  auto e = std::make_unique<RobustEngine<D>>();
+  e->validate(object, options);
+  if (bounds != nullptr) validate_shape_bounds(*bounds);
+  e->object = object;
+  if (bounds != nullptr) e->outer = bounds->outer;
+  e->build_cells(bounds != nullptr ? nullptr : &object, bounds, options);
+  e->result.stats.lower_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  e->run(options);
+  return e;
+}
+
+}  // namespace
+
+RobustCaging::RobustCaging(const Object& object, const RobustOptions& options) : impl_(std::make_unique<Impl>()) {
+  if (object.dimension == 3) impl_->spatial = make_engine<3>(object, nullptr, options);
+  else impl_->planar = make_engine<2>(object, nullptr, options);
 }
 
 RobustCaging::RobustCaging(const ShapeBounds& bounds, const RobustOptions& options) : impl_(std::make_unique<Impl>()) {
-  const auto start = std::chrono::steady_clock::now();
-  Impl& e = *impl_;
-  e.validate(bounds.inner, options);
-  validate_shape_bounds(bounds);
-  e.object = bounds.inner;
-  e.outer = bounds.outer;
-  e.build_cells(nullptr, &bounds, options);
-  e.result.stats.lower_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  e.run(options);
+  if (bounds.inner.dimension == 3) impl_->spatial = make_engine<3>(bounds.inner, &bounds, options);
+  else impl_->planar = make_engine<2>(bounds.inner, &bounds, options);
 }
 
 RobustCaging::~RobustCaging() = default;
 RobustCaging::RobustCaging(RobustCaging&&) noexcept = default;
 RobustCaging& RobustCaging::operator=(RobustCaging&&) noexcept = default;
 
-const RobustResult& RobustCaging::result() const { return impl_->result; }
+const RobustResult& RobustCaging::result() const {
+  return impl_->planar ? impl_->planar->result : impl_->spatial->result;
+}
 
 RobustAnswer RobustCaging::query(const Placement& placement) const {
-  const Impl& e = *impl_;
-  if (static_cast<int>(placement.size()) != e.n)
-    throw InputError("--placement: " + std::to_string(placement.size()) + " fingers for a formation of " +
-                     std::to_string(e.n));
-  std::vector<V2> user(e.n), x(e.n);
-  for (int i = 0; i < e.n; ++i) {
-    if (placement[i].size() != 2) throw InputError("--placement: robust caging is 2D (x,y per finger)");
-    user[i] = placement[i];
-    if (!user[i].allFinite()) throw InputError("--placement: finger " + std::to_string(i + 1) + " is not finite");
-    x[i] = e.normalization.to_normalized(user[i]);
-  }
-  check_fingers_outside(e.object, user, "--placement");
-  const double scale = e.normalization.scale;
-  RobustAnswer a;
-  const double delta = deformation_exact(e.formation, x, e.norm);
-  a.deformation = delta * scale;
-  const std::vector<int> cells = e.locate_fingers(x);
-  double tol = 0.0;
-  if (std::find(cells.begin(), cells.end(), -1) == cells.end()) {
-    long K = 0;
-    for (int i = 0; i < e.n; ++i) K += cells[i] * e.power[i];
-    tol = e.lower_star(K, x);
-    a.capped = tol >= e.cap;
-    // The set: a kept upper node of K whose fixed rotation keeps x below
-    // the tolerances (the segment to the node stays below them: convexity).
-    for (const auto& u : e.upper_nodes) {
-      if (u.cell != K || u.set < 0 || a.solution_set) continue;
-      if (deformation_at_rotation(e.formation, x, e.samples[u.sample].origin, e.norm) < std::min(tol, u.tolerance) - kMargin)
-        a.solution_set = u.set;
-    }
-  } else {
-    tol = deformation_lower(e.formation, x, e.norm, e.m);  // outside the box: it escapes at its own level
-  }
-  a.tolerance = tol * scale;
-  a.caged = delta < tol - kMargin;
-  // Shape bounds: a finger inside P+ may be inside the actual object.
-  if (e.outer)
-    for (const auto& p : user)
-      if (inside_object(*e.outer, p)) a.caged = false, a.solution_set.reset(), a.fingers_in_outer = true;
-  return a;
+  return impl_->planar ? impl_->planar->query(placement) : impl_->spatial->query(placement);
 }
 
 }  // namespace caging

@@ -5,6 +5,9 @@
 #include <limits>
 #include <numbers>
 
+#include <Eigen/Geometry>
+#include <Eigen/LU>
+
 #include "caging/solvers/deformation_subproblem.h"
 #include "caging/support/error.h"
 
@@ -43,11 +46,87 @@ Eigen::Vector2d Formation::placed(int i, const Eigen::Vector2d& r, const Eigen::
   return Eigen::Vector2d(o.x() * r.x() - o.y() * r.y(), o.y() * r.x() + o.x() * r.y()) + t;
 }
 
-double Formation::diameter() const {
+Eigen::Vector2d Formation::rotated(const Eigen::Vector2d& p, const Eigen::Vector2d& r) {
+  return Eigen::Vector2d(p.x() * r.x() - p.y() * r.y(), p.y() * r.x() + p.x() * r.y());
+}
+
+Eigen::Matrix2d Formation::lever(const Eigen::Vector2d& p) {
+  Eigen::Matrix2d A;
+  A.col(0) = p;
+  A.col(1) = Eigen::Vector2d(-p.y(), p.x());
+  return A;
+}
+
+namespace {
+
+template <typename Point>
+double diameter_of(const std::vector<Point>& points) {
   double d = 0.0;
   for (const auto& p : points)
     for (const auto& q : points) d = std::max(d, (p - q).norm());
   return d;
+}
+
+}  // namespace
+
+double Formation::diameter() const { return diameter_of(points); }
+
+void AxisFormation::set_axis(const Eigen::Vector3d& a) {
+  if (!a.allFinite()) throw InputError("--axis: not finite");
+  if (!(a.norm() > 0.0)) throw InputError("--axis: the zero vector is no axis");
+  axis_ = a.normalized();
+  // u: the coordinate axis least aligned with a, made orthogonal to it (the
+  // first such, so a = z gives u = x and v = y).
+  int k = 0;
+  for (int c = 1; c < 3; ++c)
+    if (std::abs(axis_(c)) < std::abs(axis_(k))) k = c;
+  const Eigen::Vector3d e = Eigen::Vector3d::Unit(k);
+  u_ = (e - e.dot(axis_) * axis_).normalized();
+  v_ = axis_.cross(u_);
+}
+
+Eigen::Vector3d AxisFormation::placed(int i, const Eigen::Vector2d& r, const Eigen::Vector3d& t) const {
+  return rotated(points[i], r) + t;
+}
+
+Eigen::Vector3d AxisFormation::rotated(const Eigen::Vector3d& p, const Eigen::Vector2d& r) const {
+  return lever(p) * r + along(p);
+}
+
+Eigen::Matrix<double, 3, 2> AxisFormation::lever(const Eigen::Vector3d& p) const {
+  const double alpha = p.dot(u_), beta = p.dot(v_);
+  Eigen::Matrix<double, 3, 2> L;
+  L.col(0) = alpha * u_ + beta * v_;
+  L.col(1) = alpha * v_ - beta * u_;
+  return L;
+}
+
+Eigen::Vector3d AxisFormation::along(const Eigen::Vector3d& p) const { return p.dot(axis_) * axis_; }
+
+double AxisFormation::diameter() const { return diameter_of(points); }
+
+Eigen::Vector3d parse_axis(const std::string& text) {
+  if (text == "x") return Eigen::Vector3d::UnitX();
+  if (text == "y") return Eigen::Vector3d::UnitY();
+  if (text == "z") return Eigen::Vector3d::UnitZ();
+  Eigen::Vector3d a = Eigen::Vector3d::Zero();
+  std::size_t at = 0;
+  for (int k = 0; k < 3; ++k) {
+    const std::size_t end = k < 2 ? text.find(',', at) : text.size();
+    if (end == std::string::npos) throw InputError("--axis: '" + text + "' is not x, y, z or ax,ay,az");
+    const std::string item = text.substr(at, end - at);
+    std::size_t used = 0;
+    try {
+      a(k) = std::stod(item, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (item.empty() || used != item.size()) throw InputError("--axis: '" + text + "' is not x, y, z or ax,ay,az");
+    at = end + 1;
+  }
+  if (!a.allFinite()) throw InputError("--axis: not finite");
+  if (!(a.norm() > 0.0)) throw InputError("--axis: the zero vector is no axis");
+  return a;
 }
 
 std::vector<std::vector<Eigen::Vector2d>> rotation_pieces(int m) {
@@ -118,7 +197,77 @@ Circle enclosing_circle(const std::vector<Eigen::Vector2d>& p) {
   return c;
 }
 
-double sum_of_distances(const std::vector<Eigen::Vector2d>& p, const Eigen::Vector2d& t) {
+// The smallest ball through every point of `support` (1 to 4 affinely
+// independent points), centred in their affine hull: c = p_0 + sum_k l_k
+// e_k with e_k = p_k - p_0 solves G l = diag(G) / 2, G the Gram matrix of
+// the e_k. Radius -1 when the points are affinely dependent.
+struct Ball {
+  Eigen::Vector3d c = Eigen::Vector3d::Zero();
+  double r = -1.0;
+};
+
+Ball ball_through(const std::vector<Eigen::Vector3d>& p, const std::vector<int>& support) {
+  const int k = static_cast<int>(support.size()) - 1;
+  const Eigen::Vector3d& p0 = p[support[0]];
+  if (k == 0) return {p0, 0.0};
+  Eigen::Matrix3d E = Eigen::Matrix3d::Zero();
+  for (int j = 0; j < k; ++j) E.col(j) = p[support[j + 1]] - p0;
+  const Eigen::MatrixXd G = E.leftCols(k).transpose() * E.leftCols(k);
+  const Eigen::VectorXd rhs = G.diagonal() / 2.0;
+  Eigen::FullPivLU<Eigen::MatrixXd> lu(G);
+  lu.setThreshold(1e-12);
+  if (lu.rank() < k) return {};
+  const Eigen::Vector3d c = p0 + E.leftCols(k) * lu.solve(rhs);
+  return {c, (c - p0).norm()};
+}
+
+// Smallest enclosing ball in 3D: the least ball through a support set of at
+// most 4 of the points that holds them all (the optimum is one such: its
+// centre lies in the hull of the points on its sphere). Enumerating the
+// subsets is O(n^5), nothing for a hand's few fingers; deterministic. Any
+// ball's centre is a feasible translation, so the value stays an upper
+// value even where rounding picks a slightly larger ball.
+Ball enclosing_ball(const std::vector<Eigen::Vector3d>& p) {
+  const int n = static_cast<int>(p.size());
+  // Holding is judged to rounding of the points' spread (a ball through
+  // points a few ulps apart is computed to that scale only).
+  double spread = 0.0;
+  for (const auto& q : p) spread = std::max(spread, (q - p[0]).norm());
+  const double slack = 1e-12 * spread + 1e-300;
+  // Never empty: the ball about the centroid through the farthest point.
+  Ball best;
+  for (const auto& q : p) best.c += q / static_cast<double>(n);
+  best.r = 0.0;
+  for (const auto& q : p) best.r = std::max(best.r, (q - best.c).norm());
+  std::vector<int> support;
+  auto consider = [&] {
+    const Ball b = ball_through(p, support);
+    if (b.r < 0.0 || b.r >= best.r) return;
+    for (const auto& q : p)
+      if ((q - b.c).norm() > b.r + slack) return;
+    best = b;
+  };
+  for (int a = 0; a < n; ++a) {
+    support = {a};
+    consider();
+    for (int b = a + 1; b < n; ++b) {
+      support = {a, b};
+      consider();
+      for (int c = b + 1; c < n; ++c) {
+        support = {a, b, c};
+        consider();
+        for (int d = c + 1; d < n; ++d) {
+          support = {a, b, c, d};
+          consider();
+        }
+      }
+    }
+  }
+  return best;
+}
+
+template <typename Point>
+double sum_of_distances(const std::vector<Point>& p, const Point& t) {
   double s = 0.0;
   for (const auto& q : p) s += (q - t).norm();
   return s;
@@ -126,12 +275,13 @@ double sum_of_distances(const std::vector<Eigen::Vector2d>& p, const Eigen::Vect
 
 // Geometric median by Weiszfeld's iteration from the mean; each data point
 // is tried too (the median may sit on one, where the iteration stalls).
-Eigen::Vector2d geometric_median(const std::vector<Eigen::Vector2d>& p) {
-  Eigen::Vector2d t = Eigen::Vector2d::Zero();
+template <typename Point>
+Point geometric_median(const std::vector<Point>& p) {
+  Point t = Point::Zero();
   for (const auto& q : p) t += q;
   t /= static_cast<double>(p.size());
   for (int it = 0; it < 200; ++it) {
-    Eigen::Vector2d num = Eigen::Vector2d::Zero();
+    Point num = Point::Zero();
     double den = 0.0;
     bool on_point = false;
     for (const auto& q : p) {
@@ -144,7 +294,7 @@ Eigen::Vector2d geometric_median(const std::vector<Eigen::Vector2d>& p) {
       den += 1.0 / d;
     }
     if (on_point || den == 0.0) break;
-    const Eigen::Vector2d next = num / den;
+    const Point next = num / den;
     const double moved = (next - t).norm();
     t = next;
     if (moved <= 1e-13 * (1.0 + t.norm())) break;
@@ -155,63 +305,100 @@ Eigen::Vector2d geometric_median(const std::vector<Eigen::Vector2d>& p) {
   return t;
 }
 
-}  // namespace
-
-double deformation_at_rotation(const Formation& o, const std::vector<Eigen::Vector2d>& x, const Eigen::Vector2d& r,
-                               DeformationNorm norm, Eigen::Vector2d* translation) {
-  const int n = o.size();
-  // z_i = x_i - (o_i o_i^perp) r: the displacement of finger i is |z_i - t|.
-  std::vector<Eigen::Vector2d> z(n);
-  for (int i = 0; i < n; ++i) z[i] = x[i] - o.placed(i, r, Eigen::Vector2d::Zero());
+// The best translation for a fixed rotation: the mean (p = 2), the centre
+// of the smallest enclosing circle or ball (p = infinity), the geometric
+// median (p = 1).
+Eigen::Vector2d best_translation(const std::vector<Eigen::Vector2d>& z, DeformationNorm norm) {
   Eigen::Vector2d t = Eigen::Vector2d::Zero();
   switch (norm) {
     case DeformationNorm::kTwo:
       for (const auto& q : z) t += q;
-      t /= n;
+      t /= static_cast<double>(z.size());
       break;
     case DeformationNorm::kInf: t = enclosing_circle(z).c; break;
     case DeformationNorm::kOne: t = geometric_median(z); break;
   }
+  return t;
+}
+
+Eigen::Vector3d best_translation(const std::vector<Eigen::Vector3d>& z, DeformationNorm norm) {
+  Eigen::Vector3d t = Eigen::Vector3d::Zero();
+  switch (norm) {
+    case DeformationNorm::kTwo:
+      for (const auto& q : z) t += q;
+      t /= static_cast<double>(z.size());
+      break;
+    case DeformationNorm::kInf: t = enclosing_ball(z).c; break;
+    case DeformationNorm::kOne: t = geometric_median(z); break;
+  }
+  return t;
+}
+
+template <typename F>
+using PointOf = Eigen::Matrix<double, F::kDimension, 1>;
+
+template <typename F>
+double at_rotation(const F& o, const std::vector<PointOf<F>>& x, const Eigen::Vector2d& r, DeformationNorm norm,
+                   PointOf<F>* translation) {
+  const int n = o.size();
+  // z_i = x_i - (o_i o_i^perp) r: the displacement of finger i is |z_i - t|.
+  std::vector<PointOf<F>> z(n);
+  for (int i = 0; i < n; ++i) z[i] = x[i] - o.placed(i, r, PointOf<F>::Zero());
+  const PointOf<F> t = best_translation(z, norm);
   if (translation != nullptr) *translation = t;
   std::vector<double> d(n);
   for (int i = 0; i < n; ++i) d[i] = (z[i] - t).norm();
   return norm_of(norm, d);
 }
 
-namespace {
-
 // Procrustes: with centred o' and x', sum |A'_i r - x'_i|^2 = s |r|^2 -
 // 2 r . b + sum |x'_i|^2 (s = sum |o'_i|^2, b = sum A'_i^T x'_i), least
-// over unit r at r = b / |b|.
-double procrustes(const Formation& o, const std::vector<Eigen::Vector2d>& x, Eigen::Vector2d* rotation) {
+// over unit r at r = b / |b|. 3D: A'_i = L(o'_i), whose columns are
+// orthogonal to the axis, so the offsets along it do not enter b (see the
+// header).
+template <typename F>
+double procrustes(const F& o, const std::vector<PointOf<F>>& x, Eigen::Vector2d* rotation) {
   const int n = o.size();
-  Eigen::Vector2d om = Eigen::Vector2d::Zero(), xm = Eigen::Vector2d::Zero();
+  PointOf<F> om = PointOf<F>::Zero(), xm = PointOf<F>::Zero();
   for (int i = 0; i < n; ++i) om += o.points[i], xm += x[i];
   om /= n;
   xm /= n;
   Eigen::Vector2d b = Eigen::Vector2d::Zero();
   for (int i = 0; i < n; ++i) {
-    const Eigen::Vector2d op = o.points[i] - om, xp = x[i] - xm;
-    b += Eigen::Vector2d(op.dot(xp), Eigen::Vector2d(-op.y(), op.x()).dot(xp));
+    const PointOf<F> op = o.points[i] - om, xp = x[i] - xm;
+    b += o.lever(op).transpose() * xp;
   }
   const Eigen::Vector2d r = b.norm() > 0.0 ? Eigen::Vector2d(b / b.norm()) : Eigen::Vector2d(1.0, 0.0);
   if (rotation != nullptr) *rotation = r;
   // Summed directly (s - 2 |b| + sum |x'|^2 cancels to rounding noise near
   // 0), with the best translation t = mean(x) - (rotated mean(o)).
-  const Eigen::Vector2d t = xm - Eigen::Vector2d(om.x() * r.x() - om.y() * r.y(), om.y() * r.x() + om.x() * r.y());
+  const PointOf<F> t = xm - o.rotated(om, r);
   double sum = 0.0;
   for (int i = 0; i < n; ++i) sum += (o.placed(i, r, t) - x[i]).squaredNorm();
   return std::sqrt(sum);
 }
 
-double at_angle(const Formation& o, const std::vector<Eigen::Vector2d>& x, DeformationNorm norm, double a) {
+}  // namespace
+
+double deformation_at_rotation(const Formation& o, const std::vector<Eigen::Vector2d>& x, const Eigen::Vector2d& r,
+                               DeformationNorm norm, Eigen::Vector2d* translation) {
+  return at_rotation(o, x, r, norm, translation);
+}
+
+double deformation_at_rotation(const AxisFormation& o, const std::vector<Eigen::Vector3d>& x, const Eigen::Vector2d& r,
+                               DeformationNorm norm, Eigen::Vector3d* translation) {
+  return at_rotation(o, x, r, norm, translation);
+}
+
+namespace {
+
+template <typename F>
+double at_angle(const F& o, const std::vector<PointOf<F>>& x, DeformationNorm norm, double a) {
   return deformation_at_rotation(o, x, Eigen::Vector2d(std::cos(a), std::sin(a)), norm);
 }
 
-}  // namespace
-
-double deformation_exact(const Formation& o, const std::vector<Eigen::Vector2d>& x, DeformationNorm norm,
-                         Eigen::Vector2d* rotation) {
+template <typename F>
+double exact(const F& o, const std::vector<PointOf<F>>& x, DeformationNorm norm, Eigen::Vector2d* rotation) {
   if (norm == DeformationNorm::kTwo) return procrustes(o, x, rotation);
   constexpr int kSamples = 1024;
   constexpr int kRefined = 8;
@@ -236,16 +423,19 @@ double deformation_exact(const Formation& o, const std::vector<Eigen::Vector2d>&
   return best;
 }
 
-double deformation_upper(const Formation& o, const std::vector<Eigen::Vector2d>& x, DeformationNorm norm, int M) {
+template <typename F>
+double upper(const F& o, const std::vector<PointOf<F>>& x, DeformationNorm norm, int M) {
   double best = std::numeric_limits<double>::infinity();
-  for (const auto& r : rotation_samples(M)) best = std::min(best, deformation_at_rotation(o, x, r, norm));
+  for (const auto& r : rotation_samples(M)) best = std::min(best, at_rotation(o, x, r, norm, nullptr));
   return best;
 }
 
-double deformation_lower(const Formation& o, const std::vector<Eigen::Vector2d>& x, DeformationNorm norm, int m) {
-  std::vector<ConvexRegion> points;
-  for (const auto& p : x) points.push_back(make_convex_region({p}));
-  DeformationSubproblem pb;
+template <typename F>
+double lower(const F& o, const std::vector<PointOf<F>>& x, DeformationNorm norm, int m) {
+  constexpr int D = F::kDimension;
+  std::vector<ConvexRegionOf<D>> points;
+  for (const auto& p : x) points.push_back(make_convex_region(std::vector<PointOf<F>>{p}));
+  DeformationSubproblemOf<D> pb;
   pb.formation = &o;
   pb.norm = norm;
   for (const auto& p : points) pb.fingers.push_back(&p);
@@ -256,6 +446,34 @@ double deformation_lower(const Formation& o, const std::vector<Eigen::Vector2d>&
     best = std::min(best, solve_deformation_subproblem(pb).lower);
   }
   return best;
+}
+
+}  // namespace
+
+double deformation_exact(const Formation& o, const std::vector<Eigen::Vector2d>& x, DeformationNorm norm,
+                         Eigen::Vector2d* rotation) {
+  return exact(o, x, norm, rotation);
+}
+
+double deformation_exact(const AxisFormation& o, const std::vector<Eigen::Vector3d>& x, DeformationNorm norm,
+                         Eigen::Vector2d* rotation) {
+  return exact(o, x, norm, rotation);
+}
+
+double deformation_upper(const Formation& o, const std::vector<Eigen::Vector2d>& x, DeformationNorm norm, int M) {
+  return upper(o, x, norm, M);
+}
+
+double deformation_upper(const AxisFormation& o, const std::vector<Eigen::Vector3d>& x, DeformationNorm norm, int M) {
+  return upper(o, x, norm, M);
+}
+
+double deformation_lower(const Formation& o, const std::vector<Eigen::Vector2d>& x, DeformationNorm norm, int m) {
+  return lower(o, x, norm, m);
+}
+
+double deformation_lower(const AxisFormation& o, const std::vector<Eigen::Vector3d>& x, DeformationNorm norm, int m) {
+  return lower(o, x, norm, m);
 }
 
 }  // namespace caging

@@ -6,31 +6,70 @@
 #include <limits>
 
 #include <Eigen/Cholesky>
+#include <Eigen/Geometry>
 
 namespace caging {
 
-Eigen::Vector2d ConvexRegion::point(const Eigen::Vector2d& xi) const {
-  Eigen::Vector2d p = origin;
+template <int D>
+typename ConvexRegionOf<D>::Point ConvexRegionOf<D>::point(const Point& xi) const {
+  Point p = origin;
   for (int k = 0; k < dim; ++k) p += basis.col(k) * xi(k);
   return p;
 }
 
-Eigen::Vector2d ConvexRegion::closest(const Eigen::Vector2d& p) const {
+template <int D>
+typename ConvexRegionOf<D>::Point ConvexRegionOf<D>::closest(const Point& p) const {
   if (vertices.size() == 1) return vertices[0];
+  if (dim == 3) return near_point_of_polytope(p);
   if (dim == 2) {
+    // 2D polygons are in world coordinates (basis I); a 3D polygon's basis
+    // is an orthonormal frame of its plane, so xi is p's projection there.
+    Point xi = p, projection = p;
+    if constexpr (D == 3) {
+      xi = Point::Zero();
+      xi.template head<2>() = basis.template leftCols<2>().transpose() * (p - origin);
+      projection = point(xi);
+    }
     bool inside = true;
-    for (std::size_t k = 0; k < rows.size() && inside; ++k) inside = rows[k].dot(p) <= offsets[k];
-    if (inside) return p;
+    for (std::size_t k = 0; k < rows.size() && inside; ++k) inside = rows[k].dot(xi) <= offsets[k];
+    if (inside) return projection;
   }
-  Eigen::Vector2d best = vertices[0];
+  Point best = vertices[0];
   const std::size_t edges = vertices.size() == 2 ? 1 : vertices.size();
   for (std::size_t k = 0; k < edges; ++k) {
-    const Eigen::Vector2d a = vertices[k], d = vertices[(k + 1) % vertices.size()] - a;
+    const Point a = vertices[k], d = vertices[(k + 1) % vertices.size()] - a;
     const double s = std::clamp((p - a).dot(d) / d.squaredNorm(), 0.0, 1.0);
     if ((a + s * d - p).squaredNorm() < (best - p).squaredNorm()) best = a + s * d;
   }
   return best;
 }
+
+// Dykstra's alternating projections onto the rows' half-spaces (they
+// converge to the closest point of their intersection), then the point is
+// pulled along the segment to the interior point `start` until every row
+// holds, so that the result lies in the region whatever the iterations left.
+template <int D>
+typename ConvexRegionOf<D>::Point ConvexRegionOf<D>::near_point_of_polytope(const Point& p) const {
+  constexpr int kSweeps = 60;
+  Point q = p;
+  std::vector<Point> correction(rows.size(), Point::Zero());
+  for (int sweep = 0; sweep < kSweeps; ++sweep)
+    for (std::size_t k = 0; k < rows.size(); ++k) {
+      const Point y = q + correction[k];
+      const double excess = rows[k].dot(y) - offsets[k];
+      q = excess > 0.0 ? Point(y - excess / rows[k].squaredNorm() * rows[k]) : y;
+      correction[k] = y - q;
+    }
+  double lambda = 1.0;  // q = start + lambda (q - start) stays in every half-space
+  for (std::size_t k = 0; k < rows.size(); ++k) {
+    const double towards = rows[k].dot(q - start), room = offsets[k] - rows[k].dot(start);
+    if (towards > room) lambda = std::min(lambda, room / towards);
+  }
+  return start + lambda * (q - start);
+}
+
+template struct ConvexRegionOf<2>;
+template struct ConvexRegionOf<3>;
 
 namespace {
 
@@ -58,8 +97,8 @@ std::vector<Eigen::Vector2d> convex_hull(std::vector<Eigen::Vector2d> q) {
 
 }  // namespace
 
-ConvexRegion make_convex_region(const std::vector<Eigen::Vector2d>& points) {
-  ConvexRegion region;
+ConvexRegionOf<2> make_convex_region(const std::vector<Eigen::Vector2d>& points) {
+  ConvexRegionOf<2> region;
   region.origin = points.front();
   double size = 0.0;
   for (const auto& p : points) size = std::max(size, (p - points.front()).norm());
@@ -104,20 +143,113 @@ ConvexRegion make_convex_region(const std::vector<Eigen::Vector2d>& points) {
 
 namespace {
 
-// One displacement Delta_bi = J y + d (2-vector affine in the variables).
-// Sparse: at most 6 columns (the finger's xi, the rotation's xi, t).
-struct Displacement {
-  int count = 0;
-  std::array<int, 6> cols{};
-  std::array<Eigen::Vector2d, 6> vals{};
-  Eigen::Vector2d d = Eigen::Vector2d::Zero();
+// The facet planes of the hull of full-dimensional points: every plane
+// through three of them with all points on its closed side (within tol),
+// outward, each kept once.
+void add_facet_rows(const std::vector<Eigen::Vector3d>& p, double size, ConvexRegionOf<3>& region) {
+  const double tol = 1e-9 * size;
+  const std::size_t n = p.size();
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t j = i + 1; j < n; ++j)
+      for (std::size_t k = j + 1; k < n; ++k) {
+        Eigen::Vector3d normal = (p[j] - p[i]).cross(p[k] - p[i]);
+        if (normal.norm() <= 1e-9 * size * size) continue;
+        normal.normalize();
+        double offset = normal.dot(p[i]), above = -std::numeric_limits<double>::infinity(), below = -above;
+        for (const auto& q : p) above = std::max(above, normal.dot(q) - offset), below = std::min(below, normal.dot(q) - offset);
+        if (above > tol && below < -tol) continue;  // points on both sides: no facet
+        if (above > tol) normal = -normal, offset = -offset;
+        bool seen = false;
+        for (std::size_t r = 0; r < region.rows.size() && !seen; ++r)
+          seen = (region.rows[r] - normal).norm() <= 1e-9 && std::abs(region.offsets[r] - offset) <= tol;
+        if (seen) continue;
+        region.rows.push_back(normal);
+        region.offsets.push_back(offset);
+      }
+}
 
-  void add(int col, const Eigen::Vector2d& v) {
+}  // namespace
+
+template <typename Point>
+  requires std::same_as<Point, Eigen::Vector3d>
+ConvexRegionOf<3> make_convex_region(const std::vector<Point>& points) {
+  using V3 = Eigen::Vector3d;
+  ConvexRegionOf<3> region;
+  region.origin = points.front();
+  double size = 0.0;
+  for (const auto& p : points) size = std::max(size, (p - points.front()).norm());
+  region.vertices = {points.front()};
+  if (size <= 1e-12 * (1.0 + points.front().norm())) return region;  // a point
+  V3 a = points.front(), b = a;
+  double best = -1.0;
+  for (const auto& p : points)
+    for (const auto& q : points)
+      if ((p - q).squaredNorm() > best) best = (p - q).squaredNorm(), a = p, b = q;
+  const V3 e1 = (b - a).normalized();
+  V3 c = a;
+  double width = 0.0;
+  for (const auto& p : points)
+    if (const double w = ((p - a) - (p - a).dot(e1) * e1).norm(); w > width) width = w, c = p;
+  const double length = (b - a).norm();
+  if (width <= 1e-12 * length) {  // a segment: a + xi (b - a), 0 <= xi <= 1
+    region.dim = 1;
+    region.origin = a;
+    region.basis.col(0) = b - a;
+    region.rows = {V3::UnitX(), -V3::UnitX()};
+    region.offsets = {1.0, 0.0};
+    region.start = V3(0.5, 0.0, 0.0);
+    region.vertices = {a, b};
+    return region;
+  }
+  const V3 e2 = ((c - a) - (c - a).dot(e1) * e1).normalized(), normal = e1.cross(e2);
+  double thickness = 0.0;
+  for (const auto& p : points) thickness = std::max(thickness, std::abs((p - a).dot(normal)));
+  if (thickness <= 1e-12 * length) {  // a polygon: its 2D hull in the frame (e1, e2) at a
+    std::vector<Eigen::Vector2d> planar;
+    for (const auto& p : points) planar.emplace_back((p - a).dot(e1), (p - a).dot(e2));
+    const ConvexRegionOf<2> flat = make_convex_region(planar);
+    // Lifted as it is (a polygon: origin a, basis (e1, e2), orthonormal).
+    region.dim = flat.dim;
+    region.origin = a + flat.origin.x() * e1 + flat.origin.y() * e2;
+    for (int k = 0; k < flat.dim; ++k) region.basis.col(k) = flat.basis(0, k) * e1 + flat.basis(1, k) * e2;
+    for (const auto& r : flat.rows) region.rows.emplace_back(r.x(), r.y(), 0.0);
+    region.offsets = flat.offsets;
+    region.start = V3(flat.start.x(), flat.start.y(), 0.0);
+    region.vertices.clear();
+    for (const auto& v : flat.vertices) region.vertices.push_back(a + v.x() * e1 + v.y() * e2);
+    return region;
+  }
+  region.dim = 3;
+  region.origin = V3::Zero();
+  region.basis = Eigen::Matrix3d::Identity();
+  add_facet_rows(points, length, region);
+  V3 mean = V3::Zero();
+  for (const auto& p : points) mean += p;
+  region.start = mean / static_cast<double>(points.size());
+  region.vertices = points;
+  return region;
+}
+
+template ConvexRegionOf<3> make_convex_region<Eigen::Vector3d>(const std::vector<Eigen::Vector3d>& points);
+
+namespace {
+
+// One displacement Delta_bi = J y + d (D-vector affine in the variables).
+// Sparse: at most 8 columns (the finger's xi, the rotation's xi, t).
+template <int D>
+struct Displacement {
+  using Point = Eigen::Matrix<double, D, 1>;
+  int count = 0;
+  std::array<int, 8> cols{};
+  std::array<Point, 8> vals{};
+  Point d = Point::Zero();
+
+  void add(int col, const Point& v) {
     cols[count] = col;
     vals[count++] = v;
   }
-  [[nodiscard]] Eigen::Vector2d at(const Eigen::VectorXd& y) const {
-    Eigen::Vector2d u = d;
+  [[nodiscard]] Point at(const Eigen::VectorXd& y) const {
+    Point u = d;
     for (int k = 0; k < count; ++k) u += vals[k] * y(cols[k]);
     return u;
   }
@@ -134,10 +266,11 @@ struct Row {
   double offset = 0.0;
 };
 
+template <int D>
 struct Program {
   int N = 0;
   int objective = 0;  // minimize y[objective]
-  std::vector<Displacement> displacements;
+  std::vector<Displacement<D>> displacements;
   std::vector<NormCone> cones;
   std::vector<Row> rows;
   Eigen::VectorXd start;
@@ -146,22 +279,24 @@ struct Program {
 
 // Variables: each finger's xi, then per rotation block its xi and t, then
 // the epigraph variables (p = 1: s_bi), the level last.
-Program build_program(const DeformationSubproblem& pb) {
-  const Formation& o = *pb.formation;
+template <int D>
+Program<D> build_program(const DeformationSubproblemOf<D>& pb) {
+  using Point = Eigen::Matrix<double, D, 1>;
+  const FormationOf<D>& o = *pb.formation;
   const int n = o.size();
   const int nb = static_cast<int>(pb.rotations.size());
-  Program prog;
+  Program<D> prog;
   std::vector<int> finger_at(n), rot_at(nb), t_at(nb);
   int N = 0;
   for (int i = 0; i < n; ++i) finger_at[i] = N, N += pb.fingers[i]->dim;
-  for (int b = 0; b < nb; ++b) rot_at[b] = N, N += pb.rotations[b]->dim, t_at[b] = N, N += 2;
+  for (int b = 0; b < nb; ++b) rot_at[b] = N, N += pb.rotations[b]->dim, t_at[b] = N, N += D;
   const int s_at = N;
   if (pb.norm == DeformationNorm::kOne) N += nb * n;
   const int level = N++;
   prog.N = N;
   prog.objective = level;
   prog.start = Eigen::VectorXd::Zero(N);
-  auto add_region_rows = [&](const ConvexRegion& r, int at) {
+  auto add_region_rows = [&](const auto& r, int at) {
     for (std::size_t k = 0; k < r.rows.size(); ++k) {
       Row row;
       for (int c = 0; c < r.dim; ++c) row.entries.emplace_back(at + c, r.rows[k](c));
@@ -172,30 +307,29 @@ Program build_program(const DeformationSubproblem& pb) {
   };
   for (int i = 0; i < n; ++i) add_region_rows(*pb.fingers[i], finger_at[i]);
   for (int b = 0; b < nb; ++b) add_region_rows(*pb.rotations[b], rot_at[b]);
-  // Delta_bi = A_i (c_r + E_r xi_r) + t_b - (c_i + E_i xi_i), A_i = (o_i o_i^perp).
+  // Delta_bi = A_i (c_r + E_r xi_r) + g_i + t_b - (c_i + E_i xi_i), A_i =
+  // (o_i o_i^perp) in 2D, L_i in 3D, g_i = 0 in 2D, (o_i . a) a in 3D.
   double start_level = 0.0;
   for (int b = 0; b < nb; ++b) {
-    const ConvexRegion& rot = *pb.rotations[b];
+    const ConvexRegionOf<2>& rot = *pb.rotations[b];
     const Eigen::Vector2d r0 = rot.point(rot.start.head(2));
-    Eigen::Vector2d t0 = Eigen::Vector2d::Zero();
-    for (int i = 0; i < n; ++i) t0 += pb.fingers[i]->point(pb.fingers[i]->start) - o.placed(i, r0, Eigen::Vector2d::Zero());
+    Point t0 = Point::Zero();
+    for (int i = 0; i < n; ++i) t0 += pb.fingers[i]->point(pb.fingers[i]->start) - o.placed(i, r0, Point::Zero());
     t0 /= n;
-    prog.start.segment<2>(t_at[b]) = t0;
+    prog.start.template segment<D>(t_at[b]) = t0;
     double block = 0.0, sum_sq = 0.0;
     for (int i = 0; i < n; ++i) {
-      const ConvexRegion& f = *pb.fingers[i];
-      Eigen::Matrix2d A;
-      A.col(0) = o.points[i];
-      A.col(1) = Eigen::Vector2d(-o.points[i].y(), o.points[i].x());
-      Displacement D;
-      D.d = A * rot.origin - f.origin;
-      const Eigen::Matrix2d AE = A * rot.basis;
-      for (int c = 0; c < f.dim; ++c) D.add(finger_at[i] + c, Eigen::Vector2d(-f.basis(0, c), -f.basis(1, c)));
-      for (int c = 0; c < rot.dim; ++c) D.add(rot_at[b] + c, Eigen::Vector2d(AE(0, c), AE(1, c)));
-      D.add(t_at[b], Eigen::Vector2d(1.0, 0.0));
-      D.add(t_at[b] + 1, Eigen::Vector2d(0.0, 1.0));
-      const double len = D.at(prog.start).norm();
-      prog.displacements.push_back(std::move(D));
+      const ConvexRegionOf<D>& f = *pb.fingers[i];
+      const Eigen::Matrix<double, D, 2> A = o.lever(o.points[i]);
+      Displacement<D> Dp;
+      if constexpr (D == 3) Dp.d = A * rot.origin + o.along(o.points[i]) - f.origin;
+      else Dp.d = A * rot.origin - f.origin;
+      const Eigen::Matrix<double, D, 2> AE = A * rot.basis;
+      for (int c = 0; c < f.dim; ++c) Dp.add(finger_at[i] + c, -f.basis.col(c));
+      for (int c = 0; c < rot.dim; ++c) Dp.add(rot_at[b] + c, AE.col(c));
+      for (int k = 0; k < D; ++k) Dp.add(t_at[b] + k, Point::Unit(k));
+      const double len = Dp.at(prog.start).norm();
+      prog.displacements.push_back(std::move(Dp));
       const int k = static_cast<int>(prog.displacements.size()) - 1;
       switch (pb.norm) {
         case DeformationNorm::kInf:
@@ -241,8 +375,9 @@ Program build_program(const DeformationSubproblem& pb) {
 
 // The barrier phi (and t y[objective]) with its gradient and Hessian; false
 // outside the domain.
+template <int D>
 struct DeformationBarrier {
-  const Program& prog;
+  const Program<D>& prog;
   double t = 1.0;
 
   [[nodiscard]] bool value(const Eigen::VectorXd& y, double& F) const {
@@ -285,10 +420,10 @@ struct DeformationBarrier {
       gpsi(c.level) = 2.0 * a;
       double q = 0.0;
       for (int k : c.terms) {
-        const Displacement& D = prog.displacements[k];
-        const Eigen::Vector2d u = D.at(y);
+        const Displacement<D>& Dk = prog.displacements[k];
+        const Eigen::Matrix<double, D, 1> u = Dk.at(y);
         q += u.squaredNorm();
-        for (int p = 0; p < D.count; ++p) gpsi(D.cols[p]) -= 2.0 * D.vals[p].dot(u);
+        for (int p = 0; p < Dk.count; ++p) gpsi(Dk.cols[p]) -= 2.0 * Dk.vals[p].dot(u);
       }
       const double psi = a * a - q;
       // gpsi vanishes off the support: the rank-one term over it only.
@@ -298,9 +433,9 @@ struct DeformationBarrier {
         for (int r : c.support) H(p, r) += w * gpsi(r);
       }
       for (int k : c.terms) {
-        const Displacement& D = prog.displacements[k];
-        for (int p = 0; p < D.count; ++p)
-          for (int r = 0; r < D.count; ++r) H(D.cols[p], D.cols[r]) += 2.0 * D.vals[p].dot(D.vals[r]) / psi;
+        const Displacement<D>& Dk = prog.displacements[k];
+        for (int p = 0; p < Dk.count; ++p)
+          for (int r = 0; r < Dk.count; ++r) H(Dk.cols[p], Dk.cols[r]) += 2.0 * Dk.vals[p].dot(Dk.vals[r]) / psi;
       }
       H(c.level, c.level) -= 2.0 / psi;
     }
@@ -313,14 +448,14 @@ constexpr int kMaxNewton = 400;      // in all, over every centering
 constexpr double kCentered = 0.05;      // the last centering (the certificate allows up to 0.1)
 constexpr double kRoughlyCentered = 0.5;  // the others: only a start for the next
 
-}  // namespace
-
-DeformationSolution solve_deformation_subproblem(const DeformationSubproblem& problem) {
-  const Program prog = build_program(problem);
-  DeformationSolution out;
+template <int D>
+DeformationSolutionOf<D> solve(const DeformationSubproblemOf<D>& problem) {
+  using Point = Eigen::Matrix<double, D, 1>;
+  const Program<D> prog = build_program(problem);
+  DeformationSolutionOf<D> out;
   Eigen::VectorXd y = prog.start;
   const double nu = prog.nu();
-  DeformationBarrier barrier{prog, nu / std::max(prog.start(prog.objective), 1e-3)};
+  DeformationBarrier<D> barrier{prog, nu / std::max(prog.start(prog.objective), 1e-3)};
   Eigen::VectorXd g(prog.N), dy(prog.N), trial(prog.N), gpsi(prog.N);
   Eigen::MatrixXd H(prog.N, prog.N);
   Eigen::LLT<Eigen::MatrixXd> ldlt(prog.N);
@@ -355,23 +490,23 @@ DeformationSolution solve_deformation_subproblem(const DeformationSubproblem& pr
     else barrier.t *= kGrowth;
   }
   // Finger positions and the true objective there (max over the blocks).
-  const Formation& o = *problem.formation;
+  const FormationOf<D>& o = *problem.formation;
   const int n = o.size();
   out.x.resize(n);
   int at = 0;
   for (int i = 0; i < n; ++i) {
-    const ConvexRegion& f = *problem.fingers[i];
-    Eigen::Vector2d xi = Eigen::Vector2d::Zero();
+    const ConvexRegionOf<D>& f = *problem.fingers[i];
+    Point xi = Point::Zero();
     for (int c = 0; c < f.dim; ++c) xi(c) = y(at + c);
     out.x[i] = f.point(xi);
     at += f.dim;
   }
   for (std::size_t b = 0; b < problem.rotations.size(); ++b) {
-    const ConvexRegion& rot = *problem.rotations[b];
+    const ConvexRegionOf<2>& rot = *problem.rotations[b];
     Eigen::Vector2d xi = Eigen::Vector2d::Zero();
     for (int c = 0; c < rot.dim; ++c) xi(c) = y(at + c);
     out.r.push_back(rot.point(xi));
-    at += rot.dim + 2;
+    at += rot.dim + D;
   }
   double value = 0.0;
   std::vector<double> lengths(n);
@@ -388,6 +523,16 @@ DeformationSolution solve_deformation_subproblem(const DeformationSubproblem& pr
     out.lower = std::max(0.0, std::min(bound, value));
   }
   return out;
+}
+
+}  // namespace
+
+DeformationSolutionOf<2> solve_deformation_subproblem(const DeformationSubproblemOf<2>& problem) {
+  return solve(problem);
+}
+
+DeformationSolutionOf<3> solve_deformation_subproblem(const DeformationSubproblemOf<3>& problem) {
+  return solve(problem);
 }
 
 }  // namespace caging

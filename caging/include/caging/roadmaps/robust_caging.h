@@ -12,18 +12,24 @@
 
 namespace caging {
 
-/// Robust caging (thesis chapter VIII), 2D: caging by attempting to keep a
-/// formation, with the deformation measure delta_p as the error.
+/// Robust caging (thesis chapter VIII): caging by attempting to keep a
+/// formation, with the deformation measure delta_p as the error. 2D, and 3D
+/// with the formation and the object turning about a fixed axis only (the
+/// thesis's section 8.7: the algorithm fed with 3D convex cells).
 struct RobustOptions {
   /// The formation to keep (user frame and units; its position does not
-  /// matter, only its shape and size). At least 2 fingers.
+  /// matter, only its shape and size). At least 2 fingers. 2D objects.
   Formation formation;
+  /// 3D objects: the formation and its axis (the rotations allowed are about
+  /// it; any translation). `formation` is then not used.
+  AxisFormation formation_3d;
   DeformationNorm norm = DeformationNorm::kTwo;
   int m = 16;  ///< convex pieces covering the unit circle (lower bound), >= 3
   int M = 64;  ///< unit vectors of the upper bound, >= 3
   /// box_half_width is raised as section 8.2 requires (see RobustStats::tolerance_cap).
   DecompositionOptions decomposition;
-  /// Refuse (InputError) a roadmap of more nodes (configuration cells x m).
+  /// Refuse (InputError) a roadmap of more nodes (configuration cells x m),
+  /// before allocating it.
   long max_nodes = 4'000'000;
   /// Threads for the node subproblems (the search itself is sequential); the
   /// result does not depend on it.
@@ -42,12 +48,13 @@ struct RobustSolutionSet {
   double quality = 0.0;  ///< tolerance - min_deformation (> 0)
   Placement representative;  ///< the node of least deformation (user frame)
   /// Per finger, the workspace cells (decomposition cells; ids >= the
-  /// partition's cell count are the exit slabs) it occupies in the set.
+  /// partition's cell count are the exit slabs, 4 in 2D, 6 in 3D) it
+  /// occupies in the set.
   std::vector<std::vector<int>> finger_cells;
 };
 
 struct RobustStats {
-  int workspace_cells = 0;            ///< the partition's cells plus the 4 exit slabs
+  int workspace_cells = 0;            ///< the partition's cells plus the 2 D exit slabs
   long configuration_cells = 0;       ///< (workspace cells)^n
   long lower_nodes_evaluated = 0;     ///< node subproblems (min of delta^j over a cell)
   long lower_edges_evaluated = 0;     ///< (KP) and transition subproblems actually solved
@@ -67,15 +74,18 @@ struct RobustStats {
 };
 
 struct RobustResult {
+  int dimension = 2;
   int fingers = 0;
   DeformationNorm norm = DeformationNorm::kTwo;
   int m = 0;
   int M = 0;
-  Formation formation;                        ///< as given
+  Formation formation;                        ///< as given (2D)
+  AxisFormation formation_3d;                 ///< as given, with its axis (3D)
   std::vector<RobustSolutionSet> solution_sets;  ///< by decreasing quality
   /// The vertices of each workspace cell that finger_cells names (convex,
   /// user frame, in no particular order; the exit slabs last), for drawing.
-  std::vector<std::vector<Eigen::Vector2d>> cells;
+  std::vector<std::vector<Eigen::Vector2d>> cells;     ///< 2D
+  std::vector<std::vector<Eigen::Vector3d>> cells_3d;  ///< 3D
   RobustStats stats;
 };
 
@@ -96,12 +106,17 @@ struct RobustAnswer {
 /// Throws InputError("WHAT: finger k is inside the object") when a point
 /// lies strictly inside one of the object's polygons (the boundary is free).
 void check_fingers_outside(const Object& object, const std::vector<Eigen::Vector2d>& points, const std::string& what);
+/// 3D: strictly inside the object's closed mesh (winding number 1, farther
+/// than rounding from every triangle).
+void check_fingers_outside(const Object& object, const std::vector<Eigen::Vector3d>& points, const std::string& what);
 
 /// Robust caging of one object by one formation (section 8.6 steps 1-5 and
 /// the query). Immutable after construction; deterministic.
 class RobustCaging {
  public:
-  /// Throws InputError on bad options (2D only, formation size, m, M, non-finite numbers).
+  /// The object's dimension picks the formation (formation or formation_3d).
+  /// Throws InputError on bad options (formation size, m, M, non-finite
+  /// numbers, too many nodes).
   RobustCaging(const Object& object, const RobustOptions& options);
   /// Shape bounds (section 8.6.1): tolerances from the free space of P- (the
   /// more spacious, so they hold for every shape between the bounds), solution

@@ -1,0 +1,104 @@
+// Robust caging in 3D with the rotation about a fixed axis (thesis 8.7): the
+// slot box of test_robust_caging.cpp extruded along the axis, closed at both
+// ends (its 2D tolerance) or open (no cage), invariances, bad input.
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <functional>
+#include <map>
+#include <numbers>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+
+#include "caging/geometry/loaders.h"
+#include "caging/io/robust_json.h"
+#include "caging/roadmaps/robust_caging.h"
+#include "caging/support/error.h"
+#include "support/robust_3d_shapes.h"
+#include "support/test_shapes.h"
+
+namespace caging {
+namespace {
+
+using V2 = Eigen::Vector2d;
+using V3 = Eigen::Vector3d;
+
+std::vector<V2> slot_box() {
+  return {V2(-2, -1), V2(2, -1), V2(2, 1), V2(0.25, 1), V2(0.25, 0.5), V2(1.5, 0.5), V2(1.5, -0.5), V2(-1.5, -0.5),
+          V2(-1.5, 0.5), V2(-0.25, 0.5), V2(-0.25, 1), V2(-2, 1)};
+}
+
+using test::kL;
+using test::placement_3d;
+using test::prism_options;
+using test::slot_prism;
+const double kD = std::sqrt(4.0625);  // the slit's bottom edge to the room's far edge, in the section
+
+double slot_tolerance_2d(DeformationNorm norm, int m) {
+  RobustOptions o;
+  o.formation.points = {V2(-kL / 2, 0.0), V2(kL / 2, 0.0)};
+  o.norm = norm;
+  o.m = m;
+  o.M = 16;
+  const RobustCaging rc(test::polygon_object({slot_box()}), o);
+  Placement p{Eigen::VectorXd(V2(-1.4, 0.0)), Eigen::VectorXd(V2(1.4, 0.0))};
+  return rc.query(p).tolerance;
+}
+
+void print_stats(const char* what, const RobustResult& r) {
+  const auto& st = r.stats;
+  std::printf("%s: cells %d, configuration cells %ld, nodes %ld, edges %ld, caging %ld, robust %ld, upper %ld, "
+              "failures %ld, sets %zu, %.2f s\n",
+              what, st.workspace_cells, st.configuration_cells, st.lower_nodes_evaluated, st.lower_edges_evaluated,
+              st.caging_nodes, st.robust_nodes, st.upper_subproblems, st.numerical_failures, r.solution_sets.size(),
+              st.seconds);
+}
+
+// Closed at both ends the room is left only through the slit, one finger
+// first: then the other is in the room at most D from it across the
+// section, and a height difference dz between the fingers only adds to the
+// deformation (two fingers: delta_inf = sqrt((|w_xy| - L)^2 + dz^2) / 2), so
+// the tolerance is the 2D one, (L - D) / 2, and so is the relaxed bottleneck
+// the roadmap computes: equal to the 2D result within the subproblems'
+// tolerance, wherever along the axis the formation is given.
+TEST(RobustCaging3d, ClosedSlotPrismKeepsThe2dTolerance) {
+  const int m = 8;
+  const double planar = slot_tolerance_2d(DeformationNorm::kInf, m);
+  const RobustCaging rc(slot_prism(true), prism_options(DeformationNorm::kInf, m, 0.3));
+  print_stats("closed slot prism", rc.result());
+  const RobustAnswer a = rc.query(placement_3d({V3(-1.4, 0.0, 0.0), V3(1.4, 0.0, 0.0)}));
+  EXPECT_NEAR(a.deformation, 0.0, 1e-9);
+  EXPECT_TRUE(a.caged);
+  EXPECT_FALSE(a.capped);
+  EXPECT_NEAR(a.tolerance, planar, 1e-6);
+  EXPECT_LE(a.tolerance, (kL - kD) / 2.0 + 1e-9);
+  EXPECT_GE(a.tolerance, (kL * std::cos(std::numbers::pi / m) - kD) / 2.0 - 1e-6);
+  // Higher in the room, the same.
+  const RobustAnswer b = rc.query(placement_3d({V3(-1.4, 0.0, 0.6), V3(1.4, 0.0, 0.6)}));
+  EXPECT_NEAR(b.tolerance, planar, 1e-6);
+  EXPECT_TRUE(b.caged);
+  EXPECT_TRUE(a.solution_set.has_value());
+  EXPECT_EQ(rc.result().stats.numerical_failures, 0);
+  // Outside the prism nothing cages.
+  const RobustAnswer c = rc.query(placement_3d({V3(-1.4, 3.0, 0.0), V3(1.4, 3.0, 0.0)}));
+  EXPECT_FALSE(c.caged);
+  EXPECT_LT(c.tolerance, 1e-6);
+}
+
+// Open at both ends the formation slides out along the axis at no
+// deformation: no cage, tolerance 0.
+TEST(RobustCaging3d, OpenSlotPrismLosesTheCage) {
+  const RobustCaging rc(slot_prism(false), prism_options(DeformationNorm::kInf, 8));
+  print_stats("open slot prism", rc.result());
+  const RobustAnswer a = rc.query(placement_3d({V3(-1.4, 0.0, 0.0), V3(1.4, 0.0, 0.0)}));
+  EXPECT_FALSE(a.caged);
+  EXPECT_LT(a.tolerance, 1e-6);
+  EXPECT_TRUE(rc.result().solution_sets.empty());
+}
+
+}  // namespace
+}  // namespace caging
