@@ -221,7 +221,6 @@ Command add_robust_command(CLI::App& root) {
               for (const auto& p : placement) points.emplace_back(p(0), p(1));
               check_fingers_outside(object, points, what);
             } else {
-              if (state->crosscheck) throw InputError("--crosscheck: 2D objects only (" + name + " is 3D)");
 #ifdef CAGING_HAVE_VALIDATION
               if (state->physics.validate) throw InputError("--validate: 2D objects only (" + name + " is 3D)");
 #endif

@@ -124,6 +124,11 @@ CheckedScene checked_scene(const CheckedSetting& scene) {
       throw InputError("the formation has " + std::to_string(scene.formation.size()) + " fingers, the setting " +
                        std::to_string(scene.fingers));
     out.dispersion = deformation_dispersion(scene.formation, scene.deformation_norm);
+  } else if (scene.formation_3d.size() > 0) {
+    if (scene.formation_3d.size() != scene.fingers)
+      throw InputError("the formation has " + std::to_string(scene.formation_3d.size()) + " fingers, the setting " +
+                       std::to_string(scene.fingers));
+    out.dispersion = deformation_dispersion(scene.formation_3d, scene.deformation_norm);
   } else if (two_finger_distance) {
     out.dispersion = distance_dispersion();
   } else {
@@ -180,9 +185,10 @@ CrossCheckReport crosscheck_cages(const CheckedSetting& scene, const std::vector
   WorkspaceOptions ws;
   ws.box_half_width = request.box;
   // A kept formation: the box holds it at any rotation around the object, as the robust roadmap's does (section 8.2).
-  if (scene.formation.size() > 0)
-    ws.box_half_width = std::max(ws.box_half_width, 2.0 + 2.0 * scene.formation.diameter() /
-                                                          ObjectGeometry(scene.object).circumradius());
+  const double kept_diameter = std::max(scene.formation.diameter(), scene.formation_3d.diameter());
+  if (kept_diameter > 0.0)
+    ws.box_half_width =
+        std::max(ws.box_half_width, 2.0 + 2.0 * kept_diameter / ObjectGeometry(scene.object).circumradius());
   // Ghost fingers (after the real ones) skip collisions and the escape test.
   const int all = scene.fingers + scene.ghost_fingers;
   const EscapeProblem squeeze(scene.object, all, checked.dispersion, LevelMode::kSqueeze, ws, checked.max_distances,
@@ -231,7 +237,7 @@ CrossCheckReport crosscheck_cages(const CheckedSetting& scene, const std::vector
   j["eps"] = request.eps;
   j["planner"] = request.planner;
   j["fingers"] = scene.fingers;
-  const bool own_measure = scene.formation.size() > 0 || !scene.fixed_formation.empty();
+  const bool own_measure = scene.formation.size() > 0 || scene.formation_3d.size() > 0 || !scene.fixed_formation.empty();
   j["dispersion"] = own_measure ? checked.dispersion.name : scene.dispersion;
   if (std::isfinite(scene.lower_bound)) j["lower_bound"] = scene.lower_bound;
   j["seed"] = request.seed;

@@ -37,12 +37,15 @@ double max_finger_displacement(const Placement& a, const Placement& b) {
 // L = || (|o_i - mean o|)_i ||_p, so an interval of half-width w around a
 // sample cannot go below g(centre) - L w; intervals that could still beat
 // the best value are halved until none can by more than `slack`.
-double certified_deformation(const caging::Formation& o, const std::vector<Eigen::Vector2d>& x,
+template <typename F>
+double certified_deformation(const F& o, const std::vector<Eigen::Matrix<double, F::kDimension, 1>>& x,
                              caging::DeformationNorm norm) {
   if (norm == caging::DeformationNorm::kTwo) return caging::deformation_exact(o, x, norm);  // closed form
-  Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+  Eigen::Matrix<double, F::kDimension, 1> mean = Eigen::Matrix<double, F::kDimension, 1>::Zero();
   for (const auto& p : o.points) mean += p;
   mean /= o.size();
+  // 3D: |o_i - mean| is at least o_i's distance from the axis through the
+  // mean, which a turn by a moves it by at most a times: L stays a bound.
   std::vector<double> arms;
   for (const auto& p : o.points) arms.push_back((p - mean).norm());
   const double lipschitz = caging::norm_of(norm, arms);
@@ -110,15 +113,19 @@ Dispersion library_dispersion(std::shared_ptr<const caging::Dispersion> dispersi
   return d;
 }
 
-Dispersion deformation_dispersion(const caging::Formation& formation, caging::DeformationNorm norm) {
+namespace {
+
+template <typename F>
+Dispersion kept_formation_dispersion(const F& formation, caging::DeformationNorm norm) {
+  using Point = Eigen::Matrix<double, F::kDimension, 1>;
   if (formation.size() < 2) throw InputError("deformation_dispersion: a formation of at least 2 fingers is needed");
   if (!(formation.diameter() > 0.0)) throw InputError("deformation_dispersion: the formation's points coincide");
   Dispersion d;
   d.name = std::string("deformation p=") + caging::to_string(norm);
   d.value = [formation, norm](const Placement& x) {
-    std::vector<Eigen::Vector2d> points;
+    std::vector<Point> points;
     points.reserve(x.size());
-    for (const auto& p : x) points.emplace_back(p[0], p[1]);
+    for (const auto& p : x) points.push_back(p.head<F::kDimension>());
     return certified_deformation(formation, points, norm);
   };
   d.convex = false;  // the least over rotations of convex functions
@@ -128,6 +135,18 @@ Dispersion deformation_dispersion(const caging::Formation& formation, caging::De
   d.finger_share = norm == caging::DeformationNorm::kOne   ? 1.0 / n
                    : norm == caging::DeformationNorm::kTwo ? 1.0 / std::sqrt(n)
                                                            : 1.0;
+  return d;
+}
+
+}  // namespace
+
+Dispersion deformation_dispersion(const caging::Formation& formation, caging::DeformationNorm norm) {
+  return kept_formation_dispersion(formation, norm);
+}
+
+Dispersion deformation_dispersion(const caging::AxisFormation& formation, caging::DeformationNorm norm) {
+  Dispersion d = kept_formation_dispersion(formation, norm);
+  d.axis = Eigen::VectorXd(formation.axis());
   return d;
 }
 
@@ -188,7 +207,8 @@ EscapeProblem::EscapeProblem(const Object& object, int fingers, Dispersion dispe
   }
   if (!dispersion_.value) throw InputError("the dispersion function is empty");
   if (!dispersion_.formation.empty()) {
-    if (geometry_.dimension() != 2) throw InputError("a formation-keeping measure is 2D only");
+    if (geometry_.dimension() != 2 && dispersion_.axis.size() != geometry_.dimension())
+      throw InputError("a formation-keeping measure is 2D, or 3D about a fixed axis");
     if (ghosts_ > 0) throw InputError("a formation-keeping measure takes no ghost fingers");
     if (static_cast<int>(dispersion_.formation.size()) != fingers_ - ghosts_)
       throw InputError("the formation has " + std::to_string(dispersion_.formation.size()) + " fingers, the problem " +

@@ -88,6 +88,7 @@ struct RunContext {
   /// Formation-keeping: how far below the level two fingers' distance can move from the formation's.
   double pair_reach = 0.0;
   bool keeps_formation = false;  ///< the dispersion is a formation-keeping measure
+  Eigen::VectorXd axis;  ///< a formation kept about this axis (3D): the rigid copies turn about it only
   std::size_t pairs_begin = 0, pairs_end = 0;
   std::shared_ptr<SeedSequence> seeds;
 };
@@ -213,6 +214,9 @@ class SeededStateSampler : public ob::RealVectorStateSampler {
     if (w == 2) {
       const double a = rng_.uniformReal(-std::numbers::pi, std::numbers::pi);
       rotation << std::cos(a), -std::sin(a), std::sin(a), std::cos(a);
+    } else if (ctx_->axis.size() == 3) {
+      const double a = rng_.uniformReal(-std::numbers::pi, std::numbers::pi);
+      rotation = Eigen::AngleAxisd(a, Eigen::Vector3d(ctx_->axis)).toRotationMatrix();
     } else {
       double q[4];
       rng_.quaternion(q);  // x, y, z, w
@@ -294,6 +298,7 @@ class SeededStateSampler : public ob::RealVectorStateSampler {
   // others where the rigid copy that lines the pair up puts them, jittered.
   // (A bottleneck of a kept formation has two fingers in contact.)
   bool sample_formation_at_pair(Placement& x) {
+    if (ctx_->w != 2) return false;  // the boundary pairs are 2D
     const auto& shape = ctx_->shape;
     const auto& pairs = ctx_->problem->geometry().critical_pairs();
     const int n = static_cast<int>(shape.size());
@@ -727,6 +732,7 @@ EscapeResult find_escape(const EscapeProblem& problem, const Placement& start, d
   ctx->w = problem.dimension();
   ctx->seeds = seeds;
   ctx->keeps_formation = !problem.dispersion().formation.empty();
+  ctx->axis = problem.dispersion().axis;
   if (ctx->keeps_formation) {
     ctx->shape = problem.dispersion().formation;
     ctx->jitter = problem.dispersion().convex ? probed_jitter(problem, level)

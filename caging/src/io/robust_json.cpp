@@ -70,7 +70,8 @@ CheckedSetting robust_checked_setting(const Object& object, const std::string& n
   setting.object_path = name;
   setting.object = object;
   setting.fingers = result.fingers;
-  setting.formation = result.formation;
+  if (result.dimension == 3) setting.formation_3d = result.formation_3d;
+  else setting.formation = result.formation;
   setting.deformation_norm = result.norm;
   return setting;
 }

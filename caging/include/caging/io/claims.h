@@ -31,6 +31,9 @@ struct CheckedSetting {
   /// delta_p from it (`deformation_norm`), not by `dispersion`, and a claim's
   /// critical value is a tolerance on that measure.
   Formation formation;
+  /// 3D robust caging: the formation and the axis it may turn about (then
+  /// `formation` is empty).
+  AxisFormation formation_3d;
   DeformationNorm deformation_norm = DeformationNorm::kTwo;
   /// Combined squeezing-stretching caging (thesis chapter VII, 2D): the
   /// fingers also keep the dispersion at or above this lower bound (-inf:

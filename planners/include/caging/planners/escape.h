@@ -46,6 +46,10 @@ struct Dispersion {
   /// keeps the measure below the level).
   Placement formation;
   double finger_share = 1.0;
+  /// A formation kept about a fixed axis (3D robust caging, thesis 8.7):
+  /// the unit axis, and the samplers turn the formation about it only.
+  /// Empty: any rotation (a 2D formation).
+  Eigen::VectorXd axis;
   /// Squeeze: the fingers also keep the dispersion at or above this (caging
   /// by a dispersion inside an interval, thesis chapter VII). Motions are
   /// then checked by segment_min or sampled, and the fingers collapse only
@@ -70,6 +74,9 @@ struct Dispersion {
 /// branch and bound (p = 1, inf) or in closed form (p = 2). Throws InputError for a formation of fewer
 /// than 2 fingers or of diameter 0.
 [[nodiscard]] Dispersion deformation_dispersion(const caging::Formation& formation, caging::DeformationNorm norm);
+/// The same for a 3D formation that may turn about its fixed axis only (and
+/// translate freely): the least over the angle about the axis likewise.
+[[nodiscard]] Dispersion deformation_dispersion(const caging::AxisFormation& formation, caging::DeformationNorm norm);
 
 /// Squeeze: the fingers keep dispersion < level. Stretch: dispersion > level.
 enum class LevelMode { kSqueeze, kStretch };
