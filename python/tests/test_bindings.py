@@ -482,6 +482,67 @@ def test_robust_equals_cli_and_rates_the_grasp(tmp_path):
         assert len(verdicts) == 2 and all(v["consistency"] == "pass" for v in verdicts)
 
 
+def closed_slot_prism_off():
+    """The slot box extruded along z over [-1, 1] with solid caps to +-1.5:
+    grid cells (x, y, z breakpoints below), faces between solid and empty."""
+    xs, ys, zs = [-2, -1.5, -0.25, 0.25, 1.5, 2], [-1, -0.5, 0.5, 1], [-1.5, -1, 1, 1.5]
+
+    def solid(c):
+        i, j, k = c
+        if not (0 <= i < 5 and 0 <= j < 3 and 0 <= k < 3):
+            return False
+        return k != 1 or not ((j == 1 and 1 <= i <= 3) or (j == 2 and i == 2))
+
+    grids, index, faces = (xs, ys, zs), {}, []
+
+    def vertex(g):
+        return index.setdefault(tuple(g), len(index))
+
+    for cell in [(i, j, k) for i in range(5) for j in range(3) for k in range(3)]:
+        if not solid(cell):
+            continue
+        for d in range(3):
+            for side in (0, 1):
+                nxt = list(cell)
+                nxt[d] += 1 if side else -1
+                if solid(nxt):
+                    continue
+                a, b = (d + 1) % 3, (d + 2) % 3
+                quad = []
+                for ca, cb in ((0, 0), (1, 0), (1, 1), (0, 1)):
+                    g = list(cell)
+                    g[d] += side
+                    g[a] += ca
+                    g[b] += cb
+                    quad.append(vertex(g))
+                if side == 0:
+                    quad[1], quad[3] = quad[3], quad[1]
+                faces += [(quad[0], quad[1], quad[2]), (quad[0], quad[2], quad[3])]
+    points = sorted(index, key=index.get)
+    lines = ["OFF", f"{len(points)} {len(faces)} 0"]
+    lines += [" ".join(repr(float(grids[d][g[d]])) for d in range(3)) for g in points]
+    lines += [f"3 {a} {b} {c}" for a, b, c in faces]
+    return "\n".join(lines) + "\n"
+
+
+def test_robust_3d_about_an_axis_equals_cli(tmp_path):
+    path = tmp_path / "closed_slot_prism.off"
+    path.write_text(closed_slot_prism_off())
+    formation = np.array([[-1.4, 0.0, 0.0], [1.4, 0.0, 0.0]])
+    r = caging.robust(str(path), formation, p="inf", m=8, M=16, axis="z")
+    assert r.to_json() == cli_json(tmp_path, "robust", path, "--formation", "-1.4,0,0,1.4,0,0", "--p", "inf",
+                                   "--m", "8", "--M", "16")
+    assert r.query["caged"]
+    # The 2D slot box's tolerance: within the chord gap of m = 8 below the truth.
+    assert (2.8 * np.cos(np.pi / 8) - np.sqrt(4.0625)) / 2 <= r.query["tolerance"] <= (2.8 - np.sqrt(4.0625)) / 2
+    assert json.loads(r.to_json())["axis"] == [0.0, 0.0, 1.0]
+    assert caging.robust(str(path), formation, p="inf", m=8, M=16, axis=[0, 0, 3]).to_json() == r.to_json()
+    with pytest.raises(caging.InputError, match="the zero vector is no axis"):
+        caging.robust(str(path), formation, axis="0,0,0")
+    with pytest.raises(caging.InputError, match="finger 2 is inside the object"):
+        caging.robust(str(path), [[-1.4, 0.0, 0.0], [1.8, 0.0, 0.0]])
+
+
 def test_combined_equals_cli(tmp_path):
     c_shape = tmp_path / "c_shape.json"
     c_shape.write_text(json.dumps({"dimension": 2, "polygons": [[[0, 0], [4, 0], [4, 1], [1, 1], [1, 3], [4, 3], [4, 4],

@@ -1,12 +1,14 @@
 // `caging robust` end to end: the tolerance it prints and writes, bad input
 // (exit 2, one line), byte-identical JSON across runs.
 #include <cmath>
+#include <cstdio>
 #include <string>
 #include <utility>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "support/robust_3d_shapes.h"
 #include "support/scratch_cli.h"
 
 namespace {
@@ -182,6 +184,78 @@ TEST(CliRobust, BadInputExitsTwoWithOneLine) {
       {"--formation -1.4,0,1.4,0 --crosscheck --time 0", "--time: must be a positive number of seconds"},
   };
   for (const auto& c : cases) expect_refused_with(run(base + c.args), {c.message}, c.args);
+}
+
+// 3D with the rotation about z: the slot box extruded and closed at both
+// ends (tests/caging/roadmaps/test_robust_caging_3d.cpp: its 2D tolerance).
+std::string closed_prism() { return write("closed_slot_prism.off", caging::test::off_text(caging::test::slot_prism(true))); }
+
+TEST(CliRobust3d, ClosedSlotPrismKeepsThe2dToleranceAndWritesTheAxis) {
+  const std::string object = closed_prism();
+  const auto r = run_json("robust " + object + " --formation -1.4,0,0,1.4,0,0 --axis z --p inf --m 8 --M 16", "robust_3d.json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto& q = r.json["query"];
+  // (2.8 cos(pi/8) - sqrt(4.0625)) / 2 = 0.2857 <= tolerance <= (2.8 - sqrt(4.0625)) / 2 = 0.3922.
+  EXPECT_GE(q["tolerance"].get<double>(), 0.2857);
+  EXPECT_LE(q["tolerance"].get<double>(), 0.3923);
+  EXPECT_TRUE(q["caged"].get<bool>());
+  EXPECT_EQ(r.json["axis"], nlohmann::json::parse("[0.0, 0.0, 1.0]"));
+  EXPECT_EQ(r.json["formation"][1].size(), 3u);
+  ASSERT_EQ(r.json["solution_sets"].size(), 2u);
+  EXPECT_EQ(r.json["solution_sets"][0]["representative"][0].size(), 3u);
+  // The axis as a vector, not normalized: the same run.
+  const auto v = run_json("robust " + object + " --formation -1.4,0,0,1.4,0,0 --axis 0,0,2 --p inf --m 8 --M 16", "robust_3d_v.json");
+  ASSERT_EQ(v.code, 0) << v.err;
+  EXPECT_EQ(slurp(r.json_path), slurp(v.json_path));
+}
+
+TEST(CliRobust3d, JsonIsByteIdenticalAcrossThreads) {
+  const std::string object = closed_prism();
+  const std::string args = "robust " + object + " --formation -1.4,0,0.2,1.4,0,0.2 --p 2 --m 8 --M 16";
+  const auto a = run_json(args, "robust_3d_a.json");
+  const auto b = run_json(args + " --threads 2", "robust_3d_b.json");
+  ASSERT_EQ(a.code, 0) << a.err;
+  ASSERT_EQ(b.code, 0) << b.err;
+  EXPECT_EQ(slurp(a.json_path), slurp(b.json_path));
+}
+
+// The OMPL checker, told the 3D formation and its axis only: no escape while
+// the deformation stays below 0.9 x each tolerance.
+TEST(CliRobust3d, CrosscheckFindsNoEscapeBelowTheTolerance) {
+  const std::string object = closed_prism();
+  const auto r = run_json("robust " + object + " --formation -1.4,0,0,1.4,0,0 --p inf --m 8 --M 16 --crosscheck --time 0.3",
+                          "robust_3d_check.json");
+  ASSERT_EQ(r.code, 0) << r.out << r.err;
+  std::printf("%s", r.out.c_str());
+  EXPECT_NE(r.out.find("2 cages: 0 consistency failures"), std::string::npos) << r.out;
+  const auto& check = r.json["crosscheck"];
+  EXPECT_EQ(check["dispersion"], "deformation p=inf");
+  ASSERT_EQ(check["cages"].size(), 2u);
+  for (const auto& c : check["cages"]) EXPECT_EQ(c["consistency"], "pass") << c.dump();
+}
+
+TEST(CliRobust3d, BadInputExitsTwoWithOneLine) {
+  const std::string object = closed_prism();
+  const std::string base = "robust " + object + " ";
+  struct Case {
+    std::string args, message;
+  };
+  const std::vector<Case> cases{
+      {"--formation -1.4,0,1.4,0", "--formation: 4 numbers given, expected 3 per finger (x,y,z for a 3D object)"},
+      {"--formation 0,0,0", "--formation: 1 finger(s) given, at least 2 needed"},
+      {"--formation -1.4,0,0,1.8,0,0", "--formation: finger 2 is inside the object"},
+      {"--formation -1.4,0,0,1.4,0,0 --placement -1.4,0,0,1.4,0.7,0", "--placement: finger 2 is inside the object"},
+      {"--formation -1.4,0,0,1.4,0,0 --placement -1.4,0,1.4,0", "--placement: 4 numbers given, expected 6"},
+      {"--formation -1.4,0,0,1.4,0,inf", "--formation: value 6 is not finite"},
+      {"--formation -1.4,0,0,1.4,0,0 --axis 0,0,0", "--axis: the zero vector is no axis"},
+      {"--formation -1.4,0,0,1.4,0,0 --axis 1,nan,0", "--axis: not finite"},
+      {"--formation -1.4,0,0,1.4,0,0 --axis 1,2", "--axis: '1,2' is not x, y, z or ax,ay,az"},
+      {"--formation 1,1,1,1,1,1", "--formation: all fingers are at one point"},
+  };
+  for (const auto& c : cases) expect_refused_with(run(base + c.args), {c.message}, c.args);
+  // An axis for a 2D object.
+  const std::string slot = write("slot_box.json", kSlotBox);
+  expect_refused_with(run("robust " + slot + " --formation -1.4,0,1.4,0 --axis z"), {"--axis: for a 3D object only"}, "2D axis");
 }
 
 }  // namespace

@@ -13,6 +13,7 @@
 #include "caging/geometry/object.h"
 #include "caging/geometry/placement.h"
 #include "caging/roadmaps/robust_caging.h"
+#include "support/shapes_3d.h"
 
 namespace caging::test {
 

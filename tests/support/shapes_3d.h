@@ -3,6 +3,7 @@
 // and star-shaped polyhedra on the rays of a geodesic sphere.
 #include <array>
 #include <cmath>
+#include <cstdio>
 #include <map>
 #include <string>
 #include <vector>
@@ -81,6 +82,18 @@ struct QuadMesh {
     return o;
   }
 };
+
+/// The mesh as OFF text (for the suites that run the CLI on it).
+inline std::string off_text(const Object& o) {
+  std::string s = "OFF\n" + std::to_string(o.mesh.vertices.size()) + " " + std::to_string(o.mesh.triangles.size()) + " 0\n";
+  char buf[128];
+  for (const auto& p : o.mesh.vertices) {
+    std::snprintf(buf, sizeof buf, "%.17g %.17g %.17g\n", p.x(), p.y(), p.z());
+    s += buf;
+  }
+  for (const auto& t : o.mesh.triangles) s += "3 " + std::to_string(t[0]) + " " + std::to_string(t[1]) + " " + std::to_string(t[2]) + "\n";
+  return s;
+}
 
 /// A cup: the box [-a, a]^2 x [bottom, top] with the blind square hole
 /// [-b, b]^2 from the top down to the floor at height `floor`.

@@ -329,16 +329,7 @@ using test::run;
 using test::scratch;
 using test::write;
 
-std::string off_text(const Object& o) {
-  std::string s = "OFF\n" + std::to_string(o.mesh.vertices.size()) + " " + std::to_string(o.mesh.triangles.size()) + " 0\n";
-  char buf[128];
-  for (const auto& p : o.mesh.vertices) {
-    std::snprintf(buf, sizeof buf, "%.17g %.17g %.17g\n", p.x(), p.y(), p.z());
-    s += buf;
-  }
-  for (const auto& t : o.mesh.triangles) s += "3 " + std::to_string(t[0]) + " " + std::to_string(t[1]) + " " + std::to_string(t[2]) + "\n";
-  return s;
-}
+using test::off_text;
 
 TEST(ShapeBounds3DCli, BoundsSphereFingersAndSimplify) {
   const std::string small = write("cube1.off", off_text(box({-1, -1, -1}, {1, 1, 1})));
