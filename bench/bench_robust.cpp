@@ -21,6 +21,10 @@
 //   FrameBox3d   tests/data/good/frame_box.off (a 4 x 4 x 1 frame round a
 //                square hole along z), one finger in the hole and one
 //                outside, about z: they slide out along z (tolerance 0).
+//   YcbMustard3d p = inf, m = 8, M = 16: the YCB mustard bottle's collision
+//                hulls (tests/data/real), two fingers either side of it,
+//                about z (its long axis): it slides out (tolerance 0); the
+//                largest 3D roadmap here (228 cells).
 // Whole computation, object loaded -> solution sets and the query of the
 // formation as placed. Counters: subproblems of both roadmaps, the time per
 // subproblem (total time / subproblems), solution sets, configuration cells.
@@ -100,6 +104,11 @@ std::vector<Case> cases() {
   frame.formation_3d.points = {Eigen::Vector3d(2.0, 2.0, 0.5), Eigen::Vector3d(4.5, 2.0, 0.5)};
   frame.M = 64;
   out.push_back({"FrameBox3d", caging::load_object(std::string(CAGING_SOURCE_DIR) + "/tests/data/good/frame_box.off"), frame});
+  RobustOptions bottle = caging::test::prism_options(DeformationNorm::kInf, 8);
+  bottle.formation_3d.points = {Eigen::Vector3d(-0.06, -0.008, 0.0), Eigen::Vector3d(0.07, -0.008, 0.0)};
+  out.push_back({"YcbMustard3d",
+                 caging::load_object(std::string(CAGING_SOURCE_DIR) + "/tests/data/real/YcbMustardBottle_collision_vhacd.obj"),
+                 bottle});
   return out;
 }
 

@@ -169,7 +169,8 @@ def simulate(object: Union[ObjectLike, CageResult], placement: ArrayLike | None 
 def mjcf(object: Union[ObjectLike, CageResult], placement: ArrayLike | None = None, cage: int | None = None,
          **options: Any) -> str: ...
 def robust(object: Union[PathType, Object, Bounds], formation: ArrayLike, *, p: Union[str, float] = ..., m: int = ...,
-           M: int = ..., threads: int = ..., placement: ArrayLike | None = None, crosscheck: bool = ...,
+           M: int = ..., threads: int = ..., placement: ArrayLike | None = None,
+           axis: Union[str, ArrayLike, None] = None, crosscheck: bool = ...,
            eps: float = ..., time: float = ..., seed: int = ..., iterations: int = ..., validate: bool = ...,
            trials: int = ..., engine: str = ..., seconds: float = ..., margin: float = ..., finger_radius: float = ...,
            exceed_factor: float = ..., timestep: float = ...) -> Report: ...

@@ -140,7 +140,7 @@ struct RobustEngine {
     return known[node] ? std::min(critical[node], cap) : cap;
   }
 
-  void validate(const Object& obj, const RobustOptions& options) const;
+  void validate(const RobustOptions& options) const;
   void build_cells(const Object* obj, const ShapeBounds* bounds, const RobustOptions& options);
   void run(const RobustOptions& options);
   void ensure_node(long node);
@@ -158,6 +158,8 @@ struct RobustEngine {
   [[nodiscard]] RobustAnswer query(const Placement& placement) const;
 };
 
+namespace {
+
 // The formation of the options for this dimension.
 template <int D>
 const FormationOf<D>& given_formation(const RobustOptions& options) {
@@ -165,11 +167,10 @@ const FormationOf<D>& given_formation(const RobustOptions& options) {
   else return options.formation_3d;
 }
 
+}  // namespace
+
 template <int D>
-void RobustEngine<D>::validate(const Object& obj, const RobustOptions& options) const {
-  if (obj.dimension != D)
-    throw InputError("robust: the object is " + std::to_string(obj.dimension) + "D, the formation " +
-                     std::to_string(D) + "D");
+void RobustEngine<D>::validate(const RobustOptions& options) const {
   const FormationOf<D>& formation_given = given_formation<D>(options);
   const auto& o = formation_given.points;
   const std::string coordinates = D == 2 ? "x1,y1,x2,y2,..." : "x1,y1,z1,x2,y2,z2,...";
@@ -700,6 +701,8 @@ void RobustEngine<D>::run(const RobustOptions& options) {
   r.stats.seconds = r.stats.lower_seconds + r.stats.upper_seconds;
 }
 
+namespace {
+
 // The placement's fingers in the user's frame: D finite coordinates each.
 template <int D>
 std::vector<Eigen::Matrix<double, D, 1>> placement_points(const Placement& placement, int fingers) {
@@ -716,6 +719,8 @@ std::vector<Eigen::Matrix<double, D, 1>> placement_points(const Placement& place
   }
   return user;
 }
+
+}  // namespace
 
 template <int D>
 RobustAnswer RobustEngine<D>::query(const Placement& placement) const {
@@ -766,7 +771,7 @@ std::unique_ptr<RobustEngine<D>> make_engine(const Object& object, const ShapeBo
                                              const RobustOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   auto e = std::make_unique<RobustEngine<D>>();
-  e->validate(object, options);
+  e->validate(options);
   if (bounds != nullptr) validate_shape_bounds(*bounds);
   e->object = object;
   if (bounds != nullptr) e->outer = bounds->outer;

@@ -87,6 +87,10 @@ TEST(RobustCaging3d, ClosedSlotPrismKeepsThe2dTolerance) {
   const RobustAnswer c = rc.query(placement_3d({V3(-1.4, 3.0, 0.0), V3(1.4, 3.0, 0.0)}));
   EXPECT_FALSE(c.caged);
   EXPECT_LT(c.tolerance, 1e-6);
+  // Queries: 3 coordinates per finger, none inside the object.
+  EXPECT_THROW((void)rc.query(Placement{Eigen::VectorXd(V2(-1.4, 0.0)), Eigen::VectorXd(V2(1.4, 0.0))}), InputError);
+  EXPECT_THROW((void)rc.query(placement_3d({V3(-1.4, 0.0, 0.0), V3(1.8, 0.0, 0.0)})), InputError);
+  EXPECT_THROW((void)rc.query(placement_3d({V3(-1.4, 0.0, 0.0)})), InputError);
 }
 
 // Open at both ends the formation slides out along the axis at no
@@ -98,6 +102,40 @@ TEST(RobustCaging3d, OpenSlotPrismLosesTheCage) {
   EXPECT_FALSE(a.caged);
   EXPECT_LT(a.tolerance, 1e-6);
   EXPECT_TRUE(rc.result().solution_sets.empty());
+}
+
+// The node guard refuses before the roadmap is allocated: 31 cells ^ 2
+// fingers x m = 8 is 7688 nodes.
+TEST(RobustCaging3d, TheNodeGuardRefusesBeforeAllocating) {
+  RobustOptions o = prism_options(DeformationNorm::kInf, 8);
+  o.max_nodes = 7000;
+  try {
+    const RobustCaging rc(slot_prism(true), o);
+    FAIL() << "no refusal";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("the roadmap would have 7688 nodes (31 cells ^ 2 fingers x m = 8), more than 7000"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
+TEST(RobustCaging3d, BadInputIsAnInputError) {
+  const Object prism = slot_prism(true);
+  RobustOptions o = prism_options(DeformationNorm::kInf, 8);
+  o.formation_3d.points.resize(1);
+  EXPECT_THROW(RobustCaging(prism, o), InputError);
+  o = prism_options(DeformationNorm::kInf, 8);
+  o.formation_3d.points[1] = V3(1.4, 0.0, std::nan(""));
+  EXPECT_THROW(RobustCaging(prism, o), InputError);
+  o = prism_options(DeformationNorm::kInf, 8);
+  o.formation_3d.points[1] = o.formation_3d.points[0];
+  EXPECT_THROW(RobustCaging(prism, o), InputError);
+  // A 2D formation for a 3D object has no 3D fingers.
+  RobustOptions planar;
+  planar.formation.points = {V2(-1.4, 0.0), V2(1.4, 0.0)};
+  EXPECT_THROW(RobustCaging(prism, planar), InputError);
+  EXPECT_THROW(check_fingers_outside(prism, std::vector<V3>{V3(-1.4, 0.0, 0.0), V3(1.8, 0.0, 0.0)}, "x"), InputError);
+  check_fingers_outside(prism, std::vector<V3>{V3(-1.5, 0.0, 0.0), V3(0.0, 1.0, 0.0), V3(0.0, 3.0, 0.0)}, "x");  // the boundary is free
 }
 
 }  // namespace

@@ -3,8 +3,10 @@
 // determinism across runs and threads. Several 3D roadmaps: label heavy.
 #include <array>
 #include <cmath>
+#include <cstdio>
 #include <functional>
 #include <map>
+#include <numbers>
 #include <string>
 #include <vector>
 
@@ -80,6 +82,21 @@ TEST(RobustCaging3dHeavy, RelabellingFingersLeavesTheToleranceUnchanged) {
   ASSERT_EQ(a.result().solution_sets.size(), b.result().solution_sets.size());
   for (std::size_t k = 0; k < a.result().solution_sets.size(); ++k)
     EXPECT_NEAR(a.result().solution_sets[k].tolerance, b.result().solution_sets[k].tolerance, 1e-8);
+}
+
+// As in 2D: more pieces, a tolerance that never drops, below the truth
+// (L - D) / 2 and above the chord bound (L cos(pi / m) - D) / 2.
+TEST(RobustCaging3dHeavy, ToleranceRisesWithMTowardsTheTruth) {
+  const double D = std::sqrt(4.0625), truth = (test::kL - D) / 2.0;
+  double previous = 0.0;
+  for (int m : {8, 16, 32}) {
+    const double tol = base_tolerance(DeformationNorm::kInf, m);
+    std::printf("closed slot prism, p = inf, m = %d: tolerance %.6f (truth %.6f)\n", m, tol, truth);
+    EXPECT_GE(tol, previous - 1e-8) << m;
+    EXPECT_LE(tol, truth + 1e-9) << m;
+    EXPECT_GE(tol, (test::kL * std::cos(std::numbers::pi / m) - D) / 2.0 - 1e-6) << m;
+    previous = tol;
+  }
 }
 
 TEST(RobustCaging3dHeavy, JsonIsByteIdenticalAcrossRunsAndThreads) {
