@@ -101,6 +101,21 @@ Json rate_pregrasps(const std::string& object_path, const std::string& mode, int
   return out;
 }
 
+// The grasp to rate: --placement, or the formation as placed. Before the
+// roadmap: a finger inside the object (P-) is bad input.
+template <typename Point>
+Placement checked_placement(const Object& object, const std::vector<Point>& formation, const std::string& text) {
+  Placement placement;
+  if (text.empty())
+    for (const auto& p : formation) placement.push_back(Eigen::VectorXd(p));
+  else
+    placement = parse_placement(text, static_cast<int>(Point::RowsAtCompileTime), static_cast<int>(formation.size()));
+  std::vector<Point> points;
+  for (const auto& p : placement) points.push_back(p);
+  check_fingers_outside(object, points, text.empty() ? "--formation" : "--placement");
+  return placement;
+}
+
 }  // namespace
 
 Command add_robust_command(CLI::App& root) {
@@ -207,33 +222,17 @@ Command add_robust_command(CLI::App& root) {
             const std::string name = bounds ? state->inner : state->object;
             const int dimension = object.dimension;
             Placement placement;
-            const std::string what = state->placement.empty() ? "--formation" : "--placement";
             if (dimension == 2) {
               if (!state->axis.empty()) throw InputError("--axis: for a 3D object only (" + name + " is 2D)");
               options.formation.points = parse_formation_points(state->formation, "--formation");
-              const int n = options.formation.size();
-              if (state->placement.empty())
-                for (const auto& p : options.formation.points) placement.push_back(Eigen::VectorXd(p));
-              else
-                placement = parse_placement(state->placement, 2, n);
-              // Before the roadmap: a grasp with a finger inside the object (P-) is bad input.
-              std::vector<Eigen::Vector2d> points;
-              for (const auto& p : placement) points.emplace_back(p(0), p(1));
-              check_fingers_outside(object, points, what);
+              placement = checked_placement(object, options.formation.points, state->placement);
             } else {
 #ifdef CAGING_HAVE_VALIDATION
               if (state->physics.validate) throw InputError("--validate: 2D objects only (" + name + " is 3D)");
 #endif
               options.formation_3d.points = parse_formation_points_3d(state->formation, "--formation");
               options.formation_3d.set_axis(parse_axis(state->axis.empty() ? "z" : state->axis));
-              const int n = options.formation_3d.size();
-              if (state->placement.empty())
-                for (const auto& p : options.formation_3d.points) placement.push_back(Eigen::VectorXd(p));
-              else
-                placement = parse_placement(state->placement, 3, n);
-              std::vector<Eigen::Vector3d> points;
-              for (const auto& p : placement) points.emplace_back(p(0), p(1), p(2));
-              check_fingers_outside(object, points, what);
+              placement = checked_placement(object, options.formation_3d.points, state->placement);
             }
             const RobustCaging robust = bounds ? RobustCaging(*bounds, options) : RobustCaging(object, options);
             const RobustAnswer answer = robust.query(placement);

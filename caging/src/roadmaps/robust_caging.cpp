@@ -57,6 +57,7 @@
 #include "caging/decomposition/workspace.h"
 #include "caging/geometry/normalization.h"
 #include "caging/geometry/shape_bounds.h"
+#include "caging/geometry/closest_on_triangle.h"
 #include "caging/geometry/half_spaces.h"
 #include "caging/solvers/deformation_subproblem.h"
 #include "caging/support/cancellation.h"
@@ -608,28 +609,6 @@ bool inside_object(const Object& object, const V2& p) {
     if (in && !on_edge) return true;
   }
   return false;
-}
-
-// The closest point to p of the triangle abc (Ericson, Real-Time Collision
-// Detection 5.1.5: by the Voronoi regions of its vertices and edges).
-Vec3 closest_on_triangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
-  const Vec3 ab = b - a, ac = c - a, ap = p - a;
-  const double d1 = ab.dot(ap), d2 = ac.dot(ap);
-  if (d1 <= 0.0 && d2 <= 0.0) return a;
-  const Vec3 bp = p - b;
-  const double d3 = ab.dot(bp), d4 = ac.dot(bp);
-  if (d3 >= 0.0 && d4 <= d3) return b;
-  const double vc = d1 * d4 - d3 * d2;
-  if (vc <= 0.0 && d1 >= 0.0 && d3 <= 0.0) return a + d1 / (d1 - d3) * ab;
-  const Vec3 cp = p - c;
-  const double d5 = ab.dot(cp), d6 = ac.dot(cp);
-  if (d6 >= 0.0 && d5 <= d6) return c;
-  const double vb = d5 * d2 - d1 * d6;
-  if (vb <= 0.0 && d2 >= 0.0 && d6 <= 0.0) return a + d2 / (d2 - d6) * ac;
-  const double va = d3 * d6 - d5 * d4;
-  if (va <= 0.0 && d4 - d3 >= 0.0 && d5 - d6 >= 0.0) return b + (d4 - d3) / ((d4 - d3) + (d5 - d6)) * (c - b);
-  const double denominator = 1.0 / (va + vb + vc);
-  return a + ab * (vb * denominator) + ac * (vc * denominator);
 }
 
 // Strictly inside the closed mesh: its winding number at p (the solid

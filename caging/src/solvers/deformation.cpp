@@ -305,30 +305,22 @@ Point geometric_median(const std::vector<Point>& p) {
   return t;
 }
 
+// The centre of the smallest enclosing circle (2D) or ball (3D).
+Eigen::Vector2d enclosing_centre(const std::vector<Eigen::Vector2d>& z) { return enclosing_circle(z).c; }
+Eigen::Vector3d enclosing_centre(const std::vector<Eigen::Vector3d>& z) { return enclosing_ball(z).c; }
+
 // The best translation for a fixed rotation: the mean (p = 2), the centre
 // of the smallest enclosing circle or ball (p = infinity), the geometric
 // median (p = 1).
-Eigen::Vector2d best_translation(const std::vector<Eigen::Vector2d>& z, DeformationNorm norm) {
-  Eigen::Vector2d t = Eigen::Vector2d::Zero();
+template <typename Point>
+Point best_translation(const std::vector<Point>& z, DeformationNorm norm) {
+  Point t = Point::Zero();
   switch (norm) {
     case DeformationNorm::kTwo:
       for (const auto& q : z) t += q;
       t /= static_cast<double>(z.size());
       break;
-    case DeformationNorm::kInf: t = enclosing_circle(z).c; break;
-    case DeformationNorm::kOne: t = geometric_median(z); break;
-  }
-  return t;
-}
-
-Eigen::Vector3d best_translation(const std::vector<Eigen::Vector3d>& z, DeformationNorm norm) {
-  Eigen::Vector3d t = Eigen::Vector3d::Zero();
-  switch (norm) {
-    case DeformationNorm::kTwo:
-      for (const auto& q : z) t += q;
-      t /= static_cast<double>(z.size());
-      break;
-    case DeformationNorm::kInf: t = enclosing_ball(z).c; break;
+    case DeformationNorm::kInf: t = enclosing_centre(z); break;
     case DeformationNorm::kOne: t = geometric_median(z); break;
   }
   return t;
