@@ -81,6 +81,23 @@ inline Object slot_prism(bool closed) {
                     [](int i, int j, int k) { return k != 1 || slot_section(i, j); }, "closed slot prism");
 }
 
+// The closed slot prism with its slit of half-width 0.25 (slit = false) or
+// widened to 0.35, on one grid with both (x = +-0.25 and +-0.35), so that
+// the two share their common faces triangle for triangle: shape bounds P+
+// and P- (less material) for 3D.
+inline Object closed_slot_prism_on_bounds_grid(bool widened) {
+  const std::vector<double> xs{-2.0, -1.5, -0.35, -0.25, 0.25, 0.35, 1.5, 2.0};
+  return grid_solid(
+      xs, kYs, {-1.5, -1.0, 1.0, 1.5},
+      [widened](int i, int j, int k) {
+        if (k != 1) return true;
+        if (j == 1) return i == 0 || i == 6;             // the room: x in [-1.5, 1.5]
+        if (j == 2) return widened ? (i < 2 || i > 4) : i != 3;  // the slit
+        return true;
+      },
+      widened ? "widened slot prism" : "slot prism");
+}
+
 inline constexpr double kL = 2.8;
 
 // Two fingers 2.8 apart along x at height z, kept about z.

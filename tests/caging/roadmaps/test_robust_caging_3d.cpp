@@ -104,6 +104,27 @@ TEST(RobustCaging3d, OpenSlotPrismLosesTheCage) {
   EXPECT_TRUE(rc.result().solution_sets.empty());
 }
 
+// Shape bounds in 3D (section 8.6.1): P- = the slit widened to 0.35 (less
+// material), P+ = the prism as it is. The tolerance is that of P-: (L - D-)
+// / 2 with D- = |(0.35, 0.5) - (-1.5, -0.5)| across the section, the pieces'
+// shrinking as before; a finger in the widening (inside P+, outside P-) is
+// not claimed caged.
+TEST(RobustCaging3d, ShapeBoundsLowerTheToleranceToTheInnerBounds) {
+  const int m = 8;
+  const ShapeBounds bounds{test::closed_slot_prism_on_bounds_grid(true), test::closed_slot_prism_on_bounds_grid(false)};
+  const RobustCaging rc(bounds, prism_options(DeformationNorm::kInf, m));
+  print_stats("slot prism bounds", rc.result());
+  const RobustAnswer a = rc.query(placement_3d({V3(-1.4, 0.0, 0.0), V3(1.4, 0.0, 0.0)}));
+  const double d_inner = std::hypot(1.85, 1.0);
+  EXPECT_LE(a.tolerance, (kL - d_inner) / 2.0 + 1e-9);
+  EXPECT_GE(a.tolerance, (kL * std::cos(std::numbers::pi / m) - d_inner) / 2.0 - 1e-6);
+  EXPECT_TRUE(a.caged);
+  EXPECT_FALSE(rc.result().solution_sets.empty());
+  const RobustAnswer b = rc.query(placement_3d({V3(-1.4, 0.0, 0.0), V3(0.3, 0.75, 0.0)}));
+  EXPECT_TRUE(b.fingers_in_outer);
+  EXPECT_FALSE(b.caged);
+}
+
 // The node guard refuses before the roadmap is allocated: 31 cells ^ 2
 // fingers x m = 8 is 7688 nodes.
 TEST(RobustCaging3d, TheNodeGuardRefusesBeforeAllocating) {
