@@ -22,6 +22,13 @@
 namespace caging::cli {
 namespace {
 
+// A scene's coordinate for the option parsers, every digit kept.
+std::string robust_exact_text(double v) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  return buf;
+}
+
 std::string format_number(double v) {
   char buf[64];
   std::snprintf(buf, sizeof buf, "%.6g", v);
@@ -104,7 +111,8 @@ Json rate_pregrasps(const std::string& object_path, const std::string& mode, int
 // The grasp to rate: --placement, or the formation as placed. Before the
 // roadmap: a finger inside the object (P-) is bad input.
 template <typename Point>
-Placement checked_placement(const Object& object, const std::vector<Point>& formation, const std::string& text) {
+Placement checked_placement(const Object& object, const std::vector<Point>& formation, const std::string& text,
+                            const std::string& formation_source) {
   Placement placement;
   if (text.empty())
     for (const auto& p : formation) placement.push_back(Eigen::VectorXd(p));
@@ -112,7 +120,7 @@ Placement checked_placement(const Object& object, const std::vector<Point>& form
     placement = parse_placement(text, static_cast<int>(Point::RowsAtCompileTime), static_cast<int>(formation.size()));
   std::vector<Point> points;
   for (const auto& p : placement) points.push_back(p);
-  check_fingers_outside(object, points, text.empty() ? "--formation" : "--placement");
+  check_fingers_outside(object, points, text.empty() ? formation_source : "--placement");
   return placement;
 }
 
@@ -145,7 +153,10 @@ Command add_robust_command(CLI::App& root) {
   // The tolerances are lower bounds, a few percent below the truth at m = 16
   // (the rotation pieces' chords): tightness is looked for 10% above them.
   state->check.eps = 0.1;
-  auto* object = app->add_option("OBJECT", state->object, "the object: a 2D polygon file or a 3D mesh (.off, .obj, .stl)");
+  auto* object = app->add_option("OBJECT", state->object,
+                                 "the object: a 2D polygon file, a 3D mesh (.off, .obj, .stl) or a scene (its "
+                                 "\"formation\" and \"robust\" keys are the defaults of --formation, --p, --m, "
+                                 "--M, --axis)");
   auto* inner = app->add_option("--inner", state->inner, "shape bounds (section 8.6.1): the inner bound P- (with --outer)");
   auto* outer = app->add_option("--outer", state->outer, "shape bounds: the outer bound P+ (with --inner)");
   inner->needs(outer);
@@ -155,10 +166,9 @@ Command add_robust_command(CLI::App& root) {
   auto* formation =
       app->add_option("--formation", state->formation,
                       "the formation to keep: x1,y1,x2,y2,... (object frame); x1,y1,z1,... for a 3D object");
-  app->add_option("--axis", state->axis,
-                  "3D objects: the fixed axis the formation and the object may turn about: x, y, z or ax,ay,az "
-                  "(default z)")
-      ->needs(formation);
+  auto* axis = app->add_option("--axis", state->axis,
+                               "3D objects: the fixed axis the formation and the object may turn about: x, y, z or "
+                               "ax,ay,az (default: the scene's, else z)");
   auto* pregrasps = app->add_option("--pregrasps", state->pregrasps,
                                     "instead of --formation: rate every cage of the object (squeeze, stretch or "
                                     "both; n fingers: squeeze) as a pregrasp, its representative as the formation");
@@ -169,9 +179,10 @@ Command add_robust_command(CLI::App& root) {
       ->needs(pregrasps);
   pregrasps->excludes(formation);
   pregrasps->excludes(inner);
-  app->add_option("--p", state->p, "the norm of the fingers' displacements: 1, 2 or inf")->capture_default_str();
-  app->add_option("--m", state->m, "convex pieces covering the unit circle (lower bound), >= 3")->capture_default_str();
-  app->add_option("--M", state->M, "rotations of the upper bound, >= 3")->capture_default_str();
+  auto* p = app->add_option("--p", state->p, "the norm of the fingers' displacements: 1, 2 or inf")->capture_default_str();
+  auto* m = app->add_option("--m", state->m, "convex pieces covering the unit circle (lower bound), >= 3")
+                ->capture_default_str();
+  auto* M = app->add_option("--M", state->M, "rotations of the upper bound, >= 3")->capture_default_str();
   app->add_option("--threads", state->threads, "threads for the node subproblems (same result)")->capture_default_str();
   app->add_option("--placement", state->placement,
                   "the grasp to rate: x1,y1,x2,y2,... (x1,y1,z1,... in 3D; default: the formation as placed)");
@@ -186,12 +197,38 @@ Command add_robust_command(CLI::App& root) {
 #ifdef CAGING_HAVE_VALIDATION
   add_kept_formation_validation(*app, state->physics, "the deformation below each tolerance");
 #endif
-  return {app, [state]() {
+  return {app, [state, p, m, M, axis]() {
             if (state->crosscheck) planners::validate_request(state->check);
+            // OBJECT may be a scene: its object (shape bounds and MuJoCo bodies included) and
+            // its formation settings, which the options override.
+            std::optional<Scene> scene;
+            if (state->inner.empty() && !state->object.empty() && state->pregrasps.empty()) {
+              scene = load_scene(state->object, scene_model_reader());
+              if (scene->finger_radius > 0.0 || !scene->constraints.empty() || !scene->max_distances.empty() ||
+                  scene->ghost_fingers > 0)
+                throw InputError(state->object + ": robust caging takes no finger radius, finger constraints or "
+                                 "ghost fingers (the scene has them)");
+              for (const auto& note : scene->object.notes)
+                std::cerr << "note: " << scene->object_path << ": " << note << "\n";
+            }
+            const SceneFormation from_scene = scene && scene->formation ? *scene->formation : SceneFormation{};
+            const std::string scene_key = state->object + ": key 'robust";
             RobustOptions options;
-            options.norm = parse_deformation_norm(state->p);
-            options.m = state->m;
-            options.M = state->M;
+            const bool p_from_scene = p->count() == 0 && from_scene.p;
+            try {
+              options.norm = parse_deformation_norm(p_from_scene ? *from_scene.p : state->p);
+            } catch (const InputError& e) {
+              if (!p_from_scene) throw;
+              throw InputError(scene_key + ".p': " + e.what());
+            }
+            options.m = m->count() == 0 && from_scene.m ? *from_scene.m : state->m;
+            options.M = M->count() == 0 && from_scene.M ? *from_scene.M : state->M;
+            if (m->count() == 0 && from_scene.m && options.m < kMinRotationPieces)
+              throw InputError(scene_key + ".m': " + std::to_string(options.m) + " is below " +
+                               std::to_string(kMinRotationPieces));
+            if (M->count() == 0 && from_scene.M && options.M < kMinRotationSamples)
+              throw InputError(scene_key + ".M': " + std::to_string(options.M) + " is below " +
+                               std::to_string(kMinRotationSamples));
             options.threads = state->threads;
             if (!state->pregrasps.empty()) {
               if (state->crosscheck || !state->placement.empty())
@@ -209,30 +246,43 @@ Command add_robust_command(CLI::App& root) {
               write_json_if_asked(state->json, j);
               return 0;
             }
-            if (state->formation.empty()) throw InputError("robust: give --formation (or --pregrasps)");
+            if (state->formation.empty() && from_scene.points.empty())
+              throw InputError("robust: give --formation (or --pregrasps, or a scene with a \"formation\")");
             if (state->object.empty() && state->inner.empty()) throw InputError("robust: give OBJECT or --inner and --outer");
             std::optional<ShapeBounds> bounds;
             Object object;
-            if (state->inner.empty()) {
-              object = load_object(state->object);
+            if (scene) {
+              bounds = scene->bounds;
+              object = scene->object;
             } else {
               bounds = load_shape_bounds(state->inner, state->outer);
               object = bounds->inner;
             }
+            // The formation's text for the parsers: the option's, or the scene's points.
+            std::string formation_text = state->formation, formation_source = "--formation";
+            if (formation_text.empty()) {
+              for (const auto& point : from_scene.points)
+                for (double c : point) {
+                  if (!formation_text.empty()) formation_text += ',';  // piece by piece: GCC 12 -Wrestrict
+                  formation_text += robust_exact_text(c);
+                }
+              formation_source = state->object + ": key 'formation'";
+            }
+            const std::string axis_text = axis->count() == 0 && from_scene.axis ? *from_scene.axis : state->axis;
             const std::string name = bounds ? state->inner : state->object;
             const int dimension = object.dimension;
             Placement placement;
             if (dimension == 2) {
-              if (!state->axis.empty()) throw InputError("--axis: for a 3D object only (" + name + " is 2D)");
-              options.formation.points = parse_formation_points(state->formation, "--formation");
-              placement = checked_placement(object, options.formation.points, state->placement);
+              if (!axis_text.empty()) throw InputError("--axis: for a 3D object only (" + name + " is 2D)");
+              options.formation.points = parse_formation_points(formation_text, formation_source);
+              placement = checked_placement(object, options.formation.points, state->placement, formation_source);
             } else {
 #ifdef CAGING_HAVE_VALIDATION
               if (state->physics.validate) throw InputError("--validate: 2D objects only (" + name + " is 3D)");
 #endif
-              options.formation_3d.points = parse_formation_points_3d(state->formation, "--formation");
-              options.formation_3d.set_axis(parse_axis(state->axis.empty() ? "z" : state->axis));
-              placement = checked_placement(object, options.formation_3d.points, state->placement);
+              options.formation_3d.points = parse_formation_points_3d(formation_text, formation_source);
+              options.formation_3d.set_axis(parse_axis(axis_text.empty() ? "z" : axis_text));
+              placement = checked_placement(object, options.formation_3d.points, state->placement, formation_source);
             }
             const RobustCaging robust = bounds ? RobustCaging(*bounds, options) : RobustCaging(object, options);
             const RobustAnswer answer = robust.query(placement);

@@ -180,7 +180,7 @@ TEST(CliRobust, BadInputExitsTwoWithOneLine) {
       {"--formation 1,1,1,1", "--formation: all fingers are at one point"},
       {"--formation -1.4,0,1.4,0 --crosscheck --eps 1.5", "--eps: must be in (0, 1)"},
       {"--pregrasps squeeze --placement 0,0,1,1", "--pregrasps: not with --crosscheck or --placement"},
-      {"--p 2", "robust: give --formation (or --pregrasps)"},
+      {"--p 2", "robust: give --formation (or --pregrasps"},
       {"--formation -1.4,0,1.4,0 --crosscheck --time 0", "--time: must be a positive number of seconds"},
   };
   for (const auto& c : cases) expect_refused_with(run(base + c.args), {c.message}, c.args);
@@ -207,6 +207,55 @@ TEST(CliRobust3d, ClosedSlotPrismKeepsThe2dToleranceAndWritesTheAxis) {
   const auto v = run_json("robust " + object + " --formation -1.4,0,0,1.4,0,0 --axis 0,0,2 --p inf --m 8 --M 16", "robust_3d_v.json");
   ASSERT_EQ(v.code, 0) << v.err;
   EXPECT_EQ(slurp(r.json_path), slurp(v.json_path));
+}
+
+// A scene gives the object, the formation and the settings ("formation",
+// "robust"): the same result as the options, the options override the
+// scene, bad keys are one line naming them; 3D with the axis in the scene.
+TEST(CliRobust, ASceneGivesTheFormationAndSettings) {
+  const std::string object = write("slot_box.json", kSlotBox);
+  const std::string scene = write(
+      "slot_scene.json", R"({"object": "slot_box.json", "formation": [[-1.4, 0], [1.4, 0]], "robust": {"p": "inf", "m": 16, "M": 64}})");
+  const auto from_scene = run_json("robust " + scene, "robust_scene.json");
+  const auto from_options = run_json("robust " + object + " --formation -1.4,0,1.4,0 --p inf --m 16 --M 64", "robust_opt.json");
+  ASSERT_EQ(from_scene.code, 0) << from_scene.err;
+  ASSERT_EQ(from_options.code, 0) << from_options.err;
+  EXPECT_EQ(from_scene.json["p"], "inf");
+  EXPECT_GE(from_scene.json["query"]["tolerance"].get<double>(), 0.3653);
+  auto same = from_scene.json;
+  same["object"] = from_options.json["object"];
+  EXPECT_EQ(same.dump(), from_options.json.dump());
+  const auto overridden = run_json("robust " + scene + " --p 2 --m 8", "robust_scene_p2.json");
+  ASSERT_EQ(overridden.code, 0) << overridden.err;
+  EXPECT_EQ(overridden.json["p"], "2");
+  EXPECT_EQ(overridden.json["m"], 8);
+  EXPECT_EQ(overridden.json["M"], 64);
+  const std::string prism = write("closed_slot_prism_scene.off", caging::test::off_text(caging::test::slot_prism(true)));
+  const std::string scene_3d = write("prism_scene.json", R"({"object": "closed_slot_prism_scene.off", "formation": [[-1.4, 0, 0], [1.4, 0, 0]], "robust": {"p": "inf", "m": 8, "M": 16, "axis": [0, 0, 2]}})");
+  const auto r3 = run_json("robust " + scene_3d, "robust_scene_3d.json");
+  ASSERT_EQ(r3.code, 0) << r3.err;
+  EXPECT_EQ(r3.json["axis"], nlohmann::json::parse("[0.0, 0.0, 1.0]"));
+  EXPECT_GE(r3.json["query"]["tolerance"].get<double>(), 0.2857);
+  struct Case {
+    std::string keys, message;
+  };
+  const std::vector<Case> cases{
+      {R"("formation": [[-1.4, 0], [1.4, 0]], "robust": {"p": 3})", "key 'robust.p': expected 1, 2 or \"inf\", got 3"},
+      {R"("formation": [[-1.4, 0], [1.4, 0]], "robust": {"m": 2})", "key 'robust.m': 2 is below 3"},
+      {R"("formation": [[-1.4, 0], [1.4, 0]], "robust": {"M": 1})", "key 'robust.M': 1 is below 3"},
+      {R"("formation": [[-1.4, 0], [1.4, 0]], "robust": {"axis": "w"})", "key 'robust.axis': expected"},
+      {R"("formation": [[-1.4, 0], [1.4, 0]], "robust": {"axis": "z"})", "--axis: for a 3D object only"},
+      {R"("formation": [[-1.4, 0], [1.8, 0]])", "key 'formation': finger 2 is inside the object"},
+      {R"("formation": [[-1.4, 0], [1.4, 0]], "finger_radius": 0.1)", "robust caging takes no finger radius"},
+      {R"("robust": {"p": 2})", "keys 'robust' and 'combined' need the key 'formation'"},
+      {R"("formation": [[-1.4, 0], [1.4, 0]], "robust": {"q": 2})", "key 'robust': unknown key 'q'"},
+  };
+  for (std::size_t k = 0; k < cases.size(); ++k) {
+    const std::string bad =
+        write("bad_robust_scene_" + std::to_string(k) + ".json", R"({"object": "slot_box.json", )" + cases[k].keys + "}");
+    expect_refused_with(run("robust " + bad), {cases[k].message}, cases[k].keys);
+  }
+  expect_refused_with(run("robust " + object), {"robust: give --formation (or --pregrasps, or a scene"}, "no formation");
 }
 
 TEST(CliRobust3d, JsonIsByteIdenticalAcrossThreads) {

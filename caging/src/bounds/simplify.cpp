@@ -17,6 +17,7 @@
 #include <tuple>
 
 #include "caging/support/error.h"
+#include "caging/support/progress.h"
 #include "caging/geometry/loaders.h"
 #include "support/text.h"
 
@@ -326,6 +327,7 @@ void keep_nesting_of(const Object& object, Object& bound) {
 }
 
 Object simplified(const Object& object, bool outer, int max_vertices, double tolerance) {
+  const ProgressStage progress(std::string("simplifying: the ") + (outer ? "outer" : "inner") + " bound");
   std::vector<std::vector<Vec2>> rings = rings_with_object_on_left(object);
   if (!outer)
     for (auto& ring : rings) std::reverse(ring.begin(), ring.end());

@@ -111,20 +111,34 @@ void read_scene_formation_points(const std::string& path, const nlohmann::json& 
 
 // The scene's "robust": {"p": ..., "m": ..., "M": ...}; the values are checked by the command.
 void read_scene_robust(const std::string& path, const nlohmann::json& v, SceneFormation& formation) {
-  if (!v.is_object()) throw_input_error(path, "key 'robust': expected {\"p\": ..., \"m\": ..., \"M\": ...}");
+  if (!v.is_object()) throw_input_error(path, "key 'robust': expected {\"p\": ..., \"m\": ..., \"M\": ..., \"axis\": ...}");
   for (auto r = v.begin(); r != v.end(); ++r) {
     const auto& x = r.value();
     if (r.key() == "p") {
-      if (x.is_string()) formation.p = x.get<std::string>();
-      else if (x.is_number_integer()) formation.p = std::to_string(x.get<std::int64_t>());
-      else throw_input_error(path, "key 'robust.p': expected 1, 2 or \"inf\"");
+      if (x.is_string() && (x == "1" || x == "2" || x == "inf")) formation.p = x.get<std::string>();
+      else if (x.is_number_integer() && (x == 1 || x == 2)) formation.p = std::to_string(x.get<std::int64_t>());
+      else throw_input_error(path, "key 'robust.p': expected 1, 2 or \"inf\", got " + x.dump());
     } else if (r.key() == "m" || r.key() == "M") {
       if (!x.is_number_integer() || x.get<std::int64_t>() < 1 || x.get<std::int64_t>() > 100000 ||
           (x.is_number_unsigned() && x.get<std::uint64_t>() > 100000))
         throw_input_error(path, "key 'robust." + r.key() + "': expected an integer from 1 to 100000, got " + x.dump());
       (r.key() == "m" ? formation.m : formation.M) = static_cast<int>(x.get<std::int64_t>());
+    } else if (r.key() == "axis") {
+      if (x.is_string() && (x == "x" || x == "y" || x == "z")) {
+        formation.axis = x.get<std::string>();
+      } else if (x.is_array() && x.size() == 3 &&
+                 std::all_of(x.begin(), x.end(), [](const auto& c) { return c.is_number() && std::isfinite(c.template get<double>()); })) {
+        std::string text;
+        for (const auto& c : x) {
+          if (!text.empty()) text += ',';  // piece by piece: GCC 12 -Wrestrict
+          text += c.dump();
+        }
+        formation.axis = text;
+      } else {
+        throw_input_error(path, "key 'robust.axis': expected \"x\", \"y\", \"z\" or [ax, ay, az], got " + x.dump());
+      }
     } else {
-      throw_input_error(path, "key 'robust': unknown key '" + r.key() + "' (expected \"p\", \"m\" or \"M\")");
+      throw_input_error(path, "key 'robust': unknown key '" + r.key() + "' (expected \"p\", \"m\", \"M\" or \"axis\")");
     }
   }
 }

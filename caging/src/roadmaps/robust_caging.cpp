@@ -61,6 +61,7 @@
 #include "caging/geometry/half_spaces.h"
 #include "caging/solvers/deformation_subproblem.h"
 #include "caging/support/cancellation.h"
+#include "caging/support/progress.h"
 #include "caging/support/disjoint_sets.h"
 #include "caging/support/error.h"
 
@@ -312,9 +313,13 @@ void RobustEngine<D>::ensure_node(long node) {
 template <int D>
 void RobustEngine<D>::evaluate_nodes(int threads) {
   const long nodes = static_cast<long>(known.size());
+  ProgressStage progress("robust roadmap: " + std::to_string(nodes) + " node subproblems");
   if (threads <= 1) {
     for (long node = 0; node < nodes; ++node) {
-      if (node % 1024 == 0) throw_if_cancelled();
+      if (node % 1024 == 0) {
+        throw_if_cancelled();
+        progress.step(node, nodes);
+      }
       ensure_node(node);
     }
     return;
@@ -326,6 +331,7 @@ void RobustEngine<D>::evaluate_nodes(int threads) {
     constexpr long kBlock = 256;
     for (long start = next.fetch_add(kBlock); start < nodes && !cancelled; start = next.fetch_add(kBlock)) {
       if (cancellation_requested()) cancelled = true;
+      progress.step(start, nodes);  // this thread's calls only report
       for (long node = start; node < std::min(nodes, start + kBlock); ++node) solutions[node] = node_solution(node);
     }
   };
@@ -367,6 +373,7 @@ void RobustEngine<D>::propagate() {
     if (value[v] < cap && floor < critical[v]) queue.emplace(floor, u, v, edge);
   };
   long popped = 0;
+  const ProgressStage progress("robust roadmap: the search from the exits");
   while (!queue.empty()) {
     const auto [key, u, v, edge] = queue.top();
     queue.pop();
@@ -491,8 +498,10 @@ void RobustEngine<D>::upper_roadmap(const std::vector<long>& robust) {
   result.stats.upper_cells = static_cast<int>(cells.size());
   std::vector<std::vector<int>> kept(cells.size(), std::vector<int>(M, -1));  // per cell, per sample: node id
   long& counter = result.stats.upper_subproblems;
+  ProgressStage progress("robust roadmap: upper bounds of " + std::to_string(cells.size()) + " cells");
   for (std::size_t c = 0; c < cells.size(); ++c) {
     throw_if_cancelled();
+    progress.step(static_cast<long long>(c), static_cast<long long>(cells.size()));
     const auto fingers = fingers_of(cells[c]);
     for (int s = 0; s < M; ++s) {
       const DeformationSolutionOf<D> sol = solve(fingers, {&samples[s]}, counter);

@@ -13,7 +13,8 @@ namespace caging {
 
 /// The formation a scene asks to keep (chapters VII-VIII): "formation":
 /// [[x, y], ...] (3 numbers per finger for a 3D object), with the settings of
-/// `caging robust` in "robust": {"p": 1 | 2 | "inf", "m": M, "M": M} and of
+/// `caging robust` in "robust": {"p": 1 | 2 | "inf", "m": M, "M": M, "axis":
+/// "z" | [ax, ay, az]} and of
 /// `caging combined` in "combined": {"lambda": L, "lower": A | "-inf"}. The
 /// commands' options override what is given here.
 struct SceneFormation {
@@ -21,6 +22,7 @@ struct SceneFormation {
   std::optional<std::string> p;             ///< "1", "2" or "inf"
   std::optional<int> m;
   std::optional<int> M;
+  std::optional<std::string> axis;  ///< 3D: "x", "y", "z" or "ax,ay,az" (from [ax, ay, az])
   std::optional<double> lambda;
   std::optional<std::string> lower;  ///< a number or "-inf"
 };
