@@ -269,7 +269,7 @@ Command add_robust_command(CLI::App& root) {
               formation_source = state->object + ": key 'formation'";
             }
             const std::string axis_text = axis->count() == 0 && from_scene.axis ? *from_scene.axis : state->axis;
-            const std::string name = bounds ? state->inner : state->object;
+            const std::string name = state->inner.empty() ? state->object : state->inner;
             const int dimension = object.dimension;
             Placement placement;
             if (dimension == 2) {
@@ -293,7 +293,7 @@ Command add_robust_command(CLI::App& root) {
             if (answer.solution_set) std::cout << " (set " << *answer.solution_set << ")";
             std::cout << "\n";
             if (answer.fingers_in_outer) std::cout << "  (a finger is inside the outer bound: not claimed caged)\n";
-            Json j = robust_to_json(robust.result(), bounds ? state->inner + " / " + state->outer : state->object,
+            Json j = robust_to_json(robust.result(), state->inner.empty() ? state->object : state->inner + " / " + state->outer,
                                     /*with_timing=*/false);
             j["query"] = robust_answer_to_json(placement, answer);
             int status = 0;

@@ -236,6 +236,21 @@ TEST(CliRobust, ASceneGivesTheFormationAndSettings) {
   ASSERT_EQ(r3.code, 0) << r3.err;
   EXPECT_EQ(r3.json["axis"], nlohmann::json::parse("[0.0, 0.0, 1.0]"));
   EXPECT_GE(r3.json["query"]["tolerance"].get<double>(), 0.2857);
+  // Shape bounds as the scene's object: the same as --inner / --outer.
+  const std::string po = std::string(CAGING_SOURCE_DIR) + "/scenes/partial_observation/";
+  const std::string bounded = write("bounded_robust_scene.json", "{\"object\": {\"inner\": \"" + po +
+                                                                     "observed.json\", \"outer\": \"" + po +
+                                                                     "observed_plus_unseen.json\"}, \"formation\": [[0, 0], [1, 0]]}");
+  const auto b1 = run_json("robust " + bounded, "robust_bounded_scene.json");
+  const auto b2 = run_json("robust --inner " + po + "observed.json --outer " + po +
+                               "observed_plus_unseen.json --formation 0,0,1,0",
+                           "robust_bounded_options.json");
+  ASSERT_EQ(b1.code, 0) << b1.err;
+  ASSERT_EQ(b2.code, 0) << b2.err;
+  ASSERT_EQ(b1.json["solution_sets"].size(), 2u);
+  auto b1_same = b1.json;
+  b1_same["object"] = b2.json["object"];
+  EXPECT_EQ(b1_same.dump(), b2.json.dump());
   struct Case {
     std::string keys, message;
   };
