@@ -50,6 +50,11 @@ void write_json_if_asked(const std::string& path, const Json& json);
 [[nodiscard]] Scene load_scene_noting_repairs(const CageRequest& request);
 /// The reader of a scene's MuJoCo body for load_scene (none without the importers).
 [[nodiscard]] ModelReader scene_model_reader();
+/// The scene (or object file) of `caging robust` / `caging combined`: loaded
+/// with the model reader, its loader notes on stderr; finger constraints or
+/// ghost fingers, which keeping a formation cannot honour, are refused
+/// (InputError naming `command`) rather than dropped.
+[[nodiscard]] Scene load_kept_formation_scene(const std::string& path, const std::string& command);
 
 /// A CagingRun whose estimates (and, with_notes, notes) go to stderr.
 [[nodiscard]] CagingRun run_announced(const Scene& scene, const CageRequest& request, bool with_notes = true);

@@ -111,16 +111,10 @@ Command add_combined_command(CLI::App& root) {
 #endif
   return {app, [state, lambda, lower]() {
             if (state->crosscheck) planners::validate_request(state->check);
-            const Scene scene = load_scene(state->object, scene_model_reader());
+            const Scene scene = load_kept_formation_scene(state->object, "combined");
             if (scene.bounds || scene.finger_radius > 0.0)
               throw InputError(state->object + ": combined caging takes an exact object (this one has shape bounds " +
                                "or a finger radius)");
-            // Settings combined caging cannot honour are refused, not dropped (a cage without the
-            // scene's constraints would be claimed for fingers the user cannot move so).
-            if (!scene.constraints.empty() || !scene.max_distances.empty() || scene.ghost_fingers > 0)
-              throw InputError(state->object + ": combined caging takes no finger constraints or ghost fingers (the "
-                               "scene has them)");
-            for (const auto& note : scene.object.notes) std::cerr << "note: " << scene.object_path << ": " << note << "\n";
             const Object& object = scene.object;
             if (object.dimension != 2) throw InputError(state->object + ": combined caging is 2D only");
             const SceneFormation from_scene = scene.formation.value_or(SceneFormation{});

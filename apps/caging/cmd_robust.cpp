@@ -203,13 +203,9 @@ Command add_robust_command(CLI::App& root) {
             // its formation settings, which the options override.
             std::optional<Scene> scene;
             if (state->inner.empty() && !state->object.empty() && state->pregrasps.empty()) {
-              scene = load_scene(state->object, scene_model_reader());
-              if (scene->finger_radius > 0.0 || !scene->constraints.empty() || !scene->max_distances.empty() ||
-                  scene->ghost_fingers > 0)
-                throw InputError(state->object + ": robust caging takes no finger radius, finger constraints or "
-                                 "ghost fingers (the scene has them)");
-              for (const auto& note : scene->object.notes)
-                std::cerr << "note: " << scene->object_path << ": " << note << "\n";
+              scene = load_kept_formation_scene(state->object, "robust");
+              if (scene->finger_radius > 0.0)
+                throw InputError(state->object + ": robust caging takes no finger radius (the scene has one)");
             }
             const SceneFormation from_scene = scene && scene->formation ? *scene->formation : SceneFormation{};
             const std::string scene_key = state->object + ": key 'robust";
