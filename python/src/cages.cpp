@@ -180,7 +180,45 @@ py::dict stats_of(const Cages& c) {
 
 }  // namespace
 
+// Per placement, the first finger (from 1) inside a hole or enclosed void, 0 for none.
+py::array_t<int> hole_fingers(const QueryAnswers& q, bool voids) {
+  py::array_t<int> a(static_cast<py::ssize_t>(q.answers.size()));
+  auto v = a.mutable_unchecked<1>();
+  for (std::size_t k = 0; k < q.answers.size(); ++k) {
+    int finger = 0;
+    for (const auto& h : q.answers[k].in_holes)
+      if (h.in_void == voids && finger == 0) finger = h.finger;
+    v(static_cast<py::ssize_t>(k)) = finger;
+  }
+  return a;
+}
+
 void bind_cages(py::module_& m) {
+  py::class_<HoleCage>(m, "HoleCage",
+                       "A 2D hole of the object: one finger inside it cages the object at every dispersion.")
+      .def_readonly("hole", &HoleCage::hole)
+      .def_readonly("polygon", &HoleCage::file_polygon, "the hole's polygon number in the file (-1: made by a union)")
+      .def_readonly("fingers", &HoleCage::fingers, "the real fingers (from 1) each of which alone cages it there")
+      .def_property_readonly(
+          "point", [](const HoleCage& h) { return py::array_t<double>(2, h.point.data()); },
+          "a finger position inside the hole (user frame)")
+      .def_readonly("clearance", &HoleCage::clearance, "the point's distance to the hole's boundary")
+      .def("__repr__", [](const HoleCage& h) {
+        return "<caging.HoleCage hole " + std::to_string(h.hole) + " clearance " + std::to_string(h.clearance) + ">";
+      });
+  py::class_<VoidCage>(m, "VoidCage",
+                       "An enclosed void of a 3D object: one finger inside it cages the object at every dispersion.")
+      .def_readonly("void", &VoidCage::void_index)
+      .def_readonly("fingers", &VoidCage::fingers, "the real fingers (from 1) each of which alone cages it there")
+      .def_property_readonly(
+          "point", [](const VoidCage& v) { return py::array_t<double>(3, v.point.data()); },
+          "a finger position inside the void (user frame)")
+      .def_readonly("clearance", &VoidCage::clearance, "the point's distance to the void's boundary")
+      .def("__repr__", [](const VoidCage& v) {
+        return "<caging.VoidCage void " + std::to_string(v.void_index) + " clearance " + std::to_string(v.clearance) +
+               ">";
+      });
+
   py::class_<SolutionSet>(m, "SolutionSet", "One solution set: a maximal connected set of caging placements.")
       .def_readonly("id", &SolutionSet::id)
       .def_property_readonly(
@@ -243,6 +281,13 @@ void bind_cages(py::module_& m) {
           "shape bounds: caged by the inner bound alone (section 5.2)")
       .def_property_readonly("inner_squeeze_critical_value",
                              [](const QueryAnswers& q) { return mode_arrays(q, false, true).critical_value; })
+      .def_property_readonly(
+          "hole_finger", [](const QueryAnswers& q) { return hole_fingers(q, false); },
+          "the first finger (from 1) inside a hole of the object, 0 where none is (then both modes are caged, "
+          "unbounded)")
+      .def_property_readonly(
+          "void_finger", [](const QueryAnswers& q) { return hole_fingers(q, true); },
+          "3D: the first finger (from 1) inside an enclosed void, 0 where none is (caged, unbounded)")
       .def(
           "to_json",
           [](const QueryAnswers& q) {
@@ -261,6 +306,12 @@ void bind_cages(py::module_& m) {
                     "Every solution set of an object, with the pre-built roadmap for queries. Immutable: query() may "
                     "run from several threads at once.")
       .def_property_readonly("solution_sets", [](const Cages& c) { return c.run->result().solution_sets; })
+      .def_property_readonly(
+          "hole_cages", [](const Cages& c) { return c.run->result().hole_cages; },
+          "2D: the holes a single finger cages the object in (at every dispersion)")
+      .def_property_readonly(
+          "void_cages", [](const Cages& c) { return c.run->result().void_cages; },
+          "3D: the enclosed voids a single finger cages the object in (at every dispersion)")
       .def_property_readonly("dimension", [](const Cages& c) { return c.run->result().dimension; })
       .def_property_readonly("fingers", [](const Cages& c) { return c.run->result().fingers; })
       .def_property_readonly("ghost_fingers", [](const Cages& c) { return c.run->result().ghost_fingers; })

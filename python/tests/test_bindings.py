@@ -111,6 +111,45 @@ def test_polygon_with_a_hole_gives_a_hole_cage():
     assert answers[0]["squeeze"]["unbounded"] is True and answers[0]["in_holes"][0]["finger"] == 1
 
 
+def test_hole_cages_and_hole_fingers_as_python_objects():
+    outer = np.array([[0, 0], [4, 0], [4, 4], [0, 4]], dtype=float)
+    inner = np.array([[1, 1], [3, 1], [3, 3], [1, 3]], dtype=float)
+    result = caging.cages(caging.polygon([outer, inner]))
+    (hole,) = result.hole_cages
+    assert hole.hole == 0 and hole.polygon == 1 and hole.fingers == [1, 2]
+    assert hole.point.tolist() == [2.0, 2.0] and hole.clearance == pytest.approx(1.0)
+    assert result.void_cages == []
+    answers = result.query(np.array([[[2.0, 2.0], [10.0, 10.0]], [[10.0, 10.0], [2.5, 2.0]], [[-1, 2], [5, 2]]]))
+    assert answers.hole_finger.tolist() == [1, 2, 0] and answers.void_finger.tolist() == [0, 0, 0]
+    assert answers.squeeze_caged.tolist()[:2] == [True, True]
+    assert np.isinf(answers.squeeze_critical_value[:2]).all()
+
+
+def _box_off(lo, hi, base, outward):
+    quads = [(0, 3, 2, 1), (4, 5, 6, 7), (0, 1, 5, 4), (2, 3, 7, 6), (0, 4, 7, 3), (1, 2, 6, 5)]
+    vertices = [(x, y, z) for z in (lo, hi) for x, y in ((lo, lo), (hi, lo), (hi, hi), (lo, hi))]
+    faces = [q if outward else q[::-1] for q in quads]
+    return vertices, [[base + i for i in f] for f in faces]
+
+
+def test_void_cages_of_a_hollow_box(tmp_path):
+    outer_v, outer_f = _box_off(-1.0, 1.0, 0, True)
+    void_v, void_f = _box_off(-0.5, 0.5, 8, False)  # facing into the void
+    lines = ["OFF", "16 12 0"] + ["%g %g %g" % v for v in outer_v + void_v]
+    lines += ["4 " + " ".join(map(str, f)) for f in outer_f + void_f]
+    path = tmp_path / "hollow.off"
+    path.write_text("\n".join(lines) + "\n")
+    result = caging.cages(str(path))
+    (void,) = result.void_cages
+    assert void.void == 0 and void.fingers == [1, 2]
+    assert void.point == pytest.approx([0.0, 0.0, 0.0]) and void.clearance == pytest.approx(0.5)
+    assert result.hole_cages == []
+    assert json.loads(result.to_json())["void_cages"][0]["clearance"] == pytest.approx(0.5)
+    answers = result.query(np.array([[[0.0, 0.0, 0.1], [3.0, 0.0, 0.0]], [[3.0, 0.0, 0.0], [-3.0, 0.0, 0.0]]]))
+    assert answers.void_finger.tolist() == [1, 0] and answers.hole_finger.tolist() == [0, 0]
+    assert answers.squeeze_caged.tolist() == [True, False] and np.isinf(answers.squeeze_critical_value[0])
+
+
 def test_numpy_mesh_equals_file():
     crate = caging.load(CRATE)
     rebuilt = caging.mesh(crate.vertices, crate.faces, name="crate")
