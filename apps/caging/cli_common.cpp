@@ -186,9 +186,7 @@ ModelReader scene_model_reader() {
 
 Scene load_kept_formation_scene(const std::string& path, const std::string& command) {
   Scene scene = load_scene(path, scene_model_reader());
-  // A cage without the scene's constraints would be claimed for fingers the user cannot move so.
-  if (!scene.constraints.empty() || !scene.max_distances.empty() || scene.ghost_fingers > 0)
-    throw InputError(path + ": " + command + " caging takes no finger constraints or ghost fingers (the scene has them)");
+  refuse_constraints_for_kept_formation(scene, path, command);
   for (const auto& note : scene.object.notes) std::cerr << "note: " << scene.object_path << ": " << note << "\n";
   return scene;
 }

@@ -129,13 +129,8 @@ Command add_combined_command(CLI::App& root) {
             } else if (state->dispersion.empty()) {
               throw InputError("combined: give --formation or --dispersion");
             }
-            options.lambda = state->lambda;
-            if (lambda->count() == 0 && from_scene.lambda) {
-              options.lambda = *from_scene.lambda;
-              if (!(options.lambda > 0.0 && options.lambda < 1.0))
-                throw InputError(state->object + ": key 'combined.lambda': " + combined_format(options.lambda) +
-                                 " is not in (0, 1)");
-            }
+            const CombinedSceneSettings scene_settings = combined_scene_settings(from_scene, state->object);
+            options.lambda = lambda->count() == 0 && scene_settings.lambda ? *scene_settings.lambda : state->lambda;
             options.dispersion = state->dispersion;
             options.fingers = state->fingers;
             const bool lower_from_scene = lower->count() == 0 && from_scene.lower;

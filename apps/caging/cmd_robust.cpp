@@ -208,23 +208,11 @@ Command add_robust_command(CLI::App& root) {
                 throw InputError(state->object + ": robust caging takes no finger radius (the scene has one)");
             }
             const SceneFormation from_scene = scene && scene->formation ? *scene->formation : SceneFormation{};
-            const std::string scene_key = state->object + ": key 'robust";
+            const RobustSceneSettings scene_settings = robust_scene_settings(from_scene, state->object);
             RobustOptions options;
-            const bool p_from_scene = p->count() == 0 && from_scene.p;
-            try {
-              options.norm = parse_deformation_norm(p_from_scene ? *from_scene.p : state->p);
-            } catch (const InputError& e) {
-              if (!p_from_scene) throw;
-              throw InputError(scene_key + ".p': " + e.what());
-            }
-            options.m = m->count() == 0 && from_scene.m ? *from_scene.m : state->m;
-            options.M = M->count() == 0 && from_scene.M ? *from_scene.M : state->M;
-            if (m->count() == 0 && from_scene.m && options.m < kMinRotationPieces)
-              throw InputError(scene_key + ".m': " + std::to_string(options.m) + " is below " +
-                               std::to_string(kMinRotationPieces));
-            if (M->count() == 0 && from_scene.M && options.M < kMinRotationSamples)
-              throw InputError(scene_key + ".M': " + std::to_string(options.M) + " is below " +
-                               std::to_string(kMinRotationSamples));
+            options.norm = p->count() == 0 && scene_settings.norm ? *scene_settings.norm : parse_deformation_norm(state->p);
+            options.m = m->count() == 0 && scene_settings.m ? *scene_settings.m : state->m;
+            options.M = M->count() == 0 && scene_settings.M ? *scene_settings.M : state->M;
             options.threads = state->threads;
             if (!state->pregrasps.empty()) {
               if (state->crosscheck || !state->placement.empty())

@@ -10,10 +10,14 @@
 #include "bindings.h"
 #include "caging/geometry/loaders.h"
 #include "caging/io/combined_json.h"
+#include "caging/io/scene.h"
 #include "caging/io/robust_json.h"
 #include "caging/roadmaps/combined_caging.h"
 #include "caging/roadmaps/robust_caging.h"
 #include "caging/support/line_sink.h"
+#ifdef CAGING_HAVE_IMPORTERS
+#include "caging/importers/model_scene.h"
+#endif
 #ifdef CAGING_HAVE_PLANNERS
 #include "caging/planners/check_runs.h"
 #endif
@@ -45,10 +49,27 @@ struct RobustInput {
   Object object;  // P- with bounds
   std::optional<ShapeBounds> bounds;
   std::string name;
+  SceneFormation scene;  // a scene's "formation", "robust" and "combined" (empty otherwise)
+  double finger_radius = 0.0;  // a scene's
 };
 
-RobustInput robust_input(const py::object& object) {
+RobustInput robust_input(const py::object& object, const std::string& command) {
   RobustInput in;
+  if (!path_of(object).empty() && is_scene_file(path_of(object))) {
+    // As `caging robust SCENE`: the object (shape bounds, MuJoCo bodies) and the formation's settings.
+    in.name = path_of(object);
+#ifdef CAGING_HAVE_IMPORTERS
+    Scene scene = load_scene(in.name, mjcf_model_reader());
+#else
+    Scene scene = load_scene(in.name);
+#endif
+    refuse_constraints_for_kept_formation(scene, in.name, command);
+    in.object = std::move(scene.object);
+    in.bounds = std::move(scene.bounds);
+    in.scene = scene.formation.value_or(SceneFormation{});
+    in.finger_radius = scene.finger_radius;
+    return in;
+  }
   if (py::isinstance<ShapeBounds>(object)) {
     in.bounds = object.cast<ShapeBounds>();
     validate_shape_bounds(*in.bounds);
@@ -111,14 +132,21 @@ Json validated_sets(const SetValidation& v, const CheckedSetting& setting, const
 #endif
 }
 
-Report robust(const py::object& object, const py::object& formation, const py::kwargs& kwargs) {
+// The scene's points as a Python list of lists (for placement_of), or the argument.
+py::object formation_or_scene(const py::object& formation, const SceneFormation& scene) {
+  if (!formation.is_none() || scene.points.empty()) return formation;
+  py::list points;
+  for (const auto& point : scene.points) points.append(py::cast(point));
+  return points;
+}
+
+Report robust(const py::object& object, const py::object& formation_arg, const py::kwargs& kwargs) {
   Options o("robust", kwargs);
   RobustOptions options;
-  py::object p = py::str("2");
+  py::object p = py::none(), m = py::none(), M = py::none();
   o.take("p", p);
-  options.norm = robust_norm(p);
-  o.take("m", options.m);
-  o.take("M", options.M);
+  o.take("m", m);
+  o.take("M", M);
   o.take("threads", options.threads);
   py::object placement_arg = py::none(), axis = py::none();
   o.take("placement", placement_arg);
@@ -135,13 +163,23 @@ Report robust(const py::object& object, const py::object& formation, const py::k
   physics.seed = check.seed;  // --seed: the crosscheck's and the physics' base seed
 #endif
   o.finish();
-  const RobustInput in = robust_input(object);
+  const RobustInput in = robust_input(object, "robust");
+  if (in.finger_radius > 0.0) throw InputError(in.name + ": robust caging takes no finger radius (the scene has one)");
+  // The arguments override the scene's settings.
+  const RobustSceneSettings from_scene = robust_scene_settings(in.scene, in.name);
+  options.norm = !p.is_none() ? robust_norm(p) : from_scene.norm.value_or(DeformationNorm::kTwo);
+  options.m = !m.is_none() ? m.cast<int>() : from_scene.m.value_or(options.m);
+  options.M = !M.is_none() ? M.cast<int>() : from_scene.M.value_or(options.M);
+  if (axis.is_none() && from_scene.axis) axis = py::str(*from_scene.axis);
+  const py::object formation = formation_or_scene(formation_arg, in.scene);
+  if (formation.is_none()) throw InputError("robust(): give formation (or a scene with a \"formation\")");
+  const std::string formation_name = formation_arg.is_none() ? in.name + ": key 'formation'" : "formation";
   const int dimension = in.object.dimension;
-  const Placement f = placement_of(formation, static_cast<int>(py::len(formation)), dimension, "formation");
+  const Placement f = placement_of(formation, static_cast<int>(py::len(formation)), dimension, formation_name);
   if (f.size() < 2) throw InputError("formation: at least 2 fingers needed");
   const int n = static_cast<int>(f.size());
   const Placement placement = placement_arg.is_none() ? f : placement_of(placement_arg, n, dimension, "placement");
-  const std::string what = placement_arg.is_none() ? "formation" : "placement";
+  const std::string what = placement_arg.is_none() ? formation_name : "placement";
   if (dimension == 2) {
     if (!axis.is_none()) throw InputError("axis: for a 3D object only (" + in.name + " is 2D)");
     for (const auto& q : f) options.formation.points.emplace_back(q(0), q(1));
@@ -187,13 +225,16 @@ Report robust(const py::object& object, const py::object& formation, const py::k
 Report combined(const py::object& object, const py::kwargs& kwargs) {
   Options o("combined", kwargs);
   CombinedOptions options;
-  py::object formation = py::none(), placement_arg = py::none();
-  o.take("formation", formation);
-  o.take("lambda_", options.lambda);  // `lambda` is a Python keyword: lambda_=, or **{"lambda": ...}
-  o.take("lambda", options.lambda);
+  py::object formation_arg = py::none(), placement_arg = py::none(), lambda = py::none(), lower = py::none();
+  o.take("formation", formation_arg);
+  o.take("lambda_", lambda);  // `lambda` is a Python keyword: lambda_=, or **{"lambda": ...}
+  o.take("lambda", lambda);
   o.take("dispersion", options.dispersion);
   o.take("fingers", options.fingers);
-  o.take("lower", options.lower);  // a number; -math.inf: none (squeezing)
+  o.take("lower", lower);  // a number; -math.inf: none (squeezing)
+  const bool lambda_given = !lambda.is_none(), lower_given = !lower.is_none();
+  if (lambda_given) options.lambda = lambda.cast<double>();
+  if (lower_given) options.lower = lower.cast<double>();
   o.take("threads", options.threads);
   o.take("placement", placement_arg);
   bool crosscheck = false;
@@ -207,22 +248,30 @@ Report combined(const py::object& object, const py::kwargs& kwargs) {
   physics.seed = check.seed;  // --seed: the crosscheck's and the physics' base seed
 #endif
   o.finish();
+  const RobustInput in = robust_input(object, "combined");
+  if (in.bounds || in.finger_radius > 0.0)
+    throw InputError(in.name + ": combined caging takes an exact object (this one has shape bounds or a finger radius)");
+  if (in.object.dimension != 2) throw InputError(in.name + ": combined caging is 2D only");
+  // The arguments override the scene's settings.
+  const CombinedSceneSettings from_scene = combined_scene_settings(in.scene, in.name);
+  if (!lambda_given) options.lambda = from_scene.lambda.value_or(options.lambda);
+  if (!lower_given) options.lower = from_scene.lower.value_or(options.lower);
+  const py::object formation = options.dispersion.empty() ? formation_or_scene(formation_arg, in.scene) : formation_arg;
   if (formation.is_none() && options.dispersion.empty())
     throw InputError("combined: give formation or dispersion (with fingers)");
   if (!formation.is_none() && !options.dispersion.empty())
     throw InputError("combined: formation or dispersion, not both");
+  const std::string formation_name = formation_arg.is_none() ? in.name + ": key 'formation'" : "formation";
   if (!formation.is_none())
-    for (const auto& q : points_of(formation, "formation")) options.formation.emplace_back(q(0), q(1));
+    for (const auto& q : points_of(formation, formation_name)) options.formation.emplace_back(q(0), q(1));
   if (std::isnan(options.lower)) throw InputError("--lower: not a number");
-  const RobustInput in = robust_input(object);
-  if (in.bounds) throw InputError("combined: shape bounds are not supported (give the object)");
   Placement placement;
   std::string what = "placement";
   if (!placement_arg.is_none()) {
     placement = points_of(placement_arg, "placement");
   } else if (!options.formation.empty()) {
     for (const auto& q : options.formation) placement.push_back(Eigen::VectorXd(q));
-    what = "formation";
+    what = formation_name;
   }
   std::vector<Eigen::Vector2d> points;
   for (const auto& q : placement) points.emplace_back(q(0), q(1));
@@ -254,14 +303,16 @@ Report combined(const py::object& object, const py::kwargs& kwargs) {
 
 void bind_robust(py::module_& m) {
   m.def("combined", &combined, py::arg("object"),
-        "Combined squeezing-stretching caging (2D, thesis chapter VII): object is a path or a caging.Object. "
+        "Combined squeezing-stretching caging (2D, thesis chapter VII): object is a path (a scene gives the "
+        "formation and its \"combined\" lambda and lower, which the options override) or a caging.Object. "
         "Options formation ((n, 2) array: the formation-fixing dispersion delta_p^2) with lambda_, or dispersion "
         "('adj2') with fingers; lower (the lower bound, default 0; -math.inf: squeezing), threads, placement (to "
         "query; default the formation), crosscheck (with eps, time, seed, iterations), validate (the physics protocol "
         "on every set, with trials (default 5), engine, seconds, margin, finger_radius, exceed_factor, timestep; seed "
         "as for crosscheck). Returns a Report whose to_json() equals `caging combined --json`.");
-  m.def("robust", &robust, py::arg("object"), py::arg("formation"),
-        "Robust caging (thesis chapter VIII): object is a path, a caging.Object or caging.Bounds; formation an "
+  m.def("robust", &robust, py::arg("object"), py::arg("formation") = py::none(),
+        "Robust caging (thesis chapter VIII): object is a path (a scene gives the object, its \"formation\" and "
+        "its \"robust\" p, m, M and axis, which the arguments override), a caging.Object or caging.Bounds; formation an "
         "(n, 2) array of the fingers to keep up to a rigid motion, or (n, 3) for a 3D object, whose formation "
         "turns about a fixed axis only (axis: 'x', 'y', 'z' (default), 'ax,ay,az' or a 3-sequence; validate is 2D "
         "only). Options p (1, 2 or 'inf'), m, M, threads, "

@@ -633,6 +633,49 @@ def test_combined_equals_cli(tmp_path):
         assert [v["consistency"] for v in checked.crosscheck["cages"]] == ["pass"]
 
 
+def test_robust_and_combined_read_scenes_as_the_cli(tmp_path):
+    (tmp_path / "slot_box.json").write_text(json.dumps({"dimension": 2, "polygons": [SLOT_BOX.tolist()]}))
+    scene = tmp_path / "slot_scene.json"
+    scene.write_text(json.dumps({"object": "slot_box.json", "formation": [[-1.4, 0], [1.4, 0]],
+                                 "robust": {"p": "inf", "m": 16, "M": 64}}))
+    r = caging.robust(str(scene))
+    assert r.to_json() == cli_json(tmp_path, "robust", scene)
+    assert json.loads(r.to_json())["p"] == "inf" and r.query["tolerance"] >= 0.3653 and len(r.solution_sets) == 2
+    # The same as the object with the settings as arguments, but for the object's name.
+    same = json.loads(caging.robust(str(tmp_path / "slot_box.json"), [[-1.4, 0], [1.4, 0]], p="inf", m=16,
+                                    M=64).to_json())
+    same["object"] = str(scene)
+    assert json.loads(r.to_json()) == same
+    # Arguments override the scene.
+    overridden = json.loads(caging.robust(str(scene), p=2, m=8).to_json())
+    assert (overridden["p"], overridden["m"], overridden["M"]) == ("2", 8, 64)
+    bad = tmp_path / "bad_scene.json"
+    for keys, message in [('"robust": {"m": 2}', "key 'robust.m': 2 is below 3"),
+                          ('"formation": [[-1.4, 0], [1.8, 0]]', "key 'formation': finger 2 is inside the object"),
+                          ('"constraints": [{"type": "maxdist", "fingers": [1, 2], "value": 3}]',
+                           "robust caging takes no finger constraints")]:
+        bad.write_text('{"object": "slot_box.json", ' + (keys if "formation" in keys else
+                                                          '"formation": [[-1.4, 0], [1.4, 0]], ' + keys) + "}")
+        with pytest.raises(caging.InputError, match=message):
+            caging.robust(str(bad))
+    bad.write_text('{"object": "slot_box.json"}')
+    with pytest.raises(caging.InputError, match="give formation"):
+        caging.robust(str(bad))
+    (tmp_path / "c_shape.json").write_text(json.dumps(
+        {"dimension": 2, "polygons": [[[0, 0], [4, 0], [4, 1], [1, 1], [1, 3], [4, 3], [4, 4], [0, 4]]]}))
+    c_scene = tmp_path / "c_scene.json"
+    c_scene.write_text(json.dumps({"object": "c_shape.json", "formation": [[-0.1, 2.0], [1.1, 2.0]],
+                                   "combined": {"lambda": 0.25, "lower": 0}}))
+    c = caging.combined(str(c_scene))
+    assert c.to_json() == cli_json(tmp_path, "combined", c_scene)
+    assert c.solution_sets[0]["critical_value"] == pytest.approx(0.25 * (2 / 1.44 - 1), abs=1e-9)
+    half = caging.combined(str(c_scene), lambda_=0.5)
+    assert half.solution_sets[0]["critical_value"] == pytest.approx(0.5 * (2 / 1.44 - 1), abs=1e-9)
+    bad.write_text('{"object": "c_shape.json", "formation": [[-0.1, 2.0], [1.1, 2.0]], "combined": {"lambda": 2}}')
+    with pytest.raises(caging.InputError, match="key 'combined.lambda': 2 is not in"):
+        caging.combined(str(bad))
+
+
 def test_combined_and_robust_validate_equal_cli(tmp_path):
     if not hasattr(caging, "validate"):
         pytest.skip("physics validation not built")
