@@ -26,6 +26,20 @@ TEST(Untestable, FingersTooLargeForTheToleranceAreReportedNotFatal) {
   EXPECT_NE(r.out.find("summary: 0 cages run"), std::string::npos) << r.out;
 }
 
+TEST(Untestable, AFingerInASlitBetweenCollisionHullsIsReportedNotFatal) {
+  // The YCB mustard bottle's hulls: its one cage has finger 1 at the apex of
+  // a 0.9-degree slit where hull 1's bottom face leaves hull 0's top, so no
+  // straight ray takes a sphere out of it at any radius the engines resolve.
+  // Regression: `validate` stopped at exit 2 ("push_out: no free straight ray").
+  const std::string mustard = std::string(CAGING_SOURCE_DIR) + "/tests/data/real/YcbMustardBottle_collision_vhacd.obj";
+  const auto r = test::run("validate " + mustard + " --trials 1 --seconds 0.05");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("0     squeeze 0.00744358 untestable: untestable with fingers of radius"), std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("finger 1 sits where push_out: no free straight ray"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("summary: 0 cages run, 1 untestable"), std::string::npos) << r.out;
+}
+
 TEST(Untestable, OneCageAloneIsStillBadInputForSimulate) {
   // simulate of a single cage has nothing else to run: its reason is the error.
   const auto r = test::run("simulate " + kStar + " --cage 0 --trials 1 --seconds 0.05 --finger-radius 2");

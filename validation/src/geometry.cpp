@@ -514,7 +514,7 @@ Vec3 push_out(const Object& object, const Vec3& p0, double clearance, double ins
     if (t < best) best = t, best_u = u;
   }
   if (!std::isfinite(best))
-    throw std::invalid_argument("push_out: no free straight ray reaches the clearance " + std::to_string(clearance) +
+    throw NoRoomToPushOut("push_out: no free straight ray reaches the clearance " + std::to_string(clearance) +
                                 " within " + std::to_string(max_length));
   return p + best * best_u;
 }

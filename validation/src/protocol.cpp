@@ -5,6 +5,7 @@
 #include <functional>
 #include <limits>
 #include <map>
+#include <optional>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -231,6 +232,11 @@ Validation::Validation(const Object& object, const CageSpec& cage, const Protoco
       const Vec3 q(p[0], p[1], dim == 3 ? p[2] : 0.0);
       try {
         start.push_back(push_out(object, q, 1.1 * r, 1e-6 * B.circumradius));
+      } catch (const NoRoomToPushOut& e) {
+        // A finger in a slit narrower than the sphere (between two collision
+        // hulls): this radius cannot be set up there, the cage is not bad input.
+        throw UntestableCage("untestable with fingers of radius " + std::to_string(r) + ": finger " +
+                             std::to_string(f + 1) + " sits where " + e.what() + " (a slit narrower than the finger)");
       } catch (const std::invalid_argument& e) {
         throw std::invalid_argument("validation: finger " + std::to_string(f + 1) + ": " + e.what());
       }
@@ -245,7 +251,18 @@ Validation::Validation(const Object& object, const CageSpec& cage, const Protoco
     if (squeeze) return std::max(c * (1 + m), c * options.exceed_factor);
     return std::max(std::min(c * (1 - m), c / options.exceed_factor), 2.2 * r);  // the spheres must not overlap
   };
-  S.start = place(S.finger_radius);
+  // With the automatic radius, a finger that cannot be pushed out tries the smaller radii below.
+  std::optional<UntestableCage> unplaced;
+  auto place_or_note = [&](double r) {
+    try {
+      S.start = place(r);
+      unplaced.reset();
+    } catch (const UntestableCage& e) {
+      if (options.finger_radius > 0) throw;
+      unplaced = e;
+    }
+  };
+  place_or_note(S.finger_radius);
   S.far_distance = far_for(S.finger_radius);
   // Pushing the fingers out of the object can move them apart far more than
   // 1.1 r each (a finger deep in a narrow pocket goes out sideways; a real
@@ -257,12 +274,13 @@ Validation::Validation(const Object& object, const CageSpec& cage, const Protoco
     const double limit = options.exceed ? far : S.bound;
     return squeeze ? d < limit : d > limit;
   };
-  while (options.finger_radius <= 0 && !start_inside(S.start, S.far_distance) &&
+  while (options.finger_radius <= 0 && (unplaced || !start_inside(S.start, S.far_distance)) &&
          0.5 * S.finger_radius >= kMinFingerRadius * B.circumradius) {
     S.finger_radius *= 0.5;
-    S.start = place(S.finger_radius);
+    place_or_note(S.finger_radius);
     S.far_distance = far_for(S.finger_radius);
   }
+  if (unplaced) throw *unplaced;
   if (options.exceed && options.finger_radius <= 0 && S.finger_radius < 0.02 * B.circumradius) {
     // The control need not start inside the tolerance, so a cage whose slack
     // limits the radius (thin cages, and cages whose placement lies close to
@@ -605,6 +623,9 @@ void Validation::Impl::setup_formation(const CageSpec& cage) {
       if (on_segment[f]) continue;
       try {
         start[f] = push_out(object, placed[f], 1.1 * r, 1e-6 * L);
+      } catch (const NoRoomToPushOut& e) {
+        throw UntestableCage("untestable with fingers of radius " + std::to_string(r) + ": finger " +
+                             std::to_string(f + 1) + " sits where " + e.what() + " (a slit narrower than the finger)");
       } catch (const std::invalid_argument& e) {
         throw std::invalid_argument("validation: finger " + std::to_string(f + 1) + ": " + e.what());
       }
@@ -675,8 +696,12 @@ void Validation::Impl::setup_formation(const CageSpec& cage) {
     const double r_min = kMinFingerRadius * L;
     std::string why;
     while (true) {
-      S.start = place(r);
-      if (fits(S.start, r, &why)) break;
+      try {
+        S.start = place(r);
+        if (fits(S.start, r, &why)) break;
+      } catch (const UntestableCage& e) {
+        why = e.what();  // a finger in a slit: a smaller radius may fit
+      }
       r *= 0.5;
       if (r < r_min) {
         char text[600];

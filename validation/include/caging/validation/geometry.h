@@ -1,4 +1,5 @@
 #pragma once
+#include <stdexcept>
 // Rigid-body geometry for the physics scenes: convex decomposition and mass
 // properties of an Object, signed distances and pushing finger points out of
 // the object. Independent of the caging roadmap and its decomposition: it uses
@@ -61,9 +62,18 @@ struct RigidBodyModel {
 /// outward normal there, not normalized; 2D: z component 0).
 [[nodiscard]] Vec3 signed_distance_gradient(const Object& object, const Vec3& p, double h);
 
+/// No straight ray from a point outside the object reaches the clearance
+/// asked (a slit or notch narrower than the finger): the point is fine, the
+/// finger is too large for it.
+class NoRoomToPushOut : public std::invalid_argument {
+ public:
+  using std::invalid_argument::invalid_argument;
+};
+
 /// Moves p outward until its signed distance is at least `clearance`
-/// (numerical gradient steps). Throws std::invalid_argument when p is inside
-/// the object by more than `inside_tolerance` or when it does not converge.
+/// (numerical gradient steps, then straight rays). Throws
+/// std::invalid_argument when p is inside the object by more than
+/// `inside_tolerance`, NoRoomToPushOut when no ray reaches the clearance.
 [[nodiscard]] Vec3 push_out(const Object& object, const Vec3& p, double clearance, double inside_tolerance);
 
 }  // namespace caging::validation
