@@ -68,8 +68,9 @@ planners::CrossCheckReport crosscheck_robust(const Object& object, const std::st
 // (c - d) / 2, a stretching set's (d - c) / 2. With n fingers and a
 // dispersion (Figure 8.9: dispersion cages converted into robust ones) every
 // pair distance stays within 2t likewise, so the dispersion stays below c.
-Json rate_pregrasps(const std::string& object_path, const std::string& mode, int fingers,
-                    const std::string& dispersion, const RobustOptions& base) {
+// Writes "axis" (3D) and "pregrasps" into `j`.
+void rate_pregrasps(const std::string& object_path, const std::string& mode, int fingers, const std::string& dispersion,
+                    const RobustOptions& base, const std::string& axis_text, Json& j) {
   CageRequest request;
   request.object = object_path;
   request.mode = mode;
@@ -77,18 +78,36 @@ Json rate_pregrasps(const std::string& object_path, const std::string& mode, int
   request.dispersion = dispersion;
   request.object_required = true;
   const Scene scene = load_scene_noting_repairs(request);
-  if (scene.object.dimension != 2 || scene.ghost_fingers > 0 || !scene.constraints.empty() ||
-      !scene.max_distances.empty())
-    throw InputError("--pregrasps: for a 2D object without ghost fingers or constraints (" + object_path + ")");
+  if (scene.ghost_fingers > 0 || !scene.constraints.empty() || !scene.max_distances.empty())
+    throw InputError("--pregrasps: for an object without ghost fingers or constraints (" + object_path + ")");
+  const bool planar = scene.object.dimension == 2;
+  if (planar && !axis_text.empty()) throw InputError("--axis: for a 3D object only (" + object_path + " is 2D)");
+  // 3D: the grasp turns about the fixed axis (default z), as for --formation.
+  Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();
+  if (!planar) {
+    AxisFormation probe;  // the axis as the formation keeps it (normalized; a zero axis refused)
+    probe.set_axis(parse_axis(axis_text.empty() ? "z" : axis_text));
+    axis = probe.axis();
+  }
   const CagingRun run = run_announced(scene, request);
   Json out = Json::array();
   std::cout << "pregrasps (each set's representative as the formation), p = " << to_string(base.norm)
-            << ", m = " << base.m << ", M = " << base.M << ":\n";
+            << ", m = " << base.m << ", M = " << base.M;
+  if (!planar) std::cout << ", axis " << format_number(axis.x()) << "," << format_number(axis.y()) << ","
+                         << format_number(axis.z());
+  std::cout << ":\n";
+  if (!planar) j["axis"] = Json::array({axis.x(), axis.y(), axis.z()});
   for (const SolutionSet& set : run.result().solution_sets) {
     throw_if_cancelled();
     RobustOptions options = base;
     options.formation.points.clear();
-    for (const auto& p : set.representative) options.formation.points.emplace_back(p(0), p(1));
+    options.formation_3d.points.clear();
+    if (planar) {
+      for (const auto& p : set.representative) options.formation.points.emplace_back(p(0), p(1));
+    } else {
+      for (const auto& p : set.representative) options.formation_3d.points.emplace_back(p(0), p(1), p(2));
+      options.formation_3d.set_axis(axis);
+    }
     const RobustCaging robust = scene.bounds ? RobustCaging(*scene.bounds, options) : RobustCaging(scene.object, options);
     const RobustAnswer answer = robust.query(set.representative);
     const char* kind = set.mode == CageMode::kSqueeze ? "squeeze" : "stretch";
@@ -105,7 +124,7 @@ Json rate_pregrasps(const std::string& object_path, const std::string& mode, int
     e["query"] = robust_answer_to_json(set.representative, answer);
     out.push_back(std::move(e));
   }
-  return out;
+  j["pregrasps"] = std::move(out);
 }
 
 // The grasp to rate: --placement, or the formation as placed. Before the
@@ -171,7 +190,7 @@ Command add_robust_command(CLI::App& root) {
                                "ax,ay,az (default: the scene's, else z)");
   auto* pregrasps = app->add_option("--pregrasps", state->pregrasps,
                                     "instead of --formation: rate every cage of the object (squeeze, stretch or "
-                                    "both; n fingers: squeeze) as a pregrasp, its representative as the formation");
+                                    "both; n fingers: squeeze) as a pregrasp, its representative as the formation (3D: about --axis)");
   pregrasps->check(CLI::IsMember({"squeeze", "stretch", "both"}));
   app->add_option("--fingers", state->fingers, "--pregrasps: the cages of this many fingers (default 2)")
       ->needs(pregrasps);
@@ -226,7 +245,8 @@ Command add_robust_command(CLI::App& root) {
               j["p"] = to_string(options.norm);
               j["m"] = options.m;
               j["M"] = options.M;
-              j["pregrasps"] = rate_pregrasps(state->object, state->pregrasps, state->fingers, state->dispersion, options);
+              const std::string axis_text = axis->count() == 0 && from_scene.axis ? *from_scene.axis : state->axis;
+              rate_pregrasps(state->object, state->pregrasps, state->fingers, state->dispersion, options, axis_text, j);
               write_json_if_asked(state->json, j);
               return 0;
             }

@@ -160,6 +160,40 @@ TEST(CliRobust, PregraspsOfThreeFingerDispersionCages) {
   EXPECT_EQ(no_pregrasps.code, 2) << no_pregrasps.err;
 }
 
+// 3D pregrasps about the fixed axis: the hexagonal plate's one squeezing
+// cage (fingers 0.4 apart on a vertical line, critical c). A deformation
+// below (c - d) / 2 keeps the fingers' distance below c, so the tolerance is
+// at least that (less the pieces' chord gap), and it is the tolerance
+// `--formation` gives for the representative.
+TEST(CliRobust3d, PregraspsOfTheHexagonalPlateAboutTheVerticalAxis) {
+  const std::string object = std::string(CAGING_SOURCE_DIR) + "/scenes/objects/hexagon.off";
+  const auto r = run_json("robust " + object + " --pregrasps squeeze --p inf --m 4 --M 8", "pregrasps_3d.json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.json["axis"], nlohmann::json::parse("[0.0, 0.0, 1.0]"));
+  ASSERT_EQ(r.json["pregrasps"].size(), 1u) << r.out;
+  const auto& g = r.json["pregrasps"][0];
+  const double c = g["critical_value"].get<double>(), d = g["distance"].get<double>();
+  EXPECT_NEAR(d, 0.4, 1e-9);
+  EXPECT_GT(c, 1.6);
+  ASSERT_TRUE(g["query"]["caged"].get<bool>()) << g.dump();
+  const double tolerance = g["query"]["tolerance"].get<double>();
+  EXPECT_GE(tolerance, (c - d) / 2.0 - d * (1.0 - std::cos(M_PI / 4.0))) << g.dump();
+  std::string formation;
+  for (const auto& point : g["query"]["placement"])
+    for (const auto& x : point) {
+      char buf[40];
+      std::snprintf(buf, sizeof buf, "%.17g", x.get<double>());
+      if (!formation.empty()) formation += ',';
+      formation += buf;
+    }
+  const auto f = run_json("robust " + object + " --formation " + formation + " --p inf --m 4 --M 8", "pregrasp_3d_f.json");
+  ASSERT_EQ(f.code, 0) << f.err;
+  EXPECT_NEAR(f.json["query"]["tolerance"].get<double>(), tolerance, 1e-9);
+  expect_refused_with(run("robust " + std::string(CAGING_SOURCE_DIR) + "/scenes/objects/star.json --pregrasps squeeze "
+                          "--axis z"),
+                      {"--axis: for a 3D object only"}, "axis of a 2D object");
+}
+
 TEST(CliRobust, BadInputExitsTwoWithOneLine) {
   const std::string object = write("slot_box.json", kSlotBox);
   const std::string base = "robust " + object + " ";
