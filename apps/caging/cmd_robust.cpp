@@ -281,9 +281,6 @@ Command add_robust_command(CLI::App& root) {
               options.formation.points = parse_formation_points(formation_text, formation_source);
               placement = checked_placement(object, options.formation.points, state->placement, formation_source);
             } else {
-#ifdef CAGING_HAVE_VALIDATION
-              if (state->physics.validate) throw InputError("--validate: 2D objects only (" + name + " is 3D)");
-#endif
               options.formation_3d.points = parse_formation_points_3d(formation_text, formation_source);
               options.formation_3d.set_axis(parse_axis(axis_text.empty() ? "z" : axis_text));
               placement = checked_placement(object, options.formation_3d.points, state->placement, formation_source);

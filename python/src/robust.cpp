@@ -187,7 +187,6 @@ Report robust(const py::object& object, const py::object& formation_arg, const p
     for (const auto& q : placement) points.emplace_back(q(0), q(1));
     check_fingers_outside(in.object, points, what);
   } else {
-    if (physics.validate) throw InputError("robust(): validate is for 2D objects only (" + in.name + " is 3D)");
     for (const auto& q : f) options.formation_3d.points.emplace_back(q(0), q(1), q(2));
     Eigen::Vector3d a = Eigen::Vector3d::UnitZ();
     if (py::isinstance<py::str>(axis)) a = parse_axis(axis.cast<std::string>());
@@ -314,8 +313,7 @@ void bind_robust(py::module_& m) {
         "Robust caging (thesis chapter VIII): object is a path (a scene gives the object, its \"formation\" and "
         "its \"robust\" p, m, M and axis, which the arguments override), a caging.Object or caging.Bounds; formation an "
         "(n, 2) array of the fingers to keep up to a rigid motion, or (n, 3) for a 3D object, whose formation "
-        "turns about a fixed axis only (axis: 'x', 'y', 'z' (default), 'ax,ay,az' or a 3-sequence; validate is 2D "
-        "only). Options p (1, 2 or 'inf'), m, M, threads, "
+        "turns about a fixed axis only (axis: 'x', 'y', 'z' (default), 'ax,ay,az' or a 3-sequence). Options p (1, 2 or 'inf'), m, M, threads, "
         "placement (the grasp to rate; default the formation as placed), crosscheck (the OMPL checker on every set; "
         "with eps, time, seed, iterations), validate (the physics protocol on every set, with trials (default 5), "
         "engine, seconds, margin, finger_radius, exceed_factor, timestep; seed as for crosscheck). Returns a Report "

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "support/robust_3d_shapes.h"
 #include "support/scratch_cli.h"
 
 namespace {
@@ -53,6 +54,43 @@ TEST(CliKeptFormationValidate, TheCombinedPinchHoldsWithinAndEscapesExceeded) {
     const auto& x = cage["exceeded"]["engines"][engine];
     EXPECT_GE(x["escapes"].get<int>(), 2) << engine;
     EXPECT_LE(x["max_dispersion"].get<double>(), 1.75 * c * (1 + 1e-9)) << engine;
+  }
+}
+
+// 3D robust cages about the fixed axis: the closed slot prism's two sets
+// (the formation across the room, tolerance 0.415 at p = 2, m = 8). The
+// object is hinged about the axis in both engines (the claim's model: with
+// a free body it swings about the line of the two fingers, a turn the
+// claim says nothing about), and the monitor measures the fingers in the
+// object's frame. Within: no escape, no invalid trial; exceeded: escapes.
+TEST(CliKeptFormationValidate, TheClosedSlotPrismHoldsAboutItsAxis) {
+  const std::string prism = write("closed_slot_prism_validate.off", caging::test::off_text(caging::test::slot_prism(true)));
+  const auto r = run_json("robust " + prism + " --formation -1.4,0,0,1.4,0,0 --p 2 --m 8 --M 16 --validate --trials 3",
+                          "robust_3d_validate.json");
+  ASSERT_EQ(r.code, 0) << r.err << r.out;
+  EXPECT_NE(r.out.find("2 fingers keep the formation (-1.4, 0, 0) (1.4, 0, 0) within the p = 2 deformation tolerance, "
+                       "turning about (0, 0, 1)"),
+            std::string::npos)
+      << r.out;
+  const auto& v = r.json["validation"];
+  EXPECT_EQ(v["summary"]["cages_run"].get<int>(), 2) << v.dump();
+  EXPECT_EQ(v["summary"]["escapes_within_tolerance"].get<int>(), 0);
+  EXPECT_EQ(v["summary"]["invalid_trials"].get<int>(), 0);
+  EXPECT_EQ(v["summary"]["control_cages_escaping"].get<int>(), 2);
+  EXPECT_EQ(v["dispersion"], "deformation p=2");
+  for (const auto& cage : v["cages"]) {
+    const double t = cage["critical_value"].get<double>();
+    EXPECT_GT(t, 0.38);
+    EXPECT_LE(t, 0.3923 * std::sqrt(2.0));  // p = 2: at most sqrt 2 x the p = inf truth
+    const auto& setup = cage["within"]["setup"];
+    EXPECT_EQ(setup["turning_axis"], nlohmann::json::parse("[0.0, 0.0, 1.0]"));
+    for (const char* engine : {"mujoco", "bullet"}) {
+      const auto& w = cage["within"]["engines"][engine];
+      EXPECT_EQ(w["escapes"].get<int>(), 0) << engine;
+      EXPECT_LE(w["max_dispersion"].get<double>(), 0.95 * t * (1 + 1e-9)) << engine;
+      EXPECT_GE(w["max_dispersion"].get<double>(), 0.5 * t) << engine;  // the keys went most of the way
+      EXPECT_GE(cage["exceeded"]["engines"][engine]["escapes"].get<int>(), 2) << engine;
+    }
   }
 }
 

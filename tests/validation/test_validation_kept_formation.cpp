@@ -58,7 +58,7 @@ CageSpec robust_slot_cage() {
   if (!best) return spec;
   spec.critical_value = best->tolerance;
   spec.placement = best->representative;
-  spec.deformation = DeformationTolerance{kSlotFormation, DeformationNorm::kTwo};
+  spec.deformation = DeformationTolerance{kSlotFormation, DeformationNorm::kTwo, {}};
   return spec;
 }
 
@@ -251,7 +251,7 @@ TEST(KeptFormationValidation, BadSpecsAreRefused) {
     EXPECT_THROW(Validation(o, spec, opt), std::invalid_argument) << what;
   };
   CageSpec both = good;
-  both.deformation = DeformationTolerance{Formation{kPinch}, DeformationNorm::kTwo};
+  both.deformation = DeformationTolerance{Formation{kPinch}, DeformationNorm::kTwo, {}};
   refused(both, "a deformation tolerance and an interval");
   CageSpec wrong_size = good;
   wrong_size.placement.push_back(Eigen::VectorXd(Eigen::Vector2d(2.0, 2.0)));
@@ -265,7 +265,7 @@ TEST(KeptFormationValidation, BadSpecsAreRefused) {
   CageSpec robust;
   robust.critical_value = 0.1;
   robust.placement = {Eigen::VectorXd(Eigen::Vector2d(-0.1, 2.0)), Eigen::VectorXd(Eigen::Vector2d(1.1, 2.0))};
-  robust.deformation = DeformationTolerance{Formation{{Eigen::Vector2d(0, 0), Eigen::Vector2d(0, 0)}}, DeformationNorm::kInf};
+  robust.deformation = DeformationTolerance{Formation{{Eigen::Vector2d(0, 0), Eigen::Vector2d(0, 0)}}, DeformationNorm::kInf, {}};
   refused(robust, "a formation at one point");
   // A grasp whose own deformation from the formation exceeds t (1 - m): the
   // cage is untestable (a reason, never an error for the run).

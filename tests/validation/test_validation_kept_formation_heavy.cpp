@@ -98,7 +98,7 @@ TEST(KeptFormationValidationHeavy, TheMazesRobustSetsP2) {
     CageSpec spec;
     spec.critical_value = s.tolerance;
     spec.placement = s.representative;
-    spec.deformation = DeformationTolerance{options.formation, options.norm};
+    spec.deformation = DeformationTolerance{options.formation, options.norm, {}};
     run_cage(o, s.id, spec, ci_trials(10), tally);
   }
   print_tally("maze robust p=2 (8 best)", tally);

@@ -137,6 +137,29 @@ void BulletRunner::run(const TrialPlan& plan, const ProtocolSetup& setup, const 
     object.setLinearFactor(btVector3(1, 1, 0));
     object.setAngularFactor(btVector3(0, 0, 1));
   }
+  // 3D robust cages: the object turns about the claim's axis only. About a
+  // coordinate axis the angular factor does it exactly; about another, each
+  // step keeps the twist of the orientation about the axis (and the
+  // angular velocity along it): a stiff hinge.
+  const Vec3 hinge = setup.turning_axis;
+  const bool hinged = I.dimension == 3 && hinge.squaredNorm() > 0;
+  const bool coordinate_hinge = hinged && hinge.cwiseAbs().maxCoeff() > 1.0 - 1e-12;
+  if (coordinate_hinge) object.setAngularFactor(bt(hinge.cwiseAbs()));
+  const btQuaternion rest = object.getWorldTransform().getRotation();
+  auto keep_hinge = [&] {
+    if (!hinged || coordinate_hinge) return;
+    btTransform tr = object.getWorldTransform();
+    const btQuaternion turned = tr.getRotation() * rest.inverse();  // world rotation since the start
+    const Eigen::Vector3d v(turned.x(), turned.y(), turned.z());
+    Eigen::Quaterniond twist(turned.w(), 0, 0, 0);
+    twist.vec() = v.dot(hinge) * hinge;
+    if (twist.norm() < 1e-12) twist = Eigen::Quaterniond::Identity();
+    twist.normalize();
+    tr.setRotation(btQuaternion(twist.x(), twist.y(), twist.z(), twist.w()) * rest);
+    object.setWorldTransform(tr);
+    const Vec3 omega = eig(object.getAngularVelocity());
+    object.setAngularVelocity(bt(omega.dot(hinge) * hinge));
+  };
   world.addRigidBody(&object);
 
   std::unique_ptr<FingerSource> own;
@@ -178,6 +201,7 @@ void BulletRunner::run(const TrialPlan& plan, const ProtocolSetup& setup, const 
       object.applyCentralForce(bt(plan.force_at(t)));
       object.applyTorque(bt(plan.torque_at(t)));
       world.stepSimulation(static_cast<btScalar>(plan.timestep), 0);
+      keep_hinge();
       int touching = 0;
       const int nm = w.dispatcher.getNumManifolds();
       for (int i = 0; i < nm; ++i) {
@@ -202,7 +226,7 @@ void BulletRunner::run(const TrialPlan& plan, const ProtocolSetup& setup, const 
         monitor.fail("non-finite Bullet state");
         return false;
       }
-      return monitor.after_step(t1, x, p);
+      return monitor.after_step(t1, x, R, p);
     });
   } catch (const std::exception& e) {
     monitor.fail(e.what());

@@ -29,7 +29,8 @@ std::vector<Engine> engines_for(const std::string& name) {
 // A robust cage's formation (chapter VIII) or a combined cage's interval
 // (chapter VII): the fingers keep a formation rather than a dispersion.
 bool keeps_formation(const CheckedSetting& scene) {
-  return scene.formation.size() > 0 || !scene.fixed_formation.empty() || std::isfinite(scene.lower_bound);
+  return scene.formation.size() > 0 || scene.formation_3d.size() > 0 || !scene.fixed_formation.empty() ||
+         std::isfinite(scene.lower_bound);
 }
 
 // The two-finger protocol's setting: two fingers, the distance, nothing kept.
@@ -38,8 +39,8 @@ bool plain_two_fingers(const CheckedSetting& scene) { return two_finger_distance
 // The kept formation of a robust or combined setting as the validation's spec.
 CageSpec kept_formation_spec(const CheckedSetting& scene) {
   CageSpec spec;
-  if (scene.formation.size() > 0) {
-    spec.deformation = DeformationTolerance{scene.formation, scene.deformation_norm};
+  if (scene.formation.size() > 0 || scene.formation_3d.size() > 0) {
+    spec.deformation = DeformationTolerance{scene.formation, scene.deformation_norm, scene.formation_3d};
     return spec;
   }
   DispersionInterval interval;
@@ -91,6 +92,14 @@ std::string kept_formation_label(const CheckedSetting& scene) {
     for (const auto& p : scene.formation.points) s += " (" + number_text(p.x()) + ", " + number_text(p.y()) + ")";
     return s + " within the p = " + to_string(scene.deformation_norm) + " deformation tolerance";
   }
+  if (scene.formation_3d.size() > 0) {
+    s += "the formation";
+    for (const auto& p : scene.formation_3d.points)
+      s += " (" + number_text(p.x()) + ", " + number_text(p.y()) + ", " + number_text(p.z()) + ")";
+    const Eigen::Vector3d& a = scene.formation_3d.axis();
+    return s + " within the p = " + to_string(scene.deformation_norm) + " deformation tolerance, turning about (" +
+           number_text(a.x()) + ", " + number_text(a.y()) + ", " + number_text(a.z()) + ")";
+  }
   s += "the " + scene.dispersion + " dispersion";
   if (!scene.fixed_formation.empty()) s += " (lambda " + number_text(scene.lambda) + ")";
   return s + (std::isfinite(scene.lower_bound) ? " in [" + number_text(scene.lower_bound) + ", critical)"
@@ -129,6 +138,8 @@ void add_formation_json(Json& j, const ProtocolSetup& s) {
   j["dispersion"] = s.dispersion;
   j["formation_radius"] = s.formation_radius;
   j["control_paths"] = s.control_paths;
+  if (s.turning_axis.squaredNorm() > 0)  // 3D robust cages: the object hinged about the formation's axis
+    j["turning_axis"] = Json::array({s.turning_axis.x(), s.turning_axis.y(), s.turning_axis.z()});
   if (std::isfinite(s.floor)) j["floor"] = s.floor;
 }
 
@@ -440,7 +451,7 @@ ValidateReport validate_claims(const CheckedSetting& scene, const std::vector<Cl
                             {"verdicts_differ_exceeded", sum.verdicts_differ_exceeded}}}};
   if (!two) {
     out["fingers"] = scene.fingers;
-    out["dispersion"] = scene.formation.size() > 0
+    out["dispersion"] = scene.formation.size() > 0 || scene.formation_3d.size() > 0
                             ? std::string("deformation p=") + to_string(scene.deformation_norm)
                             : scene.dispersion;
     if (keeps_formation(scene)) out["kept_formation"] = kept_formation_label(scene);

@@ -129,6 +129,7 @@ FormationPlan FormationPlan::make(std::uint64_t seed, const TrialPlan& base, con
   p.base = &base;
   p.keys.push_back(setup.start);
   p.key_times.push_back(0.0);
+  if (rules.measure) p.turning_axis = rules.measure->turning_axis();
   const double L = setup.circumradius;
   if (escape_path && !escape_path->empty()) {
     p.escape_path = *escape_path;
@@ -241,6 +242,7 @@ void FormationPlan::place(double t, const std::vector<Vec3>& shape, std::vector<
   Vec3 rv(b.rotation[0](t), b.rotation[1](t), b.rotation[2](t));
   tr *= ramp;
   rv *= ramp;
+  if (turning_axis) rv = rv.dot(*turning_axis) * *turning_axis;  // a turn about any other axis deforms it
   Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
   if (rv.norm() > 0) R = Eigen::AngleAxisd(rv.norm(), rv.normalized()).toRotationMatrix();
   out.resize(shape.size());
@@ -334,9 +336,18 @@ void FormationDriver::at(double t, const Vec3& position, const Eigen::Matrix3d& 
   started_ = true;
 }
 
-bool TrialMonitor::after_formation_step(double t, const Vec3& x, const std::vector<Vec3>& fingers) {
+bool TrialMonitor::after_formation_step(double t, const Vec3& x, const Eigen::Matrix3d& rotation,
+                                        const std::vector<Vec3>& fingers) {
   const FormationRules& F = *formation;
-  const double value = F.value(fingers);
+  double value = 0.0;
+  if (F.measure && F.measure->turning_axis()) {
+    // In the object's frame (up to a translation, which no measure sees).
+    std::vector<Vec3> relative(fingers.size());
+    for (std::size_t f = 0; f < fingers.size(); ++f) relative[f] = rotation.transpose() * fingers[f];
+    value = F.value(relative);
+  } else {
+    value = F.value(fingers);
+  }
   result->max_dispersion = std::max(result->max_dispersion, value);
   result->min_dispersion = std::min(result->min_dispersion, value);
   std::vector<double> each;

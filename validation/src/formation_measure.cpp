@@ -8,6 +8,7 @@
 #include <limits>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 
 #include "caging/support/error.h"
 #include "internal.h"
@@ -59,28 +60,53 @@ std::vector<Vec3> deformed_start_shape(Rng& rng, const std::vector<Vec3>& start,
   return y;
 }
 
-// delta_p from a formation o (robust caging). Keys are g0(o) + u with
+std::vector<Eigen::Vector3d> spatial_points(const Eigen::MatrixXd& m) {
+  std::vector<Eigen::Vector3d> p;
+  for (Eigen::Index f = 0; f < m.cols(); ++f) p.emplace_back(m(0, f), m(1, f), m(2, f));
+  return p;
+}
+
+std::vector<Eigen::Vector3d> spatial_points(const std::vector<Vec3>& q) { return {q.begin(), q.end()}; }
+
+// The points of a placement in the formation's dimension.
+template <typename F>
+auto points_for(const Eigen::MatrixXd& m) {
+  if constexpr (F::kDimension == 2) return planar_points(m);
+  else return spatial_points(m);
+}
+template <typename F>
+auto points_for(const std::vector<Vec3>& q) {
+  if constexpr (F::kDimension == 2) return planar_points(q);
+  else return spatial_points(q);
+}
+
+// delta_p from a formation o (robust caging; F = Formation in 2D,
+// AxisFormation in 3D, turning about its axis). Keys are g0(o) + u with
 // ||u||_p = target for one rigid copy g0(o) (the start's nearest): a
 // convex combination of keys is g0(o) plus the combination of their
 // displacements, whose p-norm (a norm is convex) stays below the larger.
+template <typename F>
 class DeformationMeasure final : public FormationMeasure {
  public:
-  DeformationMeasure(Formation formation, DeformationNorm norm) : o_(std::move(formation)), norm_(norm) {}
+  static constexpr int kDimension = F::kDimension;
+  using Point = Eigen::Matrix<double, kDimension, 1>;
+  DeformationMeasure(F formation, DeformationNorm norm) : o_(std::move(formation)), norm_(norm) {}
 
   std::string name() const override { return std::string("deformation p=") + to_string(norm_); }
   double value(const Eigen::MatrixXd& fingers) const override {
-    return deformation_exact(o_, planar_points(fingers), norm_);
+    return deformation_exact(o_, points_for<F>(fingers), norm_);
   }
   double least() const override { return 0.0; }
   double segment_min(const Eigen::MatrixXd&, const Eigen::MatrixXd&) const override { return 0.0; }
 
   std::vector<Vec3> reference(const std::vector<Vec3>& start) const override {
-    const auto x = planar_points(start);
-    Eigen::Vector2d r = Eigen::Vector2d::UnitX(), t = Eigen::Vector2d::Zero();
+    const auto x = points_for<F>(start);
+    Eigen::Vector2d r = Eigen::Vector2d::UnitX();
+    Point t = Point::Zero();
     (void)deformation_exact(o_, x, norm_, &r);
     (void)deformation_at_rotation(o_, x, r, norm_, &t);
     std::vector<Vec3> g(start.size(), Vec3::Zero());
-    for (int f = 0; f < o_.size(); ++f) g[static_cast<std::size_t>(f)].head<2>() = o_.placed(f, r, t);
+    for (int f = 0; f < o_.size(); ++f) g[static_cast<std::size_t>(f)].template head<kDimension>() = o_.placed(f, r, t);
     return g;
   }
 
@@ -89,7 +115,7 @@ class DeformationMeasure final : public FormationMeasure {
     std::vector<Vec3> u(reference.size(), Vec3::Zero());
     std::vector<double> lengths;
     for (auto& d : u) {
-      d.head<2>() = Eigen::Vector2d(rng.normal(), rng.normal());
+      for (int k = 0; k < kDimension; ++k) d[k] = rng.normal();
       lengths.push_back(d.norm());
     }
     const double n = norm_of(norm_, lengths);
@@ -128,6 +154,10 @@ class DeformationMeasure final : public FormationMeasure {
     return (centroid_radius(reference) + 2.0 * level) * (1 + 1e-9);
   }
 
+  std::optional<Vec3> turning_axis() const override {
+    if constexpr (kDimension == 3) return Vec3(o_.axis());
+    else return std::nullopt;
+  }
   planners::Dispersion checker(double) const override { return planners::deformation_dispersion(o_, norm_); }
   planners::WorkspaceOptions workspace(double circumradius) const override {
     planners::WorkspaceOptions ws;
@@ -136,7 +166,7 @@ class DeformationMeasure final : public FormationMeasure {
   }
 
  private:
-  Formation o_;
+  F o_;
   DeformationNorm norm_;
 };
 
@@ -219,16 +249,20 @@ std::shared_ptr<const FormationMeasure> make_formation_measure(const CageSpec& c
   if (!cage.deformation && !cage.interval) return nullptr;
   if (cage.deformation && cage.interval)
     throw std::invalid_argument("validation: a cage keeps a deformation tolerance or a dispersion interval, not both");
-  if (dimension != 2) throw std::invalid_argument("validation: kept formations (robust, combined) are 2D only");
+  if (dimension != 2 && !(dimension == 3 && cage.deformation))
+    throw std::invalid_argument("validation: kept formations are 2D only, but for robust cages about an axis in 3D");
   if (!cage.constraints.empty() || cage.dispersion)
     throw std::invalid_argument("validation: a kept formation takes no other dispersion or constraints");
   if (cage.deformation) {
-    const Formation& o = cage.deformation->formation;
-    if (o.size() != fingers)
-      throw std::invalid_argument("validation: the formation has " + std::to_string(o.size()) +
-                                  " fingers, the placement " + std::to_string(fingers));
-    if (!(o.diameter() > 0)) throw std::invalid_argument("validation: the formation's fingers are all at one point");
-    return std::make_shared<DeformationMeasure>(o, cage.deformation->norm);
+    auto measure = [&](const auto& o) -> std::shared_ptr<const FormationMeasure> {
+      if (o.size() != fingers)
+        throw std::invalid_argument("validation: the formation has " + std::to_string(o.size()) +
+                                    " fingers, the placement " + std::to_string(fingers));
+      if (!(o.diameter() > 0)) throw std::invalid_argument("validation: the formation's fingers are all at one point");
+      using F = std::decay_t<decltype(o)>;
+      return std::make_shared<DeformationMeasure<F>>(o, cage.deformation->norm);
+    };
+    return dimension == 2 ? measure(cage.deformation->formation) : measure(cage.deformation->formation_3d);
   }
   const DispersionInterval& in = *cage.interval;
   if (!in.dispersion) throw std::invalid_argument("validation: the dispersion interval has no dispersion");

@@ -5,6 +5,7 @@
 // an interval (chapter VII). The plan, the driver and the monitor ask the
 // measure for what the homogeneous dispersion gave them by scaling.
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -46,6 +47,12 @@ class FormationMeasure {
   /// for keys up to `level` (the escape certificate's rho).
   [[nodiscard]] virtual double formation_radius(const std::vector<Vec3>& start, const std::vector<Vec3>& reference,
                                                 double level) const = 0;
+  /// The one axis the measure lets the formation turn about (3D robust
+  /// cages), or none when it is invariant under every rotation. With an
+  /// axis, the plan's rigid motion turns about it only, and the monitor
+  /// measures the fingers in the object's frame (the claim is about where
+  /// they are relative to the object, which may tumble).
+  [[nodiscard]] virtual std::optional<Vec3> turning_axis() const { return std::nullopt; }
   /// The OMPL checker's measure for the control's escape search, keeping `floor`.
   [[nodiscard]] virtual planners::Dispersion checker(double floor) const = 0;
   /// The OMPL workspace for that search (a robust formation may turn round

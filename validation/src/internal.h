@@ -8,6 +8,7 @@
 #include <functional>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -279,6 +280,9 @@ struct FormationPlan {
   /// the object's current frame, then held. Empty: the keyframes are used.
   std::vector<std::vector<Vec3>> escape_path;
   std::vector<double> path_times;
+  /// The kept formation's turning axis (FormationMeasure::turning_axis): the
+  /// rigid motion turns about it only.
+  std::optional<Vec3> turning_axis;
 
   /// Keys also keep every finger at the start clearance from the object at
   /// rest, at the key and along the way to it (sampled).
@@ -369,10 +373,10 @@ struct TrialMonitor {
   /// The engine's own contact depth (reported separately).
   void engine_depth(double depth) { result->engine_max_depth = std::max(result->engine_max_depth, depth); }
   /// After a step: object centroid x, fingers at time t. Returns false when the trial ends.
-  bool after_step(double t, const Vec3& x, const std::vector<Vec3>& fingers);
+  bool after_step(double t, const Vec3& x, const Eigen::Matrix3d& rotation, const std::vector<Vec3>& fingers);
   /// The n-finger part of after_step (formation.cpp): every commanded
   /// formation within the bound (within tolerance) and the constraints.
-  bool after_formation_step(double t, const Vec3& x, const std::vector<Vec3>& fingers);
+  bool after_formation_step(double t, const Vec3& x, const Eigen::Matrix3d& rotation, const std::vector<Vec3>& fingers);
   void fail(const std::string& why);
 };
 
@@ -381,7 +385,8 @@ using StepObserver = std::function<void(const TrialFrame&)>;
 
 class MujocoRunner {
  public:
-  MujocoRunner(const std::string& mjcf, int dimension);
+  /// turning_axis: non-zero when the 3D object hinges about it (make_mjcf's joints).
+  MujocoRunner(const std::string& mjcf, int dimension, const Vec3& turning_axis = Vec3::Zero());
   ~MujocoRunner();
   MujocoRunner(const MujocoRunner&) = delete;
   MujocoRunner& operator=(const MujocoRunner&) = delete;

@@ -90,9 +90,12 @@ struct MujocoRunner::Impl {
   std::vector<int> finger_body;
   std::vector<int> mocap;
   Vec3 body_pos0 = Vec3::Zero();
+  Vec3 turning_axis = Vec3::Zero();  ///< non-zero: three slides and a hinge about it (make_mjcf)
 };
 
-MujocoRunner::MujocoRunner(const std::string& mjcf, int dimension) : impl_(std::make_unique<Impl>()) {
+MujocoRunner::MujocoRunner(const std::string& mjcf, int dimension, const Vec3& turning_axis)
+    : impl_(std::make_unique<Impl>()) {
+  impl_->turning_axis = turning_axis;
   impl_->m = static_cast<mjModel*>(load_mujoco_model(mjcf));
   impl_->d = mj_makeData(impl_->m);
   if (!impl_->d) {
@@ -134,6 +137,9 @@ void MujocoRunner::run(const TrialPlan& plan, const ProtocolSetup& setup, const 
     if (impl_->dimension == 2) {
       x = impl_->body_pos0 + Vec3(d->qpos[0], d->qpos[1], 0.0);
       R = Eigen::AngleAxisd(d->qpos[2], Vec3::UnitZ()).toRotationMatrix();
+    } else if (impl_->turning_axis.squaredNorm() > 0) {
+      x = impl_->body_pos0 + Vec3(d->qpos[0], d->qpos[1], d->qpos[2]);
+      R = Eigen::AngleAxisd(d->qpos[3], impl_->turning_axis).toRotationMatrix();
     } else {
       x = Vec3(d->qpos[0], d->qpos[1], d->qpos[2]);
       R = Eigen::Quaterniond(d->qpos[3], d->qpos[4], d->qpos[5], d->qpos[6]).normalized().toRotationMatrix();
@@ -204,7 +210,7 @@ void MujocoRunner::run(const TrialPlan& plan, const ProtocolSetup& setup, const 
       // The contacts were found at the start of the step (pose before this
       // integration): measure the penetration there.
       if (touching) monitor.measure_penetration(x_before, R_before, p_before);
-      const bool going = monitor.after_step(t1, x, p);
+      const bool going = monitor.after_step(t1, x, R, p);
       observe(t1);
       return going;
     });

@@ -352,7 +352,7 @@ TrialResult Validation::run_trial_with_seed(Engine engine, std::uint64_t seed, i
     r.control_path = !fp.escape_path.empty();
     detail::FormationDriver driver(fp, impl_->rules, impl_->object, impl_->setup);
     if (engine == Engine::kMuJoCo) {
-      if (!impl_->mujoco) impl_->mujoco = std::make_unique<detail::MujocoRunner>(impl_->mjcf, impl_->setup.dimension);
+      if (!impl_->mujoco) impl_->mujoco = std::make_unique<detail::MujocoRunner>(impl_->mjcf, impl_->setup.dimension, impl_->setup.turning_axis);
       impl_->mujoco->run(plan, impl_->setup, impl_->object, r, {}, &driver, &impl_->rules);
     } else {
       if (!impl_->bullet) impl_->bullet = std::make_unique<detail::BulletRunner>(impl_->body, impl_->setup);
@@ -361,7 +361,7 @@ TrialResult Validation::run_trial_with_seed(Engine engine, std::uint64_t seed, i
     return r;
   }
   if (engine == Engine::kMuJoCo) {
-    if (!impl_->mujoco) impl_->mujoco = std::make_unique<detail::MujocoRunner>(impl_->mjcf, impl_->setup.dimension);
+    if (!impl_->mujoco) impl_->mujoco = std::make_unique<detail::MujocoRunner>(impl_->mjcf, impl_->setup.dimension, impl_->setup.turning_axis);
     impl_->mujoco->run(plan, impl_->setup, impl_->object, r);
   } else {
     if (!impl_->bullet) impl_->bullet = std::make_unique<detail::BulletRunner>(impl_->body, impl_->setup);
@@ -377,7 +377,7 @@ TrialResult Validation::record_trial(int trial, double interval, std::vector<Tri
   r.seed = trial_seed(impl_->options.seed, trial);
   const detail::TrialPlan& plan = impl_->plan(r.seed);
   r.control_path = !plan.escape_path.empty();
-  if (!impl_->mujoco) impl_->mujoco = std::make_unique<detail::MujocoRunner>(impl_->mjcf, impl_->setup.dimension);
+  if (!impl_->mujoco) impl_->mujoco = std::make_unique<detail::MujocoRunner>(impl_->mjcf, impl_->setup.dimension, impl_->setup.turning_axis);
   frames.clear();
   TrialFrame last;
   double next = 0.0;
@@ -403,7 +403,7 @@ TrialResult Validation::record_trial(int trial, double interval, std::vector<Tri
 EngineResult Validation::run(Engine engine) const {
   // Build the engine's model outside the timed loop.
   if (engine == Engine::kMuJoCo && !impl_->mujoco)
-    impl_->mujoco = std::make_unique<detail::MujocoRunner>(impl_->mjcf, impl_->setup.dimension);
+    impl_->mujoco = std::make_unique<detail::MujocoRunner>(impl_->mjcf, impl_->setup.dimension, impl_->setup.turning_axis);
   if (engine == Engine::kBullet && !impl_->bullet)
     impl_->bullet = std::make_unique<detail::BulletRunner>(impl_->body, impl_->setup);
   // The control's path search is setup, outside the timed trials.
@@ -448,7 +448,7 @@ EngineResult run_trials(Engine engine, int trials, const std::function<TrialResu
 double Validation::contact_friction(Engine engine) const {
   const Vec3 p = impl_->body.centroid + impl_->body.pieces.at(0).vertices.at(0);
   if (engine == Engine::kMuJoCo) {
-    if (!impl_->mujoco) impl_->mujoco = std::make_unique<detail::MujocoRunner>(impl_->mjcf, impl_->setup.dimension);
+    if (!impl_->mujoco) impl_->mujoco = std::make_unique<detail::MujocoRunner>(impl_->mjcf, impl_->setup.dimension, impl_->setup.turning_axis);
     return impl_->mujoco->contact_friction(p);
   }
   if (!impl_->bullet) impl_->bullet = std::make_unique<detail::BulletRunner>(impl_->body, impl_->setup);
@@ -563,6 +563,7 @@ void Validation::Impl::setup_formation(const CageSpec& cage) {
   S.circumradius = L;
   S.fingers = n;
   S.dispersion = rules.measure ? rules.measure->name() : rules.dispersion->name();
+  if (rules.measure && rules.measure->turning_axis()) S.turning_axis = *rules.measure->turning_axis();
   // A kept formation that does not fit the protocol's band is untestable (the
   // run goes on), a dispersion's is bad input (as before).
   auto refuse = [&](const std::string& why) -> void {

@@ -230,14 +230,14 @@ void TrialMonitor::fail(const std::string& why) {
   result->invalid = true;
 }
 
-bool TrialMonitor::after_step(double t, const Vec3& x, const std::vector<Vec3>& fingers) {
+bool TrialMonitor::after_step(double t, const Vec3& x, const Eigen::Matrix3d& rotation, const std::vector<Vec3>& fingers) {
   ++result->steps;
   result->final_position = x;
   if (!x.allFinite()) {
     fail("non-finite object position at t=" + std::to_string(t));
     return false;
   }
-  if (formation) return after_formation_step(t, x, fingers);
+  if (formation) return after_formation_step(t, x, rotation, fingers);
   // One finger: a hole cage's (hole_protocol.cpp), which watches the hole itself.
   const bool pair = fingers.size() >= 2;
   const Vec3& p1 = fingers[0];

@@ -293,6 +293,9 @@ struct ProtocolSetup {
   double timestep = 0.0;          ///< seconds: options.timestep, shortened for small fingers (kSmallFingerRadius)
   int pieces = 0;                 ///< convex pieces of the collision geometry
   std::vector<Vec3> start;        ///< the finger centres at the start (2D: z = 0)
+  /// 3D robust cages about a fixed axis: the object may turn about this unit
+  /// axis only (the claim's model; both engines hinge it), zero: free.
+  Vec3 turning_axis = Vec3::Zero();
   // n fingers (uses_formation_protocol): start_distance, bound, far_distance
   // and quality are dispersion values, not distances.
   int fingers = 2;
