@@ -8,8 +8,12 @@
 // 3 fingers with adj2 around the convex polygon (2D) and 4 fingers with
 // maxpair around the convex polyhedron (3D), the first cage of the
 // n-finger roadmap, within tolerance and exceeded (the OMPL escape-path
-// search is setup, outside the timed loop). trials_per_second is per CPU
-// second of this thread.
+// search is setup, outside the timed loop). Kept formations: the slot box's
+// robust cage (the formation across the cavity, thesis chapter VIII) for
+// p = 2 and p = infinity side by side, within tolerance: the monitor's exact
+// delta_inf samples rotations, so it is evaluated only when cheap bounds
+// (the last step's rotation above, delta_2 / sqrt(n) below) cannot settle
+// the check and the record. trials_per_second is per CPU second of this thread.
 #include <memory>
 #include <string>
 #include <utility>
@@ -19,6 +23,7 @@
 #include "caging/roadmaps/two_finger.h"
 #include "caging/solvers/dispersion.h"
 #include "caging/roadmaps/n_finger_caging.h"
+#include "caging/roadmaps/robust_caging.h"
 #include "caging/geometry/loaders.h"
 #include "caging/validation/validation.h"
 
@@ -87,6 +92,32 @@ const Validation& polyhedron4(bool exceed) {
   return exceed ? *exceeded : *within;
 }
 
+// The slot box's robust set holding the formation as placed, as a CageSpec.
+std::unique_ptr<Validation> make_slot_robust(DeformationNorm norm) {
+  static const Object o = parse_polygon_json(
+      R"({"dimension": 2, "polygons": [[[-2,-1],[2,-1],[2,1],[0.25,1],[0.25,0.5],[1.5,0.5],[1.5,-0.5],[-1.5,-0.5],)"
+      R"([-1.5,0.5],[-0.25,0.5],[-0.25,1],[-2,1]]]})",
+      "slot_box");
+  RobustOptions options;
+  options.formation.points = {Eigen::Vector2d(-1.4, 0.0), Eigen::Vector2d(1.4, 0.0)};
+  options.norm = norm;
+  const RobustCaging robust(o, options);
+  const RobustSolutionSet* best = nullptr;
+  for (const auto& s : robust.result().solution_sets)
+    if (!best || s.min_deformation < best->min_deformation) best = &s;
+  CageSpec spec;
+  spec.critical_value = best->tolerance;
+  spec.placement = best->representative;
+  spec.deformation = DeformationTolerance{options.formation, norm, {}};
+  return std::make_unique<Validation>(o, spec, ProtocolOptions{});
+}
+
+const Validation& slot_robust(DeformationNorm norm) {
+  static auto p2 = make_slot_robust(DeformationNorm::kTwo);
+  static auto pinf = make_slot_robust(DeformationNorm::kInf);
+  return norm == DeformationNorm::kTwo ? *p2 : *pinf;
+}
+
 void run(benchmark::State& state, const Validation& v, Engine e) {
   int trial = 0, escapes = 0, invalid = 0;
   for (auto _ : state) {
@@ -132,6 +163,8 @@ const bool kTrialBenchmarks = [] {
       {"Polygon3Adj2Exceeded", []() -> const Validation& { return polygon3(true); }},
       {"Polyhedron4Maxpair", []() -> const Validation& { return polyhedron4(false); }},
       {"Polyhedron4MaxpairExceeded", []() -> const Validation& { return polyhedron4(true); }},
+      {"SlotRobustP2", []() -> const Validation& { return slot_robust(DeformationNorm::kTwo); }},
+      {"SlotRobustPinf", []() -> const Validation& { return slot_robust(DeformationNorm::kInf); }},
   };
   const std::pair<Engine, const char*> engines[] = {{Engine::kMuJoCo, "MuJoCo"}, {Engine::kBullet, "Bullet"}};
   for (const Case& c : cases)

@@ -339,12 +339,28 @@ void FormationDriver::at(double t, const Vec3& position, const Eigen::Matrix3d& 
 bool TrialMonitor::after_formation_step(double t, const Vec3& x, const Eigen::Matrix3d& rotation,
                                         const std::vector<Vec3>& fingers) {
   const FormationRules& F = *formation;
+  // The value checked and recorded. A kept formation's measure is followed
+  // from the last step's rotation (FormationMeasure::value_near: an upper
+  // bound, a thirtieth of the cost of the exact delta_1 / delta_inf), with
+  // the exact (global) value every kExactEvery steps and before any verdict
+  // against the bound. Recorded values are never below the exact ones.
+  constexpr int kExactEvery = 32;
   double value = 0.0;
-  if (F.measure && F.measure->turning_axis()) {
-    // In the object's frame (up to a translation, which no measure sees).
-    std::vector<Vec3> relative(fingers.size());
-    for (std::size_t f = 0; f < fingers.size(); ++f) relative[f] = rotation.transpose() * fingers[f];
-    value = F.value(relative);
+  if (F.measure) {
+    // A formation turning about one axis: in the object's frame (up to a translation, which no measure sees).
+    Eigen::MatrixXd m = F.matrix(fingers);
+    if (F.measure->turning_axis()) m = rotation.transpose().topLeftCorner(m.rows(), m.rows()) * m;
+    bool exact = !rotation_hint || ++steps_since_exact >= kExactEvery;
+    if (!exact) {
+      value = F.measure->value_near(m, *rotation_hint);
+      exact = !plan->exceed && (value - F.bound > F.tolerance || value < F.floor - F.tolerance);
+    }
+    if (exact) {
+      Eigen::Vector2d r = Eigen::Vector2d::UnitX();
+      value = F.measure->value_and_rotation(m, &r);
+      rotation_hint = r;
+      steps_since_exact = 0;
+    }
   } else {
     value = F.value(fingers);
   }

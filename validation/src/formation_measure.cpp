@@ -96,6 +96,12 @@ class DeformationMeasure final : public FormationMeasure {
   double value(const Eigen::MatrixXd& fingers) const override {
     return deformation_exact(o_, points_for<F>(fingers), norm_);
   }
+  double value_and_rotation(const Eigen::MatrixXd& fingers, Eigen::Vector2d* rotation) const override {
+    return deformation_exact(o_, points_for<F>(fingers), norm_, rotation);
+  }
+  double value_near(const Eigen::MatrixXd& fingers, Eigen::Vector2d& rotation) const override {
+    return deformation_near(o_, points_for<F>(fingers), norm_, rotation);
+  }
   double least() const override { return 0.0; }
   double segment_min(const Eigen::MatrixXd&, const Eigen::MatrixXd&) const override { return 0.0; }
 

@@ -25,6 +25,19 @@ class FormationMeasure {
   [[nodiscard]] virtual std::string name() const = 0;
   /// The measure of a w x n placement (invariant under rigid motions).
   [[nodiscard]] virtual double value(const Eigen::MatrixXd& fingers) const = 0;
+  /// The exact value and, for a deformation, the rotation of the rigid copy
+  /// nearest to the fingers (the hint value_bounds starts from).
+  [[nodiscard]] virtual double value_and_rotation(const Eigen::MatrixXd& fingers, Eigen::Vector2d* rotation) const {
+    (void)rotation;
+    return value(fingers);
+  }
+  /// An upper bound of value(fingers) near the placement whose
+  /// value_and_rotation (or value_near) gave `rotation`, which it updates:
+  /// the monitor's cheap evaluation between exact ones. Default: the exact value.
+  [[nodiscard]] virtual double value_near(const Eigen::MatrixXd& fingers, Eigen::Vector2d& rotation) const {
+    (void)rotation;
+    return value(fingers);
+  }
   /// The least value any placement has (0; a quadratic dispersion's collapsed value).
   [[nodiscard]] virtual double least() const = 0;
   /// A lower bound of the value along the straight motion a -> b (exact for

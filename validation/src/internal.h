@@ -360,6 +360,11 @@ struct TrialMonitor {
   const Object* object = nullptr;
   /// n fingers: the dispersion and constraint checks (null: two fingers, distance).
   const FormationRules* formation = nullptr;
+  /// Kept formations: the rotation of the last deformation (the warm start of
+  /// FormationMeasure::value_near), once there is one, and the steps since
+  /// the last exact (global) evaluation.
+  std::optional<Eigen::Vector2d> rotation_hint = std::nullopt;
+  int steps_since_exact = 0;
   /// When the engine reports finger contact: the true penetration of each
   /// sphere into the object (r - signed distance of its centre, measured on
   /// the object's own geometry in its current pose), engine-independent.

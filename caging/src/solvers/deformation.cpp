@@ -415,6 +415,28 @@ double exact(const F& o, const std::vector<PointOf<F>>& x, DeformationNorm norm,
   return best;
 }
 
+// Golden-section search of the angle in [a0 - 2 h, a0 + 2 h], h the exact
+// search's sample spacing: the local minimum near a0 (and a0's own value).
+template <typename F>
+double near(const F& o, const std::vector<PointOf<F>>& x, DeformationNorm norm, Eigen::Vector2d& rotation) {
+  if (norm == DeformationNorm::kTwo) return procrustes(o, x, &rotation);
+  const double a0 = std::atan2(rotation.y(), rotation.x());
+  const double h = 2.0 * std::numbers::pi / 1024;
+  const double g = (std::sqrt(5.0) - 1.0) / 2.0;
+  double best = at_angle(o, x, norm, a0), best_angle = a0;
+  double lo = a0 - 2.0 * h, hi = a0 + 2.0 * h;
+  double a = hi - g * (hi - lo), b = lo + g * (hi - lo);
+  double fa = at_angle(o, x, norm, a), fb = at_angle(o, x, norm, b);
+  while (hi - lo > 1e-12) {
+    if (fa < fb) hi = b, b = a, fb = fa, a = hi - g * (hi - lo), fa = at_angle(o, x, norm, a);
+    else lo = a, a = b, fa = fb, b = lo + g * (hi - lo), fb = at_angle(o, x, norm, b);
+  }
+  for (const auto& [v, ang] : {std::pair{fa, a}, std::pair{fb, b}})
+    if (v < best) best = v, best_angle = ang;
+  rotation = Eigen::Vector2d(std::cos(best_angle), std::sin(best_angle));
+  return best;
+}
+
 template <typename F>
 double upper(const F& o, const std::vector<PointOf<F>>& x, DeformationNorm norm, int M) {
   double best = std::numeric_limits<double>::infinity();
@@ -445,6 +467,16 @@ double lower(const F& o, const std::vector<PointOf<F>>& x, DeformationNorm norm,
 double deformation_exact(const Formation& o, const std::vector<Eigen::Vector2d>& x, DeformationNorm norm,
                          Eigen::Vector2d* rotation) {
   return exact(o, x, norm, rotation);
+}
+
+double deformation_near(const Formation& o, const std::vector<Eigen::Vector2d>& x, DeformationNorm norm,
+                        Eigen::Vector2d& rotation) {
+  return near(o, x, norm, rotation);
+}
+
+double deformation_near(const AxisFormation& o, const std::vector<Eigen::Vector3d>& x, DeformationNorm norm,
+                        Eigen::Vector2d& rotation) {
+  return near(o, x, norm, rotation);
 }
 
 double deformation_exact(const AxisFormation& o, const std::vector<Eigen::Vector3d>& x, DeformationNorm norm,

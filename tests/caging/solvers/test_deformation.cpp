@@ -97,6 +97,31 @@ TEST(Deformation, LowerAtMostExactAtMostUpperOnRandomPlacements) {
     }
 }
 
+// The monitor's warm start: from the exact rotation it returns the exact
+// value; along a smooth motion (steps of 1e-3) it never drops below the
+// exact minimum and follows it (a local minimum within 4 pi / 1024).
+TEST(Deformation, NearFollowsTheExactMinimumAlongAMotion) {
+  std::mt19937 rng(10);
+  const Formation o = triangle();
+  for (auto norm : {DeformationNorm::kOne, DeformationNorm::kTwo, DeformationNorm::kInf}) {
+    auto x = random_placement(rng, 3, 1.0);
+    const auto velocity = random_placement(rng, 3, 1e-3);
+    V r = V::UnitX();
+    const double start = deformation_exact(o, x, norm, &r);
+    V warm = r;
+    EXPECT_NEAR(deformation_near(o, x, norm, warm), start, 1e-12) << to_string(norm);
+    double worst_gap = 0.0;
+    for (int step = 0; step < 200; ++step) {
+      for (int i = 0; i < 3; ++i) x[i] += velocity[i];
+      const double exact = deformation_exact(o, x, norm);
+      const double near = deformation_near(o, x, norm, r);
+      EXPECT_GE(near, exact - 1e-12) << to_string(norm) << " step " << step;
+      worst_gap = std::max(worst_gap, near - exact);
+    }
+    EXPECT_LE(worst_gap, 1e-9) << to_string(norm);
+  }
+}
+
 TEST(Deformation, RotationPiecesCoverTheCircle) {
   for (int m : {3, 8, 16, 32}) {
     const auto pieces = rotation_pieces(m);

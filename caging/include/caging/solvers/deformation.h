@@ -141,6 +141,17 @@ inline constexpr int kMinRotationSamples = 3;
 [[nodiscard]] double deformation_exact(const AxisFormation& o, const std::vector<Eigen::Vector3d>& x,
                                        DeformationNorm norm, Eigen::Vector2d* rotation = nullptr);
 
+/// The local minimum of the deformation over rotations within 4 pi / 1024
+/// of `rotation` (golden section to 1e-12 rad; p = 2: the exact value), and
+/// its rotation written back. The value of a feasible rigid motion, so never
+/// below deformation_exact's minimum; along a smooth motion of the fingers
+/// it follows that minimum from a rotation deformation_exact gave, at a
+/// thirtieth of the cost (the physics monitor's warm start).
+[[nodiscard]] double deformation_near(const Formation& o, const std::vector<Eigen::Vector2d>& x, DeformationNorm norm,
+                                      Eigen::Vector2d& rotation);
+[[nodiscard]] double deformation_near(const AxisFormation& o, const std::vector<Eigen::Vector3d>& x,
+                                      DeformationNorm norm, Eigen::Vector2d& rotation);
+
 /// The upper bound min_j min_t ||s(x, r_j, t)||_p over the M samples.
 [[nodiscard]] double deformation_upper(const Formation& o, const std::vector<Eigen::Vector2d>& x,
                                        DeformationNorm norm, int M);
