@@ -26,13 +26,17 @@ struct Setting {
   DeformationNorm norm;
   int m;
   int M;
+  std::vector<Eigen::Vector3d> formation_3d = {};  // a 3D object's formation, turning about z
 };
 
 std::vector<Setting> settings() {
   const std::vector<Eigen::Vector2d> across{{0.8, 1.8}, {4.2, 1.8}};  // the maze's first chamber, stretched
+  // The hexagonal plate's squeezing grasp (its pregrasp): two fingers on a vertical line.
+  const std::vector<Eigen::Vector3d> pinch{{0.6, -1.03923, 0.4}, {0.6, -1.03923, 0.0}};
   return {{"maze.2f-pinf-m16-M64.json", "maze.json", across, DeformationNorm::kInf, 16, 64},
           {"maze.2f-p1-m8-M16.json", "maze.json", across, DeformationNorm::kOne, 8, 16},
-          {"maze.2f-p2-m8-M16.json", "maze.json", across, DeformationNorm::kTwo, 8, 16}};
+          {"maze.2f-p2-m8-M16.json", "maze.json", across, DeformationNorm::kTwo, 8, 16},
+          {"hexagon.2f-p2-m4-M8-axis-z.json", "hexagon.off", {}, DeformationNorm::kTwo, 4, 8, pinch}};
 }
 
 // What is compared: the sets' numbers and the formation's own tolerance
@@ -40,17 +44,20 @@ std::vector<Setting> settings() {
 Json summary(const Setting& s) {
   RobustOptions o;
   o.formation.points = s.formation;
+  o.formation_3d.points = s.formation_3d;
   o.norm = s.norm;
   o.m = s.m;
   o.M = s.M;
   const RobustCaging rc(test::canonical(s.object), o);
   Placement grasp;
   for (const auto& p : s.formation) grasp.push_back(Eigen::VectorXd(p));
+  for (const auto& p : s.formation_3d) grasp.push_back(Eigen::VectorXd(p));
   Json full = robust_to_json(rc.result(), s.object, /*with_timing=*/false);
   Json j;
   j["object"] = s.object;
   j["formation"] = full["formation"];
   j["p"] = full["p"];
+  if (full.contains("axis")) j["axis"] = full["axis"];
   j["m"] = s.m;
   j["M"] = s.M;
   Json sets = Json::array();
@@ -81,7 +88,7 @@ TEST_P(RobustGolden, MatchesTheStoredNumbers) {
           << s.file << ": set " << k << " " << key;
 }
 
-INSTANTIATE_TEST_SUITE_P(Maze, RobustGolden, ::testing::ValuesIn(settings()),
+INSTANTIATE_TEST_SUITE_P(Canonical, RobustGolden, ::testing::ValuesIn(settings()),
                          [](const auto& info) { return test::golden_test_name(info.param.file); });
 
 }  // namespace
