@@ -609,6 +609,12 @@ def test_robust_3d_about_an_axis_equals_cli(tmp_path):
         caging.robust(str(path), formation, axis="0,0,0")
     with pytest.raises(caging.InputError, match="finger 2 is inside the object"):
         caging.robust(str(path), [[-1.4, 0.0, 0.0], [1.8, 0.0, 0.0]])
+    if hasattr(caging, "validate"):
+        # The physics with the object hinged about the axis: no escape within, none invalid.
+        checked = caging.robust(str(path), formation, p=2, m=8, M=16, validate=True, trials=1)
+        summary = checked.validation["summary"]
+        assert (summary["cages_run"], summary["escapes_within_tolerance"], summary["invalid_trials"]) == (2, 0, 0)
+        assert checked.validation["cages"][0]["within"]["setup"]["turning_axis"] == [0.0, 0.0, 1.0]
 
 
 def test_combined_equals_cli(tmp_path):
