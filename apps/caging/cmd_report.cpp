@@ -26,7 +26,7 @@ Command add_report_command(CLI::App& root) {
     std::string size = "640x480";
     std::string snapshot_size = "480x360";
     bool no_crosscheck = false, no_physics = false, quiet = false;
-    std::string formation, p = "2", lower = "0";  // p as `caging robust`
+    std::string formation, p = "2", lower = "0", axis = "z";  // p as `caging robust`
     reports::FormationRequest kept;
   };
   auto s = std::make_shared<State>();
@@ -52,9 +52,12 @@ Command add_report_command(CLI::App& root) {
       ->capture_default_str();
   app->add_option("--min-quality", s->cage.min_quality, "drop sets of quality below Q (object units) or Q%");
   app->add_option("--formation", s->formation,
-                  "2D: also the robust cages of this formation x1,y1,x2,y2,... (object frame), with figures and the "
-                  "cross-check");
+                  "also the robust cages of this formation x1,y1,x2,y2,... (object frame), with figures and the "
+                  "cross-check; 3D objects read x1,y1,z1,... (no figures), turning about --axis");
   app->add_option("--p", s->p, "--formation: the norm of the fingers' displacements, 1, 2 or inf")->capture_default_str();
+  app->add_option("--axis", s->axis,
+                  "--formation, 3D objects: the fixed axis the formation turns about: x, y, z or ax,ay,az")
+      ->capture_default_str();
   app->add_option("--m", s->kept.m, "--formation: convex pieces covering the unit circle, >= 3")->capture_default_str();
   app->add_option("--M", s->kept.M, "--formation: rotations of the upper bound, >= 3")->capture_default_str();
   app->add_option("--formation-eps", s->kept.robust_eps,
@@ -94,7 +97,18 @@ Command add_report_command(CLI::App& root) {
             options.bullet = s->engine != "mujoco";
             reports::FormationRequest kept = s->kept;
             if (!s->formation.empty()) {
-              kept.formation = parse_formation_points(s->formation, "--formation");
+              // The numbers as 2D fingers and as 3D ones (each object takes its dimension's).
+              try {
+                kept.formation_3d = parse_formation_points_3d(s->formation, "--formation");
+              } catch (const InputError&) {
+                kept.formation_3d.clear();
+              }
+              try {
+                kept.formation = parse_formation_points(s->formation, "--formation");
+              } catch (const InputError&) {
+                if (kept.formation_3d.empty()) throw;
+              }
+              kept.axis = s->axis;
               kept.norm = parse_deformation_norm(s->p);
               kept.lower = parse_dispersion_floor(s->lower, "--lower");
             } else if (kept.combined) {

@@ -256,7 +256,7 @@ Report report(const py::object& objects, const std::string& out_dir, const py::k
   o.take("no_crosscheck", no_crosscheck);
   o.take("no_physics", no_physics);
   o.take("quiet", quiet);
-  // Kept formations (2D): robust and, with combined=True, combined caging of a formation.
+  // Kept formations: robust (2D; 3D about axis) and, with combined=True (2D), combined caging of a formation.
   reports::FormationRequest kept;
   py::object formation = py::none(), p = py::str("2");  // as robust()
   o.take("formation", formation);
@@ -267,9 +267,19 @@ Report report(const py::object& objects, const std::string& out_dir, const py::k
   o.take("lambda_", kept.lambda);
   o.take("lower", kept.lower);
   o.take("formation_eps", kept.robust_eps);
+  std::string axis = "z";
+  o.take("axis", axis);  // a 3D formation's fixed axis
   o.finish();
   if (!formation.is_none()) {
-    for (const auto& q : points_of(formation, "formation")) kept.formation.emplace_back(q(0), q(1));
+    // (n, 2) for 2D objects, (n, 3) for 3D ones (turning about axis).
+    const bool spatial = py::len(formation) > 0 && py::len(formation[py::int_(0)]) == 3;
+    if (spatial) {
+      for (const auto& q : placement_of(formation, static_cast<int>(py::len(formation)), 3, "formation"))
+        kept.formation_3d.emplace_back(q(0), q(1), q(2));
+      kept.axis = axis;
+    } else {
+      for (const auto& q : points_of(formation, "formation")) kept.formation.emplace_back(q(0), q(1));
+    }
     kept.norm = robust_norm(p);
     if (std::isnan(kept.lower)) throw InputError("--lower: not a number");
   } else if (kept.combined) {
@@ -365,7 +375,7 @@ void bind_checks(py::module_& m) {
         "The whole pipeline (cages, OMPL cross-check, physics, figures) for objects (paths; None: the canonical "
         "set) written to out/index.html, report.json and PNGs. Options as `caging report` (sets, figures, "
         "iterations, time, trials, seconds, engine, seed, size, snapshot_size, frames, no_crosscheck, no_physics, "
-        "timing, quiet; formation=[(x, y), ...] with p, m, M, formation_eps and combined=True with lambda_ and "
+        "timing, quiet; formation=[(x, y), ...] (3D objects: [(x, y, z), ...] with axis) with p, m, M, formation_eps and combined=True with lambda_ and "
         "lower for the kept-formation part). Returns a Report whose to_json() is report.json.");
 #endif
 }

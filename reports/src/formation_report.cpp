@@ -28,9 +28,14 @@ Json number_or_text(double v) {
   return Json(v);
 }
 
-Json formation_json(const std::vector<Eigen::Vector2d>& formation) {
+template <typename Point>
+Json formation_json(const std::vector<Point>& formation) {
   Json j = Json::array();
-  for (const auto& p : formation) j.push_back(Json::array({p.x(), p.y()}));
+  for (const auto& p : formation) {
+    Json q = Json::array();
+    for (Eigen::Index k = 0; k < p.size(); ++k) q.push_back(p[k]);
+    j.push_back(std::move(q));
+  }
   return j;
 }
 
@@ -150,14 +155,15 @@ Json checked_sets(std::vector<Json> rows, std::vector<PlotFigure> plots, const C
   const auto checks = report ? checks_by_id(*report) : std::map<int, const planners::CageCheck*>{};
   if (options.physics && checked > 0) say("physics of " + std::to_string(checked) + " sets (" + stem + ")");
   const auto physics = physics_by_id(setting, first_claims(claims, checked), options);
-  figures.fit(extent(plots));
+  const bool with_figures = !plots.empty();  // 3D sets are not drawn
+  if (with_figures) figures.fit(extent(plots));
   Json sets = Json::array();
   for (std::size_t k = 0; k < rows.size(); ++k) {
     Json& j = rows[k];
     const auto it = checks.find(j["id"].get<int>());
     if (it != checks.end()) j["crosscheck"] = detail::cage_check_json(*it->second);
     if (const auto p = physics.find(j["id"].get<int>()); p != physics.end()) j["physics"] = p->second;
-    if (drawn(static_cast<int>(k), checked, options))
+    if (with_figures && drawn(static_cast<int>(k), checked, options))
       j["figure"] = figures.add(std::move(plots[k]), it == checks.end() ? nullptr : it->second,
                                 stem + "_set" + j["id"].dump() + ".png");
     sets.push_back(std::move(j));
@@ -167,22 +173,32 @@ Json checked_sets(std::vector<Json> rows, std::vector<PlotFigure> plots, const C
 
 Json robust_part(const Scene& scene, const FormationRequest& request, const std::string& name, SetFigures& figures,
                  const ReportOptions& options, const Say& say) {
+  const bool planar = scene.object.dimension == 2;
   RobustOptions ro;
-  ro.formation.points = request.formation;
+  if (planar) {
+    ro.formation.points = request.formation;
+  } else {
+    ro.formation_3d.points = request.formation_3d;
+    ro.formation_3d.set_axis(parse_axis(request.axis));
+  }
   ro.norm = request.norm;
   ro.m = request.m;
   ro.M = request.M;
   say("robust caging (p = " + std::string(to_string(request.norm)) + ")");
   const RobustCaging robust = scene.bounds ? RobustCaging(*scene.bounds, ro) : RobustCaging(scene.object, ro);
   const RobustResult& r = robust.result();
-  Json part{{"formation", formation_json(request.formation)},
-            {"p", to_string(r.norm)},
+  Json part{{"formation", planar ? formation_json(request.formation) : formation_json(request.formation_3d)}};
+  if (!planar) {
+    const Eigen::Vector3d& a = r.formation_3d.axis();
+    part["axis"] = Json::array({a.x(), a.y(), a.z()});
+  }
+  part.update(Json{{"p", to_string(r.norm)},
             {"m", r.m},
             {"M", r.M},
             {"stats",
              Json{{"workspace_cells", r.stats.workspace_cells},
                   {"lower_subproblems", r.stats.lower_subproblems},
-                  {"numerical_failures", r.stats.numerical_failures}}}};
+                  {"numerical_failures", r.stats.numerical_failures}}}});
   if (options.crosscheck) part["crosscheck_eps"] = request.robust_eps;
   std::vector<Json> rows;
   std::vector<PlotFigure> plots;
@@ -192,7 +208,7 @@ Json robust_part(const Scene& scene, const FormationRequest& request, const std:
                         {"min_deformation", s.min_deformation},
                         {"quality", s.quality},
                         {"representative", placement_to_json(s.representative)}});
-    plots.push_back(robust_set_figure(r, s));
+    if (planar) plots.push_back(robust_set_figure(r, s));
   }
   part["solution_sets"] =
       checked_sets(std::move(rows), std::move(plots), robust_checked_setting(scene.object, scene.object_path, r),
@@ -238,9 +254,11 @@ Json combined_part(const Scene& scene, const FormationRequest& request, const st
 }  // namespace
 
 void validate_formation_request(const FormationRequest& request) {
-  if (request.formation.empty()) return;
-  if (request.formation.size() < 2)
-    throw InputError("--formation: needs at least 2 fingers, got " + std::to_string(request.formation.size()));
+  if (request.formation.empty() && request.formation_3d.empty()) return;
+  if (request.formation.size() == 1 || (request.formation.empty() && request.formation_3d.size() < 2))
+    throw InputError("--formation: needs at least 2 fingers, got " +
+                     std::to_string(std::max(request.formation.size(), request.formation_3d.size())));
+  if (!request.formation_3d.empty()) (void)parse_axis(request.axis);
   if (request.m < kMinRotationPieces)
     throw InputError("--m: " + std::to_string(request.m) + " is below " + std::to_string(kMinRotationPieces));
   if (request.M < kMinRotationSamples)
@@ -254,10 +272,14 @@ void validate_formation_request(const FormationRequest& request) {
 void add_formation_report(ObjectReport& report, const Scene& scene, const FormationRequest& request,
                           const std::string& name, const std::string& dir, const ReportOptions& options,
                           Progress& progress, int progress_index) {
-  if (request.formation.empty()) return;
+  if (request.formation.empty() && request.formation_3d.empty()) return;
   Json& d = report.data;
-  if (scene.object.dimension != 2) {
-    d["notes"].push_back("kept formations (--formation): robust and combined caging are 2D only; not run");
+  const bool planar = scene.object.dimension == 2;
+  if (planar ? request.formation.size() < 2 : request.formation_3d.size() < 2) {
+    d["notes"].push_back(std::string("kept formations (--formation): the numbers given make no ") +
+                         (planar ? "2D formation (2 per finger, at least 2 fingers)"
+                                 : "3D formation (3 per finger, at least 2 fingers)") +
+                         " for this object; not run");
     return;
   }
   auto say = [&](const std::string& what) { progress.update(progress_index, name + ": " + what); };
@@ -267,9 +289,11 @@ void add_formation_report(ObjectReport& report, const Scene& scene, const Format
   SetFigures figures{scene.object, options, detail::ImageWriter{dir, images}, std::nullopt};
   Json robust = robust_part(scene, request, name, figures, options, say);
   Json combined;
-  if (request.combined && !scene.bounds) combined = combined_part(scene, request, name, figures, options, say);
+  if (request.combined && planar && !scene.bounds) combined = combined_part(scene, request, name, figures, options, say);
   d["robust"] = std::move(robust);
-  if (request.combined && scene.bounds)
+  if (request.combined && !planar)
+    d["notes"].push_back("combined caging (--combined) is 2D only: not run for this 3D object");
+  else if (request.combined && scene.bounds)
     d["notes"].push_back("combined caging (--combined) takes no shape bounds: not run for this object");
   else if (request.combined)
     d["combined"] = std::move(combined);

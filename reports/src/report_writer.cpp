@@ -116,10 +116,22 @@ std::string figure_cell(const Json& set) {
   return "<td class=\"l\"><a href=\"" + esc(set["figure"].get<std::string>()) + "\">figure</a></td>";
 }
 
+// "(x, y)" or "(x, y, z)": a point of any dimension.
+std::string point_text(const Json& p) {
+  std::string t = "(";
+  for (std::size_t k = 0; k < p.size(); ++k) {
+    if (k > 0) t += ", ";
+    t += fmt(p[k].get<double>());
+  }
+  return t + ")";
+}
+
 std::string formation_text(const Json& formation) {
   std::string t;
-  for (const auto& p : formation)
-    t += (t.empty() ? "(" : ", (") + fmt(p[0].get<double>()) + ", " + fmt(p[1].get<double>()) + ")";
+  for (const auto& p : formation) {
+    if (!t.empty()) t += ", ";
+    t += point_text(p);
+  }
   return t;
 }
 
@@ -127,7 +139,8 @@ std::string formation_text(const Json& formation) {
 void formation_tables(std::ostringstream& h, const Json& d) {
   if (d.contains("robust")) {
     const Json& r = d["robust"];
-    h << "<h3>Robust cages of the formation " << esc(formation_text(r["formation"])) << "</h3>\n<p>p = "
+    h << "<h3>Robust cages of the formation " << esc(formation_text(r["formation"]))
+      << (r.contains("axis") ? ", turning about " + esc(point_text(r["axis"])) : std::string()) << "</h3>\n<p>p = "
       << esc(r["p"].get<std::string>()) << ", m = " << r["m"] << ", M = " << r["M"] << ": "
       << r["solution_sets"].size()
       << " solution sets. While the fingers' displacement from the formation (under some rigid motion) stays below "

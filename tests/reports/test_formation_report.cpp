@@ -11,6 +11,7 @@
 #include "caging/reports/finger_regions.h"
 #include "caging/reports/formation_figures.h"
 #include "caging/reports/image.h"
+#include "support/robust_3d_shapes.h"
 #include "support/scratch_cli.h"
 #include "support/test_shapes.h"
 
@@ -190,11 +191,42 @@ TEST(ReportCli, BadFormationRequestsExitTwoWithOneLine) {
            {"--formation -1.4,0,1.4,0 --combined --lower x", "--lower: 'x' is not a finite number or -inf"}})
     caging::test::expect_refused_with(caging::test::run("report --out " + out + " " + box + " " + args), {part}, args);
   EXPECT_FALSE(fs::exists(fs::path(out) / "report.json"));
-  // A 3D object gets a note, not an error.
+  // A 3D object and numbers that make no 3D formation: a note, not an error.
   const auto r = caging::test::run("report --out " + out + " " + cube +
                                    " --formation 0,0,1,0 --no-crosscheck --no-physics --figures 0 --quiet");
   ASSERT_EQ(r.code, 0) << r.err;
-  EXPECT_NE(slurp(fs::path(out) / "report.json").find("robust and combined caging are 2D only"), std::string::npos);
+  EXPECT_NE(slurp(fs::path(out) / "report.json").find("the numbers given make no 3D formation"), std::string::npos);
+  caging::test::expect_refused_with(
+      caging::test::run("report --out " + out + " " + cube + " --formation 0,0,0,1,0,0 --axis 0,0,0"),
+      {"--axis"}, "zero axis");
+}
+
+// A 3D object's robust part (about the fixed axis): the closed slot prism's
+// two sets with the formation across its room (p = 2, m = 8: 0.415 each),
+// the axis in report.json and the HTML; combined caging gets a note (2D only).
+TEST(ReportCli, FormationPartOfA3dObjectTurnsAboutTheAxis) {
+  const std::string out = (scratch() / "formation_3d").string();
+  const std::string prism =
+      caging::test::write("closed_slot_prism_report.off", caging::test::off_text(caging::test::slot_prism(true)));
+  const auto r = caging::test::run("report --out " + out + " " + prism +
+                                   " --formation -1.4,0,0,1.4,0,0 --p 2 --m 8 --M 16 --combined --sets 0 --figures 0 "
+                                   "--no-physics --quiet");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto report = nlohmann::json::parse(slurp(fs::path(out) / "report.json"));
+  const auto& object = report["objects"][0];
+  const auto& robust = object["robust"];
+  EXPECT_EQ(robust["axis"], nlohmann::json::parse("[0.0, 0.0, 1.0]"));
+  EXPECT_EQ(robust["formation"], nlohmann::json::parse("[[-1.4, 0.0, 0.0], [1.4, 0.0, 0.0]]"));
+  ASSERT_EQ(robust["solution_sets"].size(), 2u);
+  for (const auto& set : robust["solution_sets"]) {
+    EXPECT_NEAR(set["tolerance"].get<double>(), 0.415348, 1e-5);
+    EXPECT_FALSE(set.contains("figure"));
+  }
+  EXPECT_FALSE(object.contains("combined"));
+  EXPECT_NE(object["notes"].dump().find("combined caging (--combined) is 2D only"), std::string::npos);
+  EXPECT_NE(slurp(fs::path(out) / "index.html")
+                .find("Robust cages of the formation (-1.4, 0, 0), (1.4, 0, 0), turning about (0, 0, 1)"),
+            std::string::npos);
 }
 
 }  // namespace

@@ -16,7 +16,11 @@ namespace caging::reports {
 
 /// What `caging report --formation` asks for.
 struct FormationRequest {
-  std::vector<Eigen::Vector2d> formation;  ///< object frame; empty: no kept-formation part
+  std::vector<Eigen::Vector2d> formation;  ///< object frame; empty (and formation_3d): no kept-formation part
+  /// The same numbers read as 3D fingers (when they are a multiple of 3):
+  /// the robust part of a 3D object, turning about `axis` (section 8.7).
+  std::vector<Eigen::Vector3d> formation_3d;
+  std::string axis = "z";  ///< "x", "y", "z" or "ax,ay,az" (parse_axis)
   DeformationNorm norm = DeformationNorm::kTwo;  // as `caging robust`
   int m = 16;
   int M = 64;
@@ -38,7 +42,9 @@ void validate_formation_request(const FormationRequest& request);
 /// representative), the cross-check of the first options.checked_sets sets
 /// and a figure of the first options.figure_sets and every checked set,
 /// written into `dir` as NAME_robust_setK.png / NAME_combined_setK.png and
-/// listed in report.data["figures"]. A 3D object gets a note instead.
+/// listed in report.data["figures"]. A 3D object: the robust part of
+/// `request.formation_3d` (its sets, cross-check and physics; no figures, no
+/// combined part: a note says so), or a note when there is none.
 void add_formation_report(ObjectReport& report, const Scene& scene, const FormationRequest& request,
                           const std::string& name, const std::string& dir, const ReportOptions& options,
                           Progress& progress, int progress_index);
