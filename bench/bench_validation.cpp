@@ -112,6 +112,27 @@ std::unique_ptr<Validation> make_slot_robust(DeformationNorm norm) {
   return std::make_unique<Validation>(o, spec, ProtocolOptions{});
 }
 
+// The maze's first robust set of the formation across its first chamber
+// (0.8,1.8 and 4.2,1.8; p = infinity, m = 16, M = 64): its trials, exceeded.
+const Validation& maze_robust_exceeded() {
+  static const auto v = [] {
+    const Object o = load_object(std::string(CAGING_SOURCE_DIR) + "/scenes/objects/maze.json");
+    RobustOptions options;
+    options.formation.points = {Eigen::Vector2d(0.8, 1.8), Eigen::Vector2d(4.2, 1.8)};
+    options.norm = DeformationNorm::kInf;
+    const RobustCaging robust(o, options);
+    const auto& s = robust.result().solution_sets.front();
+    CageSpec spec;
+    spec.critical_value = s.tolerance;
+    spec.placement = s.representative;
+    spec.deformation = DeformationTolerance{options.formation, options.norm, {}};
+    ProtocolOptions opt;
+    opt.exceed = true;
+    return std::make_unique<Validation>(o, spec, opt);
+  }();
+  return *v;
+}
+
 const Validation& slot_robust(DeformationNorm norm) {
   static auto p2 = make_slot_robust(DeformationNorm::kTwo);
   static auto pinf = make_slot_robust(DeformationNorm::kInf);
@@ -165,6 +186,7 @@ const bool kTrialBenchmarks = [] {
       {"Polyhedron4MaxpairExceeded", []() -> const Validation& { return polyhedron4(true); }},
       {"SlotRobustP2", []() -> const Validation& { return slot_robust(DeformationNorm::kTwo); }},
       {"SlotRobustPinf", []() -> const Validation& { return slot_robust(DeformationNorm::kInf); }},
+      {"MazeRobustPinfExceeded", []() -> const Validation& { return maze_robust_exceeded(); }},
   };
   const std::pair<Engine, const char*> engines[] = {{Engine::kMuJoCo, "MuJoCo"}, {Engine::kBullet, "Bullet"}};
   for (const Case& c : cases)
