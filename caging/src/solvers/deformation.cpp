@@ -389,6 +389,21 @@ double at_angle(const F& o, const std::vector<PointOf<F>>& x, DeformationNorm no
   return deformation_at_rotation(o, x, Eigen::Vector2d(std::cos(a), std::sin(a)), norm);
 }
 
+// Golden-section search of the angle over [lo, hi] down to 1e-12 rad: the
+// best of its last two points, (value, angle).
+template <typename F>
+std::pair<double, double> golden_minimum(const F& o, const std::vector<PointOf<F>>& x, DeformationNorm norm, double lo,
+                                         double hi) {
+  const double g = (std::sqrt(5.0) - 1.0) / 2.0;
+  double a = hi - g * (hi - lo), b = lo + g * (hi - lo);
+  double fa = at_angle(o, x, norm, a), fb = at_angle(o, x, norm, b);
+  while (hi - lo > 1e-12) {
+    if (fa < fb) hi = b, b = a, fb = fa, a = hi - g * (hi - lo), fa = at_angle(o, x, norm, a);
+    else lo = a, a = b, fa = fb, b = lo + g * (hi - lo), fb = at_angle(o, x, norm, b);
+  }
+  return fb < fa ? std::pair{fb, b} : std::pair{fa, a};  // a on a tie, as before
+}
+
 template <typename F>
 double exact(const F& o, const std::vector<PointOf<F>>& x, DeformationNorm norm, Eigen::Vector2d* rotation) {
   if (norm == DeformationNorm::kTwo) return procrustes(o, x, rotation);
@@ -399,17 +414,10 @@ double exact(const F& o, const std::vector<PointOf<F>>& x, DeformationNorm norm,
   std::partial_sort(samples.begin(), samples.begin() + kRefined, samples.end());
   double best = samples[0].first, best_angle = 2.0 * std::numbers::pi * samples[0].second / kSamples;
   const double h = 2.0 * std::numbers::pi / kSamples;
-  const double g = (std::sqrt(5.0) - 1.0) / 2.0;
   for (int s = 0; s < kRefined; ++s) {
-    double lo = 2.0 * std::numbers::pi * samples[s].second / kSamples - h, hi = lo + 2.0 * h;
-    double a = hi - g * (hi - lo), b = lo + g * (hi - lo);
-    double fa = at_angle(o, x, norm, a), fb = at_angle(o, x, norm, b);
-    while (hi - lo > 1e-12) {
-      if (fa < fb) hi = b, b = a, fb = fa, a = hi - g * (hi - lo), fa = at_angle(o, x, norm, a);
-      else lo = a, a = b, fa = fb, b = lo + g * (hi - lo), fb = at_angle(o, x, norm, b);
-    }
-    for (const auto& [v, ang] : {std::pair{fa, a}, std::pair{fb, b}})
-      if (v < best) best = v, best_angle = ang;
+    const double lo = 2.0 * std::numbers::pi * samples[s].second / kSamples - h;
+    const auto [v, angle] = golden_minimum(o, x, norm, lo, lo + 2.0 * h);
+    if (v < best) best = v, best_angle = angle;
   }
   if (rotation != nullptr) *rotation = Eigen::Vector2d(std::cos(best_angle), std::sin(best_angle));
   return best;
@@ -422,17 +430,9 @@ double near(const F& o, const std::vector<PointOf<F>>& x, DeformationNorm norm, 
   if (norm == DeformationNorm::kTwo) return procrustes(o, x, &rotation);
   const double a0 = std::atan2(rotation.y(), rotation.x());
   const double h = 2.0 * std::numbers::pi / 1024;
-  const double g = (std::sqrt(5.0) - 1.0) / 2.0;
   double best = at_angle(o, x, norm, a0), best_angle = a0;
-  double lo = a0 - 2.0 * h, hi = a0 + 2.0 * h;
-  double a = hi - g * (hi - lo), b = lo + g * (hi - lo);
-  double fa = at_angle(o, x, norm, a), fb = at_angle(o, x, norm, b);
-  while (hi - lo > 1e-12) {
-    if (fa < fb) hi = b, b = a, fb = fa, a = hi - g * (hi - lo), fa = at_angle(o, x, norm, a);
-    else lo = a, a = b, fa = fb, b = lo + g * (hi - lo), fb = at_angle(o, x, norm, b);
-  }
-  for (const auto& [v, ang] : {std::pair{fa, a}, std::pair{fb, b}})
-    if (v < best) best = v, best_angle = ang;
+  const auto [v, angle] = golden_minimum(o, x, norm, a0 - 2.0 * h, a0 + 2.0 * h);
+  if (v < best) best = v, best_angle = angle;
   rotation = Eigen::Vector2d(std::cos(best_angle), std::sin(best_angle));
   return best;
 }
