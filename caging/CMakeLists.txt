@@ -23,7 +23,7 @@ set(caging_core_sources
   src/roadmaps/roadmap_size.cpp src/roadmaps/n_finger_caging.cpp src/roadmaps/robust_caging.cpp
   src/roadmaps/combined_caging.cpp
   src/bounds/offset.cpp src/bounds/offset_3d.cpp src/bounds/simplify.cpp src/bounds/simplify_3d.cpp src/bounds/scan_bounds.cpp
-  src/io/result_json.cpp src/io/robust_json.cpp src/io/combined_json.cpp
+  src/io/result_json.cpp src/io/robust_json.cpp src/io/combined_json.cpp src/io/kept_formation_scene.cpp
   src/run/caging_run.cpp src/run/scan_scene.cpp)
 
 # Include paths, dependencies and flags of a library built from core sources.

@@ -1,5 +1,6 @@
 #include "cli_common.h"
 
+#include "caging/io/kept_formation_scene.h"
 #include "caging/support/error.h"
 
 #ifdef CAGING_HAVE_IMPORTERS

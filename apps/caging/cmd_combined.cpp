@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "caging/io/kept_formation_scene.h"
 #include "caging/io/combined_json.h"
 #include "caging/io/scene.h"
 #include "caging/io/placements.h"

@@ -7,6 +7,7 @@
 #include <memory>
 #include <optional>
 
+#include "caging/io/kept_formation_scene.h"
 #include "caging/geometry/loaders.h"
 #include "caging/io/placements.h"
 #include "caging/io/robust_json.h"

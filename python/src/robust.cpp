@@ -8,6 +8,7 @@
 #include <optional>
 
 #include "bindings.h"
+#include "caging/io/kept_formation_scene.h"
 #include "caging/geometry/loaders.h"
 #include "caging/io/combined_json.h"
 #include "caging/io/scene.h"

@@ -350,16 +350,26 @@ Decomposition<3> decompose_3d_bounded(const TriangleMesh& inner, const TriangleM
   // surfaces here (the labels are by tetrahedron, unaffected). Equal bounds
   // keep decompose_3d's switches, so the results agree with it.
   const bool equal = plc.vertices.size() == inner.vertices.size() && plc.triangles.size() == inner.triangles.size();
+  // The grown bounds of collision hulls (their seams: nearly coplanar
+  // faces meeting at slits) abort TetGen in some orders of insertion where
+  // others pass: the other switch sets are tried in turn (the tetrahedra
+  // differ, the cells they label do not).
   TetgenResult tg;
-  try {
-    const ProgressStage progress("decomposition: tetrahedralizing between the bounds (TetGen)");
-    tg = run_tetgen(plc, h, equal ? "pYzQ" : "pzQb/1");
-  } catch (const Cancelled&) {
-    throw;
-  } catch (const std::runtime_error& e) {
-    throw std::runtime_error(std::string(e.what()) +
-                             "; with shape bounds the two surfaces may touch only in shared vertices, shared edges and "
-                             "identical triangles");
+  const std::vector<std::string> switches =
+      equal ? std::vector<std::string>{"pYzQ"} : std::vector<std::string>{"pzQb/1", "pzQ", "pYzQb/1", "pYzQ"};
+  for (std::size_t k = 0; k < switches.size(); ++k) {
+    try {
+      const ProgressStage progress("decomposition: tetrahedralizing between the bounds (TetGen)");
+      tg = run_tetgen(plc, h, switches[k].c_str());
+      break;
+    } catch (const Cancelled&) {
+      throw;
+    } catch (const std::runtime_error& e) {
+      if (k + 1 < switches.size()) continue;
+      throw std::runtime_error(std::string(e.what()) + " (TetGen switches " + std::to_string(switches.size()) +
+                               " ways); with shape bounds the two surfaces may touch only in shared vertices, shared "
+                               "edges and identical triangles");
+    }
   }
   const InsideTest in_inner(inner), in_outer(outer);
   std::vector<std::array<int, 4>> kept;

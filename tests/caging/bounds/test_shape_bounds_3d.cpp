@@ -357,5 +357,16 @@ TEST(ShapeBounds3DCli, BoundsSphereFingersAndSimplify) {
   EXPECT_NE(outside.err.find("the inner bound is not inside"), std::string::npos) << outside.err;
 }
 
+// Regression: the hexagonal plate grown for spheres of radius 0.05 aborts
+// TetGen with the first switch sets (segment recovery on nearly coplanar
+// faces); another set tetrahedralizes it, and the run refuses before
+// allocating, with its estimate, instead of an internal error (exit 1).
+TEST(ShapeBounds3DCli, GrownBoundsThatAbortTetgenAreTetrahedralizedAnotherWay) {
+  const auto r = run("cages " + test::canonical_path("hexagon.off") + " --finger-radius 0.05");
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("two-finger roadmaps too large: estimated"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("internal error"), std::string::npos) << r.err;
+}
+
 }  // namespace
 }  // namespace caging

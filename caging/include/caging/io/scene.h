@@ -4,7 +4,6 @@
 #include <string>
 #include <vector>
 
-#include "caging/solvers/deformation.h"
 #include "caging/solvers/dispersion.h"
 #include "caging/roadmaps/n_finger_caging.h"
 #include "caging/geometry/object.h"
@@ -97,30 +96,6 @@ void add_constraints(Scene& scene, const std::vector<FingerConstraint>& constrai
 /// settings this version cannot honour are InputErrors naming the key; a
 /// model object without a reader is one too.
 [[nodiscard]] Scene load_scene(const std::string& path, const ModelReader& models = {});
-
-/// Refuses a scene for kept-formation caging (`command`: "robust" or
-/// "combined"): its finger constraints or ghost fingers could not be honoured,
-/// and a cage claimed without them would be one the user's fingers cannot hold.
-void refuse_constraints_for_kept_formation(const Scene& scene, const std::string& path, const std::string& command);
-
-/// A scene's "robust" settings, checked against the commands' ranges (p in
-/// {1, 2, inf}, m >= kMinRotationPieces, M >= kMinRotationSamples); each
-/// InputError names the scene and the key (`path: key 'robust.m': 2 is below 3`).
-struct RobustSceneSettings {
-  std::optional<DeformationNorm> norm;
-  std::optional<int> m;
-  std::optional<int> M;
-  std::optional<std::string> axis;  ///< as SceneFormation::axis (checked when parsed)
-};
-[[nodiscard]] RobustSceneSettings robust_scene_settings(const SceneFormation& formation, const std::string& path);
-
-/// A scene's "combined" settings: lambda checked to lie in (0, 1) (the
-/// InputError names the scene and the key), lower as a number (-inf for "-inf").
-struct CombinedSceneSettings {
-  std::optional<double> lambda;
-  std::optional<double> lower;
-};
-[[nodiscard]] CombinedSceneSettings combined_scene_settings(const SceneFormation& formation, const std::string& path);
 
 /// How a scene names an object given as pieces: "a.off + b.off".
 [[nodiscard]] std::string join_pieces(const std::vector<std::string>& paths);
