@@ -198,8 +198,8 @@ def simulate(object: Union[ObjectLike, CageResult], placement: ArrayLike | None 
              exceed: bool = ..., control: bool = ..., save_mjcf: str = ..., **options: Any) -> Report: ...
 def mjcf(object: Union[ObjectLike, CageResult], placement: ArrayLike | None = None, cage: int | None = None,
          **options: Any) -> str: ...
-def robust(object: Union[PathType, Object, Bounds], formation: ArrayLike, *, p: Union[str, float] = ..., m: int = ...,
-           M: int = ..., threads: int = ..., placement: ArrayLike | None = None,
+def robust(object: Union[PathType, Object, Bounds], formation: ArrayLike | None = None, *,
+           p: Union[str, float] = ..., m: int = ..., M: int = ..., threads: int = ..., placement: ArrayLike | None = None,
            axis: Union[str, ArrayLike, None] = None, crosscheck: bool = ...,
            eps: float = ..., time: float = ..., seed: int = ..., iterations: int = ..., validate: bool = ...,
            trials: int = ..., engine: str = ..., seconds: float = ..., margin: float = ..., finger_radius: float = ...,

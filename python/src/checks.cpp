@@ -375,8 +375,9 @@ void bind_checks(py::module_& m) {
         "The whole pipeline (cages, OMPL cross-check, physics, figures) for objects (paths; None: the canonical "
         "set) written to out/index.html, report.json and PNGs. Options as `caging report` (sets, figures, "
         "iterations, time, trials, seconds, engine, seed, size, snapshot_size, frames, no_crosscheck, no_physics, "
-        "timing, quiet; formation=[(x, y), ...] (3D objects: [(x, y, z), ...] with axis) with p, m, M, formation_eps and combined=True with lambda_ and "
-        "lower for the kept-formation part). Returns a Report whose to_json() is report.json.");
+        "timing, quiet; formation=[(x, y), ...] (3D objects: [(x, y, z), ...] with axis) with p, m, M, "
+        "formation_eps and combined=True with lambda_ and lower for the kept-formation part). Returns a Report "
+        "whose to_json() is report.json.");
 #endif
 }
 
