@@ -26,11 +26,16 @@ std::vector<Engine> engines_for(const std::string& name) {
   throw InputError("--engine: expected mujoco, bullet or both, got '" + name + "'");
 }
 
-// A robust cage's formation (chapter VIII) or a combined cage's interval
-// (chapter VII): the fingers keep a formation rather than a dispersion.
+// A robust cage's formation (chapter VIII; 2D, or 3D about an axis): the
+// deformation from it is what the fingers keep.
+bool keeps_deformation(const CheckedSetting& scene) {
+  return scene.formation.size() > 0 || scene.formation_3d.size() > 0;
+}
+
+// A robust cage's formation or a combined cage's interval (chapter VII):
+// the fingers keep a formation rather than a dispersion.
 bool keeps_formation(const CheckedSetting& scene) {
-  return scene.formation.size() > 0 || scene.formation_3d.size() > 0 || !scene.fixed_formation.empty() ||
-         std::isfinite(scene.lower_bound);
+  return keeps_deformation(scene) || !scene.fixed_formation.empty() || std::isfinite(scene.lower_bound);
 }
 
 // The two-finger protocol's setting: two fingers, the distance, nothing kept.
@@ -39,7 +44,7 @@ bool plain_two_fingers(const CheckedSetting& scene) { return two_finger_distance
 // The kept formation of a robust or combined setting as the validation's spec.
 CageSpec kept_formation_spec(const CheckedSetting& scene) {
   CageSpec spec;
-  if (scene.formation.size() > 0 || scene.formation_3d.size() > 0) {
+  if (keeps_deformation(scene)) {
     spec.deformation = DeformationTolerance{scene.formation, scene.deformation_norm, scene.formation_3d};
     return spec;
   }
@@ -451,7 +456,7 @@ ValidateReport validate_claims(const CheckedSetting& scene, const std::vector<Cl
                             {"verdicts_differ_exceeded", sum.verdicts_differ_exceeded}}}};
   if (!two) {
     out["fingers"] = scene.fingers;
-    out["dispersion"] = scene.formation.size() > 0 || scene.formation_3d.size() > 0
+    out["dispersion"] = keeps_deformation(scene)
                             ? std::string("deformation p=") + to_string(scene.deformation_norm)
                             : scene.dispersion;
     if (keeps_formation(scene)) out["kept_formation"] = kept_formation_label(scene);

@@ -93,9 +93,7 @@ class DeformationMeasure final : public FormationMeasure {
   DeformationMeasure(F formation, DeformationNorm norm) : o_(std::move(formation)), norm_(norm) {}
 
   std::string name() const override { return std::string("deformation p=") + to_string(norm_); }
-  double value(const Eigen::MatrixXd& fingers) const override {
-    return deformation_exact(o_, points_for<F>(fingers), norm_);
-  }
+  double value(const Eigen::MatrixXd& fingers) const override { return value_and_rotation(fingers, nullptr); }
   double value_and_rotation(const Eigen::MatrixXd& fingers, Eigen::Vector2d* rotation) const override {
     return deformation_exact(o_, points_for<F>(fingers), norm_, rotation);
   }

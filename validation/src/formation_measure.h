@@ -26,7 +26,7 @@ class FormationMeasure {
   /// The measure of a w x n placement (invariant under rigid motions).
   [[nodiscard]] virtual double value(const Eigen::MatrixXd& fingers) const = 0;
   /// The exact value and, for a deformation, the rotation of the rigid copy
-  /// nearest to the fingers (the hint value_bounds starts from).
+  /// nearest to the fingers (the hint value_near starts from).
   [[nodiscard]] virtual double value_and_rotation(const Eigen::MatrixXd& fingers, Eigen::Vector2d* rotation) const {
     (void)rotation;
     return value(fingers);
