@@ -93,8 +93,16 @@ set -e
 grep -E '^#[0-9]+[[:space:]]+(INITED|DONE)|^stat::|^Done [0-9]+ runs' "$LOG" || true
 if [[ $status -ne 0 ]]; then
   echo "fuzz_$TARGET: FAILED (exit $status); the report:" >&2
-  grep -E 'ERROR:|SUMMARY:|runtime error|terminate|invariant|Test unit written|artifact_prefix|Deadly signal|Timeout|out-of-memory' "$LOG" | head -20 >&2
+  grep -E 'ERROR:|SUMMARY:|runtime error|terminate|invariant|Test unit written|artifact_prefix|Deadly signal|Timeout|out-of-memory|^Expr:|^File:|^Line:' "$LOG" | head -24 >&2
+  # The frames of our code (a CI log is all there is of a crash on a fresh machine).
+  grep -E '^ +#[0-9]+ 0x[0-9a-f]+ in .* /[^ ]*/(caging|importers|fuzz|apps)/[^ ]+:[0-9]+' "$LOG" | sed -E 's/ \(BuildId: [0-9a-f]+\)//' | head -12 >&2
   ls -1 "$ARTIFACTS" >&2
+  # Small inputs in full, to reproduce from the log: base64 -d > input; $BIN input
+  for artifact in "$ARTIFACTS"/*; do
+    [[ -f "$artifact" && $(stat -c %s "$artifact") -le 4096 ]] || continue
+    echo "fuzz_$TARGET: $(basename "$artifact") as base64:" >&2
+    base64 -w 100 "$artifact" >&2
+  done
   exit 1
 fi
 echo "fuzz_$TARGET: OK, no crash, leak or timeout; corpus now $(ls "$CORPUS" | wc -l) files"

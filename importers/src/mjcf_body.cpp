@@ -112,9 +112,32 @@ double inradius(const GeodesicSphere& g) {
   return r;
 }
 
+// The polytopes of curved geoms in their k-th orientation: the ball's
+// directions turned about an oblique axis, the cylinder's prism about its own
+// axis. Every orientation is inscribed (and circumscribed) as well, so any of
+// them is conservative; another one changes how the pieces' faces cross where
+// the first gives a union that rounds badly or bounds that touch.
+struct Orientation {
+  int attempt = 0;
+  GeodesicSphere ball;
+  double cylinder_phase = 0.0;  ///< radians about the cylinder's axis
+};
+
+Orientation orientation(const GeodesicSphere& ball, int attempt, int sides) {
+  constexpr double kFraction = 0.6180339887498949;  // golden: never back to a previous orientation
+  Orientation o;
+  o.attempt = attempt;
+  o.ball = ball;
+  const Eigen::AngleAxisd turn(attempt * kFraction, Vec3(1, 2, 3).normalized());
+  for (auto& d : o.ball.directions) d = turn * d;
+  o.cylinder_phase = attempt * kFraction * 2 * M_PI / sides;
+  return o;
+}
+
 // Points of a curved convex geom, inscribed (scale 1) or circumscribed.
-std::vector<Vec3> curved_points(int type, const double* size, const GeodesicSphere& ball, double ball_out, int sides,
+std::vector<Vec3> curved_points(int type, const double* size, const Orientation& turned, double ball_out, int sides,
                                 bool outer) {
+  const GeodesicSphere& ball = turned.ball;
   std::vector<Vec3> p;
   const double s = outer ? 1.0 / ball_out : 1.0;
   switch (type) {
@@ -129,10 +152,16 @@ std::vector<Vec3> curved_points(int type, const double* size, const GeodesicSphe
         for (const auto& d : ball.directions) p.push_back(size[0] * s * d + Vec3(0, 0, z));
       break;
     case mjGEOM_CYLINDER: {  // radius size[0], half-height size[1], along z
+      // The outer prism is taller by its radial margin too: with caps in the
+      // planes of the inner prism's, the bounds would touch over the caps in
+      // different triangulations once united with other geoms (refused).
       const double r = outer ? size[0] / std::cos(M_PI / sides) : size[0];
-      for (const double z : {-size[1], size[1]})
-        for (int k = 0; k < sides; ++k)
-          p.emplace_back(r * std::cos(2 * M_PI * k / sides), r * std::sin(2 * M_PI * k / sides), z);
+      const double h = outer ? size[1] + (r - size[0]) : size[1];
+      for (const double z : {-h, h})
+        for (int k = 0; k < sides; ++k) {
+          const double angle = 2 * M_PI * k / sides + turned.cylinder_phase;
+          p.emplace_back(r * std::cos(angle), r * std::sin(angle), z);
+        }
       break;
     }
     default:
@@ -142,7 +171,7 @@ std::vector<Vec3> curved_points(int type, const double* size, const GeodesicSphe
 }
 
 GeomMesh geom_mesh(const mjModel* m, int g, const std::string& path, const std::string& what,
-                   const MjcfBodyOptions& options, const GeodesicSphere& ball, double ball_out) {
+                   const MjcfBodyOptions& options, const Orientation& ball, double ball_out) {
   const int type = m->geom_type[g];
   const double* size = m->geom_size + 3 * g;
   GeomMesh out;
@@ -184,7 +213,7 @@ GeomMesh geom_mesh(const mjModel* m, int g, const std::string& path, const std::
 // unions). Boxes grow by a millionth of their size; a mesh becomes its convex
 // hull scaled by as much about its centroid.
 TriangleMesh grown_outer(int type, const double* size, const TriangleMesh& exact, const std::string& what) {
-  constexpr double kGrowth = 1e-6;
+  constexpr double kGrowth = 1e-4;
   if (type == mjGEOM_BOX) {
     const double grow = kGrowth * std::max({size[0], size[1], size[2]});
     return box_mesh(Vec3(size[0] + grow, size[1] + grow, size[2] + grow));
@@ -208,6 +237,48 @@ void add_piece(const TriangleMesh& local, const Eigen::Isometry3d& to_body, cons
   pieces.push_back(std::move(piece));
 }
 
+// The body's object with the curved geoms' polytopes in one orientation.
+MjcfBody body_at(const mjModel* m, const std::vector<int>& geoms, const std::string& path, const std::string& body,
+                 const MjcfBodyOptions& options, const Orientation& turned, double ball_out, bool curved) {
+  MjcfBody out;
+  out.name = body;
+  std::vector<Vec3> inner_vertices, outer_vertices;
+  std::vector<MeshPiece> inner_pieces, outer_pieces;
+  for (const int g : geoms) {
+    const std::string geom_name = name_of(m, mjOBJ_GEOM, g);
+    std::string what = "geom ";  // appended: GCC 12 warns -Wrestrict (falsely) on a + chain here
+    if (geom_name.empty()) what.append("#").append(std::to_string(g));
+    else what.append("'").append(geom_name).append("'");
+    what.append(" (").append(type_name(m->geom_type[g])).append(")");
+    GeomMesh local = geom_mesh(m, g, path, what, options, turned, ball_out);
+    if (curved && local.exact) local.outer = grown_outer(m->geom_type[g], m->geom_size + 3 * g, local.inner, what);
+    const double* q = m->geom_quat + 4 * g;
+    Eigen::Isometry3d to_body = Eigen::Isometry3d::Identity();
+    to_body.linear() = Eigen::Quaterniond(q[0], q[1], q[2], q[3]).normalized().toRotationMatrix();
+    to_body.translation() = Vec3(m->geom_pos[3 * g], m->geom_pos[3 * g + 1], m->geom_pos[3 * g + 2]);
+    add_piece(local.inner, to_body, what, inner_vertices, inner_pieces);
+    add_piece(local.outer, to_body, what, outer_vertices, outer_pieces);
+    if (m->geom_type[g] == mjGEOM_MESH)
+      out.notes.push_back(what + ": caged as the mesh itself (MuJoCo's contacts use its convex hull)");
+    ++out.geoms;
+  }
+  out.exact = !curved;
+  const std::string source = path + "#" + body;
+  out.bounds.inner = join_mesh_pieces(inner_vertices, inner_pieces, source, "geom");
+  if (out.exact) {
+    out.bounds.outer = out.bounds.inner;
+  } else {
+    out.bounds.outer = join_mesh_pieces(outer_vertices, outer_pieces, source, "geom");
+    out.notes.push_back("curved geoms stand as inscribed polytopes in the inner bound (" +
+                        std::to_string(out.bounds.inner.mesh.triangles.size()) +
+                        " triangles) and circumscribed ones in the outer bound (" +
+                        std::to_string(out.bounds.outer.mesh.triangles.size()) +
+                        " triangles): cages hold for the real geoms");
+  }
+  for (const auto& n : out.bounds.inner.notes) out.notes.push_back(n);
+  return out;
+}
+
 }  // namespace
 
 bool is_mjcf_file(const std::string& path) {
@@ -229,54 +300,34 @@ MjcfBody load_mjcf_body(const std::string& path, const std::string& body, const 
   const int b = mj_name2id(m, mjOBJ_BODY, body.c_str());
   if (b < 0) throw_input_error(path, "no body named '" + body + "' (bodies: " + body_list(m) + ")");
 
-  const GeodesicSphere ball = geodesic_sphere(options.sphere_subdivisions);
-  const double ball_out = inradius(ball);
-  MjcfBody out;
-  out.name = body;
   std::vector<int> geoms;
   for (int g = 0; g < m->ngeom; ++g)
     if (m->geom_bodyid[g] == b && (m->geom_contype[g] != 0 || m->geom_conaffinity[g] != 0)) geoms.push_back(g);
+  if (geoms.empty())
+    throw_input_error(path, "body '" + body + "' has no collision geom (contype or conaffinity nonzero)");
   const bool curved = std::any_of(geoms.begin(), geoms.end(), [&](int g) {
     const int t = m->geom_type[g];
     return t == mjGEOM_SPHERE || t == mjGEOM_CAPSULE || t == mjGEOM_ELLIPSOID || t == mjGEOM_CYLINDER;
   });
-  std::vector<Vec3> inner_vertices, outer_vertices;
-  std::vector<MeshPiece> inner_pieces, outer_pieces;
-  for (const int g : geoms) {
-    const std::string geom_name = name_of(m, mjOBJ_GEOM, g);
-    std::string what = "geom ";  // appended: GCC 12 warns -Wrestrict (falsely) on a + chain here
-    if (geom_name.empty()) what.append("#").append(std::to_string(g));
-    else what.append("'").append(geom_name).append("'");
-    what.append(" (").append(type_name(m->geom_type[g])).append(")");
-    GeomMesh local = geom_mesh(m, g, path, what, options, ball, ball_out);
-    if (curved && local.exact) local.outer = grown_outer(m->geom_type[g], m->geom_size + 3 * g, local.inner, what);
-    const double* q = m->geom_quat + 4 * g;
-    Eigen::Isometry3d to_body = Eigen::Isometry3d::Identity();
-    to_body.linear() = Eigen::Quaterniond(q[0], q[1], q[2], q[3]).normalized().toRotationMatrix();
-    to_body.translation() = Vec3(m->geom_pos[3 * g], m->geom_pos[3 * g + 1], m->geom_pos[3 * g + 2]);
-    add_piece(local.inner, to_body, what, inner_vertices, inner_pieces);
-    add_piece(local.outer, to_body, what, outer_vertices, outer_pieces);
-    if (m->geom_type[g] == mjGEOM_MESH)
-      out.notes.push_back(what + ": caged as the mesh itself (MuJoCo's contacts use its convex hull)");
-    ++out.geoms;
+  const GeodesicSphere ball = geodesic_sphere(options.sphere_subdivisions);
+  const double ball_out = inradius(ball);
+  // Curved geoms: up to kAttempts orientations of their polytopes, until the
+  // unions round to closed meshes and the bounds nest without touching.
+  constexpr int kAttempts = 4;
+  for (int attempt = 0;; ++attempt) {
+    try {
+      MjcfBody out = body_at(m, geoms, path, body, options, orientation(ball, attempt, options.sides), ball_out,
+                             curved);
+      if (curved) validate_shape_bounds(out.bounds);
+      if (attempt > 0)
+        out.notes.push_back("the curved geoms' polytopes are turned (orientation " + std::to_string(attempt + 1) +
+                            " of " + std::to_string(kAttempts) +
+                            "): in the first their union did not round to a closed mesh nesting in the outer bound");
+      return out;
+    } catch (const InputError&) {
+      if (!curved || attempt + 1 == kAttempts) throw;
+    }
   }
-  if (out.geoms == 0)
-    throw_input_error(path, "body '" + body + "' has no collision geom (contype or conaffinity nonzero)");
-  out.exact = !curved;
-  const std::string source = path + "#" + body;
-  out.bounds.inner = join_mesh_pieces(inner_vertices, inner_pieces, source, "geom");
-  if (out.exact) {
-    out.bounds.outer = out.bounds.inner;
-  } else {
-    out.bounds.outer = join_mesh_pieces(outer_vertices, outer_pieces, source, "geom");
-    out.notes.push_back("curved geoms stand as inscribed polytopes in the inner bound (" +
-                        std::to_string(out.bounds.inner.mesh.triangles.size()) +
-                        " triangles) and circumscribed ones in the outer bound (" +
-                        std::to_string(out.bounds.outer.mesh.triangles.size()) +
-                        " triangles): cages hold for the real geoms");
-  }
-  for (const auto& n : out.bounds.inner.notes) out.notes.push_back(n);
-  return out;
 }
 
 }  // namespace caging

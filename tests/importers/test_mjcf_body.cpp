@@ -35,6 +35,12 @@ std::string error_of(const std::string& path, const std::string& body) {
   return "";
 }
 
+bool has_note(const caging::MjcfBody& body, const std::string& text) {
+  for (const auto& note : body.notes)
+    if (note.find(text) != std::string::npos) return true;
+  return false;
+}
+
 TEST(MjcfBody, BoxesAreUnitedInTheBodyFrame) {
   // A 2x2x2 box and a 1x1x4 bar above it turned 90 degrees about x: the bar
   // lies along y on top of the box (touching its face), union volume 8 + 4 = 12.
@@ -88,6 +94,68 @@ TEST(MjcfBody, ABoxAndASphereMakeNestedBounds) {
   EXPECT_NO_THROW(caging::validate_shape_bounds(body.bounds));
 }
 
+// A cylinder standing through a plate: before, the outer prism's caps lay in
+// the inner prism's planes and the united bounds touched there in different
+// triangulations (refused: "triangle .. of the inner bound meets .."). The
+// outer prism is now taller by its radial margin. Volumes by hand: plate
+// 2 x 2 x 0.4; the 16-gon of radius 0.3 (area 8 r^2 sin(pi / 8)) inside, the
+// circumscribed one (16 r^2 tan(pi / 16)) outside, over the heights out of the
+// plate (1.6 inside; the outer plate grown by 1e-4 of its size).
+TEST(MjcfBody, ACylinderThroughAPlateHasNestedBounds) {
+  const auto path =
+      test::write("plate.xml", model("<geom type='box' size='1 1 0.2'/><geom type='cylinder' size='0.3 1'/>"));
+  const auto body = caging::load_mjcf_body(path, "object");
+  EXPECT_NO_THROW(caging::validate_shape_bounds(body.bounds));
+  const double pi = std::acos(-1.0), r = 0.3;
+  const double inner = 1.6 + 8 * r * r * std::sin(pi / 8) * 1.6;
+  const double grow = 1e-4, r_out = r / std::cos(pi / 16), h_out = 1 + (r_out - r);
+  const double outer = (2 + 2 * grow) * (2 + 2 * grow) * (0.4 + 2 * grow) +
+                       16 * r * r * std::tan(pi / 16) * 2 * (h_out - 0.2 - grow);
+  EXPECT_NEAR(test::mesh_volume(body.bounds.inner.mesh), inner, 1e-9);
+  EXPECT_NEAR(test::mesh_volume(body.bounds.outer.mesh), outer, 1e-9);
+  const double exact = 1.6 + pi * r * r * 1.6;
+  EXPECT_LT(inner, exact);
+  EXPECT_GT(outer, exact);
+}
+
+// fuzz_mjcf found it (CI, stop 25): two crossing cylinders whose rounded union
+// has a vertex where two fans of faces meet; CGAL's degenerate-face repair
+// asserts a valid mesh (and, without its assertions, would corrupt one). Such
+// a union is now a failed repair, and the polytopes are tried turned about
+// their axes: the body loads, its bounds nested.
+TEST(MjcfBody, CrossingCylindersFromTheFuzzerLoad) {
+  const std::string path = std::string(CAGING_SOURCE_DIR) + "/tests/data/fuzz_regressions/mjcf_crossing_cylinders.xml";
+  const auto body = caging::load_mjcf_body(path, "object");
+  EXPECT_EQ(body.geoms, 2);
+  EXPECT_FALSE(body.exact);
+  EXPECT_NO_THROW(caging::validate_shape_bounds(body.bounds));
+  // Cylinders of radius 2, height 1 and radius 0.5, height 2: the union is
+  // at least the larger one and at most the two together.
+  const double pi = std::acos(-1.0), big = pi * 4 * 1, small = pi * 0.25 * 2;
+  EXPECT_GT(test::mesh_volume(body.bounds.outer.mesh), big);
+  EXPECT_LT(test::mesh_volume(body.bounds.inner.mesh), big + small);
+  EXPECT_GT(test::mesh_volume(body.bounds.inner.mesh), 0.95 * big);
+}
+
+// Two cylinders and a sphere: in the first orientation of their polytopes
+// the rounded union has two fans of faces at one vertex (refused before as a
+// non-manifold mesh); the second orientation (turned about the cylinders'
+// axes and an oblique axis for the sphere, still inscribed and
+// circumscribed) unites cleanly, and the output says so.
+TEST(MjcfBody, CurvedPolytopesAreTurnedWhenTheirUnionDoesNotRound) {
+  const auto path = test::write(
+      "turned.xml", model("<geom type='cylinder' size='3 0.5' pos='-1 -1 0' quat='0.7071 0 0.7071 0'/>"
+                          "<geom type='cylinder' size='1 1' pos='1 1 0.25' quat='0.9239 0 0 0.3827'/>"
+                          "<geom type='sphere' size='0.5'/>"));
+  const auto body = caging::load_mjcf_body(path, "object");
+  EXPECT_EQ(body.geoms, 3);
+  EXPECT_NO_THROW(caging::validate_shape_bounds(body.bounds));
+  EXPECT_TRUE(has_note(body, "turned (orientation 2 of 4)"));
+  const double pi = std::acos(-1.0);
+  EXPECT_GT(test::mesh_volume(body.bounds.outer.mesh), pi * 9 * 1);  // at least the large cylinder
+  EXPECT_LT(test::mesh_volume(body.bounds.inner.mesh), pi * 9 * 1 + pi * 1 * 2 + 4.0 / 3.0 * pi * 0.125);
+}
+
 TEST(MjcfBody, BadModelsGetOneLine) {
   const auto good = test::write("good.xml", model("<geom type='box' size='1 1 1'/>"));
   EXPECT_NE(error_of(good, "nope").find("no body named 'nope' (bodies: 'object')"), std::string::npos);
@@ -102,14 +170,17 @@ TEST(MjcfBody, BadModelsGetOneLine) {
 }
 
 // fuzz_mjcf found it: a box and a sphere's polytope touching it made CGAL's
-// corefinement dereference null (a segfault). The union now runs in a child
-// process, so that is a refused union: one line, exit 2.
-TEST(MjcfBody, ACorefinementCrashIsARefusal) {
+// corefinement dereference null (a segfault). The union runs in a child
+// process, so that is a failed union, not the end of the program; the
+// sphere's polytope turned then unites cleanly, and the body is caged.
+TEST(MjcfBody, ACorefinementCrashIsSurvived) {
   const std::string path = std::string(CAGING_SOURCE_DIR) + "/tests/data/fuzz_regressions/mjcf_corefinement_crash.xml";
-  EXPECT_NE(error_of(path, "object").find("the union of the 3 geoms is not a closed manifold surface"), std::string::npos)
-      << error_of(path, "object");
+  const auto body = caging::load_mjcf_body(path, "object");
+  EXPECT_EQ(body.geoms, 3);
+  EXPECT_NO_THROW(caging::validate_shape_bounds(body.bounds));
+  EXPECT_TRUE(has_note(body, "turned (orientation 2 of 4)"));
   const auto r = test::run("cages " + path + " --body object");
-  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_EQ(r.code, 0) << r.err;
 }
 
 TEST(MjcfBody, TheCliCagesABody) {

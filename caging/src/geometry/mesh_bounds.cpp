@@ -9,6 +9,7 @@
 #include <CGAL/Polygon_mesh_processing/repair_degeneracies.h>
 #include <CGAL/Side_of_triangle_mesh.h>
 #include <CGAL/Surface_mesh.h>
+#include <CGAL/boost/graph/helpers.h>
 #include <CGAL/intersections.h>
 #include <CGAL/convex_hull_3.h>
 
@@ -226,6 +227,10 @@ IMesh to_cgal(const TriangleMesh& mesh) {
   for (const auto& t : mesh.triangles)
     if (m.add_face(v[t[0]], v[t[1]], v[t[2]]) == IMesh::null_face())
       throw std::runtime_error("union_of_meshes: the rounded union is not manifold");
+  // remove_degenerate_faces asserts a valid halfedge structure (and without
+  // assertions would corrupt one): a rounded union can have a vertex whose
+  // faces form two fans (found by fuzz_mjcf: two crossing cylinders).
+  if (!CGAL::is_valid_polygon_mesh(m)) throw std::runtime_error("union_of_meshes: the rounded union is not manifold");
   return m;
 }
 

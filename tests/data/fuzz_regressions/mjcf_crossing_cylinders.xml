@@ -1,0 +1,1 @@
+<mujoco><worldbody><body name="object"><geom type="cylinder" size="2 0.5" pos="1.5 -1 1" quat="0.9239 0 0 0.3827"/><geom type="cylinder" size="0.5 1" pos="1.5 -0.5 0.5" quat="1 1 0 0"/></body></worldbody></mujoco>
