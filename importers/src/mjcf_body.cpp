@@ -134,12 +134,19 @@ Orientation orientation(const GeodesicSphere& ball, int attempt, int sides) {
   return o;
 }
 
-// Points of a curved convex geom, inscribed (scale 1) or circumscribed.
+// How much exact geoms grow in the outer bound and curved geoms' inscribed
+// polytopes shrink in the inner one, relative to their size, when a body
+// mixes them: a box face and a cylinder's cap in one plane (as models place
+// them, up to the rounding of their quaternions) would otherwise cross in
+// slivers that TetGen cannot mesh between the bounds.
+constexpr double kSeparation = 1e-4;
+
+// Points of a curved convex geom, inscribed (shrunk by kSeparation) or circumscribed.
 std::vector<Vec3> curved_points(int type, const double* size, const Orientation& turned, double ball_out, int sides,
                                 bool outer) {
   const GeodesicSphere& ball = turned.ball;
   std::vector<Vec3> p;
-  const double s = outer ? 1.0 / ball_out : 1.0;
+  const double s = outer ? 1.0 / ball_out : 1.0 - kSeparation;
   switch (type) {
     case mjGEOM_SPHERE:
       for (const auto& d : ball.directions) p.push_back(size[0] * s * d);
@@ -148,15 +155,15 @@ std::vector<Vec3> curved_points(int type, const double* size, const Orientation&
       for (const auto& d : ball.directions) p.emplace_back(size[0] * s * d.x(), size[1] * s * d.y(), size[2] * s * d.z());
       break;
     case mjGEOM_CAPSULE:  // a segment along z, of half-length size[1], grown by a ball
-      for (const double z : {-size[1], size[1]})
+      for (const double z : {-size[1] * (outer ? 1.0 : s), size[1] * (outer ? 1.0 : s)})
         for (const auto& d : ball.directions) p.push_back(size[0] * s * d + Vec3(0, 0, z));
       break;
     case mjGEOM_CYLINDER: {  // radius size[0], half-height size[1], along z
       // The outer prism is taller by its radial margin too: with caps in the
       // planes of the inner prism's, the bounds would touch over the caps in
       // different triangulations once united with other geoms (refused).
-      const double r = outer ? size[0] / std::cos(M_PI / sides) : size[0];
-      const double h = outer ? size[1] + (r - size[0]) : size[1];
+      const double r = outer ? size[0] / std::cos(M_PI / sides) : (1.0 - kSeparation) * size[0];
+      const double h = outer ? size[1] + (r - size[0]) : (1.0 - kSeparation) * size[1];
       for (const double z : {-h, h})
         for (int k = 0; k < sides; ++k) {
           const double angle = 2 * M_PI * k / sides + turned.cylinder_phase;
@@ -210,19 +217,18 @@ GeomMesh geom_mesh(const mjModel* m, int g, const std::string& path, const std::
 // An exact geom's outer bound when the body also has curved geoms: a little
 // larger, so that the inner and outer bounds do not touch (the tetrahedral
 // mesh between them could not follow the different triangulations of the two
-// unions). Boxes grow by a millionth of their size; a mesh becomes its convex
+// unions). Boxes grow by kSeparation of their size; a mesh becomes its convex
 // hull scaled by as much about its centroid.
 TriangleMesh grown_outer(int type, const double* size, const TriangleMesh& exact, const std::string& what) {
-  constexpr double kGrowth = 1e-4;
   if (type == mjGEOM_BOX) {
-    const double grow = kGrowth * std::max({size[0], size[1], size[2]});
+    const double grow = kSeparation * std::max({size[0], size[1], size[2]});
     return box_mesh(Vec3(size[0] + grow, size[1] + grow, size[2] + grow));
   }
   Vec3 centroid = Vec3::Zero();
   for (const auto& v : exact.vertices) centroid += v;
   centroid /= static_cast<double>(exact.vertices.size());
   std::vector<Vec3> scaled;
-  for (const auto& v : exact.vertices) scaled.push_back(centroid + (1.0 + kGrowth) * (v - centroid));
+  for (const auto& v : exact.vertices) scaled.push_back(centroid + (1.0 + kSeparation) * (v - centroid));
   return internal::convex_hull_mesh(scaled, what);
 }
 

@@ -100,15 +100,16 @@ TEST(MjcfBody, ABoxAndASphereMakeNestedBounds) {
 // outer prism is now taller by its radial margin. Volumes by hand: plate
 // 2 x 2 x 0.4; the 16-gon of radius 0.3 (area 8 r^2 sin(pi / 8)) inside, the
 // circumscribed one (16 r^2 tan(pi / 16)) outside, over the heights out of the
-// plate (1.6 inside; the outer plate grown by 1e-4 of its size).
+// plate (the inner prism shrunk and the outer plate grown by 1e-4 of their size).
 TEST(MjcfBody, ACylinderThroughAPlateHasNestedBounds) {
   const auto path =
       test::write("plate.xml", model("<geom type='box' size='1 1 0.2'/><geom type='cylinder' size='0.3 1'/>"));
   const auto body = caging::load_mjcf_body(path, "object");
   EXPECT_NO_THROW(caging::validate_shape_bounds(body.bounds));
   const double pi = std::acos(-1.0), r = 0.3;
-  const double inner = 1.6 + 8 * r * r * std::sin(pi / 8) * 1.6;
-  const double grow = 1e-4, r_out = r / std::cos(pi / 16), h_out = 1 + (r_out - r);
+  const double grow = 1e-4, r_in = (1 - grow) * r, h_in = 1 - grow;
+  const double inner = 1.6 + 8 * r_in * r_in * std::sin(pi / 8) * (2 * h_in - 0.4);
+  const double r_out = r / std::cos(pi / 16), h_out = 1 + (r_out - r);
   const double outer = (2 + 2 * grow) * (2 + 2 * grow) * (0.4 + 2 * grow) +
                        16 * r * r * std::tan(pi / 16) * 2 * (h_out - 0.2 - grow);
   EXPECT_NEAR(test::mesh_volume(body.bounds.inner.mesh), inner, 1e-9);
@@ -137,23 +138,22 @@ TEST(MjcfBody, CrossingCylindersFromTheFuzzerLoad) {
   EXPECT_GT(test::mesh_volume(body.bounds.inner.mesh), 0.95 * big);
 }
 
-// Two cylinders and a sphere: in the first orientation of their polytopes
-// the rounded union has two fans of faces at one vertex (refused before as a
-// non-manifold mesh); the second orientation (turned about the cylinders'
-// axes and an oblique axis for the sphere, still inscribed and
-// circumscribed) unites cleanly, and the output says so.
+// A disc-like cylinder with an ellipsoid standing through it (found among
+// random bodies): in the first orientation of their polytopes the bounds do
+// not come out nested and closed; the second (the prism turned about its
+// axis, the ellipsoid's directions about an oblique one, still inscribed and
+// circumscribed) does, and the output says so.
 TEST(MjcfBody, CurvedPolytopesAreTurnedWhenTheirUnionDoesNotRound) {
-  const auto path = test::write(
-      "turned.xml", model("<geom type='cylinder' size='3 0.5' pos='-1 -1 0' quat='0.7071 0 0.7071 0'/>"
-                          "<geom type='cylinder' size='1 1' pos='1 1 0.25' quat='0.9239 0 0 0.3827'/>"
-                          "<geom type='sphere' size='0.5'/>"));
+  const auto path = test::write("turned.xml", model("<geom type='cylinder' size='3 1'/>"
+                                                    "<geom type='ellipsoid' size='1 2 1' quat='1 1 0 0'/>"));
   const auto body = caging::load_mjcf_body(path, "object");
-  EXPECT_EQ(body.geoms, 3);
+  EXPECT_EQ(body.geoms, 2);
   EXPECT_NO_THROW(caging::validate_shape_bounds(body.bounds));
   EXPECT_TRUE(has_note(body, "turned (orientation 2 of 4)"));
-  const double pi = std::acos(-1.0);
-  EXPECT_GT(test::mesh_volume(body.bounds.outer.mesh), pi * 9 * 1);  // at least the large cylinder
-  EXPECT_LT(test::mesh_volume(body.bounds.inner.mesh), pi * 9 * 1 + pi * 1 * 2 + 4.0 / 3.0 * pi * 0.125);
+  const double pi = std::acos(-1.0), cylinder = pi * 9 * 2, ellipsoid = 4.0 / 3.0 * pi * 2;
+  EXPECT_GT(test::mesh_volume(body.bounds.outer.mesh), cylinder);
+  EXPECT_LT(test::mesh_volume(body.bounds.inner.mesh), cylinder + ellipsoid);
+  EXPECT_GT(test::mesh_volume(body.bounds.inner.mesh), 0.95 * cylinder);
 }
 
 TEST(MjcfBody, BadModelsGetOneLine) {
@@ -171,14 +171,14 @@ TEST(MjcfBody, BadModelsGetOneLine) {
 
 // fuzz_mjcf found it: a box and a sphere's polytope touching it made CGAL's
 // corefinement dereference null (a segfault). The union runs in a child
-// process, so that is a failed union, not the end of the program; the
-// sphere's polytope turned then unites cleanly, and the body is caged.
+// process, so such a crash is a failed union, not the end of the program;
+// with the inscribed polytopes shrunk by 1e-4 this body no longer touches
+// and is caged.
 TEST(MjcfBody, ACorefinementCrashIsSurvived) {
   const std::string path = std::string(CAGING_SOURCE_DIR) + "/tests/data/fuzz_regressions/mjcf_corefinement_crash.xml";
   const auto body = caging::load_mjcf_body(path, "object");
   EXPECT_EQ(body.geoms, 3);
   EXPECT_NO_THROW(caging::validate_shape_bounds(body.bounds));
-  EXPECT_TRUE(has_note(body, "turned (orientation 2 of 4)"));
   const auto r = test::run("cages " + path + " --body object");
   EXPECT_EQ(r.code, 0) << r.err;
 }
