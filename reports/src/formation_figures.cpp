@@ -44,6 +44,11 @@ std::vector<Vec2> fitted_formation(const std::vector<Eigen::Vector2d>& formation
   return out;
 }
 
+std::string robust_set_caption(const RobustResult& result, const RobustSolutionSet& set) {
+  return "robust set " + std::to_string(set.id) + " (p = " + to_string(result.norm) + "): tolerance " +
+         detail::four_digits(set.tolerance) + ", least deformation " + detail::four_digits(set.min_deformation);
+}
+
 PlotFigure robust_set_figure(const RobustResult& result, const RobustSolutionSet& set) {
   PlotFigure f;
   f.regions = regions_of(result.cells, set.finger_cells);
@@ -57,8 +62,7 @@ PlotFigure robust_set_figure(const RobustResult& result, const RobustSolutionSet
                       : result.norm == DeformationNorm::kTwo ? std::sqrt(static_cast<double>(n))
                                                              : 1.0;
   for (int i = 0; i < n; ++i) f.crosses.push_back({result.formation.placed(i, r, t), set.tolerance / ones});
-  f.caption = "robust set " + std::to_string(set.id) + " (p = " + to_string(result.norm) + "): tolerance " +
-              detail::four_digits(set.tolerance) + ", least deformation " + detail::four_digits(set.min_deformation);
+  f.caption = robust_set_caption(result, set);
   return f;
 }
 

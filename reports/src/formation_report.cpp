@@ -18,6 +18,7 @@
 #include "caging/support/error.h"
 #include "caging/validation/campaign.h"
 #include "caging/reports/formation_figures.h"
+#include "caging/reports/scene_views.h"
 #include "report_parts.h"
 
 namespace caging::reports {
@@ -62,12 +63,21 @@ std::map<int, const planners::CageCheck*> checks_by_id(const planners::CrossChec
   return out;
 }
 
+// A 3D set's picture: the representative, the formation placed nearest to
+// it and each finger's cells, rendered (MuJoCo on OSMesa).
+struct SetPicture3d {
+  std::string caption;
+  Placement representative;
+  FormationMarks marks;
+};
+
 // Draws a set (the first figure_sets, and every checked one) into the report's figures.
 struct SetFigures {
   const Object& object;
   const ReportOptions& options;
   detail::ImageWriter writer;
   std::optional<PlotView> view;
+  std::vector<std::string> notes;  ///< pictures that could not be rendered
 
   // A view of the object and every set's representative and formation.
   void fit(const std::vector<Vec2>& extra) { view = fit_view(object, extra, options.width, options.height); }
@@ -84,7 +94,33 @@ struct SetFigures {
                plot_figure(object, figure, *view));
     return file;
   }
+
+  // Empty when the renderer fails (the reason joins the notes).
+  std::string add(const SetPicture3d& picture, const planners::CageCheck* check, const std::string& file) {
+    const auto [centre, radius] = detail::bounding_ball(object);
+    const double finger_radius = 0.03 * radius;  // as the object report's cage pictures
+    const std::vector<Placement> path = check != nullptr ? check->tightness_path : std::vector<Placement>{};
+    try {
+      OffscreenRenderer r(formation_view_mjcf(object, picture.representative, path, finger_radius, picture.marks),
+                          options.width, options.height);
+      const Camera camera = framing_camera(3, centre, 1.1 * radius, options.width, options.height);
+      writer.add(file,
+                 picture.caption + "; translucent cells: where each finger may be in the set (its colour); " +
+                     "spheres: the representative; grey: the formation placed nearest to it" +
+                     (path.empty() ? std::string() : "; tubes: the OMPL escape path just above the bound"),
+                 r.render(camera, picture.caption));
+    } catch (const InputError&) {
+      throw;  // an output file that cannot be written
+    } catch (const std::runtime_error& e) {
+      notes.push_back(file + ": 3D figure rendering failed: " + e.what());
+      return "";
+    }
+    return file;
+  }
 };
+
+// How one set is drawn (empty: not drawn): its check's escape path joins it.
+using SetDrawer = std::function<std::string(const planners::CageCheck* check, const std::string& file)>;
 
 bool drawn(int index, int checked, const ReportOptions& options) {
   return index < options.figure_sets || index < checked;
@@ -143,9 +179,9 @@ std::map<int, Json> physics_by_id(const CheckedSetting& setting, const std::vect
 // One kind's sets: each row (its numbers, by decreasing quality, as the
 // claims) with the cross-check of the first options.checked_sets and the
 // figures of the first options.figure_sets and every checked one.
-Json checked_sets(std::vector<Json> rows, std::vector<PlotFigure> plots, const CheckedSetting& setting,
-                  const std::vector<Claim>& claims, double eps, const std::string& stem, SetFigures& figures,
-                  const ReportOptions& options, const Say& say) {
+Json checked_sets(std::vector<Json> rows, const std::vector<SetDrawer>& drawers, const CheckedSetting& setting,
+                  const std::vector<Claim>& claims, double eps, const std::string& stem, const ReportOptions& options,
+                  const Say& say) {
   const int checked = std::min<int>(options.checked_sets, static_cast<int>(rows.size()));
   std::optional<planners::CrossCheckReport> report;
   if (options.crosscheck && checked > 0) {
@@ -155,20 +191,70 @@ Json checked_sets(std::vector<Json> rows, std::vector<PlotFigure> plots, const C
   const auto checks = report ? checks_by_id(*report) : std::map<int, const planners::CageCheck*>{};
   if (options.physics && checked > 0) say("physics of " + std::to_string(checked) + " sets (" + stem + ")");
   const auto physics = physics_by_id(setting, first_claims(claims, checked), options);
-  const bool with_figures = !plots.empty();  // 3D sets are not drawn
-  if (with_figures) figures.fit(extent(plots));
   Json sets = Json::array();
   for (std::size_t k = 0; k < rows.size(); ++k) {
     Json& j = rows[k];
     const auto it = checks.find(j["id"].get<int>());
     if (it != checks.end()) j["crosscheck"] = detail::cage_check_json(*it->second);
     if (const auto p = physics.find(j["id"].get<int>()); p != physics.end()) j["physics"] = p->second;
-    if (with_figures && drawn(static_cast<int>(k), checked, options))
-      j["figure"] = figures.add(std::move(plots[k]), it == checks.end() ? nullptr : it->second,
-                                stem + "_set" + j["id"].dump() + ".png");
+    if (k < drawers.size() && drawn(static_cast<int>(k), checked, options)) {
+      const std::string file =
+          drawers[k](it == checks.end() ? nullptr : it->second, stem + "_set" + j["id"].dump() + ".png");
+      if (!file.empty()) j["figure"] = file;
+    }
     sets.push_back(std::move(j));
   }
   return sets;
+}
+
+// 2D sets: plots in one view that holds every set's representative and formation.
+std::vector<SetDrawer> plot_drawers(std::vector<PlotFigure> plots, SetFigures& figures) {
+  if (plots.empty()) return {};
+  figures.fit(extent(plots));
+  std::vector<SetDrawer> out;
+  for (auto& plot : plots)
+    out.push_back([&figures, plot = std::move(plot)](const planners::CageCheck* check, const std::string& file) {
+      return figures.add(plot, check, file);
+    });
+  return out;
+}
+
+// 3D robust sets: the formation turned about the axis as the deformation's
+// minimum places it (p = inf, as the 2D figures), the fingers' cells without
+// the exit slabs (the last 6).
+std::vector<SetDrawer> picture_drawers(const RobustResult& r, SetFigures& figures) {
+  std::vector<SetDrawer> out;
+  const int slabs_from = static_cast<int>(r.cells_3d.size()) - 6;
+  // Cells clipped to the box the camera shows (the outer cells of the
+  // workspace reach far beyond the object).
+  const auto [centre, radius] = detail::bounding_ball(figures.object);
+  const Eigen::AlignedBox3d view(centre - Vec3::Constant(1.2 * radius), centre + Vec3::Constant(1.2 * radius));
+  for (const auto& s : r.solution_sets) {
+    SetPicture3d picture;
+    picture.representative = s.representative;
+    std::vector<Eigen::Vector3d> x;
+    for (const auto& p : s.representative) x.emplace_back(p(0), p(1), p(2));
+    Eigen::Vector2d rotation = Eigen::Vector2d::UnitX();
+    Eigen::Vector3d translation = Eigen::Vector3d::Zero();
+    (void)deformation_exact(r.formation_3d, x, DeformationNorm::kInf, &rotation);
+    (void)deformation_at_rotation(r.formation_3d, x, rotation, DeformationNorm::kInf, &translation);
+    for (int i = 0; i < r.formation_3d.size(); ++i)
+      picture.marks.formation.push_back(r.formation_3d.placed(i, rotation, translation));
+    for (const auto& ids : s.finger_cells) {
+      std::vector<std::vector<Vec3>> cells;
+      for (const int id : ids)
+        if (id < slabs_from)
+          if (auto clipped = clip_convex_cell(r.cells_3d[static_cast<std::size_t>(id)], view); !clipped.empty())
+            cells.push_back(std::move(clipped));
+      picture.marks.regions.push_back(std::move(cells));
+    }
+    picture.caption = robust_set_caption(r, s);
+    out.push_back([&figures, picture = std::move(picture)](const planners::CageCheck* check,
+                                                           const std::string& file) {
+      return figures.add(picture, check, file);
+    });
+  }
+  return out;
 }
 
 Json robust_part(const Scene& scene, const FormationRequest& request, const std::string& name, SetFigures& figures,
@@ -211,8 +297,9 @@ Json robust_part(const Scene& scene, const FormationRequest& request, const std:
     if (planar) plots.push_back(robust_set_figure(r, s));
   }
   part["solution_sets"] =
-      checked_sets(std::move(rows), std::move(plots), robust_checked_setting(scene.object, scene.object_path, r),
-                   robust_claims(r, {}, {}), request.robust_eps, name + "_robust", figures, options, say);
+      checked_sets(std::move(rows), planar ? plot_drawers(std::move(plots), figures) : picture_drawers(r, figures),
+                   robust_checked_setting(scene.object, scene.object_path, r), robust_claims(r, {}, {}),
+                   request.robust_eps, name + "_robust", options, say);
   return part;
 }
 
@@ -246,8 +333,9 @@ Json combined_part(const Scene& scene, const FormationRequest& request, const st
     plots.push_back(combined_set_figure(r, s));
   }
   part["solution_sets"] =
-      checked_sets(std::move(rows), std::move(plots), combined_checked_setting(scene.object, scene.object_path, r),
-                   combined_claims(r), options.crosscheck_eps, name + "_combined", figures, options, say);
+      checked_sets(std::move(rows), plot_drawers(std::move(plots), figures),
+                   combined_checked_setting(scene.object, scene.object_path, r), combined_claims(r),
+                   options.crosscheck_eps, name + "_combined", options, say);
   return part;
 }
 
@@ -286,7 +374,7 @@ void add_formation_report(ObjectReport& report, const Scene& scene, const Format
   const auto t0 = std::chrono::steady_clock::now();
   // Collected apart: d is an ordered_json, whose insertions move its members.
   Json images = Json::array();
-  SetFigures figures{scene.object, options, detail::ImageWriter{dir, images}, std::nullopt};
+  SetFigures figures{scene.object, options, detail::ImageWriter{dir, images}, std::nullopt, {}};
   Json robust = robust_part(scene, request, name, figures, options, say);
   Json combined;
   if (request.combined && planar && !scene.bounds) combined = combined_part(scene, request, name, figures, options, say);
@@ -298,6 +386,7 @@ void add_formation_report(ObjectReport& report, const Scene& scene, const Format
   else if (request.combined)
     d["combined"] = std::move(combined);
   for (auto& im : images) d["figures"].push_back(std::move(im));
+  for (auto& note : figures.notes) d["notes"].push_back(std::move(note));
   report.timings["formation"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 

@@ -26,25 +26,9 @@ namespace val = caging::validation;
 using detail::four_digits;
 using Writer = detail::ImageWriter;
 using Clock = std::chrono::steady_clock;
+using detail::bounding_ball;
 
 double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
-
-// Largest distance from the bounding-box centre to a vertex, and that centre.
-std::pair<Vec3, double> bounding_ball(const Object& object) {
-  Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
-  std::vector<Vec3> pts;
-  if (object.dimension == 2) {
-    for (const auto& poly : object.polygons)
-      for (const auto& p : poly) pts.emplace_back(p.x(), p.y(), 0.0);
-  } else {
-    pts = object.mesh.vertices;
-  }
-  for (const auto& p : pts) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
-  const Vec3 c = 0.5 * (lo + hi);
-  double r = 0.0;
-  for (const auto& p : pts) r = std::max(r, (p - c).norm());
-  return {c, r};
-}
 
 Json engine_json(const val::EngineResult& r, bool exceeded) {
   Json j{{"trials", r.trials}, {"escapes", r.escapes}, {"invalid", r.invalid}, {"max_penetration", r.max_penetration}};

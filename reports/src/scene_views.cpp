@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include <Eigen/Geometry>
+#include <Eigen/LU>
 
 #include "caging/validation/geometry.h"
 #include "caging/validation/mjcf_text.h"
@@ -47,6 +48,11 @@ Camera framing_camera(int dimension, const Vec3& centre, double radius, int widt
 
 std::string cage_view_mjcf(const Object& object, const Placement& fingers, const std::vector<Placement>& path,
                            double finger_radius) {
+  return formation_view_mjcf(object, fingers, path, finger_radius, {});
+}
+
+std::string formation_view_mjcf(const Object& object, const Placement& fingers, const std::vector<Placement>& path,
+                                double finger_radius, const FormationMarks& marks) {
   std::ostringstream x;
   x << "<mujoco model=\"caging_cage_view\">\n  <compiler angle=\"radian\" boundmass=\"1e-6\" boundinertia=\"1e-9\"/>\n";
   x << "  <asset>\n";
@@ -74,6 +80,13 @@ std::string cage_view_mjcf(const Object& object, const Placement& fingers, const
     }
     meshes = static_cast<int>(body.pieces.size());
   }
+  // A region's cell: its vertices only; MuJoCo draws their convex hull.
+  for (std::size_t f = 0; f < marks.regions.size(); ++f)
+    for (std::size_t c = 0; c < marks.regions[f].size() && c < static_cast<std::size_t>(kMaxRegionCells); ++c) {
+      x << "    <mesh name=\"region" << f << "_" << c << "\" vertex=\"";
+      for (std::size_t k = 0; k < marks.regions[f][c].size(); ++k) x << (k ? " " : "") << vec(marks.regions[f][c][k]);
+      x << "\"/>\n";
+    }
   x << "  </asset>\n  <worldbody>\n";
   if (object.dimension == 3) {
     x << "    <geom name=\"object\" type=\"mesh\" mesh=\"object\" pos=\"" << vec(shift)
@@ -86,6 +99,16 @@ std::string cage_view_mjcf(const Object& object, const Placement& fingers, const
   for (std::size_t f = 0; f < fingers.size(); ++f)
     x << "    <geom name=\"finger" << f + 1 << "\" type=\"sphere\" size=\"" << num(finger_radius) << "\" pos=\""
       << vec(lift(fingers[f])) << "\" contype=\"0\" conaffinity=\"0\" rgba=\"" << kFingerColour[f % 4] << "\"/>\n";
+  for (std::size_t f = 0; f < marks.regions.size(); ++f)
+    for (std::size_t c = 0; c < marks.regions[f].size() && c < static_cast<std::size_t>(kMaxRegionCells); ++c) {
+      std::string rgba = kFingerColour[f % 4];
+      rgba.replace(rgba.rfind(' ') + 1, std::string::npos, "0.18");
+      x << "    <geom type=\"mesh\" mesh=\"region" << f << "_" << c << "\" contype=\"0\" conaffinity=\"0\" rgba=\""
+        << rgba << "\"/>\n";
+    }
+  for (const Vec3& p : marks.formation)
+    x << "    <geom type=\"sphere\" size=\"" << num(0.6 * finger_radius) << "\" pos=\"" << vec(p)
+      << "\" contype=\"0\" conaffinity=\"0\" rgba=\"0.25 0.25 0.25 1\"/>\n";
   // Each finger's path, thinned to at most 300 segments per finger.
   if (path.size() >= 2) {
     const std::size_t stride = std::max<std::size_t>(1, (path.size() + 299) / 300);
@@ -104,6 +127,57 @@ std::string cage_view_mjcf(const Object& object, const Placement& fingers, const
   x << "  </worldbody>\n</mujoco>\n";
   return x.str();
 }
+
+// Brute force: the facet planes from vertex triples with every vertex on one
+// side, then the points where three of those and the box's planes meet and
+// that satisfy all of them.
+std::vector<Vec3> clip_convex_cell(const std::vector<Vec3>& cell, const Eigen::AlignedBox3d& box) {
+  if (cell.empty() || std::all_of(cell.begin(), cell.end(), [&](const Vec3& v) { return box.contains(v); }))
+    return cell;
+  const double size = box.diagonal().norm();
+  const double eps = 1e-9 * size;
+  std::vector<std::pair<Vec3, double>> planes;  // n . x <= d
+  const std::size_t n = cell.size();
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t j = i + 1; j < n; ++j)
+      for (std::size_t k = j + 1; k < n; ++k) {
+        Vec3 normal = (cell[j] - cell[i]).cross(cell[k] - cell[i]);
+        if (normal.norm() < 1e-12 * size * size) continue;
+        normal.normalize();
+        double lo = 0.0, hi = 0.0;
+        for (const auto& v : cell) lo = std::min(lo, normal.dot(v - cell[i])), hi = std::max(hi, normal.dot(v - cell[i]));
+        if (hi > eps && lo < -eps) continue;  // vertices on both sides: not a facet
+        if (hi > eps) normal = -normal;
+        const double d = normal.dot(cell[i]);
+        // A facet of more than three vertices, once.
+        if (std::none_of(planes.begin(), planes.end(), [&](const auto& p) {
+              return (p.first - normal).norm() < 1e-9 && std::abs(p.second - d) <= eps;
+            }))
+          planes.emplace_back(normal, d);
+      }
+  for (int a = 0; a < 3; ++a) {
+    planes.emplace_back(Vec3::Unit(a), box.max()(a));
+    planes.emplace_back(-Vec3::Unit(a), -box.min()(a));
+  }
+  std::vector<Vec3> out;
+  for (std::size_t i = 0; i < planes.size(); ++i)
+    for (std::size_t j = i + 1; j < planes.size(); ++j)
+      for (std::size_t k = j + 1; k < planes.size(); ++k) {
+        Eigen::Matrix3d A;
+        A << planes[i].first.transpose(), planes[j].first.transpose(), planes[k].first.transpose();
+        const Eigen::FullPivLU<Eigen::Matrix3d> lu(A);
+        if (!lu.isInvertible()) continue;
+        const Vec3 x = lu.solve(Vec3(planes[i].second, planes[j].second, planes[k].second));
+        if (std::all_of(planes.begin(), planes.end(), [&](const auto& p) { return p.first.dot(x) <= p.second + eps; }))
+          if (std::none_of(out.begin(), out.end(), [&](const Vec3& y) { return (x - y).norm() <= eps; }))
+            out.push_back(x);  // a vertex where more than three planes meet, once
+      }
+  Eigen::AlignedBox3d extent;
+  for (const auto& v : out) extent.extend(v);
+  if (out.size() < 4 || extent.sizes().minCoeff() < 1e-6 * size) return {};
+  return out;
+}
+
 
 std::vector<double> validation_qpos(const validation::RigidBodyModel& body, const validation::TrialFrame& frame) {
   if (body.dimension == 2) {

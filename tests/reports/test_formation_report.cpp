@@ -209,7 +209,7 @@ TEST(ReportCli, FormationPartOfA3dObjectTurnsAboutTheAxis) {
   const std::string prism =
       caging::test::write("closed_slot_prism_report.off", caging::test::off_text(caging::test::slot_prism(true)));
   const auto r = caging::test::run("report --out " + out + " " + prism +
-                                   " --formation -1.4,0,0,1.4,0,0 --p 2 --m 8 --M 16 --combined --sets 0 --figures 0 "
+                                   " --formation -1.4,0,0,1.4,0,0 --p 2 --m 8 --M 16 --combined --sets 0 --figures 1 "
                                    "--no-physics --quiet");
   ASSERT_EQ(r.code, 0) << r.err;
   const auto report = nlohmann::json::parse(slurp(fs::path(out) / "report.json"));
@@ -218,10 +218,21 @@ TEST(ReportCli, FormationPartOfA3dObjectTurnsAboutTheAxis) {
   EXPECT_EQ(robust["axis"], nlohmann::json::parse("[0.0, 0.0, 1.0]"));
   EXPECT_EQ(robust["formation"], nlohmann::json::parse("[[-1.4, 0.0, 0.0], [1.4, 0.0, 0.0]]"));
   ASSERT_EQ(robust["solution_sets"].size(), 2u);
-  for (const auto& set : robust["solution_sets"]) {
-    EXPECT_NEAR(set["tolerance"].get<double>(), 0.415348, 1e-5);
-    EXPECT_FALSE(set.contains("figure"));
-  }
+  for (const auto& set : robust["solution_sets"]) EXPECT_NEAR(set["tolerance"].get<double>(), 0.415348, 1e-5);
+  // The first set is drawn (--figures 1): rendered, with its cells and the formation.
+  const auto& drawn = robust["solution_sets"][0];
+  ASSERT_TRUE(drawn.contains("figure")) << object["notes"].dump();
+  EXPECT_FALSE(robust["solution_sets"][1].contains("figure"));
+  const std::string file = drawn["figure"].get<std::string>();
+  EXPECT_EQ(file, "closed_slot_prism_report_robust_set" + drawn["id"].dump() + ".png");
+  const Image image = decode_png(slurp(fs::path(out) / file));
+  EXPECT_GT(image.width, 100);
+  bool captioned = false;
+  for (const auto& f : object["figures"])
+    if (f["file"] == file)
+      captioned = f["caption"].get<std::string>().find("translucent cells: where each finger may be") !=
+                  std::string::npos;
+  EXPECT_TRUE(captioned);
   EXPECT_FALSE(object.contains("combined"));
   EXPECT_NE(object["notes"].dump().find("combined caging (--combined) is 2D only"), std::string::npos);
   EXPECT_NE(slurp(fs::path(out) / "index.html")

@@ -119,14 +119,28 @@ TEST(SceneViews, SquareObjectFramedInTheMiddle) {
   EXPECT_LT(orange_columns, 100);
 }
 
+// The canonical convex polyhedron, its bounding box's centre and half
+// diagonal, and two fingers above and below it.
+struct PolyhedronView {
+  Object poly = test::canonical("convex_polyhedron.off");
+  Vec3 centre;
+  double radius = 0.0;
+  Placement fingers;
+  PolyhedronView() {
+    Vec3 lo = poly.mesh.vertices.front(), hi = lo;
+    for (const auto& v : poly.mesh.vertices) lo = lo.cwiseMin(v), hi = hi.cwiseMax(v);
+    centre = 0.5 * (lo + hi);
+    radius = 0.5 * (hi - lo).norm();
+    fingers = {Eigen::Vector3d(centre + Vec3(0, 0, 1.2 * radius)), Eigen::Vector3d(centre - Vec3(0, 0, 1.2 * radius))};
+  }
+};
+
 TEST(SceneViews, ThreeDObjectMeshRendersAtTheCentre) {
-  const Object poly = test::canonical("convex_polyhedron.off");
-  Vec3 lo = poly.mesh.vertices.front(), hi = lo;
-  for (const auto& v : poly.mesh.vertices) lo = lo.cwiseMin(v), hi = hi.cwiseMax(v);
-  const Vec3 centre = 0.5 * (lo + hi);
-  const double radius = 0.5 * (hi - lo).norm();
-  const Placement fingers{Eigen::Vector3d(centre + Vec3(0, 0, 1.2 * radius)),
-                          Eigen::Vector3d(centre - Vec3(0, 0, 1.2 * radius))};
+  const PolyhedronView v;
+  const Object& poly = v.poly;
+  const Vec3& centre = v.centre;
+  const double radius = v.radius;
+  const Placement& fingers = v.fingers;
   const std::vector<Placement> path{fingers, {fingers[0] + Eigen::Vector3d(radius, 0, 0), fingers[1]}};
   OffscreenRenderer r(cage_view_mjcf(poly, fingers, path, 0.05 * radius), 160, 120);
   const Image im = r.render(framing_camera(3, centre, 1.5 * radius, 160, 120));
@@ -137,6 +151,59 @@ TEST(SceneViews, ThreeDObjectMeshRendersAtTheCentre) {
   EXPECT_GT(c[0], c[2] + 30);
   EXPECT_TRUE(is_background(im.pixel(2, 118)));
   EXPECT_TRUE(is_background(im.pixel(157, 2)));
+}
+
+// A 3D kept-formation set's picture adds each finger's cells (translucent,
+// in the finger's colour) and the formation placed nearest (grey spheres).
+TEST(SceneViews, FormationViewDrawsRegionsAndTheFormation) {
+  const PolyhedronView v;
+  const Object& poly = v.poly;
+  const Vec3& centre = v.centre;
+  const double radius = v.radius;
+  const Placement& fingers = v.fingers;
+  // Finger 1's cell: a box of half-size radius / 3 around it.
+  std::vector<Vec3> box;
+  for (int i = 0; i < 8; ++i)
+    box.push_back(fingers[0] + radius / 3 * Vec3((i & 1) ? 1 : -1, (i & 2) ? 1 : -1, (i & 4) ? 1 : -1));
+  FormationMarks marks;
+  marks.regions = {{box}, {}};
+  marks.formation = {centre + Vec3(0.8 * radius, 0, 1.2 * radius), centre + Vec3(0.8 * radius, 0, -1.2 * radius)};
+  const Camera camera = framing_camera(3, centre, 1.5 * radius, 160, 120);
+  auto count = [&](const Image& im, auto&& test) {
+    int n = 0;
+    for (int y = 0; y < im.height; ++y)
+      for (int x = 0; x < im.width; ++x) n += test(im.pixel(x, y)) ? 1 : 0;
+    return n;
+  };
+  auto bluish = [](const auto& c) { return c[2] > c[0] + 25; };
+  auto grey = [](const auto& c) {
+    return c[0] < 110 && std::abs(c[0] - c[1]) < 12 && std::abs(c[1] - c[2]) < 12;
+  };
+  const Image plain = OffscreenRenderer(cage_view_mjcf(poly, fingers, {}, 0.05 * radius), 160, 120).render(camera);
+  const Image marked =
+      OffscreenRenderer(formation_view_mjcf(poly, fingers, {}, 0.05 * radius, marks), 160, 120).render(camera);
+  EXPECT_GT(count(marked, bluish), count(plain, bluish) + 100);  // the cell covers more than the finger
+  EXPECT_GT(count(marked, grey), count(plain, grey) + 4);        // two small dark spheres
+  // Without marks it is the cage picture exactly.
+  EXPECT_EQ(formation_view_mjcf(poly, fingers, {}, 0.05 * radius, {}), cage_view_mjcf(poly, fingers, {}, 0.05 * radius));
+}
+
+TEST(SceneViews, ClippingACellToTheViewBox) {
+  std::vector<Vec3> cube;  // [0, 2]^3
+  for (int i = 0; i < 8; ++i) cube.emplace_back((i & 1) ? 2 : 0, (i & 2) ? 2 : 0, (i & 4) ? 2 : 0);
+  const Eigen::AlignedBox3d box(Vec3(1, 1, 1), Vec3(3, 3, 3));
+  auto clipped = clip_convex_cell(cube, box);
+  ASSERT_EQ(clipped.size(), 8u);  // the cube [1, 2]^3, each corner once
+  for (const auto& v : clipped)
+    for (int a = 0; a < 3; ++a) EXPECT_TRUE(std::abs(v(a) - 1) < 1e-12 || std::abs(v(a) - 2) < 1e-12) << v.transpose();
+  // A tetrahedron cut by the plane x = 1: the corner (0,0,0)'s side, 4 + 3 vertices.
+  const std::vector<Vec3> tet{Vec3(0, 0, 0), Vec3(3, 0, 0), Vec3(0, 3, 0), Vec3(0, 0, 3)};
+  const auto cut = clip_convex_cell(tet, Eigen::AlignedBox3d(Vec3(-1, -1, -1), Vec3(1, 5, 5)));
+  EXPECT_EQ(cut.size(), 6u);  // (0,0,0), (0,3,0), (0,0,3) and (1,0,0), (1,2,0), (1,0,2)
+  for (const auto& v : cut) EXPECT_LE(v.x(), 1 + 1e-12);
+  EXPECT_EQ(clip_convex_cell(cube, Eigen::AlignedBox3d(Vec3(-1, -1, -1), Vec3(5, 5, 5))), cube);  // inside: itself
+  EXPECT_TRUE(clip_convex_cell(cube, Eigen::AlignedBox3d(Vec3(4, 4, 4), Vec3(5, 5, 5))).empty());  // apart
+  EXPECT_TRUE(clip_convex_cell(cube, Eigen::AlignedBox3d(Vec3(2, -1, -1), Vec3(3, 3, 3))).empty());  // a face only
 }
 
 TEST(Image, PngRoundTripAndSize) {

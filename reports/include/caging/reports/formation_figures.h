@@ -2,6 +2,7 @@
 // Figures of the solution sets that keep a formation (thesis Figures
 // 8.5-8.7 and chapter VII): each finger's region as a loop, the set's
 // representative as dots and the formation placed nearest to it as crosses.
+#include <string>
 #include <vector>
 
 #include "caging/roadmaps/combined_caging.h"
@@ -15,6 +16,8 @@ namespace caging::reports {
 /// with a circle of radius tolerance / ||(1, ..., 1)||_p: every finger may
 /// drift that far on its own without breaking the cage (for p = infinity
 /// exactly the tolerance, Figure 8.7).
+/// "robust set ID (p = P): tolerance T, least deformation D", as figures caption it.
+[[nodiscard]] std::string robust_set_caption(const RobustResult& result, const RobustSolutionSet& set);
 [[nodiscard]] PlotFigure robust_set_figure(const RobustResult& result, const RobustSolutionSet& set);
 
 /// A combined set: with a formation, the crosses are the formation fitted to

@@ -5,6 +5,8 @@
 #include <string>
 #include <vector>
 
+#include <Eigen/Geometry>
+
 #include "caging/roadmaps/two_finger.h"
 #include "caging/geometry/object.h"
 #include "caging/reports/image.h"
@@ -23,6 +25,27 @@ namespace caging::reports {
 /// capsules (path: placements from the start to the escape set; may be empty).
 [[nodiscard]] std::string cage_view_mjcf(const Object& object, const Placement& fingers,
                                          const std::vector<Placement>& path, double finger_radius);
+
+/// What a kept-formation set's picture adds to a cage picture (3D objects).
+struct FormationMarks {
+  /// The formation placed nearest to the fingers: small grey spheres, one per finger.
+  std::vector<Vec3> formation;
+  /// Per finger, the convex workspace cells it may occupy in the set (each
+  /// a vertex list), drawn as translucent hulls in the finger's colour.
+  std::vector<std::vector<std::vector<Vec3>>> regions;
+};
+
+/// cage_view_mjcf with the formation and the fingers' regions. At most
+/// kMaxRegionCells cells per finger are drawn (the first ones).
+[[nodiscard]] std::string formation_view_mjcf(const Object& object, const Placement& fingers,
+                                              const std::vector<Placement>& path, double finger_radius,
+                                              const FormationMarks& marks);
+inline constexpr int kMaxRegionCells = 400;
+
+/// The vertices of the convex hull of `cell` (a few dozen points) clipped to
+/// `box`: `cell` itself when it lies inside, empty when too little remains
+/// to draw (fewer than 4 vertices, or flat to 1e-6 of the box).
+[[nodiscard]] std::vector<Vec3> clip_convex_cell(const std::vector<Vec3>& cell, const Eigen::AlignedBox3d& box);
 
 /// The validation scene's joint positions (2D: slide x, slide y, hinge z;
 /// 3D: free joint) for a recorded frame.
