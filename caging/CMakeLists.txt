@@ -8,7 +8,7 @@ set(caging_reader_sources
   src/support/error.cpp src/support/cancellation.cpp src/support/progress.cpp src/support/run_in_child.cpp
   src/geometry/object.cpp src/geometry/loaders_polygon.cpp src/geometry/loaders_mesh.cpp
   src/geometry/mesh_validation.cpp src/geometry/normalization.cpp src/geometry/shape_bounds.cpp
-  src/geometry/mesh_bounds.cpp src/geometry/pieces.cpp src/geometry/polygon_union.cpp
+  src/geometry/mesh_bounds.cpp src/geometry/planar_patches.cpp src/geometry/pieces.cpp src/geometry/polygon_union.cpp
   src/geometry/polygon_nesting.cpp
   src/io/scene.cpp src/io/placements.cpp)
 set(caging_core_sources

@@ -27,7 +27,7 @@ TEST(Untestable, FingersTooLargeForTheToleranceAreReportedNotFatal) {
 }
 
 TEST(Untestable, AFingerInASlitBetweenCollisionHullsIsReportedNotFatal) {
-  // The YCB mustard bottle's hulls: its one cage has finger 1 at the apex of
+  // The YCB mustard bottle's hulls: its one cage has a finger at the apex of
   // a 0.9-degree slit where hull 1's bottom face leaves hull 0's top, so no
   // straight ray takes a sphere out of it at any radius the engines resolve.
   // Regression: `validate` stopped at exit 2 ("push_out: no free straight ray").
@@ -36,7 +36,8 @@ TEST(Untestable, AFingerInASlitBetweenCollisionHullsIsReportedNotFatal) {
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.out.find("0     squeeze 0.00744358 untestable: untestable with fingers of radius"), std::string::npos)
       << r.out;
-  EXPECT_NE(r.out.find("finger 1 sits where push_out: no free straight ray"), std::string::npos) << r.out;
+  // Which finger is the first depends on the union's triangulation (canonical since stop 26).
+  EXPECT_NE(r.out.find(" sits where push_out: no free straight ray"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("summary: 0 cages run, 1 untestable"), std::string::npos) << r.out;
 }
 

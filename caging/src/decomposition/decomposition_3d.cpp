@@ -355,8 +355,11 @@ Decomposition<3> decompose_3d_bounded(const TriangleMesh& inner, const TriangleM
   // others pass: the other switch sets are tried in turn (the tetrahedra
   // differ, the cells they label do not).
   TetgenResult tg;
+  // Last, a tighter coplanarity tolerance (T, 1e-8 by default): TetGen takes
+  // nearly coplanar faces of a grown union for coplanar ones and aborts.
   const std::vector<std::string> switches =
-      equal ? std::vector<std::string>{"pYzQ"} : std::vector<std::string>{"pzQb/1", "pzQ", "pYzQb/1", "pYzQ"};
+      equal ? std::vector<std::string>{"pYzQ"}
+            : std::vector<std::string>{"pzQb/1", "pzQ", "pYzQb/1", "pYzQ", "pzQT1e-12", "pzQb/1T1e-10"};
   for (std::size_t k = 0; k < switches.size(); ++k) {
     try {
       const ProgressStage progress("decomposition: tetrahedralizing between the bounds (TetGen)");

@@ -2,6 +2,7 @@
 // representative point of each hole (a constrained triangulation of the hole
 // minus its islands, CGAL).
 #include "caging/geometry/holes.h"
+#include "caging/geometry/triangulation_depths.h"
 
 #include <CGAL/Constrained_Delaunay_triangulation_2.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
@@ -61,37 +62,6 @@ double ring_distance(const NestedRing& ring, const Vec2& p) {
   return best;
 }
 
-// Faces of the triangulation by depth (0 outside the hole, 1 in the free
-// region, 2 in an island): each region flooded across unconstrained edges,
-// the faces past its constraints seeding the next depth.
-void mark_depths(Cdt& cdt) {
-  std::vector<Cdt::Face_handle> border{cdt.infinite_face()};
-  for (int depth = 0; !border.empty(); ++depth) {
-    std::vector<Cdt::Face_handle> next;
-    for (const auto& start : border) {
-      if (start->info().depth >= 0) continue;
-      start->info().depth = depth;
-      std::queue<Cdt::Face_handle> queue;
-      queue.push(start);
-      while (!queue.empty()) {
-        const auto f = queue.front();
-        queue.pop();
-        for (int i = 0; i < 3; ++i) {
-          const auto g = f->neighbor(i);
-          if (g->info().depth >= 0) continue;
-          if (cdt.is_constrained({f, i})) {
-            next.push_back(g);
-          } else {
-            g->info().depth = depth;
-            queue.push(g);
-          }
-        }
-      }
-    }
-    border = std::move(next);
-  }
-}
-
 }  // namespace
 
 std::vector<int> hole_rings(const std::vector<NestedRing>& nested) {
@@ -135,7 +105,7 @@ HoleCage hole_representative(const std::vector<NestedRing>& nested, int hole) {
     for (const auto& v : ring->points) points.emplace_back(v.x(), v.y());
     cdt.insert_constraint(points.begin(), points.end(), /*close=*/true);
   }
-  mark_depths(cdt);
+  mark_triangulation_depths(cdt);
   // The largest triangles of the free region first; their centroids are the candidates.
   std::vector<std::pair<double, Vec2>> candidates;
   for (auto f = cdt.finite_faces_begin(); f != cdt.finite_faces_end(); ++f) {
@@ -185,7 +155,7 @@ SolidTriangulation solid_triangulation(const Object& object) {
   };
   for (const auto& ring : object.polygons) insert_ring(ring);
   for (const auto& ring : object.nested) insert_ring(ring.points);
-  mark_depths(cdt);  // the rings are disjoint: a face's depth is how many rings enclose it
+  mark_triangulation_depths(cdt);  // the rings are disjoint: a face's depth is how many rings enclose it
   SolidTriangulation out;
   std::map<const void*, int> index;  // numbered in the order the faces meet them (deterministic)
   auto index_of = [&](Cdt::Vertex_handle v) {

@@ -27,6 +27,7 @@
 #include "caging/geometry/shape_bounds.h"
 #include "caging/geometry/mesh_booleans.h"
 #include "caging/support/run_in_child.h"
+#include "geometry/planar_patches.h"
 #include "support/raw_bytes.h"
 
 namespace caging {
@@ -252,7 +253,10 @@ TriangleMesh rounded(const EMesh& exact) {
   return canonical(to_doubles(m));
 }
 
-// Pairwise, as a balanced tree: few and small intermediate unions. Empty when
+// Pairwise, as a balanced tree: few and small intermediate unions, each
+// retriangulated canonically (CGAL's corefinement triangulates split faces
+// in an order that follows the heap's layout; the next union would meet
+// those edges and make different vertices). Empty when
 // one of them would not be manifold (two pieces that touch along an edge,
 // which a third piece may cover: the order matters).
 std::optional<EMesh> balanced_union(std::vector<EMesh> level) {
@@ -261,6 +265,7 @@ std::optional<EMesh> balanced_union(std::vector<EMesh> level) {
     for (std::size_t i = 0; i + 1 < level.size(); i += 2) {
       EMesh out;
       if (!PMP::corefine_and_compute_union(level[i], level[i + 1], out)) return std::nullopt;
+      (void)retriangulate_planar_patches(out);  // the next union's edges: the same whatever the heap's layout
       next.push_back(std::move(out));
     }
     if (level.size() % 2 == 1) next.push_back(std::move(level.back()));
@@ -280,6 +285,7 @@ EMesh sequential_union(std::vector<EMesh> rest) {
     for (std::size_t i = 0; i < rest.size() && !added; ++i) {
       EMesh a = united, b = rest[i], out;
       if (PMP::corefine_and_compute_union(a, b, out)) {
+        (void)retriangulate_planar_patches(out);
         united = std::move(out);
         rest.erase(rest.begin() + static_cast<std::ptrdiff_t>(i));
         added = true;
@@ -333,9 +339,12 @@ TriangleMesh union_of_meshes(const std::vector<TriangleMesh>& meshes) {
   const std::string bytes = run_in_child(
       [&] {
         std::vector<EMesh> exact;
-        for (const auto& m : meshes) exact.push_back(to_exact(m));
+        for (const auto& m : meshes) {
+          exact.push_back(to_exact(m));
+          (void)retriangulate_planar_patches(exact.back());  // the union depends on the surfaces only
+        }
         auto balanced = balanced_union(exact);
-        const TriangleMesh u = balanced ? rounded(*balanced) : rounded(sequential_union(std::move(exact)));
+        const TriangleMesh u = rounded(balanced ? *balanced : sequential_union(std::move(exact)));
         std::string out;
         const std::size_t counts[2] = {u.vertices.size(), u.triangles.size()};
         internal::put_raw(out, counts, 2);

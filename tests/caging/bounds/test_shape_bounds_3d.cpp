@@ -359,8 +359,10 @@ TEST(ShapeBounds3DCli, BoundsSphereFingersAndSimplify) {
 
 // Regression: the hexagonal plate grown for spheres of radius 0.05 aborts
 // TetGen with the first switch sets (segment recovery on nearly coplanar
-// faces); another set tetrahedralizes it, and the run refuses before
-// allocating, with its estimate, instead of an internal error (exit 1).
+// faces; since its union's flat patches are retriangulated canonically, all
+// four at the default coplanarity tolerance); a tighter tolerance
+// tetrahedralizes it, and the run refuses before allocating, with its
+// estimate, instead of an internal error (exit 1).
 TEST(ShapeBounds3DCli, GrownBoundsThatAbortTetgenAreTetrahedralizedAnotherWay) {
   const auto r = run("cages " + test::canonical_path("hexagon.off") + " --finger-radius 0.05");
   EXPECT_EQ(r.code, 2) << r.err;

@@ -12,12 +12,29 @@
 #include "caging/support/error.h"
 #include "caging/bounds/offset.h"
 #include "caging/geometry/shape_bounds.h"
+#include "support/scratch_cli.h"
 #include "support/shapes_3d.h"
 
 namespace caging {
 namespace {
 
 Placement placement(const Vec3& a, const Vec3& b) { return {Eigen::VectorXd(a), Eigen::VectorXd(b)}; }
+
+// Regression (stop 25): sphere fingers on the YCB mustard bottle's four
+// collision hulls grow its 150 convex pieces and unite them; CGAL 5.5's
+// corefinement ordered that work by the heap's layout, so the estimate (1.25e8
+// or 1.27e8 subproblems) changed with MALLOC_TOP_PAD_. Unions now retriangulate
+// their flat patches canonically: the same refusal, byte for byte.
+TEST(SphereFingers, GrownHullUnionsDoNotDependOnTheHeap) {
+  const std::string args = std::string(CAGING_TEST_DATA_DIR) +
+                           "/real/YcbMustardBottle_collision_vhacd.obj --finger-radius 0.004";
+  const auto a = caging::test::run("cages " + args, "CAGING_PROGRESS=0 MALLOC_TOP_PAD_=0");
+  const auto b = caging::test::run("cages " + args, "CAGING_PROGRESS=0 MALLOC_TOP_PAD_=4194304");
+  EXPECT_EQ(a.code, 2) << a.err;
+  EXPECT_NE(a.err.find("two-finger roadmaps too large"), std::string::npos) << a.err;
+  EXPECT_EQ(a.err, b.err);
+  EXPECT_EQ(a.out, b.out);
+}
 
 TEST(SphereFingers, NonConvexMeshFromConvexPieces) {
   // The cup is split into convex pieces; the grown bounds nest around it

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "caging/geometry/loaders.h"
+#include "caging/geometry/mesh_booleans.h"
 #include "caging/geometry/pieces.h"
 #include "caging/io/scene.h"
 #include "caging/roadmaps/two_finger.h"
@@ -69,6 +70,40 @@ TEST(Pieces, OverlappingCubesAreTheirUnion) {
   const Object o = caging::load_object(path);
   EXPECT_NEAR(test::mesh_volume(o.mesh), 15.0, 1e-12);
   EXPECT_TRUE(has_note(o, "the 2 pieces (24 triangles) overlap or touch: the object is their exact union"));
+}
+
+// A union's triangles depend only on its surface: CGAL 5.5's corefinement
+// triangulates the faces it splits in an order that follows the heap's
+// layout, and the next union of a tree meets those edges, so its flat
+// patches are retriangulated canonically (sorted constrained Delaunay). Here
+// the same two boxes, each triangulated along its other diagonals, united
+// with an overlapping third: identical vertices and triangles.
+TEST(Pieces, AUnionIsTheSameWhateverTheTrianglesOfItsPieces) {
+  auto box = [](const Vec3& lo, const Vec3& hi, bool other_diagonals) {
+    caging::TriangleMesh m;
+    for (int i = 0; i < 8; ++i)
+      m.vertices.emplace_back((i & 1) ? hi.x() : lo.x(), (i & 2) ? hi.y() : lo.y(), (i & 4) ? hi.z() : lo.z());
+    // Each face as a quad (counter-clockwise from outside), split along one diagonal or the other.
+    const int quads[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
+    for (const auto& q : quads) {
+      if (other_diagonals) {
+        m.triangles.push_back({q[1], q[2], q[3]});
+        m.triangles.push_back({q[1], q[3], q[0]});
+      } else {
+        m.triangles.push_back({q[0], q[1], q[2]});
+        m.triangles.push_back({q[0], q[2], q[3]});
+      }
+    }
+    return m;
+  };
+  const auto first = caging::internal::union_of_meshes(
+      {box({0, 0, 0}, {2, 2, 1}, false), box({1, 1, 0.5}, {3, 3, 2}, false), box({-1, 0.5, 0.25}, {1.5, 1.5, 0.75}, false)});
+  const auto second = caging::internal::union_of_meshes(
+      {box({0, 0, 0}, {2, 2, 1}, true), box({1, 1, 0.5}, {3, 3, 2}, true), box({-1, 0.5, 0.25}, {1.5, 1.5, 0.75}, true)});
+  EXPECT_EQ(first.vertices, second.vertices);
+  EXPECT_EQ(first.triangles, second.triangles);
+  // The union itself: volumes 4, 6 and 1.25; pairwise overlaps 0.5, 0.75 and 0.0625, all three 0.0625.
+  EXPECT_NEAR(test::mesh_volume(first), 4 + 6 + 1.25 - 0.5 - 0.75 - 0.0625 + 0.0625, 1e-12);
 }
 
 TEST(Pieces, NestedPieceIsAbsorbed) {
