@@ -118,7 +118,6 @@ double inradius(const GeodesicSphere& g) {
 // them is conservative; another one changes how the pieces' faces cross where
 // the first gives a union that rounds badly or bounds that touch.
 struct Orientation {
-  int attempt = 0;
   GeodesicSphere ball;
   double cylinder_phase = 0.0;  ///< radians about the cylinder's axis
 };
@@ -126,7 +125,6 @@ struct Orientation {
 Orientation orientation(const GeodesicSphere& ball, int attempt, int sides) {
   constexpr double kFraction = 0.6180339887498949;  // golden: never back to a previous orientation
   Orientation o;
-  o.attempt = attempt;
   o.ball = ball;
   const Eigen::AngleAxisd turn(attempt * kFraction, Vec3(1, 2, 3).normalized());
   for (auto& d : o.ball.directions) d = turn * d;
@@ -134,11 +132,11 @@ Orientation orientation(const GeodesicSphere& ball, int attempt, int sides) {
   return o;
 }
 
-// How much exact geoms grow in the outer bound and curved geoms' inscribed
-// polytopes shrink in the inner one, relative to their size, when a body
-// mixes them: a box face and a cylinder's cap in one plane (as models place
-// them, up to the rounding of their quaternions) would otherwise cross in
-// slivers that TetGen cannot mesh between the bounds.
+// How much curved geoms' inscribed polytopes shrink in the inner bound, and
+// exact geoms grow in the outer one (when the body has curved geoms),
+// relative to their size: a box face and a cylinder's cap in one plane (as
+// models place them, up to the rounding of their quaternions) would
+// otherwise cross in slivers that TetGen cannot mesh between the bounds.
 constexpr double kSeparation = 1e-4;
 
 // Points of a curved convex geom, inscribed (shrunk by kSeparation) or circumscribed.
@@ -178,7 +176,7 @@ std::vector<Vec3> curved_points(int type, const double* size, const Orientation&
 }
 
 GeomMesh geom_mesh(const mjModel* m, int g, const std::string& path, const std::string& what,
-                   const MjcfBodyOptions& options, const Orientation& ball, double ball_out) {
+                   const MjcfBodyOptions& options, const Orientation& turned, double ball_out) {
   const int type = m->geom_type[g];
   const double* size = m->geom_size + 3 * g;
   GeomMesh out;
@@ -204,8 +202,8 @@ GeomMesh geom_mesh(const mjModel* m, int g, const std::string& path, const std::
     case mjGEOM_ELLIPSOID:
     case mjGEOM_CYLINDER:
       out.exact = false;
-      out.inner = internal::convex_hull_mesh(curved_points(type, size, ball, ball_out, options.sides, false), what);
-      out.outer = internal::convex_hull_mesh(curved_points(type, size, ball, ball_out, options.sides, true), what);
+      out.inner = internal::convex_hull_mesh(curved_points(type, size, turned, ball_out, options.sides, false), what);
+      out.outer = internal::convex_hull_mesh(curved_points(type, size, turned, ball_out, options.sides, true), what);
       return out;
     default:
       throw_input_error(path, what + " is a " + type_name(type) +
