@@ -223,37 +223,36 @@ std::vector<SetDrawer> plot_drawers(std::vector<PlotFigure> plots, SetFigures& f
 // minimum places it (p = inf, as the 2D figures), the fingers' cells without
 // the exit slabs (the last 6).
 std::vector<SetDrawer> picture_drawers(const RobustResult& r, SetFigures& figures) {
-  std::vector<SetDrawer> out;
-  const int slabs_from = static_cast<int>(r.cells_3d.size()) - 6;
   // Cells clipped to the box the camera shows (the outer cells of the
   // workspace reach far beyond the object).
   const auto [centre, radius] = detail::bounding_ball(figures.object);
   const Eigen::AlignedBox3d view(centre - Vec3::Constant(1.2 * radius), centre + Vec3::Constant(1.2 * radius));
-  for (const auto& s : r.solution_sets) {
-    SetPicture3d picture;
-    picture.representative = s.representative;
-    std::vector<Eigen::Vector3d> x;
-    for (const auto& p : s.representative) x.emplace_back(p(0), p(1), p(2));
-    Eigen::Vector2d rotation = Eigen::Vector2d::UnitX();
-    Eigen::Vector3d translation = Eigen::Vector3d::Zero();
-    (void)deformation_exact(r.formation_3d, x, DeformationNorm::kInf, &rotation);
-    (void)deformation_at_rotation(r.formation_3d, x, rotation, DeformationNorm::kInf, &translation);
-    for (int i = 0; i < r.formation_3d.size(); ++i)
-      picture.marks.formation.push_back(r.formation_3d.placed(i, rotation, translation));
-    for (const auto& ids : s.finger_cells) {
-      std::vector<std::vector<Vec3>> cells;
-      for (const int id : ids)
-        if (id < slabs_from)
-          if (auto clipped = clip_convex_cell(r.cells_3d[static_cast<std::size_t>(id)], view); !clipped.empty())
-            cells.push_back(std::move(clipped));
-      picture.marks.regions.push_back(std::move(cells));
-    }
-    picture.caption = robust_set_caption(r, s);
-    out.push_back([&figures, picture = std::move(picture)](const planners::CageCheck* check,
-                                                           const std::string& file) {
+  std::vector<SetDrawer> out;
+  // Built when drawn: the clipping and the fit are for drawn sets only.
+  for (const auto& s : r.solution_sets)
+    out.push_back([&r, &s, &figures, view](const planners::CageCheck* check, const std::string& file) {
+      SetPicture3d picture;
+      picture.representative = s.representative;
+      std::vector<Eigen::Vector3d> x;
+      for (const auto& p : s.representative) x.emplace_back(p(0), p(1), p(2));
+      Eigen::Vector2d rotation = Eigen::Vector2d::UnitX();
+      Eigen::Vector3d translation = Eigen::Vector3d::Zero();
+      (void)deformation_exact(r.formation_3d, x, DeformationNorm::kInf, &rotation);
+      (void)deformation_at_rotation(r.formation_3d, x, rotation, DeformationNorm::kInf, &translation);
+      for (int i = 0; i < r.formation_3d.size(); ++i)
+        picture.marks.formation.push_back(r.formation_3d.placed(i, rotation, translation));
+      const int slabs_from = static_cast<int>(r.cells_3d.size()) - 6;
+      for (const auto& ids : s.finger_cells) {
+        std::vector<std::vector<Vec3>> cells;
+        for (const int id : ids)
+          if (id < slabs_from)
+            if (auto clipped = clip_convex_cell(r.cells_3d[static_cast<std::size_t>(id)], view); !clipped.empty())
+              cells.push_back(std::move(clipped));
+        picture.marks.regions.push_back(std::move(cells));
+      }
+      picture.caption = robust_set_caption(r, s);
       return figures.add(picture, check, file);
     });
-  }
   return out;
 }
 
